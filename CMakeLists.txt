@@ -1,0 +1,66 @@
+# Glissoir solver core: one set of C++17 sources built two ways.
+#  - natively (g++): the core library, GoogleTest unit tests under ctest, the native benchmark;
+#  - with emscripten (emcmake): the same core plus the C ABI, linked to web/src/wasm-build/glissoir.{js,wasm}.
+cmake_minimum_required(VERSION 3.20)
+project(glissoir VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+file(GLOB GLISSOIR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/src/core/*.cpp)
+add_library(glissoir_core STATIC ${GLISSOIR_CORE_SOURCES} ${CMAKE_SOURCE_DIR}/wasm/src/api/glissoir_api.cpp)
+target_include_directories(glissoir_core PUBLIC ${CMAKE_SOURCE_DIR}/wasm/src)
+target_link_libraries(glissoir_core PUBLIC Eigen3::Eigen)
+target_compile_definitions(glissoir_core PUBLIC GLISSOIR_VERSION="${PROJECT_VERSION}")
+if(EMSCRIPTEN)
+  target_compile_definitions(glissoir_core PUBLIC GLISSOIR_BUILD="wasm32-emscripten-${CMAKE_BUILD_TYPE}")
+else()
+  target_compile_definitions(glissoir_core PUBLIC GLISSOIR_BUILD="native-${CMAKE_CXX_COMPILER_ID}-${CMAKE_BUILD_TYPE}")
+endif()
+target_compile_options(glissoir_core PRIVATE -Wall -Wextra)
+
+if(EMSCRIPTEN)
+  # The explicit export list of the C ABI (wasm/src/api/glissoir_api.h). Keep it in step with the header.
+  file(STRINGS ${CMAKE_SOURCE_DIR}/wasm/src/api/exports.txt GLISSOIR_EXPORTS REGEX "^_")
+  string(REPLACE ";" "," GLISSOIR_EXPORTS "${GLISSOIR_EXPORTS}")
+  add_executable(glissoir_wasm ${CMAKE_SOURCE_DIR}/wasm/src/api/wasm_main.cpp)
+  target_link_libraries(glissoir_wasm PRIVATE glissoir_core)
+  set_target_properties(glissoir_wasm PROPERTIES
+    OUTPUT_NAME glissoir
+    SUFFIX ".js"
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/web/src/wasm-build
+    LINK_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/src/api/exports.txt)
+  target_link_options(glissoir_wasm PRIVATE
+    -O3
+    --no-entry
+    -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createGlissoirModule
+    -sENVIRONMENT=web,worker,node
+    -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2GB -sINITIAL_MEMORY=32MB
+    -sNODEJS_CATCH_EXIT=0 -sNODEJS_CATCH_REJECTION=0
+    "-sEXPORTED_FUNCTIONS=[${GLISSOIR_EXPORTS}]"
+    "-sEXPORTED_RUNTIME_METHODS=['HEAPF32','HEAPF64','HEAP32','HEAPU8','UTF8ToString','stringToUTF8','lengthBytesUTF8']")
+  # The glue has no TypeScript declarations: ship our hand-written ones beside it.
+  add_custom_command(TARGET glissoir_wasm POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_SOURCE_DIR}/wasm/src/api/glissoir-glue.d.ts
+            ${CMAKE_SOURCE_DIR}/web/src/wasm-build/glissoir.d.ts)
+else()
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB GLISSOIR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/tests/*_test.cpp)
+  add_executable(glissoir_tests ${GLISSOIR_TEST_SOURCES})
+  target_link_libraries(glissoir_tests PRIVATE glissoir_core GTest::gtest_main)
+  target_compile_definitions(glissoir_tests PRIVATE GLISSOIR_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+  gtest_discover_tests(glissoir_tests DISCOVERY_TIMEOUT 60)
+
+  file(GLOB GLISSOIR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/bench/*.cpp)
+  if(GLISSOIR_BENCH_SOURCES)
+    add_executable(glissoir_bench ${GLISSOIR_BENCH_SOURCES})
+    target_link_libraries(glissoir_bench PRIVATE glissoir_core)
+  endif()
+endif()

@@ -1,0 +1,77 @@
+// Installs what is missing, and nothing else: the Debian packages (when root), the npm packages (when the lockfile
+// changed), the WASM module (when its sources changed) and, with --native, the native build for ctest and the
+// benchmark. Run by `npm start`, `npm test` and `npm run bench`; a second run with nothing changed rebuilds nothing.
+import { spawnSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
+import { join } from 'node:path';
+import { ROOT, contentHash, log, readStamp, runOrExit, writeStamp } from './lib.mjs';
+
+const APT_PACKAGES = ['cmake', 'ninja-build', 'g++', 'libgtest-dev', 'libeigen3-dev', 'emscripten', 'chromium'];
+const wantNative = process.argv.includes('--native');
+
+function missingAptPackages() {
+  return APT_PACKAGES.filter((name) => {
+    const r = spawnSync('dpkg-query', ['-W', '-f=${Status}', name], { encoding: 'utf8' });
+    return r.status !== 0 || !r.stdout.includes('install ok installed');
+  });
+}
+
+function ensureAptPackages() {
+  const missing = missingAptPackages();
+  if (missing.length === 0) return;
+  const line = `apt-get update && apt-get install -y ${missing.join(' ')}`;
+  if (typeof process.getuid === 'function' && process.getuid() === 0) {
+    log(`installing Debian packages: ${missing.join(' ')}`);
+    runOrExit('apt-get', ['update', '-qq']);
+    runOrExit('apt-get', ['install', '-y', '-qq', '--no-install-recommends', ...missing], {
+      env: { ...process.env, DEBIAN_FRONTEND: 'noninteractive' },
+    });
+  } else {
+    log('missing Debian packages; run as root:');
+    process.stdout.write(`  sudo ${line}\n`);
+    process.exit(1);
+  }
+}
+
+function ensureNodeModules() {
+  const stampFile = join(ROOT, 'node_modules', '.glissoir-lock.sha256');
+  const lockHash = contentHash(['package-lock.json']);
+  if (readStamp(stampFile) === lockHash && existsSync(join(ROOT, 'node_modules', 'vite'))) return;
+  log('installing npm packages (npm ci)');
+  runOrExit('npm', ['ci', '--no-audit', '--no-fund']);
+  writeStamp(stampFile, lockHash);
+}
+
+// The emscripten toolchain of Debian needs its own node modules (acorn) on NODE_PATH, and under emcmake Eigen's
+// CMake package must be pointed at explicitly (../shared/docs/TOOLCHAIN.md).
+const EMSCRIPTEN_ENV = { ...process.env, NODE_PATH: '/usr/share/nodejs' };
+
+function ensureWasm() {
+  const buildDir = join(ROOT, 'build', 'wasm');
+  if (!existsSync(join(buildDir, 'build.ninja'))) {
+    log('configuring the WASM build');
+    runOrExit('emcmake', ['cmake', '-S', '.', '-B', 'build/wasm', '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Release',
+      '-DEigen3_DIR=/usr/share/eigen3/cmake', '-DCMAKE_CROSSCOMPILING_EMULATOR=/usr/bin/node'], { env: EMSCRIPTEN_ENV });
+  }
+  // ninja decides what is stale: with nothing changed this is a no-op.
+  runOrExit('cmake', ['--build', 'build/wasm'], { env: EMSCRIPTEN_ENV });
+  if (!existsSync(join(ROOT, 'web', 'src', 'wasm-build', 'glissoir.wasm'))) {
+    log('the WASM build finished but web/src/wasm-build/glissoir.wasm is missing');
+    process.exit(1);
+  }
+}
+
+function ensureNative() {
+  const buildDir = join(ROOT, 'build', 'native');
+  if (!existsSync(join(buildDir, 'build.ninja'))) {
+    log('configuring the native build');
+    runOrExit('cmake', ['-S', '.', '-B', 'build/native', '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Release']);
+  }
+  runOrExit('cmake', ['--build', 'build/native']);
+}
+
+ensureAptPackages();
+ensureNodeModules();
+ensureWasm();
+if (wantNative) ensureNative();
+log('set-up complete');

@@ -1,0 +1,39 @@
+// Similarity Procrustes (Schönemann 1966 / Umeyama 1991): the rotation R, uniform scale s and translation t that
+// minimise sum_i || s R src_i + t - dst_i ||^2. Used by the neutral estimation (thesis §3.3.1, eq. 3.16–3.24) and
+// by the per-frame realignment (eq. 3.30–3.31).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace glissoir {
+
+struct Similarity {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  double scale = 1.0;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+
+  // Applies x -> s R x + t to each column of a 3 x K matrix.
+  Eigen::Matrix3Xd apply(const Eigen::Matrix3Xd& points) const;
+  Similarity inverse() const;
+};
+
+enum class SimilarityStatus {
+  kOk = 0,
+  kTooFewPoints,  // fewer than 3 points with weight > 0
+  kDegenerate,    // the weighted source points are collinear or coincident: the rotation is not defined
+};
+
+struct SimilarityOptions {
+  bool allow_scale = true;
+  // Bounds on the scale, so that a realignment cannot absorb an expression (eq. 3.30 guard). Ignored if <= 0.
+  double min_scale = 0.0;
+  double max_scale = 0.0;
+};
+
+// src, dst: 3 x K. weights: K (empty means all 1); a weight of 0 excludes the point (missing marker).
+// Writes the fit to *out. The reflection guard forces det(R) = +1.
+SimilarityStatus fit_similarity(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
+                                const Eigen::VectorXd& weights, const SimilarityOptions& options,
+                                Similarity* out);
+
+}  // namespace glissoir

@@ -1,0 +1,37 @@
+// The headless CLI: the same domain code and WASM solver as the app, under Node. Each command prints one JSON
+// object on stdout; errors go to stderr with a non-zero exit code.
+import { loadGlissoirNode } from '../solver/wasm-node';
+
+type Command = (args: string[]) => Promise<number>;
+
+const USAGE = `usage: glissoir <command> [options]
+commands:
+  version            print the solver's version and build as JSON
+  help               this text`;
+
+const commands: Record<string, Command> = {
+  async version() {
+    const api = await loadGlissoirNode();
+    process.stdout.write(`${JSON.stringify({ version: api.version(), build: api.buildInfo() })}\n`);
+    return 0;
+  },
+  async help() {
+    process.stdout.write(`${USAGE}\n`);
+    return 0;
+  },
+};
+
+export async function main(argv: string[]): Promise<number> {
+  const [name = 'help', ...rest] = argv;
+  const command = commands[name];
+  if (!command) {
+    process.stderr.write(`glissoir: unknown command "${name}"\n${USAGE}\n`);
+    return 2;
+  }
+  try {
+    return await command(rest);
+  } catch (error) {
+    process.stderr.write(`glissoir ${name}: ${error instanceof Error ? error.message : String(error)}\n`);
+    return 1;
+  }
+}

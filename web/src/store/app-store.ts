@@ -1,0 +1,37 @@
+// The app's state, framework-free (zustand vanilla store) so that non-React code (viewer, test hook) can read and
+// subscribe to it. Per-frame values never go through here: only what changes at human speed.
+import { createStore } from 'zustand/vanilla';
+import type { SolverInfo } from '../solver/protocol';
+
+export type SolverStatus =
+  | { state: 'starting' }
+  | { state: 'ready'; info: SolverInfo }
+  | { state: 'error'; message: string };
+
+export interface RigSummary {
+  name: string;
+  meshes: number;
+  vertices: number;
+  morphTargets: number;
+  joints: number;
+}
+
+export type RigStatus =
+  | { state: 'none' }
+  | { state: 'loading'; name: string }
+  | { state: 'loaded'; rig: RigSummary; notes: string[] }
+  | { state: 'error'; message: string; previous: RigSummary | null };
+
+export interface AppState {
+  solver: SolverStatus;
+  rig: RigStatus;
+  setSolver(status: SolverStatus): void;
+  setRig(status: RigStatus): void;
+}
+
+export const appStore = createStore<AppState>()((set) => ({
+  solver: { state: 'starting' },
+  rig: { state: 'none' },
+  setSolver: (solver) => set({ solver }),
+  setRig: (rig) => set({ rig }),
+}));

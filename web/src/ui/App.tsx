@@ -1,0 +1,27 @@
+import { RigInfoPanel } from './RigInfoPanel';
+import { RigPicker } from './RigPicker';
+import { StatusBar } from './StatusBar';
+import { ViewerErrorBoundary } from './ViewerErrorBoundary';
+import { ViewerPanel } from './ViewerPanel';
+import { TimelineStrip } from './TimelineStrip';
+
+export function App() {
+  return (
+    <div className="app">
+      <header className="top-bar">
+        <h1>Glissoir</h1>
+        <RigPicker />
+      </header>
+      <main className="workspace">
+        <ViewerErrorBoundary>
+          <ViewerPanel />
+        </ViewerErrorBoundary>
+        <aside className="side-panel">
+          <RigInfoPanel />
+        </aside>
+      </main>
+      <TimelineStrip />
+      <StatusBar />
+    </div>
+  );
+}

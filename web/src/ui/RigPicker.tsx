@@ -1,0 +1,52 @@
+import { useEffect, useState, type ChangeEvent } from 'react';
+import { appController, type DemoRig } from '../app/app-controller';
+
+/** Header control: choose a demo rig or open a glTF/GLB file. */
+export function RigPicker() {
+  const [demos, setDemos] = useState<DemoRig[]>([]);
+  const [selected, setSelected] = useState('');
+
+  useEffect(() => {
+    appController
+      .listDemoRigs()
+      .then((list) => {
+        setDemos(list.rigs);
+        const initial = list.rigs.find((r) => r.id === list.default) ?? list.rigs[0];
+        if (initial) {
+          setSelected(initial.id);
+          void appController.loadDemoRig(initial);
+        }
+      })
+      .catch((error: Error) => console.warn(`demo rigs unavailable: ${error.message}`));
+  }, []);
+
+  const chooseDemo = (event: ChangeEvent<HTMLSelectElement>) => {
+    const rig = demos.find((r) => r.id === event.target.value);
+    setSelected(event.target.value);
+    if (rig) void appController.loadDemoRig(rig);
+  };
+  const openFile = (event: ChangeEvent<HTMLInputElement>) => {
+    const file = event.target.files?.[0];
+    if (file) void appController.loadRigFile(file);
+    event.target.value = '';
+  };
+
+  return (
+    <div className="rig-picker">
+      <label>
+        Demo rig{' '}
+        <select value={selected} onChange={chooseDemo} data-testid="demo-rig-select">
+          {demos.map((r) => (
+            <option key={r.id} value={r.id}>
+              {r.name}
+            </option>
+          ))}
+        </select>
+      </label>
+      <label className="file-button">
+        Open rig…
+        <input type="file" accept=".glb,.gltf" onChange={openFile} data-testid="rig-file-input" hidden />
+      </label>
+    </div>
+  );
+}

@@ -1,0 +1,19 @@
+import { useAppStore } from './use-app-store';
+
+export function StatusBar() {
+  const solver = useAppStore((s) => s.solver);
+  const rig = useAppStore((s) => s.rig);
+  let solverText = 'solver starting…';
+  if (solver.state === 'ready') solverText = `solver ready — glissoir ${solver.info.version} (${solver.info.build})`;
+  if (solver.state === 'error') solverText = `solver error: ${solver.message}`;
+  let rigText = 'no rig';
+  if (rig.state === 'loading') rigText = `loading ${rig.name}…`;
+  if (rig.state === 'loaded') rigText = `${rig.rig.name}: ${rig.rig.vertices} vertices, ${rig.rig.morphTargets} morph targets, ${rig.rig.joints} joints`;
+  if (rig.state === 'error') rigText = rig.message;
+  return (
+    <footer className="status-bar">
+      <span data-testid="solver-status" className={`status-${solver.state}`}>{solverText}</span>
+      <span data-testid="rig-status" className={rig.state === 'error' ? 'status-error' : ''}>{rigText}</span>
+    </footer>
+  );
+}

@@ -1,0 +1,127 @@
+// The 3D viewer, free of React: a three.js renderer, camera, lights and orbit controls around one rig scene.
+// It owns GPU resources, so it has dispose(). Per-frame values are written into the scene in the render loop.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { faceBounds } from './framing';
+
+export class WebGLUnavailableError extends Error {}
+
+export interface ScreenRect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+export class RigViewer {
+  readonly renderer: THREE.WebGLRenderer;
+  readonly scene = new THREE.Scene();
+  readonly camera = new THREE.PerspectiveCamera(30, 1, 0.01, 1000);
+  private readonly controls: OrbitControls;
+  private readonly resizeObserver: ResizeObserver;
+  private rig: THREE.Object3D | null = null;
+  private face = new THREE.Box3();
+  private readonly beforeRender = new Set<() => void>();
+  onContextLost: (() => void) | null = null;
+  static readonly BACKGROUND = new THREE.Color(0x20242b);
+
+  constructor(private readonly container: HTMLElement) {
+    try {
+      this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    } catch (error) {
+      throw new WebGLUnavailableError(`WebGL is not available in this browser: ${(error as Error).message}`);
+    }
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.outputColorSpace = THREE.SRGBColorSpace;
+    this.scene.background = RigViewer.BACKGROUND;
+    container.appendChild(this.renderer.domElement);
+    this.renderer.domElement.dataset.testid = 'viewer-canvas';
+    this.renderer.domElement.addEventListener('webglcontextlost', (event) => {
+      event.preventDefault();
+      this.onContextLost?.();
+    });
+
+    // Studio lighting: a soft sky/ground fill plus a warm key and a cool rim, so the face reads in 3D.
+    this.scene.add(new THREE.HemisphereLight(0xf2f4ff, 0x40372f, 1.4));
+    const key = new THREE.DirectionalLight(0xfff1e0, 2.2);
+    key.position.set(1.5, 2, 3);
+    const rim = new THREE.DirectionalLight(0xcfe0ff, 1.0);
+    rim.position.set(-2, 1, -2);
+    this.scene.add(key, rim, this.camera);
+
+    this.controls = new OrbitControls(this.camera, this.renderer.domElement);
+    this.controls.enableDamping = true;
+    this.resizeObserver = new ResizeObserver(() => this.resize());
+    this.resizeObserver.observe(container);
+    this.resize();
+    this.renderer.setAnimationLoop(() => this.renderFrame());
+  }
+
+  /** Replaces the displayed rig and frames the camera on its face. The caller keeps ownership of the old one. */
+  setRig(rig: THREE.Object3D): void {
+    if (this.rig) this.scene.remove(this.rig);
+    this.rig = rig;
+    this.scene.add(rig);
+    this.face = faceBounds(rig);
+    this.frameFace();
+  }
+
+  frameFace(): void {
+    if (this.face.isEmpty()) return;
+    const center = this.face.getCenter(new THREE.Vector3());
+    const size = this.face.getSize(new THREE.Vector3());
+    const radius = Math.max(size.x, size.y, size.z) * 0.5;
+    const distance = (radius / Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2)) * 1.25;
+    this.camera.near = distance / 100;
+    this.camera.far = distance * 100;
+    this.camera.position.copy(center).add(new THREE.Vector3(0, radius * 0.1, distance));
+    this.camera.updateProjectionMatrix();
+    this.controls.target.copy(center);
+    this.controls.update();
+  }
+
+  /** Runs a callback before every rendered frame (to write slider values into the scene). Returns a remover. */
+  onBeforeRender(callback: () => void): () => void {
+    this.beforeRender.add(callback);
+    return () => this.beforeRender.delete(callback);
+  }
+
+  /** The face box projected to canvas pixels (CSS pixels, origin top-left), for tests and overlays. */
+  faceScreenRect(): ScreenRect {
+    const canvas = this.renderer.domElement;
+    const min = new THREE.Vector2(Infinity, Infinity);
+    const max = new THREE.Vector2(-Infinity, -Infinity);
+    const corner = new THREE.Vector3();
+    for (let i = 0; i < 8; i++) {
+      corner.set(i & 1 ? this.face.max.x : this.face.min.x, i & 2 ? this.face.max.y : this.face.min.y, i & 4 ? this.face.max.z : this.face.min.z);
+      corner.project(this.camera);
+      const x = ((corner.x + 1) / 2) * canvas.clientWidth;
+      const y = ((1 - corner.y) / 2) * canvas.clientHeight;
+      min.min(new THREE.Vector2(x, y));
+      max.max(new THREE.Vector2(x, y));
+    }
+    return { x: min.x, y: min.y, width: max.x - min.x, height: max.y - min.y };
+  }
+
+  private resize(): void {
+    const width = Math.max(1, this.container.clientWidth);
+    const height = Math.max(1, this.container.clientHeight);
+    this.renderer.setSize(width, height);
+    this.camera.aspect = width / height;
+    this.camera.updateProjectionMatrix();
+  }
+
+  private renderFrame(): void {
+    for (const callback of this.beforeRender) callback();
+    this.controls.update();
+    this.renderer.render(this.scene, this.camera);
+  }
+
+  dispose(): void {
+    this.renderer.setAnimationLoop(null);
+    this.resizeObserver.disconnect();
+    this.controls.dispose();
+    this.renderer.dispose();
+    this.renderer.domElement.remove();
+  }
+}
