@@ -1,7 +1,8 @@
 import { defineConfig } from '@playwright/test';
 
 // Debian's Chromium, never a downloaded browser; WebGL through SwiftShader (../shared/docs/TOOLCHAIN.md).
-const PORT = 4173;
+// GLISSOIR_E2E_PORT / GLISSOIR_DIST_DIR let several checkouts' runs coexist on one machine.
+const PORT = Number(process.env.GLISSOIR_E2E_PORT ?? 4173);
 export default defineConfig({
   testDir: 'e2e',
   testMatch: '**/*.spec.ts',
@@ -28,7 +29,7 @@ export default defineConfig({
     },
   },
   webServer: {
-    command: `node scripts/build-web.mjs && node node_modules/vite/bin/vite.js preview --port ${PORT} --strictPort`,
+    command: `node scripts/build-web.mjs && node node_modules/vite/bin/vite.js preview --port ${PORT} --strictPort --outDir ${process.env.GLISSOIR_DIST_DIR ?? '../dist'}`,
     url: `http://127.0.0.1:${PORT}`,
     reuseExistingServer: false,
     timeout: 120_000,

@@ -9,7 +9,7 @@ export default defineConfig({
   base: './',
   plugins: [react()],
   build: {
-    outDir: '../dist',
+    outDir: process.env.GLISSOIR_DIST_DIR ?? '../dist',
     emptyOutDir: true,
     target: 'es2022',
   },

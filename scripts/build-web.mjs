@@ -4,9 +4,10 @@ import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, contentHash, log, readStamp, runOrExit, writeStamp } from './lib.mjs';
 
-const stampFile = join(ROOT, 'build', 'web.sha256');
+const distDir = process.env.GLISSOIR_DIST_DIR ? join(ROOT, 'web', process.env.GLISSOIR_DIST_DIR) : join(ROOT, 'dist');
+const stampFile = join(distDir, '.glissoir-web.sha256');
 const hash = contentHash(['web', 'public', 'vite.config.ts', 'package-lock.json', 'web/src/wasm-build']);
-if (readStamp(stampFile) === hash && existsSync(join(ROOT, 'dist', 'index.html'))) {
+if (readStamp(stampFile) === hash && existsSync(join(distDir, 'index.html'))) {
   log('web build is up to date');
 } else {
   log('building the web app (vite build)');

@@ -1,0 +1,50 @@
+// The correspondence map: each tracked point bound once per rig to one rig vertex, grouped in zones
+// (METHOD.md "Correspondence"). Free of React and three.js. Stored as JSON (docs/formats.md):
+//   {"format": "glissoir.map", "version": 1, "rig": "facecap.glb", "zones": [...],
+//    "points": [{"name": "X_48", "mesh": "head", "primitive": 0, "vertex": 1234, "zone": "outerLips"}]}
+// A vertex is addressed unambiguously in a multi-mesh rig by the glTF mesh (its name, or "#<index>" when the name
+// is missing or shared), the primitive index inside that mesh, and the vertex index inside that primitive.
+
+export interface VertexRef {
+  /** glTF mesh name, or "#<mesh index>". */
+  mesh: string;
+  /** Primitive index within the glTF mesh. */
+  primitive: number;
+  /** Vertex index within the primitive's attributes. */
+  vertex: number;
+}
+
+export interface PointBinding {
+  /** Tracked point name, as in the performance. */
+  name: string;
+  /** The bound rig vertex; null while unbound. */
+  vertex: VertexRef | null;
+  /** Zone id (see DEFAULT_ZONES). */
+  zone: string;
+}
+
+export interface Zone {
+  id: string;
+  label: string;
+  /** Closed loops (eyes, lips, brows) are ordered clockwise; open ones top-to-bottom then left-to-right. */
+  closed: boolean;
+}
+
+export interface CorrespondenceMap {
+  rig?: string;
+  zones: Zone[];
+  points: PointBinding[];
+}
+
+export const DEFAULT_ZONES: Zone[] = [
+  { id: 'browL', label: 'Brow L', closed: false },
+  { id: 'browR', label: 'Brow R', closed: false },
+  { id: 'eyeL', label: 'Eye L', closed: true },
+  { id: 'eyeR', label: 'Eye R', closed: true },
+  { id: 'forehead', label: 'Forehead', closed: false },
+  { id: 'jaw', label: 'Jaw', closed: false },
+  { id: 'nose', label: 'Nose', closed: false },
+  { id: 'innerLips', label: 'Inner lips', closed: true },
+  { id: 'outerLips', label: 'Outer lips', closed: true },
+  { id: 'cheeks', label: 'Cheeks', closed: false },
+];
