@@ -63,3 +63,16 @@ test('a file that is not a rig gets a message naming it, and the demo rig stays 
   await expect(page.getByTestId('rig-facts')).toContainText('4368');
   expect(errors).toEqual([]);
 });
+
+test('without WebGL the viewer says so instead of showing a blank page', async ({ page }) => {
+  await page.addInitScript(() => {
+    const original = HTMLCanvasElement.prototype.getContext;
+    HTMLCanvasElement.prototype.getContext = function (this: HTMLCanvasElement, type: string, ...rest: unknown[]) {
+      if (type.startsWith('webgl')) return null;
+      return (original as (...a: unknown[]) => unknown).call(this, type, ...rest);
+    } as typeof HTMLCanvasElement.prototype.getContext;
+  });
+  await page.goto('/');
+  await expect(page.getByTestId('viewer-error')).toContainText('WebGL is not available');
+  await expect(page.getByTestId('solver-status')).toContainText('solver ready');
+});
