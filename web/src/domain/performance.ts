@@ -22,6 +22,31 @@ export interface Performance {
   times: Float64Array;
   /** Known layout of the points, if recognised (e.g. "openface-68", "mediapipe-478"). */
   layout?: string;
+  /** What the importer read and converted (units, axes, rate, trim, gap filling); absent when built in code. */
+  conversion?: PerformanceConversion;
+}
+
+/** The record of an import, so a user can see what was assumed and what was changed (docs/formats.md). */
+export interface PerformanceConversion {
+  /** Source format: "generic-csv", "openface-csv", "trc", "c3d", "mediapipe-json". */
+  format: string;
+  /** Length unit of the file's coordinates ("mm", "cm", "m", or "image-width" for MediaPipe). */
+  sourceUnits: string;
+  unitsFrom: 'file' | 'option' | 'format';
+  /** Factor applied to the file's coordinates to get metres. */
+  metresPerUnit: number;
+  /** The file's up axis and the direction the face looks, as signed axes ("+z", "-y"); null when unknown. */
+  sourceUp: string | null;
+  sourceForward: string | null;
+  axesFrom: 'file' | 'option' | 'format' | 'unknown';
+  fpsFrom: 'file' | 'option' | 'format';
+  /** Inclusive range of original frame numbers kept, or null when the whole take was kept. */
+  trim: { first: number; last: number } | null;
+  gapFill: 'none' | 'linear';
+  /** Samples filled by gap filling (0 when gapFill is "none"). */
+  filledSamples: number;
+  /** What the importer noticed and worked around (header/row disagreements, assumed rates, …). */
+  warnings: string[];
 }
 
 export function pointCount(p: Performance): number {
