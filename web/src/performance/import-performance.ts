@@ -1,0 +1,185 @@
+// The one entry point for performances: detect the format, read the file, then convert to the Performance
+// convention (metres, Y up, face toward +Z), apply the frame rate, trim and, if asked, fill gaps. Every choice made
+// on the user's behalf is recorded in Performance.conversion.
+import type { Performance, PerformanceConversion } from '../domain/performance';
+import { rotationToConvention, transformPoints } from './axes';
+import { detectFormat } from './detect-format';
+import { fillGapsLinear } from './fill-gaps';
+import { IMPORT_DEFAULTS, type ImportOptions, type LengthUnit, METRES_PER_UNIT } from './import-options';
+import { PerformanceFileError } from './performance-file-error';
+import type { PerformanceFormat, RawPerformance } from './raw-performance';
+import { readGenericCsv } from './read-generic-csv';
+import { readOpenFaceCsv } from './read-openface-csv';
+import { asText } from './text-cells';
+import { trimFrames } from './trim-frames';
+
+export type { ImportOptions } from './import-options';
+export { PerformanceFileError } from './performance-file-error';
+
+/** The unit assumed when neither the file nor the user gives one. */
+const FORMAT_UNITS: Record<PerformanceFormat, LengthUnit> = {
+  'generic-csv': 'm',
+  'openface-csv': 'mm',
+  trc: 'mm',
+  c3d: 'mm',
+  'mediapipe-json': 'm',
+};
+
+/** The rate assumed when neither the file nor the user gives one (null: the user must give it). */
+const FORMAT_FPS: Record<PerformanceFormat, number | null> = {
+  'generic-csv': null,
+  'openface-csv': 30, // OpenFace's own default for image sequences
+  trc: null,
+  c3d: null,
+  'mediapipe-json': null,
+};
+
+export function readRawPerformance(
+  data: ArrayBuffer | string,
+  fileName: string,
+  options: ImportOptions = {},
+): RawPerformance {
+  const format = options.format ?? detectFormat(data, fileName);
+  switch (format) {
+    case 'generic-csv':
+      return readGenericCsv(asText(data), fileName);
+    case 'openface-csv':
+      return readOpenFaceCsv(asText(data), fileName, options.minConfidence ?? IMPORT_DEFAULTS.minConfidence);
+    case null:
+      throw new PerformanceFileError(
+        fileName,
+        'unknown performance format (expected .csv, .trc, .c3d or MediaPipe .json)',
+      );
+    default:
+      throw new PerformanceFileError(fileName, `the ${format} reader is not available yet`);
+  }
+}
+
+export function importPerformance(
+  data: ArrayBuffer | string,
+  fileName: string,
+  options: ImportOptions = {},
+): Performance {
+  let raw = readRawPerformance(data, fileName, options);
+  const warnings = [...raw.warnings];
+  if (raw.frameNumbers.length === 0) throw new PerformanceFileError(fileName, 'no frames: the file has no data rows');
+
+  // Frame rate: the user's, else the file's, else the format's default.
+  let fps: number;
+  let fpsFrom: PerformanceConversion['fpsFrom'];
+  if (options.fps !== undefined) {
+    if (!(options.fps > 0) || !Number.isFinite(options.fps)) {
+      throw new PerformanceFileError(fileName, `fps ${options.fps} must be a positive number`);
+    }
+    fps = options.fps;
+    fpsFrom = 'option';
+  } else if (raw.fps !== null) {
+    fps = raw.fps;
+    fpsFrom = 'file';
+  } else if (raw.times && raw.times.length >= 2) {
+    fps = rateFromTimes(raw, fileName);
+    fpsFrom = 'file';
+  } else if (FORMAT_FPS[raw.format] !== null) {
+    fps = FORMAT_FPS[raw.format]!;
+    fpsFrom = 'format';
+    warnings.push(`no usable frame rate in the file: assuming ${fps} fps`);
+  } else if (raw.frameNumbers.length === 1) {
+    fps = 1;
+    fpsFrom = 'format';
+  } else {
+    throw new PerformanceFileError(fileName, 'no frame rate: the file has no time column; give fps');
+  }
+
+  if (options.trim) raw = trimFrames(raw, fileName, options.trim);
+
+  const unit = options.units ?? raw.units ?? FORMAT_UNITS[raw.format];
+  const unitsFrom: PerformanceConversion['unitsFrom'] = options.units ? 'option' : raw.units ? 'file' : 'format';
+  const up = options.up ?? raw.up;
+  const forward = options.forward ?? raw.forward;
+  const axesFrom: PerformanceConversion['axesFrom'] =
+    options.up || options.forward ? 'option' : up && forward ? raw.axesFrom : 'unknown';
+  const positions64 = raw.positions.slice();
+  if (up && forward) {
+    let rotation;
+    try {
+      rotation = rotationToConvention(up, forward);
+    } catch (error) {
+      throw new PerformanceFileError(fileName, (error as Error).message);
+    }
+    transformPoints(positions64, rotation, METRES_PER_UNIT[unit]);
+  } else {
+    transformPoints(positions64, [[1, 0, 0], [0, 1, 0], [0, 0, 1]], METRES_PER_UNIT[unit]);
+    warnings.push(
+      up || forward
+        ? `only the ${up ? 'up' : 'forward'} axis is known: axes left as in the file; give both up and forward`
+        : 'the file does not say which axis is up: axes left as in the file; give up and forward to convert',
+    );
+  }
+
+  const P = raw.frameNumbers.length;
+  const K = raw.pointNames.length;
+  const positions = Float32Array.from(positions64);
+  const fillGaps = options.fillGaps ?? IMPORT_DEFAULTS.fillGaps;
+  const filledSamples = fillGaps === 'linear' ? fillGapsLinear(positions, P, K) : 0;
+
+  const conversion: PerformanceConversion = {
+    format: raw.format,
+    sourceUnits: unit,
+    unitsFrom,
+    metresPerUnit: METRES_PER_UNIT[unit],
+    sourceUp: up,
+    sourceForward: forward,
+    axesFrom,
+    fpsFrom,
+    trim: options.trim ? { first: raw.frameNumbers[0], last: raw.frameNumbers[P - 1] } : null,
+    gapFill: fillGaps,
+    filledSamples,
+    warnings,
+  };
+  return {
+    source: fileName,
+    pointNames: uniqueNames(raw.pointNames),
+    fps,
+    frameCount: P,
+    positions,
+    frameNumbers: raw.frameNumbers,
+    times: frameTimes(raw, fps, fpsFrom === 'option'),
+    layout: raw.layout,
+    conversion,
+  };
+}
+
+/** Times: the file's own when it has them and the rate is not overridden; else start + frame offset / fps. */
+function frameTimes(raw: RawPerformance, fps: number, rateOverridden: boolean): Float64Array {
+  const P = raw.frameNumbers.length;
+  if (raw.times && !rateOverridden) return raw.times;
+  const f0 = raw.frameNumbers[0];
+  const t0 = raw.times ? raw.times[0] : 0;
+  return Float64Array.from({ length: P }, (_, t) => t0 + (raw.frameNumbers[t] - f0) / fps);
+}
+
+/** The rate from a time column: frames over elapsed time, checked to be increasing. */
+function rateFromTimes(raw: RawPerformance, fileName: string): number {
+  const times = raw.times!;
+  for (let t = 1; t < times.length; t++) {
+    if (!(times[t] > times[t - 1])) {
+      throw new PerformanceFileError(
+        fileName,
+        `time ${times[t]} does not increase after ${times[t - 1]}; give fps to ignore the time column`,
+        { frame: raw.frameNumbers[t] },
+      );
+    }
+  }
+  const span = raw.frameNumbers[times.length - 1] - raw.frameNumbers[0] || times.length - 1;
+  return span / (times[times.length - 1] - times[0]);
+}
+
+/** Performance point names must be unique: a repeated name gets "#2", "#3"… */
+function uniqueNames(names: string[]): string[] {
+  const seen = new Map<string, number>();
+  return names.map((n) => {
+    const count = (seen.get(n) ?? 0) + 1;
+    seen.set(n, count);
+    return count === 1 ? n : `${n}#${count}`;
+  });
+}
