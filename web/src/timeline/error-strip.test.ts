@@ -1,0 +1,24 @@
+import { describe, expect, it } from 'vitest';
+import { binLevels, errorStripData, levelColour } from './error-strip';
+
+describe('error strip', () => {
+  it('normalises by the 95th percentile so one outlier does not hide the rest', () => {
+    const residuals = Array.from({ length: 100 }, (_, t) => (t === 50 ? 100 : 1 + t / 100));
+    const data = errorStripData(residuals);
+    expect(data.max).toBe(100);
+    expect(data.scale).toBeLessThan(2);
+    expect(data.levels[50]).toBe(1);
+    expect(data.levels[0]).toBeGreaterThan(0.5);
+  });
+
+  it('keeps each bin’s worst frame and marks missing frames', () => {
+    const levels = new Float32Array(1000).fill(0.1);
+    levels[437] = 0.9;
+    levels[10] = NaN;
+    const bins = binLevels(levels, 0, 999, 50);
+    expect(Math.max(...bins)).toBeCloseTo(0.9, 6);
+    expect(errorStripData([NaN, 1, 2]).levels[0]).toBeNaN();
+    expect(levelColour(NaN)).toBe('rgb(90,90,90)');
+    expect(levelColour(0)).not.toBe(levelColour(1));
+  });
+});
