@@ -8,8 +8,10 @@ import { fillGapsLinear } from './fill-gaps';
 import { IMPORT_DEFAULTS, type ImportOptions, type LengthUnit, METRES_PER_UNIT } from './import-options';
 import { PerformanceFileError } from './performance-file-error';
 import type { PerformanceFormat, RawPerformance } from './raw-performance';
+import { readC3d } from './read-c3d';
 import { readGenericCsv } from './read-generic-csv';
 import { readOpenFaceCsv } from './read-openface-csv';
+import { readTrc } from './read-trc';
 import { asText } from './text-cells';
 import { trimFrames } from './trim-frames';
 
@@ -45,6 +47,11 @@ export function readRawPerformance(
       return readGenericCsv(asText(data), fileName);
     case 'openface-csv':
       return readOpenFaceCsv(asText(data), fileName, options.minConfidence ?? IMPORT_DEFAULTS.minConfidence);
+    case 'trc':
+      return readTrc(asText(data), fileName);
+    case 'c3d':
+      if (typeof data === 'string') throw new PerformanceFileError(fileName, 'a C3D file is binary: pass its bytes, not text');
+      return readC3d(data, fileName, { keepInvalid: options.keepInvalidC3d ?? IMPORT_DEFAULTS.keepInvalidC3d });
     case null:
       throw new PerformanceFileError(
         fileName,
