@@ -1,0 +1,43 @@
+// Test helper: the real rigs from ../shared/data and public/rigs, loaded once per test file.
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { loadRig, type LoadedRig } from '../load-rig';
+
+export const SHARED_DATA = join(__dirname, '..', '..', '..', '..', '..', 'shared', 'data');
+export const PUBLIC_RIGS = join(__dirname, '..', '..', '..', '..', 'public', 'rigs');
+
+export function readArrayBuffer(path: string): ArrayBuffer {
+  const b = readFileSync(path);
+  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+}
+
+export const DEMO_RIGS = {
+  facecap: { file: join(SHARED_DATA, 'facecap.glb'), sidecar: null },
+  rocketboxFacial: { file: join(SHARED_DATA, 'rocketbox_Female_Adult_01_facial.glb'), sidecar: null },
+  rocketboxBones: {
+    file: join(SHARED_DATA, 'rocketbox_Female_Adult_01.glb'),
+    sidecar: join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.rig.json'),
+  },
+} as const;
+
+export async function loadDemoRig(id: keyof typeof DEMO_RIGS): Promise<LoadedRig> {
+  const { file, sidecar } = DEMO_RIGS[id];
+  const name = file.split('/').pop()!;
+  return loadRig(
+    readArrayBuffer(file),
+    name,
+    sidecar ? { name: sidecar.split('/').pop()!, text: readFileSync(sidecar, 'utf8') } : undefined,
+  );
+}
+
+/** A deterministic generator (mulberry32) so a failing random test can be rerun. */
+export function seededRandom(seed: number): () => number {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = a;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
