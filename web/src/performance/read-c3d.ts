@@ -150,9 +150,10 @@ export function readC3d(data: ArrayBuffer, file: string, options: C3dReadOptions
         z = n.float32(at + 8);
         word = Math.trunc(n.float32(at + 12));
       } else {
-        x = n.int16(at) * scale;
-        y = n.int16(at + 2) * scale;
-        z = n.int16(at + 4) * scale;
+        // Rounded to float32 like the float files: Eb015pi then equals the DEC float Eb015vr exactly.
+        x = Math.fround(n.int16(at) * scale);
+        y = Math.fround(n.int16(at + 2) * scale);
+        z = Math.fround(n.int16(at + 4) * scale);
         word = n.int16(at + 6);
       }
       const s = t * K + k;
