@@ -75,10 +75,10 @@ describe('TRC reader on the real files of SOURCES.md', () => {
     expect(stats.missingSamples).toBe(15005);
     expect(stats.completeFrames).toBe(1);
     expect(p.positions.slice(0, 120).every(Number.isNaN)).toBe(true);
-    // After import both are metres in float32; the same within float32 rounding of metres.
+    // After import both are metres in float32 (coordinates up to a few metres): the same within a few float32 steps.
     const q = importPerformance(readShared('mocap/walking5.c3d'), 'walking5.c3d', { trim: { last: 464 }, up: '+y', forward: '+z' });
     for (let i = 0; i < p.positions.length; i++) {
-      if (!Number.isNaN(p.positions[i])) expect(Math.abs(p.positions[i] - q.positions[i])).toBeLessThan(2e-7);
+      if (!Number.isNaN(p.positions[i])) expect(Math.abs(p.positions[i] - q.positions[i])).toBeLessThan(1e-6);
     }
   });
 });
