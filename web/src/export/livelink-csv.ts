@@ -1,0 +1,78 @@
+// Live Link Face's CSV (Epic's iPhone app; Unreal's LiveLinkFaceImporter and many DCC scripts read it):
+// `Timecode,BlendShapeCount,<52 ARKit shapes>,<9 head/eye rotations>`, one row per frame, timecode HH:MM:SS:FF.mmm at
+// the take's rate. The solve has no head or eye rotation of its own, so those nine columns are written as 0.
+import { LIVE_LINK_BLENDSHAPES, LIVE_LINK_ROTATIONS, mapToArkit } from './arkit-names';
+import { formatValue, type SliderCurves, validateCurves } from './slider-curves';
+import { formatLiveLinkTimecode } from '../timeline/timecode';
+
+export const LIVE_LINK_HEADER = ['Timecode', 'BlendShapeCount', ...LIVE_LINK_BLENDSHAPES, ...LIVE_LINK_ROTATIONS];
+
+export interface LiveLinkExport {
+  text: string;
+  /** Sliders left out (no ARKit name) and ARKit shapes written as 0 (no slider). */
+  unmapped: string[];
+  missing: string[];
+}
+
+/** Requires an ARKit-named rig: at least `minimumMapped` of the 52 shapes driven by a slider (default 26). */
+export function writeLiveLinkCsv(curves: SliderCurves, minimumMapped = 26): LiveLinkExport {
+  validateCurves(curves, 'live link export');
+  const mapping = mapToArkit(curves.sliderNames);
+  const mapped = LIVE_LINK_BLENDSHAPES.length - mapping.missing.length;
+  if (mapped < minimumMapped) {
+    throw new Error(
+      `live link export: only ${mapped} of ARKit's 52 shapes found among the rig's sliders (need ${minimumMapped}); ` +
+        `this does not look like an ARKit-named rig`,
+    );
+  }
+  const n = curves.sliderNames.length;
+  const count = String(LIVE_LINK_BLENDSHAPES.length + LIVE_LINK_ROTATIONS.length);
+  const lines = [LIVE_LINK_HEADER.join(',')];
+  for (let t = 0; t < curves.frameCount; t++) {
+    const row = [formatLiveLinkTimecode(Math.max(0, curves.startTime) + t / curves.fps, curves.fps), count];
+    for (let k = 0; k < LIVE_LINK_BLENDSHAPES.length; k++) {
+      const j = mapping.sliderOf[k];
+      row.push(j < 0 ? '0' : formatValue(curves.values[t * n + j]));
+    }
+    for (let r = 0; r < LIVE_LINK_ROTATIONS.length; r++) row.push('0');
+    lines.push(row.join(','));
+  }
+  return { text: `${lines.join('\n')}\n`, unmapped: mapping.unmapped, missing: mapping.missing };
+}
+
+export interface LiveLinkTake {
+  timecodes: string[];
+  /** The 52 blendshape columns by name, one value per row. */
+  shapes: Record<string, Float64Array>;
+}
+
+/** Reads a Live Link Face CSV (ours or the app's) by column name; errors name the line and column. */
+export function readLiveLinkCsv(text: string, fileName: string): LiveLinkTake {
+  const lines = text.split(/\r?\n/).filter((l) => l.length > 0);
+  const header = (lines[0] ?? '').split(',').map((c) => c.trim());
+  if (header[0] !== 'Timecode' || header[1] !== 'BlendShapeCount') {
+    throw new Error(`${fileName}: line 1 must start with "Timecode,BlendShapeCount"`);
+  }
+  const rows = lines.length - 1;
+  const shapes: Record<string, Float64Array> = {};
+  const columns = LIVE_LINK_BLENDSHAPES.map((name) => {
+    const c = header.findIndex((h) => h.toLowerCase() === name.toLowerCase());
+    if (c < 0) throw new Error(`${fileName}: line 1 has no column "${name}"`);
+    shapes[name] = new Float64Array(rows);
+    return c;
+  });
+  const timecodes: string[] = [];
+  for (let r = 0; r < rows; r++) {
+    const cells = lines[r + 1].split(',');
+    if (!/^\d\d:\d\d:\d\d:\d\d(\.\d+)?$/.test(cells[0])) {
+      throw new Error(`${fileName}: line ${r + 2}, column 1: "${cells[0]}" is not a HH:MM:SS:FF.mmm timecode`);
+    }
+    timecodes.push(cells[0]);
+    LIVE_LINK_BLENDSHAPES.forEach((name, k) => {
+      const v = Number(cells[columns[k]]);
+      if (!Number.isFinite(v)) throw new Error(`${fileName}: line ${r + 2}, column ${columns[k] + 1} ("${name}"): not a number`);
+      shapes[name][r] = v;
+    });
+  }
+  return { timecodes, shapes };
+}
