@@ -30,10 +30,11 @@ export function parseMap(text: string, fileName: string): CorrespondenceMap & St
     throw new MapFileError(`${fileName}: not valid JSON (${describeSyntaxError(text, error as Error)})`);
   }
   if (!validate(json)) {
-    const details = (validate.errors ?? [])
-      .slice(0, 5)
-      .map((e) => `${e.instancePath || '/'} ${e.message ?? 'is invalid'}${e.params && 'allowedValue' in e.params ? ` (${JSON.stringify(e.params.allowedValue)})` : ''}`)
-      .join('; ');
+    const messages = (validate.errors ?? []).map((e) => {
+      const allowed = e.params && 'allowedValue' in e.params ? ` (${JSON.stringify(e.params.allowedValue)})` : '';
+      return `${e.instancePath || '/'} ${e.message ?? 'is invalid'}${allowed}`;
+    });
+    const details = [...new Set(messages)].slice(0, 5).join('; ');
     throw new MapFileError(`${fileName}: not a ${MAP_FORMAT} version ${MAP_VERSION} map: ${details}`);
   }
   const stored = json as { rig?: string; layout?: string; zones: CorrespondenceMap['zones']; points: StoredPoint[] };

@@ -40,7 +40,7 @@ export const MAP_SCHEMA = {
           vertex: { type: 'integer', minimum: 0 },
         },
         // A point is either unbound (no vertex fields) or bound with all three.
-        dependentRequired: { mesh: ['primitive', 'vertex'], primitive: ['mesh', 'vertex'], vertex: ['mesh', 'primitive'] },
+        dependencies: { mesh: ['primitive', 'vertex'], primitive: ['mesh', 'vertex'], vertex: ['mesh', 'primitive'] },
       },
     },
   },

@@ -1,0 +1,39 @@
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { boundCount } from './map-editor';
+import { MapFileError, parseMap, serializeMap } from './map-io';
+
+const RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
+
+describe('correspondence map files', () => {
+  it('reads the shipped OpenFace 68 -> facecap map with all 68 points bound, and writes it back byte for byte', () => {
+    const text = readFileSync(join(RIGS, 'openface68-facecap.map.json'), 'utf8');
+    const map = parseMap(text, 'openface68-facecap.map.json');
+    expect(map.points).toHaveLength(68);
+    expect(boundCount(map)).toBe(68);
+    expect(map.rig).toBe('facecap.glb');
+    expect(map.points.find((p) => p.name === 'P30')).toEqual({ name: 'P30', zone: 'nose', vertex: { mesh: '#2', primitive: 0, vertex: 1331 } });
+    expect(serializeMap(map)).toBe(text);
+  });
+
+  it('names the line and column of a JSON syntax error', () => {
+    expect(() => parseMap('{\n  "format": "glissoir.map",\n  oops\n}', 'broken.json')).toThrow(/broken\.json: not valid JSON \(line 3, column 3/);
+  });
+
+  it('names the field that breaks the schema', () => {
+    const bad = { format: 'glissoir.map', version: 1, zones: [{ id: 'jaw', label: 'Jaw', closed: false }], points: [{ name: 'P0', zone: 'jaw', mesh: 'head', primitive: 0, vertex: -3 }] };
+    expect(() => parseMap(JSON.stringify(bad), 'm.json')).toThrow(MapFileError);
+    expect(() => parseMap(JSON.stringify(bad), 'm.json')).toThrow(/m\.json: .*\/points\/0\/vertex must be >= 0/);
+    const half = { ...bad, points: [{ name: 'P0', zone: 'jaw', mesh: 'head' }] };
+    expect(() => parseMap(JSON.stringify(half), 'm.json')).toThrow(/\/points\/0 must have properties primitive, vertex when property mesh is present$/);
+    const wrongFormat = { ...bad, format: 'something.else' };
+    expect(() => parseMap(JSON.stringify(wrongFormat), 'm.json')).toThrow(/\/format must be equal to constant/);
+  });
+
+  it('rejects a point in an unknown zone and a repeated name, naming them', () => {
+    const base = { format: 'glissoir.map', version: 1, zones: [{ id: 'jaw', label: 'Jaw', closed: false }] };
+    expect(() => parseMap(JSON.stringify({ ...base, points: [{ name: 'P0', zone: 'chin' }] }), 'm.json')).toThrow(/\/points\/0\/zone "chin" is not one of the map's zones/);
+    expect(() => parseMap(JSON.stringify({ ...base, points: [{ name: 'P0', zone: 'jaw' }, { name: 'P0', zone: 'jaw' }] }), 'm.json')).toThrow(/\/points\/1\/name "P0" is listed twice/);
+  });
+});
