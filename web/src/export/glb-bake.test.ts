@@ -65,7 +65,7 @@ describe('baked GLB', () => {
     expect(baked.samples).toBeLessThan(335);
     const { gltf } = await loadGltf(baked.data, 'baked.glb');
     const head = gltf.animations[0].tracks.find((t) => t.name.endsWith('.morphTargetInfluences') && nodeIndexOf(gltf, t).node === 2)!;
-    const interpolant = head.createInterpolant();
+    const interpolant = new THREE.LinearInterpolant(head.times, head.values, head.getValueSize(), new Float32Array(head.getValueSize()));
     const n = curves.sliderNames.length;
     const targetNames = rig.meshes[2].targetNames;
     let worst = 0;
