@@ -22,6 +22,9 @@ export class RigViewer {
   private rig: THREE.Object3D | null = null;
   private face = new THREE.Box3();
   private readonly beforeRender = new Set<() => void>();
+  /** Scene-space group for overlays drawn over the rig (tracked points, bindings); never replaced by setRig. */
+  readonly overlay = new THREE.Group();
+  private readonly raycaster = new THREE.Raycaster();
   onContextLost: (() => void) | null = null;
   static readonly BACKGROUND = new THREE.Color(0x20242b);
 
@@ -48,6 +51,8 @@ export class RigViewer {
     const rim = new THREE.DirectionalLight(0xcfe0ff, 1.0);
     rim.position.set(-2, 1, -2);
     this.scene.add(key, rim, this.camera);
+    this.overlay.name = 'overlay';
+    this.scene.add(this.overlay);
 
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = true;
@@ -101,6 +106,27 @@ export class RigViewer {
       max.max(new THREE.Vector2(x, y));
     }
     return { x: min.x, y: min.y, width: max.x - min.x, height: max.y - min.y };
+  }
+
+  /** World box of the rig's face (empty before a rig is set). */
+  faceBox(): THREE.Box3 {
+    return this.face.clone();
+  }
+
+  /** Objects under a canvas point (CSS pixels relative to the page), nearest first. */
+  raycast(clientX: number, clientY: number, objects: THREE.Object3D[], pointThreshold = 0): THREE.Intersection[] {
+    const rect = this.renderer.domElement.getBoundingClientRect();
+    const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+    this.raycaster.setFromCamera(ndc, this.camera);
+    this.raycaster.params.Points = { threshold: pointThreshold };
+    return this.raycaster.intersectObjects(objects, false);
+  }
+
+  /** A world point projected to canvas pixels (CSS pixels, origin at the canvas' top-left). */
+  projectToCanvas(world: THREE.Vector3): { x: number; y: number } {
+    const canvas = this.renderer.domElement;
+    const p = world.clone().project(this.camera);
+    return { x: ((p.x + 1) / 2) * canvas.clientWidth, y: ((1 - p.y) / 2) * canvas.clientHeight };
   }
 
   private resize(): void {
