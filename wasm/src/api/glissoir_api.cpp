@@ -1,12 +1,35 @@
 #include "api/glissoir_api.h"
 
 #include <Eigen/Core>
+#include <cmath>
+#include <new>
+#include <sstream>
+#include <string>
+#include <vector>
 
+#include "core/session.h"
 #include "core/similarity.h"
 
 using glissoir::Similarity;
 using glissoir::SimilarityOptions;
 using glissoir::SimilarityStatus;
+using glissoir::Status;
+
+struct gl_session {
+  glissoir::Session session;
+  std::string error;
+};
+
+namespace {
+
+int report(gl_session* s, const Status& st) {
+  s->error = st.ok() ? std::string() : st.message;
+  return static_cast<int>(st.code);
+}
+
+bool ready(const gl_session* s) { return s->session.frame_count() > 0 && s->session.slider_count() > 0; }
+
+}  // namespace
 
 extern "C" {
 
@@ -37,5 +60,182 @@ int gl_fit_similarity(const double* src, const double* dst, const double* weight
   translation_out = fit.translation;
   return 0;
 }
+
+gl_session* gl_session_create(void) { return new (std::nothrow) gl_session(); }
+
+void gl_session_destroy(gl_session* s) { delete s; }
+
+const char* gl_session_error(const gl_session* s) { return s->error.c_str(); }
+
+const char* gl_session_warnings(const gl_session* s) { return s->session.warnings().c_str(); }
+
+int gl_session_set_rig_space(gl_session* s, int k, int n, const int* state_offsets, const double* state_values,
+                             const double* state_positions, const double* neutral, const double* rest_values) {
+  return report(s, s->session.set_rig_space(k, n, state_offsets, state_values, state_positions, neutral,
+                                            rest_values));
+}
+
+int gl_session_set_zones(gl_session* s, int zone_count, const int* point_zone, const char* names,
+                         const double* weights) {
+  std::vector<std::string> list;
+  if (names) {
+    std::istringstream in(names);
+    std::string line;
+    while (std::getline(in, line)) list.push_back(line);
+  }
+  return report(s, s->session.set_zones(zone_count, point_zone, list, weights));
+}
+
+int gl_session_set_performance(gl_session* s, int k, int p, const float* positions) {
+  return report(s, s->session.set_performance(k, p, positions));
+}
+
+int gl_session_estimate_neutral(gl_session* s, int method) {
+  if (method < 0 || method > 3)
+    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+                                   "neutral: method " + std::to_string(method) + " is not 0..3"));
+  return report(s, s->session.estimate_neutral(static_cast<glissoir::NeutralMethod>(method)));
+}
+
+int gl_session_neutral(const gl_session* s, double* track_neutral, double* transforms, double* info) {
+  const glissoir::NeutralEstimate& n = s->session.neutral();
+  if (track_neutral)
+    for (Eigen::Index i = 0; i < n.track_neutral.size(); ++i) track_neutral[i] = n.track_neutral[i];
+  if (transforms)
+    for (size_t z = 0; z < n.transforms.size(); ++z) {
+      Eigen::Map<Eigen::Matrix3d>(transforms + 13 * z) = n.transforms[z].rotation;
+      transforms[13 * z + 9] = n.transforms[z].scale;
+      Eigen::Map<Eigen::Vector3d>(transforms + 13 * z + 10) = n.transforms[z].translation;
+    }
+  if (info) {
+    info[0] = n.iterations;
+    info[1] = n.distance;
+    info[2] = n.sigmas.empty() ? 0.0 : n.sigmas[0];
+    info[3] = static_cast<double>(n.transforms.size());
+  }
+  return 0;
+}
+
+int gl_session_set_solve_options(gl_session* s, int method, int realign_every, double smoothness, double sparsity,
+                                 int realign_per_zone, double realign_max_scale, double realign_max_degrees,
+                                 int max_iterations) {
+  glissoir::SolveOptions o = s->session.solve_options();
+  if (method != 0 && method != 1)
+    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument, "solve options: method must be 0 or 1"));
+  if (!(realign_max_scale >= 1.0) || !(realign_max_degrees >= 0.0))
+    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+                                   "solve options: realign scale bound must be >= 1 and rotation bound >= 0"));
+  o.method = static_cast<glissoir::SolveMethod>(method);
+  o.realign_every = realign_every;
+  o.smoothness = smoothness;
+  o.sparsity = sparsity;
+  o.realign.per_zone = realign_per_zone != 0;
+  o.realign.similarity.min_scale = 1.0 / realign_max_scale;
+  o.realign.similarity.max_scale = realign_max_scale;
+  o.realign.similarity.max_rotation = realign_max_degrees * 3.14159265358979323846 / 180.0;
+  o.max_iterations = max_iterations;
+  return report(s, s->session.set_solve_options(o));
+}
+
+int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations) {
+  if (!(epsilon > 0.0) || max_iterations < 1)
+    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+                                   "reference options: epsilon must be > 0 and max iterations >= 1"));
+  glissoir::SolveOptions o = s->session.solve_options();
+  o.reference_epsilon = epsilon;
+  o.reference_gamma = gamma;
+  o.reference_max_iterations = max_iterations;
+  return report(s, s->session.set_solve_options(o));
+}
+
+int gl_session_solve_range(gl_session* s, int first, int count) {
+  return report(s, s->session.solve_range(first, count));
+}
+
+int gl_session_reference_begin(gl_session* s, int first, int count) {
+  return report(s, s->session.reference_begin(first, count));
+}
+
+int gl_session_reference_iterate(gl_session* s, int n, int* done) {
+  bool d = false;
+  const int code = report(s, s->session.reference_iterate(n, &d));
+  if (done) *done = d ? 1 : 0;
+  return code;
+}
+
+int gl_session_point_count(const gl_session* s) { return s->session.point_count(); }
+int gl_session_slider_count(const gl_session* s) { return s->session.slider_count(); }
+int gl_session_frame_count(const gl_session* s) { return s->session.frame_count(); }
+
+int gl_session_curves(const gl_session* s, double* out) {
+  if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  const Eigen::MatrixXd& c = s->session.automatic_curves();
+  Eigen::Map<Eigen::MatrixXd>(out, c.cols(), c.rows()) = c.transpose();  // slider-major: [j P + t]
+  return 0;
+}
+
+int gl_session_blended_curves(const gl_session* s, double* out, double* mask) {
+  if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  Eigen::MatrixXd c;
+  Eigen::VectorXd m;
+  s->session.blended_curves(&c, &m);
+  Eigen::Map<Eigen::MatrixXd>(out, c.cols(), c.rows()) = c.transpose();
+  if (mask) Eigen::Map<Eigen::VectorXd>(mask, m.size()) = m;
+  return 0;
+}
+
+int gl_session_frame_energies(const gl_session* s, double* out) {
+  if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  const Eigen::MatrixXd& e = s->session.frame_energies();
+  Eigen::Map<Eigen::MatrixXd>(out, e.cols(), 2) = e.transpose();
+  return 0;
+}
+
+int gl_session_summary(const gl_session* s, double* out) {
+  const glissoir::SolveSummary m = s->session.summary();
+  out[0] = m.energy_fixed;
+  out[1] = m.energy_realigned;
+  out[2] = m.frames_solved;
+  out[3] = m.held_frames;
+  out[4] = static_cast<double>(m.iterations);
+  out[5] = static_cast<double>(m.energy_evaluations);
+  return 0;
+}
+
+int gl_session_targets(const gl_session* s, int frame, double* out) {
+  const Eigen::MatrixXd& t = s->session.targets();
+  if (frame < 0 || frame >= t.cols()) return static_cast<int>(glissoir::StatusCode::kInvalidArgument);
+  Eigen::Map<Eigen::VectorXd>(out, t.rows()) = t.col(frame);
+  return 0;
+}
+
+int gl_session_evaluate(const gl_session* s, const double* sliders, double* out) {
+  if (s->session.slider_count() == 0) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  glissoir::evaluate_rig(s->session.rig_space(), sliders, out);
+  return 0;
+}
+
+int gl_session_set_correction_options(gl_session* s, double threshold, double width_frames, double radius_scale) {
+  glissoir::CorrectionOptions o;
+  o.threshold = threshold;
+  o.width_frames = width_frames;
+  o.radius_scale = radius_scale;
+  return report(s, s->session.set_correction_options(o));
+}
+
+int gl_session_set_correction(gl_session* s, int frame, const double* values) {
+  return report(s, s->session.set_correction(frame, values));
+}
+
+int gl_session_remove_correction(gl_session* s, int frame) {
+  return report(s, s->session.remove_correction(frame));
+}
+
+int gl_session_clear_corrections(gl_session* s) {
+  s->session.clear_corrections();
+  return 0;
+}
+
+int gl_session_correction_count(const gl_session* s) { return s->session.correction_count(); }
 
 }  // extern "C"

@@ -2,6 +2,11 @@
 // natively by the tests and the benchmark. Bulk data crosses as caller-allocated flat arrays; nothing throws.
 //
 // Layout conventions: a 3 x K point matrix is K consecutive (x, y, z) triples (column-major, Eigen's default).
+// A performance is frame-major float32: frame t, point i, axis a at [(t K + i) 3 + a]; NaN marks a missing point.
+// Curves are slider-major doubles: slider j, frame t at [j P + t].
+// Every gl_session_* function returning int returns a status: 0 = ok, otherwise the code of core/status.h
+// (1 rig space, 2 performance, 3 zones, 4 not ready, 5 argument, 6 numerical), with the message in
+// gl_session_error(). Nothing is written to outputs on error.
 #pragma once
 
 #ifdef __cplusplus
@@ -18,6 +23,75 @@ const char* gl_build_info(void);
 // points, 2 if degenerate (collinear).
 int gl_fit_similarity(const double* src, const double* dst, const double* weights, int k, int allow_scale,
                       double* out);
+
+typedef struct gl_session gl_session;
+
+// A new empty session (owned by the caller: gl_session_destroy). Null only if out of memory.
+gl_session* gl_session_create(void);
+void gl_session_destroy(gl_session* s);
+// Message of the last failed call ("" if none). Owned by the session, valid until the next call.
+const char* gl_session_error(const gl_session* s);
+// Warnings accumulated since the performance was set (held frames), one per line. Owned by the session.
+const char* gl_session_warnings(const gl_session* s);
+
+// The rig space {A, B} (web/src/domain/rig-space.ts): k points, n sliders; state_offsets: n + 1 ints;
+// state_values: state_offsets[n] doubles (strictly increasing per slider); state_positions: 3k per state;
+// neutral: 3k; rest_values: n (each one of its slider's states). Resets the performance and the solve.
+int gl_session_set_rig_space(gl_session* s, int k, int n, const int* state_offsets, const double* state_values,
+                             const double* state_positions, const double* neutral, const double* rest_values);
+// Zones of the k points: point_zone: k ints in [0, zone_count); names: zone names joined by '\n' (or null);
+// weights: zone_count doubles (or null for all 1). Without a call, one zone holds every point.
+int gl_session_set_zones(gl_session* s, int zone_count, const int* point_zone, const char* names,
+                         const double* weights);
+// The tracked points: k points (must equal the rig space's), p frames, positions 3kp floats frame-major.
+int gl_session_set_performance(gl_session* s, int k, int p, const float* positions);
+// Neutral and alignment (thesis §3.3.1): method 0 mean, 1 mean-zones, 2 rbf, 3 rbf-zones. Builds the targets
+// (eq. 3.17) and resets the curves to the rest values.
+int gl_session_estimate_neutral(gl_session* s, int method);
+// Neutral results: track_neutral 3k doubles; transforms zone_count x 13 doubles (R column-major, s, t);
+// info 4 doubles: iterations, final distance (rig units), RBF width of the first group (0 for mean methods),
+// zone count. Any output may be null.
+int gl_session_neutral(const gl_session* s, double* track_neutral, double* transforms, double* info);
+// Solve settings. method 0 fast, 1 reference; realign_every 0 = never; smoothness, sparsity >= 0 (fast only,
+// dimensionless); realign_per_zone 1 = per zone (thesis), 0 = one rigid-ish transform per frame;
+// realign_max_scale: scale bounded to [1/x, x] (e.g. 1.05); realign_max_degrees: rotation bound;
+// max_iterations: fast, per frame.
+int gl_session_set_solve_options(gl_session* s, int method, int realign_every, double smoothness, double sparsity,
+                                 int realign_per_zone, double realign_max_scale, double realign_max_degrees,
+                                 int max_iterations);
+// Reference method settings: epsilon (Algorithm 1, 0.005), gamma (Algorithm 2, <= 0 means 10 / Z),
+// max_iterations (a safety cap).
+int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations);
+// Fast method on frames [first, first + count), warm-started from frame first - 1 when solved. Call in chunks.
+int gl_session_solve_range(gl_session* s, int first, int count);
+// Reference method on the block [first, first + count) (one energy for the block, as in the thesis), then
+// up to n iterations per call; *done = 1 once the stopping rule held.
+int gl_session_reference_begin(gl_session* s, int first, int count);
+int gl_session_reference_iterate(gl_session* s, int n, int* done);
+
+int gl_session_point_count(const gl_session* s);
+int gl_session_slider_count(const gl_session* s);
+int gl_session_frame_count(const gl_session* s);
+// Automatic curves, n x p doubles slider-major.
+int gl_session_curves(const gl_session* s, double* out);
+// Curves with the corrections blended in (clamped to the ranges), n x p; mask: p doubles or null.
+int gl_session_blended_curves(const gl_session* s, double* out, double* mask);
+// Per-frame energies, 2 x p doubles: [0, p) against the fixed target, [p, 2p) against the realigned one.
+int gl_session_frame_energies(const gl_session* s, double* out);
+// Summary, 6 doubles: energy fixed, energy realigned, frames solved, held frames, iterations, energy evaluations.
+int gl_session_summary(const gl_session* s, double* out);
+// Target points of a frame (eq. 3.17), 3k doubles (NaN where missing).
+int gl_session_targets(const gl_session* s, int frame, double* out);
+// f(S) of eq. 3.5 for slider values (n doubles) -> out (3k doubles).
+int gl_session_evaluate(const gl_session* s, const double* sliders, double* out);
+
+// Correction keyframes (thesis §3.4). threshold in (0, 1], width_frames >= 0, radius_scale > 0.
+int gl_session_set_correction_options(gl_session* s, double threshold, double width_frames, double radius_scale);
+// Adds or replaces the correction at frame (values: n doubles).
+int gl_session_set_correction(gl_session* s, int frame, const double* values);
+int gl_session_remove_correction(gl_session* s, int frame);
+int gl_session_clear_corrections(gl_session* s);
+int gl_session_correction_count(const gl_session* s);
 
 #ifdef __cplusplus
 }

@@ -28,6 +28,8 @@ struct SimilarityOptions {
   // Bounds on the scale, so that a realignment cannot absorb an expression (eq. 3.30 guard). Ignored if <= 0.
   double min_scale = 0.0;
   double max_scale = 0.0;
+  // Bound on the rotation angle (radians), same purpose; the rotation is shortened along its axis. Ignored if <= 0.
+  double max_rotation = 0.0;
 };
 
 // src, dst: 3 x K. weights: K (empty means all 1); a weight of 0 excludes the point (missing marker).
@@ -35,5 +37,14 @@ struct SimilarityOptions {
 SimilarityStatus fit_similarity(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
                                 const Eigen::VectorXd& weights, const SimilarityOptions& options,
                                 Similarity* out);
+
+// The same fit, allocation-free, on a subset of points of two flat 3K arrays (xyz triples): the points idx[0..n)
+// with valid[idx[i]] != 0 (valid may be null: all valid). Used per zone and per frame while solving (eq. 3.24,
+// eq. 3.31), where nothing may allocate.
+SimilarityStatus fit_similarity_subset(const double* src, const double* dst, const int* idx, int n,
+                                       const unsigned char* valid, const SimilarityOptions& options, Similarity* out);
+
+// Applies fit to the subset idx[0..n) of a flat 3K array, in place of dst (src and dst may alias).
+void apply_similarity_subset(const Similarity& fit, const double* src, const int* idx, int n, double* dst);
 
 }  // namespace glissoir

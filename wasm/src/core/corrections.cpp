@@ -1,0 +1,131 @@
+#include "core/corrections.h"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace glissoir {
+
+void Corrections::reset(const Eigen::MatrixXd* points, const std::vector<unsigned char>* valid, int slider_count) {
+  points_ = points;
+  valid_ = valid;
+  n_ = slider_count;
+  keys_.clear();
+}
+
+Status Corrections::set_key(int frame, const double* values) {
+  if (!points_) return Status::Error(StatusCode::kNotReady, "corrections: no performance loaded");
+  const int p = static_cast<int>(points_->cols());
+  const int k = static_cast<int>(points_->rows() / 3);
+  if (frame < 0 || frame >= p)
+    return Status::Error(StatusCode::kInvalidArgument, "corrections: frame " + std::to_string(frame) +
+                                                           " is outside the take (0.." + std::to_string(p - 1) + ")");
+  for (int j = 0; j < n_; ++j)
+    if (!std::isfinite(values[j]))
+      return Status::Error(StatusCode::kInvalidArgument, "corrections: frame " + std::to_string(frame) + ", slider " +
+                                                             std::to_string(j) + " value is not finite");
+  CorrectionKey key;
+  key.frame = frame;
+  key.values = Eigen::Map<const Eigen::VectorXd>(values, n_);
+  key.activation.resize(p);
+  // Distances to every frame over the points valid in both (RMS).
+  std::vector<double> d(p, -1.0);
+  const unsigned char* vk = valid_->data() + static_cast<size_t>(frame) * k;
+  for (int t = 0; t < p; ++t) {
+    const unsigned char* vt = valid_->data() + static_cast<size_t>(t) * k;
+    double sum = 0.0;
+    int used = 0;
+    for (int i = 0; i < k; ++i) {
+      if (!vk[i] || !vt[i]) continue;
+      sum += (points_->block<3, 1>(3 * i, t) - points_->block<3, 1>(3 * i, frame)).squaredNorm();
+      ++used;
+    }
+    if (used > 0) d[t] = std::sqrt(sum / used);
+  }
+  std::vector<double> finite;
+  for (double v : d)
+    if (v > 0.0) finite.push_back(v);
+  double median = 0.0;
+  if (!finite.empty()) {
+    std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
+    median = finite[finite.size() / 2];
+  }
+  key.sigma = std::max(1e-12, options_.radius_scale * median);
+  for (int t = 0; t < p; ++t) {
+    const double x = d[t] / key.sigma;
+    key.activation[t] = d[t] >= 0.0 ? std::exp(-0.5 * x * x) : 0.0;
+  }
+  key.activation[frame] = 1.0;
+  for (auto& existing : keys_)
+    if (existing.frame == frame) {
+      existing = std::move(key);
+      return Status::Ok();
+    }
+  keys_.push_back(std::move(key));
+  return Status::Ok();
+}
+
+bool Corrections::remove_key(int frame) {
+  const auto it = std::find_if(keys_.begin(), keys_.end(), [&](const CorrectionKey& k) { return k.frame == frame; });
+  if (it == keys_.end()) return false;
+  keys_.erase(it);
+  return true;
+}
+
+void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask_out) const {
+  const int p = static_cast<int>(automatic.cols());
+  const int m = key_count();
+  *out = automatic;
+  Eigen::VectorXd mask = Eigen::VectorXd::Zero(p);
+  if (m > 0) {
+    // Normalised activations at the keys, psi(keys), and the weights reproducing each key exactly.
+    Eigen::MatrixXd psi_keys(m, m);
+    for (int a = 0; a < m; ++a) {
+      double total = 0.0;
+      for (int b = 0; b < m; ++b) total += keys_[b].activation[keys_[a].frame];
+      for (int b = 0; b < m; ++b) psi_keys(a, b) = keys_[b].activation[keys_[a].frame] / total;
+    }
+    Eigen::MatrixXd values(m, n_);
+    for (int a = 0; a < m; ++a) values.row(a) = keys_[a].values.transpose();
+    const Eigen::MatrixXd weights = psi_keys.fullPivLu().solve(values);  // m by N
+    // Raw mask: frames some key activates past the threshold.
+    Eigen::VectorXd raw = Eigen::VectorXd::Zero(p);
+    for (int t = 0; t < p; ++t) {
+      double best = 0.0;
+      for (int a = 0; a < m; ++a) best = std::max(best, keys_[a].activation[t]);
+      raw[t] = best >= options_.threshold ? 1.0 : 0.0;
+    }
+    // Gaussian smoothing of the mask, FWHM = width_frames, truncated at 3 sigma.
+    const double sigma = std::max(1e-6, options_.width_frames / 2.354820045);
+    const int radius = static_cast<int>(std::ceil(3.0 * sigma));
+    std::vector<double> kernel(2 * radius + 1);
+    double ksum = 0.0;
+    for (int o = -radius; o <= radius; ++o) ksum += kernel[o + radius] = std::exp(-0.5 * (o / sigma) * (o / sigma));
+    for (int t = 0; t < p; ++t) {
+      double acc = 0.0;
+      for (int o = -radius; o <= radius; ++o) {
+        const int u = std::min(std::max(t + o, 0), p - 1);  // clamp at the ends of the take
+        acc += kernel[o + radius] * raw[u];
+      }
+      mask[t] = acc / ksum;
+    }
+    for (const auto& key : keys_) mask[key.frame] = 1.0;
+    Eigen::VectorXd psi(m);
+    for (int t = 0; t < p; ++t) {
+      if (mask[t] <= 0.0) continue;
+      double total = 0.0;
+      for (int a = 0; a < m; ++a) total += keys_[a].activation[t];
+      if (total <= 0.0) {
+        mask[t] = 0.0;
+        continue;
+      }
+      for (int a = 0; a < m; ++a) psi[a] = keys_[a].activation[t] / total;
+      const Eigen::VectorXd rbf = weights.transpose() * psi;
+      out->col(t) = (1.0 - mask[t]) * automatic.col(t) + mask[t] * rbf;
+    }
+  }
+  if (mask_out) *mask_out = mask;
+}
+
+}  // namespace glissoir

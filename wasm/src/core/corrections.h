@@ -1,0 +1,58 @@
+// Correction keyframes (thesis §3.4): the artist sets slider values at a frame; frames whose tracked points are
+// close to a key frame's, in an RBF space over all frames, take the RBF blend of the keys' values; the others keep
+// the automatic solve; a Gaussian-smoothed mask (10 frames wide by default) blends the two so nothing jumps.
+//
+//   phi_k(t) = exp(-(d(t, k) / sigma_k)^2 / 2),  d = RMS distance between the frames' target points (rig space),
+//   sigma_k = radius_scale * median_t d(t, k)   (derived from the data, like the neutral's RBF width);
+//   rbf(t) = sum_k w_k psi_k(t), psi_k = phi_k / sum_l phi_l   (normalised RBF: one key gives its values
+//            everywhere it reaches; the weights w solve psi(keys) w = values so every key is reproduced exactly);
+//   mask(t) = Gaussian(width) * [max_k phi_k(t) >= threshold], and 1 at the key frames themselves;
+//   out(t) = (1 - mask(t)) auto(t) + mask(t) rbf(t).
+// Incremental: each key caches its activation row phi_k (P values); adding or moving a key computes one row
+// (P x 3K operations) and the blend (keys^3 + N P + P * width), never a re-solve.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/status.h"
+
+namespace glissoir {
+
+struct CorrectionOptions {
+  double threshold = 0.5;
+  double width_frames = 10.0;  // full width at half maximum of the mask's Gaussian
+  double radius_scale = 0.5;
+};
+
+struct CorrectionKey {
+  int frame = 0;
+  Eigen::VectorXd values;     // N
+  Eigen::VectorXd activation; // P: phi_k(t)
+  double sigma = 0.0;
+};
+
+class Corrections {
+ public:
+  // points: 3K by P (targets, NaN where missing); valid: K*P flags. Both must outlive this object.
+  void reset(const Eigen::MatrixXd* points, const std::vector<unsigned char>* valid, int slider_count);
+  void set_options(const CorrectionOptions& options) { options_ = options; }
+  // Adds the key at `frame` or replaces its values. Errors name the frame or the slider.
+  Status set_key(int frame, const double* values);
+  // False when there is no key at `frame`.
+  bool remove_key(int frame);
+  void clear() { keys_.clear(); }
+  int key_count() const { return static_cast<int>(keys_.size()); }
+  const std::vector<CorrectionKey>& keys() const { return keys_; }
+  // automatic: N by P; out: N by P (may not alias); mask: P (may be null).
+  void blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask) const;
+
+ private:
+  const Eigen::MatrixXd* points_ = nullptr;
+  const std::vector<unsigned char>* valid_ = nullptr;
+  int n_ = 0;
+  CorrectionOptions options_;
+  std::vector<CorrectionKey> keys_;
+};
+
+}  // namespace glissoir

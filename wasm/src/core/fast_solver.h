@@ -1,0 +1,89 @@
+// The fast optimiser: each frame of eq. 3.7 solved as a bounded least-squares problem, exploiting the
+// piecewise-constant Jacobian (eq. 3.12–3.13).
+//
+// Inside one segment of every slider the rig is linear, f(S) = f0 + J S, so the frame's energy is a quadratic in S
+// with Hessian J^T W J. The Gram matrix G = Slopes^T W Slopes of *all* segments is precomputed once (M by M), and
+// each frame's Hessian is a gather of G for the sliders' current segments, minus the rank-3 terms of the points
+// missing in that frame. The bounded problem inside the segments is solved by projected Newton (box_qp.h); a slider
+// that stops at an inner state with the energy still decreasing beyond it moves to the next segment and the
+// problem is solved again (the energy cannot rise: the old solution is feasible in the new box).
+// Warm start: each frame starts from the previous frame's sliders and segments.
+// Options:
+//  - smoothness W_s: + W_s * g * ||S_t - S_{t-1}||^2 (causal: toward the frame solved just before);
+//  - sparsity W_l: + W_l * g * sum_j |S_j - rest_j| (L1; linear inside a segment, since no segment straddles the
+//    rest value, which is a state);
+//    with g = mean diagonal of G (the average squared slope), so both weights are dimensionless;
+//  - per-zone weights (Zones::weights) scale each zone's residuals: raise the jaw's, which the thesis' solver
+//    underestimates;
+//  - realignment every N iterations (realign.h): iteration = one bounded solve; between solves the zones' targets
+//    are realigned to the current fit (eq. 3.30–3.31); the loop stops when the energy changes by less than
+//    relative_tolerance or after max_iterations.
+// A tiny ridge (1e-9 g) toward the rest value keeps H positive definite for sliders with no effect on the points
+// (facecap's tongueOut): they stay at rest instead of drifting.
+// Measured figures are in README.md ("Benchmark"); the energy reported is the unweighted data term of eq. 3.7.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/box_qp.h"
+#include "core/realign.h"
+#include "core/rig_space.h"
+#include "core/zones.h"
+
+namespace glissoir {
+
+struct FastSolverOptions {
+  double smoothness = 0.0;
+  double sparsity = 0.0;
+  int realign_every = 1;  // 0: never realign
+  RealignOptions realign;
+  int max_iterations = 20;
+  double relative_tolerance = 1e-6;
+};
+
+struct FrameResult {
+  double energy_fixed = 0.0;      // sum over valid points of ||Target - f(S)||^2, fixed target (eq. 3.17)
+  double energy_realigned = 0.0;  // same against the realigned target (eq. 3.30)
+  int iterations = 0;
+  int valid_points = 0;
+};
+
+class FastSolver {
+ public:
+  // Precomputes G and allocates every buffer. The rig space and zones must outlive the solver.
+  void precompute(const RigSpace& space, const Zones& zones, const FastSolverOptions& options);
+
+  // One frame. target: 3K (NaN where missing), valid: K flags, previous: N sliders of the previous frame (for
+  // smoothness; null for none), sliders: in = warm start, out = solution (N). Needs >= 1 valid point.
+  // Allocation-free.
+  FrameResult solve_frame(const double* target, const unsigned char* valid, const double* previous, double* sliders);
+
+  const FastSolverOptions& options() const { return options_; }
+
+ private:
+  void set_segment(int j, int seg);
+  void rebuild_hessian(const unsigned char* valid);
+
+  const RigSpace* space_ = nullptr;
+  const Zones* zones_ = nullptr;
+  FastSolverOptions options_;
+  int k_ = 0, n_ = 0;
+  double gram_scale_ = 1.0, ridge_ = 0.0, smooth_ = 0.0, sparse_ = 0.0;
+  Eigen::MatrixXd gram_;           // M by M, zone-weighted
+  Eigen::VectorXd point_weight_;   // K zone weights
+  std::vector<int> all_points_;
+  // Current linearisation (persists across frames: the warm start).
+  std::vector<int> seg_;
+  Eigen::MatrixXd jac_;            // 3K by N
+  Eigen::VectorXd f0_;             // 3K
+  Eigen::MatrixXd hess_data_;      // N by N: J^T W J for the current segments and missing points
+  Eigen::MatrixXd hess_;           // with ridge and smoothness
+  bool hess_full_valid_ = false;   // hess_data_ holds the all-points-valid Hessian for seg_
+  std::vector<unsigned char> last_valid_;
+  // Scratch.
+  Eigen::VectorXd w3_, target_r_, fit_, resid_, c_, s_, lo_, hi_, sign_;
+  BoxQpWorkspace qp_;
+};
+
+}  // namespace glissoir

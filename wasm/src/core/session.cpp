@@ -1,0 +1,262 @@
+#include "core/session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace glissoir {
+
+Status Session::set_rig_space(int k, int n, const int* state_offsets, const double* state_values,
+                              const double* state_positions, const double* neutral, const double* rest_values) {
+  RigSpace space;
+  Status st = build_rig_space(k, n, state_offsets, state_values, state_positions, neutral, rest_values, &space);
+  if (!st.ok()) return st;
+  space_ = std::move(space);
+  has_space_ = true;
+  if (!zones_explicit_ || static_cast<int>(zones_.point_zone.size()) != k) {
+    zones_ = single_zone(k);
+    zones_explicit_ = false;
+  }
+  fast_ready_ = false;
+  has_neutral_ = false;
+  track_.resize(0, 0);
+  return Status::Ok();
+}
+
+Status Session::set_zones(int zone_count, const int* point_zone, const std::vector<std::string>& names,
+                          const double* weights) {
+  if (!has_space_) return Status::Error(StatusCode::kNotReady, "zones: set the rig space first");
+  Zones z;
+  Status st = build_zones(space_.point_count, zone_count, point_zone, names, weights, &z);
+  if (!st.ok()) return st;
+  zones_ = std::move(z);
+  zones_explicit_ = true;
+  fast_ready_ = false;
+  has_neutral_ = false;
+  return Status::Ok();
+}
+
+Status Session::set_performance(int k, int p, const float* positions) {
+  if (!has_space_) return Status::Error(StatusCode::kNotReady, "performance: set the rig space first");
+  if (p < 1) return Status::Error(StatusCode::kInvalidPerformance, "performance: the take is empty (0 frames)");
+  if (k != space_.point_count)
+    return Status::Error(StatusCode::kInvalidPerformance,
+                         "performance: " + std::to_string(k) + " points per frame, but the rig space has " +
+                             std::to_string(space_.point_count));
+  track_.resize(3 * k, p);
+  valid_.assign(static_cast<size_t>(k) * p, 0);
+  valid_count_.assign(p, 0);
+  int empty_frames = 0, first_empty = -1;
+  for (int t = 0; t < p; ++t) {
+    for (int i = 0; i < k; ++i) {
+      const float* x = positions + (static_cast<size_t>(t) * k + i) * 3;
+      const bool ok = std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
+      valid_[static_cast<size_t>(t) * k + i] = ok ? 1 : 0;
+      valid_count_[t] += ok ? 1 : 0;
+      for (int a = 0; a < 3; ++a) track_(3 * i + a, t) = ok ? x[a] : 0.0;
+    }
+    if (valid_count_[t] == 0 && empty_frames++ == 0) first_empty = t;
+  }
+  if (empty_frames == p)
+    return Status::Error(StatusCode::kInvalidPerformance, "performance: every frame is empty (all points NaN)");
+  warnings_.clear();
+  held_reported_ = 0;
+  if (empty_frames > 0)
+    warnings_ += "performance: " + std::to_string(empty_frames) + " frame(s) with every point missing (all NaN), first " +
+                 "frame " + std::to_string(first_empty) + "; their sliders are held from the previous frame\n";
+  has_neutral_ = false;
+  curves_.resize(space_.slider_count, p);
+  for (int t = 0; t < p; ++t) curves_.col(t) = space_.rest_values;
+  frame_energy_.setZero(2, p);
+  solved_.assign(p, 0);
+  held_.assign(p, 0);
+  corrections_.reset(nullptr, nullptr, space_.slider_count);
+  return Status::Ok();
+}
+
+Status Session::need(bool performance, bool neutral) const {
+  if (!has_space_) return Status::Error(StatusCode::kNotReady, "session: no rig space set");
+  if (performance && track_.cols() == 0) return Status::Error(StatusCode::kNotReady, "session: no performance set");
+  if (neutral && !has_neutral_)
+    return Status::Error(StatusCode::kNotReady, "session: estimate the neutral before solving");
+  return Status::Ok();
+}
+
+Status Session::estimate_neutral(NeutralMethod method, const NeutralOptions& options) {
+  Status st = need(true, false);
+  if (!st.ok()) return st;
+  NeutralEstimate est;
+  st = glissoir::estimate_neutral(track_, valid_, space_.neutral, zones_, method, options, &est);
+  if (!st.ok()) return st;
+  neutral_ = std::move(est);
+  build_targets(track_, valid_, neutral_.track_neutral, space_.neutral, zones_, neutral_.transforms, &targets_);
+  has_neutral_ = true;
+  iterations_ = evaluations_ = 0;
+  const int p = frame_count();
+  for (int t = 0; t < p; ++t) curves_.col(t) = space_.rest_values;
+  frame_energy_.setZero(2, p);
+  std::fill(solved_.begin(), solved_.end(), 0);
+  std::fill(held_.begin(), held_.end(), 0);
+  corrections_.reset(&targets_, &valid_, space_.slider_count);
+  return Status::Ok();
+}
+
+Status Session::set_solve_options(const SolveOptions& options) {
+  if (options.realign_every < 0 || !(options.smoothness >= 0.0) || !(options.sparsity >= 0.0) ||
+      options.max_iterations < 1)
+    return Status::Error(StatusCode::kInvalidArgument,
+                         "solve options: realign must be >= 0, smooth and sparsity >= 0, iterations >= 1");
+  options_ = options;
+  fast_ready_ = false;
+  return Status::Ok();
+}
+
+void Session::note_held_frame(int t) {
+  held_[t] = 1;
+  if (held_reported_++ < 5)
+    warnings_ += "frame " + std::to_string(t) + ": no tracked point (all NaN); sliders held from the previous frame\n";
+}
+
+Status Session::solve_range(int first, int count) {
+  Status st = need(true, true);
+  if (!st.ok()) return st;
+  const int p = frame_count();
+  if (first < 0 || count < 0 || first + count > p)
+    return Status::Error(StatusCode::kInvalidArgument, "solve: frames [" + std::to_string(first) + ", " +
+                                                           std::to_string(first + count) + ") are outside the take (" +
+                                                           std::to_string(p) + " frames)");
+  if (options_.method != SolveMethod::kFast)
+    return Status::Error(StatusCode::kInvalidArgument, "solve: solve_range runs the fast method; use reference_*");
+  if (!fast_ready_) {
+    FastSolverOptions fo;
+    fo.smoothness = options_.smoothness;
+    fo.sparsity = options_.sparsity;
+    fo.realign_every = options_.realign_every;
+    fo.realign = options_.realign;
+    fo.max_iterations = options_.max_iterations;
+    fast_.precompute(space_, zones_, fo);
+    fast_ready_ = true;
+  }
+  const int k = space_.point_count;
+  for (int t = first; t < first + count; ++t) {
+    // Warm start from the frame before (solved just now, or in the previous chunk).
+    const bool has_previous = t > 0 && solved_[t - 1];
+    if (has_previous) curves_.col(t) = curves_.col(t - 1);
+    if (valid_count_[t] == 0) {
+      note_held_frame(t);
+      frame_energy_.col(t).setZero();
+      solved_[t] = 1;
+      continue;
+    }
+    const double* previous = has_previous && options_.smoothness > 0.0 ? curves_.col(t - 1).data() : nullptr;
+    const FrameResult r = fast_.solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k,
+                                            previous, curves_.col(t).data());
+    frame_energy_(0, t) = r.energy_fixed;
+    frame_energy_(1, t) = r.energy_realigned;
+    iterations_ += r.iterations;
+    solved_[t] = 1;
+    held_[t] = 0;
+  }
+  return Status::Ok();
+}
+
+Status Session::reference_begin(int first, int count) {
+  Status st = need(true, true);
+  if (!st.ok()) return st;
+  const int p = frame_count();
+  if (first < 0 || count < 1 || first + count > p)
+    return Status::Error(StatusCode::kInvalidArgument, "reference: frames [" + std::to_string(first) + ", " +
+                                                           std::to_string(first + count) + ") are outside the take (" +
+                                                           std::to_string(p) + " frames)");
+  const int k = space_.point_count;
+  reference_first_ = first;
+  reference_count_ = count;
+  reference_targets_ = targets_.middleCols(first, count);
+  reference_valid_.assign(valid_.begin() + static_cast<size_t>(first) * k,
+                          valid_.begin() + static_cast<size_t>(first + count) * k);
+  ReferenceOptions ro;
+  ro.epsilon = options_.reference_epsilon;
+  ro.gamma = options_.reference_gamma;
+  ro.realign_every = options_.realign_every;
+  ro.realign = options_.realign;
+  ro.max_iterations = options_.reference_max_iterations;
+  // The thesis starts from the rest pose.
+  Eigen::MatrixXd start(space_.slider_count, count);
+  for (int t = 0; t < count; ++t) start.col(t) = space_.rest_values;
+  reference_.begin(space_, zones_, reference_targets_, reference_valid_, start, ro);
+  return Status::Ok();
+}
+
+Status Session::reference_iterate(int n, bool* done) {
+  if (reference_count_ == 0) return Status::Error(StatusCode::kNotReady, "reference: call reference_begin first");
+  const int before = reference_.iterations();
+  *done = reference_.iterate(n);
+  iterations_ += reference_.iterations() - before;
+  curves_.middleCols(reference_first_, reference_count_) = reference_.sliders();
+  if (*done) {
+    // Per-frame energies of the block, for the summary.
+    const int k = space_.point_count;
+    Eigen::VectorXd f(3 * k);
+    for (int c = 0; c < reference_count_; ++c) {
+      const int t = reference_first_ + c;
+      evaluate_rig(space_, curves_.col(t).data(), f.data());
+      double e = 0.0;
+      for (int r = 0; r < 3 * k; ++r)
+        if (valid_[static_cast<size_t>(t) * k + r / 3]) e += (targets_(r, t) - f[r]) * (targets_(r, t) - f[r]);
+      frame_energy_(0, t) = e;
+      solved_[t] = 1;
+    }
+    // The realigned energy is only known for the block as a whole: spread it by the fixed energies' shares.
+    const double fixed_total = frame_energy_.row(0).segment(reference_first_, reference_count_).sum();
+    const double realigned_total = reference_.energy_realigned();
+    for (int c = 0; c < reference_count_; ++c) {
+      const int t = reference_first_ + c;
+      frame_energy_(1, t) = fixed_total > 0.0 ? frame_energy_(0, t) * realigned_total / fixed_total : 0.0;
+    }
+    evaluations_ += reference_.energy_evaluations();
+  }
+  return Status::Ok();
+}
+
+Status Session::set_correction_options(const CorrectionOptions& options) {
+  if (!(options.threshold > 0.0 && options.threshold <= 1.0) || !(options.width_frames >= 0.0) ||
+      !(options.radius_scale > 0.0))
+    return Status::Error(StatusCode::kInvalidArgument,
+                         "corrections: threshold must be in (0, 1], width >= 0 frames, radius scale > 0");
+  corrections_.set_options(options);
+  return Status::Ok();
+}
+
+Status Session::set_correction(int frame, const double* values) {
+  Status st = need(true, true);
+  if (!st.ok()) return st;
+  return corrections_.set_key(frame, values);
+}
+
+Status Session::remove_correction(int frame) {
+  if (!corrections_.remove_key(frame))
+    return Status::Error(StatusCode::kInvalidArgument, "corrections: no correction at frame " + std::to_string(frame));
+  return Status::Ok();
+}
+
+void Session::blended_curves(Eigen::MatrixXd* out, Eigen::VectorXd* mask) const {
+  corrections_.blend(curves_, out, mask);
+  for (int t = 0; t < out->cols(); ++t)
+    for (int j = 0; j < space_.slider_count; ++j) (*out)(j, t) = space_.clamp(j, (*out)(j, t));
+}
+
+SolveSummary Session::summary() const {
+  SolveSummary s;
+  for (int t = 0; t < frame_count(); ++t) {
+    if (!solved_[t]) continue;
+    ++s.frames_solved;
+    s.held_frames += held_[t];
+    s.energy_fixed += frame_energy_(0, t);
+    s.energy_realigned += frame_energy_(1, t);
+  }
+  s.iterations = iterations_;
+  s.energy_evaluations = evaluations_;
+  return s;
+}
+
+}  // namespace glissoir

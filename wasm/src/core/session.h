@@ -1,0 +1,114 @@
+// One retargeting session: owns the precomputed rig space, the zones, the performance, the neutral and targets,
+// the solvers and every buffer; the C ABI (api/glissoir_api.h) is a thin shell over it.
+// Order of use: set_rig_space -> [set_zones] -> set_performance -> estimate_neutral -> set_solve_options ->
+// solve_range (fast, in chunks) or reference_begin + reference_iterate (reference) -> curves / summary;
+// corrections at any time after the neutral. Every data error is a Status whose message names the input.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/corrections.h"
+#include "core/fast_solver.h"
+#include "core/neutral.h"
+#include "core/reference_solver.h"
+#include "core/rig_space.h"
+#include "core/status.h"
+#include "core/targets.h"
+#include "core/zones.h"
+
+namespace glissoir {
+
+enum class SolveMethod { kFast = 0, kReference = 1 };
+
+struct SolveOptions {
+  SolveMethod method = SolveMethod::kFast;
+  int realign_every = 1;
+  double smoothness = 0.0;
+  double sparsity = 0.0;
+  RealignOptions realign;
+  int max_iterations = 20;         // fast: per frame
+  double reference_epsilon = 0.005;
+  double reference_gamma = 0.0;    // <= 0: 10 / Z
+  int reference_max_iterations = 100000;
+};
+
+struct SolveSummary {
+  double energy_fixed = 0.0;       // sum over solved frames, against the fixed target (eq. 3.17)
+  double energy_realigned = 0.0;   // against the realigned target (eq. 3.30)
+  int frames_solved = 0;
+  int held_frames = 0;             // frames with no valid point: sliders held from the previous frame
+  long long iterations = 0;        // fast: bounded solves; reference: Algorithm 2 iterations
+  long long energy_evaluations = 0;  // reference only
+};
+
+class Session {
+ public:
+  Status set_rig_space(int k, int n, const int* state_offsets, const double* state_values,
+                       const double* state_positions, const double* neutral, const double* rest_values);
+  Status set_zones(int zone_count, const int* point_zone, const std::vector<std::string>& names,
+                   const double* weights);
+  // positions: frame-major 3K x P floats (frame t, point i, axis a at (t K + i) 3 + a); NaN = missing.
+  Status set_performance(int k, int p, const float* positions);
+  Status estimate_neutral(NeutralMethod method, const NeutralOptions& options = NeutralOptions());
+  Status set_solve_options(const SolveOptions& options);
+  const SolveOptions& solve_options() const { return options_; }
+  Status solve_range(int first, int count);
+  Status reference_begin(int first, int count);
+  // Runs up to n iterations; *done = the stopping rule held. Writes the block's sliders into the curves.
+  Status reference_iterate(int n, bool* done);
+
+  // Corrections (§3.4).
+  Status set_correction_options(const CorrectionOptions& options);
+  Status set_correction(int frame, const double* values);
+  Status remove_correction(int frame);
+  void clear_corrections() { corrections_.clear(); }
+  int correction_count() const { return corrections_.key_count(); }
+
+  int point_count() const { return space_.point_count; }
+  int slider_count() const { return space_.slider_count; }
+  int frame_count() const { return static_cast<int>(track_.cols()); }
+  const RigSpace& rig_space() const { return space_; }
+  const Zones& zones() const { return zones_; }
+  const NeutralEstimate& neutral() const { return neutral_; }
+  const Eigen::MatrixXd& targets() const { return targets_; }
+  // N by P automatic curves (the solve), and the curves with the corrections blended in (clamped to ranges).
+  const Eigen::MatrixXd& automatic_curves() const { return curves_; }
+  void blended_curves(Eigen::MatrixXd* out, Eigen::VectorXd* mask) const;
+  const Eigen::MatrixXd& frame_energies() const { return frame_energy_; }  // 2 by P: fixed, realigned
+  SolveSummary summary() const;
+  const std::string& warnings() const { return warnings_; }
+
+ private:
+  Status need(bool performance, bool neutral) const;
+  void note_held_frame(int t);
+
+  RigSpace space_;
+  bool has_space_ = false;
+  Zones zones_;
+  bool zones_explicit_ = false;
+  Eigen::MatrixXd track_;                // 3K by P
+  std::vector<unsigned char> valid_;     // K * P
+  std::vector<int> valid_count_;         // P
+  NeutralEstimate neutral_;
+  bool has_neutral_ = false;
+  Eigen::MatrixXd targets_;              // 3K by P
+  Eigen::MatrixXd curves_;               // N by P
+  Eigen::MatrixXd frame_energy_;         // 2 by P
+  std::vector<unsigned char> solved_;    // P
+  std::vector<unsigned char> held_;      // P
+  SolveOptions options_;
+  FastSolver fast_;
+  bool fast_ready_ = false;
+  ReferenceSolver reference_;
+  int reference_first_ = 0, reference_count_ = 0;
+  Eigen::MatrixXd reference_targets_;
+  std::vector<unsigned char> reference_valid_;
+  long long iterations_ = 0, evaluations_ = 0;
+  Corrections corrections_;
+  std::string warnings_;
+  int held_reported_ = 0;
+};
+
+}  // namespace glissoir
