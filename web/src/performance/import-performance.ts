@@ -10,6 +10,7 @@ import { PerformanceFileError } from './performance-file-error';
 import type { PerformanceFormat, RawPerformance } from './raw-performance';
 import { readC3d } from './read-c3d';
 import { readGenericCsv } from './read-generic-csv';
+import { readMediaPipeJson } from './read-mediapipe-json';
 import { readOpenFaceCsv } from './read-openface-csv';
 import { readTrc } from './read-trc';
 import { asText } from './text-cells';
@@ -52,13 +53,13 @@ export function readRawPerformance(
     case 'c3d':
       if (typeof data === 'string') throw new PerformanceFileError(fileName, 'a C3D file is binary: pass its bytes, not text');
       return readC3d(data, fileName, { keepInvalid: options.keepInvalidC3d ?? IMPORT_DEFAULTS.keepInvalidC3d });
+    case 'mediapipe-json':
+      return readMediaPipeJson(asText(data), fileName);
     case null:
       throw new PerformanceFileError(
         fileName,
         'unknown performance format (expected .csv, .trc, .c3d or MediaPipe .json)',
       );
-    default:
-      throw new PerformanceFileError(fileName, `the ${format} reader is not available yet`);
   }
 }
 
@@ -100,7 +101,15 @@ export function importPerformance(
   if (options.trim) raw = trimFrames(raw, fileName, options.trim);
 
   const unit = options.units ?? raw.units ?? FORMAT_UNITS[raw.format];
-  const unitsFrom: PerformanceConversion['unitsFrom'] = options.units ? 'option' : raw.units ? 'file' : 'format';
+  let unitsFrom: PerformanceConversion['unitsFrom'] = options.units ? 'option' : raw.units ? 'file' : 'format';
+  let unitName: string = unit;
+  let metresPerUnit = METRES_PER_UNIT[unit];
+  if (raw.nonMetricUnit) {
+    if (options.units) warnings.push(`units ${options.units} ignored: ${raw.format} coordinates are not a length`);
+    unitName = raw.nonMetricUnit.name;
+    metresPerUnit = raw.nonMetricUnit.metresPerUnit;
+    unitsFrom = 'format';
+  }
   const up = options.up ?? raw.up;
   const forward = options.forward ?? raw.forward;
   const axesFrom: PerformanceConversion['axesFrom'] =
@@ -113,9 +122,9 @@ export function importPerformance(
     } catch (error) {
       throw new PerformanceFileError(fileName, (error as Error).message);
     }
-    transformPoints(positions64, rotation, METRES_PER_UNIT[unit]);
+    transformPoints(positions64, rotation, metresPerUnit);
   } else {
-    transformPoints(positions64, [[1, 0, 0], [0, 1, 0], [0, 0, 1]], METRES_PER_UNIT[unit]);
+    transformPoints(positions64, [[1, 0, 0], [0, 1, 0], [0, 0, 1]], metresPerUnit);
     warnings.push(
       up || forward
         ? `only the ${up ? 'up' : 'forward'} axis is known: axes left as in the file; give both up and forward`
@@ -131,9 +140,9 @@ export function importPerformance(
 
   const conversion: PerformanceConversion = {
     format: raw.format,
-    sourceUnits: unit,
+    sourceUnits: unitName,
     unitsFrom,
-    metresPerUnit: METRES_PER_UNIT[unit],
+    metresPerUnit,
     sourceUp: up,
     sourceForward: forward,
     axesFrom,

@@ -22,6 +22,8 @@ export interface RawPerformance {
   forward: SignedAxis | null;
   axesFrom: 'file' | 'format' | 'unknown';
   layout?: string;
+  /** For coordinates that are not a length (MediaPipe's image-width units): the unit's name and size in metres. */
+  nonMetricUnit?: { name: string; metresPerUnit: number };
   /** Things the reader noticed and worked around. */
   warnings: string[];
 }

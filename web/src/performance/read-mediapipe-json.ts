@@ -1,0 +1,128 @@
+// MediaPipe Face Landmarker results, one per video frame, as JSON (docs/formats.md):
+//   {"imageWidth": 640, "imageHeight": 480, "fps": 30,                (fps optional when timestamps are given)
+//    "frames": [{"timestampMs": 0, "faceLandmarks": [[{"x":…,"y":…,"z":…}, … 478]]}, …]}
+// or a bare array of those frames. `faceLandmarks` is what FaceLandmarker.detectForVideo returns: one list per face;
+// an empty list is a frame without a face (all points missing); we take the first face.
+//
+// Coordinates are normalised: x right and y down in [0, 1] of the image width and height, z depth (smaller is closer
+// to the camera) on roughly the scale of x. We undo the normalisation into image-width units (x, y·H/W, z), then
+// make them metric with one assumption: the median distance between landmarks 33 and 263 (the outer eye corners) is
+// an average adult's outer canthal width, 90 mm. The axes are the camera's (Y down, face toward -Z), converted like
+// OpenFace's.
+import { PerformanceFileError } from './performance-file-error';
+import type { RawPerformance } from './raw-performance';
+
+export const MEDIAPIPE_POINTS = 478;
+export const OUTER_EYE_CORNERS: [number, number] = [33, 263];
+export const OUTER_CANTHAL_WIDTH_M = 0.09;
+
+interface Frame {
+  timestampMs?: unknown;
+  faceLandmarks?: unknown;
+}
+
+export function readMediaPipeJson(text: string, file: string): RawPerformance {
+  let json: unknown;
+  try {
+    json = JSON.parse(text);
+  } catch (error) {
+    throw new PerformanceFileError(file, `not JSON: ${(error as Error).message}`);
+  }
+  const root = (Array.isArray(json) ? { frames: json } : json) as Record<string, unknown>;
+  if (!root || typeof root !== 'object' || !Array.isArray(root.frames)) {
+    throw new PerformanceFileError(file, 'expected {"frames": [...]} or an array of Face Landmarker results', {
+      field: 'frames',
+    });
+  }
+  const width = root.imageWidth;
+  const height = root.imageHeight;
+  if (typeof width !== 'number' || typeof height !== 'number' || !(width > 0) || !(height > 0)) {
+    throw new PerformanceFileError(file, 'imageWidth and imageHeight (pixels) are needed to undo the normalisation', {
+      field: 'imageWidth',
+    });
+  }
+  const frames = root.frames as Frame[];
+  const P = frames.length;
+  const K = MEDIAPIPE_POINTS;
+  const positions = new Float64Array(P * K * 3).fill(Number.NaN);
+  const times = new Float64Array(P);
+  let haveTimes = P > 0;
+  let extraFaces = 0;
+  const aspect = height / width;
+  frames.forEach((frame, t) => {
+    const where = `frames[${t}]`;
+    if (!frame || typeof frame !== 'object') throw new PerformanceFileError(file, 'expected an object', { field: where, frame: t });
+    if (typeof frame.timestampMs === 'number') times[t] = frame.timestampMs / 1000;
+    else haveTimes = false;
+    const faces = frame.faceLandmarks;
+    if (!Array.isArray(faces)) {
+      throw new PerformanceFileError(file, 'faceLandmarks must be an array of faces', { field: `${where}.faceLandmarks`, frame: t });
+    }
+    if (faces.length === 0) return;
+    if (faces.length > 1) extraFaces++;
+    const landmarks = faces[0];
+    if (!Array.isArray(landmarks) || landmarks.length !== K) {
+      throw new PerformanceFileError(
+        file,
+        `expected ${K} landmarks, found ${Array.isArray(landmarks) ? landmarks.length : typeof landmarks}`,
+        { field: `${where}.faceLandmarks[0]`, frame: t },
+      );
+    }
+    landmarks.forEach((l: Record<string, unknown>, k: number) => {
+      const x = l?.x;
+      const y = l?.y;
+      const z = l?.z;
+      if (typeof x !== 'number' || typeof y !== 'number' || typeof z !== 'number') {
+        throw new PerformanceFileError(file, 'a landmark needs numeric x, y and z', {
+          field: `${where}.faceLandmarks[0][${k}]`,
+          frame: t,
+        });
+      }
+      const i = (t * K + k) * 3;
+      positions[i] = x;
+      positions[i + 1] = y * aspect;
+      positions[i + 2] = z;
+    });
+  });
+
+  const warnings: string[] = [];
+  if (extraFaces > 0) warnings.push(`${extraFaces} frames hold more than one face: the first face is used`);
+  const eye = medianEyeCornerDistance(positions, P);
+  if (!(eye > 0)) {
+    throw new PerformanceFileError(file, 'no frame with a face: cannot scale the landmarks', { field: 'faceLandmarks' });
+  }
+  const metresPerImageWidth = OUTER_CANTHAL_WIDTH_M / eye;
+  warnings.push(
+    `scale assumed: outer eye corners (landmarks 33, 263) ${OUTER_CANTHAL_WIDTH_M * 1000} mm apart, ` +
+      `so one image width is ${metresPerImageWidth.toFixed(3)} m`,
+  );
+  const fps = typeof root.fps === 'number' && root.fps > 0 ? root.fps : null;
+  return {
+    format: 'mediapipe-json',
+    pointNames: Array.from({ length: K }, (_, i) => `P${i}`),
+    positions,
+    frameNumbers: Int32Array.from({ length: P }, (_, t) => t),
+    times: haveTimes ? times : null,
+    fps,
+    units: null,
+    up: '-y',
+    forward: '-z',
+    axesFrom: 'format',
+    layout: 'mediapipe-478',
+    nonMetricUnit: { name: 'image-width', metresPerUnit: metresPerImageWidth },
+    warnings,
+  };
+}
+
+function medianEyeCornerDistance(positions: Float64Array, P: number): number {
+  const [a, b] = OUTER_EYE_CORNERS;
+  const d: number[] = [];
+  for (let t = 0; t < P; t++) {
+    const i = (t * MEDIAPIPE_POINTS + a) * 3;
+    const j = (t * MEDIAPIPE_POINTS + b) * 3;
+    if (Number.isNaN(positions[i]) || Number.isNaN(positions[j])) continue;
+    d.push(Math.hypot(positions[i] - positions[j], positions[i + 1] - positions[j + 1], positions[i + 2] - positions[j + 2]));
+  }
+  d.sort((x, y) => x - y);
+  return d.length ? d[Math.floor(d.length / 2)] : Number.NaN;
+}
