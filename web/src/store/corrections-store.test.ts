@@ -1,0 +1,42 @@
+import { beforeEach, describe, expect, it } from 'vitest';
+import { correctionsStore, undoLabel } from './corrections-store';
+
+describe('corrections store', () => {
+  beforeEach(() => correctionsStore.getState().reset());
+
+  it('keeps keys sorted by frame, one per frame', () => {
+    const s = correctionsStore.getState();
+    s.setKey(40, [0.5, 0]);
+    s.setKey(10, [0.1, 0]);
+    s.setKey(40, [0.7, 0]);
+    const keys = correctionsStore.getState().keys;
+    expect(keys.map((k) => k.frame)).toEqual([10, 40]);
+    expect(keys[1].values[0]).toBe(0.7);
+  });
+
+  it('undoes and redoes every named edit', () => {
+    const s = correctionsStore.getState();
+    s.setKey(5, [1]);
+    s.moveKey(5, 9);
+    s.setSettings({ widthFrames: 20 });
+    s.removeKey(9);
+    expect(undoLabel(correctionsStore.getState())).toBe('delete key at frame 9');
+    s.undo();
+    expect(correctionsStore.getState().keys.map((k) => k.frame)).toEqual([9]);
+    s.undo();
+    expect(correctionsStore.getState().settings.widthFrames).toBe(10);
+    s.undo();
+    expect(correctionsStore.getState().keys.map((k) => k.frame)).toEqual([5]);
+    s.redo();
+    expect(correctionsStore.getState().keys.map((k) => k.frame)).toEqual([9]);
+    s.setKey(1, [0]); // a new edit drops the redo branch
+    expect(correctionsStore.getState().future).toEqual([]);
+  });
+
+  it('refuses settings out of range, naming them', () => {
+    const s = correctionsStore.getState();
+    expect(() => s.setSettings({ threshold: 0 })).toThrow(/threshold must be in \(0, 1\]/);
+    expect(() => s.setSettings({ widthFrames: -1 })).toThrow(/mask width/);
+    expect(() => s.setKey(-1, [0])).toThrow(/frame must be/);
+  });
+});

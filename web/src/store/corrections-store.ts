@@ -1,0 +1,126 @@
+// Correction keyframes (thesis §3.4), framework-free: the keys the artist set (frame → slider values, in the curves'
+// slider order), the blend settings, and an undo/redo history. Every edit is a named action that enters the
+// history; the solve controller (timeline/solve-controller.ts) mirrors the keys into the solver worker, which blends
+// them over the take, and writes the corrected curves into the timeline store.
+import { createStore } from 'zustand/vanilla';
+
+export interface CorrectionKey {
+  frame: number;
+  /** Slider values at the key, one per curves slider. */
+  values: Float64Array;
+}
+
+export interface CorrectionSettings {
+  /** RBF activation a frame must reach (to some key) to be corrected, in (0, 1]. */
+  threshold: number;
+  /** Full width at half maximum of the Gaussian that smooths the mask, in frames (thesis: ten). */
+  widthFrames: number;
+  /** RBF width per key, as a multiple of the median distance from the key frame to all frames. */
+  radiusScale: number;
+}
+
+/** The solver core's defaults (wasm/src/core/corrections.h). */
+export const CORRECTION_DEFAULTS: CorrectionSettings = { threshold: 0.5, widthFrames: 10, radiusScale: 0.5 };
+
+/** Per key, the frames it pulls towards its values (activation ≥ threshold), as [first, last] runs. */
+export type KeyInfluence = { frame: number; runs: [number, number][] };
+
+interface Snapshot {
+  label: string;
+  keys: CorrectionKey[];
+  settings: CorrectionSettings;
+}
+
+export interface CorrectionsState {
+  keys: CorrectionKey[];
+  settings: CorrectionSettings;
+  influence: KeyInfluence[];
+  /** Wall time of the last re-blend (worker round trip included), ms; null before any. */
+  lastBlendMs: number | null;
+  blendError: string | null;
+  past: Snapshot[];
+  future: Snapshot[];
+
+  /** Sets (or replaces) the key at a frame. */
+  setKey(frame: number, values: ArrayLike<number>): void;
+  removeKey(frame: number): void;
+  /** Moves a key to another frame (replacing any key there). */
+  moveKey(from: number, to: number): void;
+  setSettings(settings: Partial<CorrectionSettings>): void;
+  clearKeys(): void;
+  undo(): void;
+  redo(): void;
+  /** Drops keys and history (a new take or a new solve of another take). */
+  reset(): void;
+  setBlendResult(result: { ms: number; influence: KeyInfluence[] } | { error: string }): void;
+}
+
+const byFrame = (a: CorrectionKey, b: CorrectionKey) => a.frame - b.frame;
+const HISTORY_LIMIT = 200;
+
+export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
+  /** Records the current state under `label`, then applies the change. */
+  const commit = (label: string, next: Partial<Pick<CorrectionsState, 'keys' | 'settings'>>) => {
+    const { keys, settings, past } = get();
+    set({ ...next, past: [...past, { label, keys, settings }].slice(-HISTORY_LIMIT), future: [] });
+  };
+  return {
+    keys: [],
+    settings: { ...CORRECTION_DEFAULTS },
+    influence: [],
+    lastBlendMs: null,
+    blendError: null,
+    past: [],
+    future: [],
+
+    setKey: (frame, values) => {
+      if (!Number.isInteger(frame) || frame < 0) throw new Error(`correction key: frame must be a whole number ≥ 0, got ${frame}`);
+      const key = { frame, values: Float64Array.from(values) };
+      const exists = get().keys.some((k) => k.frame === frame);
+      commit(exists ? `edit key at frame ${frame}` : `set key at frame ${frame}`, {
+        keys: [...get().keys.filter((k) => k.frame !== frame), key].sort(byFrame),
+      });
+    },
+    removeKey: (frame) => {
+      if (!get().keys.some((k) => k.frame === frame)) return;
+      commit(`delete key at frame ${frame}`, { keys: get().keys.filter((k) => k.frame !== frame) });
+    },
+    moveKey: (from, to) => {
+      const key = get().keys.find((k) => k.frame === from);
+      if (!key || from === to) return;
+      commit(`move key from frame ${from} to ${to}`, {
+        keys: [...get().keys.filter((k) => k.frame !== from && k.frame !== to), { frame: to, values: key.values }].sort(byFrame),
+      });
+    },
+    setSettings: (partial) => {
+      const settings = { ...get().settings, ...partial };
+      if (!(settings.threshold > 0 && settings.threshold <= 1)) throw new Error(`corrections: threshold must be in (0, 1], got ${settings.threshold}`);
+      if (!(settings.widthFrames >= 0)) throw new Error(`corrections: mask width must be ≥ 0 frames, got ${settings.widthFrames}`);
+      if (!(settings.radiusScale > 0)) throw new Error(`corrections: RBF radius must be > 0, got ${settings.radiusScale}`);
+      commit('change correction settings', { settings });
+    },
+    clearKeys: () => {
+      if (get().keys.length) commit('delete all keys', { keys: [] });
+    },
+    undo: () => {
+      const { past, future, keys, settings } = get();
+      const last = past[past.length - 1];
+      if (!last) return;
+      set({ keys: last.keys, settings: last.settings, past: past.slice(0, -1), future: [{ label: last.label, keys, settings }, ...future] });
+    },
+    redo: () => {
+      const { past, future, keys, settings } = get();
+      const next = future[0];
+      if (!next) return;
+      set({ keys: next.keys, settings: next.settings, past: [...past, { label: next.label, keys, settings }], future: future.slice(1) });
+    },
+    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastBlendMs: null, blendError: null, past: [], future: [] }),
+    setBlendResult: (result) =>
+      'error' in result ? set({ blendError: result.error }) : set({ lastBlendMs: result.ms, influence: result.influence, blendError: null }),
+  };
+});
+
+/** The label of the edit that undo would revert, for the button's tooltip. */
+export function undoLabel(state: CorrectionsState): string | null {
+  return state.past.length ? state.past[state.past.length - 1].label : null;
+}

@@ -1,0 +1,119 @@
+// The timeline's state, framework-free (zustand vanilla): the take being reviewed, its automatic and corrected
+// curves, per-frame residuals, the sliders shown in the curve editor and its view. All of it changes at human speed
+// (a solve, an edit, a zoom). The playhead does not live here: it is the PlaybackClock below, read by the render
+// loop and by the few widgets that show the frame number (STYLE.md).
+import { createStore } from 'zustand/vanilla';
+import type { SliderCurves } from '../export/slider-curves';
+import { PlaybackClock } from '../timeline/playback-clock';
+import { fullView, type ViewRange } from '../timeline/view-range';
+
+export const playbackClock = new PlaybackClock();
+
+export interface TimelineTake {
+  frameCount: number;
+  fps: number;
+  /** Time of frame 0 in seconds. */
+  startTime: number;
+  /** Where it came from (file name), for messages and exports. */
+  source: string;
+}
+
+export interface TimelineState {
+  take: TimelineTake | null;
+  /** The automatic solve, before corrections. */
+  solved: SliderCurves | null;
+  /** What is shown, played and exported: the solve with the correction keys blended in. */
+  curves: SliderCurves | null;
+  /** Per-frame fit residual (RMS distance between target and fitted rig points), P values. */
+  residuals: Float32Array | null;
+  /** Per-frame correction mask in [0, 1] (how much of the corrected blend each frame takes), P values. */
+  correctionMask: Float32Array | null;
+  /** Sliders drawn in the curve editor, by name. */
+  selected: string[];
+  view: ViewRange | null;
+  /** Show the tracked points and the fitted rig points in the viewer. */
+  showPoints: boolean;
+  /** Colour the current frame's points by their residual. */
+  showResiduals: boolean;
+
+  setTake(take: TimelineTake | null): void;
+  setSolved(solved: SliderCurves, residuals: Float32Array | null): void;
+  setCorrected(curves: SliderCurves, mask: Float32Array | null): void;
+  setSelected(names: string[]): void;
+  toggleSelected(name: string): void;
+  setView(view: ViewRange): void;
+  resetView(): void;
+  setShowPoints(show: boolean): void;
+  setShowResiduals(show: boolean): void;
+  clear(): void;
+}
+
+function defaultSelection(curves: SliderCurves): string[] {
+  // The sliders that move most over the take: what an artist looks at first.
+  const n = curves.sliderNames.length;
+  const spread = curves.sliderNames.map((_, j) => {
+    let lo = Infinity;
+    let hi = -Infinity;
+    for (let t = 0; t < curves.frameCount; t++) {
+      const v = curves.values[t * n + j];
+      if (v < lo) lo = v;
+      if (v > hi) hi = v;
+    }
+    const [min, max] = curves.ranges[j];
+    return { j, spread: (hi - lo) / (max - min || 1) };
+  });
+  return spread
+    .sort((a, b) => b.spread - a.spread)
+    .slice(0, 4)
+    .map((s) => curves.sliderNames[s.j]);
+}
+
+function viewFor(curves: SliderCurves): ViewRange {
+  const lo = Math.min(...curves.ranges.map((r) => r[0]));
+  const hi = Math.max(...curves.ranges.map((r) => r[1]));
+  return fullView(curves.frameCount, Number.isFinite(lo) ? lo : 0, Number.isFinite(hi) ? hi : 1);
+}
+
+export const timelineStore = createStore<TimelineState>()((set, get) => ({
+  take: null,
+  solved: null,
+  curves: null,
+  residuals: null,
+  correctionMask: null,
+  selected: [],
+  view: null,
+  showPoints: false,
+  showResiduals: true,
+
+  setTake: (take) => {
+    set({ take, solved: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null });
+    if (take) playbackClock.setTake(take.frameCount, take.fps);
+  },
+  setSolved: (solved, residuals) => {
+    const keepSelection = get().selected.filter((name) => solved.sliderNames.includes(name));
+    set({
+      solved,
+      curves: solved,
+      residuals,
+      correctionMask: null,
+      selected: keepSelection.length ? keepSelection : defaultSelection(solved),
+      view: get().curves && get().view ? get().view : viewFor(solved),
+    });
+    playbackClock.setTake(solved.frameCount, solved.fps);
+  },
+  setCorrected: (curves, mask) => set({ curves, correctionMask: mask }),
+  setSelected: (selected) => set({ selected }),
+  toggleSelected: (name) => {
+    const selected = get().selected;
+    set({ selected: selected.includes(name) ? selected.filter((s) => s !== name) : [...selected, name] });
+  },
+  setView: (view) => set({ view }),
+  resetView: () => {
+    const { curves, take } = get();
+    if (curves) set({ view: viewFor(curves) });
+    else if (take) set({ view: fullView(take.frameCount) });
+  },
+  setShowPoints: (showPoints) => set({ showPoints }),
+  setShowResiduals: (showResiduals) => set({ showResiduals }),
+  clear: () => set({ take: null, solved: null, curves: null, residuals: null, correctionMask: null, selected: [], view: null }),
+}));
