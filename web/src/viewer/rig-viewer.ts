@@ -71,10 +71,12 @@ export class RigViewer {
     this.frameFace();
   }
 
-  frameFace(): void {
+  /** Frames the face, and also `extra` when given (e.g. the tracked points shown beside the rig). */
+  frameFace(extra?: THREE.Box3): void {
     if (this.face.isEmpty()) return;
-    const center = this.face.getCenter(new THREE.Vector3());
-    const size = this.face.getSize(new THREE.Vector3());
+    const box = extra ? this.face.clone().union(extra) : this.face;
+    const center = box.getCenter(new THREE.Vector3());
+    const size = box.getSize(new THREE.Vector3());
     const radius = Math.max(size.x, size.y, size.z) * 0.5;
     const distance = (radius / Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2)) * 1.25;
     this.camera.near = distance / 100;
