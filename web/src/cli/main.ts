@@ -1,15 +1,18 @@
 // The headless CLI: the same domain code and WASM solver as the app, under Node. Each command prints one JSON
 // object on stdout; errors go to stderr with a non-zero exit code.
 import { loadGlissoirNode } from '../solver/wasm-node';
+import { performanceCommand } from './performance-command';
 
 type Command = (args: string[]) => Promise<number>;
 
 const USAGE = `usage: glissoir <command> [options]
 commands:
   version            print the solver's version and build as JSON
+  performance        import a performance (--performance FILE) and print its frames, rate, units, dropout
   help               this text`;
 
 const commands: Record<string, Command> = {
+  performance: performanceCommand,
   async version() {
     const api = await loadGlissoirNode();
     process.stdout.write(`${JSON.stringify({ version: api.version(), build: api.buildInfo() })}\n`);
