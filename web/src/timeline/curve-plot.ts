@@ -1,0 +1,199 @@
+// Draws the timeline's canvas: the selected sliders' curves (the automatic solve dashed where a correction changed
+// it), the correction keys and the frames each one influences, the per-frame error strip and the playhead. Plain
+// Canvas 2D, no React: the component redraws on a store change, the playhead redraws on a clock tick.
+import type { SliderCurves } from '../export/slider-curves';
+import { binLevels, levelColour } from './error-strip';
+import { tickStep, viewMapping, type ViewRange } from './view-range';
+
+export const CURVE_COLOURS = ['#e0a050', '#6cb6ff', '#8fd18f', '#d58cf0', '#ff8c7a', '#5fd4c8', '#f0d060', '#b0b8c4'];
+
+export interface PlotLayout {
+  width: number;
+  height: number;
+  /** Rows from the top: curves, then the key track, then the error strip, then the frame ruler. */
+  curvesHeight: number;
+  keysHeight: number;
+  errorHeight: number;
+  rulerHeight: number;
+}
+
+export function plotLayout(width: number, height: number): PlotLayout {
+  const rulerHeight = 14;
+  const errorHeight = 14;
+  const keysHeight = 14;
+  return { width, height, curvesHeight: Math.max(20, height - rulerHeight - errorHeight - keysHeight), keysHeight, errorHeight, rulerHeight };
+}
+
+/** Which row a canvas y falls in. */
+export function rowAt(layout: PlotLayout, y: number): 'curves' | 'keys' | 'error' | 'ruler' {
+  if (y < layout.curvesHeight) return 'curves';
+  if (y < layout.curvesHeight + layout.keysHeight) return 'keys';
+  if (y < layout.curvesHeight + layout.keysHeight + layout.errorHeight) return 'error';
+  return 'ruler';
+}
+
+export interface PlotContent {
+  view: ViewRange;
+  curves: SliderCurves | null;
+  solved: SliderCurves | null;
+  /** Indices into curves.sliderNames, drawn in CURVE_COLOURS order. */
+  sliders: number[];
+  errorLevels: Float32Array | null;
+  keyFrames: number[];
+  /** Influence runs per key ([first, last] frames), drawn as bands in the key track. */
+  influence: [number, number][][];
+  mask: Float32Array | null;
+  frame: number;
+}
+
+function drawCurve(ctx: CanvasRenderingContext2D, curves: SliderCurves, j: number, view: ViewRange, layout: PlotLayout): void {
+  const m = viewMapping(view, layout.width, layout.curvesHeight);
+  const n = curves.sliderNames.length;
+  const first = Math.max(0, Math.floor(view.frameStart));
+  const last = Math.min(curves.frameCount - 1, Math.ceil(view.frameEnd));
+  // More frames than pixels: draw each pixel column's min–max so spikes survive zooming out.
+  const perPixel = (last - first) / layout.width;
+  ctx.beginPath();
+  if (perPixel > 2) {
+    for (let x = 0; x < layout.width; x++) {
+      const f0 = Math.max(first, Math.floor(m.xToFrame(x)));
+      const f1 = Math.min(last, Math.floor(m.xToFrame(x + 1)));
+      let lo = Infinity;
+      let hi = -Infinity;
+      for (let t = f0; t <= f1; t++) {
+        const v = curves.values[t * n + j];
+        if (v < lo) lo = v;
+        if (v > hi) hi = v;
+      }
+      if (!Number.isFinite(lo)) continue;
+      ctx.moveTo(x + 0.5, m.valueToY(hi));
+      ctx.lineTo(x + 0.5, m.valueToY(lo) + 0.5);
+    }
+  } else {
+    for (let t = first; t <= last; t++) {
+      const x = m.frameToX(t);
+      const y = m.valueToY(curves.values[t * n + j]);
+      if (t === first) ctx.moveTo(x, y);
+      else ctx.lineTo(x, y);
+    }
+  }
+  ctx.stroke();
+}
+
+export function drawPlot(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: PlotContent): void {
+  const { view } = content;
+  const { width, curvesHeight, keysHeight, errorHeight, rulerHeight } = layout;
+  const m = viewMapping(view, width, curvesHeight);
+  ctx.clearRect(0, 0, width, layout.height);
+  ctx.fillStyle = '#16191e';
+  ctx.fillRect(0, 0, width, curvesHeight);
+
+  // Grid: value lines and frame ticks.
+  ctx.font = '10px system-ui, sans-serif';
+  ctx.strokeStyle = '#2d333c';
+  ctx.fillStyle = '#8a94a2';
+  ctx.lineWidth = 1;
+  const vStep = tickStep(view.valueMax - view.valueMin, 4);
+  for (let v = Math.ceil(view.valueMin / vStep) * vStep; v <= view.valueMax; v += vStep) {
+    const y = Math.round(m.valueToY(v)) + 0.5;
+    ctx.beginPath();
+    ctx.moveTo(0, y);
+    ctx.lineTo(width, y);
+    ctx.stroke();
+    ctx.fillText(Number(v.toFixed(6)).toString(), 3, y - 2);
+  }
+  const fStep = Math.max(1, tickStep(view.frameEnd - view.frameStart, width / 90));
+  const rulerTop = curvesHeight + keysHeight + errorHeight;
+  for (let f = Math.ceil(view.frameStart / fStep) * fStep; f <= view.frameEnd; f += fStep) {
+    const x = Math.round(m.frameToX(f)) + 0.5;
+    ctx.beginPath();
+    ctx.moveTo(x, 0);
+    ctx.lineTo(x, curvesHeight);
+    ctx.stroke();
+  }
+
+  // Curves: the automatic solve faint and dashed under the corrected curve, so a correction's effect is visible.
+  content.sliders.forEach((j, i) => {
+    const colour = CURVE_COLOURS[i % CURVE_COLOURS.length];
+    if (content.solved && content.curves && content.solved !== content.curves) {
+      ctx.strokeStyle = colour;
+      ctx.globalAlpha = 0.45;
+      ctx.setLineDash([4, 3]);
+      ctx.lineWidth = 1;
+      drawCurve(ctx, content.solved, j, view, layout);
+      ctx.setLineDash([]);
+      ctx.globalAlpha = 1;
+    }
+    if (content.curves) {
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = 1.5;
+      drawCurve(ctx, content.curves, j, view, layout);
+    }
+  });
+
+  // Key track: the mask (how much of the correction each frame takes) as a band, then each key's influence runs
+  // and its diamond.
+  const keysTop = curvesHeight;
+  ctx.fillStyle = '#1d2127';
+  ctx.fillRect(0, keysTop, width, keysHeight);
+  if (content.mask) {
+    const bins = binLevels(content.mask, view.frameStart, view.frameEnd, Math.max(1, Math.floor(width)));
+    ctx.fillStyle = '#6cb6ff';
+    for (let x = 0; x < bins.length; x++) {
+      const level = bins[x];
+      if (!(level > 0.001)) continue;
+      ctx.globalAlpha = 0.25 + 0.6 * level;
+      ctx.fillRect(x, keysTop + keysHeight - 4, 1, 4);
+    }
+    ctx.globalAlpha = 1;
+  }
+  content.influence.forEach((runs) => {
+    ctx.fillStyle = 'rgba(224,160,80,0.35)';
+    for (const [a, b] of runs) {
+      const x0 = m.frameToX(a - 0.5);
+      const x1 = m.frameToX(b + 0.5);
+      if (x1 < 0 || x0 > width) continue;
+      ctx.fillRect(x0, keysTop + 3, Math.max(1, x1 - x0), keysHeight - 8);
+    }
+  });
+  ctx.fillStyle = '#e0a050';
+  for (const f of content.keyFrames) {
+    const x = m.frameToX(f);
+    if (x < -6 || x > width + 6) continue;
+    const cy = keysTop + keysHeight / 2 - 1;
+    ctx.beginPath();
+    ctx.moveTo(x, cy - 5);
+    ctx.lineTo(x + 5, cy);
+    ctx.lineTo(x, cy + 5);
+    ctx.lineTo(x - 5, cy);
+    ctx.closePath();
+    ctx.fill();
+  }
+
+  // Error strip: worst residual level per pixel column.
+  const errorTop = curvesHeight + keysHeight;
+  ctx.fillStyle = '#1d2127';
+  ctx.fillRect(0, errorTop, width, errorHeight);
+  if (content.errorLevels) {
+    const bins = binLevels(content.errorLevels, view.frameStart, view.frameEnd, Math.max(1, Math.floor(width)));
+    for (let x = 0; x < bins.length; x++) {
+      ctx.fillStyle = levelColour(bins[x]);
+      ctx.fillRect(x, errorTop + 1, 1, errorHeight - 2);
+    }
+  }
+  ctx.fillStyle = '#16191e';
+  ctx.fillRect(0, rulerTop, width, rulerHeight);
+  for (let f = Math.ceil(view.frameStart / fStep) * fStep; f <= view.frameEnd; f += fStep) {
+    ctx.fillStyle = '#8a94a2';
+    ctx.fillText(String(f), Math.round(m.frameToX(f)) + 2, rulerTop + rulerHeight - 3);
+  }
+
+  // Playhead.
+  const px = Math.round(m.frameToX(content.frame)) + 0.5;
+  ctx.strokeStyle = '#ffffff';
+  ctx.lineWidth = 1;
+  ctx.beginPath();
+  ctx.moveTo(px, 0);
+  ctx.lineTo(px, rulerTop);
+  ctx.stroke();
+}

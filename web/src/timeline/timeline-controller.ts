@@ -1,0 +1,116 @@
+// Wires the timeline outside React: the playback clock drives the rig through the sliders store (so the viewer and
+// the slider panel show the frame), follows and leads the performance store's frame (the point cloud's scrubber),
+// and turns the keyboard into transport and correction actions. React components only call these functions.
+import { currentPerformance, performanceStore } from '../store/performance-store';
+import { slidersStore } from '../store/sliders-store';
+import { correctionsStore } from '../store/corrections-store';
+import { playbackClock, timelineStore } from '../store/timeline-store';
+import { PlaybackDriver, type SliderSink } from './playback-driver';
+
+let namesFor: unknown = null;
+let names: string[] = [];
+
+const sliderSink: SliderSink = {
+  names: () => {
+    const sliders = slidersStore.getState().sliders;
+    if (namesFor !== sliders) {
+      names = sliders.map((s) => s.name);
+      namesFor = sliders;
+    }
+    return names;
+  },
+  current: () => slidersStore.getState().values,
+  write: (values) => slidersStore.getState().setValues(values),
+};
+
+let driver: PlaybackDriver | null = null;
+let started = false;
+
+/** Starts the wiring once (idempotent); returns nothing to dispose: it lives as long as the page. */
+export function startTimeline(): void {
+  if (started) return;
+  started = true;
+  driver = new PlaybackDriver(playbackClock, sliderSink, (frame) => {
+    // Keep the point cloud on the same frame, without echoing back.
+    if (performanceStore.getState().frame !== frame) performanceStore.getState().setFrame(frame);
+  });
+  timelineStore.subscribe((state, previous) => {
+    if (state.curves !== previous.curves) driver?.setCurves(state.curves);
+  });
+  // A frame chosen elsewhere (the point cloud's own scrubber) moves the playhead.
+  performanceStore.subscribe((state, previous) => {
+    if (state.frame !== previous.frame && state.frame !== playbackClock.frame) playbackClock.seek(state.frame);
+    const performance = currentPerformance(state);
+    if (performance && performance !== currentPerformance(previous)) {
+      timelineStore.getState().setTake({
+        frameCount: performance.frameCount,
+        fps: performance.fps,
+        startTime: performance.times[0] ?? 0,
+        source: performance.source,
+      });
+      correctionsStore.getState().reset();
+    }
+  });
+  const performance = currentPerformance(performanceStore.getState());
+  if (performance && !timelineStore.getState().take) {
+    timelineStore.getState().setTake({ frameCount: performance.frameCount, fps: performance.fps, startTime: performance.times[0] ?? 0, source: performance.source });
+  }
+}
+
+/** The sliders store's current values in the curves' slider order (what a correction key records). */
+export function currentValuesInCurveOrder(): Float64Array | null {
+  const curves = timelineStore.getState().curves;
+  if (!curves) return null;
+  const { sliders, values } = slidersStore.getState();
+  const index = new Map(sliders.map((s, i) => [s.name, i]));
+  return Float64Array.from(curves.sliderNames, (name, j) => {
+    const i = index.get(name);
+    return i === undefined ? curves.values[playbackClock.frame * curves.sliderNames.length + j] : values[i];
+  });
+}
+
+/** K: a correction key at the current frame with the slider panel's values. */
+export function setKeyAtCurrentFrame(): boolean {
+  const values = currentValuesInCurveOrder();
+  if (!values) return false;
+  playbackClock.pause();
+  correctionsStore.getState().setKey(playbackClock.frame, values);
+  return true;
+}
+
+/** Re-applies the curves at the current frame to the rig (discarding unsaved slider edits). */
+export function revertFrame(): void {
+  driver?.setCurves(timelineStore.getState().curves);
+}
+
+/** What has the keyboard: text entry keeps every key; a slider keeps arrows and space but not K or undo. */
+function focusKind(target: EventTarget | null): 'text' | 'range' | 'none' {
+  const element = target as HTMLElement | null;
+  if (!element || !element.tagName) return 'none';
+  if (element.isContentEditable || element.tagName === 'TEXTAREA' || element.tagName === 'SELECT') return 'text';
+  if (element.tagName !== 'INPUT') return 'none';
+  const type = (element as HTMLInputElement).type;
+  if (type === 'range') return 'range';
+  return type === 'checkbox' || type === 'button' || type === 'radio' ? 'none' : 'text';
+}
+
+/** Space: play/pause; ←/→: step (Shift: 10 frames); Home/End; K: set a key; Ctrl+Z / Ctrl+Shift+Z: undo/redo. */
+export function handleTimelineKey(event: KeyboardEvent): boolean {
+  const focus = focusKind(event.target);
+  if (focus === 'text' || !timelineStore.getState().take) return false;
+  const mod = event.ctrlKey || event.metaKey;
+  if (focus === 'range' && !mod && event.key !== 'k' && event.key !== 'K') return false;
+  if (event.key === ' ' && !mod) playbackClock.toggle();
+  else if (event.key === 'ArrowRight' && !mod) playbackClock.step(event.shiftKey ? 10 : 1);
+  else if (event.key === 'ArrowLeft' && !mod) playbackClock.step(event.shiftKey ? -10 : -1);
+  else if (event.key === 'Home') playbackClock.seek(0);
+  else if (event.key === 'End') playbackClock.seek(playbackClock.frameCount - 1);
+  else if ((event.key === 'k' || event.key === 'K') && !mod) setKeyAtCurrentFrame();
+  else if (mod && (event.key === 'z' || event.key === 'Z')) {
+    if (event.shiftKey) correctionsStore.getState().redo();
+    else correctionsStore.getState().undo();
+  } else if (mod && event.key === 'y') correctionsStore.getState().redo();
+  else return false;
+  event.preventDefault();
+  return true;
+}

@@ -1,0 +1,66 @@
+import { useSyncExternalStore } from 'react';
+import { useStore } from 'zustand';
+import { playbackClock, timelineStore } from '../store/timeline-store';
+import { formatTimecode } from '../timeline/timecode';
+
+const subscribeClock = (onChange: () => void) => playbackClock.subscribe(onChange);
+
+/** The current frame and play state, re-rendering only this small component on a clock tick. */
+export function useClock(): { frame: number; playing: boolean } {
+  const frame = useSyncExternalStore(subscribeClock, () => playbackClock.frame);
+  const playing = useSyncExternalStore(subscribeClock, () => playbackClock.playing);
+  return { frame, playing };
+}
+
+function FrameReadout() {
+  const { frame } = useClock();
+  const take = useStore(timelineStore, (s) => s.take);
+  if (!take) return null;
+  return (
+    <>
+      <span className="frame" data-testid="timeline-frame" data-frame={frame}>
+        frame {frame} / {take.frameCount - 1}
+      </span>
+      <span className="timecode" data-testid="timeline-timecode" title={`timecode at ${take.fps} fps`}>
+        {formatTimecode(frame, take.fps, Math.max(0, take.startTime))}
+      </span>
+    </>
+  );
+}
+
+function PlayButton() {
+  const { playing } = useClock();
+  return (
+    <button type="button" onClick={() => playbackClock.toggle()} title="Play / pause (Space)" data-testid="timeline-play" aria-pressed={playing}>
+      {playing ? '❚❚' : '▶'}
+    </button>
+  );
+}
+
+/** Transport row: play/pause, step, frame and timecode, and the viewer's display toggles. */
+export function TimelineTransport() {
+  const take = useStore(timelineStore, (s) => s.take);
+  const showPoints = useStore(timelineStore, (s) => s.showPoints);
+  const showResiduals = useStore(timelineStore, (s) => s.showResiduals);
+  const residuals = useStore(timelineStore, (s) => s.residuals);
+  return (
+    <div className="timeline-transport">
+      <button type="button" onClick={() => playbackClock.seek(0)} title="First frame (Home)">⏮</button>
+      <button type="button" onClick={() => playbackClock.step(-1)} title="Previous frame (←, Shift: 10)">◀</button>
+      <PlayButton />
+      <button type="button" onClick={() => playbackClock.step(1)} title="Next frame (→, Shift: 10)">▶|</button>
+      <FrameReadout />
+      {take && <span className="muted">{take.fps} fps · {take.source}</span>}
+      <span className="spacer" />
+      <label title="Show the tracked points and the fitted rig points together">
+        <input type="checkbox" checked={showPoints} onChange={(e) => timelineStore.getState().setShowPoints(e.target.checked)} data-testid="timeline-show-points" />
+        tracked + fitted points
+      </label>
+      <label title="Colour the current frame's points by their fit residual">
+        <input type="checkbox" checked={showResiduals} disabled={!residuals} onChange={(e) => timelineStore.getState().setShowResiduals(e.target.checked)} />
+        residual colours
+      </label>
+      <button type="button" onClick={() => timelineStore.getState().resetView()} title="Show the whole take">fit view</button>
+    </div>
+  );
+}
