@@ -3,8 +3,11 @@
 // the previous rig on screen when a new one fails to load.
 import type * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { loadGltf } from '../rig/load-gltf';
+import { loadRig, sidecarNameFor, type SidecarText } from '../rig/load-rig';
+import type { Rig } from '../rig/rig-model';
 import { summarizeRig } from '../rig/rig-summary';
+import { SceneDriver } from '../rig/scene-driver';
+import { slidersStore } from '../store/sliders-store';
 import { SolverClient } from '../solver/solver-client';
 import { appStore, type RigSummary } from '../store/app-store';
 import type { RigViewer } from '../viewer/rig-viewer';
@@ -14,12 +17,17 @@ export interface DemoRig {
   name: string;
   file: string;
   credit: string;
+  /** Optional sidecar NAME.rig.json in rigs/ that declares or adjusts the sliders (docs/rigs.md). */
+  sidecar?: string;
 }
 
 export class AppController {
   solver: SolverClient | null = null;
   viewer: RigViewer | null = null;
-  rig: { name: string; gltf: GLTF; summary: RigSummary } | null = null;
+  rig: { name: string; gltf: GLTF; summary: RigSummary; model: Rig; data: ArrayBuffer } | null = null;
+  /** Poses the displayed scene from the sliders store before each frame. */
+  driver: SceneDriver | null = null;
+  private removeDriverHook: (() => void) | null = null;
 
   startSolver(): void {
     if (this.solver) return;
@@ -37,8 +45,11 @@ export class AppController {
   }
 
   attachViewer(viewer: RigViewer | null): void {
+    this.removeDriverHook?.();
+    this.removeDriverHook = null;
     this.viewer = viewer;
     if (viewer && this.rig) viewer.setRig(this.rig.gltf.scene);
+    if (viewer) this.removeDriverHook = viewer.onBeforeRender(() => this.driver?.update());
   }
 
   async listDemoRigs(): Promise<{ rigs: DemoRig[]; default: string }> {
@@ -52,7 +63,13 @@ export class AppController {
     try {
       const response = await fetch(`rigs/${rig.file}`);
       if (!response.ok) throw new Error(`rigs/${rig.file}: HTTP ${response.status}`);
-      await this.loadRigData(await response.arrayBuffer(), rig.file);
+      let sidecar: SidecarText | undefined;
+      if (rig.sidecar) {
+        const side = await fetch(`rigs/${rig.sidecar}`);
+        if (!side.ok) throw new Error(`rigs/${rig.sidecar}: HTTP ${side.status}`);
+        sidecar = { name: rig.sidecar, text: await side.text() };
+      }
+      await this.loadRigData(await response.arrayBuffer(), rig.file, sidecar);
     } catch (error) {
       this.reportRigError(error);
     }
@@ -67,12 +84,40 @@ export class AppController {
     }
   }
 
-  private async loadRigData(data: ArrayBuffer, name: string): Promise<void> {
-    const { gltf, notes } = await loadGltf(data, name);
+  /**
+   * Opens dropped or picked files: one .glb/.gltf with an optional NAME.rig.json; a .rig.json alone re-reads the
+   * loaded rig with it.
+   */
+  async loadRigFiles(files: File[]): Promise<void> {
+    const rigFile = files.find((f) => /\.(glb|gltf)$/i.test(f.name));
+    const sidecarFile = files.find((f) => /\.rig\.json$/i.test(f.name));
+    appStore.getState().setRig({ state: 'loading', name: rigFile?.name ?? sidecarFile?.name ?? 'file' });
+    try {
+      const sidecar = sidecarFile ? { name: sidecarFile.name, text: await sidecarFile.text() } : undefined;
+      if (rigFile) {
+        await this.loadRigData(await rigFile.arrayBuffer(), rigFile.name, sidecar);
+      } else if (sidecar && this.rig) {
+        await this.loadRigData(this.rig.data, this.rig.name, sidecar);
+      } else {
+        const names = files.map((f) => f.name).join(', ') || 'nothing';
+        throw new Error(`${names}: not a rig — open a .glb or .gltf file (and optionally its ${sidecarNameFor('NAME.glb')})`);
+      }
+    } catch (error) {
+      this.reportRigError(error);
+    }
+  }
+
+  private async loadRigData(data: ArrayBuffer, name: string, sidecar?: SidecarText): Promise<void> {
+    const { rig: model, gltf, notes } = await loadRig(data, name, sidecar);
     const summary = summarizeRig(name, gltf.scene);
-    if (summary.meshes === 0) throw new Error(`${name}: the file holds no mesh`);
     const previous = this.rig;
-    this.rig = { name, gltf, summary };
+    this.rig = { name, gltf, summary, model, data };
+    slidersStore.getState().setRig(
+      name,
+      model.sliders.map((s) => ({ name: s.name, zone: s.zone, min: s.states[0], max: s.states[s.states.length - 1], rest: s.rest, states: s.states, hidden: s.hidden })),
+    );
+    this.driver = new SceneDriver(model, () => slidersStore.getState().values);
+    this.driver.update();
     this.viewer?.setRig(gltf.scene);
     if (previous) disposeScene(previous.gltf.scene);
     appStore.getState().setRig({ state: 'loaded', rig: summary, notes });

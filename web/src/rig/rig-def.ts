@@ -1,9 +1,9 @@
 // The sidecar NAME.rig.json (docs/rigs.md): declares sliders for a glTF that has no "slider:" clips (per state: joint
 // rotation/translation, morph weights; min, max, rest), and renames, zones and hides the rig's sliders. Validated
-// against RIG_DEF_SCHEMA with ajv, then against the rig (joints and targets must exist); every message names the
+// against RIG_DEF_SCHEMA (rig-def-schema.ts) with ajv, then against the rig (joints and targets must exist); every message names the
 // file and the field path.
-import { Ajv } from 'ajv';
 import * as THREE from 'three';
+import validateRigDef from './rig-def-validate.generated.js';
 import type { Rig, RigSlider, SliderJointChannel, SliderMorphChannel } from './rig-model';
 import { restPose, worldMatrices } from './rig-pose';
 import { zoneForSliderName } from './slider-zones';
@@ -56,73 +56,7 @@ export interface RigDef {
   adjust?: Record<string, SliderAdjustDef>;
 }
 
-const vec = (n: number) => ({ type: 'array', items: { type: 'number' }, minItems: n, maxItems: n });
-
-export const RIG_DEF_SCHEMA = {
-  $id: 'https://glissoir.invalid/schemas/rig.json',
-  type: 'object',
-  required: ['format', 'version'],
-  additionalProperties: false,
-  properties: {
-    $schema: { type: 'string' },
-    format: { const: 'glissoir.rig' },
-    version: { const: 1 },
-    rig: { type: 'string' },
-    description: { type: 'string' },
-    morphSliders: { type: 'boolean' },
-    sliders: {
-      type: 'array',
-      items: {
-        type: 'object',
-        required: ['name', 'states'],
-        additionalProperties: false,
-        properties: {
-          name: { type: 'string', minLength: 1 },
-          zone: { type: 'string', minLength: 1 },
-          hidden: { type: 'boolean' },
-          min: { type: 'number' },
-          max: { type: 'number' },
-          rest: { type: 'number' },
-          description: { type: 'string' },
-          states: {
-            type: 'array',
-            minItems: 2,
-            items: {
-              type: 'object',
-              required: ['value'],
-              additionalProperties: false,
-              properties: {
-                value: { type: 'number' },
-                joints: {
-                  type: 'object',
-                  additionalProperties: {
-                    type: 'object',
-                    additionalProperties: false,
-                    properties: { rotate: vec(3), pivot: vec(3), translate: vec(3), rotation: vec(4), translation: vec(3), scale: vec(3) },
-                    not: { anyOf: [{ required: ['rotate', 'rotation'] }, { required: ['translate', 'translation'] }] },
-                  },
-                },
-                morphs: { type: 'object', additionalProperties: { type: 'number' } },
-              },
-            },
-          },
-        },
-      },
-    },
-    adjust: {
-      type: 'object',
-      additionalProperties: {
-        type: 'object',
-        additionalProperties: false,
-        properties: { rename: { type: 'string', minLength: 1 }, zone: { type: 'string', minLength: 1 }, hidden: { type: 'boolean' } },
-      },
-    },
-  },
-} as const;
-
 export class RigDefError extends Error {}
-
-let validator: ReturnType<Ajv['compile']> | null = null;
 
 /** Parses and validates a sidecar's text; errors name the file and the JSON path. */
 export function parseRigDef(text: string, fileName: string): RigDef {
@@ -132,9 +66,9 @@ export function parseRigDef(text: string, fileName: string): RigDef {
   } catch (error) {
     throw new RigDefError(`${fileName}: not valid JSON (${(error as Error).message})`);
   }
-  validator ??= new Ajv({ allErrors: true }).compile(RIG_DEF_SCHEMA);
-  if (!validator(data)) {
-    const details = (validator.errors ?? []).slice(0, 5).map((e) => `${e.instancePath || '/'} ${e.message}${e.params && 'additionalProperty' in e.params ? ` ("${String(e.params.additionalProperty)}")` : ''}`);
+  // The validator is ajv's standalone code for RIG_DEF_SCHEMA, generated ahead of time (no eval under the app's CSP).
+  if (!validateRigDef(data)) {
+    const details = (validateRigDef.errors ?? []).slice(0, 5).map((e) => `${e.instancePath || '/'} ${e.message}${e.params && 'additionalProperty' in e.params ? ` ("${String(e.params.additionalProperty)}")` : ''}`);
     throw new RigDefError(`${fileName}: ${details.join('; ')}`);
   }
   return data as RigDef;

@@ -1,11 +1,56 @@
 // window.__glissoir: a typed, read-mostly view of the app for the Playwright tests (numbers, not pixels alone).
 import type { AppController } from '../app/app-controller';
+import * as THREE from 'three';
+import { findSlider } from '../rig/rig-model';
+import { sliderActionPoints } from '../rig/slider-region';
 import { appStore } from '../store/app-store';
+import { slidersStore } from '../store/sliders-store';
 
 export function installTestHook(controller: AppController): void {
   const hook = {
     state: () => appStore.getState(),
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
+    sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),
+    sliderValues: () => Array.from(slidersStore.getState().values),
+    /** Sets a slider by name; returns false if the rig has no such slider. */
+    setSlider: (name: string, value: number) => {
+      const index = slidersStore.getState().sliders.findIndex((s) => s.name === name);
+      if (index >= 0) slidersStore.getState().setValue(index, value);
+      return index >= 0;
+    },
+    resetSliders: () => slidersStore.getState().reset(),
+    /** Mean milliseconds to pose the scene from new slider values (the per-frame CPU cost of driving the rig). */
+    poseUpdateMs: (iterations = 100) => {
+      const driver = controller.driver;
+      if (!driver) return null;
+      const store = slidersStore.getState();
+      const start = performance.now();
+      for (let i = 0; i < iterations; i++) {
+        store.setValue(i % store.sliders.length, (i % 10) / 10);
+        driver.update();
+      }
+      return (performance.now() - start) / iterations;
+    },
+    /** Canvas-pixel box (CSS pixels) around the rest vertices a slider moves most (e.g. the chin for jaw open). */
+    sliderScreenRect: (name: string) => {
+      const rig = controller.rig?.model;
+      const viewer = controller.viewer;
+      if (!rig || !viewer) return null;
+      const j = findSlider(rig, name);
+      if (j < 0) return null;
+      const points = sliderActionPoints(rig, j);
+      if (points.length === 0) return null;
+      const canvas = viewer.renderer.domElement;
+      const p = new THREE.Vector3();
+      let [x0, y0, x1, y1] = [Infinity, Infinity, -Infinity, -Infinity];
+      for (let i = 0; i < points.length; i += 3) {
+        p.set(points[i], points[i + 1], points[i + 2]).project(viewer.camera);
+        const x = ((p.x + 1) / 2) * canvas.clientWidth;
+        const y = ((1 - p.y) / 2) * canvas.clientHeight;
+        [x0, y0, x1, y1] = [Math.min(x0, x), Math.min(y0, y), Math.max(x1, x), Math.max(y1, y)];
+      }
+      return { x: x0, y: y0, width: x1 - x0, height: y1 - y0 };
+    },
   };
   (window as unknown as { __glissoir: typeof hook }).__glissoir = hook;
 }

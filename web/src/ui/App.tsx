@@ -1,5 +1,7 @@
+import { RigDropZone } from './RigDropZone';
 import { RigInfoPanel } from './RigInfoPanel';
 import { RigPicker } from './RigPicker';
+import { SliderPanel } from './SliderPanel';
 import { StatusBar } from './StatusBar';
 import { ViewerErrorBoundary } from './ViewerErrorBoundary';
 import { ViewerPanel } from './ViewerPanel';
@@ -18,10 +20,12 @@ export function App() {
         </ViewerErrorBoundary>
         <aside className="side-panel">
           <RigInfoPanel />
+          <SliderPanel />
         </aside>
       </main>
       <TimelineStrip />
       <StatusBar />
+      <RigDropZone />
     </div>
   );
 }

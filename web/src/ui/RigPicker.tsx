@@ -26,8 +26,8 @@ export function RigPicker() {
     if (rig) void appController.loadDemoRig(rig);
   };
   const openFile = (event: ChangeEvent<HTMLInputElement>) => {
-    const file = event.target.files?.[0];
-    if (file) void appController.loadRigFile(file);
+    const files = Array.from(event.target.files ?? []);
+    if (files.length > 0) void appController.loadRigFiles(files);
     event.target.value = '';
   };
 
@@ -45,7 +45,7 @@ export function RigPicker() {
       </label>
       <label className="file-button">
         Open rig…
-        <input type="file" accept=".glb,.gltf" onChange={openFile} data-testid="rig-file-input" hidden />
+        <input type="file" accept=".glb,.gltf,.json" multiple onChange={openFile} data-testid="rig-file-input" hidden />
       </label>
     </div>
   );

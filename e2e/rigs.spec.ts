@@ -1,0 +1,181 @@
+import { expect, test, type Page } from '@playwright/test';
+
+interface Rect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+interface Hook {
+  poseUpdateMs(iterations?: number): number | null;
+  sliderNames(): string[];
+  sliderValues(): number[];
+  setSlider(name: string, value: number): boolean;
+  sliderScreenRect(name: string): Rect | null;
+  faceRect(): Rect | null;
+}
+
+function watchConsole(page: Page): string[] {
+  const errors: string[] = [];
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') errors.push(msg.text());
+  });
+  page.on('pageerror', (error) => errors.push(error.message));
+  return errors;
+}
+
+/** Mean absolute RGB difference per pixel between two canvas read-backs of a region. */
+async function readRegion(page: Page, rect: Rect): Promise<number[]> {
+  return page.evaluate((r) => {
+    const canvas = document.querySelector('[data-testid="viewer-canvas"]') as HTMLCanvasElement;
+    const copy = document.createElement('canvas');
+    copy.width = canvas.clientWidth;
+    copy.height = canvas.clientHeight;
+    const ctx = copy.getContext('2d')!;
+    ctx.drawImage(canvas, 0, 0, copy.width, copy.height);
+    const x = Math.max(0, Math.floor(r.x));
+    const y = Math.max(0, Math.floor(r.y));
+    const data = ctx.getImageData(x, y, Math.max(1, Math.ceil(r.width)), Math.max(1, Math.ceil(r.height))).data;
+    return Array.from(data);
+  }, rect);
+}
+
+function meanDifference(a: number[], b: number[]): number {
+  let sum = 0;
+  for (let i = 0; i < a.length; i += 4) sum += (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2])) / 3;
+  return sum / (a.length / 4);
+}
+
+const hook = (page: Page) => page.evaluateHandle(() => (window as unknown as { __glissoir: Hook }).__glissoir);
+
+async function settle(page: Page): Promise<void> {
+  // two animation frames: the render loop has applied the sliders and drawn
+  await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(() => done(null)))));
+}
+
+const DEMOS = [
+  { id: 'facecap', file: 'facecap.glb', sliders: 52, jaw: 'jawOpen' },
+  { id: 'rocketbox-bones', file: 'rocketbox_Female_Adult_01.glb', sliders: 37, jaw: 'jawOpen' },
+];
+
+for (const demo of DEMOS) {
+  test(`${demo.id}: the jaw-open slider opens the jaw on screen`, async ({ page }) => {
+    const errors = watchConsole(page);
+    await page.goto('/');
+    await expect(page.getByTestId('rig-status')).toContainText('facecap.glb: ');
+    if (demo.id !== 'facecap') await page.getByTestId('demo-rig-select').selectOption(demo.id);
+    await expect(page.getByTestId('rig-status')).toContainText(`${demo.file}: `);
+    await expect(page.getByTestId('slider-row')).toHaveCount(demo.sliders);
+    const names = await (await hook(page)).evaluate((h) => h.sliderNames());
+    expect(names).toHaveLength(demo.sliders);
+    expect(names).toContain(demo.jaw);
+
+    await settle(page);
+    const chin = await (await hook(page)).evaluate((h, jaw) => h.sliderScreenRect(jaw), demo.jaw);
+    const face = await (await hook(page)).evaluate((h) => h.faceRect());
+    expect(chin).not.toBeNull();
+    expect(chin!.width).toBeGreaterThan(20);
+    // the chin region lies in the lower half of the face box
+    expect(chin!.y + chin!.height / 2).toBeGreaterThan(face!.y + face!.height / 2);
+    const region = { x: chin!.x, y: chin!.y, width: chin!.width, height: chin!.height * 1.3 };
+    const forehead = { x: face!.x + face!.width * 0.3, y: face!.y + face!.height * 0.05, width: face!.width * 0.4, height: face!.height * 0.15 };
+    const before = await readRegion(page, region);
+    const foreheadBefore = await readRegion(page, forehead);
+
+    // Move the slider through the UI, as a user would.
+    await page.locator(`[data-slider="${demo.jaw}"] input[type="range"]`).fill('1');
+    await expect(page.locator(`[data-slider="${demo.jaw}"] output`)).toHaveText('1.00');
+    await settle(page);
+    const after = await readRegion(page, region);
+    const foreheadAfter = await readRegion(page, forehead);
+    const chinChange = meanDifference(before, after);
+    const foreheadChange = meanDifference(foreheadBefore, foreheadAfter);
+    console.log(`${demo.id}: chin region mean change ${chinChange.toFixed(1)}/255, forehead ${foreheadChange.toFixed(1)}/255`);
+    expect(chinChange).toBeGreaterThan(8);
+    expect(foreheadChange).toBeLessThan(chinChange / 4);
+    await page.screenshot({ path: `test-results/screenshots/rig-${demo.id}-jaw-open.png` });
+
+    // Reset to neutral: the values return to rest and the chin comes back.
+    await page.getByTestId('slider-reset').click();
+    await settle(page);
+    const values = await (await hook(page)).evaluate((h) => h.sliderValues());
+    expect(values[names.indexOf(demo.jaw)]).toBe(0);
+    expect(meanDifference(before, await readRegion(page, region))).toBeLessThan(1);
+    expect(errors).toEqual([]);
+  });
+}
+
+test('the slider panel is grouped by zone and searchable; sliders drive the face at interactive rates', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('slider-row')).toHaveCount(52);
+  const zones = await page.getByTestId('slider-zone').evaluateAll((els) => els.map((e) => e.getAttribute('data-zone')));
+  expect(zones).toEqual(expect.arrayContaining(['brows', 'eyes', 'jaw', 'mouth', 'cheeks', 'nose']));
+  await page.getByTestId('slider-search').fill('blink');
+  await expect(page.getByTestId('slider-row')).toHaveCount(2);
+  await page.getByTestId('slider-search').fill('');
+
+  // A new slider value every frame for one second: count the frames the viewer drew.
+  const fps = await page.evaluate(async () => {
+    const h = (window as unknown as { __glissoir: Hook }).__glissoir;
+    const start = performance.now();
+    let frames = 0;
+    await new Promise<void>((done) => {
+      const tick = () => {
+        frames++;
+        h.setSlider('jawOpen', (frames % 30) / 30);
+        h.setSlider('mouthSmile_L', ((frames + 15) % 30) / 30);
+        if (performance.now() - start < 1000) requestAnimationFrame(tick);
+        else done();
+      };
+      requestAnimationFrame(tick);
+    });
+    return (frames * 1000) / (performance.now() - start);
+  });
+  // Software GL (SwiftShader) bounds the frame rate here; what the rig adds per frame is the pose update.
+  const poseMs = await (await hook(page)).evaluate((h) => h.poseUpdateMs(200));
+  console.log(`facecap: ${fps.toFixed(1)} frames/s drawn while sliders change every frame (SwiftShader); pose update ${poseMs!.toFixed(3)} ms`);
+  expect(fps).toBeGreaterThan(5);
+  expect(poseMs!).toBeLessThan(2); // well inside a 16.7 ms frame at 60 fps
+  expect(errors).toEqual([]);
+});
+
+test('dropping a rig file loads it; a bad rig or sidecar is named and the previous rig stays', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('slider-row')).toHaveCount(52);
+
+  const drop = (files: { name: string; text?: string; url?: string }[]) =>
+    page.evaluate(async (list) => {
+      const dt = new DataTransfer();
+      for (const f of list) {
+        const body = f.url ? await (await fetch(f.url)).arrayBuffer() : new TextEncoder().encode(f.text ?? '');
+        dt.items.add(new File([body], f.name));
+      }
+      window.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+    }, files);
+
+  // The bone rig and its sidecar, dropped together.
+  await drop([{ name: 'rocketbox_Female_Adult_01.glb', url: 'rigs/rocketbox_Female_Adult_01.glb' }, { name: 'rocketbox_Female_Adult_01.rig.json', url: 'rigs/rocketbox_Female_Adult_01.rig.json' }]);
+  await expect(page.getByTestId('rig-status')).toContainText('rocketbox_Female_Adult_01.glb: ');
+  await expect(page.getByTestId('slider-row')).toHaveCount(37);
+
+  // No mesh at all.
+  await drop([{ name: 'empty.gltf', text: '{"asset":{"version":"2.0"},"scenes":[{"nodes":[]}],"scene":0}' }]);
+  await expect(page.getByTestId('rig-error')).toContainText('empty.gltf: the file holds no mesh');
+  await expect(page.getByTestId('rig-error')).toContainText('keeping rocketbox_Female_Adult_01.glb');
+  await expect(page.getByTestId('slider-row')).toHaveCount(37);
+
+  // A required extension we do not support.
+  await drop([{ name: 'draco.gltf', text: '{"asset":{"version":"2.0"},"extensionsRequired":["KHR_draco_mesh_compression"],"extensionsUsed":["KHR_draco_mesh_compression"]}' }]);
+  await expect(page.getByTestId('rig-error')).toContainText('draco.gltf: requires unsupported glTF extension(s) KHR_draco_mesh_compression');
+
+  // A sidecar naming a joint the rig does not have, dropped alone: re-reads the loaded rig with it.
+  const bad = JSON.stringify({ format: 'glissoir.rig', version: 1, sliders: [{ name: 'x', states: [{ value: 0 }, { value: 1, joints: { 'Bip01 Nope': { rotate: [1, 0, 0] } } }] }] });
+  await drop([{ name: 'bad.rig.json', text: bad }]);
+  await expect(page.getByTestId('rig-error')).toContainText('bad.rig.json: sliders[0] ("x"): joint "Bip01 Nope" is not a node');
+  await expect(page.getByTestId('slider-row')).toHaveCount(37);
+  await page.screenshot({ path: 'test-results/screenshots/rig-bad-sidecar.png' });
+  expect(errors).toEqual([]);
+});

@@ -1,0 +1,81 @@
+import { useMemo, useState } from 'react';
+import { useStore } from 'zustand';
+import { slidersStore, type SliderInfo } from '../store/sliders-store';
+import './SliderPanel.css';
+
+function SliderRow({ index, slider }: { index: number; slider: SliderInfo }) {
+  const value = useStore(slidersStore, (s) => s.values[index] ?? slider.rest);
+  const id = `slider-${index}`;
+  const step = (slider.max - slider.min) / 1000;
+  return (
+    <div className={value === slider.rest ? 'slider-row' : 'slider-row moved'} data-testid="slider-row" data-slider={slider.name}>
+      <label htmlFor={id} title={`${slider.name}: ${slider.min} … ${slider.max}, states ${slider.states.join(', ')}; double-click to reset`}>
+        {slider.name}
+      </label>
+      <input
+        id={id}
+        type="range"
+        min={slider.min}
+        max={slider.max}
+        step={step}
+        value={value}
+        list={slider.states.length > 2 ? `${id}-states` : undefined}
+        onChange={(event) => slidersStore.getState().setValue(index, Number(event.target.value))}
+        onDoubleClick={() => slidersStore.getState().setValue(index, slider.rest)}
+      />
+      {slider.states.length > 2 && (
+        <datalist id={`${id}-states`}>
+          {slider.states.map((s) => (
+            <option key={s} value={s} />
+          ))}
+        </datalist>
+      )}
+      <output htmlFor={id}>{value.toFixed(2)}</output>
+    </div>
+  );
+}
+
+/** Side panel: the loaded rig's sliders grouped by zone, searchable, driving the rig live; reset to neutral. */
+export function SliderPanel() {
+  const sliders = useStore(slidersStore, (s) => s.sliders);
+  const [query, setQuery] = useState('');
+  const zones = useMemo(() => {
+    const needle = query.trim().toLowerCase();
+    const groups = new Map<string, { index: number; slider: SliderInfo }[]>();
+    sliders.forEach((slider, index) => {
+      if (slider.hidden || (needle && !slider.name.toLowerCase().includes(needle))) return;
+      const list = groups.get(slider.zone) ?? [];
+      list.push({ index, slider });
+      groups.set(slider.zone, list);
+    });
+    return [...groups.entries()];
+  }, [sliders, query]);
+  const hidden = sliders.filter((s) => s.hidden).length;
+
+  return (
+    <section className="panel" aria-label="Sliders" data-testid="slider-panel">
+      <h2>
+        Sliders ({sliders.length - hidden}
+        {hidden > 0 ? `, ${hidden} hidden` : ''})
+      </h2>
+      <div className="slider-panel-tools">
+        <input type="search" placeholder="Search sliders" value={query} onChange={(e) => setQuery(e.target.value)} data-testid="slider-search" />
+        <button type="button" onClick={() => slidersStore.getState().reset()} data-testid="slider-reset" title="Every slider back to its rest value">
+          Reset
+        </button>
+      </div>
+      {sliders.length === 0 && <p className="muted">No sliders: load a rig.</p>}
+      {sliders.length > 0 && zones.length === 0 && <p className="muted">No slider matches “{query}”.</p>}
+      {zones.map(([zone, rows]) => (
+        <details className="slider-zone" key={zone} open data-testid="slider-zone" data-zone={zone}>
+          <summary>
+            {zone} ({rows.length})
+          </summary>
+          {rows.map(({ index, slider }) => (
+            <SliderRow key={`${slider.name}-${index}`} index={index} slider={slider} />
+          ))}
+        </details>
+      ))}
+    </section>
+  );
+}
