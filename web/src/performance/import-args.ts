@@ -22,6 +22,7 @@ export const PERFORMANCE_FLAGS = {
   'fill-gaps': { type: 'string' },
   'min-confidence': { type: 'string' },
   'keep-invalid': { type: 'boolean' },
+  'strip-prefix': { type: 'boolean' },
 } as const;
 
 export const PERFORMANCE_FLAGS_USAGE = `  --performance FILE     .csv (generic or OpenFace 2.x), .trc, .c3d or MediaPipe .json
@@ -32,7 +33,8 @@ export const PERFORMANCE_FLAGS_USAGE = `  --performance FILE     .csv (generic o
   --up AXIS --forward AXIS   the file's up axis and face direction, e.g. --up +z --forward -y
   --fill-gaps none|linear    fill interior gaps (default none)
   --min-confidence C     OpenFace: rows below this confidence are missing (default 0.75)
-  --keep-invalid         C3D: read samples flagged invalid when not (0, 0, 0)`;
+  --keep-invalid         C3D: read samples flagged invalid when not (0, 0, 0)
+  --strip-prefix         drop "Subject:" prefixes from marker names`;
 
 /** node:util parseArgs takes "-y" after --up/--forward for a flag: glue such values on ("--forward=-y") first. */
 export function joinAxisArguments(args: string[]): string[] {
@@ -99,5 +101,6 @@ export function importOptionsFromFlags(values: FlagValues): ImportOptions {
     options.minConfidence = c;
   }
   if (values['keep-invalid']) options.keepInvalidC3d = true;
+  if (values['strip-prefix']) options.stripSubjectPrefix = true;
   return options;
 }

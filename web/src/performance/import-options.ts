@@ -23,6 +23,8 @@ export interface ImportOptions {
   fillGaps?: GapFill;
   /** OpenFace: rows whose confidence is below this are missing (success = 0 rows always are). */
   minConfidence?: number;
+  /** Drop a "Subject:" prefix from point names (Vicon's C3D labels with SUBJECTS:USES_PREFIXES = 1). */
+  stripSubjectPrefix?: boolean;
   /** C3D: read the coordinates of samples whose residual word is negative (flagged invalid) when they are not all 0. */
   keepInvalidC3d?: boolean;
 }

@@ -154,7 +154,7 @@ export function importPerformance(
   };
   return {
     source: fileName,
-    pointNames: uniqueNames(raw.pointNames),
+    pointNames: uniqueNames(options.stripSubjectPrefix ? stripPrefixes(raw.pointNames, fileName) : raw.pointNames),
     fps,
     frameCount: P,
     positions,
@@ -188,6 +188,24 @@ function rateFromTimes(raw: RawPerformance, fileName: string): number {
   }
   const span = raw.frameNumbers[times.length - 1] - raw.frameNumbers[0] || times.length - 1;
   return span / (times[times.length - 1] - times[0]);
+}
+
+/** "Daphnee:ASISr" → "ASISr"; refuses when two subjects' markers would then share a name. */
+function stripPrefixes(names: string[], fileName: string): string[] {
+  const stripped = names.map((n) => n.replace(/^[^:]*:/, ''));
+  const first = new Map<string, string>();
+  stripped.forEach((n, i) => {
+    const other = first.get(n);
+    if (other !== undefined) {
+      throw new PerformanceFileError(
+        fileName,
+        `"${other}" and "${names[i]}" are both "${n}" without their subject prefix: keep the prefixes`,
+        { point: names[i] },
+      );
+    }
+    first.set(n, names[i]);
+  });
+  return stripped;
 }
 
 /** Performance point names must be unique: a repeated name gets "#2", "#3"… */

@@ -122,6 +122,8 @@ describe('C3D reader on the real files of SOURCES.md', () => {
     const stats = dropoutStatistics(p).perPoint.filter((s) => s.missing > 0);
     expect(stats).toHaveLength(13);
     expect(stats.reduce((a, b) => (b.missing > a.missing ? b : a))).toMatchObject({ name: 'Daphnee:SCAP_CP', missing: 92 });
+    const stripped = importPerformance(readShared('mocap/markers_analogs.c3d'), 'markers_analogs.c3d', { stripSubjectPrefix: true });
+    expect(stripped.pointNames.slice(7, 10)).toEqual(['arriere_gauche', 'ASISr', 'ASISl']);
   });
 });
 

@@ -61,6 +61,13 @@ describe('generic wide CSV', () => {
     expect(Number.isNaN(importPerformance(csv, 'g.csv', { fps: 1 }).positions[6])).toBe(true);
   });
 
+  it('refuses to strip subject prefixes that would merge two markers', () => {
+    const csv = 'frame,a:eye_x,a:eye_y,a:eye_z,b:eye_x,b:eye_y,b:eye_z\n1,1,2,3,4,5,6';
+    expect(() => importPerformance(csv, 'two.csv', { fps: 1, stripSubjectPrefix: true })).toThrow(
+      'two.csv: point b:eye: "a:eye" and "b:eye" are both "eye" without their subject prefix: keep the prefixes',
+    );
+  });
+
   it('names the column of a wrong header, a text cell and a short row', () => {
     expect(() => importPerformance('frame,a_x,a_y,b_z\n1,1,2,3', 'w.csv')).toThrow(
       'w.csv: line 1, column 2 (a_x): expected three columns NAME_x, NAME_y, NAME_z, found "a_x, a_y, b_z"',
