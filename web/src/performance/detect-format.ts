@@ -8,9 +8,11 @@ export function detectFormat(data: ArrayBuffer | string, fileName: string): Perf
   if (ext === 'c3d') return 'c3d';
   if (ext === 'trc') return 'trc';
   if (ext === 'json') return 'mediapipe-json';
-  if (typeof data !== 'string' && data.byteLength >= 512) {
-    const b = new Uint8Array(data, 0, 2);
-    if (b[1] === 0x50 && b[0] >= 2) return 'c3d';
+  if (typeof data !== 'string' && data.byteLength >= 1024) {
+    // Key byte 0x50, and the parameter section it points to names a processor (84–86).
+    const b = new Uint8Array(data);
+    const processor = b[(b[0] - 1) * 512 + 3];
+    if (b[1] === 0x50 && b[0] >= 2 && processor >= 84 && processor <= 86) return 'c3d';
   }
   const head = typeof data === 'string' ? data.slice(0, 65536) : new TextDecoder().decode(data.slice(0, 65536));
   const firstLine = head.replace(/^\uFEFF/, '').split(/\r\n|\n|\r/, 1)[0] ?? '';

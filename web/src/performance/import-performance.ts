@@ -71,6 +71,7 @@ export function importPerformance(
   let raw = readRawPerformance(data, fileName, options);
   const warnings = [...raw.warnings];
   if (raw.frameNumbers.length === 0) throw new PerformanceFileError(fileName, 'no frames: the file has no data rows');
+  if (raw.pointNames.length === 0) throw new PerformanceFileError(fileName, 'no points: the file holds no 3D point');
 
   // Frame rate: the user's, else the file's, else the format's default.
   let fps: number;

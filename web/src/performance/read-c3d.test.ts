@@ -157,3 +157,14 @@ describe('C3D errors', () => {
     );
   });
 });
+
+describe('C3D detection', () => {
+  it('finds a C3D by its content whatever its name, and a CSV starting with "XP" is not one', () => {
+    const p = importPerformance(readShared('mocap/Eb015si.c3d'), 'download.bin');
+    expect(p.conversion!.format).toBe('c3d');
+    const csv = `XP,a_x,a_y,a_z\n${'1,2,3,4\n'.repeat(200)}`;
+    expect(() => importPerformance(new TextEncoder().encode(csv).buffer, 'x.csv')).toThrow(
+      'x.csv: line 1, column 1: the first column must be "frame" or "time", found "XP"',
+    );
+  });
+});
