@@ -1,0 +1,99 @@
+import { useStore } from 'zustand';
+import { correctionsStore, undoLabel, type CorrectionSettings } from '../store/corrections-store';
+import { playbackClock, timelineStore } from '../store/timeline-store';
+import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
+import { useClock } from './TimelineTransport';
+import './Timeline.css';
+
+function SettingInput({ field, label, min, max, step, title }: { field: keyof CorrectionSettings; label: string; min: number; max?: number; step: number; title: string }) {
+  const value = useStore(correctionsStore, (s) => s.settings[field]);
+  return (
+    <div className="row">
+      <label htmlFor={`correction-${field}`} title={title}>
+        {label}
+      </label>
+      <input
+        id={`correction-${field}`}
+        type="number"
+        min={min}
+        max={max}
+        step={step}
+        value={value}
+        data-testid={`correction-${field}`}
+        onChange={(e) => {
+          const v = Number(e.target.value);
+          try {
+            correctionsStore.getState().setSettings({ [field]: v });
+          } catch {
+            // An out-of-range value is left in the box and not applied; the store names the limit.
+          }
+        }}
+      />
+    </div>
+  );
+}
+
+/**
+ * Correction keyframes (thesis §3.4): pose the rig with the slider panel and set a key at the current frame (K); the
+ * solver blends every key over the take. Keys are listed (jump to, re-key, delete), edits can be undone.
+ */
+export function CorrectionPanel() {
+  const curves = useStore(timelineStore, (s) => s.curves);
+  const keys = useStore(correctionsStore, (s) => s.keys);
+  const influence = useStore(correctionsStore, (s) => s.influence);
+  const lastBlendMs = useStore(correctionsStore, (s) => s.lastBlendMs);
+  const blendError = useStore(correctionsStore, (s) => s.blendError);
+  const canUndo = useStore(correctionsStore, (s) => s.past.length > 0);
+  const canRedo = useStore(correctionsStore, (s) => s.future.length > 0);
+  const label = useStore(correctionsStore, undoLabel);
+  const { frame } = useClock();
+  const store = correctionsStore.getState();
+  const corrected = (f: number) => influence.find((i) => i.frame === f)?.runs.reduce((sum, [a, b]) => sum + b - a + 1, 0) ?? 0;
+
+  return (
+    <section className="panel" aria-label="Correction keys" data-testid="correction-panel">
+      <h2>Correction keys</h2>
+      {!curves && <p className="muted">Solve a take first; then pose the rig at a frame and set a key (K).</p>}
+      <div className="row">
+        <button type="button" disabled={!curves} onClick={() => setKeyAtCurrentFrame()} title="Key the slider panel's values at the current frame (K)" data-testid="correction-set-key">
+          {keys.some((k) => k.frame === frame) ? 'Re-key' : 'Set key'} at {frame}
+        </button>
+        <button type="button" disabled={!curves} onClick={() => revertFrame()} title="Put the curves' values back on the sliders">
+          revert sliders
+        </button>
+      </div>
+      <div className="row">
+        <button type="button" disabled={!canUndo} onClick={() => store.undo()} title={label ? `Undo ${label} (Ctrl+Z)` : 'Undo (Ctrl+Z)'} data-testid="correction-undo">
+          undo
+        </button>
+        <button type="button" disabled={!canRedo} onClick={() => store.redo()} title="Redo (Ctrl+Shift+Z)">
+          redo
+        </button>
+        {lastBlendMs !== null && (
+          <span className="muted" data-testid="correction-blend-ms">
+            re-blend {lastBlendMs.toFixed(1)} ms
+          </span>
+        )}
+      </div>
+      {blendError && <p className="error" role="alert">{blendError}</p>}
+      <ul className="key-list" data-testid="correction-keys">
+        {keys.map((k) => (
+          <li key={k.frame} className={k.frame === frame ? 'current' : undefined} data-frame={k.frame}>
+            <span className="grow">
+              frame {k.frame} <span className="muted">· {corrected(k.frame)} frames</span>
+            </span>
+            <button type="button" onClick={() => playbackClock.seek(k.frame)} title="Jump to this key">
+              go
+            </button>
+            <button type="button" onClick={() => store.removeKey(k.frame)} title="Delete this key" aria-label={`delete key at frame ${k.frame}`}>
+              ✕
+            </button>
+          </li>
+        ))}
+      </ul>
+      <SettingInput field="threshold" label="threshold" min={0.01} max={1} step={0.05} title="RBF activation a frame must reach to some key to be corrected" />
+      <SettingInput field="widthFrames" label="mask width (frames)" min={0} step={1} title="Full width at half maximum of the Gaussian smoothing the mask (thesis: 10)" />
+      <SettingInput field="radiusScale" label="RBF radius" min={0.05} step={0.05} title="RBF width of each key, as a multiple of the median distance from its frame to all frames" />
+    </section>
+  );
+}

@@ -1,0 +1,102 @@
+import { useState } from 'react';
+import { useStore } from 'zustand';
+import { appController } from '../app/app-controller';
+import { downloadFile } from '../export/download';
+import { exportCurves, type ExportFormat, type ExportReport } from '../export/export-curves';
+import { curvesJsonWriter, importCurvesFile } from '../timeline/curves-document';
+import { timelineStore } from '../store/timeline-store';
+import './Timeline.css';
+
+const LABELS: Record<ExportFormat, string> = {
+  json: 'glissoir.curves JSON',
+  csv: 'CSV (one column per slider)',
+  glb: 'GLB with baked animation',
+  livelink: 'Live Link Face CSV (ARKit rigs)',
+};
+
+function describe(report: ExportReport): string {
+  const lines = [`${report.format}: ${report.frames} frames × ${report.sliders} sliders, ${(report.bytes / 1024).toFixed(1)} KiB`];
+  if (report.reduction) {
+    const r = report.reduction;
+    lines.push(
+      `reduced at ${r.tolerance}: ${r.totalKeys} keys, ${r.keysPerFrame.toFixed(3)} keys per slider-frame, largest error ${r.maxError.toExponential(2)}` +
+        (r.maxErrorAt ? ` (${r.maxErrorAt.slider}, frame ${r.maxErrorAt.frame})` : ''),
+    );
+  }
+  return [...lines, ...report.notes].join('\n');
+}
+
+/** Side panel: export the shown (corrected) curves in any format, optionally key-reduced; open curves back. */
+export function ExportPanel() {
+  const curves = useStore(timelineStore, (s) => s.curves);
+  const take = useStore(timelineStore, (s) => s.take);
+  const [format, setFormat] = useState<ExportFormat>('json');
+  const [reduce, setReduce] = useState(false);
+  const [tolerance, setTolerance] = useState(0.005);
+  const [message, setMessage] = useState<{ kind: 'info' | 'error'; text: string } | null>(null);
+
+  const run = () => {
+    if (!curves) return;
+    try {
+      const rig = appController.rig;
+      const base = (take?.source ?? rig?.name ?? 'take').replace(/\.[^.]+$/, '');
+      const file = exportCurves(format, {
+        curves,
+        rig: rig ? { data: rig.data, fileName: rig.name, model: rig.model } : null,
+        reduceTolerance: reduce ? tolerance : null,
+        writeJson: curvesJsonWriter(),
+        baseName: base,
+      });
+      downloadFile(file.fileName, file.mimeType, file.data);
+      setMessage({ kind: 'info', text: `${file.fileName}\n${describe(file.report)}` });
+    } catch (error) {
+      setMessage({ kind: 'error', text: error instanceof Error ? error.message : String(error) });
+    }
+  };
+
+  const open = async (file: File | undefined) => {
+    if (!file) return;
+    try {
+      const note = importCurvesFile(file.name, await file.text());
+      setMessage({ kind: 'info', text: note });
+    } catch (error) {
+      setMessage({ kind: 'error', text: error instanceof Error ? error.message : String(error) });
+    }
+  };
+
+  return (
+    <section className="panel" aria-label="Export" data-testid="export-panel">
+      <h2>Export</h2>
+      <div className="row">
+        <label htmlFor="export-format">format</label>
+        <select id="export-format" value={format} onChange={(e) => setFormat(e.target.value as ExportFormat)} data-testid="export-format">
+          {(Object.keys(LABELS) as ExportFormat[]).map((f) => (
+            <option key={f} value={f}>
+              {LABELS[f]}
+            </option>
+          ))}
+        </select>
+      </div>
+      <div className="row">
+        <label>
+          <input type="checkbox" checked={reduce} onChange={(e) => setReduce(e.target.checked)} /> reduce keys
+        </label>
+        <input type="number" min={0} step={0.001} value={tolerance} disabled={!reduce} onChange={(e) => setTolerance(Number(e.target.value))} title="largest error allowed per slider (slider units)" />
+      </div>
+      <div className="row">
+        <button type="button" onClick={run} disabled={!curves} data-testid="export-run">
+          Export
+        </button>
+        <label className="file-button" title="Open a glissoir.curves JSON or a curves CSV onto the timeline">
+          open curves…
+          <input type="file" accept=".json,.csv" hidden onChange={(e) => void open(e.target.files?.[0])} data-testid="curves-open" />
+        </label>
+      </div>
+      {message && (
+        <p className={message.kind === 'error' ? 'report error' : 'report'} data-testid="export-report" role={message.kind === 'error' ? 'alert' : undefined}>
+          {message.text}
+        </p>
+      )}
+    </section>
+  );
+}
