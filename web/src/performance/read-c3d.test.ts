@@ -100,6 +100,7 @@ describe('C3D reader on the real files of SOURCES.md', () => {
     expect(p.frameCount).toBe(1103);
     expect(p.pointNames).toHaveLength(40);
     expect(p.fps).toBe(250);
+    expect(p.conversion!.sourceUnits).toBe('mm');
     const stats = dropoutStatistics(p);
     expect(stats.missingSamples).toBe(20082);
     expect(stats.completeFrames).toBe(450);
@@ -116,6 +117,7 @@ describe('C3D reader on the real files of SOURCES.md', () => {
     expect(r.pointNames[8]).toBe('Daphnee:ASISr');
     expect(r.frameNumbers).toHaveLength(580);
     expect(r.fps).toBe(100);
+    expect(r.units).toBe('mm');
     expect(r.c3d.analogPerFrame).toBe(760);
     expect(r.c3d.invalidSamples).toBe(305);
     const p = importPerformance(readShared('mocap/markers_analogs.c3d'), 'markers_analogs.c3d');

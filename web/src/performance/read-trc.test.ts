@@ -33,6 +33,9 @@ describe('TRC reader on the real files of SOURCES.md', () => {
     expect(p.times[0]).toBeCloseTo(3.067, 9);
     expect(p.times[72]).toBeCloseTo(3.067 + 72 / 60, 9);
     expect(p.conversion!.warnings).toContain('NumFrames says 900 but the file has 73 rows: using the rows');
+    expect(p.fps).toBe(60);
+    expect(p.conversion!.sourceUnits).toBe('mm');
+    expect(dropoutStatistics(p).missingSamples).toBe(0);
     const t = importPerformance(readShared('mocap/walk_free_01.trc'), 'walk_free_01.trc', { trim: { first: 200, last: 209 } });
     expect(t.frameCount).toBe(10);
     expect(t.times[0]).toBeCloseTo(3.067 + 15 / 60, 9);
@@ -45,6 +48,7 @@ describe('TRC reader on the real files of SOURCES.md', () => {
     expect(p.frameNumbers[0]).toBe(0);
     expect(p.frameNumbers[1090]).toBe(1090);
     expect(p.fps).toBe(100);
+    expect(p.conversion!.sourceUnits).toBe('mm');
     expect(p.times[1090]).toBeCloseTo(10.9, 9);
     const stats = dropoutStatistics(p);
     expect(stats.missingSamples).toBe(0);
@@ -59,6 +63,7 @@ describe('TRC reader on the real files of SOURCES.md', () => {
     expect(t.frameNumbers).toHaveLength(464);
     expect(t.pointNames).toEqual(c.pointNames);
     expect(t.fps).toBe(250);
+    expect(t.units).toBe('mm');
     let emptyCells = 0;
     let worst = 0;
     for (let i = 0; i < t.positions.length; i++) {
@@ -103,6 +108,16 @@ describe('TRC errors', () => {
     expect(() => importPerformance(copy.join('\n'), 'bad.trc')).toThrow(
       'bad.trc: line 10, column 10 (V.Sacral Y3): "12,5" is not a number',
     );
+  });
+
+  it('reads NaN cells as gaps like empty ones', () => {
+    const copy = lines.slice();
+    const cells = copy[6].split('\t');
+    cells[2] = 'NaN';
+    copy[6] = cells.join('\t');
+    const p = importPerformance(copy.join('\n'), 'nan.trc');
+    expect(dropoutStatistics(p).perPoint[0]).toMatchObject({ name: 'R.ASIS', missing: 1, gaps: 1 });
+    expect(p.conversion!.warnings).toContain('1 samples had only some of X/Y/Z: treated as missing');
   });
 
   it('names extra columns, a missing PathFileType, a bad Frame# and zero rows', () => {
