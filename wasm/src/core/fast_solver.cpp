@@ -31,6 +31,7 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   hess_full_valid_ = false;
   last_valid_.assign(k_, 1);
   w3_.resize(3 * k_);
+  delta_.resize(3 * k_);
   target_r_.resize(3 * k_);
   fit_.resize(3 * k_);
   resid_.resize(3 * k_);
@@ -66,6 +67,43 @@ void FastSolver::rebuild_hessian(const unsigned char* valid) {
   hess_full_valid_ = all_valid;
 }
 
+bool FastSolver::try_escape() {
+  // resid_ holds W (target - fit) for the current solution.
+  const RigSpace& sp = *space_;
+  double best_gain = 0.0;
+  int best_j = -1, best_seg = -1;
+  double best_value = 0.0;
+  for (int j = 0; j < n_; ++j) {
+    const int first = sp.segment_offsets[j], last = sp.segment_offsets[j + 1];
+    if (last - first < 2) continue;
+    const int s = seg_[j];
+    for (int s2 = first; s2 < last; ++s2) {
+      if (s2 == s) continue;
+      // Moving S_j from x in segment s to y in s2 changes f by d0 + y a2, d0 = base2 - base - x a.
+      delta_ = sp.segment_bases.col(s2) - sp.segment_bases.col(s) - s_[j] * sp.segment_slopes.col(s);
+      const auto a2 = sp.segment_slopes.col(s2);
+      const double ra = resid_.dot(a2), rd = resid_.dot(delta_);
+      const double aa = a2.dot(a2.cwiseProduct(w3_)), da = delta_.dot(a2.cwiseProduct(w3_));
+      const double dd = delta_.dot(delta_.cwiseProduct(w3_));
+      double y = aa > 0.0 ? (ra - da) / aa : sp.segment_lower[s2];
+      y = std::min(std::max(y, sp.segment_lower[s2]), sp.segment_upper[s2]);
+      // Energy change: -2 r.(d0 + y a2) + |d0 + y a2|^2_W.
+      const double change = -2.0 * (rd + y * ra) + dd + 2.0 * y * da + y * y * aa;
+      if (change < best_gain) {
+        best_gain = change;
+        best_j = j;
+        best_seg = s2;
+        best_value = y;
+      }
+    }
+  }
+  const double energy = resid_.dot(resid_.cwiseQuotient(w3_.cwiseMax(1e-300)));
+  if (best_j < 0 || -best_gain <= 1e-9 * energy) return false;
+  set_segment(best_j, best_seg);
+  s_[best_j] = best_value;
+  return true;
+}
+
 FrameResult FastSolver::solve_frame(const double* target, const unsigned char* valid, const double* previous,
                                     double* sliders) {
   FrameResult result;
@@ -94,50 +132,58 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
       for (int r = 0; r < 3 * k_; ++r)
         if (!valid[r / 3]) target_r_[r] = 0.0;
     }
-    // Bounded solve inside the current segments; move across inner states while that lowers the energy.
-    for (int round = 0; round < 4 * n_ + 4; ++round) {
-      if (hess_dirty) {
-        rebuild_hessian(valid);
-        hess_ = hess_data_;
-        hess_.diagonal().array() += ridge_ + smooth_ * (previous ? 1.0 : 0.0);
-        hess_dirty = false;
-      }
-      resid_ = (target_r_ - f0_).cwiseProduct(w3_);
-      c_.noalias() = jac_.transpose() * resid_;
-      for (int j = 0; j < n_; ++j) {
-        const int s = seg_[j];
-        lo_[j] = sp.segment_lower[s];
-        hi_[j] = sp.segment_upper[s];
-        sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
-        c_[j] += ridge_ * sp.rest_values[j] - 0.5 * sparse_ * sign_[j];
-        if (previous) c_[j] += smooth_ * previous[j];
-      }
-      solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
-      // Segment moves: a slider on an inner state whose neighbouring segment still descends.
-      bool moved = false;
-      fit_.noalias() = jac_ * s_;
-      fit_ += f0_;
-      resid_ = (target_r_ - fit_).cwiseProduct(w3_);
-      for (int j = 0; j < n_; ++j) {
-        const int s = seg_[j];
-        const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + (previous ? smooth_ * (s_[j] - previous[j]) : 0.0);
-        if (s_[j] >= hi_[j] && s + 1 < sp.segment_offsets[j + 1]) {
-          const double slope = -sp.segment_slopes.col(s + 1).dot(resid_) + reg +
-                               0.5 * sparse_ * (sp.segment_lower[s + 1] >= sp.rest_values[j] ? 1.0 : -1.0);
-          if (slope < 0.0) {
-            set_segment(j, s + 1);
-            moved = true;
-          }
-        } else if (s_[j] <= lo_[j] && s > sp.segment_offsets[j]) {
-          const double slope = sp.segment_slopes.col(s - 1).dot(resid_) - reg -
-                               0.5 * sparse_ * (sp.segment_lower[s - 1] >= sp.rest_values[j] ? 1.0 : -1.0);
-          if (slope < 0.0) {
-            set_segment(j, s - 1);
-            moved = true;
+    // Escapes: the piecewise-linear model is not convex across segments, so a local solve can stop in the wrong
+    // segment of a multi-state slider (its -1 state is not the mirror of its +1 state). After each local solve,
+    // each such slider's best value in each other segment, with the others fixed, is found in closed form; if
+    // one lowers the energy the slider jumps there and the local solve runs again.
+    for (int escape = 0; escape <= n_; ++escape) {
+      // Bounded solve inside the current segments; move across inner states while that lowers the energy.
+      for (int round = 0; round < 4 * n_ + 4; ++round) {
+        if (hess_dirty) {
+          rebuild_hessian(valid);
+          hess_ = hess_data_;
+          hess_.diagonal().array() += ridge_ + smooth_ * (previous ? 1.0 : 0.0);
+          hess_dirty = false;
+        }
+        resid_ = (target_r_ - f0_).cwiseProduct(w3_);
+        c_.noalias() = jac_.transpose() * resid_;
+        for (int j = 0; j < n_; ++j) {
+          const int s = seg_[j];
+          lo_[j] = sp.segment_lower[s];
+          hi_[j] = sp.segment_upper[s];
+          sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
+          c_[j] += ridge_ * sp.rest_values[j] - 0.5 * sparse_ * sign_[j];
+          if (previous) c_[j] += smooth_ * previous[j];
+        }
+        solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
+        // Segment moves: a slider on an inner state whose neighbouring segment still descends.
+        bool moved = false;
+        fit_.noalias() = jac_ * s_;
+        fit_ += f0_;
+        resid_ = (target_r_ - fit_).cwiseProduct(w3_);
+        for (int j = 0; j < n_; ++j) {
+          const int s = seg_[j];
+          const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + (previous ? smooth_ * (s_[j] - previous[j]) : 0.0);
+          if (s_[j] >= hi_[j] && s + 1 < sp.segment_offsets[j + 1]) {
+            const double slope = -sp.segment_slopes.col(s + 1).dot(resid_) + reg +
+                                 0.5 * sparse_ * (sp.segment_lower[s + 1] >= sp.rest_values[j] ? 1.0 : -1.0);
+            if (slope < 0.0) {
+              set_segment(j, s + 1);
+              moved = true;
+            }
+          } else if (s_[j] <= lo_[j] && s > sp.segment_offsets[j]) {
+            const double slope = sp.segment_slopes.col(s - 1).dot(resid_) - reg -
+                                 0.5 * sparse_ * (sp.segment_lower[s - 1] >= sp.rest_values[j] ? 1.0 : -1.0);
+            if (slope < 0.0) {
+              set_segment(j, s - 1);
+              moved = true;
+            }
           }
         }
+        if (!moved) break;
+        hess_dirty = true;
       }
-      if (!moved) break;
+      if (!try_escape()) break;
       hess_dirty = true;
     }
     resid_ = target_r_ - fit_;

@@ -64,6 +64,7 @@ class FastSolver {
  private:
   void set_segment(int j, int seg);
   void rebuild_hessian(const unsigned char* valid);
+  bool try_escape();
 
   const RigSpace* space_ = nullptr;
   const Zones* zones_ = nullptr;
@@ -82,7 +83,7 @@ class FastSolver {
   bool hess_full_valid_ = false;   // hess_data_ holds the all-points-valid Hessian for seg_
   std::vector<unsigned char> last_valid_;
   // Scratch.
-  Eigen::VectorXd w3_, target_r_, fit_, resid_, c_, s_, lo_, hi_, sign_;
+  Eigen::VectorXd w3_, delta_, target_r_, fit_, resid_, c_, s_, lo_, hi_, sign_;
   BoxQpWorkspace qp_;
 };
 

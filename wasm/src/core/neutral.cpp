@@ -119,6 +119,8 @@ Status estimate_neutral(const Eigen::MatrixXd& track, const std::vector<unsigned
   if (!st.ok()) return st;
 
   const bool rbf = method == NeutralMethod::kRbf || method == NeutralMethod::kRbfZones;
+  // Absolute floor of the stopping rule: distances at round-off level (a perfect neutral) count as converged.
+  const double floor_tolerance = 1e-12 * std::sqrt((rig_neutral.array() - rig_neutral.mean()).square().mean());
   std::vector<double> dist(static_cast<size_t>(p) * groups);
   double previous = -1.0;
   std::vector<int> previous_selection;
@@ -195,7 +197,8 @@ Status estimate_neutral(const Eigen::MatrixXd& track, const std::vector<unsigned
     st = fit_groups(pb, est.track_neutral, &transforms);
     if (!st.ok()) return st;
     const bool converged =
-        previous >= 0.0 && (std::abs(current - previous) < options.relative_tolerance * current || selection_repeats);
+        previous >= 0.0 && (std::abs(current - previous) <= options.relative_tolerance * std::max(current, previous) + floor_tolerance ||
+                             selection_repeats);
     previous = current;
     est.distance = current;
     if (converged) break;

@@ -1,0 +1,144 @@
+#include "core/fast_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "core/reference_solver.h"
+#include "test_rigs.h"
+
+namespace glissoir {
+namespace {
+
+using testing_rigs::build;
+using testing_rigs::make_rig;
+
+Eigen::VectorXd random_sliders(const RigSpace& space, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::VectorXd s(space.slider_count);
+  for (int j = 0; j < space.slider_count; ++j) {
+    const double x = u(*rng);
+    // A quarter of the sliders sit on a bound, to exercise the active set.
+    s[j] = x < 0.25 ? space.range_max[j] : space.range_min[j] + u(*rng) * (space.range_max[j] - space.range_min[j]);
+  }
+  return s;
+}
+
+TEST(FastSolver, RecoversSlidersFromPointsTheRigProduced) {
+  const auto flat = make_rig(40, 12, 5);
+  RigSpace space;
+  ASSERT_TRUE(build(flat, &space).ok());
+  const Zones zones = single_zone(space.point_count);
+  FastSolverOptions options;
+  options.realign_every = 0;
+  FastSolver solver;
+  solver.precompute(space, zones, options);
+  std::mt19937 rng(9);
+  Eigen::VectorXd sliders = space.rest_values;
+  std::vector<unsigned char> valid(space.point_count, 1);
+  for (int frame = 0; frame < 20; ++frame) {
+    const Eigen::VectorXd truth = random_sliders(space, &rng);
+    Eigen::VectorXd target(3 * space.point_count);
+    evaluate_rig(space, truth.data(), target.data());
+    // Some frames lose points (NaN), which must be excluded, not fitted.
+    std::fill(valid.begin(), valid.end(), 1);
+    if (frame % 3 == 0)
+      for (int i = 0; i < 6; ++i) {
+        valid[(frame + 5 * i) % space.point_count] = 0;
+        target.segment<3>(3 * ((frame + 5 * i) % space.point_count)).setConstant(std::nan(""));
+      }
+    const FrameResult r = solver.solve_frame(target.data(), valid.data(), nullptr, sliders.data());
+    EXPECT_LT((sliders - truth).cwiseAbs().maxCoeff(), 1e-6) << "frame " << frame;
+    EXPECT_LT(r.energy_fixed, 1e-12);
+    EXPECT_TRUE(std::isfinite(r.energy_fixed));
+  }
+}
+
+TEST(FastSolver, BoundsHoldWhenTheTargetAsksForMore) {
+  const auto flat = make_rig(20, 4, 6);
+  RigSpace space;
+  ASSERT_TRUE(build(flat, &space).ok());
+  const Zones zones = single_zone(space.point_count);
+  FastSolverOptions options;
+  options.realign_every = 0;
+  FastSolver solver;
+  solver.precompute(space, zones, options);
+  // Twice the full delta of slider 0 and of slider 1's +1 state: the best bounded answer is the bound.
+  Eigen::VectorXd target = space.neutral + 2.0 * (space.state_positions.col(1) - space.neutral) +
+                           2.0 * (space.state_positions.col(4) - space.neutral);
+  Eigen::VectorXd s = space.rest_values;
+  std::vector<unsigned char> valid(space.point_count, 1);
+  solver.solve_frame(target.data(), valid.data(), nullptr, s.data());
+  for (int j = 0; j < space.slider_count; ++j) {
+    EXPECT_GE(s[j], space.range_min[j]);
+    EXPECT_LE(s[j], space.range_max[j]);
+  }
+  EXPECT_NEAR(s[0], 1.0, 0.05);
+  EXPECT_NEAR(s[1], 1.0, 0.05);
+}
+
+TEST(FastSolver, GlobalRealignmentRemovesARigidHeadMotion) {
+  const auto flat = make_rig(60, 8, 7);
+  RigSpace space;
+  ASSERT_TRUE(build(flat, &space).ok());
+  const Zones zones = single_zone(space.point_count);
+  FastSolverOptions options;
+  options.realign_every = 1;
+  options.realign.per_zone = false;
+  options.realign.similarity.allow_scale = false;
+  options.max_iterations = 200;
+  options.relative_tolerance = 1e-12;
+  FastSolver solver;
+  solver.precompute(space, zones, options);
+  std::mt19937 rng(3);
+  const Eigen::VectorXd truth = random_sliders(space, &rng) * 0.5;
+  Eigen::VectorXd clean(3 * space.point_count);
+  evaluate_rig(space, truth.data(), clean.data());
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.08, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  Eigen::VectorXd moved(3 * space.point_count);
+  for (int i = 0; i < space.point_count; ++i)
+    moved.segment<3>(3 * i) = rot * clean.segment<3>(3 * i) + Eigen::Vector3d(0.1, -0.05, 0.02);
+  Eigen::VectorXd s = space.rest_values;
+  std::vector<unsigned char> valid(space.point_count, 1);
+  const FrameResult r = solver.solve_frame(moved.data(), valid.data(), nullptr, s.data());
+  EXPECT_LT((s - truth).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(r.energy_realigned, 1e-6 * r.energy_fixed);  // the fixed target still carries the head motion
+}
+
+TEST(ReferenceSolver, Algorithm2LowersTheEnergyAndApproachesTheAnswer) {
+  const auto flat = make_rig(30, 6, 8);
+  RigSpace space;
+  ASSERT_TRUE(build(flat, &space).ok());
+  const Zones zones = single_zone(space.point_count);
+  std::mt19937 rng(4);
+  const int frames = 10;
+  Eigen::MatrixXd truth(space.slider_count, frames), targets(3 * space.point_count, frames);
+  for (int t = 0; t < frames; ++t) {
+    truth.col(t) = random_sliders(space, &rng);
+    evaluate_rig(space, truth.col(t).data(), targets.col(t).data());
+  }
+  std::vector<unsigned char> valid(static_cast<size_t>(space.point_count) * frames, 1);
+  Eigen::MatrixXd start(space.slider_count, frames);
+  for (int t = 0; t < frames; ++t) start.col(t) = space.rest_values;
+  ReferenceOptions options;
+  options.realign_every = 0;
+  options.gamma = 1e-10;  // run to convergence for the test (the thesis' 10 / Z is in its own units)
+  options.max_iterations = 3000;
+  ReferenceSolver solver;
+  solver.begin(space, zones, targets, valid, start, options);
+  const double e0 = solver.energy_fixed();
+  solver.iterate(options.max_iterations);
+  EXPECT_LT(solver.energy_fixed(), 1e-3 * e0);
+  EXPECT_LT((solver.sliders() - truth).cwiseAbs().mean(), 0.05);
+  for (int t = 0; t < frames; ++t)
+    for (int j = 0; j < space.slider_count; ++j) {
+      EXPECT_GE(solver.sliders()(j, t), space.range_min[j]);
+      EXPECT_LE(solver.sliders()(j, t), space.range_max[j]);
+    }
+}
+
+}  // namespace
+}  // namespace glissoir

@@ -1,0 +1,117 @@
+#include "core/session.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "test_rigs.h"
+
+namespace glissoir {
+namespace {
+
+using testing_rigs::make_rig;
+
+// A session on a synthetic rig whose take the rig itself produced (so the rig neutral is the actor's neutral).
+struct Fixture {
+  testing_rigs::FlatRig flat = make_rig(24, 6, 21);
+  Session session;
+  Eigen::MatrixXd truth;
+  std::vector<float> positions;
+
+  Status load(int frames, bool (*expressive)(int) = [](int t) { return t % 2 == 1; }) {
+    Status st = session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
+                                      flat.neutral.data(), flat.rest.data());
+    if (!st.ok()) return st;
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    truth.setZero(flat.n, frames);
+    positions.assign(static_cast<size_t>(3) * flat.k * frames, 0.0f);
+    Eigen::VectorXd f(3 * flat.k);
+    for (int t = 0; t < frames; ++t) {
+      // Half of the frames neutral, so that the neutral estimate is exact.
+      if (expressive(t))
+        for (int j = 0; j < flat.n; ++j) truth(j, t) = session.rig_space().range_min[j] == 0.0 ? u(rng) : u(rng) - 0.5;
+      evaluate_rig(session.rig_space(), truth.col(t).data(), f.data());
+      for (int r = 0; r < 3 * flat.k; ++r) positions[static_cast<size_t>(t) * 3 * flat.k + r] = static_cast<float>(f[r]);
+    }
+    return Status::Ok();
+  }
+};
+
+TEST(Session, SolvesBackTheSlidersInChunks) {
+  Fixture fx;
+  ASSERT_TRUE(fx.load(40).ok());
+  ASSERT_TRUE(fx.session.set_performance(fx.flat.k, 40, fx.positions.data()).ok());
+  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
+  SolveOptions o;
+  o.realign_every = 0;
+  ASSERT_TRUE(fx.session.set_solve_options(o).ok());
+  ASSERT_TRUE(fx.session.solve_range(0, 15).ok());
+  ASSERT_TRUE(fx.session.solve_range(15, 25).ok());
+  EXPECT_LT((fx.session.automatic_curves() - fx.truth).cwiseAbs().maxCoeff(), 1e-4);
+  EXPECT_EQ(fx.session.summary().frames_solved, 40);
+}
+
+TEST(Session, AnAllNanFrameIsHeldAndReported) {
+  Fixture fx;
+  ASSERT_TRUE(fx.load(10).ok());
+  for (int r = 0; r < 3 * fx.flat.k; ++r) fx.positions[static_cast<size_t>(7) * 3 * fx.flat.k + r] = std::nanf("");
+  ASSERT_TRUE(fx.session.set_performance(fx.flat.k, 10, fx.positions.data()).ok());
+  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
+  SolveOptions o;
+  o.realign_every = 0;
+  fx.session.set_solve_options(o);
+  ASSERT_TRUE(fx.session.solve_range(0, 10).ok());
+  EXPECT_NE(fx.session.warnings().find("frame 7: no tracked point (all NaN); sliders held from the previous frame"),
+            std::string::npos)
+      << fx.session.warnings();
+  EXPECT_EQ(fx.session.automatic_curves().col(7), fx.session.automatic_curves().col(6));
+  EXPECT_TRUE(fx.session.automatic_curves().allFinite());
+  EXPECT_EQ(fx.session.summary().held_frames, 1);
+}
+
+TEST(Session, BadInputsAreRefusedWithTheirNames) {
+  Fixture fx;
+  ASSERT_TRUE(fx.load(4).ok());
+  Status st = fx.session.set_performance(fx.flat.k, 0, fx.positions.data());
+  EXPECT_EQ(st.message, "performance: the take is empty (0 frames)");
+  st = fx.session.set_performance(fx.flat.k - 1, 4, fx.positions.data());
+  EXPECT_EQ(st.message, "performance: 23 points per frame, but the rig space has 24");
+  st = fx.session.solve_range(0, 4);
+  EXPECT_EQ(st.code, StatusCode::kNotReady);
+  std::vector<int> zone(fx.flat.k, 0);
+  zone[0] = zone[1] = 1;
+  st = fx.session.set_zones(2, zone.data(), {"face", "jaw"}, nullptr);
+  EXPECT_EQ(st.message, "zones: zone \"jaw\" has 2 point(s); a zone needs at least 3 for its alignment");
+}
+
+TEST(Session, CorrectionsReproduceTheKeyAndLeaveFarFramesAlone) {
+  Fixture fx;
+  // Expressions only in frames 20..39: the rest of the take is neutral, far from the key in point space.
+  ASSERT_TRUE(fx.load(60, [](int t) { return t >= 20 && t < 40; }).ok());
+  ASSERT_TRUE(fx.session.set_performance(fx.flat.k, 60, fx.positions.data()).ok());
+  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
+  SolveOptions o;
+  o.realign_every = 0;
+  fx.session.set_solve_options(o);
+  ASSERT_TRUE(fx.session.solve_range(0, 60).ok());
+  Eigen::VectorXd key = fx.session.automatic_curves().col(31);
+  key[0] = 0.9;  // a slider in [0, 1]
+  ASSERT_TRUE(fx.session.set_correction(31, key.data()).ok());
+  Eigen::MatrixXd blended;
+  Eigen::VectorXd mask;
+  fx.session.blended_curves(&blended, &mask);
+  EXPECT_LT((blended.col(31) - key).norm(), 1e-9);
+  EXPECT_EQ(mask[31], 1.0);
+  // Frames with low activation (neutral frames, far in point space) keep the automatic solve.
+  int untouched = 0;
+  for (int t = 0; t < 60; ++t) untouched += mask[t] == 0.0 && blended.col(t) == fx.session.automatic_curves().col(t);
+  EXPECT_GT(untouched, 10);
+  EXPECT_EQ(fx.session.set_correction(60, key.data()).message, "corrections: frame 60 is outside the take (0..59)");
+  EXPECT_TRUE(fx.session.remove_correction(31).ok());
+  EXPECT_EQ(fx.session.remove_correction(31).message, "corrections: no correction at frame 31");
+}
+
+}  // namespace
+}  // namespace glissoir
