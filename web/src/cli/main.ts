@@ -2,6 +2,7 @@
 // object on stdout; errors go to stderr with a non-zero exit code.
 import { loadGlissoirNode } from '../solver/wasm-node';
 import { performanceCommand } from './performance-command';
+import { exportCommand } from './export-command';
 
 type Command = (args: string[]) => Promise<number>;
 
@@ -9,10 +10,12 @@ const USAGE = `usage: glissoir <command> [options]
 commands:
   version            print the solver's version and build as JSON
   performance        import a performance (--performance FILE) and print its frames, rate, units, dropout
+  export             write curves as json|csv|glb|livelink (--rig R --curves C --format F [--reduce TOL] --out F)
   help               this text`;
 
 const commands: Record<string, Command> = {
   performance: performanceCommand,
+  export: exportCommand,
   async version() {
     const api = await loadGlissoirNode();
     process.stdout.write(`${JSON.stringify({ version: api.version(), build: api.buildInfo() })}\n`);
