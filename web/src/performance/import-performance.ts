@@ -188,7 +188,8 @@ function rateFromTimes(raw: RawPerformance, fileName: string): number {
     }
   }
   const span = raw.frameNumbers[times.length - 1] - raw.frameNumbers[0] || times.length - 1;
-  return span / (times[times.length - 1] - times[0]);
+  // Written times are rounded (often to 6 decimals or fewer): keep the rate to 1/1000 fps, so 29.9999982 reads 30.
+  return Math.round((span / (times[times.length - 1] - times[0])) * 1000) / 1000;
 }
 
 /** "Daphnee:ASISr" → "ASISr"; refuses when two subjects' markers would then share a name. */

@@ -34,7 +34,7 @@ describe('generic wide CSV', () => {
 
   it('takes the rate from a time column and defaults to metres in the Performance axes', () => {
     const p = importPerformance(genericFromOpenFace([0, 30], true), 'face.csv');
-    expect(p.fps).toBeCloseTo(30, 3);
+    expect(p.fps).toBe(30);
     expect(p.conversion).toMatchObject({ sourceUnits: 'm', unitsFrom: 'format', sourceUp: '+y', sourceForward: '+z' });
   });
 
