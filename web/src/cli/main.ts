@@ -3,6 +3,7 @@
 import { loadGlissoirNode } from '../solver/wasm-node';
 import { performanceCommand } from './performance-command';
 import { exportCommand } from './export-command';
+import { rigCommand } from './rig-command';
 
 type Command = (args: string[]) => Promise<number>;
 
@@ -10,12 +11,14 @@ const USAGE = `usage: glissoir <command> [options]
 commands:
   version            print the solver's version and build as JSON
   performance        import a performance (--performance FILE) and print its frames, rate, units, dropout
+  rig                load a rig (--rig FILE [--rig-def FILE.rig.json]) and print meshes, joints, sliders, linearisation error
   export             write curves as json|csv|glb|livelink (--rig R --curves C --format F [--reduce TOL] --out F)
   help               this text`;
 
 const commands: Record<string, Command> = {
   performance: performanceCommand,
   export: exportCommand,
+  rig: rigCommand,
   async version() {
     const api = await loadGlissoirNode();
     process.stdout.write(`${JSON.stringify({ version: api.version(), build: api.buildInfo() })}\n`);

@@ -9,6 +9,11 @@ import { buildRigSpace, spaceSliderIndices, type RigSpaceOptions } from './rig-s
 export interface LinearisationOptions extends RigSpaceOptions {
   trials?: number;
   seed?: number;
+  /**
+   * Move one random slider per trial (the others at rest) instead of all of them: isolates the error of a slider's
+   * own curved path, which added states remove, from the interaction of sliders sharing a joint, which they cannot.
+   */
+  oneSliderAtATime?: boolean;
 }
 
 export interface LinearisationError {
@@ -59,7 +64,9 @@ export function linearisationError(rig: Rig, refs: readonly VertexRef[], options
   const values = Float64Array.from(rig.sliders, (s) => s.rest);
   const truth = new Float64Array(3 * refs.length);
   for (let t = 0; t < trials; t++) {
-    for (const j of indices) {
+    const moved = options.oneSliderAtATime ? [indices[Math.floor(random() * indices.length)]] : indices;
+    values.set(Float64Array.from(rig.sliders, (s) => s.rest));
+    for (const j of moved) {
       const s = rig.sliders[j];
       values[j] = sliderMin(s) + random() * (sliderMax(s) - sliderMin(s));
     }

@@ -3,6 +3,9 @@
 import * as THREE from 'three';
 
 const FACE_JOINT = /(head|jaw|eye|brow|lip|mouth|nose|cheek)/i;
+// Facial joints proper (not the whole head): a Biped's Head joint also weights the neck and collar, so framing on it
+// shows the shoulders; these frame the face itself.
+const FACIAL_JOINT = /(jaw|eye|brow|lip|mouth|nose|cheek)/i;
 
 function morphMeshes(root: THREE.Object3D): THREE.Mesh[] {
   const meshes: THREE.Mesh[] = [];
@@ -16,13 +19,17 @@ function morphMeshes(root: THREE.Object3D): THREE.Mesh[] {
 const scratch = new THREE.Vector3();
 
 function skinnedFaceBox(root: THREE.Object3D): THREE.Box3 | null {
+  return skinnedBoxForJoints(root, FACIAL_JOINT) ?? skinnedBoxForJoints(root, FACE_JOINT);
+}
+
+function skinnedBoxForJoints(root: THREE.Object3D, pattern: RegExp): THREE.Box3 | null {
   const box = new THREE.Box3();
   root.traverse((o) => {
     const mesh = o as THREE.SkinnedMesh;
     if (!mesh.isSkinnedMesh) return;
     const faceJoints = new Set<number>();
     mesh.skeleton.bones.forEach((bone, i) => {
-      if (FACE_JOINT.test(bone.name)) faceJoints.add(i);
+      if (pattern.test(bone.name)) faceJoints.add(i);
     });
     if (faceJoints.size === 0) return;
     const index = mesh.geometry.getAttribute('skinIndex');

@@ -1,0 +1,75 @@
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it, vi } from 'vitest';
+import { loadDemoRig, PUBLIC_RIGS, SHARED_DATA } from '../rig/testing/shared-rigs';
+import { main } from './main';
+import { rigReport } from './rig-command';
+
+async function runCli(args: string[]): Promise<{ code: number; out: string; err: string }> {
+  let out = '';
+  let err = '';
+  const stdout = vi.spyOn(process.stdout, 'write').mockImplementation((chunk) => ((out += String(chunk)), true));
+  const stderr = vi.spyOn(process.stderr, 'write').mockImplementation((chunk) => ((err += String(chunk)), true));
+  try {
+    const code = await main(args);
+    return { code, out, err };
+  } finally {
+    stdout.mockRestore();
+    stderr.mockRestore();
+  }
+}
+
+describe('glissoir rig', () => {
+  it('reports facecap: 4 meshes, 52 morph sliders, an exact additive model', async () => {
+    const { code, out } = await runCli(['rig', '--rig', join(SHARED_DATA, 'facecap.glb'), '--trials', '20']);
+    expect(code).toBe(0);
+    const report = JSON.parse(out);
+    expect(report.sliderCount).toBe(52);
+    expect(report.sliders[24]).toEqual({ name: 'jawOpen', states: [0, 1], rest: 0, zone: 'jaw', source: 'morph' });
+    expect(report.meshes).toHaveLength(4);
+    expect(report.vertices).toBe(4368);
+    expect(report.joints).toEqual([]);
+    expect(report.linearisation.errors[0].max).toBeLessThan(1e-9);
+    expect(report.linearisation.errors[0].meanMotion).toBeGreaterThan(0.01);
+  });
+
+  it('reports the Rocketbox facial variant: 175 morph sliders on a skinned mesh of 3 primitives', async () => {
+    const { rig } = await loadDemoRig('rocketboxFacial');
+    const report = rigReport(rig, null, { trials: 10, seed: 1 });
+    expect(report.sliderCount).toBe(175);
+    expect(report.sliders.map((s) => s.name)).toContain('AK_25_JawOpen');
+    expect(report.meshes).toHaveLength(1);
+    expect(report.meshes[0].primitives).toHaveLength(3);
+    expect(report.meshes[0].morphTargets).toBe(175);
+    expect(report.vertices).toBe(5673);
+    expect(report.joints).toHaveLength(80);
+    expect(report.joints).toContain('Bip01 MJaw');
+    expect(report.linearisation.errors[0].max).toBeLessThan(1e-9);
+  });
+
+  it('reports the bone rig with its sidecar found next to it: the authored sliders, an error falling with states', async () => {
+    const { code, out } = await runCli(['rig', '--rig', join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.glb'), '--trials', '30']);
+    expect(code).toBe(0);
+    const report = JSON.parse(out);
+    expect(report.sidecar).toMatch(/rocketbox_Female_Adult_01\.rig\.json$/);
+    const authored = JSON.parse(readFileSync(join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.rig.json'), 'utf8')).sliders.map((s: { name: string }) => s.name);
+    expect(report.sliders.map((s: { name: string }) => s.name)).toEqual(authored);
+    expect(report.sliderCount).toBe(37);
+    const one = report.linearisation.oneSliderErrors.map((e: { rms: number }) => e.rms);
+    expect(one[0]).toBeGreaterThan(0);
+    expect(one[1]).toBeLessThan(one[0] / 2);
+    expect(one[2]).toBeLessThan(one[1] / 2);
+  });
+
+  it('names a missing file and a bad sidecar', async () => {
+    const missing = await runCli(['rig', '--rig', 'nowhere.glb']);
+    expect(missing.code).toBe(1);
+    expect(missing.err).toContain('nowhere.glb: no such file');
+    const bad = await runCli(['rig', '--rig', join(SHARED_DATA, 'facecap.glb'), '--rig-def', join(SHARED_DATA, 'SOURCES.md')]);
+    expect(bad.code).toBe(1);
+    expect(bad.err).toContain('SOURCES.md: not valid JSON');
+    const usage = await runCli(['rig']);
+    expect(usage.code).toBe(2);
+    expect(usage.err).toContain('--rig is required');
+  });
+});
