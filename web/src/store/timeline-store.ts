@@ -18,6 +18,41 @@ export interface TimelineTake {
   source: string;
 }
 
+export type NeutralMethod = 'mean' | 'mean-zones' | 'rbf' | 'rbf-zones';
+export type SolveMethod = 'fast' | 'reference';
+
+/** What the artist chooses before a solve (METHOD.md: neutral §3.3.1, realignment §3.3.2, optimiser). */
+export interface SolveSettings {
+  neutral: NeutralMethod;
+  method: SolveMethod;
+  /** Realign every N iterations (0: never). */
+  realignEvery: number;
+  /** Temporal smoothing weight (fast optimiser only, dimensionless, ≥ 0). */
+  smoothness: number;
+  /** Weight of each zone's points in the energy, by zone id (1 when absent). */
+  zoneWeights: Record<string, number>;
+}
+
+export const SOLVE_DEFAULTS: SolveSettings = { neutral: 'rbf-zones', method: 'fast', realignEvery: 5, smoothness: 0.1, zoneWeights: {} };
+
+export interface SolveSummary {
+  method: SolveMethod;
+  frames: number;
+  seconds: number;
+  framesPerSecond: number;
+  /** Energy against the fixed target and against the realigned one (METHOD.md: report both). */
+  energyFixed: number;
+  energyRealigned: number;
+  iterations: number;
+}
+
+export type SolveStatus =
+  | { state: 'idle' }
+  | { state: 'running'; done: number; total: number; framesPerSecond: number; phase: string }
+  | { state: 'done'; summary: SolveSummary }
+  | { state: 'cancelled' }
+  | { state: 'error'; message: string };
+
 export interface TimelineState {
   take: TimelineTake | null;
   /** The automatic solve, before corrections. */
@@ -35,7 +70,11 @@ export interface TimelineState {
   showPoints: boolean;
   /** Colour the current frame's points by their residual. */
   showResiduals: boolean;
+  solveSettings: SolveSettings;
+  solve: SolveStatus;
 
+  setSolveSettings(settings: Partial<SolveSettings>): void;
+  setSolveStatus(status: SolveStatus): void;
   setTake(take: TimelineTake | null): void;
   setSolved(solved: SliderCurves, residuals: Float32Array | null): void;
   setCorrected(curves: SliderCurves, mask: Float32Array | null): void;
@@ -84,7 +123,11 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   view: null,
   showPoints: false,
   showResiduals: true,
+  solveSettings: { ...SOLVE_DEFAULTS },
+  solve: { state: 'idle' },
 
+  setSolveSettings: (settings) => set({ solveSettings: { ...get().solveSettings, ...settings } }),
+  setSolveStatus: (solve) => set({ solve }),
   setTake: (take) => {
     set({ take, solved: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null });
     if (take) playbackClock.setTake(take.frameCount, take.fps);
