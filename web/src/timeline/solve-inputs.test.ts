@@ -1,0 +1,41 @@
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { parseMap } from '../correspondence/map-io';
+import { importPerformance } from '../performance/import-performance';
+import { loadRig } from '../rig/load-rig';
+import { readShared } from '../export/test-fixtures';
+import { gatherSolveInputs } from './solve-inputs';
+
+const PUBLIC_RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
+const bytes = (path: string) => {
+  const b = readFileSync(path);
+  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+};
+
+describe('solve inputs', () => {
+  it('takes the demo track’s bound points, in map order, with their zones', async () => {
+    const { rig } = await loadRig(readShared('facecap.glb'), 'facecap.glb');
+    const performance = importPerformance(bytes(join(PUBLIC_RIGS, 'facecap-track-97.csv')), 'facecap-track-97.csv');
+    const map = parseMap(readFileSync(join(PUBLIC_RIGS, 'facecap97-facecap.map.json'), 'utf8'), 'facecap97-facecap.map.json');
+    const inputs = gatherSolveInputs(rig, performance, map);
+    const bound = map.points.filter((p) => p.vertex);
+    expect(inputs.pointNames).toEqual(bound.map((p) => p.name));
+    expect(inputs.space.pointCount).toBe(bound.length);
+    expect(inputs.positions.length).toBe(3 * bound.length * performance.frameCount);
+    // Point i of frame 7 is the performance's column of that name.
+    const i = 5;
+    const c = performance.pointNames.indexOf(inputs.pointNames[i]);
+    const k = performance.pointNames.length;
+    expect(inputs.positions[(7 * bound.length + i) * 3 + 1]).toBe(performance.positions[(7 * k + c) * 3 + 1]);
+    expect(inputs.zoneIds.length).toBeGreaterThan(3);
+    expect(Math.max(...inputs.pointZone)).toBe(inputs.zoneIds.length - 1);
+  });
+
+  it('names map points the performance lacks', async () => {
+    const { rig } = await loadRig(readShared('facecap.glb'), 'facecap.glb');
+    const performance = importPerformance(bytes(join(PUBLIC_RIGS, 'facecap-track-97.csv')), 'facecap-track-97.csv');
+    const map = { zones: [], points: [{ name: 'nosuch', zone: 'jaw', vertex: { mesh: '#2', primitive: 0, vertex: 1 } }] };
+    expect(() => gatherSolveInputs(rig, performance, map)).toThrow(/does not have: nosuch/);
+  });
+});
