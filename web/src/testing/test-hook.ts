@@ -4,12 +4,14 @@ import * as THREE from 'three';
 import { findSlider } from '../rig/rig-model';
 import { sliderActionPoints } from '../rig/slider-region';
 import { appStore } from '../store/app-store';
+import { timelineTestApi } from './timeline-test-hook';
 import { slidersStore } from '../store/sliders-store';
 
 export function installTestHook(controller: AppController): void {
   const hook = {
     state: () => appStore.getState(),
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
+    timeline: timelineTestApi(),
     sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),
     sliderValues: () => Array.from(slidersStore.getState().values),
     /** Sets a slider by name; returns false if the rig has no such slider. */

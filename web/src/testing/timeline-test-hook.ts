@@ -1,0 +1,40 @@
+// The timeline's part of window.__glissoir: numbers the Playwright tests assert on (frame, curves at a frame, keys,
+// solve status, re-blend time), and a seek so a test can go to a frame without pixel hunting.
+import { correctionsStore } from '../store/corrections-store';
+import { playbackClock, timelineStore } from '../store/timeline-store';
+
+function valueOf(which: 'curves' | 'solved', slider: string, frame: number): number | null {
+  const curves = timelineStore.getState()[which];
+  if (!curves) return null;
+  const j = curves.sliderNames.indexOf(slider);
+  if (j < 0 || frame < 0 || frame >= curves.frameCount) return null;
+  return curves.values[frame * curves.sliderNames.length + j];
+}
+
+export function timelineTestApi() {
+  return {
+    frame: () => playbackClock.frame,
+    playing: () => playbackClock.playing,
+    seek: (frame: number) => playbackClock.seek(frame),
+    take: () => timelineStore.getState().take,
+    solve: () => timelineStore.getState().solve,
+    sliderNames: () => timelineStore.getState().curves?.sliderNames ?? [],
+    /** The shown (corrected) curve's value, and the automatic solve's. */
+    curveValue: (slider: string, frame: number) => valueOf('curves', slider, frame),
+    solvedValue: (slider: string, frame: number) => valueOf('solved', slider, frame),
+    /** Largest |corrected − solved| over all sliders at each frame (0 where no correction reaches). */
+    correctionDelta: () => {
+      const { curves, solved } = timelineStore.getState();
+      if (!curves || !solved || curves.values.length !== solved.values.length) return null;
+      const n = curves.sliderNames.length;
+      return Array.from({ length: curves.frameCount }, (_, t) => {
+        let d = 0;
+        for (let j = 0; j < n; j++) d = Math.max(d, Math.abs(curves.values[t * n + j] - solved.values[t * n + j]));
+        return d;
+      });
+    },
+    keys: () => correctionsStore.getState().keys.map((k) => k.frame),
+    lastBlendMs: () => correctionsStore.getState().lastBlendMs,
+    blendError: () => correctionsStore.getState().blendError,
+  };
+}
