@@ -3,6 +3,8 @@ import { RigInfoPanel } from './RigInfoPanel';
 import { RigPicker } from './RigPicker';
 import { SliderPanel } from './SliderPanel';
 import { StatusBar } from './StatusBar';
+import { CorrectionPanel } from './CorrectionPanel';
+import { ExportPanel } from './ExportPanel';
 import { ViewerErrorBoundary } from './ViewerErrorBoundary';
 import { ViewerPanel } from './ViewerPanel';
 import { TimelineStrip } from './TimelineStrip';
@@ -20,6 +22,8 @@ export function App() {
         </ViewerErrorBoundary>
         <aside className="side-panel">
           <RigInfoPanel />
+          <CorrectionPanel />
+          <ExportPanel />
           <SliderPanel />
         </aside>
       </main>
