@@ -153,7 +153,7 @@ function sliderFromDef(rig: Rig, restWorld: Float64Array, def: SliderDef, where:
     return found.map(({ mesh, target }) => ({
       mesh,
       target,
-      weights: Float64Array.from(def.states, (state) => state.morphs?.[targetName] ?? rig.meshes[mesh].defaultWeights[target]),
+      weights: Float64Array.from(def.states, (state) => state.morphs?.[targetName] ?? 0),
     }));
   });
 

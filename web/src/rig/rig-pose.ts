@@ -4,8 +4,10 @@
 //
 // One slider moves along its states: between two states its joints' rotations are slerped and translations, scales
 // and morph weights interpolated linearly (clamped outside [min, max], as g in eq. 3.4). Several sliders combine as
-// deltas from the rest pose: translation t0 + Σ(t_j − t0), rotation q0 · Π(q0⁻¹ q_j), scale s0 · Π(s_j / s0), weight
-// w0 + Σ(w_j − w0). With one slider moved this is exactly its state pose.
+// deltas from the rest pose: translation t0 + Σ(t_j − t0), rotation q0 · Π(q0⁻¹ q_j), scale s0 · Π(s_j / s0). A morph
+// target driven by sliders weighs Σ_j w_j (a morph slider's value is its target's weight; the mesh's default weights,
+// facecap's first performance frame for instance, are not the neutral face); a target no slider drives keeps its
+// default weight. With one slider moved this is exactly its state pose.
 import * as THREE from 'three';
 import type { Rig } from './rig-model';
 
@@ -46,7 +48,9 @@ export function restPose(rig: Rig): RigPose {
     local.set(node.restRotation, POSE_STRIDE * i + 3);
     local.set(node.restScale, POSE_STRIDE * i + 7);
   });
-  return { local, weights: rig.meshes.map((m) => Float64Array.from(m.defaultWeights)) };
+  const weights = rig.meshes.map((m) => Float64Array.from(m.defaultWeights));
+  for (const slider of rig.sliders) for (const channel of slider.morphs) weights[channel.mesh][channel.target] = 0;
+  return { local, weights };
 }
 
 const qRest = new THREE.Quaternion();
@@ -94,7 +98,7 @@ export function poseFromSliders(rig: Rig, values: ArrayLike<number>, overrides?:
     }
     for (const channel of slider.morphs) {
       const w = channel.weights[l] * (1 - a) + channel.weights[l + 1] * a;
-      weights[channel.mesh][channel.target] += w - rig.meshes[channel.mesh].defaultWeights[channel.target];
+      weights[channel.mesh][channel.target] += w;
     }
   });
   if (overrides) {

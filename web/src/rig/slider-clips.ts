@@ -74,8 +74,8 @@ function sliderFromClip(rig: Rig, clip: THREE.AnimationClip, lookup: Map<string,
     else if (propertyName === 'scale') channel.scale = sample(track, times, 3);
     else throw new RigFileError(`${where}: track "${track.name}" animates "${propertyName}", not a joint TRS or morph weights`);
   }
-  // Morph targets the clip keys at the default weight in every state add nothing: drop them.
-  const moving = morphs.filter((m) => m.weights.some((w) => w !== rig.meshes[m.mesh].defaultWeights[m.target]));
+  // Targets the clip keys at weight 0 in every state add nothing: drop them (an exporter keys every target).
+  const moving = morphs.filter((m) => m.weights.some((w) => w !== 0));
   const rest = times.includes(0) ? 0 : times[0];
   return { name, zone: zoneForSliderName(name), hidden: false, states: times, rest, joints: [...joints.values()], morphs: moving, source: 'clip' };
 }
