@@ -87,8 +87,8 @@ TEST(FastSolver, GlobalRealignmentRemovesARigidHeadMotion) {
   const Zones zones = single_zone(space.point_count);
   FastSolverOptions options;
   options.realign_every = 1;
-  options.realign.per_zone = false;
-  options.realign.similarity.allow_scale = false;
+  options.realign.mode = RealignMode::kGlobal;
+  options.realign.global.allow_scale = false;
   options.max_iterations = 200;
   options.relative_tolerance = 1e-12;
   FastSolver solver;

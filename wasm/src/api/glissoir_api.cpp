@@ -1,6 +1,7 @@
 #include "api/glissoir_api.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <new>
 #include <sstream>
@@ -117,22 +118,27 @@ int gl_session_neutral(const gl_session* s, double* track_neutral, double* trans
 }
 
 int gl_session_set_solve_options(gl_session* s, int method, int realign_every, double smoothness, double sparsity,
-                                 int realign_per_zone, double realign_max_scale, double realign_max_degrees,
-                                 int max_iterations) {
+                                 int realign_mode, double zone_max_scale, double zone_max_degrees,
+                                 double zone_max_shift, int max_iterations) {
   glissoir::SolveOptions o = s->session.solve_options();
   if (method != 0 && method != 1)
     return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument, "solve options: method must be 0 or 1"));
-  if (!(realign_max_scale >= 1.0) || !(realign_max_degrees >= 0.0))
+  if (realign_mode < 0 || realign_mode > 2)
     return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
-                                   "solve options: realign scale bound must be >= 1 and rotation bound >= 0"));
+                                   "solve options: realign mode must be 0 (global), 1 (zones) or 2 (global then zones)"));
+  if (!(zone_max_scale >= 1.0) || !(zone_max_degrees >= 0.0) || !(zone_max_shift >= 0.0))
+    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+                                   "solve options: zone scale bound must be >= 1, rotation and shift bounds >= 0"));
   o.method = static_cast<glissoir::SolveMethod>(method);
   o.realign_every = realign_every;
   o.smoothness = smoothness;
   o.sparsity = sparsity;
-  o.realign.per_zone = realign_per_zone != 0;
-  o.realign.similarity.min_scale = 1.0 / realign_max_scale;
-  o.realign.similarity.max_scale = realign_max_scale;
-  o.realign.similarity.max_rotation = realign_max_degrees * 3.14159265358979323846 / 180.0;
+  o.realign.mode = static_cast<glissoir::RealignMode>(realign_mode);
+  o.realign.zone.min_scale = 1.0 / zone_max_scale;
+  o.realign.zone.max_scale = zone_max_scale;
+  // A zero bound means "fixed" here (no rotation / no shift), not "unbounded" as in SimilarityOptions.
+  o.realign.zone.max_rotation = std::max(1e-12, zone_max_degrees * 3.14159265358979323846 / 180.0);
+  o.realign.zone.max_shift = std::max(1e-12, zone_max_shift);
   o.max_iterations = max_iterations;
   return report(s, s->session.set_solve_options(o));
 }

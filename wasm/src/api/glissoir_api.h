@@ -53,12 +53,13 @@ int gl_session_estimate_neutral(gl_session* s, int method);
 // zone count. Any output may be null.
 int gl_session_neutral(const gl_session* s, double* track_neutral, double* transforms, double* info);
 // Solve settings. method 0 fast, 1 reference; realign_every 0 = never; smoothness, sparsity >= 0 (fast only,
-// dimensionless); realign_per_zone 1 = per zone (thesis), 0 = one rigid-ish transform per frame;
-// realign_max_scale: scale bounded to [1/x, x] (e.g. 1.05); realign_max_degrees: rotation bound;
+// dimensionless); realign_mode 0 = one transform per frame for the whole face, 1 = per zone (the thesis),
+// 2 = whole face then per zone (default); per-zone bounds: scale within [1/zone_max_scale, zone_max_scale],
+// rotation up to zone_max_degrees, centroid shift up to zone_max_shift x the face's RMS radius;
 // max_iterations: fast, per frame.
 int gl_session_set_solve_options(gl_session* s, int method, int realign_every, double smoothness, double sparsity,
-                                 int realign_per_zone, double realign_max_scale, double realign_max_degrees,
-                                 int max_iterations);
+                                 int realign_mode, double zone_max_scale, double zone_max_degrees,
+                                 double zone_max_shift, int max_iterations);
 // Reference method settings: epsilon (Algorithm 1, 0.005), gamma (Algorithm 2, <= 0 means 10 / Z),
 // max_iterations (a safety cap).
 int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations);

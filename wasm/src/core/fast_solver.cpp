@@ -21,6 +21,7 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   smooth_ = options.smoothness * gram_scale_;
   sparse_ = options.sparsity * gram_scale_;
   all_points_.resize(k_);
+  face_size_ = face_size(space.neutral);
   for (int i = 0; i < k_; ++i) all_points_[i] = i;
   seg_.assign(n_, -1);
   jac_.setZero(3 * k_, n_);
@@ -128,7 +129,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
     if (realign && it % options_.realign_every == 0) {
       fit_.noalias() = jac_ * s_;
       fit_ += f0_;
-      realign_frame(target, fit_.data(), valid, *zones_, all_points_, options_.realign, target_r_.data());
+      realign_frame(target, fit_.data(), valid, *zones_, all_points_, options_.realign, face_size_, target_r_.data());
       for (int r = 0; r < 3 * k_; ++r)
         if (!valid[r / 3]) target_r_[r] = 0.0;
     }

@@ -74,6 +74,7 @@ class FastSolver {
   Eigen::MatrixXd gram_;           // M by M, zone-weighted
   Eigen::VectorXd point_weight_;   // K zone weights
   std::vector<int> all_points_;
+  double face_size_ = 1.0;
   // Current linearisation (persists across frames: the warm start).
   std::vector<int> seg_;
   Eigen::MatrixXd jac_;            // 3K by N

@@ -31,6 +31,7 @@ void ReferenceSolver::begin(const RigSpace& space, const Zones& zones, const Eig
   w3_.resize(3 * k_);
   for (int i = 0; i < k_; ++i) w3_.segment<3>(3 * i).setConstant(zones.weights[zones.point_zone[i]]);
   all_points_.resize(k_);
+  face_size_ = face_size(space.neutral);
   for (int i = 0; i < k_; ++i) all_points_[i] = i;
   lambda_ = 1.0;
   dist_ = std::numeric_limits<double>::infinity();
@@ -110,7 +111,7 @@ bool ReferenceSolver::iterate(int iterations) {
       for (int t = 0; t < z_; ++t) {
         const unsigned char* v = valid_->data() + static_cast<size_t>(t) * k_;
         realign_frame(fixed_->col(t).data(), fits_.col(t).data(), v, *zones_, all_points_, options_.realign,
-                      out.data());
+                      face_size_, out.data());
         for (int r = 0; r < 3 * k_; ++r) targets_r_(r, t) = v[r / 3] ? out[r] : 0.0;
       }
     }

@@ -61,6 +61,7 @@ class ReferenceSolver {
   Eigen::MatrixXd s_, grad_, trial_, targets_r_, fits_;
   Eigen::VectorXd w3_;
   std::vector<int> all_points_;
+  double face_size_ = 1.0;
   double lambda_ = 1.0, dist_ = 0.0, delta_ = 0.0;
   bool first_ = true, done_ = false;
   int iter_ = 0, evaluations_ = 0;

@@ -50,7 +50,10 @@ SimilarityStatus similarity_from_moments(const Eigen::Matrix3d& sigma, double sr
   if (options.max_scale > 0.0) scale = std::min(scale, options.max_scale);
   if (!(scale > 0.0)) return SimilarityStatus::kDegenerate;
   out->scale = scale;
-  out->translation = dst_mean - scale * (out->rotation * src_mean);
+  Eigen::Vector3d shift = dst_mean - src_mean;
+  if (options.max_shift > 0.0 && shift.norm() > options.max_shift) shift *= options.max_shift / shift.norm();
+  // The centroid goes to src_mean + shift (dst_mean when unbounded).
+  out->translation = src_mean + shift - scale * (out->rotation * src_mean);
   return SimilarityStatus::kOk;
 }
 

@@ -30,6 +30,9 @@ struct SimilarityOptions {
   double max_scale = 0.0;
   // Bound on the rotation angle (radians), same purpose; the rotation is shortened along its axis. Ignored if <= 0.
   double max_rotation = 0.0;
+  // Bound on the displacement of the points' centroid (the translation's effect), in the points' units.
+  // Ignored if <= 0.
+  double max_shift = 0.0;
 };
 
 // src, dst: 3 x K. weights: K (empty means all 1); a weight of 0 excludes the point (missing marker).

@@ -1,7 +1,85 @@
 // Typed wrapper over the raw WASM module (C ABI in wasm/src/api/glissoir_api.h). Platform-free: the caller passes
 // in a module it created (solver.worker.ts in the browser, wasm-node.ts under Node).
 // Heap views are re-taken after every call that may grow memory, and results are copied out before freeing.
+import type { RigSpace } from '../domain/rig-space';
 import type { GlissoirRawModule } from '../wasm-build/glissoir.js';
+
+/** The four neutral estimations of the thesis (§3.3.1), in the C ABI's order. */
+export const NEUTRAL_METHODS = ['mean', 'mean-zones', 'rbf', 'rbf-zones'] as const;
+export type NeutralMethod = (typeof NEUTRAL_METHODS)[number];
+export const SOLVE_METHODS = ['fast', 'reference'] as const;
+export const REALIGN_MODES = ['global', 'zones', 'global+zones'] as const;
+export type RealignMode = (typeof REALIGN_MODES)[number];
+export type SolveMethod = (typeof SOLVE_METHODS)[number];
+
+/** Solve settings (gl_session_set_solve_options), with SOLVE_DEFAULTS. */
+export interface SolveSettings {
+  method: SolveMethod;
+  /** Realign every N iterations (0 = never). */
+  realign: number;
+  /** Dimensionless weights of the fast method's temporal smoothness and L1 sparsity terms. */
+  smooth: number;
+  sparsity: number;
+  /** Realignment: the whole face per frame, per zone (the thesis), or the whole face then per zone. */
+  realignMode: RealignMode;
+  /** Per-zone realignment bounds: scale within [1/x, x], rotation in degrees, centroid shift x face radius. */
+  zoneMaxScale: number;
+  zoneMaxDegrees: number;
+  zoneMaxShift: number;
+  /** Fast method: iterations (bounded solves) per frame at most. */
+  maxIterations: number;
+  /** Reference method: Algorithm 1's epsilon, Algorithm 2's gamma (<= 0: 10 / Z), an iteration cap. */
+  epsilon: number;
+  gamma: number;
+  referenceMaxIterations: number;
+}
+
+export const SOLVE_DEFAULTS: SolveSettings = {
+  method: 'fast',
+  realign: 1,
+  smooth: 0,
+  sparsity: 0,
+  realignMode: 'global+zones',
+  zoneMaxScale: 1.02,
+  zoneMaxDegrees: 3,
+  zoneMaxShift: 0.01,
+  maxIterations: 20,
+  epsilon: 0.005,
+  gamma: 0,
+  referenceMaxIterations: 100000,
+};
+
+export interface NeutralInfo {
+  method: NeutralMethod;
+  iterations: number;
+  /** Final mean RMS distance of the neutral frames to Neutral_rig, in rig units. */
+  distance: number;
+  /** RBF width (track units) of the first zone, 0 for the mean methods. */
+  rbfWidth: number;
+  /** Actor's neutral, 3K in track space. */
+  trackNeutral: Float64Array;
+  /** Per zone: R (column-major 9), s, t (3). */
+  transforms: Float64Array;
+}
+
+export interface SolveSummary {
+  energyFixed: number;
+  energyRealigned: number;
+  framesSolved: number;
+  heldFrames: number;
+  iterations: number;
+  energyEvaluations: number;
+}
+
+/** A data error reported by the solver; the message names the input (frame, point, slider, zone). */
+export class SolverError extends Error {
+  constructor(
+    readonly code: number,
+    message: string,
+  ) {
+    super(message);
+  }
+}
 
 export interface SimilarityFit {
   /** 3x3 rotation, column-major. */
@@ -48,5 +126,218 @@ export class GlissoirApi {
       this.raw._free(dstPtr);
       this.raw._free(outPtr);
     }
+  }
+
+  /** A new solver session (gl_session_create); dispose() it when done. */
+  createSession(): SolverSession {
+    return new SolverSession(this);
+  }
+}
+
+/**
+ * One solver session in the WASM heap: rig space, zones, performance, neutral, solve and corrections
+ * (wasm/src/api/glissoir_api.h). Every failing call throws a SolverError with the session's message.
+ */
+export class SolverSession {
+  private ptr: number;
+  private sliders = 0;
+  private points = 0;
+  private frames = 0;
+
+  constructor(readonly api: GlissoirApi) {
+    this.ptr = api.raw._gl_session_create();
+    if (!this.ptr) throw new Error('solver: could not create a session (out of memory)');
+  }
+
+  get sliderCount(): number {
+    return this.sliders;
+  }
+  get pointCount(): number {
+    return this.points;
+  }
+  get frameCount(): number {
+    return this.frames;
+  }
+
+  dispose(): void {
+    if (this.ptr) this.api.raw._gl_session_destroy(this.ptr);
+    this.ptr = 0;
+  }
+
+  private check(code: number): void {
+    if (code !== 0) throw new SolverError(code, this.api.raw.UTF8ToString(this.api.raw._gl_session_error(this.ptr)) || `solver: error ${code}`);
+  }
+
+  /** Runs fn with heap copies of the given arrays (pointers in the same order), freeing them afterwards. */
+  private withHeap<R>(arrays: (Float64Array | Float32Array | Int32Array | Uint8Array | null)[], fn: (ptrs: number[]) => R): R {
+    const raw = this.api.raw;
+    const ptrs = arrays.map((a) => (a && a.byteLength > 0 ? raw._malloc(a.byteLength) : 0));
+    try {
+      // Views are taken after every malloc (memory may have grown).
+      arrays.forEach((a, i) => {
+        if (!a || !ptrs[i]) return;
+        new Uint8Array(raw.HEAPU8.buffer, ptrs[i], a.byteLength).set(new Uint8Array(a.buffer, a.byteOffset, a.byteLength));
+      });
+      return fn(ptrs);
+    } finally {
+      ptrs.forEach((p) => p && raw._free(p));
+    }
+  }
+
+  /** Calls fn with an output block of `count` doubles and returns a copy of it. */
+  private readDoubles(count: number, fn: (ptr: number) => number): Float64Array {
+    const raw = this.api.raw;
+    const ptr = raw._malloc(Math.max(8, count * 8));
+    try {
+      this.check(fn(ptr));
+      return raw.HEAPF64.slice(ptr / 8, ptr / 8 + count);
+    } finally {
+      raw._free(ptr);
+    }
+  }
+
+  setRigSpace(space: RigSpace): void {
+    const n = space.sliderNames.length;
+    this.withHeap([space.stateOffsets, space.stateValues, space.statePositions, space.neutral, space.restValues], (p) =>
+      this.check(this.api.raw._gl_session_set_rig_space(this.ptr, space.pointCount, n, p[0], p[1], p[2], p[3], p[4])),
+    );
+    this.sliders = n;
+    this.points = space.pointCount;
+    this.frames = 0;
+  }
+
+  /** pointZone: K zone indices; names: one per zone; weights: one per zone (default 1). */
+  setZones(pointZone: Int32Array, names: string[], weights?: Float64Array): void {
+    const raw = this.api.raw;
+    const text = names.join('\n');
+    const bytes = raw.lengthBytesUTF8(text) + 1;
+    const namePtr = raw._malloc(bytes);
+    try {
+      raw.stringToUTF8(text, namePtr, bytes);
+      this.withHeap([pointZone, weights ?? null], (p) =>
+        this.check(raw._gl_session_set_zones(this.ptr, names.length, p[0], namePtr, p[1])),
+      );
+    } finally {
+      raw._free(namePtr);
+    }
+  }
+
+  /** positions: frame-major 3K x P (Performance.positions, in the rig space's point order), NaN = missing. */
+  setPerformance(pointCount: number, frameCount: number, positions: Float32Array): void {
+    this.withHeap([positions], (p) => this.check(this.api.raw._gl_session_set_performance(this.ptr, pointCount, frameCount, p[0])));
+    this.frames = frameCount;
+  }
+
+  estimateNeutral(method: NeutralMethod): NeutralInfo {
+    const index = NEUTRAL_METHODS.indexOf(method);
+    if (index < 0) throw new SolverError(5, `neutral: unknown method "${method}" (expected ${NEUTRAL_METHODS.join(', ')})`);
+    this.check(this.api.raw._gl_session_estimate_neutral(this.ptr, index));
+    const raw = this.api.raw;
+    const info = this.readDoubles(4, (ptr) => raw._gl_session_neutral(this.ptr, 0, 0, ptr));
+    const trackNeutral = this.readDoubles(3 * this.points, (ptr) => raw._gl_session_neutral(this.ptr, ptr, 0, 0));
+    const transforms = this.readDoubles(13 * info[3], (ptr) => raw._gl_session_neutral(this.ptr, 0, ptr, 0));
+    return { method, iterations: info[0], distance: info[1], rbfWidth: info[2], trackNeutral, transforms };
+  }
+
+  setSolveSettings(settings: Partial<SolveSettings>): SolveSettings {
+    const s = { ...SOLVE_DEFAULTS, ...settings };
+    const method = SOLVE_METHODS.indexOf(s.method);
+    if (method < 0) throw new SolverError(5, `solve: unknown method "${s.method}" (expected fast or reference)`);
+    const mode = REALIGN_MODES.indexOf(s.realignMode);
+    if (mode < 0) throw new SolverError(5, `solve: unknown realign mode "${s.realignMode}" (expected ${REALIGN_MODES.join(', ')})`);
+    const raw = this.api.raw;
+    this.check(
+      raw._gl_session_set_solve_options(this.ptr, method, s.realign, s.smooth, s.sparsity, mode, s.zoneMaxScale, s.zoneMaxDegrees, s.zoneMaxShift, s.maxIterations),
+    );
+    this.check(raw._gl_session_set_reference_options(this.ptr, s.epsilon, s.gamma, s.referenceMaxIterations));
+    return s;
+  }
+
+  /** Fast method on frames [first, first + count). */
+  solveRange(first: number, count: number): void {
+    this.check(this.api.raw._gl_session_solve_range(this.ptr, first, count));
+  }
+
+  referenceBegin(first: number, count: number): void {
+    this.check(this.api.raw._gl_session_reference_begin(this.ptr, first, count));
+  }
+
+  /** Up to n iterations of Algorithm 2; true once it has stopped. */
+  referenceIterate(n: number): boolean {
+    const raw = this.api.raw;
+    const done = this.readDoubles(1, (ptr) => {
+      const code = raw._gl_session_reference_iterate(this.ptr, n, ptr);
+      // The flag is an int: widen it into the double slot we read back.
+      raw.HEAPF64[ptr / 8] = raw.HEAP32[ptr / 4];
+      return code;
+    });
+    return done[0] !== 0;
+  }
+
+  /** Automatic curves, slider-major: slider j, frame t at [j * P + t]. */
+  curves(): Float64Array {
+    return this.readDoubles(this.sliders * this.frames, (ptr) => this.api.raw._gl_session_curves(this.ptr, ptr));
+  }
+
+  /** Curves with the corrections blended in (slider-major) and the blend mask (P). */
+  blendedCurves(): { values: Float64Array; mask: Float64Array } {
+    const raw = this.api.raw;
+    const n = this.sliders * this.frames;
+    const ptr = raw._malloc((n + this.frames) * 8);
+    try {
+      this.check(raw._gl_session_blended_curves(this.ptr, ptr, ptr + n * 8));
+      return { values: raw.HEAPF64.slice(ptr / 8, ptr / 8 + n), mask: raw.HEAPF64.slice(ptr / 8 + n, ptr / 8 + n + this.frames) };
+    } finally {
+      raw._free(ptr);
+    }
+  }
+
+  /** Per-frame energies: fixed target, realigned target. */
+  frameEnergies(): { fixed: Float64Array; realigned: Float64Array } {
+    const e = this.readDoubles(2 * this.frames, (ptr) => this.api.raw._gl_session_frame_energies(this.ptr, ptr));
+    return { fixed: e.slice(0, this.frames), realigned: e.slice(this.frames) };
+  }
+
+  summary(): SolveSummary {
+    const s = this.readDoubles(6, (ptr) => this.api.raw._gl_session_summary(this.ptr, ptr));
+    return { energyFixed: s[0], energyRealigned: s[1], framesSolved: s[2], heldFrames: s[3], iterations: s[4], energyEvaluations: s[5] };
+  }
+
+  /** Target points of a frame (eq. 3.17), 3K, NaN where missing. */
+  targets(frame: number): Float64Array {
+    return this.readDoubles(3 * this.points, (ptr) => this.api.raw._gl_session_targets(this.ptr, frame, ptr));
+  }
+
+  /** f(S) of eq. 3.5: the linearised rig's points for slider values. */
+  evaluate(sliders: Float64Array): Float64Array {
+    return this.withHeap([sliders], (p) => this.readDoubles(3 * this.points, (ptr) => this.api.raw._gl_session_evaluate(this.ptr, p[0], ptr)));
+  }
+
+  warnings(): string[] {
+    return this.api.raw
+      .UTF8ToString(this.api.raw._gl_session_warnings(this.ptr))
+      .split('\n')
+      .filter((l) => l.length > 0);
+  }
+
+  setCorrectionOptions(threshold: number, widthFrames: number, radiusScale: number): void {
+    this.check(this.api.raw._gl_session_set_correction_options(this.ptr, threshold, widthFrames, radiusScale));
+  }
+
+  setCorrection(frame: number, values: Float64Array): void {
+    if (values.length !== this.sliders) throw new SolverError(5, `corrections: frame ${frame}: ${values.length} values for ${this.sliders} sliders`);
+    this.withHeap([values], (p) => this.check(this.api.raw._gl_session_set_correction(this.ptr, frame, p[0])));
+  }
+
+  removeCorrection(frame: number): void {
+    this.check(this.api.raw._gl_session_remove_correction(this.ptr, frame));
+  }
+
+  clearCorrections(): void {
+    this.check(this.api.raw._gl_session_clear_corrections(this.ptr));
+  }
+
+  correctionCount(): number {
+    return this.api.raw._gl_session_correction_count(this.ptr);
   }
 }

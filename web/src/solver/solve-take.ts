@@ -1,0 +1,84 @@
+// The whole retargeting pipeline on one take, through a SolverSession: rig space, zones, performance, neutral
+// (§3.3.1), solve (fast in chunks, or the thesis' reference), corrections. Platform-free: the CLI, the benchmark
+// and the tests call it with a GlissoirApi they loaded; the worker runs the same steps chunk by chunk.
+import type { RigSpace } from '../domain/rig-space';
+import type { GlissoirApi, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, SolverSession } from './glissoir-api';
+import type { RetargetPoints } from './retarget-input';
+
+export interface SolveTakeOptions {
+  neutral: NeutralMethod;
+  settings: Partial<SolveSettings>;
+  /** Energy weight per zone name (default 1), e.g. { jaw: 2 }. */
+  zoneWeights?: Record<string, number>;
+  /** Fast method: frames per solve_range call (progress granularity). */
+  chunkFrames?: number;
+  /** Reference method: solve only the first N frames (it is slow); default all. */
+  referenceFrames?: number;
+  corrections?: { frame: number; values: Float64Array }[];
+  onProgress?: (done: number, total: number) => void;
+}
+
+export interface SolveTakeResult {
+  /** Slider-major curves (slider j, frame t at [j * P + t]), corrections blended in when there are any. */
+  curves: Float64Array;
+  automatic: Float64Array;
+  frameCount: number;
+  neutral: NeutralInfo;
+  summary: SolveSummary;
+  settings: SolveSettings;
+  /** Seconds spent in the solve itself (not the neutral). */
+  solveSeconds: number;
+  neutralSeconds: number;
+  warnings: string[];
+}
+
+export function setUpSession(session: SolverSession, space: RigSpace, points: RetargetPoints, zoneWeights: Record<string, number> = {}): void {
+  session.setRigSpace(space);
+  const weights = Float64Array.from(points.zoneNames.map((z) => zoneWeights[z] ?? 1));
+  session.setZones(points.pointZone, points.zoneNames, weights);
+  session.setPerformance(points.names.length, points.frameCount, points.positions);
+}
+
+export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoints, options: SolveTakeOptions): SolveTakeResult {
+  const session = api.createSession();
+  try {
+    setUpSession(session, space, points, options.zoneWeights);
+    const t0 = performance.now();
+    const neutral = session.estimateNeutral(options.neutral);
+    const t1 = performance.now();
+    const settings = session.setSolveSettings(options.settings);
+    const frames = points.frameCount;
+    if (settings.method === 'fast') {
+      const chunk = Math.max(1, options.chunkFrames ?? 500);
+      for (let first = 0; first < frames; first += chunk) {
+        session.solveRange(first, Math.min(chunk, frames - first));
+        options.onProgress?.(Math.min(first + chunk, frames), frames);
+      }
+    } else {
+      const count = Math.min(frames, options.referenceFrames ?? frames);
+      session.referenceBegin(0, count);
+      let iterations = 0;
+      while (!session.referenceIterate(10)) {
+        iterations += 10;
+        options.onProgress?.(iterations, settings.referenceMaxIterations);
+      }
+    }
+    const t2 = performance.now();
+    for (const c of options.corrections ?? []) session.setCorrection(c.frame, c.values);
+    const automatic = session.curves();
+    const curves = session.correctionCount() > 0 ? session.blendedCurves().values : automatic;
+    return {
+      curves,
+      automatic,
+      frameCount: frames,
+      neutral,
+      summary: session.summary(),
+      settings,
+      solveSeconds: (t2 - t1) / 1000,
+      neutralSeconds: (t1 - t0) / 1000,
+      warnings: session.warnings(),
+    };
+  } finally {
+    session.dispose();
+  }
+}
