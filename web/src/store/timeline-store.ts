@@ -98,8 +98,7 @@ function defaultSelection(curves: SliderCurves): string[] {
       if (v < lo) lo = v;
       if (v > hi) hi = v;
     }
-    const [min, max] = curves.ranges[j];
-    return { j, spread: (hi - lo) / (max - min || 1) };
+    return { j, spread: hi - lo };
   });
   return spread
     .sort((a, b) => b.spread - a.spread)

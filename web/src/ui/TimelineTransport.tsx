@@ -45,7 +45,7 @@ export function TimelineTransport() {
   const residuals = useStore(timelineStore, (s) => s.residuals);
   return (
     <div className="timeline-transport">
-      <button type="button" onClick={() => playbackClock.seek(0)} title="First frame (Home)">⏮</button>
+      <button type="button" onClick={() => playbackClock.seek(0)} title="First frame (Home)">|◀</button>
       <button type="button" onClick={() => playbackClock.step(-1)} title="Previous frame (←, Shift: 10)">◀</button>
       <PlayButton />
       <button type="button" onClick={() => playbackClock.step(1)} title="Next frame (→, Shift: 10)">▶|</button>
