@@ -1,0 +1,32 @@
+// What a project is, decoded (the stores' own types): the rig it uses, the performance, the correspondence map, the
+// solve settings, the correction keys and settings, and the solve's results. project-io.ts turns it into a
+// .glissoir.json file and back. Free of React and three.js.
+import type { EditableMap } from '../correspondence/map-editor';
+import type { Performance } from '../domain/performance';
+import type { SliderCurves } from '../export/slider-curves';
+import type { CorrectionKey, CorrectionSettings } from '../store/corrections-store';
+import type { SolveSettings } from '../store/timeline-store';
+
+/**
+ * The rig by reference, never its bytes: a demo rig is fetched again by id; a user's rig file must be opened again
+ * (or found in the autosave database, which keeps its bytes) and must have the same SHA-256.
+ */
+export interface RigReference {
+  kind: 'demo' | 'file';
+  /** Demo id in rigs/index.json (kind "demo"). */
+  id?: string;
+  name: string;
+  sha256: string;
+  /** The NAME.rig.json the rig was opened with (a user's rig; a demo rig's sidecar comes with it). */
+  sidecar?: { name: string; text: string };
+}
+
+export interface ProjectDocument {
+  rig: RigReference | null;
+  /** The performance is embedded (its decoded points), so a project opens without the original take file. */
+  performance: { demo: string | null; performance: Performance } | null;
+  map: EditableMap | null;
+  solveSettings: SolveSettings;
+  corrections: { settings: CorrectionSettings; keys: CorrectionKey[] };
+  results: { solved: SliderCurves; residuals: Float32Array | null } | null;
+}
