@@ -8,6 +8,7 @@ interface Rect {
 }
 
 interface Hook {
+  resetSliders(): void;
   poseUpdateMs(iterations?: number): number | null;
   sliderNames(): string[];
   sliderValues(): number[];
@@ -177,5 +178,35 @@ test('dropping a rig file loads it; a bad rig or sidecar is named and the previo
   await expect(page.getByTestId('rig-error')).toContainText('bad.rig.json: sliders[0] ("x"): joint "Bip01 Nope" is not a node');
   await expect(page.getByTestId('slider-row')).toHaveCount(37);
   await page.screenshot({ path: 'test-results/screenshots/rig-bad-sidecar.png' });
+  expect(errors).toEqual([]);
+});
+
+test('rocketbox-bones: every authored slider group visibly moves the face (screenshots per pose)', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await page.getByTestId('demo-rig-select').selectOption('rocketbox-bones');
+  await expect(page.getByTestId('slider-row')).toHaveCount(37);
+  await settle(page);
+  const face = (await (await hook(page)).evaluate((h) => h.faceRect()))!;
+  const neutral = await readRegion(page, face);
+  const poses: Record<string, Record<string, number>> = {
+    'smile': { mouthCornerUp_L: 1, mouthCornerUp_R: 1, mouthCornerOut_L: 0.6, mouthCornerOut_R: 0.6, cheekRaise_L: 1, cheekRaise_R: 1 },
+    'blink-left': { eyeBlink_L: 1 },
+    'brows-up': { browInnerUp_L: 1, browInnerUp_R: 1, browOuterUp_L: 1, browOuterUp_R: 1 },
+    'look-left-up': { eyesLookLeftRight: 1, eyesLookUpDown: 1 },
+    'jaw-left-open': { jawOpen: 0.5, jawLeft: 1 },
+    'pucker': { mouthCornerIn_L: 1, mouthCornerIn_R: 1, upperLipDown: 1, lowerLipUp: 1 },
+  };
+  for (const [pose, settings] of Object.entries(poses)) {
+    await (await hook(page)).evaluate((h, s) => {
+      h.resetSliders();
+      for (const [name, value] of Object.entries(s)) if (!h.setSlider(name, value)) throw new Error(`no slider ${name}`);
+    }, settings);
+    await settle(page);
+    const change = meanDifference(neutral, await readRegion(page, face));
+    console.log(`rocketbox-bones ${pose}: face mean change ${change.toFixed(2)}/255`);
+    expect(change).toBeGreaterThan(0.3);
+    await page.screenshot({ path: `test-results/screenshots/rig-rocketbox-bones-${pose}.png`, clip: { x: face.x, y: face.y, width: face.width, height: face.height } });
+  }
   expect(errors).toEqual([]);
 });
