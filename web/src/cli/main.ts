@@ -4,6 +4,8 @@ import { loadGlissoirNode } from '../solver/wasm-node';
 import { performanceCommand } from './performance-command';
 import { exportCommand } from './export-command';
 import { rigCommand } from './rig-command';
+import { solveCommand } from './solve-command';
+import { benchCommand } from './bench-command';
 
 type Command = (args: string[]) => Promise<number>;
 
@@ -13,12 +15,16 @@ commands:
   performance        import a performance (--performance FILE) and print its frames, rate, units, dropout
   rig                load a rig (--rig FILE [--rig-def FILE.rig.json]) and print meshes, joints, sliders, linearisation error
   export             write curves as json|csv|glb|livelink (--rig R --curves C --format F [--reduce TOL] --out F)
+  solve              solve slider curves (--rig R --performance P --map M --out C.json [--neutral N] [--method fast|reference] ...)
+  bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case (JSON figures)
   help               this text`;
 
 const commands: Record<string, Command> = {
   performance: performanceCommand,
   export: exportCommand,
   rig: rigCommand,
+  solve: solveCommand,
+  bench: benchCommand,
   async version() {
     const api = await loadGlissoirNode();
     process.stdout.write(`${JSON.stringify({ version: api.version(), build: api.buildInfo() })}\n`);

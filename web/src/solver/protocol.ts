@@ -1,9 +1,34 @@
 // The typed request/response protocol between the app and the solver worker. Each request carries an id; the
 // worker answers with a response of the matching type (or an error), and may send progress events meanwhile.
+// A long request (solve) is done in chunks: between chunks the worker reads its messages, so a `cancel` with the
+// request's id stops it (the response then says cancelled: true and holds the frames solved so far).
+// Typed arrays in payloads are transferred, not copied (see transferablesOf).
+import type { RigSpace } from '../domain/rig-space';
+import type { NeutralInfo, NeutralMethod, SolveSettings, SolveSummary } from './glissoir-api';
 
 export interface SolverInfo {
   version: string;
   build: string;
+}
+
+/** Curves after a solve or a correction edit, slider-major (slider j, frame t at [j * P + t]). */
+export interface CurvesPayload {
+  curves: Float64Array;
+  /** Correction blend mask per frame (all 0 without corrections). */
+  mask: Float64Array;
+  corrections: number;
+  /** Milliseconds the blend took (the incremental re-blend of §3.4). */
+  blendMilliseconds: number;
+}
+
+export interface SolveResponse extends CurvesPayload {
+  /** The automatic solve, slider-major, before corrections. */
+  automatic: Float64Array;
+  energies: { fixed: Float64Array; realigned: Float64Array };
+  summary: SolveSummary;
+  settings: SolveSettings;
+  seconds: number;
+  cancelled: boolean;
 }
 
 /** Requests, keyed by type, with their payloads and the payload of their successful response. */
@@ -13,6 +38,23 @@ export interface SolverRequests {
     request: { src: Float64Array; dst: Float64Array; allowScale: boolean };
     response: { rotation: Float64Array; scale: number; translation: [number, number, number] } | null;
   };
+  /** Opens a rig space (resets the performance and the solve). */
+  openRigSpace: { request: { space: RigSpace }; response: { sliders: number; points: number } };
+  /** Points in the rig space's order (retarget-input.ts), zones, and optional zone weights. */
+  loadPerformance: {
+    request: { pointCount: number; frameCount: number; positions: Float32Array; pointZone: Int32Array; zoneNames: string[]; zoneWeights?: Float64Array };
+    response: { frames: number; warnings: string[] };
+  };
+  estimateNeutral: { request: { method: NeutralMethod }; response: NeutralInfo };
+  /** Solves the whole take; reference: `referenceFrames` limits it to the first frames. */
+  solve: {
+    request: { settings: Partial<SolveSettings>; chunkFrames?: number; referenceFrames?: number };
+    response: SolveResponse;
+  };
+  setCorrection: { request: { frame: number; values: Float64Array }; response: CurvesPayload };
+  removeCorrection: { request: { frame: number }; response: CurvesPayload };
+  clearCorrections: { request: Record<string, never>; response: CurvesPayload };
+  setCorrectionOptions: { request: { threshold: number; widthFrames: number; radiusScale: number }; response: CurvesPayload };
 }
 
 export type SolverRequestType = keyof SolverRequests;
@@ -21,8 +63,21 @@ export type RequestMessage = {
   [T in SolverRequestType]: { kind: 'request'; id: number; type: T; payload: SolverRequests[T]['request'] };
 }[SolverRequestType];
 
+/** Messages to the worker: requests, and cancel of a running request by its id. */
+export type ToWorkerMessage = RequestMessage | { kind: 'cancel'; id: number };
+
 export type WorkerMessage =
   | { kind: 'response'; id: number; type: SolverRequestType; payload: unknown }
   | { kind: 'error'; id: number; message: string }
   | { kind: 'progress'; id: number; done: number; total: number; framesPerSecond: number }
   | { kind: 'fatal'; message: string };
+
+/** The buffers of every typed array found in a payload (one level deep, and in nested plain objects). */
+export function transferablesOf(value: unknown, out: Set<ArrayBuffer> = new Set(), depth = 0): ArrayBuffer[] {
+  if (ArrayBuffer.isView(value)) {
+    if (value.buffer instanceof ArrayBuffer) out.add(value.buffer);
+  } else if (value && typeof value === 'object' && depth < 3) {
+    for (const v of Object.values(value)) transferablesOf(v, out, depth + 1);
+  }
+  return [...out];
+}

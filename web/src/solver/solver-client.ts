@@ -1,6 +1,6 @@
 // The app's side of the worker protocol: one promise per request, progress callbacks, and a clear error when the
 // worker fails to start or crashes.
-import type { SolverRequests, SolverRequestType, WorkerMessage } from './protocol';
+import type { SolverRequests, SolverRequestType, ToWorkerMessage, WorkerMessage } from './protocol';
 
 interface Pending {
   resolve: (value: unknown) => void;
@@ -28,12 +28,16 @@ export class SolverClient {
     payload: SolverRequests[T]['request'],
     transfer: Transferable[] = [],
     onProgress?: Pending['onProgress'],
+    signal?: AbortSignal,
   ): Promise<SolverRequests[T]['response']> {
     if (this.fatal) return Promise.reject(new Error(this.fatal));
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
       this.pending.set(id, { resolve: resolve as (v: unknown) => void, reject, onProgress });
-      this.worker.postMessage({ kind: 'request', id, type, payload }, transfer);
+      const message: ToWorkerMessage = { kind: 'request', id, type, payload } as ToWorkerMessage;
+      this.worker.postMessage(message, transfer);
+      // Cancel is its own message: the worker stops the request between chunks and answers with what it has.
+      signal?.addEventListener('abort', () => this.worker.postMessage({ kind: 'cancel', id } satisfies ToWorkerMessage), { once: true });
     });
   }
 

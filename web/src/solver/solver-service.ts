@@ -1,23 +1,133 @@
 // What the solver worker does, as plain logic over a GlissoirApi: importable and tested in Node, while
-// solver.worker.ts is only the message shell around it.
-import type { GlissoirApi } from './glissoir-api';
-import type { SolverRequests, SolverRequestType } from './protocol';
+// solver.worker.ts is only the message shell around it. One session per service.
+import { SOLVE_DEFAULTS, type GlissoirApi, type SolverSession } from './glissoir-api';
+import type { CurvesPayload, SolverRequests, SolverRequestType } from './protocol';
+
+/** What a running request may use: progress reports, a cancel flag, and a pause that lets messages in. */
+export interface RequestContext {
+  onProgress: (done: number, total: number, framesPerSecond: number) => void;
+  isCancelled: () => boolean;
+  /** Resolves after pending messages (cancel) have been delivered. */
+  yieldToMessages: () => Promise<void>;
+}
 
 type Handlers = {
-  [T in SolverRequestType]: (payload: SolverRequests[T]['request']) => SolverRequests[T]['response'];
+  [T in SolverRequestType]: (
+    payload: SolverRequests[T]['request'],
+    context: RequestContext,
+  ) => SolverRequests[T]['response'] | Promise<SolverRequests[T]['response']>;
 };
 
+const NO_CONTEXT: RequestContext = { onProgress: () => {}, isCancelled: () => false, yieldToMessages: async () => {} };
+
 export class SolverService {
+  private session: SolverSession | null = null;
+
   constructor(private readonly api: GlissoirApi) {}
+
+  private need(): SolverSession {
+    if (!this.session) throw new Error('solver: open a rig space first');
+    return this.session;
+  }
+
+  private curvesPayload(): CurvesPayload {
+    const s = this.need();
+    const t0 = performance.now();
+    const { values, mask } = s.blendedCurves();
+    return { curves: values, mask, corrections: s.correctionCount(), blendMilliseconds: performance.now() - t0 };
+  }
 
   private readonly handlers: Handlers = {
     hello: () => ({ version: this.api.version(), build: this.api.buildInfo() }),
     fitSimilarity: ({ src, dst, allowScale }) => this.api.fitSimilarity(src, dst, allowScale),
+    openRigSpace: ({ space }) => {
+      this.session?.dispose();
+      this.session = this.api.createSession();
+      this.session.setRigSpace(space);
+      return { sliders: this.session.sliderCount, points: this.session.pointCount };
+    },
+    loadPerformance: ({ pointCount, frameCount, positions, pointZone, zoneNames, zoneWeights }) => {
+      const s = this.need();
+      s.setZones(pointZone, zoneNames, zoneWeights);
+      s.setPerformance(pointCount, frameCount, positions);
+      return { frames: frameCount, warnings: s.warnings() };
+    },
+    estimateNeutral: ({ method }) => this.need().estimateNeutral(method),
+    solve: async ({ settings, chunkFrames, referenceFrames }, context) => {
+      const s = this.need();
+      const applied = s.setSolveSettings({ ...SOLVE_DEFAULTS, ...settings });
+      const frames = s.frameCount;
+      const t0 = performance.now();
+      let cancelled = false;
+      if (applied.method === 'fast') {
+        const chunk = Math.max(1, chunkFrames ?? 250);
+        for (let first = 0; first < frames; first += chunk) {
+          s.solveRange(first, Math.min(chunk, frames - first));
+          const done = Math.min(first + chunk, frames);
+          context.onProgress(done, frames, done / ((performance.now() - t0) / 1000));
+          await context.yieldToMessages();
+          if (context.isCancelled() && done < frames) {
+            cancelled = true;
+            break;
+          }
+        }
+      } else {
+        const count = Math.min(frames, referenceFrames ?? frames);
+        s.referenceBegin(0, count);
+        let iterations = 0;
+        while (!s.referenceIterate(5)) {
+          iterations += 5;
+          context.onProgress(iterations, applied.referenceMaxIterations, 0);
+          await context.yieldToMessages();
+          if (context.isCancelled()) {
+            cancelled = true;
+            break;
+          }
+        }
+      }
+      const seconds = (performance.now() - t0) / 1000;
+      return {
+        ...this.curvesPayload(),
+        automatic: s.curves(),
+        energies: s.frameEnergies(),
+        summary: s.summary(),
+        settings: applied,
+        seconds,
+        cancelled,
+      };
+    },
+    setCorrection: ({ frame, values }) => {
+      this.need().setCorrection(frame, values);
+      return this.curvesPayload();
+    },
+    removeCorrection: ({ frame }) => {
+      this.need().removeCorrection(frame);
+      return this.curvesPayload();
+    },
+    clearCorrections: () => {
+      this.need().clearCorrections();
+      return this.curvesPayload();
+    },
+    setCorrectionOptions: ({ threshold, widthFrames, radiusScale }) => {
+      this.need().setCorrectionOptions(threshold, widthFrames, radiusScale);
+      return this.curvesPayload();
+    },
   };
 
-  handle<T extends SolverRequestType>(type: T, payload: SolverRequests[T]['request']): SolverRequests[T]['response'] {
-    const handler = this.handlers[type] as ((p: SolverRequests[T]['request']) => SolverRequests[T]['response']) | undefined;
+  async handle<T extends SolverRequestType>(
+    type: T,
+    payload: SolverRequests[T]['request'],
+    context: RequestContext = NO_CONTEXT,
+  ): Promise<SolverRequests[T]['response']> {
+    const handler = this.handlers[type] as
+      | ((p: SolverRequests[T]['request'], c: RequestContext) => SolverRequests[T]['response'] | Promise<SolverRequests[T]['response']>)
+      | undefined;
     if (!handler) throw new Error(`solver: unknown request type "${String(type)}"`);
-    return handler(payload);
+    return handler(payload, context);
+  }
+
+  dispose(): void {
+    this.session?.dispose();
+    this.session = null;
   }
 }

@@ -1,8 +1,9 @@
 /// <reference lib="webworker" />
 // The solver Web Worker: loads the WASM module once and answers typed requests (protocol.ts) through SolverService.
+// Requests run one at a time, in order; a cancel message marks the running one, which checks it between chunks.
 import createGlissoirModule from '../wasm-build/glissoir.js';
 import { GlissoirApi } from './glissoir-api';
-import type { RequestMessage, WorkerMessage } from './protocol';
+import { transferablesOf, type RequestMessage, type ToWorkerMessage, type WorkerMessage } from './protocol';
 import { SolverService } from './solver-service';
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
@@ -13,8 +14,13 @@ const ready: Promise<SolverService> = createGlissoirModule({ printErr: (t) => co
 );
 ready.catch((error: unknown) => post({ kind: 'fatal', message: `could not load the WASM solver: ${String(error)}` }));
 
-scope.onmessage = async (event: MessageEvent<RequestMessage>) => {
-  const message = event.data;
+const cancelled = new Set<number>();
+let queue: Promise<void> = Promise.resolve();
+
+// A macrotask boundary: lets queued messages (cancel) be dispatched before the next chunk.
+const yieldToMessages = () => new Promise<void>((resolve) => setTimeout(resolve, 0));
+
+async function run(message: RequestMessage): Promise<void> {
   let service: SolverService;
   try {
     service = await ready;
@@ -23,9 +29,24 @@ scope.onmessage = async (event: MessageEvent<RequestMessage>) => {
     return;
   }
   try {
-    const payload = service.handle(message.type, message.payload as never);
-    post({ kind: 'response', id: message.id, type: message.type, payload });
+    const payload = await service.handle(message.type, message.payload as never, {
+      onProgress: (done, total, framesPerSecond) => post({ kind: 'progress', id: message.id, done, total, framesPerSecond }),
+      isCancelled: () => cancelled.has(message.id),
+      yieldToMessages,
+    });
+    post({ kind: 'response', id: message.id, type: message.type, payload }, transferablesOf(payload));
   } catch (error) {
     post({ kind: 'error', id: message.id, message: error instanceof Error ? error.message : String(error) });
+  } finally {
+    cancelled.delete(message.id);
   }
+}
+
+scope.onmessage = (event: MessageEvent<ToWorkerMessage>) => {
+  const message = event.data;
+  if (message.kind === 'cancel') {
+    cancelled.add(message.id);
+    return;
+  }
+  queue = queue.then(() => run(message));
 };

@@ -33,6 +33,6 @@ describe('the WASM solver under Node', () => {
   it('refuses collinear points instead of returning garbage', async () => {
     const service = new SolverService(await loadGlissoirNode());
     const line = Float64Array.from([0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3]);
-    expect(service.handle('fitSimilarity', { src: line, dst: line, allowScale: true })).toBeNull();
+    expect(await service.handle('fitSimilarity', { src: line, dst: line, allowScale: true })).toBeNull();
   });
 });

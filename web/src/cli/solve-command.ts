@@ -1,0 +1,199 @@
+// `glissoir solve --rig R.glb --performance P --map M.json --out C.json [...]`: the whole retargeting pipeline under
+// Node with the same WASM as the app (web/src/solver/solve-take.ts), writing a glissoir.curves file and printing
+// one JSON line: frames, sliders, points, neutral, method, energies (fixed and realigned targets), seconds.
+import { existsSync, readFileSync, writeFileSync } from 'node:fs';
+import { basename } from 'node:path';
+import { parseArgs } from 'node:util';
+import Ajv from 'ajv';
+import { parseMap } from '../correspondence/map-io';
+import { curvesFromSliderMajor, type CorrectionKeyRecord } from '../curves/curves';
+import { serializeCurves } from '../curves/curves-io';
+import { CURVES_SCHEMA } from '../curves/curves-schema';
+import { sliderRange } from '../domain/rig-space';
+import { importOptionsFromFlags, joinAxisArguments, PERFORMANCE_FLAGS, PERFORMANCE_FLAGS_USAGE } from '../performance/import-args';
+import { importPerformance } from '../performance/import-performance';
+import { loadRig, sidecarNameFor } from '../rig/load-rig';
+import { buildRigSpace } from '../rig/rig-space-builder';
+import { NEUTRAL_METHODS, REALIGN_MODES, SOLVE_METHODS, type NeutralMethod, type RealignMode, type SolveMethod } from '../solver/glissoir-api';
+import { retargetPoints } from '../solver/retarget-input';
+import { solveTake } from '../solver/solve-take';
+import { loadGlissoirNode } from '../solver/wasm-node';
+
+export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --map M.json --out C.json [options]
+  --rig FILE             the glTF/GLB rig
+  --rig-def FILE         its sidecar NAME.rig.json (default: next to the rig if it exists)
+  --map FILE             correspondence map (glissoir.map JSON)
+  --out FILE             curves to write (glissoir.curves JSON)
+  --neutral M            mean | mean-zones | rbf | rbf-zones (default mean)
+  --method M             fast | reference (default fast)
+  --realign N            realign every N iterations, 0 = never (default 1)
+  --realign-mode M       global | zones | global+zones (default global+zones)
+  --smooth W             fast: temporal smoothness weight (default 0)
+  --sparsity W           fast: L1 sparsity weight (default 0)
+  --zone-weight Z=W      energy weight of a zone, repeatable (e.g. --zone-weight jaw=2)
+  --reference-frames N   reference: solve only the first N frames
+  --corrections K.json   correction keys: {"corrections": [{"frame": F, "values": {"slider": v}}]} (or a curves file)
+${PERFORMANCE_FLAGS_USAGE}`;
+
+const CORRECTIONS_SCHEMA = {
+  type: 'object',
+  required: ['corrections'],
+  properties: { corrections: CURVES_SCHEMA.properties.corrections },
+} as const;
+const validateCorrections = new Ajv({ allErrors: true, strict: false }).compile(CORRECTIONS_SCHEMA);
+
+function arrayBuffer(path: string): ArrayBuffer {
+  const b = readFileSync(path);
+  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+}
+
+function oneOf<T extends string>(flag: string, value: string | undefined, allowed: readonly T[], fallback: T): T {
+  if (value === undefined) return fallback;
+  if (!(allowed as readonly string[]).includes(value)) throw new Error(`--${flag} "${value}": expected ${allowed.join(' | ')}`);
+  return value as T;
+}
+
+function number(flag: string, value: string | undefined, fallback: number, min = 0): number {
+  if (value === undefined) return fallback;
+  const v = Number(value);
+  if (!Number.isFinite(v) || v < min) throw new Error(`--${flag} "${value}": expected a number >= ${min}`);
+  return v;
+}
+
+export function readCorrections(path: string): CorrectionKeyRecord[] {
+  const name = basename(path);
+  let json: unknown;
+  try {
+    json = JSON.parse(readFileSync(path, 'utf8'));
+  } catch (error) {
+    throw new Error(`${name}: not valid JSON (${(error as Error).message})`);
+  }
+  if (!validateCorrections(json)) {
+    const e = validateCorrections.errors![0];
+    throw new Error(`${name}: ${e.instancePath || '/'}: ${e.message}`);
+  }
+  return (json as { corrections: CorrectionKeyRecord[] }).corrections;
+}
+
+export async function solveCommand(args: string[]): Promise<number> {
+  const { values } = parseArgs({
+    args: joinAxisArguments(args),
+    options: {
+      ...PERFORMANCE_FLAGS,
+      rig: { type: 'string' },
+      'rig-def': { type: 'string' },
+      map: { type: 'string' },
+      out: { type: 'string' },
+      neutral: { type: 'string' },
+      method: { type: 'string' },
+      realign: { type: 'string' },
+      'realign-mode': { type: 'string' },
+      smooth: { type: 'string' },
+      sparsity: { type: 'string' },
+      'zone-weight': { type: 'string', multiple: true },
+      'reference-frames': { type: 'string' },
+      corrections: { type: 'string' },
+      help: { type: 'boolean' },
+    },
+    strict: true,
+  });
+  if (values.help) {
+    process.stdout.write(`${SOLVE_USAGE}\n`);
+    return 0;
+  }
+  for (const flag of ['rig', 'performance', 'map', 'out'] as const)
+    if (!values[flag]) throw new Error(`--${flag} is required\n${SOLVE_USAGE}`);
+  const neutral = oneOf<NeutralMethod>('neutral', values.neutral, NEUTRAL_METHODS, 'mean');
+  const method = oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, 'fast');
+  const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global+zones');
+  const realign = Math.round(number('realign', values.realign, 1));
+  const smooth = number('smooth', values.smooth, 0);
+  const sparsity = number('sparsity', values.sparsity, 0);
+  const referenceFrames = values['reference-frames'] !== undefined ? Math.round(number('reference-frames', values['reference-frames'], 1, 1)) : undefined;
+  const zoneWeights: Record<string, number> = {};
+  for (const item of values['zone-weight'] ?? []) {
+    const m = /^([^=]+)=(.+)$/.exec(item);
+    if (!m) throw new Error(`--zone-weight "${item}": expected ZONE=WEIGHT`);
+    zoneWeights[m[1]] = number('zone-weight', m[2], 1);
+  }
+
+  const rigPath = values.rig!;
+  const sidecarPath = values['rig-def'] ?? (existsSync(sidecarNameFor(rigPath)) ? sidecarNameFor(rigPath) : undefined);
+  const { rig } = await loadRig(
+    arrayBuffer(rigPath),
+    basename(rigPath),
+    sidecarPath ? { name: basename(sidecarPath), text: readFileSync(sidecarPath, 'utf8') } : undefined,
+  );
+  const mapName = basename(values.map!);
+  const map = parseMap(readFileSync(values.map!, 'utf8'), mapName);
+  for (const z of Object.keys(zoneWeights))
+    if (!map.zones.some((m) => m.id === z)) throw new Error(`--zone-weight: ${mapName} has no zone "${z}" (zones: ${map.zones.map((m) => m.id).join(', ')})`);
+  const perfName = basename(values.performance!);
+  const performance = importPerformance(arrayBuffer(values.performance!), perfName, importOptionsFromFlags(values));
+  const points = retargetPoints(performance, map, mapName);
+  const space = buildRigSpace(rig, points.vertices);
+  const n = space.sliderNames.length;
+
+  // Corrections: named sliders take the key's value, the others their automatic value at that frame (filled
+  // after the solve, below, through a second pass over the automatic curves).
+  const keys = values.corrections ? readCorrections(values.corrections) : [];
+  const keyFile = values.corrections ? basename(values.corrections) : '';
+  for (const [i, key] of keys.entries()) {
+    if (key.frame >= points.frameCount) throw new Error(`${keyFile}: /corrections/${i}/frame: frame ${key.frame} is outside the take (0..${points.frameCount - 1})`);
+    for (const name of Object.keys(key.values))
+      if (!space.sliderNames.includes(name)) throw new Error(`${keyFile}: /corrections/${i}/values: the rig has no slider "${name}"`);
+  }
+
+  const api = await loadGlissoirNode();
+  const settings = { method, realign, realignMode, smooth, sparsity };
+  const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames });
+  let result = first;
+  if (keys.length > 0) {
+    const p = points.frameCount;
+    const corrections = keys.map((key) => {
+      const v = new Float64Array(n);
+      for (let j = 0; j < n; j++) v[j] = key.values[space.sliderNames[j]] ?? first.automatic[j * p + key.frame];
+      return { frame: key.frame, values: v };
+    });
+    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, corrections });
+  }
+  const ranges = space.sliderNames.map((_, j) => sliderRange(space, j));
+  const round = (v: number) => Number(v.toPrecision(9));
+  const summary = {
+    frames: result.frameCount,
+    sliders: n,
+    points: points.names.length,
+    neutral,
+    method,
+    realign,
+    realignMode,
+    smooth,
+    sparsity,
+    ...(Object.keys(zoneWeights).length ? { zoneWeights } : {}),
+    ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations } : {}),
+    corrections: keys.length,
+    energy: { fixed: round(result.summary.energyFixed), realigned: round(result.summary.energyRealigned) },
+    seconds: round(result.solveSeconds + result.neutralSeconds),
+    solveSeconds: round(result.solveSeconds),
+    neutralIterations: result.neutral.iterations,
+    heldFrames: result.summary.heldFrames,
+    notes: points.notes,
+    warnings: [...(performance.conversion?.warnings ?? []), ...result.warnings],
+  };
+  const doc = curvesFromSliderMajor(space.sliderNames, ranges, result.curves, result.frameCount, performance.fps, {
+    startTime: performance.times[0] ?? 0,
+    corrections: keys,
+    solve: {
+      ...summary,
+      energyFixed: summary.energy.fixed,
+      energyRealigned: summary.energy.realigned,
+      rig: basename(rigPath),
+      performance: perfName,
+      map: mapName,
+      solver: `${api.version()} ${api.buildInfo()}`,
+    },
+  });
+  writeFileSync(values.out!, serializeCurves(doc));
+  process.stdout.write(`${JSON.stringify(summary)}\n`);
+  return 0;
+}
