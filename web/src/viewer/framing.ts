@@ -46,7 +46,8 @@ function skinnedBoxForJoints(root: THREE.Object3D, pattern: RegExp): THREE.Box3 
 /** World-space box around the rig's face. */
 export function faceBounds(root: THREE.Object3D): THREE.Box3 {
   root.updateMatrixWorld(true);
-  const meshes = morphMeshes(root);
+  // A skinned body with blendshapes (Rocketbox's facial variant) is framed by its facial joints, not the whole body.
+  const meshes = morphMeshes(root).filter((m) => !(m as THREE.SkinnedMesh).isSkinnedMesh);
   if (meshes.length > 0) {
     const box = new THREE.Box3();
     for (const mesh of meshes) box.expandByObject(mesh);

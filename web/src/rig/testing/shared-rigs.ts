@@ -1,10 +1,12 @@
 // Test helper: the real rigs from ../shared/data and public/rigs, loaded once per test file.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { loadRig, type LoadedRig } from '../load-rig';
 
-export const SHARED_DATA = join(__dirname, '..', '..', '..', '..', '..', 'shared', 'data');
-export const PUBLIC_RIGS = join(__dirname, '..', '..', '..', '..', 'public', 'rigs');
+// import.meta.url rather than __dirname: this helper also runs under plain Node ESM (tsx scripts), not only Vitest.
+export const SHARED_DATA = fileURLToPath(new URL('../../../../../shared/data', import.meta.url));
+export const PUBLIC_RIGS = fileURLToPath(new URL('../../../../public/rigs', import.meta.url));
 
 export function readArrayBuffer(path: string): ArrayBuffer {
   const b = readFileSync(path);
