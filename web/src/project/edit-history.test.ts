@@ -1,0 +1,82 @@
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { bindPoint, createMap, unbindPoint } from '../correspondence/map-editor';
+import { medianNeutral } from '../correspondence/neutral';
+import { importPerformance } from '../performance/import-performance';
+import { correctionsStore } from '../store/corrections-store';
+import { correspondenceStore } from '../store/correspondence-store';
+import { timelineStore } from '../store/timeline-store';
+import { clearHistory, historyShortcut, historyStore, redo, redoLabel, startEditHistory, undo, undoLabel } from './edit-history';
+
+const csv = readFileSync(join(__dirname, '..', '..', '..', 'public', 'rigs', 'openface-test.csv'), 'utf8');
+const performance = importPerformance(csv, 'openface-test.csv');
+const vertex = (v: number) => ({ mesh: 'head', primitive: 0, vertex: v });
+
+describe('app-wide edit history', () => {
+  beforeAll(() => {
+    startEditHistory();
+    correspondenceStore.getState().resetMap(createMap(performance, 'facecap.glb', medianNeutral(performance)));
+    correctionsStore.getState().reset();
+    clearHistory();
+  });
+
+  it('undoes and redoes bindings, keys and settings across stores, in the order they were made, with their labels', () => {
+    const name = performance.pointNames[36];
+    const c = correspondenceStore.getState();
+    c.editMap(`bind ${name}`, bindPoint(c.map!, name, vertex(100)));
+    correctionsStore.getState().setKey(12, [0.5, 0.25]);
+    timelineStore.getState().setSolveSettings({ neutral: 'mean' });
+    correspondenceStore.getState().editMap(`bind ${performance.pointNames[37]}`, bindPoint(correspondenceStore.getState().map!, performance.pointNames[37], vertex(101)));
+    expect(historyStore.getState().past.map((e) => e.label)).toEqual([`bind ${name}`, 'set key at frame 12', 'set neutral to mean', `bind ${performance.pointNames[37]}`]);
+
+    expect(undo()).toBe(`bind ${performance.pointNames[37]}`);
+    expect(correspondenceStore.getState().map!.points[37].vertex).toBeNull();
+    expect(undoLabel()).toBe('set neutral to mean');
+    expect(undo()).toBe('set neutral to mean');
+    expect(timelineStore.getState().solveSettings.neutral).toBe('rbf-zones');
+    expect(undo()).toBe('set key at frame 12');
+    expect(correctionsStore.getState().keys).toEqual([]);
+    // The store's own history was restored with it: its Undo button has nothing of the undone key left.
+    expect(correctionsStore.getState().past).toEqual([]);
+    expect(correspondenceStore.getState().map!.points[36].vertex).toEqual(vertex(100));
+    expect(redoLabel()).toBe('set key at frame 12');
+    expect(redo()).toBe('set key at frame 12');
+    expect(correctionsStore.getState().keys.map((k) => k.frame)).toEqual([12]);
+    expect(redo()).toBe('set neutral to mean');
+    expect(timelineStore.getState().solveSettings.neutral).toBe('mean');
+    // A new edit drops what could be redone.
+    correspondenceStore.getState().editMap(`unbind ${name}`, unbindPoint(correspondenceStore.getState().map!, name));
+    expect(historyStore.getState().future).toEqual([]);
+    expect(undoLabel()).toBe(`unbind ${name}`);
+  });
+
+  it("records a panel's own Undo as an edit, so the app history stays true", () => {
+    correctionsStore.getState().setKey(30, [1, 1]);
+    correctionsStore.getState().undo();
+    expect(undoLabel()).toBe('undo set key at frame 30');
+    undo();
+    expect(correctionsStore.getState().keys.map((k) => k.frame)).toContain(30);
+  });
+
+  it('merges a slider drag into one edit; a new take clears the history', () => {
+    clearHistory();
+    for (const s of [0.2, 0.3, 0.4]) timelineStore.getState().setSolveSettings({ smoothness: s });
+    expect(historyStore.getState().past.map((e) => e.label)).toEqual(['set smoothness to 0.4']);
+    undo();
+    expect(timelineStore.getState().solveSettings.smoothness).toBe(0.1);
+    const other = importPerformance(readFileSync(join(__dirname, '..', '..', '..', 'public', 'rigs', 'facecap-track-97.csv'), 'utf8'), 'facecap-track-97.csv');
+    timelineStore.getState().setSolveSettings({ smoothness: 0.5 });
+    correspondenceStore.getState().resetMap(createMap(other, 'facecap.glb', medianNeutral(other)));
+    expect(historyStore.getState().past).toEqual([]);
+  });
+
+  it('knows its shortcuts', () => {
+    const k = (key: string, mods: Partial<KeyboardEvent> = {}) => historyShortcut({ key, ctrlKey: false, metaKey: false, shiftKey: false, altKey: false, ...mods });
+    expect(k('z', { ctrlKey: true })).toBe('undo');
+    expect(k('z', { metaKey: true })).toBe('undo');
+    expect(k('Z', { ctrlKey: true, shiftKey: true })).toBe('redo');
+    expect(k('y', { ctrlKey: true })).toBe('redo');
+    expect(k('z')).toBeNull();
+  });
+});
