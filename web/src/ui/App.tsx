@@ -4,6 +4,7 @@ import { RigPicker } from './RigPicker';
 import { SliderPanel } from './SliderPanel';
 import { StatusBar } from './StatusBar';
 import { CorrectionPanel } from './CorrectionPanel';
+import { SolvePanel } from './SolvePanel';
 import { ExportPanel } from './ExportPanel';
 import { ViewerErrorBoundary } from './ViewerErrorBoundary';
 import { ViewerPanel } from './ViewerPanel';
@@ -22,6 +23,7 @@ export function App() {
         </ViewerErrorBoundary>
         <aside className="side-panel">
           <RigInfoPanel />
+          <SolvePanel />
           <CorrectionPanel />
           <ExportPanel />
           <SliderPanel />
