@@ -42,12 +42,13 @@ type AnchorName = 'eyeROuter' | 'eyeRInner' | 'eyeLInner' | 'eyeLOuter' | 'noseT
 // Anchors, sides being the subject's (R on -X). Found by tools, checked by eye on screenshots:
 // - eye corners: the extreme-x vertices of the head mesh's eye-opening boundary loops;
 // - nose tip: the most forward head vertex near the midline;
-// - mouth corners: facecap, the extreme-x vertices of the lip-opening boundary loop; Rocketbox (lips closed, no
-//   loop), the outermost lip-line vertices weighted most to Bip01_L/RMouthCorner.
+// - mouth corners: facecap, the front-visible vertex nearest to each extreme-x vertex of the lip-opening boundary
+//   loop (the loop's own corners, 1427 and 1538, lie inside the mouth); Rocketbox (lips closed, no loop), the
+//   outermost lip-line vertices weighted most to Bip01_L/RMouthCorner.
 const ANCHORS: Record<string, { head: { mesh: string; primitive: number }; vertices: Record<AnchorName, number> }> = {
   [FACECAP]: {
     head: FACECAP_HEAD,
-    vertices: { eyeROuter: 1206, eyeRInner: 1253, eyeLInner: 1758, eyeLOuter: 1744, noseTip: 1331, mouthR: 1427, mouthL: 1538 },
+    vertices: { eyeROuter: 1206, eyeRInner: 1253, eyeLInner: 1758, eyeLOuter: 1744, noseTip: 1331, mouthR: 1440, mouthL: 1550 },
   },
   [ROCKETBOX]: {
     head: ROCKETBOX_HEAD,

@@ -2,6 +2,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { boundCount } from './map-editor';
+import { generateMapValidator, GENERATED_MAP_VALIDATOR } from './generate-map-validator';
 import { MapFileError, parseMap, serializeMap } from './map-io';
 
 const RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
@@ -29,6 +30,15 @@ describe('correspondence map files', () => {
     expect(() => parseMap(JSON.stringify(half), 'm.json')).toThrow(/\/points\/0 must have properties primitive, vertex when property mesh is present$/);
     const wrongFormat = { ...bad, format: 'something.else' };
     expect(() => parseMap(JSON.stringify(wrongFormat), 'm.json')).toThrow(/\/format must be equal to constant/);
+  });
+
+  it('uses a generated validator that is current with the schema', () => {
+    expect(readFileSync(GENERATED_MAP_VALIDATOR, 'utf8')).toBe(generateMapValidator());
+  });
+
+  it('rejects an empty name', () => {
+    const base = { format: 'glissoir.map', version: 1, zones: [{ id: 'jaw', label: 'Jaw', closed: false }] };
+    expect(() => parseMap(JSON.stringify({ ...base, points: [{ name: '', zone: 'jaw' }] }), 'm.json')).toThrow(/m\.json: \/points\/0\/name is empty/);
   });
 
   it('rejects a point in an unknown zone and a repeated name, naming them', () => {

@@ -1,14 +1,12 @@
 // Reading and writing correspondence maps as JSON (docs/formats.md), validated by the JSON Schema in
 // map-schema.ts. Errors name the file and the place: a JSON syntax error its line and column, a schema error the
 // JSON pointer of the offending field (e.g. "/points/12/vertex"). Free of React and three.js.
-import Ajv from 'ajv';
 import type { CorrespondenceMap, PointBinding } from '../domain/correspondence';
-import { MAP_FORMAT, MAP_SCHEMA, MAP_VERSION } from './map-schema';
+import { MAP_FORMAT, MAP_VERSION } from './map-schema';
+// ajv's standalone validator for MAP_SCHEMA, generated ahead of time (no eval under the app's CSP).
+import validate from './map-validate.generated.js';
 
 export class MapFileError extends Error {}
-
-const ajv = new Ajv({ allErrors: true, strict: false });
-const validate = ajv.compile(MAP_SCHEMA);
 
 interface StoredPoint {
   name: string;
@@ -40,11 +38,14 @@ export function parseMap(text: string, fileName: string): CorrespondenceMap & St
   const stored = json as { rig?: string; layout?: string; zones: CorrespondenceMap['zones']; points: StoredPoint[] };
   const zoneIds = new Set<string>();
   stored.zones.forEach((z, i) => {
+    if (z.id === '') throw new MapFileError(`${fileName}: /zones/${i}/id is empty`);
     if (zoneIds.has(z.id)) throw new MapFileError(`${fileName}: /zones/${i}/id "${z.id}" is used twice`);
     zoneIds.add(z.id);
   });
   const names = new Set<string>();
   const points: PointBinding[] = stored.points.map((p, i) => {
+    if (p.name === '') throw new MapFileError(`${fileName}: /points/${i}/name is empty`);
+    if (p.mesh === '') throw new MapFileError(`${fileName}: /points/${i}/mesh is empty`);
     if (names.has(p.name)) throw new MapFileError(`${fileName}: /points/${i}/name "${p.name}" is listed twice`);
     names.add(p.name);
     if (!zoneIds.has(p.zone)) throw new MapFileError(`${fileName}: /points/${i}/zone "${p.zone}" is not one of the map's zones`);

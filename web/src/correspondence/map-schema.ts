@@ -1,4 +1,7 @@
-// JSON Schema of a saved correspondence map (format "glissoir.map", version 1), checked with ajv by map-io.ts.
+// JSON Schema of a saved correspondence map (format "glissoir.map", version 1). The app validates with ajv's
+// standalone code generated from it ahead of time (map-validate.generated.js, by generate-map-validator.ts), because
+// the app's Content-Security-Policy forbids the eval ajv's runtime compiler needs. Keep to keywords whose standalone
+// code needs no ajv runtime import (no minLength: map-io.ts checks empty names itself).
 // Vertex addressing is that of web/src/domain/correspondence.ts: glTF mesh name (or "#<index>"), primitive, vertex.
 export const MAP_FORMAT = 'glissoir.map';
 export const MAP_VERSION = 1;
@@ -20,7 +23,7 @@ export const MAP_SCHEMA = {
         required: ['id', 'label', 'closed'],
         additionalProperties: false,
         properties: {
-          id: { type: 'string', minLength: 1 },
+          id: { type: 'string' },
           label: { type: 'string' },
           closed: { type: 'boolean' },
         },
@@ -33,9 +36,9 @@ export const MAP_SCHEMA = {
         required: ['name', 'zone'],
         additionalProperties: false,
         properties: {
-          name: { type: 'string', minLength: 1 },
-          zone: { type: 'string', minLength: 1 },
-          mesh: { type: 'string', minLength: 1 },
+          name: { type: 'string' },
+          zone: { type: 'string' },
+          mesh: { type: 'string' },
           primitive: { type: 'integer', minimum: 0 },
           vertex: { type: 'integer', minimum: 0 },
         },

@@ -5,6 +5,7 @@ import { findSlider } from '../rig/rig-model';
 import { sliderActionPoints } from '../rig/slider-region';
 import { appStore } from '../store/app-store';
 import { timelineTestApi } from './timeline-test-hook';
+import { correspondenceTestApi } from './correspondence-test-hook';
 import { slidersStore } from '../store/sliders-store';
 
 export function installTestHook(controller: AppController): void {
@@ -12,6 +13,7 @@ export function installTestHook(controller: AppController): void {
     state: () => appStore.getState(),
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
     timeline: timelineTestApi(),
+    correspondence: correspondenceTestApi(),
     sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),
     sliderValues: () => Array.from(slidersStore.getState().values),
     /** Sets a slider by name; returns false if the rig has no such slider. */

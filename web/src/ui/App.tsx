@@ -1,6 +1,8 @@
 import { RigDropZone } from './RigDropZone';
 import { RigInfoPanel } from './RigInfoPanel';
 import { RigPicker } from './RigPicker';
+import { PerformancePicker } from './PerformancePicker';
+import { CorrespondencePanel } from './CorrespondencePanel';
 import { SliderPanel } from './SliderPanel';
 import { StatusBar } from './StatusBar';
 import { CorrectionPanel } from './CorrectionPanel';
@@ -16,6 +18,7 @@ export function App() {
       <header className="top-bar">
         <h1>Glissoir</h1>
         <RigPicker />
+        <PerformancePicker />
       </header>
       <main className="workspace">
         <ViewerErrorBoundary>
@@ -26,6 +29,7 @@ export function App() {
           <SolvePanel />
           <CorrectionPanel />
           <ExportPanel />
+          <CorrespondencePanel />
           <SliderPanel />
         </aside>
       </main>

@@ -90,9 +90,9 @@ export class TrackedPointCloud {
   setPlacement(matrix: THREE.Matrix4, markerSize: number): void {
     this.object.matrix.copy(matrix);
     this.object.matrixWorldNeedsUpdate = true;
-    const scale = new THREE.Vector3().setFromMatrixScale(matrix).x || 1;
-    (this.points.material as THREE.PointsMaterial).size = markerSize / scale;
-    (this.selection.material as THREE.PointsMaterial).size = (markerSize * 2) / scale;
+    // Attenuated point sizes are in view units: the placement's scale does not apply to them.
+    (this.points.material as THREE.PointsMaterial).size = markerSize;
+    (this.selection.material as THREE.PointsMaterial).size = markerSize * 2;
   }
 
   setZones(zoneOfPoint: string[]): void {

@@ -65,6 +65,29 @@ export class RigVertices {
     return [...this.byKey.values()];
   }
 
+  /**
+   * The face's skin, where tracked points are bound: the primitives with morph targets when the rig has any (so
+   * eyeballs and teeth, which would hide the lid corners and lips, are not picked), else the primitive with the
+   * most vertices inside the face box (the head of a skinned body, not its lashes or the body).
+   */
+  faceSkin(face: THREE.Box3): THREE.Mesh[] {
+    const meshes = this.meshes();
+    const morphed = meshes.filter((m) => (m.morphTargetInfluences?.length ?? 0) > 0);
+    if (morphed.length > 0) return morphed;
+    let best: THREE.Mesh | null = null;
+    let bestCount = 0;
+    for (const mesh of meshes) {
+      const count = mesh.geometry.getAttribute('position').count;
+      let inside = 0;
+      for (let v = 0; v < count; v++) if (face.containsPoint(mesh.getVertexPosition(v, scratch).applyMatrix4(mesh.matrixWorld))) inside++;
+      if (inside > bestCount) {
+        best = mesh;
+        bestCount = inside;
+      }
+    }
+    return best ? [best] : meshes;
+  }
+
   /** The vertex of a raycast hit: the corner of the hit triangle nearest to the hit point. */
   pickedVertex(hit: THREE.Intersection): VertexRef | null {
     const mesh = hit.object as THREE.Mesh;

@@ -1,0 +1,161 @@
+import { readFileSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+
+interface Ref {
+  mesh: string;
+  primitive: number;
+  vertex: number;
+}
+interface CorrespondenceHook {
+  performance(): { source: string; points: number; frames: number; layout: string | null } | null;
+  boundCount(): number;
+  pointCount(): number;
+  selected(): string | null;
+  binding(name: string): Ref | null;
+  suggestionCount(): number;
+  clickPointFor(ref: Ref): { x: number; y: number } | null;
+  pointCanvasPosition(name: string): { x: number; y: number } | null;
+  setFrame(frame: number): void;
+  clickToFullMs(): number | null;
+}
+
+const hook = <T>(page: Page, fn: (c: CorrespondenceHook, arg: unknown) => T, arg?: unknown) =>
+  page.evaluate(
+    ([source, a]) => {
+      const c = (window as unknown as { __glissoir: { correspondence: CorrespondenceHook } }).__glissoir.correspondence;
+      return new Function('c', 'arg', `return (${source})(c, arg)`)(c, a) as T;
+    },
+    [fn.toString(), arg] as const,
+  );
+
+function watchConsole(page: Page): string[] {
+  const errors: string[] = [];
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') errors.push(msg.text());
+  });
+  page.on('pageerror', (error) => {
+    console.log('PAGEERROR', error.message);
+    errors.push(error.message);
+  });
+  return errors;
+}
+
+const shippedMap = JSON.parse(readFileSync('public/rigs/openface68-facecap.map.json', 'utf8')) as { points: (Ref & { name: string })[] };
+const shippedRef = (name: string): Ref => {
+  const p = shippedMap.points.find((q) => q.name === name)!;
+  return { mesh: p.mesh, primitive: p.primitive, vertex: p.vertex };
+};
+
+async function openDemo(page: Page): Promise<void> {
+  await page.goto('/');
+  await expect(page.getByTestId('solver-status')).toContainText('solver ready', { timeout: 30_000 });
+  await expect(page.getByTestId('rig-status')).toContainText('facecap.glb');
+  await expect(page.getByTestId('performance-status')).toContainText('openface-test.csv: 68 points, 100 frames');
+}
+
+test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, load: all 68 bound', async ({ page }) => {
+  const errors = watchConsole(page);
+  await openDemo(page);
+  // npm start shows the shipped map at once.
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: 'test-results/screenshots/correspondence-shipped.png' });
+
+  await page.getByTestId('clear-map').click();
+  await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
+  await page.waitForTimeout(300);
+
+  // Hovering a tracked point names it.
+  const p30 = await hook(page, (c) => c.pointCanvasPosition('P30'));
+  const canvas = (await page.getByTestId('viewer-canvas').boundingBox())!;
+  await page.mouse.move(canvas.x + p30!.x, canvas.y + p30!.y);
+  await expect(page.getByTestId('point-label')).toContainText('P30 · Nose');
+
+  // Five anchors: outer eye corners, nose tip, mouth corners — select each, click the canvas on its vertex.
+  const anchors = ['P36', 'P45', 'P30', 'P48', 'P54'];
+  for (const name of anchors) {
+    await page.getByTestId(`anchor-${name}`).click();
+    expect(await hook(page, (c) => c.selected())).toBe(name);
+    const target = shippedRef(name);
+    const at = await hook(page, (c, ref) => c.clickPointFor(ref as Ref), target);
+    expect(at, `a clickable spot on vertex ${target.vertex} for ${name}`).not.toBeNull();
+    await page.mouse.click(canvas.x + at!.x, canvas.y + at!.y);
+    expect(await hook(page, (c, n) => c.binding(n as string), name)).toEqual(target);
+  }
+  await expect(page.getByTestId('bound-count')).toHaveText('5 / 68 bound');
+  await page.screenshot({ path: 'test-results/screenshots/correspondence-5-anchors.png' });
+
+  await page.getByTestId('auto-suggest').click();
+  await expect(page.getByTestId('accept-suggestions')).toHaveText('Accept 63');
+  await page.getByTestId('accept-suggestions').click();
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  const ms = await hook(page, (c) => c.clickToFullMs());
+  expect(ms).not.toBeNull();
+  console.log(`correspondence: first click to a full 68-point map in ${(ms! / 1000).toFixed(1)} s (test-driven clicks)`);
+
+  // Auto-suggest from 5 anchors against the shipped map (made from 7): how many points land on the same vertex,
+  // and how far the others are.
+  const agree = await hook(page, (c, shipped) => (shipped as { name: string; vertex: number }[]).filter((p) => c.binding(p.name)?.vertex === p.vertex).length, shippedMap.points);
+  console.log(`correspondence: ${agree} of 68 bindings equal the shipped map's`);
+  expect(agree).toBeGreaterThan(40);
+
+  await page.getByTestId('placement-over').check();
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: 'test-results/screenshots/correspondence-over.png' });
+
+  const downloadPromise = page.waitForEvent('download');
+  await page.getByTestId('save-map').click();
+  const download = await downloadPromise;
+  const saved = 'test-results/correspondence-saved.map.json';
+  await download.saveAs(saved);
+  const savedJson = JSON.parse(readFileSync(saved, 'utf8')) as { format: string; rig: string; points: { vertex?: number }[] };
+  expect(savedJson.format).toBe('glissoir.map');
+  expect(savedJson.rig).toBe('facecap.glb');
+  expect(savedJson.points.filter((p) => p.vertex !== undefined)).toHaveLength(68);
+
+  await page.reload();
+  await openDemo(page);
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await page.getByTestId('clear-map').click();
+  await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
+  await page.getByTestId('map-file-input').setInputFiles(saved);
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(page.getByTestId('correspondence-message')).toContainText('68 of 68 points bound');
+  for (const name of anchors) expect(await hook(page, (c, n) => c.binding(n as string), name)).toEqual(shippedRef(name));
+
+  // The cloud moves with the timeline's frame.
+  const before = await hook(page, (c) => c.pointCanvasPosition('P8'));
+  await hook(page, (c) => c.setFrame(99));
+  await page.waitForTimeout(200);
+  const after = await hook(page, (c) => c.pointCanvasPosition('P8'));
+  expect(Math.hypot(after!.x - before!.x, after!.y - before!.y)).toBeGreaterThan(0.2);
+  expect(errors).toEqual([]);
+});
+
+test('a broken map file gets a message naming the file and field, and the map stays', async ({ page }) => {
+  const errors = watchConsole(page);
+  await openDemo(page);
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await page.getByTestId('map-file-input').setInputFiles({
+    name: 'broken.map.json',
+    mimeType: 'application/json',
+    buffer: Buffer.from(JSON.stringify({ format: 'glissoir.map', version: 1, zones: [], points: [{ name: 'P0', zone: 'jaw', mesh: '#2' }] })),
+  });
+  await expect(page.getByTestId('correspondence-message')).toContainText('broken.map.json');
+  await expect(page.getByTestId('correspondence-message')).toContainText('/points/0');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  expect(errors).toEqual([]);
+});
+
+test('the 97-point facecap track comes bound to Rocketbox', async ({ page }) => {
+  const errors = watchConsole(page);
+  await openDemo(page);
+  await page.getByTestId('demo-rig-select').selectOption('rocketbox-bones');
+  await expect(page.getByTestId('rig-status')).toContainText('rocketbox_Female_Adult_01.glb');
+  await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
+  await expect(page.getByTestId('performance-status')).toContainText('facecap-track-97.csv: 97 points, 335 frames');
+  await expect(page.getByTestId('bound-count')).toHaveText('97 / 97 bound');
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: 'test-results/screenshots/correspondence-rocketbox-97.png' });
+  expect(errors).toEqual([]);
+});

@@ -1,0 +1,434 @@
+// The correspondence editor outside React: it follows the loaded rig (app store) and performance (performance
+// store), keeps the map in correspondence-store, draws the tracked points and bindings in the viewer, and turns
+// canvas clicks into bindings (raycast on the rig → nearest vertex of the hit triangle → VertexRef). Auto-suggest's
+// Procrustes runs in the solver worker (request 'fitSimilarity').
+import * as THREE from 'three';
+import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { MIN_ANCHORS, suggestBindings, type FitSimilarity, type SimilarityFit } from '../correspondence/auto-suggest';
+import { addZone, applyLoadedMap, bindMany, bindPoint, boundCount, createMap, renameZone, setPointZone, unbindPoint, type EditableMap } from '../correspondence/map-editor';
+import { parseMap, serializeMap } from '../correspondence/map-io';
+import { medianNeutral } from '../correspondence/neutral';
+import { pickingOrder } from '../correspondence/ordering';
+import type { VertexRef } from '../domain/correspondence';
+import type { Performance } from '../domain/performance';
+import { appStore } from '../store/app-store';
+import { correspondenceStore } from '../store/correspondence-store';
+import { performanceStore } from '../store/performance-store';
+import { BindingsOverlay } from '../viewer/bindings-overlay';
+import { besidePlacement, similarityPlacement, TrackedPointCloud } from '../viewer/point-cloud';
+import type { RigViewer } from '../viewer/rig-viewer';
+import { RigVertices } from '../viewer/rig-vertices';
+import { appController } from './app-controller';
+import { performanceController } from './performance-controller';
+
+const CLICK_SLOP_PX = 5;
+
+export class CorrespondenceController {
+  private viewer: RigViewer | null = null;
+  private detachViewer: (() => void) | null = null;
+  private gltf: GLTF | null = null;
+  rigName: string | null = null;
+  rig: RigVertices | null = null;
+  /** Where clicks bind (RigVertices.faceSkin): eyeballs, teeth and lashes are left out. */
+  private skin: THREE.Mesh[] = [];
+  performance: Performance | null = null;
+  neutral: Float64Array | null = null;
+  cloud: TrackedPointCloud | null = null;
+  private readonly overlay = new BindingsOverlay();
+  private label: HTMLDivElement | null = null;
+  /** The alignment of the cloud over the rig, from the bound points (for the "over" placement). */
+  private alignment: { map: EditableMap; fit: SimilarityFit | null } | null = null;
+  private markerSize = 0.01;
+  /** Time of the first binding click since the map was last reset, and of the map becoming full (ms). */
+  readonly timing: { firstClick: number | null; full: number | null } = { firstClick: null, full: null };
+
+  private started = false;
+
+  /** Subscribes to the stores; called once, when the module loads (below). */
+  start(): void {
+    if (this.started) return;
+    this.started = true;
+    appStore.subscribe((state, previous) => {
+      if (state.rig !== previous.rig && state.rig.state === 'loaded') this.onRig();
+    });
+    performanceStore.subscribe((state, previous) => {
+      if (state.status !== previous.status && state.status.state === 'loaded') this.onPerformance(state.status.performance);
+    });
+    correspondenceStore.subscribe((state, previous) => {
+      if (state.map !== previous.map || state.placement !== previous.placement) this.refreshPlacement();
+      if (state.map !== previous.map && state.map && boundCount(state.map) === state.map.points.length && this.timing.firstClick !== null && this.timing.full === null) {
+        this.timing.full = performance.now();
+      }
+      if (state.selected !== previous.selected) this.cloud?.select(this.indexOf(state.selected));
+    });
+  }
+
+  // ---- following the rig, the performance and the viewer ----
+
+  private onRig(): void {
+    const rig = appController.rig;
+    if (!rig) return;
+    this.gltf = rig.gltf;
+    this.rigName = rig.name;
+    this.gltf.scene.updateMatrixWorld(true);
+    this.rig = new RigVertices(rig.gltf);
+    this.attach(appController.viewer);
+    this.skin = this.rig.faceSkin(this.viewer?.faceBox() ?? new THREE.Box3().setFromObject(rig.gltf.scene));
+    this.rebuild();
+  }
+
+  private onPerformance(performance: Performance): void {
+    this.performance = performance;
+    this.neutral = medianNeutral(performance);
+    this.attach(appController.viewer);
+    this.rebuild();
+  }
+
+  private attach(viewer: RigViewer | null): void {
+    if (viewer === this.viewer) return;
+    this.detachViewer?.();
+    this.detachViewer = null;
+    this.viewer = viewer;
+    if (!viewer) return;
+    viewer.overlay.add(this.overlay.object);
+    if (this.cloud) viewer.overlay.add(this.cloud.object);
+    const canvas = viewer.renderer.domElement;
+    this.label = document.createElement('div');
+    this.label.className = 'point-label';
+    this.label.dataset.testid = 'point-label';
+    this.label.hidden = true;
+    canvas.parentElement?.appendChild(this.label);
+    let down: { x: number; y: number } | null = null;
+    const onDown = (e: PointerEvent) => {
+      down = e.button === 0 ? { x: e.clientX, y: e.clientY } : null;
+    };
+    const onUp = (e: PointerEvent) => {
+      if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < CLICK_SLOP_PX) this.click(e.clientX, e.clientY);
+      down = null;
+    };
+    const onMove = (e: PointerEvent) => this.hoverAt(e.clientX, e.clientY);
+    const onLeave = () => this.hoverAt(NaN, NaN);
+    canvas.addEventListener('pointerdown', onDown);
+    canvas.addEventListener('pointerup', onUp);
+    canvas.addEventListener('pointermove', onMove);
+    canvas.addEventListener('pointerleave', onLeave);
+    const removeHook = viewer.onBeforeRender(() => this.renderFrame());
+    this.detachViewer = () => {
+      canvas.removeEventListener('pointerdown', onDown);
+      canvas.removeEventListener('pointerup', onUp);
+      canvas.removeEventListener('pointermove', onMove);
+      canvas.removeEventListener('pointerleave', onLeave);
+      removeHook();
+      this.label?.remove();
+      this.overlay.object.removeFromParent();
+      this.cloud?.object.removeFromParent();
+    };
+  }
+
+  /** A new rig or performance: a fresh map (a map binds one performance layout to one rig), or the shipped one. */
+  private rebuild(): void {
+    const store = correspondenceStore.getState();
+    this.cloud?.dispose();
+    this.cloud = null;
+    this.alignment = null;
+    this.timing.firstClick = null;
+    this.timing.full = null;
+    if (!this.performance || !this.neutral) {
+      store.resetMap(null);
+      return;
+    }
+    const map = createMap(this.performance, this.rigName ?? undefined, this.neutral);
+    this.cloud = new TrackedPointCloud(this.performance, this.neutral, map.points.map((p) => p.zone));
+    this.viewer?.overlay.add(this.cloud.object);
+    store.resetMap(map);
+    store.setMessage(null);
+    this.refreshPlacement();
+    void this.loadShippedMap();
+  }
+
+  private async loadShippedMap(): Promise<void> {
+    const file = this.rigName ? performanceController.demo?.maps?.[this.rigName] : undefined;
+    if (!file) return;
+    const performance = this.performance;
+    try {
+      const response = await fetch(`rigs/${file}`);
+      if (!response.ok) throw new Error(`rigs/${file}: HTTP ${response.status}`);
+      const text = await response.text();
+      if (this.performance !== performance) return; // another performance arrived meanwhile
+      this.applyMapText(text, file, false);
+    } catch (error) {
+      correspondenceStore.getState().setMessage({ kind: 'error', text: (error as Error).message });
+    }
+  }
+
+  private refreshPlacement(): void {
+    const viewer = this.viewer;
+    const cloud = this.cloud;
+    if (!viewer || !cloud || !this.neutral) return;
+    const face = viewer.faceBox();
+    this.markerSize = Math.max(face.getSize(new THREE.Vector3()).y, 1e-6) * 0.022;
+    const { placement, map } = correspondenceStore.getState();
+    if (placement === 'over' && map) {
+      if (this.alignment?.map !== map) void this.align(map);
+      const fit = this.alignment?.fit;
+      if (fit) {
+        cloud.setPlacement(similarityPlacement(fit), this.markerSize);
+        return;
+      }
+    }
+    const matrix = besidePlacement(this.neutral, face);
+    cloud.setPlacement(matrix, this.markerSize);
+    const placed = new THREE.Box3();
+    const p = new THREE.Vector3();
+    for (let i = 0; i < this.neutral.length / 3; i++) {
+      if (Number.isFinite(this.neutral[i * 3])) placed.expandByPoint(p.fromArray(this.neutral, i * 3).applyMatrix4(matrix));
+    }
+    if (!this.framed.has(cloud)) {
+      this.framed.add(cloud);
+      viewer.frameFace(placed);
+    }
+  }
+
+  private readonly framed = new WeakSet<TrackedPointCloud>();
+
+  /** Fits the cloud's neutral onto the bound vertices (for drawing it over the face). */
+  private async align(map: EditableMap): Promise<void> {
+    this.alignment = { map, fit: null };
+    if (!this.rig || !this.neutral || boundCount(map) < 3) return;
+    const src: number[] = [];
+    const dst: number[] = [];
+    map.points.forEach((pt, i) => {
+      const at = pt.vertex && this.rig!.worldPosition(pt.vertex);
+      if (!at || !Number.isFinite(this.neutral![i * 3])) return;
+      src.push(this.neutral![i * 3], this.neutral![i * 3 + 1], this.neutral![i * 3 + 2]);
+      dst.push(at.x, at.y, at.z);
+    });
+    const fit = await this.fit(Float64Array.from(src), Float64Array.from(dst)).catch(() => null);
+    if (this.alignment?.map !== map) return;
+    this.alignment = { map, fit };
+    this.refreshPlacement();
+  }
+
+  private readonly fit: FitSimilarity = async (src, dst) => {
+    const solver = appController.solver;
+    if (!solver) throw new Error('the solver is not running');
+    return solver.request('fitSimilarity', { src, dst, allowScale: true });
+  };
+
+  private renderFrame(): void {
+    const { map, selected } = correspondenceStore.getState();
+    this.cloud?.setFrame(performanceStore.getState().frame);
+    if (map && this.rig) {
+      this.overlay.update(map.points, this.rig, this.cloud, { selected: this.indexOf(selected), allLinks: correspondenceStore.getState().allLinks, markerSize: this.markerSize });
+    }
+  }
+
+  private indexOf(name: string | null): number {
+    const map = correspondenceStore.getState().map;
+    return name && map ? map.points.findIndex((p) => p.name === name) : -1;
+  }
+
+  // ---- pointer ----
+
+  private pointAt(clientX: number, clientY: number): number {
+    if (!this.viewer || !this.cloud || Number.isNaN(clientX)) return -1;
+    const hit = this.viewer.raycast(clientX, clientY, [this.cloud.points], this.markerSize * 0.6)[0];
+    return hit?.index ?? -1;
+  }
+
+  private hoverAt(clientX: number, clientY: number): void {
+    const index = this.pointAt(clientX, clientY);
+    const map = correspondenceStore.getState().map;
+    const name = index >= 0 && map ? map.points[index].name : null;
+    if (correspondenceStore.getState().hovered !== name) correspondenceStore.getState().hover(name);
+    if (!this.label || !this.viewer) return;
+    this.label.hidden = !name;
+    if (name && map) {
+      const rect = this.viewer.renderer.domElement.getBoundingClientRect();
+      const zone = map.zones.find((z) => z.id === map.points[index].zone)?.label ?? map.points[index].zone;
+      this.label.textContent = `${name} · ${zone}${map.points[index].vertex ? '' : ' · unbound'}`;
+      this.label.style.left = `${clientX - rect.left + 12}px`;
+      this.label.style.top = `${clientY - rect.top - 8}px`;
+    }
+  }
+
+  /** A click: on a tracked point selects it; on the rig binds the selected point to the nearest vertex. */
+  click(clientX: number, clientY: number): void {
+    const store = correspondenceStore.getState();
+    const index = this.pointAt(clientX, clientY);
+    if (index >= 0 && store.map) {
+      store.select(store.map.points[index].name);
+      return;
+    }
+    if (!this.viewer || !this.rig || !store.map || !store.selected) return;
+    const hit = this.viewer.raycast(clientX, clientY, this.skin)[0];
+    const vertex = hit && this.rig.pickedVertex(hit);
+    if (!vertex) return;
+    this.timing.firstClick ??= performance.now();
+    this.bind(store.selected, vertex);
+  }
+
+  // ---- edits (also called by the UI) ----
+
+  bind(name: string, vertex: VertexRef): void {
+    const store = correspondenceStore.getState();
+    if (!store.map) return;
+    const was = store.map.points.find((p) => p.name === name)?.vertex;
+    store.editMap(`${was ? 'rebind' : 'bind'} ${name}`, bindPoint(store.map, name, vertex));
+    store.setSuggestion(null);
+    store.select(this.nextToPick(name));
+  }
+
+  unbind(name: string): void {
+    const store = correspondenceStore.getState();
+    if (store.map) store.editMap(`unbind ${name}`, unbindPoint(store.map, name));
+  }
+
+  /** The thesis' order (ordering.ts): the next unbound point after `name` in its zone, else in the next zones. */
+  nextToPick(name: string): string | null {
+    const map = correspondenceStore.getState().map;
+    if (!map) return null;
+    const sequence = this.pickingSequence(map);
+    const start = sequence.indexOf(name);
+    for (let k = 1; k <= sequence.length; k++) {
+      const candidate = sequence[(start + k) % sequence.length];
+      if (!map.points.find((p) => p.name === candidate)?.vertex) return candidate;
+    }
+    return null;
+  }
+
+  /** Every point name, zone by zone (zones in map order), each zone in picking order. */
+  pickingSequence(map: EditableMap): string[] {
+    const neutral = this.neutral;
+    return map.zones.flatMap((zone) => {
+      const members = map.points.flatMap((p, i) => (p.zone === zone.id ? [{ point: i, x: neutral ? neutral[i * 3] : NaN, y: neutral ? neutral[i * 3 + 1] : NaN }] : []));
+      return pickingOrder(members, zone.closed).map((i) => map.points[i].name);
+    });
+  }
+
+  async autoSuggest(): Promise<void> {
+    const store = correspondenceStore.getState();
+    const map = store.map;
+    if (!map || !this.rig || !this.neutral) return;
+    const rig = this.rig;
+    // Candidates: the primitives the anchors are bound to (the face skin), so no point lands on an eye or a tooth.
+    const primitives = map.points.flatMap((p) => (p.vertex ? [{ mesh: p.vertex.mesh, primitive: p.vertex.primitive }] : []));
+    try {
+      const suggestion = await suggestBindings(map, this.neutral, rig.candidates(primitives), (ref) => rig.worldPosition(ref)?.toArray() ?? null, this.fit);
+      store.setSuggestion(suggestion);
+      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors (anchor fit RMS ${suggestion.anchorRms.toPrecision(2)} rig units)` });
+    } catch (error) {
+      store.setMessage({ kind: 'error', text: (error as Error).message });
+    }
+  }
+
+  acceptSuggestion(): void {
+    const store = correspondenceStore.getState();
+    if (!store.map || !store.suggestion) return;
+    store.editMap(`accept ${store.suggestion.bindings.length} suggestions`, bindMany(store.map, store.suggestion.bindings));
+    store.setSuggestion(null);
+  }
+
+  addZone(label: string, closed: boolean): void {
+    const store = correspondenceStore.getState();
+    if (store.map) store.editMap(`add zone ${label}`, addZone(store.map, label, closed).map);
+  }
+
+  renameZone(id: string, label: string): void {
+    const store = correspondenceStore.getState();
+    if (store.map) store.editMap(`rename zone ${id}`, renameZone(store.map, id, label));
+  }
+
+  movePoint(name: string, zone: string): void {
+    const store = correspondenceStore.getState();
+    if (!store.map) return;
+    const map = setPointZone(store.map, name, zone);
+    store.editMap(`move ${name} to ${zone}`, map);
+    this.cloud?.setZones(map.points.map((p) => p.zone));
+  }
+
+  /** The map as JSON text, with a file name for saving. */
+  mapFile(): { name: string; text: string } | null {
+    const map = correspondenceStore.getState().map;
+    if (!map) return null;
+    const perf = (this.performance?.layout ?? this.performance?.source ?? 'points').replace(/\.[^.]+$/, '');
+    const rig = (this.rigName ?? 'rig').replace(/\.[^.]+$/, '');
+    return { name: `${perf}-${rig}.map.json`, text: serializeMap({ ...map, rig: this.rigName ?? map.rig }) };
+  }
+
+  /** Loads a saved map onto the current performance (by point name) and reports what it could not bind. */
+  applyMapText(text: string, fileName: string, asEdit = true): void {
+    const store = correspondenceStore.getState();
+    if (!store.map) return;
+    try {
+      const loaded = parseMap(text, fileName);
+      const applied = applyLoadedMap(store.map, loaded);
+      if (asEdit) store.editMap(`load ${fileName}`, applied.map);
+      else store.resetMap(applied.map);
+      this.cloud?.setZones(applied.map.points.map((p) => p.zone));
+      const notes = [
+        loaded.rig && this.rigName && loaded.rig !== this.rigName ? `made for ${loaded.rig}, not ${this.rigName}` : '',
+        applied.unbound.length ? `${applied.unbound.length} points left unbound` : '',
+        applied.unknown.length ? `${applied.unknown.length} names not in this performance (${applied.unknown.slice(0, 3).join(', ')}…)` : '',
+      ].filter(Boolean);
+      const bad = this.rig ? applied.map.points.filter((p) => p.vertex && !this.rig!.worldPosition(p.vertex)) : [];
+      if (bad.length) notes.push(`${bad.length} vertices not in this rig (e.g. ${bad[0].name} → ${bad[0].vertex!.mesh}/${bad[0].vertex!.primitive}/${bad[0].vertex!.vertex})`);
+      store.setMessage({ kind: notes.length ? 'error' : 'info', text: `${fileName}: ${boundCount(applied.map)} of ${applied.map.points.length} points bound${notes.length ? `; ${notes.join('; ')}` : ''}` });
+    } catch (error) {
+      store.setMessage({ kind: 'error', text: (error as Error).message });
+    }
+  }
+
+  get minAnchors(): number {
+    return MIN_ANCHORS;
+  }
+
+  /** Canvas-relative pixel where a click binds exactly `ref` (for tests): a spot just inside a triangle at the vertex. */
+  clickPointFor(ref: VertexRef): { x: number; y: number } | null {
+    const viewer = this.viewer;
+    const mesh = this.rig?.meshOf(ref);
+    if (!viewer || !mesh || !this.rig) return null;
+    const index = mesh.geometry.index;
+    const rect = viewer.renderer.domElement.getBoundingClientRect();
+    const v = this.rig.worldPosition(ref)!;
+    const corner = new THREE.Vector3();
+    const triangles = index ? index.count / 3 : mesh.geometry.getAttribute('position').count / 3;
+    for (let t = 0; t < triangles; t++) {
+      const ids = [0, 1, 2].map((c) => (index ? index.getX(t * 3 + c) : t * 3 + c));
+      if (!ids.includes(ref.vertex)) continue;
+      const centroid = new THREE.Vector3();
+      for (const id of ids) centroid.add(mesh.getVertexPosition(id, corner).applyMatrix4(mesh.matrixWorld));
+      centroid.divideScalar(3);
+      for (const toward of [0.15, 0.3, 0.45]) {
+        const screen = viewer.projectToCanvas(v.clone().lerp(centroid, toward));
+        const hit = viewer.raycast(screen.x + rect.left, screen.y + rect.top, this.skin)[0];
+        const picked = hit && this.rig.pickedVertex(hit);
+        if (picked && picked.mesh === ref.mesh && picked.primitive === ref.primitive && picked.vertex === ref.vertex) return screen;
+      }
+    }
+    return null;
+  }
+
+  /** Current canvas position of a tracked point (for tests). */
+  pointCanvasPosition(name: string): { x: number; y: number } | null {
+    const i = this.indexOf(name);
+    if (i < 0 || !this.cloud || !this.viewer) return null;
+    return this.viewer.projectToCanvas(this.cloud.worldPosition(i));
+  }
+
+  /** Restarts the binding clock (tests time a full map from the first click). */
+  resetTiming(): void {
+    this.timing.firstClick = null;
+    this.timing.full = null;
+  }
+
+  /** An empty map for the current performance and rig (start over). */
+  clearMap(): void {
+    if (!this.performance) return;
+    correspondenceStore.getState().editMap('clear map', createMap(this.performance, this.rigName ?? undefined, this.neutral));
+    this.resetTiming();
+  }
+}
+
+export const correspondenceController = new CorrespondenceController();
+correspondenceController.start();

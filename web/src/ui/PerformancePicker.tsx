@@ -1,0 +1,82 @@
+import { useEffect, useState, type ChangeEvent } from 'react';
+import { useStore } from 'zustand';
+import { performanceController, type DemoPerformance } from '../app/performance-controller';
+import { performanceStore } from '../store/performance-store';
+
+const PERFORMANCE_FILE = /\.(csv|trc|c3d|json)$/i;
+const isPerformanceFile = (f: File) => PERFORMANCE_FILE.test(f.name) && !/\.rig\.json$/i.test(f.name) && !/\.map\.json$/i.test(f.name);
+
+/** Header control: choose a demo performance or open / drop a tracking file (OpenFace, generic CSV, TRC, C3D…). */
+export function PerformancePicker() {
+  const [demos, setDemos] = useState<DemoPerformance[]>([]);
+  const [selected, setSelected] = useState('');
+  const status = useStore(performanceStore, (s) => s.status);
+
+  useEffect(() => {
+    performanceController
+      .listDemoPerformances()
+      .then((list) => {
+        setDemos(list.performances);
+        const initial = list.performances.find((p) => p.id === list.default);
+        if (initial) {
+          setSelected(initial.id);
+          void performanceController.loadDemoPerformance(initial);
+        }
+      })
+      .catch((error: Error) => console.warn(`demo performances unavailable: ${error.message}`));
+  }, []);
+
+  // Tracking files dropped anywhere on the page are taken here, before the rig drop zone (bubble phase) sees them.
+  useEffect(() => {
+    const drop = (e: DragEvent) => {
+      const files = Array.from(e.dataTransfer?.files ?? []);
+      if (files.length !== 1 || !isPerformanceFile(files[0])) return;
+      e.preventDefault();
+      e.stopPropagation();
+      window.dispatchEvent(new DragEvent('dragleave', { dataTransfer: e.dataTransfer })); // closes the rig drop hint
+      setSelected('');
+      void performanceController.loadPerformanceFile(files[0]);
+    };
+    window.addEventListener('drop', drop, { capture: true });
+    return () => window.removeEventListener('drop', drop, { capture: true });
+  }, []);
+
+  const chooseDemo = (event: ChangeEvent<HTMLSelectElement>) => {
+    const entry = demos.find((p) => p.id === event.target.value);
+    setSelected(event.target.value);
+    if (entry) void performanceController.loadDemoPerformance(entry);
+  };
+  const openFile = (event: ChangeEvent<HTMLInputElement>) => {
+    const file = event.target.files?.[0];
+    if (file) {
+      setSelected('');
+      void performanceController.loadPerformanceFile(file);
+    }
+    event.target.value = '';
+  };
+
+  return (
+    <div className="performance-picker">
+      <label>
+        Performance{' '}
+        <select value={selected} onChange={chooseDemo} data-testid="demo-performance-select">
+          <option value="">{selected ? '' : status.state === 'loaded' ? status.performance.source : '—'}</option>
+          {demos.map((p) => (
+            <option key={p.id} value={p.id}>
+              {p.name}
+            </option>
+          ))}
+        </select>
+      </label>
+      <label className="file-button">
+        Open performance…
+        <input type="file" accept=".csv,.trc,.c3d,.json" onChange={openFile} data-testid="performance-file-input" hidden />
+      </label>
+      <span data-testid="performance-status" className={status.state === 'error' ? 'error' : 'muted'}>
+        {status.state === 'loading' && `loading ${status.name}…`}
+        {status.state === 'loaded' && `${status.performance.source}: ${status.performance.pointNames.length} points, ${status.performance.frameCount} frames`}
+        {status.state === 'error' && status.message}
+      </span>
+    </div>
+  );
+}
