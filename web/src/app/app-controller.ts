@@ -28,6 +28,8 @@ export class AppController {
   /** Poses the displayed scene from the sliders store before each frame. */
   driver: SceneDriver | null = null;
   private removeDriverHook: (() => void) | null = null;
+  /** Where the loaded rig came from (a demo entry or a user's file, and its sidecar), for projects and autosave. */
+  rigSource: { demo: DemoRig | null; sidecar?: SidecarText } | null = null;
 
   startSolver(): void {
     if (this.solver) return;
@@ -69,7 +71,7 @@ export class AppController {
         if (!side.ok) throw new Error(`rigs/${rig.sidecar}: HTTP ${side.status}`);
         sidecar = { name: rig.sidecar, text: await side.text() };
       }
-      await this.loadRigData(await response.arrayBuffer(), rig.file, sidecar);
+      await this.loadRigData(await response.arrayBuffer(), rig.file, sidecar, rig);
     } catch (error) {
       this.reportRigError(error);
     }
@@ -107,8 +109,19 @@ export class AppController {
     }
   }
 
-  private async loadRigData(data: ArrayBuffer, name: string, sidecar?: SidecarText): Promise<void> {
+  /** Opens a rig from bytes kept elsewhere (a restored session); errors go to the rig status like any other. */
+  async loadRigBytes(data: ArrayBuffer, name: string, sidecar?: SidecarText): Promise<void> {
+    appStore.getState().setRig({ state: 'loading', name });
+    try {
+      await this.loadRigData(data, name, sidecar);
+    } catch (error) {
+      this.reportRigError(error);
+    }
+  }
+
+  private async loadRigData(data: ArrayBuffer, name: string, sidecar?: SidecarText, demo: DemoRig | null = null): Promise<void> {
     const { rig: model, gltf, notes } = await loadRig(data, name, sidecar);
+    this.rigSource = { demo, sidecar };
     const summary = summarizeRig(name, gltf.scene);
     const previous = this.rig;
     this.rig = { name, gltf, summary, model, data };

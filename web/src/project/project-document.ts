@@ -28,5 +28,9 @@ export interface ProjectDocument {
   map: EditableMap | null;
   solveSettings: SolveSettings;
   corrections: { settings: CorrectionSettings; keys: CorrectionKey[] };
-  results: { solved: SliderCurves; residuals: Float32Array | null } | null;
+  /**
+   * The solve's results: the automatic curves and, when keys were blended, the corrected ones (what is exported),
+   * kept so a reopened project exports the same file before the solver has re-blended anything.
+   */
+  results: { solved: SliderCurves; residuals: Float32Array | null; corrected: { values: Float64Array; mask: Float32Array | null } | null } | null;
 }

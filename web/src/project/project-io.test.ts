@@ -26,13 +26,15 @@ async function realProject(): Promise<ProjectDocument> {
   const residuals = Float32Array.from({ length: solved.frameCount }, (_, t) => 0.001 + t * 1e-6);
   const key = (frame: number) => ({ frame, values: solved.values.slice(frame * 52, frame * 52 + 52).map((v) => Math.min(1, v + 0.25)) });
   const glb = readFileSync(join(RIGS, 'facecap.glb'));
+  const corrected = Float64Array.from(solved.values, (v, i) => (Math.floor(i / 52) >= 35 && Math.floor(i / 52) <= 45 ? Math.min(1, v + 0.1) : v));
+  const mask = Float32Array.from({ length: solved.frameCount }, (_, t) => (t >= 35 && t <= 45 ? 1 : 0));
   return {
     rig: { kind: 'demo', id: 'facecap', name: 'facecap.glb', sha256: await sha256Hex(glb) },
     performance: { demo: 'facecap-track-97', performance },
     map,
     solveSettings: { ...SOLVE_DEFAULTS, neutral: 'mean-zones', zoneWeights: { jaw: 2 } },
     corrections: { settings: { ...CORRECTION_DEFAULTS, widthFrames: 14 }, keys: [key(40), key(200)] },
-    results: { solved, residuals },
+    results: { solved, residuals, corrected: { values: corrected, mask } },
   };
 }
 
@@ -78,6 +80,8 @@ describe('project file', () => {
     expect(Array.from(back.results!.solved.values)).toEqual(Array.from(doc.results!.solved.values));
     expect(back.results!.solved.sliderNames).toEqual(doc.results!.solved.sliderNames);
     expect(Array.from(back.results!.residuals!)).toEqual(Array.from(doc.results!.residuals!));
+    expect(Array.from(back.results!.corrected!.values)).toEqual(Array.from(doc.results!.corrected!.values));
+    expect(Array.from(back.results!.corrected!.mask!)).toEqual(Array.from(doc.results!.corrected!.mask!));
     // Saving what was read gives the same file: nothing is lost or reordered on the way.
     expect(serializeProject(back, '2026-12-12T12:00:00.000Z')).toBe(text);
   });

@@ -51,7 +51,7 @@ interface StoredProject {
   map: { rig?: string; layout?: string; zones: EditableMap['zones']; points: { name: string; zone: string; mesh?: string; primitive?: number; vertex?: number }[] } | null;
   solveSettings: ProjectDocument['solveSettings'];
   corrections: { settings: ProjectDocument['corrections']['settings']; keys: { frame: number; values: number[] }[] };
-  results: { solved: StoredCurves; residuals?: string } | null;
+  results: { solved: StoredCurves; residuals?: string; corrected?: string; mask?: string } | null;
 }
 
 // ---------------------------------------------------------------- writing
@@ -92,7 +92,12 @@ export function serializeProject(doc: ProjectDocument, savedAt = new Date().toIS
     solveSettings: doc.solveSettings,
     corrections: { settings: doc.corrections.settings, keys: doc.corrections.keys.map((k) => ({ frame: k.frame, values: Array.from(k.values) })) },
     results: doc.results
-      ? { solved: storeCurves(doc.results.solved), ...(doc.results.residuals ? { residuals: typedToBase64(doc.results.residuals) } : {}) }
+      ? {
+          solved: storeCurves(doc.results.solved),
+          ...(doc.results.residuals ? { residuals: typedToBase64(doc.results.residuals) } : {}),
+          ...(doc.results.corrected ? { corrected: typedToBase64(doc.results.corrected.values) } : {}),
+          ...(doc.results.corrected?.mask ? { mask: typedToBase64(doc.results.corrected.mask) } : {}),
+        }
       : null,
   };
   return `${JSON.stringify(stored, null, 1)}\n`;
@@ -213,15 +218,25 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
     if (performance && c.frameCount !== performance.performance.frameCount) {
       fail('/results/solved/frameCount', `is ${c.frameCount}, but the performance has ${performance.performance.frameCount} frames`);
     }
-    const values = bulk('/results/solved/values', () => base64ToFloat64(c.values, c.frameCount * c.sliderNames.length));
-    for (let i = 0; i < values.length; i++) {
-      if (!Number.isFinite(values[i])) {
-        const n = c.sliderNames.length;
-        fail('/results/solved/values', `frame ${Math.floor(i / n)}, slider "${c.sliderNames[i % n]}": value is not a finite number`);
+    const curveValues = (pointer: string, text: string) => {
+      const values = bulk(pointer, () => base64ToFloat64(text, c.frameCount * c.sliderNames.length));
+      for (let i = 0; i < values.length; i++) {
+        if (!Number.isFinite(values[i])) {
+          const n = c.sliderNames.length;
+          fail(pointer, `frame ${Math.floor(i / n)}, slider "${c.sliderNames[i % n]}": value is not a finite number`);
+        }
       }
-    }
-    const residuals = s.results.residuals === undefined ? null : bulk('/results/residuals', () => base64ToFloat32(s.results!.residuals!, c.frameCount));
-    results = { solved: { fps: c.fps, startTime: c.startTime, frameCount: c.frameCount, sliderNames: c.sliderNames, ranges: c.ranges, values }, residuals };
+      return values;
+    };
+    const values = curveValues('/results/solved/values', c.values);
+    const r = s.results;
+    const residuals = r.residuals === undefined ? null : bulk('/results/residuals', () => base64ToFloat32(r.residuals!, c.frameCount));
+    if (r.mask !== undefined && r.corrected === undefined) fail('/results/mask', 'is given without /results/corrected');
+    const corrected =
+      r.corrected === undefined
+        ? null
+        : { values: curveValues('/results/corrected', r.corrected), mask: r.mask === undefined ? null : bulk('/results/mask', () => base64ToFloat32(r.mask!, c.frameCount)) };
+    results = { solved: { fps: c.fps, startTime: c.startTime, frameCount: c.frameCount, sliderNames: c.sliderNames, ranges: c.ranges, values }, residuals, corrected };
   }
 
   const frames = new Set<number>();

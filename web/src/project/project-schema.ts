@@ -136,6 +136,8 @@ const RESULTS = {
   properties: {
     solved: CURVES,
     residuals: { type: 'string', description: 'Float32 × frameCount per-frame fit residual, base64.' },
+    corrected: { type: 'string', description: 'The curves with the correction keys blended in, same shape as solved, Float64 base64.' },
+    mask: { type: 'string', description: 'Float32 × frameCount correction blend mask in [0, 1], base64.' },
   },
 } as const;
 

@@ -2,6 +2,7 @@ import { RigDropZone } from './RigDropZone';
 import { RigInfoPanel } from './RigInfoPanel';
 import { RigPicker } from './RigPicker';
 import { PerformancePicker } from './PerformancePicker';
+import { ProjectBar } from './ProjectBar';
 import { CorrespondencePanel } from './CorrespondencePanel';
 import { SliderPanel } from './SliderPanel';
 import { StatusBar } from './StatusBar';
@@ -19,6 +20,7 @@ export function App() {
         <h1>Glissoir</h1>
         <RigPicker />
         <PerformancePicker />
+        <ProjectBar />
       </header>
       <main className="workspace">
         <ViewerErrorBoundary>

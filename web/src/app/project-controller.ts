@@ -1,0 +1,301 @@
+// Projects in the app: gathers the project from the stores (project-document.ts), saves it as one .glissoir.json,
+// opens one (validated and migrated by project-io.ts, then restored into the stores — or refused with the field
+// named and the current project untouched), autosaves the session to IndexedDB after every change and restores it on
+// reload, and routes Ctrl/Cmd+Z, Ctrl/Cmd+Shift+Z and Ctrl+Y to the app-wide edit history.
+import { boundCount } from '../correspondence/map-editor';
+import { downloadFile } from '../export/download';
+import { readSession, writeSession, type StoredSession } from '../project/autosave-db';
+import { sha256Hex } from '../project/content-hash';
+import { clearHistory, historyShortcut, onSnapshotApplied, redo, startEditHistory, undo } from '../project/edit-history';
+import type { ProjectDocument, RigReference } from '../project/project-document';
+import { parseProject, PROJECT_EXTENSION, serializeProject } from '../project/project-io';
+import { projectStore } from '../project/project-store';
+import { appStore } from '../store/app-store';
+import { correctionsStore } from '../store/corrections-store';
+import { correspondenceStore } from '../store/correspondence-store';
+import { currentPerformance, performanceStore } from '../store/performance-store';
+import { timelineStore } from '../store/timeline-store';
+import { appController } from './app-controller';
+import { correspondenceController } from './correspondence-controller';
+import { performanceController } from './performance-controller';
+
+const AUTOSAVE_DELAY_MS = 400;
+/** How long a reload waits for the start-up demo rig and performance before restoring over them. */
+const STARTUP_SETTLE_MS = 20_000;
+
+const hashes = new WeakMap<ArrayBuffer, Promise<string>>();
+function hashOf(data: ArrayBuffer): Promise<string> {
+  let h = hashes.get(data);
+  if (!h) hashes.set(data, (h = sha256Hex(data)));
+  return h;
+}
+
+export class ProjectController {
+  private started = false;
+  private restoring = false;
+  private autosaveOn = false;
+  private timer: ReturnType<typeof setTimeout> | null = null;
+  /** What the database holds now, by reference: only changed records are written. */
+  private written: { rigData: ArrayBuffer | null; rigSidecar: unknown; performance: unknown; state: unknown[] } = { rigData: null, rigSidecar: null, performance: null, state: [] };
+  /** Resolves when the start-up restore is over (tests and the first autosave wait on it). */
+  ready: Promise<void> = Promise.resolve();
+
+  start(): void {
+    if (this.started) return;
+    this.started = true;
+    startEditHistory();
+    // Undo may bring back another zone assignment: the point cloud's colours follow.
+    onSnapshotApplied((snap) => snap.map && correspondenceController.cloud?.setZones(snap.map.points.map((p) => p.zone)));
+    window.addEventListener('keydown', (event) => this.onKey(event), { capture: true });
+    for (const store of [appStore, performanceStore, correspondenceStore, correctionsStore, timelineStore] as { subscribe(f: () => void): () => void }[]) {
+      store.subscribe(() => this.scheduleAutosave());
+    }
+    this.ready = this.restoreSession();
+  }
+
+  // ---------------------------------------------------------------- undo / redo
+
+  private onKey(event: KeyboardEvent): void {
+    const action = historyShortcut(event);
+    if (!action) return;
+    const target = event.target as HTMLElement | null;
+    // Text fields keep their own undo.
+    if (target && (target.isContentEditable || target.tagName === 'TEXTAREA' || (target.tagName === 'INPUT' && !['range', 'checkbox', 'button', 'radio'].includes((target as HTMLInputElement).type)))) return;
+    event.preventDefault();
+    // The app-wide history owns these keys: the panels' handlers must not undo a second time.
+    event.stopImmediatePropagation();
+    this.step(action);
+  }
+
+  step(action: 'undo' | 'redo'): string | null {
+    const label = action === 'undo' ? undo() : redo();
+    projectStore.getState().setMessage(label ? { kind: 'info', text: `${action === 'undo' ? 'undid' : 'redid'}: ${label}` } : { kind: 'info', text: `nothing to ${action}` });
+    return label;
+  }
+
+  // ---------------------------------------------------------------- gathering and saving
+
+  private async rigReference(): Promise<RigReference | null> {
+    const rig = appController.rig;
+    if (!rig) return null;
+    const source = appController.rigSource;
+    const sha256 = await hashOf(rig.data);
+    if (source?.demo) return { kind: 'demo', id: source.demo.id, name: rig.name, sha256 };
+    return { kind: 'file', name: rig.name, sha256, ...(source?.sidecar ? { sidecar: source.sidecar } : {}) };
+  }
+
+  /** The project as it is now. */
+  async document(): Promise<ProjectDocument> {
+    const performance = currentPerformance(performanceStore.getState());
+    const timeline = timelineStore.getState();
+    const corrections = correctionsStore.getState();
+    const corrected = timeline.solved && timeline.curves && timeline.curves !== timeline.solved ? { values: timeline.curves.values, mask: timeline.correctionMask } : null;
+    return {
+      rig: await this.rigReference(),
+      performance: performance ? { demo: performanceController.demo?.id ?? null, performance } : null,
+      map: correspondenceStore.getState().map,
+      solveSettings: timeline.solveSettings,
+      corrections: { settings: corrections.settings, keys: corrections.keys },
+      results: timeline.solved ? { solved: timeline.solved, residuals: timeline.residuals, corrected } : null,
+    };
+  }
+
+  async projectText(): Promise<{ name: string; text: string }> {
+    const doc = await this.document();
+    const base = (doc.performance?.performance.source ?? doc.rig?.name ?? 'project').replace(/\.[^.]+$/, '');
+    return { name: `${base}${PROJECT_EXTENSION}`, text: serializeProject(doc) };
+  }
+
+  async saveProjectFile(): Promise<void> {
+    try {
+      const { name, text } = await this.projectText();
+      downloadFile(name, 'application/json', new TextEncoder().encode(text));
+      projectStore.getState().setMessage({ kind: 'info', text: `saved ${name} (${(text.length / 1e6).toFixed(2)} MB)` });
+    } catch (error) {
+      projectStore.getState().setMessage({ kind: 'error', text: `could not save the project: ${(error as Error).message}` });
+    }
+  }
+
+  // ---------------------------------------------------------------- opening and restoring
+
+  /** Opens a .glissoir.json; a bad file is refused with its field named and nothing changes. */
+  async openProjectText(text: string, fileName: string): Promise<boolean> {
+    try {
+      const doc = parseProject(text, fileName);
+      await this.restore(doc, null);
+      projectStore.getState().setMessage({ kind: 'info', text: `opened ${fileName}: ${describe(doc)}` });
+      return true;
+    } catch (error) {
+      projectStore.getState().setMessage({ kind: 'error', text: `${(error as Error).message} — the current project is unchanged` });
+      return false;
+    }
+  }
+
+  async openProjectFile(file: File): Promise<boolean> {
+    return this.openProjectText(await file.text(), file.name);
+  }
+
+  /** Brings the rig of `ref` on screen (or keeps it); throws, changing nothing, when it cannot. */
+  private async resolveRig(ref: RigReference, bytes: ArrayBuffer | null): Promise<string | null> {
+    const current = appController.rig;
+    if (current && current.name === ref.name && (await hashOf(current.data)) === ref.sha256) return null;
+    if (ref.kind === 'demo') {
+      const entry = (await appController.listDemoRigs()).rigs.find((r) => r.id === ref.id);
+      if (!entry) throw new Error(`the project uses the demo rig "${ref.id}" (${ref.name}), which this version of the app does not ship`);
+      await appController.loadDemoRig(entry);
+    } else {
+      if (!bytes || (await hashOf(bytes)) !== ref.sha256) {
+        throw new Error(`the project uses the rig file ${ref.name} (SHA-256 ${ref.sha256.slice(0, 12)}…): open that rig first, then the project again`);
+      }
+      await appController.loadRigBytes(bytes, ref.name, ref.sidecar);
+    }
+    const status = appStore.getState().rig;
+    if (status.state !== 'loaded' || appController.rig?.name !== ref.name) {
+      throw new Error(`could not open the project's rig ${ref.name}: ${status.state === 'error' ? status.message : status.state}`);
+    }
+    const sha = await hashOf(appController.rig.data);
+    return sha === ref.sha256 ? null : `the rig ${ref.name} differs from the one the project was saved with (SHA-256 ${sha.slice(0, 12)}…, not ${ref.sha256.slice(0, 12)}…): check the bindings`;
+  }
+
+  /** Puts a (valid) project into the stores: rig, then performance, then map, settings, results, keys. */
+  async restore(doc: ProjectDocument, rigBytes: ArrayBuffer | null): Promise<string[]> {
+    this.restoring = true;
+    const notes: string[] = [];
+    try {
+      if (doc.rig) {
+        const note = await this.resolveRig(doc.rig, rigBytes);
+        if (note) notes.push(note);
+      }
+      if (doc.performance) {
+        const demos = doc.performance.demo ? (await performanceController.listDemoPerformances().catch(() => ({ performances: [] }))).performances : [];
+        // No demo entry while the performance lands: its shipped map must not replace the project's map.
+        performanceController.demo = null;
+        performanceStore.getState().setStatus({ state: 'loaded', performance: doc.performance.performance });
+        performanceController.demo = demos.find((d) => d.id === doc.performance!.demo) ?? null;
+      }
+      if (doc.map) {
+        correspondenceStore.getState().resetMap(doc.map);
+        correspondenceController.cloud?.setZones(doc.map.points.map((p) => p.zone));
+      }
+      timelineStore.setState({ solveSettings: { ...doc.solveSettings, zoneWeights: { ...doc.solveSettings.zoneWeights } } });
+      if (doc.results) {
+        timelineStore.getState().setSolved(doc.results.solved, doc.results.residuals);
+        const c = doc.results.corrected;
+        if (c) timelineStore.getState().setCorrected({ ...doc.results.solved, values: c.values }, c.mask);
+      }
+      correctionsStore.setState({ keys: doc.corrections.keys, settings: doc.corrections.settings, past: [], future: [] });
+      clearHistory();
+      return notes;
+    } finally {
+      this.restoring = false;
+      this.scheduleAutosave();
+    }
+  }
+
+  // ---------------------------------------------------------------- autosave
+
+  private scheduleAutosave(): void {
+    if (!this.autosaveOn || this.restoring) return;
+    if (this.timer) clearTimeout(this.timer);
+    this.timer = setTimeout(() => {
+      this.timer = null;
+      void this.autosave();
+    }, AUTOSAVE_DELAY_MS);
+  }
+
+  /** Writes what changed since the last write; resolves when it is stored. */
+  async autosave(): Promise<void> {
+    if (!this.autosaveOn || this.restoring) return;
+    try {
+      const doc = await this.document();
+      const records: Partial<StoredSession> = {};
+      const rig = appController.rig;
+      const sidecar = appController.rigSource?.sidecar ?? null;
+      if (rig && (rig.data !== this.written.rigData || sidecar !== this.written.rigSidecar)) {
+        records.rig = { reference: doc.rig!, ...(doc.rig!.kind === 'file' ? { bytes: rig.data } : {}) };
+      }
+      if (doc.performance && doc.performance.performance !== this.written.performance) records.performance = doc.performance;
+      const refs = [doc.map, doc.solveSettings, doc.corrections.keys, doc.corrections.settings, doc.results?.solved, doc.results?.corrected?.values, doc.performance?.demo];
+      const stateChanged = refs.length !== this.written.state.length || refs.some((r, i) => r !== this.written.state[i]);
+      if (stateChanged) records.state = { map: doc.map, solveSettings: doc.solveSettings, corrections: doc.corrections, results: doc.results, savedAt: new Date().toISOString() };
+      if (Object.keys(records).length === 0) return;
+      await writeSession(records);
+      if (records.rig) this.written.rigData = rig!.data;
+      this.written.rigSidecar = sidecar;
+      if (records.performance) this.written.performance = doc.performance!.performance;
+      if (records.state) this.written.state = refs;
+      projectStore.getState().setAutosave({ state: 'saved', at: new Date().toISOString() });
+    } catch (error) {
+      projectStore.getState().setAutosave({ state: 'error', message: (error as Error).message });
+    }
+  }
+
+  /** Waits for the start-up loads (default rig and performance) to settle. */
+  private settled(): Promise<void> {
+    const done = () => {
+      const rig = appStore.getState().rig.state;
+      const perf = performanceStore.getState().status.state;
+      return (rig === 'loaded' || rig === 'error') && (perf === 'loaded' || perf === 'error');
+    };
+    return new Promise((resolve) => {
+      if (done()) return resolve();
+      const timeout = setTimeout(finish, STARTUP_SETTLE_MS);
+      const unsubs = [appStore.subscribe(() => done() && finish()), performanceStore.subscribe(() => done() && finish())];
+      function finish() {
+        clearTimeout(timeout);
+        unsubs.forEach((u) => u());
+        // Let the shipped map of the default performance land first: the session's map replaces it.
+        setTimeout(resolve, 50);
+      }
+    });
+  }
+
+  private async restoreSession(): Promise<void> {
+    projectStore.getState().setAutosave({ state: 'restoring' });
+    let session: StoredSession | null = null;
+    try {
+      session = await readSession();
+    } catch (error) {
+      projectStore.getState().setMessage({ kind: 'error', text: `could not read the last session: ${(error as Error).message}` });
+    }
+    if (session) {
+      await this.settled();
+      const doc: ProjectDocument = {
+        rig: session.rig?.reference ?? null,
+        performance: session.performance,
+        ...session.state,
+      };
+      try {
+        const notes = await this.restore(doc, session.rig?.bytes ?? null);
+        const when = new Date(session.state.savedAt).toLocaleTimeString();
+        projectStore.getState().setMessage({ kind: notes.length ? 'error' : 'info', text: `restored your last session (saved ${when}): ${describe(doc)}${notes.length ? `; ${notes.join('; ')}` : ''}` });
+      } catch (error) {
+        projectStore.getState().setMessage({ kind: 'error', text: `could not restore the last session: ${(error as Error).message}` });
+      }
+      // What the database holds is what was just restored.
+      const d = await this.document();
+      this.written = {
+        rigData: appController.rig?.data ?? null,
+        rigSidecar: appController.rigSource?.sidecar ?? null,
+        performance: d.performance?.performance ?? null,
+        state: [d.map, d.solveSettings, d.corrections.keys, d.corrections.settings, d.results?.solved, d.results?.corrected?.values, d.performance?.demo],
+      };
+    }
+    this.autosaveOn = true;
+    projectStore.getState().setAutosave({ state: 'idle' });
+    this.scheduleAutosave();
+  }
+}
+
+/** One line about a project: what it holds. */
+export function describe(doc: ProjectDocument): string {
+  const parts: string[] = [];
+  if (doc.rig) parts.push(`rig ${doc.rig.name}`);
+  if (doc.performance) parts.push(`${doc.performance.performance.source} (${doc.performance.performance.frameCount} frames)`);
+  if (doc.map) parts.push(`${boundCount(doc.map)} of ${doc.map.points.length} points bound`);
+  parts.push(`${doc.corrections.keys.length} correction key${doc.corrections.keys.length === 1 ? '' : 's'}`);
+  if (doc.results) parts.push(`solved curves (${doc.results.solved.sliderNames.length} sliders)`);
+  return parts.join(', ');
+}
+
+export const projectController = new ProjectController();

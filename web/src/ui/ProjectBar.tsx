@@ -1,0 +1,50 @@
+import { useEffect, type ChangeEvent } from 'react';
+import { useStore } from 'zustand';
+import { projectController } from '../app/project-controller';
+import { historyStore } from '../project/edit-history';
+import { PROJECT_EXTENSION } from '../project/project-io';
+import { projectStore } from '../project/project-store';
+import './ProjectBar.css';
+
+/** Header control: save / open a project file, app-wide undo and redo (with what they would do), autosave state. */
+export function ProjectBar() {
+  useEffect(() => projectController.start(), []);
+  const undoLabel = useStore(historyStore, (s) => s.past.at(-1)?.label ?? null);
+  const redoLabel = useStore(historyStore, (s) => s.future[0]?.label ?? null);
+  const message = useStore(projectStore, (s) => s.message);
+  const autosave = useStore(projectStore, (s) => s.autosave);
+
+  const open = (event: ChangeEvent<HTMLInputElement>) => {
+    const file = event.target.files?.[0];
+    if (file) void projectController.openProjectFile(file);
+    event.target.value = '';
+  };
+  let autosaveText = '';
+  if (autosave.state === 'restoring') autosaveText = 'restoring last session…';
+  if (autosave.state === 'saved') autosaveText = `autosaved ${new Date(autosave.at).toLocaleTimeString()}`;
+  if (autosave.state === 'error') autosaveText = `autosave failed: ${autosave.message}`;
+
+  return (
+    <div className="project-bar">
+      <button type="button" onClick={() => void projectController.saveProjectFile()} data-testid="project-save" title={`Save the whole project as one ${PROJECT_EXTENSION} file`}>
+        Save project
+      </button>
+      <label className="file-button" title={`Open a ${PROJECT_EXTENSION} project`}>
+        Open project…
+        <input type="file" accept=".json" onChange={open} data-testid="project-file-input" hidden />
+      </label>
+      <button type="button" disabled={!undoLabel} onClick={() => projectController.step('undo')} data-testid="history-undo" title="Undo (Ctrl+Z)">
+        {undoLabel ? `undo: ${undoLabel}` : 'undo'}
+      </button>
+      <button type="button" disabled={!redoLabel} onClick={() => projectController.step('redo')} data-testid="history-redo" title="Redo (Ctrl+Shift+Z or Ctrl+Y)">
+        {redoLabel ? `redo: ${redoLabel}` : 'redo'}
+      </button>
+      <span data-testid="autosave-status" className={autosave.state === 'error' ? 'error' : 'muted'}>
+        {autosaveText}
+      </span>
+      <span data-testid="project-message" className={message?.kind === 'error' ? 'error' : 'muted'}>
+        {message?.text}
+      </span>
+    </div>
+  );
+}
