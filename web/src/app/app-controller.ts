@@ -31,11 +31,17 @@ export class AppController {
   /** Where the loaded rig came from (a demo entry or a user's file, and its sidecar), for projects and autosave. */
   rigSource: { demo: DemoRig | null; sidecar?: SidecarText } | null = null;
 
+  /** Set by the solver supervisor (solver-supervisor.ts): a crashed worker is restarted instead of left in error. */
+  onSolverFatal: ((message: string, client: SolverClient) => void) | null = null;
+
   startSolver(): void {
     if (this.solver) return;
     const store = appStore.getState();
     try {
-      this.solver = new SolverClient((message) => appStore.getState().setSolver({ state: 'error', message }));
+      const client: SolverClient = new SolverClient((message) =>
+        this.onSolverFatal ? this.onSolverFatal(message, client) : appStore.getState().setSolver({ state: 'error', message }),
+      );
+      this.solver = client;
     } catch (error) {
       store.setSolver({ state: 'error', message: `could not start the solver worker: ${String(error)}` });
       return;

@@ -18,6 +18,7 @@ import { timelineStore } from '../store/timeline-store';
 import { appController } from './app-controller';
 import { correspondenceController } from './correspondence-controller';
 import { performanceController } from './performance-controller';
+import { solverSupervisor } from './solver-supervisor';
 
 const AUTOSAVE_DELAY_MS = 400;
 /** How long a reload waits for the start-up demo rig and performance before restoring over them. */
@@ -44,6 +45,7 @@ export class ProjectController {
     if (this.started) return;
     this.started = true;
     startEditHistory();
+    solverSupervisor.start();
     // Undo may bring back another zone assignment: the point cloud's colours follow.
     onSnapshotApplied((snap) => snap.map && correspondenceController.cloud?.setZones(snap.map.points.map((p) => p.zone)));
     window.addEventListener('keydown', (event) => this.onKey(event), { capture: true });

@@ -48,5 +48,12 @@ scope.onmessage = (event: MessageEvent<ToWorkerMessage>) => {
     cancelled.add(message.id);
     return;
   }
+  // Test hook (e2e/project.spec.ts): an uncaught error from a timer, as a crash in the WASM glue would raise.
+  if ((message as { kind: string }).kind === 'crash-for-test') {
+    setTimeout(() => {
+      throw new Error('worker crash requested by the test hook');
+    });
+    return;
+  }
   queue = queue.then(() => run(message));
 };

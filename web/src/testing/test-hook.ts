@@ -6,6 +6,7 @@ import { sliderActionPoints } from '../rig/slider-region';
 import { appStore } from '../store/app-store';
 import { timelineTestApi } from './timeline-test-hook';
 import { correspondenceTestApi } from './correspondence-test-hook';
+import { projectTestApi } from './project-test-hook';
 import { slidersStore } from '../store/sliders-store';
 
 export function installTestHook(controller: AppController): void {
@@ -14,6 +15,7 @@ export function installTestHook(controller: AppController): void {
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
     timeline: timelineTestApi(),
     correspondence: correspondenceTestApi(),
+    project: projectTestApi(),
     sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),
     sliderValues: () => Array.from(slidersStore.getState().values),
     /** Sets a slider by name; returns false if the rig has no such slider. */
