@@ -48,3 +48,54 @@ describe('the Facial-Sing.c3d → facecap map', () => {
     expect(map.points.find((q) => q.name === 'section2-2')!.zone).toBe('browR');
   });
 });
+
+describe('Facial-Sing.c3d retargeted onto facecap through that map', () => {
+  it('solves the whole take (3000 frames, 30 s), and jawOpen follows the singer opening the mouth', async () => {
+    const { loadRig } = await import('../rig/load-rig');
+    const { buildRigSpace } = await import('../rig/rig-space-builder');
+    const { retargetPoints } = await import('../solver/retarget-input');
+    const { solveTake } = await import('../solver/solve-take');
+    const { loadGlissoirNode } = await import('../solver/wasm-node');
+    const b = readFileSync(join(ROOT, 'public', 'rigs', 'facecap.glb'));
+    const { rig } = await loadRig(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, 'facecap.glb');
+    const map = parseMap(readFileSync(join(ROOT, 'public', 'rigs', MAP), 'utf8'), MAP);
+    const p = importPerformance(readShared('mocap/Facial-Sing.c3d'), 'Facial-Sing.c3d', { up: '+z', forward: '-y'});
+    const points = retargetPoints(p, map, MAP);
+    expect(points.names).toHaveLength(33);
+    const space = buildRigSpace(rig, points.vertices);
+    const result = solveTake(await loadGlissoirNode(), space, points, {
+      neutral: 'mean',
+      settings: { method: 'fast', realign: 1, realignMode: 'global', smooth: 0, sparsity: 0 }, // the CLI's defaults
+    });
+    expect(result.frameCount).toBe(3000);
+    const P = result.frameCount;
+    const jaw = result.curves.subarray(space.sliderNames.indexOf('jawOpen') * P, (space.sliderNames.indexOf('jawOpen') + 1) * P);
+    // The actor's mouth opening: upper lip middle to chin middle (39–97 mm over the take).
+    const K = p.pointNames.length;
+    const [lip, chin] = [p.pointNames.indexOf('section10-2'), p.pointNames.indexOf('section14-2')];
+    const gap: number[] = [];
+    const open: number[] = [];
+    for (let t = 0; t < P; t++) {
+      const d = Math.hypot(...[0, 1, 2].map((a) => p.positions[(t * K + lip) * 3 + a] - p.positions[(t * K + chin) * 3 + a]));
+      if (Number.isNaN(d)) continue;
+      gap.push(d);
+      open.push(jaw[t]);
+    }
+    expect(Math.max(...open)).toBeGreaterThan(0.3);
+    expect(correlation(gap, open)).toBeGreaterThan(0.85);
+  }, 60_000);
+});
+
+function correlation(x: number[], y: number[]): number {
+  const mean = (v: number[]) => v.reduce((s, a) => s + a, 0) / v.length;
+  const [mx, my] = [mean(x), mean(y)];
+  let sxy = 0;
+  let sxx = 0;
+  let syy = 0;
+  for (let i = 0; i < x.length; i++) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) ** 2;
+    syy += (y[i] - my) ** 2;
+  }
+  return sxy / Math.sqrt(sxx * syy);
+}
