@@ -93,10 +93,12 @@ export function importPerformance(
     fpsFrom = 'format';
     warnings.push(`no usable frame rate in the file: assuming ${fps} fps`);
   } else if (raw.frameNumbers.length === 1) {
-    fps = 1;
+    fps = 1; // a single pose: no rate to know, and none needed
     fpsFrom = 'format';
+    warnings.push('one frame and no frame rate: 1 fps assumed');
   } else {
-    throw new PerformanceFileError(fileName, 'no frame rate: the file has no time column; give fps');
+    const why = raw.format === 'generic-csv' ? 'the file has no time column' : 'the file states no frame rate';
+    throw new PerformanceFileError(fileName, `no frame rate: ${why}; give fps`);
   }
 
   if (options.trim) raw = trimFrames(raw, fileName, options.trim);
