@@ -17,6 +17,8 @@ interface TimelineHook {
   correctionDelta(): number[] | null;
   keys(): number[];
   lastBlendMs(): number | null;
+  lastSolverBlendMs(): number | null;
+  lastApplyMs(): number | null;
   blendError(): string | null;
 }
 
@@ -86,5 +88,69 @@ test('timeline: curves on the canvas, play with space, step with arrows, timecod
     }))
     .toBeCloseTo(jaw!, 6);
   await page.screenshot({ path: 'test-results/timeline/timeline-curves.png' });
+  expect(errors).toEqual([]);
+});
+
+test('solve the demo, set a correction key, neighbours change, export JSON valid against the schema', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
+  await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(335);
+  // The demo map binds the points; the solve waits for it.
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 120_000 });
+  const solve = await timeline(page, (t) => t.solve());
+  expect(solve.state).toBe('done');
+  expect(await timeline(page, (t) => t.sliderNames().length)).toBe(52);
+  await expect(page.getByTestId('error-legend')).toContainText('fit residual');
+
+  // Pose the rig at frame 120 with the slider panel's values and key it (K): jaw wider open than the solve.
+  const keyFrame = 120;
+  await timeline(page, (t) => t.seek(120));
+  const solvedJaw = (await timeline(page, (t) => t.curveValue('jawOpen', 120)))!;
+  const posed = Math.min(1, solvedJaw + 0.35);
+  await page.evaluate((v) => (window as unknown as { __glissoir: { setSlider(n: string, v: number): boolean } }).__glissoir.setSlider('jawOpen', v), posed);
+  await page.getByTestId('timeline-canvas').hover();
+  await page.keyboard.press('k');
+  await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([keyFrame]);
+  await expect.poll(() => timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(posed, 6);
+  const delta = (await timeline(page, (t) => t.correctionDelta()))!;
+  expect(delta[keyFrame + 1]).toBeGreaterThan(0.01); // neighbouring frames change
+  expect(delta[keyFrame - 1]).toBeGreaterThan(0.01);
+  expect(delta.filter((d) => d < 1e-9).length).toBeGreaterThan(100); // frames far from the key do not
+  // The re-blend itself (solver) and putting its result on the timeline and the rig stay far below 50 ms; the round
+  // trip also waits for the main thread, which here renders WebGL in software (SwiftShader: 50–400 ms a frame).
+  const blend = await timeline(page, (t) => ({ total: t.lastBlendMs()!, solver: t.lastSolverBlendMs()!, apply: t.lastApplyMs()! }));
+  console.log(`re-blend after the key: solver ${blend.solver.toFixed(1)} ms, apply ${blend.apply.toFixed(1)} ms, round trip ${blend.total.toFixed(1)} ms`);
+  expect(blend.solver).toBeLessThan(50);
+  expect(blend.apply).toBeLessThan(50);
+  await page.screenshot({ path: 'test-results/timeline/timeline-corrected.png' });
+
+  // Undo removes the key and its effect; redo puts it back.
+  await page.keyboard.press('Control+z');
+  await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([]);
+  await expect.poll(() => timeline(page, (t) => Math.max(...(t.correctionDelta() ?? [1])))).toBeLessThan(1e-9);
+  await page.keyboard.press('Control+Shift+z');
+  await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([keyFrame]);
+
+  // Export the JSON, read the downloaded file and validate it against the schema.
+  await page.getByTestId('export-format').selectOption('json');
+  const download = page.waitForEvent('download');
+  await page.getByTestId('export-run').click();
+  const file = await download;
+  const text = readFileSync((await file.path())!, 'utf8');
+  const { CURVES_SCHEMA } = await import('../web/src/curves/curves-schema');
+  const Ajv = (await import('ajv')).default;
+  const validate = new Ajv({ strict: false, allErrors: true }).compile(CURVES_SCHEMA);
+  const json = JSON.parse(text);
+  expect(validate(json), JSON.stringify(validate.errors)).toBe(true);
+  expect(json.frameCount).toBe(335);
+  expect(json.sliders.length).toBe(52);
+  expect(json.corrections.map((c: { frame: number }) => c.frame)).toEqual([keyFrame]);
+  const jawTrack = json.sliders.find((s: { name: string }) => s.name === 'jawOpen');
+  expect(jawTrack.values[keyFrame]).toBeCloseTo(posed, 5);
+  expect(json.solve.energyRealigned).toBeGreaterThan(0);
   expect(errors).toEqual([]);
 });

@@ -7,7 +7,7 @@ import { parseArgs } from 'node:util';
 import { EXPORT_FORMATS, exportCurves, isExportFormat } from '../export/export-curves';
 import { readCurvesFile } from '../export/read-curves-file';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
-import { curvesJsonWriter } from '../timeline/curves-document';
+import { writeCurvesJson } from '../export/curves-json';
 
 export const EXPORT_USAGE = `usage: glissoir export --rig R.glb --curves C.json --format ${EXPORT_FORMATS.join('|')} [--reduce TOL] --out F
   --rig FILE       the rig the curves drive (needed by glb; its NAME.rig.json sidecar is read when present)
@@ -61,7 +61,7 @@ export async function exportCommand(args: string[]): Promise<number> {
   }
 
   const curvesPath = values.curves!;
-  const curves = readCurvesFile(basename(curvesPath), readFileSync(curvesPath, 'utf8'));
+  const { curves, corrections, solve } = readCurvesFile(basename(curvesPath), readFileSync(curvesPath, 'utf8'));
   let rig = null;
   const notes: string[] = [];
   if (values.rig) {
@@ -82,7 +82,7 @@ export async function exportCommand(args: string[]): Promise<number> {
     curves,
     rig,
     reduceTolerance,
-    writeJson: curvesJsonWriter(),
+    writeJson: (c, reduction) => writeCurvesJson(c, reduction, corrections, solve),
     baseName: basename(values.out!).replace(/\..*$/, ''),
   });
   writeFileSync(values.out!, file.data);

@@ -5,6 +5,10 @@ import { describe, expect, it, vi } from 'vitest';
 import { exportCommand } from '../cli/export-command';
 import { readCurvesCsv, writeCurvesCsv } from './curves-csv';
 import { exportCurves } from './export-curves';
+import { writeCurvesJson } from './curves-json';
+import { readCurvesFile } from './read-curves-file';
+import { CURVES_SCHEMA } from '../curves/curves-schema';
+import Ajv from 'ajv';
 import { readLiveLinkCsv } from './livelink-csv';
 import { facecapTakeCurves, SHARED_DATA } from './test-fixtures';
 
@@ -22,6 +26,32 @@ describe('exportCurves', () => {
     for (let i = 0; i < curves.values.length; i++) worst = Math.max(worst, Math.abs(back.values[i] - curves.values[i]));
     expect(worst).toBeLessThanOrEqual(0.01 + 1e-6);
     expect(worst).toBeGreaterThan(0.001); // it really is the reduced curve
+  });
+
+  it('round-trips the glissoir.curves JSON through the reader within 1e-6, keys and solve record included', () => {
+    const curves = facecapTakeCurves();
+    const keys = [{ frame: 120, values: { jawOpen: 0.8, eyeBlink_L: 0.25 } }];
+    const solve = { neutral: 'rbf-zones', method: 'fast', energyFixed: 12.5 };
+    const file = exportCurves('json', { curves, baseName: 'take', writeJson: (c, r) => writeCurvesJson(c, r, keys, solve) });
+    expect(file.fileName).toBe('take.curves.json');
+    const text = new TextDecoder().decode(file.data);
+    const validate = new Ajv({ strict: false }).compile(CURVES_SCHEMA);
+    expect(validate(JSON.parse(text))).toBe(true);
+    const back = readCurvesFile('take.curves.json', text);
+    expect(back.curves.sliderNames).toEqual(curves.sliderNames);
+    expect(back.curves.fps).toBe(30);
+    expect(back.curves.startTime).toBeCloseTo(0.0475, 12);
+    expect(back.curves.ranges[24]).toEqual([0, 1]);
+    let worst = 0;
+    for (let i = 0; i < curves.values.length; i++) worst = Math.max(worst, Math.abs(back.curves.values[i] - curves.values[i]));
+    expect(worst).toBeLessThan(1e-6);
+    expect(back.corrections).toEqual(keys);
+    expect(back.solve).toMatchObject(solve);
+    // Reduced: the record says how, and the values are the reduced curves.
+    const reduced = exportCurves('json', { curves, baseName: 'take', reduceTolerance: 0.02, writeJson: (c, r) => writeCurvesJson(c, r, [], {}) });
+    const record = readCurvesFile('r.curves.json', new TextDecoder().decode(reduced.data)).solve.keyReduction as { maxError: number; keysPerFrame: number };
+    expect(record.maxError).toBeLessThanOrEqual(0.02);
+    expect(record.keysPerFrame).toBe(reduced.report.reduction!.keysPerFrame);
   });
 
   it('needs the rig for a GLB and a writer for JSON, and says so', () => {

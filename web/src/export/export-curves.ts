@@ -75,7 +75,8 @@ export function exportCurves(format: ExportFormat, input: ExportInput): Exported
   switch (format) {
     case 'json': {
       if (!input.writeJson) throw new Error('export: no glissoir.curves writer was given for the JSON export');
-      data = text(input.writeJson(curves, reduction));
+      // Dense per-frame values as the format requires; with a reduction, those of the reduced curves.
+      data = text(input.writeJson(reduction ? reducedCurves(curves, reduction) : curves, reduction));
       break;
     }
     case 'csv':

@@ -1,9 +1,19 @@
-// Reads slider curves from a file by its kind: a glissoir.curves JSON (engineer A's reader, web/src/curves/) or
-// our curves CSV. Used by the CLI's export and the app's "open curves".
+// Reads slider curves from a file by its kind: a glissoir.curves JSON (with its correction keys and solve record;
+// curves-json.ts) or our curves CSV. Used by the CLI's export and the app's "open curves".
+import type { CorrectionKeyRecord, SolveRecord } from '../curves/curves';
+import { documentToSliderCurves } from '../curves/slider-curves-bridge';
 import { readCurvesCsv } from './curves-csv';
+import { parseCurvesJson } from './curves-json';
 import type { SliderCurves } from './slider-curves';
 
-export function readCurvesFile(fileName: string, text: string): SliderCurves {
-  if (/\.csv$/i.test(fileName)) return readCurvesCsv(text, fileName);
-  throw new Error(`${fileName}: reading glissoir.curves JSON needs web/src/curves (not available yet)`);
+export interface CurvesFile {
+  curves: SliderCurves;
+  corrections: CorrectionKeyRecord[];
+  solve: SolveRecord;
+}
+
+export function readCurvesFile(fileName: string, text: string): CurvesFile {
+  if (/\.csv$/i.test(fileName)) return { curves: readCurvesCsv(text, fileName), corrections: [], solve: {} };
+  const doc = parseCurvesJson(text, fileName);
+  return { curves: documentToSliderCurves(doc), corrections: doc.corrections, solve: doc.solve };
 }

@@ -37,6 +37,10 @@ export interface CorrectionsState {
   influence: KeyInfluence[];
   /** Wall time of the last re-blend (worker round trip included), ms; null before any. */
   lastBlendMs: number | null;
+  /** Of which the solver's own blend, ms. */
+  lastSolverBlendMs: number | null;
+  /** Of which putting the corrected curves on the timeline and the rig (main thread, synchronous part), ms. */
+  lastApplyMs: number | null;
   blendError: string | null;
   past: Snapshot[];
   future: Snapshot[];
@@ -52,7 +56,7 @@ export interface CorrectionsState {
   redo(): void;
   /** Drops keys and history (a new take or a new solve of another take). */
   reset(): void;
-  setBlendResult(result: { ms: number; influence: KeyInfluence[] } | { error: string }): void;
+  setBlendResult(result: { ms: number; solverMs: number; applyMs: number; influence: KeyInfluence[] } | { error: string }): void;
 }
 
 const byFrame = (a: CorrectionKey, b: CorrectionKey) => a.frame - b.frame;
@@ -69,6 +73,8 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
     settings: { ...CORRECTION_DEFAULTS },
     influence: [],
     lastBlendMs: null,
+    lastSolverBlendMs: null,
+    lastApplyMs: null,
     blendError: null,
     past: [],
     future: [],
@@ -114,9 +120,11 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
       if (!next) return;
       set({ keys: next.keys, settings: next.settings, past: [...past, { label: next.label, keys, settings }], future: future.slice(1) });
     },
-    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastBlendMs: null, blendError: null, past: [], future: [] }),
+    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, blendError: null, past: [], future: [] }),
     setBlendResult: (result) =>
-      'error' in result ? set({ blendError: result.error }) : set({ lastBlendMs: result.ms, influence: result.influence, blendError: null }),
+      'error' in result
+        ? set({ blendError: result.error })
+        : set({ lastBlendMs: result.ms, lastSolverBlendMs: result.solverMs, lastApplyMs: result.applyMs, influence: result.influence, blendError: null }),
   };
 });
 

@@ -35,6 +35,8 @@ export function timelineTestApi() {
     },
     keys: () => correctionsStore.getState().keys.map((k) => k.frame),
     lastBlendMs: () => correctionsStore.getState().lastBlendMs,
+    lastSolverBlendMs: () => correctionsStore.getState().lastSolverBlendMs,
+    lastApplyMs: () => correctionsStore.getState().lastApplyMs,
     blendError: () => correctionsStore.getState().blendError,
   };
 }

@@ -1,25 +1,66 @@
 // The timeline's curves to and from files: the glissoir.curves JSON (engineer A's reader and writer in
-// web/src/curves/) and our curves CSV. Importing puts the curves on the timeline as the take's solve.
-import { readCurvesCsv } from '../export/curves-csv';
+// web/src/curves/: dense per-frame values, slider ranges, correction keys, solve settings and energies) and our
+// curves CSV. Importing puts the curves on the timeline as the take's solve and lists the file's keys.
+import type { CorrectionKeyRecord, SolveRecord } from '../curves/curves';
+import { writeCurvesJson } from '../export/curves-json';
 import type { KeyReduction } from '../export/key-reduction';
+import { readCurvesFile } from '../export/read-curves-file';
 import type { SliderCurves } from '../export/slider-curves';
+import { appStore } from '../store/app-store';
+import { correctionsStore, type CorrectionKey } from '../store/corrections-store';
 import { timelineStore } from '../store/timeline-store';
 
-/** The JSON writer the Export panel uses, or undefined while the glissoir.curves module is not available. */
-export function curvesJsonWriter(): ((curves: SliderCurves, reduction: KeyReduction | null) => string) | undefined {
-  return undefined;
+/** Correction keys by slider name, as the file stores them. */
+export function keysToRecords(keys: CorrectionKey[], sliderNames: string[]): CorrectionKeyRecord[] {
+  return keys.map((k) => ({ frame: k.frame, values: Object.fromEntries(sliderNames.map((name, j) => [name, k.values[j]])) }));
+}
+
+/** Records back to keys in the curves' slider order; a slider a record does not list keeps the curve's value. */
+export function recordsToKeys(records: CorrectionKeyRecord[], curves: SliderCurves): CorrectionKey[] {
+  const n = curves.sliderNames.length;
+  return records.map((r) => ({
+    frame: r.frame,
+    values: Float64Array.from(curves.sliderNames, (name, j) => r.values[name] ?? curves.values[r.frame * n + j]),
+  }));
+}
+
+/** The solve record of the file: the settings chosen and the energies reached. */
+export function solveRecord(): SolveRecord {
+  const { solveSettings: s, solve } = timelineStore.getState();
+  const solver = appStore.getState().solver;
+  const record: SolveRecord = {
+    neutral: s.neutral,
+    method: s.method,
+    realign: s.realignEvery,
+    smooth: s.method === 'fast' ? s.smoothness : 0,
+    zoneWeights: s.zoneWeights,
+    corrections: correctionsStore.getState().settings,
+  };
+  if (solve.state === 'done') {
+    record.energyFixed = solve.summary.energyFixed;
+    record.energyRealigned = solve.summary.energyRealigned;
+    record.seconds = solve.summary.seconds;
+  }
+  if (solver.state === 'ready') record.solver = `glissoir ${solver.info.version}`;
+  return record;
+}
+
+/** The JSON writer the Export panel uses: the shown curves, the keys and the solve record. */
+export function curvesJsonWriter(): (curves: SliderCurves, reduction: KeyReduction | null) => string {
+  return (curves, reduction) => writeCurvesJson(curves, reduction, keysToRecords(correctionsStore.getState().keys, curves.sliderNames), solveRecord());
 }
 
 /** Puts curves read from a file on the timeline; returns a one-line note. Errors name the file. */
 export function importCurvesFile(fileName: string, text: string): string {
-  let curves: SliderCurves;
-  if (/\.csv$/i.test(fileName)) curves = readCurvesCsv(text, fileName);
-  else throw new Error(`${fileName}: reading glissoir.curves JSON needs web/src/curves (not available yet)`);
+  const { curves, corrections } = readCurvesFile(fileName, text);
   const state = timelineStore.getState();
   if (state.take && state.take.frameCount !== curves.frameCount) {
     throw new Error(`${fileName}: ${curves.frameCount} frames, but the take on the timeline (${state.take.source}) has ${state.take.frameCount}`);
   }
   if (!state.take) state.setTake({ frameCount: curves.frameCount, fps: curves.fps, startTime: curves.startTime, source: fileName });
   timelineStore.getState().setSolved(curves, null);
-  return `${fileName}: ${curves.frameCount} frames × ${curves.sliderNames.length} sliders at ${Number(curves.fps.toFixed(3))} fps`;
+  correctionsStore.getState().reset();
+  for (const key of recordsToKeys(corrections, curves)) correctionsStore.getState().setKey(key.frame, key.values);
+  const keyNote = corrections.length ? `, ${corrections.length} correction key(s)` : '';
+  return `${fileName}: ${curves.frameCount} frames × ${curves.sliderNames.length} sliders at ${Number(curves.fps.toFixed(3))} fps${keyNote}`;
 }

@@ -2,13 +2,17 @@ import { describe, expect, it } from 'vitest';
 import { binLevels, errorStripData, levelColour } from './error-strip';
 
 describe('error strip', () => {
-  it('normalises by the 95th percentile so one outlier does not hide the rest', () => {
+  it('spreads levels between the 5th and 95th percentile so one outlier does not hide the rest', () => {
     const residuals = Array.from({ length: 100 }, (_, t) => (t === 50 ? 100 : 1 + t / 100));
     const data = errorStripData(residuals);
     expect(data.max).toBe(100);
     expect(data.scale).toBeLessThan(2);
     expect(data.levels[50]).toBe(1);
-    expect(data.levels[0]).toBeGreaterThan(0.5);
+    expect(data.levels[0]).toBe(0);
+    expect(data.levels[49]).toBeGreaterThan(0.4);
+    expect(data.levels[49]).toBeLessThan(0.6);
+    // A constant error is not an alarm everywhere.
+    expect(errorStripData([2, 2, 2]).levels[1]).toBe(0);
   });
 
   it('keeps each bin’s worst frame and marks missing frames', () => {

@@ -1,11 +1,13 @@
 // The per-frame error strip under the curves: each frame's fit residual mapped to a colour, so bad stretches stand
-// out. Residuals are normalised by a robust scale (the 95th percentile) rather than the maximum, so one outlier frame
-// does not wash out the rest; frames above it saturate.
+// out against the take's own typical error. Levels run from the 5th to the 95th percentile (robust: one outlier
+// frame does not wash out the rest, and a take whose every frame has some error is not all red); frames beyond
+// either end saturate.
 
 export interface ErrorStripData {
   /** Per-frame level in [0, 1] (NaN for a frame without a residual). */
   levels: Float32Array;
-  /** The residual that maps to level 1. */
+  /** The residuals that map to level 0 and to level 1. */
+  floor: number;
   scale: number;
   /** Median and largest residual, for the legend. */
   median: number;
@@ -22,13 +24,15 @@ export function percentile(sorted: ArrayLike<number>, q: number): number {
 
 export function errorStripData(residuals: ArrayLike<number>): ErrorStripData {
   const finite = Float64Array.from(Array.from(residuals).filter((r) => Number.isFinite(r))).sort();
-  const scale = percentile(finite, 0.95) || finite[finite.length - 1] || 1;
+  const floor = finite.length ? percentile(finite, 0.05) : 0;
+  let scale = finite.length ? percentile(finite, 0.95) : 1;
+  if (!(scale > floor)) scale = floor + (Math.abs(floor) || 1);
   const levels = new Float32Array(residuals.length);
   for (let t = 0; t < residuals.length; t++) {
     const r = residuals[t];
-    levels[t] = Number.isFinite(r) ? Math.min(1, r / scale) : NaN;
+    levels[t] = Number.isFinite(r) ? Math.min(1, Math.max(0, (r - floor) / (scale - floor))) : NaN;
   }
-  return { levels, scale, median: percentile(finite, 0.5), max: finite.length ? finite[finite.length - 1] : NaN };
+  return { levels, floor, scale, median: percentile(finite, 0.5), max: finite.length ? finite[finite.length - 1] : NaN };
 }
 
 /** Green → yellow → red for a level in [0, 1]; grey for NaN. As CSS rgb(). */

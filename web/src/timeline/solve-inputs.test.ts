@@ -35,7 +35,8 @@ describe('solve inputs', () => {
   it('names map points the performance lacks', async () => {
     const { rig } = await loadRig(readShared('facecap.glb'), 'facecap.glb');
     const performance = importPerformance(bytes(join(PUBLIC_RIGS, 'facecap-track-97.csv')), 'facecap-track-97.csv');
-    const map = { zones: [], points: [{ name: 'nosuch', zone: 'jaw', vertex: { mesh: '#2', primitive: 0, vertex: 1 } }] };
-    expect(() => gatherSolveInputs(rig, performance, map)).toThrow(/does not have: nosuch/);
+    const real = parseMap(readFileSync(join(PUBLIC_RIGS, 'facecap97-facecap.map.json'), 'utf8'), 'facecap97-facecap.map.json');
+    const map = { ...real, points: real.points.map((p, i) => (i === 3 ? { ...p, name: 'nosuch' } : p)) };
+    expect(() => gatherSolveInputs(rig, performance, map, 'edited.map.json')).toThrow(/edited\.map\.json: 1 point\(s\) of the map are not in the performance facecap-track-97\.csv: "nosuch"/);
   });
 });

@@ -42,6 +42,7 @@ export function CorrectionPanel() {
   const keys = useStore(correctionsStore, (s) => s.keys);
   const influence = useStore(correctionsStore, (s) => s.influence);
   const lastBlendMs = useStore(correctionsStore, (s) => s.lastBlendMs);
+  const solverMs = useStore(correctionsStore, (s) => s.lastSolverBlendMs);
   const blendError = useStore(correctionsStore, (s) => s.blendError);
   const canUndo = useStore(correctionsStore, (s) => s.past.length > 0);
   const canRedo = useStore(correctionsStore, (s) => s.future.length > 0);
@@ -71,7 +72,7 @@ export function CorrectionPanel() {
         </button>
         {lastBlendMs !== null && (
           <span className="muted" data-testid="correction-blend-ms">
-            re-blend {lastBlendMs.toFixed(1)} ms
+            re-blend {lastBlendMs.toFixed(1)} ms{solverMs !== null ? ` (solver ${solverMs.toFixed(1)} ms)` : ''}
           </span>
         )}
       </div>

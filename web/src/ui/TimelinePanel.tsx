@@ -1,6 +1,7 @@
 import { useEffect } from 'react';
 import { useStore } from 'zustand';
 import { timelineStore } from '../store/timeline-store';
+import { startCorrectionSync } from '../timeline/solve-controller';
 import { handleTimelineKey, startTimeline } from '../timeline/timeline-controller';
 import { CurveEditor, CurveSliderList } from './CurveEditor';
 import { TimelineTransport } from './TimelineTransport';
@@ -11,6 +12,7 @@ export function TimelinePanel() {
   const take = useStore(timelineStore, (s) => s.take);
   useEffect(() => {
     startTimeline();
+    startCorrectionSync();
     const onKey = (event: KeyboardEvent) => handleTimelineKey(event);
     window.addEventListener('keydown', onKey);
     return () => window.removeEventListener('keydown', onKey);

@@ -1,0 +1,213 @@
+// The solve and the correction keys through the solver worker (engineer A's protocol): gathers the inputs, runs the
+// solve with progress and cancel, puts the automatic and corrected curves and the per-frame residuals on the
+// timeline, and mirrors every correction edit (set, delete, settings, undo) into the worker's session, which
+// re-blends the whole take (thesis §3.4) and answers with the corrected curves.
+import { appController } from '../app/app-controller';
+import type { SliderCurves } from '../export/slider-curves';
+import { sliderRange } from '../domain/rig-space';
+import type { CurvesPayload, SolveResponse } from '../solver/protocol';
+import { appStore } from '../store/app-store';
+import { correspondenceStore } from '../store/correspondence-store';
+import { correctionsStore, type CorrectionKey, type CorrectionSettings, type KeyInfluence } from '../store/corrections-store';
+import { currentPerformance, performanceStore } from '../store/performance-store';
+import { timelineStore, type SolveSettings } from '../store/timeline-store';
+import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
+
+/** Why the Solve button is disabled, or null when a solve can start. */
+export function solveReadiness(): string | null {
+  const solver = appStore.getState().solver;
+  if (solver.state === 'starting') return 'waiting for the solver to start';
+  if (solver.state === 'error') return `the solver is unavailable: ${solver.message}`;
+  if (!appController.rig) return 'load a rig';
+  if (!currentPerformance(performanceStore.getState())) return 'load a performance';
+  const map = correspondenceStore.getState().map;
+  const bound = map ? map.points.filter((p) => p.vertex).length : 0;
+  if (bound < 3) return `bind at least 3 tracked points to the rig (${bound} bound)`;
+  return null;
+}
+
+/** Slider-major (solver) → frame-major (SliderCurves). */
+export function frameMajor(sliderMajor: Float64Array, sliders: number, frames: number): Float64Array {
+  const out = new Float64Array(sliders * frames);
+  for (let j = 0; j < sliders; j++) for (let t = 0; t < frames; t++) out[t * sliders + j] = sliderMajor[j * frames + t];
+  return out;
+}
+
+interface Session {
+  inputs: SolveInputs;
+  /** The curves as the solver orders sliders, without values. */
+  shape: Omit<SliderCurves, 'values'>;
+  /** What the worker's session holds now. */
+  synced: { keys: Map<number, Float64Array>; settings: CorrectionSettings | null };
+}
+
+let session: Session | null = null;
+let abort: AbortController | null = null;
+let syncing: Promise<void> = Promise.resolve();
+
+function toSolverSettings(s: SolveSettings) {
+  return { method: s.method, realign: s.realignEvery, smooth: s.method === 'fast' ? s.smoothness : 0 };
+}
+
+/** The residual the error strip shows: RMS distance per point against the realigned target (what the fit could reach). */
+function frameResiduals(energies: Float64Array, points: number): Float32Array {
+  return Float32Array.from(energies, (e) => Math.sqrt(Math.max(0, e) / Math.max(1, points)));
+}
+
+export async function startSolve(): Promise<void> {
+  const problem = solveReadiness();
+  const client = appController.solver;
+  if (problem || !client) return;
+  const store = timelineStore.getState();
+  const settings = store.solveSettings;
+  let inputs: SolveInputs;
+  try {
+    inputs = gatherSolveInputs(appController.rig!.model, currentPerformance(performanceStore.getState())!, correspondenceStore.getState().map!);
+  } catch (error) {
+    store.setSolveStatus({ state: 'error', message: error instanceof Error ? error.message : String(error) });
+    return;
+  }
+  abort = new AbortController();
+  const running = (phase: string, done = 0, fps = 0) =>
+    timelineStore.getState().setSolveStatus({ state: 'running', phase, done, total: inputs.frameCount, framesPerSecond: fps });
+  try {
+    running('opening the rig space');
+    await client.request('openRigSpace', { space: inputs.space });
+    const zoneWeights = Float64Array.from(inputs.zoneIds, (z) => settings.zoneWeights[z] ?? 1);
+    await client.request('loadPerformance', {
+      pointCount: inputs.space.pointCount,
+      frameCount: inputs.frameCount,
+      positions: inputs.positions.slice(),
+      pointZone: inputs.pointZone,
+      zoneNames: inputs.zoneIds,
+      zoneWeights,
+    });
+    running('finding the neutral');
+    await client.request('estimateNeutral', { method: settings.neutral });
+    running('solving');
+    const result: SolveResponse = await client.request(
+      'solve',
+      { settings: toSolverSettings(settings) },
+      [],
+      (done, total, fps) => timelineStore.getState().setSolveStatus({ state: 'running', phase: 'solving', done, total, framesPerSecond: fps }),
+      abort.signal,
+    );
+    if (result.cancelled) {
+      timelineStore.getState().setSolveStatus({ state: 'cancelled' });
+      return;
+    }
+    const space = inputs.space;
+    const n = space.sliderNames.length;
+    const performance_ = currentPerformance(performanceStore.getState())!;
+    const shape = {
+      fps: inputs.fps,
+      startTime: performance_.times[0] ?? 0,
+      sliderNames: space.sliderNames,
+      ranges: space.sliderNames.map((_, j) => sliderRange(space, j)),
+      frameCount: inputs.frameCount,
+    };
+    session = { inputs, shape, synced: { keys: new Map(), settings: null } };
+    const solved: SliderCurves = { ...shape, values: frameMajor(result.automatic, n, inputs.frameCount) };
+    timelineStore.getState().setSolved(solved, frameResiduals(result.energies.realigned, space.pointCount));
+    timelineStore.getState().setSolveStatus({
+      state: 'done',
+      summary: {
+        method: settings.method,
+        frames: inputs.frameCount,
+        seconds: result.seconds,
+        framesPerSecond: inputs.frameCount / Math.max(1e-9, result.seconds),
+        energyFixed: result.summary.energyFixed,
+        energyRealigned: result.summary.energyRealigned,
+        iterations: result.summary.iterations,
+      },
+    });
+    // Keys set before this solve (same take) apply to the new solve too.
+    await syncCorrections();
+  } catch (error) {
+    timelineStore.getState().setSolveStatus({ state: 'error', message: error instanceof Error ? error.message : String(error) });
+  } finally {
+    abort = null;
+  }
+}
+
+export function cancelSolve(): void {
+  abort?.abort();
+}
+
+/** Frames around each key where the blend mask is on (the key's own stretch of the take). */
+function influenceOf(keys: CorrectionKey[], mask: Float64Array): KeyInfluence[] {
+  return keys.map(({ frame }) => {
+    if (!(mask[frame] > 0)) return { frame, runs: [] };
+    let a = frame;
+    let b = frame;
+    while (a > 0 && mask[a - 1] > 0.01) a--;
+    while (b < mask.length - 1 && mask[b + 1] > 0.01) b++;
+    return { frame, runs: [[a, b]] as [number, number][] };
+  });
+}
+
+function applyPayload(payload: CurvesPayload, started: number): void {
+  if (!session) return;
+  const received = performance.now();
+  const n = session.shape.sliderNames.length;
+  const frames = session.shape.frameCount;
+  const curves: SliderCurves = { ...session.shape, values: frameMajor(payload.curves, n, frames) };
+  const mask = Float32Array.from(payload.mask);
+  timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
+  const keys = correctionsStore.getState().keys;
+  const influence = influenceOf(keys, payload.mask);
+  const done = performance.now();
+  correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence });
+}
+
+/** Brings the worker's corrections in line with the store (only what changed), then shows the blend. */
+function syncCorrections(): Promise<void> {
+  syncing = syncing.then(async () => {
+    const client = appController.solver;
+    if (!session || !client) return;
+    const { keys, settings } = correctionsStore.getState();
+    const synced = session.synced;
+    const started = performance.now();
+    let last: CurvesPayload | null = null;
+    try {
+      if (synced.settings === null || JSON.stringify(synced.settings) !== JSON.stringify(settings)) {
+        last = await client.request('setCorrectionOptions', { threshold: settings.threshold, widthFrames: settings.widthFrames, radiusScale: settings.radiusScale });
+        synced.settings = { ...settings };
+      }
+      for (const frame of [...synced.keys.keys()]) {
+        if (!keys.some((k) => k.frame === frame)) {
+          last = await client.request('removeCorrection', { frame });
+          synced.keys.delete(frame);
+        }
+      }
+      for (const key of keys) {
+        const had = synced.keys.get(key.frame);
+        if (had && had.every((v, j) => v === key.values[j])) continue;
+        if (key.values.length !== session.shape.sliderNames.length) {
+          throw new Error(`correction key at frame ${key.frame}: ${key.values.length} values for ${session.shape.sliderNames.length} sliders`);
+        }
+        last = await client.request('setCorrection', { frame: key.frame, values: key.values.slice() });
+        synced.keys.set(key.frame, key.values);
+      }
+      if (last) applyPayload(last, started);
+    } catch (error) {
+      correctionsStore.getState().setBlendResult({ error: error instanceof Error ? error.message : String(error) });
+    }
+  });
+  return syncing;
+}
+
+let wired = false;
+
+/** Mirrors correction edits into the worker from now on (idempotent). */
+export function startCorrectionSync(): void {
+  if (wired) return;
+  wired = true;
+  correctionsStore.subscribe((state, previous) => {
+    if (state.keys !== previous.keys || state.settings !== previous.settings) void syncCorrections();
+  });
+  // A new take invalidates the session's solve.
+  performanceStore.subscribe((state, previous) => {
+    if (currentPerformance(state) !== currentPerformance(previous)) session = null;
+  });
+}
