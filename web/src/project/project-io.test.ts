@@ -151,6 +151,8 @@ describe('bad project files name the file and the field', () => {
   it('payloads: truncated positions, non-base64 curves, a non-finite curve value', async () => {
     let e = errorOf(await edited((j) => (j.performance.positions = j.performance.positions.slice(0, 400))));
     expect(e.message).toMatch(/\/performance\/positions holds 75 float32 values, expected 97485/);
+    e = errorOf(await edited((j) => (j.performance.times = j.performance.times.slice(0, 402))));
+    expect(e.message).toMatch(/\/performance\/times holds 301 bytes, not a whole number of float64 values \(expected 335\)/);
     e = errorOf(await edited((j) => (j.results.solved.values = 'not base64!')));
     expect(e.message).toMatch(/\/results\/solved\/values is not base64/);
     const nan = Buffer.from(new Float64Array(335 * 52).fill(0.5).map((v, i) => (i === 52 * 7 + 3 ? NaN : v)).buffer).toString('base64');

@@ -29,9 +29,8 @@ export function typedToBase64(array: Typed): string {
 
 function decode<T extends Typed>(text: string, size: number, make: (buffer: ArrayBuffer) => T, expected: number, what: string): T {
   const bytes = base64ToBytes(text);
-  if (bytes.length !== expected * size) {
-    throw new Error(`holds ${bytes.length / size} ${what}, expected ${expected}`);
-  }
+  if (bytes.length % size !== 0) throw new Error(`holds ${bytes.length} bytes, not a whole number of ${what} (expected ${expected})`);
+  if (bytes.length !== expected * size) throw new Error(`holds ${bytes.length / size} ${what}, expected ${expected}`);
   return make(bytes.buffer as ArrayBuffer);
 }
 

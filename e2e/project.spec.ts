@@ -1,0 +1,191 @@
+// Projects and reliability in the real app: autosave and restore on reload, save and open a .glissoir.json (a bad one
+// refused with its field named, the current project intact), the app-wide undo/redo with its shortcuts and labels,
+// a crashed solver worker restarted with the project intact, and point names with HTML shown as text only.
+import { expect, test, type Page } from '@playwright/test';
+
+interface ProjectHook {
+  text(): Promise<{ name: string; text: string }>;
+  ready(): Promise<void>;
+  flushAutosave(): Promise<void>;
+  autosave(): { state: string };
+  undoLabels(): string[];
+  redoLabels(): string[];
+  crashSolver(): void;
+  supervisor(): { crashes: number; restarts: number; lastCrash: string | null };
+}
+
+const project = <T>(page: Page, fn: (p: ProjectHook) => T | Promise<T>) =>
+  page.evaluate(async (source) => {
+    const p = (window as unknown as { __glissoir: { project: ProjectHook } }).__glissoir.project;
+    return (await new Function('p', `return (${source})(p)`)(p)) as T;
+  }, fn.toString());
+
+const timeline = <T>(page: Page, fn: (t: Record<string, (...a: never[]) => unknown>) => T) =>
+  page.evaluate((source) => new Function('t', `return (${source})(t)`)((window as unknown as { __glissoir: { timeline: unknown } }).__glissoir.timeline) as T, fn.toString());
+
+function watchErrors(page: Page): string[] {
+  const errors: string[] = [];
+  page.on('pageerror', (error) => errors.push(error.message));
+  return errors;
+}
+
+async function openDemo(page: Page): Promise<void> {
+  page.on('pageerror', (e) => console.log('PAGEERROR', e.message));
+  page.on('console', (m) => m.type() === 'error' && console.log('CONSOLE', m.text()));
+  await page.goto('/');
+  await expect(page.getByTestId('solver-status')).toContainText('solver ready', { timeout: 30_000 });
+  await expect(page.getByTestId('rig-status')).toContainText('facecap.glb');
+  await expect(page.getByTestId('performance-status')).toContainText('openface-test.csv: 68 points, 100 frames');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await project(page, (p) => p.ready());
+}
+
+test('every edit is undoable with labels and shortcuts, autosaved, and restored after a reload', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page);
+  const undo = page.getByTestId('history-undo');
+  await expect(undo).toBeDisabled();
+
+  // A map edit, then a setting: both enter the one history, with their names.
+  await page.getByTestId('clear-map').click();
+  await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
+  await page.getByTestId('solve-method').selectOption('reference');
+  await expect(undo).toHaveText('undo: set method to reference');
+  expect(await project(page, (p) => p.undoLabels())).toEqual(['clear map', 'set method to reference']);
+
+  // Ctrl+Z twice goes back through both stores; Ctrl+Shift+Z and Ctrl+Y redo.
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('Control+z');
+  await expect(page.getByTestId('solve-method')).toHaveValue('fast');
+  await page.keyboard.press('Control+z');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(page.getByTestId('history-redo')).toHaveText('redo: clear map');
+  await page.keyboard.press('Control+Shift+z');
+  await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
+  await page.keyboard.press('Control+y');
+  await expect(page.getByTestId('solve-method')).toHaveValue('reference');
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+z');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  // The correspondence panel's own Undo goes into the same history.
+  await page.getByTestId('clear-map').click();
+  await page.getByTestId('correspondence-panel').getByRole('button', { name: 'Undo' }).click();
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(undo).toHaveText('undo: undo clear map');
+
+  // Autosave after the change, then a reload brings the session back, and says so.
+  await page.getByTestId('solve-method').selectOption('reference');
+  await page.getByTestId('clear-map').click();
+  await expect(page.getByTestId('autosave-status')).toContainText('autosaved');
+  await project(page, (p) => p.flushAutosave());
+  await page.reload();
+  await expect(page.getByTestId('project-message')).toContainText('restored your last session', { timeout: 30_000 });
+  await expect(page.getByTestId('project-message')).toContainText('rig facecap.glb, openface-test.csv (100 frames), 0 of 68 points bound');
+  await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
+  await expect(page.getByTestId('solve-method')).toHaveValue('reference');
+  await page.screenshot({ path: 'test-results/project-restored.png' });
+  expect(errors).toEqual([]);
+});
+
+test('a project saves as one file, opens again, and a bad file is refused naming its field, changing nothing', async ({ page }) => {
+  await openDemo(page);
+  await page.getByTestId('solve-method').selectOption('reference');
+  const download = page.waitForEvent('download');
+  await page.getByTestId('project-save').click();
+  const file = await download;
+  expect(file.suggestedFilename()).toBe('openface-test.glissoir.json');
+  const text = await (await file.createReadStream()).toArray().then((chunks) => Buffer.concat(chunks).toString('utf8'));
+  const saved = JSON.parse(text);
+  expect(saved.format).toBe('glissoir.project');
+  expect(saved.version).toBe(1);
+  expect(saved.rig).toMatchObject({ kind: 'demo', id: 'facecap', name: 'facecap.glb' });
+  expect(saved.rig.sha256).toMatch(/^[0-9a-f]{64}$/);
+  expect(saved.performance).toMatchObject({ demo: 'openface-test', source: 'openface-test.csv', frameCount: 100 });
+  expect(saved.performance.pointNames).toHaveLength(68);
+  expect(saved.map.points.filter((p: { mesh?: string }) => p.mesh)).toHaveLength(68);
+  expect(saved.solveSettings.method).toBe('reference');
+  await expect(page.getByTestId('project-message')).toContainText('saved openface-test.glissoir.json');
+
+  // Change things, then open the saved file: everything comes back.
+  await page.getByTestId('clear-map').click();
+  await page.getByTestId('solve-method').selectOption('fast');
+  const input = page.getByTestId('project-file-input');
+  await input.setInputFiles({ name: 'openface-test.glissoir.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+  await expect(page.getByTestId('project-message')).toContainText('opened openface-test.glissoir.json: rig facecap.glb, openface-test.csv (100 frames), 68 of 68 points bound');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(page.getByTestId('solve-method')).toHaveValue('reference');
+
+  // Hand-edited files: each refused with the JSON pointer, the project on screen untouched.
+  await page.getByTestId('clear-map').click();
+  const bad = (edit: (j: typeof saved) => void) => {
+    const j = JSON.parse(text);
+    edit(j);
+    return Buffer.from(JSON.stringify(j));
+  };
+  const cases: [Buffer, RegExp][] = [
+    [Buffer.from(text.slice(0, 200)), /broken\.glissoir\.json: not valid JSON \(line \d+, column \d+/],
+    [bad((j) => (j.solveSettings.neutral = 'median')), /\/solveSettings\/neutral must be equal to one of the allowed values/],
+    [bad((j) => (j.version = 7)), /\/version is 7: saved by a newer Glissoir/],
+    [bad((j) => (j.map.points[3].zone = 'chin')), /\/map\/points\/3\/zone "chin" is not one of the map's zones/],
+    [bad((j) => (j.performance.positions = j.performance.positions.slice(0, 100))), /\/performance\/positions holds 75 bytes, not a whole number of float32 values \(expected 20400\)/],
+  ];
+  for (const [buffer, message] of cases) {
+    await input.setInputFiles({ name: 'broken.glissoir.json', mimeType: 'application/json', buffer });
+    await expect(page.getByTestId('project-message')).toHaveText(message);
+    await expect(page.getByTestId('project-message')).toContainText('the current project is unchanged');
+    await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
+    await expect(page.getByTestId('solve-method')).toHaveValue('reference');
+  }
+
+  // A version-0 draft (the map a bare array of bindings) is migrated and opened.
+  const draft = { version: 0, rig: saved.rig, performance: saved.performance, map: saved.map.points, solveSettings: { method: 'fast' }, keys: [] };
+  await input.setInputFiles({ name: 'draft.glissoir.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(draft)) });
+  await expect(page.getByTestId('project-message')).toContainText('opened draft.glissoir.json');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(page.getByTestId('solve-method')).toHaveValue('fast');
+});
+
+test('a crashed solver worker is reported, restarted, and the solve and the project are intact', async ({ page }) => {
+  await openDemo(page);
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 60_000 });
+  const before = await timeline(page, (t) => ({ solve: t.solve(), value: t.curveValue('jawOpen' as never, 50 as never) }));
+  expect((before.solve as { state: string }).state).toBe('done');
+
+  await project(page, (p) => p.crashSolver());
+  await expect.poll(() => project(page, (p) => p.supervisor().restarts), { timeout: 30_000 }).toBe(1);
+  expect((await project(page, (p) => p.supervisor())).lastCrash).toMatch(/worker crash requested by the test hook/);
+  await expect(page.getByTestId('solver-status')).toContainText('solver ready');
+  await expect(page.getByTestId('project-message')).toContainText('the solver crashed');
+  await expect(page.getByTestId('project-message')).toContainText('restarted; your project is intact');
+  // The new worker got the session back (re-solved from the stores): same curves, and the map untouched.
+  await expect.poll(() => timeline(page, (t) => (t.solve() as { state: string }).state), { timeout: 60_000 }).toBe('done');
+  const after = await timeline(page, (t) => t.curveValue('jawOpen' as never, 50 as never));
+  expect(after).toBeCloseTo(before.value as number, 9);
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+});
+
+test('point names with HTML in a performance file are shown as text, never as markup', async ({ page }) => {
+  await openDemo(page);
+  const names = ['<img src=x onerror=window.__pwned=1>', '<b>bold</b>', 'ok&amp;', 'plain'];
+  const header = ['frame', 'time', ...names.flatMap((n) => [`${n}_x`, `${n}_y`, `${n}_z`])].join(',');
+  const rows = Array.from({ length: 30 }, (_, t) => [t + 1, (t / 30).toFixed(4), ...names.flatMap((_, i) => [0.01 * i, 0.02 * i + 0.001 * t, 0.1])].join(','));
+  await page.getByTestId('performance-file-input').setInputFiles({ name: 'html-names.csv', mimeType: 'text/csv', buffer: Buffer.from(`${header}\n${rows.join('\n')}\n`) });
+  await expect(page.getByTestId('performance-status')).toContainText('html-names.csv: 4 points, 30 frames');
+  const panel = page.getByTestId('correspondence-panel');
+  await expect(panel).toContainText('<b>bold</b>');
+  await expect(panel).toContainText('ok&amp;');
+  // Open every zone so every row is rendered, then look for markup that should not exist.
+  for (const d of await panel.locator('details').all()) await d.evaluate((e) => ((e as HTMLDetailsElement).open = true));
+  await expect(panel).toContainText('<img src=x onerror=window.__pwned=1>');
+  expect(await page.locator('img[src="x"]').count()).toBe(0);
+  expect(await page.locator('.app b').filter({ hasText: 'bold' }).count()).toBe(0);
+  expect(await page.evaluate(() => (window as unknown as { __pwned?: number }).__pwned)).toBeUndefined();
+  // Saved in the project and restored after a reload, still as text.
+  await project(page, (p) => p.flushAutosave());
+  await page.reload();
+  await expect(page.getByTestId('project-message')).toContainText('restored your last session', { timeout: 30_000 });
+  await expect(page.getByTestId('performance-status')).toContainText('html-names.csv: 4 points, 30 frames');
+  expect(await page.locator('img[src="x"]').count()).toBe(0);
+  expect(await page.evaluate(() => (window as unknown as { __pwned?: number }).__pwned)).toBeUndefined();
+});
