@@ -1,4 +1,7 @@
+import { fileURLToPath } from 'node:url';
 import { expect, test, type Page } from '@playwright/test';
+
+const SHARED_DATA = fileURLToPath(new URL('../../shared/data/', import.meta.url));
 
 interface Rect {
   x: number;
@@ -106,6 +109,27 @@ for (const demo of DEMOS) {
     expect(errors).toEqual([]);
   });
 }
+
+test('the Rocketbox facial variant (175 blendshapes, from ../shared/data) opens from the file picker and its jaw opens', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('slider-row')).toHaveCount(52);
+  await page.getByTestId('rig-file-input').setInputFiles(`${SHARED_DATA}rocketbox_Female_Adult_01_facial.glb`);
+  await expect(page.getByTestId('rig-status')).toContainText('rocketbox_Female_Adult_01_facial.glb: ', { timeout: 60_000 });
+  await expect(page.getByTestId('slider-row')).toHaveCount(175);
+  await settle(page);
+  const jaw = 'AK_25_JawOpen';
+  const chin = (await (await hook(page)).evaluate((h, name) => h.sliderScreenRect(name), jaw))!;
+  const before = await readRegion(page, chin);
+  await page.getByTestId('slider-search').fill('jawopen');
+  await page.locator(`[data-slider="${jaw}"] input[type="range"]`).fill('1');
+  await settle(page);
+  const change = meanDifference(before, await readRegion(page, chin));
+  console.log(`rocketbox facial: chin region mean change ${change.toFixed(1)}/255`);
+  expect(change).toBeGreaterThan(8);
+  await page.screenshot({ path: 'test-results/screenshots/rig-rocketbox-facial-jaw-open.png' });
+  expect(errors).toEqual([]);
+});
 
 test('the slider panel is grouped by zone and searchable; sliders drive the face at interactive rates', async ({ page }) => {
   const errors = watchConsole(page);

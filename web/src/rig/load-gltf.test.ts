@@ -45,3 +45,14 @@ describe('loading glTF rigs in Node', () => {
     await expect(loadGltf(full.slice(0, 5000), 'cut.glb')).rejects.toThrow(/cut\.glb: truncated GLB/);
   });
 });
+
+describe('rig summary', () => {
+  it('counts the 175 shared targets of the facial variant once, not once per primitive', async () => {
+    const { gltf } = await loadGltf(read('rocketbox_Female_Adult_01_facial.glb'), 'facial.glb');
+    const summary = summarizeRig('facial.glb', gltf.scene);
+    expect(summary.meshes).toBe(3);
+    expect(summary.vertices).toBe(5673);
+    expect(summary.morphTargets).toBe(175);
+    expect(summary.joints).toBe(80);
+  });
+});
