@@ -192,6 +192,22 @@ test('dropping a rig file loads it; a bad rig or sidecar is named and the previo
   await expect(page.getByTestId('rig-error')).toContainText('keeping rocketbox_Female_Adult_01.glb');
   await expect(page.getByTestId('slider-row')).toHaveCount(37);
 
+  // A mesh with neither morph targets nor a skin: nothing to drive.
+  const triangle = Buffer.from(new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]).buffer).toString('base64');
+  const plate = {
+    asset: { version: '2.0' },
+    scene: 0,
+    scenes: [{ nodes: [0] }],
+    nodes: [{ mesh: 0 }],
+    meshes: [{ name: 'plate', primitives: [{ attributes: { POSITION: 0 } }] }],
+    accessors: [{ bufferView: 0, componentType: 5126, count: 3, type: 'VEC3', min: [0, 0, 0], max: [1, 1, 0] }],
+    bufferViews: [{ buffer: 0, byteLength: 36 }],
+    buffers: [{ byteLength: 36, uri: `data:application/octet-stream;base64,${triangle}` }],
+  };
+  await drop([{ name: 'plate.gltf', text: JSON.stringify(plate) }]);
+  await expect(page.getByTestId('rig-error')).toContainText('plate.gltf: neither morph targets nor a skin');
+  await expect(page.getByTestId('slider-row')).toHaveCount(37);
+
   // A required extension we do not support.
   await drop([{ name: 'draco.gltf', text: '{"asset":{"version":"2.0"},"extensionsRequired":["KHR_draco_mesh_compression"],"extensionsUsed":["KHR_draco_mesh_compression"]}' }]);
   await expect(page.getByTestId('rig-error')).toContainText('draco.gltf: requires unsupported glTF extension(s) KHR_draco_mesh_compression');
