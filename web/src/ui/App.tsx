@@ -2,7 +2,7 @@ import { RigDropZone } from './RigDropZone';
 import { RigInfoPanel } from './RigInfoPanel';
 import { RigPicker } from './RigPicker';
 import { PerformancePicker } from './PerformancePicker';
-import { ProjectBar } from './ProjectBar';
+import { ProjectPanel } from './ProjectPanel';
 import { CorrespondencePanel } from './CorrespondencePanel';
 import { SliderPanel } from './SliderPanel';
 import { StatusBar } from './StatusBar';
@@ -20,13 +20,13 @@ export function App() {
         <h1>Glissoir</h1>
         <RigPicker />
         <PerformancePicker />
-        <ProjectBar />
       </header>
       <main className="workspace">
         <ViewerErrorBoundary>
           <ViewerPanel />
         </ViewerErrorBoundary>
         <aside className="side-panel">
+          <ProjectPanel />
           <RigInfoPanel />
           <SolvePanel />
           <CorrectionPanel />

@@ -4,10 +4,10 @@ import { projectController } from '../app/project-controller';
 import { historyStore } from '../project/edit-history';
 import { PROJECT_EXTENSION } from '../project/project-io';
 import { projectStore } from '../project/project-store';
-import './ProjectBar.css';
+import './ProjectPanel.css';
 
-/** Header control: save / open a project file, app-wide undo and redo (with what they would do), autosave state. */
-export function ProjectBar() {
+/** Side panel: save / open a project file, app-wide undo and redo (with what they would do), autosave state. */
+export function ProjectPanel() {
   useEffect(() => projectController.start(), []);
   const undoLabel = useStore(historyStore, (s) => s.past.at(-1)?.label ?? null);
   const redoLabel = useStore(historyStore, (s) => s.future[0]?.label ?? null);
@@ -25,26 +25,31 @@ export function ProjectBar() {
   if (autosave.state === 'error') autosaveText = `autosave failed: ${autosave.message}`;
 
   return (
-    <div className="project-bar">
-      <button type="button" onClick={() => void projectController.saveProjectFile()} data-testid="project-save" title={`Save the whole project as one ${PROJECT_EXTENSION} file`}>
-        Save project
-      </button>
-      <label className="file-button" title={`Open a ${PROJECT_EXTENSION} project`}>
-        Open project…
-        <input type="file" accept=".json" onChange={open} data-testid="project-file-input" hidden />
-      </label>
-      <button type="button" disabled={!undoLabel} onClick={() => projectController.step('undo')} data-testid="history-undo" title="Undo (Ctrl+Z)">
-        {undoLabel ? `undo: ${undoLabel}` : 'undo'}
-      </button>
-      <button type="button" disabled={!redoLabel} onClick={() => projectController.step('redo')} data-testid="history-redo" title="Redo (Ctrl+Shift+Z or Ctrl+Y)">
-        {redoLabel ? `redo: ${redoLabel}` : 'redo'}
-      </button>
+    <section className="panel project-panel" aria-label="Project" data-testid="project-panel">
+      <h2>Project</h2>
+      <div className="project-row">
+        <button type="button" onClick={() => void projectController.saveProjectFile()} data-testid="project-save" title={`Save the whole project as one ${PROJECT_EXTENSION} file`}>
+          Save project
+        </button>
+        <label className="file-button" title={`Open a ${PROJECT_EXTENSION} project`}>
+          Open project…
+          <input type="file" accept=".json" onChange={open} data-testid="project-file-input" hidden />
+        </label>
+      </div>
+      <div className="project-row">
+        <button type="button" disabled={!undoLabel} onClick={() => projectController.step('undo')} data-testid="history-undo" title="Undo (Ctrl+Z)">
+          {undoLabel ? `undo: ${undoLabel}` : 'undo'}
+        </button>
+        <button type="button" disabled={!redoLabel} onClick={() => projectController.step('redo')} data-testid="history-redo" title="Redo (Ctrl+Shift+Z or Ctrl+Y)">
+          {redoLabel ? `redo: ${redoLabel}` : 'redo'}
+        </button>
+      </div>
       <span data-testid="autosave-status" className={autosave.state === 'error' ? 'error' : 'muted'}>
         {autosaveText}
       </span>
       <span data-testid="project-message" className={message?.kind === 'error' ? 'error' : 'muted'}>
         {message?.text}
       </span>
-    </div>
+    </section>
   );
 }
