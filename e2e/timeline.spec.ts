@@ -20,6 +20,7 @@ interface TimelineHook {
   lastSolverBlendMs(): number | null;
   lastApplyMs(): number | null;
   blendError(): string | null;
+  fitOverlay(): { frame: number; residuals: number[] | null };
 }
 
 const timeline = <T>(page: Page, fn: (t: TimelineHook) => T) =>
@@ -105,6 +106,18 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   expect(solve.state).toBe('done');
   expect(await timeline(page, (t) => t.sliderNames().length)).toBe(52);
   await expect(page.getByTestId('error-legend')).toContainText('fit residual');
+
+  // Tracked and fitted points together, the tracked ones coloured by their residual.
+  await timeline(page, (t) => t.seek(200));
+  await page.getByTestId('timeline-show-points').check();
+  await expect.poll(() => timeline(page, (t) => t.fitOverlay().frame)).toBe(200);
+  const fit = await timeline(page, (t) => t.fitOverlay().residuals!);
+  expect(fit.length).toBeGreaterThan(50);
+  const sorted = fit.filter(Number.isFinite).sort((a, b) => a - b);
+  console.log(`frame 200: ${sorted.length} points, residual median ${sorted[sorted.length >> 1].toFixed(4)}, max ${sorted[sorted.length - 1].toFixed(4)} (rig units; the head is about 1.9 wide)`);
+  expect(sorted[sorted.length >> 1]).toBeLessThan(0.1);
+  await page.screenshot({ path: 'test-results/timeline/timeline-fit-points.png' });
+  await page.getByTestId('timeline-show-points').uncheck();
 
   // Pose the rig at frame 120 with the slider panel's values and key it (K): jaw wider open than the solve.
   const keyFrame = 120;

@@ -2,6 +2,7 @@
 // solve status, re-blend time), and a seek so a test can go to a frame without pixel hunting.
 import { correctionsStore } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
+import { fitOverlayState } from '../timeline/fit-overlay-controller';
 
 function valueOf(which: 'curves' | 'solved', slider: string, frame: number): number | null {
   const curves = timelineStore.getState()[which];
@@ -33,6 +34,9 @@ export function timelineTestApi() {
         return d;
       });
     },
+    /** The fit overlay's last frame and per-point residuals (tracked vs fitted, rig units). */
+    fitOverlay: () => ({ frame: fitOverlayState.frame, residuals: fitOverlayState.residuals ? Array.from(fitOverlayState.residuals) : null }),
+    setShowPoints: (show: boolean) => timelineStore.getState().setShowPoints(show),
     keys: () => correctionsStore.getState().keys.map((k) => k.frame),
     lastBlendMs: () => correctionsStore.getState().lastBlendMs,
     lastSolverBlendMs: () => correctionsStore.getState().lastSolverBlendMs,

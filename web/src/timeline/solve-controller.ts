@@ -35,6 +35,8 @@ export function frameMajor(sliderMajor: Float64Array, sliders: number, frames: n
 
 interface Session {
   inputs: SolveInputs;
+  /** The neutral estimation's result: the actor's neutral and the per-zone transforms (eq. 3.17). */
+  neutral: { trackNeutral: Float64Array; transforms: Float64Array };
   /** The curves as the solver orders sliders, without values. */
   shape: Omit<SliderCurves, 'values'>;
   /** What the worker's session holds now. */
@@ -83,7 +85,7 @@ export async function startSolve(): Promise<void> {
       zoneWeights,
     });
     running('finding the neutral');
-    await client.request('estimateNeutral', { method: settings.neutral });
+    const neutral = await client.request('estimateNeutral', { method: settings.neutral });
     running('solving');
     const result: SolveResponse = await client.request(
       'solve',
@@ -106,7 +108,7 @@ export async function startSolve(): Promise<void> {
       ranges: space.sliderNames.map((_, j) => sliderRange(space, j)),
       frameCount: inputs.frameCount,
     };
-    session = { inputs, shape, synced: { keys: new Map(), settings: null } };
+    session = { inputs, neutral: { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms }, shape, synced: { keys: new Map(), settings: null } };
     const solved: SliderCurves = { ...shape, values: frameMajor(result.automatic, n, inputs.frameCount) };
     timelineStore.getState().setSolved(solved, frameResiduals(result.energies.realigned, space.pointCount));
     timelineStore.getState().setSolveStatus({
@@ -128,6 +130,11 @@ export async function startSolve(): Promise<void> {
   } finally {
     abort = null;
   }
+}
+
+/** What the viewer's fit overlay needs from the last solve, or null before one (or after the take changed). */
+export function fitContext(): { inputs: SolveInputs; neutral: Session['neutral'] } | null {
+  return session && { inputs: session.inputs, neutral: session.neutral };
 }
 
 export function cancelSolve(): void {
@@ -164,7 +171,14 @@ function applyPayload(payload: CurvesPayload, started: number): void {
 function syncCorrections(): Promise<void> {
   syncing = syncing.then(async () => {
     const client = appController.solver;
-    if (!session || !client) return;
+    if (!client) return;
+    if (!session) {
+      // Curves restored from a project have no solver session behind them: keys are kept, blended after a solve.
+      if (timelineStore.getState().curves && correctionsStore.getState().keys.length) {
+        correctionsStore.getState().setBlendResult({ error: 'solve the take to blend the correction keys (the solver holds no session for these curves yet)' });
+      }
+      return;
+    }
     const { keys, settings } = correctionsStore.getState();
     const synced = session.synced;
     const started = performance.now();

@@ -1,6 +1,7 @@
 import { useEffect } from 'react';
 import { useStore } from 'zustand';
 import { timelineStore } from '../store/timeline-store';
+import { startFitOverlay } from '../timeline/fit-overlay-controller';
 import { startCorrectionSync } from '../timeline/solve-controller';
 import { handleTimelineKey, startTimeline } from '../timeline/timeline-controller';
 import { CurveEditor, CurveSliderList } from './CurveEditor';
@@ -13,6 +14,7 @@ export function TimelinePanel() {
   useEffect(() => {
     startTimeline();
     startCorrectionSync();
+    startFitOverlay();
     const onKey = (event: KeyboardEvent) => handleTimelineKey(event);
     window.addEventListener('keydown', onKey);
     return () => window.removeEventListener('keydown', onKey);
