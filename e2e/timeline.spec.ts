@@ -21,6 +21,7 @@ interface TimelineHook {
   lastApplyMs(): number | null;
   blendError(): string | null;
   fitOverlay(): { frame: number; residuals: number[] | null };
+  view(): { frameStart: number; frameEnd: number; valueMin: number; valueMax: number } | null;
 }
 
 const timeline = <T>(page: Page, fn: (t: TimelineHook) => T) =>
@@ -165,5 +166,49 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   const jawTrack = json.sliders.find((s: { name: string }) => s.name === 'jawOpen');
   expect(jawTrack.values[keyFrame]).toBeCloseTo(posed, 5);
   expect(json.solve.energyRealigned).toBeGreaterThan(0);
+
+  // The downloaded JSON opens back onto the timeline with the same values (round trip through the app).
+  const before = await timeline(page, (t) => [t.curveValue('jawOpen', 120), t.curveValue('mouthSmile_L', 200), t.curveValue('eyeBlink_R', 30)]);
+  await page.getByTestId('curves-open').setInputFiles((await file.path())!);
+  await expect(page.getByTestId('export-report')).toContainText('1 correction key');
+  const after = await timeline(page, (t) => [t.curveValue('jawOpen', 120), t.curveValue('mouthSmile_L', 200), t.curveValue('eyeBlink_R', 30)]);
+  after.forEach((v, i) => expect(Math.abs(v! - before[i]!)).toBeLessThan(1e-6));
+
+  // A thesis-reference solve shows its progress and can be cancelled; the curves on the timeline stay.
+  await page.getByTestId('solve-method').selectOption('reference');
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-progress')).toBeVisible();
+  await expect(page.getByTestId('solve-progress')).toContainText('frames/s');
+  await page.getByTestId('solve-cancel').click();
+  await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 60_000 }).toBe('cancelled');
+  expect(await timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(after[0]!, 9);
   expect(errors).toEqual([]);
+});
+
+test('curve editor: the wheel zooms time about the pointer, Shift+wheel zooms value, right-drag pans', async ({ page }) => {
+  await page.goto('/');
+  await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
+  await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(335);
+  await page.getByTestId('curves-open').setInputFiles(facecapTakeCsv());
+  await expect.poll(() => timeline(page, (t) => t.sliderNames().length)).toBe(52);
+  const canvas = page.getByTestId('timeline-canvas');
+  const box = (await canvas.boundingBox())!;
+  const view = () => timeline(page, (t) => t.view());
+  const full = (await view())!;
+  await page.mouse.move(box.x + box.width / 2, box.y + 60);
+  await page.mouse.wheel(0, -600);
+  await expect.poll(async () => (await view())!.frameEnd - (await view())!.frameStart).toBeLessThan((full.frameEnd - full.frameStart) / 1.5);
+  const zoomed = (await view())!;
+  // The frame under the pointer stays under it.
+  const mid = (v: typeof zoomed, x: number) => v.frameStart + (x / box.width) * (v.frameEnd - v.frameStart);
+  expect(Math.abs(mid(zoomed, box.width / 2) - mid(full, box.width / 2))).toBeLessThan(1);
+  await page.keyboard.down('Shift');
+  await page.mouse.wheel(0, -400);
+  await page.keyboard.up('Shift');
+  await expect.poll(async () => (await view())!.valueMax - (await view())!.valueMin).toBeLessThan(full.valueMax - full.valueMin);
+  await page.mouse.down({ button: 'right' });
+  await page.mouse.move(box.x + box.width / 2 - 200, box.y + 60, { steps: 4 });
+  await page.mouse.up({ button: 'right' });
+  await expect.poll(async () => (await view())!.frameStart).toBeGreaterThan(zoomed.frameStart);
+  await page.screenshot({ path: 'test-results/timeline/timeline-zoomed.png' });
 });

@@ -33,7 +33,8 @@ export interface SolveSettings {
   zoneWeights: Record<string, number>;
 }
 
-export const SOLVE_DEFAULTS: SolveSettings = { neutral: 'rbf-zones', method: 'fast', realignEvery: 5, smoothness: 0.1, zoneWeights: {} };
+// Realign every iteration: the thesis found 1 best on sparse tracking (METHOD.md); no smoothing unless asked.
+export const SOLVE_DEFAULTS: SolveSettings = { neutral: 'rbf-zones', method: 'fast', realignEvery: 1, smoothness: 0, zoneWeights: {} };
 
 export interface SolveSummary {
   method: SolveMethod;

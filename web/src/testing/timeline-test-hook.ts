@@ -18,6 +18,7 @@ export function timelineTestApi() {
     playing: () => playbackClock.playing,
     seek: (frame: number) => playbackClock.seek(frame),
     take: () => timelineStore.getState().take,
+    view: () => timelineStore.getState().view,
     solve: () => timelineStore.getState().solve,
     sliderNames: () => timelineStore.getState().curves?.sliderNames ?? [],
     /** The shown (corrected) curve's value, and the automatic solve's. */
