@@ -83,6 +83,23 @@ describe('glissoir export (CLI)', () => {
     expect(readFileSync(join(dir, 'take.glb')).readUInt32LE(0)).toBe(0x46546c67);
   });
 
+  it('exports a glissoir.curves file again as reduced JSON, keeping its keys and solve record', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-export-'));
+    const source = join(dir, 'take.curves.json');
+    writeFileSync(source, writeCurvesJson(facecapTakeCurves(), null, [{ frame: 12, values: { jawOpen: 0.5 } }], { method: 'fast', energyFixed: 3 }));
+    const out = join(dir, 'reduced.curves.json');
+    const spy = vi.spyOn(process.stdout, 'write').mockImplementation(() => true);
+    try {
+      expect(await exportCommand(['--curves', source, '--format', 'json', '--reduce', '0.005', '--out', out])).toBe(0);
+    } finally {
+      spy.mockRestore();
+    }
+    const back = readCurvesFile('reduced.curves.json', readFileSync(out, 'utf8'));
+    expect(back.corrections).toEqual([{ frame: 12, values: { jawOpen: 0.5 } }]);
+    expect(back.solve.energyFixed).toBe(3);
+    expect((back.solve.keyReduction as { maxError: number }).maxError).toBeLessThanOrEqual(0.005);
+  });
+
   it('refuses a bad format or a rig that is not the curves’ rig', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-export-'));
     const curvesPath = join(dir, 'take.csv');
