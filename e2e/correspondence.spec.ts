@@ -17,6 +17,7 @@ interface CorrespondenceHook {
   pointCanvasPosition(name: string): { x: number; y: number } | null;
   setFrame(frame: number): void;
   clickToFullMs(): number | null;
+  distanceToVertex(name: string, ref: Ref): number | null;
 }
 
 const hook = <T>(page: Page, fn: (c: CorrespondenceHook, arg: unknown) => T, arg?: unknown) =>
@@ -76,10 +77,13 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   for (const name of anchors) {
     await page.getByTestId(`anchor-${name}`).click();
     expect(await hook(page, (c) => c.selected())).toBe(name);
+    // Panels above may reflow after an edit (longer labels) and resize the canvas: let the viewer settle first.
+    await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
+    const box = (await page.getByTestId('viewer-canvas').boundingBox())!;
     const target = shippedRef(name);
     const at = await hook(page, (c, ref) => c.clickPointFor(ref as Ref), target);
     expect(at, `a clickable spot on vertex ${target.vertex} for ${name}`).not.toBeNull();
-    await page.mouse.click(canvas.x + at!.x, canvas.y + at!.y);
+    await page.mouse.click(box.x + at!.x, box.y + at!.y);
     expect(await hook(page, (c, n) => c.binding(n as string), name)).toEqual(target);
   }
   await expect(page.getByTestId('bound-count')).toHaveText('5 / 68 bound');
@@ -93,11 +97,14 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   expect(ms).not.toBeNull();
   console.log(`correspondence: first click to a full 68-point map in ${(ms! / 1000).toFixed(1)} s (test-driven clicks)`);
 
-  // Auto-suggest from 5 anchors against the shipped map (made from 7): how many points land on the same vertex,
-  // and how far the others are.
-  const agree = await hook(page, (c, shipped) => (shipped as { name: string; vertex: number }[]).filter((p) => c.binding(p.name)?.vertex === p.vertex).length, shippedMap.points);
-  console.log(`correspondence: ${agree} of 68 bindings equal the shipped map's`);
-  expect(agree).toBeGreaterThan(40);
+  // Auto-suggest from 5 anchors against the shipped map (made from 7 anchors): how many points land on the same
+  // vertex, and how far the others are (facecap's face is about 1.9 units wide).
+  const distances = await hook(page, (c, shipped) => (shipped as ({ name: string } & Ref)[]).map((p) => c.distanceToVertex(p.name, { mesh: p.mesh, primitive: p.primitive, vertex: p.vertex }) ?? Infinity), shippedMap.points);
+  const same = distances.filter((d) => d === 0).length;
+  const sorted = [...distances].sort((a, b) => a - b);
+  console.log(`correspondence: 5-anchor map vs the shipped 7-anchor map: ${same} of 68 on the same vertex, median distance ${sorted[34].toFixed(3)}, max ${sorted[67].toFixed(3)} (face ≈ 1.9 wide)`);
+  expect(sorted[34]).toBeLessThan(0.05);
+  expect(sorted[67]).toBeLessThan(0.25);
 
   await page.getByTestId('placement-over').check();
   await page.waitForTimeout(500);
@@ -116,6 +123,8 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await page.reload();
   await openDemo(page);
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  // The project's autosave brings the last session back after a reload: let it land before clearing.
+  await expect(page.getByTestId('autosave-status')).toContainText('autosaved');
   await page.getByTestId('clear-map').click();
   await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
   await page.getByTestId('map-file-input').setInputFiles(saved);
@@ -157,5 +166,23 @@ test('the 97-point facecap track comes bound to Rocketbox', async ({ page }) => 
   await expect(page.getByTestId('bound-count')).toHaveText('97 / 97 bound');
   await page.waitForTimeout(300);
   await page.screenshot({ path: 'test-results/screenshots/correspondence-rocketbox-97.png' });
+
+  // Every shipped map, drawn over its rig with all links, for checking by eye.
+  await page.getByTestId('placement-over').check();
+  await page.getByTestId('all-links').check();
+  for (const [rig, rigFile, performance, file, points] of [
+    ['rocketbox-bones', 'rocketbox_Female_Adult_01.glb', 'facecap-track-97', 'facecap-track-97.csv', 97],
+    ['rocketbox-bones', 'rocketbox_Female_Adult_01.glb', 'openface-test', 'openface-test.csv', 68],
+    ['facecap', 'facecap.glb', 'openface-test', 'openface-test.csv', 68],
+    ['facecap', 'facecap.glb', 'facecap-track-97', 'facecap-track-97.csv', 97],
+  ] as const) {
+    await page.getByTestId('demo-rig-select').selectOption(rig);
+    await expect(page.getByTestId('rig-status')).toContainText(rigFile);
+    await page.getByTestId('demo-performance-select').selectOption(performance);
+    await expect(page.getByTestId('performance-status')).toContainText(file);
+    await expect(page.getByTestId('bound-count')).toHaveText(`${points} / ${points} bound`);
+    await page.waitForTimeout(500);
+    await page.screenshot({ path: `test-results/screenshots/map-${performance}-on-${rig}.png` });
+  }
   expect(errors).toEqual([]);
 });

@@ -15,7 +15,7 @@ import { appStore } from '../store/app-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { performanceStore } from '../store/performance-store';
 import { BindingsOverlay } from '../viewer/bindings-overlay';
-import { besidePlacement, similarityPlacement, TrackedPointCloud } from '../viewer/point-cloud';
+import { besidePlacement, POINT_PX, similarityPlacement, TrackedPointCloud } from '../viewer/point-cloud';
 import type { RigViewer } from '../viewer/rig-viewer';
 import { RigVertices } from '../viewer/rig-vertices';
 import { appController } from './app-controller';
@@ -38,7 +38,6 @@ export class CorrespondenceController {
   private label: HTMLDivElement | null = null;
   /** The alignment of the cloud over the rig, from the bound points (for the "over" placement). */
   private alignment: { map: EditableMap; fit: SimilarityFit | null } | null = null;
-  private markerSize = 0.01;
   /** Time of the first binding click since the map was last reset, and of the map becoming full (ms). */
   readonly timing: { firstClick: number | null; full: number | null } = { firstClick: null, full: null };
 
@@ -166,18 +165,17 @@ export class CorrespondenceController {
     const cloud = this.cloud;
     if (!viewer || !cloud || !this.neutral) return;
     const face = viewer.faceBox();
-    this.markerSize = Math.max(face.getSize(new THREE.Vector3()).y, 1e-6) * 0.022;
     const { placement, map } = correspondenceStore.getState();
     if (placement === 'over' && map) {
       if (this.alignment?.map !== map) void this.align(map);
       const fit = this.alignment?.fit;
       if (fit) {
-        cloud.setPlacement(similarityPlacement(fit), this.markerSize);
+        cloud.setPlacement(similarityPlacement(fit));
         return;
       }
     }
     const matrix = besidePlacement(this.neutral, face);
-    cloud.setPlacement(matrix, this.markerSize);
+    cloud.setPlacement(matrix);
     const placed = new THREE.Box3();
     const p = new THREE.Vector3();
     for (let i = 0; i < this.neutral.length / 3; i++) {
@@ -219,7 +217,7 @@ export class CorrespondenceController {
     const { map, selected } = correspondenceStore.getState();
     this.cloud?.setFrame(performanceStore.getState().frame);
     if (map && this.rig) {
-      this.overlay.update(map.points, this.rig, this.cloud, { selected: this.indexOf(selected), allLinks: correspondenceStore.getState().allLinks, markerSize: this.markerSize });
+      this.overlay.update(map.points, this.rig, this.cloud, { selected: this.indexOf(selected), allLinks: correspondenceStore.getState().allLinks });
     }
   }
 
@@ -232,8 +230,15 @@ export class CorrespondenceController {
 
   private pointAt(clientX: number, clientY: number): number {
     if (!this.viewer || !this.cloud || Number.isNaN(clientX)) return -1;
-    const hit = this.viewer.raycast(clientX, clientY, [this.cloud.points], this.markerSize * 0.6)[0];
-    return hit?.index ?? -1;
+    // The marker's radius (plus a little), from pixels to world units at the cloud's distance, to performance units.
+    const camera = this.viewer.camera;
+    const distance = camera.position.distanceTo(this.cloud.worldPosition(0));
+    const worldPerPixel = (2 * distance * Math.tan(THREE.MathUtils.degToRad(camera.fov) / 2)) / Math.max(1, this.viewer.renderer.domElement.clientHeight);
+    const threshold = ((POINT_PX / 2 + 2) * worldPerPixel) / this.cloud.placementScale;
+    const hits = this.viewer.raycast(clientX, clientY, [this.cloud.points], threshold);
+    // The point nearest the pointer, not the nearest to the camera.
+    const best = hits.reduce<THREE.Intersection | null>((b, h) => (!b || (h.distanceToRay ?? 0) < (b.distanceToRay ?? 0) ? h : b), null);
+    return best?.index ?? -1;
   }
 
   private hoverAt(clientX: number, clientY: number): void {
@@ -401,9 +406,12 @@ export class CorrespondenceController {
       centroid.divideScalar(3);
       for (const toward of [0.15, 0.3, 0.45]) {
         const screen = viewer.projectToCanvas(v.clone().lerp(centroid, toward));
-        const hit = viewer.raycast(screen.x + rect.left, screen.y + rect.top, this.skin)[0];
-        const picked = hit && this.rig.pickedVertex(hit);
-        if (picked && picked.mesh === ref.mesh && picked.primitive === ref.primitive && picked.vertex === ref.vertex) return screen;
+        const picks = (dx: number, dy: number) => {
+          const hit = viewer.raycast(screen.x + rect.left + dx, screen.y + rect.top + dy, this.skin)[0];
+          const picked = hit && this.rig!.pickedVertex(hit);
+          return !!picked && picked.mesh === ref.mesh && picked.primitive === ref.primitive && picked.vertex === ref.vertex;
+        };
+        if (picks(0, 0)) return screen;
       }
     }
     return null;
@@ -425,7 +433,10 @@ export class CorrespondenceController {
   /** An empty map for the current performance and rig (start over). */
   clearMap(): void {
     if (!this.performance) return;
-    correspondenceStore.getState().editMap('clear map', createMap(this.performance, this.rigName ?? undefined, this.neutral));
+    const store = correspondenceStore.getState();
+    store.editMap('clear map', createMap(this.performance, this.rigName ?? undefined, this.neutral));
+    store.setSuggestion(null);
+    store.setMessage({ kind: 'info', text: 'map cleared (Undo brings it back)' });
     this.resetTiming();
   }
 }

@@ -32,5 +32,13 @@ export function correspondenceTestApi() {
       return firstClick !== null && full !== null ? full - firstClick : null;
     },
     resetTiming: () => correspondenceController.resetTiming(),
+    /** Distance in rig units between the vertex a point is bound to and another vertex (null if either is missing). */
+    distanceToVertex: (name: string, ref: VertexRef) => {
+      const bound = correspondenceStore.getState().map?.points.find((p) => p.name === name)?.vertex;
+      const rig = correspondenceController.rig;
+      const a = bound && rig?.worldPosition(bound);
+      const b = rig?.worldPosition(ref);
+      return a && b ? a.distanceTo(b) : null;
+    },
   };
 }

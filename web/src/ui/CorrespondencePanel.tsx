@@ -97,7 +97,7 @@ export function CorrespondencePanel() {
           <input type="radio" checked={placement === 'over'} onChange={() => store.setPlacement('over')} data-testid="placement-over" /> over the face
         </label>
         <label>
-          <input type="checkbox" checked={allLinks} onChange={(e) => store.setAllLinks(e.target.checked)} /> all links
+          <input type="checkbox" checked={allLinks} onChange={(e) => store.setAllLinks(e.target.checked)} data-testid="all-links" /> all links
         </label>
       </div>
       {message && (

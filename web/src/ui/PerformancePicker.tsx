@@ -72,7 +72,7 @@ export function PerformancePicker() {
         Open performance…
         <input type="file" accept=".csv,.trc,.c3d,.json" onChange={openFile} data-testid="performance-file-input" hidden />
       </label>
-      <span data-testid="performance-status" className={status.state === 'error' ? 'error' : 'muted'}>
+      <span data-testid="performance-status" className={`performance-status ${status.state === 'error' ? 'error' : 'muted'}`} title={status.state === 'error' ? status.message : undefined}>
         {status.state === 'loading' && `loading ${status.name}…`}
         {status.state === 'loaded' && `${status.performance.source}: ${status.performance.pointNames.length} points, ${status.performance.frameCount} frames`}
         {status.state === 'error' && status.message}

@@ -4,7 +4,7 @@
 // the rig may be posed (sliders) and the cloud moves with the timeline. Owns GPU resources: dispose().
 import * as THREE from 'three';
 import type { PointBinding } from '../domain/correspondence';
-import { markerTexture, zoneColor, type TrackedPointCloud } from './point-cloud';
+import { markerTexture, POINT_PX, zoneColor, type TrackedPointCloud } from './point-cloud';
 import type { RigVertices } from './rig-vertices';
 
 const scratch = new THREE.Vector3();
@@ -17,7 +17,7 @@ export class BindingsOverlay {
   private capacity = 0;
 
   constructor() {
-    this.markers = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: 1, vertexColors: true, map: markerTexture(), alphaTest: 0.5, depthTest: false }));
+    this.markers = new THREE.Points(new THREE.BufferGeometry(), new THREE.PointsMaterial({ size: POINT_PX - 2, sizeAttenuation: false, vertexColors: true, map: markerTexture(), alphaTest: 0.5, depthTest: false }));
     this.markers.frustumCulled = false;
     this.markers.renderOrder = 11;
     this.markers.name = 'bound-vertices';
@@ -36,7 +36,7 @@ export class BindingsOverlay {
   }
 
   /** Redraws markers and lines for the map's points (in performance order, as the cloud). */
-  update(points: PointBinding[], rig: RigVertices, cloud: TrackedPointCloud | null, options: { selected: number; allLinks: boolean; markerSize: number }): void {
+  update(points: PointBinding[], rig: RigVertices, cloud: TrackedPointCloud | null, options: { selected: number; allLinks: boolean }): void {
     this.ensureCapacity(points.length);
     const mPos = this.markers.geometry.attributes.position as THREE.BufferAttribute;
     const mCol = this.markers.geometry.attributes.color as THREE.BufferAttribute;
@@ -64,7 +64,6 @@ export class BindingsOverlay {
     mPos.needsUpdate = true;
     mCol.needsUpdate = true;
     lPos.needsUpdate = true;
-    (this.markers.material as THREE.PointsMaterial).size = options.markerSize;
   }
 
   dispose(): void {

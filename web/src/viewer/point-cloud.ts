@@ -20,6 +20,8 @@ export const ZONE_COLORS: Record<string, number> = {
   cheeks: 0x7fd1b9,
 };
 export const OTHER_ZONE_COLOR = 0xd0d0d0;
+/** Diameter of a tracked point's marker, CSS pixels. */
+export const POINT_PX = 8;
 const MISSING_COLOR = new THREE.Color(0x555555);
 
 export function zoneColor(zone: string): number {
@@ -69,7 +71,8 @@ export class TrackedPointCloud {
     const geometry = new THREE.BufferGeometry();
     geometry.setAttribute('position', new THREE.BufferAttribute(this.positions, 3));
     geometry.setAttribute('color', new THREE.BufferAttribute(this.colors, 3));
-    const material = new THREE.PointsMaterial({ size: 1, vertexColors: true, map: markerTexture(), alphaTest: 0.5, sizeAttenuation: true, depthTest: false });
+    // Sizes in CSS pixels, whatever the distance: a marker must stay clickable when zoomed out.
+    const material = new THREE.PointsMaterial({ size: POINT_PX, vertexColors: true, map: markerTexture(), alphaTest: 0.5, sizeAttenuation: false, depthTest: false });
     this.points = new THREE.Points(geometry, material);
     this.points.frustumCulled = false;
     this.points.renderOrder = 10;
@@ -77,7 +80,7 @@ export class TrackedPointCloud {
 
     const selGeometry = new THREE.BufferGeometry();
     selGeometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(3), 3));
-    this.selection = new THREE.Points(selGeometry, new THREE.PointsMaterial({ size: 1, color: 0xffffff, map: markerTexture(), alphaTest: 0.5, depthTest: false, transparent: true, opacity: 0.9 }));
+    this.selection = new THREE.Points(selGeometry, new THREE.PointsMaterial({ size: POINT_PX * 2, sizeAttenuation: false, color: 0xffffff, map: markerTexture(), alphaTest: 0.5, depthTest: false, transparent: true, opacity: 0.9 }));
     this.selection.visible = false;
     this.selection.frustumCulled = false;
     this.selection.renderOrder = 9;
@@ -86,14 +89,15 @@ export class TrackedPointCloud {
     this.setFrame(0);
   }
 
-  /** Places the cloud in the rig's world; markerSize is the point diameter in world units. */
-  setPlacement(matrix: THREE.Matrix4, markerSize: number): void {
+  /** Places the cloud in the rig's world (performance metres → world). */
+  setPlacement(matrix: THREE.Matrix4): void {
     this.object.matrix.copy(matrix);
     this.object.matrixWorldNeedsUpdate = true;
-    // Attenuated point sizes are in view units: the placement's scale does not apply to them.
-    (this.points.material as THREE.PointsMaterial).size = markerSize;
-    (this.selection.material as THREE.PointsMaterial).size = markerSize * 2;
+    this.placementScale = new THREE.Vector3().setFromMatrixScale(matrix).x || 1;
   }
+
+  /** World units per performance unit in the current placement (a raycast threshold is in performance units). */
+  placementScale = 1;
 
   setZones(zoneOfPoint: string[]): void {
     zoneOfPoint.forEach((z, i) => this.zoneColors[i]?.setHex(zoneColor(z)));
@@ -146,7 +150,7 @@ export class TrackedPointCloud {
   }
 }
 
-/** Placement beside the rig: the cloud's neutral scaled to the face's height, set to the face's right (+X). */
+/** Placement beside the rig: the cloud's neutral scaled to 0.8 of the face's height, set to the face's right (+X). */
 export function besidePlacement(neutral: ArrayLike<number>, face: THREE.Box3): THREE.Matrix4 {
   const box = new THREE.Box3();
   const p = new THREE.Vector3();
@@ -157,7 +161,9 @@ export function besidePlacement(neutral: ArrayLike<number>, face: THREE.Box3): T
   const faceSize = face.getSize(new THREE.Vector3());
   const cloudSize = box.getSize(new THREE.Vector3());
   const scale = (faceSize.y * 0.8) / Math.max(cloudSize.y, 1e-9);
-  const target = face.getCenter(new THREE.Vector3()).add(new THREE.Vector3(faceSize.x * 0.55 + cloudSize.x * scale * 0.6, 0, faceSize.z * 0.2));
+  // Its left edge a fifth of the face's width to the right of the face, at the face's height and front.
+  const faceCentre = face.getCenter(new THREE.Vector3());
+  const target = new THREE.Vector3(face.max.x + faceSize.x * 0.2 + (cloudSize.x * scale) / 2, faceCentre.y, face.max.z);
   const centre = box.getCenter(new THREE.Vector3()).multiplyScalar(scale);
   return new THREE.Matrix4().makeScale(scale, scale, scale).setPosition(target.sub(centre));
 }
