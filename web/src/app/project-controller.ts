@@ -6,7 +6,8 @@ import { boundCount } from '../correspondence/map-editor';
 import { downloadFile } from '../export/download';
 import { readSession, writeSession, type StoredSession } from '../project/autosave-db';
 import { sha256Hex } from '../project/content-hash';
-import { clearHistory, historyShortcut, onSnapshotApplied, redo, startEditHistory, undo } from '../project/edit-history';
+import { clearHistory, historyShortcut, historyStore, onSnapshotApplied, redo, startEditHistory, undo } from '../project/edit-history';
+import type { Performance } from '../domain/performance';
 import type { ProjectDocument, RigReference } from '../project/project-document';
 import { parseProject, PROJECT_EXTENSION, serializeProject } from '../project/project-io';
 import { projectStore } from '../project/project-store';
@@ -168,7 +169,8 @@ export class ProjectController {
         const note = await this.resolveRig(doc.rig, rigBytes);
         if (note) notes.push(note);
       }
-      if (doc.performance) {
+      const shown = currentPerformance(performanceStore.getState());
+      if (doc.performance && !(shown && samePerformance(shown, doc.performance.performance))) {
         const demos = doc.performance.demo ? (await performanceController.listDemoPerformances().catch(() => ({ performances: [] }))).performances : [];
         // No demo entry while the performance lands: its shipped map must not replace the project's map.
         performanceController.demo = null;
@@ -260,8 +262,13 @@ export class ProjectController {
     } catch (error) {
       projectStore.getState().setMessage({ kind: 'error', text: `could not read the last session: ${(error as Error).message}` });
     }
+    if (session) await this.settled();
+    // An edit made while the start-up loads were running wins over the stored session: never undo the user's work.
+    if (session && historyStore.getState().past.length > 0) {
+      projectStore.getState().setMessage({ kind: 'info', text: 'kept your new edits; the last session was not restored' });
+      session = null;
+    }
     if (session) {
-      await this.settled();
       const doc: ProjectDocument = {
         rig: session.rig?.reference ?? null,
         performance: session.performance,
@@ -287,6 +294,17 @@ export class ProjectController {
     projectStore.getState().setAutosave({ state: 'idle' });
     this.scheduleAutosave();
   }
+}
+
+/** Same points, frames and samples: restoring it again would only rebuild the point cloud and drop the frame. */
+function samePerformance(a: Performance, b: Performance): boolean {
+  if (a === b) return true;
+  if (a.source !== b.source || a.fps !== b.fps || a.frameCount !== b.frameCount || a.pointNames.join('\u0000') !== b.pointNames.join('\u0000')) return false;
+  const x = new Uint8Array(a.positions.buffer, a.positions.byteOffset, a.positions.byteLength);
+  const y = new Uint8Array(b.positions.buffer, b.positions.byteOffset, b.positions.byteLength);
+  if (x.length !== y.length) return false;
+  for (let i = 0; i < x.length; i++) if (x[i] !== y[i]) return false;
+  return true;
 }
 
 /** One line about a project: what it holds. */
