@@ -58,6 +58,22 @@ async function settle(page: Page): Promise<void> {
   await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(() => done(null)))));
 }
 
+/**
+ * Waits until the face stops changing: the camera reframes when a performance is placed after the rig loads. The
+ * overlays may keep flickering by a pixel or two, so "still" is a mean change below 0.1/255 in the face box.
+ */
+async function waitForStillView(page: Page): Promise<void> {
+  const face = async () => readRegion(page, (await (await hook(page)).evaluate((h) => h.faceRect()))!);
+  let previous = await face();
+  for (let i = 0; i < 40; i++) {
+    await page.waitForTimeout(250);
+    const next = await face();
+    if (next.length === previous.length && meanDifference(previous, next) < 0.1) return;
+    previous = next;
+  }
+  throw new Error('the 3D view never settled');
+}
+
 const DEMOS = [
   { id: 'facecap', file: 'facecap.glb', sliders: 52, jaw: 'jawOpen' },
   { id: 'rocketbox-bones', file: 'rocketbox_Female_Adult_01.glb', sliders: 37, jaw: 'jawOpen' },
@@ -75,7 +91,7 @@ for (const demo of DEMOS) {
     expect(names).toHaveLength(demo.sliders);
     expect(names).toContain(demo.jaw);
 
-    await settle(page);
+    await waitForStillView(page);
     const chin = await (await hook(page)).evaluate((h, jaw) => h.sliderScreenRect(jaw), demo.jaw);
     const face = await (await hook(page)).evaluate((h) => h.faceRect());
     expect(chin).not.toBeNull();
@@ -117,7 +133,7 @@ test('the Rocketbox facial variant (175 blendshapes, from ../shared/data) opens 
   await page.getByTestId('rig-file-input').setInputFiles(`${SHARED_DATA}rocketbox_Female_Adult_01_facial.glb`);
   await expect(page.getByTestId('rig-status')).toContainText('rocketbox_Female_Adult_01_facial.glb: ', { timeout: 60_000 });
   await expect(page.getByTestId('slider-row')).toHaveCount(175);
-  await settle(page);
+  await waitForStillView(page);
   const jaw = 'AK_25_JawOpen';
   const chin = (await (await hook(page)).evaluate((h, name) => h.sliderScreenRect(name), jaw))!;
   const before = await readRegion(page, chin);
@@ -226,7 +242,7 @@ test('rocketbox-bones: every authored slider group visibly moves the face (scree
   await page.goto('/');
   await page.getByTestId('demo-rig-select').selectOption('rocketbox-bones');
   await expect(page.getByTestId('slider-row')).toHaveCount(37);
-  await settle(page);
+  await waitForStillView(page);
   const face = (await (await hook(page)).evaluate((h) => h.faceRect()))!;
   const neutral = await readRegion(page, face);
   const poses: Record<string, Record<string, number>> = {
