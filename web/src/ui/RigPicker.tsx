@@ -1,10 +1,15 @@
 import { useEffect, useState, type ChangeEvent } from 'react';
 import { appController, type DemoRig } from '../app/app-controller';
+import { useAppStore } from './use-app-store';
 
 /** Header control: choose a demo rig or open a glTF/GLB file. */
 export function RigPicker() {
   const [demos, setDemos] = useState<DemoRig[]>([]);
   const [selected, setSelected] = useState('');
+  // A rig opened from a file (or a project) is not a demo: show its name instead of the last demo chosen.
+  const loadedName = useAppStore((s) => (s.rig.state === 'loaded' ? s.rig.rig.name : s.rig.state === 'error' ? (s.rig.previous?.name ?? null) : null));
+  const loadedIsOther = loadedName !== null && demos.length > 0 && !demos.some((r) => r.file === loadedName);
+  const shown = loadedIsOther ? 'other-file' : (demos.find((r) => r.file === loadedName)?.id ?? selected);
 
   useEffect(() => {
     appController
@@ -35,7 +40,12 @@ export function RigPicker() {
     <div className="rig-picker">
       <label>
         Demo rig{' '}
-        <select value={selected} onChange={chooseDemo} data-testid="demo-rig-select">
+        <select value={shown} onChange={chooseDemo} data-testid="demo-rig-select">
+          {loadedIsOther && (
+            <option value="other-file" disabled>
+              {loadedName} (file)
+            </option>
+          )}
           {demos.map((r) => (
             <option key={r.id} value={r.id}>
               {r.name}
