@@ -10,6 +10,8 @@ import { loadRig } from '../rig/load-rig';
 import type { SolverSession } from '../solver/glissoir-api';
 import { loadGlissoirNode } from '../solver/wasm-node';
 import { readShared } from '../export/test-fixtures';
+import { fixedTarget } from './fit-points';
+import { influenceRuns, keyActivation } from './key-influence';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 
 const PUBLIC_RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
@@ -121,6 +123,29 @@ describe('correction blend (thesis §3.4) on the demo take', () => {
     expect(edges).toBeGreaterThanOrEqual(2);
     expect(worstAtEdge).toBeLessThan(0.01);
     session.clearCorrections();
+  });
+
+  it('the key track’s influence (activation ≥ threshold) is where the solver’s mask is on, near the key or not', () => {
+    const neutral = session.estimateNeutral('rbf-zones');
+    session.solveRange(0, p);
+    auto = session.curves();
+    const k3 = 3 * inputs.space.pointCount;
+    const targets = new Float64Array(k3 * p);
+    for (let t = 0; t < p; t++) targets.set(fixedTarget(inputs.space, { ...neutral, pointZone: inputs.pointZone }, inputs.positions.subarray(t * k3, (t + 1) * k3)), t * k3);
+    for (const frame of [40, keyFrame, 250]) {
+      const key = Float64Array.from({ length: n }, (_, j) => at(auto, j, frame));
+      key[jaw] = Math.min(1, key[jaw] + 0.3);
+      session.setCorrection(frame, key);
+      const { mask } = session.blendedCurves();
+      const runs = influenceRuns(keyActivation(targets, inputs.space.pointCount, frame, 0.5), 0.5);
+      const covered = runs.reduce((sum, [a, b]) => sum + b - a + 1, 0);
+      expect(covered).toBeGreaterThan(1);
+      // Every frame the key reaches is corrected (mask on), and the frames whose mask is fully on are all reached.
+      for (const [a, b] of runs) for (let t = a; t <= b; t++) expect(mask[t]).toBeGreaterThan(0);
+      const reached = new Set(runs.flatMap(([a, b]) => Array.from({ length: b - a + 1 }, (_, i) => a + i)));
+      for (let t = 0; t < p; t++) if (mask[t] > 0.999) expect(reached.has(t)).toBe(true);
+      session.clearCorrections();
+    }
   });
 
   it('re-blends a 5,000-frame take within 50 ms after an edit', async () => {

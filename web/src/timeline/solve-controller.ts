@@ -11,6 +11,8 @@ import { correspondenceStore } from '../store/correspondence-store';
 import { correctionsStore, type CorrectionKey, type CorrectionSettings, type KeyInfluence } from '../store/corrections-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
+import { fixedTarget } from './fit-points';
+import { influenceRuns, keyActivation } from './key-influence';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 
 /** Why the Solve button is disabled, or null when a solve can start. */
@@ -39,6 +41,10 @@ interface Session {
   neutral: { trackNeutral: Float64Array; transforms: Float64Array };
   /** The curves as the solver orders sliders, without values. */
   shape: Omit<SliderCurves, 'values'>;
+  /** Every frame's target points (eq. 3.17), 3K per frame, for the keys' influence. */
+  targets: Float64Array;
+  /** Activation rows by key frame, for the radius they were computed with. */
+  activations: Map<number, { radius: number; phi: Float64Array }>;
   /** What the worker's session holds now. */
   synced: { keys: Map<number, Float64Array>; settings: CorrectionSettings | null };
 }
@@ -108,7 +114,20 @@ export async function startSolve(): Promise<void> {
       ranges: space.sliderNames.map((_, j) => sliderRange(space, j)),
       frameCount: inputs.frameCount,
     };
-    session = { inputs, neutral: { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms }, shape, synced: { keys: new Map(), settings: null } };
+    const alignment = { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms, pointZone: inputs.pointZone };
+    const k3 = 3 * space.pointCount;
+    const targets = new Float64Array(k3 * inputs.frameCount);
+    for (let t = 0; t < inputs.frameCount; t++) {
+      targets.set(fixedTarget(space, alignment, inputs.positions.subarray(t * k3, (t + 1) * k3)), t * k3);
+    }
+    session = {
+      inputs,
+      neutral: { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms },
+      shape,
+      targets,
+      activations: new Map(),
+      synced: { keys: new Map(), settings: null },
+    };
     const solved: SliderCurves = { ...shape, values: frameMajor(result.automatic, n, inputs.frameCount) };
     timelineStore.getState().setSolved(solved, frameResiduals(result.energies.realigned, space.pointCount));
     timelineStore.getState().setSolveStatus({
@@ -141,15 +160,15 @@ export function cancelSolve(): void {
   abort?.abort();
 }
 
-/** Frames around each key where the blend mask is on (the key's own stretch of the take). */
-function influenceOf(keys: CorrectionKey[], mask: Float64Array): KeyInfluence[] {
+/** The frames each key reaches (activation ≥ threshold), near it or elsewhere in the take. */
+function influenceOf(current: Session, keys: CorrectionKey[], settings: CorrectionSettings): KeyInfluence[] {
   return keys.map(({ frame }) => {
-    if (!(mask[frame] > 0)) return { frame, runs: [] };
-    let a = frame;
-    let b = frame;
-    while (a > 0 && mask[a - 1] > 0.01) a--;
-    while (b < mask.length - 1 && mask[b + 1] > 0.01) b++;
-    return { frame, runs: [[a, b]] as [number, number][] };
+    let cached = current.activations.get(frame);
+    if (!cached || cached.radius !== settings.radiusScale) {
+      cached = { radius: settings.radiusScale, phi: keyActivation(current.targets, current.inputs.space.pointCount, frame, settings.radiusScale) };
+      current.activations.set(frame, cached);
+    }
+    return { frame, runs: influenceRuns(cached.phi, settings.threshold) };
   });
 }
 
@@ -161,8 +180,8 @@ function applyPayload(payload: CurvesPayload, started: number): void {
   const curves: SliderCurves = { ...session.shape, values: frameMajor(payload.curves, n, frames) };
   const mask = Float32Array.from(payload.mask);
   timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
-  const keys = correctionsStore.getState().keys;
-  const influence = influenceOf(keys, payload.mask);
+  const { keys, settings } = correctionsStore.getState();
+  const influence = influenceOf(session, keys, settings);
   const done = performance.now();
   correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence });
 }

@@ -74,7 +74,15 @@ export function setKeyAtCurrentFrame(): boolean {
   const values = currentValuesInCurveOrder();
   if (!values) return false;
   playbackClock.pause();
-  correctionsStore.getState().setKey(playbackClock.frame, values);
+  const frame = playbackClock.frame;
+  // Show the curves the key changes, so its effect is in view.
+  const { solved, selected } = timelineStore.getState();
+  if (solved) {
+    const n = solved.sliderNames.length;
+    const changed = solved.sliderNames.filter((name, j) => Math.abs(values[j] - solved.values[frame * n + j]) > 0.01 && !selected.includes(name));
+    if (changed.length) timelineStore.getState().setSelected([...changed, ...selected]);
+  }
+  correctionsStore.getState().setKey(frame, values);
   return true;
 }
 
