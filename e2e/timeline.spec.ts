@@ -167,6 +167,23 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   expect(jawTrack.values[keyFrame]).toBeCloseTo(posed, 5);
   expect(json.solve.energyRealigned).toBeGreaterThan(0);
 
+  // Live Link Face CSV and the baked GLB download too.
+  const exportAs = async (format: string) => {
+    await page.getByTestId('export-format').selectOption(format);
+    const pending = page.waitForEvent('download');
+    await page.getByTestId('export-run').click();
+    return readFileSync((await (await pending).path())!);
+  };
+  const liveLink = (await exportAs('livelink')).toString('utf8').split('\n');
+  expect(liveLink[0].split(',').slice(0, 3)).toEqual(['Timecode', 'BlendShapeCount', 'EyeBlinkLeft']);
+  expect(liveLink.filter((l) => l.length > 0).length).toBe(336);
+  const glb = await exportAs('glb');
+  expect(glb.readUInt32LE(0)).toBe(0x46546c67); // 'glTF'
+  const gltf = JSON.parse(glb.subarray(20, 20 + glb.readUInt32LE(12)).toString('utf8'));
+  expect(gltf.animations[0].name).toBe('glissoir');
+  expect(gltf.animations[0].channels.map((c: { target: { path: string } }) => c.target.path)).toContain('weights');
+  await page.getByTestId('export-format').selectOption('json');
+
   // The downloaded JSON opens back onto the timeline with the same values (round trip through the app).
   const before = await timeline(page, (t) => [t.curveValue('jawOpen', 120), t.curveValue('mouthSmile_L', 200), t.curveValue('eyeBlink_R', 30)]);
   await page.getByTestId('curves-open').setInputFiles((await file.path())!);
