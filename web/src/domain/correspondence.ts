@@ -37,8 +37,9 @@ export interface CorrespondenceMap {
 }
 
 export const DEFAULT_ZONES: Zone[] = [
-  { id: 'browL', label: 'Brow L', closed: false },
-  { id: 'browR', label: 'Brow R', closed: false },
+  // The thesis counts the brows among the cyclic zones (§3.2: "les Yeux, la Bouche ou les Sourcils").
+  { id: 'browL', label: 'Brow L', closed: true },
+  { id: 'browR', label: 'Brow R', closed: true },
   { id: 'eyeL', label: 'Eye L', closed: true },
   { id: 'eyeR', label: 'Eye R', closed: true },
   { id: 'forehead', label: 'Forehead', closed: false },
