@@ -141,6 +141,8 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   expect(blend.solver).toBeLessThan(50);
   expect(blend.apply).toBeLessThan(50);
   await page.screenshot({ path: 'test-results/timeline/timeline-corrected.png' });
+  await page.getByTestId('solve-panel').screenshot({ path: 'test-results/timeline/solve-panel.png' });
+  await page.getByTestId('correction-panel').screenshot({ path: 'test-results/timeline/correction-panel.png' });
 
   // Undo removes the key and its effect; redo puts it back.
   await page.keyboard.press('Control+z');

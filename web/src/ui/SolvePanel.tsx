@@ -12,7 +12,7 @@ const NEUTRALS: Record<NeutralMethod, string> = {
   rbf: 'global RBF',
   'rbf-zones': 'per-zone RBF (thesis best)',
 };
-const METHODS: Record<SolveMethod, string> = { fast: 'fast (bounded least squares)', reference: 'thesis reference (gradient descent)' };
+const METHODS: Record<SolveMethod, string> = { fast: 'fast (bounded LSQ)', reference: 'thesis reference' };
 
 function ZoneWeights() {
   const map = useStore(correspondenceStore, (s) => s.map);
