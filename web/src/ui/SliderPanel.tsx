@@ -11,6 +11,7 @@ function SliderRow({ index, slider }: { index: number; slider: SliderInfo }) {
     <div className={value === slider.rest ? 'slider-row' : 'slider-row moved'} data-testid="slider-row" data-slider={slider.name}>
       <label htmlFor={id} title={`${slider.name}: ${slider.min} … ${slider.max}, states ${slider.states.join(', ')}; double-click to reset`}>
         {slider.name}
+        {(slider.min !== 0 || slider.max !== 1) && <span className="slider-range"> {slider.min}…{slider.max}</span>}
       </label>
       <input
         id={id}
