@@ -29,7 +29,7 @@ export default defineConfig({
     },
   },
   webServer: {
-    command: `node scripts/build-web.mjs && node node_modules/vite/bin/vite.js preview --port ${PORT} --strictPort --outDir ${process.env.GLISSOIR_DIST_DIR ?? '../dist'}`,
+    command: `node scripts/build-web.mjs && node node_modules/vite/bin/vite.js preview --port ${PORT} --strictPort --bypass-lock --outDir ${process.env.GLISSOIR_DIST_DIR ?? '../dist'}`,
     url: `http://127.0.0.1:${PORT}`,
     reuseExistingServer: false,
     timeout: 120_000,
