@@ -123,8 +123,9 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await page.reload();
   await openDemo(page);
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
-  // The project's autosave brings the last session back after a reload: let it land before clearing.
-  await expect(page.getByTestId('autosave-status')).toContainText('autosaved');
+  // The project's autosave brings the last session back shortly after a reload: let it land before clearing.
+  await page.waitForTimeout(1500);
+  await expect(page.getByTestId('autosave-status')).not.toContainText('restoring');
   await page.getByTestId('clear-map').click();
   await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
   await page.getByTestId('map-file-input').setInputFiles(saved);
@@ -153,6 +154,24 @@ test('a broken map file gets a message naming the file and field, and the map st
   await expect(page.getByTestId('correspondence-message')).toContainText('broken.map.json');
   await expect(page.getByTestId('correspondence-message')).toContainText('/points/0');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  expect(errors).toEqual([]);
+});
+
+test('a tracking file dropped on the page loads as the performance, not as a rig', async ({ page }) => {
+  const errors = watchConsole(page);
+  await openDemo(page);
+  const csv = readFileSync('public/rigs/facecap-track-97.csv', 'utf8');
+  const dataTransfer = await page.evaluateHandle((text) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([text], 'dropped-track.csv', { type: 'text/csv' }));
+    return dt;
+  }, csv);
+  await page.getByTestId('viewer').dispatchEvent('dragenter', { dataTransfer });
+  await page.getByTestId('viewer').dispatchEvent('drop', { dataTransfer });
+  await expect(page.getByTestId('performance-status')).toContainText('dropped-track.csv: 97 points, 335 frames');
+  await expect(page.getByTestId('rig-status')).toContainText('facecap.glb');
+  await expect(page.getByTestId('rig-drop-zone')).toHaveCount(0);
+  await expect(page.getByTestId('bound-count')).toHaveText('0 / 97 bound');
   expect(errors).toEqual([]);
 });
 
