@@ -31,6 +31,7 @@ export class CorrespondenceController {
   rig: RigVertices | null = null;
   /** Where clicks bind (RigVertices.faceSkin): eyeballs, teeth and lashes are left out. */
   private skin: THREE.Mesh[] = [];
+  private skinBox = new THREE.Box3();
   performance: Performance | null = null;
   neutral: Float64Array | null = null;
   cloud: TrackedPointCloud | null = null;
@@ -73,6 +74,9 @@ export class CorrespondenceController {
     this.rig = new RigVertices(rig.gltf);
     this.attach(appController.viewer);
     this.skin = this.rig.faceSkin(this.viewer?.faceBox() ?? new THREE.Box3().setFromObject(rig.gltf.scene));
+    // The skin as posed (skinning applied), so "beside the face" clears the cheeks and ears too.
+    this.skinBox = new THREE.Box3();
+    for (const mesh of this.skin) this.skinBox.union(new THREE.Box3().setFromObject(mesh, true));
     this.rebuild();
   }
 
@@ -165,6 +169,7 @@ export class CorrespondenceController {
     const cloud = this.cloud;
     if (!viewer || !cloud || !this.neutral) return;
     const face = viewer.faceBox();
+    if (!face.isEmpty() && !this.skinBox.isEmpty()) face.union(new THREE.Box3(new THREE.Vector3(this.skinBox.min.x, face.min.y, face.min.z), new THREE.Vector3(this.skinBox.max.x, face.max.y, face.max.z)));
     const { placement, map } = correspondenceStore.getState();
     if (placement === 'over' && map) {
       if (this.alignment?.map !== map) void this.align(map);
@@ -281,6 +286,7 @@ export class CorrespondenceController {
     const was = store.map.points.find((p) => p.name === name)?.vertex;
     store.editMap(`${was ? 'rebind' : 'bind'} ${name}`, bindPoint(store.map, name, vertex));
     store.setSuggestion(null);
+    store.setMessage({ kind: 'info', text: `${name} → ${vertex.mesh}/${vertex.primitive}/${vertex.vertex}` });
     store.select(this.nextToPick(name));
   }
 

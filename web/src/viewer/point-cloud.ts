@@ -150,7 +150,7 @@ export class TrackedPointCloud {
   }
 }
 
-/** Placement beside the rig: the cloud's neutral scaled to 0.8 of the face's height, set to the face's right (+X). */
+/** Placement beside the rig: the cloud's neutral scaled to 0.6 of the face's height, set to the face's right (+X). */
 export function besidePlacement(neutral: ArrayLike<number>, face: THREE.Box3): THREE.Matrix4 {
   const box = new THREE.Box3();
   const p = new THREE.Vector3();
@@ -160,7 +160,7 @@ export function besidePlacement(neutral: ArrayLike<number>, face: THREE.Box3): T
   if (box.isEmpty() || face.isEmpty()) return new THREE.Matrix4();
   const faceSize = face.getSize(new THREE.Vector3());
   const cloudSize = box.getSize(new THREE.Vector3());
-  const scale = (faceSize.y * 0.8) / Math.max(cloudSize.y, 1e-9);
+  const scale = (faceSize.y * 0.6) / Math.max(cloudSize.y, 1e-9);
   // Its left edge a fifth of the face's width to the right of the face, at the face's height and front.
   const faceCentre = face.getCenter(new THREE.Vector3());
   const target = new THREE.Vector3(face.max.x + faceSize.x * 0.2 + (cloudSize.x * scale) / 2, faceCentre.y, face.max.z);
