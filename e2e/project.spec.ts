@@ -189,3 +189,85 @@ test('point names with HTML in a performance file are shown as text, never as ma
   expect(await page.locator('img[src="x"]').count()).toBe(0);
   expect(await page.evaluate(() => (window as unknown as { __pwned?: number }).__pwned)).toBeUndefined();
 });
+
+test('a 100,000-frame take loads and solves without freezing the tab; memory is reported', async ({ page }) => {
+  test.setTimeout(400_000);
+  await openDemo(page);
+  // Every main-thread task over 50 ms, from here on.
+  await page.evaluate(() => {
+    const w = window as unknown as { __longTasks: number[] };
+    w.__longTasks = [];
+    const marks = ((window as unknown as { __marks: string[] }).__marks = [] as string[]);
+    new PerformanceObserver((list) => list.getEntries().forEach((e) => (w.__longTasks.push(e.duration), marks.push(`task ${e.startTime.toFixed(0)} +${e.duration.toFixed(0)}`)))).observe({ type: 'longtask', buffered: false });
+    let last = '';
+    setInterval(() => {
+      const g = (window as unknown as { __glissoir: { timeline: { solve(): { state: string; phase?: string } }; project: { autosave(): { state: string } } } }).__glissoir;
+      const now = `${g.timeline.solve().state}/${g.timeline.solve().phase ?? ''} autosave:${g.project.autosave().state}`;
+      if (now !== last) marks.push(`${performance.now().toFixed(0)} ${now}`);
+      last = now;
+    }, 20);
+  });
+  const heapBefore = await page.evaluate(() => (window as unknown as { __glissoir: { project: { heapBytes(): number | null } } }).__glissoir.project.heapBytes());
+  const buildMs = await page.evaluate(() => (window as unknown as { __glissoir: { project: { loadStretchedTake(n: number): number } } }).__glissoir.project.loadStretchedTake(100_000));
+  await expect(page.getByTestId('performance-status')).toContainText('openface-test-100000.csv: 68 points, 100000 frames');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  const loadTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks.splice(0));
+
+  // GLISSOIR_PROFILE=1: a CPU profile of the main thread over the solve, its heaviest functions printed.
+  const cdp = process.env.GLISSOIR_PROFILE ? await page.context().newCDPSession(page) : null;
+  if (cdp) {
+    await cdp.send('Profiler.enable');
+    await cdp.send('Profiler.setSamplingInterval', { interval: 1000 });
+    await cdp.send('Profiler.start');
+  }
+  await page.getByTestId('solve-start').click();
+  // While it solves, the page keeps answering: a timer scheduled every 100 ms never waits much longer.
+  const lag = page.evaluate(
+    () =>
+      new Promise<number>((resolve) => {
+        let worst = 0;
+        let last = performance.now();
+        const tick = setInterval(() => {
+          const now = performance.now();
+          worst = Math.max(worst, now - last - 100);
+          last = now;
+          const t = (window as unknown as { __glissoir: { timeline: { solve(): { state: string } } } }).__glissoir.timeline.solve();
+          if (t.state !== 'running' && t.state !== 'idle') {
+            clearInterval(tick);
+            resolve(worst);
+          }
+        }, 100);
+      }),
+  );
+  await expect(page.getByTestId('solve-progress')).toBeVisible({ timeout: 30_000 });
+  await page.screenshot({ path: 'test-results/project-100k-solving.png' });
+  await expect(page.getByTestId('solve-summary')).toContainText('100000 frames', { timeout: 360_000 });
+  const worstLag = await lag;
+  if (cdp) {
+    const { profile } = (await cdp.send('Profiler.stop')) as { profile: { nodes: { id: number; callFrame: { functionName: string; url: string; lineNumber: number } }[]; samples: number[]; timeDeltas: number[] } };
+    const self = new Map<number, number>();
+    profile.samples.forEach((id, i) => self.set(id, (self.get(id) ?? 0) + (profile.timeDeltas[i] ?? 0)));
+    const byName = new Map<string, number>();
+    for (const n of profile.nodes) {
+      const key = `${n.callFrame.functionName || '(anonymous)'} ${n.callFrame.url.split('/').pop()}:${n.callFrame.lineNumber}`;
+      byName.set(key, (byName.get(key) ?? 0) + (self.get(n.id) ?? 0));
+    }
+    console.log([...byName].sort((a, b) => b[1] - a[1]).slice(0, 15).map(([k, us]) => `${(us / 1000).toFixed(0)} ms ${k}`).join('\n'));
+  }
+  const solveTasks = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks.splice(0));
+  const heapAfter = await page.evaluate(() => (window as unknown as { __glissoir: { project: { heapBytes(): number | null } } }).__glissoir.project.heapBytes());
+  const summary = await page.getByTestId('solve-summary').textContent();
+  const longest = (xs: number[]) => (xs.length ? Math.max(...xs) : 0);
+  console.log((await page.evaluate(() => (window as unknown as { __marks: string[] }).__marks)).join('\n'));
+  console.log(
+    `100k take: built in ${buildMs.toFixed(0)} ms, longest main-thread task while loading ${longest(loadTasks).toFixed(0)} ms; ` +
+      `solve: ${summary?.replace(/\s+/g, ' ')}; longest main-thread task during the solve ${longest(solveTasks).toFixed(0)} ms ` +
+      `(${solveTasks.length} over 50 ms), worst timer lag ${worstLag.toFixed(0)} ms; JS heap ${((heapBefore ?? 0) / 1e6).toFixed(0)} → ${((heapAfter ?? 0) / 1e6).toFixed(0)} MB`,
+  );
+  // The tab never froze: no main-thread task during the solve as long as a second.
+  expect(longest(solveTasks)).toBeLessThan(1000);
+  expect(worstLag).toBeLessThan(1000);
+  expect(heapAfter ?? 0).toBeLessThan(1.5e9);
+  const value = await timeline(page, (t) => t.curveValue('jawOpen' as never, 99_999 as never));
+  expect(Number.isFinite(value)).toBe(true);
+});

@@ -3,6 +3,36 @@ import { projectController } from '../app/project-controller';
 import { solverSupervisor } from '../app/solver-supervisor';
 import { historyStore } from '../project/edit-history';
 import { projectStore } from '../project/project-store';
+import type { Performance } from '../domain/performance';
+import { currentPerformance, performanceStore } from '../store/performance-store';
+
+/**
+ * The performance on screen stretched to `frames` frames by playing it forwards and backwards (no jumps), as a long
+ * take (e2e: the 100,000-frame take). Same points, so the same map binds it. Returns the build time in ms.
+ */
+function loadStretchedTake(frames: number): number {
+  const started = performance.now();
+  const p = currentPerformance(performanceStore.getState());
+  if (!p) throw new Error('no performance to stretch');
+  const stride = p.pointNames.length * 3;
+  const positions = new Float32Array(frames * stride);
+  const period = 2 * (p.frameCount - 1);
+  for (let t = 0; t < frames; t++) {
+    const k = t % period;
+    const src = k < p.frameCount ? k : period - k;
+    positions.set(p.positions.subarray(src * stride, (src + 1) * stride), t * stride);
+  }
+  const long: Performance = {
+    ...p,
+    source: p.source.replace(/(\.[^.]+)?$/, `-${frames}$1`),
+    frameCount: frames,
+    positions,
+    frameNumbers: Int32Array.from({ length: frames }, (_, t) => t + 1),
+    times: Float64Array.from({ length: frames }, (_, t) => t / p.fps),
+  };
+  performanceStore.getState().setStatus({ state: 'loaded', performance: long });
+  return performance.now() - started;
+}
 
 export function projectTestApi() {
   return {
@@ -21,5 +51,8 @@ export function projectTestApi() {
     redo: () => projectController.step('redo'),
     crashSolver: () => solverSupervisor.crashForTest(),
     supervisor: () => ({ ...solverSupervisor.stats }),
+    loadStretchedTake,
+    /** Chromium's JS heap in use (bytes), or null elsewhere. */
+    heapBytes: () => (performance as unknown as { memory?: { usedJSHeapSize: number } }).memory?.usedJSHeapSize ?? null,
   };
 }
