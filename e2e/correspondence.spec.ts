@@ -88,7 +88,6 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   }
   await expect(page.getByTestId('bound-count')).toHaveText('5 / 68 bound');
   await page.screenshot({ path: 'test-results/screenshots/correspondence-5-anchors.png' });
-
   await page.getByTestId('auto-suggest').click();
   await expect(page.getByTestId('accept-suggestions')).toHaveText('Accept 63');
   await page.getByTestId('accept-suggestions').click();
@@ -96,6 +95,23 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   const ms = await hook(page, (c) => c.clickToFullMs());
   expect(ms).not.toBeNull();
   console.log(`correspondence: first click to a full 68-point map in ${(ms! / 1000).toFixed(1)} s (test-driven clicks)`);
+
+  // Select a point by clicking it in the cloud, unbind it with the keyboard, then rebind it by clicking the rig.
+  {
+    const box = (await page.getByTestId('viewer-canvas').boundingBox())!;
+    const p = await hook(page, (c) => c.pointCanvasPosition('P30'));
+    await page.mouse.click(box.x + p!.x, box.y + p!.y);
+  }
+  expect(await hook(page, (c) => c.selected())).toBe('P30');
+  await page.keyboard.press('Delete');
+  await expect(page.getByTestId('bound-count')).toHaveText('67 / 68 bound');
+  {
+    await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
+    const box = (await page.getByTestId('viewer-canvas').boundingBox())!;
+    const at = await hook(page, (c, ref) => c.clickPointFor(ref as Ref), shippedRef('P30'));
+    await page.mouse.click(box.x + at!.x, box.y + at!.y);
+    await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  }
 
   // Auto-suggest from 5 anchors against the shipped map (made from 7 anchors): how many points land on the same
   // vertex, and how far the others are (facecap's face is about 1.9 units wide).

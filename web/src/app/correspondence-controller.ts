@@ -115,12 +115,21 @@ export class CorrespondenceController {
     canvas.addEventListener('pointerup', onUp);
     canvas.addEventListener('pointermove', onMove);
     canvas.addEventListener('pointerleave', onLeave);
+    const onKey = (e: KeyboardEvent) => {
+      const target = e.target as HTMLElement | null;
+      if (target && (target.tagName === 'INPUT' || target.tagName === 'SELECT' || target.tagName === 'TEXTAREA')) return;
+      const { selected } = correspondenceStore.getState();
+      if (e.key === 'Escape' && selected) correspondenceStore.getState().select(null);
+      if ((e.key === 'Delete' || e.key === 'Backspace') && selected) this.unbind(selected);
+    };
+    window.addEventListener('keydown', onKey);
     const removeHook = viewer.onBeforeRender(() => this.renderFrame());
     this.detachViewer = () => {
       canvas.removeEventListener('pointerdown', onDown);
       canvas.removeEventListener('pointerup', onUp);
       canvas.removeEventListener('pointermove', onMove);
       canvas.removeEventListener('pointerleave', onLeave);
+      window.removeEventListener('keydown', onKey);
       removeHook();
       this.label?.remove();
       this.overlay.object.removeFromParent();
@@ -219,10 +228,10 @@ export class CorrespondenceController {
   };
 
   private renderFrame(): void {
-    const { map, selected } = correspondenceStore.getState();
+    const { map, selected, hovered } = correspondenceStore.getState();
     this.cloud?.setFrame(performanceStore.getState().frame);
     if (map && this.rig) {
-      this.overlay.update(map.points, this.rig, this.cloud, { selected: this.indexOf(selected), allLinks: correspondenceStore.getState().allLinks });
+      this.overlay.update(map.points, this.rig, this.cloud, { selected: this.indexOf(selected), hovered: this.indexOf(hovered), allLinks: correspondenceStore.getState().allLinks });
     }
   }
 

@@ -107,7 +107,7 @@ export function CorrespondencePanel() {
       )}
       <p className="muted corr-help">
         {selected
-          ? `Click the rig where ${selected} goes.`
+          ? `Click the rig where ${selected} goes (Esc: deselect, Delete: unbind).`
           : 'Select a point (list or cloud), then click the rig to bind it.'}{' '}
         Order: clockwise in closed zones, top to bottom then left to right in open ones.
         {layout && bound < correspondenceController.minAnchors && (

@@ -1,5 +1,5 @@
 // The bindings drawn in the viewer: a marker on each bound rig vertex (zone colour), and a line from a tracked point
-// to its vertex — for the selected point always, for every bound point when "all links" is on (useful with the cloud
+// to its vertex — for the selected and the hovered point always, for every bound point when "all links" is on (useful with the cloud
 // over the face, where the lines show how far each point is from its vertex). Updated in the render loop, because
 // the rig may be posed (sliders) and the cloud moves with the timeline. Owns GPU resources: dispose().
 import * as THREE from 'three';
@@ -36,7 +36,7 @@ export class BindingsOverlay {
   }
 
   /** Redraws markers and lines for the map's points (in performance order, as the cloud). */
-  update(points: PointBinding[], rig: RigVertices, cloud: TrackedPointCloud | null, options: { selected: number; allLinks: boolean }): void {
+  update(points: PointBinding[], rig: RigVertices, cloud: TrackedPointCloud | null, options: { selected: number; hovered: number; allLinks: boolean }): void {
     this.ensureCapacity(points.length);
     const mPos = this.markers.geometry.attributes.position as THREE.BufferAttribute;
     const mCol = this.markers.geometry.attributes.color as THREE.BufferAttribute;
@@ -52,7 +52,7 @@ export class BindingsOverlay {
       mPos.setXYZ(m, at.x, at.y, at.z);
       mCol.setXYZ(m, color.r, color.g, color.b);
       m++;
-      if (cloud && (options.allLinks || i === options.selected)) {
+      if (cloud && (options.allLinks || i === options.selected || i === options.hovered)) {
         const from = cloud.worldPosition(i, scratchB);
         lPos.setXYZ(l * 2, from.x, from.y, from.z);
         lPos.setXYZ(l * 2 + 1, at.x, at.y, at.z);
