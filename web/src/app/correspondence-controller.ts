@@ -185,6 +185,8 @@ export class CorrespondenceController {
       const fit = this.alignment?.fit;
       if (fit) {
         cloud.setPlacement(similarityPlacement(fit));
+        if (this.framed.get(cloud) !== 'over') viewer.frameFace();
+        this.framed.set(cloud, 'over');
         return;
       }
     }
@@ -195,13 +197,12 @@ export class CorrespondenceController {
     for (let i = 0; i < this.neutral.length / 3; i++) {
       if (Number.isFinite(this.neutral[i * 3])) placed.expandByPoint(p.fromArray(this.neutral, i * 3).applyMatrix4(matrix));
     }
-    if (!this.framed.has(cloud)) {
-      this.framed.add(cloud);
-      viewer.frameFace(placed);
-    }
+    if (this.framed.get(cloud) !== 'beside') viewer.frameFace(placed);
+    this.framed.set(cloud, 'beside');
   }
 
-  private readonly framed = new WeakSet<TrackedPointCloud>();
+  /** How the camera was last framed for a cloud: reframed only when the placement changes, not on every edit. */
+  private readonly framed = new WeakMap<TrackedPointCloud, 'beside' | 'over'>();
 
   /** Fits the cloud's neutral onto the bound vertices (for drawing it over the face). */
   private async align(map: EditableMap): Promise<void> {
