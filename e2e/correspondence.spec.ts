@@ -152,9 +152,13 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   // The cloud moves with the timeline's frame.
   const before = await hook(page, (c) => c.pointCanvasPosition('P8'));
   await hook(page, (c) => c.setFrame(99));
-  await page.waitForTimeout(200);
-  const after = await hook(page, (c) => c.pointCanvasPosition('P8'));
-  expect(Math.hypot(after!.x - before!.x, after!.y - before!.y)).toBeGreaterThan(0.2);
+  // The cloud is moved in the render loop, which software WebGL runs slowly here: wait for it, do not guess a delay.
+  await expect
+    .poll(async () => {
+      const after = await hook(page, (c) => c.pointCanvasPosition('P8'));
+      return Math.hypot(after!.x - before!.x, after!.y - before!.y);
+    })
+    .toBeGreaterThan(0.2);
   expect(errors).toEqual([]);
 });
 
