@@ -1,4 +1,4 @@
-// The glissoir.curves JSON (engineer A's format: web/src/curves/, docs/formats-curves.md) read and written without
+// The glissoir.curves JSON (the curves format: web/src/curves/, docs/formats-curves.md) read and written without
 // compiling a schema at run time: the built app's CSP forbids eval, which ajv's compile needs, so the schema check
 // is ajv's standalone validator generated from A's CURVES_SCHEMA (generate-curves-validator.ts). The consistency
 // checks after it are A's parseCurves', and the layout A's serializeCurves' — except that values keep 9 significant

@@ -27,7 +27,7 @@ export interface ExportInput {
   rig?: ExportRig | null;
   /** Key reduction tolerance per slider (slider units); null or undefined: dense. */
   reduceTolerance?: number | null;
-  /** The glissoir.curves JSON document for these curves (engineer A's writer); needed by the JSON export. */
+  /** The glissoir.curves JSON document for these curves (the curves module's writer); needed by the JSON export. */
   writeJson?: (curves: SliderCurves, reduction: KeyReduction | null) => string;
   /** Base name of the file to write, without extension. */
   baseName: string;

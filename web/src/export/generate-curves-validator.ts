@@ -1,4 +1,4 @@
-// Generates curves-validate.generated.js, ajv's standalone ESM validator for engineer A's CURVES_SCHEMA
+// Generates curves-validate.generated.js, ajv's standalone ESM validator for CURVES_SCHEMA
 // (web/src/curves/curves-schema.ts): the built app's Content-Security-Policy forbids eval, so ajv cannot compile a
 // schema in the page. Run after the schema changes: npx tsx web/src/export/generate-curves-validator.ts
 // (curves-json.test.ts checks the committed file is current).

@@ -1,4 +1,4 @@
-// The timeline's curves to and from files: the glissoir.curves JSON (engineer A's reader and writer in
+// The timeline's curves to and from files: the glissoir.curves JSON (the curves module's reader and writer in
 // web/src/curves/: dense per-frame values, slider ranges, correction keys, solve settings and energies) and our
 // curves CSV. Importing puts the curves on the timeline as the take's solve and lists the file's keys.
 import type { CorrectionKeyRecord, SolveRecord } from '../curves/curves';

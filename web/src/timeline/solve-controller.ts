@@ -1,4 +1,4 @@
-// The solve and the correction keys through the solver worker (engineer A's protocol): gathers the inputs, runs the
+// The solve and the correction keys through the solver worker (web/src/solver/protocol.ts): gathers the inputs, runs the
 // solve with progress and cancel, puts the automatic and corrected curves and the per-frame residuals on the
 // timeline, and mirrors every correction edit (set, delete, settings, undo) into the worker's session, which
 // re-blends the whole take (thesis §3.4) and answers with the corrected curves.

@@ -1,6 +1,6 @@
-// Gathers what a solve needs from the app's loaded parts: the solver's points (engineer A's retargetPoints: the
+// Gathers what a solve needs from the app's loaded parts: the solver's points (retargetPoints: the
 // map's bound points in map order, with zones, small zones merged) and the RigSpace over their rig vertices
-// (eq. 3.4–3.5, engineer B's builder).
+// (eq. 3.4–3.5, web/src/rig/rig-space-builder.ts).
 import type { CorrespondenceMap } from '../domain/correspondence';
 import type { Performance } from '../domain/performance';
 import type { RigSpace } from '../domain/rig-space';
