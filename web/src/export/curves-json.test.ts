@@ -10,7 +10,7 @@ describe('glissoir.curves JSON (CSP-safe)', () => {
     expect(readFileSync(GENERATED_CURVES_VALIDATOR, 'utf8')).toBe(generateCurvesValidator());
   });
 
-  it('is read the same by the curves module's reader, and round-trips bone-range values within 1e-6', () => {
+  it('is read the same by the curves module reader, and round-trips bone-range values within 1e-6', () => {
     const curves = facecapTakeCurves();
     // A bone slider's range can pass 1: scale one curve to [-20, 20] degrees-like values.
     const n = curves.sliderNames.length;
