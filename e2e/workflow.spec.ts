@@ -168,5 +168,8 @@ test('a new user goes from the start page to an exported, corrected take', async
   expect(saved.corrections.keys.map((k: { frame: number }) => k.frame)).toEqual([30, 75]);
   expect(saved.results.solved.frameCount).toBe(100);
   expect(typeof saved.results.corrected).toBe('string');
+  await expect(page.getByTestId('project-message')).toContainText('saved openface-test.glissoir.json');
+  await page.getByTestId('project-panel').scrollIntoViewIfNeeded();
+  await shot(page, '10-project');
   expect(pageErrors).toEqual([]);
 });

@@ -4,7 +4,7 @@
 // reload, and routes Ctrl/Cmd+Z, Ctrl/Cmd+Shift+Z and Ctrl+Y to the app-wide edit history.
 import { boundCount } from '../correspondence/map-editor';
 import { downloadFile } from '../export/download';
-import { readSession, writeSession, type StoredSession } from '../project/autosave-db';
+import { readSession, splitState, writeSession, type SessionRecords, type StoredSession } from '../project/autosave-db';
 import { sha256Hex } from '../project/content-hash';
 import { clearHistory, historyShortcut, historyStore, onSnapshotApplied, redo, startEditHistory, undo } from '../project/edit-history';
 import type { Performance } from '../domain/performance';
@@ -38,7 +38,7 @@ export class ProjectController {
   private autosaveOn = false;
   private timer: ReturnType<typeof setTimeout> | null = null;
   /** What the database holds now, by reference: only changed records are written. */
-  private written: { rigData: ArrayBuffer | null; rigSidecar: unknown; performance: unknown; state: unknown[] } = { rigData: null, rigSidecar: null, performance: null, state: [] };
+  private written: { rigData: ArrayBuffer | null; rigSidecar: unknown; performance: unknown; state: unknown[]; solved: unknown } = { rigData: null, rigSidecar: null, performance: null, state: [], solved: undefined };
   /** Resolves when the start-up restore is over (tests and the first autosave wait on it). */
   ready: Promise<void> = Promise.resolve();
 
@@ -125,7 +125,9 @@ export class ProjectController {
   async openProjectText(text: string, fileName: string): Promise<boolean> {
     try {
       const doc = parseProject(text, fileName);
-      await this.restore(doc, null);
+      await this.restore(doc, null).catch((error: Error) => {
+        throw new Error(`${fileName}: ${error.message}`);
+      });
       projectStore.getState().setMessage({ kind: 'info', text: `opened ${fileName}: ${describe(doc)}` });
       return true;
     } catch (error) {
@@ -212,46 +214,50 @@ export class ProjectController {
     if (!this.autosaveOn || this.restoring) return;
     try {
       const doc = await this.document();
-      const records: Partial<StoredSession> = {};
+      const records: SessionRecords = {};
       const rig = appController.rig;
       const sidecar = appController.rigSource?.sidecar ?? null;
       if (rig && (rig.data !== this.written.rigData || sidecar !== this.written.rigSidecar)) {
         records.rig = { reference: doc.rig!, ...(doc.rig!.kind === 'file' ? { bytes: rig.data } : {}) };
       }
       if (doc.performance && doc.performance.performance !== this.written.performance) records.performance = doc.performance;
-      const refs = [doc.map, doc.solveSettings, doc.corrections.keys, doc.corrections.settings, doc.results?.solved, doc.results?.corrected?.values, doc.performance?.demo];
-      const stateChanged = refs.length !== this.written.state.length || refs.some((r, i) => r !== this.written.state[i]);
-      if (stateChanged) records.state = { map: doc.map, solveSettings: doc.solveSettings, corrections: doc.corrections, results: doc.results, savedAt: new Date().toISOString() };
+      const refs = stateRefs(doc);
+      const stateChanged = refs.some((r, i) => r !== this.written.state[i]);
+      const solved = doc.results?.solved ?? null;
+      if (stateChanged || solved !== this.written.solved) {
+        const split = splitState({ map: doc.map, solveSettings: doc.solveSettings, corrections: doc.corrections, results: doc.results, savedAt: new Date().toISOString() });
+        records.state = split.state;
+        // The solve's curves are written only when there is a new solve, not with every key.
+        if (solved !== this.written.solved) records.results = split.results;
+      }
       if (Object.keys(records).length === 0) return;
       await writeSession(records);
       if (records.rig) this.written.rigData = rig!.data;
       this.written.rigSidecar = sidecar;
       if (records.performance) this.written.performance = doc.performance!.performance;
       if (records.state) this.written.state = refs;
+      if ('results' in records) this.written.solved = solved;
       projectStore.getState().setAutosave({ state: 'saved', at: new Date().toISOString() });
     } catch (error) {
       projectStore.getState().setAutosave({ state: 'error', message: (error as Error).message });
     }
   }
 
-  /** Waits for the start-up loads (default rig and performance) to settle. */
-  private settled(): Promise<void> {
-    const done = () => {
+  /** Waits for the start-up loads (default rig, performance and its shipped map) to settle. */
+  private async settled(): Promise<void> {
+    const loaded = () => {
       const rig = appStore.getState().rig.state;
       const perf = performanceStore.getState().status.state;
       return (rig === 'loaded' || rig === 'error') && (perf === 'loaded' || perf === 'error');
     };
-    return new Promise((resolve) => {
-      if (done()) return resolve();
-      const timeout = setTimeout(finish, STARTUP_SETTLE_MS);
-      const unsubs = [appStore.subscribe(() => done() && finish()), performanceStore.subscribe(() => done() && finish())];
-      function finish() {
-        clearTimeout(timeout);
-        unsubs.forEach((u) => u());
-        // Let the shipped map of the default performance land first: the session's map replaces it.
-        setTimeout(resolve, 50);
-      }
-    });
+    // A demo performance brings its shipped map for the rig (fetched after both load): the session's map replaces
+    // it, so it must have landed first — the correspondence editor reports it in its message.
+    const shippedMapLanded = () => {
+      const shipped = appController.rig && performanceController.demo?.maps?.[appController.rig.name];
+      return !shipped || correspondenceStore.getState().message !== null;
+    };
+    await waitFor(loaded, [appStore, performanceStore], STARTUP_SETTLE_MS);
+    await waitFor(shippedMapLanded, [correspondenceStore], STARTUP_SETTLE_MS);
   }
 
   private async restoreSession(): Promise<void> {
@@ -287,13 +293,33 @@ export class ProjectController {
         rigData: appController.rig?.data ?? null,
         rigSidecar: appController.rigSource?.sidecar ?? null,
         performance: d.performance?.performance ?? null,
-        state: [d.map, d.solveSettings, d.corrections.keys, d.corrections.settings, d.results?.solved, d.results?.corrected?.values, d.performance?.demo],
+        state: stateRefs(d),
+        solved: d.results?.solved ?? null,
       };
     }
     this.autosaveOn = true;
     projectStore.getState().setAutosave({ state: 'idle' });
     this.scheduleAutosave();
   }
+}
+
+/** Resolves when `done()` holds (checked on every change of the stores), or after `timeoutMs`. */
+function waitFor(done: () => boolean, stores: { subscribe(f: () => void): () => void }[], timeoutMs: number): Promise<void> {
+  return new Promise((resolve) => {
+    if (done()) return resolve();
+    const finish = () => {
+      clearTimeout(timeout);
+      unsubs.forEach((u) => u());
+      resolve();
+    };
+    const timeout = setTimeout(finish, timeoutMs);
+    const unsubs = stores.map((s) => s.subscribe(() => done() && finish()));
+  });
+}
+
+/** What the small 'state' record is made of, by reference: any change means a write. */
+function stateRefs(doc: ProjectDocument): unknown[] {
+  return [doc.map, doc.solveSettings, doc.corrections.keys, doc.corrections.settings, doc.results?.corrected?.values, doc.performance?.demo];
 }
 
 /** Same points, frames and samples: restoring it again would only rebuild the point cloud and drop the frame. */

@@ -6,6 +6,37 @@
 import type { Performance } from '../domain/performance';
 import type { ProjectDocument, RigReference } from './project-document';
 
+/**
+ * Typed arrays above this size go to the database as Blobs: making a Blob is one memory copy, whereas a put() of the
+ * array itself structured-clones it on the main thread (a 100,000-frame take is 80 MB of positions and 40 MB per
+ * curves set — hundreds of ms of a frozen tab on each write).
+ */
+const BLOB_BYTES = 1 << 20;
+
+type Packed = { __typed: 'Float32Array' | 'Float64Array' | 'Int32Array'; blob: Blob };
+const TYPED = { Float32Array, Float64Array, Int32Array } as const;
+
+/** Replaces big typed arrays (in plain objects and arrays, a few levels deep) by Blobs. */
+function pack(value: unknown, depth = 0): unknown {
+  if (ArrayBuffer.isView(value)) {
+    const name = value.constructor.name as Packed['__typed'];
+    if (value.byteLength < BLOB_BYTES || !(name in TYPED)) return value;
+    return { __typed: name, blob: new Blob([value as unknown as ArrayBufferView<ArrayBuffer>]) } satisfies Packed;
+  }
+  if (depth > 6 || value === null || typeof value !== 'object') return value;
+  if (Array.isArray(value)) return value.length > 10_000 ? value : value.map((v) => pack(v, depth + 1));
+  return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, pack(v, depth + 1)]));
+}
+
+async function unpack(value: unknown, depth = 0): Promise<unknown> {
+  if (depth > 6 || value === null || typeof value !== 'object' || ArrayBuffer.isView(value)) return value;
+  const packed = value as Partial<Packed>;
+  if (packed.__typed && packed.blob instanceof Blob) return new TYPED[packed.__typed](await packed.blob.arrayBuffer());
+  if (Array.isArray(value)) return value.length > 10_000 ? value : Promise.all(value.map((v) => unpack(v, depth + 1)));
+  const entries = await Promise.all(Object.entries(value).map(async ([k, v]) => [k, await unpack(v, depth + 1)] as const));
+  return Object.fromEntries(entries);
+}
+
 const DB_NAME = 'glissoir';
 const STORE = 'session';
 const DB_VERSION = 1;
@@ -14,6 +45,22 @@ export interface StoredRig {
   reference: RigReference;
   /** The rig file's bytes, for a user's rig (kind "file"); absent for a demo rig. */
   bytes?: ArrayBuffer;
+}
+
+type Results = NonNullable<ProjectDocument['results']>;
+/** The 'results' record: the solve, without the corrected curves (those change with every key). */
+export type StoredResults = { solved: Results['solved']; residuals: Results['residuals'] };
+/** The 'state' record as stored: the results split off, the corrected curves kept. */
+type StoredState = Omit<StoredSession['state'], 'results'> & { results?: unknown; corrected?: Results['corrected'] };
+
+function merge(results: StoredResults | null, corrected: Results['corrected']): ProjectDocument['results'] {
+  return results ? { ...results, corrected } : null;
+}
+
+/** Splits a session's state into the small 'state' record and the 'results' record. */
+export function splitState(state: StoredSession['state']): { state: StoredState; results: StoredResults | null } {
+  const { results, ...rest } = state;
+  return { state: { ...rest, corrected: results?.corrected ?? null }, results: results ? { solved: results.solved, residuals: results.residuals } : null };
 }
 
 export interface StoredSession {
@@ -44,11 +91,18 @@ function done(tx: IDBTransaction): Promise<void> {
   });
 }
 
+export interface SessionRecords {
+  rig?: StoredRig;
+  performance?: StoredSession['performance'];
+  state?: StoredState;
+  results?: StoredResults | null;
+}
+
 /** Writes the given records (only those present) in one transaction. */
-export async function writeSession(records: Partial<StoredSession>): Promise<void> {
+export async function writeSession(records: SessionRecords): Promise<void> {
   const tx = (await database()).transaction(STORE, 'readwrite');
   const store = tx.objectStore(STORE);
-  for (const [key, value] of Object.entries(records)) store.put(value, key);
+  for (const [key, value] of Object.entries(records)) store.put(pack(value), key);
   await done(tx);
 }
 
@@ -61,8 +115,11 @@ export async function readSession(): Promise<StoredSession | null> {
       r.onsuccess = () => resolve(r.result);
       r.onerror = () => reject(new Error(`autosave: cannot read ${key}: ${r.error?.message}`));
     });
-  const [rig, performance, state] = await Promise.all([get('rig'), get('performance'), get('state')]);
+  const [rig, performance, state, results] = await Promise.all([get('rig'), get('performance'), get('state'), get('results')]).then((r) => Promise.all(r.map((v) => unpack(v))));
   if (!state) return null;
+  // Results live in their own record (written only after a solve); the corrected curves stay with the keys.
+  if (results !== undefined) (state as StoredSession['state']).results = merge(results as StoredResults | null, (state as StoredState).corrected ?? null);
+  delete (state as StoredState).corrected;
   return { rig: (rig as StoredRig | undefined) ?? null, performance: (performance as StoredSession['performance'] | undefined) ?? null, state: state as StoredSession['state'] };
 }
 

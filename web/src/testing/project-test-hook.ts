@@ -8,9 +8,10 @@ import { currentPerformance, performanceStore } from '../store/performance-store
 
 /**
  * The performance on screen stretched to `frames` frames by playing it forwards and backwards (no jumps), as a long
- * take (e2e: the 100,000-frame take). Same points, so the same map binds it. Returns the build time in ms.
+ * take (e2e: the 100,000-frame take). Same points, so the same map binds it. Returns the time to build it and the
+ * time the app took to take it in (the store's subscribers: point cloud, neutral, timeline), in ms.
  */
-function loadStretchedTake(frames: number): number {
+function loadStretchedTake(frames: number): { buildMs: number; loadMs: number } {
   const started = performance.now();
   const p = currentPerformance(performanceStore.getState());
   if (!p) throw new Error('no performance to stretch');
@@ -30,8 +31,9 @@ function loadStretchedTake(frames: number): number {
     frameNumbers: Int32Array.from({ length: frames }, (_, t) => t + 1),
     times: Float64Array.from({ length: frames }, (_, t) => t / p.fps),
   };
+  const built = performance.now();
   performanceStore.getState().setStatus({ state: 'loaded', performance: long });
-  return performance.now() - started;
+  return { buildMs: built - started, loadMs: performance.now() - built };
 }
 
 export function projectTestApi() {
