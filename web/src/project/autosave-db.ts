@@ -17,7 +17,7 @@ type Packed = { __typed: 'Float32Array' | 'Float64Array' | 'Int32Array'; blob: B
 const TYPED = { Float32Array, Float64Array, Int32Array } as const;
 
 /** Replaces big typed arrays (in plain objects and arrays, a few levels deep) by Blobs. */
-function pack(value: unknown, depth = 0): unknown {
+export function pack(value: unknown, depth = 0): unknown {
   if (ArrayBuffer.isView(value)) {
     const name = value.constructor.name as Packed['__typed'];
     if (value.byteLength < BLOB_BYTES || !(name in TYPED)) return value;
@@ -28,7 +28,7 @@ function pack(value: unknown, depth = 0): unknown {
   return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, pack(v, depth + 1)]));
 }
 
-async function unpack(value: unknown, depth = 0): Promise<unknown> {
+export async function unpack(value: unknown, depth = 0): Promise<unknown> {
   if (depth > 6 || value === null || typeof value !== 'object' || ArrayBuffer.isView(value)) return value;
   const packed = value as Partial<Packed>;
   if (packed.__typed && packed.blob instanceof Blob) return new TYPED[packed.__typed](await packed.blob.arrayBuffer());

@@ -6,7 +6,7 @@ import { medianNeutral } from '../correspondence/neutral';
 import { importPerformance } from '../performance/import-performance';
 import { correctionsStore } from '../store/corrections-store';
 import { correspondenceStore } from '../store/correspondence-store';
-import { timelineStore } from '../store/timeline-store';
+import { SOLVE_DEFAULTS, timelineStore } from '../store/timeline-store';
 import { clearHistory, historyShortcut, historyStore, redo, redoLabel, startEditHistory, undo, undoLabel } from './edit-history';
 
 const csv = readFileSync(join(__dirname, '..', '..', '..', 'public', 'rigs', 'openface-test.csv'), 'utf8');
@@ -34,7 +34,7 @@ describe('app-wide edit history', () => {
     expect(correspondenceStore.getState().map!.points[37].vertex).toBeNull();
     expect(undoLabel()).toBe('set neutral to mean');
     expect(undo()).toBe('set neutral to mean');
-    expect(timelineStore.getState().solveSettings.neutral).toBe('rbf-zones');
+    expect(timelineStore.getState().solveSettings.neutral).toBe(SOLVE_DEFAULTS.neutral);
     expect(undo()).toBe('set key at frame 12');
     expect(correctionsStore.getState().keys).toEqual([]);
     // The store's own history was restored with it: its Undo button has nothing of the undone key left.
@@ -64,7 +64,7 @@ describe('app-wide edit history', () => {
     for (const s of [0.2, 0.3, 0.4]) timelineStore.getState().setSolveSettings({ smoothness: s });
     expect(historyStore.getState().past.map((e) => e.label)).toEqual(['set smoothness to 0.4']);
     undo();
-    expect(timelineStore.getState().solveSettings.smoothness).toBe(0.1);
+    expect(timelineStore.getState().solveSettings.smoothness).toBe(SOLVE_DEFAULTS.smoothness);
     const other = importPerformance(readFileSync(join(__dirname, '..', '..', '..', 'public', 'rigs', 'facecap-track-97.csv'), 'utf8'), 'facecap-track-97.csv');
     timelineStore.getState().setSolveSettings({ smoothness: 0.5 });
     correspondenceStore.getState().resetMap(createMap(other, 'facecap.glb', medianNeutral(other)));

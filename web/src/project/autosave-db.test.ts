@@ -1,0 +1,39 @@
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+import { importPerformance } from '../performance/import-performance';
+import { pack, splitState, unpack } from './autosave-db';
+
+describe('autosave records', () => {
+  it('stores big typed arrays as Blobs and reads them back bit for bit; small ones stay as they are', async () => {
+    const csv = readFileSync(join(__dirname, '..', '..', '..', 'public', 'rigs', 'facecap-track-97.csv'), 'utf8');
+    const performance = importPerformance(csv, 'facecap-track-97.csv');
+    // 335 frames × 97 points: stretch to 5,000 frames so positions pass the Blob threshold (1 MiB).
+    const positions = new Float32Array(5000 * 97 * 3).map((_, i) => performance.positions[i % performance.positions.length]);
+    const record = { demo: 'facecap-track-97', performance: { ...performance, positions } };
+    const packed = pack(record) as { performance: { positions: unknown; times: unknown } };
+    expect(packed.performance.positions).toMatchObject({ __typed: 'Float32Array' });
+    expect((packed.performance.positions as { blob: Blob }).blob).toBeInstanceOf(Blob);
+    expect(packed.performance.times).toBeInstanceOf(Float64Array);
+    const back = (await unpack(packed)) as typeof record;
+    expect(back.performance.positions).toBeInstanceOf(Float32Array);
+    expect(Buffer.from(back.performance.positions.buffer).equals(Buffer.from(positions.buffer))).toBe(true);
+    expect(back.performance.pointNames).toEqual(performance.pointNames);
+    expect(back.demo).toBe('facecap-track-97');
+  });
+
+  it('keeps the corrected curves with the keys and the solve in its own record', () => {
+    const solved = { fps: 30, startTime: 0, frameCount: 2, sliderNames: ['a'], ranges: [[0, 1]] as [number, number][], values: new Float64Array([0, 1]) };
+    const corrected = { values: new Float64Array([0.5, 1]), mask: new Float32Array([1, 0]) };
+    const { state, results } = splitState({
+      map: null,
+      solveSettings: { neutral: 'mean', method: 'fast', realignEvery: 0, smoothness: 0, zoneWeights: {} },
+      corrections: { settings: { threshold: 0.5, widthFrames: 10, radiusScale: 0.5 }, keys: [] },
+      results: { solved, residuals: null, corrected },
+      savedAt: 'now',
+    });
+    expect(results).toEqual({ solved, residuals: null });
+    expect(state.corrected).toBe(corrected);
+    expect('results' in state).toBe(false);
+  });
+});
