@@ -23,6 +23,10 @@ else()
   target_compile_definitions(glissoir_core PUBLIC GLISSOIR_BUILD="native-${CMAKE_CXX_COMPILER_ID}-${CMAKE_BUILD_TYPE}")
 endif()
 target_compile_options(glissoir_core PRIVATE -Wall -Wextra)
+if(EMSCRIPTEN)
+  # WASM SIMD (Node 20, Chromium): Eigen vectorises its products with it, as it does with SSE2 natively.
+  target_compile_options(glissoir_core PUBLIC -msimd128)
+endif()
 
 if(EMSCRIPTEN)
   # The explicit export list of the C ABI (wasm/src/api/glissoir_api.h). Keep it in step with the header.
@@ -36,7 +40,7 @@ if(EMSCRIPTEN)
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/web/src/wasm-build
     LINK_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/src/api/exports.txt)
   target_link_options(glissoir_wasm PRIVATE
-    -O3
+    -O3 -msimd128
     --no-entry
     -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createGlissoirModule
     -sENVIRONMENT=web,worker,node

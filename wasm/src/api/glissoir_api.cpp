@@ -143,7 +143,7 @@ int gl_session_set_solve_options(gl_session* s, int method, int realign_every, d
   return report(s, s->session.set_solve_options(o));
 }
 
-int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations) {
+int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations, int monotone) {
   if (!(epsilon > 0.0) || max_iterations < 1)
     return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
                                    "reference options: epsilon must be > 0 and max iterations >= 1"));
@@ -151,6 +151,7 @@ int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma
   o.reference_epsilon = epsilon;
   o.reference_gamma = gamma;
   o.reference_max_iterations = max_iterations;
+  o.reference_monotone = monotone != 0;
   return report(s, s->session.set_solve_options(o));
 }
 

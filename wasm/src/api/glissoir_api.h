@@ -54,15 +54,16 @@ int gl_session_estimate_neutral(gl_session* s, int method);
 int gl_session_neutral(const gl_session* s, double* track_neutral, double* transforms, double* info);
 // Solve settings. method 0 fast, 1 reference; realign_every 0 = never; smoothness, sparsity >= 0 (fast only,
 // dimensionless); realign_mode 0 = one transform per frame for the whole face, 1 = per zone (the thesis),
-// 2 = whole face then per zone (default); per-zone bounds: scale within [1/zone_max_scale, zone_max_scale],
+// 2 = whole face then per zone (the default is 0, README "Benchmark" says why); per-zone bounds: scale within [1/zone_max_scale, zone_max_scale],
 // rotation up to zone_max_degrees, centroid shift up to zone_max_shift x the face's RMS radius;
 // max_iterations: fast, per frame.
 int gl_session_set_solve_options(gl_session* s, int method, int realign_every, double smoothness, double sparsity,
                                  int realign_mode, double zone_max_scale, double zone_max_degrees,
                                  double zone_max_shift, int max_iterations);
 // Reference method settings: epsilon (Algorithm 1, 0.005), gamma (Algorithm 2, <= 0 means 10 / Z),
-// max_iterations (a safety cap).
-int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations);
+// max_iterations (a cap, 2000 by default), monotone (0 = exactly as the thesis; 1 = a step that Algorithm 1
+// could not make lower the energy is skipped and lambda quartered; core/reference_solver.h says why).
+int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations, int monotone);
 // Fast method on frames [first, first + count), warm-started from frame first - 1 when solved. Call in chunks.
 int gl_session_solve_range(gl_session* s, int first, int count);
 // Reference method on the block [first, first + count) (one energy for the block, as in the thesis), then

@@ -1,5 +1,7 @@
 #include "core/box_qp.h"
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
 
@@ -38,29 +40,20 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, con
       result.converged = true;
       break;
     }
-    // Cholesky of H_FF in place (lower triangle), then d_F = -H_FF^-1 g_F.
-    Eigen::MatrixXd& l = ws->chol;
-    for (int a = 0; a < f; ++a)
-      for (int b = 0; b <= a; ++b) l(a, b) = h(ws->free_set[a], ws->free_set[b]);
-    for (int a = 0; a < f; ++a) {
-      for (int b = 0; b < a; ++b) {
-        double s = l(a, b);
-        for (int q = 0; q < b; ++q) s -= l(a, q) * l(b, q);
-        l(a, b) = s / l(b, b);
+    // Cholesky of H_FF in place (Eigen's blocked LLT on a block of the workspace: no allocation), then
+    // d_F = -H_FF^-1 g_F.
+    for (int b = 0; b < f; ++b)
+      for (int a = 0; a < f; ++a) ws->chol(a, b) = h(ws->free_set[a], ws->free_set[b]);
+    for (int a = 0; a < f; ++a) ws->d[a] = -ws->g[ws->free_set[a]];
+    {
+      Eigen::Ref<Eigen::MatrixXd> block(ws->chol.topLeftCorner(f, f));
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(block);
+      if (llt.info() != Eigen::Success) {
+        result.converged = false;
+        break;
       }
-      double s = l(a, a);
-      for (int q = 0; q < a; ++q) s -= l(a, q) * l(a, q);
-      l(a, a) = std::sqrt(std::max(s, 1e-300));
-    }
-    for (int a = 0; a < f; ++a) {  // forward: L y = -g_F
-      double s = -ws->g[ws->free_set[a]];
-      for (int q = 0; q < a; ++q) s -= l(a, q) * ws->d[q];
-      ws->d[a] = s / l(a, a);
-    }
-    for (int a = f - 1; a >= 0; --a) {  // backward: L^T d = y
-      double s = ws->d[a];
-      for (int q = a + 1; q < f; ++q) s -= l(q, a) * ws->d[q];
-      ws->d[a] = s / l(a, a);
+      Eigen::Ref<Eigen::VectorXd> rhs(ws->d.head(f));
+      llt.solveInPlace(rhs);
     }
     double max_step = 0.0;
     for (int a = 0; a < f; ++a) max_step = std::max(max_step, std::abs(ws->d[a]));

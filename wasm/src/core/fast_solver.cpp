@@ -1,5 +1,7 @@
 #include "core/fast_solver.h"
 
+#include <Eigen/Geometry>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -25,6 +27,10 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   for (int i = 0; i < k_; ++i) all_points_[i] = i;
   seg_.assign(n_, -1);
   jac_.setZero(3 * k_, n_);
+  for (auto& m : jac_axis_) m.setZero(k_, n_);
+  for (auto& m : pose_p_) m.resize(4, n_);
+  for (auto& m : pose_p0_) m.resize(4, n_);
+  pose_v_.resize(k_, 4);
   f0_ = space.neutral;
   for (int j = 0; j < n_; ++j) set_segment(j, space.segment_of(j, space.rest_values[j]));
   hess_data_.resize(n_, n_);
@@ -42,6 +48,10 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   hi_.resize(n_);
   sign_.resize(n_);
   qp_.resize(n_);
+  pose_b_.resize(6, n_);
+  pose_cb_.resize(6, n_);
+  base_target_.resize(3 * k_);
+  pose_valid_ = false;
 }
 
 void FastSolver::set_segment(int j, int seg) {
@@ -49,6 +59,9 @@ void FastSolver::set_segment(int j, int seg) {
   if (seg_[j] >= 0) f0_ -= space_->segment_bases.col(seg_[j]);
   f0_ += space_->segment_bases.col(seg);
   jac_.col(j) = space_->segment_slopes.col(seg);
+  pose_base_dirty_ = true;
+  for (int a = 0; a < 3; ++a)
+    for (int i = 0; i < k_; ++i) jac_axis_[a](i, j) = space_->segment_slopes(3 * i + a, seg);
   seg_[j] = seg;
   hess_full_valid_ = false;
 }
@@ -105,102 +118,247 @@ bool FastSolver::try_escape() {
   return true;
 }
 
+void FastSolver::pose_moments() {
+  // Centroid of the (posed) target over the weighted points, then C = sum w Q^T Q, B = sum w Q^T J, g = Q^T W r0
+  // with Q_i = [-[u_i]x, I], u_i = y_i - centroid. The centroid makes C block-diagonal. B is computed as three
+  // small GEMMs over the per-axis Jacobians: P_a = V^T J_a with V = [w, w u_x, w u_y, w u_z] (K by 4).
+  double wsum = 0.0;
+  Eigen::Vector3d cent = Eigen::Vector3d::Zero();
+  for (int i = 0; i < k_; ++i) {
+    cent += w3_[3 * i] * target_r_.segment<3>(3 * i);
+    wsum += w3_[3 * i];
+  }
+  cent /= std::max(wsum, 1e-300);
+  centroid_ = cent;
+  Eigen::Matrix3d rot_block = Eigen::Matrix3d::Zero();
+  pose_g_.setZero();
+  for (int i = 0; i < k_; ++i) {
+    const double w = w3_[3 * i];
+    if (w <= 0.0) continue;
+    const Eigen::Vector3d u = target_r_.segment<3>(3 * i) - cent;
+    rot_block += w * (u.squaredNorm() * Eigen::Matrix3d::Identity() - u * u.transpose());
+    const Eigen::Vector3d r = resid_.segment<3>(3 * i);  // already weighted
+    pose_g_.head<3>() += u.cross(r);
+    pose_g_.tail<3>() += r;
+  }
+  // y = R x + t, so V^T J_a = [1 0; (t - c) R] [w, w x]^T J_a: the K by N products are made once per frame (and
+  // after a segment change), on the fixed target x; each Gauss-Newton iteration only recombines them (4 by N).
+  if (pose_base_dirty_) {
+    for (int i = 0; i < k_; ++i) {
+      const double w = w3_[3 * i];
+      pose_v_(i, 0) = w;
+      if (w > 0.0)
+        pose_v_.block<1, 3>(i, 1) = w * Eigen::Map<const Eigen::Vector3d>(raw_target_ + 3 * i).transpose();
+      else
+        pose_v_.block<1, 3>(i, 1).setZero();
+    }
+    for (int a = 0; a < 3; ++a) pose_p0_[a].noalias() = pose_v_.transpose() * jac_axis_[a];
+    pose_base_dirty_ = false;
+  }
+  const Eigen::Vector3d shift = pose_t_ - cent;
+  for (int a = 0; a < 3; ++a) {
+    pose_p_[a].row(0) = pose_p0_[a].row(0);
+    pose_p_[a].bottomRows<3>().noalias() = pose_r_ * pose_p0_[a].bottomRows<3>();
+    pose_p_[a].bottomRows<3>().noalias() += shift * pose_p0_[a].row(0);
+  }
+  // u x J = (u_y J_z - u_z J_y, u_z J_x - u_x J_z, u_x J_y - u_y J_x); the translation rows are w^T J_a.
+  pose_b_.row(0) = pose_p_[2].row(2) - pose_p_[1].row(3);
+  pose_b_.row(1) = pose_p_[0].row(3) - pose_p_[2].row(1);
+  pose_b_.row(2) = pose_p_[1].row(1) - pose_p_[0].row(2);
+  for (int a = 0; a < 3; ++a) pose_b_.row(3 + a) = pose_p_[a].row(0);
+  Eigen::Matrix<double, 6, 6> cm = Eigen::Matrix<double, 6, 6>::Zero();
+  cm.topLeftCorner<3, 3>() = rot_block;
+  cm.bottomRightCorner<3, 3>() = wsum * Eigen::Matrix3d::Identity();
+  cm.diagonal().array() += 1e-12 * std::max(1.0, cm.diagonal().maxCoeff());
+  pose_cinv_ = cm.inverse();
+}
+
+void FastSolver::solve_sliders(const unsigned char* valid, const double* previous, bool joint_pose, bool* hess_dirty) {
+  const RigSpace& sp = *space_;
+  for (int escape = 0; escape <= n_; ++escape) {
+    // Bounded solve inside the current segments; move across inner states while that lowers the energy.
+    for (int round = 0; round < 4 * n_ + 4; ++round) {
+      if (*hess_dirty) {
+        rebuild_hessian(valid);
+        *hess_dirty = false;
+      }
+      hess_ = hess_data_;
+      hess_.diagonal().array() += ridge_ + smooth_ * (previous ? 1.0 : 0.0);
+      resid_ = (target_r_ - f0_).cwiseProduct(w3_);
+      c_.noalias() = jac_.transpose() * resid_;
+      if (joint_pose) {
+        // The rigid pose increment p = (omega, tau) eliminated in closed form: H - B^T C^-1 B, c - B^T C^-1 g.
+        pose_moments();
+        pose_cb_.noalias() = pose_cinv_.lazyProduct(pose_b_);
+        hess_.noalias() -= pose_b_.transpose().lazyProduct(pose_cb_);
+        c_.noalias() -= pose_cb_.transpose() * pose_g_;
+      }
+      for (int j = 0; j < n_; ++j) {
+        const int s = seg_[j];
+        lo_[j] = sp.segment_lower[s];
+        hi_[j] = sp.segment_upper[s];
+        sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
+        c_[j] += ridge_ * sp.rest_values[j] - 0.5 * sparse_ * sign_[j];
+        if (previous) c_[j] += smooth_ * previous[j];
+      }
+      solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
+      fit_.noalias() = jac_ * s_;
+      fit_ += f0_;
+      resid_ = target_r_ - fit_;
+      if (joint_pose) {
+        // p* = -C^-1 (g - B S); the residual with the pose moved: r + Q p*.
+        pose_step_ = -pose_cinv_ * (pose_g_ - pose_b_ * s_);
+        const Eigen::Vector3d omega = pose_step_.head<3>(), tau = pose_step_.tail<3>();
+        for (int i = 0; i < k_; ++i) {
+          const Eigen::Vector3d u = target_r_.segment<3>(3 * i) - centroid_;
+          resid_.segment<3>(3 * i) += omega.cross(u) + tau;
+        }
+      }
+      resid_.array() *= w3_.array();
+      // Segment moves: a slider on an inner state whose neighbouring segment still descends.
+      bool moved = false;
+      for (int j = 0; j < n_; ++j) {
+        const int s = seg_[j];
+        const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + (previous ? smooth_ * (s_[j] - previous[j]) : 0.0);
+        if (s_[j] >= hi_[j] && s + 1 < sp.segment_offsets[j + 1]) {
+          const double slope = -sp.segment_slopes.col(s + 1).dot(resid_) + reg +
+                               0.5 * sparse_ * (sp.segment_lower[s + 1] >= sp.rest_values[j] ? 1.0 : -1.0);
+          if (slope < 0.0) {
+            set_segment(j, s + 1);
+            moved = true;
+          }
+        } else if (s_[j] <= lo_[j] && s > sp.segment_offsets[j]) {
+          const double slope = sp.segment_slopes.col(s - 1).dot(resid_) - reg -
+                               0.5 * sparse_ * (sp.segment_lower[s - 1] >= sp.rest_values[j] ? 1.0 : -1.0);
+          if (slope < 0.0) {
+            set_segment(j, s - 1);
+            moved = true;
+          }
+        }
+      }
+      if (!moved) break;
+      *hess_dirty = true;
+    }
+    // Escapes: the piecewise-linear model is not convex across segments, so a local solve can stop in the wrong
+    // segment of a multi-state slider (its -1 state is not the mirror of its +1 state). Each such slider's best
+    // value in each other segment, with the others fixed, is found in closed form; if one lowers the energy the
+    // slider jumps there and the local solve runs again.
+    if (!try_escape()) break;
+    *hess_dirty = true;
+  }
+}
+
+double FastSolver::target_energy(const double* target, const unsigned char* valid) const {
+  double e = 0.0;
+  for (int r = 0; r < 3 * k_; ++r)
+    if (valid[r / 3]) e += (target[r] - fit_[r]) * (target[r] - fit_[r]);
+  return e;
+}
+
+void FastSolver::apply_pose(const double* target, const unsigned char* valid) {
+  for (int i = 0; i < k_; ++i) {
+    if (!valid[i]) {
+      target_r_.segment<3>(3 * i).setZero();
+      continue;
+    }
+    target_r_.segment<3>(3 * i) = pose_r_ * Eigen::Map<const Eigen::Vector3d>(target + 3 * i) + pose_t_;
+  }
+}
+
 FrameResult FastSolver::solve_frame(const double* target, const unsigned char* valid, const double* previous,
                                     double* sliders) {
   FrameResult result;
   const RigSpace& sp = *space_;
+  raw_target_ = target;
+  pose_base_dirty_ = true;
   for (int i = 0; i < k_; ++i) {
     const double w = valid[i] ? point_weight_[i] : 0.0;
     w3_.segment<3>(3 * i).setConstant(w);
     result.valid_points += valid[i] ? 1 : 0;
   }
-  // Missing points carry weight 0; give them a finite target so that 0 * NaN never appears.
-  const Eigen::Map<const Eigen::VectorXd> fixed(target, 3 * k_);
-  for (int r = 0; r < 3 * k_; ++r) target_r_[r] = valid[r / 3] ? fixed[r] : 0.0;
   for (int j = 0; j < n_; ++j) {
     s_[j] = sp.clamp(j, sliders[j]);
     set_segment(j, sp.segment_of(j, s_[j]));
   }
+  fit_.noalias() = jac_ * s_;
+  fit_ += f0_;
   bool hess_dirty = true;
-  double previous_energy = -1.0;
+  const RealignMode mode = options_.realign.mode;
   const bool realign = options_.realign_every > 0;
-  for (int it = 0; it < options_.max_iterations; ++it) {
-    result.iterations = it + 1;
-    if (realign && it % options_.realign_every == 0) {
-      fit_.noalias() = jac_ * s_;
-      fit_ += f0_;
-      realign_frame(target, fit_.data(), valid, *zones_, all_points_, options_.realign, face_size_, target_r_.data());
+  const bool pose_stage = realign && mode != RealignMode::kZones;
+  const bool zone_stage = realign && mode != RealignMode::kGlobal;
+  int it = 0;
+
+  // Stage 1, the whole-face realignment solved jointly with the sliders (Gauss-Newton on the rigid pose, which is
+  // eliminated from each bounded solve): warm-started from the previous frame's pose.
+  if (pose_stage) {
+    if (!pose_valid_) {
+      Similarity start;
+      SimilarityOptions rigid;
+      rigid.allow_scale = false;
+      if (fit_similarity_subset(target, fit_.data(), all_points_.data(), k_, valid, rigid, &start) ==
+          SimilarityStatus::kOk) {
+        pose_r_ = start.rotation;
+        pose_t_ = start.translation;
+      }
+      pose_valid_ = true;
+    }
+    apply_pose(target, valid);
+    for (; it < options_.max_iterations; ++it) {
+      solve_sliders(valid, previous, true, &hess_dirty);
+      const Eigen::Vector3d omega = pose_step_.head<3>(), tau = pose_step_.tail<3>();
+      const double angle = omega.norm();
+      const Eigen::Matrix3d step = angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
+                                               : Eigen::Matrix3d::Identity();
+      // y -> step (y - c) + c + tau, composed into the pose.
+      pose_r_ = step * pose_r_;
+      pose_t_ = step * (pose_t_ - centroid_) + centroid_ + tau;
+      // Keep the rotation bounded like the Procrustes realignment (options.realign.global).
+      const double max_angle = options_.realign.global.max_rotation;
+      if (max_angle > 0.0) {
+        Eigen::AngleAxisd aa(pose_r_);
+        if (aa.angle() > max_angle) {
+          aa.angle() = max_angle;
+          pose_r_ = aa.toRotationMatrix();
+        }
+      }
+      apply_pose(target, valid);
+      if (angle < 1e-6 && tau.norm() < 1e-6 * face_size_) {
+        ++it;
+        break;
+      }
+    }
+    fit_.noalias() = jac_ * s_;
+    fit_ += f0_;
+  } else {
+    for (int r = 0; r < 3 * k_; ++r) target_r_[r] = valid[r / 3] ? target[r] : 0.0;
+  }
+  base_target_ = target_r_;
+
+  // Stage 2: the per-zone realignment (eq. 3.30–3.31) every `realign_every` iterations, alternating with bounded
+  // solves; or, without realignment, the one bounded solve that is the exact minimiser.
+  double previous_energy = -1.0;
+  const int first_zone_iteration = it;
+  RealignOptions zone_options = options_.realign;
+  zone_options.mode = RealignMode::kZones;
+  do {
+    if (zone_stage && (it - first_zone_iteration) % options_.realign_every == 0) {
+      realign_frame(base_target_.data(), fit_.data(), valid, *zones_, all_points_, zone_options, face_size_,
+                    target_r_.data());
       for (int r = 0; r < 3 * k_; ++r)
         if (!valid[r / 3]) target_r_[r] = 0.0;
     }
-    // Escapes: the piecewise-linear model is not convex across segments, so a local solve can stop in the wrong
-    // segment of a multi-state slider (its -1 state is not the mirror of its +1 state). After each local solve,
-    // each such slider's best value in each other segment, with the others fixed, is found in closed form; if
-    // one lowers the energy the slider jumps there and the local solve runs again.
-    for (int escape = 0; escape <= n_; ++escape) {
-      // Bounded solve inside the current segments; move across inner states while that lowers the energy.
-      for (int round = 0; round < 4 * n_ + 4; ++round) {
-        if (hess_dirty) {
-          rebuild_hessian(valid);
-          hess_ = hess_data_;
-          hess_.diagonal().array() += ridge_ + smooth_ * (previous ? 1.0 : 0.0);
-          hess_dirty = false;
-        }
-        resid_ = (target_r_ - f0_).cwiseProduct(w3_);
-        c_.noalias() = jac_.transpose() * resid_;
-        for (int j = 0; j < n_; ++j) {
-          const int s = seg_[j];
-          lo_[j] = sp.segment_lower[s];
-          hi_[j] = sp.segment_upper[s];
-          sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
-          c_[j] += ridge_ * sp.rest_values[j] - 0.5 * sparse_ * sign_[j];
-          if (previous) c_[j] += smooth_ * previous[j];
-        }
-        solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
-        // Segment moves: a slider on an inner state whose neighbouring segment still descends.
-        bool moved = false;
-        fit_.noalias() = jac_ * s_;
-        fit_ += f0_;
-        resid_ = (target_r_ - fit_).cwiseProduct(w3_);
-        for (int j = 0; j < n_; ++j) {
-          const int s = seg_[j];
-          const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + (previous ? smooth_ * (s_[j] - previous[j]) : 0.0);
-          if (s_[j] >= hi_[j] && s + 1 < sp.segment_offsets[j + 1]) {
-            const double slope = -sp.segment_slopes.col(s + 1).dot(resid_) + reg +
-                                 0.5 * sparse_ * (sp.segment_lower[s + 1] >= sp.rest_values[j] ? 1.0 : -1.0);
-            if (slope < 0.0) {
-              set_segment(j, s + 1);
-              moved = true;
-            }
-          } else if (s_[j] <= lo_[j] && s > sp.segment_offsets[j]) {
-            const double slope = sp.segment_slopes.col(s - 1).dot(resid_) - reg -
-                                 0.5 * sparse_ * (sp.segment_lower[s - 1] >= sp.rest_values[j] ? 1.0 : -1.0);
-            if (slope < 0.0) {
-              set_segment(j, s - 1);
-              moved = true;
-            }
-          }
-        }
-        if (!moved) break;
-        hess_dirty = true;
-      }
-      if (!try_escape()) break;
-      hess_dirty = true;
-    }
-    resid_ = target_r_ - fit_;
-    double energy = 0.0;
-    for (int r = 0; r < 3 * k_; ++r)
-      if (valid[r / 3]) energy += resid_[r] * resid_[r];
-    result.energy_realigned = energy;
-    if (!realign) break;  // without realignment one bounded solve is the exact minimiser
+    solve_sliders(valid, previous, false, &hess_dirty);
+    ++it;
+    const double energy = target_energy(target_r_.data(), valid);
+    if (!zone_stage) break;
     if (previous_energy >= 0.0 && std::abs(previous_energy - energy) <= options_.relative_tolerance * previous_energy)
       break;
     previous_energy = energy;
-  }
-  double fixed_energy = 0.0;
-  for (int r = 0; r < 3 * k_; ++r)
-    if (valid[r / 3]) fixed_energy += (fixed[r] - fit_[r]) * (fixed[r] - fit_[r]);
-  result.energy_fixed = fixed_energy;
+  } while (it < options_.max_iterations + first_zone_iteration);
+  result.iterations = it;
+  result.energy_realigned = target_energy(target_r_.data(), valid);
+  result.energy_fixed = target_energy(target, valid);
   for (int j = 0; j < n_; ++j) sliders[j] = s_[j];
   return result;
 }

@@ -15,9 +15,15 @@
 //    with g = mean diagonal of G (the average squared slope), so both weights are dimensionless;
 //  - per-zone weights (Zones::weights) scale each zone's residuals: raise the jaw's, which the thesis' solver
 //    underestimates;
-//  - realignment every N iterations (realign.h): iteration = one bounded solve; between solves the zones' targets
-//    are realigned to the current fit (eq. 3.30–3.31); the loop stops when the energy changes by less than
-//    relative_tolerance or after max_iterations.
+//  - realignment (realign.h), in two stages. The whole-face rigid pose (the head motion in every frame) is solved
+//    *jointly* with the sliders by Gauss-Newton: at each iteration the pose increment (rotation about the target's
+//    centroid, translation) is eliminated from the bounded problem in closed form (H - B^T C^-1 B, a rank-6
+//    update), the bounded solve runs, the pose moves; 2–4 iterations, warm-started from the previous frame's pose.
+//    Then every N iterations the per-zone realignment (eq. 3.30–3.31, tightly bounded) alternates with bounded
+//    solves until the energy changes by less than relative_tolerance or after max_iterations.
+//    Tried first: alternating a Procrustes of the whole face with bounded solves (the thesis' way, applied to the
+//    head pose). On facecap's take it needed ~36 solves per frame (0.8 s for 335 frames in WASM); the joint
+//    Gauss-Newton needs 3–5, at the same energy.
 // A tiny ridge (1e-9 g) toward the rest value keeps H positive definite for sliders with no effect on the points
 // (facecap's tongueOut): they stay at rest instead of drifting.
 // Measured figures are in README.md ("Benchmark"); the energy reported is the unweighted data term of eq. 3.7.
@@ -65,6 +71,10 @@ class FastSolver {
   void set_segment(int j, int seg);
   void rebuild_hessian(const unsigned char* valid);
   bool try_escape();
+  void pose_moments();
+  void solve_sliders(const unsigned char* valid, const double* previous, bool joint_pose, bool* hess_dirty);
+  double target_energy(const double* target, const unsigned char* valid) const;
+  void apply_pose(const double* target, const unsigned char* valid);
 
   const RigSpace* space_ = nullptr;
   const Zones* zones_ = nullptr;
@@ -74,10 +84,10 @@ class FastSolver {
   Eigen::MatrixXd gram_;           // M by M, zone-weighted
   Eigen::VectorXd point_weight_;   // K zone weights
   std::vector<int> all_points_;
-  double face_size_ = 1.0;
   // Current linearisation (persists across frames: the warm start).
   std::vector<int> seg_;
   Eigen::MatrixXd jac_;            // 3K by N
+  Eigen::MatrixXd jac_axis_[3];    // K by N: the x, y, z rows of jac_
   Eigen::VectorXd f0_;             // 3K
   Eigen::MatrixXd hess_data_;      // N by N: J^T W J for the current segments and missing points
   Eigen::MatrixXd hess_;           // with ridge and smoothness
@@ -86,6 +96,20 @@ class FastSolver {
   // Scratch.
   Eigen::VectorXd w3_, delta_, target_r_, fit_, resid_, c_, s_, lo_, hi_, sign_;
   BoxQpWorkspace qp_;
+  // Whole-face pose of the current frame (warm start for the next): realigned target y = R x + t.
+  Eigen::Matrix3d pose_r_ = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d pose_t_ = Eigen::Vector3d::Zero();
+  bool pose_valid_ = false;
+  Eigen::Vector3d centroid_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, Eigen::Dynamic> pose_b_, pose_cb_;
+  Eigen::Matrix<double, 6, 6> pose_cinv_;
+  Eigen::Matrix<double, Eigen::Dynamic, 4> pose_v_;
+  Eigen::Matrix<double, 4, Eigen::Dynamic> pose_p_[3], pose_p0_[3];
+  bool pose_base_dirty_ = true;
+  const double* raw_target_ = nullptr;
+  Eigen::Matrix<double, 6, 1> pose_g_, pose_step_ = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::VectorXd base_target_;
+  double face_size_ = 1.0;
 };
 
 }  // namespace glissoir

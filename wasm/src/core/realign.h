@@ -16,13 +16,13 @@
 namespace glissoir {
 
 enum class RealignMode {
-  kGlobal = 0,        // one transform per frame for the whole face (removes the rigid head motion)
+  kGlobal = 0,        // one transform per frame for the whole face (removes the rigid head motion; default)
   kZones = 1,         // one transform per zone (the thesis, eq. 3.30)
-  kGlobalThenZones = 2,  // the global one, then a tightly bounded one per zone on top (default)
+  kGlobalThenZones = 2,  // the global one, then a tightly bounded one per zone on top
 };
 
 struct RealignOptions {
-  RealignMode mode = RealignMode::kGlobalThenZones;
+  RealignMode mode = RealignMode::kGlobal;
   SimilarityOptions global;  // bounds of the whole-face transform
   SimilarityOptions zone;    // bounds of the per-zone transforms; zone.max_shift is a fraction of the face size
   RealignOptions() {

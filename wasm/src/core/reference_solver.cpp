@@ -75,7 +75,8 @@ void ReferenceSolver::gradient() {
 }
 
 // RECHERCHELINEAIRE (Algorithm 1), written as the loop its tail recursion is.
-double ReferenceSolver::search(double lambda, double mu, double dist) {
+double ReferenceSolver::search(double lambda, double mu, double dist, bool* improved) {
+  const double start = dist;
   auto trial_energy = [&](double step) {
     trial_ = s_ - step * grad_;
     for (int t = 0; t < z_; ++t)
@@ -83,7 +84,9 @@ double ReferenceSolver::search(double lambda, double mu, double dist) {
     ++evaluations_;
     return energy(trial_, targets_r_, true);
   };
-  while (!(mu < options_.epsilon)) {
+  // A guard the thesis does not need to state: a non-finite or absurd step ends the search (mu would never fall
+  // below epsilon).
+  for (int depth = 0; depth < 200 && std::isfinite(mu) && !(mu < options_.epsilon); ++depth) {
     mu /= 2.0;
     const double left = trial_energy(lambda - mu);
     const double right = trial_energy(lambda + mu);
@@ -95,6 +98,7 @@ double ReferenceSolver::search(double lambda, double mu, double dist) {
       lambda += mu;
     }
   }
+  *improved = dist < start;
   return lambda;
 }
 
@@ -121,11 +125,20 @@ bool ReferenceSolver::iterate(int iterations) {
     delta_ = first_ ? std::numeric_limits<double>::infinity() : std::abs(previous - dist_);
     first_ = false;
     gradient();
-    lambda_ = search(lambda_, lambda_, dist_);
+    bool improved = false;
+    lambda_ = search(lambda_, lambda_, dist_, &improved);
+    if (options_.monotone && !improved) {
+      lambda_ *= 0.25;
+      continue;
+    }
     s_ -= lambda_ * grad_;
     for (int t = 0; t < z_; ++t)
       for (int j = 0; j < n_; ++j) s_(j, t) = space_->clamp(j, s_(j, t));
     lambda_ *= 2.0;
+    if (!std::isfinite(lambda_) || !std::isfinite(dist_)) {
+      done_ = true;
+      break;
+    }
   }
   if (!(delta_ > gamma_)) done_ = true;
   return done_;

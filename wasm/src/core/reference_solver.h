@@ -5,6 +5,8 @@
 //   S -= λ ∇S; λ *= 2.   γ = 10 / Z, Z = number of frames.
 //   Algorithm 1: recursive halving: μ /= 2, try λ - μ and λ + μ, move to the better if it lowers dist, until μ < ε
 //   (ε = 0.005).
+// Stopping: Δdist <= γ, or max_iterations (a cap the thesis does not have: see `monotone` below for why it is
+// needed), or a non-finite λ.
 // One change, from METHOD.md: S is clamped to each slider's range after every step and in every trial (projected
 // gradient); the thesis lets sliders drift where g is flat.
 // Notes: λ is in the units of S per unit of gradient, so ε = 0.005 and γ = 10/Z carry the thesis' units (its
@@ -26,7 +28,11 @@ struct ReferenceOptions {
   double gamma = 0.0;      // Algorithm 2; <= 0 means 10 / Z
   int realign_every = 1;   // 0: never
   RealignOptions realign;
-  int max_iterations = 100000;
+  int max_iterations = 2000;
+  // Not in the thesis: when Algorithm 1 finds no step that lowers the energy, Algorithm 2 as written still takes
+  // the step λ (then doubles λ). On facecap that makes the energy jump between ~20 and ~230 forever, so Δdist never
+  // falls below γ. monotone = true skips such a step and quarters λ instead (net halving after the doubling).
+  bool monotone = false;
 };
 
 class ReferenceSolver {
@@ -49,7 +55,7 @@ class ReferenceSolver {
   double energy(const Eigen::MatrixXd& s, const Eigen::MatrixXd& targets, bool weighted) const;
   void fit_all(const Eigen::MatrixXd& s, Eigen::MatrixXd* fits) const;
   void gradient();
-  double search(double lambda, double mu, double dist);
+  double search(double lambda, double mu, double dist, bool* improved);
 
   const RigSpace* space_ = nullptr;
   const Zones* zones_ = nullptr;

@@ -180,6 +180,7 @@ Status Session::reference_begin(int first, int count) {
   ro.realign_every = options_.realign_every;
   ro.realign = options_.realign;
   ro.max_iterations = options_.reference_max_iterations;
+  ro.monotone = options_.reference_monotone;
   // The thesis starts from the rest pose.
   Eigen::MatrixXd start(space_.slider_count, count);
   for (int t = 0; t < count; ++t) start.col(t) = space_.rest_values;
@@ -193,7 +194,7 @@ Status Session::reference_iterate(int n, bool* done) {
   *done = reference_.iterate(n);
   iterations_ += reference_.iterations() - before;
   curves_.middleCols(reference_first_, reference_count_) = reference_.sliders();
-  if (*done) {
+  {
     // Per-frame energies of the block, for the summary.
     const int k = space_.point_count;
     Eigen::VectorXd f(3 * k);
@@ -213,8 +214,8 @@ Status Session::reference_iterate(int n, bool* done) {
       const int t = reference_first_ + c;
       frame_energy_(1, t) = fixed_total > 0.0 ? frame_energy_(0, t) * realigned_total / fixed_total : 0.0;
     }
-    evaluations_ += reference_.energy_evaluations();
   }
+  if (*done) evaluations_ += reference_.energy_evaluations();
   return Status::Ok();
 }
 

@@ -31,7 +31,8 @@ struct SolveOptions {
   int max_iterations = 20;         // fast: per frame
   double reference_epsilon = 0.005;
   double reference_gamma = 0.0;    // <= 0: 10 / Z
-  int reference_max_iterations = 100000;
+  int reference_max_iterations = 2000;
+  bool reference_monotone = false;
 };
 
 struct SolveSummary {

@@ -1,3 +1,212 @@
-export async function benchCommand(): Promise<number> {
-  throw new Error('bench: not written yet');
+// `glissoir bench` (npm run bench): figures, not a timed test. Builds the thesis' 87 s take at 60 fps — 5,220
+// frames — by tiling facecap's own 97-point take back and forth (web/src/solver/facecap-ground-truth.ts), with all
+// 52 sliders, and runs side by side in one process: the fast method and the thesis' reference (Algorithms 1-2) in
+// WASM under Node, then the same case in the native build (build/native/glissoir_bench, fed a binary copy of the
+// case written under build/bench/). Prints one JSON object: frames/s, energies, ratios, peak memory.
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { parseArgs } from 'node:util';
+import { REALIGN_MODES, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
+import { loadFacecapCase, REPO_ROOT, weightMae } from '../solver/facecap-ground-truth';
+import type { RetargetPoints } from '../solver/retarget-input';
+import { setUpSession } from '../solver/solve-take';
+import { loadGlissoirNode } from '../solver/wasm-node';
+import type { RigSpace } from '../domain/rig-space';
+
+export const BENCH_FRAMES = 5220;
+
+/** The take tiled forward, backward, forward… to `frames` frames (no jump at the seams). */
+export function tilePoints(points: RetargetPoints, frames: number): { points: RetargetPoints; sourceFrame: Int32Array } {
+  const k3 = 3 * points.names.length;
+  const p = points.frameCount;
+  const positions = new Float32Array(k3 * frames);
+  const sourceFrame = new Int32Array(frames);
+  for (let t = 0; t < frames; t++) {
+    const lap = Math.floor(t / p);
+    const u = t % p;
+    const src = lap % 2 === 0 ? u : p - 1 - u;
+    sourceFrame[t] = src;
+    positions.set(points.positions.subarray(src * k3, (src + 1) * k3), t * k3);
+  }
+  return { points: { ...points, positions, frameCount: frames }, sourceFrame };
+}
+
+function writeCase(path: string, space: RigSpace, points: RetargetPoints, settings: { neutral: number; realign: number; mode: number; referenceFrames: number; gamma: number; monotone: number }): void {
+  const k = space.pointCount;
+  const n = space.sliderNames.length;
+  const states = space.stateValues.length;
+  const zones = points.zoneNames.length;
+  const parts: ArrayBufferView[] = [
+    Int32Array.from([k, n, points.frameCount, zones, states]),
+    Int32Array.from(space.stateOffsets),
+    Float64Array.from(space.stateValues),
+    Float64Array.from(space.statePositions),
+    Float64Array.from(space.neutral),
+    Float64Array.from(space.restValues),
+    Int32Array.from(points.pointZone),
+    new Float64Array(zones).fill(1),
+    points.positions,
+    Int32Array.from([settings.neutral, settings.realign, settings.mode, settings.referenceFrames]),
+    Float64Array.from([settings.gamma]),
+    Int32Array.from([settings.monotone]),
+  ];
+  writeFileSync(path, Buffer.concat(parts.map((a) => Buffer.from(a.buffer, a.byteOffset, a.byteLength))));
+}
+
+const round = (v: number, digits = 6) => Number(v.toPrecision(digits));
+
+export async function benchCommand(args: string[]): Promise<number> {
+  const { values } = parseArgs({
+    args,
+    options: {
+      frames: { type: 'string' },
+      'reference-frames': { type: 'string' },
+      neutral: { type: 'string' },
+      'realign-mode': { type: 'string' },
+      'exact-frames': { type: 'string' },
+      'exact-iterations': { type: 'string' },
+      'no-native': { type: 'boolean' },
+    },
+    strict: true,
+  });
+  const frames = values.frames ? Number(values.frames) : BENCH_FRAMES;
+  if (!(Number.isInteger(frames) && frames > 0)) throw new Error(`--frames "${values.frames}": expected a positive integer`);
+  const referenceFrames = values['reference-frames'] ? Number(values['reference-frames']) : Math.min(frames, 522);
+  if (!(Number.isInteger(referenceFrames) && referenceFrames > 0)) throw new Error(`--reference-frames "${values['reference-frames']}": expected a positive integer`);
+  const exactFrames = values['exact-frames'] ? Number(values['exact-frames']) : Math.min(frames, 100);
+  const exactIterations = values['exact-iterations'] ? Number(values['exact-iterations']) : 100;
+  if (!(Number.isInteger(exactFrames) && exactFrames > 0 && Number.isInteger(exactIterations) && exactIterations > 0))
+    throw new Error('--exact-frames and --exact-iterations: expected positive integers');
+  const neutral = (values.neutral ?? 'mean') as NeutralMethod;
+  if (!NEUTRAL_METHODS.includes(neutral)) throw new Error(`--neutral "${neutral}": expected ${NEUTRAL_METHODS.join(' | ')}`);
+  const realignMode = (values['realign-mode'] ?? 'global') as RealignMode;
+  if (!REALIGN_MODES.includes(realignMode)) throw new Error(`--realign-mode "${realignMode}": expected ${REALIGN_MODES.join(' | ')}`);
+
+  const api = await loadGlissoirNode();
+  const facecap = await loadFacecapCase();
+  const { points, sourceFrame } = tilePoints(facecap.points, frames);
+  const n = facecap.space.sliderNames.length;
+  const settings = { realign: 1, realignMode };
+
+  // Fast, WASM, in chunks of 500 frames as the worker does.
+  const fast = api.createSession();
+  setUpSession(fast, facecap.space, points);
+  const tn = performance.now();
+  fast.estimateNeutral(neutral);
+  const neutralSeconds = (performance.now() - tn) / 1000;
+  fast.setSolveSettings({ ...settings, method: 'fast' });
+  const t0 = performance.now();
+  for (let first = 0; first < frames; first += 500) fast.solveRange(first, Math.min(500, frames - first));
+  const fastSeconds = (performance.now() - t0) / 1000;
+  const fastSummary = fast.summary();
+  const fastEnergies = fast.frameEnergies();
+  const fastCurves = fast.curves();
+  const heapMB = api.raw.HEAPU8.buffer.byteLength / 2 ** 20;
+  fast.dispose();
+  // Weight error against the recorded weights of each tiled frame's source.
+  const recorded = new Float64Array(n * frames);
+  for (let t = 0; t < frames; t++) for (let j = 0; j < n; j++) recorded[t * n + j] = facecap.weights[sourceFrame[t] * n + j];
+  const subset = (e: Float64Array, count: number) => e.subarray(0, count).reduce((a, b) => a + b, 0);
+
+  // The reference (Algorithms 1-2, gamma = 10 / Z), WASM, on the first frames: exactly as the thesis (capped: it
+  // never meets its stopping rule here) and with the monotone guard (core/reference_solver.h).
+  const runReference = (monotone: boolean, count: number, maxIterations: number) => {
+    const ref = api.createSession();
+    setUpSession(ref, facecap.space, points);
+    ref.estimateNeutral(neutral);
+    ref.setSolveSettings({ ...settings, method: 'reference', referenceMonotone: monotone, referenceMaxIterations: maxIterations });
+    const t1 = performance.now();
+    ref.referenceBegin(0, count);
+    while (!ref.referenceIterate(10));
+    const seconds = (performance.now() - t1) / 1000;
+    const summary = ref.summary();
+    const curves = ref.curves();
+    ref.dispose();
+    const fps = count / seconds;
+    return {
+      variant: monotone ? 'monotone guard' : 'exactly as the thesis',
+      frames: count,
+      subset: `the first ${count} of ${frames} frames: about ${Math.round(frames / fps)} s for all of them at this rate`,
+      gamma: round(10 / count),
+      maxIterations,
+      stoppedBy: summary.iterations >= maxIterations ? 'the iteration cap (delta E never fell below gamma)' : 'gamma = 10 / Z',
+      seconds: round(seconds),
+      framesPerSecond: round(fps),
+      iterations: summary.iterations,
+      energyEvaluations: summary.energyEvaluations,
+      energyFixed: round(summary.energyFixed),
+      energyRealigned: round(summary.energyRealigned),
+      weightMae: round(weightMae(curves, recorded, n, frames, count), 4),
+      fastOnSameFrames: {
+        energyFixed: round(subset(fastEnergies.fixed, count)),
+        energyRealigned: round(subset(fastEnergies.realigned, count)),
+        weightMae: round(weightMae(fastCurves, recorded, n, frames, count), 4),
+      },
+      fastSpeedRatio: round(fastFps / fps, 4),
+    };
+  };
+  const fastFps = frames / fastSeconds;
+  const reference = runReference(true, referenceFrames, 2000);
+  const thesis = runReference(false, exactFrames, exactIterations);
+  const wasm = {
+    fast: {
+      frames,
+      seconds: round(fastSeconds),
+      framesPerSecond: round(fastFps),
+      energyFixed: round(fastSummary.energyFixed),
+      energyRealigned: round(fastSummary.energyRealigned),
+      iterationsPerFrame: round(fastSummary.iterations / frames, 4),
+      weightMae: round(weightMae(fastCurves, recorded, n, frames), 4),
+    },
+    reference,
+    referenceExactThesis: thesis,
+    neutralSeconds: round(neutralSeconds),
+    heapMB: round(heapMB, 4),
+  };
+  const refFps = reference.framesPerSecond;
+
+  let native: unknown = null;
+  const nativeBin = join(REPO_ROOT, 'build', 'native', 'glissoir_bench');
+  if (!values['no-native']) {
+    if (!existsSync(nativeBin)) {
+      native = { error: `${nativeBin} is missing: run "npm run bench" (it builds build/native first)` };
+    } else {
+      const dir = join(REPO_ROOT, 'build', 'bench');
+      mkdirSync(dir, { recursive: true });
+      const casePath = join(dir, `facecap-${frames}.bin`);
+      writeCase(casePath, facecap.space, points, { neutral: NEUTRAL_METHODS.indexOf(neutral), realign: 1, mode: REALIGN_MODES.indexOf(realignMode), referenceFrames, gamma: 0, monotone: 1 });
+      const run = spawnSync(nativeBin, [casePath], { encoding: 'utf8' });
+      native = run.status === 0 ? JSON.parse(run.stdout) : { error: run.stderr.trim() || `exit ${run.status}` };
+    }
+  }
+  const nativeFast = (native as { fast?: { framesPerSecond: number } } | null)?.fast;
+  const result = {
+    case: {
+      frames,
+      points: points.names.length,
+      sliders: n,
+      source: `facecap-track-97.csv (${facecap.points.frameCount} frames, recorded weights and head motion) tiled back and forth`,
+      neutral,
+      realign: settings.realign,
+      realignMode,
+    },
+    wasm,
+    native,
+    ratios: {
+      fastOverReferenceSpeed: round(fastFps / refFps, 4),
+      fastEnergyOverReferenceOnSameFrames: round(reference.fastOnSameFrames.energyRealigned / reference.energyRealigned, 4),
+      fastEnergyOverExactThesisOnSameFrames: round(thesis.fastOnSameFrames.energyRealigned / thesis.energyRealigned, 4),
+      wasmOverNativeTime: nativeFast ? round(nativeFast.framesPerSecond / fastFps, 4) : null,
+    },
+    targets: {
+      fastAtLeast100xReference: fastFps / refFps >= 100,
+      fastEnergyNotAboveReference: reference.fastOnSameFrames.energyRealigned <= reference.energyRealigned,
+      wholeTakeUnderOneSecondInWasm: fastSeconds < 1,
+      wasmWithin1_5xNative: nativeFast ? nativeFast.framesPerSecond / fastFps <= 1.5 : null,
+    },
+    peakMemoryMB: { nodeRss: round(process.memoryUsage().rss / 2 ** 20, 4), wasmHeap: round(heapMB, 4), native: (native as { peakRssMB?: number } | null)?.peakRssMB ?? null },
+  };
+  process.stdout.write(`${JSON.stringify(result, null, 2)}\n`);
+  return 0;
 }

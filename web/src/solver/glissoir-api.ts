@@ -32,6 +32,8 @@ export interface SolveSettings {
   epsilon: number;
   gamma: number;
   referenceMaxIterations: number;
+  /** Reference: skip a step Algorithm 1 could not make lower the energy (not in the thesis; see reference_solver.h). */
+  referenceMonotone: boolean;
 }
 
 export const SOLVE_DEFAULTS: SolveSettings = {
@@ -39,14 +41,15 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   realign: 1,
   smooth: 0,
   sparsity: 0,
-  realignMode: 'global+zones',
+  realignMode: 'global',
   zoneMaxScale: 1.02,
   zoneMaxDegrees: 3,
   zoneMaxShift: 0.01,
   maxIterations: 20,
   epsilon: 0.005,
   gamma: 0,
-  referenceMaxIterations: 100000,
+  referenceMaxIterations: 2000,
+  referenceMonotone: false,
 };
 
 export interface NeutralInfo {
@@ -249,7 +252,7 @@ export class SolverSession {
     this.check(
       raw._gl_session_set_solve_options(this.ptr, method, s.realign, s.smooth, s.sparsity, mode, s.zoneMaxScale, s.zoneMaxDegrees, s.zoneMaxShift, s.maxIterations),
     );
-    this.check(raw._gl_session_set_reference_options(this.ptr, s.epsilon, s.gamma, s.referenceMaxIterations));
+    this.check(raw._gl_session_set_reference_options(this.ptr, s.epsilon, s.gamma, s.referenceMaxIterations, s.referenceMonotone ? 1 : 0));
     return s;
   }
 

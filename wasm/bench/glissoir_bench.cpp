@@ -1,0 +1,138 @@
+// The native side of `glissoir bench` (web/src/cli/bench-command.ts): reads the case the TypeScript side wrote
+// (rig space, zones, performance, settings; layout in read_case below), runs the same C ABI as the WASM module —
+// fast on every frame, the reference on the first `reference_frames` — and prints one JSON object of figures.
+// Figures, not a timed test: nothing here passes or fails.
+#include <sys/resource.h>
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "api/glissoir_api.h"
+
+namespace {
+
+struct Case {
+  int32_t k = 0, n = 0, p = 0, zones = 0, states = 0;
+  std::vector<int32_t> state_offsets, point_zone;
+  std::vector<double> state_values, state_positions, neutral, rest, zone_weights;
+  std::vector<float> positions;
+  int32_t neutral_method = 0, realign = 1, realign_mode = 0, reference_frames = 0;
+  double reference_gamma = 0.0;
+  int32_t monotone = 0;
+};
+
+template <typename T>
+bool read_into(std::ifstream& in, std::vector<T>* v, size_t count) {
+  v->resize(count);
+  in.read(reinterpret_cast<char*>(v->data()), static_cast<std::streamsize>(count * sizeof(T)));
+  return static_cast<bool>(in);
+}
+
+// Little-endian: int32 k, n, p, zones, states; int32 state_offsets[n+1]; f64 state_values[states];
+// f64 state_positions[states*3k]; f64 neutral[3k]; f64 rest[n]; int32 point_zone[k]; f64 zone_weights[zones];
+// f32 positions[3kp]; int32 neutral_method, realign, realign_mode, reference_frames; f64 reference_gamma;
+// int32 monotone.
+bool read_case(const char* path, Case* c) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  int32_t head[5];
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  c->k = head[0];
+  c->n = head[1];
+  c->p = head[2];
+  c->zones = head[3];
+  c->states = head[4];
+  const size_t k3 = 3 * static_cast<size_t>(c->k);
+  if (!in || !read_into(in, &c->state_offsets, c->n + 1) || !read_into(in, &c->state_values, c->states) ||
+      !read_into(in, &c->state_positions, c->states * k3) || !read_into(in, &c->neutral, k3) ||
+      !read_into(in, &c->rest, c->n) || !read_into(in, &c->point_zone, c->k) ||
+      !read_into(in, &c->zone_weights, c->zones) || !read_into(in, &c->positions, k3 * c->p))
+    return false;
+  int32_t tail[4];
+  in.read(reinterpret_cast<char*>(tail), sizeof tail);
+  in.read(reinterpret_cast<char*>(&c->reference_gamma), sizeof c->reference_gamma);
+  in.read(reinterpret_cast<char*>(&c->monotone), sizeof c->monotone);
+  c->neutral_method = tail[0];
+  c->realign = tail[1];
+  c->realign_mode = tail[2];
+  c->reference_frames = tail[3];
+  return static_cast<bool>(in);
+}
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+gl_session* open_session(const Case& c, int method) {
+  gl_session* s = gl_session_create();
+  if (gl_session_set_rig_space(s, c.k, c.n, c.state_offsets.data(), c.state_values.data(), c.state_positions.data(),
+                               c.neutral.data(), c.rest.data()) ||
+      gl_session_set_zones(s, c.zones, c.point_zone.data(), nullptr, c.zone_weights.data()) ||
+      gl_session_set_performance(s, c.k, c.p, c.positions.data()) ||
+      gl_session_estimate_neutral(s, c.neutral_method) ||
+      gl_session_set_solve_options(s, method, c.realign, 0.0, 0.0, c.realign_mode, 1.02, 3.0, 0.01, 20) ||
+      gl_session_set_reference_options(s, 0.005, c.reference_gamma, 2000, c.monotone)) {
+    std::fprintf(stderr, "glissoir_bench: %s\n", gl_session_error(s));
+    gl_session_destroy(s);
+    return nullptr;
+  }
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: glissoir_bench CASE.bin   (written by `glissoir bench`)\n");
+    return 2;
+  }
+  Case c;
+  if (!read_case(argv[1], &c)) {
+    std::fprintf(stderr, "glissoir_bench: %s: cannot read the case (truncated or missing)\n", argv[1]);
+    return 1;
+  }
+  double summary[6];
+  // Fast, every frame, in chunks of 500 as the worker does.
+  gl_session* fast = open_session(c, 0);
+  if (!fast) return 1;
+  const double t0 = now();
+  for (int first = 0; first < c.p; first += 500) gl_session_solve_range(fast, first, std::min(500, c.p - first));
+  const double fast_seconds = now() - t0;
+  gl_session_summary(fast, summary);
+  const double fast_fixed = summary[0], fast_realigned = summary[1];
+  std::vector<double> energies(2 * static_cast<size_t>(c.p));
+  gl_session_frame_energies(fast, energies.data());
+  const int rf = std::max(1, std::min(c.reference_frames, c.p));
+  double fast_subset_fixed = 0.0, fast_subset_realigned = 0.0;
+  for (int t = 0; t < rf; ++t) {
+    fast_subset_fixed += energies[t];
+    fast_subset_realigned += energies[c.p + t];
+  }
+  gl_session_destroy(fast);
+
+  gl_session* ref = open_session(c, 1);
+  if (!ref) return 1;
+  const double t1 = now();
+  gl_session_reference_begin(ref, 0, rf);
+  int done = 0;
+  while (!done) gl_session_reference_iterate(ref, 10, &done);
+  const double ref_seconds = now() - t1;
+  gl_session_summary(ref, summary);
+  gl_session_destroy(ref);
+
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf(
+      "{\"build\":\"%s\",\"fast\":{\"frames\":%d,\"seconds\":%.6f,\"framesPerSecond\":%.1f,\"energyFixed\":%.9g,"
+      "\"energyRealigned\":%.9g,\"subsetEnergyFixed\":%.9g,\"subsetEnergyRealigned\":%.9g},"
+      "\"reference\":{\"frames\":%d,\"seconds\":%.6f,\"framesPerSecond\":%.3f,\"iterations\":%.0f,"
+      "\"energyEvaluations\":%.0f,\"energyFixed\":%.9g,\"energyRealigned\":%.9g},\"peakRssMB\":%.1f}\n",
+      gl_build_info(), c.p, fast_seconds, c.p / fast_seconds, fast_fixed, fast_realigned, fast_subset_fixed,
+      fast_subset_realigned, rf, ref_seconds, rf / ref_seconds, summary[4], summary[5], summary[0], summary[1],
+      usage.ru_maxrss / 1024.0);
+  return 0;
+}
