@@ -87,6 +87,25 @@ test('every edit is undoable with labels and shortcuts, autosaved, and restored 
   expect(errors).toEqual([]);
 });
 
+test("a user's own rig file comes back after a reload, from the bytes the autosave kept", async ({ page }) => {
+  await openDemo(page);
+  // The user opens a rig from disk: the bone rig with its sidecar (kind "file": the page cannot read it again).
+  await page.getByTestId('rig-file-input').setInputFiles(['public/rigs/rocketbox_Female_Adult_01.glb', 'public/rigs/rocketbox_Female_Adult_01.rig.json']);
+  await expect(page.getByTestId('rig-status')).toContainText('rocketbox_Female_Adult_01.glb: ');
+  const sliders = await page.evaluate(() => (window as unknown as { __glissoir: { sliderNames(): string[] } }).__glissoir.sliderNames());
+  expect(sliders.length).toBe(37);
+  await expect(page.getByTestId('autosave-status')).toContainText('autosaved');
+  await project(page, (p) => p.flushAutosave());
+  await page.reload();
+  await expect(page.getByTestId('project-message')).toContainText('restored your last session', { timeout: 30_000 });
+  await expect(page.getByTestId('project-message')).toContainText('rig rocketbox_Female_Adult_01.glb');
+  await expect(page.getByTestId('rig-status')).toContainText('rocketbox_Female_Adult_01.glb: ');
+  // The same 37 authored sliders: the sidecar came back with the bytes.
+  expect(await page.evaluate(() => (window as unknown as { __glissoir: { sliderNames(): string[] } }).__glissoir.sliderNames())).toEqual(sliders);
+  const saved = JSON.parse((await project(page, (p) => p.text())).text);
+  expect(saved.rig).toMatchObject({ kind: 'file', name: 'rocketbox_Female_Adult_01.glb', sidecar: { name: 'rocketbox_Female_Adult_01.rig.json' } });
+});
+
 test('a project saves as one file, opens again, and a bad file is refused naming its field, changing nothing', async ({ page }) => {
   await openDemo(page);
   await page.getByTestId('solve-method').selectOption('reference');

@@ -22,6 +22,20 @@ describe('autosave records', () => {
     expect(back.demo).toBe('facecap-track-97');
   });
 
+  it("keeps a rig's bytes (an ArrayBuffer, small or big) intact", async () => {
+    const glb = readFileSync(join(__dirname, '..', '..', '..', 'public', 'rigs', 'rocketbox_Female_Adult_01.glb'));
+    // Three copies: past the 1 MiB Blob threshold (the file itself, 0.39 MB, stays an ArrayBuffer).
+    const big = Buffer.concat([glb, glb, glb]);
+    const bytes = big.buffer.slice(big.byteOffset, big.byteOffset + big.byteLength) as ArrayBuffer;
+    const small = glb.buffer.slice(glb.byteOffset, glb.byteOffset + 1000) as ArrayBuffer;
+    expect((pack({ bytes }) as { bytes: { __typed?: string } }).bytes.__typed).toBe('ArrayBuffer');
+    const back = (await unpack(pack({ reference: { kind: 'file', name: 'r.glb' }, bytes, small }))) as { bytes: ArrayBuffer; small: ArrayBuffer; reference: { name: string } };
+    expect(back.bytes).toBeInstanceOf(ArrayBuffer);
+    expect(Buffer.from(back.bytes).equals(big)).toBe(true);
+    expect(back.small.byteLength).toBe(1000);
+    expect(back.reference.name).toBe('r.glb');
+  });
+
   it('keeps the corrected curves with the keys and the solve in its own record', () => {
     const solved = { fps: 30, startTime: 0, frameCount: 2, sliderNames: ['a'], ranges: [[0, 1]] as [number, number][], values: new Float64Array([0, 1]) };
     const corrected = { values: new Float64Array([0.5, 1]), mask: new Float32Array([1, 0]) };

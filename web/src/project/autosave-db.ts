@@ -13,11 +13,12 @@ import type { ProjectDocument, RigReference } from './project-document';
  */
 const BLOB_BYTES = 1 << 20;
 
-type Packed = { __typed: 'Float32Array' | 'Float64Array' | 'Int32Array'; blob: Blob };
+type Packed = { __typed: 'Float32Array' | 'Float64Array' | 'Int32Array' | 'ArrayBuffer'; blob: Blob };
 const TYPED = { Float32Array, Float64Array, Int32Array } as const;
 
 /** Replaces big typed arrays (in plain objects and arrays, a few levels deep) by Blobs. */
 export function pack(value: unknown, depth = 0): unknown {
+  if (value instanceof ArrayBuffer) return value.byteLength < BLOB_BYTES ? value : ({ __typed: 'ArrayBuffer', blob: new Blob([value]) } satisfies Packed);
   if (ArrayBuffer.isView(value)) {
     const name = value.constructor.name as Packed['__typed'];
     if (value.byteLength < BLOB_BYTES || !(name in TYPED)) return value;
@@ -25,14 +26,19 @@ export function pack(value: unknown, depth = 0): unknown {
   }
   if (depth > 6 || value === null || typeof value !== 'object') return value;
   if (Array.isArray(value)) return value.length > 10_000 ? value : value.map((v) => pack(v, depth + 1));
+  if (Object.getPrototypeOf(value) !== Object.prototype) return value; // a Blob, a Date…: stored as it is
   return Object.fromEntries(Object.entries(value).map(([k, v]) => [k, pack(v, depth + 1)]));
 }
 
 export async function unpack(value: unknown, depth = 0): Promise<unknown> {
   if (depth > 6 || value === null || typeof value !== 'object' || ArrayBuffer.isView(value)) return value;
   const packed = value as Partial<Packed>;
-  if (packed.__typed && packed.blob instanceof Blob) return new TYPED[packed.__typed](await packed.blob.arrayBuffer());
+  if (packed.__typed && packed.blob instanceof Blob) {
+    const bytes = await packed.blob.arrayBuffer();
+    return packed.__typed === 'ArrayBuffer' ? bytes : new TYPED[packed.__typed](bytes);
+  }
   if (Array.isArray(value)) return value.length > 10_000 ? value : Promise.all(value.map((v) => unpack(v, depth + 1)));
+  if (value instanceof ArrayBuffer || Object.getPrototypeOf(value) !== Object.prototype) return value;
   const entries = await Promise.all(Object.entries(value).map(async ([k, v]) => [k, await unpack(v, depth + 1)] as const));
   return Object.fromEntries(entries);
 }
