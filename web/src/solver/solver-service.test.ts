@@ -1,0 +1,62 @@
+// The worker's logic in Node: the typed protocol, a chunked solve with progress, and cancel between chunks.
+import { beforeAll, describe, expect, it } from 'vitest';
+import { loadFacecapCase, type FacecapCase } from './facecap-ground-truth';
+import { transferablesOf } from './protocol';
+import { SolverService } from './solver-service';
+import { loadGlissoirNode } from './wasm-node';
+
+let facecap: FacecapCase;
+beforeAll(async () => {
+  facecap = await loadFacecapCase();
+}, 60000);
+
+async function openService() {
+  const service = new SolverService(await loadGlissoirNode());
+  const pts = facecap.points;
+  await service.handle('openRigSpace', { space: facecap.space });
+  await service.handle('loadPerformance', { pointCount: pts.names.length, frameCount: pts.frameCount, positions: pts.positions, pointZone: pts.pointZone, zoneNames: pts.zoneNames });
+  await service.handle('estimateNeutral', { method: 'mean' });
+  return service;
+}
+
+describe('SolverService', () => {
+  it('solves in chunks with progress, then answers correction edits with re-blended curves', async () => {
+    const service = await openService();
+    const progress: number[] = [];
+    const r = await service.handle('solve', { settings: {}, chunkFrames: 100 }, {
+      onProgress: (done) => progress.push(done),
+      isCancelled: () => false,
+      yieldToMessages: async () => {},
+    });
+    expect(progress).toEqual([100, 200, 300, 335]);
+    expect(r.cancelled).toBe(false);
+    expect(r.summary.framesSolved).toBe(335);
+    expect(r.curves.length).toBe(52 * 335);
+    // Everything a response carries in typed arrays is transferable.
+    expect(transferablesOf(r).length).toBeGreaterThanOrEqual(4);
+    const key = new Float64Array(52).fill(0);
+    const c = await service.handle('setCorrection', { frame: 10, values: key });
+    expect(c.corrections).toBe(1);
+    expect(c.curves[10]).toBe(0);
+    await expect(service.handle('removeCorrection', { frame: 11 })).rejects.toThrow('corrections: no correction at frame 11');
+    service.dispose();
+  });
+
+  it('stops between chunks when cancelled and says so', async () => {
+    const service = await openService();
+    let chunks = 0;
+    const r = await service.handle('solve', { settings: {}, chunkFrames: 50 }, {
+      onProgress: () => chunks++,
+      isCancelled: () => chunks >= 2,
+      yieldToMessages: async () => {},
+    });
+    expect(r.cancelled).toBe(true);
+    expect(r.summary.framesSolved).toBe(100);
+    service.dispose();
+  });
+
+  it('refuses a solve before a rig space is open', async () => {
+    const service = new SolverService(await loadGlissoirNode());
+    await expect(service.handle('estimateNeutral', { method: 'mean' })).rejects.toThrow('solver: open a rig space first');
+  });
+});

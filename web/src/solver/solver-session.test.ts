@@ -1,0 +1,157 @@
+// The solver through the WASM module on real data: facecap's own take (97 points posed by the recorded weights
+// and moved by the recorded head motion) solved back to the recorded weights, and the bad-input messages.
+import { beforeAll, describe, expect, it } from 'vitest';
+import type { RigSpace } from '../domain/rig-space';
+import { loadFacecapCase, weightMae, type FacecapCase } from './facecap-ground-truth';
+import { SolverError, type GlissoirApi } from './glissoir-api';
+import { retargetPoints, RetargetInputError } from './retarget-input';
+import { setUpSession, solveTake } from './solve-take';
+import { loadGlissoirNode } from './wasm-node';
+import { tilePoints } from '../cli/bench-command';
+
+let api: GlissoirApi;
+let facecap: FacecapCase;
+
+beforeAll(async () => {
+  api = await loadGlissoirNode();
+  facecap = await loadFacecapCase();
+}, 60000);
+
+describe('facecap solved back to its recorded weights', () => {
+  it('fast: every frame, weight MAE and energies', () => {
+    const n = facecap.space.sliderNames.length;
+    const p = facecap.points.frameCount;
+    const r = solveTake(api, facecap.space, facecap.points, { neutral: 'mean', settings: {} });
+    const mae = weightMae(r.curves, facecap.weights, n, p);
+    console.log(`fast: weight MAE ${mae.toFixed(4)} over ${p} frames x ${n} sliders, energy fixed ${r.summary.energyFixed.toFixed(2)}, realigned ${r.summary.energyRealigned.toFixed(4)}, ${r.solveSeconds.toFixed(3)} s`);
+    // Measured 0.092 with the mean neutral (the take's neutral frames still carry ~0.09 of weight on average).
+    expect(mae).toBeLessThan(0.12);
+    expect(r.curves.every(Number.isFinite)).toBe(true);
+    // The realigned energy is the head motion removed: far below the fixed one.
+    expect(r.summary.energyRealigned).toBeLessThan(0.01 * r.summary.energyFixed);
+    // jawOpen follows the recording: correlation of the solved and recorded curves.
+    const j = facecap.space.sliderNames.indexOf('jawOpen');
+    const solved = Array.from({ length: p }, (_, t) => r.curves[j * p + t]);
+    const recorded = Array.from({ length: p }, (_, t) => facecap.weights[t * n + j]);
+    expect(correlation(solved, recorded)).toBeGreaterThan(0.9);
+  });
+
+  it('reference (Algorithms 1-2) on the first 60 frames: slower, and no lower an energy than fast', () => {
+    const n = facecap.space.sliderNames.length;
+    const p = facecap.points.frameCount;
+    const frames = 60;
+    const ref = solveTake(api, facecap.space, facecap.points, { neutral: 'mean', settings: { method: 'reference', referenceMonotone: true }, referenceFrames: frames });
+    const fast = api.createSession();
+    setUpSession(fast, facecap.space, facecap.points);
+    fast.estimateNeutral('mean');
+    fast.setSolveSettings({});
+    fast.solveRange(0, p);
+    const fastEnergy = fast.frameEnergies().realigned.subarray(0, frames).reduce((a, b) => a + b, 0);
+    const fastCurves = fast.curves();
+    fast.dispose();
+    const refMae = weightMae(ref.curves, facecap.weights, n, p, frames);
+    const fastMae = weightMae(fastCurves, facecap.weights, n, p, frames);
+    console.log(`reference: ${ref.summary.iterations} iterations, weight MAE ${refMae.toFixed(4)}, energy ${ref.summary.energyRealigned.toFixed(4)}; fast on the same frames: MAE ${fastMae.toFixed(4)}, energy ${fastEnergy.toFixed(4)}`);
+    expect(ref.summary.framesSolved).toBe(frames);
+    expect(fastEnergy).toBeLessThanOrEqual(ref.summary.energyRealigned);
+    expect(refMae).toBeLessThan(0.3);
+  });
+
+  it('re-blends a 5,220-frame take in milliseconds when a correction key is added or moved', () => {
+    const { points } = tilePoints(facecap.points, 5220);
+    const s = api.createSession();
+    try {
+      setUpSession(s, facecap.space, points);
+      s.estimateNeutral('mean');
+      s.setSolveSettings({ realign: 0 });
+      s.solveRange(0, 5220);
+      const n = s.sliderCount;
+      const key = s.curves().filter((_, i) => i % 5220 === 100);
+      key[facecap.space.sliderNames.indexOf('jawOpen')] = 1;
+      const t0 = performance.now();
+      s.setCorrection(100, key);
+      const { values, mask } = s.blendedCurves();
+      const addMs = performance.now() - t0;
+      const t1 = performance.now();
+      s.removeCorrection(100);
+      s.setCorrection(110, key);
+      s.blendedCurves();
+      const moveMs = performance.now() - t1;
+      console.log(`corrections on 5,220 frames: add + blend ${addMs.toFixed(1)} ms, move + blend ${moveMs.toFixed(1)} ms`);
+      expect(values[facecap.space.sliderNames.indexOf('jawOpen') * 5220 + 100]).toBeCloseTo(1, 9);
+      expect(mask[100]).toBe(1);
+      expect(values.length).toBe(n * 5220);
+      expect(addMs).toBeLessThan(200); // a few ms on an idle machine; generous for a shared CI box
+    } finally {
+      s.dispose();
+    }
+  });
+});
+
+describe('bad input is refused with a message naming it', () => {
+  function session(space: RigSpace = facecap.space) {
+    const s = api.createSession();
+    s.setRigSpace(space);
+    return s;
+  }
+
+  it('an all-NaN frame is held from the previous one and reported', () => {
+    const pts = { ...facecap.points, positions: facecap.points.positions.slice() };
+    const k3 = 3 * pts.names.length;
+    pts.positions.fill(NaN, 40 * k3, 41 * k3);
+    const r = solveTake(api, facecap.space, pts, { neutral: 'mean', settings: {} });
+    expect(r.warnings).toContain('frame 40: no tracked point (all NaN); sliders held from the previous frame');
+    expect(r.summary.heldFrames).toBe(1);
+    expect(r.curves.every(Number.isFinite)).toBe(true);
+  });
+
+  it('mismatched point names between the map and the performance', () => {
+    const perf = { ...facecap.performance, pointNames: facecap.performance.pointNames.map((n, i) => (i === 3 ? 'renamed' : n)) };
+    const map = { zones: [{ id: 'all', label: 'All', closed: false }], points: facecap.points.names.map((name, i) => ({ name, vertex: facecap.points.vertices[i], zone: 'all' })) };
+    expect(() => retargetPoints(perf, map, 'm.json')).toThrow(RetargetInputError);
+    expect(() => retargetPoints(perf, map, 'm.json')).toThrow(`m.json: 1 point(s) of the map are not in the performance ${perf.source}: "${facecap.points.names[3]}"`);
+  });
+
+  it('an empty take', () => {
+    const s = session();
+    expect(() => s.setPerformance(97, 0, new Float32Array(0))).toThrow('performance: the take is empty (0 frames)');
+    s.dispose();
+  });
+
+  it('a collinear zone', () => {
+    const s = session();
+    const pts = facecap.points;
+    const positions = pts.positions.slice();
+    // Zone 0's points put on one line in every frame.
+    const members = [...pts.pointZone.keys()].filter((i) => pts.pointZone[i] === 0);
+    for (let t = 0; t < pts.frameCount; t++)
+      members.forEach((i, m) => positions.set([m, 2 * m, 3 * m], (t * 97 + i) * 3));
+    s.setZones(pts.pointZone, pts.zoneNames);
+    s.setPerformance(97, pts.frameCount, positions);
+    expect(() => s.estimateNeutral('mean-zones')).toThrow(`neutral: zone "${pts.zoneNames[0]}": its points are collinear or coincident, so its alignment is undefined`);
+    s.dispose();
+  });
+
+  it('unsorted and duplicate states', () => {
+    const space = { ...facecap.space, stateValues: facecap.space.stateValues.slice() };
+    const s = api.createSession();
+    space.stateValues[space.stateOffsets[4]] = 2; // slider 4: states 2, 1
+    expect(() => s.setRigSpace(space)).toThrow(/^rig space: slider 4 states are not strictly increasing \(state 0 = 2\.0+, state 1 = 1\.0+\): unsorted or duplicate states$/);
+    space.stateValues[space.stateOffsets[4]] = 1; // slider 4: states 1, 1
+    expect(() => s.setRigSpace(space)).toThrow(SolverError);
+    expect(() => s.setRigSpace(space)).toThrow(/slider 4 states are not strictly increasing .*unsorted or duplicate states/);
+    s.dispose();
+  });
+});
+
+function correlation(a: number[], b: number[]): number {
+  const ma = a.reduce((x, y) => x + y, 0) / a.length;
+  const mb = b.reduce((x, y) => x + y, 0) / b.length;
+  let sab = 0, saa = 0, sbb = 0;
+  for (let i = 0; i < a.length; i++) {
+    sab += (a[i] - ma) * (b[i] - mb);
+    saa += (a[i] - ma) ** 2;
+    sbb += (b[i] - mb) ** 2;
+  }
+  return sab / Math.sqrt(saa * sbb);
+}
