@@ -146,7 +146,43 @@ export async function benchCommand(args: string[]): Promise<number> {
       fastSpeedRatio: round(fastFps / fps, 4),
     };
   };
+  // Speed at equal energy: the reference (monotone) run past its stopping rule until its energy on its frames is
+  // no higher than fast's on the same frames, or until the cap; the time it took is what "equal energy" costs.
+  const runReferenceToEnergy = (count: number, maxIterations: number, maxSeconds: number) => {
+    const target = subset(fastEnergies.realigned, count);
+    const ref = api.createSession();
+    setUpSession(ref, facecap.space, points);
+    ref.estimateNeutral(neutral);
+    ref.setSolveSettings({ ...settings, method: 'reference', referenceMonotone: true, gamma: 1e-300, referenceMaxIterations: maxIterations });
+    const t1 = performance.now();
+    ref.referenceBegin(0, count);
+    let energy = Infinity;
+    let iterations = 0;
+    while (!ref.referenceIterate(1)) {
+      iterations++;
+      energy = ref.summary().energyRealigned;
+      if (energy <= target || (performance.now() - t1) / 1000 > maxSeconds) break;
+    }
+    const seconds = (performance.now() - t1) / 1000;
+    energy = ref.summary().energyRealigned;
+    ref.dispose();
+    const reached = energy <= target;
+    const fps = count / seconds;
+    return {
+      variant: 'monotone guard, run until it reaches the fast energy on the same frames',
+      frames: count,
+      fastEnergyOnSameFrames: round(target),
+      reached,
+      iterations,
+      seconds: round(seconds),
+      energyRealigned: round(energy),
+      framesPerSecond: round(fps),
+      fastSpeedRatioAtEqualEnergy: `${reached ? '' : '>= '}${round(fastFps / fps, 4)}`,
+      ...(reached ? {} : { note: `not reached within ${maxIterations} iterations / ${maxSeconds} s: the ratio is a lower bound` }),
+    };
+  };
   const fastFps = frames / fastSeconds;
+  const equalEnergy = runReferenceToEnergy(Math.min(frames, 100), 2000, 60);
   const reference = runReference(true, referenceFrames, 2000);
   const thesis = runReference(false, exactFrames, exactIterations);
   const wasm = {
@@ -161,6 +197,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     },
     reference,
     referenceExactThesis: thesis,
+    referenceToFastEnergy: equalEnergy,
     neutralSeconds: round(neutralSeconds),
     heapMB: round(heapMB, 4),
   };
@@ -195,12 +232,13 @@ export async function benchCommand(args: string[]): Promise<number> {
     native,
     ratios: {
       fastOverReferenceSpeed: round(fastFps / refFps, 4),
+      fastOverReferenceSpeedAtEqualEnergy: equalEnergy.fastSpeedRatioAtEqualEnergy,
       fastEnergyOverReferenceOnSameFrames: round(reference.fastOnSameFrames.energyRealigned / reference.energyRealigned, 4),
       fastEnergyOverExactThesisOnSameFrames: round(thesis.fastOnSameFrames.energyRealigned / thesis.energyRealigned, 4),
       wasmOverNativeTime: nativeFast ? round(nativeFast.framesPerSecond / fastFps, 4) : null,
     },
     targets: {
-      fastAtLeast100xReference: fastFps / refFps >= 100,
+      fastAtLeast100xReferenceAtEqualEnergy: fastFps / equalEnergy.framesPerSecond >= 100,
       fastEnergyNotAboveReference: reference.fastOnSameFrames.energyRealigned <= reference.energyRealigned,
       wholeTakeUnderOneSecondInWasm: fastSeconds < 1,
       wasmWithin1_5xNative: nativeFast ? nativeFast.framesPerSecond / fastFps <= 1.5 : null,
