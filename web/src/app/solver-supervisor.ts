@@ -26,7 +26,7 @@ export class SolverSupervisor {
     this.started = true;
     appController.onSolverFatal = (message, client) => this.onFatal(message, client);
     // A dead WASM module answers every request with its abort: treat that as a crash too.
-    timelineStore.subscribe((state, previous) => {
+    this.unsubscribe = timelineStore.subscribe((state, previous) => {
       if (state.solve === previous.solve || state.solve.state !== 'error' || !appController.solver) return;
       // The echo of a crash already handled (its rejected requests) is not a new crash.
       if (this.stats.lastCrash && state.solve.message.includes(this.stats.lastCrash)) return;
@@ -37,6 +37,15 @@ export class SolverSupervisor {
   }
 
   private disposing: SolverClient | null = null;
+  private unsubscribe: (() => void) | null = null;
+
+  /** Stops supervising (tests). */
+  stop(): void {
+    this.unsubscribe?.();
+    this.unsubscribe = null;
+    if (appController.onSolverFatal) appController.onSolverFatal = null;
+    this.started = false;
+  }
 
   private onFatal(message: string, client: SolverClient): void {
     if (client === this.disposing || client !== appController.solver) return; // our own dispose, or an old client
