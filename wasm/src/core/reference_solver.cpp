@@ -37,6 +37,7 @@ void ReferenceSolver::begin(const RigSpace& space, const Zones& zones, const Eig
   dist_ = std::numeric_limits<double>::infinity();
   delta_ = std::numeric_limits<double>::infinity();
   first_ = true;
+  skipped_ = false;
   done_ = false;
   iter_ = 0;
   evaluations_ = 0;
@@ -122,13 +123,18 @@ bool ReferenceSolver::iterate(int iterations) {
     const double previous = dist_;
     dist_ = energy(s_, targets_r_, true);
     ++evaluations_;
-    delta_ = first_ ? std::numeric_limits<double>::infinity() : std::abs(previous - dist_);
+    // After a skipped step (monotone) S did not move, so |Δdist| says nothing about convergence: keep the last one.
+    if (!skipped_) delta_ = first_ ? std::numeric_limits<double>::infinity() : std::abs(previous - dist_);
+    skipped_ = false;
     first_ = false;
     gradient();
     bool improved = false;
     lambda_ = search(lambda_, lambda_, dist_, &improved);
     if (options_.monotone && !improved) {
       lambda_ *= 0.25;
+      skipped_ = true;
+      // Give up when even the smallest step Algorithm 1 tries no longer helps.
+      if (lambda_ < options_.epsilon * 1e-6) done_ = true;
       continue;
     }
     s_ -= lambda_ * grad_;

@@ -69,7 +69,7 @@ class ReferenceSolver {
   std::vector<int> all_points_;
   double face_size_ = 1.0;
   double lambda_ = 1.0, dist_ = 0.0, delta_ = 0.0;
-  bool first_ = true, done_ = false;
+  bool first_ = true, done_ = false, skipped_ = false;
   int iter_ = 0, evaluations_ = 0;
 };
 

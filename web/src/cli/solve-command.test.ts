@@ -1,0 +1,56 @@
+// `glissoir solve` on facecap's own take: the curves file it writes comes back to the recorded weights.
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { describe, expect, it, vi } from 'vitest';
+import { parseCurves } from '../curves/curves-io';
+import { PUBLIC_RIGS, readRecordedWeights, SHARED_DATA } from '../solver/facecap-ground-truth';
+import { solveCommand } from './solve-command';
+
+async function run(args: string[]): Promise<{ code: number; out: string }> {
+  let out = '';
+  const spy = vi.spyOn(process.stdout, 'write').mockImplementation((chunk: string | Uint8Array) => {
+    out += String(chunk);
+    return true;
+  });
+  try {
+    return { code: await solveCommand(args), out };
+  } finally {
+    spy.mockRestore();
+  }
+}
+
+const base = ['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--performance', join(PUBLIC_RIGS, 'facecap-track-97.csv'), '--fps', '30', '--map', join(PUBLIC_RIGS, 'facecap97-facecap.map.json')];
+
+describe('glissoir solve', () => {
+  it('solves facecap back to its recorded weights and writes a glissoir.curves file', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
+    const out = join(dir, 'c.json');
+    const keys = join(dir, 'k.json');
+    writeFileSync(keys, JSON.stringify({ corrections: [{ frame: 120, values: { jawOpen: 0.9 } }] }));
+    const { code, out: line } = await run([...base, '--out', out, '--neutral', 'mean', '--corrections', keys]);
+    expect(code).toBe(0);
+    const report = JSON.parse(line);
+    expect(report).toMatchObject({ frames: 335, sliders: 52, points: 97, neutral: 'mean', method: 'fast', corrections: 1 });
+    expect(report.energy.fixed).toBeGreaterThan(report.energy.realigned);
+    expect(report.seconds).toBeGreaterThan(0);
+    const doc = parseCurves(readFileSync(out, 'utf8'), 'c.json');
+    const names = doc.sliders.map((s) => s.name);
+    const recorded = readRecordedWeights(join(SHARED_DATA, 'facecap_weights.csv'), names);
+    let sum = 0;
+    doc.sliders.forEach((s, j) => s.values.forEach((v, t) => (sum += Math.abs(v - recorded[t * names.length + j]))));
+    const mae = sum / (names.length * doc.frameCount);
+    console.log(`glissoir solve facecap: weight MAE ${mae.toFixed(4)}`);
+    expect(mae).toBeLessThan(0.12);
+    expect(doc.sliders[names.indexOf('jawOpen')].values[120]).toBeCloseTo(0.9, 5);
+    expect(doc.corrections).toEqual([{ frame: 120, values: { jawOpen: 0.9 } }]);
+  });
+
+  it('names a bad option and a bad correction key', async () => {
+    await expect(run([...base, '--out', '/tmp/x.json', '--neutral', 'median'])).rejects.toThrow('--neutral "median": expected mean | mean-zones | rbf | rbf-zones');
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
+    const keys = join(dir, 'k.json');
+    writeFileSync(keys, JSON.stringify({ corrections: [{ frame: 12, values: { noSuchSlider: 1 } }] }));
+    await expect(run([...base, '--out', join(dir, 'c.json'), '--corrections', keys])).rejects.toThrow('k.json: /corrections/0/values: the rig has no slider "noSuchSlider"');
+  });
+});
