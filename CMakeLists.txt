@@ -62,6 +62,14 @@ else()
   target_compile_definitions(glissoir_tests PRIVATE GLISSOIR_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
   gtest_discover_tests(glissoir_tests DISCOVERY_TIMEOUT 60)
 
+  # The core once more with EIGEN_RUNTIME_NO_MALLOC, to prove the fast solver allocates nothing while solving.
+  add_executable(glissoir_no_malloc_tests ${CMAKE_SOURCE_DIR}/wasm/tests/no_malloc_check.cpp ${GLISSOIR_CORE_SOURCES})
+  target_include_directories(glissoir_no_malloc_tests PRIVATE ${CMAKE_SOURCE_DIR}/wasm/src ${CMAKE_SOURCE_DIR}/wasm/tests)
+  target_link_libraries(glissoir_no_malloc_tests PRIVATE Eigen3::Eigen GTest::gtest_main)
+  target_compile_definitions(glissoir_no_malloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+  target_compile_options(glissoir_no_malloc_tests PRIVATE -UNDEBUG)  # eigen_assert must be live for the check
+  gtest_discover_tests(glissoir_no_malloc_tests DISCOVERY_TIMEOUT 60)
+
   file(GLOB GLISSOIR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/bench/*.cpp)
   if(GLISSOIR_BENCH_SOURCES)
     add_executable(glissoir_bench ${GLISSOIR_BENCH_SOURCES})
