@@ -27,7 +27,7 @@ export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --
   --neutral M            mean | mean-zones | rbf | rbf-zones (default mean)
   --method M             fast | reference (default fast)
   --realign N            realign every N iterations, 0 = never (default 1)
-  --realign-mode M       global | zones | global+zones (default global+zones)
+  --realign-mode M       global | zones | global+zones (default global)
   --smooth W             fast: temporal smoothness weight (default 0)
   --sparsity W           fast: L1 sparsity weight (default 0)
   --zone-weight Z=W      energy weight of a zone, repeatable (e.g. --zone-weight jaw=2)
@@ -105,7 +105,7 @@ export async function solveCommand(args: string[]): Promise<number> {
     if (!values[flag]) throw new Error(`--${flag} is required\n${SOLVE_USAGE}`);
   const neutral = oneOf<NeutralMethod>('neutral', values.neutral, NEUTRAL_METHODS, 'mean');
   const method = oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, 'fast');
-  const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global+zones');
+  const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global');
   const realign = Math.round(number('realign', values.realign, 1));
   const smooth = number('smooth', values.smooth, 0);
   const sparsity = number('sparsity', values.sparsity, 0);
