@@ -157,6 +157,17 @@ test('a project saves as one file, opens again, and a bad file is refused naming
     await expect(page.getByTestId('solve-method')).toHaveValue('reference');
   }
 
+  // Dropped on the page, a project file opens as a project (not as a performance or a rig).
+  await page.evaluate(async (body) => {
+    const dt = new DataTransfer();
+    dt.items.add(new File([body], 'dropped.glissoir.json'));
+    window.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+  }, text);
+  await expect(page.getByTestId('project-message')).toContainText('opened dropped.glissoir.json');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(page.getByTestId('performance-status')).toContainText('openface-test.csv: 68 points, 100 frames');
+  await page.getByTestId('clear-map').click();
+
   // A version-0 draft (the map a bare array of bindings) is migrated and opened.
   const draft = { version: 0, rig: saved.rig, performance: saved.performance, map: saved.map.points, solveSettings: { method: 'fast' }, keys: [] };
   await input.setInputFiles({ name: 'draft.glissoir.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(draft)) });

@@ -345,3 +345,20 @@ export function describe(doc: ProjectDocument): string {
 }
 
 export const projectController = new ProjectController();
+
+// A dropped .glissoir.json opens as a project. Registered when this module loads — before the components' own drop
+// handlers (performance files, rigs), which would otherwise take any .json — and only for project files.
+if (typeof window !== 'undefined') {
+  window.addEventListener(
+    'drop',
+    (event) => {
+      const files = Array.from(event.dataTransfer?.files ?? []);
+      if (files.length !== 1 || !files[0].name.toLowerCase().endsWith(PROJECT_EXTENSION)) return;
+      event.preventDefault();
+      event.stopImmediatePropagation();
+      window.dispatchEvent(new DragEvent('dragleave', { dataTransfer: event.dataTransfer })); // closes the drop hint
+      void projectController.openProjectFile(files[0]);
+    },
+    { capture: true },
+  );
+}
