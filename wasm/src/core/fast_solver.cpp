@@ -288,6 +288,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   const bool pose_stage = realign && mode != RealignMode::kZones;
   const bool zone_stage = realign && mode != RealignMode::kGlobal;
   int it = 0;
+  bool pose_converged = false;
 
   // Stage 1, the whole-face realignment solved jointly with the sliders (Gauss-Newton on the rigid pose, which is
   // eliminated from each bounded solve): warm-started from the previous frame's pose.
@@ -325,6 +326,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
       apply_pose(target, valid);
       if (angle < 1e-6 && tau.norm() < 1e-6 * face_size_) {
         ++it;
+        pose_converged = true;
         break;
       }
     }
@@ -341,7 +343,10 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   const int first_zone_iteration = it;
   RealignOptions zone_options = options_.realign;
   zone_options.mode = RealignMode::kZones;
-  do {
+  // After a converged pose stage the last step moved the pose by < 1e-6: the sliders are optimal for it to second
+  // order, and the final bounded solve is skipped unless zones follow (saves one solve in four on facecap).
+  const bool skip_final = pose_converged && !zone_stage;
+  if (!skip_final) do {
     if (zone_stage && (it - first_zone_iteration) % options_.realign_every == 0) {
       realign_frame(base_target_.data(), fit_.data(), valid, *zones_, all_points_, zone_options, face_size_,
                     target_r_.data());

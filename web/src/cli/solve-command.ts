@@ -32,6 +32,7 @@ export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --
   --sparsity W           fast: L1 sparsity weight (default 0)
   --zone-weight Z=W      energy weight of a zone, repeatable (e.g. --zone-weight jaw=2)
   --reference-frames N   reference: solve only the first N frames
+  --reference-exact      reference: Algorithm 2 exactly as printed (no monotone guard; it may not converge)
   --corrections K.json   correction keys: {"corrections": [{"frame": F, "values": {"slider": v}}]} (or a curves file)
 ${PERFORMANCE_FLAGS_USAGE}`;
 
@@ -92,6 +93,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       sparsity: { type: 'string' },
       'zone-weight': { type: 'string', multiple: true },
       'reference-frames': { type: 'string' },
+      'reference-exact': { type: 'boolean' },
       corrections: { type: 'string' },
       help: { type: 'boolean' },
     },
@@ -145,7 +147,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   }
 
   const api = await loadGlissoirNode();
-  const settings = { method, realign, realignMode, smooth, sparsity };
+  const settings = { method, realign, realignMode, smooth, sparsity, referenceMonotone: !values['reference-exact'] };
   const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames });
   let result = first;
   if (keys.length > 0) {
@@ -170,7 +172,7 @@ export async function solveCommand(args: string[]): Promise<number> {
     smooth,
     sparsity,
     ...(Object.keys(zoneWeights).length ? { zoneWeights } : {}),
-    ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations } : {}),
+    ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations, referenceExact: !!values['reference-exact'] } : {}),
     corrections: keys.length,
     energy: { fixed: round(result.summary.energyFixed), realigned: round(result.summary.energyRealigned) },
     seconds: round(result.solveSeconds + result.neutralSeconds),

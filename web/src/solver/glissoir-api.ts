@@ -32,7 +32,8 @@ export interface SolveSettings {
   epsilon: number;
   gamma: number;
   referenceMaxIterations: number;
-  /** Reference: skip a step Algorithm 1 could not make lower the energy (not in the thesis; see reference_solver.h). */
+  /** Reference: skip a step Algorithm 1 could not make lower the energy (not in the thesis, which never stops on
+   * facecap without it; see reference_solver.h). Default true; false runs Algorithm 2 exactly as printed. */
   referenceMonotone: boolean;
 }
 
@@ -49,7 +50,7 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   epsilon: 0.005,
   gamma: 0,
   referenceMaxIterations: 2000,
-  referenceMonotone: false,
+  referenceMonotone: true,
 };
 
 export interface NeutralInfo {
