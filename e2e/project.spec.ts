@@ -84,6 +84,12 @@ test('every edit is undoable with labels and shortcuts, autosaved, and restored 
   await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
   await expect(page.getByTestId('solve-method')).toHaveValue('reference');
   await page.screenshot({ path: 'test-results/project-restored.png' });
+
+  // An edit followed at once by a reload (inside the autosave's debounce) is kept too: the page writes it as it goes.
+  await page.getByTestId('solve-method').selectOption('fast');
+  await page.reload();
+  await expect(page.getByTestId('project-message')).toContainText('restored your last session', { timeout: 30_000 });
+  await expect(page.getByTestId('solve-method')).toHaveValue('fast');
   expect(errors).toEqual([]);
 });
 

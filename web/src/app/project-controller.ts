@@ -4,7 +4,7 @@
 // reload, and routes Ctrl/Cmd+Z, Ctrl/Cmd+Shift+Z and Ctrl+Y to the app-wide edit history.
 import { boundCount } from '../correspondence/map-editor';
 import { downloadFile } from '../export/download';
-import { readSession, splitState, writeSession, type SessionRecords, type StoredSession } from '../project/autosave-db';
+import { readSession, splitState, writeSession, writeSessionNow, type SessionRecords, type StoredSession } from '../project/autosave-db';
 import { sha256Hex } from '../project/content-hash';
 import { clearHistory, historyShortcut, historyStore, onSnapshotApplied, redo, startEditHistory, undo } from '../project/edit-history';
 import type { Performance } from '../domain/performance';
@@ -50,6 +50,15 @@ export class ProjectController {
     // Undo may bring back another zone assignment: the point cloud's colours follow.
     onSnapshotApplied((snap) => snap.map && correspondenceController.cloud?.setZones(snap.map.points.map((p) => p.zone)));
     window.addEventListener('keydown', (event) => this.onKey(event), { capture: true });
+    // Leaving or reloading the page inside the autosave's debounce must not lose the last edit: write it now.
+    const flush = () => {
+      if (!this.timer) return;
+      clearTimeout(this.timer);
+      this.timer = null;
+      this.autosaveNow();
+    };
+    window.addEventListener('pagehide', flush);
+    document.addEventListener('visibilitychange', () => document.visibilityState === 'hidden' && flush());
     for (const store of [appStore, performanceStore, correspondenceStore, correctionsStore, timelineStore] as { subscribe(f: () => void): () => void }[]) {
       store.subscribe(() => this.scheduleAutosave());
     }
@@ -78,23 +87,41 @@ export class ProjectController {
 
   // ---------------------------------------------------------------- gathering and saving
 
+  /** The last rig reference computed, with the rig data it is for (its hash needs an await). */
+  private rigRefCache: { data: ArrayBuffer; sidecar: unknown; ref: RigReference } | null = null;
+
   private async rigReference(): Promise<RigReference | null> {
     const rig = appController.rig;
     if (!rig) return null;
     const source = appController.rigSource;
     const sha256 = await hashOf(rig.data);
-    if (source?.demo) return { kind: 'demo', id: source.demo.id, name: rig.name, sha256 };
-    return { kind: 'file', name: rig.name, sha256, ...(source?.sidecar ? { sidecar: source.sidecar } : {}) };
+    const ref: RigReference = source?.demo
+      ? { kind: 'demo', id: source.demo.id, name: rig.name, sha256 }
+      : { kind: 'file', name: rig.name, sha256, ...(source?.sidecar ? { sidecar: source.sidecar } : {}) };
+    this.rigRefCache = { data: rig.data, sidecar: source?.sidecar ?? null, ref };
+    return ref;
   }
 
   /** The project as it is now. */
   async document(): Promise<ProjectDocument> {
+    return this.documentWith(await this.rigReference());
+  }
+
+  /** The project now, without awaiting (the rig's reference from the cache), or null when the cache is stale. */
+  private documentNow(): ProjectDocument | null {
+    const rig = appController.rig;
+    const cache = this.rigRefCache;
+    if (rig && (!cache || cache.data !== rig.data || cache.sidecar !== (appController.rigSource?.sidecar ?? null))) return null;
+    return this.documentWith(rig ? cache!.ref : null);
+  }
+
+  private documentWith(rig: RigReference | null): ProjectDocument {
     const performance = currentPerformance(performanceStore.getState());
     const timeline = timelineStore.getState();
     const corrections = correctionsStore.getState();
     const corrected = timeline.solved && timeline.curves && timeline.curves !== timeline.solved ? { values: timeline.curves.values, mask: timeline.correctionMask } : null;
     return {
-      rig: await this.rigReference(),
+      rig,
       performance: performance ? { demo: performanceController.demo?.id ?? null, performance } : null,
       map: correspondenceStore.getState().map,
       solveSettings: timeline.solveSettings,
@@ -209,35 +236,56 @@ export class ProjectController {
     }, AUTOSAVE_DELAY_MS);
   }
 
-  /** Writes what changed since the last write; resolves when it is stored. */
-  async autosave(): Promise<void> {
-    if (!this.autosaveOn || this.restoring) return;
-    try {
-      const doc = await this.document();
-      const records: SessionRecords = {};
-      const rig = appController.rig;
-      const sidecar = appController.rigSource?.sidecar ?? null;
-      if (rig && (rig.data !== this.written.rigData || sidecar !== this.written.rigSidecar)) {
-        records.rig = { reference: doc.rig!, ...(doc.rig!.kind === 'file' ? { bytes: rig.data } : {}) };
-      }
-      if (doc.performance && doc.performance.performance !== this.written.performance) records.performance = doc.performance;
-      const refs = stateRefs(doc);
-      const stateChanged = refs.some((r, i) => r !== this.written.state[i]);
-      const solved = doc.results?.solved ?? null;
-      if (stateChanged || solved !== this.written.solved) {
-        const split = splitState({ map: doc.map, solveSettings: doc.solveSettings, corrections: doc.corrections, results: doc.results, savedAt: new Date().toISOString() });
-        records.state = split.state;
-        // The solve's curves are written only when there is a new solve, not with every key.
-        if (solved !== this.written.solved) records.results = split.results;
-      }
-      if (Object.keys(records).length === 0) return;
-      await writeSession(records);
+  /** What changed since the last write, as records, and how to note them as written. */
+  private changes(doc: ProjectDocument): { records: SessionRecords; commit(): void } {
+    const records: SessionRecords = {};
+    const rig = appController.rig;
+    const sidecar = appController.rigSource?.sidecar ?? null;
+    if (rig && (rig.data !== this.written.rigData || sidecar !== this.written.rigSidecar)) {
+      records.rig = { reference: doc.rig!, ...(doc.rig!.kind === 'file' ? { bytes: rig.data } : {}) };
+    }
+    if (doc.performance && doc.performance.performance !== this.written.performance) records.performance = doc.performance;
+    const refs = stateRefs(doc);
+    const stateChanged = refs.some((r, i) => r !== this.written.state[i]);
+    const solved = doc.results?.solved ?? null;
+    if (stateChanged || solved !== this.written.solved) {
+      const split = splitState({ map: doc.map, solveSettings: doc.solveSettings, corrections: doc.corrections, results: doc.results, savedAt: new Date().toISOString() });
+      records.state = split.state;
+      // The solve's curves are written only when there is a new solve, not with every key.
+      if (solved !== this.written.solved) records.results = split.results;
+    }
+    const commit = () => {
       if (records.rig) this.written.rigData = rig!.data;
       this.written.rigSidecar = sidecar;
       if (records.performance) this.written.performance = doc.performance!.performance;
       if (records.state) this.written.state = refs;
       if ('results' in records) this.written.solved = solved;
+    };
+    return { records, commit };
+  }
+
+  /** Writes what changed since the last write; resolves when it is stored. */
+  async autosave(): Promise<void> {
+    if (!this.autosaveOn || this.restoring) return;
+    try {
+      const { records, commit } = this.changes(await this.document());
+      if (Object.keys(records).length === 0) return;
+      await writeSession(records);
+      commit();
       projectStore.getState().setAutosave({ state: 'saved', at: new Date().toISOString() });
+    } catch (error) {
+      projectStore.getState().setAutosave({ state: 'error', message: (error as Error).message });
+    }
+  }
+
+  /** The same, started synchronously (the page is going away: a later task would never run). */
+  private autosaveNow(): void {
+    if (!this.autosaveOn || this.restoring) return;
+    const doc = this.documentNow();
+    if (!doc) return void this.autosave();
+    try {
+      const { records, commit } = this.changes(doc);
+      if (Object.keys(records).length && writeSessionNow(records)) commit();
     } catch (error) {
       projectStore.getState().setAutosave({ state: 'error', message: (error as Error).message });
     }

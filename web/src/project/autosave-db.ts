@@ -86,7 +86,13 @@ function open(): Promise<IDBDatabase> {
 }
 
 let db: Promise<IDBDatabase> | null = null;
-const database = () => (db ??= open());
+/** The open database, once it is: lets a page that is going away write without awaiting anything. */
+let opened: IDBDatabase | null = null;
+const database = () =>
+  (db ??= open().then((d) => {
+    opened = d;
+    return d;
+  }));
 
 function done(tx: IDBTransaction): Promise<void> {
   return new Promise((resolve, reject) => {
@@ -110,6 +116,19 @@ export async function writeSession(records: SessionRecords): Promise<void> {
   const store = tx.objectStore(STORE);
   for (const [key, value] of Object.entries(records)) store.put(pack(value), key);
   await done(tx);
+}
+
+/**
+ * Writes now, synchronously up to the put() calls (for pagehide: nothing may wait for a later task); false when the
+ * database is not open yet.
+ */
+export function writeSessionNow(records: SessionRecords): boolean {
+  if (!opened) return false;
+  const tx = opened.transaction(STORE, 'readwrite');
+  const store = tx.objectStore(STORE);
+  for (const [key, value] of Object.entries(records)) store.put(pack(value), key);
+  tx.commit?.();
+  return true;
 }
 
 export async function readSession(): Promise<StoredSession | null> {
