@@ -31,6 +31,8 @@ endif()
 if(EMSCRIPTEN)
   # The explicit export list of the C ABI (wasm/src/api/glissoir_api.h). Keep it in step with the header.
   file(STRINGS ${CMAKE_SOURCE_DIR}/wasm/src/api/exports.txt GLISSOIR_EXPORTS REGEX "^_")
+  # The list is read at configure time: an edit of exports.txt must re-run the configure step.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/src/api/exports.txt)
   string(REPLACE ";" "," GLISSOIR_EXPORTS "${GLISSOIR_EXPORTS}")
   add_executable(glissoir_wasm ${CMAKE_SOURCE_DIR}/wasm/src/api/wasm_main.cpp)
   target_link_libraries(glissoir_wasm PRIVATE glissoir_core)

@@ -159,6 +159,13 @@ int gl_session_solve_range(gl_session* s, int first, int count) {
   return report(s, s->session.solve_range(first, count));
 }
 
+int gl_session_refine_neutral(gl_session* s, double* shift) {
+  double moved = 0.0;
+  const int code = report(s, s->session.refine_neutral(&moved));
+  if (shift) *shift = moved;
+  return code;
+}
+
 int gl_session_reference_begin(gl_session* s, int first, int count) {
   return report(s, s->session.reference_begin(first, count));
 }

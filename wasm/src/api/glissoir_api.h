@@ -66,6 +66,9 @@ int gl_session_set_solve_options(gl_session* s, int method, int realign_every, d
 int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations, int monotone);
 // Fast method on frames [first, first + count), warm-started from frame first - 1 when solved. Call in chunks.
 int gl_session_solve_range(gl_session* s, int first, int count);
+// Neutral refinement (beyond the thesis; core/session.h): after a fast solve of every frame, moves the actor's
+// neutral by the solve's mean residual and rebuilds the targets; solve again afterwards. *shift = RMS move.
+int gl_session_refine_neutral(gl_session* s, double* shift);
 // Reference method on the block [first, first + count) (one energy for the block, as in the thesis), then
 // up to n iterations per call; *done = 1 once the stopping rule held.
 int gl_session_reference_begin(gl_session* s, int first, int count);

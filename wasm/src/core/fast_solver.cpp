@@ -333,6 +333,8 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
     fit_.noalias() = jac_ * s_;
     fit_ += f0_;
   } else {
+    pose_r_.setIdentity();
+    pose_t_.setZero();
     for (int r = 0; r < 3 * k_; ++r) target_r_[r] = valid[r / 3] ? target[r] : 0.0;
   }
   base_target_ = target_r_;

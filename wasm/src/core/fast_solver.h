@@ -66,6 +66,9 @@ class FastSolver {
   FrameResult solve_frame(const double* target, const unsigned char* valid, const double* previous, double* sliders);
 
   const FastSolverOptions& options() const { return options_; }
+  // The whole-face pose of the last frame solved (realigned target y = R x + t; identity without a pose stage).
+  const Eigen::Matrix3d& pose_rotation() const { return pose_r_; }
+  const Eigen::Vector3d& pose_translation() const { return pose_t_; }
 
  private:
   void set_segment(int j, int seg);

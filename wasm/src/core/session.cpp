@@ -68,6 +68,7 @@ Status Session::set_performance(int k, int p, const float* positions) {
   curves_.resize(space_.slider_count, p);
   for (int t = 0; t < p; ++t) curves_.col(t) = space_.rest_values;
   frame_energy_.setZero(2, p);
+  poses_.setZero(12, p);
   solved_.assign(p, 0);
   held_.assign(p, 0);
   corrections_.reset(nullptr, nullptr, space_.slider_count);
@@ -153,10 +154,49 @@ Status Session::solve_range(int first, int count) {
                                             previous, curves_.col(t).data());
     frame_energy_(0, t) = r.energy_fixed;
     frame_energy_(1, t) = r.energy_realigned;
+    Eigen::Map<Eigen::Matrix3d>(poses_.col(t).data()) = fast_.pose_rotation();
+    poses_.col(t).tail<3>() = fast_.pose_translation();
     iterations_ += r.iterations;
     solved_[t] = 1;
     held_[t] = 0;
   }
+  return Status::Ok();
+}
+
+Status Session::refine_neutral(double* shift) {
+  Status st = need(true, true);
+  if (!st.ok()) return st;
+  const int k = space_.point_count, p = frame_count();
+  for (int t = 0; t < p; ++t)
+    if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "refine neutral: solve every frame first (frame " + std::to_string(t) + " is not solved)");
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(3 * k), f(3 * k);
+  std::vector<int> count(k, 0);
+  for (int t = 0; t < p; ++t) {
+    if (held_[t]) continue;
+    evaluate_rig(space_, curves_.col(t).data(), f.data());
+    const Eigen::Map<const Eigen::Matrix3d> rot(poses_.col(t).data());
+    const Eigen::Vector3d tr = poses_.col(t).tail<3>();
+    for (int i = 0; i < k; ++i) {
+      if (!valid_[static_cast<size_t>(t) * k + i]) continue;
+      // The fit brought back to the fixed target's frame: x ~ R^T (f - t).
+      sum.segment<3>(3 * i) += targets_.block<3, 1>(3 * i, t) - rot.transpose() * (f.segment<3>(3 * i) - tr);
+      ++count[i];
+    }
+  }
+  double moved = 0.0;
+  for (int i = 0; i < k; ++i) {
+    if (count[i] == 0) continue;
+    const Eigen::Vector3d delta = sum.segment<3>(3 * i) / count[i];
+    moved += delta.squaredNorm();
+    // Target = sR (Track - Neutral_track) + Neutral_rig: moving Neutral_track by (sR)^-1 delta moves every target
+    // of the point by -delta.
+    const Similarity& tz = neutral_.transforms[zones_.point_zone[i]];
+    neutral_.track_neutral.segment<3>(3 * i) += tz.rotation.transpose() * delta / tz.scale;
+  }
+  *shift = std::sqrt(moved / k);
+  build_targets(track_, valid_, neutral_.track_neutral, space_.neutral, zones_, neutral_.transforms, &targets_);
+  std::fill(solved_.begin(), solved_.end(), 0);
+  fast_ready_ = false;  // the pose warm start restarts with the new targets
   return Status::Ok();
 }
 

@@ -56,6 +56,11 @@ class Session {
   Status set_solve_options(const SolveOptions& options);
   const SolveOptions& solve_options() const { return options_; }
   Status solve_range(int first, int count);
+  // Neutral refinement (beyond the thesis): after a fast solve of every frame, moves the actor's neutral by the
+  // mean residual of the solve (brought back through each frame's whole-face pose), so that what the sliders did
+  // not explain on average stops being "expression"; then the targets are rebuilt and the curves must be solved
+  // again. Returns the RMS size of the move (rig units) in *shift.
+  Status refine_neutral(double* shift);
   Status reference_begin(int first, int count);
   // Runs up to n iterations; *done = the stopping rule held. Writes the block's sliders into the curves.
   Status reference_iterate(int n, bool* done);
@@ -97,6 +102,7 @@ class Session {
   Eigen::MatrixXd targets_;              // 3K by P
   Eigen::MatrixXd curves_;               // N by P
   Eigen::MatrixXd frame_energy_;         // 2 by P
+  Eigen::MatrixXd poses_;                // 12 by P: R (column-major), t of each frame's whole-face pose
   std::vector<unsigned char> solved_;    // P
   std::vector<unsigned char> held_;      // P
   SolveOptions options_;

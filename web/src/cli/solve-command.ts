@@ -32,6 +32,8 @@ export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --
   --sparsity W           fast: L1 sparsity weight (default 0)
   --zone-weight Z=W      energy weight of a zone, repeatable (e.g. --zone-weight jaw=2)
   --reference-frames N   reference: solve only the first N frames
+  --refine-neutral N     fast: N rounds of neutral refinement by the solve's mean residual, each followed by a
+                         new solve (beyond the thesis; default 0)
   --reference-exact      reference: Algorithm 2 exactly as printed (no monotone guard; it may not converge)
   --corrections K.json   correction keys: {"corrections": [{"frame": F, "values": {"slider": v}}]} (or a curves file)
 ${PERFORMANCE_FLAGS_USAGE}`;
@@ -94,6 +96,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       'zone-weight': { type: 'string', multiple: true },
       'reference-frames': { type: 'string' },
       'reference-exact': { type: 'boolean' },
+      'refine-neutral': { type: 'string' },
       corrections: { type: 'string' },
       help: { type: 'boolean' },
     },
@@ -112,6 +115,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   const smooth = number('smooth', values.smooth, 0);
   const sparsity = number('sparsity', values.sparsity, 0);
   const referenceFrames = values['reference-frames'] !== undefined ? Math.round(number('reference-frames', values['reference-frames'], 1, 1)) : undefined;
+  const refineNeutral = Math.round(number('refine-neutral', values['refine-neutral'], 0));
   const zoneWeights: Record<string, number> = {};
   for (const item of values['zone-weight'] ?? []) {
     const m = /^([^=]+)=(.+)$/.exec(item);
@@ -148,7 +152,7 @@ export async function solveCommand(args: string[]): Promise<number> {
 
   const api = await loadGlissoirNode();
   const settings = { method, realign, realignMode, smooth, sparsity, referenceMonotone: !values['reference-exact'] };
-  const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames });
+  const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral });
   let result = first;
   if (keys.length > 0) {
     const p = points.frameCount;
@@ -157,7 +161,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       for (let j = 0; j < n; j++) v[j] = key.values[space.sliderNames[j]] ?? first.automatic[j * p + key.frame];
       return { frame: key.frame, values: v };
     });
-    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, corrections });
+    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections });
   }
   const ranges = space.sliderNames.map((_, j) => sliderRange(space, j));
   const round = (v: number) => Number(v.toPrecision(9));
@@ -171,6 +175,7 @@ export async function solveCommand(args: string[]): Promise<number> {
     realignMode,
     smooth,
     sparsity,
+    ...(refineNeutral > 0 ? { refineNeutral } : {}),
     ...(Object.keys(zoneWeights).length ? { zoneWeights } : {}),
     ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations, referenceExact: !!values['reference-exact'] } : {}),
     corrections: keys.length,

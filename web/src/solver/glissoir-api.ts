@@ -262,6 +262,12 @@ export class SolverSession {
     this.check(this.api.raw._gl_session_solve_range(this.ptr, first, count));
   }
 
+  /** Neutral refinement after a fast solve of every frame (beyond the thesis); solve again afterwards. Returns the
+   * RMS move of the neutral in rig units. */
+  refineNeutral(): number {
+    return this.readDoubles(1, (ptr) => this.api.raw._gl_session_refine_neutral(this.ptr, ptr))[0];
+  }
+
   referenceBegin(first: number, count: number): void {
     this.check(this.api.raw._gl_session_reference_begin(this.ptr, first, count));
   }

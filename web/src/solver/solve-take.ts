@@ -15,6 +15,8 @@ export interface SolveTakeOptions {
   /** Reference method: solve only the first N frames (it is slow); default all. */
   referenceFrames?: number;
   corrections?: { frame: number; values: Float64Array }[];
+  /** Fast method: rounds of neutral refinement, each followed by a new solve (beyond the thesis; default 0). */
+  refineNeutral?: number;
   onProgress?: (done: number, total: number) => void;
 }
 
@@ -50,9 +52,13 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     const frames = points.frameCount;
     if (settings.method === 'fast') {
       const chunk = Math.max(1, options.chunkFrames ?? 500);
-      for (let first = 0; first < frames; first += chunk) {
-        session.solveRange(first, Math.min(chunk, frames - first));
-        options.onProgress?.(Math.min(first + chunk, frames), frames);
+      const rounds = Math.max(0, Math.floor(options.refineNeutral ?? 0));
+      for (let round = 0; round <= rounds; round++) {
+        if (round > 0) session.refineNeutral();
+        for (let first = 0; first < frames; first += chunk) {
+          session.solveRange(first, Math.min(chunk, frames - first));
+          options.onProgress?.(round * frames + Math.min(first + chunk, frames), (rounds + 1) * frames);
+        }
       }
     } else {
       const count = Math.min(frames, options.referenceFrames ?? frames);

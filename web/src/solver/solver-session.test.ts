@@ -36,6 +36,18 @@ describe('facecap solved back to its recorded weights', () => {
     expect(correlation(solved, recorded)).toBeGreaterThan(0.9);
   });
 
+  it('neutral refinement (beyond the thesis) lowers the energy and the weight error', () => {
+    const n = facecap.space.sliderNames.length;
+    const p = facecap.points.frameCount;
+    const plain = solveTake(api, facecap.space, facecap.points, { neutral: 'mean', settings: {} });
+    const refined = solveTake(api, facecap.space, facecap.points, { neutral: 'mean', settings: {}, refineNeutral: 4 });
+    const before = weightMae(plain.curves, facecap.weights, n, p);
+    const after = weightMae(refined.curves, facecap.weights, n, p);
+    console.log(`refine-neutral 4: weight MAE ${before.toFixed(4)} -> ${after.toFixed(4)}, energy ${plain.summary.energyRealigned.toFixed(3)} -> ${refined.summary.energyRealigned.toFixed(3)}`);
+    expect(after).toBeLessThan(before);
+    expect(refined.summary.energyRealigned).toBeLessThan(0.1 * plain.summary.energyRealigned);
+  });
+
   it('reference (Algorithms 1-2) on the first 60 frames: slower, and no lower an energy than fast', () => {
     const n = facecap.space.sliderNames.length;
     const p = facecap.points.frameCount;
