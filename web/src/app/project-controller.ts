@@ -215,6 +215,9 @@ export class ProjectController {
         timelineStore.getState().setSolved(doc.results.solved, doc.results.residuals);
         const c = doc.results.corrected;
         if (c) timelineStore.getState().setCorrected({ ...doc.results.solved, values: c.values }, c.mask);
+      } else if (timelineStore.getState().solved) {
+        // A project without results on the same take: the curves on screen are not the project's.
+        timelineStore.setState({ solved: null, curves: null, residuals: null, correctionMask: null });
       }
       correctionsStore.setState({ keys: doc.corrections.keys, settings: doc.corrections.settings, past: [], future: [] });
       clearHistory();
