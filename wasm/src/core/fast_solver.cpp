@@ -30,6 +30,9 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   for (auto& m : jac_axis_) m.setZero(k_, n_);
   for (auto& m : pose_p_) m.resize(4, n_);
   for (auto& m : pose_p0_) m.resize(4, n_);
+  jtwf0_.resize(n_);
+  multi_segment_ = false;
+  for (int j = 0; j < n_; ++j) multi_segment_ |= space.segment_offsets[j + 1] - space.segment_offsets[j] > 1;
   pose_v_.resize(k_, 4);
   f0_ = space.neutral;
   for (int j = 0; j < n_; ++j) set_segment(j, space.segment_of(j, space.rest_values[j]));
@@ -153,6 +156,8 @@ void FastSolver::pose_moments() {
         pose_v_.block<1, 3>(i, 1).setZero();
     }
     for (int a = 0; a < 3; ++a) pose_p0_[a].noalias() = pose_v_.transpose() * jac_axis_[a];
+    delta_ = f0_.cwiseProduct(w3_);
+    jtwf0_.noalias() = jac_.transpose() * delta_;
     pose_base_dirty_ = false;
   }
   const Eigen::Vector3d shift = pose_t_ - cent;
@@ -185,13 +190,21 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* previou
       hess_ = hess_data_;
       hess_.diagonal().array() += ridge_ + smooth_ * (previous ? 1.0 : 0.0);
       resid_ = (target_r_ - f0_).cwiseProduct(w3_);
-      c_.noalias() = jac_.transpose() * resid_;
       if (joint_pose) {
-        // The rigid pose increment p = (omega, tau) eliminated in closed form: H - B^T C^-1 B, c - B^T C^-1 g.
         pose_moments();
+        // J^T W (R x + t - f0) from the per-frame moments: sum_a (sum_b R_ab P0_a[1+b] + t_a P0_a[0]) - J^T W f0,
+        // so no 3K by N product per iteration.
+        c_ = -jtwf0_;
+        for (int a = 0; a < 3; ++a) {
+          c_.noalias() += pose_t_[a] * pose_p0_[a].row(0).transpose();
+          for (int b = 0; b < 3; ++b) c_.noalias() += pose_r_(a, b) * pose_p0_[a].row(1 + b).transpose();
+        }
+        // The rigid pose increment p = (omega, tau) eliminated in closed form: H - B^T C^-1 B, c - B^T C^-1 g.
         pose_cb_.noalias() = pose_cinv_.lazyProduct(pose_b_);
         hess_.noalias() -= pose_b_.transpose().lazyProduct(pose_cb_);
         c_.noalias() -= pose_cb_.transpose() * pose_g_;
+      } else {
+        c_.noalias() = jac_.transpose() * resid_;
       }
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
@@ -202,12 +215,17 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* previou
         if (previous) c_[j] += smooth_ * previous[j];
       }
       solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
+      if (joint_pose) {
+        // p* = -C^-1 (g - B S): the pose step the next iteration applies.
+        pose_step_ = -pose_cinv_ * (pose_g_ - pose_b_ * s_);
+        // Morph-only rigs have no inner states to cross and no escapes: the fit is not needed until the end.
+        if (!multi_segment_) break;
+      }
       fit_.noalias() = jac_ * s_;
       fit_ += f0_;
       resid_ = target_r_ - fit_;
       if (joint_pose) {
-        // p* = -C^-1 (g - B S); the residual with the pose moved: r + Q p*.
-        pose_step_ = -pose_cinv_ * (pose_g_ - pose_b_ * s_);
+        // The residual with the pose moved: r + Q p*.
         const Eigen::Vector3d omega = pose_step_.head<3>(), tau = pose_step_.tail<3>();
         for (int i = 0; i < k_; ++i) {
           const Eigen::Vector3d u = target_r_.segment<3>(3 * i) - centroid_;
@@ -243,7 +261,7 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* previou
     // segment of a multi-state slider (its -1 state is not the mirror of its +1 state). Each such slider's best
     // value in each other segment, with the others fixed, is found in closed form; if one lowers the energy the
     // slider jumps there and the local solve runs again.
-    if (!try_escape()) break;
+    if (!multi_segment_ || !try_escape()) break;
     *hess_dirty = true;
   }
 }

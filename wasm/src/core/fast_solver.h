@@ -109,6 +109,8 @@ class FastSolver {
   Eigen::Matrix<double, Eigen::Dynamic, 4> pose_v_;
   Eigen::Matrix<double, 4, Eigen::Dynamic> pose_p_[3], pose_p0_[3];
   bool pose_base_dirty_ = true;
+  bool multi_segment_ = false;    // some slider has inner states (segment moves and escapes apply)
+  Eigen::VectorXd jtwf0_;         // J^T W f0 for the current frame and segments
   const double* raw_target_ = nullptr;
   Eigen::Matrix<double, 6, 1> pose_g_, pose_step_ = Eigen::Matrix<double, 6, 1>::Zero();
   Eigen::VectorXd base_target_;
