@@ -4,6 +4,7 @@
 // Figures, not a timed test: nothing here passes or fails.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -96,12 +97,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   double summary[6];
-  // Fast, every frame, in chunks of 500 as the worker does.
-  gl_session* fast = open_session(c, 0);
-  if (!fast) return 1;
-  const double t0 = now();
-  for (int first = 0; first < c.p; first += 500) gl_session_solve_range(fast, first, std::min(500, c.p - first));
-  const double fast_seconds = now() - t0;
+  // Fast, every frame, in chunks of 500 as the worker does; the best of three runs on fresh sessions (the WASM
+  // side measures the same way).
+  gl_session* fast = nullptr;
+  double fast_seconds = 1e300;
+  for (int run = 0; run < 3; ++run) {
+    if (fast) gl_session_destroy(fast);
+    fast = open_session(c, 0);
+    if (!fast) return 1;
+    const double t0 = now();
+    for (int first = 0; first < c.p; first += 500) gl_session_solve_range(fast, first, std::min(500, c.p - first));
+    fast_seconds = std::min(fast_seconds, now() - t0);
+  }
   gl_session_summary(fast, summary);
   const double fast_fixed = summary[0], fast_realigned = summary[1];
   std::vector<double> energies(2 * static_cast<size_t>(c.p));

@@ -89,16 +89,27 @@ export async function benchCommand(args: string[]): Promise<number> {
   const n = facecap.space.sliderNames.length;
   const settings = { realign: 1, realignMode };
 
-  // Fast, WASM, in chunks of 500 frames as the worker does.
-  const fast = api.createSession();
-  setUpSession(fast, facecap.space, points);
-  const tn = performance.now();
-  fast.estimateNeutral(neutral);
-  const neutralSeconds = (performance.now() - tn) / 1000;
-  fast.setSolveSettings({ ...settings, method: 'fast' });
-  const t0 = performance.now();
-  for (let first = 0; first < frames; first += 500) fast.solveRange(first, Math.min(500, frames - first));
-  const fastSeconds = (performance.now() - t0) / 1000;
+  // Fast, WASM, in chunks of 500 frames as the worker does; three runs on fresh sessions (the machine is shared:
+  // the best is the figure, the median is reported beside it).
+  const fastRuns: number[] = [];
+  let fast = api.createSession();
+  let neutralSeconds = 0;
+  for (let run = 0; run < 3; run++) {
+    if (run > 0) {
+      fast.dispose();
+      fast = api.createSession();
+    }
+    setUpSession(fast, facecap.space, points);
+    const tn = performance.now();
+    fast.estimateNeutral(neutral);
+    neutralSeconds = (performance.now() - tn) / 1000;
+    fast.setSolveSettings({ ...settings, method: 'fast' });
+    const t0 = performance.now();
+    for (let first = 0; first < frames; first += 500) fast.solveRange(first, Math.min(500, frames - first));
+    fastRuns.push((performance.now() - t0) / 1000);
+  }
+  const fastSeconds = Math.min(...fastRuns);
+  const fastMedian = [...fastRuns].sort((a, b) => a - b)[1];
   const fastSummary = fast.summary();
   const fastEnergies = fast.frameEnergies();
   const fastCurves = fast.curves();
@@ -189,6 +200,8 @@ export async function benchCommand(args: string[]): Promise<number> {
     fast: {
       frames,
       seconds: round(fastSeconds),
+      medianSeconds: round(fastMedian),
+      runs: fastRuns.map((s) => round(s, 4)),
       framesPerSecond: round(fastFps),
       energyFixed: round(fastSummary.energyFixed),
       energyRealigned: round(fastSummary.energyRealigned),
