@@ -7,7 +7,7 @@ import { parseArgs } from 'node:util';
 import { EXPORT_FORMATS, exportCurves, isExportFormat } from '../export/export-curves';
 import { readCurvesFile } from '../export/read-curves-file';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
-import { writeCurvesJson } from '../export/curves-json';
+import { writeCurvesJson } from '../curves/curves-json';
 
 export const EXPORT_USAGE = `usage: glissoir export --rig R.glb --curves C.json --format ${EXPORT_FORMATS.join('|')} [--reduce TOL] --out F
   --rig FILE       the rig the curves drive (needed by glb; its NAME.rig.json sidecar is read when present)

@@ -3,7 +3,7 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
-import { parseCurves } from '../curves/curves-io';
+import { parseCurves } from '../curves/curves-json';
 import { PUBLIC_RIGS, readRecordedWeights, SHARED_DATA } from '../solver/facecap-ground-truth';
 import { solveCommand } from './solve-command';
 

@@ -7,7 +7,7 @@ import { parseArgs } from 'node:util';
 import Ajv from 'ajv';
 import { parseMap } from '../correspondence/map-io';
 import { curvesFromSliderMajor, type CorrectionKeyRecord } from '../curves/curves';
-import { serializeCurves } from '../curves/curves-io';
+import { serializeCurves } from '../curves/curves-json';
 import { CURVES_SCHEMA } from '../curves/curves-schema';
 import { sliderRange } from '../domain/rig-space';
 import { importOptionsFromFlags, joinAxisArguments, PERFORMANCE_FLAGS, PERFORMANCE_FLAGS_USAGE } from '../performance/import-args';

@@ -1,15 +1,16 @@
-// The glissoir.curves JSON (the curves format: web/src/curves/, docs/formats-curves.md) read and written without
-// compiling a schema at run time: the built app's CSP forbids eval, which ajv's compile needs, so the schema check
-// is ajv's standalone validator generated from A's CURVES_SCHEMA (generate-curves-validator.ts). The consistency
-// checks after it are A's parseCurves', and the layout A's serializeCurves' — except that values keep 9 significant
-// digits, so that the round trip holds to 1e-6 for any slider range (6 digits lose up to 5e-6 once |v| ≥ 1).
-import { CURVES_FORMAT, CURVES_VERSION, type CorrectionKeyRecord, type CurvesDocument, type SolveRecord } from '../curves/curves';
-import { sliderCurvesToDocument } from '../curves/slider-curves-bridge';
+// Reading and writing glissoir.curves JSON (docs/formats-curves.md). Read = JSON syntax (line and column) ->
+// JSON Schema (the JSON pointer of the field) -> consistency (value counts, ranges, names, frames), each error
+// naming the file and the place. The schema check is ajv's standalone validator generated ahead of time from
+// CURVES_SCHEMA (generate-curves-validator.ts): the built app's CSP forbids eval, which ajv's compile needs.
+// Values keep 9 significant digits, so that the round trip holds to 1e-6 for any slider range (6 digits lose up to
+// 5e-6 once |v| >= 1).
+import type { KeyReduction } from '../export/key-reduction';
+import type { SliderCurves } from '../export/slider-curves';
+import { CURVES_FORMAT, CURVES_VERSION, type CorrectionKeyRecord, type CurvesDocument, type SolveRecord } from './curves';
 import validateCurves from './curves-validate.generated.js';
-import type { KeyReduction } from './key-reduction';
-import type { SliderCurves } from './slider-curves';
+import { sliderCurvesToDocument } from './slider-curves-bridge';
 
-export class CurvesJsonError extends Error {}
+export class CurvesFileError extends Error {}
 
 function syntaxPlace(text: string, error: Error): string {
   const m = /position (\d+)/.exec(error.message);
@@ -28,34 +29,34 @@ interface StoredCurves {
 }
 
 /** Reads a glissoir.curves file; errors name the file and the JSON pointer (or line and column) of the problem. */
-export function parseCurvesJson(text: string, fileName: string): CurvesDocument {
+export function parseCurves(text: string, fileName: string): CurvesDocument {
   let json: unknown;
   try {
     json = JSON.parse(text);
   } catch (error) {
-    throw new CurvesJsonError(`${fileName}: not valid JSON (${syntaxPlace(text, error as Error)})`);
+    throw new CurvesFileError(`${fileName}: not valid JSON (${syntaxPlace(text, error as Error)})`);
   }
   if (!validateCurves(json)) {
     const e = validateCurves.errors![0];
     const detail = e.keyword === 'const' ? `must be ${JSON.stringify((e.params as { allowedValue: unknown }).allowedValue)}` : e.message;
-    throw new CurvesJsonError(`${fileName}: ${e.instancePath || '/'}: ${detail}`);
+    throw new CurvesFileError(`${fileName}: ${e.instancePath || '/'}: ${detail}`);
   }
   const stored = json as StoredCurves;
   const names = new Set<string>();
   stored.sliders.forEach((s, j) => {
-    if (names.has(s.name)) throw new CurvesJsonError(`${fileName}: /sliders/${j}/name: slider "${s.name}" appears twice`);
+    if (names.has(s.name)) throw new CurvesFileError(`${fileName}: /sliders/${j}/name: slider "${s.name}" appears twice`);
     names.add(s.name);
-    if (!(s.max >= s.min)) throw new CurvesJsonError(`${fileName}: /sliders/${j}: max ${s.max} is below min ${s.min}`);
+    if (!(s.max >= s.min)) throw new CurvesFileError(`${fileName}: /sliders/${j}: max ${s.max} is below min ${s.min}`);
     if (s.values.length !== stored.frameCount) {
-      throw new CurvesJsonError(`${fileName}: /sliders/${j}/values: ${s.values.length} values for ${stored.frameCount} frames (slider "${s.name}")`);
+      throw new CurvesFileError(`${fileName}: /sliders/${j}/values: ${s.values.length} values for ${stored.frameCount} frames (slider "${s.name}")`);
     }
   });
   (stored.corrections ?? []).forEach((c, i) => {
     if (c.frame >= stored.frameCount) {
-      throw new CurvesJsonError(`${fileName}: /corrections/${i}/frame: frame ${c.frame} is outside the take (0..${stored.frameCount - 1})`);
+      throw new CurvesFileError(`${fileName}: /corrections/${i}/frame: frame ${c.frame} is outside the take (0..${stored.frameCount - 1})`);
     }
     for (const name of Object.keys(c.values)) {
-      if (!names.has(name)) throw new CurvesJsonError(`${fileName}: /corrections/${i}/values: unknown slider "${name}"`);
+      if (!names.has(name)) throw new CurvesFileError(`${fileName}: /corrections/${i}/values: unknown slider "${name}"`);
     }
   });
   return {
@@ -71,7 +72,7 @@ export function parseCurvesJson(text: string, fileName: string): CurvesDocument 
 const round = (v: number) => Number(v.toPrecision(9));
 
 /** One slider per line, so a diff of two solves reads slider by slider. */
-export function serializeCurvesJson(doc: CurvesDocument): string {
+export function serializeCurves(doc: CurvesDocument): string {
   const head = JSON.stringify({ format: CURVES_FORMAT, version: CURVES_VERSION, fps: doc.fps, frameCount: doc.frameCount, startTime: doc.startTime });
   const sliders = doc.sliders.map(
     (s) => `    {"name": ${JSON.stringify(s.name)}, "min": ${s.min}, "max": ${s.max}, "values": [${Array.from(s.values, round).join(',')}]}`,
@@ -79,6 +80,7 @@ export function serializeCurvesJson(doc: CurvesDocument): string {
   return `{${head.slice(1, -1)},\n  "sliders": [\n${sliders.join(',\n')}\n  ],\n  "corrections": ${JSON.stringify(doc.corrections)},\n  "solve": ${JSON.stringify(doc.solve)}\n}\n`;
 }
 
+/** The exporters' dense curves as a glissoir.curves file, with the key reduction (if any) in the solve record. */
 export function writeCurvesJson(curves: SliderCurves, reduction: KeyReduction | null, corrections: CorrectionKeyRecord[], solve: SolveRecord): string {
   const record: SolveRecord = { ...solve };
   if (reduction) {
@@ -86,5 +88,5 @@ export function writeCurvesJson(curves: SliderCurves, reduction: KeyReduction | 
   }
   const doc = sliderCurvesToDocument(curves, record);
   doc.corrections = corrections;
-  return serializeCurvesJson(doc);
+  return serializeCurves(doc);
 }

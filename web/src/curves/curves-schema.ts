@@ -1,4 +1,4 @@
-// JSON Schema of a glissoir.curves file (docs/formats-curves.md), checked on read by curves-io.ts with ajv.
+// JSON Schema of a glissoir.curves file (docs/formats-curves.md), checked on read by curves-json.ts (its standalone ajv validator).
 import { CURVES_FORMAT, CURVES_VERSION } from './curves';
 
 export const CURVES_SCHEMA = {

@@ -1,12 +1,12 @@
 // Generates curves-validate.generated.js, ajv's standalone ESM validator for CURVES_SCHEMA
 // (web/src/curves/curves-schema.ts): the built app's Content-Security-Policy forbids eval, so ajv cannot compile a
-// schema in the page. Run after the schema changes: npx tsx web/src/export/generate-curves-validator.ts
+// schema in the page. Run after the schema changes: npx tsx web/src/curves/generate-curves-validator.ts
 // (curves-json.test.ts checks the committed file is current).
 import { writeFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { Ajv } from 'ajv';
 import standalone from 'ajv/dist/standalone/index.js';
-import { CURVES_SCHEMA } from '../curves/curves-schema';
+import { CURVES_SCHEMA } from './curves-schema';
 
 export const GENERATED_CURVES_VALIDATOR = fileURLToPath(new URL('./curves-validate.generated.js', import.meta.url));
 

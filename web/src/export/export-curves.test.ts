@@ -5,7 +5,7 @@ import { describe, expect, it, vi } from 'vitest';
 import { exportCommand } from '../cli/export-command';
 import { readCurvesCsv, writeCurvesCsv } from './curves-csv';
 import { exportCurves } from './export-curves';
-import { writeCurvesJson } from './curves-json';
+import { writeCurvesJson } from '../curves/curves-json';
 import { readCurvesFile } from './read-curves-file';
 import { CURVES_SCHEMA } from '../curves/curves-schema';
 import Ajv from 'ajv';

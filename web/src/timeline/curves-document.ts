@@ -2,7 +2,7 @@
 // web/src/curves/: dense per-frame values, slider ranges, correction keys, solve settings and energies) and our
 // curves CSV. Importing puts the curves on the timeline as the take's solve and lists the file's keys.
 import type { CorrectionKeyRecord, SolveRecord } from '../curves/curves';
-import { writeCurvesJson } from '../export/curves-json';
+import { writeCurvesJson } from '../curves/curves-json';
 import type { KeyReduction } from '../export/key-reduction';
 import { readCurvesFile } from '../export/read-curves-file';
 import type { SliderCurves } from '../export/slider-curves';
