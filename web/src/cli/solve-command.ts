@@ -9,6 +9,7 @@ import { parseMap } from '../correspondence/map-io';
 import { curvesFromSliderMajor, type CorrectionKeyRecord } from '../curves/curves';
 import { serializeCurves } from '../curves/curves-json';
 import { CURVES_SCHEMA } from '../curves/curves-schema';
+import { parseJsonText } from '../domain/json-text';
 import { sliderRange } from '../domain/rig-space';
 import { importOptionsFromFlags, joinAxisArguments, PERFORMANCE_FLAGS, PERFORMANCE_FLAGS_USAGE } from '../performance/import-args';
 import { importPerformance } from '../performance/import-performance';
@@ -65,12 +66,7 @@ function number(flag: string, value: string | undefined, fallback: number, min =
 
 export function readCorrections(path: string): CorrectionKeyRecord[] {
   const name = basename(path);
-  let json: unknown;
-  try {
-    json = JSON.parse(readFileSync(path, 'utf8'));
-  } catch (error) {
-    throw new Error(`${name}: not valid JSON (${(error as Error).message})`);
-  }
+  const json = parseJsonText(readFileSync(path, 'utf8'), (place) => new Error(`${name}: not valid JSON (${place})`));
   if (!validateCorrections(json)) {
     const e = validateCorrections.errors![0];
     throw new Error(`${name}: ${e.instancePath || '/'}: ${e.message}`);

@@ -2,6 +2,7 @@
 // map-schema.ts. Errors name the file and the place: a JSON syntax error its line and column, a schema error the
 // JSON pointer of the offending field (e.g. "/points/12/vertex"). Free of React and three.js.
 import type { CorrespondenceMap, PointBinding } from '../domain/correspondence';
+import { parseJsonText } from '../domain/json-text';
 import { MAP_FORMAT, MAP_VERSION } from './map-schema';
 // ajv's standalone validator for MAP_SCHEMA, generated ahead of time (no eval under the app's CSP).
 import validate from './map-validate.generated.js';
@@ -21,12 +22,7 @@ export interface StoredMapExtras {
 }
 
 export function parseMap(text: string, fileName: string): CorrespondenceMap & StoredMapExtras {
-  let json: unknown;
-  try {
-    json = JSON.parse(text);
-  } catch (error) {
-    throw new MapFileError(`${fileName}: not valid JSON (${describeSyntaxError(text, error as Error)})`);
-  }
+  const json = parseJsonText(text, (place) => new MapFileError(`${fileName}: not valid JSON (${place})`));
   if (!validate(json)) {
     const messages = (validate.errors ?? []).map((e) => {
       const allowed = e.params && 'allowedValue' in e.params ? ` (${JSON.stringify(e.params.allowedValue)})` : '';
@@ -70,14 +66,4 @@ export function serializeMap(map: CorrespondenceMap & StoredMapExtras): string {
   // One point or zone per line: diffs of a hand-fixed map stay readable.
   const body = JSON.stringify(out, null, 2).replace(/\{\s+("(?:name|id)"[^{}]*?)\s+\}/g, (_m, inner: string) => `{ ${inner.replace(/\s*\n\s*/g, ' ')} }`);
   return `${body}\n`;
-}
-
-function describeSyntaxError(text: string, error: Error): string {
-  const position = /position (\d+)/.exec(error.message);
-  if (!position) return error.message;
-  const offset = Number(position[1]);
-  const before = text.slice(0, offset);
-  const line = before.split('\n').length;
-  const column = offset - before.lastIndexOf('\n');
-  return `line ${line}, column ${column}: ${error.message.replace(/ in JSON at position \d+.*$/, '')}`;
 }

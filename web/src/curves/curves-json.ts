@@ -4,6 +4,7 @@
 // CURVES_SCHEMA (generate-curves-validator.ts): the built app's CSP forbids eval, which ajv's compile needs.
 // Values keep 9 significant digits, so that the round trip holds to 1e-6 for any slider range (6 digits lose up to
 // 5e-6 once |v| >= 1).
+import { parseJsonText } from '../domain/json-text';
 import type { KeyReduction } from '../export/key-reduction';
 import type { SliderCurves } from '../export/slider-curves';
 import { CURVES_FORMAT, CURVES_VERSION, type CorrectionKeyRecord, type CurvesDocument, type SolveRecord } from './curves';
@@ -11,13 +12,6 @@ import validateCurves from './curves-validate.generated.js';
 import { sliderCurvesToDocument } from './slider-curves-bridge';
 
 export class CurvesFileError extends Error {}
-
-function syntaxPlace(text: string, error: Error): string {
-  const m = /position (\d+)/.exec(error.message);
-  if (!m) return error.message;
-  const before = text.slice(0, Number(m[1])).split('\n');
-  return `line ${before.length}, column ${before[before.length - 1].length + 1}: ${error.message}`;
-}
 
 interface StoredCurves {
   fps: number;
@@ -30,12 +24,7 @@ interface StoredCurves {
 
 /** Reads a glissoir.curves file; errors name the file and the JSON pointer (or line and column) of the problem. */
 export function parseCurves(text: string, fileName: string): CurvesDocument {
-  let json: unknown;
-  try {
-    json = JSON.parse(text);
-  } catch (error) {
-    throw new CurvesFileError(`${fileName}: not valid JSON (${syntaxPlace(text, error as Error)})`);
-  }
+  const json = parseJsonText(text, (place) => new CurvesFileError(`${fileName}: not valid JSON (${place})`));
   if (!validateCurves(json)) {
     const e = validateCurves.errors![0];
     const detail = e.keyword === 'const' ? `must be ${JSON.stringify((e.params as { allowedValue: unknown }).allowedValue)}` : e.message;

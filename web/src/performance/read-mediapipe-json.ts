@@ -9,6 +9,7 @@
 // make them metric with one assumption: the median distance between landmarks 33 and 263 (the outer eye corners) is
 // an average adult's outer canthal width, 90 mm. The axes are the camera's (Y down, face toward -Z), converted like
 // OpenFace's.
+import { parseJsonText } from '../domain/json-text';
 import { PerformanceFileError } from './performance-file-error';
 import type { RawPerformance } from './raw-performance';
 
@@ -22,12 +23,7 @@ interface Frame {
 }
 
 export function readMediaPipeJson(text: string, file: string): RawPerformance {
-  let json: unknown;
-  try {
-    json = JSON.parse(text);
-  } catch (error) {
-    throw new PerformanceFileError(file, `not JSON: ${(error as Error).message}`);
-  }
+  const json = parseJsonText(text, (place) => new PerformanceFileError(file, `not JSON: ${place}`));
   const root = (Array.isArray(json) ? { frames: json } : json) as Record<string, unknown>;
   if (!root || typeof root !== 'object' || !Array.isArray(root.frames)) {
     throw new PerformanceFileError(file, 'expected {"frames": [...]} or an array of Face Landmarker results', {

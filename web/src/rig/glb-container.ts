@@ -1,5 +1,6 @@
 // The GLB binary container (glTF 2.0 §4.4): a 12-byte header, a JSON chunk and an optional BIN chunk.
 // Reading and re-writing it lets us patch a rig's JSON (drop a texture we cannot decode) before three.js sees it.
+import { parseJsonText } from '../domain/json-text';
 
 const GLB_MAGIC = 0x46546c67; // 'glTF'
 const CHUNK_JSON = 0x4e4f534a; // 'JSON'
@@ -45,11 +46,7 @@ export function readGlb(data: ArrayBuffer, fileName: string): GlbParts {
     }
     if (chunkType === CHUNK_JSON) {
       const text = new TextDecoder().decode(new Uint8Array(data, start, chunkLength));
-      try {
-        json = JSON.parse(text) as GltfJson;
-      } catch (error) {
-        throw new GlbFormatError(`${fileName}: the GLB's JSON chunk is not valid JSON (${(error as Error).message})`);
-      }
+      json = parseJsonText(text, (place) => new GlbFormatError(`${fileName}: the GLB's JSON chunk is not valid JSON (${place})`)) as GltfJson;
     } else if (chunkType === CHUNK_BIN && bin === null) {
       bin = new Uint8Array(data, start, chunkLength);
     }

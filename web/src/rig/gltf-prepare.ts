@@ -1,6 +1,7 @@
 // Makes a rig file loadable by our glTF loader set-up before three.js parses it, and says what it changed.
 // We ship the meshopt decoder but no Basis/KTX2 transcoder: a texture is not needed to retarget, so KTX2 textures
 // are dropped (the material keeps its base colour) rather than failing the whole rig.
+import { parseJsonText } from '../domain/json-text';
 import { type GltfJson, isGlb, readGlb, writeGlb } from './glb-container';
 
 export const SUPPORTED_EXTENSIONS = new Set([
@@ -58,11 +59,7 @@ export function prepareGltf(data: ArrayBuffer, fileName: string): PreparedGltf {
     if (!text.trimStart().startsWith('{')) {
       throw new RigFileError(`${fileName}: neither a GLB (binary glTF) nor a glTF JSON file`);
     }
-    try {
-      json = JSON.parse(text) as GltfJson;
-    } catch (error) {
-      throw new RigFileError(`${fileName}: not valid glTF JSON (${(error as Error).message})`);
-    }
+    json = parseJsonText(text, (place) => new RigFileError(`${fileName}: not valid glTF JSON (${place})`)) as GltfJson;
   }
   if (!json.asset || typeof json.asset.version !== 'string' || !json.asset.version.startsWith('2.')) {
     throw new RigFileError(`${fileName}: asset.version must be "2.x" (glTF 2.0); found ${JSON.stringify(json.asset?.version)}`);

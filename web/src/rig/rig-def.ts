@@ -3,6 +3,7 @@
 // against RIG_DEF_SCHEMA (rig-def-schema.ts) with ajv, then against the rig (joints and targets must exist); every message names the
 // file and the field path.
 import * as THREE from 'three';
+import { parseJsonText } from '../domain/json-text';
 import validateRigDef from './rig-def-validate.generated.js';
 import type { Rig, RigSlider, SliderJointChannel, SliderMorphChannel } from './rig-model';
 import { restPose, worldMatrices } from './rig-pose';
@@ -60,12 +61,7 @@ export class RigDefError extends Error {}
 
 /** Parses and validates a sidecar's text; errors name the file and the JSON path. */
 export function parseRigDef(text: string, fileName: string): RigDef {
-  let data: unknown;
-  try {
-    data = JSON.parse(text);
-  } catch (error) {
-    throw new RigDefError(`${fileName}: not valid JSON (${(error as Error).message})`);
-  }
+  const data = parseJsonText(text, (place) => new RigDefError(`${fileName}: not valid JSON (${place})`));
   // The validator is ajv's standalone code for RIG_DEF_SCHEMA, generated ahead of time (no eval under the app's CSP).
   if (!validateRigDef(data)) {
     const details = (validateRigDef.errors ?? []).slice(0, 5).map((e) => `${e.instancePath || '/'} ${e.message}${e.params && 'additionalProperty' in e.params ? ` ("${String(e.params.additionalProperty)}")` : ''}`);
