@@ -10,6 +10,7 @@ import { parseArgs } from 'node:util';
 import { REALIGN_MODES, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
 import { loadFacecapCase, REPO_ROOT, weightMae } from '../solver/facecap-ground-truth';
 import type { RetargetPoints } from '../solver/retarget-input';
+import type { SolverSession } from '../solver/glissoir-api';
 import { setUpSession } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
 import type { RigSpace } from '../domain/rig-space';
@@ -55,6 +56,44 @@ function writeCase(path: string, space: RigSpace, points: RetargetPoints, settin
 }
 
 const round = (v: number, digits = 6) => Number(v.toPrecision(digits));
+const median = (xs: number[]) => {
+  const sorted = [...xs].sort((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  return sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+};
+
+/**
+ * The correction re-blend on a solved take, as an artist's key costs it: adding a key (jawOpen set to 1 on one
+ * frame) then reading the blended curves, and moving it 10 frames on, `repeats` times each; milliseconds.
+ */
+export function measureCorrectionReblend(session: SolverSession, space: RigSpace, frames: number, repeats: number) {
+  const from = Math.min(100, frames - 1);
+  const to = Math.min(from + 10, frames - 1);
+  const key = session.curves().filter((_, i) => i % frames === from);
+  key[space.sliderNames.indexOf('jawOpen')] = 1;
+  const addMs: number[] = [];
+  const moveMs: number[] = [];
+  for (let run = 0; run < repeats; run++) {
+    const t0 = performance.now();
+    session.setCorrection(from, key);
+    session.blendedCurves();
+    addMs.push(performance.now() - t0);
+    const t1 = performance.now();
+    session.removeCorrection(from);
+    session.setCorrection(to, key);
+    session.blendedCurves();
+    moveMs.push(performance.now() - t1);
+    session.removeCorrection(to);
+  }
+  return {
+    frames,
+    repeats,
+    addKeyMedianMs: round(median(addMs), 4),
+    moveKeyMedianMs: round(median(moveMs), 4),
+    addKeyMs: addMs.map((ms) => round(ms, 4)),
+    moveKeyMs: moveMs.map((ms) => round(ms, 4)),
+  };
+}
 
 export async function benchCommand(args: string[]): Promise<number> {
   const { values } = parseArgs({
@@ -114,6 +153,7 @@ export async function benchCommand(args: string[]): Promise<number> {
   const fastEnergies = fast.frameEnergies();
   const fastCurves = fast.curves();
   const heapMB = api.raw.HEAPU8.buffer.byteLength / 2 ** 20;
+  const correctionReblend = measureCorrectionReblend(fast, facecap.space, frames, 7);
   fast.dispose();
   // Weight error against the recorded weights of each tiled frame's source.
   const recorded = new Float64Array(n * frames);
@@ -211,6 +251,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     reference,
     referenceExactThesis: thesis,
     referenceToFastEnergy: equalEnergy,
+    correctionReblend,
     neutralSeconds: round(neutralSeconds),
     heapMB: round(heapMB, 4),
   };

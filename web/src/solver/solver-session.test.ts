@@ -69,7 +69,9 @@ describe('facecap solved back to its recorded weights', () => {
     expect(refMae).toBeLessThan(0.3);
   });
 
-  it('re-blends a 5,220-frame take in milliseconds when a correction key is added or moved', () => {
+  // How long the re-blend takes is a figure of `npm run bench` (wasm.correctionReblend), not an assertion here: the
+  // machines are shared and noisy.
+  it('re-blends a 5,220-frame take when a correction key is added or moved', () => {
     const { points } = tilePoints(facecap.points, 5220);
     const s = api.createSession();
     try {
@@ -80,20 +82,17 @@ describe('facecap solved back to its recorded weights', () => {
       const n = s.sliderCount;
       const key = s.curves().filter((_, i) => i % 5220 === 100);
       key[facecap.space.sliderNames.indexOf('jawOpen')] = 1;
-      const t0 = performance.now();
+      const jaw = facecap.space.sliderNames.indexOf('jawOpen');
       s.setCorrection(100, key);
       const { values, mask } = s.blendedCurves();
-      const addMs = performance.now() - t0;
-      const t1 = performance.now();
-      s.removeCorrection(100);
-      s.setCorrection(110, key);
-      s.blendedCurves();
-      const moveMs = performance.now() - t1;
-      console.log(`corrections on 5,220 frames: add + blend ${addMs.toFixed(1)} ms, move + blend ${moveMs.toFixed(1)} ms`);
-      expect(values[facecap.space.sliderNames.indexOf('jawOpen') * 5220 + 100]).toBeCloseTo(1, 9);
+      expect(values[jaw * 5220 + 100]).toBeCloseTo(1, 9);
       expect(mask[100]).toBe(1);
       expect(values.length).toBe(n * 5220);
-      expect(addMs).toBeLessThan(200); // a few ms on an idle machine; generous for a shared CI box
+      s.removeCorrection(100);
+      s.setCorrection(110, key);
+      const moved = s.blendedCurves();
+      expect(moved.values[jaw * 5220 + 110]).toBeCloseTo(1, 9);
+      expect(moved.mask[110]).toBe(1);
     } finally {
       s.dispose();
     }
