@@ -1,14 +1,5 @@
-import { expect, test, type Page } from '@playwright/test';
-
-/** Collects console errors and page errors; the test fails if any appear. */
-function watchConsole(page: Page): string[] {
-  const errors: string[] = [];
-  page.on('console', (msg) => {
-    if (msg.type() === 'error') errors.push(msg.text());
-  });
-  page.on('pageerror', (error) => errors.push(error.message));
-  return errors;
-}
+import { expect, test } from '@playwright/test';
+import { callHook, readCanvasRegion, watchConsole, type Rect } from './support';
 
 test('the app shell shows the lit demo face with a ready solver', async ({ page }) => {
   const errors = watchConsole(page);
@@ -19,35 +10,22 @@ test('the app shell shows the lit demo face with a ready solver', async ({ page 
 
   // Let a few frames render, then read the canvas back.
   await page.waitForTimeout(500);
-  const face = await page.evaluate(() => {
-    const hook = (window as unknown as { __glissoir: { faceRect(): { x: number; y: number; width: number; height: number } | null } }).__glissoir;
-    return hook.faceRect();
-  });
+  const face = await callHook(page, null, (h: { faceRect(): Rect | null }) => h.faceRect());
   expect(face).not.toBeNull();
   expect(face!.width).toBeGreaterThan(100);
 
-  const stats = await page.evaluate((rect) => {
-    const canvas = document.querySelector('[data-testid="viewer-canvas"]') as HTMLCanvasElement;
-    const copy = document.createElement('canvas');
-    copy.width = canvas.clientWidth;
-    copy.height = canvas.clientHeight;
-    const ctx = copy.getContext('2d')!;
-    ctx.drawImage(canvas, 0, 0, copy.width, copy.height);
-    // The central half of the face box: it must be lit face, not background (0x20242b).
-    const x0 = Math.round(rect.x + rect.width / 4);
-    const y0 = Math.round(rect.y + rect.height / 4);
-    const data = ctx.getImageData(x0, y0, Math.round(rect.width / 2), Math.round(rect.height / 2)).data;
-    let face = 0;
-    let sum = 0;
-    for (let i = 0; i < data.length; i += 4) {
-      const isBackground = Math.abs(data[i] - 0x20) + Math.abs(data[i + 1] - 0x24) + Math.abs(data[i + 2] - 0x2b) < 12;
-      if (!isBackground) face++;
-      sum += (data[i] + data[i + 1] + data[i + 2]) / 3;
-    }
-    return { faceFraction: face / (data.length / 4), meanLuminance: sum / (data.length / 4) };
-  }, face!);
-  expect(stats.faceFraction).toBeGreaterThan(0.8);
-  expect(stats.meanLuminance).toBeGreaterThan(60); // lit, not a black silhouette
+  // The central half of the face box: it must be lit face, not background (0x20242b).
+  const { x, y, width, height } = face!;
+  const data = await readCanvasRegion(page, { x: x + width / 4, y: y + height / 4, width: width / 2, height: height / 2 });
+  let faceSamples = 0;
+  let sum = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    const isBackground = Math.abs(data[i] - 0x20) + Math.abs(data[i + 1] - 0x24) + Math.abs(data[i + 2] - 0x2b) < 12;
+    if (!isBackground) faceSamples++;
+    sum += (data[i] + data[i + 1] + data[i + 2]) / 3;
+  }
+  expect(faceSamples / (data.length / 4)).toBeGreaterThan(0.8);
+  expect(sum / (data.length / 4)).toBeGreaterThan(60); // lit, not a black silhouette
 
   await page.screenshot({ path: 'test-results/screenshots/app-shell.png' });
   expect(errors).toEqual([]);

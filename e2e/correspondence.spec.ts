@@ -1,5 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
+import { callHook, settle, watchConsole } from './support';
 
 interface Ref {
   mesh: string;
@@ -20,26 +21,7 @@ interface CorrespondenceHook {
   distanceToVertex(name: string, ref: Ref): number | null;
 }
 
-const hook = <T>(page: Page, fn: (c: CorrespondenceHook, arg: unknown) => T, arg?: unknown) =>
-  page.evaluate(
-    ([source, a]) => {
-      const c = (window as unknown as { __glissoir: { correspondence: CorrespondenceHook } }).__glissoir.correspondence;
-      return new Function('c', 'arg', `return (${source})(c, arg)`)(c, a) as T;
-    },
-    [fn.toString(), arg] as const,
-  );
-
-function watchConsole(page: Page): string[] {
-  const errors: string[] = [];
-  page.on('console', (msg) => {
-    if (msg.type() === 'error') errors.push(msg.text());
-  });
-  page.on('pageerror', (error) => {
-    console.log('PAGEERROR', error.message);
-    errors.push(error.message);
-  });
-  return errors;
-}
+const hook = <T>(page: Page, fn: (c: CorrespondenceHook, arg: unknown) => T, arg?: unknown) => callHook(page, 'correspondence', fn, arg);
 
 const shippedMap = JSON.parse(readFileSync('public/rigs/openface68-facecap.map.json', 'utf8')) as { points: (Ref & { name: string })[] };
 const shippedRef = (name: string): Ref => {
@@ -78,7 +60,7 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
     await page.getByTestId(`anchor-${name}`).click();
     expect(await hook(page, (c) => c.selected())).toBe(name);
     // Panels above may reflow after an edit (longer labels) and resize the canvas: let the viewer settle first.
-    await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
+    await settle(page);
     const box = (await page.getByTestId('viewer-canvas').boundingBox())!;
     const target = shippedRef(name);
     const at = await hook(page, (c, ref) => c.clickPointFor(ref as Ref), target);
@@ -106,7 +88,7 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await page.keyboard.press('Delete');
   await expect(page.getByTestId('bound-count')).toHaveText('67 / 68 bound');
   {
-    await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
+    await settle(page);
     const box = (await page.getByTestId('viewer-canvas').boundingBox())!;
     const at = await hook(page, (c, ref) => c.clickPointFor(ref as Ref), shippedRef('P30'));
     await page.mouse.click(box.x + at!.x, box.y + at!.y);

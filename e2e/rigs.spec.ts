@@ -1,14 +1,8 @@
 import { fileURLToPath } from 'node:url';
 import { expect, test, type Page } from '@playwright/test';
+import { callHook, readCanvasRegion as readRegion, settle, watchConsole, type Rect } from './support';
 
 const SHARED_DATA = fileURLToPath(new URL('../../shared/data/', import.meta.url));
-
-interface Rect {
-  x: number;
-  y: number;
-  width: number;
-  height: number;
-}
 
 interface Hook {
   resetSliders(): void;
@@ -20,50 +14,21 @@ interface Hook {
   faceRect(): Rect | null;
 }
 
-function watchConsole(page: Page): string[] {
-  const errors: string[] = [];
-  page.on('console', (msg) => {
-    if (msg.type() === 'error') errors.push(msg.text());
-  });
-  page.on('pageerror', (error) => errors.push(error.message));
-  return errors;
-}
-
 /** Mean absolute RGB difference per pixel between two canvas read-backs of a region. */
-async function readRegion(page: Page, rect: Rect): Promise<number[]> {
-  return page.evaluate((r) => {
-    const canvas = document.querySelector('[data-testid="viewer-canvas"]') as HTMLCanvasElement;
-    const copy = document.createElement('canvas');
-    copy.width = canvas.clientWidth;
-    copy.height = canvas.clientHeight;
-    const ctx = copy.getContext('2d')!;
-    ctx.drawImage(canvas, 0, 0, copy.width, copy.height);
-    const x = Math.max(0, Math.floor(r.x));
-    const y = Math.max(0, Math.floor(r.y));
-    const data = ctx.getImageData(x, y, Math.max(1, Math.ceil(r.width)), Math.max(1, Math.ceil(r.height))).data;
-    return Array.from(data);
-  }, rect);
-}
-
 function meanDifference(a: number[], b: number[]): number {
   let sum = 0;
   for (let i = 0; i < a.length; i += 4) sum += (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2])) / 3;
   return sum / (a.length / 4);
 }
 
-const hook = (page: Page) => page.evaluateHandle(() => (window as unknown as { __glissoir: Hook }).__glissoir);
-
-async function settle(page: Page): Promise<void> {
-  // two animation frames: the render loop has applied the sliders and drawn
-  await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(() => done(null)))));
-}
+const hook = <T, A = undefined>(page: Page, fn: (h: Hook, arg: A) => T, arg?: A) => callHook(page, null, fn, arg);
 
 /**
  * Waits until the face stops changing: the camera reframes when a performance is placed after the rig loads. The
  * overlays may keep flickering by a pixel or two, so "still" is a mean change below 0.1/255 in the face box.
  */
 async function waitForStillView(page: Page): Promise<void> {
-  const face = async () => readRegion(page, (await (await hook(page)).evaluate((h) => h.faceRect()))!);
+  const face = async () => readRegion(page, (await hook(page, (h) => h.faceRect()))!);
   let previous = await face();
   for (let i = 0; i < 40; i++) {
     await page.waitForTimeout(250);
@@ -87,13 +52,13 @@ for (const demo of DEMOS) {
     if (demo.id !== 'facecap') await page.getByTestId('demo-rig-select').selectOption(demo.id);
     await expect(page.getByTestId('rig-status')).toContainText(`${demo.file}: `);
     await expect(page.getByTestId('slider-row')).toHaveCount(demo.sliders);
-    const names = await (await hook(page)).evaluate((h) => h.sliderNames());
+    const names = await hook(page, (h) => h.sliderNames());
     expect(names).toHaveLength(demo.sliders);
     expect(names).toContain(demo.jaw);
 
     await waitForStillView(page);
-    const chin = await (await hook(page)).evaluate((h, jaw) => h.sliderScreenRect(jaw), demo.jaw);
-    const face = await (await hook(page)).evaluate((h) => h.faceRect());
+    const chin = await hook(page, (h, jaw) => h.sliderScreenRect(jaw), demo.jaw);
+    const face = await hook(page, (h) => h.faceRect());
     expect(chin).not.toBeNull();
     expect(chin!.width).toBeGreaterThan(20);
     // the chin region lies in the lower half of the face box
@@ -119,7 +84,7 @@ for (const demo of DEMOS) {
     // Reset to neutral: the values return to rest and the chin comes back.
     await page.getByTestId('slider-reset').click();
     await settle(page);
-    const values = await (await hook(page)).evaluate((h) => h.sliderValues());
+    const values = await hook(page, (h) => h.sliderValues());
     expect(values[names.indexOf(demo.jaw)]).toBe(0);
     expect(meanDifference(before, await readRegion(page, region))).toBeLessThan(1);
     expect(errors).toEqual([]);
@@ -135,7 +100,7 @@ test('the Rocketbox facial variant (175 blendshapes, from ../shared/data) opens 
   await expect(page.getByTestId('slider-row')).toHaveCount(175);
   await waitForStillView(page);
   const jaw = 'AK_25_JawOpen';
-  const chin = (await (await hook(page)).evaluate((h, name) => h.sliderScreenRect(name), jaw))!;
+  const chin = (await hook(page, (h, name) => h.sliderScreenRect(name), jaw))!;
   const before = await readRegion(page, chin);
   await page.getByTestId('slider-search').fill('jawopen');
   await page.locator(`[data-slider="${jaw}"] input[type="range"]`).fill('1');
@@ -175,7 +140,7 @@ test('the slider panel is grouped by zone and searchable; sliders drive the face
     return (frames * 1000) / (performance.now() - start);
   });
   // Software GL (SwiftShader) bounds the frame rate here; what the rig adds per frame is the pose update.
-  const poseMs = await (await hook(page)).evaluate((h) => h.poseUpdateMs(200));
+  const poseMs = await hook(page, (h) => h.poseUpdateMs(200));
   console.log(`facecap: ${fps.toFixed(1)} frames/s drawn while sliders change every frame (SwiftShader); pose update ${poseMs!.toFixed(3)} ms`);
   // Figures, not assertions on time (shared, noisy machines): the rig must keep drawing while it is driven.
   expect(fps).toBeGreaterThan(0);
@@ -244,7 +209,7 @@ test('rocketbox-bones: every authored slider group visibly moves the face (scree
   await page.getByTestId('demo-rig-select').selectOption('rocketbox-bones');
   await expect(page.getByTestId('slider-row')).toHaveCount(37);
   await waitForStillView(page);
-  const face = (await (await hook(page)).evaluate((h) => h.faceRect()))!;
+  const face = (await hook(page, (h) => h.faceRect()))!;
   const neutral = await readRegion(page, face);
   const poses: Record<string, Record<string, number>> = {
     'smile': { mouthCornerUp_L: 1, mouthCornerUp_R: 1, mouthCornerOut_L: 0.6, mouthCornerOut_R: 0.6, cheekRaise_L: 1, cheekRaise_R: 1 },
@@ -255,7 +220,7 @@ test('rocketbox-bones: every authored slider group visibly moves the face (scree
     'pucker': { mouthCornerIn_L: 1, mouthCornerIn_R: 1, upperLipDown: 1, lowerLipUp: 1 },
   };
   for (const [pose, settings] of Object.entries(poses)) {
-    await (await hook(page)).evaluate((h, s) => {
+    await hook(page, (h, s) => {
       h.resetSliders();
       for (const [name, value] of Object.entries(s)) if (!h.setSlider(name, value)) throw new Error(`no slider ${name}`);
     }, settings);

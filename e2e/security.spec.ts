@@ -1,6 +1,8 @@
 import { expect, test } from '@playwright/test';
+import { watchConsole } from './support';
 
 test('the app requests nothing beyond its own origin and runs under a strict CSP', async ({ page, baseURL }) => {
+  const errors = watchConsole(page);
   const origin = new URL(baseURL!).origin;
   const foreign: string[] = [];
   const violations: string[] = [];
@@ -23,4 +25,5 @@ test('the app requests nothing beyond its own origin and runs under a strict CSP
   expect(inlineScripts).toBe(0);
   expect(foreign).toEqual([]);
   expect(violations).toEqual([]);
+  expect(errors).toEqual([]);
 });

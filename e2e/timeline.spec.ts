@@ -2,6 +2,7 @@ import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { expect, test, type Page } from '@playwright/test';
+import { callHook, watchConsole } from './support';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 
@@ -24,18 +25,7 @@ interface TimelineHook {
   view(): { frameStart: number; frameEnd: number; valueMin: number; valueMax: number } | null;
 }
 
-const timeline = <T>(page: Page, fn: (t: TimelineHook) => T) =>
-  page.evaluate((source) => {
-    const t = (window as unknown as { __glissoir: { timeline: TimelineHook } }).__glissoir.timeline;
-    return new Function('t', `return (${source})(t)`)(t);
-  }, fn.toString()) as Promise<Awaited<T>>;
-
-function watchConsole(page: Page): string[] {
-  const errors: string[] = [];
-  page.on('console', (msg) => msg.type() === 'error' && errors.push(msg.text()));
-  page.on('pageerror', (error) => errors.push(error.message));
-  return errors;
-}
+const timeline = <T>(page: Page, fn: (t: TimelineHook) => T) => callHook(page, 'timeline', fn);
 
 /** facecap's recorded take (shared data) as our curves CSV: real weights to review on the timeline. */
 function facecapTakeCsv(): string {
@@ -84,10 +74,7 @@ test('timeline: curves on the canvas, play with space, step with arrows, timecod
   // The rig follows the playhead: the slider store holds the curves' values at the frame.
   const jaw = await timeline(page, (t) => t.curveValue('jawOpen', 60));
   await expect
-    .poll(() => page.evaluate(() => {
-      const g = (window as unknown as { __glissoir: { sliderNames(): string[]; sliderValues(): number[] } }).__glissoir;
-      return g.sliderValues()[g.sliderNames().indexOf('jawOpen')];
-    }))
+    .poll(() => callHook(page, null, (g: { sliderNames(): string[]; sliderValues(): number[] }) => g.sliderValues()[g.sliderNames().indexOf('jawOpen')]))
     .toBeCloseTo(jaw!, 6);
   await page.screenshot({ path: 'test-results/timeline/timeline-curves.png' });
   expect(errors).toEqual([]);
@@ -125,7 +112,7 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   await timeline(page, (t) => t.seek(120));
   const solvedJaw = (await timeline(page, (t) => t.curveValue('jawOpen', 120)))!;
   const posed = Math.min(1, solvedJaw + 0.35);
-  await page.evaluate((v) => (window as unknown as { __glissoir: { setSlider(n: string, v: number): boolean } }).__glissoir.setSlider('jawOpen', v), posed);
+  await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), posed);
   await page.getByTestId('timeline-canvas').hover();
   await page.keyboard.press('k');
   await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([keyFrame]);

@@ -1,0 +1,60 @@
+// What the e2e specs share: the console-error watcher, the test-hook accessor (window.__glissoir, installed by
+// web/src/testing/test-hook.ts) and canvas read-backs.
+import type { JSHandle, Page } from '@playwright/test';
+
+/** Collects console errors and page errors; a spec ends with `expect(errors).toEqual([])`. */
+export function watchConsole(page: Page): string[] {
+  const errors: string[] = [];
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') errors.push(msg.text());
+  });
+  page.on('pageerror', (error) => {
+    console.log('PAGEERROR', error.message);
+    errors.push(error.message);
+  });
+  return errors;
+}
+
+/**
+ * Runs `fn` in the page on the test hook (`part` null) or one of its parts (`__glissoir.timeline`, …). `fn` is
+ * serialised, so it sees only its arguments: pass what it needs as `arg`.
+ */
+export async function callHook<H, T, A = undefined>(page: Page, part: string | null, fn: (hook: H, arg: A) => T, arg?: A): Promise<Awaited<T>> {
+  const handle = (await page.evaluateHandle((p) => {
+    const root = (window as unknown as { __glissoir: Record<string, unknown> }).__glissoir;
+    return p ? root[p] : root;
+  }, part)) as JSHandle<H>;
+  try {
+    return (await handle.evaluate(fn as never, arg as never)) as Awaited<T>;
+  } finally {
+    await handle.dispose();
+  }
+}
+
+/** Two animation frames: the render loop has applied what changed and drawn. */
+export async function settle(page: Page): Promise<void> {
+  await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(() => done(null)))));
+}
+
+export interface Rect {
+  x: number;
+  y: number;
+  width: number;
+  height: number;
+}
+
+/** The viewer canvas's RGBA pixels in a region (CSS pixels), read back through a 2D copy. */
+export async function readCanvasRegion(page: Page, rect: Rect): Promise<number[]> {
+  return page.evaluate((r) => {
+    const canvas = document.querySelector('[data-testid="viewer-canvas"]') as HTMLCanvasElement;
+    const copy = document.createElement('canvas');
+    copy.width = canvas.clientWidth;
+    copy.height = canvas.clientHeight;
+    const ctx = copy.getContext('2d')!;
+    ctx.drawImage(canvas, 0, 0, copy.width, copy.height);
+    const x = Math.max(0, Math.floor(r.x));
+    const y = Math.max(0, Math.floor(r.y));
+    const data = ctx.getImageData(x, y, Math.max(1, Math.ceil(r.width)), Math.max(1, Math.ceil(r.height))).data;
+    return Array.from(data);
+  }, rect);
+}
