@@ -5,6 +5,7 @@ import { additivePositions, pointErrors } from './additive-model';
 import { RigEvaluator } from './rig-evaluator';
 import { sliderMax, sliderMin, type Rig } from './rig-model';
 import { buildRigSpace, spaceSliderIndices, type RigSpaceOptions } from './rig-space-builder';
+import { seededRandom } from './seeded-random';
 
 export interface LinearisationOptions extends RigSpaceOptions {
   trials?: number;
@@ -30,18 +31,6 @@ export interface LinearisationError {
   faceSize: number;
 }
 
-/** Deterministic generator (mulberry32), so a reported error can be reproduced. */
-function seeded(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
-
 function diagonal(positions: Float64Array): number {
   const min = [Infinity, Infinity, Infinity];
   const max = [-Infinity, -Infinity, -Infinity];
@@ -54,7 +43,7 @@ function diagonal(positions: Float64Array): number {
 
 export function linearisationError(rig: Rig, refs: readonly VertexRef[], options: LinearisationOptions = {}): LinearisationError {
   const trials = options.trials ?? 100;
-  const random = seeded(options.seed ?? 1);
+  const random = seededRandom(options.seed ?? 1);
   const space = buildRigSpace(rig, refs, options);
   const indices = spaceSliderIndices(rig, options);
   const evaluator = new RigEvaluator(rig, refs);

@@ -8,7 +8,8 @@ import type { LoadedRig } from './load-rig';
 import { allVertexRefs, posedPositions, RigEvaluator } from './rig-evaluator';
 import { sliderMax, sliderMin, type Rig } from './rig-model';
 import { poseFromSliders, type NodeOverrides } from './rig-pose';
-import { DEMO_RIGS, loadDemoRig, seededRandom } from './testing/shared-rigs';
+import { seededRandom } from './seeded-random';
+import { DEMO_RIGS, loadDemoRig } from './testing/shared-rigs';
 
 function randomSliders(rig: Rig, random: () => number): Float64Array {
   return Float64Array.from(rig.sliders, (s) => sliderMin(s) + random() * (sliderMax(s) - sliderMin(s)));

@@ -31,15 +31,3 @@ export async function loadDemoRig(id: keyof typeof DEMO_RIGS): Promise<LoadedRig
     sidecar ? { name: sidecar.split('/').pop()!, text: readFileSync(sidecar, 'utf8') } : undefined,
   );
 }
-
-/** A deterministic generator (mulberry32) so a failing random test can be rerun. */
-export function seededRandom(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
