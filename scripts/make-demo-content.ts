@@ -27,6 +27,7 @@ import { RigEvaluator } from '../web/src/rig/rig-evaluator';
 import { resolveOverrides } from '../web/src/rig/rig-pose';
 import { loadGlissoirNode } from '../web/src/solver/wasm-node';
 import { RigVertices } from '../web/src/viewer/rig-vertices';
+import { readArrayBuffer } from '../web/src/node/read-array-buffer';
 
 const ROOT = join(import.meta.dirname, '..');
 const OUT = join(ROOT, 'public', 'rigs');
@@ -57,11 +58,6 @@ const ANCHORS: Record<string, { head: { mesh: string; primitive: number }; verti
 };
 
 const OPENFACE_ANCHORS: Record<AnchorName, number> = { eyeROuter: 36, eyeRInner: 39, eyeLInner: 42, eyeLOuter: 45, noseTip: 30, mouthR: 48, mouthL: 54 };
-
-function readArrayBuffer(path: string): ArrayBuffer {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-}
 
 async function loadRig(file: string): Promise<GLTF> {
   const path = existsSync(join(OUT, file)) ? join(OUT, file) : join(SHARED, file);

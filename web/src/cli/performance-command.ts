@@ -1,7 +1,6 @@
 // `glissoir performance --performance P [...]`: import a performance and print one JSON object saying what was
 // read (format, frames, rate, points, units, axes) and each point's dropout, so a user sees what the importer did
 // before solving.
-import { readFileSync } from 'node:fs';
 import { basename } from 'node:path';
 import { parseArgs } from 'node:util';
 import { dropoutStatistics } from '../performance/dropout-statistics';
@@ -12,6 +11,7 @@ import {
   PERFORMANCE_FLAGS_USAGE,
 } from '../performance/import-args';
 import { importPerformance } from '../performance/import-performance';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 export const PERFORMANCE_USAGE = `usage: glissoir performance --performance FILE [options]
 ${PERFORMANCE_FLAGS_USAGE}`;
@@ -61,8 +61,7 @@ export async function performanceCommand(args: string[]): Promise<number> {
     process.stderr.write(`glissoir performance: --performance FILE is required\n${PERFORMANCE_USAGE}\n`);
     return 2;
   }
-  const bytes = readFileSync(values.performance);
-  const data = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer;
+  const data = readArrayBuffer(values.performance);
   const report = performanceReport(data, basename(values.performance), values);
   process.stdout.write(`${JSON.stringify(report)}\n`);
   return 0;

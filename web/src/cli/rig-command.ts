@@ -9,6 +9,7 @@ import { linearisationError, type LinearisationError } from '../rig/linearisatio
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { allVertexRefs } from '../rig/rig-evaluator';
 import type { Rig } from '../rig/rig-model';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 export const RIG_USAGE = `usage: glissoir rig --rig FILE.glb [options]
   --rig FILE          the glTF/GLB rig
@@ -18,11 +19,6 @@ export const RIG_USAGE = `usage: glissoir rig --rig FILE.glb [options]
   --seed N            seed of those vectors (default 1)
   --states LIST       extra states per segment to report the error for, comma-separated (default 0,1,3 when a
                       slider moves joints, else 0)`;
-
-function readArrayBuffer(path: string): ArrayBuffer {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-}
 
 const round = (v: number, digits = 9) => Number(v.toPrecision(digits));
 

@@ -19,6 +19,7 @@ import { NEUTRAL_METHODS, REALIGN_MODES, SOLVE_METHODS, type NeutralMethod, type
 import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --map M.json --out C.json [options]
   --rig FILE             the glTF/GLB rig
@@ -45,11 +46,6 @@ const CORRECTIONS_SCHEMA = {
   properties: { corrections: CURVES_SCHEMA.properties.corrections },
 } as const;
 const validateCorrections = new Ajv({ allErrors: true, strict: false }).compile(CORRECTIONS_SCHEMA);
-
-function arrayBuffer(path: string): ArrayBuffer {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-}
 
 function oneOf<T extends string>(flag: string, value: string | undefined, allowed: readonly T[], fallback: T): T {
   if (value === undefined) return fallback;
@@ -122,7 +118,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   const rigPath = values.rig!;
   const sidecarPath = values['rig-def'] ?? (existsSync(sidecarNameFor(rigPath)) ? sidecarNameFor(rigPath) : undefined);
   const { rig } = await loadRig(
-    arrayBuffer(rigPath),
+    readArrayBuffer(rigPath),
     basename(rigPath),
     sidecarPath ? { name: basename(sidecarPath), text: readFileSync(sidecarPath, 'utf8') } : undefined,
   );
@@ -131,7 +127,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   for (const z of Object.keys(zoneWeights))
     if (!map.zones.some((m) => m.id === z)) throw new Error(`--zone-weight: ${mapName} has no zone "${z}" (zones: ${map.zones.map((m) => m.id).join(', ')})`);
   const perfName = basename(values.performance!);
-  const performance = importPerformance(arrayBuffer(values.performance!), perfName, importOptionsFromFlags(values));
+  const performance = importPerformance(readArrayBuffer(values.performance!), perfName, importOptionsFromFlags(values));
   const points = retargetPoints(performance, map, mapName);
   const space = buildRigSpace(rig, points.vertices);
   const n = space.sliderNames.length;

@@ -11,12 +11,10 @@ import { AutoSuggestError, suggestBindings, type FitSimilarity } from './auto-su
 import { applyLoadedMap, bindMany, bindPoint, boundCount, createMap, unbindPoint } from './map-editor';
 import { parseMap } from './map-io';
 import { medianNeutral } from './neutral';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 const ROOT = join(__dirname, '..', '..', '..');
-const read = (path: string) => {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-};
+const read = readArrayBuffer;
 
 let api: GlissoirApi;
 let facecap: GLTF;

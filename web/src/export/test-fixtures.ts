@@ -3,12 +3,12 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { SliderCurves } from './slider-curves';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 export const SHARED_DATA = join(__dirname, '..', '..', '..', '..', 'shared', 'data');
 
 export function readShared(name: string): ArrayBuffer {
-  const b = readFileSync(join(SHARED_DATA, name));
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
+  return readArrayBuffer(join(SHARED_DATA, name));
 }
 
 export function facecapTakeCurves(): SliderCurves {

@@ -7,14 +7,14 @@ import { loadGltf } from '../rig/load-gltf';
 import { RigVertices } from '../viewer/rig-vertices';
 import { importPerformance } from './import-performance';
 import { readShared } from './test-data';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 const ROOT = join(__dirname, '..', '..', '..');
 const MAP = 'facialsing38-facecap.map.json';
 
 let facecap: GLTF;
 beforeAll(async () => {
-  const b = readFileSync(join(ROOT, 'public', 'rigs', 'facecap.glb'));
-  facecap = (await loadGltf(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, 'facecap.glb')).gltf;
+  facecap = (await loadGltf(readArrayBuffer(join(ROOT, 'public', 'rigs', 'facecap.glb')), 'facecap.glb')).gltf;
   facecap.scene.updateMatrixWorld(true);
 });
 
@@ -56,8 +56,7 @@ describe('Facial-Sing.c3d retargeted onto facecap through that map', () => {
     const { retargetPoints } = await import('../solver/retarget-input');
     const { solveTake } = await import('../solver/solve-take');
     const { loadGlissoirNode } = await import('../solver/wasm-node');
-    const b = readFileSync(join(ROOT, 'public', 'rigs', 'facecap.glb'));
-    const { rig } = await loadRig(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, 'facecap.glb');
+    const { rig } = await loadRig(readArrayBuffer(join(ROOT, 'public', 'rigs', 'facecap.glb')), 'facecap.glb');
     const map = parseMap(readFileSync(join(ROOT, 'public', 'rigs', MAP), 'utf8'), MAP);
     const p = importPerformance(readShared('mocap/Facial-Sing.c3d'), 'Facial-Sing.c3d', { up: '+z', forward: '-y'});
     const points = retargetPoints(p, map, MAP);

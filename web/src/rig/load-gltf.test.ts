@@ -1,16 +1,13 @@
-import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import type * as THREE from 'three';
 import { loadGltf } from './load-gltf';
 import { RigFileError } from './gltf-prepare';
 import { summarizeRig } from './rig-summary';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 const SHARED = join(__dirname, '..', '..', '..', '..', 'shared', 'data');
-const read = (name: string) => {
-  const b = readFileSync(join(SHARED, name));
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-};
+const read = (name: string) => readArrayBuffer(join(SHARED, name));
 
 describe('loading glTF rigs in Node', () => {
   it('loads facecap (meshopt, quantised, KTX2 dropped) with its 52 morph targets', async () => {

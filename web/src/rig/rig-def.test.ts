@@ -10,7 +10,8 @@ import { parseRigDef } from './rig-def';
 import { poseFromSliders, worldMatrices } from './rig-pose';
 import { buildRigSpace } from './rig-space-builder';
 import { allVertexRefs } from './rig-evaluator';
-import { DEMO_RIGS, readArrayBuffer } from './testing/shared-rigs';
+import { readArrayBuffer } from '../node/read-array-buffer';
+import { DEMO_RIGS } from './testing/shared-rigs';
 
 const BONES = () => readArrayBuffer(DEMO_RIGS.rocketboxBones.file);
 const FACECAP = () => readArrayBuffer(DEMO_RIGS.facecap.file);

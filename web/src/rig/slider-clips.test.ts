@@ -5,7 +5,8 @@ import { readGlb, writeGlb, type GltfJson } from './glb-container';
 import { loadRig } from './load-rig';
 import { allVertexRefs, RigEvaluator } from './rig-evaluator';
 import { findSlider, restSliderValues, type Rig } from './rig-model';
-import { DEMO_RIGS, loadDemoRig, readArrayBuffer } from './testing/shared-rigs';
+import { readArrayBuffer } from '../node/read-array-buffer';
+import { DEMO_RIGS, loadDemoRig } from './testing/shared-rigs';
 
 interface Channel {
   node: number;

@@ -11,6 +11,7 @@ import { importPerformance } from '../performance/import-performance';
 import { loadRig } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
 import { retargetPoints, type RetargetPoints } from './retarget-input';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 export const REPO_ROOT = join(import.meta.dirname, '..', '..', '..');
 export const PUBLIC_RIGS = join(REPO_ROOT, 'public', 'rigs');
@@ -23,11 +24,6 @@ export interface FacecapCase {
   /** Recorded weights, frame-major P x N in space.sliderNames order. */
   weights: Float64Array;
   fps: number;
-}
-
-function arrayBuffer(path: string): ArrayBuffer {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
 }
 
 /** The recorded weights CSV (time_s + 52 names), reordered to `names`. Errors name the file and row. */
@@ -52,7 +48,7 @@ export function readRecordedWeights(path: string, names: string[]): Float64Array
 }
 
 export async function loadFacecapCase(): Promise<FacecapCase> {
-  const { rig } = await loadRig(arrayBuffer(join(PUBLIC_RIGS, 'facecap.glb')), 'facecap.glb');
+  const { rig } = await loadRig(readArrayBuffer(join(PUBLIC_RIGS, 'facecap.glb')), 'facecap.glb');
   const mapFile = 'facecap97-facecap.map.json';
   const map = parseMap(readFileSync(join(PUBLIC_RIGS, mapFile), 'utf8'), mapFile);
   const performance = importPerformance(readFileSync(join(PUBLIC_RIGS, 'facecap-track-97.csv'), 'utf8'), 'facecap-track-97.csv', { fps: 30 });

@@ -14,12 +14,10 @@ import { readShared } from '../export/test-fixtures';
 import { fixedTarget } from './fit-points';
 import { influenceRuns, keyActivation } from './key-influence';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 const PUBLIC_RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
-const bytes = (path: string) => {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-};
+const bytes = readArrayBuffer;
 
 async function demoInputs(): Promise<SolveInputs> {
   const { rig } = await loadRig(readShared('facecap.glb'), 'facecap.glb');

@@ -8,12 +8,10 @@ import { loadGlissoirNode } from '../solver/wasm-node';
 import { readShared } from '../export/test-fixtures';
 import { evaluateRigSpace, fixedTarget } from './fit-points';
 import { gatherSolveInputs } from './solve-inputs';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 const PUBLIC_RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
-const bytes = (path: string) => {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-};
+const bytes = readArrayBuffer;
 
 describe('fit points on the main thread', () => {
   it('f(S) and the fixed target equal the solver core’s evaluate and targets on the demo take', async () => {

@@ -6,12 +6,10 @@ import { importPerformance } from '../performance/import-performance';
 import { loadRig } from '../rig/load-rig';
 import { readShared } from '../export/test-fixtures';
 import { gatherSolveInputs } from './solve-inputs';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 const PUBLIC_RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
-const bytes = (path: string) => {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-};
+const bytes = readArrayBuffer;
 
 describe('solve inputs', () => {
   it('takes the demo track’s bound points, in map order, with their zones', async () => {

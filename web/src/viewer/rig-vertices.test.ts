@@ -1,15 +1,14 @@
-import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as THREE from 'three';
 import { describe, expect, it } from 'vitest';
 import { loadGltf } from '../rig/load-gltf';
 import { faceBounds } from './framing';
 import { RigVertices } from './rig-vertices';
+import { readArrayBuffer } from '../node/read-array-buffer';
 
 const RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
 async function load(file: string) {
-  const b = readFileSync(join(RIGS, file));
-  const { gltf } = await loadGltf(b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer, file);
+  const { gltf } = await loadGltf(readArrayBuffer(join(RIGS, file)), file);
   gltf.scene.updateMatrixWorld(true);
   return gltf;
 }

@@ -3,15 +3,11 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { loadRig, type LoadedRig } from '../load-rig';
+import { readArrayBuffer } from '../../node/read-array-buffer';
 
 // import.meta.url rather than __dirname: this helper also runs under plain Node ESM (tsx scripts), not only Vitest.
 export const SHARED_DATA = fileURLToPath(new URL('../../../../../shared/data', import.meta.url));
 export const PUBLIC_RIGS = fileURLToPath(new URL('../../../../public/rigs', import.meta.url));
-
-export function readArrayBuffer(path: string): ArrayBuffer {
-  const b = readFileSync(path);
-  return b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength) as ArrayBuffer;
-}
 
 export const DEMO_RIGS = {
   facecap: { file: join(SHARED_DATA, 'facecap.glb'), sidecar: null },
