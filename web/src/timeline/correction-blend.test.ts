@@ -2,40 +2,12 @@
 // take: a key at frame t changes frames similar to t, leaves frames far from every key unchanged, and does not jump
 // at the mask's edge; and a 5,000-frame take re-blends after each edit without a re-solve (its speed is a figure
 // of `npm run bench`, not a timed test).
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { parseMap } from '../correspondence/map-io';
-import { importPerformance } from '../performance/import-performance';
-import { loadRig } from '../rig/load-rig';
 import type { SolverSession } from '../solver/glissoir-api';
-import { loadGlissoirNode } from '../solver/wasm-node';
-import { readShared } from '../export/test-fixtures';
+import { loadDemoTake, solvedSession } from './demo-take-fixture';
 import { fixedTarget } from './fit-points';
 import { influenceRuns, keyActivation } from './key-influence';
-import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
-import { readArrayBuffer } from '../node/read-array-buffer';
-
-const PUBLIC_RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
-const bytes = readArrayBuffer;
-
-async function demoInputs(): Promise<SolveInputs> {
-  const { rig } = await loadRig(readShared('facecap.glb'), 'facecap.glb');
-  const performance = importPerformance(bytes(join(PUBLIC_RIGS, 'facecap-track-97.csv')), 'facecap-track-97.csv');
-  const map = parseMap(readFileSync(join(PUBLIC_RIGS, 'facecap97-facecap.map.json'), 'utf8'), 'facecap97-facecap.map.json');
-  return gatherSolveInputs(rig, performance, map);
-}
-
-async function solvedSession(inputs: SolveInputs): Promise<SolverSession> {
-  const session = (await loadGlissoirNode()).createSession();
-  session.setRigSpace(inputs.space);
-  session.setZones(inputs.pointZone, inputs.zoneIds);
-  session.setPerformance(inputs.space.pointCount, inputs.frameCount, inputs.positions);
-  session.estimateNeutral('rbf-zones');
-  session.setSolveSettings({ method: 'fast', realign: 1 });
-  session.solveRange(0, inputs.frameCount);
-  return session;
-}
+import type { SolveInputs } from './solve-inputs';
 
 /** RMS distance between two frames' target points (the RBF space of §3.4), skipping missing points. */
 function frameDistance(a: Float64Array, b: Float64Array): number {
@@ -59,8 +31,8 @@ describe('correction blend (thesis §3.4) on the demo take', () => {
   const keyFrame = 120;
 
   beforeAll(async () => {
-    inputs = await demoInputs();
-    session = await solvedSession(inputs);
+    ({ inputs } = await loadDemoTake());
+    ({ session } = await solvedSession(inputs));
     auto = session.curves();
     n = session.sliderCount;
     p = session.frameCount;
@@ -152,7 +124,7 @@ describe('correction blend (thesis §3.4) on the demo take', () => {
     const repeats = 15;
     const long: SolveInputs = { ...inputs, frameCount: inputs.frameCount * repeats, positions: new Float32Array(inputs.positions.length * repeats) };
     for (let r = 0; r < repeats; r++) long.positions.set(inputs.positions, r * inputs.positions.length);
-    const big = await solvedSession(long);
+    const { session: big } = await solvedSession(long);
     const bigAuto = big.curves();
     const frames = big.frameCount;
     for (let k = 0; k < 6; k++) {

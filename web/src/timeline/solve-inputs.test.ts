@@ -1,22 +1,10 @@
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { parseMap } from '../correspondence/map-io';
-import { importPerformance } from '../performance/import-performance';
-import { loadRig } from '../rig/load-rig';
-import { readShared } from '../export/test-fixtures';
+import { loadDemoTake } from './demo-take-fixture';
 import { gatherSolveInputs } from './solve-inputs';
-import { readArrayBuffer } from '../node/read-array-buffer';
-
-const PUBLIC_RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
-const bytes = readArrayBuffer;
 
 describe('solve inputs', () => {
   it('takes the demo track’s bound points, in map order, with their zones', async () => {
-    const { rig } = await loadRig(readShared('facecap.glb'), 'facecap.glb');
-    const performance = importPerformance(bytes(join(PUBLIC_RIGS, 'facecap-track-97.csv')), 'facecap-track-97.csv');
-    const map = parseMap(readFileSync(join(PUBLIC_RIGS, 'facecap97-facecap.map.json'), 'utf8'), 'facecap97-facecap.map.json');
-    const inputs = gatherSolveInputs(rig, performance, map);
+    const { performance, map, inputs } = await loadDemoTake();
     const bound = map.points.filter((p) => p.vertex);
     expect(inputs.pointNames).toEqual(bound.map((p) => p.name));
     expect(inputs.space.pointCount).toBe(bound.length);
@@ -31,9 +19,7 @@ describe('solve inputs', () => {
   });
 
   it('names map points the performance lacks', async () => {
-    const { rig } = await loadRig(readShared('facecap.glb'), 'facecap.glb');
-    const performance = importPerformance(bytes(join(PUBLIC_RIGS, 'facecap-track-97.csv')), 'facecap-track-97.csv');
-    const real = parseMap(readFileSync(join(PUBLIC_RIGS, 'facecap97-facecap.map.json'), 'utf8'), 'facecap97-facecap.map.json');
+    const { rig, performance, map: real } = await loadDemoTake();
     const map = { ...real, points: real.points.map((p, i) => (i === 3 ? { ...p, name: 'nosuch' } : p)) };
     expect(() => gatherSolveInputs(rig, performance, map, 'edited.map.json')).toThrow(/edited\.map\.json: 1 point\(s\) of the map are not in the performance facecap-track-97\.csv: "nosuch"/);
   });
