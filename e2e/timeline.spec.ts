@@ -192,6 +192,8 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
 
 test('curve editor: the wheel zooms time about the pointer, Shift+wheel zooms value, right-drag pans', async ({ page }) => {
   await page.goto('/');
+  // The start-up take first: a choice made while it still loads is overwritten by it.
+  await expect(page.getByTestId('performance-status')).toContainText('openface-test.csv');
   await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
   await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(335);
   await page.getByTestId('curves-open').setInputFiles(facecapTakeCsv());

@@ -5,6 +5,7 @@ import { downloadFile } from '../export/download';
 import { exportCurves, type ExportFormat, type ExportReport } from '../export/export-curves';
 import { curvesJsonWriter, importCurvesFile } from '../timeline/curves-document';
 import { timelineStore } from '../store/timeline-store';
+import { LabelledSelect } from './LabelledSelect';
 import './Timeline.css';
 
 const LABELS: Record<ExportFormat, string> = {
@@ -67,16 +68,7 @@ export function ExportPanel() {
   return (
     <section className="panel" aria-label="Export" data-testid="export-panel">
       <h2>Export</h2>
-      <div className="row">
-        <label htmlFor="export-format">format</label>
-        <select id="export-format" value={format} onChange={(e) => setFormat(e.target.value as ExportFormat)} data-testid="export-format">
-          {(Object.keys(LABELS) as ExportFormat[]).map((f) => (
-            <option key={f} value={f}>
-              {LABELS[f]}
-            </option>
-          ))}
-        </select>
-      </div>
+      <LabelledSelect id="export-format" label="format" labels={LABELS} value={format} onChange={setFormat} testId="export-format" />
       <div className="row">
         <label>
           <input type="checkbox" checked={reduce} onChange={(e) => setReduce(e.target.checked)} /> reduce keys

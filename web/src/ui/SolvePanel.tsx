@@ -2,6 +2,7 @@ import { useStore } from 'zustand';
 import { correspondenceStore } from '../store/correspondence-store';
 import { timelineStore, type NeutralMethod, type SolveMethod } from '../store/timeline-store';
 import { cancelSolve, solveReadiness, startSolve } from '../timeline/solve-controller';
+import { LabelledSelect } from './LabelledSelect';
 import { useAppStore } from './use-app-store';
 import { performanceStore } from '../store/performance-store';
 import './Timeline.css';
@@ -58,26 +59,8 @@ export function SolvePanel() {
   return (
     <section className="panel" aria-label="Solve" data-testid="solve-panel">
       <h2>Solve</h2>
-      <div className="row">
-        <label htmlFor="solve-neutral">neutral</label>
-        <select id="solve-neutral" value={settings.neutral} disabled={running} onChange={(e) => set({ neutral: e.target.value as NeutralMethod })}>
-          {(Object.keys(NEUTRALS) as NeutralMethod[]).map((m) => (
-            <option key={m} value={m}>
-              {NEUTRALS[m]}
-            </option>
-          ))}
-        </select>
-      </div>
-      <div className="row">
-        <label htmlFor="solve-method">optimiser</label>
-        <select id="solve-method" value={settings.method} disabled={running} onChange={(e) => set({ method: e.target.value as SolveMethod })} data-testid="solve-method">
-          {(Object.keys(METHODS) as SolveMethod[]).map((m) => (
-            <option key={m} value={m}>
-              {METHODS[m]}
-            </option>
-          ))}
-        </select>
-      </div>
+      <LabelledSelect id="solve-neutral" label="neutral" labels={NEUTRALS} value={settings.neutral} disabled={running} onChange={(neutral) => set({ neutral })} />
+      <LabelledSelect id="solve-method" label="optimiser" labels={METHODS} value={settings.method} disabled={running} onChange={(method) => set({ method })} testId="solve-method" />
       <div className="row">
         <label htmlFor="solve-realign" title="Per-frame, per-zone realignment every N iterations (0: never)">realign every</label>
         <input id="solve-realign" type="number" min={0} step={1} value={settings.realignEvery} disabled={running} onChange={(e) => Number(e.target.value) >= 0 && set({ realignEvery: Math.round(Number(e.target.value)) })} />
