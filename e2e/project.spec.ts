@@ -80,6 +80,7 @@ test('every edit is undoable with labels and shortcuts, autosaved, and restored 
   await project(page, (p) => p.flushAutosave());
   await page.reload();
   await expect(page.getByTestId('project-message')).toContainText('restored your last session', { timeout: 30_000 });
+  await expect(page.getByTestId('status-project')).toContainText('restored your last session');
   await expect(page.getByTestId('project-message')).toContainText('rig facecap.glb, openface-test.csv (100 frames), 0 of 68 points bound');
   await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
   await expect(page.getByTestId('solve-method')).toHaveValue('reference');

@@ -1,6 +1,7 @@
 // The whole workflow as a new user, from the start page: load a rig, load a performance, correspond (five clicked
 // anchors + auto-suggest), solve, review, correct two frames, export — with numbers asserted at each step and a
-// screenshot of each (docs/tutorial/, used by docs/tutorial.md).
+// screenshot of each under test-results/tutorial/ (copied to docs/tutorial/, used by docs/tutorial.md, by
+// `npm run tutorial-screenshots`; a test run never rewrites committed files).
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
 
@@ -29,7 +30,7 @@ type Hook = {
 const hook = <T>(page: Page, fn: (h: Hook, arg: unknown) => T, arg?: unknown) =>
   page.evaluate(([source, a]) => new Function('h', 'arg', `return (${source})(h, arg)`)((window as unknown as { __glissoir: Hook }).__glissoir, a) as T, [fn.toString(), arg] as const);
 
-const shot = (page: Page, name: string) => page.screenshot({ path: `docs/tutorial/${name}.png` });
+const shot = (page: Page, name: string) => page.screenshot({ path: `test-results/tutorial/${name}.png` });
 const settle = (page: Page) => page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(resolve))));
 
 // The anchors a user clicks: outer eye corners, nose tip, mouth corners, on the vertices of the shipped facecap map.

@@ -1,8 +1,11 @@
+import { useStore } from 'zustand';
+import { projectStore } from '../project/project-store';
 import { useAppStore } from './use-app-store';
 
 export function StatusBar() {
   const solver = useAppStore((s) => s.solver);
   const rig = useAppStore((s) => s.rig);
+  const project = useStore(projectStore, (s) => s.message);
   let solverText = 'solver starting…';
   if (solver.state === 'ready') solverText = `solver ready — glissoir ${solver.info.version} (${solver.info.build})`;
   if (solver.state === 'error') solverText = `solver error: ${solver.message}`;
@@ -13,6 +16,11 @@ export function StatusBar() {
   return (
     <footer className="status-bar">
       <span data-testid="solver-status" className={`status-${solver.state}`}>{solverText}</span>
+      {project && (
+        <span data-testid="status-project" className={project.kind === 'error' ? 'status-error' : 'muted'}>
+          {project.text}
+        </span>
+      )}
       <span data-testid="rig-status" className={rig.state === 'error' ? 'status-error' : ''}>{rigText}</span>
     </footer>
   );
