@@ -22,6 +22,8 @@ export class PerformanceController {
   /** The demo entry of the loaded performance (null for a user's file). */
   demo: DemoPerformance | null = null;
   private index: Promise<DemoIndex> | null = null;
+  /** Each load takes a ticket; only the newest one may land, so a slow earlier load never replaces a later choice. */
+  private latestLoad = 0;
 
   async listDemoPerformances(): Promise<{ performances: DemoPerformance[]; default: string | null }> {
     this.index ??= fetch('rigs/index.json').then(async (response) => {
@@ -33,23 +35,34 @@ export class PerformanceController {
   }
 
   async loadDemoPerformance(entry: DemoPerformance): Promise<void> {
+    const ticket = ++this.latestLoad;
     performanceStore.getState().setStatus({ state: 'loading', name: entry.file });
     try {
       const response = await fetch(`rigs/${entry.file}`);
       if (!response.ok) throw new Error(`rigs/${entry.file}: HTTP ${response.status}`);
-      this.accept(importPerformance(await response.arrayBuffer(), entry.file), entry);
+      const data = await response.arrayBuffer();
+      if (ticket !== this.latestLoad) return;
+      this.accept(importPerformance(data, entry.file), entry);
     } catch (error) {
-      this.reportError(error);
+      if (ticket === this.latestLoad) this.reportError(error);
     }
   }
 
   async loadPerformanceFile(file: File): Promise<void> {
+    const ticket = ++this.latestLoad;
     performanceStore.getState().setStatus({ state: 'loading', name: file.name });
     try {
-      this.accept(importPerformance(await file.arrayBuffer(), file.name), null);
+      const data = await file.arrayBuffer();
+      if (ticket !== this.latestLoad) return;
+      this.accept(importPerformance(data, file.name), null);
     } catch (error) {
-      this.reportError(error);
+      if (ticket === this.latestLoad) this.reportError(error);
     }
+  }
+
+  /** A performance set another way (a project opened or restored) wins over any load still in flight. */
+  supersedePendingLoads(): void {
+    this.latestLoad++;
   }
 
   private accept(performance: Performance, demo: DemoPerformance | null): void {

@@ -203,6 +203,7 @@ export class ProjectController {
         const demos = doc.performance.demo ? (await performanceController.listDemoPerformances().catch(() => ({ performances: [] }))).performances : [];
         // No demo entry while the performance lands: its shipped map must not replace the project's map.
         performanceController.demo = null;
+        performanceController.supersedePendingLoads();
         performanceStore.getState().setStatus({ state: 'loaded', performance: doc.performance.performance });
         performanceController.demo = demos.find((d) => d.id === doc.performance!.demo) ?? null;
       }
