@@ -41,8 +41,10 @@ interface Session {
   neutral: { trackNeutral: Float64Array; transforms: Float64Array };
   /** The curves as the solver orders sliders, without values. */
   shape: Omit<SliderCurves, 'values'>;
-  /** Every frame's target points (eq. 3.17), 3K per frame, for the keys' influence. */
-  targets: Float64Array;
+  /** Every frame's target points (eq. 3.17), 3K per frame, for the keys' influence: built at the first key, not when
+   *  the solve lands (on a 100,000-frame take that is a second of main-thread work nobody needs without keys). */
+  targets: Float64Array | null;
+  alignment: { trackNeutral: Float64Array; transforms: Float64Array; pointZone: Int32Array };
   /** Activation rows by key frame, for the radius they were computed with. */
   activations: Map<number, { radius: number; phi: Float64Array }>;
   /** What the worker's session holds now. */
@@ -115,16 +117,12 @@ export async function startSolve(): Promise<void> {
       frameCount: inputs.frameCount,
     };
     const alignment = { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms, pointZone: inputs.pointZone };
-    const k3 = 3 * space.pointCount;
-    const targets = new Float64Array(k3 * inputs.frameCount);
-    for (let t = 0; t < inputs.frameCount; t++) {
-      targets.set(fixedTarget(space, alignment, inputs.positions.subarray(t * k3, (t + 1) * k3)), t * k3);
-    }
     session = {
       inputs,
       neutral: { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms },
       shape,
-      targets,
+      targets: null,
+      alignment,
       activations: new Map(),
       synced: { keys: new Map(), settings: null },
     };
@@ -160,12 +158,23 @@ export function cancelSolve(): void {
   abort?.abort();
 }
 
+/** Every frame's fixed target (eq. 3.17), computed once per solve on first use. */
+function sessionTargets(current: Session): Float64Array {
+  if (current.targets) return current.targets;
+  const { space, frameCount, positions } = current.inputs;
+  const k3 = 3 * space.pointCount;
+  const targets = new Float64Array(k3 * frameCount);
+  for (let t = 0; t < frameCount; t++) targets.set(fixedTarget(space, current.alignment, positions.subarray(t * k3, (t + 1) * k3)), t * k3);
+  current.targets = targets;
+  return targets;
+}
+
 /** The frames each key reaches (activation ≥ threshold), near it or elsewhere in the take. */
 function influenceOf(current: Session, keys: CorrectionKey[], settings: CorrectionSettings): KeyInfluence[] {
   return keys.map(({ frame }) => {
     let cached = current.activations.get(frame);
     if (!cached || cached.radius !== settings.radiusScale) {
-      cached = { radius: settings.radiusScale, phi: keyActivation(current.targets, current.inputs.space.pointCount, frame, settings.radiusScale) };
+      cached = { radius: settings.radiusScale, phi: keyActivation(sessionTargets(current), current.inputs.space.pointCount, frame, settings.radiusScale) };
       current.activations.set(frame, cached);
     }
     return { frame, runs: influenceRuns(cached.phi, settings.threshold) };
