@@ -1,8 +1,8 @@
 // Loads performances into the app: the demo ones listed in rigs/index.json ("performances"), or a file the user
 // picks or drops, through the importers (web/src/performance/import-performance.ts). Writes performance-store.
 import type { Performance } from '../domain/performance';
-import { importPerformance } from '../performance/import-performance';
 import { currentPerformance, performanceStore } from '../store/performance-store';
+import { defaultImporter, type PerformanceImporter } from './performance-importer';
 
 export interface DemoPerformance {
   id: string;
@@ -19,6 +19,8 @@ interface DemoIndex {
 }
 
 export class PerformanceController {
+  constructor(private readonly importer: PerformanceImporter = defaultImporter()) {}
+
   /** The demo entry of the loaded performance (null for a user's file). */
   demo: DemoPerformance | null = null;
   private index: Promise<DemoIndex> | null = null;
@@ -40,9 +42,9 @@ export class PerformanceController {
     try {
       const response = await fetch(`rigs/${entry.file}`);
       if (!response.ok) throw new Error(`rigs/${entry.file}: HTTP ${response.status}`);
-      const data = await response.arrayBuffer();
+      const performance = await this.importer(await response.arrayBuffer(), entry.file);
       if (ticket !== this.latestLoad) return;
-      this.accept(importPerformance(data, entry.file), entry);
+      this.accept(performance, entry);
     } catch (error) {
       if (ticket === this.latestLoad) this.reportError(error);
     }
@@ -52,9 +54,9 @@ export class PerformanceController {
     const ticket = ++this.latestLoad;
     performanceStore.getState().setStatus({ state: 'loading', name: file.name });
     try {
-      const data = await file.arrayBuffer();
+      const performance = await this.importer(await file.arrayBuffer(), file.name);
       if (ticket !== this.latestLoad) return;
-      this.accept(importPerformance(data, file.name), null);
+      this.accept(performance, null);
     } catch (error) {
       if (ticket === this.latestLoad) this.reportError(error);
     }
