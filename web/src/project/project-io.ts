@@ -3,6 +3,7 @@
 // the current version (ajv standalone, CSP-safe), then what a schema cannot say (base64 payload sizes, unique names,
 // keys inside the take). Every error names the file and the JSON pointer of the field. Free of React and three.js.
 import type { EditableMap } from '../correspondence/map-editor';
+import { jsonSyntaxPlace } from '../domain/json-text';
 import type { Performance } from '../domain/performance';
 import type { SliderCurves } from '../export/slider-curves';
 import type { ProjectDocument } from './project-document';
@@ -113,7 +114,7 @@ export function parseProject(text: string, fileName: string): ProjectDocument {
   try {
     json = JSON.parse(text);
   } catch (error) {
-    throw new ProjectFileError(`${fileName}: not valid JSON (${describeSyntaxError(text, error as Error)})`, '');
+    throw new ProjectFileError(`${fileName}: not valid JSON (${jsonSyntaxPlace(text, error as Error)})`, '');
   }
   if (typeof json !== 'object' || json === null || Array.isArray(json)) fail('', 'must be a JSON object (a glissoir.project file)');
   let doc = json as Record<string, unknown>;
@@ -255,14 +256,4 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
   keys.sort((a, b) => a.frame - b.frame);
 
   return { rig: s.rig, performance, map, solveSettings: s.solveSettings, corrections: { settings: s.corrections.settings, keys }, results };
-}
-
-function describeSyntaxError(text: string, error: Error): string {
-  const position = /position (\d+)/.exec(error.message);
-  if (!position) return error.message;
-  const offset = Number(position[1]);
-  const before = text.slice(0, offset);
-  const line = before.split('\n').length;
-  const column = offset - before.lastIndexOf('\n');
-  return `line ${line}, column ${column}: ${error.message.replace(/ in JSON at position \d+.*$/, '')}`;
 }
