@@ -35,6 +35,11 @@ test('a 20,000-frame CSV imports off the main thread; the page keeps answering',
   await page.getByTestId('performance-file-input').setInputFiles({ name: 'long-take.csv', mimeType: 'text/csv', buffer: file });
   // Tasks before this moment are Playwright handing the 40 MB file to the page, not the app.
   const handedOver = await page.evaluate(() => performance.now());
+  // A second into the parse (seconds long for 40 MB), the page still answers and says it is loading: with the
+  // import on the main thread this evaluation could only run after the parse, and would read the loaded status.
+  await page.waitForTimeout(1000);
+  const whileParsing = await page.evaluate(() => document.querySelector('[data-testid="performance-status"]')!.textContent);
+  expect(whileParsing).toBe('loading long-take.csv…');
   await expect(page.getByTestId('performance-status')).toHaveText('long-take.csv: 68 points, 20000 frames', { timeout: 120_000 });
   const seconds = (Date.now() - started) / 1000;
   const { longest, ticks, tasks } = await page.evaluate((from) => {
@@ -44,7 +49,7 @@ test('a 20,000-frame CSV imports off the main thread; the page keeps answering',
   }, handedOver);
   console.log(`long tasks (start relative to hand-over : ms): ${tasks}`);
   console.log(`long take: ${(file.length / 1e6).toFixed(1)} MB CSV imported in ${seconds.toFixed(1)} s; longest main-thread task ${longest.toFixed(0)} ms; ${ticks} timer ticks ran meanwhile`);
-  // The page's timers kept running while the worker parsed: the tab was not frozen for the whole import.
+  // The page's timers kept running while the worker parsed.
   expect(ticks).toBeGreaterThan(0);
   expect(errors).toEqual([]);
 });
