@@ -54,3 +54,34 @@ test('without WebGL the viewer says so instead of showing a blank page', async (
   await expect(page.getByTestId('viewer-error')).toContainText('WebGL is not available');
   await expect(page.getByTestId('solver-status')).toContainText('solver ready');
 });
+
+test('the viewer draws on demand: nothing while idle, a frame when a slider or the camera moves', async ({ page }) => {
+  const errors = watchConsole(page);
+  type Hook = { viewerFrames(): number | null; setSlider(name: string, value: number): boolean };
+  const frames = () => callHook(page, null, (h: Hook) => h.viewerFrames()!);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  // Idle: once loading and framing are over, a whole second passes without a frame drawn.
+  const framesInASecond = async () => {
+    const before = await frames();
+    await page.waitForTimeout(1000);
+    return (await frames()) - before;
+  };
+  await expect.poll(framesInASecond, { timeout: 30_000 }).toBe(0);
+  const idle = await frames();
+
+  await callHook(page, null, (h: Hook) => h.setSlider('jawOpen', 0.8));
+  await expect.poll(frames).toBeGreaterThan(idle);
+  const afterSlider = await frames();
+
+  // Orbiting draws while the camera moves (damping included), then stops again.
+  const canvas = page.getByTestId('viewer-canvas');
+  const box = (await canvas.boundingBox())!;
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2, { steps: 5 });
+  await page.mouse.up();
+  await expect.poll(frames).toBeGreaterThan(afterSlider);
+  await expect.poll(framesInASecond, { timeout: 30_000 }).toBe(0);
+  expect(errors).toEqual([]);
+});

@@ -14,6 +14,7 @@ import type { Performance } from '../domain/performance';
 import { appStore } from '../store/app-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { performanceStore } from '../store/performance-store';
+import { slidersStore } from '../store/sliders-store';
 import { BindingsOverlay } from '../viewer/bindings-overlay';
 import { besidePlacement, POINT_PX, similarityPlacement, TrackedPointCloud } from '../viewer/point-cloud';
 import type { RigViewer } from '../viewer/rig-viewer';
@@ -59,7 +60,10 @@ export class CorrespondenceController {
       if (state.map !== previous.map && state.map && boundCount(state.map) === state.map.points.length && this.timing.firstClick !== null && this.timing.full === null) {
         this.timing.full = performance.now();
       }
-      if (state.selected !== previous.selected) this.cloud?.select(this.indexOf(state.selected));
+      if (state.selected !== previous.selected) {
+        this.cloud?.select(this.indexOf(state.selected));
+        this.redraw();
+      }
     });
   }
 
@@ -185,6 +189,7 @@ export class CorrespondenceController {
       const fit = this.alignment?.fit;
       if (fit) {
         cloud.setPlacement(similarityPlacement(fit));
+        this.redraw();
         if (this.framed.get(cloud) !== 'over') viewer.frameFace();
         this.framed.set(cloud, 'over');
         return;
@@ -192,6 +197,7 @@ export class CorrespondenceController {
     }
     const matrix = besidePlacement(this.neutral, face);
     cloud.setPlacement(matrix);
+    this.redraw();
     const placed = new THREE.Box3();
     const p = new THREE.Vector3();
     for (let i = 0; i < this.neutral.length / 3; i++) {
@@ -228,12 +234,32 @@ export class CorrespondenceController {
     return solver.request('fitSimilarity', { src, dst, allowScale: true });
   };
 
-  private renderFrame(): void {
-    const { map, selected, hovered } = correspondenceStore.getState();
-    this.cloud?.setFrame(performanceStore.getState().frame);
+  /** What the overlays were last drawn from; the viewer draws a frame only when one of these changed. */
+  private drawnFrom: unknown[] = [];
+
+  /** Redraws the overlays at the next animation frame (after a change made outside the hook). */
+  private redraw(): void {
+    this.drawnFrom = [];
+    this.viewer?.requestRender();
+  }
+
+  /** The viewer's before-render hook: brings the points and bindings up to date; true when they changed. */
+  private renderFrame(): boolean {
+    const { map, selected, hovered, allLinks } = correspondenceStore.getState();
+    const frame = performanceStore.getState().frame;
+    // The bindings are drawn at the posed vertices, so the slider values are part of what they depend on.
+    const inputs = [map, selected, hovered, allLinks, frame, this.cloud, this.rig, slidersStore.getState().values];
+    if (inputs.length === this.drawnFrom.length && inputs.every((v, i) => v === this.drawnFrom[i])) return false;
+    this.drawnFrom = inputs;
+    this.cloud?.setFrame(frame);
     if (map && this.rig) {
-      this.overlay.update(map.points, this.rig, this.cloud, { selected: this.indexOf(selected), hovered: this.indexOf(hovered), allLinks: correspondenceStore.getState().allLinks });
+      // The driver's hook has just posed the bones; their world matrices are otherwise refreshed only by the render
+      // that follows, and the skinned vertices read here would lag one pose behind.
+      appController.driver?.update(); // idempotent: makes sure the pose is written first, whatever the hooks' order
+      this.gltf?.scene.updateMatrixWorld();
+      this.overlay.update(map.points, this.rig, this.cloud, { selected: this.indexOf(selected), hovered: this.indexOf(hovered), allLinks });
     }
+    return true;
   }
 
   private indexOf(name: string | null): number {
@@ -366,6 +392,7 @@ export class CorrespondenceController {
     const map = setPointZone(store.map, name, zone);
     store.editMap(`move ${name} to ${zone}`, map);
     this.cloud?.setZones(map.points.map((p) => p.zone));
+    this.redraw();
   }
 
   /** The map as JSON text, with a file name for saving. */
@@ -387,6 +414,7 @@ export class CorrespondenceController {
       if (asEdit) store.editMap(`load ${fileName}`, applied.map);
       else store.resetMap(applied.map);
       this.cloud?.setZones(applied.map.points.map((p) => p.zone));
+      this.redraw();
       const notes = [
         loaded.rig && this.rigName && loaded.rig !== this.rigName ? `made for ${loaded.rig}, not ${this.rigName}` : '',
         applied.unbound.length ? `${applied.unbound.length} points left unbound` : '',

@@ -30,11 +30,11 @@ export class SolverService {
     return this.session;
   }
 
-  private curvesPayload(): CurvesPayload {
+  /** The blended curves; `since` is when the edit began, so blendMilliseconds covers the re-blend and the copy-out. */
+  private curvesPayload(since = performance.now()): CurvesPayload {
     const s = this.need();
-    const t0 = performance.now();
     const { values, mask } = s.blendedCurves();
-    return { curves: values, mask, corrections: s.correctionCount(), blendMilliseconds: performance.now() - t0 };
+    return { curves: values, mask, corrections: s.correctionCount(), blendMilliseconds: performance.now() - since };
   }
 
   private readonly handlers: Handlers = {
@@ -97,20 +97,24 @@ export class SolverService {
       };
     },
     setCorrection: ({ frame, values }) => {
+      const since = performance.now();
       this.need().setCorrection(frame, values);
-      return this.curvesPayload();
+      return this.curvesPayload(since);
     },
     removeCorrection: ({ frame }) => {
+      const since = performance.now();
       this.need().removeCorrection(frame);
-      return this.curvesPayload();
+      return this.curvesPayload(since);
     },
     clearCorrections: () => {
+      const since = performance.now();
       this.need().clearCorrections();
-      return this.curvesPayload();
+      return this.curvesPayload(since);
     },
     setCorrectionOptions: ({ threshold, widthFrames, radiusScale }) => {
+      const since = performance.now();
       this.need().setCorrectionOptions(threshold, widthFrames, radiusScale);
-      return this.curvesPayload();
+      return this.curvesPayload(since);
     },
   };
 

@@ -41,6 +41,8 @@ export interface CorrectionsState {
   lastSolverBlendMs: number | null;
   /** Of which putting the corrected curves on the timeline and the rig (main thread, synchronous part), ms. */
   lastApplyMs: number | null;
+  /** From the edit to the curve editor's first draw of its re-blended curves, ms (redraw-timing.ts); null before any. */
+  lastRedrawMs: number | null;
   blendError: string | null;
   past: Snapshot[];
   future: Snapshot[];
@@ -57,6 +59,7 @@ export interface CorrectionsState {
   /** Drops keys and history (a new take or a new solve of another take). */
   reset(): void;
   setBlendResult(result: { ms: number; solverMs: number; applyMs: number; influence: KeyInfluence[] } | { error: string }): void;
+  setRedrawMs(ms: number | null): void;
 }
 
 const byFrame = (a: CorrectionKey, b: CorrectionKey) => a.frame - b.frame;
@@ -73,6 +76,7 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
     settings: { ...CORRECTION_DEFAULTS },
     influence: [],
     lastBlendMs: null,
+    lastRedrawMs: null,
     lastSolverBlendMs: null,
     lastApplyMs: null,
     blendError: null,
@@ -120,11 +124,12 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
       if (!next) return;
       set({ keys: next.keys, settings: next.settings, past: [...past, { label: next.label, keys, settings }], future: future.slice(1) });
     },
-    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, blendError: null, past: [], future: [] }),
+    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
     setBlendResult: (result) =>
       'error' in result
         ? set({ blendError: result.error })
         : set({ lastBlendMs: result.ms, lastSolverBlendMs: result.solverMs, lastApplyMs: result.applyMs, influence: result.influence, blendError: null }),
+    setRedrawMs: (ms) => set({ lastRedrawMs: ms }),
   };
 });
 

@@ -13,6 +13,8 @@ export function installTestHook(controller: AppController): void {
   const hook = {
     state: () => appStore.getState(),
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
+    /** Frames the viewer has drawn (it draws on demand, so an idle view adds none). */
+    viewerFrames: () => controller.viewer?.renderedFrames ?? null,
     timeline: timelineTestApi(),
     correspondence: correspondenceTestApi(),
     project: projectTestApi(),

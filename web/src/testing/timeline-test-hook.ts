@@ -42,6 +42,9 @@ export function timelineTestApi() {
     lastBlendMs: () => correctionsStore.getState().lastBlendMs,
     lastSolverBlendMs: () => correctionsStore.getState().lastSolverBlendMs,
     lastApplyMs: () => correctionsStore.getState().lastApplyMs,
+    lastRedrawMs: () => correctionsStore.getState().lastRedrawMs,
+    /** Forgets the last redraw time, so that a test can wait for the next edit's. */
+    clearRedrawMs: () => correctionsStore.getState().setRedrawMs(null),
     blendError: () => correctionsStore.getState().blendError,
   };
 }

@@ -40,6 +40,7 @@ async function refresh(): Promise<void> {
   const context = fitContext();
   if (!showPoints || !curves || !context) {
     overlay?.setVisible(false);
+    appController.viewer?.requestRender();
     return;
   }
   const { inputs, neutral } = context;
@@ -70,6 +71,7 @@ async function refresh(): Promise<void> {
   const scale = residuals ? 1.5 * errorStripData(residuals).scale : Math.max(...perPoint.filter(Number.isFinite)) || 1;
   layer.update(aligned, fitted, Float32Array.from(perPoint, (r) => r / scale));
   layer.setVisible(true);
+  appController.viewer?.requestRender();
   fitOverlayState.frame = frame;
   fitOverlayState.residuals = perPoint;
 }

@@ -13,6 +13,7 @@ import { currentPerformance, performanceStore } from '../store/performance-store
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
 import { fixedTarget } from './fit-points';
 import { influenceRuns, keyActivation } from './key-influence';
+import { expectRedraw } from './redraw-timing';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 
 /** Why the Solve button is disabled, or null when a solve can start. */
@@ -188,6 +189,7 @@ function applyPayload(payload: CurvesPayload, started: number): void {
   const frames = session.shape.frameCount;
   const curves: SliderCurves = { ...session.shape, values: frameMajor(payload.curves, n, frames) };
   const mask = Float32Array.from(payload.mask);
+  expectRedraw(curves, started);
   timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
   const { keys, settings } = correctionsStore.getState();
   const influence = influenceOf(session, keys, settings);

@@ -43,6 +43,7 @@ export function CorrectionPanel() {
   const influence = useStore(correctionsStore, (s) => s.influence);
   const lastBlendMs = useStore(correctionsStore, (s) => s.lastBlendMs);
   const solverMs = useStore(correctionsStore, (s) => s.lastSolverBlendMs);
+  const redrawMs = useStore(correctionsStore, (s) => s.lastRedrawMs);
   const blendError = useStore(correctionsStore, (s) => s.blendError);
   const canUndo = useStore(correctionsStore, (s) => s.past.length > 0);
   const canRedo = useStore(correctionsStore, (s) => s.future.length > 0);
@@ -72,7 +73,8 @@ export function CorrectionPanel() {
         </button>
         {lastBlendMs !== null && (
           <span className="muted" data-testid="correction-blend-ms">
-            re-blend {lastBlendMs.toFixed(1)} ms{solverMs !== null ? ` (solver ${solverMs.toFixed(1)} ms)` : ''}
+            {redrawMs !== null ? `re-blended and redrawn in ${redrawMs.toFixed(0)} ms` : `re-blend ${lastBlendMs.toFixed(1)} ms`}
+            {solverMs !== null ? ` (solver ${solverMs.toFixed(1)} ms)` : ''}
           </span>
         )}
       </div>

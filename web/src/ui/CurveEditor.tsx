@@ -3,6 +3,7 @@ import { useStore } from 'zustand';
 import { correctionsStore } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { CURVE_COLOURS, drawPlot, plotLayout, rowAt, type PlotContent } from '../timeline/curve-plot';
+import { noteCurvesDrawn } from '../timeline/redraw-timing';
 import { errorStripData } from '../timeline/error-strip';
 import { pan, viewMapping, zoomTime, zoomValue, VIEW_LIMIT_DEFAULTS, type ViewRange } from '../timeline/view-range';
 
@@ -49,6 +50,7 @@ export function CurveEditor() {
     const dpr = window.devicePixelRatio || 1;
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     drawPlot(ctx, plotLayout(size.width, size.height), { ...content.current, frame: playbackClock.frame });
+    noteCurvesDrawn(content.current.curves);
   };
   const drawRef = useRef(draw);
   drawRef.current = draw;

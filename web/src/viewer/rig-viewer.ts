@@ -1,5 +1,10 @@
 // The 3D viewer, free of React: a three.js renderer, camera, lights and orbit controls around one rig scene.
 // It owns GPU resources, so it has dispose(). Per-frame values are written into the scene in the render loop.
+//
+// It renders on demand: every animation frame runs the before-render hooks and the orbit controls' damping, but
+// draws only when one of them changed the scene or something asked for a frame (requestRender). An idle viewer
+// then leaves the main thread free — where WebGL runs in software a single frame can take hundreds of
+// milliseconds, and a continuous loop would hold every worker reply (a correction's re-blend) behind it.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { faceBounds } from './framing';
@@ -21,7 +26,10 @@ export class RigViewer {
   private readonly resizeObserver: ResizeObserver;
   private rig: THREE.Object3D | null = null;
   private face = new THREE.Box3();
-  private readonly beforeRender = new Set<() => void>();
+  private readonly beforeRender = new Set<() => boolean | void>();
+  private renderRequested = true;
+  /** Frames actually drawn since the viewer was made (idle animation frames that draw nothing are not counted). */
+  renderedFrames = 0;
   /** Scene-space group for overlays drawn over the rig (tracked points, bindings); never replaced by setRig. */
   readonly overlay = new THREE.Group();
   private readonly raycaster = new THREE.Raycaster();
@@ -56,10 +64,11 @@ export class RigViewer {
 
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = true;
+    this.controls.addEventListener('change', () => this.requestRender());
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
-    this.renderer.setAnimationLoop(() => this.renderFrame());
+    this.renderer.setAnimationLoop(() => this.tick());
   }
 
   /** Replaces the displayed rig and frames the camera on its face. The caller keeps ownership of the old one. */
@@ -69,6 +78,7 @@ export class RigViewer {
     this.scene.add(rig);
     this.face = faceBounds(rig);
     this.frameFace();
+    this.requestRender();
   }
 
   /** Frames the face, and also `extra` when given (e.g. the tracked points shown beside the rig). */
@@ -85,10 +95,19 @@ export class RigViewer {
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(center);
     this.controls.update();
+    this.requestRender();
   }
 
-  /** Runs a callback before every rendered frame (to write slider values into the scene). Returns a remover. */
-  onBeforeRender(callback: () => void): () => void {
+  /** Asks for one frame to be drawn at the next animation frame: call it after changing the scene from outside a hook. */
+  requestRender(): void {
+    this.renderRequested = true;
+  }
+
+  /**
+   * Runs a callback at every animation frame, before drawing (to write slider values into the scene). It returns
+   * true when it changed the scene, which makes that frame draw. Returns a remover.
+   */
+  onBeforeRender(callback: () => boolean | void): () => void {
     this.beforeRender.add(callback);
     return () => this.beforeRender.delete(callback);
   }
@@ -137,12 +156,17 @@ export class RigViewer {
     this.renderer.setSize(width, height);
     this.camera.aspect = width / height;
     this.camera.updateProjectionMatrix();
+    this.requestRender(); // resizing clears the canvas
   }
 
-  private renderFrame(): void {
-    for (const callback of this.beforeRender) callback();
-    this.controls.update();
+  private tick(): void {
+    let changed = this.renderRequested;
+    for (const callback of this.beforeRender) if (callback() === true) changed = true;
+    if (this.controls.update()) changed = true; // damping still moving the camera
+    if (!changed) return;
+    this.renderRequested = false;
     this.renderer.render(this.scene, this.camera);
+    this.renderedFrames++;
   }
 
   dispose(): void {
