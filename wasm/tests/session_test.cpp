@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "test_rigs.h"
 
@@ -108,6 +109,21 @@ TEST(Session, CorrectionsReproduceTheKeyAndLeaveFarFramesAlone) {
   int untouched = 0;
   for (int t = 0; t < 60; ++t) untouched += mask[t] == 0.0 && blended.col(t) == fx.session.automatic_curves().col(t);
   EXPECT_GT(untouched, 10);
+  // The key's reach as blended: its own frame, and none of the frames the mask leaves alone.
+  int frame = -1;
+  std::vector<unsigned char> reached(60, 7);
+  ASSERT_TRUE(fx.session.correction_reach(0, &frame, reached.data()).ok());
+  EXPECT_EQ(frame, 31);
+  EXPECT_EQ(reached[31], 1);
+  int reachedCount = 0;
+  for (int t = 0; t < 60; ++t) {
+    EXPECT_LE(reached[t], 1);
+    reachedCount += reached[t];
+    if (mask[t] == 0.0) EXPECT_EQ(reached[t], 0) << "frame " << t;
+  }
+  EXPECT_GT(reachedCount, 1);
+  EXPECT_EQ(fx.session.correction_reach(1, &frame, reached.data()).message,
+            "corrections: no correction number 1 (there are 1)");
   EXPECT_EQ(fx.session.set_correction(60, key.data()).message, "corrections: frame 60 is outside the take (0..59)");
   EXPECT_TRUE(fx.session.remove_correction(31).ok());
   EXPECT_EQ(fx.session.remove_correction(31).message, "corrections: no correction at frame 31");

@@ -252,4 +252,8 @@ int gl_session_clear_corrections(gl_session* s) {
 
 int gl_session_correction_count(const gl_session* s) { return s->session.correction_count(); }
 
+int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned char* reached) {
+  return report(s, s->session.correction_reach(index, frame, reached));
+}
+
 }  // extern "C"

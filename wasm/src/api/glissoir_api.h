@@ -97,6 +97,9 @@ int gl_session_set_correction(gl_session* s, int frame, const double* values);
 int gl_session_remove_correction(gl_session* s, int frame);
 int gl_session_clear_corrections(gl_session* s);
 int gl_session_correction_count(const gl_session* s);
+// Correction `index` (0 .. count-1): its frame into *frame, and reached[t] = 1 where the key reaches frame t
+// (phi_k(t) >= threshold), else 0 (p bytes).
+int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned char* reached);
 
 #ifdef __cplusplus
 }

@@ -37,6 +37,7 @@ class Corrections {
   // points: 3K by P (targets, NaN where missing); valid: K*P flags. Both must outlive this object.
   void reset(const Eigen::MatrixXd* points, const std::vector<unsigned char>* valid, int slider_count);
   void set_options(const CorrectionOptions& options) { options_ = options; }
+  const CorrectionOptions& options() const { return options_; }
   // Adds the key at `frame` or replaces its values. Errors name the frame or the slider.
   Status set_key(int frame, const double* values);
   // False when there is no key at `frame`.

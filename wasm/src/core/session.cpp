@@ -280,6 +280,17 @@ Status Session::remove_correction(int frame) {
   return Status::Ok();
 }
 
+Status Session::correction_reach(int index, int* frame, unsigned char* reached) const {
+  if (index < 0 || index >= corrections_.key_count())
+    return Status::Error(StatusCode::kInvalidArgument, "corrections: no correction number " + std::to_string(index) +
+                                                           " (there are " + std::to_string(corrections_.key_count()) + ")");
+  const CorrectionKey& key = corrections_.keys()[static_cast<size_t>(index)];
+  *frame = key.frame;
+  for (Eigen::Index t = 0; t < key.activation.size(); ++t)
+    reached[t] = key.activation[t] >= corrections_.options().threshold ? 1 : 0;
+  return Status::Ok();
+}
+
 void Session::blended_curves(Eigen::MatrixXd* out, Eigen::VectorXd* mask) const {
   corrections_.blend(curves_, out, mask);
   for (int t = 0; t < out->cols(); ++t)

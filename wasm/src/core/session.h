@@ -71,6 +71,9 @@ class Session {
   Status remove_correction(int frame);
   void clear_corrections() { corrections_.clear(); }
   int correction_count() const { return corrections_.key_count(); }
+  // Key `index` (0 <= index < correction_count(), in the order set) as it is blended: its frame, and per frame
+  // (P flags) whether the key reaches it (phi_k(t) >= threshold), so that the UI shows the blend's own reach.
+  Status correction_reach(int index, int* frame, unsigned char* reached) const;
 
   int point_count() const { return space_.point_count; }
   int slider_count() const { return space_.slider_count; }

@@ -3,6 +3,7 @@
 // Heap views are re-taken after every call that may grow memory, and results are copied out before freeing.
 import type { RigSpace } from '../domain/rig-space';
 import type { GlissoirRawModule } from '../wasm-build/glissoir.js';
+import { reachRuns } from './reach-runs';
 
 /** The four neutral estimations of the thesis (§3.3.1), in the C ABI's order. */
 export const NEUTRAL_METHODS = ['mean', 'mean-zones', 'rbf', 'rbf-zones'] as const;
@@ -345,6 +346,20 @@ export class SolverSession {
 
   clearCorrections(): void {
     this.check(this.api.raw._gl_session_clear_corrections(this.ptr));
+  }
+
+  /** Per key, in the order set, its frame and the frames it reaches as blended (phi_k >= threshold), as runs. */
+  correctionInfluence(): { frame: number; runs: [number, number][] }[] {
+    const raw = this.api.raw;
+    const ptr = raw._malloc(8 + this.frames);
+    try {
+      return Array.from({ length: this.correctionCount() }, (_, index) => {
+        this.check(raw._gl_session_correction_reach(this.ptr, index, ptr, ptr + 8));
+        return { frame: raw.HEAP32[ptr / 4], runs: reachRuns(raw.HEAPU8.subarray(ptr + 8, ptr + 8 + this.frames)) };
+      });
+    } finally {
+      raw._free(ptr);
+    }
   }
 
   correctionCount(): number {

@@ -12,11 +12,19 @@ export interface SolverInfo {
 }
 
 /** Curves after a solve or a correction edit, slider-major (slider j, frame t at [j * P + t]). */
+/** The frames a correction key reaches (activation >= threshold), as [first, last] runs: the blend's own RBF. */
+export interface KeyInfluence {
+  frame: number;
+  runs: [number, number][];
+}
+
 export interface CurvesPayload {
   curves: Float64Array;
   /** Correction blend mask per frame (all 0 without corrections). */
   mask: Float64Array;
   corrections: number;
+  /** Per key, in the order they were set, the frames it reaches. */
+  influence: KeyInfluence[];
   /** Milliseconds the blend took (the incremental re-blend of §3.4). */
   blendMilliseconds: number;
 }

@@ -34,7 +34,7 @@ export class SolverService {
   private curvesPayload(since = performance.now()): CurvesPayload {
     const s = this.need();
     const { values, mask } = s.blendedCurves();
-    return { curves: values, mask, corrections: s.correctionCount(), blendMilliseconds: performance.now() - since };
+    return { curves: values, mask, corrections: s.correctionCount(), influence: s.correctionInfluence(), blendMilliseconds: performance.now() - since };
   }
 
   private readonly handlers: Handlers = {

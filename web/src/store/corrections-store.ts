@@ -3,6 +3,7 @@
 // history; the solve controller (timeline/solve-controller.ts) mirrors the keys into the solver worker, which blends
 // them over the take, and writes the corrected curves into the timeline store.
 import { createStore } from 'zustand/vanilla';
+import type { KeyInfluence } from '../solver/protocol';
 
 export interface CorrectionKey {
   frame: number;
@@ -22,8 +23,8 @@ export interface CorrectionSettings {
 /** The solver core's defaults (wasm/src/core/corrections.h). */
 export const CORRECTION_DEFAULTS: CorrectionSettings = { threshold: 0.5, widthFrames: 10, radiusScale: 0.5 };
 
-/** Per key, the frames it pulls towards its values (activation ≥ threshold), as [first, last] runs. */
-export type KeyInfluence = { frame: number; runs: [number, number][] };
+/** Per key, the frames it pulls towards its values (activation ≥ threshold), as [first, last] runs (from the worker). */
+export type { KeyInfluence } from '../solver/protocol';
 
 interface Snapshot {
   label: string;

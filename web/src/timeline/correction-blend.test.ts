@@ -5,8 +5,6 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { SolverSession } from '../solver/glissoir-api';
 import { loadDemoTake, solvedSession } from './demo-take-fixture';
-import { fixedTarget } from './fit-points';
-import { influenceRuns, keyActivation } from './key-influence';
 import type { SolveInputs } from './solve-inputs';
 
 /** RMS distance between two frames' target points (the RBF space of §3.4), skipping missing points. */
@@ -96,27 +94,35 @@ describe('correction blend (thesis §3.4) on the demo take', () => {
     session.clearCorrections();
   });
 
-  it('the key track’s influence (activation ≥ threshold) is where the solver’s mask is on, near the key or not', () => {
-    const neutral = session.estimateNeutral('rbf-zones');
+  it('the key track’s influence (the solver’s own reach, activation ≥ threshold) is where its mask is on', () => {
+    session.estimateNeutral('rbf-zones');
     session.solveRange(0, p);
     auto = session.curves();
-    const k3 = 3 * inputs.space.pointCount;
-    const targets = new Float64Array(k3 * p);
-    for (let t = 0; t < p; t++) targets.set(fixedTarget(inputs.space, { ...neutral, pointZone: inputs.pointZone }, inputs.positions.subarray(t * k3, (t + 1) * k3)), t * k3);
+    let wide = 0;
     for (const frame of [40, keyFrame, 250]) {
       const key = Float64Array.from({ length: n }, (_, j) => at(auto, j, frame));
       key[jaw] = Math.min(1, key[jaw] + 0.3);
       session.setCorrection(frame, key);
       const { mask } = session.blendedCurves();
-      const runs = influenceRuns(keyActivation(targets, inputs.space.pointCount, frame, 0.5), 0.5);
+      const influence = session.correctionInfluence();
+      expect(influence.map((i) => i.frame)).toEqual([frame]);
+      const runs = influence[0].runs;
       const covered = runs.reduce((sum, [a, b]) => sum + b - a + 1, 0);
       expect(covered).toBeGreaterThan(1);
+      expect(runs.some(([a, b]) => a <= frame && frame <= b)).toBe(true);
       // Every frame the key reaches is corrected (mask on), and the frames whose mask is fully on are all reached.
       for (const [a, b] of runs) for (let t = a; t <= b; t++) expect(mask[t]).toBeGreaterThan(0);
       const reached = new Set(runs.flatMap(([a, b]) => Array.from({ length: b - a + 1 }, (_, i) => a + i)));
       for (let t = 0; t < p; t++) if (mask[t] > 0.999) expect(reached.has(t)).toBe(true);
+      // A stricter threshold reaches fewer frames: the reach follows the blend's options.
+      session.setCorrectionOptions(0.95, 10, 0.5);
+      const strict = session.correctionInfluence()[0].runs.reduce((sum, [a, b]) => sum + b - a + 1, 0);
+      expect(strict).toBeLessThanOrEqual(covered);
+      if (strict < covered) wide++;
+      session.setCorrectionOptions(0.5, 10, 0.5);
       session.clearCorrections();
     }
+    expect(wide).toBeGreaterThan(0);
   });
 
   it('re-blends a 5,000-frame take after each edit, incrementally, without a re-solve', async () => {

@@ -8,11 +8,9 @@ import { sliderRange } from '../domain/rig-space';
 import type { CurvesPayload, SolveResponse } from '../solver/protocol';
 import { appStore } from '../store/app-store';
 import { correspondenceStore } from '../store/correspondence-store';
-import { correctionsStore, type CorrectionKey, type CorrectionSettings, type KeyInfluence } from '../store/corrections-store';
+import { correctionsStore, type CorrectionSettings } from '../store/corrections-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
-import { fixedTarget } from './fit-points';
-import { influenceRuns, keyActivation } from './key-influence';
 import { expectRedraw } from './redraw-timing';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 
@@ -42,12 +40,6 @@ interface Session {
   neutral: { trackNeutral: Float64Array; transforms: Float64Array };
   /** The curves as the solver orders sliders, without values. */
   shape: Omit<SliderCurves, 'values'>;
-  /** Every frame's target points (eq. 3.17), 3K per frame, for the keys' influence: built at the first key, not when
-   *  the solve lands (on a 100,000-frame take that is a second of main-thread work nobody needs without keys). */
-  targets: Float64Array | null;
-  alignment: { trackNeutral: Float64Array; transforms: Float64Array; pointZone: Int32Array };
-  /** Activation rows by key frame, for the radius they were computed with. */
-  activations: Map<number, { radius: number; phi: Float64Array }>;
   /** What the worker's session holds now. */
   synced: { keys: Map<number, Float64Array>; settings: CorrectionSettings | null };
 }
@@ -117,14 +109,10 @@ export async function startSolve(): Promise<void> {
       ranges: space.sliderNames.map((_, j) => sliderRange(space, j)),
       frameCount: inputs.frameCount,
     };
-    const alignment = { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms, pointZone: inputs.pointZone };
     session = {
       inputs,
       neutral: { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms },
       shape,
-      targets: null,
-      alignment,
-      activations: new Map(),
       synced: { keys: new Map(), settings: null },
     };
     const solved: SliderCurves = { ...shape, values: frameMajor(result.automatic, n, inputs.frameCount) };
@@ -159,29 +147,6 @@ export function cancelSolve(): void {
   abort?.abort();
 }
 
-/** Every frame's fixed target (eq. 3.17), computed once per solve on first use. */
-function sessionTargets(current: Session): Float64Array {
-  if (current.targets) return current.targets;
-  const { space, frameCount, positions } = current.inputs;
-  const k3 = 3 * space.pointCount;
-  const targets = new Float64Array(k3 * frameCount);
-  for (let t = 0; t < frameCount; t++) targets.set(fixedTarget(space, current.alignment, positions.subarray(t * k3, (t + 1) * k3)), t * k3);
-  current.targets = targets;
-  return targets;
-}
-
-/** The frames each key reaches (activation ≥ threshold), near it or elsewhere in the take. */
-function influenceOf(current: Session, keys: CorrectionKey[], settings: CorrectionSettings): KeyInfluence[] {
-  return keys.map(({ frame }) => {
-    let cached = current.activations.get(frame);
-    if (!cached || cached.radius !== settings.radiusScale) {
-      cached = { radius: settings.radiusScale, phi: keyActivation(sessionTargets(current), current.inputs.space.pointCount, frame, settings.radiusScale) };
-      current.activations.set(frame, cached);
-    }
-    return { frame, runs: influenceRuns(cached.phi, settings.threshold) };
-  });
-}
-
 function applyPayload(payload: CurvesPayload, started: number): void {
   if (!session) return;
   const received = performance.now();
@@ -191,10 +156,8 @@ function applyPayload(payload: CurvesPayload, started: number): void {
   const mask = Float32Array.from(payload.mask);
   expectRedraw(curves, started);
   timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
-  const { keys, settings } = correctionsStore.getState();
-  const influence = influenceOf(session, keys, settings);
   const done = performance.now();
-  correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence });
+  correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence: payload.influence });
 }
 
 /** Brings the worker's corrections in line with the store (only what changed), then shows the blend. */
