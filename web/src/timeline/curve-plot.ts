@@ -1,6 +1,7 @@
 // Draws the timeline's canvas: the selected sliders' curves (the automatic solve dashed where a correction changed
 // it), the correction keys and the frames each one influences, the per-frame error strip and the playhead. Plain
-// Canvas 2D, no React: the component redraws on a store change, the playhead redraws on a clock tick.
+// Canvas 2D, no React: the component redraws on a store change, the playhead redraws on a clock tick (over cached
+// layers, CurvePlotRenderer).
 import type { SliderCurves } from '../export/slider-curves';
 import { binLevels, levelColour } from './error-strip';
 import { tickStep, viewMapping, type ViewRange } from './view-range';
@@ -80,7 +81,23 @@ function drawCurve(ctx: CanvasRenderingContext2D, curves: SliderCurves, j: numbe
   ctx.stroke();
 }
 
-export function drawPlot(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: PlotContent): void {
+/** The automatic solve's curves, faint and dashed: drawn under the corrected ones so a correction's effect shows. */
+function drawSolvedCurves(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>): void {
+  if (!content.solved || !content.curves || content.solved === content.curves) return;
+  const solved = content.solved;
+  ctx.globalAlpha = 0.45;
+  ctx.setLineDash([4, 3]);
+  ctx.lineWidth = 1;
+  content.sliders.forEach((j, i) => {
+    ctx.strokeStyle = CURVE_COLOURS[i % CURVE_COLOURS.length];
+    drawCurve(ctx, solved, j, content.view, layout);
+  });
+  ctx.setLineDash([]);
+  ctx.globalAlpha = 1;
+}
+
+/** Everything but the playhead, over `solvedLayer`: the automatic solve's curves already drawn. */
+function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>, solvedLayer: CanvasImageSource): void {
   const { view } = content;
   const { width, curvesHeight, keysHeight, errorHeight, rulerHeight } = layout;
   const m = viewMapping(view, width, curvesHeight);
@@ -113,23 +130,15 @@ export function drawPlot(ctx: CanvasRenderingContext2D, layout: PlotLayout, cont
   }
 
   // Curves: the automatic solve faint and dashed under the corrected curve, so a correction's effect is visible.
-  content.sliders.forEach((j, i) => {
-    const colour = CURVE_COLOURS[i % CURVE_COLOURS.length];
-    if (content.solved && content.curves && content.solved !== content.curves) {
-      ctx.strokeStyle = colour;
-      ctx.globalAlpha = 0.45;
-      ctx.setLineDash([4, 3]);
-      ctx.lineWidth = 1;
-      drawCurve(ctx, content.solved, j, view, layout);
-      ctx.setLineDash([]);
-      ctx.globalAlpha = 1;
-    }
-    if (content.curves) {
-      ctx.strokeStyle = colour;
-      ctx.lineWidth = 1.5;
-      drawCurve(ctx, content.curves, j, view, layout);
-    }
-  });
+  ctx.drawImage(solvedLayer, 0, 0, width, curvesHeight);
+  if (content.curves) {
+    const curves = content.curves;
+    ctx.lineWidth = 1.5;
+    content.sliders.forEach((j, i) => {
+      ctx.strokeStyle = CURVE_COLOURS[i % CURVE_COLOURS.length];
+      drawCurve(ctx, curves, j, view, layout);
+    });
+  }
 
   // Key track: the mask (how much of the correction each frame takes) as a band, then each key's influence runs
   // and its diamond.
@@ -187,13 +196,55 @@ export function drawPlot(ctx: CanvasRenderingContext2D, layout: PlotLayout, cont
     ctx.fillStyle = '#8a94a2';
     ctx.fillText(String(f), Math.round(m.frameToX(f)) + 2, rulerTop + rulerHeight - 3);
   }
+}
 
-  // Playhead.
-  const px = Math.round(m.frameToX(content.frame)) + 0.5;
+function drawPlayhead(ctx: CanvasRenderingContext2D, layout: PlotLayout, view: ViewRange, frame: number): void {
+  const m = viewMapping(view, layout.width, layout.curvesHeight);
+  const px = Math.round(m.frameToX(frame)) + 0.5;
   ctx.strokeStyle = '#ffffff';
   ctx.lineWidth = 1;
   ctx.beginPath();
   ctx.moveTo(px, 0);
-  ctx.lineTo(px, rulerTop);
+  ctx.lineTo(px, layout.curvesHeight + layout.keysHeight + layout.errorHeight);
   ctx.stroke();
+}
+
+/** An offscreen canvas holding one layer, redrawn only when what it was drawn from changed. */
+class CachedLayer {
+  readonly canvas = document.createElement('canvas');
+  private drawnFrom: unknown[] = [];
+
+  /** Redraws the layer (CSS-pixel size width × height at `dpr`) if `inputs` differ from the last ones. */
+  update(inputs: unknown[], width: number, height: number, dpr: number, paint: (ctx: CanvasRenderingContext2D) => void): void {
+    if (inputs.length === this.drawnFrom.length && inputs.every((v, i) => v === this.drawnFrom[i])) return;
+    this.drawnFrom = inputs;
+    this.canvas.width = Math.max(1, Math.floor(width * dpr));
+    this.canvas.height = Math.max(1, Math.floor(height * dpr));
+    const ctx = this.canvas.getContext('2d')!;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    paint(ctx);
+  }
+}
+
+/**
+ * Draws the plot through two cached layers: the playhead moves every frame of playback and the automatic solve
+ * changes only with a solve, so a clock tick copies the rest, and a correction's re-blend redraws only the
+ * corrected curves over the automatic ones (a 5,000-frame take has 5,000 values per slider to bin per draw).
+ */
+export class CurvePlotRenderer {
+  private readonly solved = new CachedLayer();
+  private readonly base = new CachedLayer();
+
+  draw(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: PlotContent, dpr: number): void {
+    const { width, height, curvesHeight } = layout;
+    const sliders = content.sliders.join(',');
+    const view = [content.view.frameStart, content.view.frameEnd, content.view.valueMin, content.view.valueMax];
+    const solvedInputs = [...view, content.solved, content.curves === content.solved, sliders, width, curvesHeight, dpr];
+    this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => drawSolvedCurves(layer, layout, content));
+    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, height];
+    this.base.update(baseInputs, width, height, dpr, (layer) => drawBase(layer, layout, content, this.solved.canvas));
+    ctx.clearRect(0, 0, width, height);
+    ctx.drawImage(this.base.canvas, 0, 0, width, height);
+    drawPlayhead(ctx, layout, content.view, content.frame);
+  }
 }

@@ -2,7 +2,7 @@ import { useEffect, useMemo, useRef, useState } from 'react';
 import { useStore } from 'zustand';
 import { correctionsStore } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
-import { CURVE_COLOURS, drawPlot, plotLayout, rowAt, type PlotContent } from '../timeline/curve-plot';
+import { CURVE_COLOURS, CurvePlotRenderer, plotLayout, rowAt, type PlotContent } from '../timeline/curve-plot';
 import { noteCurvesDrawn } from '../timeline/redraw-timing';
 import { errorStripData } from '../timeline/error-strip';
 import { pan, viewMapping, zoomTime, zoomValue, VIEW_LIMIT_DEFAULTS, type ViewRange } from '../timeline/view-range';
@@ -29,6 +29,9 @@ export function CurveEditor() {
   const [size, setSize] = useState({ width: 0, height: 0 });
   const error = useMemo(() => (residuals ? errorStripData(residuals) : null), [residuals]);
 
+  const renderer = useRef<CurvePlotRenderer | null>(null);
+  renderer.current ??= new CurvePlotRenderer(); // made once: it holds the plot's cached layers
+  const influenceRuns = useMemo(() => influence.map((i) => i.runs), [influence]);
   const content = useRef<Omit<PlotContent, 'frame'> | null>(null);
   content.current = view
     ? {
@@ -38,7 +41,7 @@ export function CurveEditor() {
         sliders: curves ? selected.map((name) => curves.sliderNames.indexOf(name)).filter((j) => j >= 0) : [],
         errorLevels: error?.levels ?? null,
         keyFrames: keys.map((k) => k.frame),
-        influence: influence.map((i) => i.runs),
+        influence: influenceRuns,
         mask,
       }
     : null;
@@ -49,7 +52,7 @@ export function CurveEditor() {
     if (!c || !ctx || !content.current || size.width === 0) return;
     const dpr = window.devicePixelRatio || 1;
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    drawPlot(ctx, plotLayout(size.width, size.height), { ...content.current, frame: playbackClock.frame });
+    renderer.current!.draw(ctx, plotLayout(size.width, size.height), { ...content.current, frame: playbackClock.frame }, dpr);
     noteCurvesDrawn(content.current.curves);
   };
   const drawRef = useRef(draw);
