@@ -6,6 +6,34 @@
 export const MAP_FORMAT = 'glissoir.map';
 export const MAP_VERSION = 1;
 
+/** A zone of the map: its id, its label, and whether its outline closes (a lip loop) or not (a brow). */
+export const MAP_ZONE_SCHEMA = {
+  type: 'object',
+  required: ['id', 'label', 'closed'],
+  additionalProperties: false,
+  properties: {
+    id: { type: 'string' },
+    label: { type: 'string' },
+    closed: { type: 'boolean' },
+  },
+} as const;
+
+/** A tracked point and, when bound, the rig vertex it follows. */
+export const MAP_POINT_SCHEMA = {
+  type: 'object',
+  required: ['name', 'zone'],
+  additionalProperties: false,
+  properties: {
+    name: { type: 'string' },
+    zone: { type: 'string' },
+    mesh: { type: 'string' },
+    primitive: { type: 'integer', minimum: 0 },
+    vertex: { type: 'integer', minimum: 0 },
+  },
+  // A point is either unbound (no vertex fields) or bound with all three.
+  dependencies: { mesh: ['primitive', 'vertex'], primitive: ['mesh', 'vertex'], vertex: ['mesh', 'primitive'] },
+} as const;
+
 export const MAP_SCHEMA = {
   $id: 'https://glissoir.invalid/schemas/map-1.json',
   type: 'object',
@@ -16,35 +44,7 @@ export const MAP_SCHEMA = {
     version: { const: MAP_VERSION },
     rig: { type: 'string', description: 'File name of the rig the vertices belong to.' },
     layout: { type: 'string', description: 'Known layout of the points, e.g. "openface-68".' },
-    zones: {
-      type: 'array',
-      items: {
-        type: 'object',
-        required: ['id', 'label', 'closed'],
-        additionalProperties: false,
-        properties: {
-          id: { type: 'string' },
-          label: { type: 'string' },
-          closed: { type: 'boolean' },
-        },
-      },
-    },
-    points: {
-      type: 'array',
-      items: {
-        type: 'object',
-        required: ['name', 'zone'],
-        additionalProperties: false,
-        properties: {
-          name: { type: 'string' },
-          zone: { type: 'string' },
-          mesh: { type: 'string' },
-          primitive: { type: 'integer', minimum: 0 },
-          vertex: { type: 'integer', minimum: 0 },
-        },
-        // A point is either unbound (no vertex fields) or bound with all three.
-        dependencies: { mesh: ['primitive', 'vertex'], primitive: ['mesh', 'vertex'], vertex: ['mesh', 'primitive'] },
-      },
-    },
+    zones: { type: 'array', items: MAP_ZONE_SCHEMA },
+    points: { type: 'array', items: MAP_POINT_SCHEMA },
   },
 } as const;

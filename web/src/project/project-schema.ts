@@ -6,6 +6,7 @@
 //
 // Bulk arrays (positions, times, curve values) are little-endian typed arrays in base64: a 100,000-frame take stays
 // one string per array instead of millions of JSON numbers.
+import { MAP_POINT_SCHEMA, MAP_ZONE_SCHEMA } from '../correspondence/map-schema';
 export const PROJECT_FORMAT = 'glissoir.project';
 export const PROJECT_VERSION = 1;
 
@@ -47,33 +48,12 @@ const PERFORMANCE = {
   },
 } as const;
 
-const ZONE = {
-  type: 'object',
-  required: ['id', 'label', 'closed'],
-  additionalProperties: false,
-  properties: { id: { type: 'string' }, label: { type: 'string' }, closed: { type: 'boolean' } },
-} as const;
-
-const BINDING = {
-  type: 'object',
-  required: ['name', 'zone'],
-  additionalProperties: false,
-  properties: {
-    name: { type: 'string' },
-    zone: { type: 'string' },
-    mesh: { type: 'string' },
-    primitive: { type: 'integer', minimum: 0 },
-    vertex: { type: 'integer', minimum: 0 },
-  },
-  // A point is either unbound (no vertex fields) or bound with all three (as in a glissoir.map).
-  dependencies: { mesh: ['primitive', 'vertex'], primitive: ['mesh', 'vertex'], vertex: ['mesh', 'primitive'] },
-} as const;
-
+// The project embeds the correspondence map with the zones and points of a glissoir.map.
 const MAP = {
   type: nullableObject,
   required: ['zones', 'points'],
   additionalProperties: false,
-  properties: { rig: { type: 'string' }, layout: { type: 'string' }, zones: { type: 'array', items: ZONE }, points: { type: 'array', items: BINDING } },
+  properties: { rig: { type: 'string' }, layout: { type: 'string' }, zones: { type: 'array', items: MAP_ZONE_SCHEMA }, points: { type: 'array', items: MAP_POINT_SCHEMA } },
 } as const;
 
 const SOLVE_SETTINGS = {
@@ -175,7 +155,7 @@ export const PROJECT_SCHEMA_V0 = {
     savedAt: { type: 'string' },
     rig: RIG_REFERENCE,
     performance: PERFORMANCE,
-    map: { type: ['array', 'null'], items: BINDING },
+    map: { type: ['array', 'null'], items: MAP_POINT_SCHEMA },
     solveSettings: { ...SOLVE_SETTINGS, required: [] },
     keys: { type: 'array', items: KEY },
     results: RESULTS,
