@@ -122,6 +122,23 @@ TEST(Session, CorrectionsReproduceTheKeyAndLeaveFarFramesAlone) {
     if (mask[t] == 0.0) EXPECT_EQ(reached[t], 0) << "frame " << t;
   }
   EXPECT_GT(reachedCount, 1);
+  // New values at the same frame keep its reach; a smaller radius narrows it (every key's sigma follows the radius).
+  key[0] = 0.7;
+  ASSERT_TRUE(fx.session.set_correction(31, key.data()).ok());
+  std::vector<unsigned char> again(60);
+  ASSERT_TRUE(fx.session.correction_reach(0, &frame, again.data()).ok());
+  EXPECT_EQ(again, reached);
+  CorrectionOptions narrow;
+  narrow.radius_scale = 0.05;
+  ASSERT_TRUE(fx.session.set_correction_options(narrow).ok());
+  ASSERT_TRUE(fx.session.correction_reach(0, &frame, again.data()).ok());
+  int narrowCount = 0;
+  for (unsigned char r : again) narrowCount += r;
+  EXPECT_LT(narrowCount, reachedCount);
+  EXPECT_EQ(again[31], 1);
+  ASSERT_TRUE(fx.session.set_correction_options(CorrectionOptions()).ok());
+  ASSERT_TRUE(fx.session.correction_reach(0, &frame, again.data()).ok());
+  EXPECT_EQ(again, reached);
   EXPECT_EQ(fx.session.correction_reach(1, &frame, reached.data()).message,
             "corrections: no correction number 1 (there are 1)");
   EXPECT_EQ(fx.session.set_correction(60, key.data()).message, "corrections: frame 60 is outside the take (0..59)");

@@ -17,7 +17,6 @@ void Corrections::reset(const Eigen::MatrixXd* points, const std::vector<unsigne
 Status Corrections::set_key(int frame, const double* values) {
   if (!points_) return Status::Error(StatusCode::kNotReady, "corrections: no performance loaded");
   const int p = static_cast<int>(points_->cols());
-  const int k = static_cast<int>(points_->rows() / 3);
   if (frame < 0 || frame >= p)
     return Status::Error(StatusCode::kInvalidArgument, "corrections: frame " + std::to_string(frame) +
                                                            " is outside the take (0.." + std::to_string(p - 1) + ")");
@@ -25,10 +24,33 @@ Status Corrections::set_key(int frame, const double* values) {
     if (!std::isfinite(values[j]))
       return Status::Error(StatusCode::kInvalidArgument, "corrections: frame " + std::to_string(frame) + ", slider " +
                                                              std::to_string(j) + " value is not finite");
+  for (auto& existing : keys_)
+    if (existing.frame == frame) {
+      // Same frame, new values: its activation row depends on the frame and the radius only.
+      existing.values = Eigen::Map<const Eigen::VectorXd>(values, n_);
+      return Status::Ok();
+    }
   CorrectionKey key;
   key.frame = frame;
   key.values = Eigen::Map<const Eigen::VectorXd>(values, n_);
-  key.activation.resize(p);
+  compute_activation(&key);
+  keys_.push_back(std::move(key));
+  return Status::Ok();
+}
+
+void Corrections::set_options(const CorrectionOptions& options) {
+  const bool radius_changed = options.radius_scale != options_.radius_scale;
+  options_ = options;
+  // sigma_k = radius_scale * median_t d(t, k): every key's row follows a new radius.
+  if (radius_changed)
+    for (auto& key : keys_) compute_activation(&key);
+}
+
+void Corrections::compute_activation(CorrectionKey* key) const {
+  const int p = static_cast<int>(points_->cols());
+  const int k = static_cast<int>(points_->rows() / 3);
+  const int frame = key->frame;
+  key->activation.resize(p);
   // Distances to every frame over the points valid in both (RMS).
   std::vector<double> d(p, -1.0);
   const unsigned char* vk = valid_->data() + static_cast<size_t>(frame) * k;
@@ -51,19 +73,12 @@ Status Corrections::set_key(int frame, const double* values) {
     std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
     median = finite[finite.size() / 2];
   }
-  key.sigma = std::max(1e-12, options_.radius_scale * median);
+  key->sigma = std::max(1e-12, options_.radius_scale * median);
   for (int t = 0; t < p; ++t) {
-    const double x = d[t] / key.sigma;
-    key.activation[t] = d[t] >= 0.0 ? std::exp(-0.5 * x * x) : 0.0;
+    const double x = d[t] / key->sigma;
+    key->activation[t] = d[t] >= 0.0 ? std::exp(-0.5 * x * x) : 0.0;
   }
-  key.activation[frame] = 1.0;
-  for (auto& existing : keys_)
-    if (existing.frame == frame) {
-      existing = std::move(key);
-      return Status::Ok();
-    }
-  keys_.push_back(std::move(key));
-  return Status::Ok();
+  key->activation[frame] = 1.0;
 }
 
 bool Corrections::remove_key(int frame) {
@@ -111,7 +126,8 @@ void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, 
       mask[t] = acc / ksum;
     }
     for (const auto& key : keys_) mask[key.frame] = 1.0;
-    Eigen::VectorXd psi(m);
+    // psi_k(t) of every frame the mask reaches, then rbf(t) = sum_k w_k psi_k(t) for all of them in one product.
+    Eigen::MatrixXd psi = Eigen::MatrixXd::Zero(m, p);
     for (int t = 0; t < p; ++t) {
       if (mask[t] <= 0.0) continue;
       double total = 0.0;
@@ -120,10 +136,11 @@ void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, 
         mask[t] = 0.0;
         continue;
       }
-      for (int a = 0; a < m; ++a) psi[a] = keys_[a].activation[t] / total;
-      const Eigen::VectorXd rbf = weights.transpose() * psi;
-      out->col(t) = (1.0 - mask[t]) * automatic.col(t) + mask[t] * rbf;
+      for (int a = 0; a < m; ++a) psi(a, t) = keys_[a].activation[t] / total;
     }
+    const Eigen::MatrixXd rbf = weights.transpose() * psi;  // N by P
+    for (int t = 0; t < p; ++t)
+      if (mask[t] > 0.0) out->col(t) = (1.0 - mask[t]) * automatic.col(t) + mask[t] * rbf.col(t);
   }
   if (mask_out) *mask_out = mask;
 }

@@ -36,9 +36,10 @@ class Corrections {
  public:
   // points: 3K by P (targets, NaN where missing); valid: K*P flags. Both must outlive this object.
   void reset(const Eigen::MatrixXd* points, const std::vector<unsigned char>* valid, int slider_count);
-  void set_options(const CorrectionOptions& options) { options_ = options; }
+  // A new radius recomputes every key's activation row (sigma_k depends on it).
+  void set_options(const CorrectionOptions& options);
   const CorrectionOptions& options() const { return options_; }
-  // Adds the key at `frame` or replaces its values. Errors name the frame or the slider.
+  // Adds the key at `frame` or replaces its values (keeping its activation row). Errors name the frame or the slider.
   Status set_key(int frame, const double* values);
   // False when there is no key at `frame`.
   bool remove_key(int frame);
@@ -49,6 +50,9 @@ class Corrections {
   void blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask) const;
 
  private:
+  // phi_k over the take and sigma_k for the key's frame, at the current radius.
+  void compute_activation(CorrectionKey* key) const;
+
   const Eigen::MatrixXd* points_ = nullptr;
   const std::vector<unsigned char>* valid_ = nullptr;
   int n_ = 0;
