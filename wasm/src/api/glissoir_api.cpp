@@ -30,6 +30,14 @@ int report(gl_session* s, const Status& st) {
 
 bool ready(const gl_session* s) { return s->session.frame_count() > 0 && s->session.slider_count() > 0; }
 
+// c is n by p (column t = frame t): copied as is for frame-major, transposed for slider-major.
+void write_curves(const Eigen::MatrixXd& c, double* out, int frame_major) {
+  if (frame_major)
+    Eigen::Map<Eigen::MatrixXd>(out, c.rows(), c.cols()) = c;
+  else
+    Eigen::Map<Eigen::MatrixXd>(out, c.cols(), c.rows()) = c.transpose();
+}
+
 }  // namespace
 
 extern "C" {
@@ -181,19 +189,18 @@ int gl_session_point_count(const gl_session* s) { return s->session.point_count(
 int gl_session_slider_count(const gl_session* s) { return s->session.slider_count(); }
 int gl_session_frame_count(const gl_session* s) { return s->session.frame_count(); }
 
-int gl_session_curves(const gl_session* s, double* out) {
+int gl_session_curves(const gl_session* s, double* out, int frame_major) {
   if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
-  const Eigen::MatrixXd& c = s->session.automatic_curves();
-  Eigen::Map<Eigen::MatrixXd>(out, c.cols(), c.rows()) = c.transpose();  // slider-major: [j P + t]
+  write_curves(s->session.automatic_curves(), out, frame_major);
   return 0;
 }
 
-int gl_session_blended_curves(const gl_session* s, double* out, double* mask) {
+int gl_session_blended_curves(const gl_session* s, double* out, double* mask, int frame_major) {
   if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
   Eigen::MatrixXd c;
   Eigen::VectorXd m;
   s->session.blended_curves(&c, &m);
-  Eigen::Map<Eigen::MatrixXd>(out, c.cols(), c.rows()) = c.transpose();
+  write_curves(c, out, frame_major);
   if (mask) Eigen::Map<Eigen::VectorXd>(mask, m.size()) = m;
   return 0;
 }

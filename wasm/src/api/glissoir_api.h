@@ -77,10 +77,12 @@ int gl_session_reference_iterate(gl_session* s, int n, int* done);
 int gl_session_point_count(const gl_session* s);
 int gl_session_slider_count(const gl_session* s);
 int gl_session_frame_count(const gl_session* s);
-// Automatic curves, n x p doubles slider-major.
-int gl_session_curves(const gl_session* s, double* out);
-// Curves with the corrections blended in (clamped to the ranges), n x p; mask: p doubles or null.
-int gl_session_blended_curves(const gl_session* s, double* out, double* mask);
+// Automatic curves, n x p doubles: slider-major ([j p + t]) or, with frame_major != 0, frame-major ([t n + j], the
+// order the core keeps them in, so no transposition: what the app's timeline reads).
+int gl_session_curves(const gl_session* s, double* out, int frame_major);
+// Curves with the corrections blended in (clamped to the ranges), n x p in the same two orders; mask: p doubles or
+// null.
+int gl_session_blended_curves(const gl_session* s, double* out, double* mask, int frame_major);
 // Per-frame energies, 2 x p doubles: [0, p) against the fixed target, [p, 2p) against the realigned one.
 int gl_session_frame_energies(const gl_session* s, double* out);
 // Summary, 6 doubles: energy fixed, energy realigned, frames solved, held frames, iterations, energy evaluations.

@@ -12,6 +12,8 @@ export const SOLVE_METHODS = ['fast', 'reference'] as const;
 export const REALIGN_MODES = ['global', 'zones', 'global+zones'] as const;
 export type RealignMode = (typeof REALIGN_MODES)[number];
 export type SolveMethod = (typeof SOLVE_METHODS)[number];
+/** How a curves array is laid out: all of one slider's frames together, or all of one frame's sliders together. */
+export type CurveOrder = 'slider-major' | 'frame-major';
 
 /** Solve settings (gl_session_set_solve_options), with SOLVE_DEFAULTS. */
 export interface SolveSettings {
@@ -285,18 +287,21 @@ export class SolverSession {
     return done[0] !== 0;
   }
 
-  /** Automatic curves, slider-major: slider j, frame t at [j * P + t]. */
-  curves(): Float64Array {
-    return this.readDoubles(this.sliders * this.frames, (ptr) => this.api.raw._gl_session_curves(this.ptr, ptr));
+  /**
+   * Automatic curves, slider-major (slider j, frame t at [j * P + t]) or, with order 'frame-major', frame t, slider j
+   * at [t * N + j]: the timeline's order, copied without a transposition.
+   */
+  curves(order: CurveOrder = 'slider-major'): Float64Array {
+    return this.readDoubles(this.sliders * this.frames, (ptr) => this.api.raw._gl_session_curves(this.ptr, ptr, order === 'frame-major' ? 1 : 0));
   }
 
-  /** Curves with the corrections blended in (slider-major) and the blend mask (P). */
-  blendedCurves(): { values: Float64Array; mask: Float64Array } {
+  /** Curves with the corrections blended in (in `order`, as curves()) and the blend mask (P). */
+  blendedCurves(order: CurveOrder = 'slider-major'): { values: Float64Array; mask: Float64Array } {
     const raw = this.api.raw;
     const n = this.sliders * this.frames;
     const ptr = raw._malloc((n + this.frames) * 8);
     try {
-      this.check(raw._gl_session_blended_curves(this.ptr, ptr, ptr + n * 8));
+      this.check(raw._gl_session_blended_curves(this.ptr, ptr, ptr + n * 8, order === 'frame-major' ? 1 : 0));
       return { values: raw.HEAPF64.slice(ptr / 8, ptr / 8 + n), mask: raw.HEAPF64.slice(ptr / 8 + n, ptr / 8 + n + this.frames) };
     } finally {
       raw._free(ptr);

@@ -19,6 +19,7 @@ export interface KeyInfluence {
 }
 
 export interface CurvesPayload {
+  /** The curves with the corrections blended in, frame-major: frame t, slider j at [t * N + j] (the timeline's order). */
   curves: Float64Array;
   /** Correction blend mask per frame (all 0 without corrections). */
   mask: Float64Array;
@@ -30,7 +31,7 @@ export interface CurvesPayload {
 }
 
 export interface SolveResponse extends CurvesPayload {
-  /** The automatic solve, slider-major, before corrections. */
+  /** The automatic solve before corrections, frame-major like `curves`. */
   automatic: Float64Array;
   energies: { fixed: Float64Array; realigned: Float64Array };
   summary: SolveSummary;

@@ -33,7 +33,7 @@ export class SolverService {
   /** The blended curves; `since` is when the edit began, so blendMilliseconds covers the re-blend and the copy-out. */
   private curvesPayload(since = performance.now()): CurvesPayload {
     const s = this.need();
-    const { values, mask } = s.blendedCurves();
+    const { values, mask } = s.blendedCurves('frame-major');
     return { curves: values, mask, corrections: s.correctionCount(), influence: s.correctionInfluence(), blendMilliseconds: performance.now() - since };
   }
 
@@ -88,7 +88,7 @@ export class SolverService {
       const seconds = (performance.now() - t0) / 1000;
       return {
         ...this.curvesPayload(),
-        automatic: s.curves(),
+        automatic: s.curves('frame-major'),
         energies: s.frameEnergies(),
         summary: s.summary(),
         settings: applied,

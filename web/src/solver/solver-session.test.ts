@@ -60,6 +60,13 @@ describe('facecap solved back to its recorded weights', () => {
     fast.solveRange(0, p);
     const fastEnergy = fast.frameEnergies().realigned.subarray(0, frames).reduce((a, b) => a + b, 0);
     const fastCurves = fast.curves();
+    // The timeline's frame-major copy holds the same numbers, transposed.
+    const byFrame = fast.curves('frame-major');
+    const blendedByFrame = fast.blendedCurves('frame-major').values;
+    for (const [j, t] of [[0, 0], [n - 1, 7], [17, p - 1]]) {
+      expect(byFrame[t * n + j]).toBe(fastCurves[j * p + t]);
+      expect(blendedByFrame[t * n + j]).toBe(fastCurves[j * p + t]); // no corrections: the blend is the solve
+    }
     fast.dispose();
     const refMae = weightMae(ref.curves, facecap.weights, n, p, frames);
     const fastMae = weightMae(fastCurves, facecap.weights, n, p, frames);

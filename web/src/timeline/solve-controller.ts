@@ -27,13 +27,6 @@ export function solveReadiness(): string | null {
   return null;
 }
 
-/** Slider-major (solver) → frame-major (SliderCurves). */
-export function frameMajor(sliderMajor: Float64Array, sliders: number, frames: number): Float64Array {
-  const out = new Float64Array(sliders * frames);
-  for (let j = 0; j < sliders; j++) for (let t = 0; t < frames; t++) out[t * sliders + j] = sliderMajor[j * frames + t];
-  return out;
-}
-
 interface Session {
   inputs: SolveInputs;
   /** The neutral estimation's result: the actor's neutral and the per-zone transforms (eq. 3.17). */
@@ -100,7 +93,6 @@ export async function startSolve(): Promise<void> {
       return;
     }
     const space = inputs.space;
-    const n = space.sliderNames.length;
     const performance_ = currentPerformance(performanceStore.getState())!;
     const shape = {
       fps: inputs.fps,
@@ -115,7 +107,7 @@ export async function startSolve(): Promise<void> {
       shape,
       synced: { keys: new Map(), settings: null },
     };
-    const solved: SliderCurves = { ...shape, values: frameMajor(result.automatic, n, inputs.frameCount) };
+    const solved: SliderCurves = { ...shape, values: result.automatic };
     timelineStore.getState().setSolved(solved, frameResiduals(result.energies.realigned, space.pointCount));
     timelineStore.getState().setSolveStatus({
       state: 'done',
@@ -150,9 +142,7 @@ export function cancelSolve(): void {
 function applyPayload(payload: CurvesPayload, started: number): void {
   if (!session) return;
   const received = performance.now();
-  const n = session.shape.sliderNames.length;
-  const frames = session.shape.frameCount;
-  const curves: SliderCurves = { ...session.shape, values: frameMajor(payload.curves, n, frames) };
+  const curves: SliderCurves = { ...session.shape, values: payload.curves };
   const mask = Float32Array.from(payload.mask);
   expectRedraw(curves, started);
   timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
