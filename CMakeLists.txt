@@ -41,8 +41,13 @@ if(EMSCRIPTEN)
     SUFFIX ".js"
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_SOURCE_DIR}/web/src/wasm-build
     LINK_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/src/api/exports.txt)
+  # -O3 runs binaryen's wasm-opt -O3 at link. Its inlining of functions that have one caller (solve_box_qp,
+  # pose_moments... into FastSolver::solve_sliders) makes one huge function that V8's optimising compiler handles
+  # badly: on the 5,220-frame bench the fast solve took 0.49 s with it and 0.38 s without (native 0.30 s), the
+  # same as not running wasm-opt at all (-O1 link). The rest of -O3 is kept.
   target_link_options(glissoir_wasm PRIVATE
     -O3 -msimd128
+    -sBINARYEN_EXTRA_PASSES=--one-caller-inline-max-function-size=0
     --no-entry
     -sMODULARIZE=1 -sEXPORT_ES6=1 -sEXPORT_NAME=createGlissoirModule
     -sENVIRONMENT=web,worker,node
@@ -50,6 +55,15 @@ if(EMSCRIPTEN)
     -sNODEJS_CATCH_EXIT=0 -sNODEJS_CATCH_REJECTION=0
     "-sEXPORTED_FUNCTIONS=[${GLISSOIR_EXPORTS}]"
     "-sEXPORTED_RUNTIME_METHODS=['HEAPF32','HEAPF64','HEAP32','HEAPU8','UTF8ToString','stringToUTF8','lengthBytesUTF8']")
+  # The WASM SIMD kernels against their plain C++ path, run in Node: ctest --test-dir build/wasm.
+  enable_testing()
+  add_executable(glissoir_kernel_simd_check ${CMAKE_SOURCE_DIR}/wasm/tests/dense_kernels_simd_check.cpp)
+  target_include_directories(glissoir_kernel_simd_check PRIVATE ${CMAKE_SOURCE_DIR}/wasm/src)
+  target_compile_options(glissoir_kernel_simd_check PRIVATE -msimd128 -Wall -Wextra)
+  target_link_options(glissoir_kernel_simd_check PRIVATE -O3 -msimd128 -sSINGLE_FILE=1 -sENVIRONMENT=node)
+  # CommonJS glue: package.json's "type": "module" would make Node read a .js as an ES module.
+  set_target_properties(glissoir_kernel_simd_check PROPERTIES SUFFIX ".cjs")
+  add_test(NAME dense_kernels_simd_check COMMAND glissoir_kernel_simd_check)
   # The glue has no TypeScript declarations: ship our hand-written ones beside it.
   add_custom_command(TARGET glissoir_wasm POST_BUILD
     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_SOURCE_DIR}/wasm/src/api/glissoir-glue.d.ts

@@ -6,6 +6,7 @@ import { join } from 'node:path';
 const bin = (name) => join(ROOT, 'node_modules', '.bin', name);
 const suites = [
   ['ctest (C++ core)', 'ctest', ['--test-dir', 'build/native', '--output-on-failure']],
+  ['ctest (WASM SIMD kernels in Node)', 'ctest', ['--test-dir', 'build/wasm', '--output-on-failure']],
   ['tsc (type check)', bin('tsc'), ['--noEmit', '-p', 'tsconfig.json']],
   ['vitest (TypeScript + WASM in Node)', bin('vitest'), ['run']],
   ['playwright (app in Chromium)', bin('playwright'), ['test']],

@@ -1,9 +1,9 @@
 #include "core/box_qp.h"
 
-#include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <cmath>
+
+#include "core/dense_kernels.h"
 
 namespace glissoir {
 
@@ -26,7 +26,7 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, con
   BoxQpResult result;
   for (int it = 0; it < max_iterations; ++it) {
     result.iterations = it + 1;
-    ws->g.noalias() = h * x;
+    kernels::gemv(n, n, h.data(), n, x.data(), ws->g.data());
     ws->g -= c;
     // Free set: not on a bound with the gradient pushing out of the box.
     ws->free_set.clear();
@@ -40,21 +40,19 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, con
       result.converged = true;
       break;
     }
-    // Cholesky of H_FF in place (Eigen's blocked LLT on a block of the workspace: no allocation), then
-    // d_F = -H_FF^-1 g_F.
-    for (int b = 0; b < f; ++b)
-      for (int a = 0; a < f; ++a) ws->chol(a, b) = h(ws->free_set[a], ws->free_set[b]);
-    for (int a = 0; a < f; ++a) ws->d[a] = -ws->g[ws->free_set[a]];
-    {
-      Eigen::Ref<Eigen::MatrixXd> block(ws->chol.topLeftCorner(f, f));
-      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(block);
-      if (llt.info() != Eigen::Success) {
-        result.converged = false;
-        break;
-      }
-      Eigen::Ref<Eigen::VectorXd> rhs(ws->d.head(f));
-      llt.solveInPlace(rhs);
+    // Cholesky of H_FF in place (the lower triangle of the workspace's top-left block: no allocation), then
+    // d_F = -H_FF^-1 g_F. dense_kernels.h: Eigen's LLT would run scalar in WASM.
+    for (int b = 0; b < f; ++b) {
+      const double* hb = h.data() + static_cast<Eigen::Index>(ws->free_set[b]) * n;
+      double* cb = ws->chol.data() + static_cast<Eigen::Index>(b) * n;
+      for (int a = b; a < f; ++a) cb[a] = hb[ws->free_set[a]];
     }
+    for (int a = 0; a < f; ++a) ws->d[a] = -ws->g[ws->free_set[a]];
+    if (!kernels::cholesky(f, ws->chol.data(), n)) {
+      result.converged = false;
+      break;
+    }
+    kernels::cholesky_solve(f, ws->chol.data(), n, ws->d.data());
     double max_step = 0.0;
     for (int a = 0; a < f; ++a) max_step = std::max(max_step, std::abs(ws->d[a]));
     if (max_step < step_tolerance) {
@@ -71,9 +69,10 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, con
         ws->trial[i] = std::min(std::max(x[i] + alpha * ws->d[a], lo[i]), hi[i]);
       }
       ws->step = ws->trial - x;
-      ws->hstep.noalias() = h * ws->step;
-      const double decrease = ws->g.dot(ws->step) + 0.5 * ws->step.dot(ws->hstep);
-      if (decrease <= 1e-4 * ws->g.dot(ws->step)) {
+      kernels::gemv(n, n, h.data(), n, ws->step.data(), ws->hstep.data());
+      const double gs = kernels::dot(n, ws->g.data(), ws->step.data());
+      const double decrease = gs + 0.5 * kernels::dot(n, ws->step.data(), ws->hstep.data());
+      if (decrease <= 1e-4 * gs) {
         x = ws->trial;
         moved = true;
         break;

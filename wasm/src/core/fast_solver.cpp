@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/dense_kernels.h"
+
 namespace glissoir {
 
 void FastSolver::precompute(const RigSpace& space, const Zones& zones, const FastSolverOptions& options) {
@@ -28,7 +30,6 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   seg_.assign(n_, -1);
   jac_.setZero(3 * k_, n_);
   for (auto& m : jac_axis_) m.setZero(k_, n_);
-  for (auto& m : pose_p_) m.resize(4, n_);
   for (auto& m : pose_p0_) m.resize(4, n_);
   jtwf0_.resize(n_);
   multi_segment_ = false;
@@ -51,8 +52,8 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   hi_.resize(n_);
   sign_.resize(n_);
   qp_.resize(n_);
-  pose_b_.resize(6, n_);
-  pose_cb_.resize(6, n_);
+  pose_bt_.resize(n_, 6);
+  pose_zt_.resize(n_, 6);
   base_target_.resize(3 * k_);
   pose_valid_ = false;
 }
@@ -123,8 +124,8 @@ bool FastSolver::try_escape() {
 
 void FastSolver::pose_moments() {
   // Centroid of the (posed) target over the weighted points, then C = sum w Q^T Q, B = sum w Q^T J, g = Q^T W r0
-  // with Q_i = [-[u_i]x, I], u_i = y_i - centroid. The centroid makes C block-diagonal. B is computed as three
-  // small GEMMs over the per-axis Jacobians: P_a = V^T J_a with V = [w, w u_x, w u_y, w u_z] (K by 4).
+  // with Q_i = [-[u_i]x, I], u_i = y_i - centroid. The centroid makes C block-diagonal. B comes from three
+  // small products over the per-axis Jacobians: P_a = V^T J_a with V = [w, w u_x, w u_y, w u_z] (K by 4).
   double wsum = 0.0;
   Eigen::Vector3d cent = Eigen::Vector3d::Zero();
   for (int i = 0; i < k_; ++i) {
@@ -155,27 +156,56 @@ void FastSolver::pose_moments() {
       else
         pose_v_.block<1, 3>(i, 1).setZero();
     }
-    for (int a = 0; a < 3; ++a) pose_p0_[a].noalias() = pose_v_.transpose() * jac_axis_[a];
+    // P0_a(:, j) = V^T J_a(:, j): four dot products over the K points per slider (dense_kernels.h dot4).
+    for (int a = 0; a < 3; ++a)
+      for (int j = 0; j < n_; ++j)
+        kernels::dot4(k_, jac_axis_[a].col(j).data(), pose_v_.col(0).data(), pose_v_.col(1).data(),
+                      pose_v_.col(2).data(), pose_v_.col(3).data(), pose_p0_[a].col(j).data());
     delta_ = f0_.cwiseProduct(w3_);
-    jtwf0_.noalias() = jac_.transpose() * delta_;
+    kernels::gemv_t(3 * k_, n_, jac_.data(), 3 * k_, delta_.data(), jtwf0_.data());
     pose_base_dirty_ = false;
   }
-  const Eigen::Vector3d shift = pose_t_ - cent;
-  for (int a = 0; a < 3; ++a) {
-    pose_p_[a].row(0) = pose_p0_[a].row(0);
-    pose_p_[a].bottomRows<3>().noalias() = pose_r_ * pose_p0_[a].bottomRows<3>();
-    pose_p_[a].bottomRows<3>().noalias() += shift * pose_p0_[a].row(0);
-  }
+  // P_a = [1 0; (t - c) R] P0_a (4 by N), one slider at a time, straight into the rows of B:
   // u x J = (u_y J_z - u_z J_y, u_z J_x - u_x J_z, u_x J_y - u_y J_x); the translation rows are w^T J_a.
-  pose_b_.row(0) = pose_p_[2].row(2) - pose_p_[1].row(3);
-  pose_b_.row(1) = pose_p_[0].row(3) - pose_p_[2].row(1);
-  pose_b_.row(2) = pose_p_[1].row(1) - pose_p_[0].row(2);
-  for (int a = 0; a < 3; ++a) pose_b_.row(3 + a) = pose_p_[a].row(0);
+  const Eigen::Vector3d shift = pose_t_ - cent;
+  for (int j = 0; j < n_; ++j) {
+    Eigen::Matrix<double, 4, 3> p;  // column a: P_a(:, j)
+    for (int a = 0; a < 3; ++a) {
+      const auto p0 = pose_p0_[a].col(j);
+      p(0, a) = p0[0];
+      p.block<3, 1>(1, a) = pose_r_ * p0.tail<3>() + shift * p0[0];
+    }
+    pose_bt_(j, 0) = p(2, 2) - p(3, 1);
+    pose_bt_(j, 1) = p(3, 0) - p(1, 2);
+    pose_bt_(j, 2) = p(1, 1) - p(2, 0);
+    for (int a = 0; a < 3; ++a) pose_bt_(j, 3 + a) = p(0, a);
+  }
   Eigen::Matrix<double, 6, 6> cm = Eigen::Matrix<double, 6, 6>::Zero();
   cm.topLeftCorner<3, 3>() = rot_block;
   cm.bottomRightCorner<3, 3>() = wsum * Eigen::Matrix3d::Identity();
   cm.diagonal().array() += 1e-12 * std::max(1.0, cm.diagonal().maxCoeff());
-  pose_cinv_ = cm.inverse();
+  // C = L L^T (lower triangle of pose_l_), then Z^T = B^T L^-T column by column (forward substitution on whole
+  // columns of length N) and L^-1 g. C is positive definite (the 1e-12 ridge); were it not, the pose is left out
+  // of this round (Z = 0: no elimination, no pose step).
+  pose_l_ = cm;
+  if (!kernels::cholesky(6, pose_l_.data(), 6)) {
+    pose_zt_.setZero();
+    pose_gz_.setZero();
+    pose_l_.setIdentity();
+    return;
+  }
+  for (int r = 0; r < 6; ++r) {
+    pose_zt_.col(r) = pose_bt_.col(r);
+    for (int m = 0; m < r; ++m) kernels::axpy(n_, -pose_l_(r, m), pose_zt_.col(m).data(), pose_zt_.col(r).data());
+    pose_zt_.col(r) /= pose_l_(r, r);
+  }
+  pose_gz_ = pose_g_;
+  kernels::forward_substitute(6, pose_l_.data(), 6, pose_gz_.data());
+}
+
+void FastSolver::update_fit() {
+  kernels::gemv(3 * k_, n_, jac_.data(), 3 * k_, s_.data(), fit_.data());
+  fit_ += f0_;
 }
 
 void FastSolver::solve_sliders(const unsigned char* valid, const double* previous, bool joint_pose, bool* hess_dirty) {
@@ -187,8 +217,6 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* previou
         rebuild_hessian(valid);
         *hess_dirty = false;
       }
-      hess_ = hess_data_;
-      hess_.diagonal().array() += ridge_ + smooth_ * (previous ? 1.0 : 0.0);
       resid_ = (target_r_ - f0_).cwiseProduct(w3_);
       if (joint_pose) {
         pose_moments();
@@ -199,13 +227,15 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* previou
           c_.noalias() += pose_t_[a] * pose_p0_[a].row(0).transpose();
           for (int b = 0; b < 3; ++b) c_.noalias() += pose_r_(a, b) * pose_p0_[a].row(1 + b).transpose();
         }
-        // The rigid pose increment p = (omega, tau) eliminated in closed form: H - B^T C^-1 B, c - B^T C^-1 g.
-        pose_cb_.noalias() = pose_cinv_.lazyProduct(pose_b_);
-        hess_.noalias() -= pose_b_.transpose().lazyProduct(pose_cb_);
-        c_.noalias() -= pose_cb_.transpose() * pose_g_;
+        // The rigid pose increment p = (omega, tau) eliminated in closed form: H - B^T C^-1 B = H - Z^T Z,
+        // c - B^T C^-1 g = c - Z^T (L^-1 g).
+        kernels::sub_outer<6>(n_, pose_zt_.data(), n_, hess_data_.data(), hess_.data());
+        for (int r = 0; r < 6; ++r) kernels::axpy(n_, -pose_gz_[r], pose_zt_.col(r).data(), c_.data());
       } else {
-        c_.noalias() = jac_.transpose() * resid_;
+        hess_ = hess_data_;
+        kernels::gemv_t(3 * k_, n_, jac_.data(), 3 * k_, resid_.data(), c_.data());
       }
+      hess_.diagonal().array() += ridge_ + smooth_ * (previous ? 1.0 : 0.0);
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
         lo_[j] = sp.segment_lower[s];
@@ -217,12 +247,15 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* previou
       solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
       if (joint_pose) {
         // p* = -C^-1 (g - B S): the pose step the next iteration applies.
-        pose_step_ = -pose_cinv_ * (pose_g_ - pose_b_ * s_);
+        // C^-1 (g - B S) = L^-T (L^-1 g - Z S).
+        Eigen::Matrix<double, 6, 1> zs;
+        for (int r = 0; r < 6; ++r) zs[r] = kernels::dot(n_, pose_zt_.col(r).data(), s_.data());
+        pose_step_ = zs - pose_gz_;
+        kernels::backward_substitute_transposed(6, pose_l_.data(), 6, pose_step_.data());
         // Morph-only rigs have no inner states to cross and no escapes: the fit is not needed until the end.
         if (!multi_segment_) break;
       }
-      fit_.noalias() = jac_ * s_;
-      fit_ += f0_;
+      update_fit();
       resid_ = target_r_ - fit_;
       if (joint_pose) {
         // The residual with the pose moved: r + Q p*.
@@ -298,8 +331,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
     s_[j] = sp.clamp(j, sliders[j]);
     set_segment(j, sp.segment_of(j, s_[j]));
   }
-  fit_.noalias() = jac_ * s_;
-  fit_ += f0_;
+  update_fit();
   bool hess_dirty = true;
   const RealignMode mode = options_.realign.mode;
   const bool realign = options_.realign_every > 0;
@@ -348,8 +380,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
         break;
       }
     }
-    fit_.noalias() = jac_ * s_;
-    fit_ += f0_;
+    update_fit();
   } else {
     pose_r_.setIdentity();
     pose_t_.setZero();

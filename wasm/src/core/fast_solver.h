@@ -75,6 +75,7 @@ class FastSolver {
   void rebuild_hessian(const unsigned char* valid);
   bool try_escape();
   void pose_moments();
+  void update_fit();  // fit_ = f0 + J S
   void solve_sliders(const unsigned char* valid, const double* previous, bool joint_pose, bool* hess_dirty);
   double target_energy(const double* target, const unsigned char* valid) const;
   void apply_pose(const double* target, const unsigned char* valid);
@@ -104,15 +105,17 @@ class FastSolver {
   Eigen::Vector3d pose_t_ = Eigen::Vector3d::Zero();
   bool pose_valid_ = false;
   Eigen::Vector3d centroid_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix<double, 6, Eigen::Dynamic> pose_b_, pose_cb_;
-  Eigen::Matrix<double, 6, 6> pose_cinv_;
+  // The pose block of the joint problem: B^T (N by 6, B = sum w Q^T J, one contiguous column per pose unknown),
+  // C = L L^T (6 by 6) and Z^T = (L^-1 B)^T (N by 6), so that B^T C^-1 B = Z^T Z (dense_kernels.h sub_outer).
+  Eigen::Matrix<double, Eigen::Dynamic, 6> pose_bt_, pose_zt_;
+  Eigen::Matrix<double, 6, 6> pose_l_;
   Eigen::Matrix<double, Eigen::Dynamic, 4> pose_v_;
-  Eigen::Matrix<double, 4, Eigen::Dynamic> pose_p_[3], pose_p0_[3];
+  Eigen::Matrix<double, 4, Eigen::Dynamic> pose_p0_[3];
   bool pose_base_dirty_ = true;
   bool multi_segment_ = false;    // some slider has inner states (segment moves and escapes apply)
   Eigen::VectorXd jtwf0_;         // J^T W f0 for the current frame and segments
   const double* raw_target_ = nullptr;
-  Eigen::Matrix<double, 6, 1> pose_g_, pose_step_ = Eigen::Matrix<double, 6, 1>::Zero();
+  Eigen::Matrix<double, 6, 1> pose_g_, pose_gz_, pose_step_ = Eigen::Matrix<double, 6, 1>::Zero();  // gz = L^-1 g
   Eigen::VectorXd base_target_;
   double face_size_ = 1.0;
 };
