@@ -26,8 +26,11 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, con
   BoxQpResult result;
   for (int it = 0; it < max_iterations; ++it) {
     result.iterations = it + 1;
-    kernels::gemv(n, n, h.data(), n, x.data(), ws->g.data());
-    ws->g -= c;
+    // g = H x - c; after a step it is updated as g + H step (H step is the line search's), one product fewer.
+    if (it == 0) {
+      kernels::gemv(n, n, h.data(), n, x.data(), ws->g.data());
+      ws->g -= c;
+    }
     // Free set: not on a bound with the gradient pushing out of the box.
     ws->free_set.clear();
     for (int i = 0; i < n; ++i) {
@@ -74,6 +77,7 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, con
       const double decrease = gs + 0.5 * kernels::dot(n, ws->step.data(), ws->hstep.data());
       if (decrease <= 1e-4 * gs) {
         x = ws->trial;
+        ws->g += ws->hstep;
         moved = true;
         break;
       }

@@ -29,6 +29,12 @@ inline void axpy2(int n, double a, const double* __restrict x, double b, const d
   for (int i = 0; i < n; ++i) y[i] += a * x[i] + b * z[i];
 }
 
+// y[0..n) += a x + b z + c u + d v: four columns per pass.
+inline void axpy4(int n, double a, const double* __restrict x, double b, const double* __restrict z, double c,
+                  const double* __restrict u, double d, const double* __restrict v, double* __restrict y) {
+  for (int i = 0; i < n; ++i) y[i] += (a * x[i] + b * z[i]) + (c * u[i] + d * v[i]);
+}
+
 // x . y, as two partial sums over the even and the odd elements, then their sum (the SIMD path's order).
 inline double dot_scalar(int n, const double* __restrict x, const double* __restrict y) {
   double s0 = 0.0, s1 = 0.0;
@@ -156,18 +162,31 @@ inline void gemv(int rows, int cols, const double* __restrict a, int lda, const 
 }
 
 // In-place Cholesky A = L L^T of the lower triangle of an n by n column-major block (leading dimension lda);
-// the strict upper triangle is neither read nor written. Right-looking: each step updates the trailing columns
-// with an axpy. Returns false if A is not positive definite (a pivot <= 0), as Eigen's LLT reports.
+// the strict upper triangle is neither read nor written. Left-looking: column j is updated by the columns before
+// it, four at a time (axpy4), so each element of column j is loaded and stored once per four columns. Returns
+// false if A is not positive definite (a pivot <= 0), as Eigen's LLT reports.
 inline bool cholesky(int n, double* a, int lda) {
-  for (int k = 0; k < n; ++k) {
-    double* ck = a + k * lda;
-    const double pivot = ck[k];
+  for (int j = 0; j < n; ++j) {
+    double* cj = a + j * lda;
+    const int len = n - j;
+    int k = 0;
+    for (; k + 3 < j; k += 4) {
+      const double* c0 = a + k * lda;
+      const double* c1 = c0 + lda;
+      const double* c2 = c1 + lda;
+      const double* c3 = c2 + lda;
+      axpy4(len, -c0[j], c0 + j, -c1[j], c1 + j, -c2[j], c2 + j, -c3[j], c3 + j, cj + j);
+    }
+    for (; k < j; ++k) {
+      const double* ck = a + k * lda;
+      axpy(len, -ck[j], ck + j, cj + j);
+    }
+    const double pivot = cj[j];
     if (!(pivot > 0.0)) return false;
     const double d = std::sqrt(pivot);
-    ck[k] = d;
+    cj[j] = d;
     const double inv = 1.0 / d;
-    for (int i = k + 1; i < n; ++i) ck[i] *= inv;
-    for (int j = k + 1; j < n; ++j) axpy(n - j, -ck[j], ck + j, a + j * lda + j);
+    for (int i = j + 1; i < n; ++i) cj[i] *= inv;
   }
   return true;
 }
