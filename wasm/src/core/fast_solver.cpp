@@ -1,7 +1,6 @@
 #include "core/fast_solver.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -204,6 +203,7 @@ void FastSolver::pose_moments() {
 }
 
 void FastSolver::update_fit() {
+  // Inside the current segments the rig is linear (eq. 3.12–3.13): f(S) = f0 + J S.
   kernels::gemv(3 * k_, n_, jac_.data(), 3 * k_, s_.data(), fit_.data());
   fit_ += f0_;
 }
