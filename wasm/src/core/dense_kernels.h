@@ -4,7 +4,8 @@
 // form that compilers vectorise without reassociating floating-point sums: axpy over contiguous memory
 // (y += a x, __restrict), two lanes of the same width as SSE2 and WASM SIMD (f64x2). Dot products, which are
 // reductions, keep two explicit partial sums (even and odd elements) so that the vector path adds exactly the
-// same numbers in the same order as the scalar one (dense_kernels_test.cpp).
+// same numbers in the same order as the scalar one (dense_kernels_simd_check.cpp checks that bit for bit in the
+// WASM build; dense_kernels_test.cpp checks the plain path against Eigen).
 // Native builds keep Eigen-free plain C++ (g++ vectorises it with SSE2); WASM builds with -msimd128 use the
 // <wasm_simd128.h> path for the reductions. Nothing here allocates.
 #pragma once
