@@ -3,6 +3,16 @@ import { defineConfig } from '@playwright/test';
 // Debian's Chromium, never a downloaded browser; WebGL through SwiftShader (../shared/docs/TOOLCHAIN.md).
 // GLISSOIR_E2E_PORT / GLISSOIR_DIST_DIR let several checkouts' runs coexist on one machine.
 const PORT = Number(process.env.GLISSOIR_E2E_PORT ?? 4173);
+const CHROMIUM_ARGS = [
+  '--use-angle=swiftshader',
+  '--enable-unsafe-swiftshader',
+  '--no-sandbox',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+  '--no-first-run',
+  '--disable-quic',
+];
 export default defineConfig({
   testDir: 'e2e',
   testMatch: '**/*.spec.ts',
@@ -14,20 +24,18 @@ export default defineConfig({
   use: {
     baseURL: `http://127.0.0.1:${PORT}`,
     viewport: { width: 1280, height: 800 },
-    launchOptions: {
-      executablePath: '/usr/bin/chromium',
-      args: [
-        '--use-angle=swiftshader',
-        '--enable-unsafe-swiftshader',
-        '--no-sandbox',
-        '--disable-background-networking',
-        '--disable-component-update',
-        '--disable-sync',
-        '--no-first-run',
-        '--disable-quic',
-      ],
-    },
+    launchOptions: { executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS },
   },
+  projects: [
+    { name: 'chromium' },
+    // The re-blend latency once more without Chromium's deferral of tasks after input (e2e/reblend-latency.spec.ts
+    // says why): the two figures side by side in one run.
+    {
+      name: 'reblend-latency-no-input-deferral',
+      testMatch: 'reblend-latency.spec.ts',
+      use: { launchOptions: { executablePath: '/usr/bin/chromium', args: [...CHROMIUM_ARGS, '--disable-features=DeferRendererTasksAfterInput'] } },
+    },
+  ],
   webServer: {
     command: `node scripts/build-web.mjs && node node_modules/vite/bin/vite.js preview --port ${PORT} --strictPort --bypass-lock --outDir ${process.env.GLISSOIR_DIST_DIR ?? '../dist'}`,
     url: `http://127.0.0.1:${PORT}`,

@@ -20,8 +20,6 @@ interface TimelineHook {
   lastBlendMs(): number | null;
   lastSolverBlendMs(): number | null;
   lastApplyMs(): number | null;
-  lastRedrawMs(): number | null;
-  clearRedrawMs(): void;
   blendError(): string | null;
   fitOverlay(): { frame: number; residuals: number[] | null };
   view(): { frameStart: number; frameEnd: number; valueMin: number; valueMax: number } | null;
@@ -220,56 +218,4 @@ test('curve editor: the wheel zooms time about the pointer, Shift+wheel zooms va
   await page.mouse.up({ button: 'right' });
   await expect.poll(async () => (await view())!.frameStart).toBeGreaterThan(zoomed.frameStart);
   await page.screenshot({ path: 'test-results/timeline/timeline-zoomed.png' });
-});
-
-test('a 5,220-frame take: every key edit re-blends and redraws the whole take (figures printed)', async ({ page }) => {
-  test.setTimeout(240_000);
-  const errors = watchConsole(page);
-  await page.goto('/');
-  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
-  // The thesis' 87 s take at 60 fps, from the demo take played back and forth (the same points, so the same map).
-  await callHook(page, 'project', (p: { loadStretchedTake(n: number): unknown }) => p.loadStretchedTake(5220));
-  await expect(page.getByTestId('performance-status')).toContainText('5220 frames');
-  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
-  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
-  await page.getByTestId('solve-start').click();
-  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 180_000 });
-  expect(await timeline(page, (t) => t.take()?.frameCount)).toBe(5220);
-
-  // Key, re-key and key again as an artist would: each edit is timed from its sending to the curve editor's draw.
-  const edits = [
-    { frame: 1000, jaw: 0.9 },
-    { frame: 1000, jaw: 0.6 },
-    { frame: 2600, jaw: 0.8 },
-    { frame: 4100, jaw: 0.7 },
-    { frame: 2600, jaw: 0.3 },
-  ];
-  const figures: { redraw: number; solver: number }[] = [];
-  for (const edit of edits) {
-    await timeline(page, (t) => t.clearRedrawMs());
-    await page.evaluate((frame) => (window as unknown as { __glissoir: { timeline: TimelineHook } }).__glissoir.timeline.seek(frame), edit.frame);
-    await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), edit.jaw);
-    await page.getByTestId('timeline-canvas').hover();
-    await page.keyboard.press('k');
-    await expect.poll(() => timeline(page, (t) => t.lastRedrawMs())).not.toBeNull();
-    const jawAtKey = await page.evaluate((frame) => (window as unknown as { __glissoir: { timeline: TimelineHook } }).__glissoir.timeline.curveValue('jawOpen', frame), edit.frame);
-    expect(jawAtKey).toBeCloseTo(edit.jaw, 6); // the key's own frame takes the key's values
-    figures.push({ redraw: (await timeline(page, (t) => t.lastRedrawMs()))!, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))! });
-  }
-  expect(await timeline(page, (t) => t.keys())).toEqual([1000, 2600, 4100]);
-  const delta = (await timeline(page, (t) => t.correctionDelta()))!;
-  expect(delta).toHaveLength(5220);
-  // The take replays its 100 frames every 198: a frame 198 after a key shows the same face, far from the key in
-  // time, and takes the correction too (thesis 3.4: corrections spread to similar frames, not to neighbours only).
-  expect(delta[4100 + 198]).toBeGreaterThan(0.01);
-  const untouched = delta.filter((d) => d < 1e-9).length;
-  const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
-  console.log(
-    `5,220 frames, ${edits.length} key edits: re-blended and redrawn in ${figures.map((f) => f.redraw.toFixed(0)).join(', ')} ms ` +
-      `(median ${median(figures.map((f) => f.redraw)).toFixed(0)} ms); solver ${figures.map((f) => f.solver.toFixed(1)).join(', ')} ms; ` +
-      `${untouched} frames untouched`,
-  );
-  for (const f of figures) expect(f.solver).toBeGreaterThan(0);
-  await page.screenshot({ path: 'test-results/timeline/timeline-5220-keys.png' });
-  expect(errors).toEqual([]);
 });

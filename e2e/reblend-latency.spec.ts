@@ -1,0 +1,73 @@
+// A correction key on the thesis' 87 s take at 60 fps (5,220 frames): each edit re-blends the whole take in the
+// worker and redraws the curves. The time from the edit to the curve editor's draw is printed, not asserted (the
+// machines are shared and noisy). playwright.config.ts runs this spec twice: in stock headless Chromium, where after
+// a key press Chromium holds every other task (the worker's reply too) until the frame showing the key press is
+// presented, slow here because the page is composited by SwiftShader in software; and with that deferral off
+// ("reblend-latency-no-input-deferral"), which leaves the app's own path: worker, main thread, draw.
+import { expect, test, type Page } from '@playwright/test';
+import { callHook, watchConsole } from './support';
+
+interface TimelineHook {
+  seek(frame: number): void;
+  take(): { frameCount: number } | null;
+  curveValue(slider: string, frame: number): number | null;
+  correctionDelta(): number[] | null;
+  keys(): number[];
+  lastSolverBlendMs(): number | null;
+  lastRedrawMs(): number | null;
+  clearRedrawMs(): void;
+}
+
+const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
+
+test('a 5,220-frame take: every key edit re-blends the whole take and redraws it (figures printed)', async ({ page }) => {
+  test.setTimeout(240_000);
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  // The thesis' 87 s take at 60 fps, from the demo take played back and forth (the same points, so the same map).
+  await callHook(page, 'project', (p: { loadStretchedTake(n: number): unknown }) => p.loadStretchedTake(5220));
+  await expect(page.getByTestId('performance-status')).toContainText('5220 frames');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 180_000 });
+  expect(await timeline(page, (t) => t.take()?.frameCount)).toBe(5220);
+
+  // Key, re-key and key again as an artist would: each edit is timed from its sending to the curve editor's draw.
+  const edits = [
+    { frame: 1000, jaw: 0.9 },
+    { frame: 1000, jaw: 0.6 },
+    { frame: 2600, jaw: 0.8 },
+    { frame: 4100, jaw: 0.7 },
+    { frame: 2600, jaw: 0.3 },
+  ];
+  const figures: { redraw: number; solver: number }[] = [];
+  for (const edit of edits) {
+    await timeline(page, (t) => t.clearRedrawMs());
+    await timeline(page, (t, frame) => t.seek(frame), edit.frame);
+    await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), edit.jaw);
+    await page.getByTestId('timeline-canvas').hover();
+    await page.keyboard.press('k');
+    await expect.poll(() => timeline(page, (t) => t.lastRedrawMs())).not.toBeNull();
+    const jawAtKey = await timeline(page, (t, frame) => t.curveValue('jawOpen', frame), edit.frame);
+    expect(jawAtKey).toBeCloseTo(edit.jaw, 6); // the key's own frame takes the key's values
+    figures.push({ redraw: (await timeline(page, (t) => t.lastRedrawMs()))!, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))! });
+  }
+  expect(await timeline(page, (t) => t.keys())).toEqual([1000, 2600, 4100]);
+  const delta = (await timeline(page, (t) => t.correctionDelta()))!;
+  expect(delta).toHaveLength(5220);
+  // The take replays its 100 frames every 198: a frame 198 after a key shows the same face, far from the key in
+  // time, and takes the correction too (thesis 3.4: corrections spread to similar frames, not to neighbours only).
+  expect(delta[4100 + 198]).toBeGreaterThan(0.01);
+  const untouched = delta.filter((d) => d < 1e-9).length;
+  const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
+  console.log(
+    `[${test.info().project.name}] 5,220 frames, ${edits.length} key edits: re-blended and redrawn in ${figures.map((f) => f.redraw.toFixed(0)).join(', ')} ms ` +
+      `(median ${median(figures.map((f) => f.redraw)).toFixed(0)} ms); solver ${figures.map((f) => f.solver.toFixed(1)).join(', ')} ms; ` +
+      `${untouched} frames untouched`,
+  );
+  for (const f of figures) expect(f.solver).toBeGreaterThan(0);
+  await page.screenshot({ path: `test-results/timeline/timeline-5220-keys-${test.info().project.name}.png` });
+  expect(errors).toEqual([]);
+});
