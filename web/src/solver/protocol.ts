@@ -11,13 +11,13 @@ export interface SolverInfo {
   build: string;
 }
 
-/** Curves after a solve or a correction edit, slider-major (slider j, frame t at [j * P + t]). */
 /** The frames a correction key reaches (activation >= threshold), as [first, last] runs: the blend's own RBF. */
 export interface KeyInfluence {
   frame: number;
   runs: [number, number][];
 }
 
+/** Curves after a solve or a correction edit, with the blend mask and each key's reach. */
 export interface CurvesPayload {
   /** The curves with the corrections blended in, frame-major: frame t, slider j at [t * N + j] (the timeline's order). */
   curves: Float64Array;
