@@ -26,7 +26,7 @@ export interface CurvesPayload {
   corrections: number;
   /** Per key, in the order they were set, the frames it reaches. */
   influence: KeyInfluence[];
-  /** Milliseconds the blend took (the incremental re-blend of §3.4). */
+  /** Milliseconds in the worker: the edit, the incremental re-blend of §3.4 and copying the curves out. */
   blendMilliseconds: number;
 }
 
