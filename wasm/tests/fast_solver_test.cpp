@@ -27,18 +27,33 @@ Eigen::VectorXd random_sliders(const RigSpace& space, std::mt19937* rng) {
   return s;
 }
 
-TEST(FastSolver, RecoversSlidersFromPointsTheRigProduced) {
-  const auto flat = make_rig(40, 12, 5);
+// A made-up rig's space (test_rigs.h) in one zone, and a fast solver precomputed on it with `options`.
+struct SolverOnRig {
   RigSpace space;
-  ASSERT_TRUE(build(flat, &space).ok());
-  const Zones zones = single_zone(space.point_count);
+  Zones zones;
+  FastSolver solver;
+  std::vector<unsigned char> valid;
+
+  SolverOnRig(int points, int sliders, unsigned seed, const FastSolverOptions& options) {
+    EXPECT_TRUE(build(make_rig(points, sliders, seed), &space).ok());
+    zones = single_zone(space.point_count);
+    solver.precompute(space, zones, options);
+    valid.assign(space.point_count, 1);
+  }
+};
+
+FastSolverOptions without_realignment() {
   FastSolverOptions options;
   options.realign_every = 0;
-  FastSolver solver;
-  solver.precompute(space, zones, options);
+  return options;
+}
+
+TEST(FastSolver, RecoversSlidersFromPointsTheRigProduced) {
+  SolverOnRig fx(40, 12, 5, without_realignment());
+  const RigSpace& space = fx.space;
+  std::vector<unsigned char>& valid = fx.valid;
   std::mt19937 rng(9);
   Eigen::VectorXd sliders = space.rest_values;
-  std::vector<unsigned char> valid(space.point_count, 1);
   for (int frame = 0; frame < 20; ++frame) {
     const Eigen::VectorXd truth = random_sliders(space, &rng);
     Eigen::VectorXd target(3 * space.point_count);
@@ -50,7 +65,7 @@ TEST(FastSolver, RecoversSlidersFromPointsTheRigProduced) {
         valid[(frame + 5 * i) % space.point_count] = 0;
         target.segment<3>(3 * ((frame + 5 * i) % space.point_count)).setConstant(std::nan(""));
       }
-    const FrameResult r = solver.solve_frame(target.data(), valid.data(), nullptr, sliders.data());
+    const FrameResult r = fx.solver.solve_frame(target.data(), valid.data(), nullptr, sliders.data());
     EXPECT_LT((sliders - truth).cwiseAbs().maxCoeff(), 1e-6) << "frame " << frame;
     EXPECT_LT(r.energy_fixed, 1e-12);
     EXPECT_TRUE(std::isfinite(r.energy_fixed));
@@ -58,20 +73,13 @@ TEST(FastSolver, RecoversSlidersFromPointsTheRigProduced) {
 }
 
 TEST(FastSolver, BoundsHoldWhenTheTargetAsksForMore) {
-  const auto flat = make_rig(20, 4, 6);
-  RigSpace space;
-  ASSERT_TRUE(build(flat, &space).ok());
-  const Zones zones = single_zone(space.point_count);
-  FastSolverOptions options;
-  options.realign_every = 0;
-  FastSolver solver;
-  solver.precompute(space, zones, options);
+  SolverOnRig fx(20, 4, 6, without_realignment());
+  const RigSpace& space = fx.space;
   // Twice the full delta of slider 0 and of slider 1's +1 state: the best bounded answer is the bound.
   Eigen::VectorXd target = space.neutral + 2.0 * (space.state_positions.col(1) - space.neutral) +
                            2.0 * (space.state_positions.col(4) - space.neutral);
   Eigen::VectorXd s = space.rest_values;
-  std::vector<unsigned char> valid(space.point_count, 1);
-  solver.solve_frame(target.data(), valid.data(), nullptr, s.data());
+  fx.solver.solve_frame(target.data(), fx.valid.data(), nullptr, s.data());
   for (int j = 0; j < space.slider_count; ++j) {
     EXPECT_GE(s[j], space.range_min[j]);
     EXPECT_LE(s[j], space.range_max[j]);
@@ -81,18 +89,14 @@ TEST(FastSolver, BoundsHoldWhenTheTargetAsksForMore) {
 }
 
 TEST(FastSolver, GlobalRealignmentRemovesARigidHeadMotion) {
-  const auto flat = make_rig(60, 8, 7);
-  RigSpace space;
-  ASSERT_TRUE(build(flat, &space).ok());
-  const Zones zones = single_zone(space.point_count);
   FastSolverOptions options;
   options.realign_every = 1;
   options.realign.mode = RealignMode::kGlobal;
   options.realign.global.allow_scale = false;
   options.max_iterations = 200;
   options.relative_tolerance = 1e-12;
-  FastSolver solver;
-  solver.precompute(space, zones, options);
+  SolverOnRig fx(60, 8, 7, options);
+  const RigSpace& space = fx.space;
   std::mt19937 rng(3);
   const Eigen::VectorXd truth = random_sliders(space, &rng) * 0.5;
   Eigen::VectorXd clean(3 * space.point_count);
@@ -102,8 +106,7 @@ TEST(FastSolver, GlobalRealignmentRemovesARigidHeadMotion) {
   for (int i = 0; i < space.point_count; ++i)
     moved.segment<3>(3 * i) = rot * clean.segment<3>(3 * i) + Eigen::Vector3d(0.1, -0.05, 0.02);
   Eigen::VectorXd s = space.rest_values;
-  std::vector<unsigned char> valid(space.point_count, 1);
-  const FrameResult r = solver.solve_frame(moved.data(), valid.data(), nullptr, s.data());
+  const FrameResult r = fx.solver.solve_frame(moved.data(), fx.valid.data(), nullptr, s.data());
   EXPECT_LT((s - truth).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT(r.energy_realigned, 1e-6 * r.energy_fixed);  // the fixed target still carries the head motion
 }
