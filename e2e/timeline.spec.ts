@@ -154,6 +154,7 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   const jawTrack = json.sliders.find((s: { name: string }) => s.name === 'jawOpen');
   expect(jawTrack.values[keyFrame]).toBeCloseTo(posed, 5);
   expect(json.solve.energyRealigned).toBeGreaterThan(0);
+  expect(json.head.rotation).toHaveLength(335); // the head motion the realignment removed, per frame
 
   // Live Link Face CSV and the baked GLB download too.
   const exportAs = async (format: string) => {
@@ -165,6 +166,10 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   const liveLink = (await exportAs('livelink')).toString('utf8').split('\n');
   expect(liveLink[0].split(',').slice(0, 3)).toEqual(['Timecode', 'BlendShapeCount', 'EyeBlinkLeft']);
   expect(liveLink.filter((l) => l.length > 0).length).toBe(336);
+  // HeadYaw/HeadPitch/HeadRoll carry the solve's head rotation (facecap's take turns its head by up to ~11°).
+  const headColumn = liveLink[0].split(',').indexOf('HeadYaw');
+  const headAngles = liveLink.slice(1).filter((l) => l.length > 0).flatMap((l) => l.split(',').slice(headColumn, headColumn + 3).map(Number));
+  expect(Math.max(...headAngles.map(Math.abs))).toBeGreaterThan(0.03);
   const glb = await exportAs('glb');
   expect(glb.readUInt32LE(0)).toBe(0x46546c67); // 'glTF'
   const gltf = JSON.parse(glb.subarray(20, 20 + glb.readUInt32LE(12)).toString('utf8'));

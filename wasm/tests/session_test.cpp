@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -52,6 +53,35 @@ TEST(Session, SolvesBackTheSlidersInChunks) {
   ASSERT_TRUE(fx.session.solve_range(15, 25).ok());
   EXPECT_LT((fx.session.automatic_curves() - fx.truth).cwiseAbs().maxCoeff(), 1e-4);
   EXPECT_EQ(fx.session.summary().frames_solved, 40);
+}
+
+TEST(Session, HeadRotationsAreTheHeadMotionTheRealignmentRemoved) {
+  Fixture fx;
+  const int frames = 30;
+  ASSERT_TRUE(fx.load(frames).ok());
+  // The actor turns their head in the expressive frames (up to ~6 degrees about a tilted axis); neutral frames stay
+  // put, so the neutral is the unturned face.
+  std::vector<Eigen::Quaterniond> turned(frames, Eigen::Quaterniond::Identity());
+  const int k = fx.flat.k;
+  for (int t = 1; t < frames; t += 2) {
+    turned[t] = Eigen::AngleAxisd(0.1 * std::sin(0.7 * t), Eigen::Vector3d(0.2, 1.0, 0.3).normalized());
+    for (int i = 0; i < k; ++i) {
+      float* p = &fx.positions[(static_cast<size_t>(t) * k + i) * 3];
+      const Eigen::Vector3d v = turned[t] * Eigen::Vector3d(p[0], p[1], p[2]);
+      for (int a = 0; a < 3; ++a) p[a] = static_cast<float>(v[a]);
+    }
+  }
+  ASSERT_TRUE(fx.session.set_performance(k, frames, fx.positions.data()).ok());
+  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
+  ASSERT_TRUE(fx.session.set_solve_options(SolveOptions()).ok());  // whole-face realignment every iteration
+  ASSERT_TRUE(fx.session.solve_range(0, frames).ok());
+  const Eigen::MatrixXd head = fx.session.head_rotations();
+  ASSERT_EQ(head.cols(), frames);
+  for (int t = 0; t < frames; ++t) {
+    const Eigen::Quaterniond q(head(3, t), head(0, t), head(1, t), head(2, t));
+    EXPECT_NEAR(q.norm(), 1.0, 1e-9);
+    EXPECT_LT(q.angularDistance(turned[t]), 2e-3) << "frame " << t;  // radians
+  }
 }
 
 TEST(Session, AnAllNanFrameIsHeldAndReported) {

@@ -205,6 +205,13 @@ int gl_session_blended_curves(const gl_session* s, double* out, double* mask, in
   return 0;
 }
 
+int gl_session_head_rotations(const gl_session* s, double* out) {
+  if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  const Eigen::MatrixXd q = s->session.head_rotations();
+  Eigen::Map<Eigen::MatrixXd>(out, 4, q.cols()) = q;
+  return 0;
+}
+
 int gl_session_frame_energies(const gl_session* s, double* out) {
   if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
   const Eigen::MatrixXd& e = s->session.frame_energies();

@@ -83,6 +83,9 @@ int gl_session_curves(const gl_session* s, double* out, int frame_major);
 // Curves with the corrections blended in (clamped to the ranges), n x p in the same two orders; mask: p doubles or
 // null.
 int gl_session_blended_curves(const gl_session* s, double* out, double* mask, int frame_major);
+// Per frame, the actor's head rotation relative to the neutral (the inverse of the whole-face alignment), a unit
+// quaternion x, y, z, w in rig space: 4 x p doubles, frame-major ([4 t + c]); identity where a frame has no pose.
+int gl_session_head_rotations(const gl_session* s, double* out);
 // Per-frame energies, 2 x p doubles: [0, p) against the fixed target, [p, 2p) against the realigned one.
 int gl_session_frame_energies(const gl_session* s, double* out);
 // Summary, 6 doubles: energy fixed, energy realigned, frames solved, held frames, iterations, energy evaluations.

@@ -1,5 +1,6 @@
 #include "core/session.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -161,6 +162,19 @@ Status Session::solve_range(int first, int count) {
     held_[t] = 0;
   }
   return Status::Ok();
+}
+
+Eigen::MatrixXd Session::head_rotations() const {
+  const int p = frame_count();
+  Eigen::MatrixXd out(4, p);
+  for (int t = 0; t < p; ++t) {
+    const Eigen::Map<const Eigen::Matrix3d> rot(poses_.col(t).data());
+    // A pose is a rotation only once solved (the matrix starts at zero); held frames keep no pose of their own.
+    const bool posed = solved_[t] && !held_[t] && std::abs(rot.determinant() - 1.0) < 1e-6;
+    const Eigen::Quaterniond q = posed ? Eigen::Quaterniond(rot.transpose()).normalized() : Eigen::Quaterniond::Identity();
+    out.col(t) << q.x(), q.y(), q.z(), q.w();
+  }
+  return out;
 }
 
 Status Session::refine_neutral(double* shift) {

@@ -86,6 +86,10 @@ class Session {
   const Eigen::MatrixXd& automatic_curves() const { return curves_; }
   void blended_curves(Eigen::MatrixXd* out, Eigen::VectorXd* mask) const;
   const Eigen::MatrixXd& frame_energies() const { return frame_energy_; }  // 2 by P: fixed, realigned
+  // 4 by P: per frame, the actor's head rotation relative to the neutral as a unit quaternion (x, y, z, w) in rig
+  // space: the inverse of the whole-face pose the fast solve aligned the target with (realigned y = R x + t, so the
+  // head turned by R^T). Identity where the frame has no pose (held, unsolved, reference or per-zone realignment).
+  Eigen::MatrixXd head_rotations() const;
   SolveSummary summary() const;
   const std::string& warnings() const { return warnings_; }
 

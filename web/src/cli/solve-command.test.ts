@@ -5,6 +5,8 @@ import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
 import { parseCurves } from '../curves/curves-json';
 import { PUBLIC_RIGS, readRecordedWeights, SHARED_DATA } from '../solver/facecap-ground-truth';
+import { readLiveLinkCsv } from '../export/livelink-csv';
+import { exportCommand } from './export-command';
 import { solveCommand } from './solve-command';
 
 async function run(args: string[]): Promise<{ code: number; out: string }> {
@@ -44,6 +46,15 @@ describe('glissoir solve', () => {
     expect(mae).toBeLessThan(0.12);
     expect(doc.sliders[names.indexOf('jawOpen')].values[120]).toBeCloseTo(0.9, 5);
     expect(doc.corrections).toEqual([{ frame: 120, values: { jawOpen: 0.9 } }]);
+    // The head motion the solve removed travels with the curves to a Live Link Face CSV (radians).
+    expect(doc.head).toHaveLength(4 * doc.frameCount);
+    const csv = join(dir, 'take.livelink.csv');
+    expect(await exportCommand(['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--curves', out, '--format', 'livelink', '--out', csv])).toBe(0);
+    const take = readLiveLinkCsv(readFileSync(csv, 'utf8'), 'take.livelink.csv');
+    const turn = Math.max(...['HeadYaw', 'HeadPitch', 'HeadRoll'].flatMap((c) => Array.from(take.rotations[c], Math.abs)));
+    console.log(`glissoir export livelink: largest head angle ${((turn * 180) / Math.PI).toFixed(1)}°`);
+    expect(turn).toBeGreaterThan((3 * Math.PI) / 180);
+    expect(turn).toBeLessThan((20 * Math.PI) / 180);
   });
 
   it('names a bad option and a bad correction key', async () => {

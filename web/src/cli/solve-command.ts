@@ -182,6 +182,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   const doc = curvesFromSliderMajor(space.sliderNames, ranges, result.curves, result.frameCount, performance.fps, {
     startTime: performance.times[0] ?? 0,
     corrections: keys,
+    head: result.head,
     solve: {
       ...summary,
       energyFixed: summary.energy.fixed,

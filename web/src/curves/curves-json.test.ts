@@ -1,6 +1,6 @@
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { facecapTakeCurves } from '../export/test-fixtures';
+import { facecapRecordedHead, facecapTakeCurves } from '../export/test-fixtures';
 import { curvesFromSliderMajor } from './curves';
 import { parseCurves, serializeCurves, writeCurvesJson } from './curves-json';
 import { GENERATED_CURVES_VALIDATOR, generateCurvesValidator } from './generate-curves-validator';
@@ -38,6 +38,21 @@ describe('glissoir.curves JSON', () => {
       for (let t = 0; t < curves.frameCount; t++) worst = Math.max(worst, Math.abs(s.values[t] - curves.values[t * n + j]));
     });
     expect(worst).toBeLessThan(1e-6);
+  });
+
+  it('round-trips the head rotations within 1e-6, and names a head track that does not fit the take', () => {
+    const curves = { ...facecapTakeCurves(), head: facecapRecordedHead() };
+    const text = writeCurvesJson(curves, null, [], {});
+    const back = parseCurves(text, 'take.curves.json');
+    expect(back.head).toHaveLength(4 * curves.frameCount);
+    expect(Math.max(...back.head!.map((v, i) => Math.abs(v - curves.head[i])))).toBeLessThan(1e-6);
+    const json = JSON.parse(text) as { head: { rotation: number[][] } };
+    json.head.rotation.pop();
+    expect(() => parseCurves(JSON.stringify(json), 'short.curves.json')).toThrow(`short.curves.json: /head/rotation: ${curves.frameCount - 1} rotations for ${curves.frameCount} frames`);
+    json.head.rotation.push([0, 0, 0, 2]);
+    expect(() => parseCurves(JSON.stringify(json), 'bad.curves.json')).toThrow(`bad.curves.json: /head/rotation/${curves.frameCount - 1}: not a unit quaternion`);
+    // Files without a head track read as before.
+    expect(parseCurves(writeCurvesJson(facecapTakeCurves(), null, [], {}), 'plain.curves.json').head).toBeUndefined();
   });
 
   it('names the line and column of a syntax error', () => {

@@ -20,6 +20,7 @@ interface StoredCurves {
   sliders: { name: string; min: number; max: number; values: number[] }[];
   corrections?: CorrectionKeyRecord[];
   solve?: Record<string, unknown>;
+  head?: { rotation: number[][] };
 }
 
 /** Reads a glissoir.curves file; errors name the file and the JSON pointer (or line and column) of the problem. */
@@ -48,6 +49,13 @@ export function parseCurves(text: string, fileName: string): CurvesDocument {
       if (!names.has(name)) throw new CurvesFileError(`${fileName}: /corrections/${i}/values: unknown slider "${name}"`);
     }
   });
+  const rotation = stored.head?.rotation;
+  if (rotation && rotation.length !== stored.frameCount) {
+    throw new CurvesFileError(`${fileName}: /head/rotation: ${rotation.length} rotations for ${stored.frameCount} frames`);
+  }
+  rotation?.forEach((q, t) => {
+    if (!(Math.abs(Math.hypot(...q) - 1) < 1e-3)) throw new CurvesFileError(`${fileName}: /head/rotation/${t}: not a unit quaternion`);
+  });
   return {
     fps: stored.fps,
     frameCount: stored.frameCount,
@@ -55,6 +63,7 @@ export function parseCurves(text: string, fileName: string): CurvesDocument {
     sliders: stored.sliders.map((s) => ({ name: s.name, min: s.min, max: s.max, values: Float64Array.from(s.values) })),
     corrections: stored.corrections ?? [],
     solve: (stored.solve ?? {}) as SolveRecord,
+    ...(rotation ? { head: Float64Array.from(rotation.flat()) } : {}),
   };
 }
 
@@ -66,7 +75,10 @@ export function serializeCurves(doc: CurvesDocument): string {
   const sliders = doc.sliders.map(
     (s) => `    {"name": ${JSON.stringify(s.name)}, "min": ${s.min}, "max": ${s.max}, "values": [${Array.from(s.values, round).join(',')}]}`,
   );
-  return `{${head.slice(1, -1)},\n  "sliders": [\n${sliders.join(',\n')}\n  ],\n  "corrections": ${JSON.stringify(doc.corrections)},\n  "solve": ${JSON.stringify(doc.solve)}\n}\n`;
+  const rotations = doc.head
+    ? `,\n  "head": {"rotation": [${Array.from({ length: doc.frameCount }, (_, t) => `[${Array.from(doc.head!.subarray(4 * t, 4 * t + 4), round).join(',')}]`).join(',')}]}`
+    : '';
+  return `{${head.slice(1, -1)},\n  "sliders": [\n${sliders.join(',\n')}\n  ],\n  "corrections": ${JSON.stringify(doc.corrections)},\n  "solve": ${JSON.stringify(doc.solve)}${rotations}\n}\n`;
 }
 
 /** The exporters' dense curves as a glissoir.curves file, with the key reduction (if any) in the solve record. */

@@ -40,6 +40,15 @@ export const CURVES_SCHEMA = {
       },
     },
     solve: { type: 'object' },
+    head: {
+      type: 'object',
+      description: "Per frame the actor's head rotation relative to the neutral: a unit quaternion [x, y, z, w] in rig space.",
+      required: ['rotation'],
+      properties: {
+        rotation: { type: 'array', items: { type: 'array', minItems: 4, maxItems: 4, items: { type: 'number' } } },
+      },
+      additionalProperties: false,
+    },
   },
   additionalProperties: false,
 } as const;

@@ -45,6 +45,8 @@ export interface CurvesDocument {
   sliders: CurveTrack[];
   corrections: CorrectionKeyRecord[];
   solve: SolveRecord;
+  /** Per frame the actor's head rotation relative to the neutral, quaternion x, y, z, w in rig space ([4 t + c]). */
+  head?: Float64Array;
 }
 
 /** Builds a document from slider-major values (slider j, frame t at [j * P + t]), clamping nothing. */
@@ -54,7 +56,7 @@ export function curvesFromSliderMajor(
   values: Float64Array,
   frameCount: number,
   fps: number,
-  extra: { startTime?: number; corrections?: CorrectionKeyRecord[]; solve?: SolveRecord } = {},
+  extra: { startTime?: number; corrections?: CorrectionKeyRecord[]; solve?: SolveRecord; head?: Float64Array } = {},
 ): CurvesDocument {
   return {
     fps,
@@ -68,5 +70,6 @@ export function curvesFromSliderMajor(
     })),
     corrections: extra.corrections ?? [],
     solve: extra.solve ?? {},
+    ...(extra.head ? { head: extra.head } : {}),
   };
 }

@@ -16,6 +16,7 @@ export function documentToSliderCurves(doc: CurvesDocument): SliderCurves {
     ranges: doc.sliders.map((s) => [s.min, s.max]),
     frameCount: doc.frameCount,
     values,
+    ...(doc.head ? { head: doc.head } : {}),
   };
 }
 
@@ -32,5 +33,6 @@ export function sliderCurvesToDocument(curves: SliderCurves, solve: SolveRecord 
     }),
     corrections: [],
     solve,
+    ...(curves.head ? { head: curves.head } : {}),
   };
 }

@@ -3,7 +3,8 @@ import { loadGltf } from '../rig/load-gltf';
 import { buildRig } from '../rig/build-rig';
 import { arkitIndex, LIVE_LINK_BLENDSHAPES, mapToArkit } from './arkit-names';
 import { readLiveLinkCsv, writeLiveLinkCsv } from './livelink-csv';
-import { facecapTakeCurves, readShared } from './test-fixtures';
+import { headAngles } from './head-angles';
+import { facecapRecordedHead, facecapTakeCurves, readShared } from './test-fixtures';
 
 describe('ARKit name mapping', () => {
   it('maps facecap’s _L/_R names, Rocketbox’s AK_nn_ names and ARKit’s own', () => {
@@ -50,6 +51,21 @@ describe('Live Link Face CSV', () => {
     }
     expect(worst).toBeLessThan(1e-6);
     expect(Math.max(...take.shapes.EyeBlinkLeft)).toBeGreaterThan(0.5); // the take blinks
+  });
+
+  it('writes the head rotation the curves carry as HeadYaw/HeadPitch/HeadRoll in radians; the eyes stay 0', () => {
+    const curves = { ...facecapTakeCurves(), head: facecapRecordedHead() };
+    const take = readLiveLinkCsv(writeLiveLinkCsv(curves).text, 'take.csv');
+    let worst = 0;
+    let largest = 0;
+    for (let t = 0; t < curves.frameCount; t++) {
+      const a = headAngles(curves.head[4 * t], curves.head[4 * t + 1], curves.head[4 * t + 2], curves.head[4 * t + 3]);
+      worst = Math.max(worst, Math.abs(take.rotations.HeadYaw[t] - a.yaw), Math.abs(take.rotations.HeadPitch[t] - a.pitch), Math.abs(take.rotations.HeadRoll[t] - a.roll));
+      largest = Math.max(largest, Math.abs(a.yaw), Math.abs(a.pitch), Math.abs(a.roll));
+    }
+    expect(worst).toBeLessThan(1e-6);
+    expect(largest).toBeGreaterThan(0.05); // the recorded head does turn
+    expect(Math.max(...take.rotations.LeftEyeYaw.map(Math.abs))).toBe(0);
   });
 
   it('refuses a rig that is not ARKit-named', () => {

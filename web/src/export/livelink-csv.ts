@@ -1,7 +1,9 @@
 // Live Link Face's CSV (Epic's iPhone app; Unreal's LiveLinkFaceImporter and many DCC scripts read it):
 // `Timecode,BlendShapeCount,<52 ARKit shapes>,<9 head/eye rotations>`, one row per frame, timecode HH:MM:SS:FF.mmm at
-// the take's rate. The solve has no head or eye rotation of its own, so those nine columns are written as 0.
+// the take's rate. HeadYaw/HeadPitch/HeadRoll (radians, head-angles.ts) are the head motion the solve's whole-face
+// realignment removed, when the curves carry it; the six eye rotations are written as 0 (the eyes are sliders).
 import { LIVE_LINK_BLENDSHAPES, LIVE_LINK_ROTATIONS, mapToArkit } from './arkit-names';
+import { headAngles } from './head-angles';
 import { formatValue, type SliderCurves, validateCurves } from './slider-curves';
 import { formatLiveLinkTimecode } from '../timeline/timecode';
 
@@ -34,7 +36,10 @@ export function writeLiveLinkCsv(curves: SliderCurves, minimumMapped = 26): Live
       const j = mapping.sliderOf[k];
       row.push(j < 0 ? '0' : formatValue(curves.values[t * n + j]));
     }
-    for (let r = 0; r < LIVE_LINK_ROTATIONS.length; r++) row.push('0');
+    const head = curves.head;
+    const angles = head ? headAngles(head[4 * t], head[4 * t + 1], head[4 * t + 2], head[4 * t + 3]) : null;
+    row.push(...(angles ? [angles.yaw, angles.pitch, angles.roll].map(formatValue) : ['0', '0', '0']));
+    for (let r = 3; r < LIVE_LINK_ROTATIONS.length; r++) row.push('0');
     lines.push(row.join(','));
   }
   return { text: `${lines.join('\n')}\n`, unmapped: mapping.unmapped, missing: mapping.missing };
@@ -44,6 +49,8 @@ export interface LiveLinkTake {
   timecodes: string[];
   /** The 52 blendshape columns by name, one value per row. */
   shapes: Record<string, Float64Array>;
+  /** The head and eye rotation columns present (HeadYaw …), radians, one value per row. */
+  rotations: Record<string, Float64Array>;
 }
 
 /** Reads a Live Link Face CSV (ours or the app's) by column name; errors name the line and column. */
@@ -61,6 +68,9 @@ export function readLiveLinkCsv(text: string, fileName: string): LiveLinkTake {
     shapes[name] = new Float64Array(rows);
     return c;
   });
+  const rotations: Record<string, Float64Array> = {};
+  const rotationColumns = LIVE_LINK_ROTATIONS.map((name) => [name, header.findIndex((h) => h.toLowerCase() === name.toLowerCase())] as const).filter(([, c]) => c >= 0);
+  for (const [name] of rotationColumns) rotations[name] = new Float64Array(rows);
   const timecodes: string[] = [];
   for (let r = 0; r < rows; r++) {
     const cells = lines[r + 1].split(',');
@@ -73,6 +83,11 @@ export function readLiveLinkCsv(text: string, fileName: string): LiveLinkTake {
       if (!Number.isFinite(v)) throw new Error(`${fileName}: line ${r + 2}, column ${columns[k] + 1} ("${name}"): not a number`);
       shapes[name][r] = v;
     });
+    for (const [name, c] of rotationColumns) {
+      const v = Number(cells[c]);
+      if (!Number.isFinite(v)) throw new Error(`${fileName}: line ${r + 2}, column ${c + 1} ("${name}"): not a number`);
+      rotations[name][r] = v;
+    }
   }
-  return { timecodes, shapes };
+  return { timecodes, shapes, rotations };
 }

@@ -12,6 +12,11 @@ export interface SliderCurves {
   frameCount: number;
   /** Frame t, slider j at [t * N + j]. */
   values: Float64Array;
+  /**
+   * The actor's head rotation relative to the neutral, per frame, as a unit quaternion x, y, z, w in rig space
+   * ([4 t + c]): the head motion the solve's whole-face realignment removed. Absent when unknown.
+   */
+  head?: Float64Array;
 }
 
 export function curveValue(curves: SliderCurves, frame: number, slider: number): number {
@@ -42,6 +47,12 @@ export function validateCurves(curves: SliderCurves, source: string): void {
   for (let i = 0; i < curves.values.length; i++) {
     if (!Number.isFinite(curves.values[i])) {
       throw new Error(`${source}: frame ${Math.floor(i / n)}, slider "${curves.sliderNames[i % n]}": value is not a finite number`);
+    }
+  }
+  if (curves.head) {
+    if (curves.head.length !== 4 * curves.frameCount) throw new Error(`${source}: ${curves.head.length / 4} head rotations for ${curves.frameCount} frames`);
+    for (let i = 0; i < curves.head.length; i++) {
+      if (!Number.isFinite(curves.head[i])) throw new Error(`${source}: frame ${Math.floor(i / 4)}: head rotation is not a finite quaternion`);
     }
   }
 }

@@ -24,3 +24,16 @@ export function facecapTakeCurves(): SliderCurves {
   });
   return { fps: 30, startTime, sliderNames: names, ranges: names.map(() => [0, 1]), frameCount, values };
 }
+
+/** facecap's recorded head rotation (facecap_pose.csv, grp_transform), normalised quaternions x, y, z, w per frame. */
+export function facecapRecordedHead(): Float64Array {
+  const lines = readFileSync(join(SHARED_DATA, 'facecap_pose.csv'), 'utf8').trim().split(/\r?\n/);
+  const first = lines[0].split(',').indexOf('grp_transform.rotation.qx');
+  const head = new Float64Array(4 * (lines.length - 1));
+  lines.slice(1).forEach((line, t) => {
+    const q = line.split(',').slice(first, first + 4).map(Number);
+    const norm = Math.hypot(...q);
+    q.forEach((v, c) => (head[4 * t + c] = v / norm));
+  });
+  return head;
+}

@@ -5,7 +5,7 @@ import { applyLoadedMap, createMap } from '../correspondence/map-editor';
 import { parseMap } from '../correspondence/map-io';
 import { medianNeutral } from '../correspondence/neutral';
 import { DEFAULT_ZONES } from '../domain/correspondence';
-import { facecapTakeCurves } from '../export/test-fixtures';
+import { facecapRecordedHead, facecapTakeCurves } from '../export/test-fixtures';
 import { importPerformance } from '../performance/import-performance';
 import { CORRECTION_DEFAULTS } from '../store/corrections-store';
 import { SOLVE_DEFAULTS } from '../store/timeline-store';
@@ -22,7 +22,7 @@ async function realProject(): Promise<ProjectDocument> {
   const performance = importPerformance(rigText('facecap-track-97.csv'), 'facecap-track-97.csv');
   const fresh = createMap(performance, 'facecap.glb', medianNeutral(performance));
   const map = applyLoadedMap(fresh, parseMap(rigText('facecap97-facecap.map.json'), 'facecap97-facecap.map.json')).map;
-  const solved = facecapTakeCurves();
+  const solved = { ...facecapTakeCurves(), head: facecapRecordedHead() };
   const residuals = Float32Array.from({ length: solved.frameCount }, (_, t) => 0.001 + t * 1e-6);
   const key = (frame: number) => ({ frame, values: solved.values.slice(frame * 52, frame * 52 + 52).map((v) => Math.min(1, v + 0.25)) });
   const glb = readFileSync(join(RIGS, 'facecap.glb'));
@@ -79,6 +79,7 @@ describe('project file', () => {
     expect(Array.from(back.corrections.keys[1].values)).toEqual(Array.from(doc.corrections.keys[1].values));
     expect(Array.from(back.results!.solved.values)).toEqual(Array.from(doc.results!.solved.values));
     expect(back.results!.solved.sliderNames).toEqual(doc.results!.solved.sliderNames);
+    expect(Array.from(back.results!.solved.head!)).toEqual(Array.from(doc.results!.solved.head!));
     expect(Array.from(back.results!.residuals!)).toEqual(Array.from(doc.results!.residuals!));
     expect(Array.from(back.results!.corrected!.values)).toEqual(Array.from(doc.results!.corrected!.values));
     expect(Array.from(back.results!.corrected!.mask!)).toEqual(Array.from(doc.results!.corrected!.mask!));

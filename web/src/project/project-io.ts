@@ -33,6 +33,7 @@ interface StoredCurves {
   sliderNames: string[];
   ranges: [number, number][];
   values: string;
+  head?: string;
 }
 
 interface StoredProject {
@@ -58,7 +59,15 @@ interface StoredProject {
 // ---------------------------------------------------------------- writing
 
 function storeCurves(c: SliderCurves): StoredCurves {
-  return { fps: c.fps, startTime: c.startTime, frameCount: c.frameCount, sliderNames: c.sliderNames, ranges: c.ranges, values: typedToBase64(c.values) };
+  return {
+    fps: c.fps,
+    startTime: c.startTime,
+    frameCount: c.frameCount,
+    sliderNames: c.sliderNames,
+    ranges: c.ranges,
+    values: typedToBase64(c.values),
+    ...(c.head ? { head: typedToBase64(c.head) } : {}),
+  };
 }
 
 export function serializeProject(doc: ProjectDocument, savedAt = new Date().toISOString()): string {
@@ -237,7 +246,17 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
       r.corrected === undefined
         ? null
         : { values: curveValues('/results/corrected', r.corrected), mask: r.mask === undefined ? null : bulk('/results/mask', () => base64ToFloat32(r.mask!, c.frameCount)) };
-    results = { solved: { fps: c.fps, startTime: c.startTime, frameCount: c.frameCount, sliderNames: c.sliderNames, ranges: c.ranges, values }, residuals, corrected };
+    const head = c.head === undefined ? undefined : bulk('/results/solved/head', () => base64ToFloat64(c.head!, 4 * c.frameCount));
+    for (let t = 0; head && t < c.frameCount; t++) {
+      if (!(Math.abs(Math.hypot(head[4 * t], head[4 * t + 1], head[4 * t + 2], head[4 * t + 3]) - 1) < 1e-3)) {
+        fail('/results/solved/head', `frame ${t}: not a unit quaternion`);
+      }
+    }
+    results = {
+      solved: { fps: c.fps, startTime: c.startTime, frameCount: c.frameCount, sliderNames: c.sliderNames, ranges: c.ranges, values, ...(head ? { head } : {}) },
+      residuals,
+      corrected,
+    };
   }
 
   const frames = new Set<number>();

@@ -106,6 +106,7 @@ const CURVES = {
     sliderNames: { type: 'array', items: { type: 'string' } },
     ranges: { type: 'array', items: { type: 'array', items: { type: 'number' }, minItems: 2, maxItems: 2 } },
     values: { type: 'string', description: 'Float64 × frameCount × sliders, frame-major, base64.' },
+    head: { type: 'string', description: "Float64 × frameCount × 4: the actor's head rotation per frame (quaternion x, y, z, w in rig space), base64." },
   },
 } as const;
 

@@ -295,6 +295,15 @@ export class SolverSession {
     return this.readDoubles(this.sliders * this.frames, (ptr) => this.api.raw._gl_session_curves(this.ptr, ptr, order === 'frame-major' ? 1 : 0));
   }
 
+  /**
+   * Per frame, the actor's head rotation relative to the neutral as a unit quaternion x, y, z, w in rig space (the
+   * inverse of the whole-face alignment the fast solve found): 4 values per frame, frame-major. Identity where a
+   * frame has no pose (held, or solved without whole-face realignment).
+   */
+  headRotations(): Float64Array {
+    return this.readDoubles(4 * this.frames, (ptr) => this.api.raw._gl_session_head_rotations(this.ptr, ptr));
+  }
+
   /** Curves with the corrections blended in (in `order`, as curves()) and the blend mask (P). */
   blendedCurves(order: CurveOrder = 'slider-major'): { values: Float64Array; mask: Float64Array } {
     const raw = this.api.raw;

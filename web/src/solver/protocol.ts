@@ -33,6 +33,8 @@ export interface CurvesPayload {
 export interface SolveResponse extends CurvesPayload {
   /** The automatic solve before corrections, frame-major like `curves`. */
   automatic: Float64Array;
+  /** Per frame the actor's head rotation relative to the neutral (quaternion x, y, z, w in rig space, 4 per frame). */
+  head: Float64Array;
   energies: { fixed: Float64Array; realigned: Float64Array };
   summary: SolveSummary;
   settings: SolveSettings;

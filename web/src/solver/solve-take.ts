@@ -24,6 +24,8 @@ export interface SolveTakeResult {
   /** Slider-major curves (slider j, frame t at [j * P + t]), corrections blended in when there are any. */
   curves: Float64Array;
   automatic: Float64Array;
+  /** Per frame the actor's head rotation relative to the neutral, quaternion x, y, z, w in rig space (4 per frame). */
+  head: Float64Array;
   frameCount: number;
   neutral: NeutralInfo;
   summary: SolveSummary;
@@ -76,6 +78,7 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     return {
       curves,
       automatic,
+      head: session.headRotations(),
       frameCount: frames,
       neutral,
       summary: session.summary(),

@@ -89,6 +89,7 @@ export class SolverService {
       return {
         ...this.curvesPayload(),
         automatic: s.curves('frame-major'),
+        head: s.headRotations(),
         energies: s.frameEnergies(),
         summary: s.summary(),
         settings: applied,

@@ -1,8 +1,10 @@
 // The solver through the WASM module on real data: facecap's own take (97 points posed by the recorded weights
 // and moved by the recorded head motion) solved back to the recorded weights, and the bad-input messages.
+import { join } from 'node:path';
+import * as THREE from 'three';
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { RigSpace } from '../domain/rig-space';
-import { loadFacecapCase, weightMae, type FacecapCase } from './facecap-ground-truth';
+import { loadFacecapCase, readRecordedWeights, SHARED_DATA, weightMae, type FacecapCase } from './facecap-ground-truth';
 import { SolverError, type GlissoirApi } from './glissoir-api';
 import { retargetPoints, RetargetInputError } from './retarget-input';
 import { setUpSession, solveTake } from './solve-take';
@@ -173,3 +175,33 @@ function correlation(a: number[], b: number[]): number {
   }
   return sab / Math.sqrt(saa * sbb);
 }
+
+// The head motion the solve removes, given back as a rotation per frame: facecap's 97 points were moved by the
+// recorded head motion (facecap_pose.csv, grp_transform), so the solve must find the same rotations. Compared through
+// rotation angles between frames, which do not depend on the axes the two are expressed in.
+const quaternion = (q: ArrayLike<number>, t: number) => new THREE.Quaternion(q[4 * t], q[4 * t + 1], q[4 * t + 2], q[4 * t + 3]).normalize();
+
+describe('head rotations from the whole-face pose', () => {
+  it('recover the recorded head motion of facecap’s take', () => {
+    const p = facecap.points.frameCount;
+    const r = solveTake(api, facecap.space, facecap.points, { neutral: 'mean', settings: {} });
+    const recorded = readRecordedWeights(join(SHARED_DATA, 'facecap_pose.csv'), ['qx', 'qy', 'qz', 'qw'].map((c) => `grp_transform.rotation.${c}`));
+    expect(r.head).toHaveLength(4 * p);
+    // Every frame against frame 0: the angle of the relative rotation, solved vs recorded, in degrees.
+    let worst = 0;
+    let sum = 0;
+    let largest = 0;
+    for (let t = 1; t < p; t++) {
+      const solved = quaternion(r.head, t).angleTo(quaternion(r.head, 0));
+      const truth = quaternion(recorded, t).angleTo(quaternion(recorded, 0));
+      const error = Math.abs(solved - truth) * (180 / Math.PI);
+      worst = Math.max(worst, error);
+      sum += error;
+      largest = Math.max(largest, truth * (180 / Math.PI));
+    }
+    console.log(`head rotation vs recorded, ${p} frames: mean error ${(sum / (p - 1)).toFixed(3)}°, worst ${worst.toFixed(3)}° (the head turns up to ${largest.toFixed(1)}°)`);
+    expect(largest).toBeGreaterThan(3); // the take does move the head
+    expect(sum / (p - 1)).toBeLessThan(0.2);
+    expect(worst).toBeLessThan(1);
+  });
+});

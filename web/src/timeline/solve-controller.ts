@@ -100,6 +100,7 @@ export async function startSolve(): Promise<void> {
       sliderNames: space.sliderNames,
       ranges: space.sliderNames.map((_, j) => sliderRange(space, j)),
       frameCount: inputs.frameCount,
+      head: result.head,
     };
     session = {
       inputs,
