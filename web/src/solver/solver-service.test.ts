@@ -34,10 +34,16 @@ describe('SolverService', () => {
     expect(r.curves.length).toBe(52 * 335);
     // Everything a response carries in typed arrays is transferable.
     expect(transferablesOf(r).length).toBeGreaterThanOrEqual(4);
+    // The correction code warmed up after the solve left no key behind: the first blend is the solve itself.
+    const none = await service.handle('setCorrectionOptions', { threshold: 0.5, widthFrames: 10, radiusScale: 0.5 });
+    expect(none.corrections).toBe(0);
+    expect(none.influence).toEqual([]);
+    expect(Array.from(none.curves)).toEqual(Array.from(r.automatic));
     const key = new Float64Array(52).fill(0);
     const c = await service.handle('setCorrection', { frame: 10, values: key });
     expect(c.corrections).toBe(1);
-    expect(c.curves[10]).toBe(0);
+    expect(Array.from(c.curves.subarray(10 * 52, 11 * 52))).toEqual(Array.from(key)); // frame-major: frame 10's sliders
+    expect(c.influence.map((i) => i.frame)).toEqual([10]);
     await expect(service.handle('removeCorrection', { frame: 11 })).rejects.toThrow('corrections: no correction at frame 11');
     service.dispose();
   });

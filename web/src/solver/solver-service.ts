@@ -86,7 +86,7 @@ export class SolverService {
         }
       }
       const seconds = (performance.now() - t0) / 1000;
-      return {
+      const response = {
         ...this.curvesPayload(),
         automatic: s.curves('frame-major'),
         head: s.headRotations(),
@@ -96,6 +96,8 @@ export class SolverService {
         seconds,
         cancelled,
       };
+      warmUpCorrections(s, response.automatic);
+      return response;
     },
     setCorrection: ({ frame, values }) => {
       const since = performance.now();
@@ -135,4 +137,17 @@ export class SolverService {
     this.session?.dispose();
     this.session = null;
   }
+}
+
+/**
+ * Runs one correction edit and undoes it, so that the engine has compiled that code before the artist's first key:
+ * in the browser a first call costs 30–60 ms, past the live re-blend's budget. Only on a session without keys, so
+ * nothing the artist set is touched. `automatic`: the solve's curves, frame-major.
+ */
+function warmUpCorrections(s: SolverSession, automatic: Float64Array): void {
+  if (s.correctionCount() > 0 || s.frameCount === 0) return;
+  s.setCorrection(0, automatic.slice(0, s.sliderCount));
+  s.blendedCurves('frame-major');
+  s.correctionInfluence();
+  s.removeCorrection(0);
 }
