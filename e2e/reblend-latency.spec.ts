@@ -5,7 +5,7 @@
 // presented, slow here because the page is composited by SwiftShader in software; and with that deferral off
 // ("reblend-latency-no-input-deferral"), which leaves the app's own path: worker, main thread, draw.
 import { expect, test, type Page } from '@playwright/test';
-import { callHook, watchConsole } from './support';
+import { callHook, settle, watchConsole } from './support';
 
 interface TimelineHook {
   seek(frame: number): void;
@@ -48,6 +48,10 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     await timeline(page, (t, frame) => t.seek(frame), edit.frame);
     await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), edit.jaw);
     await page.getByTestId('timeline-canvas').hover();
+    // The artist sees the posed face, then keys it: the viewer draws the pose (two animation frames) and a human's
+    // reaction time passes, so the key's figure does not carry the slider's own frame still being drawn in software.
+    await settle(page);
+    await page.waitForTimeout(250);
     await page.keyboard.press('k');
     await expect.poll(() => timeline(page, (t) => t.lastRedrawMs())).not.toBeNull();
     const jawAtKey = await timeline(page, (t, frame) => t.curveValue('jawOpen', frame), edit.frame);

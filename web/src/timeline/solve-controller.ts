@@ -39,7 +39,8 @@ interface Session {
 
 let session: Session | null = null;
 let abort: AbortController | null = null;
-let syncing: Promise<void> = Promise.resolve();
+/** The correction sync in flight, or null when the worker holds what the store holds. */
+let syncing: Promise<void> | null = null;
 
 function toSolverSettings(s: SolveSettings) {
   return { method: s.method, realign: s.realignEvery, smooth: s.method === 'fast' ? s.smoothness : 0 };
@@ -151,9 +152,13 @@ function applyPayload(payload: CurvesPayload, started: number): void {
   correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence: payload.influence });
 }
 
-/** Brings the worker's corrections in line with the store (only what changed), then shows the blend. */
+/**
+ * Brings the worker's corrections in line with the store (only what changed), then shows the blend. With nothing in
+ * flight it starts at once, inside the edit's own task: the request is posted before React renders the edit, so the
+ * worker re-blends while the main thread draws the new key (one sync at a time; later edits queue behind it).
+ */
 function syncCorrections(): Promise<void> {
-  syncing = syncing.then(async () => {
+  const run = async () => {
     const client = appController.solver;
     if (!client) return;
     if (!session) {
@@ -191,8 +196,12 @@ function syncCorrections(): Promise<void> {
     } catch (error) {
       correctionsStore.getState().setBlendResult({ error: error instanceof Error ? error.message : String(error) });
     }
+  };
+  const tracked: Promise<void> = (syncing ? syncing.then(run) : run()).finally(() => {
+    if (syncing === tracked) syncing = null;
   });
-  return syncing;
+  syncing = tracked;
+  return tracked;
 }
 
 let wired = false;
