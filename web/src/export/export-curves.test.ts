@@ -77,6 +77,7 @@ describe('glissoir export (CLI)', () => {
     }
     const reports = out.map((line) => JSON.parse(line));
     expect(reports[0].format).toBe('livelink');
+    expect(reports[0].notes).toContain('rotation column(s) written as 0: HeadYaw, HeadPitch, HeadRoll, LeftEyeRoll, RightEyeRoll');
     expect(reports[1].reduction.maxError).toBeLessThanOrEqual(0.01);
     const take = readLiveLinkCsv(readFileSync(join(dir, 'take.livelink.csv'), 'utf8'), 'take.livelink.csv');
     expect(take.timecodes.length).toBe(335);

@@ -1,6 +1,7 @@
 // One entry point for every export format, shared by the app's Export panel and the CLI: curves in, a named file
 // and a report out (what was written, keys per frame and the largest error when reduced, notes).
 import type { Rig } from '../rig/rig-model';
+import { LIVE_LINK_ROTATIONS } from './arkit-names';
 import { writeCurvesCsv } from './curves-csv';
 import { bakeAnimationGlb } from './glb-bake';
 import { expandKeys, reduceKeys, type KeyReduction } from './key-reduction';
@@ -89,7 +90,9 @@ export function exportCurves(format: ExportFormat, input: ExportInput): Exported
       data = text(result.text);
       if (result.unmapped.length) notes.push(`${result.unmapped.length} non-ARKit slider(s) left out: ${result.unmapped.slice(0, 6).join(', ')}${result.unmapped.length > 6 ? ', …' : ''}`);
       if (result.missing.length) notes.push(`ARKit shape(s) with no slider, written as 0: ${result.missing.join(', ')}`);
-      notes.push('head and eye rotation columns are 0 (the solve has no head or eye rotation)');
+      const zero = LIVE_LINK_ROTATIONS.filter((column) => !result.derivedRotations.includes(column));
+      if (result.derivedRotations.includes('LeftEyeYaw')) notes.push('eye yaw and pitch derived from the eyeLook sliders');
+      notes.push(`rotation column(s) written as 0: ${zero.join(', ')}`);
       break;
     }
     case 'glb': {

@@ -1,10 +1,10 @@
 import { describe, expect, it } from 'vitest';
 import { loadGltf } from '../rig/load-gltf';
 import { buildRig } from '../rig/build-rig';
-import { arkitIndex, LIVE_LINK_BLENDSHAPES, mapToArkit } from './arkit-names';
+import { arkitIndex, LIVE_LINK_BLENDSHAPES, LIVE_LINK_ROTATIONS, mapToArkit } from './arkit-names';
 import { readLiveLinkCsv, writeLiveLinkCsv } from './livelink-csv';
 import { headAngles } from './head-angles';
-import { facecapRecordedHead, facecapTakeCurves, readShared } from './test-fixtures';
+import { facecapRecordedEyes, facecapRecordedHead, facecapTakeCurves, readShared } from './test-fixtures';
 
 describe('ARKit name mapping', () => {
   it('maps facecap’s _L/_R names, Rocketbox’s AK_nn_ names and ARKit’s own', () => {
@@ -53,9 +53,10 @@ describe('Live Link Face CSV', () => {
     expect(Math.max(...take.shapes.EyeBlinkLeft)).toBeGreaterThan(0.5); // the take blinks
   });
 
-  it('writes the head rotation the curves carry as HeadYaw/HeadPitch/HeadRoll in radians; the eyes stay 0', () => {
+  it('writes the head rotation the curves carry as HeadYaw/HeadPitch/HeadRoll in radians', () => {
     const curves = { ...facecapTakeCurves(), head: facecapRecordedHead() };
-    const take = readLiveLinkCsv(writeLiveLinkCsv(curves).text, 'take.csv');
+    const result = writeLiveLinkCsv(curves);
+    const take = readLiveLinkCsv(result.text, 'take.csv');
     let worst = 0;
     let largest = 0;
     for (let t = 0; t < curves.frameCount; t++) {
@@ -65,7 +66,31 @@ describe('Live Link Face CSV', () => {
     }
     expect(worst).toBeLessThan(1e-6);
     expect(largest).toBeGreaterThan(0.05); // the recorded head does turn
-    expect(Math.max(...take.rotations.LeftEyeYaw.map(Math.abs))).toBe(0);
+    expect(result.derivedRotations).toEqual(['HeadYaw', 'HeadPitch', 'HeadRoll', 'LeftEyeYaw', 'LeftEyePitch', 'RightEyeYaw', 'RightEyePitch']);
+  });
+
+  it('writes eye yaw and pitch from the eyeLook sliders that follow facecap’s recorded eye rotations within 0.1°; rolls 0', () => {
+    const take = readLiveLinkCsv(writeLiveLinkCsv(facecapTakeCurves()).text, 'take.csv');
+    const recorded = facecapRecordedEyes();
+    let worst = 0;
+    for (const [side, eye] of [['Left', recorded.left], ['Right', recorded.right]] as const) {
+      for (let t = 0; t < eye.yaw.length; t++) {
+        worst = Math.max(worst, Math.abs(take.rotations[`${side}EyeYaw`][t] - eye.yaw[t]), Math.abs(take.rotations[`${side}EyePitch`][t] - eye.pitch[t]));
+      }
+      expect(Math.max(...take.rotations[`${side}EyeRoll`].map(Math.abs))).toBe(0);
+      expect(Math.max(...eye.yaw)).toBeGreaterThan(0.15); // both eyes look toward the subject's left, about 10°
+    }
+    expect(worst).toBeLessThan(0.1 * (Math.PI / 180));
+  });
+
+  it('writes 0 in the eye columns when the rig lacks an eyeLook shape, and says which columns carry values', () => {
+    const curves = facecapTakeCurves();
+    const sliderNames = curves.sliderNames.map((name) => (name === 'eyeLookUp_L' ? 'lookUpLeft' : name));
+    const result = writeLiveLinkCsv({ ...curves, sliderNames });
+    expect(result.missing).toEqual(['EyeLookUpLeft']);
+    expect(result.derivedRotations).toEqual([]);
+    const take = readLiveLinkCsv(result.text, 'take.csv');
+    for (const column of LIVE_LINK_ROTATIONS) expect(Math.max(...take.rotations[column].map(Math.abs))).toBe(0);
   });
 
   it('refuses a rig that is not ARKit-named', () => {

@@ -1,8 +1,11 @@
 // Live Link Face's CSV (Epic's iPhone app; Unreal's LiveLinkFaceImporter and many DCC scripts read it):
 // `Timecode,BlendShapeCount,<52 ARKit shapes>,<9 head/eye rotations>`, one row per frame, timecode HH:MM:SS:FF.mmm at
 // the take's rate. HeadYaw/HeadPitch/HeadRoll (radians, head-angles.ts) are the head motion the solve's whole-face
-// realignment removed, when the curves carry it; the six eye rotations are written as 0 (the eyes are sliders).
+// realignment removed, when the curves carry it. The solve has no eye rotation, so LeftEye/RightEye yaw and pitch are
+// derived from the eyeLook sliders by eye-angles.ts's model, calibrated on facecap's recorded take, when the rig has
+// all eight; the eye rolls, and whatever cannot be derived, are written as 0.
 import { LIVE_LINK_BLENDSHAPES, LIVE_LINK_ROTATIONS, mapToArkit } from './arkit-names';
+import { eyeAngles } from './eye-angles';
 import { headAngles } from './head-angles';
 import { formatValue, type SliderCurves, validateCurves } from './slider-curves';
 import { formatLiveLinkTimecode } from '../timeline/timecode';
@@ -14,6 +17,8 @@ export interface LiveLinkExport {
   /** Sliders left out (no ARKit name) and ARKit shapes written as 0 (no slider). */
   unmapped: string[];
   missing: string[];
+  /** Rotation columns that carry values (HeadYaw … from the curves' head, LeftEyeYaw … from the eyeLook sliders). */
+  derivedRotations: string[];
 }
 
 /** Requires an ARKit-named rig: at least `minimumMapped` of the 52 shapes driven by a slider (default 26). */
@@ -28,6 +33,7 @@ export function writeLiveLinkCsv(curves: SliderCurves, minimumMapped = 26): Live
     );
   }
   const n = curves.sliderNames.length;
+  const eyes = eyeAngles(curves, mapping);
   const count = String(LIVE_LINK_BLENDSHAPES.length + LIVE_LINK_ROTATIONS.length);
   const lines = [LIVE_LINK_HEADER.join(',')];
   for (let t = 0; t < curves.frameCount; t++) {
@@ -39,10 +45,16 @@ export function writeLiveLinkCsv(curves: SliderCurves, minimumMapped = 26): Live
     const head = curves.head;
     const angles = head ? headAngles(head[4 * t], head[4 * t + 1], head[4 * t + 2], head[4 * t + 3]) : null;
     row.push(...(angles ? [angles.yaw, angles.pitch, angles.roll].map(formatValue) : ['0', '0', '0']));
-    for (let r = 3; r < LIVE_LINK_ROTATIONS.length; r++) row.push('0');
+    for (const eye of eyes ? [eyes.left, eyes.right] : [null, null]) {
+      row.push(...(eye ? [formatValue(eye.yaw[t]), formatValue(eye.pitch[t])] : ['0', '0']), '0');
+    }
     lines.push(row.join(','));
   }
-  return { text: `${lines.join('\n')}\n`, unmapped: mapping.unmapped, missing: mapping.missing };
+  const derivedRotations = [
+    ...(curves.head ? ['HeadYaw', 'HeadPitch', 'HeadRoll'] : []),
+    ...(eyes ? ['LeftEyeYaw', 'LeftEyePitch', 'RightEyeYaw', 'RightEyePitch'] : []),
+  ];
+  return { text: `${lines.join('\n')}\n`, unmapped: mapping.unmapped, missing: mapping.missing, derivedRotations };
 }
 
 export interface LiveLinkTake {

@@ -1,9 +1,14 @@
 // Real data for the exporter tests: facecap's recorded take (facecap_weights.csv, 335 frames × 52 ARKit weights at
-// 30 fps, decoded from the GLB's own animation) as slider curves, and the shared rigs.
+// 30 fps, decoded from the GLB's own animation) as slider curves, its recorded head and eye rotations
+// (facecap_pose.csv), and the shared rigs.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
+import * as THREE from 'three';
+import type { EyeAngles, EyeTrack } from './eye-angles';
+import { headAngles } from './head-angles';
 import type { SliderCurves } from './slider-curves';
 import { readArrayBuffer } from '../node/read-array-buffer';
+import { readGlb } from '../rig/glb-container';
 
 export const SHARED_DATA = join(__dirname, '..', '..', '..', '..', 'shared', 'data');
 
@@ -25,15 +30,52 @@ export function facecapTakeCurves(): SliderCurves {
   return { fps: 30, startTime, sliderNames: names, ranges: names.map(() => [0, 1]), frameCount, values };
 }
 
-/** facecap's recorded head rotation (facecap_pose.csv, grp_transform), normalised quaternions x, y, z, w per frame. */
-export function facecapRecordedHead(): Float64Array {
+/** One node's recorded rotation from facecap_pose.csv, normalised quaternions x, y, z, w per frame. */
+function facecapRecordedRotation(node: string): Float64Array {
   const lines = readFileSync(join(SHARED_DATA, 'facecap_pose.csv'), 'utf8').trim().split(/\r?\n/);
-  const first = lines[0].split(',').indexOf('grp_transform.rotation.qx');
-  const head = new Float64Array(4 * (lines.length - 1));
+  const first = lines[0].split(',').indexOf(`${node}.rotation.qx`);
+  if (first < 0) throw new Error(`facecap_pose.csv: no column ${node}.rotation.qx`);
+  const rotation = new Float64Array(4 * (lines.length - 1));
   lines.slice(1).forEach((line, t) => {
     const q = line.split(',').slice(first, first + 4).map(Number);
     const norm = Math.hypot(...q);
-    q.forEach((v, c) => (head[4 * t + c] = v / norm));
+    q.forEach((v, c) => (rotation[4 * t + c] = v / norm));
   });
-  return head;
+  return rotation;
+}
+
+/** facecap's recorded head rotation (facecap_pose.csv, grp_transform), normalised quaternions x, y, z, w per frame. */
+export function facecapRecordedHead(): Float64Array {
+  return facecapRecordedRotation('grp_transform');
+}
+
+/**
+ * facecap's recorded eye rotations as yaw and pitch per frame (radians, head-angles.ts conventions), the subject's
+ * left and right eye. The recorded quaternions are relative to the head, in grp_transform's space, which grp_scale
+ * turns by +90° about X from the rig's axes, so each is first re-expressed about the rig's axes (conjugated by
+ * grp_scale's rotation, read from the GLB). The rest is the identity: a fit with an offset finds none
+ * (eye-angles.test.ts), whereas the GLB's own node rotations are only the take's first key. grp_eyeLeft is taken as
+ * the subject's left eye although the node sits on the subject's right (x = -0.33): its rotation follows the `_L`
+ * weights (eyeLookOut_L turns it toward +X), as ARKit's left eye transform does.
+ */
+export function facecapRecordedEyes(): EyeAngles {
+  const { json } = readGlb(readShared('facecap.glb'), 'facecap.glb');
+  const nodes = json.nodes as { name?: string; rotation?: [number, number, number, number] }[];
+  const turn = nodes.find((node) => node.name === 'grp_scale')?.rotation;
+  if (!turn) throw new Error('facecap.glb: no rotation on node grp_scale');
+  const scale = new THREE.Quaternion(...turn);
+  const eye = (node: string): EyeTrack => {
+    const rotation = facecapRecordedRotation(node);
+    const frames = rotation.length / 4;
+    const track = { yaw: new Float64Array(frames), pitch: new Float64Array(frames) };
+    for (let t = 0; t < frames; t++) {
+      const q = new THREE.Quaternion(rotation[4 * t], rotation[4 * t + 1], rotation[4 * t + 2], rotation[4 * t + 3]);
+      q.premultiply(scale).multiply(scale.clone().invert());
+      const angles = headAngles(q.x, q.y, q.z, q.w);
+      track.yaw[t] = angles.yaw;
+      track.pitch[t] = angles.pitch;
+    }
+    return track;
+  };
+  return { left: eye('grp_eyeLeft'), right: eye('grp_eyeRight') };
 }
