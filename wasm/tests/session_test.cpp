@@ -22,22 +22,34 @@ struct Fixture {
   std::vector<float> positions;
 
   Status load(int frames, bool (*expressive)(int) = [](int t) { return t % 2 == 1; }) {
-    Status st = session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
-                                      flat.neutral.data(), flat.rest.data());
+    Status st = set_space();
     if (!st.ok()) return st;
     std::mt19937 rng(2);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    truth.setZero(flat.n, frames);
+    Eigen::MatrixXd sliders = Eigen::MatrixXd::Zero(flat.n, frames);
+    for (int t = 0; t < frames; ++t)
+      // Half of the frames neutral, so that the neutral estimate is exact.
+      if (expressive(t))
+        for (int j = 0; j < flat.n; ++j) sliders(j, t) = session.rig_space().range_min[j] == 0.0 ? u(rng) : u(rng) - 0.5;
+    pose(sliders);
+    return Status::Ok();
+  }
+
+  Status set_space() {
+    return session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
+                                 flat.neutral.data(), flat.rest.data());
+  }
+
+  // The take the rig produces with these sliders (N by P), after set_space.
+  void pose(const Eigen::MatrixXd& sliders) {
+    truth = sliders;
+    const int frames = static_cast<int>(sliders.cols());
     positions.assign(static_cast<size_t>(3) * flat.k * frames, 0.0f);
     Eigen::VectorXd f(3 * flat.k);
     for (int t = 0; t < frames; ++t) {
-      // Half of the frames neutral, so that the neutral estimate is exact.
-      if (expressive(t))
-        for (int j = 0; j < flat.n; ++j) truth(j, t) = session.rig_space().range_min[j] == 0.0 ? u(rng) : u(rng) - 0.5;
       evaluate_rig(session.rig_space(), truth.col(t).data(), f.data());
       for (int r = 0; r < 3 * flat.k; ++r) positions[static_cast<size_t>(t) * 3 * flat.k + r] = static_cast<float>(f[r]);
     }
-    return Status::Ok();
   }
 };
 
@@ -174,6 +186,61 @@ TEST(Session, CorrectionsReproduceTheKeyAndLeaveFarFramesAlone) {
   EXPECT_EQ(fx.session.set_correction(60, key.data()).message, "corrections: frame 60 is outside the take (0..59)");
   EXPECT_TRUE(fx.session.remove_correction(31).ok());
   EXPECT_EQ(fx.session.remove_correction(31).message, "corrections: no correction at frame 31");
+}
+
+
+// A linear ramp has no second difference: the whole take's smoothness term (fast_solver.h) leaves its interior alone,
+// while the causal first pass, pulled toward the frame before, trails behind it. The two-sided sweeps remove the lag.
+TEST(Session, SmoothSweepsRemoveTheLagOfTheCausalPass) {
+  const int still = 12, frames = 60;
+  Fixture fx;
+  ASSERT_TRUE(fx.set_space().ok());
+  const RigSpace& space = fx.session.rig_space();
+  Eigen::MatrixXd ramp = Eigen::MatrixXd::Zero(space.slider_count, frames);
+  for (int t = still; t < frames; ++t) {
+    const double a = static_cast<double>(t - still) / (frames - 1 - still);
+    for (int j = 0; j < space.slider_count; ++j)
+      ramp(j, t) = space.range_min[j] + (space.range_max[j] - space.range_min[j]) * (0.15 + 0.7 * a);
+  }
+  fx.pose(ramp);
+  ASSERT_TRUE(fx.session.set_performance(fx.flat.k, frames, fx.positions.data()).ok());
+  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
+  SolveOptions o;
+  o.realign_every = 0;
+  o.smoothness = 1.0;
+  ASSERT_TRUE(fx.session.set_solve_options(o).ok());
+  EXPECT_EQ(fx.session.smooth_sweep(0, frames, true).code, StatusCode::kNotReady);  // nothing solved yet
+  ASSERT_TRUE(fx.session.solve_range(0, frames).ok());
+  // On the ramp's interior (away from its start and the take's end): mean error, and its sign (the lag).
+  const auto interior_error = [&](double* signed_mean) {
+    double sum = 0.0, sum_signed = 0.0;
+    int count = 0;
+    for (int t = still + 8; t < frames - 8; ++t)
+      for (int j = 0; j < space.slider_count; ++j) {
+        const double slope = ramp(j, t + 1) - ramp(j, t - 1);
+        const double e = fx.session.automatic_curves()(j, t) - ramp(j, t);
+        sum += std::abs(e);
+        sum_signed += slope > 0.0 ? e : -e;
+        ++count;
+      }
+    *signed_mean = sum_signed / count;
+    return sum / count;
+  };
+  double causal_signed = 0.0;
+  const double causal = interior_error(&causal_signed);
+  EXPECT_LT(causal_signed, -0.5 * causal);  // behind the ramp, not scattered around it
+  EXPECT_EQ(fx.session.smooth_sweep(0, frames, true, 2.5).code, StatusCode::kInvalidArgument);
+  for (int sweep = 0; sweep < 12; ++sweep) ASSERT_TRUE(fx.session.smooth_sweep(0, frames, sweep % 2 == 0, sweep < 11 ? 1.8 : 1.0).ok());
+  double two_sided_signed = 0.0;
+  const double two_sided = interior_error(&two_sided_signed);
+  EXPECT_LT(two_sided, 0.1 * causal) << "causal " << causal << ", two-sided " << two_sided;
+  // Without smoothness a sweep changes nothing.
+  o.smoothness = 0.0;
+  ASSERT_TRUE(fx.session.set_solve_options(o).ok());
+  ASSERT_TRUE(fx.session.solve_range(0, frames).ok());
+  const Eigen::MatrixXd plain = fx.session.automatic_curves();
+  ASSERT_TRUE(fx.session.smooth_sweep(0, frames, true).ok());
+  EXPECT_EQ((fx.session.automatic_curves() - plain).cwiseAbs().maxCoeff(), 0.0);
 }
 
 }  // namespace

@@ -167,6 +167,10 @@ int gl_session_solve_range(gl_session* s, int first, int count) {
   return report(s, s->session.solve_range(first, count));
 }
 
+int gl_session_smooth_sweep(gl_session* s, int first, int count, int backward, double relaxation) {
+  return report(s, s->session.smooth_sweep(first, count, backward != 0, relaxation));
+}
+
 int gl_session_refine_neutral(gl_session* s, double* shift) {
   double moved = 0.0;
   const int code = report(s, s->session.refine_neutral(&moved));

@@ -66,6 +66,10 @@ int gl_session_set_solve_options(gl_session* s, int method, int realign_every, d
 int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations, int monotone);
 // Fast method on frames [first, first + count), warm-started from frame first - 1 when solved. Call in chunks.
 int gl_session_solve_range(gl_session* s, int first, int count);
+// Two-sided smoothing (core/session.h): re-solves frames [first, first + count), backward when backward != 0, each
+// against both its neighbours, each move scaled by relaxation in (0, 2). After solve_range has solved them; a no-op
+// without smoothness. Call in chunks.
+int gl_session_smooth_sweep(gl_session* s, int first, int count, int backward, double relaxation);
 // Neutral refinement (beyond the thesis; core/session.h): after a fast solve of every frame, moves the actor's
 // neutral by the solve's mean residual and rebuilds the targets; solve again afterwards. *shift = RMS move.
 int gl_session_refine_neutral(gl_session* s, double* shift);

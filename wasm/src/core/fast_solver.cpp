@@ -208,8 +208,10 @@ void FastSolver::update_fit() {
   fit_ += f0_;
 }
 
-void FastSolver::solve_sliders(const unsigned char* valid, const double* previous, bool joint_pose, bool* hess_dirty) {
+void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor, double anchor_weight, bool joint_pose,
+                               bool* hess_dirty) {
   const RigSpace& sp = *space_;
+  const double smooth = anchor ? smooth_ * anchor_weight : 0.0;
   for (int escape = 0; escape <= n_; ++escape) {
     // Bounded solve inside the current segments; move across inner states while that lowers the energy.
     for (int round = 0; round < 4 * n_ + 4; ++round) {
@@ -235,14 +237,14 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* previou
         hess_ = hess_data_;
         kernels::gemv_t(3 * k_, n_, jac_.data(), 3 * k_, resid_.data(), c_.data());
       }
-      hess_.diagonal().array() += ridge_ + smooth_ * (previous ? 1.0 : 0.0);
+      hess_.diagonal().array() += ridge_ + smooth;
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
         lo_[j] = sp.segment_lower[s];
         hi_[j] = sp.segment_upper[s];
         sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
         c_[j] += ridge_ * sp.rest_values[j] - 0.5 * sparse_ * sign_[j];
-        if (previous) c_[j] += smooth_ * previous[j];
+        if (anchor) c_[j] += smooth * anchor[j];
       }
       solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
       if (joint_pose) {
@@ -270,7 +272,7 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* previou
       bool moved = false;
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
-        const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + (previous ? smooth_ * (s_[j] - previous[j]) : 0.0);
+        const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + (anchor ? smooth * (s_[j] - anchor[j]) : 0.0);
         if (s_[j] >= hi_[j] && s + 1 < sp.segment_offsets[j + 1]) {
           const double slope = -sp.segment_slopes.col(s + 1).dot(resid_) + reg +
                                0.5 * sparse_ * (sp.segment_lower[s + 1] >= sp.rest_values[j] ? 1.0 : -1.0);
@@ -316,8 +318,8 @@ void FastSolver::apply_pose(const double* target, const unsigned char* valid) {
   }
 }
 
-FrameResult FastSolver::solve_frame(const double* target, const unsigned char* valid, const double* previous,
-                                    double* sliders) {
+FrameResult FastSolver::solve_frame(const double* target, const unsigned char* valid, const double* anchor,
+                                    double* sliders, double anchor_weight) {
   FrameResult result;
   const RigSpace& sp = *space_;
   raw_target_ = target;
@@ -356,7 +358,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
     }
     apply_pose(target, valid);
     for (; it < options_.max_iterations; ++it) {
-      solve_sliders(valid, previous, true, &hess_dirty);
+      solve_sliders(valid, anchor, anchor_weight, true, &hess_dirty);
       const Eigen::Vector3d omega = pose_step_.head<3>(), tau = pose_step_.tail<3>();
       const double angle = omega.norm();
       const Eigen::Matrix3d step = angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
@@ -404,7 +406,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
       for (int r = 0; r < 3 * k_; ++r)
         if (!valid[r / 3]) target_r_[r] = 0.0;
     }
-    solve_sliders(valid, previous, false, &hess_dirty);
+    solve_sliders(valid, anchor, anchor_weight, false, &hess_dirty);
     ++it;
     const double energy = target_energy(target_r_.data(), valid);
     if (!zone_stage) break;

@@ -9,7 +9,10 @@
 // problem is solved again (the energy cannot rise: the old solution is feasible in the new box).
 // Warm start: each frame starts from the previous frame's sliders and segments.
 // Options:
-//  - smoothness W_s: + W_s * g * ||S_t - S_{t-1}||^2 (causal: toward the frame solved just before);
+//  - smoothness W_s: + W_s * g * sum_t ||S_t - S_{t-1}||^2 over the take. A frame's own share is
+//    W_s * g * m * ||S_t - a||^2 up to a constant, with a the mean of its m solved neighbours (the "anchor"): in
+//    the first pass only the frame before (m = 1, causal, which lags behind fast motion); Session::smooth_sweep
+//    then re-solves frames against both neighbours (m = 2), block Gauss-Seidel on the whole take's problem;
 //  - sparsity W_l: + W_l * g * sum_j |S_j - rest_j| (L1; linear inside a segment, since no segment straddles the
 //    rest value, which is a state);
 //    with g = mean diagonal of G (the average squared slope), so both weights are dimensionless;
@@ -60,10 +63,11 @@ class FastSolver {
   // Precomputes G and allocates every buffer. The rig space and zones must outlive the solver.
   void precompute(const RigSpace& space, const Zones& zones, const FastSolverOptions& options);
 
-  // One frame. target: 3K (NaN where missing), valid: K flags, previous: N sliders of the previous frame (for
-  // smoothness; null for none), sliders: in = warm start, out = solution (N). Needs >= 1 valid point.
-  // Allocation-free.
-  FrameResult solve_frame(const double* target, const unsigned char* valid, const double* previous, double* sliders);
+  // One frame. target: 3K (NaN where missing), valid: K flags, anchor: N sliders the smoothness pulls toward with
+  // weight anchor_weight (the mean of the frame's solved neighbours and their number; null for none), sliders:
+  // in = warm start, out = solution (N). Needs >= 1 valid point. Allocation-free.
+  FrameResult solve_frame(const double* target, const unsigned char* valid, const double* anchor, double* sliders,
+                          double anchor_weight = 1.0);
 
   const FastSolverOptions& options() const { return options_; }
   // The whole-face pose of the last frame solved (realigned target y = R x + t; identity without a pose stage).
@@ -76,7 +80,8 @@ class FastSolver {
   bool try_escape();
   void pose_moments();
   void update_fit();  // fit_ = f0 + J S
-  void solve_sliders(const unsigned char* valid, const double* previous, bool joint_pose, bool* hess_dirty);
+  void solve_sliders(const unsigned char* valid, const double* anchor, double anchor_weight, bool joint_pose,
+                     bool* hess_dirty);
   double target_energy(const double* target, const unsigned char* valid) const;
   void apply_pose(const double* target, const unsigned char* valid);
 

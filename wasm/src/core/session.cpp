@@ -119,14 +119,20 @@ void Session::note_held_frame(int t) {
     warnings_ += "frame " + std::to_string(t) + ": no tracked point (all NaN); sliders held from the previous frame\n";
 }
 
-Status Session::solve_range(int first, int count) {
+Status Session::need_frames(const char* what, int first, int count) const {
   Status st = need(true, true);
   if (!st.ok()) return st;
   const int p = frame_count();
   if (first < 0 || count < 0 || first + count > p)
-    return Status::Error(StatusCode::kInvalidArgument, "solve: frames [" + std::to_string(first) + ", " +
+    return Status::Error(StatusCode::kInvalidArgument, std::string(what) + ": frames [" + std::to_string(first) + ", " +
                                                            std::to_string(first + count) + ") are outside the take (" +
                                                            std::to_string(p) + " frames)");
+  return Status::Ok();
+}
+
+Status Session::solve_range(int first, int count) {
+  Status st = need_frames("solve", first, count);
+  if (!st.ok()) return st;
   if (options_.method != SolveMethod::kFast)
     return Status::Error(StatusCode::kInvalidArgument, "solve: solve_range runs the fast method; use reference_*");
   if (!fast_ready_) {
@@ -139,7 +145,6 @@ Status Session::solve_range(int first, int count) {
     fast_.precompute(space_, zones_, fo);
     fast_ready_ = true;
   }
-  const int k = space_.point_count;
   for (int t = first; t < first + count; ++t) {
     // Warm start from the frame before (solved just now, or in the previous chunk).
     const bool has_previous = t > 0 && solved_[t - 1];
@@ -150,16 +155,56 @@ Status Session::solve_range(int first, int count) {
       solved_[t] = 1;
       continue;
     }
-    const double* previous = has_previous && options_.smoothness > 0.0 ? curves_.col(t - 1).data() : nullptr;
-    const FrameResult r = fast_.solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k,
-                                            previous, curves_.col(t).data());
-    frame_energy_(0, t) = r.energy_fixed;
-    frame_energy_(1, t) = r.energy_realigned;
-    Eigen::Map<Eigen::Matrix3d>(poses_.col(t).data()) = fast_.pose_rotation();
-    poses_.col(t).tail<3>() = fast_.pose_translation();
-    iterations_ += r.iterations;
-    solved_[t] = 1;
-    held_[t] = 0;
+    solve_fast_frame(t, has_previous && options_.smoothness > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
+  }
+  return Status::Ok();
+}
+
+void Session::solve_fast_frame(int t, const double* anchor, double anchor_weight) {
+  const int k = space_.point_count;
+  const FrameResult r = fast_.solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k, anchor,
+                                          curves_.col(t).data(), anchor_weight);
+  frame_energy_(0, t) = r.energy_fixed;
+  frame_energy_(1, t) = r.energy_realigned;
+  Eigen::Map<Eigen::Matrix3d>(poses_.col(t).data()) = fast_.pose_rotation();
+  poses_.col(t).tail<3>() = fast_.pose_translation();
+  iterations_ += r.iterations;
+  solved_[t] = 1;
+  held_[t] = 0;
+}
+
+Status Session::smooth_sweep(int first, int count, bool backward, double relaxation) {
+  Status st = need_frames("smooth sweep", first, count);
+  if (!st.ok()) return st;
+  if (options_.method != SolveMethod::kFast || !fast_ready_)
+    return Status::Error(StatusCode::kNotReady, "smooth sweep: solve the take with the fast method first");
+  for (int t = first; t < first + count; ++t)
+    if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "smooth sweep: frame " + std::to_string(t) + " is not solved yet");
+  if (!(relaxation > 0.0 && relaxation < 2.0))
+    return Status::Error(StatusCode::kInvalidArgument, "smooth sweep: relaxation must be in (0, 2)");
+  if (options_.smoothness <= 0.0) return Status::Ok();  // nothing couples the frames
+  const int p = frame_count();
+  anchor_.resize(space_.slider_count);
+  for (int c = 0; c < count; ++c) {
+    const int t = backward ? first + count - 1 - c : first + c;
+    if (held_[t]) continue;
+    // The frame's share of W sum ||S_t - S_t-1||^2: m ||S_t - mean of its m neighbours||^2 (fast_solver.h).
+    anchor_.setZero();
+    int m = 0;
+    for (const int u : {t - 1, t + 1}) {
+      if (u < 0 || u >= p || !solved_[u] || held_[u]) continue;
+      anchor_ += curves_.col(u);
+      ++m;
+    }
+    if (m == 0) continue;
+    anchor_ /= m;
+    before_sweep_ = curves_.col(t);
+    solve_fast_frame(t, anchor_.data(), m);  // warm-started from its own solution
+    if (relaxation != 1.0) {
+      // Projected over-relaxation: S <- clamp(S_old + omega (S_gs - S_old)).
+      for (int j = 0; j < space_.slider_count; ++j)
+        curves_(j, t) = space_.clamp(j, before_sweep_[j] + relaxation * (curves_(j, t) - before_sweep_[j]));
+    }
   }
   return Status::Ok();
 }

@@ -56,6 +56,13 @@ class Session {
   Status set_solve_options(const SolveOptions& options);
   const SolveOptions& solve_options() const { return options_; }
   Status solve_range(int first, int count);
+  // Two-sided smoothing (beyond the thesis; fast method, smoothness > 0, after solve_range has solved the range):
+  // re-solves frames [first, first + count), in order or backward, each against the mean of both its neighbours
+  // (fast_solver.h) — a block Gauss-Seidel sweep over the whole take's problem — so the curves stop lagging behind
+  // the motion the way the causal first pass makes them. relaxation > 1 over-relaxes each frame's move (projected
+  // onto the sliders' ranges); the energies and pose kept are those of the plain solve, so end with a sweep at 1.
+  // A no-op without smoothness.
+  Status smooth_sweep(int first, int count, bool backward, double relaxation = 1.0);
   // Neutral refinement (beyond the thesis): after a fast solve of every frame, moves the actor's neutral by the
   // mean residual of the solve (brought back through each frame's whole-face pose), so that what the sliders did
   // not explain on average stops being "expression"; then the targets are rebuilt and the curves must be solved
@@ -95,7 +102,11 @@ class Session {
 
  private:
   Status need(bool performance, bool neutral) const;
+  // need(true, true), and frames [first, first + count) inside the take; `what` starts the message.
+  Status need_frames(const char* what, int first, int count) const;
   void note_held_frame(int t);
+  // Solves frame t with the fast method (anchor: see FastSolver::solve_frame) and records its energies and pose.
+  void solve_fast_frame(int t, const double* anchor, double anchor_weight);
 
   RigSpace space_;
   bool has_space_ = false;
@@ -115,6 +126,8 @@ class Session {
   SolveOptions options_;
   FastSolver fast_;
   bool fast_ready_ = false;
+  Eigen::VectorXd anchor_;               // N: a smooth sweep's mean of neighbours
+  Eigen::VectorXd before_sweep_;         // N: a frame's sliders before its sweep solve
   ReferenceSolver reference_;
   int reference_first_ = 0, reference_count_ = 0;
   Eigen::MatrixXd reference_targets_;

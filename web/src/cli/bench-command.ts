@@ -7,7 +7,8 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
-import { REALIGN_MODES, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
+import { REALIGN_MODES, SOLVE_DEFAULTS, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
+import { fastSolveSteps, runFastSolveStep } from '../solver/fast-solve-steps';
 import { loadFacecapCase, REPO_ROOT, weightMae } from '../solver/facecap-ground-truth';
 import type { RetargetPoints } from '../solver/retarget-input';
 import type { SolverSession } from '../solver/glissoir-api';
@@ -232,6 +233,21 @@ export async function benchCommand(args: string[]): Promise<number> {
       ...(reached ? {} : { note: `not reached within ${maxIterations} iterations / ${maxSeconds} s: the ratio is a lower bound` }),
     };
   };
+  // Temporal smoothing (smoothness 0.5) on the same take: the causal pass alone, and with the two-sided sweeps
+  // (fast-solve-steps.ts) the default adds; one run each, chunked as the worker does.
+  const runSmoothing = (smoothSweeps: number) => {
+    const session = api.createSession();
+    setUpSession(session, facecap.space, points);
+    session.estimateNeutral(neutral);
+    const applied = session.setSolveSettings({ ...settings, method: 'fast', smooth: 0.5, smoothSweeps });
+    const t0 = performance.now();
+    for (const step of fastSolveSteps(frames, 500, applied)) runFastSolveStep(session, step);
+    const seconds = (performance.now() - t0) / 1000;
+    const curves = session.curves();
+    session.dispose();
+    return { smooth: 0.5, smoothSweeps, seconds: round(seconds), framesPerSecond: round(frames / seconds), weightMae: round(weightMae(curves, recorded, n, frames), 4) };
+  };
+  const smoothing = { causal: runSmoothing(0), twoSided: runSmoothing(SOLVE_DEFAULTS.smoothSweeps) };
   const fastFps = frames / fastSeconds;
   const equalEnergy = runReferenceToEnergy(Math.min(frames, 100), 2000, 60);
   const reference = runReference(true, referenceFrames, 2000);
@@ -252,6 +268,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     referenceExactThesis: thesis,
     referenceToFastEnergy: equalEnergy,
     correctionReblend,
+    smoothing,
     neutralSeconds: round(neutralSeconds),
     heapMB: round(heapMB, 4),
   };

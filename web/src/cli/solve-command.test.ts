@@ -57,8 +57,18 @@ describe('glissoir solve', () => {
     expect(turn).toBeLessThan((20 * Math.PI) / 180);
   });
 
+  it('smooths both ways by default and records the sweeps in the report and the file', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
+    const out = join(dir, 'c.json');
+    const { code, out: line } = await run([...base, '--out', out, '--smooth', '0.5']);
+    expect(code).toBe(0);
+    expect(JSON.parse(line)).toMatchObject({ smooth: 0.5, smoothSweeps: 4 });
+    expect(parseCurves(readFileSync(out, 'utf8'), 'c.json').solve).toMatchObject({ smooth: 0.5, smoothSweeps: 4 });
+  });
+
   it('names a bad option and a bad correction key', async () => {
     await expect(run([...base, '--out', '/tmp/x.json', '--neutral', 'median'])).rejects.toThrow('--neutral "median": expected mean | mean-zones | rbf | rbf-zones');
+    await expect(run([...base, '--out', '/tmp/x.json', '--smooth', '0.5', '--smooth-sweeps', 'many'])).rejects.toThrow('--smooth-sweeps "many": expected a number >= 0');
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
     const keys = join(dir, 'k.json');
     writeFileSync(keys, JSON.stringify({ corrections: [{ frame: 12, values: { noSuchSlider: 1 } }] }));

@@ -15,7 +15,7 @@ import { importOptionsFromFlags, joinAxisArguments, PERFORMANCE_FLAGS, PERFORMAN
 import { importPerformance } from '../performance/import-performance';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
-import { NEUTRAL_METHODS, REALIGN_MODES, SOLVE_METHODS, type NeutralMethod, type RealignMode, type SolveMethod } from '../solver/glissoir-api';
+import { NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, type NeutralMethod, type RealignMode, type SolveMethod } from '../solver/glissoir-api';
 import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
@@ -31,6 +31,8 @@ export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --
   --realign N            realign every N iterations, 0 = never (default 1)
   --realign-mode M       global | zones | global+zones (default global)
   --smooth W             fast: temporal smoothness weight (default 0)
+  --smooth-sweeps N      fast, with --smooth: sweeps re-solving each frame against both neighbours after the
+                         causal pass (default 4; 0 = causal only, which lags fast motion)
   --sparsity W           fast: L1 sparsity weight (default 0)
   --zone-weight Z=W      energy weight of a zone, repeatable (e.g. --zone-weight jaw=2)
   --reference-frames N   reference: solve only the first N frames
@@ -84,6 +86,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       realign: { type: 'string' },
       'realign-mode': { type: 'string' },
       smooth: { type: 'string' },
+      'smooth-sweeps': { type: 'string' },
       sparsity: { type: 'string' },
       'zone-weight': { type: 'string', multiple: true },
       'reference-frames': { type: 'string' },
@@ -105,6 +108,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global');
   const realign = Math.round(number('realign', values.realign, 1));
   const smooth = number('smooth', values.smooth, 0);
+  const smoothSweeps = Math.round(number('smooth-sweeps', values['smooth-sweeps'], SOLVE_DEFAULTS.smoothSweeps));
   const sparsity = number('sparsity', values.sparsity, 0);
   const referenceFrames = values['reference-frames'] !== undefined ? Math.round(number('reference-frames', values['reference-frames'], 1, 1)) : undefined;
   const refineNeutral = Math.round(number('refine-neutral', values['refine-neutral'], 0));
@@ -143,7 +147,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   }
 
   const api = await loadGlissoirNode();
-  const settings = { method, realign, realignMode, smooth, sparsity, referenceMonotone: !values['reference-exact'] };
+  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !values['reference-exact'] };
   const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral });
   let result = first;
   if (keys.length > 0) {
@@ -166,6 +170,7 @@ export async function solveCommand(args: string[]): Promise<number> {
     realign,
     realignMode,
     smooth,
+    ...(smooth > 0 ? { smoothSweeps } : {}),
     sparsity,
     ...(refineNeutral > 0 ? { refineNeutral } : {}),
     ...(Object.keys(zoneWeights).length ? { zoneWeights } : {}),

@@ -26,6 +26,8 @@ export interface SolveRecord {
   realign?: number;
   realignMode?: string;
   smooth?: number;
+  /** With smoothing: the two-sided sweeps after the causal pass (0 = causal only). */
+  smoothSweeps?: number;
   sparsity?: number;
   zoneWeights?: Record<string, number>;
   /** Sum over frames of the squared distances to the fixed target (eq. 3.17), in rig units squared. */

@@ -22,6 +22,9 @@ export interface SolveSettings {
   realign: number;
   /** Dimensionless weights of the fast method's temporal smoothness and L1 sparsity terms. */
   smooth: number;
+  /** With smoothing, sweeps re-solving each frame against both its neighbours after the causal first pass (backward,
+   * then forward, alternating; fast-solve-steps.ts). 0 keeps the causal pass alone, which lags fast motion. */
+  smoothSweeps: number;
   sparsity: number;
   /** Realignment: the whole face per frame, per zone (the thesis), or the whole face then per zone. */
   realignMode: RealignMode;
@@ -44,6 +47,7 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   method: 'fast',
   realign: 1,
   smooth: 0,
+  smoothSweeps: 4,
   sparsity: 0,
   realignMode: 'global',
   zoneMaxScale: 1.02,
@@ -252,6 +256,7 @@ export class SolverSession {
     if (method < 0) throw new SolverError(5, `solve: unknown method "${s.method}" (expected fast or reference)`);
     const mode = REALIGN_MODES.indexOf(s.realignMode);
     if (mode < 0) throw new SolverError(5, `solve: unknown realign mode "${s.realignMode}" (expected ${REALIGN_MODES.join(', ')})`);
+    if (!Number.isInteger(s.smoothSweeps) || s.smoothSweeps < 0) throw new SolverError(5, `solve: smoothSweeps must be a whole number >= 0 (got ${s.smoothSweeps})`);
     const raw = this.api.raw;
     this.check(
       raw._gl_session_set_solve_options(this.ptr, method, s.realign, s.smooth, s.sparsity, mode, s.zoneMaxScale, s.zoneMaxDegrees, s.zoneMaxShift, s.maxIterations),
@@ -263,6 +268,12 @@ export class SolverSession {
   /** Fast method on frames [first, first + count). */
   solveRange(first: number, count: number): void {
     this.check(this.api.raw._gl_session_solve_range(this.ptr, first, count));
+  }
+
+  /** Two-sided smoothing of frames [first, first + count) after they are solved (no-op without smoothing);
+   * `relaxation` over-relaxes each frame's move (1 = plain Gauss-Seidel; core/session.h). */
+  smoothSweep(first: number, count: number, backward: boolean, relaxation = 1): void {
+    this.check(this.api.raw._gl_session_smooth_sweep(this.ptr, first, count, backward ? 1 : 0, relaxation));
   }
 
   /** Neutral refinement after a fast solve of every frame (beyond the thesis); solve again afterwards. Returns the

@@ -3,6 +3,7 @@
 // and the tests call it with a GlissoirApi they loaded; the worker runs the same steps chunk by chunk.
 import type { RigSpace } from '../domain/rig-space';
 import type { GlissoirApi, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, SolverSession } from './glissoir-api';
+import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
 import type { RetargetPoints } from './retarget-input';
 
 export interface SolveTakeOptions {
@@ -10,7 +11,7 @@ export interface SolveTakeOptions {
   settings: Partial<SolveSettings>;
   /** Energy weight per zone name (default 1), e.g. { jaw: 2 }. */
   zoneWeights?: Record<string, number>;
-  /** Fast method: frames per solve_range call (progress granularity). */
+  /** Fast method: frames per solve_range / smooth_sweep call (progress granularity). */
   chunkFrames?: number;
   /** Reference method: solve only the first N frames (it is slow); default all. */
   referenceFrames?: number;
@@ -53,14 +54,14 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     const settings = session.setSolveSettings(options.settings);
     const frames = points.frameCount;
     if (settings.method === 'fast') {
-      const chunk = Math.max(1, options.chunkFrames ?? 500);
+      const steps = fastSolveSteps(frames, options.chunkFrames ?? 500, settings);
       const rounds = Math.max(0, Math.floor(options.refineNeutral ?? 0));
       for (let round = 0; round <= rounds; round++) {
         if (round > 0) session.refineNeutral();
-        for (let first = 0; first < frames; first += chunk) {
-          session.solveRange(first, Math.min(chunk, frames - first));
-          options.onProgress?.(round * frames + Math.min(first + chunk, frames), (rounds + 1) * frames);
-        }
+        steps.forEach((step, i) => {
+          runFastSolveStep(session, step);
+          options.onProgress?.(round * steps.length + i + 1, (rounds + 1) * steps.length);
+        });
       }
     } else {
       const count = Math.min(frames, options.referenceFrames ?? frames);

@@ -48,6 +48,21 @@ describe('SolverService', () => {
     service.dispose();
   });
 
+  it('with smoothing, counts the two-sided sweeps as passes over the take in its progress', async () => {
+    const service = await openService();
+    const progress: [number, number][] = [];
+    const r = await service.handle('solve', { settings: { smooth: 0.5, smoothSweeps: 2 }, chunkFrames: 200 }, {
+      onProgress: (done, total) => progress.push([done, total]),
+      isCancelled: () => false,
+      yieldToMessages: async () => {},
+    });
+    // The causal pass in two chunks, then a backward sweep (its chunks last first) and a forward one.
+    expect(progress).toEqual([200, 335, 470, 670, 870, 1005].map((done) => [done, 1005]));
+    expect(r.cancelled).toBe(false);
+    expect(r.settings.smoothSweeps).toBe(2);
+    service.dispose();
+  });
+
   it('stops between chunks when cancelled and says so', async () => {
     const service = await openService();
     let chunks = 0;

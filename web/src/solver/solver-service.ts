@@ -1,6 +1,7 @@
 // What the solver worker does, as plain logic over a GlissoirApi: importable and tested in Node, while
 // solver.worker.ts is only the message shell around it. One session per service.
 import { SOLVE_DEFAULTS, type GlissoirApi, type SolverSession } from './glissoir-api';
+import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
 import type { CurvesPayload, SolverRequests, SolverRequestType } from './protocol';
 
 /** What a running request may use: progress reports, a cancel flag, and a pause that lets messages in. */
@@ -60,13 +61,16 @@ export class SolverService {
       const t0 = performance.now();
       let cancelled = false;
       if (applied.method === 'fast') {
-        const chunk = Math.max(1, chunkFrames ?? 250);
-        for (let first = 0; first < frames; first += chunk) {
-          s.solveRange(first, Math.min(chunk, frames - first));
-          const done = Math.min(first + chunk, frames);
-          context.onProgress(done, frames, done / ((performance.now() - t0) / 1000));
+        // Progress counts frames solved over every pass (the causal pass, then each smoothing sweep).
+        const steps = fastSolveSteps(frames, chunkFrames ?? 250, applied);
+        const total = steps.reduce((sum, step) => sum + step.count, 0);
+        let done = 0;
+        for (const step of steps) {
+          runFastSolveStep(s, step);
+          done += step.count;
+          context.onProgress(done, total, done / ((performance.now() - t0) / 1000));
           await context.yieldToMessages();
-          if (context.isCancelled() && done < frames) {
+          if (context.isCancelled() && done < total) {
             cancelled = true;
             break;
           }

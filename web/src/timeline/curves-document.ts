@@ -6,6 +6,7 @@ import { writeCurvesJson } from '../curves/curves-json';
 import type { KeyReduction } from '../export/key-reduction';
 import { readCurvesFile } from '../export/read-curves-file';
 import type { SliderCurves } from '../export/slider-curves';
+import { SOLVE_DEFAULTS as SOLVER_DEFAULTS } from '../solver/glissoir-api';
 import { appStore } from '../store/app-store';
 import { correctionsStore, type CorrectionKey } from '../store/corrections-store';
 import { timelineStore } from '../store/timeline-store';
@@ -33,6 +34,7 @@ export function solveRecord(): SolveRecord {
     method: s.method,
     realign: s.realignEvery,
     smooth: s.method === 'fast' ? s.smoothness : 0,
+    ...(s.method === 'fast' && s.smoothness > 0 ? { smoothSweeps: SOLVER_DEFAULTS.smoothSweeps } : {}),
     zoneWeights: s.zoneWeights,
     corrections: correctionsStore.getState().settings,
   };

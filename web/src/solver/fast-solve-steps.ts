@@ -1,0 +1,41 @@
+// The fast method's work on a take, cut into steps small enough to report progress and honour a cancel between
+// them: the causal pass in chunks (solve_range, each frame warm-started from the one before), then, with smoothing,
+// the two-sided sweeps (smooth_sweep: each frame against both neighbours), alternately backward and forward, each
+// sweep's chunks taken in its own direction. The CLI, the benchmark and the worker run the same steps.
+//
+// The sweeps are block Gauss-Seidel on the whole take's problem (fast_solver.h), over-relaxed: plain sweeps converge
+// slowly on the slow, smooth modes the smoothness couples. Measured on facecap's take with tracking noise of 0.5% of
+// the face (smoothness 0.5, web/src/solver/smoothing.test.ts prints it): the causal pass lags the recorded weights by
+// about a frame; plain sweeps need about 32 to remove the lag, over-relaxed by 1.8 four do. The last sweep is plain,
+// so every frame's energy and pose belong to its sliders.
+import type { SolveSettings, SolverSession } from './glissoir-api';
+
+export interface FastSolveStep {
+  kind: 'solve' | 'sweep';
+  first: number;
+  count: number;
+  backward: boolean;
+  /** Sweeps: each frame's move is scaled by this (1 = plain Gauss-Seidel). */
+  relaxation: number;
+}
+
+export const SMOOTH_RELAXATION = 1.8;
+
+export function fastSolveSteps(frames: number, chunkFrames: number, settings: Pick<SolveSettings, 'smooth' | 'smoothSweeps'>): FastSolveStep[] {
+  const chunk = Math.max(1, Math.floor(chunkFrames));
+  const chunks: { first: number; count: number }[] = [];
+  for (let first = 0; first < frames; first += chunk) chunks.push({ first, count: Math.min(chunk, frames - first) });
+  const steps: FastSolveStep[] = chunks.map((c) => ({ kind: 'solve', ...c, backward: false, relaxation: 1 }));
+  const sweeps = settings.smooth > 0 ? settings.smoothSweeps : 0;
+  for (let sweep = 0; sweep < sweeps; sweep++) {
+    const backward = sweep % 2 === 0;
+    const relaxation = sweep === sweeps - 1 ? 1 : SMOOTH_RELAXATION;
+    for (const c of backward ? [...chunks].reverse() : chunks) steps.push({ kind: 'sweep', ...c, backward, relaxation });
+  }
+  return steps;
+}
+
+export function runFastSolveStep(session: SolverSession, step: FastSolveStep): void {
+  if (step.kind === 'solve') session.solveRange(step.first, step.count);
+  else session.smoothSweep(step.first, step.count, step.backward, step.relaxation);
+}
