@@ -44,9 +44,32 @@ function facecapRecordedRotation(node: string): Float64Array {
   return rotation;
 }
 
-/** facecap's recorded head rotation (facecap_pose.csv, grp_transform), normalised quaternions x, y, z, w per frame. */
+/** grp_scale's rotation in facecap.glb: it turns the recorded nodes' space by +90° about X from the rig's axes. */
+function facecapScaleTurn(): THREE.Quaternion {
+  const { json } = readGlb(readShared('facecap.glb'), 'facecap.glb');
+  const nodes = json.nodes as { name?: string; rotation?: [number, number, number, number] }[];
+  const turn = nodes.find((node) => node.name === 'grp_scale')?.rotation;
+  if (!turn) throw new Error('facecap.glb: no rotation on node grp_scale');
+  return new THREE.Quaternion(...turn);
+}
+
+/** A recorded rotation re-expressed about the rig's axes (conjugated by grp_scale's turn). */
+function aboutRigAxes(q: THREE.Quaternion, turn: THREE.Quaternion): THREE.Quaternion {
+  return q.clone().premultiply(turn).multiply(turn.clone().invert());
+}
+
+/**
+ * facecap's recorded head rotation (facecap_pose.csv, grp_transform) about the rig's axes (Y up, the face looking
+ * along +Z), normalised quaternions x, y, z, w per frame: the rotation the take's head points were moved by.
+ */
 export function facecapRecordedHead(): Float64Array {
-  return facecapRecordedRotation('grp_transform');
+  const recorded = facecapRecordedRotation('grp_transform');
+  const turn = facecapScaleTurn();
+  for (let t = 0; t < recorded.length / 4; t++) {
+    const q = aboutRigAxes(new THREE.Quaternion().fromArray(recorded, 4 * t), turn);
+    q.toArray(recorded, 4 * t);
+  }
+  return recorded;
 }
 
 /**
@@ -59,18 +82,13 @@ export function facecapRecordedHead(): Float64Array {
  * weights (eyeLookOut_L turns it toward +X), as ARKit's left eye transform does.
  */
 export function facecapRecordedEyes(): EyeAngles {
-  const { json } = readGlb(readShared('facecap.glb'), 'facecap.glb');
-  const nodes = json.nodes as { name?: string; rotation?: [number, number, number, number] }[];
-  const turn = nodes.find((node) => node.name === 'grp_scale')?.rotation;
-  if (!turn) throw new Error('facecap.glb: no rotation on node grp_scale');
-  const scale = new THREE.Quaternion(...turn);
+  const turn = facecapScaleTurn();
   const eye = (node: string): EyeTrack => {
     const rotation = facecapRecordedRotation(node);
     const frames = rotation.length / 4;
     const track = { yaw: new Float64Array(frames), pitch: new Float64Array(frames) };
     for (let t = 0; t < frames; t++) {
-      const q = new THREE.Quaternion(rotation[4 * t], rotation[4 * t + 1], rotation[4 * t + 2], rotation[4 * t + 3]);
-      q.premultiply(scale).multiply(scale.clone().invert());
+      const q = aboutRigAxes(new THREE.Quaternion().fromArray(rotation, 4 * t), turn);
       const angles = headAngles(q.x, q.y, q.z, q.w);
       track.yaw[t] = angles.yaw;
       track.pitch[t] = angles.pitch;

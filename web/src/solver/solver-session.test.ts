@@ -1,15 +1,15 @@
 // The solver through the WASM module on real data: facecap's own take (97 points posed by the recorded weights
 // and moved by the recorded head motion) solved back to the recorded weights, and the bad-input messages.
-import { join } from 'node:path';
 import * as THREE from 'three';
 import { beforeAll, describe, expect, it } from 'vitest';
 import type { RigSpace } from '../domain/rig-space';
-import { loadFacecapCase, readRecordedWeights, SHARED_DATA, weightMae, type FacecapCase } from './facecap-ground-truth';
+import { loadFacecapCase, weightMae, type FacecapCase } from './facecap-ground-truth';
 import { SolverError, type GlissoirApi } from './glissoir-api';
 import { retargetPoints, RetargetInputError } from './retarget-input';
 import { setUpSession, solveTake } from './solve-take';
 import { loadGlissoirNode } from './wasm-node';
 import { tilePoints } from '../cli/bench-command';
+import { facecapRecordedHead } from '../export/test-fixtures';
 
 let api: GlissoirApi;
 let facecap: FacecapCase;
@@ -177,31 +177,42 @@ function correlation(a: number[], b: number[]): number {
 }
 
 // The head motion the solve removes, given back as a rotation per frame: facecap's 97 points were moved by the
-// recorded head motion (facecap_pose.csv, grp_transform), so the solve must find the same rotations. Compared through
-// rotation angles between frames, which do not depend on the axes the two are expressed in.
+// recorded head motion (facecap_pose.csv, grp_transform), so the solve must find the same rotations, about the same
+// axes and the same way round. Both are compared relative to frame 0 (the solve's are relative to an estimated
+// neutral): R_t R_0^-1, the recorded one re-expressed about the rig's axes (test-fixtures.ts).
 const quaternion = (q: ArrayLike<number>, t: number) => new THREE.Quaternion(q[4 * t], q[4 * t + 1], q[4 * t + 2], q[4 * t + 3]).normalize();
+const sinceFirst = (q: ArrayLike<number>, t: number) => quaternion(q, t).multiply(quaternion(q, 0).invert());
 
 describe('head rotations from the whole-face pose', () => {
-  it('recover the recorded head motion of facecap’s take', () => {
+  it('recover the recorded head motion of facecap’s take, axis by axis', () => {
     const p = facecap.points.frameCount;
     const r = solveTake(api, facecap.space, facecap.points, { neutral: 'mean', settings: {} });
-    const recorded = readRecordedWeights(join(SHARED_DATA, 'facecap_pose.csv'), ['qx', 'qy', 'qz', 'qw'].map((c) => `grp_transform.rotation.${c}`));
+    const recorded = facecapRecordedHead();
     expect(r.head).toHaveLength(4 * p);
-    // Every frame against frame 0: the angle of the relative rotation, solved vs recorded, in degrees.
+    // Per frame, the angle between the solved and the recorded rotation since frame 0, in degrees; and the same
+    // with the solved one inverted or about unturned axes, which a wrong convention would match instead.
+    const degrees = (a: THREE.Quaternion, b: THREE.Quaternion) => (a.angleTo(b) * 180) / Math.PI;
     let worst = 0;
     let sum = 0;
+    let inverted = 0;
     let largest = 0;
     for (let t = 1; t < p; t++) {
-      const solved = quaternion(r.head, t).angleTo(quaternion(r.head, 0));
-      const truth = quaternion(recorded, t).angleTo(quaternion(recorded, 0));
-      const error = Math.abs(solved - truth) * (180 / Math.PI);
+      const solved = sinceFirst(r.head, t);
+      const truth = sinceFirst(recorded, t);
+      const error = degrees(solved, truth);
       worst = Math.max(worst, error);
       sum += error;
-      largest = Math.max(largest, truth * (180 / Math.PI));
+      inverted += degrees(solved.clone().invert(), truth);
+      largest = Math.max(largest, degrees(truth, new THREE.Quaternion()));
     }
-    console.log(`head rotation vs recorded, ${p} frames: mean error ${(sum / (p - 1)).toFixed(3)}°, worst ${worst.toFixed(3)}° (the head turns up to ${largest.toFixed(1)}°)`);
+    const mean = sum / (p - 1);
+    console.log(
+      `head rotation vs recorded, ${p} frames: mean error ${mean.toFixed(3)}°, worst ${worst.toFixed(3)}° ` +
+        `(the head turns up to ${largest.toFixed(1)}°; inverted, the mean error would be ${(inverted / (p - 1)).toFixed(2)}°)`,
+    );
     expect(largest).toBeGreaterThan(3); // the take does move the head
-    expect(sum / (p - 1)).toBeLessThan(0.2);
+    expect(mean).toBeLessThan(0.4);
     expect(worst).toBeLessThan(1);
+    expect(inverted / (p - 1)).toBeGreaterThan(10 * mean);
   });
 });

@@ -66,7 +66,7 @@ export function SolvePanel() {
         <input id="solve-realign" type="number" min={0} step={1} value={settings.realignEvery} disabled={running} onChange={(e) => Number(e.target.value) >= 0 && set({ realignEvery: Math.round(Number(e.target.value)) })} />
       </div>
       <div className="row">
-        <label htmlFor="solve-smoothing" title="Temporal smoothing between neighbouring frames (fast optimiser)">smoothing</label>
+        <label htmlFor="solve-smoothing" title="Temporal smoothing between neighbouring frames (fast optimiser): solved frame by frame, then both ways in 4 sweeps so the curves do not lag">smoothing</label>
         <input id="solve-smoothing" type="number" min={0} step={0.05} value={settings.smoothness} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ smoothness: Number(e.target.value) })} />
       </div>
       <ZoneWeights />
