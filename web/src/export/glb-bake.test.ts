@@ -7,7 +7,7 @@ import { poseFromSliders, POSE_STRIDE } from '../rig/rig-pose';
 import { bakeAnimationGlb } from './glb-bake';
 import { reduceKeys } from './key-reduction';
 import type { SliderCurves } from './slider-curves';
-import { facecapTakeCurves, readShared } from './test-fixtures';
+import { facecapRecordedHead, facecapTakeCurves, readShared } from './test-fixtures';
 
 /** The glTF node index behind each animated three.js object, through the loader's own associations. */
 function nodeIndexOf(gltf: GLTF, track: THREE.KeyframeTrack): { node: number; property: string } {
@@ -107,6 +107,66 @@ describe('baked GLB', () => {
     // The jaw really turns: 20° at the peak.
     const peak = new THREE.Quaternion().fromArray(rotation.values, 4 * 24);
     expect((new THREE.Quaternion(...rest.restRotation).angleTo(peak) * 180) / Math.PI).toBeCloseTo(20, 1);
+  });
+
+  /** Per frame, the angle (radians) between the baked node's world rotation relative to its rest and the curves' head. */
+  function headError(gltf: GLTF, gltfNode: number, head: Float64Array, frameCount: number): number {
+    const track = gltf.animations[0].tracks.find((t) => t.name.endsWith('.quaternion') && nodeIndexOf(gltf, t).node === gltfNode);
+    if (!track) throw new Error(`no rotation track on node ${gltfNode}`);
+    let object: THREE.Object3D | undefined;
+    gltf.scene.traverse((o) => {
+      if (gltf.parser.associations.get(o)?.nodes === gltfNode) object = o;
+    });
+    gltf.scene.updateMatrixWorld(true);
+    const rest = object!.getWorldQuaternion(new THREE.Quaternion());
+    let worst = 0;
+    for (let t = 0; t < frameCount; t++) {
+      object!.quaternion.fromArray(track.values, 4 * t);
+      gltf.scene.updateMatrixWorld(true);
+      const turned = object!.getWorldQuaternion(new THREE.Quaternion()).multiply(rest.clone().invert());
+      // The angle of the relative rotation, from its vector part: acos of a dot product near 1 (angleTo) cannot
+      // resolve float32 storage (1e-7 in the dot is 5e-4 rad).
+      const r = turned.invert().multiply(new THREE.Quaternion().fromArray(head, 4 * t));
+      worst = Math.max(worst, 2 * Math.atan2(Math.hypot(r.x, r.y, r.z), Math.abs(r.w)));
+    }
+    return worst;
+  }
+
+  it('bakes the head rotation the curves carry: facecap turns grp_transform (every mesh), by the recorded head motion', async () => {
+    const file = readShared('facecap.glb');
+    const rig = buildRig((await loadGltf(file, 'facecap.glb')).gltf, 'facecap.glb');
+    const curves = { ...facecapTakeCurves(), head: facecapRecordedHead() };
+    const baked = bakeAnimationGlb(file, 'facecap.glb', rig, curves);
+    expect(baked.notes.join(' ')).toMatch(/head rotation baked on "grp_transform"/);
+    const { gltf } = await loadGltf(baked.data, 'baked.glb');
+    const node = rig.nodes.find((n) => n.name === 'grp_transform')!.gltfIndex;
+    expect(headError(gltf, node, curves.head, curves.frameCount)).toBeLessThan(1e-5);
+  });
+
+  it('bakes the head rotation on the head joint of a skinned rig (Rocketbox: Bip01 Head)', async () => {
+    const file = readShared('rocketbox_Female_Adult_01.glb');
+    const rig = buildRig((await loadGltf(file, 'rocketbox.glb')).gltf, 'rocketbox.glb');
+    // Without its sidecar the rig has no slider: one for the jaw, as a sidecar would define it, held shut.
+    const jaw = rig.nodes.findIndex((node) => node.name === 'Bip01_MJaw');
+    const rest = rig.nodes[jaw];
+    const twice = (v: readonly number[]) => Float64Array.of(...v, ...v);
+    rig.sliders.push({ name: 'jawOpen', zone: 'jaw', hidden: false, states: [0, 1], rest: 0, morphs: [], source: 'sidecar', joints: [{ node: jaw, translation: twice(rest.restTranslation), rotation: twice(rest.restRotation), scale: twice(rest.restScale) }] });
+    const frameCount = 20;
+    // A nod and a turn: up to 12° about a tilted axis.
+    const head = new Float64Array(4 * frameCount);
+    for (let t = 0; t < frameCount; t++) {
+      new THREE.Quaternion().setFromAxisAngle(new THREE.Vector3(0.3, 1, 0.2).normalize(), (12 * Math.PI) / 180 * Math.sin(t / 3)).toArray(head, 4 * t);
+    }
+    const names = rig.sliders.map((sl) => sl.name);
+    const curves: SliderCurves = {
+      fps: 30, startTime: 0, sliderNames: names, ranges: rig.sliders.map((sl) => [sl.states[0], sl.states[sl.states.length - 1]]),
+      frameCount, values: Float64Array.from({ length: frameCount * names.length }, (_, i) => rig.sliders[i % names.length].rest), head,
+    };
+    const baked = bakeAnimationGlb(file, 'rocketbox.glb', rig, curves);
+    expect(baked.notes.join(' ')).toMatch(/head rotation baked on the head joint "Bip01[ _]Head"/);
+    const { gltf } = await loadGltf(baked.data, 'baked.glb');
+    const node = rig.nodes.find((n) => /Bip01[ _]Head$/.test(n.name))!.gltfIndex;
+    expect(headError(gltf, node, head, frameCount)).toBeLessThan(1e-5);
   });
 
   it('names curve sliders the rig does not have', async () => {

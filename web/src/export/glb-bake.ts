@@ -4,11 +4,16 @@
 // Written by hand rather than with three's GLTFExporter: re-exporting would decompress meshopt geometry, lose
 // KTX2 textures, and needs browser-only FileReader under Node.
 //
+// When the curves carry the actor's head rotation (SliderCurves.head), it is baked too, as the rotation of the head
+// node (head-node.ts) about its own origin; the head's translation is not part of the curves.
+//
 // The rig's previous animations are dropped (a recorded take such as facecap's would fight the baked one), except
 // "slider:NAME" clips, which define bone sliders and must survive a reload.
+import * as THREE from 'three';
 import { readGlb, writeGlb, type GltfJson } from '../rig/glb-container';
 import type { Rig } from '../rig/rig-model';
 import { poseFromSliders, POSE_STRIDE } from '../rig/rig-pose';
+import { findHeadNode } from './head-node';
 import { unionKeyFrames, type KeyReduction } from './key-reduction';
 import { type SliderCurves, validateCurves } from './slider-curves';
 
@@ -95,6 +100,7 @@ export function bakeAnimationGlb(rigFile: ArrayBuffer, fileName: string, rig: Ri
     });
     morphTargets.forEach((t, c) => weights[c].set(pose.weights[t.mesh], pose.weights[t.mesh].length * k));
   });
+  const head = curves.head ? bakeHeadRotation(rig, curves.head, frames, jointNodes, notes) : null;
 
   // Append the data to the GLB's binary buffer (buffer 0), each block 4-byte aligned.
   const buffers = ((json.buffers as Obj[] | undefined) ?? []).slice();
@@ -128,6 +134,7 @@ export function bakeAnimationGlb(rigFile: ArrayBuffer, fileName: string, rig: Ri
     addChannel(gltfNode, 'rotation', addAccessor(rotations[c], 'VEC4'));
     addChannel(gltfNode, 'scale', addAccessor(scales[c], 'VEC3'));
   });
+  if (head) addChannel(rig.nodes[head.node].gltfIndex, 'rotation', addAccessor(head.rotations, 'VEC4'));
   // Morph weights: one scalar output per target per key (glTF 2.0 §3.11, "weights" path).
   morphTargets.forEach((t, c) => addChannel(t.node, 'weights', addAccessor(weights[c], 'SCALAR')));
   if (channels.length === 0) throw new Error(`glb export: no slider of ${rig.name} drives a morph target or a joint`);
@@ -159,4 +166,35 @@ export function bakeAnimationGlb(rigFile: ArrayBuffer, fileName: string, rig: Ri
     asset: { ...(json.asset ?? {}), version: '2.0', generator: `Glissoir glb export (from ${json.asset?.generator ?? 'unknown'})` },
   };
   return { data: writeGlb({ json: out as GltfJson, bin }), channels: channels.length, samples: count, notes };
+}
+
+/**
+ * The head node's local rotation at each baked frame: the curves' head rotation q (rig space, relative to the
+ * neutral) applied in world axes about the node's origin, L' = P^-1 q P L with P the parent's world rotation and L
+ * the node's rest rotation. Null, with a note, when the rig has no head node or a slider already turns it.
+ */
+function bakeHeadRotation(rig: Rig, head: Float64Array, frames: Int32Array, jointNodes: number[], notes: string[]): { node: number; rotations: Float32Array } | null {
+  const found = findHeadNode(rig);
+  if (!found) {
+    notes.push('head rotation not baked: no head joint, and no node holds every mesh');
+    return null;
+  }
+  if (jointNodes.includes(found.node)) {
+    notes.push(`head rotation not baked: sliders already turn ${found.reason}`);
+    return null;
+  }
+  const parent = new THREE.Quaternion();
+  for (let at = rig.nodes[found.node].parent; at >= 0; at = rig.nodes[at].parent) parent.premultiply(new THREE.Quaternion(...rig.nodes[at].restRotation));
+  const parentInverse = parent.clone().invert();
+  const rest = new THREE.Quaternion(...rig.nodes[found.node].restRotation);
+  const rotations = new Float32Array(4 * frames.length);
+  const q = new THREE.Quaternion();
+  frames.forEach((frame, k) => {
+    q.fromArray(head, 4 * frame).premultiply(parentInverse).multiply(parent).multiply(rest);
+    // One hemisphere from key to key, as for the joints.
+    const flip = k > 0 && q.x * rotations[4 * k - 4] + q.y * rotations[4 * k - 3] + q.z * rotations[4 * k - 2] + q.w * rotations[4 * k - 1] < 0 ? -1 : 1;
+    rotations.set([flip * q.x, flip * q.y, flip * q.z, flip * q.w], 4 * k);
+  });
+  notes.push(`head rotation baked on ${found.reason} (about its origin; the curves carry no head translation)`);
+  return { node: found.node, rotations };
 }
