@@ -35,6 +35,22 @@ struct Fixture {
     return Status::Ok();
   }
 
+  // The take (positions) into the session, its neutral (mean: the take's neutral frames), and the solve options;
+  // without realignment unless asked, the rig's own take needing none.
+  Status prepare(SolveOptions options = no_realign()) {
+    const int frames = static_cast<int>(positions.size() / (3 * flat.k));
+    Status st = session.set_performance(flat.k, frames, positions.data());
+    if (st.ok()) st = session.estimate_neutral(NeutralMethod::kMean);
+    if (st.ok()) st = session.set_solve_options(options);
+    return st;
+  }
+
+  static SolveOptions no_realign() {
+    SolveOptions o;
+    o.realign_every = 0;
+    return o;
+  }
+
   Status set_space() {
     return session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
                                  flat.neutral.data(), flat.rest.data());
@@ -56,11 +72,7 @@ struct Fixture {
 TEST(Session, SolvesBackTheSlidersInChunks) {
   Fixture fx;
   ASSERT_TRUE(fx.load(40).ok());
-  ASSERT_TRUE(fx.session.set_performance(fx.flat.k, 40, fx.positions.data()).ok());
-  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
-  SolveOptions o;
-  o.realign_every = 0;
-  ASSERT_TRUE(fx.session.set_solve_options(o).ok());
+  ASSERT_TRUE(fx.prepare().ok());
   ASSERT_TRUE(fx.session.solve_range(0, 15).ok());
   ASSERT_TRUE(fx.session.solve_range(15, 25).ok());
   EXPECT_LT((fx.session.automatic_curves() - fx.truth).cwiseAbs().maxCoeff(), 1e-4);
@@ -83,9 +95,7 @@ TEST(Session, HeadRotationsAreTheHeadMotionTheRealignmentRemoved) {
       for (int a = 0; a < 3; ++a) p[a] = static_cast<float>(v[a]);
     }
   }
-  ASSERT_TRUE(fx.session.set_performance(k, frames, fx.positions.data()).ok());
-  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
-  ASSERT_TRUE(fx.session.set_solve_options(SolveOptions()).ok());  // whole-face realignment every iteration
+  ASSERT_TRUE(fx.prepare(SolveOptions()).ok());  // whole-face realignment every iteration
   ASSERT_TRUE(fx.session.solve_range(0, frames).ok());
   const Eigen::MatrixXd head = fx.session.head_rotations();
   ASSERT_EQ(head.cols(), frames);
@@ -100,11 +110,7 @@ TEST(Session, AnAllNanFrameIsHeldAndReported) {
   Fixture fx;
   ASSERT_TRUE(fx.load(10).ok());
   for (int r = 0; r < 3 * fx.flat.k; ++r) fx.positions[static_cast<size_t>(7) * 3 * fx.flat.k + r] = std::nanf("");
-  ASSERT_TRUE(fx.session.set_performance(fx.flat.k, 10, fx.positions.data()).ok());
-  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
-  SolveOptions o;
-  o.realign_every = 0;
-  fx.session.set_solve_options(o);
+  ASSERT_TRUE(fx.prepare().ok());
   ASSERT_TRUE(fx.session.solve_range(0, 10).ok());
   EXPECT_NE(fx.session.warnings().find("frame 7: no tracked point (all NaN); sliders held from the previous frame"),
             std::string::npos)
@@ -133,11 +139,7 @@ TEST(Session, CorrectionsReproduceTheKeyAndLeaveFarFramesAlone) {
   Fixture fx;
   // Expressions only in frames 20..39: the rest of the take is neutral, far from the key in point space.
   ASSERT_TRUE(fx.load(60, [](int t) { return t >= 20 && t < 40; }).ok());
-  ASSERT_TRUE(fx.session.set_performance(fx.flat.k, 60, fx.positions.data()).ok());
-  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
-  SolveOptions o;
-  o.realign_every = 0;
-  fx.session.set_solve_options(o);
+  ASSERT_TRUE(fx.prepare().ok());
   ASSERT_TRUE(fx.session.solve_range(0, 60).ok());
   Eigen::VectorXd key = fx.session.automatic_curves().col(31);
   key[0] = 0.9;  // a slider in [0, 1]
@@ -203,12 +205,9 @@ TEST(Session, SmoothSweepsRemoveTheLagOfTheCausalPass) {
       ramp(j, t) = space.range_min[j] + (space.range_max[j] - space.range_min[j]) * (0.15 + 0.7 * a);
   }
   fx.pose(ramp);
-  ASSERT_TRUE(fx.session.set_performance(fx.flat.k, frames, fx.positions.data()).ok());
-  ASSERT_TRUE(fx.session.estimate_neutral(NeutralMethod::kMean).ok());
-  SolveOptions o;
-  o.realign_every = 0;
+  SolveOptions o = Fixture::no_realign();
   o.smoothness = 1.0;
-  ASSERT_TRUE(fx.session.set_solve_options(o).ok());
+  ASSERT_TRUE(fx.prepare(o).ok());
   EXPECT_EQ(fx.session.smooth_sweep(0, frames, true).code, StatusCode::kNotReady);  // nothing solved yet
   ASSERT_TRUE(fx.session.solve_range(0, frames).ok());
   // On the ramp's interior (away from its start and the take's end): mean error, and its sign (the lag).

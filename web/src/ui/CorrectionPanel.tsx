@@ -71,7 +71,8 @@ export function CorrectionPanel() {
         <button type="button" disabled={!canRedo} onClick={() => store.redo()} title="Redo (Ctrl+Shift+Z)">
           redo
         </button>
-        {lastBlendMs !== null && (
+        {/* The figure of the last key edit; the blend a solve runs with no key is not one. */}
+        {lastBlendMs !== null && keys.length > 0 && (
           <span className="muted" data-testid="correction-blend-ms">
             {redrawMs !== null ? `re-blended and redrawn in ${redrawMs.toFixed(0)} ms` : `re-blend ${lastBlendMs.toFixed(1)} ms`}
             {solverMs !== null ? ` (solver ${solverMs.toFixed(1)} ms)` : ''}
