@@ -12,6 +12,7 @@ import { correctionsStore, type CorrectionSettings } from '../store/corrections-
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
 import { expectRedraw } from './redraw-timing';
+import { fastSolvePass } from './solve-progress';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 
 /** Why the Solve button is disabled, or null when a solve can start. */
@@ -130,15 +131,6 @@ export async function startSolve(): Promise<void> {
   } finally {
     abort = null;
   }
-}
-
-/** The fast method's progress counts frames over every pass (the solve, then each smoothing sweep): the pass, and
- * the frames done in it. */
-function fastSolvePass(done: number, total: number, frames: number): { phase: string; done: number; total: number } {
-  const passes = Math.max(1, Math.round(total / Math.max(1, frames)));
-  if (passes === 1) return { phase: 'solving', done, total };
-  const pass = Math.min(passes - 1, Math.floor(Math.max(0, done - 1) / frames));
-  return { phase: pass === 0 ? 'solving' : `smoothing both ways (sweep ${pass} of ${passes - 1})`, done: done - pass * frames, total: frames };
 }
 
 /** What the viewer's fit overlay needs from the last solve, or null before one (or after the take changed). */

@@ -1,0 +1,15 @@
+import { describe, expect, it } from 'vitest';
+import { fastSolvePass } from './solve-progress';
+
+describe('fast solve progress', () => {
+  it('shows the plain solve as frames of the take', () => {
+    expect(fastSolvePass(250, 335, 335)).toEqual({ phase: 'solving', done: 250, total: 335 });
+  });
+
+  it('splits the passes of a smoothed solve: the causal pass, then each sweep, as frames of the take', () => {
+    // 335 frames, 2 sweeps: the worker counts 1,005 frame solves.
+    expect(fastSolvePass(335, 1005, 335)).toEqual({ phase: 'solving', done: 335, total: 335 });
+    expect(fastSolvePass(470, 1005, 335)).toEqual({ phase: 'smoothing both ways (sweep 1 of 2)', done: 135, total: 335 });
+    expect(fastSolvePass(1005, 1005, 335)).toEqual({ phase: 'smoothing both ways (sweep 2 of 2)', done: 335, total: 335 });
+  });
+});
