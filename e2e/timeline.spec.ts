@@ -195,6 +195,36 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   expect(errors).toEqual([]);
 });
 
+test('the solve panel refines the neutral and smooths both ways: lower energy, then smoother curves', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
+  await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(335);
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  const solve = async () => {
+    await page.getByTestId('solve-start').click();
+    await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 120_000 }).toBe('done');
+    const summary = (await timeline(page, (t) => t.solve().summary)) as { energyRealigned: number };
+    // Roughness of jawOpen: the mean absolute second difference over the take.
+    const jaw = await timeline(page, (t) => Array.from({ length: 335 }, (_, f) => t.curveValue('jawOpen', f) ?? 0));
+    const roughness = jaw.slice(2).reduce((sum, v, i) => sum + Math.abs(v - 2 * jaw[i + 1] + jaw[i]), 0) / (jaw.length - 2);
+    return { energy: summary.energyRealigned, roughness };
+  };
+  const plain = await solve();
+  await page.getByTestId('solve-refine-neutral').fill('2');
+  const refined = await solve();
+  await page.locator('#solve-smoothing').fill('0.5');
+  const smoothed = await solve();
+  console.log(
+    `solve panel, facecap take: realigned energy ${plain.energy.toFixed(3)} → ${refined.energy.toFixed(3)} with the neutral refined twice; ` +
+      `jawOpen roughness ${refined.roughness.toFixed(4)} → ${smoothed.roughness.toFixed(4)} smoothed (0.5, both ways)`,
+  );
+  expect(refined.energy).toBeLessThan(plain.energy);
+  expect(smoothed.roughness).toBeLessThan(refined.roughness);
+  expect(errors).toEqual([]);
+});
+
 test('curve editor: the wheel zooms time about the pointer, Shift+wheel zooms value, right-drag pans', async ({ page }) => {
   await page.goto('/');
   // The start-up take first: a choice made while it still loads is overwritten by it.

@@ -7,6 +7,7 @@ import { jsonSyntaxPlace } from '../domain/json-text';
 import type { Performance } from '../domain/performance';
 import type { SliderCurves } from '../export/slider-curves';
 import type { ProjectDocument } from './project-document';
+import { SOLVE_DEFAULTS } from '../store/timeline-store';
 import { MIGRATIONS } from './project-migrate';
 import { PROJECT_FORMAT, PROJECT_VERSION } from './project-schema';
 import { validateV0, validateV1 } from './project-validate.generated.js';
@@ -274,5 +275,6 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
   });
   keys.sort((a, b) => a.frame - b.frame);
 
-  return { rig: s.rig, performance, map, solveSettings: s.solveSettings, corrections: { settings: s.corrections.settings, keys }, results };
+  // Settings added to version 1 later (refineNeutral) take their defaults when a file has none.
+  return { rig: s.rig, performance, map, solveSettings: { ...SOLVE_DEFAULTS, ...s.solveSettings }, corrections: { settings: s.corrections.settings, keys }, results };
 }

@@ -65,6 +65,7 @@ const SOLVE_SETTINGS = {
     method: { enum: ['fast', 'reference'] },
     realignEvery: { type: 'integer', minimum: 0 },
     smoothness: { type: 'number', minimum: 0 },
+    refineNeutral: { type: 'integer', minimum: 0 },
     zoneWeights: { type: 'object', additionalProperties: { type: 'number', minimum: 0 } },
   },
 } as const;

@@ -243,6 +243,11 @@ export class SolverSession {
     const index = NEUTRAL_METHODS.indexOf(method);
     if (index < 0) throw new SolverError(5, `neutral: unknown method "${method}" (expected ${NEUTRAL_METHODS.join(', ')})`);
     this.check(this.api.raw._gl_session_estimate_neutral(this.ptr, index));
+    return this.neutral(method);
+  }
+
+  /** The session's neutral now (as estimated, or moved by refineNeutral); `method` is the one it was estimated by. */
+  neutral(method: NeutralMethod): NeutralInfo {
     const raw = this.api.raw;
     const info = this.readDoubles(4, (ptr) => raw._gl_session_neutral(this.ptr, 0, 0, ptr));
     const trackNeutral = this.readDoubles(3 * this.points, (ptr) => raw._gl_session_neutral(this.ptr, ptr, 0, 0));

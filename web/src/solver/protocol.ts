@@ -40,6 +40,8 @@ export interface SolveResponse extends CurvesPayload {
   settings: SolveSettings;
   seconds: number;
   cancelled: boolean;
+  /** After neutral refinement: the neutral the curves were solved against (the estimated one otherwise). */
+  neutral?: NeutralInfo;
 }
 
 /** Requests, keyed by type, with their payloads and the payload of their successful response. */
@@ -59,7 +61,8 @@ export interface SolverRequests {
   estimateNeutral: { request: { method: NeutralMethod }; response: NeutralInfo };
   /** Solves the whole take; reference: `referenceFrames` limits it to the first frames. */
   solve: {
-    request: { settings: Partial<SolveSettings>; chunkFrames?: number; referenceFrames?: number };
+    /** refineNeutral: fast only, rounds of neutral refinement, each followed by a new solve (solve-take.ts). */
+    request: { settings: Partial<SolveSettings>; chunkFrames?: number; referenceFrames?: number; refineNeutral?: number };
     response: SolveResponse;
   };
   setCorrection: { request: { frame: number; values: Float64Array }; response: CurvesPayload };

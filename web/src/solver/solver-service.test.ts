@@ -63,6 +63,25 @@ describe('SolverService', () => {
     service.dispose();
   });
 
+  it('refines the neutral when asked: each round a new solve, closer to the recorded weights, and the neutral returned', async () => {
+    const service = await openService();
+    const frameMajorMae = (curves: Float64Array) => curves.reduce((sum, v, i) => sum + Math.abs(v - facecap.weights[i]), 0) / curves.length;
+    const plain = await service.handle('solve', { settings: {} });
+    const totals: number[] = [];
+    const refined = await service.handle('solve', { settings: {}, refineNeutral: 2, chunkFrames: 400 }, {
+      onProgress: (_done, total) => totals.push(total),
+      isCancelled: () => false,
+      yieldToMessages: async () => {},
+    });
+    expect(new Set(totals)).toEqual(new Set([3 * 335]));
+    expect(plain.neutral).toBeUndefined();
+    expect(refined.neutral!.trackNeutral).toHaveLength(3 * facecap.points.names.length);
+    const [before, after] = [frameMajorMae(plain.automatic), frameMajorMae(refined.automatic)];
+    console.log(`worker solve, weight MAE vs recorded: ${before.toFixed(4)}; neutral refined twice: ${after.toFixed(4)}`);
+    expect(after).toBeLessThan(before);
+    service.dispose();
+  });
+
   it('stops between chunks when cancelled and says so', async () => {
     const service = await openService();
     let chunks = 0;

@@ -1,6 +1,6 @@
 // What the solver worker does, as plain logic over a GlissoirApi: importable and tested in Node, while
 // solver.worker.ts is only the message shell around it. One session per service.
-import { SOLVE_DEFAULTS, type GlissoirApi, type SolverSession } from './glissoir-api';
+import { SOLVE_DEFAULTS, type GlissoirApi, type NeutralInfo, type NeutralMethod, type SolverSession } from './glissoir-api';
 import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
 import type { CurvesPayload, SolverRequests, SolverRequestType } from './protocol';
 
@@ -23,6 +23,8 @@ const NO_CONTEXT: RequestContext = { onProgress: () => {}, isCancelled: () => fa
 
 export class SolverService {
   private session: SolverSession | null = null;
+  /** The method of the session's last neutral estimate (refineNeutral moves that neutral). */
+  private neutralMethod: NeutralMethod | null = null;
 
   constructor(private readonly api: GlissoirApi) {}
 
@@ -53,28 +55,38 @@ export class SolverService {
       s.setPerformance(pointCount, frameCount, positions);
       return { frames: frameCount, warnings: s.warnings() };
     },
-    estimateNeutral: ({ method }) => this.need().estimateNeutral(method),
-    solve: async ({ settings, chunkFrames, referenceFrames }, context) => {
+    estimateNeutral: ({ method }) => {
+      this.neutralMethod = method;
+      return this.need().estimateNeutral(method);
+    },
+    solve: async ({ settings, chunkFrames, referenceFrames, refineNeutral }, context) => {
       const s = this.need();
       const applied = s.setSolveSettings({ ...SOLVE_DEFAULTS, ...settings });
       const frames = s.frameCount;
       const t0 = performance.now();
       let cancelled = false;
+      let refined: NeutralInfo | undefined;
       if (applied.method === 'fast') {
-        // Progress counts frames solved over every pass (the causal pass, then each smoothing sweep).
+        // Progress counts frames solved over every pass (the causal pass, then each smoothing sweep), and over each
+        // round of neutral refinement: the neutral moves by the solve's mean residual, and the take is solved again.
         const steps = fastSolveSteps(frames, chunkFrames ?? 250, applied);
-        const total = steps.reduce((sum, step) => sum + step.count, 0);
+        const rounds = Math.max(0, Math.floor(refineNeutral ?? 0));
+        const total = (rounds + 1) * steps.reduce((sum, step) => sum + step.count, 0);
         let done = 0;
-        for (const step of steps) {
-          runFastSolveStep(s, step);
-          done += step.count;
-          context.onProgress(done, total, done / ((performance.now() - t0) / 1000));
-          await context.yieldToMessages();
-          if (context.isCancelled() && done < total) {
-            cancelled = true;
-            break;
+        solving: for (let round = 0; round <= rounds; round++) {
+          if (round > 0) s.refineNeutral();
+          for (const step of steps) {
+            runFastSolveStep(s, step);
+            done += step.count;
+            context.onProgress(done, total, done / ((performance.now() - t0) / 1000));
+            await context.yieldToMessages();
+            if (context.isCancelled() && done < total) {
+              cancelled = true;
+              break solving;
+            }
           }
         }
+        if (rounds > 0 && this.neutralMethod) refined = s.neutral(this.neutralMethod);
       } else {
         const count = Math.min(frames, referenceFrames ?? frames);
         s.referenceBegin(0, count);
@@ -99,6 +111,7 @@ export class SolverService {
         settings: applied,
         seconds,
         cancelled,
+        ...(refined ? { neutral: refined } : {}),
       };
       warmUpCorrections(s, response.automatic);
       return response;

@@ -29,12 +29,14 @@ export interface SolveSettings {
   realignEvery: number;
   /** Temporal smoothing weight (fast optimiser only, dimensionless, ≥ 0). */
   smoothness: number;
+  /** Rounds of neutral refinement after the first solve, each followed by a new solve (fast only; beyond the thesis). */
+  refineNeutral: number;
   /** Weight of each zone's points in the energy, by zone id (1 when absent). */
   zoneWeights: Record<string, number>;
 }
 
 // Realign every iteration: the thesis found 1 best on sparse tracking (METHOD.md); no smoothing unless asked.
-export const SOLVE_DEFAULTS: SolveSettings = { neutral: 'rbf-zones', method: 'fast', realignEvery: 1, smoothness: 0, zoneWeights: {} };
+export const SOLVE_DEFAULTS: SolveSettings = { neutral: 'rbf-zones', method: 'fast', realignEvery: 1, smoothness: 0, refineNeutral: 0, zoneWeights: {} };
 
 export interface SolveSummary {
   method: SolveMethod;

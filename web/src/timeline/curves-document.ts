@@ -35,6 +35,7 @@ export function solveRecord(): SolveRecord {
     realign: s.realignEvery,
     smooth: s.method === 'fast' ? s.smoothness : 0,
     ...(s.method === 'fast' && s.smoothness > 0 ? { smoothSweeps: SOLVER_DEFAULTS.smoothSweeps } : {}),
+    ...(s.method === 'fast' && s.refineNeutral > 0 ? { refineNeutral: s.refineNeutral } : {}),
     zoneWeights: s.zoneWeights,
     corrections: correctionsStore.getState().settings,
   };

@@ -83,11 +83,17 @@ export async function startSolve(): Promise<void> {
     running('finding the neutral');
     const neutral = await client.request('estimateNeutral', { method: settings.neutral });
     running('solving');
+    const rounds = settings.method === 'fast' ? settings.refineNeutral : 0;
     const result: SolveResponse = await client.request(
       'solve',
-      { settings: toSolverSettings(settings) },
+      { settings: toSolverSettings(settings), refineNeutral: rounds },
       [],
-      (done, total, fps) => timelineStore.getState().setSolveStatus({ state: 'running', ...(settings.method === 'fast' ? fastSolvePass(done, total, inputs.frameCount) : { phase: 'solving', done, total }), framesPerSecond: fps }),
+      (done, total, fps) =>
+        timelineStore.getState().setSolveStatus({
+          state: 'running',
+          ...(settings.method === 'fast' ? fastSolvePass(done, total, inputs.frameCount, rounds) : { phase: 'solving', done, total }),
+          framesPerSecond: fps,
+        }),
       abort.signal,
     );
     if (result.cancelled) {
@@ -106,7 +112,8 @@ export async function startSolve(): Promise<void> {
     };
     session = {
       inputs,
-      neutral: { trackNeutral: neutral.trackNeutral, transforms: neutral.transforms },
+      // The neutral the curves were solved against: refined by the solve when asked (the fit overlay needs it).
+      neutral: { trackNeutral: (result.neutral ?? neutral).trackNeutral, transforms: (result.neutral ?? neutral).transforms },
       shape,
       synced: { keys: new Map(), settings: null },
     };

@@ -12,4 +12,12 @@ describe('fast solve progress', () => {
     expect(fastSolvePass(470, 1005, 335)).toEqual({ phase: 'smoothing both ways (sweep 1 of 2)', done: 135, total: 335 });
     expect(fastSolvePass(1005, 1005, 335)).toEqual({ phase: 'smoothing both ways (sweep 2 of 2)', done: 335, total: 335 });
   });
+
+  it('names the round of neutral refinement, each a new solve of the take', () => {
+    // 100 frames, no smoothing, 2 rounds: 300 frame solves.
+    expect(fastSolvePass(100, 300, 100, 2)).toEqual({ phase: 'first solve: solving', done: 100, total: 100 });
+    expect(fastSolvePass(250, 300, 100, 2)).toEqual({ phase: 'neutral refined 2 of 2: solving', done: 50, total: 100 });
+    // With 1 sweep: 100 frames x 2 passes x 2 solves.
+    expect(fastSolvePass(350, 400, 100, 1)).toEqual({ phase: 'neutral refined 1 of 1: smoothing both ways (sweep 1 of 1)', done: 50, total: 100 });
+  });
 });

@@ -69,6 +69,10 @@ export function SolvePanel() {
         <label htmlFor="solve-smoothing" title="Temporal smoothing between neighbouring frames (fast optimiser): solved frame by frame, then both ways in 4 sweeps so the curves do not lag">smoothing</label>
         <input id="solve-smoothing" type="number" min={0} step={0.05} value={settings.smoothness} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ smoothness: Number(e.target.value) })} />
       </div>
+      <div className="row">
+        <label htmlFor="solve-refine-neutral" title="Beyond the thesis: after the solve, move the actor's neutral by the solve's mean residual and solve again, this many times (fast optimiser)">refine neutral</label>
+        <input id="solve-refine-neutral" type="number" min={0} max={10} step={1} value={settings.refineNeutral} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ refineNeutral: Math.min(10, Math.round(Number(e.target.value))) })} data-testid="solve-refine-neutral" />
+      </div>
       <ZoneWeights />
       <div className="row">
         <button type="button" disabled={running || readiness !== null} onClick={() => void startSolve()} data-testid="solve-start" title={readiness ?? 'Solve the take'}>
