@@ -80,14 +80,18 @@ test('timeline: curves on the canvas, play with space, step with arrows, timecod
   expect(errors).toEqual([]);
 });
 
-test('solve the demo, set a correction key, neighbours change, export JSON valid against the schema', async ({ page }) => {
-  test.setTimeout(180_000);
-  const errors = watchConsole(page);
+/** The app on facecap's 97-point demo take, ready to solve (the demo map binds the points; the solve waits for it). */
+async function openFacecapTake(page: Page): Promise<void> {
   await page.goto('/');
   await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
   await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(335);
-  // The demo map binds the points; the solve waits for it.
   await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+}
+
+test('solve the demo, set a correction key, neighbours change, export JSON valid against the schema', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchConsole(page);
+  await openFacecapTake(page);
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 120_000 });
   const solve = await timeline(page, (t) => t.solve());
@@ -198,10 +202,7 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
 test('the solve panel refines the neutral and smooths both ways: lower energy, then smoother curves', async ({ page }) => {
   test.setTimeout(180_000);
   const errors = watchConsole(page);
-  await page.goto('/');
-  await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
-  await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(335);
-  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  await openFacecapTake(page);
   const solve = async () => {
     await page.getByTestId('solve-start').click();
     await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 120_000 }).toBe('done');
