@@ -16,6 +16,7 @@ import { correctionsStore } from '../store/corrections-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore } from '../store/timeline-store';
+import { correctionsSynced } from '../timeline/solve-controller';
 import { appController } from './app-controller';
 import { correspondenceController } from './correspondence-controller';
 import { performanceController } from './performance-controller';
@@ -138,6 +139,7 @@ export class ProjectController {
 
   async saveProjectFile(): Promise<void> {
     try {
+      await correctionsSynced(); // a key edit still re-blending would be saved with the curves from before it
       const { name, text } = await this.projectText();
       downloadFile(name, 'application/json', new TextEncoder().encode(text));
       projectStore.getState().setMessage({ kind: 'info', text: `saved ${name} (${(text.length / 1e6).toFixed(2)} MB)` });

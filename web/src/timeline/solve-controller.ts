@@ -212,6 +212,11 @@ function syncCorrections(): Promise<void> {
   return tracked;
 }
 
+/** Resolves once the worker's blend reflects every correction edit made so far (and the timeline shows it). */
+export function correctionsSynced(): Promise<void> {
+  return syncing ?? Promise.resolve();
+}
+
 let wired = false;
 
 /** Mirrors correction edits into the worker from now on (idempotent). */

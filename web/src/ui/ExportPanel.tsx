@@ -4,6 +4,7 @@ import { appController } from '../app/app-controller';
 import { downloadFile } from '../export/download';
 import { exportCurves, type ExportFormat, type ExportReport } from '../export/export-curves';
 import { curvesJsonWriter, importCurvesFile } from '../timeline/curves-document';
+import { correctionsSynced } from '../timeline/solve-controller';
 import { timelineStore } from '../store/timeline-store';
 import { LabelledSelect } from './LabelledSelect';
 import './Timeline.css';
@@ -36,7 +37,10 @@ export function ExportPanel() {
   const [tolerance, setTolerance] = useState(0.005);
   const [message, setMessage] = useState<{ kind: 'info' | 'error'; text: string } | null>(null);
 
-  const run = () => {
+  const run = async () => {
+    // A key edit still re-blending in the worker would leave the file with the new key but the old curves.
+    await correctionsSynced();
+    const curves = timelineStore.getState().curves;
     if (!curves) return;
     try {
       const rig = appController.rig;
@@ -76,7 +80,7 @@ export function ExportPanel() {
         <input type="number" min={0} step={0.001} value={tolerance} disabled={!reduce} onChange={(e) => setTolerance(Number(e.target.value))} title="largest error allowed per slider (slider units)" />
       </div>
       <div className="row">
-        <button type="button" onClick={run} disabled={!curves} data-testid="export-run">
+        <button type="button" onClick={() => void run()} disabled={!curves} data-testid="export-run">
           Export
         </button>
         <label className="file-button" title="Open a glissoir.curves JSON or a curves CSV onto the timeline">
