@@ -229,7 +229,18 @@ TEST(Session, SmoothSweepsRemoveTheLagOfTheCausalPass) {
   const double causal = interior_error(&causal_signed);
   EXPECT_LT(causal_signed, -0.5 * causal);  // behind the ramp, not scattered around it
   EXPECT_EQ(fx.session.smooth_sweep(0, frames, true, 2.5).code, StatusCode::kInvalidArgument);
-  for (int sweep = 0; sweep < 12; ++sweep) ASSERT_TRUE(fx.session.smooth_sweep(0, frames, sweep % 2 == 0, sweep < 11 ? 1.8 : 1.0).ok());
+  // Four sweeps as the callers run them (fast-solve-steps.ts), plain and over-relaxed (the last one plain), each from
+  // the causal pass (solve_range solves it again from the same start): over-relaxation gets further.
+  const auto four_sweeps = [&](double relaxation) {
+    EXPECT_TRUE(fx.session.solve_range(0, frames).ok());
+    for (int sweep = 0; sweep < 4; ++sweep)
+      EXPECT_TRUE(fx.session.smooth_sweep(0, frames, sweep % 2 == 0, sweep < 3 ? relaxation : 1.0).ok());
+    double ignored = 0.0;
+    return interior_error(&ignored);
+  };
+  const double plain = four_sweeps(1.0), relaxed = four_sweeps(1.8);
+  EXPECT_LT(relaxed, plain) << "plain " << plain << ", over-relaxed " << relaxed;
+  for (int sweep = 0; sweep < 8; ++sweep) ASSERT_TRUE(fx.session.smooth_sweep(0, frames, sweep % 2 == 0, sweep < 7 ? 1.8 : 1.0).ok());
   double two_sided_signed = 0.0;
   const double two_sided = interior_error(&two_sided_signed);
   EXPECT_LT(two_sided, 0.1 * causal) << "causal " << causal << ", two-sided " << two_sided;
@@ -237,9 +248,9 @@ TEST(Session, SmoothSweepsRemoveTheLagOfTheCausalPass) {
   o.smoothness = 0.0;
   ASSERT_TRUE(fx.session.set_solve_options(o).ok());
   ASSERT_TRUE(fx.session.solve_range(0, frames).ok());
-  const Eigen::MatrixXd plain = fx.session.automatic_curves();
+  const Eigen::MatrixXd unsmoothed = fx.session.automatic_curves();
   ASSERT_TRUE(fx.session.smooth_sweep(0, frames, true).ok());
-  EXPECT_EQ((fx.session.automatic_curves() - plain).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((fx.session.automatic_curves() - unsmoothed).cwiseAbs().maxCoeff(), 0.0);
 }
 
 }  // namespace

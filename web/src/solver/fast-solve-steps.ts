@@ -4,10 +4,11 @@
 // sweep's chunks taken in its own direction. The CLI, the benchmark and the worker run the same steps.
 //
 // The sweeps are block Gauss-Seidel on the whole take's problem (fast_solver.h), over-relaxed: plain sweeps converge
-// slowly on the slow, smooth modes the smoothness couples. Measured on facecap's take with tracking noise of 0.5% of
-// the face (smoothness 0.5, web/src/solver/smoothing.test.ts prints it): the causal pass lags the recorded weights by
-// about a frame; plain sweeps need about 32 to remove the lag, over-relaxed by 1.8 four do. The last sweep is plain,
-// so every frame's energy and pose belong to its sliders.
+// slowly on the slow, smooth modes the smoothness couples. Measured once (2026-12-17) on facecap's take with tracking
+// noise of 0.5% of the face, smoothness 0.5: the causal pass lags the recorded weights by about a frame (weight MAE
+// 0.139); plain sweeps reached MAE 0.133 only after 32, four over-relaxed by 1.8 reached it too (smoothing.test.ts
+// prints the causal and default figures; session_test.cpp checks over-relaxation gets further than plain sweeps).
+// The last sweep is plain, so every frame's energy and pose belong to its sliders.
 import type { SolveSettings, SolverSession } from './glissoir-api';
 
 export interface FastSolveStep {

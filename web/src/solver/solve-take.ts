@@ -56,12 +56,16 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     if (settings.method === 'fast') {
       const steps = fastSolveSteps(frames, options.chunkFrames ?? 500, settings);
       const rounds = Math.max(0, Math.floor(options.refineNeutral ?? 0));
+      // Progress in frames solved over every pass and round, as the worker reports it.
+      const total = (rounds + 1) * steps.reduce((sum, step) => sum + step.count, 0);
+      let done = 0;
       for (let round = 0; round <= rounds; round++) {
         if (round > 0) session.refineNeutral();
-        steps.forEach((step, i) => {
+        for (const step of steps) {
           runFastSolveStep(session, step);
-          options.onProgress?.(round * steps.length + i + 1, (rounds + 1) * steps.length);
-        });
+          done += step.count;
+          options.onProgress?.(done, total);
+        }
       }
     } else {
       const count = Math.min(frames, options.referenceFrames ?? frames);

@@ -46,6 +46,7 @@ export class SolverService {
     openRigSpace: ({ space }) => {
       this.session?.dispose();
       this.session = this.api.createSession();
+      this.neutralMethod = null;
       this.session.setRigSpace(space);
       return { sliders: this.session.sliderCount, points: this.session.pointCount };
     },
