@@ -188,11 +188,18 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   const after = await timeline(page, (t) => [t.curveValue('jawOpen', 120), t.curveValue('mouthSmile_L', 200), t.curveValue('eyeBlink_R', 30)]);
   after.forEach((v, i) => expect(Math.abs(v! - before[i]!)).toBeLessThan(1e-6));
 
-  // A thesis-reference solve shows its progress and can be cancelled; the curves on the timeline stay.
+  // A thesis-reference solve shows its progress and can be cancelled mid-solve; the curves on the timeline stay.
   await page.getByTestId('solve-method').selectOption('reference');
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-progress')).toBeVisible();
   await expect(page.getByTestId('solve-progress')).toContainText('frames/s');
+  await expect.poll(() => timeline(page, (t) => { const s = t.solve(); return s.state === 'running' && s.phase === 'solving' && (s.done as number) > 0; })).toBe(true);
+  await page.getByTestId('solve-cancel').click();
+  await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 60_000 }).toBe('cancelled');
+  expect(await timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(after[0]!, 9);
+  // Cancel pressed right after Solve stops it too, whichever step it lands in (before the solve request is sent, the
+  // controller stops; after, the worker does). This spec cannot force the earlier window; it is what flaked here.
+  await page.getByTestId('solve-start').click();
   await page.getByTestId('solve-cancel').click();
   await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 60_000 }).toBe('cancelled');
   expect(await timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(after[0]!, 9);

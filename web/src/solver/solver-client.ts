@@ -36,8 +36,11 @@ export class SolverClient {
       this.pending.set(id, { resolve: resolve as (v: unknown) => void, reject, onProgress });
       const message: ToWorkerMessage = { kind: 'request', id, type, payload } as ToWorkerMessage;
       this.worker.postMessage(message, transfer);
-      // Cancel is its own message: the worker stops the request between chunks and answers with what it has.
-      signal?.addEventListener('abort', () => this.worker.postMessage({ kind: 'cancel', id } satisfies ToWorkerMessage), { once: true });
+      // Cancel is its own message: the worker stops the request between chunks and answers with what it has. A signal
+      // aborted before the request (Cancel pressed while an earlier step ran) cancels it at once: 'abort' has fired.
+      const cancel = () => this.worker.postMessage({ kind: 'cancel', id } satisfies ToWorkerMessage);
+      if (signal?.aborted) cancel();
+      else signal?.addEventListener('abort', cancel, { once: true });
     });
   }
 

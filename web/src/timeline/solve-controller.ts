@@ -82,6 +82,11 @@ export async function startSolve(): Promise<void> {
     });
     running('finding the neutral');
     const neutral = await client.request('estimateNeutral', { method: settings.neutral });
+    if (abort.signal.aborted) {
+      // Cancel pressed while the rig space, the take or the neutral went to the worker: no solve to stop.
+      timelineStore.getState().setSolveStatus({ state: 'cancelled' });
+      return;
+    }
     running('solving');
     const rounds = settings.method === 'fast' ? settings.refineNeutral : 0;
     const result: SolveResponse = await client.request(
