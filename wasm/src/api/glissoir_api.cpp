@@ -100,9 +100,9 @@ int gl_session_set_performance(gl_session* s, int k, int p, const float* positio
 }
 
 int gl_session_estimate_neutral(gl_session* s, int method) {
-  if (method < 0 || method > 3)
+  if (method < 0 || method > 4)
     return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
-                                   "neutral: method " + std::to_string(method) + " is not 0..3"));
+                                   "neutral: method " + std::to_string(method) + " is not 0..4"));
   return report(s, s->session.estimate_neutral(static_cast<glissoir::NeutralMethod>(method)));
 }
 
@@ -176,6 +176,61 @@ int gl_session_refine_neutral(gl_session* s, double* shift) {
   const int code = report(s, s->session.refine_neutral(&moved));
   if (shift) *shift = moved;
   return code;
+}
+
+int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sample_frames, double quantile,
+                                 double smooth_width, int neutral_first, int neutral_last, double* out) {
+  if (mode < 0 || mode > 4)
+    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+                                   "identity: mode " + std::to_string(mode) + " is not 0..4"));
+  glissoir::IdentityOptions o;
+  o.mode = static_cast<glissoir::IdentityMode>(mode);
+  o.rounds = rounds;
+  o.max_sample_frames = max_sample_frames;
+  o.envelope_quantile = quantile;
+  o.smooth_width = smooth_width;
+  o.neutral_first = neutral_first;
+  o.neutral_last = neutral_last;
+  glissoir::IdentityReport r;
+  const int code = report(s, s->session.estimate_identity(o, &r));
+  if (code == 0 && out) {
+    out[0] = static_cast<double>(r.mode);
+    out[1] = r.sample_frames;
+    out[2] = r.rounds;
+    out[3] = r.offset_rms;
+    out[4] = r.energy_start;
+    out[5] = r.energy_end;
+    out[6] = r.noise;
+    out[7] = r.prior_scale;
+  }
+  return code;
+}
+
+int gl_session_identity_offset(const gl_session* s, double* out) {
+  const Eigen::VectorXd& d = s->session.identity_offset();
+  for (Eigen::Index i = 0; i < d.size(); ++i) out[i] = d[i];
+  for (Eigen::Index i = d.size(); i < 3 * s->session.point_count(); ++i) out[i] = 0.0;
+  return 0;
+}
+
+int gl_session_set_prior_options(gl_session* s, double min_visibility) {
+  if (!(min_visibility >= 0.0 && min_visibility < 1.0))
+    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+                                   "prior options: the visibility threshold must be in [0, 1) (0 turns the prior off)"));
+  glissoir::SolveOptions o = s->session.solve_options();
+  o.min_visibility = min_visibility;
+  return report(s, s->session.set_solve_options(o));
+}
+
+int gl_session_slider_visibility(gl_session* s, double* out) {
+  if (s->session.slider_count() == 0)
+    return report(s, Status::Error(glissoir::StatusCode::kNotReady, "visibility: set the rig space first"));
+  const glissoir::Observability& o = s->session.observability();
+  const int n = s->session.slider_count();
+  for (int j = 0; j < n; ++j) out[j] = o.visibility[j];
+  for (int j = 0; j < n; ++j) out[n + 1 + j] = o.peak[j];
+  out[n] = s->session.solve_options().min_visibility;
+  return 0;
 }
 
 int gl_session_reference_begin(gl_session* s, int first, int count) {

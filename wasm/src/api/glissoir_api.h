@@ -45,7 +45,9 @@ int gl_session_set_zones(gl_session* s, int zone_count, const int* point_zone, c
                          const double* weights);
 // The tracked points: k points (must equal the rig space's), p frames, positions 3kp floats frame-major.
 int gl_session_set_performance(gl_session* s, int k, int p, const float* positions);
-// Neutral and alignment (thesis §3.3.1): method 0 mean, 1 mean-zones, 2 rbf, 3 rbf-zones. Builds the targets
+// Neutral and alignment (thesis §3.3.1): method 0 mean, 1 mean-zones, 2 rbf, 3 rbf-zones; 4 actor (beyond the
+// thesis, core/identity.h: the rig's own neutral mapped into the track's space, the actor's face estimated as an
+// identity offset by gl_session_estimate_identity). Builds the targets
 // (eq. 3.17) and resets the curves to the rest values.
 int gl_session_estimate_neutral(gl_session* s, int method);
 // Neutral results: track_neutral 3k doubles; transforms zone_count x 13 doubles (R column-major, s, t);
@@ -75,6 +77,23 @@ int gl_session_smooth_sweep(gl_session* s, int first, int count, int backward, d
 int gl_session_refine_neutral(gl_session* s, double* shift);
 // Reference method on the block [first, first + count) (one energy for the block, as in the thesis), then
 // up to n iterations per call; *done = 1 once the stopping rule held.
+// The actor's identity offset (core/identity.h), after neutral 4 (actor) and the solve options: mode 0 none (the
+// rig's own neutral), 1 residual, 2 envelope, 3 smooth, 4 auto; rounds >= 0; max_sample_frames >= 1 (frames solved
+// per round); quantile in [0, 0.5) (a slider's robust minimum); smooth_width > 0 (x the face's RMS radius);
+// neutral_first..neutral_last: frames the user marked neutral, or -1 -1. out (8 doubles or null): the mode that
+// ran, sample frames, rounds, RMS offset (rig units), sample energy on the rig's neutral and with the offset, the
+// RMS residual per coordinate (rig units), the share of the observability prior applied.
+// Solve the take again afterwards.
+int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sample_frames, double quantile,
+                                 double smooth_width, int neutral_first, int neutral_last, double* out);
+// The identity offset now, 3k doubles (zeros before any estimate).
+int gl_session_identity_offset(const gl_session* s, double* out);
+// Sliders the map barely sees get a prior toward rest (core/observability.h): the visibility threshold, a fraction
+// of the face's RMS radius, 0 = no prior. Default 0.004.
+int gl_session_set_prior_options(gl_session* s, double min_visibility);
+// Per slider, its visibility with the current map and zone weights (core/observability.h), n doubles, then the
+// threshold in use (n + 1 doubles in all).
+int gl_session_slider_visibility(gl_session* s, double* out);
 int gl_session_reference_begin(gl_session* s, int first, int count);
 int gl_session_reference_iterate(gl_session* s, int n, int* done);
 

@@ -70,6 +70,12 @@ class FastSolver {
                           double anchor_weight = 1.0);
 
   const FastSolverOptions& options() const { return options_; }
+  // The actor's identity offset (3K, rig units): the model becomes f(S) + offset, the actor's neutral being the
+  // rig's plus this field (session.h, estimate_identity). Kept across precompute(); zero by default.
+  void set_model_offset(const Eigen::VectorXd& offset);
+  // Per-slider prior weights (N, in Hessian units: added to H's diagonal), pulling each slider toward its rest
+  // value: the regularisation of sliders the map barely sees (observability.h). Kept across precompute().
+  void set_slider_prior(const Eigen::VectorXd& weights);
   // The whole-face pose of the last frame solved (realigned target y = R x + t; identity without a pose stage).
   const Eigen::Matrix3d& pose_rotation() const { return pose_r_; }
   const Eigen::Vector3d& pose_translation() const { return pose_t_; }
@@ -123,6 +129,8 @@ class FastSolver {
   Eigen::Matrix<double, 6, 1> pose_g_, pose_gz_, pose_step_ = Eigen::Matrix<double, 6, 1>::Zero();  // gz = L^-1 g
   Eigen::VectorXd base_target_;
   double face_size_ = 1.0;
+  Eigen::VectorXd offset_;         // 3K identity offset in f0_
+  Eigen::VectorXd prior_;          // N prior weights toward rest
 };
 
 }  // namespace glissoir

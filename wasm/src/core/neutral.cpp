@@ -13,6 +13,7 @@ const char* neutral_method_name(NeutralMethod method) {
     case NeutralMethod::kMeanZones: return "mean-zones";
     case NeutralMethod::kRbf: return "rbf";
     case NeutralMethod::kRbfZones: return "rbf-zones";
+    case NeutralMethod::kActor: return "actor";
   }
   return "?";
 }
@@ -206,6 +207,12 @@ Status estimate_neutral(const Eigen::MatrixXd& track, const std::vector<unsigned
   est.iterations = std::min(iteration, options.max_iterations);
   est.transforms.resize(zones.count());
   for (int z = 0; z < zones.count(); ++z) est.transforms[z] = transforms[per_zone ? z : 0];
+  if (method == NeutralMethod::kActor) {
+    // The rig's neutral in track space: T^-1(Neutral_rig), so Target = s R Track + t (eq. 3.17 with it).
+    const Similarity inv = transforms[0].inverse();
+    for (int i = 0; i < k; ++i)
+      est.track_neutral.segment<3>(3 * i) = inv.scale * inv.rotation * rig_neutral.segment<3>(3 * i) + inv.translation;
+  }
   *out = std::move(est);
   return Status::Ok();
 }

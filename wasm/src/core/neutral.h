@@ -3,7 +3,10 @@
 //   kMeanZones  the same with one T[z] per zone (eq. 3.24);
 //   kRbf        weighted mean of all frames, each weighted by a Gaussian of its distance to T^-1(Neutral_rig)
 //               (eq. 3.25–3.27);
-//   kRbfZones   the same per zone, weights from each zone's points alone, zones concatenated (eq. 3.28–3.29).
+//   kRbfZones   the same per zone, weights from each zone's points alone, zones concatenated (eq. 3.28–3.29);
+//   kActor      beyond the thesis (identity.h): the rig's own neutral mapped into the track's space by kMean's
+//               similarity T, so that every target is the track itself carried into rig units (s R Track + t) and
+//               the actor's face enters the model as an identity offset, estimated with the solve.
 //
 // Notes (what was tried, how it measured):
 // - Stopping rule. The thesis stops when the distance changes by less than 0.001 between iterations (its units,
@@ -27,7 +30,7 @@
 
 namespace glissoir {
 
-enum class NeutralMethod { kMean = 0, kMeanZones = 1, kRbf = 2, kRbfZones = 3 };
+enum class NeutralMethod { kMean = 0, kMeanZones = 1, kRbf = 2, kRbfZones = 3, kActor = 4 };
 
 struct NeutralOptions {
   double keep_fraction = 0.10;     // closest frames kept by the mean methods (thesis: 10%)

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace glissoir {
@@ -19,6 +20,7 @@ Status Session::set_rig_space(int k, int n, const int* state_offsets, const doub
     zones_explicit_ = false;
   }
   fast_ready_ = false;
+  observability_ready_ = false;
   has_neutral_ = false;
   track_.resize(0, 0);
   return Status::Ok();
@@ -33,6 +35,7 @@ Status Session::set_zones(int zone_count, const int* point_zone, const std::vect
   zones_ = std::move(z);
   zones_explicit_ = true;
   fast_ready_ = false;
+  observability_ready_ = false;
   has_neutral_ = false;
   return Status::Ok();
 }
@@ -91,7 +94,14 @@ Status Session::estimate_neutral(NeutralMethod method, const NeutralOptions& opt
   st = glissoir::estimate_neutral(track_, valid_, space_.neutral, zones_, method, options, &est);
   if (!st.ok()) return st;
   neutral_ = std::move(est);
-  build_targets(track_, valid_, neutral_.track_neutral, space_.neutral, zones_, neutral_.transforms, &targets_);
+  neutral_method_ = method;
+  identity_.setZero(3 * space_.point_count);
+  identity_report_ = IdentityReport();
+  prior_scale_ = 1.0;
+  if (method == NeutralMethod::kActor)
+    build_actor_targets();
+  else
+    build_targets(track_, valid_, neutral_.track_neutral, space_.neutral, zones_, neutral_.transforms, &targets_);
   has_neutral_ = true;
   iterations_ = evaluations_ = 0;
   const int p = frame_count();
@@ -108,9 +118,32 @@ Status Session::set_solve_options(const SolveOptions& options) {
       options.max_iterations < 1)
     return Status::Error(StatusCode::kInvalidArgument,
                          "solve options: realign must be >= 0, smooth and sparsity >= 0, iterations >= 1");
+  if (options.min_visibility != options_.min_visibility) observability_ready_ = false;
   options_ = options;
   fast_ready_ = false;
   return Status::Ok();
+}
+
+const Observability& Session::observability() {
+  if (!observability_ready_ && has_space_) {
+    slider_observability(space_, zones_, options_.min_visibility > 0.0 ? options_.min_visibility : 0.0, &observability_);
+    observability_ready_ = true;
+  }
+  return observability_;
+}
+
+void Session::prepare_fast() {
+  if (fast_ready_) return;
+  FastSolverOptions fo;
+  fo.smoothness = options_.smoothness;
+  fo.sparsity = options_.sparsity;
+  fo.realign_every = options_.realign_every;
+  fo.realign = options_.realign;
+  fo.max_iterations = options_.max_iterations;
+  fast_.set_model_offset(identity_);
+  fast_.set_slider_prior(prior_scale_ * observability().prior);
+  fast_.precompute(space_, zones_, fo);
+  fast_ready_ = true;
 }
 
 void Session::note_held_frame(int t) {
@@ -135,16 +168,7 @@ Status Session::solve_range(int first, int count) {
   if (!st.ok()) return st;
   if (options_.method != SolveMethod::kFast)
     return Status::Error(StatusCode::kInvalidArgument, "solve: solve_range runs the fast method; use reference_*");
-  if (!fast_ready_) {
-    FastSolverOptions fo;
-    fo.smoothness = options_.smoothness;
-    fo.sparsity = options_.sparsity;
-    fo.realign_every = options_.realign_every;
-    fo.realign = options_.realign;
-    fo.max_iterations = options_.max_iterations;
-    fast_.precompute(space_, zones_, fo);
-    fast_ready_ = true;
-  }
+  prepare_fast();
   for (int t = first; t < first + count; ++t) {
     // Warm start from the frame before (solved just now, or in the previous chunk).
     const bool has_previous = t > 0 && solved_[t - 1];
@@ -228,6 +252,34 @@ Status Session::refine_neutral(double* shift) {
   const int k = space_.point_count, p = frame_count();
   for (int t = 0; t < p; ++t)
     if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "refine neutral: solve every frame first (frame " + std::to_string(t) + " is not solved)");
+  if (neutral_method_ == NeutralMethod::kActor) {
+    // The actor's neutral is the rig's plus the identity offset: the mean residual moves the offset (rig frame).
+    Eigen::VectorXd residual;
+    // The residuals of the solve just made: re-evaluated from its curves and poses (no solve).
+    residual.setZero(3 * k);
+    std::vector<int> seen(k, 0);
+    Eigen::VectorXd fit(3 * k);
+    for (int t = 0; t < p; ++t) {
+      if (held_[t]) continue;
+      evaluate_rig(space_, curves_.col(t).data(), fit.data());
+      fit += identity_;
+      const Eigen::Map<const Eigen::Matrix3d> rot(poses_.col(t).data());
+      const Eigen::Vector3d tr = poses_.col(t).tail<3>();
+      for (int i = 0; i < k; ++i) {
+        if (!valid_[static_cast<size_t>(t) * k + i]) continue;
+        residual.segment<3>(3 * i) += rot * targets_.block<3, 1>(3 * i, t) + tr - fit.segment<3>(3 * i);
+        ++seen[i];
+      }
+    }
+    for (int i = 0; i < k; ++i)
+      if (seen[i] > 0) residual.segment<3>(3 * i) /= seen[i];
+    identity_ += residual;
+    *shift = std::sqrt(residual.squaredNorm() / k);
+    update_actor_neutral();
+    std::fill(solved_.begin(), solved_.end(), 0);
+    fast_ready_ = false;
+    return Status::Ok();
+  }
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(3 * k), f(3 * k);
   std::vector<int> count(k, 0);
   for (int t = 0; t < p; ++t) {
@@ -259,6 +311,249 @@ Status Session::refine_neutral(double* shift) {
   return Status::Ok();
 }
 
+void Session::build_actor_targets() {
+  // Target = s R Track + t: the track carried into rig units by the take's one similarity, nothing subtracted (the
+  // actor's face is in the model: identity_); the per-frame head pose is solved with the sliders.
+  const Similarity& tr = neutral_.transforms[0];
+  const Eigen::Matrix3d sr = tr.scale * tr.rotation;
+  const int k = space_.point_count, p = frame_count();
+  targets_.resize(3 * k, p);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int t = 0; t < p; ++t)
+    for (int i = 0; i < k; ++i) {
+      if (valid_[static_cast<size_t>(t) * k + i])
+        targets_.block<3, 1>(3 * i, t) = sr * track_.block<3, 1>(3 * i, t) + tr.translation;
+      else
+        targets_.block<3, 1>(3 * i, t).setConstant(nan);
+    }
+}
+
+void Session::update_actor_neutral() {
+  // Reported neutral in track space: T^-1(Neutral_rig + delta), the actor's face as the fit overlay draws it.
+  const Similarity inv = neutral_.transforms[0].inverse();
+  const int k = space_.point_count;
+  for (int i = 0; i < k; ++i)
+    neutral_.track_neutral.segment<3>(3 * i) =
+        inv.scale * inv.rotation * (space_.neutral.segment<3>(3 * i) + identity_.segment<3>(3 * i)) + inv.translation;
+}
+
+double Session::solve_sample(FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
+                             Eigen::MatrixXd* sliders, Eigen::MatrixXd* poses, Eigen::VectorXd* mean_residual,
+                             Eigen::Vector2d* scale_fit) {
+  const int k = space_.point_count, n = space_.slider_count, m = static_cast<int>(frames.size());
+  if (scale_fit) scale_fit->setZero();
+  solver->set_model_offset(delta);
+  sliders->resize(n, m);
+  poses->resize(12, m);
+  mean_residual->setZero(3 * k);
+  std::vector<int> seen(k, 0);
+  Eigen::VectorXd s = space_.rest_values, fit(3 * k);
+  double energy = 0.0;
+  for (int c = 0; c < m; ++c) {
+    const int t = frames[c];
+    const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
+    energy += solver->solve_frame(targets_.col(t).data(), valid, nullptr, s.data()).energy_realigned;
+    sliders->col(c) = s;
+    Eigen::Map<Eigen::Matrix3d>(poses->col(c).data()) = solver->pose_rotation();
+    poses->col(c).tail<3>() = solver->pose_translation();
+    evaluate_rig(space_, s.data(), fit.data());
+    fit += delta;
+    Eigen::Vector3d ybar = Eigen::Vector3d::Zero(), fbar = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (int i = 0; i < k; ++i) {
+      if (!valid[i]) continue;
+      const Eigen::Vector3d y = solver->pose_rotation() * targets_.block<3, 1>(3 * i, t) + solver->pose_translation();
+      mean_residual->segment<3>(3 * i) += y - fit.segment<3>(3 * i);
+      ++seen[i];
+      ybar += y;
+      fbar += fit.segment<3>(3 * i);
+      ++count;
+    }
+    if (scale_fit && count > 0) {
+      // The take's one scale: min over c of sum ||c (y - ybar) - (f - fbar)||^2, accumulated over the frames.
+      ybar /= count;
+      fbar /= count;
+      for (int i = 0; i < k; ++i) {
+        if (!valid[i]) continue;
+        const Eigen::Vector3d y = solver->pose_rotation() * targets_.block<3, 1>(3 * i, t) + solver->pose_translation() - ybar;
+        scale_fit->x() += y.dot(fit.segment<3>(3 * i) - fbar);
+        scale_fit->y() += y.squaredNorm();
+      }
+    }
+  }
+  for (int i = 0; i < k; ++i)
+    if (seen[i] > 0) mean_residual->segment<3>(3 * i) /= seen[i];
+  return energy;
+}
+
+namespace {
+
+double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<double>* scratch) {
+  scratch->assign(m.row(row).data(), m.row(row).data() + 0);
+  scratch->resize(static_cast<size_t>(m.cols()));
+  for (Eigen::Index c = 0; c < m.cols(); ++c) (*scratch)[static_cast<size_t>(c)] = m(row, c);
+  const size_t at = std::min(scratch->size() - 1, static_cast<size_t>(q * (scratch->size() - 1) + 0.5));
+  std::nth_element(scratch->begin(), scratch->begin() + static_cast<long>(at), scratch->end());
+  return (*scratch)[at];
+}
+
+}  // namespace
+
+Status Session::estimate_identity(const IdentityOptions& options, IdentityReport* report) {
+  Status st = need(true, true);
+  if (!st.ok()) return st;
+  if (neutral_method_ != NeutralMethod::kActor)
+    return Status::Error(StatusCode::kInvalidArgument,
+                         std::string("identity: needs the neutral \"actor\" (the thesis' neutral \"") +
+                             neutral_method_name(neutral_method_) + "\" already carries the actor's face in Neutral_track)");
+  if (options.rounds < 0 || options.max_sample_frames < 1 || !(options.envelope_quantile >= 0.0 && options.envelope_quantile < 0.5) ||
+      !(options.smooth_width > 0.0))
+    return Status::Error(StatusCode::kInvalidArgument,
+                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0");
+  const int k = space_.point_count, n = space_.slider_count, p = frame_count();
+  const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
+  if (marked && !(options.neutral_first >= 0 && options.neutral_first <= options.neutral_last && options.neutral_last < p))
+    return Status::Error(StatusCode::kInvalidArgument,
+                         "identity: neutral frames " + std::to_string(options.neutral_first) + "-" +
+                             std::to_string(options.neutral_last) + " are not a range inside the take (frames 0-" +
+                             std::to_string(p - 1) + ")");
+  IdentityReport rep;
+  // kAuto starts as kResidual and decides after the first identity round (below).
+  const bool automatic = !marked && options.mode == IdentityMode::kAuto;
+  rep.mode = marked || automatic ? IdentityMode::kResidual : options.mode;
+  prior_scale_ = 1.0;
+  identity_.setZero(3 * k);
+
+  // The sample: frames with >= 3 valid points, evenly spread.
+  std::vector<int> usable;
+  for (int t = 0; t < p; ++t)
+    if (valid_count_[t] >= 3) usable.push_back(t);
+  if (usable.empty()) return Status::Error(StatusCode::kInvalidPerformance, "identity: no frame has 3 valid points");
+  std::vector<int> sample;
+  const int size = std::min<int>(static_cast<int>(usable.size()), options.max_sample_frames);
+  for (int c = 0; c < size; ++c) sample.push_back(usable[static_cast<size_t>((static_cast<long long>(c) * usable.size()) / size)]);
+  rep.sample_frames = size;
+
+  // The probe solver: the session's fast settings without smoothing, always with the whole-face pose (the model's).
+  FastSolverOptions fo;
+  fo.realign_every = std::max(1, options_.realign_every);
+  fo.realign = options_.realign;
+  if (fo.realign.mode == RealignMode::kZones) fo.realign.mode = RealignMode::kGlobal;
+  fo.max_iterations = options_.max_iterations;
+  fo.sparsity = options_.sparsity;
+  FastSolver probe;
+  probe.set_slider_prior(observability().prior);
+  probe.set_model_offset(identity_);
+  probe.precompute(space_, zones_, fo);
+
+  Eigen::MatrixXd sliders, poses;
+  Eigen::VectorXd residual;
+  if (marked) {
+    // The user's neutral frames: their mean shape in rig space, each frame brought onto the model by its rigid pose.
+    for (int pass = 0; pass < 3; ++pass) {
+      Eigen::VectorXd sum = Eigen::VectorXd::Zero(3 * k), model = space_.neutral + identity_;
+      std::vector<int> seen(k, 0);
+      std::vector<int> all(k);
+      for (int i = 0; i < k; ++i) all[i] = i;
+      for (int t = options.neutral_first; t <= options.neutral_last; ++t) {
+        const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
+        Similarity pose;
+        SimilarityOptions rigid;
+        rigid.allow_scale = false;
+        if (fit_similarity_subset(targets_.col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
+          continue;
+        for (int i = 0; i < k; ++i) {
+          if (!valid[i]) continue;
+          sum.segment<3>(3 * i) += pose.rotation * targets_.block<3, 1>(3 * i, t) + pose.translation;
+          ++seen[i];
+        }
+      }
+      for (int i = 0; i < k; ++i)
+        if (seen[i] > 0) identity_.segment<3>(3 * i) = sum.segment<3>(3 * i) / seen[i] - space_.neutral.segment<3>(3 * i);
+    }
+  }
+
+  const Eigen::MatrixXd smoother = rep.mode == IdentityMode::kSmooth
+                                       ? face_smoother(space_.neutral, options.smooth_width * face_size(space_.neutral))
+                                       : Eigen::MatrixXd();
+  Eigen::MatrixXd jac(3 * k, n);
+  for (int j = 0; j < n; ++j) jac.col(j) = space_.segment_slopes.col(space_.segment_of(j, space_.rest_values[j]));
+  std::vector<double> scratch;
+  const int rounds = options.rounds;
+  Eigen::Vector2d scale_fit;
+  const double face = face_size(space_.neutral);
+  bool decided = false;
+  for (int round = 0; round < rounds; ++round) {
+    const double energy = solve_sample(&probe, sample, identity_, &sliders, &poses, &residual, &scale_fit);
+    if (round == 0) rep.energy_start = energy;
+    // One scale for the take (a per-frame scale would absorb expression): refitted while it still moves by more
+    // than 0.1%, before the identity takes what is left (a uniform scale is also a smooth identity field).
+    const double c = scale_fit.y() > 0.0 ? scale_fit.x() / scale_fit.y() : 1.0;
+    if (std::isfinite(c) && c > 0.5 && c < 2.0 && std::abs(c - 1.0) > 1e-9) {
+      for (Similarity& tz : neutral_.transforms) tz.scale *= c;
+      build_actor_targets();
+      if (std::abs(c - 1.0) > 1e-3) {
+        rep.rounds = round + 1;
+        continue;
+      }
+    }
+    if (rep.mode == IdentityMode::kNone) continue;  // the rig's own neutral, at the take's scale
+    // What no slider explained, on average over the take.
+    identity_ += residual;
+    if (automatic && !decided) {
+      // The choice, from the take alone: if what the rig's own face leaves unexplained is below 1% of the face's
+      // radius (about 0.5 mm), the actor is the rig (kNone: no offset); otherwise the actor's face differs and the
+      // lower envelope places it along the sliders (kEnvelope). docs/solver.md gives the figures.
+      decided = true;
+      if (std::sqrt(identity_.squaredNorm() / k) < kAutoOffsetThreshold * face) {
+        rep.mode = IdentityMode::kNone;
+        identity_.setZero();
+        continue;
+      }
+      rep.mode = IdentityMode::kEnvelope;
+    }
+    if (rep.mode == IdentityMode::kEnvelope) {
+      // Each one-sided slider relaxes at some frame: its low quantile over the take is the actor's face.
+      for (int j = 0; j < n; ++j) {
+        const double rest = space_.rest_values[j];
+        double shift = 0.0;
+        if (rest <= space_.range_min[j]) shift = row_quantile(sliders, j, options.envelope_quantile, &scratch) - rest;
+        else if (rest >= space_.range_max[j]) shift = row_quantile(sliders, j, 1.0 - options.envelope_quantile, &scratch) - rest;
+        identity_ += shift * jac.col(j);
+      }
+    } else if (rep.mode == IdentityMode::kSmooth) {
+      // Shifts that keep (nearly) every frame's sliders in range: S - m within [min, max].
+      Eigen::VectorXd lo(n), hi(n);
+      for (int j = 0; j < n; ++j) {
+        lo[j] = std::min(0.0, row_quantile(sliders, j, 1.0 - options.envelope_quantile, &scratch) - space_.range_max[j]);
+        hi[j] = std::max(0.0, row_quantile(sliders, j, options.envelope_quantile, &scratch) - space_.range_min[j]);
+      }
+      identity_ += jac * smoothest_shift(identity_, jac, smoother, lo, hi);
+    }
+    rep.rounds = round + 1;
+  }
+  rep.energy_end = solve_sample(&probe, sample, identity_, &sliders, &poses, &residual, nullptr);
+  // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
+  // the tracking noise the solve leaves (per coordinate) and the identity offset, against 0.5% of the face's radius
+  // (about 0.25 mm, half a good tracker's noise). A clean take of the rig's own face needs none, and gets its exact solve.
+  long long coordinates = 0;
+  for (int t : sample) coordinates += 3LL * valid_count_[t];
+  const double noise = coordinates > 0 ? std::sqrt(rep.energy_end / static_cast<double>(coordinates)) : 0.0;
+  const double level = std::max(noise, std::sqrt(identity_.squaredNorm() / k)) / (kPriorNoiseLevel * face);
+  prior_scale_ = std::min(1.0, level * level);
+  rep.prior_scale = prior_scale_;
+  rep.noise = noise;
+  if (rounds == 0) rep.energy_start = rep.energy_end;
+  rep.offset_rms = std::sqrt(identity_.squaredNorm() / k);
+  identity_report_ = rep;
+  if (report) *report = rep;
+  update_actor_neutral();
+  std::fill(solved_.begin(), solved_.end(), 0);
+  std::fill(held_.begin(), held_.end(), 0);
+  fast_ready_ = false;
+  return Status::Ok();
+}
+
 Status Session::reference_begin(int first, int count) {
   Status st = need(true, true);
   if (!st.ok()) return st;
@@ -271,6 +566,8 @@ Status Session::reference_begin(int first, int count) {
   reference_first_ = first;
   reference_count_ = count;
   reference_targets_ = targets_.middleCols(first, count);
+  // The actor's identity offset, on the target side: Target - delta = f(S) (no whole-face pose in the reference).
+  if (identity_.size() == reference_targets_.rows()) reference_targets_.colwise() -= identity_;
   reference_valid_.assign(valid_.begin() + static_cast<size_t>(first) * k,
                           valid_.begin() + static_cast<size_t>(first + count) * k);
   ReferenceOptions ro;
@@ -302,7 +599,8 @@ Status Session::reference_iterate(int n, bool* done) {
       evaluate_rig(space_, curves_.col(t).data(), f.data());
       double e = 0.0;
       for (int r = 0; r < 3 * k; ++r)
-        if (valid_[static_cast<size_t>(t) * k + r / 3]) e += (targets_(r, t) - f[r]) * (targets_(r, t) - f[r]);
+        if (valid_[static_cast<size_t>(t) * k + r / 3])
+          e += (reference_targets_(r, c) - f[r]) * (reference_targets_(r, c) - f[r]);
       frame_energy_(0, t) = e;
       solved_[t] = 1;
     }

@@ -11,7 +11,9 @@
 
 #include "core/corrections.h"
 #include "core/fast_solver.h"
+#include "core/identity.h"
 #include "core/neutral.h"
+#include "core/observability.h"
 #include "core/reference_solver.h"
 #include "core/rig_space.h"
 #include "core/status.h"
@@ -33,6 +35,8 @@ struct SolveOptions {
   double reference_gamma = 0.0;    // <= 0: 10 / Z
   int reference_max_iterations = 2000;
   bool reference_monotone = false;
+  // Sliders the map barely sees get a prior toward rest (observability.h); <= 0 turns it off.
+  double min_visibility = kDefaultMinVisibility;
 };
 
 struct SolveSummary {
@@ -68,6 +72,14 @@ class Session {
   // not explain on average stops being "expression"; then the targets are rebuilt and the curves must be solved
   // again. Returns the RMS size of the move (rig units) in *shift.
   Status refine_neutral(double* shift);
+  // The actor's identity offset (identity.h), after estimate_neutral(kActor) and set_solve_options: solves a sample
+  // of the take in rounds with the fast method and the whole-face pose, and sets the offset every later solve uses
+  // (fast: in the model; reference: taken off the targets). The curves must be solved again afterwards.
+  Status estimate_identity(const IdentityOptions& options, IdentityReport* report);
+  const Eigen::VectorXd& identity_offset() const { return identity_; }
+  const IdentityReport& identity_report() const { return identity_report_; }
+  // Per slider, how well the map sees it (observability.h), with the current zones' weights.
+  const Observability& observability();
   Status reference_begin(int first, int count);
   // Runs up to n iterations; *done = the stopping rule held. Writes the block's sliders into the curves.
   Status reference_iterate(int n, bool* done);
@@ -107,6 +119,15 @@ class Session {
   void note_held_frame(int t);
   // Solves frame t with the fast method (anchor: see FastSolver::solve_frame) and records its energies and pose.
   void solve_fast_frame(int t, const double* anchor, double anchor_weight);
+  void prepare_fast();
+  // Fast solves of the frames (in order, warm-started from each other, no smoothing) with `solver` and the
+  // offset delta; fills sliders (N by frames), poses (12 by frames) and the mean rig-frame residual per point (3K),
+  // and, if asked, the sums whose ratio is the take's scale correction. Returns the realigned energy.
+  double solve_sample(FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
+                      Eigen::MatrixXd* sliders, Eigen::MatrixXd* poses, Eigen::VectorXd* mean_residual,
+                      Eigen::Vector2d* scale_fit);
+  void update_actor_neutral();
+  void build_actor_targets();
 
   RigSpace space_;
   bool has_space_ = false;
@@ -116,7 +137,13 @@ class Session {
   std::vector<unsigned char> valid_;     // K * P
   std::vector<int> valid_count_;         // P
   NeutralEstimate neutral_;
+  NeutralMethod neutral_method_ = NeutralMethod::kMean;
   bool has_neutral_ = false;
+  Eigen::VectorXd identity_;             // 3K: the actor's identity offset (kActor), rig units
+  IdentityReport identity_report_;
+  double prior_scale_ = 1.0;             // how much of the observability prior applies (estimate_identity)
+  Observability observability_;
+  bool observability_ready_ = false;
   Eigen::MatrixXd targets_;              // 3K by P
   Eigen::MatrixXd curves_;               // N by P
   Eigen::MatrixXd frame_energy_;         // 2 by P

@@ -5,8 +5,14 @@ import type { RigSpace } from '../domain/rig-space';
 import type { GlissoirRawModule } from '../wasm-build/glissoir.js';
 import { reachRuns } from './reach-runs';
 
-/** The four neutral estimations of the thesis (§3.3.1), in the C ABI's order. */
-export const NEUTRAL_METHODS = ['mean', 'mean-zones', 'rbf', 'rbf-zones'] as const;
+/** The four neutral estimations of the thesis (§3.3.1), then 'actor' (the rig's own neutral plus the actor's
+ * estimated identity offset, wasm/src/core/identity.h), in the C ABI's order. */
+export const NEUTRAL_METHODS = ['mean', 'mean-zones', 'rbf', 'rbf-zones', 'actor'] as const;
+/** How the actor's identity offset is estimated with the 'actor' neutral (core/identity.h), in the C ABI's order. */
+export const IDENTITY_MODES = ['none', 'residual', 'envelope', 'smooth', 'auto'] as const;
+export type IdentityMode = (typeof IDENTITY_MODES)[number];
+/** The default neutral, the same in the app, the worker and the CLI (docs/solver.md says why). */
+export const DEFAULT_NEUTRAL: NeutralMethod = 'actor';
 export type NeutralMethod = (typeof NEUTRAL_METHODS)[number];
 export const SOLVE_METHODS = ['fast', 'reference'] as const;
 export const REALIGN_MODES = ['global', 'zones', 'global+zones'] as const;
@@ -41,6 +47,13 @@ export interface SolveSettings {
   /** Reference: skip a step Algorithm 1 could not make lower the energy (not in the thesis, which never stops on
    * facecap without it; see reference_solver.h). Default true; false runs Algorithm 2 exactly as printed. */
   referenceMonotone: boolean;
+  /** With the 'actor' neutral: how the actor's identity offset is estimated (core/identity.h). */
+  identity: IdentityMode;
+  /** Frames [first, last] the user marked as the actor's neutral pose (identity from their shape), or null. */
+  neutralFrames: [number, number] | null;
+  /** Sliders the map barely sees (visibility under this fraction of the face's radius) get a prior toward rest;
+   * 0 turns it off (core/observability.h). */
+  minVisibility: number;
 }
 
 export const SOLVE_DEFAULTS: SolveSettings = {
@@ -58,7 +71,37 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   gamma: 0,
   referenceMaxIterations: 2000,
   referenceMonotone: true,
+  identity: 'auto',
+  neutralFrames: null,
+  minVisibility: 0.002,
 };
+
+/** What the identity estimation did (gl_session_estimate_identity). */
+export interface IdentityReport {
+  mode: IdentityMode;
+  sampleFrames: number;
+  rounds: number;
+  /** RMS of the identity offset over the points, rig units. */
+  offsetRms: number;
+  /** The sample's realigned energy on the rig's own neutral, and with the offset. */
+  energyStart: number;
+  energyEnd: number;
+  /** RMS residual per coordinate after the estimate (rig units): the tracking noise the solve sees. */
+  noise: number;
+  /** Share of the observability prior the solve applies (0 on a clean take of the rig's own face, up to 1). */
+  priorScale: number;
+}
+
+/** Per slider, how well the map sees it (core/observability.h). */
+export interface SliderVisibility {
+  /** Fraction of the face's RMS radius, per slider (rig space order). */
+  visibility: Float64Array;
+  /** Per slider, the largest point displacement of a full-range move, fraction of the face's RMS radius. */
+  peak: Float64Array;
+  threshold: number;
+  /** Indices of the sliders under the threshold (regularised toward rest). */
+  unseen: number[];
+}
 
 export interface NeutralInfo {
   method: NeutralMethod;
@@ -267,7 +310,38 @@ export class SolverSession {
       raw._gl_session_set_solve_options(this.ptr, method, s.realign, s.smooth, s.sparsity, mode, s.zoneMaxScale, s.zoneMaxDegrees, s.zoneMaxShift, s.maxIterations),
     );
     this.check(raw._gl_session_set_reference_options(this.ptr, s.epsilon, s.gamma, s.referenceMaxIterations, s.referenceMonotone ? 1 : 0));
+    this.check(raw._gl_session_set_prior_options(this.ptr, s.minVisibility));
     return s;
+  }
+
+  /**
+   * The actor's identity offset (after estimateNeutral('actor') and setSolveSettings): solves a sample of the take in
+   * rounds; solve the take afterwards. neutralFrames: [first, last] frames the user marked neutral, or null.
+   */
+  estimateIdentity(mode: IdentityMode, neutralFrames: [number, number] | null = null, tuning: { rounds?: number; sampleFrames?: number; quantile?: number; smoothWidth?: number } = {}): IdentityReport {
+    const index = IDENTITY_MODES.indexOf(mode);
+    if (index < 0) throw new SolverError(5, `identity: unknown mode "${mode}" (expected ${IDENTITY_MODES.join(', ')})`);
+    const [first, last] = neutralFrames ?? [-1, -1];
+    const out = this.readDoubles(8, (ptr) =>
+      this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? 8, tuning.sampleFrames ?? 400, tuning.quantile ?? 0.02, tuning.smoothWidth ?? 0.35, first, last, ptr),
+    );
+    return { mode: IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7] };
+  }
+
+  /** The identity offset now, 3K in rig units (zeros before any estimate). */
+  identityOffset(): Float64Array {
+    return this.readDoubles(3 * this.points, (ptr) => this.api.raw._gl_session_identity_offset(this.ptr, ptr));
+  }
+
+  /** Per slider, how well the map sees it, with the threshold under which a slider is regularised toward rest. */
+  sliderVisibility(): SliderVisibility {
+    const out = this.readDoubles(2 * this.sliders + 1, (ptr) => this.api.raw._gl_session_slider_visibility(this.ptr, ptr));
+    const visibility = out.slice(0, this.sliders);
+    const peak = out.slice(this.sliders + 1);
+    const threshold = out[this.sliders];
+    const unseen: number[] = [];
+    visibility.forEach((v, j) => v < threshold && unseen.push(j));
+    return { visibility, peak, threshold, unseen };
   }
 
   /** Fast method on frames [first, first + count). */

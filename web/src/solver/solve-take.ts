@@ -2,7 +2,7 @@
 // (§3.3.1), solve (fast in chunks, or the thesis' reference), corrections. Platform-free: the CLI, the benchmark
 // and the tests call it with a GlissoirApi they loaded; the worker runs the same steps chunk by chunk.
 import type { RigSpace } from '../domain/rig-space';
-import type { GlissoirApi, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, SolverSession } from './glissoir-api';
+import type { GlissoirApi, IdentityReport, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, SolverSession } from './glissoir-api';
 import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
 import type { RetargetPoints } from './retarget-input';
 
@@ -35,6 +35,24 @@ export interface SolveTakeResult {
   solveSeconds: number;
   neutralSeconds: number;
   warnings: string[];
+  /** With the 'actor' neutral: what the identity estimation did. */
+  identity: IdentityReport | null;
+  /** Sliders the map barely sees (regularised toward rest), by name. */
+  unseenSliders: string[];
+}
+
+/**
+ * With the 'actor' neutral, the actor's identity offset is estimated after the solve settings and before the solve
+ * (core/identity.h); the thesis' neutrals carry the actor's face in their Neutral_track and need nothing more.
+ * Shared by solveTake and the worker, so the app and the CLI run the same steps.
+ */
+export function prepareIdentity(session: SolverSession, neutral: NeutralMethod, settings: SolveSettings): IdentityReport | null {
+  if (neutral !== 'actor') return null;
+  return session.estimateIdentity(settings.identity, settings.neutralFrames);
+}
+
+export function unseenSliderNames(session: SolverSession, space: RigSpace): string[] {
+  return session.sliderVisibility().unseen.map((j) => space.sliderNames[j]);
 }
 
 export function setUpSession(session: SolverSession, space: RigSpace, points: RetargetPoints, zoneWeights: Record<string, number> = {}): void {
@@ -52,6 +70,8 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     const neutral = session.estimateNeutral(options.neutral);
     const t1 = performance.now();
     const settings = session.setSolveSettings(options.settings);
+    const identity = prepareIdentity(session, options.neutral, settings);
+    const t1b = performance.now();
     const frames = points.frameCount;
     if (settings.method === 'fast') {
       const steps = fastSolveSteps(frames, options.chunkFrames ?? 500, settings);
@@ -85,12 +105,14 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
       automatic,
       head: session.headRotations(),
       frameCount: frames,
-      neutral,
+      neutral: identity ? session.neutral(options.neutral) : neutral,
       summary: session.summary(),
       settings,
-      solveSeconds: (t2 - t1) / 1000,
-      neutralSeconds: (t1 - t0) / 1000,
+      solveSeconds: (t2 - t1b) / 1000,
+      neutralSeconds: (t1b - t0) / 1000,
       warnings: session.warnings(),
+      identity,
+      unseenSliders: unseenSliderNames(session, space),
     };
   } finally {
     session.dispose();
