@@ -7,7 +7,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
-import { REALIGN_MODES, SOLVE_DEFAULTS, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
+import { DEFAULT_NEUTRAL, REALIGN_MODES, SOLVE_DEFAULTS, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
 import { fastSolveSteps, runFastSolveStep } from '../solver/fast-solve-steps';
 import { loadFacecapCase, REPO_ROOT, weightMae } from '../solver/facecap-ground-truth';
 import type { RetargetPoints } from '../solver/retarget-input';
@@ -248,6 +248,33 @@ export async function benchCommand(args: string[]): Promise<number> {
     return { smooth: 0.5, smoothSweeps, seconds: round(seconds), framesPerSecond: round(frames / seconds), weightMae: round(weightMae(curves, recorded, n, frames), 4) };
   };
   const smoothing = { causal: runSmoothing(0), twoSided: runSmoothing(SOLVE_DEFAULTS.smoothSweeps) };
+  // The default of the app and the CLI (docs/solver.md): the actor neutral with its identity estimated (auto) on a
+  // sample of the take, then the whole take, chunked as the worker does; best of three, identity included.
+  const actorRuns: number[] = [];
+  let actor: { summary: ReturnType<SolverSession['summary']>; curves: Float64Array; identity: ReturnType<SolverSession['estimateIdentity']> } | null = null;
+  for (let run = 0; run < 3; run++) {
+    const session = api.createSession();
+    setUpSession(session, facecap.space, points);
+    session.estimateNeutral(DEFAULT_NEUTRAL);
+    const applied = session.setSolveSettings({ ...settings, method: 'fast' });
+    const t0 = performance.now();
+    const identity = session.estimateIdentity(applied.identity, applied.neutralFrames);
+    for (const step of fastSolveSteps(frames, 500, applied)) runFastSolveStep(session, step);
+    actorRuns.push((performance.now() - t0) / 1000);
+    actor = { summary: session.summary(), curves: session.curves(), identity };
+    session.dispose();
+  }
+  const actorSeconds = Math.min(...actorRuns);
+  const actorDefault = {
+    neutral: DEFAULT_NEUTRAL,
+    identity: actor!.identity.mode,
+    frames,
+    seconds: round(actorSeconds),
+    runs: actorRuns.map((s) => round(s, 4)),
+    framesPerSecond: round(frames / actorSeconds),
+    energyRealigned: round(actor!.summary.energyRealigned),
+    weightMae: round(weightMae(actor!.curves, recorded, n, frames), 4),
+  };
   const fastFps = frames / fastSeconds;
   const equalEnergy = runReferenceToEnergy(Math.min(frames, 100), 2000, 60);
   const reference = runReference(true, referenceFrames, 2000);
@@ -269,6 +296,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     referenceToFastEnergy: equalEnergy,
     correctionReblend,
     smoothing,
+    actorDefault,
     neutralSeconds: round(neutralSeconds),
     heapMB: round(heapMB, 4),
   };
@@ -289,6 +317,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     }
   }
   const nativeFast = (native as { fast?: { framesPerSecond: number } } | null)?.fast;
+  const nativeActor = (native as { actor?: { framesPerSecond: number } } | null)?.actor;
   const result = {
     case: {
       frames,
@@ -307,12 +336,16 @@ export async function benchCommand(args: string[]): Promise<number> {
       fastEnergyOverReferenceOnSameFrames: round(reference.fastOnSameFrames.energyRealigned / reference.energyRealigned, 4),
       fastEnergyOverExactThesisOnSameFrames: round(thesis.fastOnSameFrames.energyRealigned / thesis.energyRealigned, 4),
       wasmOverNativeTime: nativeFast ? round(nativeFast.framesPerSecond / fastFps, 4) : null,
+      actorDefaultWasmOverNativeTime: nativeActor ? round(nativeActor.framesPerSecond / (frames / actorSeconds), 4) : null,
+      actorDefaultOverThesisMeanTime: round(actorSeconds / fastSeconds, 4),
     },
     targets: {
       fastAtLeast100xReferenceAtEqualEnergy: fastFps / equalEnergy.framesPerSecond >= 100,
       fastEnergyNotAboveReference: reference.fastOnSameFrames.energyRealigned <= reference.energyRealigned,
       wholeTakeUnderOneSecondInWasm: fastSeconds < 1,
       wasmWithin1_5xNative: nativeFast ? nativeFast.framesPerSecond / fastFps <= 1.5 : null,
+      actorDefaultUnderOneSecondInWasm: actorSeconds < 1,
+      actorDefaultWasmWithin1_5xNative: nativeActor ? nativeActor.framesPerSecond / (frames / actorSeconds) <= 1.5 : null,
     },
     peakMemoryMB: { nodeRss: round(process.memoryUsage().rss / 2 ** 20, 4), wasmHeap: round(heapMB, 4), native: (native as { peakRssMB?: number } | null)?.peakRssMB ?? null },
   };

@@ -10,6 +10,10 @@ import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { allVertexRefs } from '../rig/rig-evaluator';
 import type { Rig } from '../rig/rig-model';
 import { readArrayBuffer } from '../node/read-array-buffer';
+import { parseMap } from '../correspondence/map-io';
+import { buildRigSpace } from '../rig/rig-space-builder';
+import { loadGlissoirNode } from '../solver/wasm-node';
+import { SOLVE_DEFAULTS } from '../solver/glissoir-api';
 
 export const RIG_USAGE = `usage: glissoir rig --rig FILE.glb [options]
   --rig FILE          the glTF/GLB rig
@@ -17,6 +21,8 @@ export const RIG_USAGE = `usage: glissoir rig --rig FILE.glb [options]
   --no-rig-def        ignore a sidecar next to the rig
   --trials N          random slider vectors for the linearisation error (default 100)
   --seed N            seed of those vectors (default 1)
+  --map FILE          a correspondence map: also report how well its points see each slider (observability;
+                      sliders under the threshold are held near rest by the solve, docs/solver.md)
   --states LIST       extra states per segment to report the error for, comma-separated (default 0,1,3 when a
                       slider moves joints, else 0)`;
 
@@ -70,6 +76,32 @@ export function rigReport(rig: Rig, sidecar: string | null, options: { trials: n
   };
 }
 
+/** How well the map's bound points see each slider, through the solver's own measure (core/observability.h). */
+export async function mapObservability(rig: Rig, mapPath: string) {
+  if (!existsSync(mapPath)) throw new Error(`${mapPath}: no such file`);
+  const name = basename(mapPath);
+  const map = parseMap(readFileSync(mapPath, 'utf8'), name);
+  const vertices = map.points.flatMap((p) => (p.vertex ? [p.vertex] : []));
+  if (vertices.length < 3) throw new Error(`${name}: ${vertices.length} bound point(s); at least 3 are needed`);
+  const space = buildRigSpace(rig, vertices);
+  const api = await loadGlissoirNode();
+  const session = api.createSession();
+  try {
+    session.setRigSpace(space);
+    session.setSolveSettings({ minVisibility: SOLVE_DEFAULTS.minVisibility });
+    const v = session.sliderVisibility();
+    return {
+      map: name,
+      points: vertices.length,
+      threshold: v.threshold,
+      unseen: v.unseen.map((j) => space.sliderNames[j]),
+      sliders: space.sliderNames.map((s, j) => ({ name: s, visibility: round(v.visibility[j], 4), peak: round(v.peak[j], 4) })),
+    };
+  } finally {
+    session.dispose();
+  }
+}
+
 export async function rigCommand(args: string[]): Promise<number> {
   const { values } = parseArgs({
     args,
@@ -80,6 +112,7 @@ export async function rigCommand(args: string[]): Promise<number> {
       trials: { type: 'string' },
       seed: { type: 'string' },
       states: { type: 'string' },
+      map: { type: 'string' },
       help: { type: 'boolean' },
     },
     strict: true,
@@ -107,6 +140,8 @@ export async function rigCommand(args: string[]): Promise<number> {
   if (sidecarPath && !existsSync(sidecarPath)) throw new Error(`${sidecarPath}: no such file`);
   const sidecar = sidecarPath ? { name: basename(sidecarPath), text: readFileSync(sidecarPath, 'utf8') } : undefined;
   const { rig } = await loadRig(readArrayBuffer(values.rig), basename(values.rig), sidecar);
-  process.stdout.write(`${JSON.stringify(rigReport(rig, sidecarPath, { trials, seed, states }))}\n`);
+  const report: Record<string, unknown> = rigReport(rig, sidecarPath, { trials, seed, states });
+  if (values.map) report.observability = await mapObservability(rig, values.map);
+  process.stdout.write(`${JSON.stringify(report)}\n`);
   return 0;
 }

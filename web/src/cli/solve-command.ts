@@ -15,7 +15,7 @@ import { importOptionsFromFlags, joinAxisArguments, PERFORMANCE_FLAGS, PERFORMAN
 import { importPerformance } from '../performance/import-performance';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
-import { NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, type NeutralMethod, type RealignMode, type SolveMethod } from '../solver/glissoir-api';
+import { DEFAULT_NEUTRAL, IDENTITY_MODES, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod } from '../solver/glissoir-api';
 import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
@@ -26,7 +26,12 @@ export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --
   --rig-def FILE         its sidecar NAME.rig.json (default: next to the rig if it exists)
   --map FILE             correspondence map (glissoir.map JSON)
   --out FILE             curves to write (glissoir.curves JSON)
-  --neutral M            mean | mean-zones | rbf | rbf-zones (default mean)
+  --neutral M            actor | mean | mean-zones | rbf | rbf-zones (default actor: the rig's own neutral plus
+                         the actor's estimated identity; the other four are the thesis' methods; docs/solver.md)
+  --identity M           with --neutral actor: auto | envelope | residual | smooth | none (default auto)
+  --neutral-frames A-B   with --neutral actor: frames A..B (or one frame A) hold the actor's neutral pose
+  --min-visibility V     sliders the map barely sees (visibility < V x the face's radius) are held near rest;
+                         0 turns it off (default 0.002)
   --method M             fast | reference (default fast)
   --realign N            realign every N iterations, 0 = never (default 1)
   --realign-mode M       global | zones | global+zones (default global)
@@ -62,6 +67,15 @@ function number(flag: string, value: string | undefined, fallback: number, min =
   return v;
 }
 
+/** "12" or "0-12": an inclusive frame range. */
+export function parseFrameRange(flag: string, text: string): [number, number] {
+  const m = /^(\d+)(?:-(\d+))?$/.exec(text.trim());
+  if (!m) throw new Error(`--${flag} "${text}": expected FIRST-LAST or FRAME (whole frame numbers, e.g. 0-12)`);
+  const first = Number(m[1]), last = Number(m[2] ?? m[1]);
+  if (last < first) throw new Error(`--${flag} "${text}": the last frame comes before the first`);
+  return [first, last];
+}
+
 export function readCorrections(path: string): CorrectionKeyRecord[] {
   const name = basename(path);
   const json = parseJsonText(readFileSync(path, 'utf8'), (place) => new Error(`${name}: not valid JSON (${place})`));
@@ -92,6 +106,9 @@ export async function solveCommand(args: string[]): Promise<number> {
       'reference-frames': { type: 'string' },
       'reference-exact': { type: 'boolean' },
       'refine-neutral': { type: 'string' },
+      identity: { type: 'string' },
+      'neutral-frames': { type: 'string' },
+      'min-visibility': { type: 'string' },
       corrections: { type: 'string' },
       help: { type: 'boolean' },
     },
@@ -103,7 +120,12 @@ export async function solveCommand(args: string[]): Promise<number> {
   }
   for (const flag of ['rig', 'performance', 'map', 'out'] as const)
     if (!values[flag]) throw new Error(`--${flag} is required\n${SOLVE_USAGE}`);
-  const neutral = oneOf<NeutralMethod>('neutral', values.neutral, NEUTRAL_METHODS, 'mean');
+  const neutral = oneOf<NeutralMethod>('neutral', values.neutral, NEUTRAL_METHODS, DEFAULT_NEUTRAL);
+  const identity = oneOf<IdentityMode>('identity', values.identity, IDENTITY_MODES, SOLVE_DEFAULTS.identity);
+  const neutralFrames = values['neutral-frames'] !== undefined ? parseFrameRange('neutral-frames', values['neutral-frames']) : null;
+  if ((values.identity !== undefined || neutralFrames) && neutral !== 'actor')
+    throw new Error(`--identity and --neutral-frames apply to --neutral actor (not "${neutral}")`);
+  const minVisibility = number('min-visibility', values['min-visibility'], SOLVE_DEFAULTS.minVisibility);
   const method = oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, 'fast');
   const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global');
   const realign = Math.round(number('realign', values.realign, 1));
@@ -147,7 +169,9 @@ export async function solveCommand(args: string[]): Promise<number> {
   }
 
   const api = await loadGlissoirNode();
-  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !values['reference-exact'] };
+  if (neutralFrames && neutralFrames[1] >= points.frameCount)
+    throw new Error(`--neutral-frames ${neutralFrames.join('-')}: ${perfName} has frames 0-${points.frameCount - 1}`);
+  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !values['reference-exact'], identity, neutralFrames, minVisibility };
   const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral });
   let result = first;
   if (keys.length > 0) {
@@ -173,6 +197,11 @@ export async function solveCommand(args: string[]): Promise<number> {
     ...(smooth > 0 ? { smoothSweeps } : {}),
     sparsity,
     ...(refineNeutral > 0 ? { refineNeutral } : {}),
+    ...(result.identity
+      ? { identity: { mode: result.identity.mode, asked: identity, offsetRms: round(result.identity.offsetRms), sampleFrames: result.identity.sampleFrames, ...(neutralFrames ? { neutralFrames } : {}) } }
+      : {}),
+    minVisibility,
+    unseenSliders: result.unseenSliders,
     ...(Object.keys(zoneWeights).length ? { zoneWeights } : {}),
     ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations, referenceExact: !!values['reference-exact'] } : {}),
     corrections: keys.length,

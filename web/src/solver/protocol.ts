@@ -4,7 +4,7 @@
 // request's id stops it (the response then says cancelled: true and holds the frames solved so far).
 // Typed arrays in payloads are transferred, not copied (see transferablesOf).
 import type { RigSpace } from '../domain/rig-space';
-import type { NeutralInfo, NeutralMethod, SolveSettings, SolveSummary } from './glissoir-api';
+import type { IdentityReport, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary } from './glissoir-api';
 
 export interface SolverInfo {
   version: string;
@@ -40,8 +40,12 @@ export interface SolveResponse extends CurvesPayload {
   settings: SolveSettings;
   seconds: number;
   cancelled: boolean;
-  /** After neutral refinement: the neutral the curves were solved against (the estimated one otherwise). */
+  /** After neutral refinement or the identity estimation: the neutral the curves were solved against. */
   neutral?: NeutralInfo;
+  /** With the 'actor' neutral: what the identity estimation did (core/identity.h). */
+  identity: IdentityReport | null;
+  /** Sliders this map barely sees (regularised toward rest; core/observability.h), as slider indices. */
+  unseen: number[];
 }
 
 /** Requests, keyed by type, with their payloads and the payload of their successful response. */

@@ -68,7 +68,6 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     setUpSession(session, space, points, options.zoneWeights);
     const t0 = performance.now();
     const neutral = session.estimateNeutral(options.neutral);
-    const t1 = performance.now();
     const settings = session.setSolveSettings(options.settings);
     const identity = prepareIdentity(session, options.neutral, settings);
     const t1b = performance.now();

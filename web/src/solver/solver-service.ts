@@ -1,6 +1,7 @@
 // What the solver worker does, as plain logic over a GlissoirApi: importable and tested in Node, while
 // solver.worker.ts is only the message shell around it. One session per service.
 import { SOLVE_DEFAULTS, type GlissoirApi, type NeutralInfo, type NeutralMethod, type SolverSession } from './glissoir-api';
+import { prepareIdentity } from './solve-take';
 import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
 import type { CurvesPayload, SolverRequests, SolverRequestType } from './protocol';
 
@@ -65,6 +66,8 @@ export class SolverService {
       const applied = s.setSolveSettings({ ...SOLVE_DEFAULTS, ...settings });
       const frames = s.frameCount;
       const t0 = performance.now();
+      // The actor's identity (neutral 'actor'), the same step solveTake runs before the passes.
+      const identity = prepareIdentity(s, this.neutralMethod ?? 'mean', applied);
       let cancelled = false;
       let refined: NeutralInfo | undefined;
       if (applied.method === 'fast') {
@@ -87,7 +90,7 @@ export class SolverService {
             }
           }
         }
-        if (rounds > 0 && this.neutralMethod) refined = s.neutral(this.neutralMethod);
+        if ((rounds > 0 || identity) && this.neutralMethod) refined = s.neutral(this.neutralMethod);
       } else {
         const count = Math.min(frames, referenceFrames ?? frames);
         s.referenceBegin(0, count);
@@ -113,6 +116,8 @@ export class SolverService {
         seconds,
         cancelled,
         ...(refined ? { neutral: refined } : {}),
+        identity,
+        unseen: s.sliderVisibility().unseen,
       };
       warmUpCorrections(s, response.automatic);
       return response;

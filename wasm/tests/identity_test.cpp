@@ -1,0 +1,132 @@
+// The actor's identity (core/identity.h) on a small made-up rig where the answer is known: the actor's neutral is
+// the rig's plus an offset that lies partly along a slider (read as expression without the estimate) and partly
+// where no slider reaches; the take moves the head and is in other units. Also the observability prior
+// (core/observability.h) and the bad-input messages.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "core/identity.h"
+#include "core/observability.h"
+#include "core/session.h"
+#include "test_rigs.h"
+
+namespace glissoir {
+namespace {
+
+struct ActorTake {
+  testing_rigs::FlatRig flat = testing_rigs::make_rig(30, 6, 5);
+  Session session;
+  Eigen::MatrixXd truth;  // N by P
+  std::vector<float> positions;
+
+  // identity_along: the offset's part along slider 0's delta; identity_free: a smooth field no slider makes.
+  void make(int frames, double identity_along, double identity_free, bool marked_neutral_first = false) {
+    ASSERT_TRUE(session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
+                                      flat.neutral.data(), flat.rest.data()).ok());
+    const RigSpace& sp = session.rig_space();
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    truth = Eigen::MatrixXd::Zero(flat.n, frames);
+    for (int t = 0; t < frames; ++t)
+      for (int j = 0; j < flat.n; j += 2)  // the one-sided sliders; each relaxes to 0 on some frames
+        truth(j, t) = (t + j) % 7 == 0 ? 0.0 : u(rng);
+    if (marked_neutral_first) truth.col(0).setZero();
+    Eigen::VectorXd identity = identity_along * sp.segment_slopes.col(sp.segment_of(0, 0.0));
+    for (int i = 0; i < flat.k; ++i)
+      identity.segment<3>(3 * i) += identity_free * Eigen::Vector3d(sp.neutral[3 * i + 1], 0.5, -sp.neutral[3 * i]);
+    positions.assign(static_cast<size_t>(3) * flat.k * frames, 0.0f);
+    Eigen::VectorXd f(3 * flat.k);
+    for (int t = 0; t < frames; ++t) {
+      evaluate_rig(sp, truth.col(t).data(), f.data());
+      f += identity;
+      // Head motion (up to ~6 degrees, a translation) and other units (x 2.5).
+      const Eigen::Matrix3d r = Eigen::AngleAxisd(0.1 * std::sin(0.3 * t), Eigen::Vector3d(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+      const Eigen::Vector3d tr(0.2 * std::cos(0.2 * t), 0.1, -0.3);
+      for (int i = 0; i < flat.k; ++i) {
+        const Eigen::Vector3d x = 2.5 * (r * f.segment<3>(3 * i) + tr);
+        for (int a = 0; a < 3; ++a) positions[(static_cast<size_t>(t) * flat.k + i) * 3 + a] = static_cast<float>(x[a]);
+      }
+    }
+    ASSERT_TRUE(session.set_performance(flat.k, frames, positions.data()).ok());
+    ASSERT_TRUE(session.estimate_neutral(NeutralMethod::kActor).ok());
+    SolveOptions o;
+    o.min_visibility = 0.0;
+    ASSERT_TRUE(session.set_solve_options(o).ok());
+  }
+
+  double solve_mae(IdentityMode mode, int neutral_first = -1, int neutral_last = -1) {
+    IdentityOptions io;
+    io.mode = mode;
+    io.neutral_first = neutral_first;
+    io.neutral_last = neutral_last;
+    IdentityReport rep;
+    EXPECT_TRUE(session.estimate_identity(io, &rep).ok());
+    EXPECT_TRUE(session.solve_range(0, session.frame_count()).ok());
+    return (session.automatic_curves() - truth).cwiseAbs().mean();
+  }
+};
+
+TEST(Identity, TheRigsOwnFaceComesBackExactlyAndAutoKeepsIt) {
+  ActorTake take;
+  take.make(120, 0.0, 0.0);
+  EXPECT_LT(take.solve_mae(IdentityMode::kAuto), 1e-4);
+  EXPECT_EQ(take.session.identity_report().mode, IdentityMode::kNone);
+}
+
+TEST(Identity, AnotherActorNeedsTheIdentityEstimate) {
+  ActorTake off, on;
+  off.make(120, 0.25, 0.05);
+  on.make(120, 0.25, 0.05);
+  const double without = off.solve_mae(IdentityMode::kNone);
+  const double with = on.solve_mae(IdentityMode::kAuto);
+  std::printf("identity off: MAE %.4f, auto (%s): %.4f\n", without, identity_mode_name(on.session.identity_report().mode), with);
+  EXPECT_EQ(on.session.identity_report().mode, IdentityMode::kEnvelope);
+  EXPECT_GT(without, 0.02);  // the offset along slider 0 is read as expression, the rest pushes the others
+  EXPECT_LT(with, 0.25 * without);
+  EXPECT_LT(with, 0.01);
+}
+
+TEST(Identity, AMarkedNeutralFrameGivesTheIdentity) {
+  ActorTake take;
+  take.make(120, 0.25, 0.05, /*marked_neutral_first=*/true);
+  EXPECT_LT(take.solve_mae(IdentityMode::kAuto, 0, 0), 5e-3);
+}
+
+TEST(Identity, NamesWhatIsWrong) {
+  ActorTake take;
+  take.make(20, 0.0, 0.0);
+  IdentityOptions io;
+  io.neutral_first = 5;
+  io.neutral_last = 40;
+  const Status st = take.session.estimate_identity(io, nullptr);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(st.message.find("5-40"), std::string::npos) << st.message;
+  ASSERT_TRUE(take.session.estimate_neutral(NeutralMethod::kMean).ok());
+  const Status thesis = take.session.estimate_identity(IdentityOptions(), nullptr);
+  EXPECT_FALSE(thesis.ok());
+  EXPECT_NE(thesis.message.find("\"mean\""), std::string::npos) << thesis.message;
+}
+
+TEST(Observability, ASliderThatMovesNoPointIsUnseenAndHeldAtRest) {
+  testing_rigs::FlatRig flat = testing_rigs::make_rig(20, 4, 3);
+  // Slider 2 (states 0, 1) moves one point by a hair: barely seen.
+  const int first_state_of_2 = flat.offsets[2];
+  for (int i = 0; i < 3 * flat.k; ++i)
+    flat.positions[static_cast<size_t>(first_state_of_2 + 1) * 3 * flat.k + i] = flat.neutral[i] + (i == 0 ? 1e-5 : 0.0);
+  RigSpace space;
+  ASSERT_TRUE(testing_rigs::build(flat, &space).ok());
+  Observability o;
+  slider_observability(space, single_zone(flat.k), kDefaultMinVisibility, &o);
+  ASSERT_EQ(o.unseen.size(), 1u);
+  EXPECT_EQ(o.unseen[0], 2);
+  EXPECT_GT(o.prior[2], 0.0);
+  EXPECT_EQ(o.prior[0], 0.0);
+  EXPECT_GT(o.visibility[0], 100 * o.visibility[2]);
+}
+
+}  // namespace
+}  // namespace glissoir

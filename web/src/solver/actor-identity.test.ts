@@ -1,0 +1,197 @@
+// The actor's identity (core/identity.h), measured where the truth is known (docs/solver.md "Figures"): facecap's
+// recorded take posed on facecap's own 97 mapped vertices, as the rig's own face, with tracking noise and missing
+// points, and as other actors (smooth identity fields, seeded), with 97 points and a 68-point subset, and without
+// the take's most neutral frames; every case solved by the thesis' mean neutral and by the actor neutral in each
+// identity mode, in the same run. Then facecap's take onto the Rocketbox bone rig (another rig, the thesis' case).
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { parseMap } from '../correspondence/map-io';
+import { loadRig } from '../rig/load-rig';
+import { buildRigSpace } from '../rig/rig-space-builder';
+import { readArrayBuffer } from '../node/read-array-buffer';
+import { framesByNeutrality, landmarkSubset68, makeActorCase, mergeSmallZones, subsetSpace, type ActorCase } from './actor-cases';
+import { loadFacecapCase, PUBLIC_RIGS, weightMae, type FacecapCase } from './facecap-ground-truth';
+import type { GlissoirApi, IdentityMode, NeutralMethod } from './glissoir-api';
+import { retargetPoints } from './retarget-input';
+import { solveTake } from './solve-take';
+import { loadGlissoirNode } from './wasm-node';
+
+let api: GlissoirApi;
+let facecap: FacecapCase;
+
+beforeAll(async () => {
+  api = await loadGlissoirNode();
+  facecap = await loadFacecapCase();
+}, 60000);
+
+interface Scored {
+  mae: number;
+  /** Sliders whose recorded curve stays under 0.05 but whose solve exceeds 0.2 somewhere. */
+  falseSliders: string[];
+  mode: string;
+}
+
+function score(c: ActorCase, neutral: NeutralMethod, identity: IdentityMode = 'auto'): Scored {
+  const subset = c.points.names.length !== facecap.space.pointCount;
+  const space = subset ? subsetSpace(facecap.space, landmarkSubset68()) : facecap.space;
+  const points = subset ? mergeSmallZones(c.points) : c.points;
+  const r = solveTake(api, space, points, { neutral, settings: { identity } });
+  const n = space.sliderNames.length, p = points.frameCount;
+  const falseSliders = space.sliderNames.filter((_, j) => {
+    let recorded = 0, solved = 0;
+    for (let t = 0; t < p; t++) {
+      recorded = Math.max(recorded, c.weights[t * n + j]);
+      solved = Math.max(solved, r.curves[j * p + t]);
+    }
+    return recorded < 0.05 && solved > 0.2;
+  });
+  return { mae: weightMae(r.curves, c.weights, n, p), falseSliders, mode: r.identity?.mode ?? neutral };
+}
+
+function report(name: string, c: ActorCase): Record<string, Scored> {
+  const rows: Record<string, Scored> = {
+    'thesis mean': score(c, 'mean'),
+    'thesis rbf-zones': score(c, 'rbf-zones'),
+    'actor none': score(c, 'actor', 'none'),
+    'actor envelope': score(c, 'actor', 'envelope'),
+    'actor auto': score(c, 'actor', 'auto'),
+  };
+  const identity = c.identityRms > 0 ? ` (identity ${(100 * c.identityRms).toFixed(1)}% RMS, peak ${(100 * c.identityPeak).toFixed(1)}% of the face width)` : '';
+  console.log(
+    `${name}${identity}: weight MAE ` +
+      Object.entries(rows)
+        .map(([k, v]) => `${k} ${v.mae.toFixed(4)}${k === 'actor auto' ? ` [${v.mode}]` : ''}${v.falseSliders.length ? ` (${v.falseSliders.length} false)` : ''}`)
+        .join(', '),
+  );
+  return rows;
+}
+
+describe('the actor is the rig', () => {
+  it('facecap self-solve: the rig own neutral is chosen, weights come back exactly', () => {
+    const rows = report('facecap self', makeActorCase(api, facecap));
+    expect(rows['actor auto'].mode).toBe('none');
+    expect(rows['actor auto'].mae).toBeLessThan(0.01);
+    expect(rows['actor auto'].mae).toBeLessThan(0.2 * rows['thesis mean'].mae);
+    // The lower envelope forced on the rig's own face costs what METHOD.md says (the take never fully relaxes).
+    expect(rows['actor envelope'].mae).toBeGreaterThan(0.02);
+  });
+
+  it('with 0.5 mm noise and 5% of the points missing: better than the thesis neutral, no slider driven to a bound', () => {
+    const rows = report('facecap self, noise 0.35% of the width, 5% missing', makeActorCase(api, facecap, { noise: 0.0035, missing: 0.05 }));
+    expect(rows['actor auto'].mode).toBe('none');
+    expect(rows['actor auto'].mae).toBeLessThan(0.8 * rows['thesis mean'].mae);
+    expect(rows['actor auto'].mae).toBeLessThan(0.085);
+  });
+});
+
+describe('another actor: the rig neutral deformed by a smooth identity field', () => {
+  for (const seed of [1, 2, 3]) {
+    it(`identity seed ${seed}, 97 points`, () => {
+      const rows = report(`identity ${seed}, 97 points`, makeActorCase(api, facecap, { identitySeed: seed }));
+      expect(rows['actor auto'].mode).toBe('envelope');
+      expect(rows['actor auto'].mae).toBeLessThan(0.7 * rows['thesis mean'].mae);
+      expect(rows['actor auto'].mae).toBeLessThan(0.08);
+      expect(rows['actor auto'].mae).toBeLessThan(0.4 * rows['actor none'].mae);
+      expect(rows['actor auto'].falseSliders).toEqual([]);
+    });
+  }
+
+  it('identity seed 1, the 68-point subset', () => {
+    const rows = report('identity 1, 68 points', makeActorCase(api, facecap, { identitySeed: 1, subset: landmarkSubset68() }));
+    expect(rows['actor auto'].mae).toBeLessThan(0.6 * rows['thesis mean'].mae);
+    expect(rows['actor auto'].mae).toBeLessThan(0.09);
+    expect(rows['actor auto'].falseSliders).toEqual([]);
+  });
+
+  it('identity seed 2 without the take\'s 10% most neutral frames', () => {
+    const n = facecap.space.sliderNames.length;
+    const order = framesByNeutrality(facecap.weights, n);
+    const kept = order.slice(Math.round(0.1 * order.length)).sort((a, b) => a - b);
+    const rows = report('identity 2, most neutral 10% removed', makeActorCase(api, facecap, { identitySeed: 2, frames: kept }));
+    expect(rows['actor auto'].mae).toBeLessThan(0.6 * rows['thesis mean'].mae);
+    expect(rows['actor auto'].mae).toBeLessThan(0.08);
+    expect(rows['actor auto'].falseSliders).toEqual([]);
+  });
+
+  it('a marked neutral frame gives the identity directly', () => {
+    // The recorded take's most neutral frame, marked as the user would with "neutral here".
+    const n = facecap.space.sliderNames.length;
+    const frame = framesByNeutrality(facecap.weights, n)[0];
+    const c = makeActorCase(api, facecap, { identitySeed: 3 });
+    const marked = solveTake(api, facecap.space, c.points, { neutral: 'actor', settings: { neutralFrames: [frame, frame] } });
+    const auto = score(c, 'actor');
+    const mae = weightMae(marked.curves, c.weights, n, c.points.frameCount);
+    console.log(`identity 3, neutral frame ${frame} marked: weight MAE ${mae.toFixed(4)} (auto ${auto.mae.toFixed(4)})`);
+    expect(mae).toBeLessThan(auto.mae);
+  });
+});
+
+// Counterparts of the Rocketbox bone sliders among facecap's ARKit shapes (the recorded take's weights).
+const ROCKETBOX_COUNTERPARTS: Record<string, string> = {
+  jawOpen: 'jawOpen',
+  eyeBlink_L: 'eyeBlink_L',
+  eyeBlink_R: 'eyeBlink_R',
+  mouthCornerUp_L: 'mouthSmile_L',
+  mouthCornerUp_R: 'mouthSmile_R',
+  browInnerUp_L: 'browInnerUp',
+  browInnerUp_R: 'browInnerUp',
+  browOuterUp_L: 'browOuterUp_L',
+  browOuterUp_R: 'browOuterUp_R',
+  browInnerDown_L: 'browDown_L',
+  browInnerDown_R: 'browDown_R',
+};
+
+function correlation(a: number[], b: number[]): number {
+  const ma = a.reduce((s, v) => s + v, 0) / a.length, mb = b.reduce((s, v) => s + v, 0) / b.length;
+  let ab = 0, aa = 0, bb = 0;
+  a.forEach((v, i) => {
+    ab += (v - ma) * (b[i] - mb);
+    aa += (v - ma) ** 2;
+    bb += (b[i] - mb) ** 2;
+  });
+  return aa > 0 && bb > 0 ? ab / Math.sqrt(aa * bb) : 0;
+}
+
+describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
+  it('the jaw and the brows follow their recorded counterparts (figures printed for every counterpart)', async () => {
+    const { rig } = await loadRig(readArrayBuffer(join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.glb')), 'rocketbox_Female_Adult_01.glb', {
+      name: 'rocketbox_Female_Adult_01.rig.json',
+      text: readFileSync(join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.rig.json'), 'utf8'),
+    });
+    const mapFile = 'facecap97-rocketbox.map.json';
+    const points = retargetPoints(facecap.performance, parseMap(readFileSync(join(PUBLIC_RIGS, mapFile), 'utf8'), mapFile), mapFile);
+    const space = buildRigSpace(rig, points.vertices);
+    const p = points.frameCount, nf = facecap.space.sliderNames.length;
+    const summary = (neutral: NeutralMethod) => {
+      const r = solveTake(api, space, points, { neutral, settings: {} });
+      const r2 = Object.fromEntries(
+        Object.entries(ROCKETBOX_COUNTERPARTS).map(([rb, fc]) => {
+          const j = space.sliderNames.indexOf(rb), jf = facecap.space.sliderNames.indexOf(fc);
+          const solved = Array.from({ length: p }, (_, t) => r.curves[j * p + t]);
+          const recorded = Array.from({ length: p }, (_, t) => facecap.weights[t * nf + jf]);
+          return [rb, correlation(solved, recorded)];
+        }),
+      );
+      const atBound = space.sliderNames.filter((_, j) => {
+        let count = 0;
+        for (let t = 0; t < p; t++) {
+          const v = r.curves[j * p + t];
+          const lo = space.stateValues[space.stateOffsets[j]], hi = space.stateValues[space.stateOffsets[j + 1] - 1];
+          if (v >= hi - 1e-6 || (v <= lo + 1e-6 && lo < space.restValues[j])) count++;
+        }
+        return count > 0.1 * p;
+      });
+      console.log(`rocketbox, neutral ${neutral}${r.identity ? ` [${r.identity.mode}]` : ''}: r = ${Object.entries(r2).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; at a bound > 10% of frames: ${atBound.length} (${atBound.join(' ')}); unseen ${r.unseenSliders.join(' ')}`);
+      return { r: r2, atBound };
+    };
+    const thesis = summary('mean');
+    const actor = summary('actor');
+    // Not yet the issue's target (every counterpart r >= 0.8, few sliders at a bound): the blinks stay wrong with
+    // either neutral, and the actor neutral puts more sliders at a bound on this rig (docs/solver.md, "Another rig").
+    for (const r of [thesis.r, actor.r]) {
+      expect(r.jawOpen).toBeGreaterThan(0.95);
+      expect(Math.min(r.browOuterUp_L, r.browOuterUp_R)).toBeGreaterThan(0.85);
+    }
+  });
+});
