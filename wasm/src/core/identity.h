@@ -33,7 +33,7 @@ enum class IdentityMode { kNone = 0, kResidual = 1, kEnvelope = 2, kSmooth = 3, 
 struct IdentityOptions {
   IdentityMode mode = IdentityMode::kAuto;
   int rounds = 8;                 // solve / update rounds on the sample
-  int max_sample_frames = 400;    // frames the estimation solves per round (evenly spread over the take)
+  int max_sample_frames = 250;    // frames the estimation solves per round (evenly spread over the take)
   double envelope_quantile = 0.02;  // kEnvelope: the "minimum" of a slider over the take, robust to noise
   double smooth_width = 0.35;     // kSmooth: Gaussian width, x the face's RMS radius
   int neutral_first = -1;         // frames [first, last] the user marked as the actor's neutral (-1: none)

@@ -77,7 +77,7 @@ describe('the actor is the rig', () => {
     expect(rows['actor envelope'].mae).toBeGreaterThan(0.02);
   });
 
-  it('with 0.5 mm noise and 5% of the points missing: better than the thesis neutral, no slider driven to a bound', () => {
+  it('with 0.5 mm noise and 5% of the points missing: better than the thesis neutral', () => {
     const rows = report('facecap self, noise 0.35% of the width, 5% missing', makeActorCase(api, facecap, { noise: 0.0035, missing: 0.05 }));
     expect(rows['actor auto'].mode).toBe('none');
     expect(rows['actor auto'].mae).toBeLessThan(0.8 * rows['thesis mean'].mae);

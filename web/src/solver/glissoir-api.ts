@@ -323,7 +323,7 @@ export class SolverSession {
     if (index < 0) throw new SolverError(5, `identity: unknown mode "${mode}" (expected ${IDENTITY_MODES.join(', ')})`);
     const [first, last] = neutralFrames ?? [-1, -1];
     const out = this.readDoubles(8, (ptr) =>
-      this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? 8, tuning.sampleFrames ?? 400, tuning.quantile ?? 0.02, tuning.smoothWidth ?? 0.35, first, last, ptr),
+      this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? 8, tuning.sampleFrames ?? 250, tuning.quantile ?? 0.02, tuning.smoothWidth ?? 0.35, first, last, ptr),
     );
     return { mode: IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7] };
   }
