@@ -4,6 +4,7 @@
 // are), and the editable state (map, settings, keys, results). Structured clone stores typed arrays directly, so a
 // 100,000-frame take is not turned into JSON on every change.
 import type { Performance } from '../domain/performance';
+import { SOLVE_DEFAULTS } from '../store/timeline-store';
 import type { ProjectDocument, RigReference } from './project-document';
 
 /**
@@ -145,6 +146,9 @@ export async function readSession(): Promise<StoredSession | null> {
   // Results live in their own record (written only after a solve); the corrected curves stay with the keys.
   if (results !== undefined) (state as StoredSession['state']).results = merge(results as StoredResults | null, (state as StoredState).corrected ?? null);
   delete (state as StoredState).corrected;
+  // Settings added later (refineNeutral, identity, neutralFrames) take their defaults in a session saved before them.
+  const stored = state as StoredSession['state'];
+  if (stored.solveSettings) stored.solveSettings = { ...SOLVE_DEFAULTS, ...stored.solveSettings };
   return { rig: (rig as StoredRig | undefined) ?? null, performance: (performance as StoredSession['performance'] | undefined) ?? null, state: state as StoredSession['state'] };
 }
 

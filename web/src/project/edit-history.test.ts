@@ -71,6 +71,22 @@ describe('app-wide edit history', () => {
     expect(historyStore.getState().past).toEqual([]);
   });
 
+  it('names each marking of neutral frames (presses are not merged); a new take forgets them without an edit', () => {
+    timelineStore.getState().setTake({ frameCount: 100, fps: 30, startTime: 0, source: 'a.csv' });
+    clearHistory();
+    timelineStore.getState().setSolveSettings({ neutralFrames: [12, 12] });
+    timelineStore.getState().setSolveSettings({ neutralFrames: [12, 20] });
+    expect(historyStore.getState().past.map((e) => e.label)).toEqual(['mark neutral frame 12', 'mark neutral frames 12–20']);
+    timelineStore.getState().setSolveSettings({ neutralFrames: null });
+    expect(undoLabel()).toBe('clear neutral frames');
+    undo();
+    expect(timelineStore.getState().solveSettings.neutralFrames).toEqual([12, 20]);
+    timelineStore.getState().setTake({ frameCount: 50, fps: 30, startTime: 0, source: 'b.csv' });
+    expect(timelineStore.getState().solveSettings.neutralFrames).toBeNull();
+    expect(undoLabel()).toBe('mark neutral frames 12–20');
+    timelineStore.getState().setTake(null);
+  });
+
   it('knows its shortcuts', () => {
     const k = (key: string, mods: Partial<KeyboardEvent> = {}) => historyShortcut({ key, ctrlKey: false, metaKey: false, shiftKey: false, altKey: false, ...mods });
     expect(k('z', { ctrlKey: true })).toBe('undo');

@@ -8,6 +8,7 @@ import type { EditableMap } from '../correspondence/map-editor';
 import { correctionsStore, type CorrectionsState } from '../store/corrections-store';
 import { correspondenceStore, type CorrespondenceState } from '../store/correspondence-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
+import { neutralFramesLabel } from '../timeline/solve-notes';
 
 export interface EditSnapshot {
   map: EditableMap | null;
@@ -115,11 +116,16 @@ function correctionsChange(state: CorrectionsState, previous: CorrectionsState):
   rebase(false);
 }
 
-function describeSettings(next: SolveSettings, previous: SolveSettings): [label: string, mergeKey: string] {
+function describeSettings(next: SolveSettings, previous: SolveSettings): [label: string, mergeKey: string | undefined] {
   const changed = (Object.keys(next) as (keyof SolveSettings)[]).filter((k) => JSON.stringify(next[k]) !== JSON.stringify(previous[k]));
   if (changed.length !== 1) return ['set solve settings', 'solve'];
   const k = changed[0];
   if (k === 'zoneWeights') return ['set zone weights', 'solve:zoneWeights'];
+  if (k === 'neutralFrames') {
+    const f = next.neutralFrames;
+    // Button presses, each its own edit (no merging).
+    return [f ? `mark ${neutralFramesLabel(f)}` : 'clear neutral frames', undefined];
+  }
   return [`set ${k} to ${String(next[k])}`, `solve:${k}`];
 }
 
@@ -136,6 +142,8 @@ export function startEditHistory(): void {
   });
   timelineStore.subscribe((s, p) => {
     if (applying || s.solveSettings === p.solveSettings) return;
+    // A new take forgets its neutral frames (timeline-store setTake): not an edit.
+    if (s.take !== p.take) return rebase(false);
     if (JSON.stringify(s.solveSettings) === JSON.stringify(p.solveSettings)) return rebase(false);
     record(...describeSettings(s.solveSettings, p.solveSettings));
   });

@@ -87,6 +87,29 @@ describe('project file', () => {
     expect(serializeProject(back, '2026-12-12T12:00:00.000Z')).toBe(text);
   });
 
+  it("round-trips the 'actor' neutral's settings: identity mode and marked neutral frames", async () => {
+    const doc = await realProject();
+    doc.solveSettings = { ...doc.solveSettings, neutral: 'actor', identity: 'envelope', neutralFrames: [3, 9] };
+    const text = serializeProject(doc, '2026-12-12T12:00:00.000Z');
+    expect(JSON.parse(text).solveSettings).toMatchObject({ neutral: 'actor', identity: 'envelope', neutralFrames: [3, 9] });
+    const back = parseProject(text, 'take.glissoir.json');
+    expect(back.solveSettings).toEqual(doc.solveSettings);
+    expect(back.solveSettings.neutralFrames).toEqual([3, 9]);
+    expect(back.solveSettings.identity).toBe('envelope');
+    expect(serializeProject(back, '2026-12-12T12:00:00.000Z')).toBe(text);
+  });
+
+  it('opens a version-1 file saved before the identity settings: they take their defaults, the neutral is kept', async () => {
+    const text = await edited((j) => {
+      j.solveSettings = { neutral: 'rbf-zones', method: 'fast', realignEvery: 1, smoothness: 0, zoneWeights: {} };
+    });
+    const back = parseProject(text, 'old.glissoir.json');
+    expect(back.solveSettings).toEqual({ ...SOLVE_DEFAULTS, neutral: 'rbf-zones', realignEvery: 1, smoothness: 0, zoneWeights: {} });
+    expect(back.solveSettings.identity).toBe(SOLVE_DEFAULTS.identity);
+    expect(back.solveSettings.neutralFrames).toBeNull();
+    expect(back.solveSettings.refineNeutral).toBe(0);
+  });
+
   it('migrates a version-0 draft (the map a bare array of bindings, keys at the top level) to version 1', async () => {
     const v1 = JSON.parse(serializeProject(await realProject()));
     const v0 = {
@@ -144,7 +167,14 @@ describe('bad project files name the file and the field', () => {
     expect(e.pointer).toBe('/map/points/12/vertex');
     expect(e.message).toMatch(/\/map\/points\/12\/vertex must be >= 0/);
     e = errorOf(await edited((j) => (j.solveSettings.neutral = 'median')));
-    expect(e.message).toMatch(/\/solveSettings\/neutral must be equal to one of the allowed values \("mean", "mean-zones", "rbf", "rbf-zones"\)/);
+    expect(e.message).toMatch(/\/solveSettings\/neutral must be equal to one of the allowed values \("mean", "mean-zones", "rbf", "rbf-zones", "actor"\)/);
+    e = errorOf(await edited((j) => (j.solveSettings.identity = 'median')));
+    expect(e.message).toMatch(/\/solveSettings\/identity must be equal to one of the allowed values \("none", "residual", "envelope", "smooth", "auto"\)/);
+    e = errorOf(await edited((j) => (j.solveSettings.neutralFrames = [3])));
+    expect(e.pointer).toBe('/solveSettings/neutralFrames');
+    expect(e.message).toMatch(/must NOT have fewer than 2 items/);
+    e = errorOf(await edited((j) => (j.solveSettings.neutralFrames = [-1, 4])));
+    expect(e.pointer).toBe('/solveSettings/neutralFrames/0');
     e = errorOf(await edited((j) => (j.corrections.settings.threshold = 1.5)));
     expect(e.pointer).toBe('/corrections/settings/threshold');
   });
@@ -174,6 +204,11 @@ describe('bad project files name the file and the field', () => {
     expect(e.message).toMatch(/\/corrections\/keys\/0\/values has 51 values, the curves have 52 sliders/);
     e = errorOf(await edited((j) => (j.results.solved.frameCount = 300)));
     expect(e.message).toMatch(/\/results\/solved\/frameCount is 300, but the performance has 335 frames/);
+    e = errorOf(await edited((j) => (j.solveSettings.neutralFrames = [9, 3])));
+    expect(e.pointer).toBe('/solveSettings/neutralFrames');
+    expect(e.message).toMatch(/\[9, 3\] is not a range: the first frame is after the last/);
+    e = errorOf(await edited((j) => (j.solveSettings.neutralFrames = [300, 335])));
+    expect(e.message).toMatch(/\/solveSettings\/neutralFrames\/1 335 is past the take's last frame \(334\)/);
     e = errorOf(await edited((j) => (j.rig.sha256 = 'abc')));
     expect(e.message).toMatch(/\/rig\/sha256 must be 64 lower-case hex digits/);
   });

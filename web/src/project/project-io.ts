@@ -275,6 +275,16 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
   });
   keys.sort((a, b) => a.frame - b.frame);
 
-  // Settings added to version 1 later (refineNeutral) take their defaults when a file has none.
-  return { rig: s.rig, performance, map, solveSettings: { ...SOLVE_DEFAULTS, ...s.solveSettings }, corrections: { settings: s.corrections.settings, keys }, results };
+  // The marked neutral frames: a range inside the take (the solver refuses any other).
+  const marked = s.solveSettings.neutralFrames;
+  if (marked) {
+    if (marked[0] > marked[1]) fail('/solveSettings/neutralFrames', `[${marked[0]}, ${marked[1]}] is not a range: the first frame is after the last`);
+    if (performance && marked[1] >= performance.performance.frameCount) {
+      fail('/solveSettings/neutralFrames/1', `${marked[1]} is past the take's last frame (${performance.performance.frameCount - 1})`);
+    }
+  }
+
+  // Settings added to version 1 later (refineNeutral, identity, neutralFrames) take their defaults when a file has none.
+  const solveSettings = { ...SOLVE_DEFAULTS, ...s.solveSettings, ...(marked ? { neutralFrames: [marked[0], marked[1]] as [number, number] } : {}) };
+  return { rig: s.rig, performance, map, solveSettings, corrections: { settings: s.corrections.settings, keys }, results };
 }

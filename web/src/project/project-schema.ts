@@ -7,6 +7,7 @@
 // Bulk arrays (positions, times, curve values) are little-endian typed arrays in base64: a 100,000-frame take stays
 // one string per array instead of millions of JSON numbers.
 import { MAP_POINT_SCHEMA, MAP_ZONE_SCHEMA } from '../correspondence/map-schema';
+import { IDENTITY_MODES, NEUTRAL_METHODS } from '../solver/glissoir-api';
 export const PROJECT_FORMAT = 'glissoir.project';
 export const PROJECT_VERSION = 1;
 
@@ -61,12 +62,22 @@ const SOLVE_SETTINGS = {
   required: ['neutral', 'method', 'realignEvery', 'smoothness', 'zoneWeights'],
   additionalProperties: false,
   properties: {
-    neutral: { enum: ['mean', 'mean-zones', 'rbf', 'rbf-zones'] },
+    // The solver's own lists: every neutral and identity mode the app offers is one a file can hold.
+    neutral: { enum: NEUTRAL_METHODS },
     method: { enum: ['fast', 'reference'] },
     realignEvery: { type: 'integer', minimum: 0 },
     smoothness: { type: 'number', minimum: 0 },
+    // Added to version 1 later, optional (a file without them takes the defaults, project-io.ts).
     refineNeutral: { type: 'integer', minimum: 0 },
     zoneWeights: { type: 'object', additionalProperties: { type: 'number', minimum: 0 } },
+    identity: { enum: IDENTITY_MODES, description: "With the 'actor' neutral: how the actor's identity offset is estimated." },
+    neutralFrames: {
+      type: ['array', 'null'],
+      items: { type: 'integer', minimum: 0 },
+      minItems: 2,
+      maxItems: 2,
+      description: "Frames [first, last] marked as the actor's neutral (\"neutral here\"), or null.",
+    },
   },
 } as const;
 

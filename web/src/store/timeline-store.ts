@@ -18,7 +18,8 @@ export interface TimelineTake {
   source: string;
 }
 
-export type NeutralMethod = 'mean' | 'mean-zones' | 'rbf' | 'rbf-zones';
+import { DEFAULT_NEUTRAL, SOLVE_DEFAULTS as SOLVER_DEFAULTS, type IdentityMode, type NeutralMethod } from '../solver/glissoir-api';
+export type { IdentityMode, NeutralMethod };
 export type SolveMethod = 'fast' | 'reference';
 
 /** What the artist chooses before a solve (METHOD.md: neutral §3.3.1, realignment §3.3.2, optimiser). */
@@ -33,10 +34,24 @@ export interface SolveSettings {
   refineNeutral: number;
   /** Weight of each zone's points in the energy, by zone id (1 when absent). */
   zoneWeights: Record<string, number>;
+  /** With the 'actor' neutral: how the actor's identity is estimated (core/identity.h). */
+  identity: IdentityMode;
+  /** Frames [first, last] the artist marked as the actor's neutral ("neutral here"), or null. */
+  neutralFrames: [number, number] | null;
 }
 
 // Realign every iteration: the thesis found 1 best on sparse tracking (METHOD.md); no smoothing unless asked.
-export const SOLVE_DEFAULTS: SolveSettings = { neutral: 'rbf-zones', method: 'fast', realignEvery: 1, smoothness: 0, refineNeutral: 0, zoneWeights: {} };
+// The neutral and the identity mode are the solver's own defaults (glissoir-api.ts), shared with the CLI.
+export const SOLVE_DEFAULTS: SolveSettings = {
+  neutral: DEFAULT_NEUTRAL,
+  method: 'fast',
+  realignEvery: 1,
+  smoothness: 0,
+  refineNeutral: 0,
+  zoneWeights: {},
+  identity: SOLVER_DEFAULTS.identity,
+  neutralFrames: null,
+};
 
 export interface SolveSummary {
   method: SolveMethod;
@@ -47,6 +62,10 @@ export interface SolveSummary {
   energyFixed: number;
   energyRealigned: number;
   iterations: number;
+  /** With the 'actor' neutral: the identity mode that ran and the offset's RMS (rig units). */
+  identity?: { mode: IdentityMode; offsetRms: number };
+  /** Sliders this map barely sees (regularised toward rest), by name. */
+  unseenSliders?: string[];
 }
 
 export type SolveStatus =
@@ -131,7 +150,10 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   setSolveSettings: (settings) => set({ solveSettings: { ...get().solveSettings, ...settings } }),
   setSolveStatus: (solve) => set({ solve }),
   setTake: (take) => {
-    set({ take, solved: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null });
+    // Neutral frames marked on one take mean nothing on another (and may lie past its end).
+    const settings = get().solveSettings;
+    const solveSettings = settings.neutralFrames ? { ...settings, neutralFrames: null } : settings;
+    set({ take, solved: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings });
     if (take) playbackClock.setTake(take.frameCount, take.fps);
   },
   setSolved: (solved, residuals) => {

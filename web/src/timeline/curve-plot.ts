@@ -44,6 +44,8 @@ export interface PlotContent {
   /** Influence runs per key ([first, last] frames), drawn as bands in the key track. */
   influence: [number, number][][];
   mask: Float32Array | null;
+  /** Frames [first, last] marked as the actor's neutral ("neutral here"), shaded behind the curves. */
+  neutralFrames?: [number, number] | null;
   frame: number;
 }
 
@@ -127,6 +129,19 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
     ctx.moveTo(x, 0);
     ctx.lineTo(x, curvesHeight);
     ctx.stroke();
+  }
+
+  // The marked neutral frames: a faint band behind the curves, labelled.
+  if (content.neutralFrames) {
+    const [a, b] = content.neutralFrames;
+    const x0 = m.frameToX(a - 0.5);
+    const x1 = m.frameToX(b + 0.5);
+    if (x1 >= 0 && x0 <= width) {
+      ctx.fillStyle = 'rgba(143,209,143,0.14)';
+      ctx.fillRect(x0, 0, Math.max(2, x1 - x0), curvesHeight);
+      ctx.fillStyle = '#8fd18f';
+      ctx.fillText('neutral', Math.max(0, x0) + 3, 11);
+    }
   }
 
   // Curves: the automatic solve faint and dashed under the corrected curve, so a correction's effect is visible.
@@ -241,7 +256,7 @@ export class CurvePlotRenderer {
     const view = [content.view.frameStart, content.view.frameEnd, content.view.valueMin, content.view.valueMax];
     const solvedInputs = [...view, content.solved, content.curves === content.solved, sliders, width, curvesHeight, dpr];
     this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => drawSolvedCurves(layer, layout, content));
-    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, height];
+    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, String(content.neutralFrames ?? ''), height];
     this.base.update(baseInputs, width, height, dpr, (layer) => drawBase(layer, layout, content, this.solved.canvas));
     ctx.clearRect(0, 0, width, height);
     ctx.drawImage(this.base.canvas, 0, 0, width, height);

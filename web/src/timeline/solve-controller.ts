@@ -44,7 +44,7 @@ let abort: AbortController | null = null;
 let syncing: Promise<void> | null = null;
 
 function toSolverSettings(s: SolveSettings) {
-  return { method: s.method, realign: s.realignEvery, smooth: s.method === 'fast' ? s.smoothness : 0 };
+  return { method: s.method, realign: s.realignEvery, smooth: s.method === 'fast' ? s.smoothness : 0, identity: s.identity, neutralFrames: s.neutralFrames };
 }
 
 /** The residual the error strip shows: RMS distance per point against the realigned target (what the fit could reach). */
@@ -134,6 +134,8 @@ export async function startSolve(): Promise<void> {
         energyFixed: result.summary.energyFixed,
         energyRealigned: result.summary.energyRealigned,
         iterations: result.summary.iterations,
+        ...(result.identity ? { identity: { mode: result.identity.mode, offsetRms: result.identity.offsetRms } } : {}),
+        unseenSliders: result.unseen.map((j) => space.sliderNames[j]),
       },
     });
     // Keys set before this solve (same take) apply to the new solve too.

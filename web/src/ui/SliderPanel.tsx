@@ -1,15 +1,25 @@
 import { useMemo, useState } from 'react';
 import { useStore } from 'zustand';
 import { slidersStore, type SliderInfo } from '../store/sliders-store';
+import { timelineStore } from '../store/timeline-store';
 import './SliderPanel.css';
 
-function SliderRow({ index, slider }: { index: number; slider: SliderInfo }) {
+const NO_NAMES: string[] = [];
+/** The sliders the last solve's map barely sees (held near rest), by name; none before a solve. */
+const unseenOf = (s: ReturnType<typeof timelineStore.getState>) => (s.solve.state === 'done' ? (s.solve.summary.unseenSliders ?? NO_NAMES) : NO_NAMES);
+
+function SliderRow({ index, slider, unseen }: { index: number; slider: SliderInfo; unseen: boolean }) {
   const value = useStore(slidersStore, (s) => s.values[index] ?? slider.rest);
   const id = `slider-${index}`;
   const step = (slider.max - slider.min) / 1000;
   return (
     <div className={value === slider.rest ? 'slider-row' : 'slider-row moved'} data-testid="slider-row" data-slider={slider.name}>
       <label htmlFor={id} title={`${slider.name}: ${slider.min} … ${slider.max}, states ${slider.states.join(', ')}; double-click to reset`}>
+        {unseen && (
+          <span className="slider-unseen" data-testid="slider-unseen" title="the tracked points barely move when this slider moves; it is held near rest">
+            not seen
+          </span>
+        )}
         {slider.name}
         {(slider.min !== 0 || slider.max !== 1) && <span className="slider-range"> {slider.min}…{slider.max}</span>}
       </label>
@@ -40,6 +50,8 @@ function SliderRow({ index, slider }: { index: number; slider: SliderInfo }) {
 export function SliderPanel() {
   const sliders = useStore(slidersStore, (s) => s.sliders);
   const [query, setQuery] = useState('');
+  const unseenNames = useStore(timelineStore, unseenOf);
+  const unseen = useMemo(() => new Set(unseenNames), [unseenNames]);
   const zones = useMemo(() => {
     const needle = query.trim().toLowerCase();
     const groups = new Map<string, { index: number; slider: SliderInfo }[]>();
@@ -73,7 +85,7 @@ export function SliderPanel() {
             {zone} ({rows.length})
           </summary>
           {rows.map(({ index, slider }) => (
-            <SliderRow key={`${slider.name}-${index}`} index={index} slider={slider} />
+            <SliderRow key={`${slider.name}-${index}`} index={index} slider={slider} unseen={unseen.has(slider.name)} />
           ))}
         </details>
       ))}

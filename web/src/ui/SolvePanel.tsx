@@ -1,18 +1,40 @@
 import { useStore } from 'zustand';
 import { correspondenceStore } from '../store/correspondence-store';
-import { timelineStore, type NeutralMethod, type SolveMethod } from '../store/timeline-store';
+import { playbackClock, timelineStore, type IdentityMode, type NeutralMethod, type SolveMethod, type SolveSummary } from '../store/timeline-store';
 import { cancelSolve, solveReadiness, startSolve } from '../timeline/solve-controller';
+import { identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from '../timeline/solve-notes';
 import { LabelledSelect } from './LabelledSelect';
 import { useAppStore } from './use-app-store';
 import { performanceStore } from '../store/performance-store';
+import { useClock } from './TimelineTransport';
 import './Timeline.css';
 
+// The default first; then the thesis' four (§3.3.1), each of which averages frames of the take.
 const NEUTRALS: Record<NeutralMethod, string> = {
-  mean: 'global mean',
-  'mean-zones': 'per-zone mean',
-  rbf: 'global RBF',
-  'rbf-zones': 'per-zone RBF (thesis best)',
+  actor: 'actor (rig neutral + identity; default)',
+  mean: 'thesis: global mean',
+  'mean-zones': 'thesis: per-zone mean',
+  rbf: 'thesis: global RBF',
+  'rbf-zones': 'thesis: per-zone RBF (its best)',
 };
+// How the 'actor' neutral estimates the actor's identity offset (core/identity.h).
+// Short, so the row stays one line; the label's tooltip says what each does.
+const IDENTITIES: Record<IdentityMode, string> = {
+  auto: 'auto (from the take)',
+  envelope: 'envelope',
+  residual: 'residual',
+  smooth: 'smooth',
+  none: 'none (actor = rig)',
+};
+const IDENTITY_TITLE = [
+  "How the actor's neutral face is told from the rig's (an offset added to the rig's neutral):",
+  'auto: none when the take fits the rig as it is, envelope otherwise;',
+  'envelope: every slider rests at some frame of the take;',
+  'residual: only what no slider can explain;',
+  'smooth: the difference of faces is smooth and large-scale;',
+  "none: the rig's own neutral.",
+  'Marked neutral frames take precedence: their mean shape is the offset.',
+].join('\n');
 const METHODS: Record<SolveMethod, string> = { fast: 'fast (bounded LSQ)', reference: 'thesis reference' };
 
 function ZoneWeights() {
@@ -43,6 +65,68 @@ function ZoneWeights() {
   );
 }
 
+/**
+ * "Neutral here": the artist marks frames where the actor's face is at rest; with the 'actor' neutral the identity
+ * is then their mean shape. Its own component, so the clock's ticks re-render only this row.
+ */
+function NeutralFrames({ disabled }: { disabled: boolean }) {
+  const { frame } = useClock();
+  const frames = useStore(timelineStore, (s) => s.solveSettings.neutralFrames);
+  const take = useStore(timelineStore, (s) => s.take);
+  const set = timelineStore.getState().setSolveSettings;
+  const mark = () => {
+    playbackClock.pause();
+    set({ neutralFrames: markNeutralFrame(frames, playbackClock.frame) });
+  };
+  return (
+    <div className="row">
+      <button
+        type="button"
+        disabled={disabled || !take}
+        onClick={mark}
+        data-testid="solve-neutral-here"
+        title={`Mark frame ${frame} as one where the actor's face is at rest; press again at another frame to mark the range between. The actor's identity is then the mean shape of these frames.`}
+      >
+        Neutral here
+      </button>
+      {frames ? (
+        <>
+          <span data-testid="solve-neutral-frames" data-first={frames[0]} data-last={frames[1]}>
+            {neutralFramesLabel(frames)}
+          </span>
+          <button type="button" disabled={disabled} onClick={() => set({ neutralFrames: null })} data-testid="solve-neutral-clear" title="Forget the marked neutral frames">
+            Clear
+          </button>
+        </>
+      ) : (
+        <span className="muted">no neutral frames marked</span>
+      )}
+    </div>
+  );
+}
+
+/** The plain-words lines under the energies: what the identity estimation found, what the map cannot see. */
+function SummaryNotes({ summary }: { summary: SolveSummary }) {
+  const identity = identityNote(summary);
+  const unseen = unseenNote(summary.unseenSliders);
+  return (
+    <>
+      {identity && (
+        <span data-testid="solve-identity" data-mode={summary.identity!.mode} title="The actor's neutral face as an offset from the rig's: RMS over the tracked points, in rig units">
+          {'\n'}
+          {identity}
+        </span>
+      )}
+      {unseen && (
+        <span data-testid="solve-unseen" data-count={summary.unseenSliders!.length} title={`The tracked points barely move when these sliders move; they are held near rest: ${summary.unseenSliders!.join(', ')}`}>
+          {'\n'}
+          {unseen}
+        </span>
+      )}
+    </>
+  );
+}
+
 /** Side panel: solve the loaded take on the loaded rig through the worker, with progress, speed and cancel. */
 export function SolvePanel() {
   const settings = useStore(timelineStore, (s) => s.solveSettings);
@@ -59,7 +143,22 @@ export function SolvePanel() {
   return (
     <section className="panel" aria-label="Solve" data-testid="solve-panel">
       <h2>Solve</h2>
-      <LabelledSelect id="solve-neutral" label="neutral" labels={NEUTRALS} value={settings.neutral} disabled={running} onChange={(neutral) => set({ neutral })} />
+      <LabelledSelect id="solve-neutral" label="neutral" labels={NEUTRALS} value={settings.neutral} disabled={running} onChange={(neutral) => set({ neutral })} testId="solve-neutral" />
+      {settings.neutral === 'actor' && (
+        <>
+          <LabelledSelect
+            id="solve-identity"
+            label="identity"
+            labels={IDENTITIES}
+            value={settings.identity}
+            disabled={running}
+            onChange={(identity) => set({ identity })}
+            testId="solve-identity-mode"
+            title={IDENTITY_TITLE}
+          />
+          <NeutralFrames disabled={running} />
+        </>
+      )}
       <LabelledSelect id="solve-method" label="optimiser" labels={METHODS} value={settings.method} disabled={running} onChange={(method) => set({ method })} testId="solve-method" />
       <div className="row">
         <label htmlFor="solve-realign" title="Per-frame, per-zone realignment every N iterations (0: never)">realign every</label>
@@ -97,6 +196,7 @@ export function SolvePanel() {
         <p className="report" data-testid="solve-summary">
           {status.summary.frames} frames in {status.summary.seconds.toFixed(2)} s ({status.summary.framesPerSecond.toFixed(0)} frames/s, {status.summary.method})
           {'\n'}energy {status.summary.energyFixed.toPrecision(4)} (fixed target), {status.summary.energyRealigned.toPrecision(4)} (realigned)
+          <SummaryNotes summary={status.summary} />
         </p>
       )}
       {status.state === 'cancelled' && <p className="report">cancelled; the previous curves are kept</p>}

@@ -1,0 +1,36 @@
+import { describe, expect, it } from 'vitest';
+import type { SolveSummary } from '../store/timeline-store';
+import { identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from './solve-notes';
+
+const summary: SolveSummary = { method: 'fast', frames: 100, seconds: 1, framesPerSecond: 100, energyFixed: 2, energyRealigned: 1, iterations: 3 };
+
+describe('neutral here', () => {
+  it('marks the current frame alone, then stretches the range to each later press', () => {
+    let frames = markNeutralFrame(null, 12);
+    expect(frames).toEqual([12, 12]);
+    expect(neutralFramesLabel(frames)).toBe('neutral frame 12');
+    frames = markNeutralFrame(frames, 20);
+    expect(frames).toEqual([12, 20]);
+    expect(neutralFramesLabel(frames)).toBe('neutral frames 12–20');
+    expect(markNeutralFrame(frames, 5)).toEqual([5, 20]);
+    expect(markNeutralFrame(frames, 15)).toEqual([12, 20]);
+  });
+});
+
+describe('solve summary notes', () => {
+  it("names the identity mode that ran and the offset's size", () => {
+    expect(identityNote(summary)).toBeNull();
+    expect(identityNote({ ...summary, identity: { mode: 'envelope', offsetRms: 0.05312 } })).toBe("actor's face: envelope, offset 0.053");
+    expect(identityNote({ ...summary, identity: { mode: 'residual', offsetRms: 0.0012345 } })).toBe("actor's face: residual, offset 0.0012");
+    expect(identityNote({ ...summary, identity: { mode: 'none', offsetRms: 0 } })).toBe("actor's face: the rig's own (no offset)");
+  });
+
+  it('lists the sliders the map cannot see, six at most, with the count of the rest', () => {
+    expect(unseenNote(undefined)).toBeNull();
+    expect(unseenNote([])).toBeNull();
+    expect(unseenNote(['eyeLookUp_L', 'eyeLookUp_R'])).toBe('not seen by this map: eyeLookUp_L, eyeLookUp_R');
+    const names = ['a', 'b', 'c', 'd', 'e', 'f', 'g', 'h', 'i'];
+    expect(unseenNote(names.slice(0, 6))).toBe('not seen by this map: a, b, c, d, e, f');
+    expect(unseenNote(names)).toBe('not seen by this map: a, b, c, d, e, f, … (3 more)');
+  });
+});

@@ -1,0 +1,31 @@
+// The solve panel's words about the 'actor' neutral, framework-free: the "neutral here" marking of the actor's
+// neutral frames, and the summary's notes on the identity the solve estimated and the sliders the map cannot see.
+import type { SolveSummary } from '../store/timeline-store';
+
+/** The neutral frames [first, last] after "Neutral here" at `frame`: that frame alone, or the marked range stretched to it. */
+export function markNeutralFrame(frames: [number, number] | null, frame: number): [number, number] {
+  return frames ? [Math.min(frames[0], frame), Math.max(frames[1], frame)] : [frame, frame];
+}
+
+/** "neutral frames 12–20" (one frame: "neutral frame 12"). */
+export function neutralFramesLabel(frames: [number, number]): string {
+  return frames[0] === frames[1] ? `neutral frame ${frames[0]}` : `neutral frames ${frames[0]}–${frames[1]}`;
+}
+
+/**
+ * "actor's face: envelope, offset 0.053" (the mode that ran, the identity offset's RMS over the points in rig units);
+ * "actor's face: the rig's own (no offset)" when none ran (asked, or auto found the actor is the rig); null without.
+ */
+export function identityNote(summary: SolveSummary): string | null {
+  if (!summary.identity) return null;
+  const { mode, offsetRms } = summary.identity;
+  if (mode === 'none') return "actor's face: the rig's own (no offset)";
+  return `actor's face: ${mode}, offset ${Number(offsetRms.toPrecision(2))}`;
+}
+
+/** "not seen by this map: a, b, …": at most `limit` names, then how many more; null when the map sees every slider. */
+export function unseenNote(names: string[] | undefined, limit = 6): string | null {
+  if (!names?.length) return null;
+  const shown = names.length <= limit ? names.join(', ') : `${names.slice(0, limit).join(', ')}, … (${names.length - limit} more)`;
+  return `not seen by this map: ${shown}`;
+}
