@@ -210,6 +210,9 @@ test('the solve panel refines the neutral and smooths both ways: lower energy, t
   test.setTimeout(180_000);
   const errors = watchConsole(page);
   await openFacecapTake(page);
+  // Refinement and smoothing matter with a thesis neutral: the default 'actor' solves facecap's own take exactly
+  // (energy ~0, the recorded curves' own roughness), leaving nothing for either to improve.
+  await page.getByTestId('solve-neutral').selectOption('rbf-zones');
   const solve = async () => {
     await page.getByTestId('solve-start').click();
     await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 120_000 }).toBe('done');
