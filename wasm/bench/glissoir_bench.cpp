@@ -130,7 +130,7 @@ int main(int argc, char** argv) {
     gl_session* a = open_session(actor_case, 0);
     if (!a) return 1;
     const double t0 = now();
-    if (gl_session_estimate_identity(a, 4, 8, 250, 0.02, 0.35, -1, -1, nullptr)) {
+    if (gl_session_estimate_identity(a, 4, -1, -1, -1.0, -1.0, -1, -1, nullptr)) {
       std::fprintf(stderr, "glissoir_bench: %s\n", gl_session_error(a));
       return 1;
     }

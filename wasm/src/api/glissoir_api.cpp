@@ -183,12 +183,12 @@ int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sa
   if (mode < 0 || mode > 4)
     return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
                                    "identity: mode " + std::to_string(mode) + " is not 0..4"));
-  glissoir::IdentityOptions o;
+  glissoir::IdentityOptions o;  // a negative tuning value keeps the core's default (core/identity.h)
   o.mode = static_cast<glissoir::IdentityMode>(mode);
-  o.rounds = rounds;
-  o.max_sample_frames = max_sample_frames;
-  o.envelope_quantile = quantile;
-  o.smooth_width = smooth_width;
+  if (rounds >= 0) o.rounds = rounds;
+  if (max_sample_frames >= 0) o.max_sample_frames = max_sample_frames;
+  if (quantile >= 0.0) o.envelope_quantile = quantile;
+  if (smooth_width >= 0.0) o.smooth_width = smooth_width;
   o.neutral_first = neutral_first;
   o.neutral_last = neutral_last;
   glissoir::IdentityReport r;

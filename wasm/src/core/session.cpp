@@ -132,14 +132,19 @@ const Observability& Session::observability() {
   return observability_;
 }
 
-void Session::prepare_fast() {
-  if (fast_ready_) return;
+FastSolverOptions Session::fast_solver_options() const {
   FastSolverOptions fo;
   fo.smoothness = options_.smoothness;
   fo.sparsity = options_.sparsity;
   fo.realign_every = options_.realign_every;
   fo.realign = options_.realign;
   fo.max_iterations = options_.max_iterations;
+  return fo;
+}
+
+void Session::prepare_fast() {
+  if (fast_ready_) return;
+  const FastSolverOptions fo = fast_solver_options();
   fast_.set_model_offset(identity_);
   fast_.set_slider_prior(prior_scale_ * observability().prior);
   fast_.precompute(space_, zones_, fo);
@@ -254,22 +259,13 @@ Status Session::refine_neutral(double* shift) {
     if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "refine neutral: solve every frame first (frame " + std::to_string(t) + " is not solved)");
   if (neutral_method_ == NeutralMethod::kActor) {
     // The actor's neutral is the rig's plus the identity offset: the mean residual moves the offset (rig frame).
-    Eigen::VectorXd residual;
-    // The residuals of the solve just made: re-evaluated from its curves and poses (no solve).
-    residual.setZero(3 * k);
+    // The residuals of the solve just made, from its curves and poses (no new solve).
+    Eigen::VectorXd residual = Eigen::VectorXd::Zero(3 * k);
     std::vector<int> seen(k, 0);
-    Eigen::VectorXd fit(3 * k);
     for (int t = 0; t < p; ++t) {
       if (held_[t]) continue;
-      evaluate_rig(space_, curves_.col(t).data(), fit.data());
-      fit += identity_;
-      const Eigen::Map<const Eigen::Matrix3d> rot(poses_.col(t).data());
-      const Eigen::Vector3d tr = poses_.col(t).tail<3>();
-      for (int i = 0; i < k; ++i) {
-        if (!valid_[static_cast<size_t>(t) * k + i]) continue;
-        residual.segment<3>(3 * i) += rot * targets_.block<3, 1>(3 * i, t) + tr - fit.segment<3>(3 * i);
-        ++seen[i];
-      }
+      accumulate_residual(t, curves_.col(t).data(), Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()),
+                          poses_.col(t).tail<3>(), identity_, &residual, &seen, nullptr);
     }
     for (int i = 0; i < k; ++i)
       if (seen[i] > 0) residual.segment<3>(3 * i) /= seen[i];
@@ -337,49 +333,54 @@ void Session::update_actor_neutral() {
         inv.scale * inv.rotation * (space_.neutral.segment<3>(3 * i) + identity_.segment<3>(3 * i)) + inv.translation;
 }
 
+void Session::accumulate_residual(int t, const double* sliders, const Eigen::Matrix3d& rot, const Eigen::Vector3d& tr,
+                                  const Eigen::VectorXd& delta, Eigen::VectorXd* sum, std::vector<int>* seen,
+                                  Eigen::Vector2d* scale_fit) const {
+  const int k = space_.point_count;
+  const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
+  Eigen::VectorXd fit(3 * k);
+  evaluate_rig(space_, sliders, fit.data());
+  fit += delta;
+  Eigen::Vector3d ybar = Eigen::Vector3d::Zero(), fbar = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (int i = 0; i < k; ++i) {
+    if (!valid[i]) continue;
+    const Eigen::Vector3d y = rot * targets_.block<3, 1>(3 * i, t) + tr;
+    sum->segment<3>(3 * i) += y - fit.segment<3>(3 * i);
+    ++(*seen)[i];
+    ybar += y;
+    fbar += fit.segment<3>(3 * i);
+    ++count;
+  }
+  if (!scale_fit || count == 0) return;
+  // The take's one scale: min over c of sum ||c (y - ybar) - (f - fbar)||^2, accumulated over the frames.
+  ybar /= count;
+  fbar /= count;
+  for (int i = 0; i < k; ++i) {
+    if (!valid[i]) continue;
+    const Eigen::Vector3d y = rot * targets_.block<3, 1>(3 * i, t) + tr - ybar;
+    scale_fit->x() += y.dot(fit.segment<3>(3 * i) - fbar);
+    scale_fit->y() += y.squaredNorm();
+  }
+}
+
 double Session::solve_sample(FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
-                             Eigen::MatrixXd* sliders, Eigen::MatrixXd* poses, Eigen::VectorXd* mean_residual,
-                             Eigen::Vector2d* scale_fit) {
+                             Eigen::MatrixXd* sliders, Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit) {
   const int k = space_.point_count, n = space_.slider_count, m = static_cast<int>(frames.size());
   if (scale_fit) scale_fit->setZero();
   solver->set_model_offset(delta);
   sliders->resize(n, m);
-  poses->resize(12, m);
   mean_residual->setZero(3 * k);
   std::vector<int> seen(k, 0);
-  Eigen::VectorXd s = space_.rest_values, fit(3 * k);
+  Eigen::VectorXd s = space_.rest_values;
   double energy = 0.0;
   for (int c = 0; c < m; ++c) {
     const int t = frames[c];
-    const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
-    energy += solver->solve_frame(targets_.col(t).data(), valid, nullptr, s.data()).energy_realigned;
+    energy += solver->solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k, nullptr, s.data())
+                  .energy_realigned;
     sliders->col(c) = s;
-    Eigen::Map<Eigen::Matrix3d>(poses->col(c).data()) = solver->pose_rotation();
-    poses->col(c).tail<3>() = solver->pose_translation();
-    evaluate_rig(space_, s.data(), fit.data());
-    fit += delta;
-    Eigen::Vector3d ybar = Eigen::Vector3d::Zero(), fbar = Eigen::Vector3d::Zero();
-    int count = 0;
-    for (int i = 0; i < k; ++i) {
-      if (!valid[i]) continue;
-      const Eigen::Vector3d y = solver->pose_rotation() * targets_.block<3, 1>(3 * i, t) + solver->pose_translation();
-      mean_residual->segment<3>(3 * i) += y - fit.segment<3>(3 * i);
-      ++seen[i];
-      ybar += y;
-      fbar += fit.segment<3>(3 * i);
-      ++count;
-    }
-    if (scale_fit && count > 0) {
-      // The take's one scale: min over c of sum ||c (y - ybar) - (f - fbar)||^2, accumulated over the frames.
-      ybar /= count;
-      fbar /= count;
-      for (int i = 0; i < k; ++i) {
-        if (!valid[i]) continue;
-        const Eigen::Vector3d y = solver->pose_rotation() * targets_.block<3, 1>(3 * i, t) + solver->pose_translation() - ybar;
-        scale_fit->x() += y.dot(fit.segment<3>(3 * i) - fbar);
-        scale_fit->y() += y.squaredNorm();
-      }
-    }
+    accumulate_residual(t, s.data(), solver->pose_rotation(), solver->pose_translation(), delta, mean_residual, &seen,
+                        scale_fit);
   }
   for (int i = 0; i < k; ++i)
     if (seen[i] > 0) mean_residual->segment<3>(3 * i) /= seen[i];
@@ -389,7 +390,6 @@ double Session::solve_sample(FastSolver* solver, const std::vector<int>& frames,
 namespace {
 
 double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<double>* scratch) {
-  scratch->assign(m.row(row).data(), m.row(row).data() + 0);
   scratch->resize(static_cast<size_t>(m.cols()));
   for (Eigen::Index c = 0; c < m.cols(); ++c) (*scratch)[static_cast<size_t>(c)] = m(row, c);
   const size_t at = std::min(scratch->size() - 1, static_cast<size_t>(q * (scratch->size() - 1) + 0.5));
@@ -435,18 +435,16 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   rep.sample_frames = size;
 
   // The probe solver: the session's fast settings without smoothing, always with the whole-face pose (the model's).
-  FastSolverOptions fo;
+  FastSolverOptions fo = fast_solver_options();
+  fo.smoothness = 0.0;
   fo.realign_every = std::max(1, options_.realign_every);
-  fo.realign = options_.realign;
   if (fo.realign.mode == RealignMode::kZones) fo.realign.mode = RealignMode::kGlobal;
-  fo.max_iterations = options_.max_iterations;
-  fo.sparsity = options_.sparsity;
   FastSolver probe;
   probe.set_slider_prior(observability().prior);
   probe.set_model_offset(identity_);
   probe.precompute(space_, zones_, fo);
 
-  Eigen::MatrixXd sliders, poses;
+  Eigen::MatrixXd sliders;
   Eigen::VectorXd residual;
   if (marked) {
     // The user's neutral frames: their mean shape in rig space, each frame brought onto the model by its rigid pose.
@@ -484,7 +482,7 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   const double face = face_size(space_.neutral);
   bool decided = false;
   for (int round = 0; round < rounds; ++round) {
-    const double energy = solve_sample(&probe, sample, identity_, &sliders, &poses, &residual, &scale_fit);
+    const double energy = solve_sample(&probe, sample, identity_, &sliders, &residual, &scale_fit);
     if (round == 0) rep.energy_start = energy;
     // One scale for the take (a per-frame scale would absorb expression): refitted while it still moves by more
     // than 0.1%, before the identity takes what is left (a uniform scale is also a smooth identity field).
@@ -532,7 +530,7 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
     }
     rep.rounds = round + 1;
   }
-  rep.energy_end = solve_sample(&probe, sample, identity_, &sliders, &poses, &residual, nullptr);
+  rep.energy_end = solve_sample(&probe, sample, identity_, &sliders, &residual, nullptr);
   // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
   // the tracking noise the solve leaves (per coordinate) and the identity offset, against 0.5% of the face's radius
   // (about 0.25 mm, half a good tracker's noise). A clean take of the rig's own face needs none, and gets its exact solve.

@@ -120,12 +120,17 @@ class Session {
   // Solves frame t with the fast method (anchor: see FastSolver::solve_frame) and records its energies and pose.
   void solve_fast_frame(int t, const double* anchor, double anchor_weight);
   void prepare_fast();
-  // Fast solves of the frames (in order, warm-started from each other, no smoothing) with `solver` and the
-  // offset delta; fills sliders (N by frames), poses (12 by frames) and the mean rig-frame residual per point (3K),
-  // and, if asked, the sums whose ratio is the take's scale correction. Returns the realigned energy.
+  FastSolverOptions fast_solver_options() const;
+  // Adds frame t's residual in rig space, R Target + t - (f(S) + delta), to sum for each valid point (seen counts
+  // them) and, if asked, to the sums whose ratio is the take's scale correction.
+  void accumulate_residual(int t, const double* sliders, const Eigen::Matrix3d& rot, const Eigen::Vector3d& tr,
+                           const Eigen::VectorXd& delta, Eigen::VectorXd* sum, std::vector<int>* seen,
+                           Eigen::Vector2d* scale_fit) const;
+  // Fast solves of the frames (in order, warm-started from each other, no smoothing) with `solver` and the offset
+  // delta; fills sliders (N by frames), the mean rig-space residual per point (3K) and, if asked, the scale sums.
+  // Returns the realigned energy.
   double solve_sample(FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
-                      Eigen::MatrixXd* sliders, Eigen::MatrixXd* poses, Eigen::VectorXd* mean_residual,
-                      Eigen::Vector2d* scale_fit);
+                      Eigen::MatrixXd* sliders, Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit);
   void update_actor_neutral();
   void build_actor_targets();
 

@@ -20,6 +20,18 @@ async function runCli(args: string[]): Promise<{ code: number; out: string; err:
 }
 
 describe('glissoir rig', () => {
+  it('with a map, names the sliders its points cannot see (the eye gaze of facecap\'s 97-point map, not the blinks)', async () => {
+    const { code, out } = await runCli(['rig', '--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--trials', '2', '--map', join(PUBLIC_RIGS, 'facecap97-facecap.map.json')]);
+    expect(code).toBe(0);
+    const o = JSON.parse(out).observability;
+    expect(o).toMatchObject({ map: 'facecap97-facecap.map.json', points: 97, threshold: 0.002 });
+    expect([...o.unseen].sort()).toEqual(
+      ['eyeLookDown_L', 'eyeLookDown_R', 'eyeLookIn_L', 'eyeLookIn_R', 'eyeLookOut_L', 'eyeLookOut_R', 'eyeLookUp_L', 'eyeLookUp_R', 'eyeWide_L', 'eyeWide_R', 'tongueOut'].sort(),
+    );
+    const jaw = o.sliders.find((s: { name: string }) => s.name === 'jawOpen');
+    expect(jaw.visibility).toBeGreaterThan(10 * o.threshold);
+  });
+
   it('reports facecap: 4 meshes, 52 morph sliders, an exact additive model', async () => {
     const { code, out } = await runCli(['rig', '--rig', join(SHARED_DATA, 'facecap.glb'), '--trials', '20']);
     expect(code).toBe(0);

@@ -22,6 +22,15 @@ async function run(args: string[]): Promise<{ code: number; out: string }> {
   }
 }
 
+/** Weight MAE of a curves file against facecap's recorded weights. */
+function maeAgainstRecorded(doc: ReturnType<typeof parseCurves>): number {
+  const names = doc.sliders.map((s) => s.name);
+  const recorded = readRecordedWeights(join(SHARED_DATA, 'facecap_weights.csv'), names);
+  let sum = 0;
+  doc.sliders.forEach((s, j) => s.values.forEach((v, t) => (sum += Math.abs(v - recorded[t * names.length + j]))));
+  return sum / (names.length * doc.frameCount);
+}
+
 const base = ['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--performance', join(PUBLIC_RIGS, 'facecap-track-97.csv'), '--fps', '30', '--map', join(PUBLIC_RIGS, 'facecap97-facecap.map.json')];
 
 describe('glissoir solve', () => {
@@ -37,11 +46,7 @@ describe('glissoir solve', () => {
     expect(report.energy.fixed).toBeGreaterThan(report.energy.realigned);
     expect(report.seconds).toBeGreaterThan(0);
     const doc = parseCurves(readFileSync(out, 'utf8'), 'c.json');
-    const names = doc.sliders.map((s) => s.name);
-    const recorded = readRecordedWeights(join(SHARED_DATA, 'facecap_weights.csv'), names);
-    let sum = 0;
-    doc.sliders.forEach((s, j) => s.values.forEach((v, t) => (sum += Math.abs(v - recorded[t * names.length + j]))));
-    const mae = sum / (names.length * doc.frameCount);
+    const mae = maeAgainstRecorded(doc);
     console.log(`glissoir solve facecap: weight MAE ${mae.toFixed(4)}`);
     expect(mae).toBeLessThan(0.12);
     expect(doc.sliders[names.indexOf('jawOpen')].values[120]).toBeCloseTo(0.9, 5);
@@ -64,6 +69,32 @@ describe('glissoir solve', () => {
     expect(code).toBe(0);
     expect(JSON.parse(line)).toMatchObject({ smooth: 0.5, smoothSweeps: 4 });
     expect(parseCurves(readFileSync(out, 'utf8'), 'c.json').solve).toMatchObject({ smooth: 0.5, smoothSweeps: 4 });
+  });
+
+  it('defaults to the actor neutral: facecap comes back exactly, the report names the identity and the unseen sliders', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
+    const out = join(dir, 'c.json');
+    const { code, out: line } = await run([...base, '--out', out]);
+    expect(code).toBe(0);
+    const report = JSON.parse(line);
+    expect(report).toMatchObject({ neutral: 'actor', identity: { mode: 'none', asked: 'auto' }, minVisibility: 0.002 });
+    expect(report.unseenSliders).toEqual(expect.arrayContaining(['eyeLookUp_L', 'eyeLookUp_R', 'tongueOut']));
+    expect(report.unseenSliders).not.toContain('eyeBlink_L');
+    const doc = parseCurves(readFileSync(out, 'utf8'), 'c.json');
+    const mae = maeAgainstRecorded(doc);
+    console.log(`glissoir solve facecap, default (actor): weight MAE ${mae.toFixed(4)}`);
+    expect(mae).toBeLessThan(0.01);
+    // A marked neutral range is used (residual rounds refine it) and recorded.
+    const marked = await run([...base, '--out', out, '--neutral-frames', '0-5', '--identity', 'envelope']);
+    expect(JSON.parse(marked.out).identity).toMatchObject({ mode: 'residual', asked: 'envelope', neutralFrames: [0, 5] });
+  });
+
+  it('names a bad identity option', async () => {
+    await expect(run([...base, '--out', '/tmp/x.json', '--neutral-frames', '12-3'])).rejects.toThrow('--neutral-frames "12-3": the last frame comes before the first');
+    await expect(run([...base, '--out', '/tmp/x.json', '--neutral-frames', 'start'])).rejects.toThrow('--neutral-frames "start": expected FIRST-LAST or FRAME');
+    await expect(run([...base, '--out', '/tmp/x.json', '--neutral-frames', '300-400'])).rejects.toThrow('--neutral-frames 300-400: facecap-track-97.csv has frames 0-334');
+    await expect(run([...base, '--out', '/tmp/x.json', '--neutral', 'mean', '--identity', 'envelope'])).rejects.toThrow('--identity and --neutral-frames apply to --neutral actor (not "mean")');
+    await expect(run([...base, '--out', '/tmp/x.json', '--identity', 'guess'])).rejects.toThrow('--identity "guess": expected none | residual | envelope | smooth | auto');
   });
 
   it('names a bad option and a bad correction key', async () => {

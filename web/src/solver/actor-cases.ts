@@ -6,6 +6,7 @@
 import type { FacecapCase } from './facecap-ground-truth';
 import type { GlissoirApi } from './glissoir-api';
 import type { RetargetPoints } from './retarget-input';
+import { seededRandom } from '../rig/seeded-random';
 
 /** facecap's face width in the track (metres): the x extent of its 97 points is 0.147 m. */
 export const FACE_WIDTH_M = 0.147;
@@ -35,18 +36,6 @@ export interface ActorCase {
   /** RMS and peak of the field as fractions of the face width. */
   identityRms: number;
   identityPeak: number;
-}
-
-/** Deterministic uniform numbers in [0, 1) (mulberry32). */
-export function seededRandom(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }
 
 function gaussian(random: () => number): number {

@@ -316,14 +316,15 @@ export class SolverSession {
 
   /**
    * The actor's identity offset (after estimateNeutral('actor') and setSolveSettings): solves a sample of the take in
-   * rounds; solve the take afterwards. neutralFrames: [first, last] frames the user marked neutral, or null.
+   * rounds; solve the take afterwards. neutralFrames: [first, last] frames the user marked neutral, or null. The
+   * tuning values left out keep the core's defaults (wasm/src/core/identity.h).
    */
   estimateIdentity(mode: IdentityMode, neutralFrames: [number, number] | null = null, tuning: { rounds?: number; sampleFrames?: number; quantile?: number; smoothWidth?: number } = {}): IdentityReport {
     const index = IDENTITY_MODES.indexOf(mode);
     if (index < 0) throw new SolverError(5, `identity: unknown mode "${mode}" (expected ${IDENTITY_MODES.join(', ')})`);
     const [first, last] = neutralFrames ?? [-1, -1];
     const out = this.readDoubles(8, (ptr) =>
-      this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? 8, tuning.sampleFrames ?? 250, tuning.quantile ?? 0.02, tuning.smoothWidth ?? 0.35, first, last, ptr),
+      this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? -1, tuning.sampleFrames ?? -1, tuning.quantile ?? -1, tuning.smoothWidth ?? -1, first, last, ptr),
     );
     return { mode: IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7] };
   }
