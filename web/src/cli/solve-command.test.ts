@@ -49,7 +49,7 @@ describe('glissoir solve', () => {
     const mae = maeAgainstRecorded(doc);
     console.log(`glissoir solve facecap: weight MAE ${mae.toFixed(4)}`);
     expect(mae).toBeLessThan(0.12);
-    expect(doc.sliders[names.indexOf('jawOpen')].values[120]).toBeCloseTo(0.9, 5);
+    expect(doc.sliders.find((s) => s.name === 'jawOpen')!.values[120]).toBeCloseTo(0.9, 5);
     expect(doc.corrections).toEqual([{ frame: 120, values: { jawOpen: 0.9 } }]);
     // The head motion the solve removed travels with the curves to a Live Link Face CSV (radians).
     expect(doc.head).toHaveLength(4 * doc.frameCount);
