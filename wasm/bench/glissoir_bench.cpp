@@ -125,7 +125,7 @@ int main(int argc, char** argv) {
   // the take (auto), then the whole take; the identity estimation is inside the timed span.
   Case actor_case = c;
   actor_case.neutral_method = 4;
-  double actor_seconds = 1e300, actor_summary[6] = {0};
+  double actor_seconds = 1e300, actor_identity_seconds = 1e300, actor_summary[6] = {0};
   for (int run = 0; run < 3; ++run) {
     gl_session* a = open_session(actor_case, 0);
     if (!a) return 1;
@@ -134,8 +134,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "glissoir_bench: %s\n", gl_session_error(a));
       return 1;
     }
+    const double identity_end = now();
     for (int first = 0; first < c.p; first += 500) gl_session_solve_range(a, first, std::min(500, c.p - first));
-    actor_seconds = std::min(actor_seconds, now() - t0);
+    if (now() - t0 < actor_seconds) {
+      actor_seconds = now() - t0;
+      actor_identity_seconds = identity_end - t0;
+    }
     gl_session_summary(a, actor_summary);
     gl_session_destroy(a);
   }
@@ -155,11 +159,11 @@ int main(int argc, char** argv) {
   std::printf(
       "{\"build\":\"%s\",\"fast\":{\"frames\":%d,\"seconds\":%.6f,\"framesPerSecond\":%.1f,\"energyFixed\":%.9g,"
       "\"energyRealigned\":%.9g,\"subsetEnergyFixed\":%.9g,\"subsetEnergyRealigned\":%.9g},"
-      "\"actor\":{\"frames\":%d,\"seconds\":%.6f,\"framesPerSecond\":%.1f,\"energyRealigned\":%.9g},"
+      "\"actor\":{\"frames\":%d,\"seconds\":%.6f,\"identitySeconds\":%.6f,\"framesPerSecond\":%.1f,\"energyRealigned\":%.9g},"
       "\"reference\":{\"frames\":%d,\"seconds\":%.6f,\"framesPerSecond\":%.3f,\"iterations\":%.0f,"
       "\"energyEvaluations\":%.0f,\"energyFixed\":%.9g,\"energyRealigned\":%.9g},\"peakRssMB\":%.1f}\n",
       gl_build_info(), c.p, fast_seconds, c.p / fast_seconds, fast_fixed, fast_realigned, fast_subset_fixed,
-      fast_subset_realigned, c.p, actor_seconds, c.p / actor_seconds, actor_summary[1], rf, ref_seconds, rf / ref_seconds, summary[4], summary[5], summary[0], summary[1],
+      fast_subset_realigned, c.p, actor_seconds, actor_identity_seconds, c.p / actor_seconds, actor_summary[1], rf, ref_seconds, rf / ref_seconds, summary[4], summary[5], summary[0], summary[1],
       usage.ru_maxrss / 1024.0);
   return 0;
 }

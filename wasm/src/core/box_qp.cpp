@@ -15,6 +15,7 @@ void BoxQpWorkspace::resize(int n) {
   step.resize(n);
   hstep.resize(n);
   free_set.reserve(n);
+  factored_set.reserve(n);
 }
 
 BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, const Eigen::VectorXd& lo,
@@ -45,16 +46,21 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, con
     }
     // Cholesky of H_FF in place (the lower triangle of the workspace's top-left block: no allocation), then
     // d_F = -H_FF^-1 g_F. dense_kernels.h: Eigen's LLT would run scalar in WASM.
-    for (int b = 0; b < f; ++b) {
-      const double* hb = h.data() + static_cast<Eigen::Index>(ws->free_set[b]) * n;
-      double* cb = ws->chol.data() + static_cast<Eigen::Index>(b) * n;
-      for (int a = b; a < f; ++a) cb[a] = hb[ws->free_set[a]];
+    // H is fixed within the call: when the free set is the one factored last, its factor is still valid.
+    if (it == 0 || ws->free_set != ws->factored_set) {
+      for (int b = 0; b < f; ++b) {
+        const double* hb = h.data() + static_cast<Eigen::Index>(ws->free_set[b]) * n;
+        double* cb = ws->chol.data() + static_cast<Eigen::Index>(b) * n;
+        for (int a = b; a < f; ++a) cb[a] = hb[ws->free_set[a]];
+      }
+      if (!kernels::cholesky(f, ws->chol.data(), n)) {
+        result.converged = false;
+        ws->factored_set.clear();
+        break;
+      }
+      ws->factored_set = ws->free_set;  // capacity reserved in resize: no allocation
     }
     for (int a = 0; a < f; ++a) ws->d[a] = -ws->g[ws->free_set[a]];
-    if (!kernels::cholesky(f, ws->chol.data(), n)) {
-      result.converged = false;
-      break;
-    }
     kernels::cholesky_solve(f, ws->chol.data(), n, ws->d.data());
     double max_step = 0.0;
     for (int a = 0; a < f; ++a) max_step = std::max(max_step, std::abs(ws->d[a]));
@@ -72,6 +78,9 @@ BoxQpResult solve_box_qp(const Eigen::MatrixXd& h, const Eigen::VectorXd& c, con
         ws->trial[i] = std::min(std::max(x[i] + alpha * ws->d[a], lo[i]), hi[i]);
       }
       ws->step = ws->trial - x;
+      // The projection can leave nothing of the Newton step (a free variable at its bound, pushed outward by a
+      // round-off gradient): then x is the solution, and iterating on would repeat the same zero step.
+      if (alpha == 1.0 && ws->step.cwiseAbs().maxCoeff() < step_tolerance) break;
       kernels::gemv(n, n, h.data(), n, ws->step.data(), ws->hstep.data());
       const double gs = kernels::dot(n, ws->g.data(), ws->step.data());
       const double decrease = gs + 0.5 * kernels::dot(n, ws->step.data(), ws->hstep.data());

@@ -19,6 +19,7 @@ struct BoxQpWorkspace {
   Eigen::MatrixXd chol;   // n by n, the Cholesky factor of H_FF in its top-left corner
   Eigen::VectorXd g, d, trial, step, hstep;
   std::vector<int> free_set;
+  std::vector<int> factored_set;  // the free set chol holds the factor of
   void resize(int n);
 };
 

@@ -32,7 +32,7 @@ enum class IdentityMode { kNone = 0, kResidual = 1, kEnvelope = 2, kSmooth = 3, 
 
 struct IdentityOptions {
   IdentityMode mode = IdentityMode::kAuto;
-  int rounds = 8;                 // solve / update rounds on the sample
+  int rounds = 8;                 // solve / update rounds on the sample, at most (they stop once converged)
   int max_sample_frames = 250;    // frames the estimation solves per round (evenly spread over the take)
   double envelope_quantile = 0.02;  // kEnvelope: the "minimum" of a slider over the take, robust to noise
   double smooth_width = 0.35;     // kSmooth: Gaussian width, x the face's RMS radius
@@ -51,6 +51,9 @@ struct IdentityReport {
   double prior_scale = 1.0;       // share of the observability prior the solve applies
 };
 
+// The rounds stop once the take's scale moves by less than this (relative) and the offset by less than this
+// fraction of the face's RMS radius in a round.
+constexpr double kIdentityTolerance = 1e-4;
 // kAuto: an unexplained offset below this fraction of the face's RMS radius means the actor is the rig.
 constexpr double kAutoOffsetThreshold = 0.01;
 // The observability prior applies in full once the residual noise (or the identity offset) reaches this fraction

@@ -481,23 +481,29 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   Eigen::Vector2d scale_fit;
   const double face = face_size(space_.neutral);
   bool decided = false;
+  Eigen::VectorXd before;
+  double previous_step = 0.0, converged_energy = -1.0;
   for (int round = 0; round < rounds; ++round) {
+    rep.rounds = round + 1;
+    before = identity_;
     const double energy = solve_sample(&probe, sample, identity_, &sliders, &residual, &scale_fit);
     if (round == 0) rep.energy_start = energy;
     // One scale for the take (a per-frame scale would absorb expression): refitted while it still moves by more
     // than 0.1%, before the identity takes what is left (a uniform scale is also a smooth identity field).
     const double c = scale_fit.y() > 0.0 ? scale_fit.x() / scale_fit.y() : 1.0;
     if (std::isfinite(c) && c > 0.5 && c < 2.0 && std::abs(c - 1.0) > 1e-9) {
-      for (Similarity& tz : neutral_.transforms) tz.scale *= c;
+      // The sliders take up part of a scale error at each solve, so the refits shrink geometrically: Aitken's
+      // extrapolation of that series (ratio r of successive log-steps) applies its whole sum at once.
+      double step = std::log(c);
+      const double r = previous_step != 0.0 ? step / previous_step : 0.0;
+      previous_step = step;
+      if (r > 0.0 && r < 0.9) step /= 1.0 - r;
+      for (Similarity& tz : neutral_.transforms) tz.scale *= std::exp(step);
       build_actor_targets();
-      if (std::abs(c - 1.0) > 1e-3) {
-        rep.rounds = round + 1;
-        continue;
-      }
+      if (std::abs(c - 1.0) > 1e-3) continue;
     }
-    if (rep.mode == IdentityMode::kNone) continue;  // the rig's own neutral, at the take's scale
-    // What no slider explained, on average over the take.
-    identity_ += residual;
+    // kNone: the rig's own neutral, at the take's scale; the others: what no slider explained, on average.
+    if (rep.mode != IdentityMode::kNone) identity_ += residual;
     if (automatic && !decided) {
       // The choice, from the take alone: if what the rig's own face leaves unexplained is below 1% of the face's
       // radius (about 0.5 mm), the actor is the rig (kNone: no offset); otherwise the actor's face differs and the
@@ -506,9 +512,9 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
       if (std::sqrt(identity_.squaredNorm() / k) < kAutoOffsetThreshold * face) {
         rep.mode = IdentityMode::kNone;
         identity_.setZero();
-        continue;
+      } else {
+        rep.mode = IdentityMode::kEnvelope;
       }
-      rep.mode = IdentityMode::kEnvelope;
     }
     if (rep.mode == IdentityMode::kEnvelope) {
       // Each one-sided slider relaxes at some frame: its low quantile over the take is the actor's face.
@@ -528,9 +534,15 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
       }
       identity_ += jac * smoothest_shift(identity_, jac, smoother, lo, hi);
     }
-    rep.rounds = round + 1;
+    // Converged: the scale and the offset have stopped moving (each round is a solve of the whole sample).
+    const bool scale_settled = std::isfinite(c) && std::abs(c - 1.0) <= kIdentityTolerance;
+    if (scale_settled && std::sqrt((identity_ - before).squaredNorm() / k) <= kIdentityTolerance * face) {
+      converged_energy = energy;  // nothing moved since this solve: its energy is the final one
+      break;
+    }
   }
-  rep.energy_end = solve_sample(&probe, sample, identity_, &sliders, &residual, nullptr);
+  rep.energy_end = converged_energy >= 0.0 ? converged_energy
+                                           : solve_sample(&probe, sample, identity_, &sliders, &residual, nullptr);
   // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
   // the tracking noise the solve leaves (per coordinate) and the identity offset, against 0.5% of the face's radius
   // (about 0.25 mm, half a good tracker's noise). A clean take of the rig's own face needs none, and gets its exact solve.
