@@ -206,6 +206,39 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   expect(errors).toEqual([]);
 });
 
+test('the actor neutral: the default solve names the actor\'s face and the unseen sliders; "Neutral here" marks a range the solve uses', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchConsole(page);
+  await openFacecapTake(page);
+  await expect(page.getByTestId('solve-neutral')).toHaveValue('actor');
+  await expect(page.getByTestId('solve-identity-mode')).toHaveValue('auto');
+  await page.getByTestId('solve-start').click();
+  await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 120_000 }).toBe('done');
+  // facecap's own take: auto keeps the rig's own face, and the fit is exact.
+  await expect(page.getByTestId('solve-identity')).toHaveAttribute('data-mode', 'none');
+  const summary = (await timeline(page, (t) => t.solve().summary)) as { energyRealigned: number; unseenSliders: string[] };
+  expect(summary.energyRealigned).toBeLessThan(1e-3);
+  expect(summary.unseenSliders).toEqual(expect.arrayContaining(['eyeLookUp_L', 'tongueOut']));
+  await expect(page.getByTestId('solve-unseen')).toHaveAttribute('data-count', String(summary.unseenSliders.length));
+  // The slider panel tags the same sliders, and only those.
+  await expect(page.getByTestId('slider-unseen')).toHaveCount(summary.unseenSliders.length);
+  // Neutral here at frame 30, then at 36: the range between, kept by the solve (residual rounds from its shape).
+  await timeline(page, (t) => t.seek(30));
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(30);
+  await page.getByTestId('solve-neutral-here').click();
+  await timeline(page, (t) => t.seek(36));
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(36);
+  await page.getByTestId('solve-neutral-here').click();
+  await expect(page.getByTestId('solve-neutral-frames')).toHaveAttribute('data-first', '30');
+  await expect(page.getByTestId('solve-neutral-frames')).toHaveAttribute('data-last', '36');
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-identity')).toHaveAttribute('data-mode', 'residual', { timeout: 120_000 });
+  await expect.poll(() => timeline(page, (t) => t.solve().state)).toBe('done');
+  await page.getByTestId('solve-neutral-clear').click();
+  await expect(page.getByTestId('solve-neutral-frames')).toHaveCount(0);
+  expect(errors).toEqual([]);
+});
+
 test('the solve panel refines the neutral and smooths both ways: lower energy, then smoother curves', async ({ page }) => {
   test.setTimeout(180_000);
   const errors = watchConsole(page);
