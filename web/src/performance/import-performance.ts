@@ -138,6 +138,16 @@ export function importPerformance(
   const P = raw.frameNumbers.length;
   const K = raw.pointNames.length;
   const positions = Float32Array.from(positions64);
+  // A coordinate past float32's range (1e308 in a file) would become Infinity: refused, naming frame and point.
+  for (let i = 0; i < positions.length; i++) {
+    if (positions[i] === Infinity || positions[i] === -Infinity) {
+      const s = Math.floor(i / 3);
+      throw new PerformanceFileError(fileName, `coordinate ${positions64[i] / metresPerUnit} ${unitName} is too large for a performance (at most 3.4e38 m)`, {
+        frame: raw.frameNumbers[Math.floor(s / K)],
+        point: raw.pointNames[s % K],
+      });
+    }
+  }
   const fillGaps = options.fillGaps ?? IMPORT_DEFAULTS.fillGaps;
   const filledSamples = fillGaps === 'linear' ? fillGapsLinear(positions, P, K) : 0;
 

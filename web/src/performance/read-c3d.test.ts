@@ -1,6 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { dropoutStatistics } from './dropout-statistics';
 import { importPerformance } from './import-performance';
+import { C3dNumbers } from './c3d-numbers';
+import { type C3dParameters, readC3dParameters } from './c3d-parameters';
 import { readC3d } from './read-c3d';
 import { readShared } from './test-data';
 
@@ -168,5 +170,35 @@ describe('C3D detection', () => {
     expect(() => importPerformance(new TextEncoder().encode(csv).buffer, 'x.csv')).toThrow(
       'x.csv: line 1, column 1: the first column must be "frame" or "time", found "XP"',
     );
+  });
+});
+
+// Found by the readers' fuzz test (testing/readers.fuzz.test.ts): a damaged float file.
+describe('fuzz findings: C3D floats that are not finite', () => {
+  /** Facial-Sing.c3d (Intel floats) with `edit` applied to its bytes, given the file's parameters. */
+  const damaged = (edit: (view: DataView, parameters: C3dParameters) => void) => {
+    const bytes = new Uint8Array(readShared('mocap/Facial-Sing.c3d'));
+    const start = (bytes[0] - 1) * 512;
+    const parameters = readC3dParameters(new C3dNumbers(bytes, 'intel'), start + 4, start + bytes[start + 2] * 512);
+    edit(new DataView(bytes.buffer), parameters);
+    return bytes.buffer;
+  };
+
+  it('a NaN coordinate makes its sample missing, with a warning (it was passed on as x = NaN beside a real y and z)', () => {
+    const data = damaged((view, parameters) => {
+      const dataStart = (parameters.number('POINT:DATA_START')! - 1) * 512;
+      view.setFloat32(dataStart, Number.NaN, true); // frame 1, root-1, X
+    });
+    const r = readC3d(data, 'nan.c3d', { keepInvalid: false });
+    expect([0, 1, 2].map((a) => r.positions[a])).toEqual([NaN, NaN, NaN]);
+    expect(r.warnings).toContain('1 samples have a coordinate that is not a finite number: treated as missing');
+  });
+
+  it('an infinite POINT:RATE is no rate (it gave fps Infinity and times of NaN)', () => {
+    const data = damaged((view, parameters) => view.setFloat32(parameters.get('POINT:RATE')!.dataOffset, Infinity, true));
+    const r = readC3d(data, 'rate.c3d', { keepInvalid: false });
+    expect(r.fps).toBeNull();
+    expect(r.times).toBeNull();
+    expect(r.warnings).toContain('POINT:RATE Infinity is not a usable frame rate: give fps');
   });
 });

@@ -81,7 +81,10 @@ export function readC3d(data: ArrayBuffer, file: string, options: C3dReadOptions
   const isFloat = (headerScale !== 0 ? headerScale : scale) < 0;
   const dataStartBlock = (parameters.number('POINT:DATA_START') ?? headerDataStart) & 0xffff;
   const dataStart = (dataStartBlock - 1) * BLOCK;
-  const rate = parameters.number('POINT:RATE') ?? headerRate;
+  const statedRate = parameters.number('POINT:RATE') ?? headerRate;
+  // A rate that is not a finite number (a damaged float) is no rate: the user gives fps.
+  const rate = statedRate > 0 && Number.isFinite(statedRate) ? statedRate : 0;
+  if (statedRate !== rate) warnings.push(`POINT:RATE ${statedRate} is not a usable frame rate: give fps`);
 
   // Frame count: the header's 16-bit words; POINT:FRAMES covers longer takes written with last = 65535.
   const framesParam = parameters.number('POINT:FRAMES');
@@ -139,6 +142,7 @@ export function readC3d(data: ArrayBuffer, file: string, options: C3dReadOptions
   const absScale = Math.abs(scale);
   let invalidSamples = 0;
   let keptInvalid = 0;
+  let nonFiniteSamples = 0;
   for (let t = 0; t < frameCount; t++) {
     const frameStart = dataStart + t * frameBytes;
     for (let k = 0; k < K; k++) {
@@ -159,7 +163,10 @@ export function readC3d(data: ArrayBuffer, file: string, options: C3dReadOptions
       const s = t * K + k;
       const invalid = word < 0;
       if (invalid) invalidSamples++;
-      const keep = !invalid || (options.keepInvalid && (x !== 0 || y !== 0 || z !== 0));
+      // A float coordinate that is NaN or infinite (a damaged file) makes the sample missing, and is reported.
+      const finite = Number.isFinite(x) && Number.isFinite(y) && Number.isFinite(z);
+      if (!finite) nonFiniteSamples++;
+      const keep = finite && (!invalid || (options.keepInvalid && (x !== 0 || y !== 0 || z !== 0)));
       if (invalid && keep) keptInvalid++;
       positions[s * 3] = keep ? x : Number.NaN;
       positions[s * 3 + 1] = keep ? y : Number.NaN;
@@ -176,6 +183,7 @@ export function readC3d(data: ArrayBuffer, file: string, options: C3dReadOptions
   } else if (keptInvalid > 0) {
     warnings.push(`${keptInvalid} samples flagged invalid were kept because keepInvalidC3d is set`);
   }
+  if (nonFiniteSamples > 0) warnings.push(`${nonFiniteSamples} samples have a coordinate that is not a finite number: treated as missing`);
 
   return {
     format: 'c3d',

@@ -87,3 +87,26 @@ describe('generic wide CSV', () => {
     );
   });
 });
+
+// Found by the readers' fuzz test (testing/readers.fuzz.test.ts): numbers a double cannot hold.
+describe('fuzz findings: numbers out of range', () => {
+  it('refuses a coordinate that overflows a double (1e999), naming line and column', () => {
+    expect(() => importPerformance('frame,time,a_x,a_y,a_z\n0,0,1e999,0,0\n', 'big.csv')).toThrow(
+      'big.csv: line 2, column 3 (a_x): 1e999 is out of range',
+    );
+  });
+
+  it('refuses a frame number past int32, which would wrap round', () => {
+    expect(() => importPerformance('frame,a_x,a_y,a_z\n2147483648,0,0,0\n', 'wrap.csv', { fps: 30 })).toThrow(
+      'wrap.csv: line 2, column 1 (frame): frame number 2147483648 is out of range',
+    );
+  });
+});
+
+describe('fuzz findings: coordinates past float32', () => {
+  it('refuses a coordinate of 1e308, which a performance (float32) would hold as Infinity', () => {
+    expect(() => importPerformance('frame,time,a_x,a_y,a_z\n0,0,1e308,0,0\n', 'huge.csv')).toThrow(
+      'huge.csv: frame 0, point a: coordinate 1e+308 m is too large for a performance (at most 3.4e38 m)',
+    );
+  });
+});

@@ -61,3 +61,20 @@ describe('MediaPipe Face Landmarker JSON (fixture made from OpenFace_Test.csv ge
     );
   });
 });
+
+// Found by the readers' fuzz test (testing/readers.fuzz.test.ts).
+describe('fuzz findings: MediaPipe JSON', () => {
+  it('refuses a million entries that are not frames at the first, without allocating 478 points for each (took 47 s)', () => {
+    const text = `{"imageWidth": 640, "imageHeight": 480, "frames": [${'0,'.repeat(1_000_000)}{"faceLandmarks": []}]}`;
+    const start = performance.now();
+    expect(() => importPerformance(text, 'million.json')).toThrow('million.json: field frames[0], frame 0: expected an object');
+    expect(performance.now() - start).toBeLessThan(1000);
+  });
+
+  it('ignores an fps of 1e999 (Infinity once parsed) and takes the rate from the timestamps', () => {
+    const whole = JSON.parse(json()) as { fps?: number };
+    delete whole.fps;
+    const text = JSON.stringify(whole).replace(/^\{/, '{"fps": 1e999, ');
+    expect(importPerformance(text, 'inf.json').fps).toBe(30);
+  });
+});

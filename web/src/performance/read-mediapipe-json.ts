@@ -32,7 +32,7 @@ export function readMediaPipeJson(text: string, file: string): RawPerformance {
   }
   const width = root.imageWidth;
   const height = root.imageHeight;
-  if (typeof width !== 'number' || typeof height !== 'number' || !(width > 0) || !(height > 0)) {
+  if (typeof width !== 'number' || typeof height !== 'number' || !(width > 0 && width < Infinity) || !(height > 0 && height < Infinity)) {
     throw new PerformanceFileError(file, 'imageWidth and imageHeight (pixels) are needed to undo the normalisation', {
       field: 'imageWidth',
     });
@@ -40,6 +40,18 @@ export function readMediaPipeJson(text: string, file: string): RawPerformance {
   const frames = root.frames as Frame[];
   const P = frames.length;
   const K = MEDIAPIPE_POINTS;
+  // Every frame's shape is checked before the positions are allocated: a million entries that are not frames are
+  // refused at the first, not after allocating P × 478 × 3 numbers.
+  frames.forEach((frame, t) => {
+    const where = `frames[${t}]`;
+    if (!frame || typeof frame !== 'object') throw new PerformanceFileError(file, 'expected an object', { field: where, frame: t });
+    if (!Array.isArray(frame.faceLandmarks)) {
+      throw new PerformanceFileError(file, 'faceLandmarks must be an array of faces', { field: `${where}.faceLandmarks`, frame: t });
+    }
+    if (typeof frame.timestampMs === 'number' && !Number.isFinite(frame.timestampMs)) {
+      throw new PerformanceFileError(file, 'timestampMs must be a finite number', { field: `${where}.timestampMs`, frame: t });
+    }
+  });
   const positions = new Float64Array(P * K * 3).fill(Number.NaN);
   const times = new Float64Array(P);
   let haveTimes = P > 0;
@@ -47,13 +59,9 @@ export function readMediaPipeJson(text: string, file: string): RawPerformance {
   const aspect = height / width;
   frames.forEach((frame, t) => {
     const where = `frames[${t}]`;
-    if (!frame || typeof frame !== 'object') throw new PerformanceFileError(file, 'expected an object', { field: where, frame: t });
     if (typeof frame.timestampMs === 'number') times[t] = frame.timestampMs / 1000;
     else haveTimes = false;
-    const faces = frame.faceLandmarks;
-    if (!Array.isArray(faces)) {
-      throw new PerformanceFileError(file, 'faceLandmarks must be an array of faces', { field: `${where}.faceLandmarks`, frame: t });
-    }
+    const faces = frame.faceLandmarks as unknown[];
     if (faces.length === 0) return;
     if (faces.length > 1) extraFaces++;
     const landmarks = faces[0];
@@ -68,7 +76,8 @@ export function readMediaPipeJson(text: string, file: string): RawPerformance {
       const x = l?.x;
       const y = l?.y;
       const z = l?.z;
-      if (typeof x !== 'number' || typeof y !== 'number' || typeof z !== 'number') {
+      const finite = (v: unknown): v is number => typeof v === 'number' && Number.isFinite(v);
+      if (!finite(x) || !finite(y) || !finite(z)) {
         throw new PerformanceFileError(file, 'a landmark needs numeric x, y and z', {
           field: `${where}.faceLandmarks[0][${k}]`,
           frame: t,
@@ -92,7 +101,7 @@ export function readMediaPipeJson(text: string, file: string): RawPerformance {
     `scale assumed: outer eye corners (landmarks 33, 263) ${OUTER_CANTHAL_WIDTH_M * 1000} mm apart, ` +
       `so one image width is ${metresPerImageWidth.toFixed(3)} m`,
   );
-  const fps = typeof root.fps === 'number' && root.fps > 0 ? root.fps : null;
+  const fps = typeof root.fps === 'number' && root.fps > 0 && root.fps < Infinity ? root.fps : null;
   return {
     format: 'mediapipe-json',
     pointNames: Array.from({ length: K }, (_, i) => `P${i}`),

@@ -138,3 +138,19 @@ describe('TRC errors', () => {
     );
   });
 });
+
+// Found by the readers' fuzz test (testing/readers.fuzz.test.ts).
+describe('fuzz findings: TRC numbers out of range', () => {
+  const tiny = (rate: string, rows: string[]) =>
+    ['PathFileType\t4\t(X/Y/Z)\tx.trc', 'DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits', `${rate}\t60\t2\t1\tmm`, 'Frame#\tTime\tA\t\t', '\t\tX1\tY1\tZ1', ...rows].join('\n');
+
+  it('refuses a Time of 1e999 (it was passed on as an infinite time)', () => {
+    expect(() => readRawPerformance(tiny('60', ['1\t1e999\t1\t2\t3']), 'x.trc')).toThrow('x.trc: line 6, column 2 (Time): 1e999 is out of range');
+  });
+
+  it('refuses a DataRate so small that the frame times overflow', () => {
+    expect(() => readRawPerformance(tiny('1e-320', ['1\t0\t1\t2\t3', '2\t0.1\t1\t2\t3']), 'x.trc')).toThrow(
+      'x.trc: line 3, column 1 (DataRate): DataRate 1e-320 puts the frames at times out of range',
+    );
+  });
+});

@@ -136,17 +136,23 @@ export function readTrc(text: string, file: string): RawPerformance {
   else if (unit === null) warnings.push(`Units "${unitText}" is not mm, cm or m: give units (assuming mm)`);
   if (dataRate === null || !(dataRate > 0)) warnings.push('no DataRate in the header: the rate comes from the Time column');
 
+  // Derive time from DataRate (start at the file's first time), since written times are rounded.
+  const rateTimes =
+    dataRate && dataRate > 0 ? Float64Array.from({ length: P }, (_, t) => times[0] + (frameNumbers[t] - frameNumbers[0]) / dataRate) : null;
+  if (rateTimes && !rateTimes.every(Number.isFinite)) {
+    throw new PerformanceFileError(file, `DataRate ${dataRate} puts the frames at times out of range`, {
+      line: 3,
+      column: keys.indexOf('DataRate') + 1,
+      field: 'DataRate',
+    });
+  }
   return {
     format: 'trc',
     pointNames,
     positions,
     frameNumbers,
-    // Derive time from DataRate (start at the file's first time), since written times are rounded.
-    times:
-      dataRate && dataRate > 0
-        ? Float64Array.from({ length: P }, (_, t) => times[0] + (frameNumbers[t] - frameNumbers[0]) / dataRate)
-        : times,
-    fps: dataRate && dataRate > 0 ? dataRate : null,
+    times: rateTimes ?? times,
+    fps: rateTimes ? dataRate : null,
     units: unit,
     up: null,
     forward: null,

@@ -24,7 +24,14 @@ export function parseCoordinate(cell: string, file: string, line: number, column
   if (!DECIMAL.test(t)) {
     throw new PerformanceFileError(file, `"${t}" is not a number`, { line, column, field });
   }
-  return Number(t);
+  return finite(t, file, line, column, field);
+}
+
+/** A decimal that overflows a double (1e999) is refused: it would pass on as Infinity. */
+function finite(t: string, file: string, line: number, column: number, field: string): number {
+  const value = Number(t);
+  if (!Number.isFinite(value)) throw new PerformanceFileError(file, `${t} is out of range`, { line, column, field });
+  return value;
 }
 
 /** A cell that must hold a number (frame number, time, confidence). */
@@ -32,7 +39,7 @@ export function parseRequiredNumber(cell: string, file: string, line: number, co
   const t = cell.trim();
   if (t === '') throw new PerformanceFileError(file, 'empty cell where a number is required', { line, column, field });
   if (!DECIMAL.test(t)) throw new PerformanceFileError(file, `"${t}" is not a number`, { line, column, field });
-  return Number(t);
+  return finite(t, file, line, column, field);
 }
 
 /** A cell that must hold an integer (frame numbers). */
@@ -40,6 +47,10 @@ export function parseRequiredInteger(cell: string, file: string, line: number, c
   const value = parseRequiredNumber(cell, file, line, column, field);
   if (!Number.isInteger(value)) {
     throw new PerformanceFileError(file, `"${cell.trim()}" is not a whole frame number`, { line, column, field });
+  }
+  // Frame numbers are stored as int32: a larger one would wrap round silently.
+  if (Math.abs(value) > 0x7fffffff) {
+    throw new PerformanceFileError(file, `frame number ${cell.trim()} is out of range (at most ±2147483647)`, { line, column, field });
   }
   return value;
 }
