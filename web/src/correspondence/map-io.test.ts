@@ -47,3 +47,15 @@ describe('correspondence map files', () => {
     expect(() => parseMap(JSON.stringify({ ...base, points: [{ name: 'P0', zone: 'jaw' }, { name: 'P0', zone: 'jaw' }] }), 'm.json')).toThrow(/\/points\/1\/name "P0" is listed twice/);
   });
 });
+
+// Found by the readers' fuzz test (testing/readers.fuzz.test.ts).
+describe('fuzz findings: maps', () => {
+  it('refuses a million entries that are not zones quickly, naming the first five (took 4 s: a million errors recorded and formatted)', () => {
+    const text = readFileSync(join(RIGS, 'facecap97-facecap.map.json'), 'utf8').replace('"zones": [', `"zones": [${'0,'.repeat(1_000_000)}`);
+    const start = performance.now();
+    expect(() => parseMap(text, 'million.map.json')).toThrow(
+      'million.map.json: not a glissoir.map version 1 map: /zones/0 must be object; /zones/1 must be object; /zones/2 must be object; /zones/3 must be object; /zones/4 must be object',
+    );
+    expect(performance.now() - start).toBeLessThan(1000);
+  });
+});

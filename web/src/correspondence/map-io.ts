@@ -24,7 +24,8 @@ export interface StoredMapExtras {
 export function parseMap(text: string, fileName: string): CorrespondenceMap & StoredMapExtras {
   const json = parseJsonText(text, (place) => new MapFileError(`${fileName}: not valid JSON (${place})`));
   if (!validate(json)) {
-    const messages = (validate.errors ?? []).map((e) => {
+    // The first errors only: a file with a million bad entries has a million errors, and five are shown.
+    const messages = (validate.errors ?? []).slice(0, 100).map((e) => {
       const allowed = e.params && 'allowedValue' in e.params ? ` (${JSON.stringify(e.params.allowedValue)})` : '';
       return `${e.instancePath || '/'} ${e.message ?? 'is invalid'}${allowed}`;
     });

@@ -77,3 +77,20 @@ describe('glissoir.curves JSON', () => {
     expect(() => parseCurves(unknown, 'c.json')).toThrow('c.json: /corrections/0/values: unknown slider "mouthX"');
   });
 });
+
+// Found by the readers' fuzz test (testing/readers.fuzz.test.ts).
+describe('fuzz findings: curves files', () => {
+  it('refuses a number that overflows to Infinity (JSON Schema\'s "number" lets it through), naming its pointer', () => {
+    const text = serializeCurves(doc).replace('"startTime":0', '"startTime":1e999');
+    expect(() => parseCurves(text, 'inf.json')).toThrow('inf.json: /startTime: not a finite number');
+    const value = serializeCurves(doc).replace('[0,0.5,1]', '[0,1e999,1]');
+    expect(() => parseCurves(value, 'inf.json')).toThrow('inf.json: /sliders/0/values/1: not a finite number');
+  });
+
+  it('refuses a million bad values quickly (the validator used to record a million errors, 2 s)', () => {
+    const text = serializeCurves(doc).replace('[0,0.5,1]', `[${'"x",'.repeat(1_000_000)}0]`);
+    const start = performance.now();
+    expect(() => parseCurves(text, 'million.json')).toThrow('million.json: /sliders/0/values/0: must be number');
+    expect(performance.now() - start).toBeLessThan(1000);
+  });
+});

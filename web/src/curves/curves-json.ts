@@ -32,6 +32,9 @@ export function parseCurves(text: string, fileName: string): CurvesDocument {
     throw new CurvesFileError(`${fileName}: ${e.instancePath || '/'}: ${detail}`);
   }
   const stored = json as StoredCurves;
+  // JSON Schema's "number" lets 1e999 through as Infinity: every number of a curves file must be finite.
+  const infinite = nonFiniteNumber(stored, '');
+  if (infinite) throw new CurvesFileError(`${fileName}: ${infinite}: not a finite number`);
   const names = new Set<string>();
   stored.sliders.forEach((s, j) => {
     if (names.has(s.name)) throw new CurvesFileError(`${fileName}: /sliders/${j}/name: slider "${s.name}" appears twice`);
@@ -65,6 +68,27 @@ export function parseCurves(text: string, fileName: string): CurvesDocument {
     solve: (stored.solve ?? {}) as SolveRecord,
     ...(rotation ? { head: Float64Array.from(rotation.flat()) } : {}),
   };
+}
+
+/** The JSON pointer of the first number that is not finite in parsed JSON, or null. */
+function nonFiniteNumber(value: unknown, pointer: string): string | null {
+  if (typeof value === 'number') return Number.isFinite(value) ? null : pointer;
+  if (Array.isArray(value)) {
+    // Index loops, and a pointer built only for what is not a plain number: a values array may be a million long.
+    for (let i = 0; i < value.length; i++) {
+      const v: unknown = value[i];
+      if (typeof v === 'number' ? !Number.isFinite(v) : v && typeof v === 'object') {
+        const found = nonFiniteNumber(v, `${pointer}/${i}`);
+        if (found) return found;
+      }
+    }
+  } else if (value && typeof value === 'object') {
+    for (const key in value) {
+      const found = nonFiniteNumber((value as Record<string, unknown>)[key], `${pointer}/${key}`);
+      if (found) return found;
+    }
+  }
+  return null;
 }
 
 const round = (v: number) => Number(v.toPrecision(9));

@@ -145,7 +145,8 @@ export function parseProject(text: string, fileName: string): ProjectDocument {
 
 function schemaError(errors: NonNullable<typeof validateV1.errors>, version: number): [string, string] {
   // The most specific error first: the deepest pointer (a bad field inside an entry beats "the entry is invalid").
-  const sorted = [...errors].sort((a, b) => b.instancePath.split('/').length - a.instancePath.split('/').length);
+  // Among the first errors only: a file with a million bad entries has a million errors, and four are shown.
+  const sorted = errors.slice(0, 100).sort((a, b) => b.instancePath.split('/').length - a.instancePath.split('/').length);
   const first = sorted[0];
   const describe = (e: (typeof errors)[number]) => {
     const allowed = e.params && 'allowedValues' in e.params ? ` (${(e.params.allowedValues as unknown[]).map((x) => JSON.stringify(x)).join(', ')})` : '';
