@@ -1,8 +1,9 @@
 // Mutations of real files for the readers' property-based tests (readers.fuzz.test.ts): truncation at every kind of
 // boundary, flipped bytes, extreme numbers, emptied and duplicated names, other encodings and line ends, a million
 // columns, extreme values in binary header fields. A mutation is a plain object, so a failing case prints as data and
-// replays from its seed; positions are drawn as free integers and taken modulo the places a mutation can apply, so the
-// same mutation fits any file and shrinks toward the first place.
+// replays from its seed; a position is drawn as a free integer, taken modulo the file's length and moved on to the
+// next place the mutation applies to (a line start, a number, a name), so the same mutation fits any file and shrinks
+// toward the first place.
 import fc from 'fast-check';
 
 /** A field of a binary header (C3D), where a 'field' mutation writes an extreme value. */
@@ -48,7 +49,7 @@ export function mutationArbitrary(options: { binary: boolean }): fc.Arbitrary<Mu
       kind: fc.constant('columns' as const),
       where: fc.constantFrom('line-end', 'after-bracket'),
       at: position,
-      // A million is rare here (each costs a few MB of text); the fuzz test also tries it on every file.
+      // A million is rare here (each costs a few MB of text); the fuzz test also tries it on each reader's first file.
       count: fc.oneof({ arbitrary: fc.constant(3), weight: 6 }, { arbitrary: fc.constant(1000), weight: 3 }, { arbitrary: fc.constant(1_000_000), weight: 1 }),
       cell: fc.constantFrom('0', '', 'p_x', 'NaN'),
     }),
