@@ -1,5 +1,4 @@
-import { expect, test } from '@playwright/test';
-import { callHook, readCanvasRegion, watchConsole, type Rect } from './support';
+import { expect, test, callHook, readCanvasRegion, watchConsole, type Rect } from './support';
 
 test('the app shell shows the lit demo face with a ready solver', async ({ page }) => {
   const errors = watchConsole(page);

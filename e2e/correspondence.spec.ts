@@ -1,6 +1,5 @@
 import { readFileSync } from 'node:fs';
-import { expect, test, type Page } from '@playwright/test';
-import { callHook, settle, watchConsole } from './support';
+import { expect, test, type Page, callHook, settle, watchConsole } from './support';
 
 interface Ref {
   mesh: string;

@@ -1,8 +1,7 @@
 // A long take from a file: the import runs in a Web Worker (performance/import.worker.ts), so the page keeps
 // answering while a 20,000-frame, 68-point CSV (about 40 MB of text) parses. Figures are printed, not asserted on
 // time: the machines are shared and noisy.
-import { expect, test } from '@playwright/test';
-import { watchConsole } from './support';
+import { expect, test, watchConsole } from './support';
 
 function longCsv(frames: number, points: number): Buffer {
   const header = ['frame', 'time', ...Array.from({ length: points }, (_, i) => [`p${i}_x`, `p${i}_y`, `p${i}_z`]).flat()].join(',');

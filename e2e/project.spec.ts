@@ -1,7 +1,7 @@
 // Projects and reliability in the real app: autosave and restore on reload, save and open a .glissoir.json (a bad one
 // refused with its field named, the current project intact), the app-wide undo/redo with its shortcuts and labels,
 // a crashed solver worker restarted with the project intact, and point names with HTML shown as text only.
-import { expect, test, type Page } from '@playwright/test';
+import { expect, test, type Page } from './support';
 
 interface ProjectHook {
   text(): Promise<{ name: string; text: string }>;

@@ -4,8 +4,7 @@
 // a key press Chromium holds every other task (the worker's reply too) until the frame showing the key press is
 // presented, slow here because the page is composited by SwiftShader in software; and with that deferral off
 // ("reblend-latency-no-input-deferral"), which leaves the app's own path: worker, main thread, draw.
-import { expect, test, type Page } from '@playwright/test';
-import { callHook, settle, watchConsole } from './support';
+import { expect, test, type Page, callHook, settle, watchConsole } from './support';
 
 interface TimelineHook {
   seek(frame: number): void;

@@ -1,6 +1,5 @@
 import { fileURLToPath } from 'node:url';
-import { expect, test, type Page } from '@playwright/test';
-import { callHook, readCanvasRegion as readRegion, settle, watchConsole, type Rect } from './support';
+import { expect, test, type Page, callHook, readCanvasRegion as readRegion, settle, watchConsole, type Rect } from './support';
 
 const SHARED_DATA = fileURLToPath(new URL('../../shared/data/', import.meta.url));
 

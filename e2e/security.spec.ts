@@ -1,5 +1,4 @@
-import { expect, test } from '@playwright/test';
-import { watchConsole } from './support';
+import { expect, test, watchConsole } from './support';
 
 test('the app requests nothing beyond its own origin and runs under a strict CSP', async ({ page, baseURL }) => {
   const errors = watchConsole(page);

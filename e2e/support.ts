@@ -1,6 +1,32 @@
-// What the e2e specs share: the console-error watcher, the test-hook accessor (window.__glissoir, installed by
-// web/src/testing/test-hook.ts) and canvas read-backs.
-import type { JSHandle, Page } from '@playwright/test';
+// What the e2e specs share: the `test` they run under (with the opt-in CPU throttle), the console-error watcher, the
+// test-hook accessor (window.__glissoir, installed by web/src/testing/test-hook.ts) and canvas read-backs.
+import { test as base, type CDPSession, type JSHandle, type Page } from '@playwright/test';
+
+export { expect, type Page } from '@playwright/test';
+
+/**
+ * GLISSOIR_E2E_CPU_THROTTLE=4 runs every spec with the page's main thread slowed down 4× (CDP
+ * Emulation.setCPUThrottlingRate; the solver worker keeps its speed): worker replies then land in other places
+ * between the page's steps, which is how the suite is checked for assertions that depend on timing. Off when unset.
+ */
+export const CPU_THROTTLE = Number(process.env.GLISSOIR_E2E_CPU_THROTTLE ?? 1);
+
+/** Slows the page's main thread `rate` times (1: full speed). The session stays open for the page's life. */
+export async function throttleCpu(page: Page, rate: number): Promise<CDPSession> {
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Emulation.setCPUThrottlingRate', { rate });
+  return cdp;
+}
+
+export const test = base.extend<{ cpuThrottle: number }>({
+  cpuThrottle: [
+    async ({ page }, use) => {
+      if (CPU_THROTTLE > 1) await throttleCpu(page, CPU_THROTTLE);
+      await use(CPU_THROTTLE);
+    },
+    { auto: true },
+  ],
+});
 
 /** Collects console errors and page errors; a spec ends with `expect(errors).toEqual([])`. */
 export function watchConsole(page: Page): string[] {

@@ -1,8 +1,7 @@
 import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { expect, test, type Page } from '@playwright/test';
-import { callHook, watchConsole } from './support';
+import { expect, test, type Page, callHook, watchConsole } from './support';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 

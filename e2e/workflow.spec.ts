@@ -3,7 +3,7 @@
 // screenshot of each under test-results/tutorial/ (copied to docs/tutorial/, used by docs/tutorial.md, by
 // `npm run tutorial-screenshots`; a test run never rewrites committed files).
 import { readFileSync } from 'node:fs';
-import { expect, test, type Page } from '@playwright/test';
+import { expect, test, type Page } from './support';
 
 interface Ref {
   mesh: string;
