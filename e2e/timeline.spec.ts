@@ -1,7 +1,7 @@
 import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { expect, test, type Page, callHook, watchConsole } from './support';
+import { CPU_THROTTLE, expect, test, throttleCpu, type Page, callHook, watchConsole } from './support';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 
@@ -20,6 +20,9 @@ interface TimelineHook {
   lastSolverBlendMs(): number | null;
   lastApplyMs(): number | null;
   blendError(): string | null;
+  blendPending(): boolean;
+  watchCurve(slider: string, frame: number): void;
+  watchedValues(): number[];
   fitOverlay(): { frame: number; residuals: number[] | null };
   view(): { frameStart: number; frameEnd: number; valueMin: number; valueMax: number } | null;
 }
@@ -85,6 +88,20 @@ async function openFacecapTake(page: Page): Promise<void> {
   await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
   await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(335);
   await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+}
+
+/**
+ * Opens a curves file on the timeline and waits until the app has settled on it: the report names the file's keys
+ * and no re-blend is pending. Meanwhile the shown jawOpen at frame 120 is recorded (watchCurve), so that the caller
+ * can check every state the timeline went through. Opening a file used to clear the keys and then set the file's
+ * again, and the solver's re-blend of the empty set showed the curves without the key between two worker replies:
+ * a read there saw jawOpen 0.084 off (the flake of issue 12).
+ */
+async function reopenCurves(page: Page, path: string, keys: number): Promise<void> {
+  await timeline(page, (t) => t.watchCurve('jawOpen', 120));
+  await page.getByTestId('curves-open').setInputFiles(path);
+  await expect(page.getByTestId('export-report')).toContainText(new RegExp(`sliders at [\\d.]+ fps, ${keys} correction key`));
+  await expect.poll(() => timeline(page, (t) => t.blendPending())).toBe(false);
 }
 
 test('solve the demo, set a correction key, neighbours change, export JSON valid against the schema', async ({ page }) => {
@@ -180,12 +197,16 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   expect(gltf.animations[0].channels.map((c: { target: { path: string } }) => c.target.path)).toContain('weights');
   await page.getByTestId('export-format').selectOption('json');
 
-  // The downloaded JSON opens back onto the timeline with the same values (round trip through the app).
+  // The downloaded JSON opens back onto the timeline with the same values (round trip through the app), and shows
+  // them from the start: never the curves without its key in between (reopenCurves says why).
   const before = await timeline(page, (t) => [t.curveValue('jawOpen', 120), t.curveValue('mouthSmile_L', 200), t.curveValue('eyeBlink_R', 30)]);
-  await page.getByTestId('curves-open').setInputFiles((await file.path())!);
-  await expect(page.getByTestId('export-report')).toContainText('1 correction key');
+  await reopenCurves(page, (await file.path())!, 1);
   const after = await timeline(page, (t) => [t.curveValue('jawOpen', 120), t.curveValue('mouthSmile_L', 200), t.curveValue('eyeBlink_R', 30)]);
   after.forEach((v, i) => expect(Math.abs(v! - before[i]!)).toBeLessThan(1e-6));
+  const seen = await timeline(page, (t) => t.watchedValues());
+  expect(seen.every((v) => Math.abs(v - before[0]!) < 1e-6), `jawOpen at 120 while reopening: ${seen}`).toBe(true);
+  // The file's curves are not the solver session's: its keys wait for the next solve, and the panel says so.
+  expect(await timeline(page, (t) => t.blendError())).toContain('solve the take');
 
   // A thesis-reference solve shows its progress and can be cancelled mid-solve; the curves on the timeline stay.
   await page.getByTestId('solve-method').selectOption('reference');
@@ -202,6 +223,43 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   await page.getByTestId('solve-cancel').click();
   await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 60_000 }).toBe('cancelled');
   expect(await timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(after[0]!, 9);
+  expect(errors).toEqual([]);
+});
+
+test('export at once after K and reopen at once, the main thread 4× slower: the file and the timeline hold the key throughout', async ({ page }) => {
+  test.setTimeout(240_000);
+  const errors = watchConsole(page);
+  // Worker replies then land later relative to the page's own steps, as on a loaded machine (whatever
+  // GLISSOIR_E2E_CPU_THROTTLE says: this case is about that).
+  await throttleCpu(page, Math.max(4, CPU_THROTTLE));
+  await openFacecapTake(page);
+  await page.getByTestId('solve-start').click();
+  await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 180_000 }).toBe('done');
+  await timeline(page, (t) => t.seek(120));
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(120);
+  const solvedJaw = (await timeline(page, (t) => t.curveValue('jawOpen', 120)))!;
+  const posed = Math.min(1, solvedJaw + 0.35);
+  await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), posed);
+  await page.getByTestId('timeline-canvas').hover();
+  // K, then Export without waiting for anything: the export waits for the key's re-blend itself.
+  await page.keyboard.press('k');
+  const download = page.waitForEvent('download');
+  await page.getByTestId('export-run').click();
+  const path = (await (await download).path())!;
+  const json = JSON.parse(readFileSync(path, 'utf8'));
+  expect(json.corrections.map((c: { frame: number }) => c.frame)).toEqual([120]);
+  const jaw: number[] = json.sliders.find((s: { name: string }) => s.name === 'jawOpen').values;
+  expect(jaw[120]).toBeCloseTo(posed, 5);
+  expect(Math.abs(jaw[121] - (await timeline(page, (t) => t.solvedValue('jawOpen', 121)))!)).toBeGreaterThan(0.01); // the blend, not the key alone
+  // The file is what the timeline shows, every frame.
+  await expect.poll(() => timeline(page, (t) => t.blendPending())).toBe(false);
+  const shown = await timeline(page, (t) => Array.from({ length: 335 }, (_, f) => t.curveValue('jawOpen', f)!));
+  expect(Math.max(...shown.map((v, f) => Math.abs(v - jaw[f])))).toBeLessThan(1e-6);
+  // Reopened at once: the timeline shows the file's values from the first state to the last.
+  await reopenCurves(page, path, 1);
+  const seen = await timeline(page, (t) => t.watchedValues());
+  expect(seen.every((v) => Math.abs(v - jaw[120]) < 1e-6), `jawOpen at 120 while reopening: ${seen}`).toBe(true);
+  expect(await timeline(page, (t) => t.keys())).toEqual([120]);
   expect(errors).toEqual([]);
 });
 

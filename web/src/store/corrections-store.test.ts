@@ -39,4 +39,25 @@ describe('corrections store', () => {
     expect(() => s.setSettings({ widthFrames: -1 })).toThrow(/mask width/);
     expect(() => s.setKey(-1, [0])).toThrow(/frame must be/);
   });
+
+  it('loads a file\'s keys and settings in one change, never an empty key set in between, history dropped', () => {
+    const s = correctionsStore.getState();
+    s.setKey(7, [0.2, 0]);
+    const seen: number[][] = [];
+    const stop = correctionsStore.subscribe((state) => seen.push(state.keys.map((k) => k.frame)));
+    s.load(
+      [
+        { frame: 40, values: Float64Array.of(0.9, 0) },
+        { frame: 7, values: Float64Array.of(0.3, 0) },
+      ],
+      { threshold: 0.4, widthFrames: 6, radiusScale: 0.5 },
+    );
+    stop();
+    expect(seen).toEqual([[7, 40]]);
+    const state = correctionsStore.getState();
+    expect(state.keys[0].values[0]).toBe(0.3);
+    expect(state.settings.widthFrames).toBe(6);
+    expect(state.past).toEqual([]);
+    expect(state.future).toEqual([]);
+  });
 });

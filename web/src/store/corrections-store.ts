@@ -45,6 +45,11 @@ export interface CorrectionsState {
   /** From the edit to the curve editor's first draw of its re-blended curves, ms (redraw-timing.ts); null before any. */
   lastRedrawMs: number | null;
   blendError: string | null;
+  /**
+   * A key or settings edit is still being re-blended by the solver: the curves shown do not include it yet. Set in
+   * the edit's own task (solve-controller.ts), cleared once the last re-blend is on the timeline (or has failed).
+   */
+  blendPending: boolean;
   past: Snapshot[];
   future: Snapshot[];
 
@@ -59,8 +64,14 @@ export interface CorrectionsState {
   redo(): void;
   /** Drops keys and history (a new take or a new solve of another take). */
   reset(): void;
+  /**
+   * Replaces keys and settings in one change, history dropped (curves opened from a file): never an empty key set
+   * first, which the solver would re-blend and the timeline show between the two.
+   */
+  load(keys: CorrectionKey[], settings: CorrectionSettings): void;
   setBlendResult(result: { ms: number; solverMs: number; applyMs: number; influence: KeyInfluence[] } | { error: string }): void;
   setRedrawMs(ms: number | null): void;
+  setBlendPending(pending: boolean): void;
 }
 
 const byFrame = (a: CorrectionKey, b: CorrectionKey) => a.frame - b.frame;
@@ -81,6 +92,7 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
     lastSolverBlendMs: null,
     lastApplyMs: null,
     blendError: null,
+    blendPending: false,
     past: [],
     future: [],
 
@@ -126,11 +138,16 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
       set({ keys: next.keys, settings: next.settings, past: [...past, { label: next.label, keys, settings }], future: future.slice(1) });
     },
     reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
+    load: (keys, settings) =>
+      set({ keys: [...keys].sort(byFrame), settings: { ...settings }, influence: [], lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
     setBlendResult: (result) =>
       'error' in result
         ? set({ blendError: result.error })
         : set({ lastBlendMs: result.ms, lastSolverBlendMs: result.solverMs, lastApplyMs: result.applyMs, influence: result.influence, blendError: null }),
     setRedrawMs: (ms) => set({ lastRedrawMs: ms }),
+    setBlendPending: (blendPending) => {
+      if (get().blendPending !== blendPending) set({ blendPending });
+    },
   };
 });
 

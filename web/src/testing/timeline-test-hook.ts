@@ -12,6 +12,9 @@ function valueOf(which: 'curves' | 'solved', slider: string, frame: number): num
   return curves.values[frame * curves.sliderNames.length + j];
 }
 
+/** What `watchCurve` records: every value one curve point takes on the timeline, in order, until the next watch. */
+let watched: { values: number[]; stop: () => void } | null = null;
+
 export function timelineTestApi() {
   return {
     frame: () => playbackClock.frame,
@@ -46,5 +49,20 @@ export function timelineTestApi() {
     /** Forgets the last redraw time, so that a test can wait for the next edit's. */
     clearRedrawMs: () => correctionsStore.getState().setRedrawMs(null),
     blendError: () => correctionsStore.getState().blendError,
+    /** True from a key edit until the worker's re-blend of it is on the timeline (the shown curves include every key). */
+    blendPending: () => correctionsStore.getState().blendPending,
+    /**
+     * Records every value the shown curve of `slider` takes at `frame` from now on, the current one first: a test
+     * sees states the timeline passes through between two of its own reads (e.g. curves shown without a key).
+     */
+    watchCurve: (slider: string, frame: number) => {
+      watched?.stop();
+      const values = [valueOf('curves', slider, frame) ?? NaN];
+      const stop = timelineStore.subscribe((state, previous) => {
+        if (state.curves !== previous.curves) values.push(valueOf('curves', slider, frame) ?? NaN);
+      });
+      watched = { values, stop };
+    },
+    watchedValues: () => watched?.values.slice() ?? [],
   };
 }

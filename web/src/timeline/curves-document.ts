@@ -8,8 +8,9 @@ import { readCurvesFile } from '../export/read-curves-file';
 import type { SliderCurves } from '../export/slider-curves';
 import { SOLVE_DEFAULTS as SOLVER_DEFAULTS } from '../solver/glissoir-api';
 import { appStore } from '../store/app-store';
-import { correctionsStore, type CorrectionKey } from '../store/corrections-store';
+import { CORRECTION_DEFAULTS, correctionsStore, type CorrectionKey, type CorrectionSettings } from '../store/corrections-store';
 import { timelineStore } from '../store/timeline-store';
+import { forgetSolve } from './solve-controller';
 
 /** Correction keys by slider name, as the file stores them. */
 export function keysToRecords(keys: CorrectionKey[], sliderNames: string[]): CorrectionKeyRecord[] {
@@ -57,17 +58,34 @@ export function curvesJsonWriter(): (curves: SliderCurves, reduction: KeyReducti
   return (curves, reduction) => writeCurvesJson(curves, reduction, keysToRecords(correctionsStore.getState().keys, curves.sliderNames), solveRecord());
 }
 
-/** Puts curves read from a file on the timeline; returns a one-line note. Errors name the file. */
+/** The blend settings the file's keys were made with (its solve record's `corrections`), the defaults if absent or unusable. */
+export function recordedCorrectionSettings(solve: SolveRecord): CorrectionSettings {
+  const c = solve.corrections as Partial<Record<keyof CorrectionSettings, unknown>> | undefined;
+  const num = (v: unknown, fallback: number, ok: (x: number) => boolean) => (typeof v === 'number' && ok(v) ? v : fallback);
+  return {
+    threshold: num(c?.threshold, CORRECTION_DEFAULTS.threshold, (x) => x > 0 && x <= 1),
+    widthFrames: num(c?.widthFrames, CORRECTION_DEFAULTS.widthFrames, (x) => x >= 0),
+    radiusScale: num(c?.radiusScale, CORRECTION_DEFAULTS.radiusScale, (x) => x > 0),
+  };
+}
+
+/**
+ * Puts curves read from a file on the timeline, exactly as the file has them, with its keys; returns a one-line note.
+ * Errors name the file. The solver's session holds the solve behind the previous curves, not the file's: it is
+ * dropped first, so that no re-blend from it (one in flight, or one the new keys would start) replaces the file's
+ * values. The keys and their settings arrive in one change (clearing them first showed the curves without the keys
+ * until the solver's second reply); they blend again after the next solve.
+ */
 export function importCurvesFile(fileName: string, text: string): string {
-  const { curves, corrections } = readCurvesFile(fileName, text);
+  const { curves, corrections, solve } = readCurvesFile(fileName, text);
   const state = timelineStore.getState();
   if (state.take && state.take.frameCount !== curves.frameCount) {
     throw new Error(`${fileName}: ${curves.frameCount} frames, but the take on the timeline (${state.take.source}) has ${state.take.frameCount}`);
   }
+  forgetSolve();
   if (!state.take) state.setTake({ frameCount: curves.frameCount, fps: curves.fps, startTime: curves.startTime, source: fileName });
   timelineStore.getState().setSolved(curves, null);
-  correctionsStore.getState().reset();
-  for (const key of recordsToKeys(corrections, curves)) correctionsStore.getState().setKey(key.frame, key.values);
+  correctionsStore.getState().load(recordsToKeys(corrections, curves), recordedCorrectionSettings(solve));
   const keyNote = corrections.length ? `, ${corrections.length} correction key(s)` : '';
   return `${fileName}: ${curves.frameCount} frames × ${curves.sliderNames.length} sliders at ${Number(curves.fps.toFixed(3))} fps${keyNote}`;
 }

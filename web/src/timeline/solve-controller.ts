@@ -156,6 +156,14 @@ export function cancelSolve(): void {
   abort?.abort();
 }
 
+/**
+ * The curves on the timeline no longer come from the last solve (curves opened from a file): its session must not
+ * re-blend them. A reply still in flight is dropped (applyPayload), and keys wait for the next solve.
+ */
+export function forgetSolve(): void {
+  session = null;
+}
+
 function applyPayload(payload: CurvesPayload, started: number): void {
   if (!session) return;
   const received = performance.now();
@@ -212,8 +220,11 @@ function syncCorrections(): Promise<void> {
       correctionsStore.getState().setBlendResult({ error: error instanceof Error ? error.message : String(error) });
     }
   };
+  correctionsStore.getState().setBlendPending(true);
   const tracked: Promise<void> = (syncing ? syncing.then(run) : run()).finally(() => {
-    if (syncing === tracked) syncing = null;
+    if (syncing !== tracked) return;
+    syncing = null;
+    correctionsStore.getState().setBlendPending(false);
   });
   syncing = tracked;
   return tracked;

@@ -45,6 +45,7 @@ export function CorrectionPanel() {
   const solverMs = useStore(correctionsStore, (s) => s.lastSolverBlendMs);
   const redrawMs = useStore(correctionsStore, (s) => s.lastRedrawMs);
   const blendError = useStore(correctionsStore, (s) => s.blendError);
+  const pending = useStore(correctionsStore, (s) => s.blendPending);
   const canUndo = useStore(correctionsStore, (s) => s.past.length > 0);
   const canRedo = useStore(correctionsStore, (s) => s.future.length > 0);
   const label = useStore(correctionsStore, undoLabel);
@@ -53,7 +54,8 @@ export function CorrectionPanel() {
   const corrected = (f: number) => influence.find((i) => i.frame === f)?.runs.reduce((sum, [a, b]) => sum + b - a + 1, 0) ?? 0;
 
   return (
-    <section className="panel" aria-label="Correction keys" data-testid="correction-panel">
+    // data-blend: 'pending' while the solver re-blends the last edit (the curves shown do not include it yet).
+    <section className="panel" aria-label="Correction keys" data-testid="correction-panel" data-blend={pending ? 'pending' : 'current'}>
       <h2>Correction keys</h2>
       {!curves && <p className="muted">Solve a take first; then pose the rig at a frame and set a key (K).</p>}
       <div className="row">
@@ -72,7 +74,8 @@ export function CorrectionPanel() {
           redo
         </button>
         {/* The figure of the last key edit; the blend a solve runs with no key is not one. */}
-        {lastBlendMs !== null && keys.length > 0 && (
+        {pending && <span className="muted" data-testid="correction-blend-pending">re-blending…</span>}
+        {!pending && lastBlendMs !== null && keys.length > 0 && (
           <span className="muted" data-testid="correction-blend-ms">
             {redrawMs !== null ? `re-blended and redrawn in ${redrawMs.toFixed(0)} ms` : `re-blend ${lastBlendMs.toFixed(1)} ms`}
             {solverMs !== null ? ` (solver ${solverMs.toFixed(1)} ms)` : ''}
