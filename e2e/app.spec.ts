@@ -7,24 +7,25 @@ test('the app shell shows the lit demo face with a ready solver', async ({ page 
   await expect(page.getByTestId('solver-status')).toContainText('wasm32-emscripten');
   await expect(page.getByTestId('rig-status')).toContainText('facecap.glb: 4368 vertices, 52 morph targets');
 
-  // Let a few frames render, then read the canvas back.
-  await page.waitForTimeout(500);
-  const face = await callHook(page, null, (h: { faceRect(): Rect | null }) => h.faceRect());
-  expect(face).not.toBeNull();
-  expect(face!.width).toBeGreaterThan(100);
+  // Until the face is framed and drawn (the viewer draws on demand, once the rig is placed), read the canvas back.
+  await expect(async () => {
+    const face = await callHook(page, null, (h: { faceRect(): Rect | null }) => h.faceRect());
+    expect(face).not.toBeNull();
+    expect(face!.width).toBeGreaterThan(100);
 
-  // The central half of the face box: it must be lit face, not background (0x20242b).
-  const { x, y, width, height } = face!;
-  const data = await readCanvasRegion(page, { x: x + width / 4, y: y + height / 4, width: width / 2, height: height / 2 });
-  let faceSamples = 0;
-  let sum = 0;
-  for (let i = 0; i < data.length; i += 4) {
-    const isBackground = Math.abs(data[i] - 0x20) + Math.abs(data[i + 1] - 0x24) + Math.abs(data[i + 2] - 0x2b) < 12;
-    if (!isBackground) faceSamples++;
-    sum += (data[i] + data[i + 1] + data[i + 2]) / 3;
-  }
-  expect(faceSamples / (data.length / 4)).toBeGreaterThan(0.8);
-  expect(sum / (data.length / 4)).toBeGreaterThan(60); // lit, not a black silhouette
+    // The central half of the face box: it must be lit face, not background (0x20242b).
+    const { x, y, width, height } = face!;
+    const data = await readCanvasRegion(page, { x: x + width / 4, y: y + height / 4, width: width / 2, height: height / 2 });
+    let faceSamples = 0;
+    let sum = 0;
+    for (let i = 0; i < data.length; i += 4) {
+      const isBackground = Math.abs(data[i] - 0x20) + Math.abs(data[i + 1] - 0x24) + Math.abs(data[i + 2] - 0x2b) < 12;
+      if (!isBackground) faceSamples++;
+      sum += (data[i] + data[i + 1] + data[i + 2]) / 3;
+    }
+    expect(faceSamples / (data.length / 4)).toBeGreaterThan(0.8);
+    expect(sum / (data.length / 4)).toBeGreaterThan(60); // lit, not a black silhouette
+  }).toPass({ timeout: 30_000 });
 
   await page.screenshot({ path: 'test-results/screenshots/app-shell.png' });
   expect(errors).toEqual([]);
@@ -55,18 +56,21 @@ test('without WebGL the viewer says so instead of showing a blank page', async (
 });
 
 test('the viewer draws on demand: nothing while idle, a frame when a slider or the camera moves', async ({ page }) => {
+  test.setTimeout(240_000);
   const errors = watchConsole(page);
   type Hook = { viewerFrames(): number | null; setSlider(name: string, value: number): boolean };
   const frames = () => callHook(page, null, (h: Hook) => h.viewerFrames()!);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
-  // Idle: once loading and framing are over, a whole second passes without a frame drawn.
+  // Idle: once loading and framing are over, a whole second passes without a frame drawn. The orbit's damping ends
+  // after a number of frames, not of seconds: on a slow page (few frames a second) that takes longer, hence the
+  // generous waits below.
   const framesInASecond = async () => {
     const before = await frames();
     await page.waitForTimeout(1000);
     return (await frames()) - before;
   };
-  await expect.poll(framesInASecond, { timeout: 30_000 }).toBe(0);
+  await expect.poll(framesInASecond, { timeout: 90_000 }).toBe(0);
   const idle = await frames();
 
   await callHook(page, null, (h: Hook) => h.setSlider('jawOpen', 0.8));
@@ -81,6 +85,6 @@ test('the viewer draws on demand: nothing while idle, a frame when a slider or t
   await page.mouse.move(box.x + box.width / 2 + 80, box.y + box.height / 2, { steps: 5 });
   await page.mouse.up();
   await expect.poll(frames).toBeGreaterThan(afterSlider);
-  await expect.poll(framesInASecond, { timeout: 30_000 }).toBe(0);
+  await expect.poll(framesInASecond, { timeout: 90_000 }).toBe(0);
   expect(errors).toEqual([]);
 });

@@ -40,12 +40,12 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await openDemo(page);
   // npm start shows the shipped map at once.
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
-  await page.waitForTimeout(300);
+  await settle(page);
   await page.screenshot({ path: 'test-results/screenshots/correspondence-shipped.png' });
 
   await page.getByTestId('clear-map').click();
   await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
-  await page.waitForTimeout(300);
+  await settle(page);
 
   // Hovering a tracked point names it.
   const p30 = await hook(page, (c) => c.pointCanvasPosition('P30'));
@@ -104,7 +104,7 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   expect(sorted[67]).toBeLessThan(0.25);
 
   await page.getByTestId('placement-over').check();
-  await page.waitForTimeout(500);
+  await settle(page);
   await page.screenshot({ path: 'test-results/screenshots/correspondence-over.png' });
 
   const downloadPromise = page.waitForEvent('download');
@@ -121,7 +121,7 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await openDemo(page);
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
   // The project's autosave brings the last session back shortly after a reload: let it land before clearing.
-  await page.waitForTimeout(1500);
+  await callHook(page, 'project', (p: { ready(): Promise<void> }) => p.ready());
   await expect(page.getByTestId('autosave-status')).not.toContainText('restoring');
   await page.getByTestId('clear-map').click();
   await expect(page.getByTestId('bound-count')).toHaveText('0 / 68 bound');
@@ -184,7 +184,7 @@ test('the 97-point facecap track comes bound to Rocketbox', async ({ page }) => 
   await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
   await expect(page.getByTestId('performance-status')).toContainText('facecap-track-97.csv: 97 points, 335 frames');
   await expect(page.getByTestId('bound-count')).toHaveText('97 / 97 bound');
-  await page.waitForTimeout(300);
+  await settle(page);
   await page.screenshot({ path: 'test-results/screenshots/correspondence-rocketbox-97.png' });
 
   // Every shipped map, drawn over its rig with all links, for checking by eye.
@@ -201,7 +201,7 @@ test('the 97-point facecap track comes bound to Rocketbox', async ({ page }) => 
     await page.getByTestId('demo-performance-select').selectOption(performance);
     await expect(page.getByTestId('performance-status')).toContainText(file);
     await expect(page.getByTestId('bound-count')).toHaveText(`${points} / ${points} bound`);
-    await page.waitForTimeout(500);
+    await settle(page);
     await page.screenshot({ path: `test-results/screenshots/map-${performance}-on-${rig}.png` });
   }
   expect(errors).toEqual([]);

@@ -29,13 +29,18 @@ const hook = <T, A = undefined>(page: Page, fn: (h: Hook, arg: A) => T, arg?: A)
 async function waitForStillView(page: Page): Promise<void> {
   const face = async () => readRegion(page, (await hook(page, (h) => h.faceRect()))!);
   let previous = await face();
-  for (let i = 0; i < 40; i++) {
-    await page.waitForTimeout(250);
-    const next = await face();
-    if (next.length === previous.length && meanDifference(previous, next) < 0.1) return;
-    previous = next;
-  }
-  throw new Error('the 3D view never settled');
+  // Two reads a quarter second apart (at least) that agree; as long as the view needs on a slow machine.
+  await expect
+    .poll(
+      async () => {
+        const next = await face();
+        const change = next.length === previous.length ? meanDifference(previous, next) : Infinity;
+        previous = next;
+        return change;
+      },
+      { intervals: [250], timeout: 60_000, message: 'the 3D view never settled' },
+    )
+    .toBeLessThan(0.1);
 }
 
 const DEMOS = [

@@ -66,10 +66,11 @@ test('timeline: curves on the canvas, play with space, step with arrows, timecod
   await expect.poll(() => timeline(page, (t) => t.frame())).toBe(clicked - 8);
   await page.keyboard.press(' ');
   await expect.poll(() => timeline(page, (t) => t.playing())).toBe(true);
-  await page.waitForTimeout(500);
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBeGreaterThan(clicked - 8); // it plays
   await page.keyboard.press(' ');
   await expect.poll(() => timeline(page, (t) => t.playing())).toBe(false);
-  expect(await timeline(page, (t) => t.frame())).toBeGreaterThan(clicked - 8);
+  const paused = await timeline(page, (t) => t.frame());
+  expect(paused).toBeGreaterThan(clicked - 8);
 
   await timeline(page, (t) => t.seek(60));
   await expect(page.getByTestId('timeline-timecode')).toHaveText(/^00:00:0[12]:\d\d$/);

@@ -21,6 +21,7 @@ type Hook = {
     solvedValue(slider: string, frame: number): number | null;
     correctionDelta(): number[] | null;
     keys(): number[];
+    blendPending(): boolean;
   };
   sliderNames(): string[];
   sliderValues(): number[];
@@ -119,6 +120,8 @@ test('a new user goes from the start page to an exported, corrected take', async
   ] as const) {
     await hook(page, (h, f) => h.timeline.seek(f as number), frame);
     await expect.poll(() => hook(page, (h) => h.timeline.frame())).toBe(frame);
+    // The previous key's re-blend first: when it lands, the playhead puts the new curves on the rig, over a pose.
+    await expect.poll(() => hook(page, (h) => h.timeline.blendPending())).toBe(false);
     const j = names.indexOf(slider);
     const solved = (await hook(page, (h, a) => h.timeline.solvedValue((a as string[])[0], Number((a as string[])[1])), [slider, String(frame)]))!;
     // The playhead puts the curves on the rig first; pose it after that.
