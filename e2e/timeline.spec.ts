@@ -316,6 +316,8 @@ test('the solve panel refines the neutral and smooths both ways: lower energy, t
   const plain = await solve();
   await page.getByTestId('solve-refine-neutral').fill('2');
   const refined = await solve();
+  // Smoothing is automatic by default (none on this clean take): a weight of one's own, unticking auto.
+  await page.getByTestId('solve-smoothing-auto').uncheck();
   await page.locator('#solve-smoothing').fill('0.5');
   const smoothed = await solve();
   console.log(

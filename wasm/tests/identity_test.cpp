@@ -24,16 +24,20 @@ struct ActorTake {
   std::vector<float> positions;
 
   // identity_along: the offset's part along slider 0's delta; identity_free: a smooth field no slider makes.
-  void make(int frames, double identity_along, double identity_free, bool marked_neutral_first = false) {
+  // noise: Gaussian tracking noise per coordinate, in the take's units (2.5 x the rig's); smooth_motion: sliders
+  // that move smoothly over time (as a face does) instead of anew each frame.
+  void make(int frames, double identity_along, double identity_free, bool marked_neutral_first = false, double noise = 0.0,
+            bool smooth_motion = false) {
     ASSERT_TRUE(session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
                                       flat.neutral.data(), flat.rest.data()).ok());
     const RigSpace& sp = session.rig_space();
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::normal_distribution<double> gauss(0.0, 1.0);
     truth = Eigen::MatrixXd::Zero(flat.n, frames);
     for (int t = 0; t < frames; ++t)
       for (int j = 0; j < flat.n; j += 2)  // the one-sided sliders; each relaxes to 0 on some frames
-        truth(j, t) = (t + j) % 7 == 0 ? 0.0 : u(rng);
+        truth(j, t) = smooth_motion ? std::max(0.0, std::sin(0.05 * t + j)) : (t + j) % 7 == 0 ? 0.0 : u(rng);
     if (marked_neutral_first) truth.col(0).setZero();
     Eigen::VectorXd identity = identity_along * sp.segment_slopes.col(sp.segment_of(0, 0.0));
     for (int i = 0; i < flat.k; ++i)
@@ -48,7 +52,8 @@ struct ActorTake {
       const Eigen::Vector3d tr(0.2 * std::cos(0.2 * t), 0.1, -0.3);
       for (int i = 0; i < flat.k; ++i) {
         const Eigen::Vector3d x = 2.5 * (r * f.segment<3>(3 * i) + tr);
-        for (int a = 0; a < 3; ++a) positions[(static_cast<size_t>(t) * flat.k + i) * 3 + a] = static_cast<float>(x[a]);
+        for (int a = 0; a < 3; ++a)
+          positions[(static_cast<size_t>(t) * flat.k + i) * 3 + a] = static_cast<float>(x[a] + noise * gauss(rng));
       }
     }
     ASSERT_TRUE(session.set_performance(flat.k, frames, positions.data()).ok());
@@ -94,6 +99,44 @@ TEST(Identity, AMarkedNeutralFrameGivesTheIdentity) {
   ActorTake take;
   take.make(120, 0.25, 0.05, /*marked_neutral_first=*/true);
   EXPECT_LT(take.solve_mae(IdentityMode::kAuto, 0, 0), 5e-3);
+}
+
+TEST(Identity, TheTrackingNoiseNotTheMissedIdentitySetsTheSmoothing) {
+  // A face the sliders cannot reach (kNone keeps it unexplained): a large residual, but the same on every frame, so
+  // no jitter and no smoothing.
+  ActorTake missed;
+  missed.make(120, 0.0, 0.05, false, 0.0, true);
+  missed.solve_mae(IdentityMode::kNone);
+  const IdentityReport& a = missed.session.identity_report();
+  EXPECT_GT(a.noise, 1e-3);
+  EXPECT_LT(a.jitter, 0.1 * a.noise);
+  EXPECT_EQ(a.smoothness, 0.0);
+  SolveOptions automatic;
+  automatic.smoothness = -1.0;
+  automatic.min_visibility = 0.0;
+  ASSERT_TRUE(missed.session.set_solve_options(automatic).ok());
+  EXPECT_EQ(missed.session.smoothness(), 0.0);
+  // Tracking noise (sigma 0.01 in the take's units, 0.004 in the rig's): the jitter measures it (less the share the
+  // fit absorbs) and an automatic smoothness follows it; a fixed one is kept as set.
+  ActorTake noisy;
+  noisy.make(120, 0.0, 0.0, false, 0.01, true);
+  ASSERT_TRUE(noisy.session.set_solve_options(automatic).ok());
+  noisy.solve_mae(IdentityMode::kAuto);
+  const IdentityReport& b = noisy.session.identity_report();
+  EXPECT_GT(b.jitter, 0.6 * 0.004);
+  EXPECT_LT(b.jitter, 1.05 * 0.004);
+  EXPECT_GT(b.smoothness, 0.0);
+  EXPECT_EQ(noisy.session.smoothness(), b.smoothness);
+  EXPECT_EQ(b.smoothness, smoothness_for_noise(b.jitter, face_size(noisy.session.rig_space().neutral)));
+  SolveOptions fixed = automatic;
+  fixed.smoothness = 0.25;
+  ASSERT_TRUE(noisy.session.set_solve_options(fixed).ok());
+  EXPECT_EQ(noisy.session.smoothness(), 0.25);
+  // The rule: none under the floor, growing with the noise, capped.
+  EXPECT_EQ(smoothness_for_noise(0.1 * kPriorNoiseLevel, 1.0), 0.0);
+  EXPECT_LT(smoothness_for_noise(1.0 * kPriorNoiseLevel, 1.0), smoothness_for_noise(2.0 * kPriorNoiseLevel, 1.0));
+  EXPECT_EQ(smoothness_for_noise(100.0 * kPriorNoiseLevel, 1.0), kMaxAutoSmoothness);
+  EXPECT_EQ(smoothness_for_noise(std::nan(""), 1.0), 0.0);
 }
 
 TEST(Identity, NamesWhatIsWrong) {

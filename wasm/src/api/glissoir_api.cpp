@@ -171,6 +171,8 @@ int gl_session_smooth_sweep(gl_session* s, int first, int count, int backward, d
   return report(s, s->session.smooth_sweep(first, count, backward != 0, relaxation));
 }
 
+double gl_session_smoothness(const gl_session* s) { return s->session.smoothness(); }
+
 int gl_session_refine_neutral(gl_session* s, double* shift) {
   double moved = 0.0;
   const int code = report(s, s->session.refine_neutral(&moved));
@@ -202,6 +204,8 @@ int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sa
     out[5] = r.energy_end;
     out[6] = r.noise;
     out[7] = r.prior_scale;
+    out[8] = r.smoothness;
+    out[9] = r.jitter;
   }
   return code;
 }

@@ -54,7 +54,8 @@ int gl_session_estimate_neutral(gl_session* s, int method);
 // info 4 doubles: iterations, final distance (rig units), RBF width of the first group (0 for mean methods),
 // zone count. Any output may be null.
 int gl_session_neutral(const gl_session* s, double* track_neutral, double* transforms, double* info);
-// Solve settings. method 0 fast, 1 reference; realign_every 0 = never; smoothness, sparsity >= 0 (fast only,
+// Solve settings. method 0 fast, 1 reference; realign_every 0 = never; smoothness (fast only, dimensionless; < 0 =
+// automatic, from the tracking noise gl_session_estimate_identity measures), sparsity >= 0 (fast only,
 // dimensionless); realign_mode 0 = one transform per frame for the whole face, 1 = per zone (the thesis),
 // 2 = whole face then per zone (the default is 0, README "Benchmark" says why); per-zone bounds: scale within [1/zone_max_scale, zone_max_scale],
 // rotation up to zone_max_degrees, centroid shift up to zone_max_shift x the face's RMS radius;
@@ -72,6 +73,8 @@ int gl_session_solve_range(gl_session* s, int first, int count);
 // against both its neighbours, each move scaled by relaxation in (0, 2). After solve_range has solved them; a no-op
 // without smoothness. Call in chunks.
 int gl_session_smooth_sweep(gl_session* s, int first, int count, int backward, double relaxation);
+// The smoothness the fast solve uses now: the option, or the automatic one (0 until an identity estimate).
+double gl_session_smoothness(const gl_session* s);
 // Neutral refinement (beyond the thesis; core/session.h): after a fast solve of every frame, moves the actor's
 // neutral by the solve's mean residual and rebuilds the targets; solve again afterwards. *shift = RMS move.
 int gl_session_refine_neutral(gl_session* s, double* shift);
@@ -81,9 +84,10 @@ int gl_session_refine_neutral(gl_session* s, double* shift);
 // rig's own neutral), 1 residual, 2 envelope, 3 smooth, 4 auto; rounds >= 0; max_sample_frames >= 1 (frames solved
 // per round); quantile in [0, 0.5) (a slider's robust minimum); smooth_width > 0 (x the face's RMS radius); a
 // negative value for any of these four keeps its default (core/identity.h: 8, 250, 0.02, 0.35);
-// neutral_first..neutral_last: frames the user marked neutral, or -1 -1. out (8 doubles or null): the mode that
+// neutral_first..neutral_last: frames the user marked neutral, or -1 -1. out (10 doubles or null): the mode that
 // ran, sample frames, rounds, RMS offset (rig units), sample energy on the rig's neutral and with the offset, the
-// RMS residual per coordinate (rig units), the share of the observability prior applied.
+// RMS residual per coordinate (rig units), the share of the observability prior applied, the automatic smoothness,
+// the tracking noise it follows (the residual's frame-to-frame change per coordinate, rig units).
 // Solve the take again afterwards.
 int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sample_frames, double quantile,
                                  double smooth_width, int neutral_first, int neutral_last, double* out);

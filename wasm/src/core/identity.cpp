@@ -61,4 +61,10 @@ Eigen::VectorXd smoothest_shift(const Eigen::VectorXd& delta, const Eigen::Matri
   return m;
 }
 
+double smoothness_for_noise(double noise, double face) {
+  if (!(noise > 0.0) || !(face > 0.0)) return 0.0;
+  const double level = noise / (kPriorNoiseLevel * face);
+  return std::min(kMaxAutoSmoothness, kSmoothPerNoiseLevel * std::max(0.0, level - kSmoothNoiseFloor));
+}
+
 }  // namespace glissoir

@@ -49,6 +49,8 @@ struct IdentityReport {
   double energy_end = 0.0;        // and with delta
   double noise = 0.0;             // RMS residual per coordinate after the estimate, rig units
   double prior_scale = 1.0;       // share of the observability prior the solve applies
+  double jitter = 0.0;            // the residual's frame-to-frame change per coordinate, rig units: the tracking noise
+  double smoothness = 0.0;        // smoothness_for_noise(jitter): what an automatic smoothness solves with
 };
 
 // The rounds stop once the take's scale moves by less than this (relative) and the offset by less than this
@@ -59,6 +61,18 @@ constexpr double kAutoOffsetThreshold = 0.01;
 // The observability prior applies in full once the residual noise (or the identity offset) reaches this fraction
 // of the face's RMS radius, and as its square below it.
 constexpr double kPriorNoiseLevel = 0.005;
+
+// Smoothing from the tracking noise (beyond the thesis; SolveOptions::smoothness < 0, the app's and the CLI's
+// default). Noise on the points comes back as jitter on the sliders the map sees least; the temporal prior
+// (fast_solver.h, W_s) removes it but lags fast motion (a blink), so its weight follows the tracking noise
+// (Session::tracking_jitter: the residual's frame-to-frame change), in units of kPriorNoiseLevel x the face's
+// radius: none below kSmoothNoiseFloor (a clean take keeps its exact solve), then kSmoothPerNoiseLevel per unit, at
+// most kMaxAutoSmoothness. docs/solver.md ("Smoothing") gives the figures it was chosen on: facecap's take with
+// 0.15-0.7% of the face's width of noise, and the cases where the actor is not the rig.
+constexpr double kSmoothNoiseFloor = 0.2;
+constexpr double kSmoothPerNoiseLevel = 0.08;
+constexpr double kMaxAutoSmoothness = 0.3;
+double smoothness_for_noise(double noise, double face);
 
 const char* identity_mode_name(IdentityMode mode);
 

@@ -47,6 +47,12 @@ Status Session::set_performance(int k, int p, const float* positions) {
     return Status::Error(StatusCode::kInvalidPerformance,
                          "performance: " + std::to_string(k) + " points per frame, but the rig space has " +
                              std::to_string(space_.point_count));
+  // Refused before anything changes: a half-replaced take (new frame count, old curves) keeps nothing consistent.
+  bool any_point = false;
+  for (size_t i = 0; i < static_cast<size_t>(k) * p && !any_point; ++i)
+    any_point = std::isfinite(positions[3 * i]) && std::isfinite(positions[3 * i + 1]) && std::isfinite(positions[3 * i + 2]);
+  if (!any_point)
+    return Status::Error(StatusCode::kInvalidPerformance, "performance: every frame is empty (all points NaN)");
   track_.resize(3 * k, p);
   valid_.assign(static_cast<size_t>(k) * p, 0);
   valid_count_.assign(p, 0);
@@ -98,6 +104,7 @@ Status Session::estimate_neutral(NeutralMethod method, const NeutralOptions& opt
   identity_.setZero(3 * space_.point_count);
   identity_report_ = IdentityReport();
   prior_scale_ = 1.0;
+  auto_smoothness_ = 0.0;
   if (method == NeutralMethod::kActor)
     build_actor_targets();
   else
@@ -114,10 +121,11 @@ Status Session::estimate_neutral(NeutralMethod method, const NeutralOptions& opt
 }
 
 Status Session::set_solve_options(const SolveOptions& options) {
-  if (options.realign_every < 0 || !(options.smoothness >= 0.0) || !(options.sparsity >= 0.0) ||
+  if (options.realign_every < 0 || !std::isfinite(options.smoothness) || !(options.sparsity >= 0.0) ||
       options.max_iterations < 1)
     return Status::Error(StatusCode::kInvalidArgument,
-                         "solve options: realign must be >= 0, smooth and sparsity >= 0, iterations >= 1");
+                         "solve options: realign must be >= 0, smooth a number (< 0: automatic), sparsity >= 0, "
+                         "iterations >= 1");
   if (options.min_visibility != options_.min_visibility) observability_ready_ = false;
   options_ = options;
   fast_ready_ = false;
@@ -132,9 +140,11 @@ const Observability& Session::observability() {
   return observability_;
 }
 
+double Session::smoothness() const { return options_.smoothness >= 0.0 ? options_.smoothness : auto_smoothness_; }
+
 FastSolverOptions Session::fast_solver_options() const {
   FastSolverOptions fo;
-  fo.smoothness = options_.smoothness;
+  fo.smoothness = smoothness();
   fo.sparsity = options_.sparsity;
   fo.realign_every = options_.realign_every;
   fo.realign = options_.realign;
@@ -184,7 +194,7 @@ Status Session::solve_range(int first, int count) {
       solved_[t] = 1;
       continue;
     }
-    solve_fast_frame(t, has_previous && options_.smoothness > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
+    solve_fast_frame(t, has_previous && smoothness() > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
   }
   return Status::Ok();
 }
@@ -211,7 +221,7 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
     if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "smooth sweep: frame " + std::to_string(t) + " is not solved yet");
   if (!(relaxation > 0.0 && relaxation < 2.0))
     return Status::Error(StatusCode::kInvalidArgument, "smooth sweep: relaxation must be in (0, 2)");
-  if (options_.smoothness <= 0.0) return Status::Ok();  // nothing couples the frames
+  if (smoothness() <= 0.0) return Status::Ok();  // nothing couples the frames
   const int p = frame_count();
   anchor_.resize(space_.slider_count);
   for (int c = 0; c < count; ++c) {
@@ -387,6 +397,53 @@ double Session::solve_sample(FastSolver* solver, const std::vector<int>& frames,
   return energy;
 }
 
+double Session::tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta) {
+  // White tracking noise changes from one frame to the next; what the model misses of the actor's face (its
+  // identity, a marker placed off its vertex) changes slowly with the expression. So the frame-to-frame change of
+  // the residual measures the noise alone: for noise sigma per coordinate, E ||r_t+1 - r_t||^2 / 2 per coordinate
+  // is sigma^2 times the share the model cannot absorb, as the residual's own RMS is. Windows of consecutive frames
+  // spread over the take, each solved warm-started from the frame before.
+  constexpr int kWindows = 8, kWindowFrames = 9;
+  const int k = space_.point_count, p = frame_count();
+  solver->set_model_offset(delta);
+  Eigen::VectorXd s, fit(3 * k), previous(3 * k), current(3 * k);
+  std::vector<unsigned char> previous_valid(k), current_valid(k);
+  double sum = 0.0;
+  long long coordinates = 0;
+  const int windows = std::max(1, std::min(kWindows, p / kWindowFrames));
+  for (int w = 0; w < windows; ++w) {
+    const int first = static_cast<int>((static_cast<long long>(w) * p) / windows);
+    bool have_previous = false;
+    s = space_.rest_values;
+    for (int t = first; t < std::min(p, first + kWindowFrames); ++t) {
+      if (valid_count_[t] < 3) {
+        have_previous = false;
+        continue;
+      }
+      const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
+      solver->solve_frame(targets_.col(t).data(), valid, nullptr, s.data());
+      evaluate_rig(space_, s.data(), fit.data());
+      fit += delta;
+      const Eigen::Matrix3d rot = solver->pose_rotation();
+      const Eigen::Vector3d tr = solver->pose_translation();
+      for (int i = 0; i < k; ++i) {
+        current_valid[i] = valid[i];
+        if (valid[i]) current.segment<3>(3 * i) = rot * targets_.block<3, 1>(3 * i, t) + tr - fit.segment<3>(3 * i);
+      }
+      if (have_previous)
+        for (int i = 0; i < k; ++i) {
+          if (!current_valid[i] || !previous_valid[i]) continue;
+          sum += (current.segment<3>(3 * i) - previous.segment<3>(3 * i)).squaredNorm();
+          coordinates += 3;
+        }
+      previous.swap(current);
+      previous_valid.swap(current_valid);
+      have_previous = true;
+    }
+  }
+  return coordinates > 0 ? std::sqrt(sum / (2.0 * static_cast<double>(coordinates))) : 0.0;
+}
+
 namespace {
 
 double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<double>* scratch) {
@@ -553,6 +610,8 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   prior_scale_ = std::min(1.0, level * level);
   rep.prior_scale = prior_scale_;
   rep.noise = noise;
+  rep.jitter = tracking_jitter(&probe, identity_);
+  rep.smoothness = auto_smoothness_ = smoothness_for_noise(rep.jitter, face);
   if (rounds == 0) rep.energy_start = rep.energy_end;
   rep.offset_rms = std::sqrt(identity_.squaredNorm() / k);
   identity_report_ = rep;

@@ -27,6 +27,8 @@ enum class SolveMethod { kFast = 0, kReference = 1 };
 struct SolveOptions {
   SolveMethod method = SolveMethod::kFast;
   int realign_every = 1;
+  // The temporal smoothness W_s (fast_solver.h); < 0: automatic, from the tracking noise the actor's identity
+  // estimation measures (identity.h smoothness_for_noise), 0 with the thesis' neutrals.
   double smoothness = 0.0;
   double sparsity = 0.0;
   RealignOptions realign;
@@ -59,6 +61,8 @@ class Session {
   Status estimate_neutral(NeutralMethod method, const NeutralOptions& options = NeutralOptions());
   Status set_solve_options(const SolveOptions& options);
   const SolveOptions& solve_options() const { return options_; }
+  // The smoothness the fast solve uses: the option, or the automatic one when the option is < 0.
+  double smoothness() const;
   Status solve_range(int first, int count);
   // Two-sided smoothing (beyond the thesis; fast method, smoothness > 0, after solve_range has solved the range):
   // re-solves frames [first, first + count), in order or backward, each against the mean of both its neighbours
@@ -131,10 +135,14 @@ class Session {
   // Returns the realigned energy.
   double solve_sample(FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
                       Eigen::MatrixXd* sliders, Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit);
+  // The tracking noise per coordinate (rig units), from how the residual changes between consecutive frames, solved
+  // with `solver` and the offset delta (whatever changes slowly — the identity the model misses — cancels out).
+  double tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta);
   void update_actor_neutral();
   void build_actor_targets();
 
   RigSpace space_;
+  double auto_smoothness_ = 0.0;        // set by estimate_identity, reset by estimate_neutral
   bool has_space_ = false;
   Zones zones_;
   bool zones_explicit_ = false;

@@ -241,7 +241,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     session.estimateNeutral(neutral);
     const applied = session.setSolveSettings({ ...settings, method: 'fast', smooth: 0.5, smoothSweeps });
     const t0 = performance.now();
-    for (const step of fastSolveSteps(frames, 500, applied)) runFastSolveStep(session, step);
+    for (const step of fastSolveSteps(frames, 500, session.smoothness(), applied.smoothSweeps)) runFastSolveStep(session, step);
     const seconds = (performance.now() - t0) / 1000;
     const curves = session.curves();
     session.dispose();
@@ -259,7 +259,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     const applied = session.setSolveSettings({ ...settings, method: 'fast' });
     const t0 = performance.now();
     const identity = session.estimateIdentity(applied.identity, applied.neutralFrames);
-    for (const step of fastSolveSteps(frames, 500, applied)) runFastSolveStep(session, step);
+    for (const step of fastSolveSteps(frames, 500, session.smoothness(), applied.smoothSweeps)) runFastSolveStep(session, step);
     actorRuns.push((performance.now() - t0) / 1000);
     actor = { summary: session.summary(), curves: session.curves(), identity };
     session.dispose();

@@ -35,7 +35,8 @@ export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --
   --method M             fast | reference (default fast)
   --realign N            realign every N iterations, 0 = never (default 1)
   --realign-mode M       global | zones | global+zones (default global)
-  --smooth W             fast: temporal smoothness weight (default 0)
+  --smooth W|auto        fast: temporal smoothness weight; auto (the default) follows the tracking noise the
+                         identity estimation measures (0 on a clean take, 0 with the thesis' neutrals)
   --smooth-sweeps N      fast, with --smooth: sweeps re-solving each frame against both neighbours after the
                          causal pass (default 4; 0 = causal only, which lags fast motion)
   --sparsity W           fast: L1 sparsity weight (default 0)
@@ -129,7 +130,8 @@ export async function solveCommand(args: string[]): Promise<number> {
   const method = oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, 'fast');
   const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global');
   const realign = Math.round(number('realign', values.realign, 1));
-  const smooth = number('smooth', values.smooth, 0);
+  const smooth: number | 'auto' = values.smooth === undefined || values.smooth === 'auto' ? SOLVE_DEFAULTS.smooth : Number(values.smooth);
+  if (smooth !== 'auto' && !(Number.isFinite(smooth) && smooth >= 0)) throw new Error(`--smooth "${values.smooth}": expected auto or a number >= 0`);
   const smoothSweeps = Math.round(number('smooth-sweeps', values['smooth-sweeps'], SOLVE_DEFAULTS.smoothSweeps));
   const sparsity = number('sparsity', values.sparsity, 0);
   const referenceFrames = values['reference-frames'] !== undefined ? Math.round(number('reference-frames', values['reference-frames'], 1, 1)) : undefined;
@@ -193,8 +195,10 @@ export async function solveCommand(args: string[]): Promise<number> {
     method,
     realign,
     realignMode,
-    smooth,
-    ...(smooth > 0 ? { smoothSweeps } : {}),
+    // The smoothness solved with; smoothAuto: chosen from the tracking noise (--smooth auto, the default).
+    smooth: round(result.smoothness),
+    ...(smooth === 'auto' ? { smoothAuto: true } : {}),
+    ...(result.smoothness > 0 ? { smoothSweeps } : {}),
     sparsity,
     ...(refineNeutral > 0 ? { refineNeutral } : {}),
     ...(result.identity

@@ -66,7 +66,7 @@ const SOLVE_SETTINGS = {
     neutral: { enum: NEUTRAL_METHODS },
     method: { enum: ['fast', 'reference'] },
     realignEvery: { type: 'integer', minimum: 0 },
-    smoothness: { type: 'number', minimum: 0 },
+    smoothness: { oneOf: [{ type: 'number', minimum: 0 }, { const: 'auto' }], description: "Temporal smoothing weight, or 'auto' (from the tracking noise)." },
     // Added to version 1 later, optional (a file without them takes the defaults, project-io.ts).
     refineNeutral: { type: 'integer', minimum: 0 },
     zoneWeights: { type: 'object', additionalProperties: { type: 'number', minimum: 0 } },

@@ -32,6 +32,12 @@ interface Scored {
   mode: string;
 }
 
+/** facecap's face width in rig units (the neutral's x extent; the track's 0.147 m). */
+function faceWidth(): number {
+  const x = facecap.space.neutral.filter((_, i) => i % 3 === 0);
+  return Math.max(...x) - Math.min(...x);
+}
+
 function score(c: ActorCase, neutral: NeutralMethod, identity: IdentityMode = 'auto'): Scored {
   const subset = c.points.names.length !== facecap.space.pointCount;
   const space = subset ? subsetSpace(facecap.space, landmarkSubset68()) : facecap.space;
@@ -77,11 +83,30 @@ describe('the actor is the rig', () => {
     expect(rows['actor envelope'].mae).toBeGreaterThan(0.02);
   });
 
-  it('with 0.5 mm noise and 5% of the points missing: better than the thesis neutral', () => {
-    const rows = report('facecap self, noise 0.35% of the width, 5% missing', makeActorCase(api, facecap, { noise: 0.0035, missing: 0.05 }));
+  it('with 0.5 mm noise and 5% of the points missing: the noise is measured and smoothed away (MAE <= 0.05)', () => {
+    const c = makeActorCase(api, facecap, { noise: 0.0035, missing: 0.05 });
+    const rows = report('facecap self, noise 0.35% of the width, 5% missing', c);
     expect(rows['actor auto'].mode).toBe('none');
-    expect(rows['actor auto'].mae).toBeLessThan(0.8 * rows['thesis mean'].mae);
-    expect(rows['actor auto'].mae).toBeLessThan(0.085);
+    expect(rows['actor auto'].mae).toBeLessThan(0.5 * rows['thesis mean'].mae);
+    expect(rows['actor auto'].mae).toBeLessThanOrEqual(0.05);
+    // The automatic smoothing is what brings it there: the same solve without it, and the noise it measured.
+    const plain = solveTake(api, facecap.space, c.points, { neutral: 'actor', settings: { smooth: 0 } });
+    const auto = solveTake(api, facecap.space, c.points, { neutral: 'actor', settings: {} });
+    const noiseRigUnits = 0.0035 * faceWidth();
+    console.log(
+      `  smoothing: auto ${auto.smoothness.toFixed(3)} from the measured jitter ${auto.identity!.jitter.toExponential(2)} rig units ` +
+        `(added noise ${noiseRigUnits.toExponential(2)}); without it MAE ${weightMae(plain.curves, c.weights, facecap.space.sliderNames.length, c.points.frameCount).toFixed(4)}`,
+    );
+    expect(auto.identity!.jitter).toBeGreaterThan(0.8 * noiseRigUnits);
+    expect(auto.identity!.jitter).toBeLessThan(1.2 * noiseRigUnits);
+    expect(auto.smoothness).toBeGreaterThan(0);
+    expect(rows['actor auto'].mae).toBeLessThan(0.75 * weightMae(plain.curves, c.weights, facecap.space.sliderNames.length, c.points.frameCount));
+  });
+
+  it('a clean take is not smoothed: the measured jitter is far under a tracker\'s noise', () => {
+    const r = solveTake(api, facecap.space, makeActorCase(api, facecap).points, { neutral: 'actor', settings: {} });
+    expect(r.smoothness).toBe(0);
+    expect(r.identity!.jitter).toBeLessThan(0.01 * 0.0035 * faceWidth());
   });
 });
 

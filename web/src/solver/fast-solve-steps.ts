@@ -9,7 +9,7 @@
 // 0.139); plain sweeps reached MAE 0.133 only after 32, four over-relaxed by 1.8 reached it too (smoothing.test.ts
 // prints the causal and default figures; session_test.cpp checks over-relaxation gets further than plain sweeps).
 // The last sweep is plain, so every frame's energy and pose belong to its sliders.
-import type { SolveSettings, SolverSession } from './glissoir-api';
+import type { SolverSession } from './glissoir-api';
 
 export interface FastSolveStep {
   kind: 'solve' | 'sweep';
@@ -22,12 +22,13 @@ export interface FastSolveStep {
 
 export const SMOOTH_RELAXATION = 1.8;
 
-export function fastSolveSteps(frames: number, chunkFrames: number, settings: Pick<SolveSettings, 'smooth' | 'smoothSweeps'>): FastSolveStep[] {
+/** smoothness: the one the session solves with (SolverSession.smoothness(), after any identity estimate). */
+export function fastSolveSteps(frames: number, chunkFrames: number, smoothness: number, smoothSweeps: number): FastSolveStep[] {
   const chunk = Math.max(1, Math.floor(chunkFrames));
   const chunks: { first: number; count: number }[] = [];
   for (let first = 0; first < frames; first += chunk) chunks.push({ first, count: Math.min(chunk, frames - first) });
   const steps: FastSolveStep[] = chunks.map((c) => ({ kind: 'solve', ...c, backward: false, relaxation: 1 }));
-  const sweeps = settings.smooth > 0 ? settings.smoothSweeps : 0;
+  const sweeps = smoothness > 0 ? smoothSweeps : 0;
   for (let sweep = 0; sweep < sweeps; sweep++) {
     const backward = sweep % 2 === 0;
     const relaxation = sweep === sweeps - 1 ? 1 : SMOOTH_RELAXATION;

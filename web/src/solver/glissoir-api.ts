@@ -26,8 +26,10 @@ export interface SolveSettings {
   method: SolveMethod;
   /** Realign every N iterations (0 = never). */
   realign: number;
-  /** Dimensionless weights of the fast method's temporal smoothness and L1 sparsity terms. */
-  smooth: number;
+  /** Dimensionless weights of the fast method's temporal smoothness and L1 sparsity terms. Smoothness 'auto': from
+   * the tracking noise the actor's identity estimation measures (none on a clean take; core/identity.h), 0 with the
+   * thesis' neutrals. */
+  smooth: number | 'auto';
   /** With smoothing, sweeps re-solving each frame against both its neighbours after the causal first pass (backward,
    * then forward, alternating; fast-solve-steps.ts). 0 keeps the causal pass alone, which lags fast motion. */
   smoothSweeps: number;
@@ -59,7 +61,7 @@ export interface SolveSettings {
 export const SOLVE_DEFAULTS: SolveSettings = {
   method: 'fast',
   realign: 1,
-  smooth: 0,
+  smooth: 'auto',
   smoothSweeps: 4,
   sparsity: 0,
   realignMode: 'global',
@@ -90,6 +92,11 @@ export interface IdentityReport {
   noise: number;
   /** Share of the observability prior the solve applies (0 on a clean take of the rig's own face, up to 1). */
   priorScale: number;
+  /** The tracking noise per coordinate (rig units): the residual's frame-to-frame change, which the identity the
+   * model misses does not have. */
+  jitter: number;
+  /** The smoothness an 'auto' solve uses after this estimate (from the jitter). */
+  smoothness: number;
 }
 
 /** Per slider, how well the map sees it (core/observability.h). */
@@ -304,10 +311,12 @@ export class SolverSession {
     if (method < 0) throw new SolverError(5, `solve: unknown method "${s.method}" (expected fast or reference)`);
     const mode = REALIGN_MODES.indexOf(s.realignMode);
     if (mode < 0) throw new SolverError(5, `solve: unknown realign mode "${s.realignMode}" (expected ${REALIGN_MODES.join(', ')})`);
+    if (s.smooth !== 'auto' && !(typeof s.smooth === 'number' && s.smooth >= 0 && Number.isFinite(s.smooth)))
+      throw new SolverError(5, `solve: smooth must be 'auto' or a number >= 0 (got ${s.smooth})`);
     if (!Number.isInteger(s.smoothSweeps) || s.smoothSweeps < 0) throw new SolverError(5, `solve: smoothSweeps must be a whole number >= 0 (got ${s.smoothSweeps})`);
     const raw = this.api.raw;
     this.check(
-      raw._gl_session_set_solve_options(this.ptr, method, s.realign, s.smooth, s.sparsity, mode, s.zoneMaxScale, s.zoneMaxDegrees, s.zoneMaxShift, s.maxIterations),
+      raw._gl_session_set_solve_options(this.ptr, method, s.realign, s.smooth === 'auto' ? -1 : s.smooth, s.sparsity, mode, s.zoneMaxScale, s.zoneMaxDegrees, s.zoneMaxShift, s.maxIterations),
     );
     this.check(raw._gl_session_set_reference_options(this.ptr, s.epsilon, s.gamma, s.referenceMaxIterations, s.referenceMonotone ? 1 : 0));
     this.check(raw._gl_session_set_prior_options(this.ptr, s.minVisibility));
@@ -323,10 +332,15 @@ export class SolverSession {
     const index = IDENTITY_MODES.indexOf(mode);
     if (index < 0) throw new SolverError(5, `identity: unknown mode "${mode}" (expected ${IDENTITY_MODES.join(', ')})`);
     const [first, last] = neutralFrames ?? [-1, -1];
-    const out = this.readDoubles(8, (ptr) =>
+    const out = this.readDoubles(10, (ptr) =>
       this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? -1, tuning.sampleFrames ?? -1, tuning.quantile ?? -1, tuning.smoothWidth ?? -1, first, last, ptr),
     );
-    return { mode: IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7] };
+    return { mode: IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7], smoothness: out[8], jitter: out[9] };
+  }
+
+  /** The smoothness the fast solve uses now: the setting, or with 'auto' the one the identity estimate chose. */
+  smoothness(): number {
+    return this.api.raw._gl_session_smoothness(this.ptr);
   }
 
   /** The identity offset now, 3K in rig units (zeros before any estimate). */

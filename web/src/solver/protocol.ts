@@ -38,6 +38,8 @@ export interface SolveResponse extends CurvesPayload {
   energies: { fixed: Float64Array; realigned: Float64Array };
   summary: SolveSummary;
   settings: SolveSettings;
+  /** The temporal smoothness solved with (settings.smooth, or what 'auto' chose from the tracking noise). */
+  smoothness: number;
   seconds: number;
   cancelled: boolean;
   /** After neutral refinement or the identity estimation: the neutral the curves were solved against. */

@@ -31,6 +31,8 @@ export interface SolveTakeResult {
   neutral: NeutralInfo;
   summary: SolveSummary;
   settings: SolveSettings;
+  /** The temporal smoothness solved with (settings.smooth, or what 'auto' chose). */
+  smoothness: number;
   /** Seconds spent in the solve itself (not the neutral). */
   solveSeconds: number;
   neutralSeconds: number;
@@ -73,7 +75,7 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     const t1b = performance.now();
     const frames = points.frameCount;
     if (settings.method === 'fast') {
-      const steps = fastSolveSteps(frames, options.chunkFrames ?? 500, settings);
+      const steps = fastSolveSteps(frames, options.chunkFrames ?? 500, session.smoothness(), settings.smoothSweeps);
       const rounds = Math.max(0, Math.floor(options.refineNeutral ?? 0));
       // Progress in frames solved over every pass and round, as the worker reports it.
       const total = (rounds + 1) * steps.reduce((sum, step) => sum + step.count, 0);
@@ -107,6 +109,7 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
       neutral: identity ? session.neutral(options.neutral) : neutral,
       summary: session.summary(),
       settings,
+      smoothness: session.smoothness(),
       solveSeconds: (t2 - t1b) / 1000,
       neutralSeconds: (t1b - t0) / 1000,
       warnings: session.warnings(),

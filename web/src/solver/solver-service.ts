@@ -73,7 +73,7 @@ export class SolverService {
       if (applied.method === 'fast') {
         // Progress counts frames solved over every pass (the causal pass, then each smoothing sweep), and over each
         // round of neutral refinement: the neutral moves by the solve's mean residual, and the take is solved again.
-        const steps = fastSolveSteps(frames, chunkFrames ?? 250, applied);
+        const steps = fastSolveSteps(frames, chunkFrames ?? 250, s.smoothness(), applied.smoothSweeps);
         const rounds = Math.max(0, Math.floor(refineNeutral ?? 0));
         const total = (rounds + 1) * steps.reduce((sum, step) => sum + step.count, 0);
         let done = 0;
@@ -113,6 +113,7 @@ export class SolverService {
         energies: s.frameEnergies(),
         summary: s.summary(),
         settings: applied,
+        smoothness: s.smoothness(),
         seconds,
         cancelled,
         ...(refined ? { neutral: refined } : {}),

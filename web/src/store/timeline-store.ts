@@ -28,8 +28,9 @@ export interface SolveSettings {
   method: SolveMethod;
   /** Realign every N iterations (0: never). */
   realignEvery: number;
-  /** Temporal smoothing weight (fast optimiser only, dimensionless, ≥ 0). */
-  smoothness: number;
+  /** Temporal smoothing weight (fast optimiser only, dimensionless, ≥ 0), or 'auto': from the tracking noise the
+   * actor neutral's identity estimation measures (none on a clean take; core/identity.h). */
+  smoothness: number | 'auto';
   /** Rounds of neutral refinement after the first solve, each followed by a new solve (fast only; beyond the thesis). */
   refineNeutral: number;
   /** Weight of each zone's points in the energy, by zone id (1 when absent). */
@@ -40,13 +41,13 @@ export interface SolveSettings {
   neutralFrames: [number, number] | null;
 }
 
-// Realign every iteration: the thesis found 1 best on sparse tracking (METHOD.md); no smoothing unless asked.
-// The neutral and the identity mode are the solver's own defaults (glissoir-api.ts), shared with the CLI.
+// Realign every iteration: the thesis found 1 best on sparse tracking (METHOD.md). The neutral, the identity mode
+// and the smoothing ('auto') are the solver's own defaults (glissoir-api.ts), shared with the CLI.
 export const SOLVE_DEFAULTS: SolveSettings = {
   neutral: DEFAULT_NEUTRAL,
   method: 'fast',
   realignEvery: 1,
-  smoothness: 0,
+  smoothness: SOLVER_DEFAULTS.smooth,
   refineNeutral: 0,
   zoneWeights: {},
   identity: SOLVER_DEFAULTS.identity,
@@ -64,6 +65,8 @@ export interface SolveSummary {
   iterations: number;
   /** With the 'actor' neutral: the identity mode that ran and the offset's RMS (rig units). */
   identity?: { mode: IdentityMode; offsetRms: number };
+  /** The temporal smoothness solved with (the setting, or what 'auto' chose). */
+  smoothness?: number;
   /** Sliders this map barely sees (regularised toward rest), by name. */
   unseenSliders?: string[];
 }

@@ -9,7 +9,7 @@ import type { SliderCurves } from '../export/slider-curves';
 import { SOLVE_DEFAULTS as SOLVER_DEFAULTS } from '../solver/glissoir-api';
 import { appStore } from '../store/app-store';
 import { CORRECTION_DEFAULTS, correctionsStore, type CorrectionKey, type CorrectionSettings } from '../store/corrections-store';
-import { timelineStore } from '../store/timeline-store';
+import { timelineStore, type SolveSettings } from '../store/timeline-store';
 import { forgetSolve } from './solve-controller';
 
 /** Correction keys by slider name, as the file stores them. */
@@ -26,6 +26,11 @@ export function recordsToKeys(records: CorrectionKeyRecord[], curves: SliderCurv
   }));
 }
 
+function smoothSolvedWith(s: SolveSettings, solved: number | undefined): number {
+  if (s.method !== 'fast') return 0;
+  return solved ?? (s.smoothness === 'auto' ? 0 : s.smoothness);
+}
+
 /** The solve record of the file: the settings chosen and the energies reached. */
 export function solveRecord(): SolveRecord {
   const { solveSettings: s, solve } = timelineStore.getState();
@@ -34,12 +39,14 @@ export function solveRecord(): SolveRecord {
     neutral: s.neutral,
     method: s.method,
     realign: s.realignEvery,
-    smooth: s.method === 'fast' ? s.smoothness : 0,
-    ...(s.method === 'fast' && s.smoothness > 0 ? { smoothSweeps: SOLVER_DEFAULTS.smoothSweeps } : {}),
+    // The smoothness solved with, as the CLI records it (smoothAuto: chosen from the tracking noise).
+    smooth: smoothSolvedWith(s, solve.state === 'done' ? solve.summary.smoothness : undefined),
+    ...(s.method === 'fast' && s.smoothness === 'auto' ? { smoothAuto: true } : {}),
     ...(s.method === 'fast' && s.refineNeutral > 0 ? { refineNeutral: s.refineNeutral } : {}),
     zoneWeights: s.zoneWeights,
     corrections: correctionsStore.getState().settings,
   };
+  if ((record.smooth ?? 0) > 0) record.smoothSweeps = SOLVER_DEFAULTS.smoothSweeps;
   if (solve.state === 'done') {
     record.energyFixed = solve.summary.energyFixed;
     record.energyRealigned = solve.summary.energyRealigned;

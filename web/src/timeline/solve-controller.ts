@@ -136,6 +136,7 @@ export async function startSolve(): Promise<void> {
         iterations: result.summary.iterations,
         ...(result.identity ? { identity: { mode: result.identity.mode, offsetRms: result.identity.offsetRms } } : {}),
         unseenSliders: result.unseen.map((j) => space.sliderNames[j]),
+        smoothness: result.smoothness,
       },
     });
     // Keys set before this solve (same take) apply to the new solve too.

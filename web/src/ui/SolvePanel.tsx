@@ -105,6 +105,38 @@ function NeutralFrames({ disabled }: { disabled: boolean }) {
   );
 }
 
+/**
+ * Temporal smoothing between neighbouring frames: solved frame by frame, then both ways in sweeps so the curves do
+ * not lag. 'auto' (the default) follows the tracking noise the actor's identity estimation measures; unticking it
+ * starts the number from the value the last solve used.
+ */
+function Smoothing({ disabled, solved }: { disabled: boolean; solved: number | undefined }) {
+  const smoothness = useStore(timelineStore, (s) => s.solveSettings.smoothness);
+  const set = timelineStore.getState().setSolveSettings;
+  const auto = smoothness === 'auto';
+  return (
+    <div className="row">
+      <label htmlFor="solve-smoothing" title="Temporal smoothing between neighbouring frames (fast optimiser): solved frame by frame, then both ways in 4 sweeps so the curves do not lag">
+        smoothing
+      </label>
+      <input
+        id="solve-smoothing"
+        type="number"
+        min={0}
+        step={0.05}
+        value={auto ? (solved !== undefined ? Number(solved.toFixed(3)) : '') : smoothness}
+        placeholder="auto"
+        disabled={disabled || auto}
+        onChange={(e) => e.target.value !== '' && Number(e.target.value) >= 0 && set({ smoothness: Number(e.target.value) })}
+      />
+      <label title="Smoothing from the tracking noise the solve measures: none on a clean take, more on a noisy one (the actor neutral)">
+        <input type="checkbox" checked={auto} disabled={disabled} onChange={(e) => set({ smoothness: e.target.checked ? 'auto' : Number((solved ?? 0).toFixed(3)) })} data-testid="solve-smoothing-auto" />
+        auto
+      </label>
+    </div>
+  );
+}
+
 /** The plain-words lines under the energies: what the identity estimation found, what the map cannot see. */
 function SummaryNotes({ summary }: { summary: SolveSummary }) {
   const identity = identityNote(summary);
@@ -164,10 +196,7 @@ export function SolvePanel() {
         <label htmlFor="solve-realign" title="Per-frame, per-zone realignment every N iterations (0: never)">realign every</label>
         <input id="solve-realign" type="number" min={0} step={1} value={settings.realignEvery} disabled={running} onChange={(e) => Number(e.target.value) >= 0 && set({ realignEvery: Math.round(Number(e.target.value)) })} />
       </div>
-      <div className="row">
-        <label htmlFor="solve-smoothing" title="Temporal smoothing between neighbouring frames (fast optimiser): solved frame by frame, then both ways in 4 sweeps so the curves do not lag">smoothing</label>
-        <input id="solve-smoothing" type="number" min={0} step={0.05} value={settings.smoothness} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ smoothness: Number(e.target.value) })} />
-      </div>
+      <Smoothing disabled={running || settings.method !== 'fast'} solved={status.state === 'done' ? status.summary.smoothness : undefined} />
       <div className="row">
         <label htmlFor="solve-refine-neutral" title="Beyond the thesis: after the solve, move the actor's neutral by the solve's mean residual and solve again, this many times (fast optimiser)">refine neutral</label>
         <input id="solve-refine-neutral" type="number" min={0} max={10} step={1} value={settings.refineNeutral} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ refineNeutral: Math.min(10, Math.round(Number(e.target.value))) })} data-testid="solve-refine-neutral" />
