@@ -89,6 +89,32 @@ describe('glissoir solve', () => {
     expect(JSON.parse(marked.out).identity).toMatchObject({ mode: 'residual', asked: 'envelope', neutralFrames: [0, 5] });
   });
 
+  it('smooths as much as the take is noisy: none on the clean take, some with 0.5 mm of noise, recorded as auto', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
+    const out = join(dir, 'c.json');
+    const clean = JSON.parse((await run([...base, '--out', out])).out);
+    expect(clean).toMatchObject({ smooth: 0, smoothAuto: true });
+    // The same take with 0.5 mm of Gaussian noise on every coordinate (the file is in metres), seeded.
+    let seed = 12345;
+    const uniform = () => ((seed = (seed * 1103515245 + 12345) % 2147483648) + 0.5) / 2147483648;
+    const gaussian = () => Math.sqrt(-2 * Math.log(uniform())) * Math.cos(2 * Math.PI * uniform());
+    const lines = readFileSync(join(PUBLIC_RIGS, 'facecap-track-97.csv'), 'utf8').trim().split('\n');
+    const noisy = [lines[0], ...lines.slice(1).map((l) => l.split(',').map((v, c) => (c < 2 ? v : (Number(v) + 0.0005 * gaussian()).toFixed(6))).join(','))];
+    const noisyTake = join(dir, 'noisy.csv');
+    writeFileSync(noisyTake, `${noisy.join('\n')}\n`);
+    const args = ['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--performance', noisyTake, '--fps', '30', '--map', join(PUBLIC_RIGS, 'facecap97-facecap.map.json'), '--out', out];
+    const report = JSON.parse((await run(args)).out);
+    const smoothed = maeAgainstRecorded(parseCurves(readFileSync(out, 'utf8'), 'c.json'));
+    expect(report).toMatchObject({ smoothAuto: true, smoothSweeps: 4 });
+    expect(report.smooth).toBeGreaterThan(0.02);
+    expect(parseCurves(readFileSync(out, 'utf8'), 'c.json').solve).toMatchObject({ smooth: report.smooth, smoothAuto: true });
+    await run([...args, '--smooth', '0']);
+    const plain = maeAgainstRecorded(parseCurves(readFileSync(out, 'utf8'), 'c.json'));
+    console.log(`glissoir solve, facecap with 0.5 mm noise: smoothing auto ${report.smooth.toFixed(3)}, weight MAE ${smoothed.toFixed(4)} (without: ${plain.toFixed(4)})`);
+    expect(smoothed).toBeLessThan(0.8 * plain);
+    await expect(run([...args, '--smooth', 'lots'])).rejects.toThrow('--smooth "lots": expected auto or a number >= 0');
+  });
+
   it('names a bad identity option', async () => {
     await expect(run([...base, '--out', '/tmp/x.json', '--neutral-frames', '12-3'])).rejects.toThrow('--neutral-frames "12-3": the last frame comes before the first');
     await expect(run([...base, '--out', '/tmp/x.json', '--neutral-frames', 'start'])).rejects.toThrow('--neutral-frames "start": expected FIRST-LAST or FRAME');

@@ -149,6 +149,11 @@ function SummaryNotes({ summary }: { summary: SolveSummary }) {
           {identity}
         </span>
       )}
+      {summary.smoothness ? (
+        <span data-testid="solve-smoothing-used" title="The temporal smoothing this solve used (with 'auto': from the tracking noise it measured)">
+          {'\n'}smoothing {summary.smoothness.toFixed(3)}
+        </span>
+      ) : null}
       {unseen && (
         <span data-testid="solve-unseen" data-count={summary.unseenSliders!.length} title={`The tracked points barely move when these sliders move; they are held near rest: ${summary.unseenSliders!.join(', ')}`}>
           {'\n'}
