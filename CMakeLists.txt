@@ -6,8 +6,26 @@ project(glissoir VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+# -DGLISSOIR_SANITIZE=ON (build/asan, scripts/setup.mjs --native): the native core and its GoogleTests under
+# AddressSanitizer + UndefinedBehaviorSanitizer, -O1 -g, asserts live (Debug: eigen_assert checks every index too).
+# Any report stops the test with a non-zero exit (wasm/tests/sanitizer_options.cpp), so ctest fails.
+option(GLISSOIR_SANITIZE "Build the native core and its tests with ASan + UBSan" OFF)
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
+  if(GLISSOIR_SANITIZE)
+    set(CMAKE_BUILD_TYPE Debug)
+  else()
+    set(CMAKE_BUILD_TYPE Release)
+  endif()
+endif()
+if(GLISSOIR_SANITIZE)
+  if(EMSCRIPTEN)
+    message(FATAL_ERROR "GLISSOIR_SANITIZE is for the native build only")
+  endif()
+  set(GLISSOIR_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  # After the build type's flags, so -O1 wins over Release's -O3 if both are given.
+  add_compile_options(${GLISSOIR_SANITIZER_FLAGS} -O1 -g)
+  add_link_options(${GLISSOIR_SANITIZER_FLAGS})
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -19,6 +37,8 @@ target_link_libraries(glissoir_core PUBLIC Eigen3::Eigen)
 target_compile_definitions(glissoir_core PUBLIC GLISSOIR_VERSION="${PROJECT_VERSION}")
 if(EMSCRIPTEN)
   target_compile_definitions(glissoir_core PUBLIC GLISSOIR_BUILD="wasm32-emscripten-${CMAKE_BUILD_TYPE}")
+elseif(GLISSOIR_SANITIZE)
+  target_compile_definitions(glissoir_core PUBLIC GLISSOIR_BUILD="native-${CMAKE_CXX_COMPILER_ID}-${CMAKE_BUILD_TYPE}-asan-ubsan")
 else()
   target_compile_definitions(glissoir_core PUBLIC GLISSOIR_BUILD="native-${CMAKE_CXX_COMPILER_ID}-${CMAKE_BUILD_TYPE}")
 endif()
@@ -73,21 +93,28 @@ else()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB GLISSOIR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/tests/*_test.cpp)
-  add_executable(glissoir_tests ${GLISSOIR_TEST_SOURCES})
+  if(GLISSOIR_SANITIZE)
+    # The sanitizers' default options (halt on the first report, leaks included), linked into every test binary.
+    set(GLISSOIR_SANITIZER_OPTIONS ${CMAKE_SOURCE_DIR}/wasm/tests/sanitizer_options.cpp)
+  endif()
+  add_executable(glissoir_tests ${GLISSOIR_TEST_SOURCES} ${GLISSOIR_SANITIZER_OPTIONS})
   target_link_libraries(glissoir_tests PRIVATE glissoir_core GTest::gtest_main)
   target_compile_definitions(glissoir_tests PRIVATE GLISSOIR_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
   gtest_discover_tests(glissoir_tests DISCOVERY_TIMEOUT 60)
 
   # The core once more with EIGEN_RUNTIME_NO_MALLOC, to prove the fast solver allocates nothing while solving.
-  add_executable(glissoir_no_malloc_tests ${CMAKE_SOURCE_DIR}/wasm/tests/no_malloc_check.cpp ${GLISSOIR_CORE_SOURCES})
-  target_include_directories(glissoir_no_malloc_tests PRIVATE ${CMAKE_SOURCE_DIR}/wasm/src ${CMAKE_SOURCE_DIR}/wasm/tests)
-  target_link_libraries(glissoir_no_malloc_tests PRIVATE Eigen3::Eigen GTest::gtest_main)
-  target_compile_definitions(glissoir_no_malloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-  target_compile_options(glissoir_no_malloc_tests PRIVATE -UNDEBUG)  # eigen_assert must be live for the check
-  gtest_discover_tests(glissoir_no_malloc_tests DISCOVERY_TIMEOUT 60)
+  # Not under the sanitizers: it counts allocations, and a second sanitized core would double build/asan's build.
+  if(NOT GLISSOIR_SANITIZE)
+    add_executable(glissoir_no_malloc_tests ${CMAKE_SOURCE_DIR}/wasm/tests/no_malloc_check.cpp ${GLISSOIR_CORE_SOURCES})
+    target_include_directories(glissoir_no_malloc_tests PRIVATE ${CMAKE_SOURCE_DIR}/wasm/src ${CMAKE_SOURCE_DIR}/wasm/tests)
+    target_link_libraries(glissoir_no_malloc_tests PRIVATE Eigen3::Eigen GTest::gtest_main)
+    target_compile_definitions(glissoir_no_malloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+    target_compile_options(glissoir_no_malloc_tests PRIVATE -UNDEBUG)  # eigen_assert must be live for the check
+    gtest_discover_tests(glissoir_no_malloc_tests DISCOVERY_TIMEOUT 60)
+  endif()
 
   file(GLOB GLISSOIR_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/bench/*.cpp)
-  if(GLISSOIR_BENCH_SOURCES)
+  if(GLISSOIR_BENCH_SOURCES AND NOT GLISSOIR_SANITIZE)  # timings under the sanitizers would mean nothing
     add_executable(glissoir_bench ${GLISSOIR_BENCH_SOURCES})
     target_link_libraries(glissoir_bench PRIVATE glissoir_core)
   endif()

@@ -1,6 +1,7 @@
 // Installs what is missing, and nothing else: the Debian packages (when root), the npm packages (when the lockfile
 // changed), the WASM module (when its sources changed) and, with --native, the native build for ctest and the
-// benchmark. Run by `npm start`, `npm test` and `npm run bench`; a second run with nothing changed rebuilds nothing.
+// benchmark and the sanitizer build for ctest (build/asan). Run by `npm start`, `npm test` and `npm run bench`; a
+// second run with nothing changed rebuilds nothing.
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
@@ -70,8 +71,22 @@ function ensureNative() {
   runOrExit('cmake', ['--build', 'build/native']);
 }
 
+// The same core and GoogleTests under AddressSanitizer + UndefinedBehaviorSanitizer (CMake option GLISSOIR_SANITIZE,
+// -O1 -g, asserts live), run by test-all.mjs as its own suite. Like the native build, ninja rebuilds only what changed.
+function ensureSanitized() {
+  const buildDir = join(ROOT, 'build', 'asan');
+  if (!existsSync(join(buildDir, 'build.ninja'))) {
+    log('configuring the sanitizer build (ASan + UBSan)');
+    runOrExit('cmake', ['-S', '.', '-B', 'build/asan', '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Debug', '-DGLISSOIR_SANITIZE=ON']);
+  }
+  runOrExit('cmake', ['--build', 'build/asan']);
+}
+
 ensureAptPackages();
 ensureNodeModules();
 ensureWasm();
-if (wantNative) ensureNative();
+if (wantNative) {
+  ensureNative();
+  ensureSanitized();
+}
 log('set-up complete');

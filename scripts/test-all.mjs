@@ -1,11 +1,14 @@
-// `npm test` after set-up: the C++ unit tests (ctest), the type check, Vitest and Playwright. Every suite runs
-// even if an earlier one fails, so one run shows every failure; the exit code is non-zero if any failed.
+// `npm test` after set-up: the C++ unit tests (ctest, plain and under ASan + UBSan), the type check, Vitest and
+// Playwright. Every suite runs even if an earlier one fails, so one run shows every failure; the exit code is
+// non-zero if any failed.
 import { ROOT, log, run } from './lib.mjs';
 import { join } from 'node:path';
 
 const bin = (name) => join(ROOT, 'node_modules', '.bin', name);
 const suites = [
   ['ctest (C++ core)', 'ctest', ['--test-dir', 'build/native', '--output-on-failure']],
+  // The same tests built with -fsanitize=address,undefined (build/asan): any report fails its test.
+  ['ctest (C++ core under ASan+UBSan)', 'ctest', ['--test-dir', 'build/asan', '--output-on-failure']],
   ['ctest (WASM SIMD kernels in Node)', 'ctest', ['--test-dir', 'build/wasm', '--output-on-failure']],
   ['tsc (type check)', bin('tsc'), ['--noEmit', '-p', 'tsconfig.json']],
   ['vitest (TypeScript + WASM in Node)', bin('vitest'), ['run']],
