@@ -2,7 +2,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <initializer_list>
 #include <new>
 #include <sstream>
 #include <string>
@@ -15,20 +17,45 @@ using glissoir::Similarity;
 using glissoir::SimilarityOptions;
 using glissoir::SimilarityStatus;
 using glissoir::Status;
+using glissoir::StatusCode;
 
 struct gl_session {
   glissoir::Session session;
-  std::string error;
+  mutable std::string error;  // the queries (const) report their refusals too
 };
 
 namespace {
 
-int report(gl_session* s, const Status& st) {
+int report(const gl_session* s, const Status& st) {
   s->error = st.ok() ? std::string() : st.message;
   return static_cast<int>(st.code);
 }
 
-bool ready(const gl_session* s) { return s->session.frame_count() > 0 && s->session.slider_count() > 0; }
+int refuse(const gl_session* s, StatusCode code, const std::string& message) {
+  return report(s, Status::Error(code, message));
+}
+
+// The first of the named arrays that is null, as an argument error naming it ("curves: out is null"); Ok if none.
+Status nonnull(const char* call, std::initializer_list<std::pair<const char*, const void*>> arrays) {
+  for (const auto& a : arrays)
+    if (!a.second) return Status::Error(StatusCode::kInvalidArgument, std::string(call) + ": " + a.first + " is null");
+  return Status::Ok();
+}
+
+// A frame range [first, first + count) whose end overflows an int: refused here, before the core adds them up.
+Status range_fits(const char* call, int first, int count) {
+  if (static_cast<long long>(first) + count <= INT_MAX) return Status::Ok();
+  return Status::Error(StatusCode::kInvalidArgument, std::string(call) + ": frames [" + std::to_string(first) + ", " +
+                                                         std::to_string(static_cast<long long>(first) + count) +
+                                                         ") are outside the take");
+}
+
+// The queries of per-frame results need a rig space and a take; otherwise a kNotReady naming the call.
+Status ready(const gl_session* s, const char* call) {
+  if (s->session.slider_count() == 0) return Status::Error(StatusCode::kNotReady, std::string(call) + ": set the rig space first");
+  if (s->session.frame_count() == 0) return Status::Error(StatusCode::kNotReady, std::string(call) + ": set the performance first");
+  return Status::Ok();
+}
 
 // c is n by p (column t = frame t): copied as is for frame-major, transposed for slider-major.
 void write_curves(const Eigen::MatrixXd& c, double* out, int frame_major) {
@@ -54,6 +81,7 @@ const char* gl_build_info(void) {
 int gl_fit_similarity(const double* src, const double* dst, const double* weights, int k, int allow_scale,
                       double* out) {
   if (k < 0) return 1;
+  if (!src || !dst || !out) return 5;
   const Eigen::Map<const Eigen::Matrix3Xd> src_m(src, 3, k);
   const Eigen::Map<const Eigen::Matrix3Xd> dst_m(dst, 3, k);
   Eigen::VectorXd w = weights ? Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(weights, k)) : Eigen::VectorXd();
@@ -62,6 +90,8 @@ int gl_fit_similarity(const double* src, const double* dst, const double* weight
   Similarity fit;
   const SimilarityStatus status = glissoir::fit_similarity(src_m, dst_m, w, options, &fit);
   if (status != SimilarityStatus::kOk) return static_cast<int>(status);
+  // NaN / Inf points, or coordinates whose squares overflow (1e300): no fit, rather than a NaN one.
+  if (!fit.rotation.allFinite() || !std::isfinite(fit.scale) || !fit.translation.allFinite()) return 6;
   Eigen::Map<Eigen::Matrix3d> rotation_out(out);
   rotation_out = fit.rotation;
   out[9] = fit.scale;
@@ -80,12 +110,17 @@ const char* gl_session_warnings(const gl_session* s) { return s->session.warning
 
 int gl_session_set_rig_space(gl_session* s, int k, int n, const int* state_offsets, const double* state_values,
                              const double* state_positions, const double* neutral, const double* rest_values) {
+  const Status st = nonnull("rig space", {{"state_offsets", state_offsets}, {"state_values", state_values},
+                                          {"state_positions", state_positions}, {"neutral", neutral},
+                                          {"rest_values", rest_values}});
+  if (!st.ok()) return report(s, st);
   return report(s, s->session.set_rig_space(k, n, state_offsets, state_values, state_positions, neutral,
                                             rest_values));
 }
 
 int gl_session_set_zones(gl_session* s, int zone_count, const int* point_zone, const char* names,
                          const double* weights) {
+  if (!point_zone) return refuse(s, StatusCode::kInvalidArgument, "zones: point_zone is null");
   std::vector<std::string> list;
   if (names) {
     std::istringstream in(names);
@@ -96,18 +131,30 @@ int gl_session_set_zones(gl_session* s, int zone_count, const int* point_zone, c
 }
 
 int gl_session_set_performance(gl_session* s, int k, int p, const float* positions) {
+  // An empty take has no array to pass (the core names it as empty); any other needs one.
+  if (!positions && k > 0 && p > 0) return refuse(s, StatusCode::kInvalidPerformance, "performance: positions is null");
+  // The ABI's arrays are int-sized: 3 k p values past INT_MAX cannot have been passed (refused before any read).
+  if (k > 0 && p > 0 && 3LL * k * p > INT_MAX)
+    return refuse(s, StatusCode::kInvalidPerformance,
+                  "performance: " + std::to_string(k) + " points x " + std::to_string(p) + " frames = " +
+                      std::to_string(3LL * k * p) + " values, more than the " + std::to_string(INT_MAX) +
+                      " an array can hold");
   return report(s, s->session.set_performance(k, p, positions));
 }
 
 int gl_session_estimate_neutral(gl_session* s, int method) {
   if (method < 0 || method > 4)
-    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
                                    "neutral: method " + std::to_string(method) + " is not 0..4"));
   return report(s, s->session.estimate_neutral(static_cast<glissoir::NeutralMethod>(method)));
 }
 
 int gl_session_neutral(const gl_session* s, double* track_neutral, double* transforms, double* info) {
   const glissoir::NeutralEstimate& n = s->session.neutral();
+  // A neutral of an earlier rig space or zones (kept until the next estimate) has other sizes than the caller's.
+  if (n.transforms.empty() || n.track_neutral.size() != 3 * s->session.point_count() ||
+      static_cast<int>(n.transforms.size()) != s->session.zones().count())
+    return refuse(s, StatusCode::kNotReady, "neutral: estimate the neutral first (none for this rig space and zones)");
   if (track_neutral)
     for (Eigen::Index i = 0; i < n.track_neutral.size(); ++i) track_neutral[i] = n.track_neutral[i];
   if (transforms)
@@ -122,7 +169,7 @@ int gl_session_neutral(const gl_session* s, double* track_neutral, double* trans
     info[2] = n.sigmas.empty() ? 0.0 : n.sigmas[0];
     info[3] = static_cast<double>(n.transforms.size());
   }
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_set_solve_options(gl_session* s, int method, int realign_every, double smoothness, double sparsity,
@@ -130,12 +177,12 @@ int gl_session_set_solve_options(gl_session* s, int method, int realign_every, d
                                  double zone_max_shift, int max_iterations) {
   glissoir::SolveOptions o = s->session.solve_options();
   if (method != 0 && method != 1)
-    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument, "solve options: method must be 0 or 1"));
+    return report(s, Status::Error(StatusCode::kInvalidArgument, "solve options: method must be 0 or 1"));
   if (realign_mode < 0 || realign_mode > 2)
-    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
                                    "solve options: realign mode must be 0 (global), 1 (zones) or 2 (global then zones)"));
   if (!(zone_max_scale >= 1.0) || !(zone_max_degrees >= 0.0) || !(zone_max_shift >= 0.0))
-    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
                                    "solve options: zone scale bound must be >= 1, rotation and shift bounds >= 0"));
   o.method = static_cast<glissoir::SolveMethod>(method);
   o.realign_every = realign_every;
@@ -153,7 +200,7 @@ int gl_session_set_solve_options(gl_session* s, int method, int realign_every, d
 
 int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma, int max_iterations, int monotone) {
   if (!(epsilon > 0.0) || max_iterations < 1)
-    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
                                    "reference options: epsilon must be > 0 and max iterations >= 1"));
   glissoir::SolveOptions o = s->session.solve_options();
   o.reference_epsilon = epsilon;
@@ -164,10 +211,14 @@ int gl_session_set_reference_options(gl_session* s, double epsilon, double gamma
 }
 
 int gl_session_solve_range(gl_session* s, int first, int count) {
+  const Status st = range_fits("solve", first, count);
+  if (!st.ok()) return report(s, st);
   return report(s, s->session.solve_range(first, count));
 }
 
 int gl_session_smooth_sweep(gl_session* s, int first, int count, int backward, double relaxation) {
+  const Status st = range_fits("smooth sweep", first, count);
+  if (!st.ok()) return report(s, st);
   return report(s, s->session.smooth_sweep(first, count, backward != 0, relaxation));
 }
 
@@ -183,7 +234,7 @@ int gl_session_refine_neutral(gl_session* s, double* shift) {
 int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sample_frames, double quantile,
                                  double smooth_width, int neutral_first, int neutral_last, double* out) {
   if (mode < 0 || mode > 4)
-    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
                                    "identity: mode " + std::to_string(mode) + " is not 0..4"));
   glissoir::IdentityOptions o;  // a negative tuning value keeps the core's default (core/identity.h)
   o.mode = static_cast<glissoir::IdentityMode>(mode);
@@ -211,15 +262,17 @@ int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sa
 }
 
 int gl_session_identity_offset(const gl_session* s, double* out) {
+  if (!out) return refuse(s, StatusCode::kInvalidArgument, "identity offset: out is null");
   const Eigen::VectorXd& d = s->session.identity_offset();
-  for (Eigen::Index i = 0; i < d.size(); ++i) out[i] = d[i];
-  for (Eigen::Index i = d.size(); i < 3 * s->session.point_count(); ++i) out[i] = 0.0;
-  return 0;
+  const Eigen::Index size = 3 * static_cast<Eigen::Index>(s->session.point_count());
+  // An offset of an earlier rig space (other points) is no offset of this one: zeros.
+  for (Eigen::Index i = 0; i < size; ++i) out[i] = d.size() == size ? d[i] : 0.0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_set_prior_options(gl_session* s, double min_visibility) {
   if (!(min_visibility >= 0.0 && min_visibility < 1.0))
-    return report(s, Status::Error(glissoir::StatusCode::kInvalidArgument,
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
                                    "prior options: the visibility threshold must be in [0, 1) (0 turns the prior off)"));
   glissoir::SolveOptions o = s->session.solve_options();
   o.min_visibility = min_visibility;
@@ -227,17 +280,20 @@ int gl_session_set_prior_options(gl_session* s, double min_visibility) {
 }
 
 int gl_session_slider_visibility(gl_session* s, double* out) {
+  if (!out) return refuse(s, StatusCode::kInvalidArgument, "visibility: out is null");
   if (s->session.slider_count() == 0)
-    return report(s, Status::Error(glissoir::StatusCode::kNotReady, "visibility: set the rig space first"));
+    return report(s, Status::Error(StatusCode::kNotReady, "visibility: set the rig space first"));
   const glissoir::Observability& o = s->session.observability();
   const int n = s->session.slider_count();
   for (int j = 0; j < n; ++j) out[j] = o.visibility[j];
   for (int j = 0; j < n; ++j) out[n + 1 + j] = o.peak[j];
   out[n] = s->session.solve_options().min_visibility;
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_reference_begin(gl_session* s, int first, int count) {
+  const Status st = range_fits("reference", first, count);
+  if (!st.ok()) return report(s, st);
   return report(s, s->session.reference_begin(first, count));
 }
 
@@ -253,36 +309,45 @@ int gl_session_slider_count(const gl_session* s) { return s->session.slider_coun
 int gl_session_frame_count(const gl_session* s) { return s->session.frame_count(); }
 
 int gl_session_curves(const gl_session* s, double* out, int frame_major) {
-  if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  Status st = nonnull("curves", {{"out", out}});
+  if (st.ok()) st = ready(s, "curves");
+  if (!st.ok()) return report(s, st);
   write_curves(s->session.automatic_curves(), out, frame_major);
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_blended_curves(const gl_session* s, double* out, double* mask, int frame_major) {
-  if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  Status st = nonnull("blended curves", {{"out", out}});
+  if (st.ok()) st = ready(s, "blended curves");
+  if (!st.ok()) return report(s, st);
   Eigen::MatrixXd c;
   Eigen::VectorXd m;
   s->session.blended_curves(&c, &m);
   write_curves(c, out, frame_major);
   if (mask) Eigen::Map<Eigen::VectorXd>(mask, m.size()) = m;
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_head_rotations(const gl_session* s, double* out) {
-  if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  Status st = nonnull("head rotations", {{"out", out}});
+  if (st.ok()) st = ready(s, "head rotations");
+  if (!st.ok()) return report(s, st);
   const Eigen::MatrixXd q = s->session.head_rotations();
   Eigen::Map<Eigen::MatrixXd>(out, 4, q.cols()) = q;
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_frame_energies(const gl_session* s, double* out) {
-  if (!ready(s)) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  Status st = nonnull("frame energies", {{"out", out}});
+  if (st.ok()) st = ready(s, "frame energies");
+  if (!st.ok()) return report(s, st);
   const Eigen::MatrixXd& e = s->session.frame_energies();
   Eigen::Map<Eigen::MatrixXd>(out, e.cols(), 2) = e.transpose();
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_summary(const gl_session* s, double* out) {
+  if (!out) return refuse(s, StatusCode::kInvalidArgument, "summary: out is null");
   const glissoir::SolveSummary m = s->session.summary();
   out[0] = m.energy_fixed;
   out[1] = m.energy_realigned;
@@ -290,20 +355,30 @@ int gl_session_summary(const gl_session* s, double* out) {
   out[3] = m.held_frames;
   out[4] = static_cast<double>(m.iterations);
   out[5] = static_cast<double>(m.energy_evaluations);
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_targets(const gl_session* s, int frame, double* out) {
+  Status st = nonnull("targets", {{"out", out}});
+  if (st.ok()) st = ready(s, "targets");
+  if (!st.ok()) return report(s, st);
   const Eigen::MatrixXd& t = s->session.targets();
-  if (frame < 0 || frame >= t.cols()) return static_cast<int>(glissoir::StatusCode::kInvalidArgument);
+  // Targets of an earlier rig space or take (kept until the next neutral estimate) are not this take's.
+  if (t.rows() != 3 * s->session.point_count() || t.cols() != s->session.frame_count())
+    return refuse(s, StatusCode::kNotReady, "targets: estimate the neutral of this take first");
+  if (frame < 0 || frame >= t.cols())
+    return refuse(s, StatusCode::kInvalidArgument, "targets: frame " + std::to_string(frame) +
+                                                       " is outside the take (frames 0-" + std::to_string(t.cols() - 1) + ")");
   Eigen::Map<Eigen::VectorXd>(out, t.rows()) = t.col(frame);
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_evaluate(const gl_session* s, const double* sliders, double* out) {
-  if (s->session.slider_count() == 0) return static_cast<int>(glissoir::StatusCode::kNotReady);
+  Status st = nonnull("evaluate", {{"sliders", sliders}, {"out", out}});
+  if (st.ok() && s->session.slider_count() == 0) st = Status::Error(StatusCode::kNotReady, "evaluate: set the rig space first");
+  if (!st.ok()) return report(s, st);
   glissoir::evaluate_rig(s->session.rig_space(), sliders, out);
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_set_correction_options(gl_session* s, double threshold, double width_frames, double radius_scale) {
@@ -315,6 +390,7 @@ int gl_session_set_correction_options(gl_session* s, double threshold, double wi
 }
 
 int gl_session_set_correction(gl_session* s, int frame, const double* values) {
+  if (!values) return refuse(s, StatusCode::kInvalidArgument, "corrections: values is null");
   return report(s, s->session.set_correction(frame, values));
 }
 
@@ -324,12 +400,14 @@ int gl_session_remove_correction(gl_session* s, int frame) {
 
 int gl_session_clear_corrections(gl_session* s) {
   s->session.clear_corrections();
-  return 0;
+  return report(s, Status::Ok());
 }
 
 int gl_session_correction_count(const gl_session* s) { return s->session.correction_count(); }
 
 int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned char* reached) {
+  const Status st = nonnull("corrections", {{"frame", frame}, {"reached", reached}});
+  if (!st.ok()) return report(s, st);
   return report(s, s->session.correction_reach(index, frame, reached));
 }
 

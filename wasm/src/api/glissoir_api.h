@@ -6,7 +6,9 @@
 // Curves are slider-major doubles: slider j, frame t at [j P + t].
 // Every gl_session_* function returning int returns a status: 0 = ok, otherwise the code of core/status.h
 // (1 rig space, 2 performance, 3 zones, 4 not ready, 5 argument, 6 numerical), with the message in
-// gl_session_error(). Nothing is written to outputs on error.
+// gl_session_error() (the queries too: curves before a take is "curves: set the performance first"). Nothing is
+// written to outputs on error. A null array the call needs is refused (5, "curves: out is null"), and so are counts
+// whose sizes overflow an int (3 k p take values, 6 k n state coordinates, a frame range's end), before any read.
 #pragma once
 
 #ifdef __cplusplus
@@ -20,7 +22,8 @@ const char* gl_build_info(void);
 
 // Similarity Procrustes of src onto dst (K points each, 3K doubles; weights: K doubles or null for all ones).
 // Writes out[0..8] = R (column-major), out[9] = s, out[10..12] = t. Returns 0 on success, 1 if fewer than 3
-// points, 2 if degenerate (collinear).
+// points, 2 if degenerate (collinear), 5 if src, dst or out is null, 6 if the fit is not finite (NaN / Inf
+// points, or coordinates so large their squares overflow).
 int gl_fit_similarity(const double* src, const double* dst, const double* weights, int k, int allow_scale,
                       double* out);
 
@@ -97,7 +100,7 @@ int gl_session_identity_offset(const gl_session* s, double* out);
 // of the face's RMS radius, 0 = no prior. Default 0.004.
 int gl_session_set_prior_options(gl_session* s, double min_visibility);
 // Per slider, its visibility with the current map and zone weights (core/observability.h), n doubles, then the
-// threshold in use (n + 1 doubles in all).
+// threshold in use, then each slider's peak point motion over its range (/ the face's RMS radius): 2n + 1 doubles.
 int gl_session_slider_visibility(gl_session* s, double* out);
 int gl_session_reference_begin(gl_session* s, int first, int count);
 int gl_session_reference_iterate(gl_session* s, int n, int* done);

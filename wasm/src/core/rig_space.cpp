@@ -1,6 +1,7 @@
 #include "core/rig_space.h"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <string>
 
@@ -22,6 +23,12 @@ Status build_rig_space(int point_count, int slider_count, const int* state_offse
                        RigSpace* out) {
   if (point_count < 1) return Status::Error(StatusCode::kInvalidRigSpace, "rig space: no points (K = 0)");
   if (slider_count < 1) return Status::Error(StatusCode::kInvalidRigSpace, "rig space: no sliders (N = 0)");
+  // Sizes are ints: 3K coordinates, and at least 2 states of 3K coordinates per slider, must fit in one (checked
+  // before anything is read, so a count the caller's arrays cannot hold never reaches them).
+  if (6LL * point_count * slider_count > INT_MAX)
+    return Status::Error(StatusCode::kInvalidRigSpace,
+                         "rig space: K = " + std::to_string(point_count) + " points x N = " + std::to_string(slider_count) +
+                             " sliders need more than " + std::to_string(INT_MAX) + " state coordinates");
   if (state_offsets[0] != 0)
     return Status::Error(StatusCode::kInvalidRigSpace, "rig space: stateOffsets[0] must be 0");
   const int k3 = 3 * point_count;

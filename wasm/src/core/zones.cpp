@@ -17,6 +17,11 @@ Zones single_zone(int point_count) {
 Status build_zones(int point_count, int zone_count, const int* point_zone, const std::vector<std::string>& names,
                    const double* weights, Zones* out) {
   if (zone_count < 1) return Status::Error(StatusCode::kInvalidZones, "zones: at least one zone is needed");
+  // Before anything is sized or read by zone_count: a zone needs 3 points (below), so K / 3 zones at most.
+  if (zone_count > point_count / 3)
+    return Status::Error(StatusCode::kInvalidZones, "zones: " + std::to_string(zone_count) + " zones for " +
+                                                        std::to_string(point_count) +
+                                                        " points; each zone needs at least 3 points for its alignment");
   Zones z;
   z.names.resize(zone_count);
   for (int i = 0; i < zone_count; ++i)
