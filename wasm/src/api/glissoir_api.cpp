@@ -382,10 +382,19 @@ int gl_session_evaluate(const gl_session* s, const double* sliders, double* out)
 }
 
 int gl_session_set_correction_options(gl_session* s, double threshold, double width_frames, double radius_scale) {
-  glissoir::CorrectionOptions o;
+  glissoir::CorrectionOptions o = s->session.correction_options();  // keeps the mode
   o.threshold = threshold;
   o.width_frames = width_frames;
   o.radius_scale = radius_scale;
+  return report(s, s->session.set_correction_options(o));
+}
+
+int gl_session_set_correction_mode(gl_session* s, int mode) {
+  if (mode != 0 && mode != 1)
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
+                                   "corrections: mode must be 0 (blend) or 1 (offset), got " + std::to_string(mode)));
+  glissoir::CorrectionOptions o = s->session.correction_options();
+  o.mode = static_cast<glissoir::CorrectionMode>(mode);
   return report(s, s->session.set_correction_options(o));
 }
 

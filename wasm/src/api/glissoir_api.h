@@ -128,6 +128,10 @@ int gl_session_evaluate(const gl_session* s, const double* sliders, double* out)
 
 // Correction keyframes (thesis §3.4). threshold in (0, 1], width_frames >= 0, radius_scale > 0.
 int gl_session_set_correction_options(gl_session* s, double threshold, double width_frames, double radius_scale);
+// How the keys reach similar frames (core/corrections.h): 0 = blend, the thesis' (their values replace the solve),
+// 1 = offset, the default (their corrections, key values - solve at the key, are added to each frame's own solve).
+// The mode is kept by gl_session_set_correction_options.
+int gl_session_set_correction_mode(gl_session* s, int mode);
 // Adds or replaces the correction at frame (values: n doubles).
 int gl_session_set_correction(gl_session* s, int frame, const double* values);
 int gl_session_remove_correction(gl_session* s, int frame);

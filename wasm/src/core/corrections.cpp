@@ -88,7 +88,8 @@ bool Corrections::remove_key(int frame) {
   return true;
 }
 
-void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask_out) const {
+void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask_out,
+                        const Eigen::VectorXd* lower, const Eigen::VectorXd* upper) const {
   const int p = static_cast<int>(automatic.cols());
   const int m = key_count();
   *out = automatic;
@@ -102,7 +103,12 @@ void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, 
       for (int b = 0; b < m; ++b) psi_keys(a, b) = keys_[b].activation[keys_[a].frame] / total;
     }
     Eigen::MatrixXd values(m, n_);
-    for (int a = 0; a < m; ++a) values.row(a) = keys_[a].values.transpose();
+    const bool offset = options_.mode == CorrectionMode::kOffset;
+    // Offset: the key carries its correction against the current automatic solve at its frame.
+    for (int a = 0; a < m; ++a) {
+      values.row(a) = keys_[a].values.transpose();
+      if (offset) values.row(a) -= automatic.col(keys_[a].frame).transpose();
+    }
     const Eigen::MatrixXd weights = psi_keys.fullPivLu().solve(values);  // m by N
     // Raw mask: frames some key activates past the threshold.
     Eigen::VectorXd raw = Eigen::VectorXd::Zero(p);
@@ -139,8 +145,17 @@ void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, 
       for (int a = 0; a < m; ++a) psi(a, t) = keys_[a].activation[t] / total;
     }
     const Eigen::MatrixXd rbf = weights.transpose() * psi;  // N by P
-    for (int t = 0; t < p; ++t)
-      if (mask[t] > 0.0) out->col(t) = (1.0 - mask[t]) * automatic.col(t) + mask[t] * rbf.col(t);
+    for (int t = 0; t < p; ++t) {
+      if (mask[t] <= 0.0) continue;  // unreached: exactly the automatic solve
+      if (offset) {
+        out->col(t) = automatic.col(t) + mask[t] * rbf.col(t);
+        if (lower && upper) out->col(t) = out->col(t).cwiseMax(*lower).cwiseMin(*upper);
+      } else {
+        out->col(t) = (1.0 - mask[t]) * automatic.col(t) + mask[t] * rbf.col(t);
+      }
+    }
+    // The key frames get exactly their values (the solve above reproduces them up to rounding).
+    for (const auto& key : keys_) out->col(key.frame) = key.values;
   }
   if (mask_out) *mask_out = mask;
 }

@@ -7,7 +7,12 @@
 //   rbf(t) = sum_k w_k psi_k(t), psi_k = phi_k / sum_l phi_l   (normalised RBF: one key gives its values
 //            everywhere it reaches; the weights w solve psi(keys) w = values so every key is reproduced exactly);
 //   mask(t) = Gaussian(width) * [max_k phi_k(t) >= threshold], and 1 at the key frames themselves;
-//   out(t) = (1 - mask(t)) auto(t) + mask(t) rbf(t).
+//   blend (the thesis'): out(t) = (1 - mask(t)) auto(t) + mask(t) rbf(t), the keys' values;
+//   offset:              out(t) = clamp(auto(t) + mask(t) rbf(t)), rbf built from the keys' corrections
+//                        c_k = values_k - auto(k), so each reached frame keeps its own detail (its blink, its jaw)
+//                        and gains the correction; c_k is taken from the automatic curves at every blend, so a
+//                        re-solve moves it. Both: key frames get exactly their values, mask-0 frames exactly auto.
+//   Measured on facecap's take with keys at the worst frames (docs/corrections.md): offset is the default.
 // Incremental: each key caches its activation row phi_k (P values); adding or moving a key computes one row
 // (P x 3K operations) and the blend (keys^3 + N P + P * width), never a re-solve.
 #pragma once
@@ -19,7 +24,13 @@
 
 namespace glissoir {
 
+enum class CorrectionMode {
+  kBlend = 0,   // the thesis' §3.4: reached frames take the blend of the keys' values
+  kOffset = 1,  // reached frames add the blend of the keys' corrections (values - auto) to their own solve
+};
+
 struct CorrectionOptions {
+  CorrectionMode mode = CorrectionMode::kOffset;
   double threshold = 0.5;
   double width_frames = 10.0;  // full width at half maximum of the mask's Gaussian
   double radius_scale = 0.5;
@@ -46,8 +57,10 @@ class Corrections {
   void clear() { keys_.clear(); }
   int key_count() const { return static_cast<int>(keys_.size()); }
   const std::vector<CorrectionKey>& keys() const { return keys_; }
-  // automatic: N by P; out: N by P (may not alias); mask: P (may be null).
-  void blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask) const;
+  // automatic: N by P; out: N by P (may not alias); mask: P (may be null). lower/upper: N slider ranges or null;
+  // with them the offset mode clamps the frames it moves (the session clamps every frame after the blend anyway).
+  void blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask,
+             const Eigen::VectorXd* lower = nullptr, const Eigen::VectorXd* upper = nullptr) const;
 
  private:
   // phi_k over the take and sigma_k for the key's frame, at the current radius.

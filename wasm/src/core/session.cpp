@@ -687,9 +687,11 @@ Status Session::reference_iterate(int n, bool* done) {
 
 Status Session::set_correction_options(const CorrectionOptions& options) {
   if (!(options.threshold > 0.0 && options.threshold <= 1.0) || !(options.width_frames >= 0.0) ||
-      !(options.radius_scale > 0.0))
+      !(options.radius_scale > 0.0) ||
+      (options.mode != CorrectionMode::kBlend && options.mode != CorrectionMode::kOffset))
     return Status::Error(StatusCode::kInvalidArgument,
-                         "corrections: threshold must be in (0, 1], width >= 0 frames, radius scale > 0");
+                         "corrections: threshold must be in (0, 1], width >= 0 frames, radius scale > 0, mode blend "
+                         "(0) or offset (1)");
   corrections_.set_options(options);
   return Status::Ok();
 }
@@ -718,7 +720,7 @@ Status Session::correction_reach(int index, int* frame, unsigned char* reached) 
 }
 
 void Session::blended_curves(Eigen::MatrixXd* out, Eigen::VectorXd* mask) const {
-  corrections_.blend(curves_, out, mask);
+  corrections_.blend(curves_, out, mask, &space_.range_min, &space_.range_max);
   for (int t = 0; t < out->cols(); ++t)
     for (int j = 0; j < space_.slider_count; ++j) (*out)(j, t) = space_.clamp(j, (*out)(j, t));
 }

@@ -90,6 +90,7 @@ class Session {
 
   // Corrections (§3.4).
   Status set_correction_options(const CorrectionOptions& options);
+  const CorrectionOptions& correction_options() const { return corrections_.options(); }
   Status set_correction(int frame, const double* values);
   Status remove_correction(int frame);
   void clear_corrections() { corrections_.clear(); }

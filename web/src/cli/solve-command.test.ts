@@ -5,6 +5,7 @@ import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
 import { parseCurves } from '../curves/curves-json';
 import { PUBLIC_RIGS, readRecordedWeights, SHARED_DATA } from '../solver/facecap-ground-truth';
+import { DEFAULT_CORRECTION_MODE } from '../solver/glissoir-api';
 import { readLiveLinkCsv } from '../export/livelink-csv';
 import { exportCommand } from './export-command';
 import { solveCommand } from './solve-command';
@@ -42,7 +43,7 @@ describe('glissoir solve', () => {
     const { code, out: line } = await run([...base, '--out', out, '--neutral', 'mean', '--corrections', keys]);
     expect(code).toBe(0);
     const report = JSON.parse(line);
-    expect(report).toMatchObject({ frames: 335, sliders: 52, points: 97, neutral: 'mean', method: 'fast', corrections: 1 });
+    expect(report).toMatchObject({ frames: 335, sliders: 52, points: 97, neutral: 'mean', method: 'fast', corrections: 1, correctionMode: DEFAULT_CORRECTION_MODE });
     expect(report.energy.fixed).toBeGreaterThan(report.energy.realigned);
     expect(report.seconds).toBeGreaterThan(0);
     const doc = parseCurves(readFileSync(out, 'utf8'), 'c.json');
@@ -126,6 +127,7 @@ describe('glissoir solve', () => {
   it('names a bad option and a bad correction key', async () => {
     await expect(run([...base, '--out', '/tmp/x.json', '--neutral', 'median'])).rejects.toThrow('--neutral "median": expected mean | mean-zones | rbf | rbf-zones');
     await expect(run([...base, '--out', '/tmp/x.json', '--smooth', '0.5', '--smooth-sweeps', 'many'])).rejects.toThrow('--smooth-sweeps "many": expected a number >= 0');
+    await expect(run([...base, '--out', '/tmp/x.json', '--correction-mode', 'replace'])).rejects.toThrow('--correction-mode "replace": expected blend | offset');
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
     const keys = join(dir, 'k.json');
     writeFileSync(keys, JSON.stringify({ corrections: [{ frame: 12, values: { noSuchSlider: 1 } }] }));

@@ -15,7 +15,7 @@ import { importOptionsFromFlags, joinAxisArguments, PERFORMANCE_FLAGS, PERFORMAN
 import { importPerformance } from '../performance/import-performance';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
-import { DEFAULT_NEUTRAL, IDENTITY_MODES, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod } from '../solver/glissoir-api';
+import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_NEUTRAL, IDENTITY_MODES, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, type CorrectionMode, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod } from '../solver/glissoir-api';
 import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
@@ -46,6 +46,8 @@ export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --
                          new solve (beyond the thesis; default 0)
   --reference-exact      reference: Algorithm 2 exactly as printed (no monotone guard; it may not converge)
   --corrections K.json   correction keys: {"corrections": [{"frame": F, "values": {"slider": v}}]} (or a curves file)
+  --correction-mode M    offset | blend (default offset: each frame a key reaches keeps its own solve plus the key's
+                         correction; blend, the thesis': it takes the key's values)
 ${PERFORMANCE_FLAGS_USAGE}`;
 
 const CORRECTIONS_SCHEMA = {
@@ -111,6 +113,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       'neutral-frames': { type: 'string' },
       'min-visibility': { type: 'string' },
       corrections: { type: 'string' },
+      'correction-mode': { type: 'string' },
       help: { type: 'boolean' },
     },
     strict: true,
@@ -129,6 +132,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   const minVisibility = number('min-visibility', values['min-visibility'], SOLVE_DEFAULTS.minVisibility);
   const method = oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, 'fast');
   const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global');
+  const correctionMode = oneOf<CorrectionMode>('correction-mode', values['correction-mode'], CORRECTION_MODES, DEFAULT_CORRECTION_MODE);
   const realign = Math.round(number('realign', values.realign, 1));
   const smooth: number | 'auto' = values.smooth === undefined || values.smooth === 'auto' ? SOLVE_DEFAULTS.smooth : Number(values.smooth);
   if (smooth !== 'auto' && !(Number.isFinite(smooth) && smooth >= 0)) throw new Error(`--smooth "${values.smooth}": expected auto or a number >= 0`);
@@ -183,7 +187,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       for (let j = 0; j < n; j++) v[j] = key.values[space.sliderNames[j]] ?? first.automatic[j * p + key.frame];
       return { frame: key.frame, values: v };
     });
-    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections });
+    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections, correctionMode });
   }
   const ranges = space.sliderNames.map((_, j) => sliderRange(space, j));
   const round = (v: number) => Number(v.toPrecision(9));
@@ -209,6 +213,7 @@ export async function solveCommand(args: string[]): Promise<number> {
     ...(Object.keys(zoneWeights).length ? { zoneWeights } : {}),
     ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations, referenceExact: !!values['reference-exact'] } : {}),
     corrections: keys.length,
+    correctionMode,
     energy: { fixed: round(result.summary.energyFixed), realigned: round(result.summary.energyRealigned) },
     seconds: round(result.solveSeconds + result.neutralSeconds),
     solveSeconds: round(result.solveSeconds),

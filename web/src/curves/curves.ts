@@ -36,6 +36,8 @@ export interface SolveRecord {
   energyRealigned?: number;
   seconds?: number;
   solver?: string;
+  /** The CLI's: how its keys reached similar frames ('offset' | 'blend'; the app records it in `corrections.mode`). */
+  correctionMode?: string;
   [extra: string]: unknown;
 }
 

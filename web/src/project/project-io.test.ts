@@ -127,8 +127,18 @@ describe('project file', () => {
     expect(doc.map!.points.filter((b) => b.vertex).length).toBe(97);
     expect(doc.map!.points[5]).toEqual({ name: v1.map.points[5].name, zone: v1.map.points[5].zone, vertex: { mesh: v1.map.points[5].mesh, primitive: v1.map.points[5].primitive, vertex: v1.map.points[5].vertex } });
     expect(doc.solveSettings).toEqual({ ...SOLVE_DEFAULTS, method: 'reference' });
-    expect(doc.corrections.settings).toEqual(CORRECTION_DEFAULTS);
+    // A draft's keys were made with the thesis' blend, the only mode then.
+    expect(doc.corrections.settings).toEqual({ ...CORRECTION_DEFAULTS, mode: 'blend' });
     expect(doc.corrections.keys.map((k) => k.frame)).toEqual([40, 200]);
+  });
+
+  it("records the correction mode; a version-1 file saved before the modes blends its keys the thesis' way", async () => {
+    expect(parseProject(await edited((j) => (j.corrections.settings.mode = 'offset')), 'new.glissoir.json').corrections.settings.mode).toBe('offset');
+    expect(parseProject(await edited((j) => (j.corrections.settings.mode = 'blend')), 'new.glissoir.json').corrections.settings.mode).toBe('blend');
+    const old = parseProject(await edited((j) => delete j.corrections.settings.mode), 'old.glissoir.json');
+    expect(old.corrections.settings).toEqual({ ...CORRECTION_DEFAULTS, widthFrames: 14, mode: 'blend' });
+    const e = errorOf(await edited((j) => (j.corrections.settings.mode = 'replace')));
+    expect(e.message).toMatch(/\/corrections\/settings\/mode must be equal to one of the allowed values \("blend", "offset"\)/);
   });
 
   it('names the field of a bad version-0 draft in the draft itself', async () => {

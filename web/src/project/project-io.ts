@@ -7,6 +7,7 @@ import { jsonSyntaxPlace } from '../domain/json-text';
 import type { Performance } from '../domain/performance';
 import type { SliderCurves } from '../export/slider-curves';
 import type { ProjectDocument } from './project-document';
+import { RECORDED_CORRECTION_MODE_BEFORE_MODES } from '../store/corrections-store';
 import { SOLVE_DEFAULTS } from '../store/timeline-store';
 import { MIGRATIONS } from './project-migrate';
 import { PROJECT_FORMAT, PROJECT_VERSION } from './project-schema';
@@ -53,7 +54,8 @@ interface StoredProject {
   } | null;
   map: { rig?: string; layout?: string; zones: EditableMap['zones']; points: { name: string; zone: string; mesh?: string; primitive?: number; vertex?: number }[] } | null;
   solveSettings: ProjectDocument['solveSettings'];
-  corrections: { settings: ProjectDocument['corrections']['settings']; keys: { frame: number; values: number[] }[] };
+  /** mode: absent in files written before the correction modes. */
+  corrections: { settings: Omit<ProjectDocument['corrections']['settings'], 'mode'> & Partial<Pick<ProjectDocument['corrections']['settings'], 'mode'>>; keys: { frame: number; values: number[] }[] };
   results: { solved: StoredCurves; residuals?: string; corrected?: string; mask?: string } | null;
 }
 
@@ -287,5 +289,7 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
 
   // Settings added to version 1 later (refineNeutral, identity, neutralFrames) take their defaults when a file has none.
   const solveSettings = { ...SOLVE_DEFAULTS, ...s.solveSettings, ...(marked ? { neutralFrames: [marked[0], marked[1]] as [number, number] } : {}) };
-  return { rig: s.rig, performance, map, solveSettings, corrections: { settings: s.corrections.settings, keys }, results };
+  // A file without a correction mode was made when the thesis' blend was the only one: its keys blend that way.
+  const correctionSettings = { ...s.corrections.settings, mode: s.corrections.settings.mode ?? RECORDED_CORRECTION_MODE_BEFORE_MODES };
+  return { rig: s.rig, performance, map, solveSettings, corrections: { settings: correctionSettings, keys }, results };
 }

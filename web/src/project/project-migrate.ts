@@ -2,7 +2,7 @@
 // version-(v + 1) one. project-io.ts validates each version against its own schema before stepping, so a step may
 // rely on the shape it receives, and an error names the field in the file as the user wrote it.
 import { DEFAULT_ZONES, type Zone } from '../domain/correspondence';
-import { CORRECTION_DEFAULTS } from '../store/corrections-store';
+import { CORRECTION_DEFAULTS, RECORDED_CORRECTION_MODE_BEFORE_MODES } from '../store/corrections-store';
 import { SOLVE_DEFAULTS } from '../store/timeline-store';
 import { PROJECT_FORMAT } from './project-schema';
 
@@ -35,7 +35,7 @@ function v0ToV1(doc: Json): Json {
     performance: doc.performance,
     map,
     solveSettings: { ...SOLVE_DEFAULTS, zoneWeights: {}, ...(doc.solveSettings as Json | undefined) },
-    corrections: { settings: { ...CORRECTION_DEFAULTS }, keys: doc.keys ?? [] },
+    corrections: { settings: { ...CORRECTION_DEFAULTS, mode: RECORDED_CORRECTION_MODE_BEFORE_MODES }, keys: doc.keys ?? [] },
     results: doc.results ?? null,
   };
 }

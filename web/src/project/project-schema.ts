@@ -98,6 +98,8 @@ const CORRECTIONS = {
       required: ['threshold', 'widthFrames', 'radiusScale'],
       additionalProperties: false,
       properties: {
+        // Added later in version 1: a file without it was made with 'blend' (project-io.ts).
+        mode: { enum: ['blend', 'offset'] },
         threshold: { type: 'number', exclusiveMinimum: 0, maximum: 1 },
         widthFrames: { type: 'number', minimum: 0 },
         radiusScale: { type: 'number', exclusiveMinimum: 0 },

@@ -19,6 +19,15 @@ export const REALIGN_MODES = ['global', 'zones', 'global+zones'] as const;
 export type RealignMode = (typeof REALIGN_MODES)[number];
 export type SolveMethod = (typeof SOLVE_METHODS)[number];
 /** How a curves array is laid out: all of one slider's frames together, or all of one frame's sliders together. */
+/**
+ * How correction keys reach similar frames (core/corrections.h): 'blend', the thesis' §3.4, gives them the keys'
+ * slider values; 'offset' adds the keys' corrections (key values minus the solve at the key) to each frame's own
+ * solve. The order is the C ABI's code (gl_session_set_correction_mode).
+ */
+export const CORRECTION_MODES = ['blend', 'offset'] as const;
+export type CorrectionMode = (typeof CORRECTION_MODES)[number];
+/** The app's and the CLI's default, the better measured (web/src/solver/correction-modes.test.ts, docs/corrections.md). */
+export const DEFAULT_CORRECTION_MODE: CorrectionMode = 'offset';
 export type CurveOrder = 'slider-major' | 'frame-major';
 
 /** Solve settings (gl_session_set_solve_options), with SOLVE_DEFAULTS. */
@@ -452,6 +461,12 @@ export class SolverSession {
 
   setCorrectionOptions(threshold: number, widthFrames: number, radiusScale: number): void {
     this.check(this.api.raw._gl_session_set_correction_options(this.ptr, threshold, widthFrames, radiusScale));
+  }
+
+  setCorrectionMode(mode: CorrectionMode): void {
+    const code = CORRECTION_MODES.indexOf(mode);
+    if (code < 0) throw new SolverError(5, `corrections: mode must be ${CORRECTION_MODES.join(' or ')}, got ${String(mode)}`);
+    this.check(this.api.raw._gl_session_set_correction_mode(this.ptr, code));
   }
 
   setCorrection(frame: number, values: Float64Array): void {

@@ -4,7 +4,7 @@
 // request's id stops it (the response then says cancelled: true and holds the frames solved so far).
 // Typed arrays in payloads are transferred, not copied (see transferablesOf).
 import type { RigSpace } from '../domain/rig-space';
-import type { IdentityReport, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary } from './glissoir-api';
+import type { CorrectionMode, IdentityReport, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary } from './glissoir-api';
 
 export interface SolverInfo {
   version: string;
@@ -74,7 +74,7 @@ export interface SolverRequests {
   setCorrection: { request: { frame: number; values: Float64Array }; response: CurvesPayload };
   removeCorrection: { request: { frame: number }; response: CurvesPayload };
   clearCorrections: { request: Record<string, never>; response: CurvesPayload };
-  setCorrectionOptions: { request: { threshold: number; widthFrames: number; radiusScale: number }; response: CurvesPayload };
+  setCorrectionOptions: { request: { mode: CorrectionMode; threshold: number; widthFrames: number; radiusScale: number }; response: CurvesPayload };
 }
 
 export type SolverRequestType = keyof SolverRequests;

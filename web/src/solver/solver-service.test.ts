@@ -35,7 +35,7 @@ describe('SolverService', () => {
     // Everything a response carries in typed arrays is transferable.
     expect(transferablesOf(r).length).toBeGreaterThanOrEqual(4);
     // The correction code warmed up after the solve left no key behind: the first blend is the solve itself.
-    const none = await service.handle('setCorrectionOptions', { threshold: 0.5, widthFrames: 10, radiusScale: 0.5 });
+    const none = await service.handle('setCorrectionOptions', { mode: 'offset', threshold: 0.5, widthFrames: 10, radiusScale: 0.5 });
     expect(none.corrections).toBe(0);
     expect(none.influence).toEqual([]);
     expect(Array.from(none.curves)).toEqual(Array.from(r.automatic));

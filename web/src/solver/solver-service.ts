@@ -138,8 +138,9 @@ export class SolverService {
       this.need().clearCorrections();
       return this.curvesPayload(since);
     },
-    setCorrectionOptions: ({ threshold, widthFrames, radiusScale }) => {
+    setCorrectionOptions: ({ mode, threshold, widthFrames, radiusScale }) => {
       const since = performance.now();
+      this.need().setCorrectionMode(mode);
       this.need().setCorrectionOptions(threshold, widthFrames, radiusScale);
       return this.curvesPayload(since);
     },

@@ -1,5 +1,6 @@
 import { beforeEach, describe, expect, it } from 'vitest';
 import { correctionsStore, undoLabel } from './corrections-store';
+import { DEFAULT_CORRECTION_MODE } from '../solver/glissoir-api';
 
 describe('corrections store', () => {
   beforeEach(() => correctionsStore.getState().reset());
@@ -37,6 +38,12 @@ describe('corrections store', () => {
     const s = correctionsStore.getState();
     expect(() => s.setSettings({ threshold: 0 })).toThrow(/threshold must be in \(0, 1\]/);
     expect(() => s.setSettings({ widthFrames: -1 })).toThrow(/mask width/);
+    expect(() => s.setSettings({ mode: 'replace' as never })).toThrow(/mode must be blend or offset, got replace/);
+    expect(correctionsStore.getState().settings.mode).toBe(DEFAULT_CORRECTION_MODE);
+    s.setSettings({ mode: 'blend' });
+    expect(correctionsStore.getState().settings.mode).toBe('blend');
+    s.undo();
+    expect(correctionsStore.getState().settings.mode).toBe(DEFAULT_CORRECTION_MODE);
     expect(() => s.setKey(-1, [0])).toThrow(/frame must be/);
   });
 
@@ -50,7 +57,7 @@ describe('corrections store', () => {
         { frame: 40, values: Float64Array.of(0.9, 0) },
         { frame: 7, values: Float64Array.of(0.3, 0) },
       ],
-      { threshold: 0.4, widthFrames: 6, radiusScale: 0.5 },
+      { mode: 'blend', threshold: 0.4, widthFrames: 6, radiusScale: 0.5 },
     );
     stop();
     expect(seen).toEqual([[7, 40]]);

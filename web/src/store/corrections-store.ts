@@ -3,6 +3,7 @@
 // history; the solve controller (timeline/solve-controller.ts) mirrors the keys into the solver worker, which blends
 // them over the take, and writes the corrected curves into the timeline store.
 import { createStore } from 'zustand/vanilla';
+import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, type CorrectionMode } from '../solver/glissoir-api';
 import type { KeyInfluence } from '../solver/protocol';
 
 export interface CorrectionKey {
@@ -12,6 +13,8 @@ export interface CorrectionKey {
 }
 
 export interface CorrectionSettings {
+  /** 'offset': reached frames add the keys' corrections to their own solve; 'blend' (the thesis'): they take the keys' values. */
+  mode: CorrectionMode;
   /** RBF activation a frame must reach (to some key) to be corrected, in (0, 1]. */
   threshold: number;
   /** Full width at half maximum of the Gaussian that smooths the mask, in frames (thesis: ten). */
@@ -20,8 +23,13 @@ export interface CorrectionSettings {
   radiusScale: number;
 }
 
-/** The solver core's defaults (wasm/src/core/corrections.h). */
-export const CORRECTION_DEFAULTS: CorrectionSettings = { threshold: 0.5, widthFrames: 10, radiusScale: 0.5 };
+/** The solver core's defaults (wasm/src/core/corrections.h); the mode is the CLI's too (DEFAULT_CORRECTION_MODE). */
+export const CORRECTION_DEFAULTS: CorrectionSettings = { mode: DEFAULT_CORRECTION_MODE, threshold: 0.5, widthFrames: 10, radiusScale: 0.5 };
+/**
+ * The mode of settings recorded before there was a choice (a project or curves file without one): the thesis' blend,
+ * the only scheme then, so their keys blend as they were made.
+ */
+export const RECORDED_CORRECTION_MODE_BEFORE_MODES: CorrectionMode = 'blend';
 
 /** Per key, the frames it pulls towards its values (activation ≥ threshold), as [first, last] runs (from the worker). */
 export type { KeyInfluence } from '../solver/protocol';
@@ -119,6 +127,7 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
       const settings = { ...get().settings, ...partial };
       if (!(settings.threshold > 0 && settings.threshold <= 1)) throw new Error(`corrections: threshold must be in (0, 1], got ${settings.threshold}`);
       if (!(settings.widthFrames >= 0)) throw new Error(`corrections: mask width must be ≥ 0 frames, got ${settings.widthFrames}`);
+      if (!CORRECTION_MODES.includes(settings.mode)) throw new Error(`corrections: mode must be ${CORRECTION_MODES.join(' or ')}, got ${String(settings.mode)}`);
       if (!(settings.radiusScale > 0)) throw new Error(`corrections: RBF radius must be > 0, got ${settings.radiusScale}`);
       commit('change correction settings', { settings });
     },

@@ -6,9 +6,9 @@ import { writeCurvesJson } from '../curves/curves-json';
 import type { KeyReduction } from '../export/key-reduction';
 import { readCurvesFile } from '../export/read-curves-file';
 import type { SliderCurves } from '../export/slider-curves';
-import { SOLVE_DEFAULTS as SOLVER_DEFAULTS } from '../solver/glissoir-api';
+import { CORRECTION_MODES, SOLVE_DEFAULTS as SOLVER_DEFAULTS, type CorrectionMode } from '../solver/glissoir-api';
 import { appStore } from '../store/app-store';
-import { CORRECTION_DEFAULTS, correctionsStore, type CorrectionKey, type CorrectionSettings } from '../store/corrections-store';
+import { CORRECTION_DEFAULTS, RECORDED_CORRECTION_MODE_BEFORE_MODES, correctionsStore, type CorrectionKey, type CorrectionSettings } from '../store/corrections-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
 import { forgetSolve } from './solve-controller';
 
@@ -65,11 +65,19 @@ export function curvesJsonWriter(): (curves: SliderCurves, reduction: KeyReducti
   return (curves, reduction) => writeCurvesJson(curves, reduction, keysToRecords(correctionsStore.getState().keys, curves.sliderNames), solveRecord());
 }
 
+function recordedMode(mode: unknown): CorrectionMode {
+  if (mode === undefined) return RECORDED_CORRECTION_MODE_BEFORE_MODES;
+  return CORRECTION_MODES.includes(mode as CorrectionMode) ? (mode as CorrectionMode) : CORRECTION_DEFAULTS.mode;
+}
+
 /** The blend settings the file's keys were made with (its solve record's `corrections`), the defaults if absent or unusable. */
 export function recordedCorrectionSettings(solve: SolveRecord): CorrectionSettings {
   const c = solve.corrections as Partial<Record<keyof CorrectionSettings, unknown>> | undefined;
   const num = (v: unknown, fallback: number, ok: (x: number) => boolean) => (typeof v === 'number' && ok(v) ? v : fallback);
   return {
+    // A record without a mode predates the choice: its keys were blended the thesis' way.
+    // (The CLI's record has the key count in `corrections` and the mode in `correctionMode`.)
+    mode: recordedMode(c?.mode ?? solve.correctionMode),
     threshold: num(c?.threshold, CORRECTION_DEFAULTS.threshold, (x) => x > 0 && x <= 1),
     widthFrames: num(c?.widthFrames, CORRECTION_DEFAULTS.widthFrames, (x) => x >= 0),
     radiusScale: num(c?.radiusScale, CORRECTION_DEFAULTS.radiusScale, (x) => x > 0),

@@ -198,7 +198,7 @@ function syncCorrections(): Promise<void> {
     let last: CurvesPayload | null = null;
     try {
       if (synced.settings === null || JSON.stringify(synced.settings) !== JSON.stringify(settings)) {
-        last = await client.request('setCorrectionOptions', { threshold: settings.threshold, widthFrames: settings.widthFrames, radiusScale: settings.radiusScale });
+        last = await client.request('setCorrectionOptions', { mode: settings.mode, threshold: settings.threshold, widthFrames: settings.widthFrames, radiusScale: settings.radiusScale });
         synced.settings = { ...settings };
       }
       for (const frame of [...synced.keys.keys()]) {

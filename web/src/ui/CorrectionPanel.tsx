@@ -1,11 +1,12 @@
 import { useStore } from 'zustand';
+import { CORRECTION_MODES, type CorrectionMode } from '../solver/glissoir-api';
 import { correctionsStore, undoLabel, type CorrectionSettings } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
 import { useClock } from './TimelineTransport';
 import './Timeline.css';
 
-function SettingInput({ field, label, min, max, step, title }: { field: keyof CorrectionSettings; label: string; min: number; max?: number; step: number; title: string }) {
+function SettingInput({ field, label, min, max, step, title }: { field: Exclude<keyof CorrectionSettings, 'mode'>; label: string; min: number; max?: number; step: number; title: string }) {
   const value = useStore(correctionsStore, (s) => s.settings[field]);
   return (
     <div className="row">
@@ -29,6 +30,35 @@ function SettingInput({ field, label, min, max, step, title }: { field: keyof Co
           }
         }}
       />
+    </div>
+  );
+}
+
+const MODE_TITLES: Record<CorrectionMode, string> = {
+  offset: "Each frame a key reaches keeps its own solve and gains the key's correction (key values minus the solve at the key)",
+  blend: "The thesis' blend: each frame a key reaches takes the key's slider values in place of its own solve",
+};
+
+function ModeSelect() {
+  const mode = useStore(correctionsStore, (s) => s.settings.mode);
+  return (
+    <div className="row">
+      <label htmlFor="correction-mode" title={MODE_TITLES[mode]}>
+        mode
+      </label>
+      <select
+        id="correction-mode"
+        value={mode}
+        title={MODE_TITLES[mode]}
+        data-testid="correction-mode"
+        onChange={(e) => correctionsStore.getState().setSettings({ mode: e.target.value as CorrectionMode })}
+      >
+        {CORRECTION_MODES.map((m) => (
+          <option key={m} value={m} title={MODE_TITLES[m]}>
+            {m}
+          </option>
+        ))}
+      </select>
     </div>
   );
 }
@@ -98,6 +128,7 @@ export function CorrectionPanel() {
           </li>
         ))}
       </ul>
+      <ModeSelect />
       <SettingInput field="threshold" label="threshold" min={0.01} max={1} step={0.05} title="RBF activation a frame must reach to some key to be corrected" />
       <SettingInput field="widthFrames" label="mask width (frames)" min={0} step={1} title="Full width at half maximum of the Gaussian smoothing the mask (thesis: 10)" />
       <SettingInput field="radiusScale" label="RBF radius" min={0.05} step={0.05} title="RBF width of each key, as a multiple of the median distance from its frame to all frames" />
