@@ -2,7 +2,7 @@
 // (§3.3.1), solve (fast in chunks, or the thesis' reference), corrections. Platform-free: the CLI, the benchmark
 // and the tests call it with a GlissoirApi they loaded; the worker runs the same steps chunk by chunk.
 import type { RigSpace } from '../domain/rig-space';
-import type { CorrectionMode, GlissoirApi, IdentityReport, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, SolverSession } from './glissoir-api';
+import { DEFAULT_CORRECTION_MODE, type CorrectionMode, type GlissoirApi, type IdentityReport, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolveSummary, type SolverSession } from './glissoir-api';
 import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
 import type { RetargetPoints } from './retarget-input';
 
@@ -16,7 +16,7 @@ export interface SolveTakeOptions {
   /** Reference method: solve only the first N frames (it is slow); default all. */
   referenceFrames?: number;
   corrections?: { frame: number; values: Float64Array }[];
-  /** How the corrections reach similar frames (default the core's, DEFAULT_CORRECTION_MODE). */
+  /** How the corrections reach similar frames (default DEFAULT_CORRECTION_MODE, as the app and the CLI). */
   correctionMode?: CorrectionMode;
   /** Fast method: rounds of neutral refinement, each followed by a new solve (beyond the thesis; default 0). */
   refineNeutral?: number;
@@ -100,7 +100,8 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
       }
     }
     const t2 = performance.now();
-    if (options.correctionMode) session.setCorrectionMode(options.correctionMode);
+    // The shared default (the app's and the CLI's), never the core's own.
+    session.setCorrectionMode(options.correctionMode ?? DEFAULT_CORRECTION_MODE);
     for (const c of options.corrections ?? []) session.setCorrection(c.frame, c.values);
     const automatic = session.curves();
     const curves = session.correctionCount() > 0 ? session.blendedCurves().values : automatic;
