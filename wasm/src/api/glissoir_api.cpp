@@ -414,6 +414,50 @@ int gl_session_clear_corrections(gl_session* s) {
 
 int gl_session_correction_count(const gl_session* s) { return s->session.correction_count(); }
 
+int gl_session_teach(gl_session* s, int mode, double prior_weight, double* out) {
+  if (mode < 0 || mode > 2)
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
+                                   "teach: mode must be 0 (off), 1 (points) or 2 (sliders), got " + std::to_string(mode)));
+  glissoir::TeachOptions o;
+  o.mode = static_cast<glissoir::TeachMode>(mode);
+  if (prior_weight >= 0.0) o.prior_weight = prior_weight;
+  else if (!(prior_weight < 0.0))
+    return report(s, Status::Error(StatusCode::kInvalidArgument, "teach: the prior weight is not a number"));
+  glissoir::TeachReport r;
+  bool resolve = false;
+  const int code = report(s, s->session.teach(o, &r, &resolve));
+  if (code == 0 && out) {
+    out[0] = r.keys;
+    out[1] = r.offset_change;
+    out[2] = r.key_fit_before;
+    out[3] = r.key_fit_after;
+    out[4] = resolve ? 1.0 : 0.0;
+  }
+  return code;
+}
+
+int gl_session_resolve_range(gl_session* s, int first, int count) {
+  const Status st = range_fits("re-solve", first, count);
+  if (!st.ok()) return report(s, st);
+  return report(s, s->session.resolve_range(first, count));
+}
+
+int gl_session_fit_residuals(gl_session* s, int blended, double* out) {
+  Status st = nonnull("fit residuals", {{"out", out}});
+  if (st.ok()) st = ready(s, "fit residuals");
+  if (!st.ok()) return report(s, st);
+  Eigen::VectorXd residuals;
+  if (blended) {
+    Eigen::MatrixXd curves;
+    s->session.blended_curves(&curves, nullptr);
+    s->session.fit_residuals(curves, &residuals);
+  } else {
+    s->session.fit_residuals(s->session.automatic_curves(), &residuals);
+  }
+  std::copy(residuals.data(), residuals.data() + residuals.size(), out);
+  return report(s, Status::Ok());
+}
+
 int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned char* reached) {
   const Status st = nonnull("corrections", {{"frame", frame}, {"reached", reached}});
   if (!st.ok()) return report(s, st);

@@ -140,6 +140,16 @@ int gl_session_correction_count(const gl_session* s);
 // Correction `index` (0 .. count-1): its frame into *frame, and reached[t] = 1 where the key reaches frame t
 // (phi_k(t) >= threshold), else 0 (p bytes).
 int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned char* reached);
+// Keys that teach (core/teach.h), after a fast solve of the whole take: mode 0 = off, 1 = points, 2 = sliders;
+// prior_weight >= 0 (< 0 keeps the core's default). out (5 doubles, may be null): keys that taught, RMS change of
+// the offset, RMS fit at the key frames before and after, and 1 when the take must be re-solved with
+// gl_session_resolve_range (and the smoothing sweeps), 0 when the solve the keys teach from was restored exactly.
+int gl_session_teach(gl_session* s, int mode, double prior_weight, double* out);
+// After gl_session_teach: the fast solve of [first, first + count) again, each frame from its own current sliders.
+int gl_session_resolve_range(gl_session* s, int first, int count);
+// Per frame (p doubles into out), the RMS distance per point between the rigidly aligned target and the model at the
+// automatic curves (blended = 0) or the curves with the corrections blended in (1); NaN for frames under 3 points.
+int gl_session_fit_residuals(gl_session* s, int blended, double* out);
 
 #ifdef __cplusplus
 }

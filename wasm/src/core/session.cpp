@@ -82,6 +82,7 @@ Status Session::set_performance(int k, int p, const float* positions) {
   solved_.assign(p, 0);
   held_.assign(p, 0);
   corrections_.reset(nullptr, nullptr, space_.slider_count);
+  has_base_ = taught_ = false;
   return Status::Ok();
 }
 
@@ -96,6 +97,7 @@ Status Session::need(bool performance, bool neutral) const {
 Status Session::estimate_neutral(NeutralMethod method, const NeutralOptions& options) {
   Status st = need(true, false);
   if (!st.ok()) return st;
+  drop_teaching();
   NeutralEstimate est;
   st = glissoir::estimate_neutral(track_, valid_, space_.neutral, zones_, method, options, &est);
   if (!st.ok()) return st;
@@ -183,6 +185,7 @@ Status Session::solve_range(int first, int count) {
   if (!st.ok()) return st;
   if (options_.method != SolveMethod::kFast)
     return Status::Error(StatusCode::kInvalidArgument, "solve: solve_range runs the fast method; use reference_*");
+  drop_teaching();
   prepare_fast();
   for (int t = first; t < first + count; ++t) {
     // Warm start from the frame before (solved just now, or in the previous chunk).
@@ -197,6 +200,116 @@ Status Session::solve_range(int first, int count) {
     solve_fast_frame(t, has_previous && smoothness() > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
   }
   return Status::Ok();
+}
+
+void Session::drop_teaching() {
+  if (!has_base_) return;
+  if (taught_) {
+    identity_ = base_identity_;
+    prior_scale_ = base_prior_scale_;
+    fast_ready_ = false;
+  }
+  has_base_ = taught_ = false;
+}
+
+Status Session::teach(const TeachOptions& options, TeachReport* report, bool* resolve) {
+  *resolve = false;
+  Status st = need(true, true);
+  if (!st.ok()) return st;
+  if (options.mode != TeachMode::kOff && options.mode != TeachMode::kPoints && options.mode != TeachMode::kSliders)
+    return Status::Error(StatusCode::kInvalidArgument, "teach: mode must be off (0), points (1) or sliders (2)");
+  if (!(options.prior_weight >= 0.0) || !std::isfinite(options.prior_weight))
+    return Status::Error(StatusCode::kInvalidArgument, "teach: the prior weight must be a number >= 0");
+  if (options_.method != SolveMethod::kFast)
+    return Status::Error(StatusCode::kNotReady, "teach: keys teach the fast solve; the reference method has none");
+  const int p = frame_count();
+  for (int t = 0; t < p; ++t)
+    if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "teach: solve the whole take first (frame " + std::to_string(t) + " is not solved)");
+  if (!has_base_) {
+    base_identity_ = identity_;
+    base_curves_ = curves_;
+    base_energy_ = frame_energy_;
+    base_poses_ = poses_;
+    base_prior_scale_ = prior_scale_;
+    has_base_ = true;
+    taught_ = false;
+  }
+  std::vector<TeachKey> keys;
+  for (const CorrectionKey& key : corrections_.keys()) keys.push_back({key.frame, key.values.data()});
+  TeachReport rep;
+  if (options.mode == TeachMode::kOff || keys.empty()) {
+    rep.keys = 0;
+  } else {
+    TeachOptions o = options;
+    o.noise = identity_report_.jitter;
+    identity_ = taught_offset(space_, targets_, valid_, keys, base_identity_, o, &rep);
+  }
+  if (report) *report = rep;
+  if (rep.keys == 0) {
+    // Back to the base exactly: its delta, curves, energies and poses.
+    identity_ = base_identity_;
+    prior_scale_ = base_prior_scale_;
+    curves_ = base_curves_;
+    frame_energy_ = base_energy_;
+    poses_ = base_poses_;
+    if (taught_) fast_ready_ = false;
+    taught_ = false;
+    return Status::Ok();
+  }
+  // The prior on barely seen sliders guarded against the tracking noise and the identity the take could not tell
+  // from an expression (estimate_identity); the keys have told it, so only the noise part stays.
+  if (neutral_method_ == NeutralMethod::kActor) {
+    const double unit = kPriorNoiseLevel * face_size(space_.neutral);
+    const double level = std::max(identity_report_.noise, identity_report_.jitter) / unit;
+    prior_scale_ = std::min(base_prior_scale_, level * level);
+  }
+  curves_ = base_curves_;
+  taught_ = true;
+  fast_ready_ = false;
+  *resolve = true;
+  return Status::Ok();
+}
+
+Status Session::resolve_range(int first, int count) {
+  Status st = need_frames("re-solve", first, count);
+  if (!st.ok()) return st;
+  if (options_.method != SolveMethod::kFast || !has_base_)
+    return Status::Error(StatusCode::kNotReady, "re-solve: teach the fast solve first (resolve_range follows teach)");
+  prepare_fast();
+  for (int t = first; t < first + count; ++t) {
+    if (valid_count_[t] == 0) {
+      if (t > 0) curves_.col(t) = curves_.col(t - 1);  // held, as solve_range holds it
+      frame_energy_.col(t).setZero();
+      continue;
+    }
+    const bool has_previous = t > 0 && solved_[t - 1];
+    solve_fast_frame(t, has_previous && smoothness() > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
+  }
+  return Status::Ok();
+}
+
+void Session::fit_residuals(const Eigen::MatrixXd& curves, Eigen::VectorXd* out) const {
+  const int k = space_.point_count, p = frame_count();
+  out->setConstant(p, std::numeric_limits<double>::quiet_NaN());
+  if (!has_neutral_ || curves.cols() != p) return;
+  std::vector<int> all(k);
+  for (int i = 0; i < k; ++i) all[i] = i;
+  Eigen::VectorXd model(3 * k);
+  SimilarityOptions rigid;
+  rigid.allow_scale = false;  // the take's one scale is in the targets (identity.h)
+  for (int t = 0; t < p; ++t) {
+    if (valid_count_[t] < 3) continue;
+    const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
+    evaluate_rig(space_, curves.col(t).data(), model.data());
+    if (identity_.size() == model.size()) model += identity_;
+    Similarity pose;
+    if (fit_similarity_subset(targets_.col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
+      continue;
+    double sum = 0.0;
+    for (int i = 0; i < k; ++i)
+      if (valid[i]) sum += (pose.rotation * targets_.block<3, 1>(3 * i, t) + pose.translation - model.segment<3>(3 * i)).squaredNorm();
+    (*out)[t] = std::sqrt(sum / valid_count_[t]);
+  }
 }
 
 void Session::solve_fast_frame(int t, const double* anchor, double anchor_weight) {
@@ -264,6 +377,7 @@ Eigen::MatrixXd Session::head_rotations() const {
 Status Session::refine_neutral(double* shift) {
   Status st = need(true, true);
   if (!st.ok()) return st;
+  has_base_ = taught_ = false;  // the refined neutral starts from the solve as it is, taught or not
   const int k = space_.point_count, p = frame_count();
   for (int t = 0; t < p; ++t)
     if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "refine neutral: solve every frame first (frame " + std::to_string(t) + " is not solved)");
@@ -459,6 +573,7 @@ double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<dou
 Status Session::estimate_identity(const IdentityOptions& options, IdentityReport* report) {
   Status st = need(true, true);
   if (!st.ok()) return st;
+  drop_teaching();
   if (neutral_method_ != NeutralMethod::kActor)
     return Status::Error(StatusCode::kInvalidArgument,
                          std::string("identity: needs the neutral \"actor\" (the thesis' neutral \"") +
@@ -626,6 +741,7 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
 Status Session::reference_begin(int first, int count) {
   Status st = need(true, true);
   if (!st.ok()) return st;
+  drop_teaching();
   const int p = frame_count();
   if (first < 0 || count < 1 || first + count > p)
     return Status::Error(StatusCode::kInvalidArgument, "reference: frames [" + std::to_string(first) + ", " +

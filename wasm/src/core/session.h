@@ -18,6 +18,7 @@
 #include "core/rig_space.h"
 #include "core/status.h"
 #include "core/targets.h"
+#include "core/teach.h"
 #include "core/zones.h"
 
 namespace glissoir {
@@ -95,6 +96,21 @@ class Session {
   Status remove_correction(int frame);
   void clear_corrections() { corrections_.clear(); }
   int correction_count() const { return corrections_.key_count(); }
+  // Keys that teach (teach.h), after a fast solve of the whole take. The first call after a solve keeps that solve
+  // (curves, energies, poses, delta) as the base, and every call starts from the base, so the same keys always give
+  // the same curves, bit for bit (an undo is exact). With no key or mode kOff it restores the base exactly and sets
+  // *resolve = false; otherwise it sets the taught delta, puts the base curves back as the warm start and sets
+  // *resolve = true: the caller re-solves the take with resolve_range (and the smoothing sweeps, as after
+  // solve_range). The keys' reach (their RBF rows) does not change: it depends on the targets only.
+  Status teach(const TeachOptions& options, TeachReport* report, bool* resolve);
+  // The fast solve of frames [first, first + count) again, each frame warm-started from its own current sliders
+  // (after teach: the base solve, close to the answer), the causal smoothing anchor as solve_range's.
+  Status resolve_range(int first, int count);
+  bool taught() const { return has_base_ && taught_; }
+  // Per frame, how far the model at `curves` (N by P: the automatic or the blended curves) is from the tracked
+  // points: the RMS distance per valid point after the rigid fit of the frame's target onto f(S_t) + delta, rig
+  // units; NaN for a frame with fewer than 3 points. What the error strip shows, for the curves the artist sees.
+  void fit_residuals(const Eigen::MatrixXd& curves, Eigen::VectorXd* out) const;
   // Key `index` (0 <= index < correction_count(), in the order set) as it is blended: its frame, and per frame
   // (P flags) whether the key reaches it (phi_k(t) >= threshold), so that the UI shows the blend's own reach.
   Status correction_reach(int index, int* frame, unsigned char* reached) const;
@@ -140,6 +156,8 @@ class Session {
   // with `solver` and the offset delta (whatever changes slowly — the identity the model misses — cancels out).
   double tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta);
   void update_actor_neutral();
+  // A new solve, neutral or identity starts from the untaught delta: puts the base's delta back and forgets the base.
+  void drop_teaching();
   void build_actor_targets();
 
   RigSpace space_;
@@ -175,6 +193,10 @@ class Session {
   std::vector<unsigned char> reference_valid_;
   long long iterations_ = 0, evaluations_ = 0;
   Corrections corrections_;
+  bool has_base_ = false, taught_ = false;  // teach(): the solve the keys teach from, and whether delta is taught
+  Eigen::VectorXd base_identity_;
+  Eigen::MatrixXd base_curves_, base_energy_, base_poses_;
+  double base_prior_scale_ = 1.0;
   std::string warnings_;
   int held_reported_ = 0;
 };

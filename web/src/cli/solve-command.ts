@@ -15,7 +15,7 @@ import { importOptionsFromFlags, joinAxisArguments, PERFORMANCE_FLAGS, PERFORMAN
 import { importPerformance } from '../performance/import-performance';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
-import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_NEUTRAL, IDENTITY_MODES, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, type CorrectionMode, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod } from '../solver/glissoir-api';
+import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_NEUTRAL, DEFAULT_TEACH_MODE, IDENTITY_MODES, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, TEACH_MODES, type CorrectionMode, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod, type TeachMode } from '../solver/glissoir-api';
 import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
@@ -48,6 +48,9 @@ export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --
   --corrections K.json   correction keys: {"corrections": [{"frame": F, "values": {"slider": v}}]} (or a curves file)
   --correction-mode M    offset | blend (default offset: each frame a key reaches keeps its own solve plus the key's
                          correction; blend, the thesis': it takes the key's values)
+  --teach M              points | sliders | off (default points): the keys teach the solve the actor's face at
+                         their frames (its offset from the rig, per point; sliders: only along the sliders'
+                         directions), then the take is re-solved with it (fast method)
 ${PERFORMANCE_FLAGS_USAGE}`;
 
 const CORRECTIONS_SCHEMA = {
@@ -114,6 +117,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       'min-visibility': { type: 'string' },
       corrections: { type: 'string' },
       'correction-mode': { type: 'string' },
+      teach: { type: 'string' },
       help: { type: 'boolean' },
     },
     strict: true,
@@ -133,6 +137,7 @@ export async function solveCommand(args: string[]): Promise<number> {
   const method = oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, 'fast');
   const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global');
   const correctionMode = oneOf<CorrectionMode>('correction-mode', values['correction-mode'], CORRECTION_MODES, DEFAULT_CORRECTION_MODE);
+  const teach = oneOf<TeachMode>('teach', values.teach, TEACH_MODES, DEFAULT_TEACH_MODE);
   const realign = Math.round(number('realign', values.realign, 1));
   const smooth: number | 'auto' = values.smooth === undefined || values.smooth === 'auto' ? SOLVE_DEFAULTS.smooth : Number(values.smooth);
   if (smooth !== 'auto' && !(Number.isFinite(smooth) && smooth >= 0)) throw new Error(`--smooth "${values.smooth}": expected auto or a number >= 0`);
@@ -187,7 +192,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       for (let j = 0; j < n; j++) v[j] = key.values[space.sliderNames[j]] ?? first.automatic[j * p + key.frame];
       return { frame: key.frame, values: v };
     });
-    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections, correctionMode });
+    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections, correctionMode, teach });
   }
   const ranges = space.sliderNames.map((_, j) => sliderRange(space, j));
   const round = (v: number) => Number(v.toPrecision(9));
@@ -214,6 +219,8 @@ export async function solveCommand(args: string[]): Promise<number> {
     ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations, referenceExact: !!values['reference-exact'] } : {}),
     corrections: keys.length,
     correctionMode,
+    teach,
+    ...(result.teach ? { taught: { keys: result.teach.keys, offsetChange: round(result.teach.offsetChange), seconds: round(result.teachSeconds) } } : {}),
     energy: { fixed: round(result.summary.energyFixed), realigned: round(result.summary.energyRealigned) },
     seconds: round(result.solveSeconds + result.neutralSeconds),
     solveSeconds: round(result.solveSeconds),

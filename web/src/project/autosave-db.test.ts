@@ -42,7 +42,7 @@ describe('autosave records', () => {
     const { state, results } = splitState({
       map: null,
       solveSettings: { neutral: 'mean', method: 'fast', realignEvery: 0, smoothness: 0, refineNeutral: 0, zoneWeights: {}, identity: 'auto', neutralFrames: null },
-      corrections: { settings: { mode: 'offset', threshold: 0.5, widthFrames: 10, radiusScale: 0.5 }, keys: [] },
+      corrections: { settings: { mode: 'offset', threshold: 0.5, widthFrames: 10, radiusScale: 0.5, teach: 'points' }, keys: [] },
       results: { solved, residuals: null, corrected },
       savedAt: 'now',
     });

@@ -7,7 +7,7 @@ import { jsonSyntaxPlace } from '../domain/json-text';
 import type { Performance } from '../domain/performance';
 import type { SliderCurves } from '../export/slider-curves';
 import type { ProjectDocument } from './project-document';
-import { RECORDED_CORRECTION_MODE_BEFORE_MODES } from '../store/corrections-store';
+import { RECORDED_CORRECTION_MODE_BEFORE_MODES, RECORDED_TEACH_BEFORE_TEACHING } from '../store/corrections-store';
 import { SOLVE_DEFAULTS } from '../store/timeline-store';
 import { MIGRATIONS } from './project-migrate';
 import { PROJECT_FORMAT, PROJECT_VERSION } from './project-schema';
@@ -54,8 +54,11 @@ interface StoredProject {
   } | null;
   map: { rig?: string; layout?: string; zones: EditableMap['zones']; points: { name: string; zone: string; mesh?: string; primitive?: number; vertex?: number }[] } | null;
   solveSettings: ProjectDocument['solveSettings'];
-  /** mode: absent in files written before the correction modes. */
-  corrections: { settings: Omit<ProjectDocument['corrections']['settings'], 'mode'> & Partial<Pick<ProjectDocument['corrections']['settings'], 'mode'>>; keys: { frame: number; values: number[] }[] };
+  /** mode, teach: absent in files written before the correction modes and before keys taught. */
+  corrections: {
+    settings: Omit<ProjectDocument['corrections']['settings'], 'mode' | 'teach'> & Partial<Pick<ProjectDocument['corrections']['settings'], 'mode' | 'teach'>>;
+    keys: { frame: number; values: number[] }[];
+  };
   results: { solved: StoredCurves; residuals?: string; corrected?: string; mask?: string } | null;
 }
 
@@ -290,6 +293,11 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
   // Settings added to version 1 later (refineNeutral, identity, neutralFrames) take their defaults when a file has none.
   const solveSettings = { ...SOLVE_DEFAULTS, ...s.solveSettings, ...(marked ? { neutralFrames: [marked[0], marked[1]] as [number, number] } : {}) };
   // A file without a correction mode was made when the thesis' blend was the only one: its keys blend that way.
-  const correctionSettings = { ...s.corrections.settings, mode: s.corrections.settings.mode ?? RECORDED_CORRECTION_MODE_BEFORE_MODES };
+  // One without teach was made before keys taught the solve: its curves were made without it.
+  const correctionSettings = {
+    ...s.corrections.settings,
+    mode: s.corrections.settings.mode ?? RECORDED_CORRECTION_MODE_BEFORE_MODES,
+    teach: s.corrections.settings.teach ?? RECORDED_TEACH_BEFORE_TEACHING,
+  };
   return { rig: s.rig, performance, map, solveSettings, corrections: { settings: correctionSettings, keys }, results };
 }

@@ -12,7 +12,8 @@
 import type { SolverSession } from './glissoir-api';
 
 export interface FastSolveStep {
-  kind: 'solve' | 'sweep';
+  /** solve: solve_range (warm start from the frame before); resolve: resolve_range after teach (from its own). */
+  kind: 'solve' | 'resolve' | 'sweep';
   first: number;
   count: number;
   backward: boolean;
@@ -37,7 +38,13 @@ export function fastSolveSteps(frames: number, chunkFrames: number, smoothness: 
   return steps;
 }
 
+/** The re-solve after keys taught (SolverSession.teach): the same steps, the first pass warm-started per frame. */
+export function resolveSteps(frames: number, chunkFrames: number, smoothness: number, smoothSweeps: number): FastSolveStep[] {
+  return fastSolveSteps(frames, chunkFrames, smoothness, smoothSweeps).map((s) => (s.kind === 'solve' ? { ...s, kind: 'resolve' } : s));
+}
+
 export function runFastSolveStep(session: SolverSession, step: FastSolveStep): void {
   if (step.kind === 'solve') session.solveRange(step.first, step.count);
+  else if (step.kind === 'resolve') session.resolveRange(step.first, step.count);
   else session.smoothSweep(step.first, step.count, step.backward, step.relaxation);
 }

@@ -29,6 +29,27 @@ export type CorrectionMode = (typeof CORRECTION_MODES)[number];
 /** The app's and the CLI's default, the better measured (web/src/solver/correction-modes.test.ts, docs/corrections.md). */
 export const DEFAULT_CORRECTION_MODE: CorrectionMode = 'offset';
 export type CurveOrder = 'slider-major' | 'frame-major';
+/**
+ * Keys that teach (core/teach.h): 'off'; 'points', the keys' offset per tracked point; 'sliders', only its part along
+ * the sliders' directions (what the take alone cannot tell from an expression). The order is the C ABI's code
+ * (gl_session_teach).
+ */
+export const TEACH_MODES = ['off', 'points', 'sliders'] as const;
+export type TeachMode = (typeof TEACH_MODES)[number];
+/** The app's and the CLI's default, the better measured (web/src/solver/teach.test.ts, docs/corrections.md). */
+export const DEFAULT_TEACH_MODE: TeachMode = 'sliders';
+
+/** What the keys taught (gl_session_teach). */
+export interface TeachReport {
+  keys: number;
+  /** RMS change of the actor's offset over the points, rig units. */
+  offsetChange: number;
+  /** RMS fit per coordinate at the key frames (rig units), the model at the keys' values: before and after. */
+  keyFitBefore: number;
+  keyFitAfter: number;
+  /** The take must be re-solved (resolveRange and the sweeps); false: the untaught solve was restored exactly. */
+  resolve: boolean;
+}
 
 /** Solve settings (gl_session_set_solve_options), with SOLVE_DEFAULTS. */
 export interface SolveSettings {
@@ -498,5 +519,24 @@ export class SolverSession {
 
   correctionCount(): number {
     return this.api.raw._gl_session_correction_count(this.ptr);
+  }
+
+  /** Keys that teach, after a fast solve of the whole take (core/session.h teach); priorWeight < 0: the core's. */
+  teach(mode: TeachMode, priorWeight = -1): TeachReport {
+    const code = TEACH_MODES.indexOf(mode);
+    if (code < 0) throw new SolverError(5, `teach: mode must be ${TEACH_MODES.join(', ')}, got ${String(mode)}`);
+    const out = this.readDoubles(5, (ptr) => this.api.raw._gl_session_teach(this.ptr, code, priorWeight, ptr));
+    return { keys: out[0], offsetChange: out[1], keyFitBefore: out[2], keyFitAfter: out[3], resolve: out[4] === 1 };
+  }
+
+  /** Per frame the RMS distance per point between the rigidly aligned target and the model at the automatic or the
+   * blended curves (rig units; NaN under 3 points): what the error strip shows. */
+  fitResiduals(blended: boolean): Float64Array {
+    return this.readDoubles(this.frames, (ptr) => this.api.raw._gl_session_fit_residuals(this.ptr, blended ? 1 : 0, ptr));
+  }
+
+  /** After teach: frames [first, first + count) solved again, each from its own current sliders. */
+  resolveRange(first: number, count: number): void {
+    this.check(this.api.raw._gl_session_resolve_range(this.ptr, first, count));
   }
 }

@@ -4,7 +4,7 @@
 // request's id stops it (the response then says cancelled: true and holds the frames solved so far).
 // Typed arrays in payloads are transferred, not copied (see transferablesOf).
 import type { RigSpace } from '../domain/rig-space';
-import type { CorrectionMode, IdentityReport, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary } from './glissoir-api';
+import type { CorrectionMode, IdentityReport, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, TeachMode, TeachReport } from './glissoir-api';
 
 export interface SolverInfo {
   version: string;
@@ -30,12 +30,28 @@ export interface CurvesPayload {
   blendMilliseconds: number;
 }
 
+/** After keys taught the solve (core/teach.h) and the take was re-solved: the new automatic solve and its blend. */
+export interface TeachResponse extends CurvesPayload {
+  automatic: Float64Array;
+  head: Float64Array;
+  /** Per frame, the fit residual of the blended curves (rig units, NaN under 3 points): the error strip. */
+  residuals: Float64Array;
+  report: TeachReport;
+  summary: SolveSummary;
+  /** Teach and re-solve, in the worker. */
+  seconds: number;
+  /** A newer edit cancelled it: the curves are those of the last finished state and must not be shown. */
+  cancelled: boolean;
+}
+
 export interface SolveResponse extends CurvesPayload {
   /** The automatic solve before corrections, frame-major like `curves`. */
   automatic: Float64Array;
   /** Per frame the actor's head rotation relative to the neutral (quaternion x, y, z, w in rig space, 4 per frame). */
   head: Float64Array;
   energies: { fixed: Float64Array; realigned: Float64Array };
+  /** Per frame, the fit residual of the blended curves (rig units, NaN under 3 points): the error strip. */
+  residuals: Float64Array;
   summary: SolveSummary;
   settings: SolveSettings;
   /** The temporal smoothness solved with (settings.smooth, or what 'auto' chose from the tracking noise). */
@@ -74,6 +90,8 @@ export interface SolverRequests {
   setCorrection: { request: { frame: number; values: Float64Array }; response: CurvesPayload };
   removeCorrection: { request: { frame: number }; response: CurvesPayload };
   clearCorrections: { request: Record<string, never>; response: CurvesPayload };
+  /** Keys teach the solve (after a fast solve): the actor's offset from the keys, then the take re-solved. */
+  teach: { request: { mode: TeachMode; chunkFrames?: number }; response: TeachResponse };
   setCorrectionOptions: { request: { mode: CorrectionMode; threshold: number; widthFrames: number; radiusScale: number }; response: CurvesPayload };
 }
 

@@ -2,8 +2,8 @@
 // (§3.3.1), solve (fast in chunks, or the thesis' reference), corrections. Platform-free: the CLI, the benchmark
 // and the tests call it with a GlissoirApi they loaded; the worker runs the same steps chunk by chunk.
 import type { RigSpace } from '../domain/rig-space';
-import { DEFAULT_CORRECTION_MODE, type CorrectionMode, type GlissoirApi, type IdentityReport, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolveSummary, type SolverSession } from './glissoir-api';
-import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
+import { DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, type CorrectionMode, type TeachMode, type TeachReport, type GlissoirApi, type IdentityReport, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolveSummary, type SolverSession } from './glissoir-api';
+import { fastSolveSteps, resolveSteps, runFastSolveStep } from './fast-solve-steps';
 import type { RetargetPoints } from './retarget-input';
 
 export interface SolveTakeOptions {
@@ -18,6 +18,8 @@ export interface SolveTakeOptions {
   corrections?: { frame: number; values: Float64Array }[];
   /** How the corrections reach similar frames (default DEFAULT_CORRECTION_MODE, as the app and the CLI). */
   correctionMode?: CorrectionMode;
+  /** Fast method: whether and how the keys teach the solve, which is then re-solved (default DEFAULT_TEACH_MODE). */
+  teach?: TeachMode;
   /** Fast method: rounds of neutral refinement, each followed by a new solve (beyond the thesis; default 0). */
   refineNeutral?: number;
   onProgress?: (done: number, total: number) => void;
@@ -43,6 +45,10 @@ export interface SolveTakeResult {
   identity: IdentityReport | null;
   /** Sliders the map barely sees (regularised toward rest), by name. */
   unseenSliders: string[];
+  /** With keys on a fast solve: what they taught (null when they did not teach). `automatic` is then the taught solve. */
+  teach: TeachReport | null;
+  /** Seconds the teaching and the re-solve took. */
+  teachSeconds: number;
 }
 
 /**
@@ -103,6 +109,15 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     // The shared default (the app's and the CLI's), never the core's own.
     session.setCorrectionMode(options.correctionMode ?? DEFAULT_CORRECTION_MODE);
     for (const c of options.corrections ?? []) session.setCorrection(c.frame, c.values);
+    // Keys that teach (core/teach.h): the actor's offset from the keys, then the take re-solved with it.
+    const teachMode = options.teach ?? DEFAULT_TEACH_MODE;
+    let teach: TeachReport | null = null;
+    const t3 = performance.now();
+    if (settings.method === 'fast' && teachMode !== 'off' && session.correctionCount() > 0) {
+      teach = session.teach(teachMode);
+      if (teach.resolve) for (const step of resolveSteps(frames, options.chunkFrames ?? 500, session.smoothness(), settings.smoothSweeps)) runFastSolveStep(session, step);
+    }
+    const teachSeconds = (performance.now() - t3) / 1000;
     const automatic = session.curves();
     const curves = session.correctionCount() > 0 ? session.blendedCurves().values : automatic;
     return {
@@ -119,6 +134,8 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
       warnings: session.warnings(),
       identity,
       unseenSliders: unseenSliderNames(session, space),
+      teach,
+      teachSeconds,
     };
   } finally {
     session.dispose();

@@ -1,9 +1,9 @@
 // What the solver worker does, as plain logic over a GlissoirApi: importable and tested in Node, while
 // solver.worker.ts is only the message shell around it. One session per service.
-import { SOLVE_DEFAULTS, type GlissoirApi, type NeutralInfo, type NeutralMethod, type SolverSession } from './glissoir-api';
+import { SOLVE_DEFAULTS, type GlissoirApi, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolverSession } from './glissoir-api';
 import { prepareIdentity } from './solve-take';
-import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
-import type { CurvesPayload, SolverRequests, SolverRequestType } from './protocol';
+import { fastSolveSteps, resolveSteps, runFastSolveStep } from './fast-solve-steps';
+import type { CurvesPayload, SolverRequests, SolverRequestType, TeachResponse } from './protocol';
 
 /** What a running request may use: progress reports, a cancel flag, and a pause that lets messages in. */
 export interface RequestContext {
@@ -26,6 +26,8 @@ export class SolverService {
   private session: SolverSession | null = null;
   /** The method of the session's last neutral estimate (refineNeutral moves that neutral). */
   private neutralMethod: NeutralMethod | null = null;
+  /** The settings of the session's last solve (teach re-solves with them). */
+  private applied: SolveSettings | null = null;
 
   constructor(private readonly api: GlissoirApi) {}
 
@@ -48,6 +50,7 @@ export class SolverService {
       this.session?.dispose();
       this.session = this.api.createSession();
       this.neutralMethod = null;
+      this.applied = null;
       this.session.setRigSpace(space);
       return { sliders: this.session.sliderCount, points: this.session.pointCount };
     },
@@ -64,6 +67,7 @@ export class SolverService {
     solve: async ({ settings, chunkFrames, referenceFrames, refineNeutral }, context) => {
       const s = this.need();
       const applied = s.setSolveSettings({ ...SOLVE_DEFAULTS, ...settings });
+      this.applied = applied;
       const frames = s.frameCount;
       const t0 = performance.now();
       // The actor's identity (neutral 'actor'), the same step solveTake runs before the passes.
@@ -111,6 +115,7 @@ export class SolverService {
         automatic: s.curves('frame-major'),
         head: s.headRotations(),
         energies: s.frameEnergies(),
+        residuals: s.fitResiduals(true),
         summary: s.summary(),
         settings: applied,
         smoothness: s.smoothness(),
@@ -122,6 +127,35 @@ export class SolverService {
       };
       warmUpCorrections(s, response.automatic);
       return response;
+    },
+    teach: async ({ mode, chunkFrames }, context): Promise<TeachResponse> => {
+      const s = this.need();
+      const t0 = performance.now();
+      if (!this.applied) throw new Error('teach: solve the take first');
+      const settings = this.applied;
+      const report = s.teach(mode);
+      let cancelled = false;
+      if (report.resolve) {
+        // The same steps as the solve, the first pass warm-started per frame from the solve the keys teach from.
+        for (const step of resolveSteps(s.frameCount, chunkFrames ?? 1000, s.smoothness(), settings.smoothSweeps)) {
+          runFastSolveStep(s, step);
+          await context.yieldToMessages();
+          if (context.isCancelled()) {
+            cancelled = true;
+            break;
+          }
+        }
+      }
+      return {
+        ...this.curvesPayload(t0),
+        automatic: s.curves('frame-major'),
+        head: s.headRotations(),
+        residuals: s.fitResiduals(true),
+        report,
+        summary: s.summary(),
+        seconds: (performance.now() - t0) / 1000,
+        cancelled,
+      };
     },
     setCorrection: ({ frame, values }) => {
       const since = performance.now();

@@ -57,7 +57,7 @@ describe('corrections store', () => {
         { frame: 40, values: Float64Array.of(0.9, 0) },
         { frame: 7, values: Float64Array.of(0.3, 0) },
       ],
-      { mode: 'blend', threshold: 0.4, widthFrames: 6, radiusScale: 0.5 },
+      { mode: 'blend', threshold: 0.4, widthFrames: 6, radiusScale: 0.5, teach: 'off' },
     );
     stop();
     expect(seen).toEqual([[7, 40]]);

@@ -3,7 +3,7 @@
 // history; the solve controller (timeline/solve-controller.ts) mirrors the keys into the solver worker, which blends
 // them over the take, and writes the corrected curves into the timeline store.
 import { createStore } from 'zustand/vanilla';
-import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, type CorrectionMode } from '../solver/glissoir-api';
+import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, TEACH_MODES, type CorrectionMode, type TeachMode, type TeachReport } from '../solver/glissoir-api';
 import type { KeyInfluence } from '../solver/protocol';
 
 export interface CorrectionKey {
@@ -21,10 +21,14 @@ export interface CorrectionSettings {
   widthFrames: number;
   /** RBF width per key, as a multiple of the median distance from the key frame to all frames. */
   radiusScale: number;
+  /** Whether and how the keys teach the solve the actor's face, after which the take is re-solved (core/teach.h). */
+  teach: TeachMode;
 }
 
 /** The solver core's defaults (wasm/src/core/corrections.h); the mode is the CLI's too (DEFAULT_CORRECTION_MODE). */
-export const CORRECTION_DEFAULTS: CorrectionSettings = { mode: DEFAULT_CORRECTION_MODE, threshold: 0.5, widthFrames: 10, radiusScale: 0.5 };
+export const CORRECTION_DEFAULTS: CorrectionSettings = { mode: DEFAULT_CORRECTION_MODE, threshold: 0.5, widthFrames: 10, radiusScale: 0.5, teach: DEFAULT_TEACH_MODE };
+/** Files written before keys taught: their curves were made without it. */
+export const RECORDED_TEACH_BEFORE_TEACHING: TeachMode = 'off';
 /**
  * The mode of settings recorded before there was a choice (a project or curves file without one): the thesis' blend,
  * the only scheme then, so their keys blend as they were made.
@@ -58,6 +62,18 @@ export interface CorrectionsState {
    * the edit's own task (solve-controller.ts), cleared once the last re-blend is on the timeline (or has failed).
    */
   blendPending: boolean;
+  /**
+   * The keys are teaching the solve and the take is being re-solved (after the instant blend, which is shown
+   * meanwhile); cleared once the re-solved take is on the timeline, or when there is nothing to teach.
+   */
+  teachPending: boolean;
+  /** What the last teaching did, and how long the teach and re-solve took in the worker and end to end (ms). */
+  lastTeach: (TeachReport & { solverMs: number; ms: number }) | null;
+  /**
+   * How much the last edit moved each frame: max over sliders of |curves after - curves before| (the instant blend,
+   * then the re-solved take), shown in the key track. Null before any edit.
+   */
+  moved: Float32Array | null;
   past: Snapshot[];
   future: Snapshot[];
 
@@ -80,6 +96,9 @@ export interface CorrectionsState {
   setBlendResult(result: { ms: number; solverMs: number; applyMs: number; influence: KeyInfluence[] } | { error: string }): void;
   setRedrawMs(ms: number | null): void;
   setBlendPending(pending: boolean): void;
+  setTeachPending(pending: boolean): void;
+  setTeachResult(result: (TeachReport & { solverMs: number; ms: number }) | { error: string }): void;
+  setMoved(moved: Float32Array | null): void;
 }
 
 const byFrame = (a: CorrectionKey, b: CorrectionKey) => a.frame - b.frame;
@@ -101,6 +120,9 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
     lastApplyMs: null,
     blendError: null,
     blendPending: false,
+    teachPending: false,
+    lastTeach: null,
+    moved: null,
     past: [],
     future: [],
 
@@ -129,6 +151,7 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
       if (!(settings.widthFrames >= 0)) throw new Error(`corrections: mask width must be ≥ 0 frames, got ${settings.widthFrames}`);
       if (!CORRECTION_MODES.includes(settings.mode)) throw new Error(`corrections: mode must be ${CORRECTION_MODES.join(' or ')}, got ${String(settings.mode)}`);
       if (!(settings.radiusScale > 0)) throw new Error(`corrections: RBF radius must be > 0, got ${settings.radiusScale}`);
+      if (!TEACH_MODES.includes(settings.teach)) throw new Error(`corrections: teach must be ${TEACH_MODES.join(', ')}, got ${String(settings.teach)}`);
       commit('change correction settings', { settings });
     },
     clearKeys: () => {
@@ -146,9 +169,9 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
       if (!next) return;
       set({ keys: next.keys, settings: next.settings, past: [...past, { label: next.label, keys, settings }], future: future.slice(1) });
     },
-    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
+    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastTeach: null, moved: null, lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
     load: (keys, settings) =>
-      set({ keys: [...keys].sort(byFrame), settings: { ...settings }, influence: [], lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
+      set({ keys: [...keys].sort(byFrame), settings: { ...settings }, influence: [], lastTeach: null, moved: null, lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
     setBlendResult: (result) =>
       'error' in result
         ? set({ blendError: result.error })
@@ -157,6 +180,11 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
     setBlendPending: (blendPending) => {
       if (get().blendPending !== blendPending) set({ blendPending });
     },
+    setTeachPending: (teachPending) => {
+      if (get().teachPending !== teachPending) set({ teachPending });
+    },
+    setTeachResult: (result) => ('error' in result ? set({ blendError: result.error }) : set({ lastTeach: result, blendError: null })),
+    setMoved: (moved) => set({ moved }),
   };
 });
 

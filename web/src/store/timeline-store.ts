@@ -103,6 +103,8 @@ export interface TimelineState {
   setTake(take: TimelineTake | null): void;
   setSolved(solved: SliderCurves, residuals: Float32Array | null): void;
   setCorrected(curves: SliderCurves, mask: Float32Array | null): void;
+  /** The take re-solved after keys taught it: new automatic curves, their residuals and blend; view and selection kept. */
+  setTaught(solved: SliderCurves, residuals: Float32Array | null, curves: SliderCurves, mask: Float32Array | null): void;
   setSelected(names: string[]): void;
   toggleSelected(name: string): void;
   setView(view: ViewRange): void;
@@ -172,6 +174,7 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     playbackClock.setTake(solved.frameCount, solved.fps);
   },
   setCorrected: (curves, mask) => set({ curves, correctionMask: mask }),
+  setTaught: (solved, residuals, curves, mask) => set({ solved, residuals, curves, correctionMask: mask }),
   setSelected: (selected) => set({ selected }),
   toggleSelected: (name) => {
     const selected = get().selected;

@@ -27,6 +27,10 @@ export function timelineTestApi() {
     /** The shown (corrected) curve's value, and the automatic solve's. */
     curveValue: (slider: string, frame: number) => valueOf('curves', slider, frame),
     solvedValue: (slider: string, frame: number) => valueOf('solved', slider, frame),
+    /** Every value of the shown curves (frame-major), for exact comparisons (undo restores them bit for bit). */
+    curvesSnapshot: () => Array.from(timelineStore.getState().curves?.values ?? []),
+    /** The error strip's per-frame fit residuals (rig units; NaN where a frame has none). */
+    residuals: () => Array.from(timelineStore.getState().residuals ?? []),
     /** Largest |corrected − solved| over all sliders at each frame (0 where no correction reaches). */
     correctionDelta: () => {
       const { curves, solved } = timelineStore.getState();
@@ -49,8 +53,16 @@ export function timelineTestApi() {
     /** Forgets the last redraw time, so that a test can wait for the next edit's. */
     clearRedrawMs: () => correctionsStore.getState().setRedrawMs(null),
     blendError: () => correctionsStore.getState().blendError,
-    /** True from a key edit until the worker's re-blend of it is on the timeline (the shown curves include every key). */
-    blendPending: () => correctionsStore.getState().blendPending,
+    /**
+     * True from a key edit until the curves shown are final: the worker's re-blend of it, then the take re-solved with
+     * what the keys taught, are on the timeline (the shown curves include every key).
+     */
+    blendPending: () => correctionsStore.getState().blendPending || correctionsStore.getState().teachPending,
+    /** True while only the re-solve after the keys taught is pending (the instant blend is shown). */
+    teachPending: () => correctionsStore.getState().teachPending,
+    lastTeach: () => correctionsStore.getState().lastTeach,
+    /** Per frame, how much the last edit moved the shown curves (max over sliders), as the key track draws it. */
+    moved: () => Array.from(correctionsStore.getState().moved ?? []),
     /**
      * Records every value the shown curve of `slider` takes at `frame` from now on, the current one first: a test
      * sees states the timeline passes through between two of its own reads (e.g. curves shown without a key).

@@ -44,6 +44,8 @@ export interface PlotContent {
   /** Influence runs per key ([first, last] frames), drawn as bands in the key track. */
   influence: [number, number][][];
   mask: Float32Array | null;
+  /** How much the last correction edit moved each frame (max over sliders), drawn as bars in the key track. */
+  moved?: Float32Array | null;
   /** Frames [first, last] marked as the actor's neutral ("neutral here"), shaded behind the curves. */
   neutralFrames?: [number, number] | null;
   frame: number;
@@ -171,6 +173,20 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
     }
     ctx.globalAlpha = 1;
   }
+  if (content.moved) {
+    // The last edit's effect per frame: bar height = its largest slider change, full height at the largest one (at
+    // least 0.05, so a tiny change stays a tiny bar).
+    const bins = binLevels(content.moved, view.frameStart, view.frameEnd, Math.max(1, Math.floor(width)));
+    let top = 0.05;
+    for (const m of content.moved) top = Math.max(top, m);
+    ctx.fillStyle = 'rgba(240,240,255,0.75)';
+    for (let x = 0; x < bins.length; x++) {
+      const level = bins[x];
+      if (!(level > 1e-6)) continue;
+      const h = Math.max(1, Math.round((keysHeight - 4) * Math.min(1, level / top)));
+      ctx.fillRect(x, keysTop + keysHeight - 4 - h, 1, h);
+    }
+  }
   content.influence.forEach((runs) => {
     ctx.fillStyle = 'rgba(224,160,80,0.35)';
     for (const [a, b] of runs) {
@@ -256,7 +272,7 @@ export class CurvePlotRenderer {
     const view = [content.view.frameStart, content.view.frameEnd, content.view.valueMin, content.view.valueMax];
     const solvedInputs = [...view, content.solved, content.curves === content.solved, sliders, width, curvesHeight, dpr];
     this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => drawSolvedCurves(layer, layout, content));
-    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, String(content.neutralFrames ?? ''), height];
+    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, content.moved ?? null, String(content.neutralFrames ?? ''), height];
     this.base.update(baseInputs, width, height, dpr, (layer) => drawBase(layer, layout, content, this.solved.canvas));
     ctx.clearRect(0, 0, width, height);
     ctx.drawImage(this.base.canvas, 0, 0, width, height);

@@ -6,9 +6,9 @@ import { writeCurvesJson } from '../curves/curves-json';
 import type { KeyReduction } from '../export/key-reduction';
 import { readCurvesFile } from '../export/read-curves-file';
 import type { SliderCurves } from '../export/slider-curves';
-import { CORRECTION_MODES, SOLVE_DEFAULTS as SOLVER_DEFAULTS, type CorrectionMode } from '../solver/glissoir-api';
+import { CORRECTION_MODES, SOLVE_DEFAULTS as SOLVER_DEFAULTS, TEACH_MODES, type CorrectionMode, type TeachMode } from '../solver/glissoir-api';
 import { appStore } from '../store/app-store';
-import { CORRECTION_DEFAULTS, RECORDED_CORRECTION_MODE_BEFORE_MODES, correctionsStore, type CorrectionKey, type CorrectionSettings } from '../store/corrections-store';
+import { CORRECTION_DEFAULTS, RECORDED_CORRECTION_MODE_BEFORE_MODES, RECORDED_TEACH_BEFORE_TEACHING, correctionsStore, type CorrectionKey, type CorrectionSettings } from '../store/corrections-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
 import { forgetSolve } from './solve-controller';
 
@@ -70,6 +70,11 @@ function recordedMode(mode: unknown): CorrectionMode {
   return CORRECTION_MODES.includes(mode as CorrectionMode) ? (mode as CorrectionMode) : CORRECTION_DEFAULTS.mode;
 }
 
+function recordedTeach(teach: unknown): TeachMode {
+  if (teach === undefined) return RECORDED_TEACH_BEFORE_TEACHING;
+  return TEACH_MODES.includes(teach as TeachMode) ? (teach as TeachMode) : CORRECTION_DEFAULTS.teach;
+}
+
 /** The blend settings the file's keys were made with (its solve record's `corrections`), the defaults if absent or unusable. */
 export function recordedCorrectionSettings(solve: SolveRecord): CorrectionSettings {
   const c = solve.corrections as Partial<Record<keyof CorrectionSettings, unknown>> | undefined;
@@ -81,6 +86,8 @@ export function recordedCorrectionSettings(solve: SolveRecord): CorrectionSettin
     threshold: num(c?.threshold, CORRECTION_DEFAULTS.threshold, (x) => x > 0 && x <= 1),
     widthFrames: num(c?.widthFrames, CORRECTION_DEFAULTS.widthFrames, (x) => x >= 0),
     radiusScale: num(c?.radiusScale, CORRECTION_DEFAULTS.radiusScale, (x) => x > 0),
+    // A record without teach predates it (the CLI's record has it in `teach`).
+    teach: recordedTeach(c?.teach ?? solve.teach),
   };
 }
 

@@ -5,7 +5,7 @@
 import { appController } from '../app/app-controller';
 import type { SliderCurves } from '../export/slider-curves';
 import { sliderRange } from '../domain/rig-space';
-import type { CurvesPayload, SolveResponse } from '../solver/protocol';
+import type { CurvesPayload, SolveResponse, TeachResponse } from '../solver/protocol';
 import { appStore } from '../store/app-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { correctionsStore, type CorrectionSettings } from '../store/corrections-store';
@@ -36,20 +36,34 @@ interface Session {
   shape: Omit<SliderCurves, 'values'>;
   /** What the worker's session holds now. */
   synced: { keys: Map<number, Float64Array>; settings: CorrectionSettings | null };
+  /** Keys teach only the fast solve. */
+  method: SolveSettings['method'];
 }
 
 let session: Session | null = null;
 let abort: AbortController | null = null;
 /** The correction sync in flight, or null when the worker holds what the store holds. */
 let syncing: Promise<void> | null = null;
+/** Counts correction edits: a sync's results clear the pending flags only if no later edit came. */
+let editCount = 0;
+/** Cancels the teach-and-re-solve in flight: a newer edit makes it stale. */
+let teachAbort: AbortController | null = null;
 
 function toSolverSettings(s: SolveSettings) {
   return { method: s.method, realign: s.realignEvery, smooth: s.method === 'fast' ? s.smoothness : 0, identity: s.identity, neutralFrames: s.neutralFrames };
 }
 
-/** The residual the error strip shows: RMS distance per point against the realigned target (what the fit could reach). */
-function frameResiduals(energies: Float64Array, points: number): Float32Array {
-  return Float32Array.from(energies, (e) => Math.sqrt(Math.max(0, e) / Math.max(1, points)));
+/** How much each frame moved between two curves: max over sliders of |after - before| (0 for a frame-count change). */
+export function movedPerFrame(before: Float64Array | null, after: Float64Array, sliders: number): Float32Array {
+  const frames = Math.floor(after.length / Math.max(1, sliders));
+  const moved = new Float32Array(frames);
+  if (!before || before.length !== after.length) return moved;
+  for (let t = 0; t < frames; t++) {
+    let m = 0;
+    for (let j = 0; j < sliders; j++) m = Math.max(m, Math.abs(after[t * sliders + j] - before[t * sliders + j]));
+    moved[t] = m;
+  }
+  return moved;
 }
 
 export async function startSolve(): Promise<void> {
@@ -121,9 +135,11 @@ export async function startSolve(): Promise<void> {
       neutral: { trackNeutral: (result.neutral ?? neutral).trackNeutral, transforms: (result.neutral ?? neutral).transforms },
       shape,
       synced: { keys: new Map(), settings: null },
+      method: settings.method,
     };
     const solved: SliderCurves = { ...shape, values: result.automatic };
-    timelineStore.getState().setSolved(solved, frameResiduals(result.energies.realigned, space.pointCount));
+    // The error strip: each frame's fit residual (RMS distance per point to the aligned target), of the curves shown.
+    timelineStore.getState().setSolved(solved, Float32Array.from(result.residuals));
     timelineStore.getState().setSolveStatus({
       state: 'done',
       summary: {
@@ -165,6 +181,33 @@ export function forgetSolve(): void {
   session = null;
 }
 
+/**
+ * The second half of an edit: the keys teach the solve and the worker re-solves the take (core/teach.h), while the
+ * instant blend is already shown; then the re-solved take, its blend and its residuals replace it. With teaching
+ * off it restores the untaught solve (exactly) and still returns the residuals of the blended curves. `before`: the
+ * curves shown before the edit, against which the key track shows how much each frame moved.
+ */
+async function teachAfterEdit(before: Float64Array | null, started: number, edit: number): Promise<void> {
+  const client = appController.solver;
+  if (!client || !session || session.method !== 'fast') {
+    if (edit === editCount) correctionsStore.getState().setTeachPending(false);
+    return;
+  }
+  const owner = session;
+  teachAbort = new AbortController();
+  const signal = teachAbort.signal;
+  const result: TeachResponse = await client.request('teach', { mode: correctionsStore.getState().settings.teach }, [], undefined, signal);
+  if (result.cancelled || signal.aborted || session !== owner) return;  // a newer edit (or solve) takes over
+  const solved: SliderCurves = { ...owner.shape, values: result.automatic, head: result.head };
+  const curves: SliderCurves = { ...owner.shape, values: result.curves, head: result.head };
+  expectRedraw(curves, started);
+  timelineStore.getState().setTaught(solved, Float32Array.from(result.residuals), curves, result.corrections > 0 ? Float32Array.from(result.mask) : null);
+  correctionsStore.getState().setMoved(movedPerFrame(before, result.curves, owner.shape.sliderNames.length));
+  correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, ms: performance.now() - started });
+  correctionsStore.getState().setBlendResult({ ms: performance.now() - started, solverMs: result.blendMilliseconds, applyMs: 0, influence: result.influence });
+  if (edit === editCount) correctionsStore.getState().setTeachPending(false);
+}
+
 function applyPayload(payload: CurvesPayload, started: number): void {
   if (!session) return;
   const received = performance.now();
@@ -182,6 +225,8 @@ function applyPayload(payload: CurvesPayload, started: number): void {
  * worker re-blends while the main thread draws the new key (one sync at a time; later edits queue behind it).
  */
 function syncCorrections(): Promise<void> {
+  const edit = ++editCount;
+  teachAbort?.abort();
   const run = async () => {
     const client = appController.solver;
     if (!client) return;
@@ -195,6 +240,7 @@ function syncCorrections(): Promise<void> {
     const { keys, settings } = correctionsStore.getState();
     const synced = session.synced;
     const started = performance.now();
+    const before = timelineStore.getState().curves?.values ?? null;
     let last: CurvesPayload | null = null;
     try {
       if (synced.settings === null || JSON.stringify(synced.settings) !== JSON.stringify(settings)) {
@@ -216,16 +262,26 @@ function syncCorrections(): Promise<void> {
         last = await client.request('setCorrection', { frame: key.frame, values: key.values.slice() });
         synced.keys.set(key.frame, key.values);
       }
-      if (last) applyPayload(last, started);
+      if (!last) {
+        if (edit === editCount) correctionsStore.getState().setTeachPending(false);
+        return;
+      }
+      applyPayload(last, started);
+      correctionsStore.getState().setMoved(movedPerFrame(before, last.curves, session.shape.sliderNames.length));
+      if (edit === editCount) correctionsStore.getState().setBlendPending(false);
+      await teachAfterEdit(before, started, edit);
     } catch (error) {
       correctionsStore.getState().setBlendResult({ error: error instanceof Error ? error.message : String(error) });
+      if (edit === editCount) correctionsStore.getState().setTeachPending(false);
     }
   };
   correctionsStore.getState().setBlendPending(true);
+  correctionsStore.getState().setTeachPending(true);
   const tracked: Promise<void> = (syncing ? syncing.then(run) : run()).finally(() => {
     if (syncing !== tracked) return;
     syncing = null;
     correctionsStore.getState().setBlendPending(false);
+    correctionsStore.getState().setTeachPending(false);
   });
   syncing = tracked;
   return tracked;

@@ -1,12 +1,12 @@
 import { useStore } from 'zustand';
-import { CORRECTION_MODES, type CorrectionMode } from '../solver/glissoir-api';
+import { CORRECTION_MODES, TEACH_MODES, type CorrectionMode, type TeachMode } from '../solver/glissoir-api';
 import { correctionsStore, undoLabel, type CorrectionSettings } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
 import { useClock } from './TimelineTransport';
 import './Timeline.css';
 
-function SettingInput({ field, label, min, max, step, title }: { field: Exclude<keyof CorrectionSettings, 'mode'>; label: string; min: number; max?: number; step: number; title: string }) {
+function SettingInput({ field, label, min, max, step, title }: { field: Exclude<keyof CorrectionSettings, 'mode' | 'teach'>; label: string; min: number; max?: number; step: number; title: string }) {
   const value = useStore(correctionsStore, (s) => s.settings[field]);
   return (
     <div className="row">
@@ -38,6 +38,58 @@ const MODE_TITLES: Record<CorrectionMode, string> = {
   offset: "Each frame a key reaches keeps its own solve and gains the key's correction (key values minus the solve at the key)",
   blend: "The thesis' blend: each frame a key reaches takes the key's slider values in place of its own solve",
 };
+
+const TEACH_TITLES: Record<TeachMode, string> = {
+  points: "The keys teach the solve the actor's face at their frames (its offset from the rig at every tracked point); the take is then re-solved with it",
+  sliders: "The keys teach only the part of the actor's face along the sliders' directions (what the take alone cannot tell from an expression); the take is then re-solved",
+  off: 'The keys correct the frames they reach; the solve itself stays as it is',
+};
+
+function TeachSelect() {
+  const teach = useStore(correctionsStore, (s) => s.settings.teach);
+  return (
+    <div className="row">
+      <label htmlFor="correction-teach" title={TEACH_TITLES[teach]}>
+        keys teach the solve
+      </label>
+      <select
+        id="correction-teach"
+        value={teach}
+        title={TEACH_TITLES[teach]}
+        data-testid="correction-teach"
+        onChange={(e) => correctionsStore.getState().setSettings({ teach: e.target.value as TeachMode })}
+      >
+        {TEACH_MODES.map((m) => (
+          <option key={m} value={m} title={TEACH_TITLES[m]}>
+            {m}
+          </option>
+        ))}
+      </select>
+    </div>
+  );
+}
+
+/** What the last edit did: the frames it moved and by how much, and what the keys taught (the key track draws it). */
+function EditSummary() {
+  const moved = useStore(correctionsStore, (s) => s.moved);
+  const teach = useStore(correctionsStore, (s) => s.lastTeach);
+  const teaching = useStore(correctionsStore, (s) => s.teachPending && !s.blendPending);
+  if (teaching) return <p className="muted" data-testid="correction-teach-pending">re-solving the take with what the keys taught…</p>;
+  if (!moved) return null;
+  let frames = 0;
+  let max = 0;
+  for (const m of moved) {
+    if (m > 1e-6) frames++;
+    max = Math.max(max, m);
+  }
+  return (
+    <p className="muted" data-testid="correction-moved">
+      last edit moved {frames} frame{frames === 1 ? '' : 's'}
+      {frames > 0 ? ` (at most ${max.toFixed(3)})` : ''}
+      {teach && teach.keys > 0 ? ` · taught by ${teach.keys} key${teach.keys === 1 ? '' : 's'}, re-solved in ${teach.solverMs.toFixed(0)} ms` : ''}
+    </p>
+  );
+}
 
 function ModeSelect() {
   const mode = useStore(correctionsStore, (s) => s.settings.mode);
@@ -76,6 +128,7 @@ export function CorrectionPanel() {
   const redrawMs = useStore(correctionsStore, (s) => s.lastRedrawMs);
   const blendError = useStore(correctionsStore, (s) => s.blendError);
   const pending = useStore(correctionsStore, (s) => s.blendPending);
+  const teachPending = useStore(correctionsStore, (s) => s.teachPending);
   const canUndo = useStore(correctionsStore, (s) => s.past.length > 0);
   const canRedo = useStore(correctionsStore, (s) => s.future.length > 0);
   const label = useStore(correctionsStore, undoLabel);
@@ -84,8 +137,15 @@ export function CorrectionPanel() {
   const corrected = (f: number) => influence.find((i) => i.frame === f)?.runs.reduce((sum, [a, b]) => sum + b - a + 1, 0) ?? 0;
 
   return (
-    // data-blend: 'pending' while the solver re-blends the last edit (the curves shown do not include it yet).
-    <section className="panel" aria-label="Correction keys" data-testid="correction-panel" data-blend={pending ? 'pending' : 'current'}>
+    // data-blend: 'pending' until the curves shown are final for the last edit (its re-blend, then the take re-solved
+    // with what the keys taught); data-teach: 'pending' while only the re-solve is.
+    <section
+      className="panel"
+      aria-label="Correction keys"
+      data-testid="correction-panel"
+      data-blend={pending || teachPending ? 'pending' : 'current'}
+      data-teach={teachPending ? 'pending' : 'current'}
+    >
       <h2>Correction keys</h2>
       {!curves && <p className="muted">Solve a take first; then pose the rig at a frame and set a key (K).</p>}
       <div className="row">
@@ -128,7 +188,9 @@ export function CorrectionPanel() {
           </li>
         ))}
       </ul>
+      <EditSummary />
       <ModeSelect />
+      <TeachSelect />
       <SettingInput field="threshold" label="threshold" min={0.01} max={1} step={0.05} title="RBF activation a frame must reach to some key to be corrected" />
       <SettingInput field="widthFrames" label="mask width (frames)" min={0} step={1} title="Full width at half maximum of the Gaussian smoothing the mask (thesis: 10)" />
       <SettingInput field="radiusScale" label="RBF radius" min={0.05} step={0.05} title="RBF width of each key, as a multiple of the median distance from its frame to all frames" />

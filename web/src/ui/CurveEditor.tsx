@@ -26,6 +26,7 @@ export function CurveEditor() {
   const take = useStore(timelineStore, (s) => s.take);
   const keys = useStore(correctionsStore, (s) => s.keys);
   const influence = useStore(correctionsStore, (s) => s.influence);
+  const moved = useStore(correctionsStore, (s) => s.moved);
   const neutralFrames = useStore(timelineStore, (s) => (s.solveSettings.neutral === 'actor' ? s.solveSettings.neutralFrames : null));
   const [size, setSize] = useState({ width: 0, height: 0 });
   const error = useMemo(() => (residuals ? errorStripData(residuals) : null), [residuals]);
@@ -44,6 +45,7 @@ export function CurveEditor() {
         keyFrames: keys.map((k) => k.frame),
         influence: influenceRuns,
         mask,
+        moved,
         neutralFrames,
       }
     : null;
