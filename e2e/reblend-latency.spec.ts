@@ -15,6 +15,8 @@ interface TimelineHook {
   lastSolverBlendMs(): number | null;
   lastRedrawMs(): number | null;
   clearRedrawMs(): void;
+  blendPending(): boolean;
+  lastTeach(): { keys: number; solverMs: number; ms: number } | null;
 }
 
 const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
@@ -41,7 +43,7 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     { frame: 4100, jaw: 0.7 },
     { frame: 2600, jaw: 0.3 },
   ];
-  const figures: { redraw: number; solver: number }[] = [];
+  const figures: { redraw: number; solver: number; teach: number; taught: number }[] = [];
   for (const edit of edits) {
     await timeline(page, (t) => t.clearRedrawMs());
     await timeline(page, (t, frame) => t.seek(frame), edit.frame);
@@ -53,9 +55,12 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     await page.waitForTimeout(250);
     await page.keyboard.press('k');
     await expect.poll(() => timeline(page, (t) => t.lastRedrawMs())).not.toBeNull();
+    // Then the keys teach the solve and the worker re-solves the take: wait for that second state before reading.
+    await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+    const teach = (await timeline(page, (t) => t.lastTeach()))!;
     const jawAtKey = await timeline(page, (t, frame) => t.curveValue('jawOpen', frame), edit.frame);
     expect(jawAtKey).toBeCloseTo(edit.jaw, 6); // the key's own frame takes the key's values
-    figures.push({ redraw: (await timeline(page, (t) => t.lastRedrawMs()))!, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))! });
+    figures.push({ redraw: (await timeline(page, (t) => t.lastRedrawMs()))!, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))!, teach: teach.solverMs, taught: teach.ms });
   }
   expect(await timeline(page, (t) => t.keys())).toEqual([1000, 2600, 4100]);
   const delta = (await timeline(page, (t) => t.correctionDelta()))!;
@@ -68,7 +73,8 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
   console.log(
     `[${test.info().project.name}] 5,220 frames, ${edits.length} key edits: re-blended and redrawn in ${figures.map((f) => f.redraw.toFixed(0)).join(', ')} ms ` +
       `(median ${median(figures.map((f) => f.redraw)).toFixed(0)} ms); solver ${figures.map((f) => f.solver.toFixed(1)).join(', ')} ms; ` +
-      `${untouched} frames untouched`,
+      `${untouched} frames untouched; keys teach and the take is re-solved in ${figures.map((f) => f.teach.toFixed(0)).join(', ')} ms in the worker ` +
+      `(median ${median(figures.map((f) => f.teach)).toFixed(0)} ms), on the timeline ${figures.map((f) => f.taught.toFixed(0)).join(', ')} ms after the key`,
   );
   for (const f of figures) expect(f.solver).toBeGreaterThan(0);
   await page.screenshot({ path: `test-results/timeline/timeline-5220-keys-${test.info().project.name}.png` });

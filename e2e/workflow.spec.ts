@@ -123,11 +123,12 @@ test('a new user goes from the start page to an exported, corrected take', async
     // The previous key's re-blend first: when it lands, the playhead puts the new curves on the rig, over a pose.
     await expect.poll(() => hook(page, (h) => h.timeline.blendPending())).toBe(false);
     const j = names.indexOf(slider);
-    const solved = (await hook(page, (h, a) => h.timeline.solvedValue((a as string[])[0], Number((a as string[])[1])), [slider, String(frame)]))!;
+    // The curves shown (with what the previous key taught the solve, and its blend) are what the artist poses from.
+    const shown = (await hook(page, (h, a) => h.timeline.curveValue((a as string[])[0], Number((a as string[])[1])), [slider, String(frame)]))!;
     // The playhead puts the curves on the rig first; pose it after that.
-    await expect.poll(async () => Math.abs((await hook(page, (h) => h.sliderValues()))[j] - solved)).toBeLessThan(1e-9);
+    await expect.poll(async () => Math.abs((await hook(page, (h) => h.sliderValues()))[j] - shown)).toBeLessThan(1e-9);
     await settle(page);
-    const value = solved > 0.5 ? solved - 0.3 : solved + 0.3;
+    const value = shown > 0.5 ? shown - 0.3 : shown + 0.3;
     expect(await hook(page, (h, a) => h.setSlider((a as [string, number])[0], (a as [string, number])[1]), [slider, value])).toBe(true);
     expect((await hook(page, (h) => h.sliderValues()))[j]).toBeCloseTo(value, 9);
     await page.getByTestId('correction-set-key').click();
@@ -139,8 +140,10 @@ test('a new user goes from the start page to an exported, corrected take', async
   }
   const delta = (await hook(page, (h) => h.timeline.correctionDelta()))!;
   console.log(`workflow: correction changes frame 30 by ${delta[30].toFixed(3)}, frame 75 by ${delta[75].toFixed(3)}, frame 0 by ${delta[0].toExponential(1)}`);
-  expect(delta[30]).toBeGreaterThan(0.2);
-  expect(delta[75]).toBeGreaterThan(0.2);
+  // Each key moved its frame by 0.3 (asserted above); the keys taught the solve, which was re-solved and moved part of
+  // the way itself, so what is left for the correction over the new solve is less, but not nothing.
+  expect(delta[30]).toBeGreaterThan(0.05);
+  expect(delta[75]).toBeGreaterThan(0.05);
   await settle(page);
   await shot(page, '08-corrected');
 

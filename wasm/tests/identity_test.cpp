@@ -139,6 +139,61 @@ TEST(Identity, TheTrackingNoiseNotTheMissedIdentitySetsTheSmoothing) {
   EXPECT_EQ(smoothness_for_noise(std::nan(""), 1.0), 0.0);
 }
 
+// Keys that teach (core/teach.h): a key with the true values tells the actor's face, along the slider too, where the
+// take alone reads it as expression; the re-solved take comes back right, and the same keys give the same curves.
+TEST(Teach, AKeyTeachesTheActorsFaceAndTheWholeTakeComesBackRight) {
+  ActorTake take;
+  take.make(120, 0.25, 0.05, false, 0.0, /*smooth_motion=*/true);
+  IdentityOptions io;
+  IdentityReport rep;
+  TeachReport taught;
+  bool resolve = false;
+  // Before the take is solved there is nothing to teach from.
+  take.session.set_correction(10, take.truth.col(10).data());
+  const Status early = take.session.teach(TeachOptions(), &taught, &resolve);
+  EXPECT_EQ(early.code, StatusCode::kNotReady);
+  EXPECT_NE(early.message.find("solve the whole take first"), std::string::npos) << early.message;
+  take.session.clear_corrections();
+
+  ASSERT_TRUE(take.session.estimate_identity(io, &rep).ok());
+  ASSERT_TRUE(take.session.solve_range(0, take.session.frame_count()).ok());
+  const Eigen::MatrixXd base = take.session.automatic_curves();
+  const double before = (base - take.truth).cwiseAbs().mean();
+
+  ASSERT_TRUE(take.session.set_correction(10, take.truth.col(10).data()).ok());
+  TeachOptions options;
+  ASSERT_TRUE(take.session.teach(options, &taught, &resolve).ok());
+  ASSERT_TRUE(resolve);
+  ASSERT_TRUE(take.session.resolve_range(0, take.session.frame_count()).ok());
+  const Eigen::MatrixXd first = take.session.automatic_curves();
+  const double after = (first - take.truth).cwiseAbs().mean();
+  std::printf("teach: MAE %.5f -> %.5f with one key; key fit %.2e -> %.2e\n", before, after, taught.key_fit_before, taught.key_fit_after);
+  EXPECT_EQ(taught.keys, 1);
+  EXPECT_LT(taught.key_fit_after, 0.1 * taught.key_fit_before);
+  EXPECT_LT(after, 0.5 * before);
+
+  // The same keys teach the same curves, bit for bit (each teach starts from the base); no key restores the base.
+  ASSERT_TRUE(take.session.set_correction(60, take.truth.col(60).data()).ok());
+  ASSERT_TRUE(take.session.teach(options, &taught, &resolve).ok());
+  ASSERT_TRUE(take.session.resolve_range(0, take.session.frame_count()).ok());
+  ASSERT_TRUE(take.session.remove_correction(60).ok());
+  ASSERT_TRUE(take.session.teach(options, &taught, &resolve).ok());
+  ASSERT_TRUE(take.session.resolve_range(0, take.session.frame_count()).ok());
+  EXPECT_EQ((take.session.automatic_curves() - first).cwiseAbs().maxCoeff(), 0.0);
+  take.session.clear_corrections();
+  ASSERT_TRUE(take.session.teach(options, &taught, &resolve).ok());
+  EXPECT_FALSE(resolve);
+  EXPECT_EQ((take.session.automatic_curves() - base).cwiseAbs().maxCoeff(), 0.0);
+
+  // A new solve starts from the untaught face again (up to the solver's tolerance: its first frame is warm-started
+  // from the sliders it finds there).
+  ASSERT_TRUE(take.session.set_correction(10, take.truth.col(10).data()).ok());
+  ASSERT_TRUE(take.session.teach(options, &taught, &resolve).ok());
+  ASSERT_TRUE(take.session.resolve_range(0, take.session.frame_count()).ok());
+  ASSERT_TRUE(take.session.solve_range(0, take.session.frame_count()).ok());
+  EXPECT_LT((take.session.automatic_curves() - base).cwiseAbs().maxCoeff(), 1e-8);
+}
+
 TEST(Identity, NamesWhatIsWrong) {
   ActorTake take;
   take.make(20, 0.0, 0.0);

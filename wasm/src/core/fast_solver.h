@@ -78,6 +78,12 @@ class FastSolver {
   void set_slider_prior(const Eigen::VectorXd& weights);
   // The whole-face pose of the last frame solved (realigned target y = R x + t; identity without a pose stage).
   const Eigen::Matrix3d& pose_rotation() const { return pose_r_; }
+  // The next solve_frame starts its pose from this one (a re-solve from a frame's own earlier solution).
+  void warm_start_pose(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation) {
+    pose_r_ = rotation;
+    pose_t_ = translation;
+    pose_valid_ = true;
+  }
   const Eigen::Vector3d& pose_translation() const { return pose_t_; }
 
  private:

@@ -263,7 +263,10 @@ Status Session::teach(const TeachOptions& options, TeachReport* report, bool* re
     const double level = std::max(identity_report_.noise, identity_report_.jitter) / unit;
     prior_scale_ = std::min(base_prior_scale_, level * level);
   }
+  // Every re-solve starts from the base (its sliders and poses), so the same keys give the same curves, bit for bit.
   curves_ = base_curves_;
+  poses_ = base_poses_;
+  frame_energy_ = base_energy_;
   taught_ = true;
   fast_ready_ = false;
   *resolve = true;
@@ -283,6 +286,9 @@ Status Session::resolve_range(int first, int count) {
       continue;
     }
     const bool has_previous = t > 0 && solved_[t - 1];
+    // Its own earlier pose too (the base solve's): with the sliders, most of the answer already.
+    if (poses_.col(t).head<9>().squaredNorm() > 0.0)
+      fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
     solve_fast_frame(t, has_previous && smoothness() > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
   }
   return Status::Ok();
@@ -328,13 +334,14 @@ void Session::solve_fast_frame(int t, const double* anchor, double anchor_weight
 Status Session::smooth_sweep(int first, int count, bool backward, double relaxation) {
   Status st = need_frames("smooth sweep", first, count);
   if (!st.ok()) return st;
-  if (options_.method != SolveMethod::kFast || !fast_ready_)
+  if (options_.method != SolveMethod::kFast || !(fast_ready_ || has_base_))
     return Status::Error(StatusCode::kNotReady, "smooth sweep: solve the take with the fast method first");
   for (int t = first; t < first + count; ++t)
     if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "smooth sweep: frame " + std::to_string(t) + " is not solved yet");
   if (!(relaxation > 0.0 && relaxation < 2.0))
     return Status::Error(StatusCode::kInvalidArgument, "smooth sweep: relaxation must be in (0, 2)");
   if (smoothness() <= 0.0) return Status::Ok();  // nothing couples the frames
+  prepare_fast();  // after teach, the model changed and a re-solve may start with the sweeps
   const int p = frame_count();
   anchor_.resize(space_.slider_count);
   for (int c = 0; c < count; ++c) {

@@ -7,8 +7,8 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
-import { DEFAULT_NEUTRAL, REALIGN_MODES, SOLVE_DEFAULTS, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
-import { fastSolveSteps, runFastSolveStep } from '../solver/fast-solve-steps';
+import { DEFAULT_NEUTRAL, DEFAULT_TEACH_MODE, REALIGN_MODES, SOLVE_DEFAULTS, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
+import { fastSolveSteps, resolveSteps, runFastSolveStep } from '../solver/fast-solve-steps';
 import { loadFacecapCase, REPO_ROOT, weightMae } from '../solver/facecap-ground-truth';
 import type { RetargetPoints } from '../solver/retarget-input';
 import type { SolverSession } from '../solver/glissoir-api';
@@ -94,6 +94,36 @@ export function measureCorrectionReblend(session: SolverSession, space: RigSpace
     addKeyMs: addMs.map((ms) => round(ms, 4)),
     moveKeyMs: moveMs.map((ms) => round(ms, 4)),
   };
+}
+
+/**
+ * Keys that teach on the solved default take (core/teach.h), as the worker runs them after each edit: a key with the
+ * recorded values at a frame, then teach + the re-solve of the whole take; for 1, 2 and 3 keys (each timed), then
+ * the keys removed one by one (each a teach from the same base). Seconds, and the weight MAE after each.
+ */
+export function measureTeaching(session: SolverSession, frames: number, recorded: Float64Array, n: number, smoothSweeps: number) {
+  const keyFrames = [Math.min(40, frames - 1), Math.min(1500, frames - 1), Math.min(3300, frames - 1)];
+  const mae = (curves: Float64Array) => round(weightMae(curves, recorded, n, frames), 4);
+  const before = mae(session.curves());
+  const teachOnce = () => {
+    const t0 = performance.now();
+    const report = session.teach(DEFAULT_TEACH_MODE);
+    if (report.resolve) for (const step of resolveSteps(frames, 250, session.smoothness(), smoothSweeps)) runFastSolveStep(session, step);
+    return (performance.now() - t0) / 1000;
+  };
+  const seconds: number[] = [];
+  const maeAfter: number[] = [];
+  for (const t of keyFrames) {
+    session.setCorrection(t, recorded.slice(t * n, (t + 1) * n));
+    seconds.push(round(teachOnce(), 4));
+    maeAfter.push(mae(session.blendedCurves().values));
+  }
+  const undoSeconds: number[] = [];
+  for (const t of [...keyFrames].reverse()) {
+    session.removeCorrection(t);
+    undoSeconds.push(round(teachOnce(), 4));
+  }
+  return { mode: DEFAULT_TEACH_MODE, frames, keyFrames, maeBefore: before, maeAfterKeys: maeAfter, teachAndResolveSeconds: seconds, medianSeconds: round(median(seconds), 4), removeKeySeconds: undoSeconds, restoredExactly: mae(session.curves()) === before };
 }
 
 export async function benchCommand(args: string[]): Promise<number> {
@@ -251,6 +281,7 @@ export async function benchCommand(args: string[]): Promise<number> {
   // The default of the app and the CLI (docs/solver.md): the actor neutral with its identity estimated (auto) on a
   // sample of the take, then the whole take, chunked as the worker does; best of three, identity included.
   const actorRuns: number[] = [];
+  let teaching: ReturnType<typeof measureTeaching> | null = null;
   let actor: { summary: ReturnType<SolverSession['summary']>; curves: Float64Array; identity: ReturnType<SolverSession['estimateIdentity']> } | null = null;
   for (let run = 0; run < 3; run++) {
     const session = api.createSession();
@@ -262,6 +293,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     for (const step of fastSolveSteps(frames, 500, session.smoothness(), applied.smoothSweeps)) runFastSolveStep(session, step);
     actorRuns.push((performance.now() - t0) / 1000);
     actor = { summary: session.summary(), curves: session.curves(), identity };
+    if (run === 2) teaching = measureTeaching(session, frames, recorded, n, applied.smoothSweeps);
     session.dispose();
   }
   const actorSeconds = Math.min(...actorRuns);
@@ -274,6 +306,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     framesPerSecond: round(frames / actorSeconds),
     energyRealigned: round(actor!.summary.energyRealigned),
     weightMae: round(weightMae(actor!.curves, recorded, n, frames), 4),
+    teaching,
   };
   const fastFps = frames / fastSeconds;
   const equalEnergy = runReferenceToEnergy(Math.min(frames, 100), 2000, 60);

@@ -38,9 +38,20 @@ export function fastSolveSteps(frames: number, chunkFrames: number, smoothness: 
   return steps;
 }
 
-/** The re-solve after keys taught (SolverSession.teach): the same steps, the first pass warm-started per frame. */
+/** Sweeps of a re-solve after keys taught, at most (the base solve was already smoothed). */
+export const RESOLVE_SWEEPS = 2;
+
+/**
+ * The re-solve after keys taught (SolverSession.teach), every frame starting from its own base solve (sliders and
+ * pose). Without smoothing: one pass, each frame re-solved on its own. With smoothing the base is already smooth and
+ * close: two sweeps (backward over-relaxed, then forward plain) and no causal pass. Measured (2026-12-17, facecap's
+ * take as another actor with 0.5 mm noise and 5% of points missing, three keys): the full recipe (causal pass + 4
+ * sweeps) gave weight MAE 0.0661 in 0.49 s, two sweeps 0.0665 in 0.18 s, one sweep 0.0747.
+ */
 export function resolveSteps(frames: number, chunkFrames: number, smoothness: number, smoothSweeps: number): FastSolveStep[] {
-  return fastSolveSteps(frames, chunkFrames, smoothness, smoothSweeps).map((s) => (s.kind === 'solve' ? { ...s, kind: 'resolve' } : s));
+  const steps = fastSolveSteps(frames, chunkFrames, smoothness, Math.min(RESOLVE_SWEEPS, smoothSweeps));
+  const sweeps = steps.filter((s) => s.kind === 'sweep');
+  return sweeps.length > 0 ? sweeps : steps.map((s) => ({ ...s, kind: 'resolve' }));
 }
 
 export function runFastSolveStep(session: SolverSession, step: FastSolveStep): void {

@@ -137,7 +137,8 @@ export class SolverService {
       let cancelled = false;
       if (report.resolve) {
         // The same steps as the solve, the first pass warm-started per frame from the solve the keys teach from.
-        for (const step of resolveSteps(s.frameCount, chunkFrames ?? 1000, s.smoothness(), settings.smoothSweeps)) {
+        // Chunks small enough that a newer edit's cancel is read within a few tens of milliseconds.
+        for (const step of resolveSteps(s.frameCount, chunkFrames ?? 250, s.smoothness(), settings.smoothSweeps)) {
           runFastSolveStep(s, step);
           await context.yieldToMessages();
           if (context.isCancelled()) {

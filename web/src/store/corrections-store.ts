@@ -97,7 +97,8 @@ export interface CorrectionsState {
   setRedrawMs(ms: number | null): void;
   setBlendPending(pending: boolean): void;
   setTeachPending(pending: boolean): void;
-  setTeachResult(result: (TeachReport & { solverMs: number; ms: number }) | { error: string }): void;
+  /** What the keys taught, and the keys' reach as the re-solved take's blend computed it. */
+  setTeachResult(result: (TeachReport & { solverMs: number; ms: number }) | { error: string }, influence?: KeyInfluence[]): void;
   setMoved(moved: Float32Array | null): void;
 }
 
@@ -183,7 +184,8 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
     setTeachPending: (teachPending) => {
       if (get().teachPending !== teachPending) set({ teachPending });
     },
-    setTeachResult: (result) => ('error' in result ? set({ blendError: result.error }) : set({ lastTeach: result, blendError: null })),
+    setTeachResult: (result, influence) =>
+      'error' in result ? set({ blendError: result.error }) : set({ lastTeach: result, blendError: null, ...(influence ? { influence } : {}) }),
     setMoved: (moved) => set({ moved }),
   };
 });

@@ -200,11 +200,10 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
   if (result.cancelled || signal.aborted || session !== owner) return;  // a newer edit (or solve) takes over
   const solved: SliderCurves = { ...owner.shape, values: result.automatic, head: result.head };
   const curves: SliderCurves = { ...owner.shape, values: result.curves, head: result.head };
-  expectRedraw(curves, started);
+  // (The redraw figure stays the instant blend's: this second state is timed by lastTeach.)
   timelineStore.getState().setTaught(solved, Float32Array.from(result.residuals), curves, result.corrections > 0 ? Float32Array.from(result.mask) : null);
   correctionsStore.getState().setMoved(movedPerFrame(before, result.curves, owner.shape.sliderNames.length));
-  correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, ms: performance.now() - started });
-  correctionsStore.getState().setBlendResult({ ms: performance.now() - started, solverMs: result.blendMilliseconds, applyMs: 0, influence: result.influence });
+  correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, ms: performance.now() - started }, result.influence);
   if (edit === editCount) correctionsStore.getState().setTeachPending(false);
 }
 
