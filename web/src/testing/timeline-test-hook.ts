@@ -61,6 +61,8 @@ export function timelineTestApi() {
     /** True while only the re-solve after the keys taught is pending (the instant blend is shown). */
     teachPending: () => correctionsStore.getState().teachPending,
     lastTeach: () => correctionsStore.getState().lastTeach,
+    /** Per key, the frames its blend reaches, as [first, last] runs. */
+    influence: () => correctionsStore.getState().influence,
     /** Per frame, how much the last edit moved the shown curves (max over sliders), as the key track draws it. */
     moved: () => Array.from(correctionsStore.getState().moved ?? []),
     /**
