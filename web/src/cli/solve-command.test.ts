@@ -35,6 +35,29 @@ function maeAgainstRecorded(doc: ReturnType<typeof parseCurves>): number {
 const base = ['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--performance', join(PUBLIC_RIGS, 'facecap-track-97.csv'), '--fps', '30', '--map', join(PUBLIC_RIGS, 'facecap97-facecap.map.json')];
 
 describe('glissoir solve', () => {
+  it('keys teach the solve (--teach points, the default): three keys with the recorded values bring the whole take closer', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-teach-'));
+    const header = readFileSync(join(SHARED_DATA, 'facecap_weights.csv'), 'utf8').split(/\r?\n/)[0].split(',').slice(1);
+    const recorded = readRecordedWeights(join(SHARED_DATA, 'facecap_weights.csv'), header);
+    const keys = join(dir, 'k.json');
+    const key = (t: number) => ({ frame: t, values: Object.fromEntries(header.map((name, j) => [name, recorded[t * header.length + j]])) });
+    writeFileSync(keys, JSON.stringify({ corrections: [key(60), key(170), key(280)] }));
+    const solveWith = async (teach: string) => {
+      const out = join(dir, `${teach}.json`);
+      const { code, out: line } = await run([...base, '--out', out, '--neutral', 'mean', '--corrections', keys, '--teach', teach]);
+      expect(code).toBe(0);
+      return { report: JSON.parse(line), mae: maeAgainstRecorded(parseCurves(readFileSync(out, 'utf8'), `${teach}.json`)) };
+    };
+    const off = await solveWith('off');
+    const taught = await solveWith('points');
+    console.log(`glissoir solve --teach: weight MAE with three keys ${off.mae.toFixed(4)} (off) -> ${taught.mae.toFixed(4)} (points), taught ${JSON.stringify(taught.report.taught)}`);
+    expect(off.report).toMatchObject({ teach: 'off' });
+    expect(off.report.taught).toBeUndefined();
+    expect(taught.report).toMatchObject({ teach: 'points', taught: { keys: 3 } });
+    expect(taught.report.taught.offsetChange).toBeGreaterThan(0);
+    expect(taught.mae).toBeLessThan(0.6 * off.mae);
+  });
+
   it('solves facecap back to its recorded weights and writes a glissoir.curves file', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
     const out = join(dir, 'c.json');
@@ -128,6 +151,7 @@ describe('glissoir solve', () => {
     await expect(run([...base, '--out', '/tmp/x.json', '--neutral', 'median'])).rejects.toThrow('--neutral "median": expected mean | mean-zones | rbf | rbf-zones');
     await expect(run([...base, '--out', '/tmp/x.json', '--smooth', '0.5', '--smooth-sweeps', 'many'])).rejects.toThrow('--smooth-sweeps "many": expected a number >= 0');
     await expect(run([...base, '--out', '/tmp/x.json', '--correction-mode', 'replace'])).rejects.toThrow('--correction-mode "replace": expected blend | offset');
+    await expect(run([...base, '--out', '/tmp/x.json', '--teach', 'all'])).rejects.toThrow('--teach "all": expected off | points | sliders');
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
     const keys = join(dir, 'k.json');
     writeFileSync(keys, JSON.stringify({ corrections: [{ frame: 12, values: { noSuchSlider: 1 } }] }));
