@@ -88,3 +88,40 @@ test('the viewer draws on demand: nothing while idle, a frame when a slider or t
   await expect.poll(framesInASecond, { timeout: 90_000 }).toBe(0);
   expect(errors).toEqual([]);
 });
+
+test('a refused performance file changes nothing: the solved take stays loaded, bound, keyed and solvable', async ({ page }) => {
+  test.setTimeout(120_000);
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 60_000 });
+  const timeline = <T>(fn: (t: { curveValue(s: string, f: number): number | null; keys(): number[]; blendPending(): boolean }) => T) => callHook(page, 'timeline', fn);
+  await callHook(page, 'timeline', (t: { seek(f: number): void }) => t.seek(40));
+  await page.keyboard.press('k');
+  await expect.poll(() => timeline((t) => t.keys())).toEqual([40]);
+  await expect.poll(() => timeline((t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+  const jaw = await timeline((t) => t.curveValue('jawOpen', 55));
+
+  for (const bad of [
+    { name: 'truncated.csv', mimeType: 'text/csv', buffer: Buffer.from('frame,time,a_x,a_y\n0,0,1') },
+    { name: 'photo.csv', mimeType: 'text/csv', buffer: Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a, 0, 0, 0, 13]) },
+  ]) {
+    await page.getByTestId('performance-file-input').setInputFiles(bad);
+    await expect(page.getByTestId('performance-status')).toContainText(bad.name);
+    await expect(page.getByTestId('performance-status')).toContainText('kept openface-test.csv');
+    // The picker names the take still there, the map is still bound, the curves and the key are still on the timeline.
+    await expect(page.getByTestId('demo-performance-select')).toHaveValue('openface-test');
+    await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+    expect(await timeline((t) => t.keys())).toEqual([40]);
+    expect(await timeline((t) => t.curveValue('jawOpen', 55))).toBe(jaw);
+    await expect(page.getByTestId('solve-start')).toBeEnabled();
+  }
+  // And the kept take solves again.
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 60_000 });
+  await expect.poll(() => timeline((t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+  expect(await timeline((t) => t.keys())).toEqual([40]);
+  expect(errors).toEqual([]);
+});

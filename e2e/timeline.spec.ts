@@ -132,6 +132,7 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   const keyFrame = 120;
   await timeline(page, (t) => t.seek(120));
   const solvedJaw = (await timeline(page, (t) => t.curveValue('jawOpen', 120)))!;
+  const before121 = (await timeline(page, (t) => t.curveValue('jawOpen', 121)))!;
   const posed = Math.min(1, solvedJaw + 0.35);
   await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), posed);
   await page.getByTestId('timeline-canvas').hover();
@@ -239,6 +240,7 @@ test('export at once after K and reopen at once, the main thread 4× slower: the
   await timeline(page, (t) => t.seek(120));
   await expect.poll(() => timeline(page, (t) => t.frame())).toBe(120);
   const solvedJaw = (await timeline(page, (t) => t.curveValue('jawOpen', 120)))!;
+  const before121 = (await timeline(page, (t) => t.curveValue('jawOpen', 121)))!;
   const posed = Math.min(1, solvedJaw + 0.35);
   await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), posed);
   await page.getByTestId('timeline-canvas').hover();
@@ -251,7 +253,8 @@ test('export at once after K and reopen at once, the main thread 4× slower: the
   expect(json.corrections.map((c: { frame: number }) => c.frame)).toEqual([120]);
   const jaw: number[] = json.sliders.find((s: { name: string }) => s.name === 'jawOpen').values;
   expect(jaw[120]).toBeCloseTo(posed, 5);
-  expect(Math.abs(jaw[121] - (await timeline(page, (t) => t.solvedValue('jawOpen', 121)))!)).toBeGreaterThan(0.01); // the blend, not the key alone
+  // The key reached its neighbour too (the blend, and the re-solve with what it taught), not only its own frame.
+  expect(Math.abs(jaw[121] - before121)).toBeGreaterThan(0.01);
   // The file is what the timeline shows, every frame.
   await expect.poll(() => timeline(page, (t) => t.blendPending())).toBe(false);
   const shown = await timeline(page, (t) => Array.from({ length: 335 }, (_, f) => t.curveValue('jawOpen', f)!));
@@ -357,4 +360,45 @@ test('curve editor: the wheel zooms time about the pointer, Shift+wheel zooms va
   await page.mouse.up({ button: 'right' });
   await expect.poll(async () => (await view())!.frameStart).toBeGreaterThan(zoomed.frameStart);
   await page.screenshot({ path: 'test-results/timeline/timeline-zoomed.png' });
+});
+
+test('transport keys drive the timeline whatever control has the focus, except a text field', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(100);
+  await timeline(page, (t) => t.seek(10));
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(10);
+  const jaw = page.locator('[data-testid="slider-row"][data-slider="jawOpen"] input[type="range"]');
+  const jawValue = () => jaw.evaluate((e) => (e as HTMLInputElement).value);
+  const before = await jawValue();
+
+  // A slider the artist just touched: the arrows step the frame, not the slider.
+  await jaw.focus();
+  await page.keyboard.press('ArrowRight');
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(11);
+  await page.keyboard.press('Shift+ArrowLeft');
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(1);
+  expect(await jawValue()).toBe(before);
+  // A select: the arrows step, space plays and pauses, and the select keeps its choice.
+  const select = page.getByTestId('correction-teach');
+  const choice = await select.inputValue();
+  await select.focus();
+  await page.keyboard.press('ArrowRight');
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(2);
+  await page.keyboard.press(' ');
+  await expect.poll(() => timeline(page, (t) => t.playing())).toBe(true);
+  await page.keyboard.press(' ');
+  await expect.poll(() => timeline(page, (t) => t.playing())).toBe(false);
+  expect(await select.inputValue()).toBe(choice);
+  // Typing in a text field keeps its keys.
+  const frame = await timeline(page, (t) => t.frame());
+  await page.getByTestId('slider-search').focus();
+  await page.keyboard.type('jaw');
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press(' ');
+  expect(await timeline(page, (t) => t.frame())).toBe(frame);
+  expect(await timeline(page, (t) => t.playing())).toBe(false);
+  await expect(page.getByTestId('slider-search')).toHaveValue('ja w');
+  expect(errors).toEqual([]);
 });

@@ -38,7 +38,7 @@ export class PerformanceController {
 
   async loadDemoPerformance(entry: DemoPerformance): Promise<void> {
     const ticket = ++this.latestLoad;
-    performanceStore.getState().setStatus({ state: 'loading', name: entry.file });
+    performanceStore.getState().setStatus({ state: 'loading', name: entry.file, previous: currentPerformance(performanceStore.getState()) });
     try {
       const response = await fetch(`rigs/${entry.file}`);
       if (!response.ok) throw new Error(`rigs/${entry.file}: HTTP ${response.status}`);
@@ -52,7 +52,7 @@ export class PerformanceController {
 
   async loadPerformanceFile(file: File): Promise<void> {
     const ticket = ++this.latestLoad;
-    performanceStore.getState().setStatus({ state: 'loading', name: file.name });
+    performanceStore.getState().setStatus({ state: 'loading', name: file.name, previous: currentPerformance(performanceStore.getState()) });
     try {
       const performance = await this.importer(await file.arrayBuffer(), file.name);
       if (ticket !== this.latestLoad) return;

@@ -5,7 +5,8 @@ import type { Performance } from '../domain/performance';
 
 export type PerformanceStatus =
   | { state: 'none' }
-  | { state: 'loading'; name: string }
+  /** previous: the take on screen while the new file loads; it stays current until the new one is accepted. */
+  | { state: 'loading'; name: string; previous: Performance | null }
   | { state: 'loaded'; performance: Performance }
   | { state: 'error'; message: string; previous: Performance | null };
 
@@ -28,9 +29,12 @@ export const performanceStore = createStore<PerformanceState>()((set, get) => ({
   },
 }));
 
-/** The performance on screen: the loaded one, or the one kept when a new file failed. */
+/**
+ * The performance on screen: the loaded one, or the one kept while a new file loads and when it failed — a refused
+ * file changes nothing (the take stays loaded, bound, solved and solvable).
+ */
 export function currentPerformance(state: PerformanceState): Performance | null {
   if (state.status.state === 'loaded') return state.status.performance;
-  if (state.status.state === 'error') return state.status.previous;
+  if (state.status.state === 'error' || state.status.state === 'loading') return state.status.previous;
   return null;
 }

@@ -92,22 +92,28 @@ export function revertFrame(): void {
 }
 
 /** What has the keyboard: text entry keeps every key; a slider keeps arrows and space but not K or undo. */
-function focusKind(target: EventTarget | null): 'text' | 'range' | 'none' {
+/**
+ * What has the keyboard focus: a text field the user types in (its keys are its own), or anything else — a slider,
+ * a select, a button, nothing — where the transport keys drive the timeline, not that control (an animator's arrows
+ * step the frame whatever was touched last).
+ */
+function focusKind(target: EventTarget | null): 'text' | 'other' {
   const element = target as HTMLElement | null;
-  if (!element || !element.tagName) return 'none';
-  if (element.isContentEditable || element.tagName === 'TEXTAREA' || element.tagName === 'SELECT') return 'text';
-  if (element.tagName !== 'INPUT') return 'none';
+  if (!element || !element.tagName) return 'other';
+  if (element.isContentEditable || element.tagName === 'TEXTAREA') return 'text';
+  if (element.tagName !== 'INPUT') return 'other';
   const type = (element as HTMLInputElement).type;
-  if (type === 'range') return 'range';
-  return type === 'checkbox' || type === 'button' || type === 'radio' ? 'none' : 'text';
+  return type === 'range' || type === 'checkbox' || type === 'button' || type === 'radio' || type === 'color' || type === 'file' ? 'other' : 'text';
 }
 
-/** Space: play/pause; ←/→: step (Shift: 10 frames); Home/End; K: set a key; Ctrl+Z / Ctrl+Shift+Z: undo/redo. */
+/**
+ * Space: play/pause; ←/→: step (Shift: 10 frames); Home/End; K: set a key; Ctrl+Z / Ctrl+Shift+Z: undo/redo — with
+ * any control focused except a text field (the control's own use of the key is prevented).
+ */
 export function handleTimelineKey(event: KeyboardEvent): boolean {
   const focus = focusKind(event.target);
   if (focus === 'text' || !timelineStore.getState().take) return false;
   const mod = event.ctrlKey || event.metaKey;
-  if (focus === 'range' && !mod && event.key !== 'k' && event.key !== 'K') return false;
   if (event.key === ' ' && !mod) playbackClock.toggle();
   else if (event.key === 'ArrowRight' && !mod) playbackClock.step(event.shiftKey ? 10 : 1);
   else if (event.key === 'ArrowLeft' && !mod) playbackClock.step(event.shiftKey ? -10 : -1);

@@ -1,7 +1,7 @@
 import { useEffect, useState, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
 import { performanceController, type DemoPerformance } from '../app/performance-controller';
-import { performanceStore } from '../store/performance-store';
+import { currentPerformance, performanceStore } from '../store/performance-store';
 
 const PERFORMANCE_FILE = /\.(csv|trc|c3d|json)$/i;
 const isPerformanceFile = (f: File) => PERFORMANCE_FILE.test(f.name) && !/\.rig\.json$/i.test(f.name) && !/\.map\.json$/i.test(f.name);
@@ -11,6 +11,7 @@ export function PerformancePicker() {
   const [demos, setDemos] = useState<DemoPerformance[]>([]);
   const [selected, setSelected] = useState('');
   const status = useStore(performanceStore, (s) => s.status);
+  const shown = useStore(performanceStore, (s) => currentPerformance(s));
 
   useEffect(() => {
     performanceController
@@ -41,6 +42,11 @@ export function PerformancePicker() {
     return () => window.removeEventListener('drop', drop, { capture: true });
   }, []);
 
+  // A refused file changes nothing: the picker goes back to the take still loaded.
+  useEffect(() => {
+    if (status.state === 'error') setSelected(performanceController.demo && shown ? performanceController.demo.id : '');
+  }, [status, shown]);
+
   const chooseDemo = (event: ChangeEvent<HTMLSelectElement>) => {
     const entry = demos.find((p) => p.id === event.target.value);
     setSelected(event.target.value);
@@ -60,7 +66,7 @@ export function PerformancePicker() {
       <label>
         Performance{' '}
         <select value={selected} onChange={chooseDemo} data-testid="demo-performance-select">
-          <option value="">{selected ? '' : status.state === 'loaded' ? status.performance.source : '—'}</option>
+          <option value="">{selected ? '' : (shown?.source ?? '—')}</option>
           {demos.map((p) => (
             <option key={p.id} value={p.id}>
               {p.name}
@@ -75,7 +81,7 @@ export function PerformancePicker() {
       <span data-testid="performance-status" className={`performance-status ${status.state === 'error' ? 'error' : 'muted'}`} title={status.state === 'error' ? status.message : undefined}>
         {status.state === 'loading' && `loading ${status.name}…`}
         {status.state === 'loaded' && `${status.performance.source}: ${status.performance.pointNames.length} points, ${status.performance.frameCount} frames`}
-        {status.state === 'error' && status.message}
+        {status.state === 'error' && `${status.message} — ${status.previous ? `kept ${status.previous.source}` : 'no performance loaded'}`}
       </span>
     </div>
   );
