@@ -358,7 +358,11 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
     if (m == 0) continue;
     anchor_ /= m;
     before_sweep_ = curves_.col(t);
-    solve_fast_frame(t, anchor_.data(), m);  // warm-started from its own solution
+    // Warm-started from its own solution: its sliders and, in a re-solve after teach, its own pose too (the solve
+    // this sweep refines found it; the pose of the frame solved just before is a frame away from it).
+    if (has_base_ && poses_.col(t).head<9>().squaredNorm() > 0.0)
+      fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
+    solve_fast_frame(t, anchor_.data(), m);
     if (relaxation != 1.0) {
       // Projected over-relaxation: S <- clamp(S_old + omega (S_gs - S_old)).
       for (int j = 0; j < space_.slider_count; ++j)
