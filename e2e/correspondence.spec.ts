@@ -87,11 +87,23 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await page.keyboard.press('Delete');
   await expect(page.getByTestId('bound-count')).toHaveText('67 / 68 bound');
   {
+    // Out of bind mode (Esc) a click on the face is the start of an orbit: it never binds, even with a point selected.
+    await page.keyboard.press('Escape');
+    await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'false');
+    expect(await hook(page, (c) => c.selected())).toBe('P30');
     await settle(page);
     const box = (await page.getByTestId('viewer-canvas').boundingBox())!;
     const at = await hook(page, (c, ref) => c.clickPointFor(ref as Ref), shippedRef('P30'));
     await page.mouse.click(box.x + at!.x, box.y + at!.y);
+    await settle(page);
+    await expect(page.getByTestId('bound-count')).toHaveText('67 / 68 bound');
+    expect(await hook(page, (c) => c.binding('P30'))).toBeNull();
+    // B enters bind mode: the same click binds.
+    await page.keyboard.press('b');
+    await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'true');
+    await page.mouse.click(box.x + at!.x, box.y + at!.y);
     await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+    expect(await hook(page, (c) => c.binding('P30'))).toEqual(shippedRef('P30'));
   }
 
   // Auto-suggest from 5 anchors against the shipped map (made from 7 anchors): how many points land on the same

@@ -132,17 +132,19 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   const keyFrame = 120;
   await timeline(page, (t) => t.seek(120));
   const solvedJaw = (await timeline(page, (t) => t.curveValue('jawOpen', 120)))!;
-  const before121 = (await timeline(page, (t) => t.curveValue('jawOpen', 121)))!;
+  const neighbours = [(await timeline(page, (t) => t.curveValue('jawOpen', 119)))!, (await timeline(page, (t) => t.curveValue('jawOpen', 121)))!];
   const posed = Math.min(1, solvedJaw + 0.35);
   await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), posed);
   await page.getByTestId('timeline-canvas').hover();
   await page.keyboard.press('k');
   await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([keyFrame]);
-  await expect.poll(() => timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(posed, 6);
+  // The instant blend, then the take re-solved with what the key taught: read once both are on the timeline.
+  await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+  expect(await timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(posed, 6);
+  expect(Math.abs((await timeline(page, (t) => t.curveValue('jawOpen', 119)))! - neighbours[0])).toBeGreaterThan(0.01); // neighbouring frames change
+  expect(Math.abs((await timeline(page, (t) => t.curveValue('jawOpen', 121)))! - neighbours[1])).toBeGreaterThan(0.01);
   const delta = (await timeline(page, (t) => t.correctionDelta()))!;
-  expect(delta[keyFrame + 1]).toBeGreaterThan(0.01); // neighbouring frames change
-  expect(delta[keyFrame - 1]).toBeGreaterThan(0.01);
-  expect(delta.filter((d) => d < 1e-9).length).toBeGreaterThan(100); // frames far from the key do not
+  expect(delta.filter((d) => d < 1e-9).length).toBeGreaterThan(100); // frames the key does not reach keep the solve
   // How long the re-blend took is a figure printed here (and in `npm run bench`), not an assertion: the machines are
   // shared and noisy, and the round trip waits for a main thread that renders WebGL in software (SwiftShader).
   const blend = await timeline(page, (t) => ({ total: t.lastBlendMs()!, solver: t.lastSolverBlendMs()!, apply: t.lastApplyMs()! }));

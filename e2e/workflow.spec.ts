@@ -138,6 +138,8 @@ test('a new user goes from the start page to an exported, corrected take', async
   for (const c of corrections) {
     await expect.poll(() => hook(page, (h, a) => h.timeline.curveValue((a as string[])[0], Number((a as string[])[1])), [c.slider, String(c.frame)]), { timeout: 20_000 }).toBeCloseTo(c.value, 6);
   }
+  // Once the re-solve with what the keys taught is on the timeline too.
+  await expect.poll(() => hook(page, (h) => h.timeline.blendPending()), { timeout: 60_000 }).toBe(false);
   const delta = (await hook(page, (h) => h.timeline.correctionDelta()))!;
   console.log(`workflow: correction changes frame 30 by ${delta[30].toFixed(3)}, frame 75 by ${delta[75].toFixed(3)}, frame 0 by ${delta[0].toExponential(1)}`);
   // Each key moved its frame by 0.3 (asserted above); the keys taught the solve, which was re-solved and moved part of

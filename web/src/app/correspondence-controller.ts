@@ -110,7 +110,7 @@ export class CorrespondenceController {
       down = e.button === 0 ? { x: e.clientX, y: e.clientY } : null;
     };
     const onUp = (e: PointerEvent) => {
-      if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < CLICK_SLOP_PX) this.click(e.clientX, e.clientY);
+      if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < CLICK_SLOP_PX) this.click(e.clientX, e.clientY, e.altKey);
       down = null;
     };
     const onMove = (e: PointerEvent) => this.hoverAt(e.clientX, e.clientY);
@@ -122,8 +122,12 @@ export class CorrespondenceController {
     const onKey = (e: KeyboardEvent) => {
       const target = e.target as HTMLElement | null;
       if (target && (target.tagName === 'INPUT' || target.tagName === 'SELECT' || target.tagName === 'TEXTAREA')) return;
-      const { selected } = correspondenceStore.getState();
-      if (e.key === 'Escape' && selected) correspondenceStore.getState().select(null);
+      const { selected, bindMode } = correspondenceStore.getState();
+      // Esc leaves bind mode first, then deselects; B toggles bind mode.
+      if (e.key === 'Escape' && bindMode) correspondenceStore.getState().setBindMode(false);
+      else if (e.key === 'Escape' && selected) correspondenceStore.getState().select(null);
+      if ((e.key === 'b' || e.key === 'B') && !e.ctrlKey && !e.metaKey && !e.altKey && correspondenceStore.getState().map)
+        correspondenceStore.getState().setBindMode(!bindMode);
       if ((e.key === 'Delete' || e.key === 'Backspace') && selected) this.unbind(selected);
     };
     window.addEventListener('keydown', onKey);
@@ -298,8 +302,11 @@ export class CorrespondenceController {
     }
   }
 
-  /** A click: on a tracked point selects it; on the rig binds the selected point to the nearest vertex. */
-  click(clientX: number, clientY: number): void {
+  /**
+   * A click: on a tracked point selects it; on the rig, in bind mode (or with Alt), binds the selected point to the
+   * nearest vertex. Out of bind mode a click on the rig changes nothing: it is the start of an orbit.
+   */
+  click(clientX: number, clientY: number, alt = false): void {
     const store = correspondenceStore.getState();
     const index = this.pointAt(clientX, clientY);
     if (index >= 0 && store.map) {
@@ -307,6 +314,7 @@ export class CorrespondenceController {
       return;
     }
     if (!this.viewer || !this.rig || !store.map || !store.selected) return;
+    if (!store.bindMode && !alt) return;
     const hit = this.viewer.raycast(clientX, clientY, this.skin)[0];
     const vertex = hit && this.rig.pickedVertex(hit);
     if (!vertex) return;
@@ -323,7 +331,10 @@ export class CorrespondenceController {
     store.editMap(`${was ? 'rebind' : 'bind'} ${name}`, bindPoint(store.map, name, vertex));
     store.setSuggestion(null);
     store.setMessage({ kind: 'info', text: `${name} → ${vertex.mesh}/${vertex.primitive}/${vertex.vertex}` });
-    store.select(this.nextToPick(name));
+    // In bind mode the next point in picking order is selected, ready for the next click; bind mode ends with the map.
+    const next = this.nextToPick(name);
+    store.select(store.bindMode ? next : name);
+    if (!next) store.setBindMode(false);
   }
 
   unbind(name: string): void {

@@ -20,6 +20,12 @@ export interface CorrespondenceState {
   placement: 'beside' | 'over';
   allLinks: boolean;
   message: EditorMessage | null;
+  /**
+   * Bind mode: a click on the rig binds the selected point (then the next one in picking order is selected). Off, a
+   * click on the rig never changes the map (it starts an orbit, or nothing); Alt+click binds once either way.
+   */
+  bindMode: boolean;
+  setBindMode(on: boolean): void;
   /** Replaces the map without history (a new performance or rig). */
   resetMap(map: EditableMap | null): void;
   /** A named edit: the previous map goes to the history. */
@@ -44,7 +50,11 @@ export const correspondenceStore = createStore<CorrespondenceState>()((set, get)
   placement: 'beside',
   allLinks: false,
   message: null,
-  resetMap: (map) => set({ map, history: [], selected: null, hovered: null, suggestion: null }),
+  bindMode: false,
+  setBindMode: (bindMode) => {
+    if (get().bindMode !== bindMode) set({ bindMode });
+  },
+  resetMap: (map) => set({ map, history: [], selected: null, hovered: null, suggestion: null, bindMode: false }),
   editMap: (label, map) => {
     const { map: previous, history } = get();
     set({ map, history: previous ? [...history, { label, map: previous }].slice(-HISTORY_LIMIT) : history });

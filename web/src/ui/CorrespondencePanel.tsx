@@ -17,6 +17,7 @@ export function CorrespondencePanel() {
   const suggestion = useStore(correspondenceStore, (s) => s.suggestion);
   const message = useStore(correspondenceStore, (s) => s.message);
   const placement = useStore(correspondenceStore, (s) => s.placement);
+  const bindMode = useStore(correspondenceStore, (s) => s.bindMode);
   const allLinks = useStore(correspondenceStore, (s) => s.allLinks);
   const history = useStore(correspondenceStore, (s) => s.history);
   const [newZone, setNewZone] = useState('');
@@ -88,6 +89,15 @@ export function CorrespondencePanel() {
         <button onClick={() => correspondenceController.clearMap()} data-testid="clear-map">
           Clear
         </button>
+        <button
+          className={bindMode ? 'primary' : undefined}
+          aria-pressed={bindMode}
+          onClick={() => store.setBindMode(!bindMode)}
+          title="Bind mode (B): a click on the rig binds the selected point, then the next one is selected; Esc leaves it. Out of it a click on the face only orbits (Alt+click binds once)."
+          data-testid="bind-mode"
+        >
+          {bindMode ? 'Binding… (Esc)' : 'Bind (B)'}
+        </button>
       </div>
       <div className="corr-view">
         <label>
@@ -106,9 +116,13 @@ export function CorrespondencePanel() {
         </p>
       )}
       <p className="muted corr-help">
-        {selected
-          ? `Click the rig where ${selected} goes (Esc: deselect, Delete: unbind).`
-          : 'Select a point (list or cloud), then click the rig to bind it.'}{' '}
+        {bindMode
+          ? selected
+            ? `Bind mode: click the rig where ${selected} goes (Esc: leave bind mode, Delete: unbind).`
+            : 'Bind mode: select a point (list or cloud), then click the rig where it goes.'
+          : selected
+            ? `${selected} selected. Press Bind (B) and click the rig where it goes, or Alt+click; Delete unbinds.`
+            : 'Select a point (list or cloud), press Bind (B), then click the rig where it goes.'}{' '}
         Order: clockwise in closed zones, top to bottom then left to right in open ones.
         {layout && bound < correspondenceController.minAnchors && (
           <>
@@ -116,7 +130,16 @@ export function CorrespondencePanel() {
             {layout.anchors.map((a, k) => {
               const name = map.points.find((p) => Number(/(\d+)$/.exec(p.name)?.[1]) === a.index)?.name;
               return name ? (
-                <button key={a.index} className="link" onClick={() => store.select(name)} data-testid={`anchor-${name}`}>
+                <button
+                  key={a.index}
+                  className="link"
+                  onClick={() => {
+                    // Choosing an anchor to bind is asking to bind it: bind mode on.
+                    store.select(name);
+                    store.setBindMode(true);
+                  }}
+                  data-testid={`anchor-${name}`}
+                >
                   {name} ({a.label}){k < layout.anchors.length - 1 ? ',' : ''}
                 </button>
               ) : null;
