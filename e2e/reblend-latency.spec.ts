@@ -45,6 +45,8 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
   ];
   const figures: { redraw: number; solver: number; teach: number; taught: number }[] = [];
   for (const edit of edits) {
+    // The previous edit's second state (the take re-solved with what the keys taught) first.
+    await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
     await timeline(page, (t) => t.clearRedrawMs());
     await timeline(page, (t, frame) => t.seek(frame), edit.frame);
     await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), edit.jaw);
@@ -53,6 +55,8 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     // reaction time passes, so the key's figure does not carry the slider's own frame still being drawn in software.
     await settle(page);
     await page.waitForTimeout(250);
+    // The pose is on the rig as K is pressed (a reply landing meanwhile keeps it: playback-driver.ts).
+    expect((await callHook(page, null, (g: { sliderValues(): number[]; sliderNames(): string[] }) => g.sliderValues()[g.sliderNames().indexOf('jawOpen')]))).toBeCloseTo(edit.jaw, 2);
     await page.keyboard.press('k');
     await expect.poll(() => timeline(page, (t) => t.lastRedrawMs())).not.toBeNull();
     // Then the keys teach the solve and the worker re-solves the take: wait for that second state before reading.

@@ -18,6 +18,8 @@ export class PlaybackDriver {
   private mappedFor: string[] | null = null;
   private raf = 0;
   private last = 0;
+  /** What the driver last put on the rig, and at which frame: a rig that differs from it was posed by the artist. */
+  private written: { frame: number; values: ArrayLike<number> } | null = null;
   private readonly unsubscribe: () => void;
 
   constructor(
@@ -32,10 +34,25 @@ export class PlaybackDriver {
     });
   }
 
+  /**
+   * New curves (a solve, a re-blend, the take re-solved after a key taught it): the current frame shows them — unless
+   * the artist has posed the rig at this frame since the driver last wrote it, and the pose is not what the new
+   * curves say there: a re-solve landing seconds after a key must not wipe the next pose being made. Moving to
+   * another frame (or playing) puts the curves back on the rig as always.
+   */
   setCurves(curves: SliderCurves | null): void {
     this.curves = curves;
     this.mappedFor = null;
-    if (curves) this.writeFrame(this.clock.frame);
+    if (!curves) return;
+    const frame = this.clock.frame;
+    const posed = !this.clock.playing && this.written?.frame === frame && !sameValues(this.sink.current(), this.written.values);
+    if (posed) {
+      const next = this.valuesAt(frame);
+      // The pose became the curves (a key at this frame): it is what the driver shows from now on.
+      if (next && sameValues(next, this.sink.current())) this.written = { frame, values: this.sink.current() };
+      return;
+    }
+    this.writeFrame(frame);
   }
 
   /** Slider values of the curves at a frame, in the sink's order (sliders missing from the curves keep theirs). */
@@ -60,7 +77,10 @@ export class PlaybackDriver {
 
   private writeFrame(frame: number): void {
     const values = this.valuesAt(frame);
-    if (values && values.length > 0) this.sink.write(values);
+    if (values && values.length > 0) {
+      this.sink.write(values);
+      this.written = { frame, values };
+    }
   }
 
   private start(): void {
@@ -79,4 +99,10 @@ export class PlaybackDriver {
     this.raf = 0;
     this.unsubscribe();
   }
+}
+
+function sameValues(a: ArrayLike<number>, b: ArrayLike<number>): boolean {
+  if (a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
 }

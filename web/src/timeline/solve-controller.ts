@@ -194,6 +194,12 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
     return;
   }
   const owner = session;
+  // Nothing to teach and nothing taught before (a solve's first sync, a settings edit without keys): no re-solve.
+  const { keys, lastTeach } = correctionsStore.getState();
+  if (keys.length === 0 && (!lastTeach || lastTeach.keys === 0)) {
+    if (edit === editCount) correctionsStore.getState().setTeachPending(false);
+    return;
+  }
   teachAbort = new AbortController();
   const signal = teachAbort.signal;
   const result: TeachResponse = await client.request('teach', { mode: correctionsStore.getState().settings.teach }, [], undefined, signal);
