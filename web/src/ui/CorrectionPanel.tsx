@@ -3,6 +3,7 @@ import { CORRECTION_MODES, TEACH_MODES, type CorrectionMode, type TeachMode } fr
 import { correctionsStore, undoLabel, type CorrectionSettings } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
+import { LabelledSelect } from './LabelledSelect';
 import { useClock } from './TimelineTransport';
 import './Timeline.css';
 
@@ -45,27 +46,20 @@ const TEACH_TITLES: Record<TeachMode, string> = {
   off: 'The keys correct the frames they reach; the solve itself stays as it is',
 };
 
+const TEACH_LABELS: Record<TeachMode, string> = Object.fromEntries(TEACH_MODES.map((m) => [m, m])) as Record<TeachMode, string>;
+
 function TeachSelect() {
   const teach = useStore(correctionsStore, (s) => s.settings.teach);
   return (
-    <div className="row">
-      <label htmlFor="correction-teach" title={TEACH_TITLES[teach]}>
-        keys teach the solve
-      </label>
-      <select
-        id="correction-teach"
-        value={teach}
-        title={TEACH_TITLES[teach]}
-        data-testid="correction-teach"
-        onChange={(e) => correctionsStore.getState().setSettings({ teach: e.target.value as TeachMode })}
-      >
-        {TEACH_MODES.map((m) => (
-          <option key={m} value={m} title={TEACH_TITLES[m]}>
-            {m}
-          </option>
-        ))}
-      </select>
-    </div>
+    <LabelledSelect
+      id="correction-teach"
+      label="keys teach the solve"
+      labels={TEACH_LABELS}
+      value={teach}
+      title={TEACH_TITLES[teach]}
+      testId="correction-teach"
+      onChange={(v) => correctionsStore.getState().setSettings({ teach: v })}
+    />
   );
 }
 
