@@ -351,6 +351,8 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   const bool zone_stage = realign && mode != RealignMode::kGlobal;
   int it = 0;
   bool pose_converged = false;
+  const int max_iterations =
+      iteration_cap_ > 0 ? std::min(iteration_cap_, options_.max_iterations) : options_.max_iterations;
 
   // Stage 1, the whole-face realignment solved jointly with the sliders (Gauss-Newton on the rigid pose, which is
   // eliminated from each bounded solve): warm-started from the previous frame's pose.
@@ -367,7 +369,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
       pose_valid_ = true;
     }
     apply_pose(target, valid);
-    for (; it < options_.max_iterations; ++it) {
+    for (; it < max_iterations; ++it) {
       solve_sliders(valid, anchor, anchor_weight, true, &hess_dirty);
       const Eigen::Vector3d omega = pose_step_.head<3>(), tau = pose_step_.tail<3>();
       const double angle = omega.norm();
@@ -423,7 +425,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
     if (previous_energy >= 0.0 && std::abs(previous_energy - energy) <= options_.relative_tolerance * previous_energy)
       break;
     previous_energy = energy;
-  } while (it < options_.max_iterations + first_zone_iteration);
+  } while (it < max_iterations + first_zone_iteration);
   result.iterations = it;
   result.energy_realigned = target_energy(target_r_.data(), valid);
   result.energy_fixed = target_energy(target, valid);

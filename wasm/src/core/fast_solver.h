@@ -70,6 +70,9 @@ class FastSolver {
                           double anchor_weight = 1.0);
 
   const FastSolverOptions& options() const { return options_; }
+  // Caps the iterations of the next solve_frame calls below options().max_iterations (0: no cap): a re-solve whose
+  // warm start is its own solution needs a step, not a search (Session::resolve_range, smooth_sweep after teach).
+  void set_iteration_cap(int cap) { iteration_cap_ = cap; }
   // The actor's identity offset (3K, rig units): the model becomes f(S) + offset, the actor's neutral being the
   // rig's plus this field (session.h, estimate_identity). Kept across precompute(); zero by default.
   void set_model_offset(const Eigen::VectorXd& offset);
@@ -101,6 +104,7 @@ class FastSolver {
   const Zones* zones_ = nullptr;
   FastSolverOptions options_;
   int k_ = 0, n_ = 0;
+  int iteration_cap_ = 0;
   double gram_scale_ = 1.0, ridge_ = 0.0, smooth_ = 0.0, sparse_ = 0.0;
   Eigen::MatrixXd gram_;           // M by M, zone-weighted
   Eigen::VectorXd point_weight_;   // K zone weights

@@ -8,6 +8,15 @@
 
 namespace glissoir {
 
+namespace {
+// Gauss-Newton iterations per frame in a re-solve after teach (resolve_range and the sweeps that follow teach), each
+// frame warm-started from its own solve: one pose-and-sliders step, then the bounded solve at the new pose. Measured
+// (2026-12-17, correction-modes.test.ts): the same MAE after 1, 3 and 10 keys as iterating to convergence (to 1e-3 on
+// every case), with a fifth fewer iterations; holding the pose instead doubled the error after one key (0.026 ->
+// 0.054 on facecap's take): the taught face moves every frame's pose.
+constexpr int kResolveIterations = 1;
+}  // namespace
+
 Status Session::set_rig_space(int k, int n, const int* state_offsets, const double* state_values,
                               const double* state_positions, const double* neutral, const double* rest_values) {
   RigSpace space;
@@ -279,6 +288,7 @@ Status Session::resolve_range(int first, int count) {
   if (options_.method != SolveMethod::kFast || !has_base_)
     return Status::Error(StatusCode::kNotReady, "re-solve: teach the fast solve first (resolve_range follows teach)");
   prepare_fast();
+  fast_.set_iteration_cap(kResolveIterations);
   for (int t = first; t < first + count; ++t) {
     if (valid_count_[t] == 0) {
       if (t > 0) curves_.col(t) = curves_.col(t - 1);  // held, as solve_range holds it
@@ -291,6 +301,7 @@ Status Session::resolve_range(int first, int count) {
       fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
     solve_fast_frame(t, has_previous && smoothness() > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
   }
+  fast_.set_iteration_cap(0);
   return Status::Ok();
 }
 
@@ -344,6 +355,7 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
   prepare_fast();  // after teach, the model changed and a re-solve may start with the sweeps
   const int p = frame_count();
   anchor_.resize(space_.slider_count);
+  fast_.set_iteration_cap(taught_ ? kResolveIterations : 0);
   for (int c = 0; c < count; ++c) {
     const int t = backward ? first + count - 1 - c : first + c;
     if (held_[t]) continue;
@@ -369,6 +381,7 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
         curves_(j, t) = space_.clamp(j, before_sweep_[j] + relaxation * (curves_(j, t) - before_sweep_[j]));
     }
   }
+  fast_.set_iteration_cap(0);
   return Status::Ok();
 }
 
