@@ -67,11 +67,13 @@ test('every edit is undoable with labels and shortcuts, autosaved, and restored 
   await page.keyboard.press('Control+z');
   await page.keyboard.press('Control+z');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
-  // The correspondence panel's own Undo goes into the same history.
+  // The one Undo, in the top bar, names what it undoes; the panels have none of their own.
   await page.getByTestId('clear-map').click();
-  await page.getByTestId('correspondence-panel').getByRole('button', { name: 'Undo' }).click();
+  await expect(undo).toHaveText('undo: clear map');
+  await undo.click();
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
-  await expect(undo).toHaveText('undo: undo clear map');
+  await expect(page.getByTestId('history-redo')).toHaveText('redo: clear map');
+  await expect(page.getByTestId('correspondence-panel').getByRole('button', { name: /undo/i })).toHaveCount(0);
 
   // Autosave after the change, then a reload brings the session back, and says so.
   await page.getByTestId('solve-method').selectOption('reference');

@@ -9,8 +9,11 @@ import { summarizeRig } from '../rig/rig-summary';
 import { SceneDriver } from '../rig/scene-driver';
 import { slidersStore } from '../store/sliders-store';
 import { SolverClient } from '../solver/solver-client';
-import { appStore, type RigSummary } from '../store/app-store';
+import { appStore, type RigStatus, type RigSummary } from '../store/app-store';
 import type { RigViewer } from '../viewer/rig-viewer';
+
+/** Asked once a new rig or take has parsed, before it replaces the one on screen: false keeps what is open. */
+export type Approve = () => Promise<boolean>;
 
 export interface DemoRig {
   id: string;
@@ -66,7 +69,12 @@ export class AppController {
     return (await response.json()) as { rigs: DemoRig[]; default: string };
   }
 
-  async loadDemoRig(rig: DemoRig): Promise<void> {
+  /**
+   * approve (every load the user starts): asked once the rig has parsed, before it replaces the one on screen; when
+   * it answers false nothing changes (project-controller.ts asks the user over work a new rig would take away).
+   */
+  async loadDemoRig(rig: DemoRig, approve?: Approve): Promise<void> {
+    const before = appStore.getState().rig;
     appStore.getState().setRig({ state: 'loading', name: rig.file });
     try {
       const response = await fetch(`rigs/${rig.file}`);
@@ -77,16 +85,17 @@ export class AppController {
         if (!side.ok) throw new Error(`rigs/${rig.sidecar}: HTTP ${side.status}`);
         sidecar = { name: rig.sidecar, text: await side.text() };
       }
-      await this.loadRigData(await response.arrayBuffer(), rig.file, sidecar, rig);
+      await this.loadRigData(await response.arrayBuffer(), rig.file, sidecar, rig, approve && { approve, before });
     } catch (error) {
       this.reportRigError(error);
     }
   }
 
-  async loadRigFile(file: File): Promise<void> {
+  async loadRigFile(file: File, approve?: Approve): Promise<void> {
+    const before = appStore.getState().rig;
     appStore.getState().setRig({ state: 'loading', name: file.name });
     try {
-      await this.loadRigData(await file.arrayBuffer(), file.name);
+      await this.loadRigData(await file.arrayBuffer(), file.name, undefined, null, approve && { approve, before });
     } catch (error) {
       this.reportRigError(error);
     }
@@ -96,16 +105,18 @@ export class AppController {
    * Opens dropped or picked files: one .glb/.gltf with an optional NAME.rig.json; a .rig.json alone re-reads the
    * loaded rig with it.
    */
-  async loadRigFiles(files: File[]): Promise<void> {
+  async loadRigFiles(files: File[], approve?: Approve): Promise<void> {
     const rigFile = files.find((f) => /\.(glb|gltf)$/i.test(f.name));
     const sidecarFile = files.find((f) => /\.rig\.json$/i.test(f.name));
+    const before = appStore.getState().rig;
     appStore.getState().setRig({ state: 'loading', name: rigFile?.name ?? sidecarFile?.name ?? 'file' });
+    const asking = approve && { approve, before };
     try {
       const sidecar = sidecarFile ? { name: sidecarFile.name, text: await sidecarFile.text() } : undefined;
       if (rigFile) {
-        await this.loadRigData(await rigFile.arrayBuffer(), rigFile.name, sidecar);
+        await this.loadRigData(await rigFile.arrayBuffer(), rigFile.name, sidecar, null, asking);
       } else if (sidecar && this.rig) {
-        await this.loadRigData(this.rig.data, this.rig.name, sidecar);
+        await this.loadRigData(this.rig.data, this.rig.name, sidecar, null, asking);
       } else {
         const names = files.map((f) => f.name).join(', ') || 'nothing';
         throw new Error(`${names}: not a rig — open a .glb or .gltf file (and optionally its ${sidecarNameFor('NAME.glb')})`);
@@ -125,8 +136,14 @@ export class AppController {
     }
   }
 
-  private async loadRigData(data: ArrayBuffer, name: string, sidecar?: SidecarText, demo: DemoRig | null = null): Promise<void> {
+  private async loadRigData(data: ArrayBuffer, name: string, sidecar?: SidecarText, demo: DemoRig | null = null, asking?: { approve: Approve; before: RigStatus }): Promise<void> {
     const { rig: model, gltf, notes } = await loadRig(data, name, sidecar);
+    if (asking && !(await asking.approve())) {
+      // Declined: the rig on screen stays, its status object too (so nothing that follows the rig rebuilds).
+      disposeScene(gltf.scene);
+      appStore.setState({ rig: asking.before });
+      return;
+    }
     this.rigSource = { demo, sidecar };
     const summary = summarizeRig(name, gltf.scene);
     const previous = this.rig;

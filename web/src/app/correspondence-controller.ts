@@ -49,11 +49,12 @@ export class CorrespondenceController {
   start(): void {
     if (this.started) return;
     this.started = true;
+    // A new rig or take, not a status change: a declined replacement puts the old status back (project-controller).
     appStore.subscribe((state, previous) => {
-      if (state.rig !== previous.rig && state.rig.state === 'loaded') this.onRig();
+      if (state.rig !== previous.rig && state.rig.state === 'loaded' && appController.rig?.gltf !== this.gltf) this.onRig();
     });
     performanceStore.subscribe((state, previous) => {
-      if (state.status !== previous.status && state.status.state === 'loaded') this.onPerformance(state.status.performance);
+      if (state.status !== previous.status && state.status.state === 'loaded' && state.status.performance !== this.performance) this.onPerformance(state.status.performance);
     });
     correspondenceStore.subscribe((state, previous) => {
       if (state.map !== previous.map || state.placement !== previous.placement) this.refreshPlacement();
@@ -170,11 +171,15 @@ export class CorrespondenceController {
     const file = this.rigName ? performanceController.demo?.maps?.[this.rigName] : undefined;
     if (!file) return;
     const performance = this.performance;
+    const fresh = correspondenceStore.getState().map;
     try {
       const response = await fetch(`rigs/${file}`);
       if (!response.ok) throw new Error(`rigs/${file}: HTTP ${response.status}`);
       const text = await response.text();
       if (this.performance !== performance) return; // another performance arrived meanwhile
+      // It replaces only the fresh map it was fetched for: a map put there meanwhile (a project or an undo restored
+      // with the rig) is the user's.
+      if (correspondenceStore.getState().map !== fresh) return;
       this.applyMapText(text, file, false);
     } catch (error) {
       correspondenceStore.getState().setMessage({ kind: 'error', text: (error as Error).message });

@@ -1,7 +1,8 @@
 // Loads performances into the app: the demo ones listed in rigs/index.json ("performances"), or a file the user
 // picks or drops, through the importers (web/src/performance/import-performance.ts). Writes performance-store.
 import type { Performance } from '../domain/performance';
-import { currentPerformance, performanceStore } from '../store/performance-store';
+import { currentPerformance, performanceStore, type PerformanceState } from '../store/performance-store';
+import type { Approve } from './app-controller';
 import { defaultImporter, type PerformanceImporter } from './performance-importer';
 
 export interface DemoPerformance {
@@ -36,26 +37,34 @@ export class PerformanceController {
     return { performances: index.performances ?? [], default: index.defaultPerformance ?? null };
   }
 
-  async loadDemoPerformance(entry: DemoPerformance): Promise<void> {
+  /**
+   * approve (every load the user starts): asked once the take has parsed, before it replaces the one on screen;
+   * when it answers false nothing changes (project-controller.ts asks the user over work a new take would take away).
+   */
+  async loadDemoPerformance(entry: DemoPerformance, approve?: Approve): Promise<void> {
     const ticket = ++this.latestLoad;
+    const before = performanceStore.getState().status;
     performanceStore.getState().setStatus({ state: 'loading', name: entry.file, previous: currentPerformance(performanceStore.getState()) });
     try {
       const response = await fetch(`rigs/${entry.file}`);
       if (!response.ok) throw new Error(`rigs/${entry.file}: HTTP ${response.status}`);
       const performance = await this.importer(await response.arrayBuffer(), entry.file);
       if (ticket !== this.latestLoad) return;
+      if (!(await this.approved(approve, ticket, before))) return;
       this.accept(performance, entry);
     } catch (error) {
       if (ticket === this.latestLoad) this.reportError(error);
     }
   }
 
-  async loadPerformanceFile(file: File): Promise<void> {
+  async loadPerformanceFile(file: File, approve?: Approve): Promise<void> {
     const ticket = ++this.latestLoad;
+    const before = performanceStore.getState().status;
     performanceStore.getState().setStatus({ state: 'loading', name: file.name, previous: currentPerformance(performanceStore.getState()) });
     try {
       const performance = await this.importer(await file.arrayBuffer(), file.name);
       if (ticket !== this.latestLoad) return;
+      if (!(await this.approved(approve, ticket, before))) return;
       this.accept(performance, null);
     } catch (error) {
       if (ticket === this.latestLoad) this.reportError(error);
@@ -65,6 +74,15 @@ export class PerformanceController {
   /** A performance set another way (a project opened or restored) wins over any load still in flight. */
   supersedePendingLoads(): void {
     this.latestLoad++;
+  }
+
+  /** Whether the parsed take may land; declined, the status from before the load comes back (the same object). */
+  private async approved(approve: Approve | undefined, ticket: number, before: PerformanceState['status']): Promise<boolean> {
+    if (!approve) return true;
+    const yes = await approve();
+    if (ticket !== this.latestLoad) return false;
+    if (!yes) performanceStore.setState({ status: before });
+    return yes;
   }
 
   private accept(performance: Performance, demo: DemoPerformance | null): void {

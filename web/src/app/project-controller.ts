@@ -6,20 +6,21 @@ import { boundCount } from '../correspondence/map-editor';
 import { downloadFile } from '../export/download';
 import { readSession, splitState, writeSession, writeSessionNow, type SessionRecords, type StoredSession } from '../project/autosave-db';
 import { sha256Hex } from '../project/content-hash';
-import { clearHistory, historyShortcut, historyStore, onSnapshotApplied, redo, startEditHistory, undo } from '../project/edit-history';
+import { clearHistory, historyShortcut, historyStore, onSnapshotApplied, recordSwap, redoStep, startEditHistory, swapInProgress, undoStep, type ProjectSwap } from '../project/edit-history';
 import type { Performance } from '../domain/performance';
 import type { ProjectDocument, RigReference } from '../project/project-document';
 import { parseProject, PROJECT_EXTENSION, serializeProject } from '../project/project-io';
 import { projectStore } from '../project/project-store';
 import { appStore } from '../store/app-store';
+import { ask } from '../store/confirm-store';
 import { correctionsStore } from '../store/corrections-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore } from '../store/timeline-store';
 import { correctionsSynced } from '../timeline/solve-controller';
-import { appController } from './app-controller';
+import { appController, type Approve, type DemoRig } from './app-controller';
 import { correspondenceController } from './correspondence-controller';
-import { performanceController } from './performance-controller';
+import { performanceController, type DemoPerformance } from './performance-controller';
 import { solverSupervisor } from './solver-supervisor';
 
 const AUTOSAVE_DELAY_MS = 400;
@@ -81,9 +82,109 @@ export class ProjectController {
   }
 
   step(action: 'undo' | 'redo'): string | null {
-    const label = action === 'undo' ? undo() : redo();
-    projectStore.getState().setMessage(label ? { kind: 'info', text: `${action === 'undo' ? 'undid' : 'redid'}: ${label}` } : { kind: 'info', text: `nothing to ${action}` });
+    const { label, done } = action === 'undo' ? undoStep() : redoStep();
+    const verb = action === 'undo' ? 'undid' : 'redid';
+    if (!label) {
+      projectStore.getState().setMessage({ kind: 'info', text: swapInProgress() ? `wait: ${this.swapLabel ?? 'the project'} is still being restored` : `nothing to ${action}` });
+      return null;
+    }
+    this.swapLabel = label;
+    projectStore.getState().setMessage({ kind: 'info', text: `${verb}: ${label}` });
+    done.then(
+      () => this.swapLabel === label && (this.swapLabel = null),
+      (error: Error) => projectStore.getState().setMessage({ kind: 'error', text: `could not ${action} ${label}: ${error.message}` }),
+    );
     return label;
+  }
+
+  // ---------------------------------------------------------------- replacing the take, the rig or the project
+
+  private swapLabel: string | null = null;
+
+  /**
+   * Replaces the take, the rig or the whole project as one undoable edit. `load` does it, calling `approve` once
+   * the new one has parsed and before it lands (a refused file never gets that far: nothing changes, nothing is
+   * asked or recorded), and resolves true when it landed. Over work the replacement takes off screen (solved
+   * curves, correction keys, bindings made by hand) approve asks the user first; undo (Ctrl+Z) restores the project
+   * as it was, redo the one that replaced it.
+   */
+  async replace(what: { kind: 'take' | 'rig' | 'project'; name: string }, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
+    if (swapInProgress()) {
+      projectStore.getState().setMessage({ kind: 'info', text: `wait: ${this.swapLabel ?? 'the project'} is still being restored` });
+      return false;
+    }
+    let before: { doc: ProjectDocument; rig: ArrayBuffer | null } | null = null;
+    const approve: Approve = async () => {
+      const work = workOnScreen();
+      if (work.length > 0) {
+        const shown = what.kind === 'rig' ? appController.rig?.name : currentPerformance(performanceStore.getState())?.source;
+        const yes = await ask({
+          title: `Open ${what.kind === 'project' ? 'the project' : `the ${what.kind}`} ${what.name}?`,
+          lines: [
+            `It replaces ${what.kind === 'project' ? 'the project on screen' : `the ${what.kind} on screen${shown ? ` (${shown})` : ''}`}, with ${joinWords(work)}.`,
+            'Undo (Ctrl+Z) brings it all back.',
+          ],
+          confirm: `Open ${what.name}`,
+          cancel: 'Keep what is open',
+        });
+        if (!yes) {
+          projectStore.getState().setMessage({ kind: 'info', text: `kept the project on screen; ${what.name} was not opened` });
+          return false;
+        }
+      }
+      before = { doc: await this.document(), rig: appController.rig?.data ?? null };
+      return true;
+    };
+    return recordSwap(`open ${what.kind} ${what.name}`, async (): Promise<ProjectSwap | null> => {
+      if (!(await load(approve)) || !before) return null;
+      const was = before;
+      let after: { doc: ProjectDocument; rig: ArrayBuffer | null } | null = null;
+      return {
+        undo: async () => {
+          after = { doc: await this.document(), rig: appController.rig?.data ?? null };
+          await this.restore(was.doc, was.rig, { keepHistory: true });
+        },
+        redo: async () => {
+          if (after) await this.restore(after.doc, after.rig, { keepHistory: true });
+        },
+      };
+    });
+  }
+
+  /** A demo take chosen in the picker, as one undoable edit. */
+  openDemoPerformance(entry: DemoPerformance): Promise<boolean> {
+    return this.replace({ kind: 'take', name: entry.file }, async (approve) => {
+      const shown = currentPerformance(performanceStore.getState());
+      await performanceController.loadDemoPerformance(entry, approve);
+      return landedTake(shown);
+    });
+  }
+
+  /** A take file picked or dropped, as one undoable edit. */
+  openPerformanceFile(file: File): Promise<boolean> {
+    return this.replace({ kind: 'take', name: file.name }, async (approve) => {
+      const shown = currentPerformance(performanceStore.getState());
+      await performanceController.loadPerformanceFile(file, approve);
+      return landedTake(shown);
+    });
+  }
+
+  /** A demo rig chosen in the picker, as one undoable edit. */
+  openDemoRig(entry: DemoRig): Promise<boolean> {
+    return this.replace({ kind: 'rig', name: entry.file }, async (approve) => {
+      const shown = appController.rig;
+      await appController.loadDemoRig(entry, approve);
+      return appController.rig !== shown && appStore.getState().rig.state === 'loaded';
+    });
+  }
+
+  /** Rig files picked or dropped (a .glb/.gltf and/or its sidecar), as one undoable edit. */
+  openRigFiles(files: File[]): Promise<boolean> {
+    return this.replace({ kind: 'rig', name: files.map((f) => f.name).join(' + ') }, async (approve) => {
+      const shown = appController.rig;
+      await appController.loadRigFiles(files, approve);
+      return appController.rig !== shown && appStore.getState().rig.state === 'loaded';
+    });
   }
 
   // ---------------------------------------------------------------- gathering and saving
@@ -150,19 +251,31 @@ export class ProjectController {
 
   // ---------------------------------------------------------------- opening and restoring
 
-  /** Opens a .glissoir.json; a bad file is refused with its field named and nothing changes. */
+  /**
+   * Opens a .glissoir.json; a bad file is refused with its field named and nothing changes. Over work on screen it
+   * asks first, and it is undoable like opening a take.
+   */
   async openProjectText(text: string, fileName: string): Promise<boolean> {
+    let doc: ProjectDocument;
     try {
-      const doc = parseProject(text, fileName);
-      await this.restore(doc, null).catch((error: Error) => {
-        throw new Error(`${fileName}: ${error.message}`);
-      });
-      projectStore.getState().setMessage({ kind: 'info', text: `opened ${fileName}: ${describe(doc)}` });
-      return true;
+      doc = parseProject(text, fileName);
     } catch (error) {
       projectStore.getState().setMessage({ kind: 'error', text: `${(error as Error).message} — the current project is unchanged` });
       return false;
     }
+    return this.replace({ kind: 'project', name: fileName }, async (approve) => {
+      if (!(await approve())) return false;
+      try {
+        await this.restore(doc, null, { keepHistory: true }).catch((error: Error) => {
+          throw new Error(`${fileName}: ${error.message}`);
+        });
+        projectStore.getState().setMessage({ kind: 'info', text: `opened ${fileName}: ${describe(doc)}` });
+        return true;
+      } catch (error) {
+        projectStore.getState().setMessage({ kind: 'error', text: `${(error as Error).message} — the current project is unchanged` });
+        return false;
+      }
+    });
   }
 
   async openProjectFile(file: File): Promise<boolean> {
@@ -192,7 +305,7 @@ export class ProjectController {
   }
 
   /** Puts a (valid) project into the stores: rig, then performance, then map, settings, results, keys. */
-  async restore(doc: ProjectDocument, rigBytes: ArrayBuffer | null): Promise<string[]> {
+  async restore(doc: ProjectDocument, rigBytes: ArrayBuffer | null, options: { keepHistory?: boolean } = {}): Promise<string[]> {
     this.restoring = true;
     const notes: string[] = [];
     try {
@@ -223,7 +336,7 @@ export class ProjectController {
         timelineStore.setState({ solved: null, curves: null, residuals: null, correctionMask: null });
       }
       correctionsStore.setState({ keys: doc.corrections.keys, settings: doc.corrections.settings, past: [], future: [] });
-      clearHistory();
+      if (!options.keepHistory) clearHistory();
       return notes;
     } finally {
       this.restoring = false;
@@ -385,6 +498,29 @@ function samePerformance(a: Performance, b: Performance): boolean {
   if (x.length !== y.length) return false;
   for (let i = 0; i < x.length; i++) if (x[i] !== y[i]) return false;
   return true;
+}
+
+/** What opening another take or rig would take off screen, in words (empty: nothing the user made). */
+export function workOnScreen(): string[] {
+  const work: string[] = [];
+  if (timelineStore.getState().solved) work.push('its solved curves');
+  const keys = correctionsStore.getState().keys.length;
+  if (keys > 0) work.push(`${keys} correction key${keys === 1 ? '' : 's'}`);
+  const { map, history } = correspondenceStore.getState();
+  // Bindings count when made by hand (a shipped or loaded map has no edits) and some are left to lose.
+  const bound = map ? boundCount(map) : 0;
+  if (history.length > 0 && bound > 0) work.push(`${bound} bound point${bound === 1 ? '' : 's'} you edited`);
+  return work;
+}
+
+function joinWords(words: string[]): string {
+  return words.length <= 1 ? words.join('') : `${words.slice(0, -1).join(', ')} and ${words[words.length - 1]}`;
+}
+
+/** Whether a take load replaced `shown` with a new take (false: refused, superseded or the same). */
+function landedTake(shown: Performance | null): boolean {
+  const status = performanceStore.getState().status;
+  return status.state === 'loaded' && status.performance !== shown;
 }
 
 /** One line about a project: what it holds. */

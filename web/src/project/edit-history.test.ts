@@ -7,7 +7,7 @@ import { importPerformance } from '../performance/import-performance';
 import { correctionsStore } from '../store/corrections-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { SOLVE_DEFAULTS, timelineStore } from '../store/timeline-store';
-import { clearHistory, historyShortcut, historyStore, redo, redoLabel, startEditHistory, undo, undoLabel } from './edit-history';
+import { clearHistory, historyShortcut, historyStore, recordSwap, redo, redoLabel, redoStep, startEditHistory, swapInProgress, undo, undoLabel, undoStep } from './edit-history';
 
 const csv = readFileSync(join(__dirname, '..', '..', '..', 'public', 'rigs', 'openface-test.csv'), 'utf8');
 const performance = importPerformance(csv, 'openface-test.csv');
@@ -94,5 +94,33 @@ describe('app-wide edit history', () => {
     expect(k('Z', { ctrlKey: true, shiftKey: true })).toBe('redo');
     expect(k('y', { ctrlKey: true })).toBe('redo');
     expect(k('z')).toBeNull();
+  });
+
+  it('records a project swap as one edit: the stores changing meanwhile are its own, undo and redo run its restores', async () => {
+    clearHistory();
+    correctionsStore.getState().setKey(3, [0.1, 0.2]);
+    const calls: string[] = [];
+    // The swap clears the keys and the map (what a new take does); none of that is recorded on its own.
+    const recorded = await recordSwap('open take other.csv', async () => {
+      expect(swapInProgress()).toBe(true);
+      correctionsStore.getState().reset();
+      correspondenceStore.getState().resetMap(null);
+      return { undo: async () => void calls.push('undo'), redo: async () => void calls.push('redo') };
+    });
+    expect(recorded).toBe(true);
+    expect(swapInProgress()).toBe(false);
+    expect(historyStore.getState().past.map((e) => e.label)).toEqual(['set key at frame 3', 'open take other.csv']);
+    const step = undoStep();
+    expect(step.label).toBe('open take other.csv');
+    // While it restores, nothing else is undone.
+    expect(undoStep().label).toBeNull();
+    await step.done;
+    expect(calls).toEqual(['undo']);
+    expect(redoLabel()).toBe('open take other.csv');
+    await redoStep().done;
+    expect(calls).toEqual(['undo', 'redo']);
+    // A load that did not land (refused, declined) records nothing.
+    expect(await recordSwap('open take broken.csv', async () => null)).toBe(false);
+    expect(undoLabel()).toBe('open take other.csv');
   });
 });

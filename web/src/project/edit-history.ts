@@ -20,8 +20,18 @@ export interface EditSnapshot {
   solveSettings: SolveSettings;
 }
 
+/**
+ * A change of the whole project (another take or rig opened over the user's work): undone and redone by restoring
+ * the project as it was before and after it (project-controller.ts), not by a snapshot of the editable state.
+ */
+export interface ProjectSwap {
+  undo(): Promise<void>;
+  redo(): Promise<void>;
+}
+
 export interface HistoryEntry {
   label: string;
+  swap?: ProjectSwap;
   before: EditSnapshot;
   after: EditSnapshot;
   /** When it was recorded (ms): quick repeats of the same setting (same mergeKey) merge into one entry. */
@@ -65,6 +75,8 @@ function snapshot(): EditSnapshot {
 
 let current: EditSnapshot = snapshot();
 let applying = false;
+/** A project swap in progress (being made, undone or redone): the stores' changes are its own, not edits. */
+let swapping = 0;
 let started = false;
 const appliedListeners = new Set<(snap: EditSnapshot) => void>();
 
@@ -135,13 +147,13 @@ export function startEditHistory(): void {
   started = true;
   current = snapshot();
   correspondenceStore.subscribe((s, p) => {
-    if (!applying) mapChange(s, p);
+    if (!applying && !swapping) mapChange(s, p);
   });
   correctionsStore.subscribe((s, p) => {
-    if (!applying) correctionsChange(s, p);
+    if (!applying && !swapping) correctionsChange(s, p);
   });
   timelineStore.subscribe((s, p) => {
-    if (applying || s.solveSettings === p.solveSettings) return;
+    if (applying || swapping || s.solveSettings === p.solveSettings) return;
     // A new take forgets its neutral frames (timeline-store setTake): not an edit.
     if (s.take !== p.take) return rebase(false);
     if (JSON.stringify(s.solveSettings) === JSON.stringify(p.solveSettings)) return rebase(false);
@@ -162,23 +174,73 @@ function apply(snap: EditSnapshot): void {
   for (const listener of appliedListeners) listener(snap);
 }
 
-/** Reverts the last edit; returns its label (null when there is nothing to undo). */
+/**
+ * Runs `change` (which replaces the take or the rig) as one undoable edit: the stores' changes while it runs are its
+ * own, and when it returns a swap the entry is recorded with it (null: nothing was replaced, nothing recorded).
+ */
+export async function recordSwap(label: string, change: () => Promise<ProjectSwap | null>): Promise<boolean> {
+  swapping++;
+  let swap: ProjectSwap | null = null;
+  try {
+    swap = await change();
+  } finally {
+    swapping--;
+    if (!swap) current = snapshot(); // refused or failed: whatever changed is no edit
+  }
+  if (!swap) return false;
+  const after = snapshot();
+  const { past } = historyStore.getState();
+  historyStore.setState({ past: [...past, { label, swap, before: current, after, at: Date.now() }].slice(-LIMIT), future: [] });
+  current = after;
+  return true;
+}
+
+async function runSwap(entry: HistoryEntry, direction: 'undo' | 'redo'): Promise<void> {
+  swapping++;
+  try {
+    await entry.swap![direction]();
+  } finally {
+    swapping--;
+    current = snapshot();
+    for (const listener of appliedListeners) listener(current);
+  }
+}
+
+/** Whether a project swap is being made or undone (the app waits before the next one). */
+export function swapInProgress(): boolean {
+  return swapping > 0;
+}
+
+/**
+ * Reverts the last edit; returns its label (null when there is nothing to undo) and, for a project swap, the
+ * promise of its restore (done: the stores hold the project from before it).
+ */
 export function undo(): string | null {
+  return undoStep().label;
+}
+
+export function undoStep(): { label: string | null; done: Promise<void> } {
   const { past, future } = historyStore.getState();
   const entry = past[past.length - 1];
-  if (!entry) return null;
+  if (!entry || swapping) return { label: null, done: Promise.resolve() };
   historyStore.setState({ past: past.slice(0, -1), future: [entry, ...future] });
+  if (entry.swap) return { label: entry.label, done: runSwap(entry, 'undo') };
   apply(entry.before);
-  return entry.label;
+  return { label: entry.label, done: Promise.resolve() };
 }
 
 export function redo(): string | null {
+  return redoStep().label;
+}
+
+export function redoStep(): { label: string | null; done: Promise<void> } {
   const { past, future } = historyStore.getState();
   const entry = future[0];
-  if (!entry) return null;
+  if (!entry || swapping) return { label: null, done: Promise.resolve() };
   historyStore.setState({ past: [...past, entry], future: future.slice(1) });
+  if (entry.swap) return { label: entry.label, done: runSwap(entry, 'redo') };
   apply(entry.after);
-  return entry.label;
+  return { label: entry.label, done: Promise.resolve() };
 }
 
 /** A new project: the current state is the baseline, nothing to undo. */

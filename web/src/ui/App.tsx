@@ -11,6 +11,8 @@ import { SolvePanel } from './SolvePanel';
 import { ExportPanel } from './ExportPanel';
 import { ViewerErrorBoundary } from './ViewerErrorBoundary';
 import { ViewerPanel } from './ViewerPanel';
+import { ConfirmDialog } from './ConfirmDialog';
+import { HistoryButtons } from './HistoryButtons';
 import { TimelineStrip } from './TimelineStrip';
 
 export function App() {
@@ -20,24 +22,28 @@ export function App() {
         <h1>Glissoir</h1>
         <RigPicker />
         <PerformancePicker />
+        <HistoryButtons />
       </header>
       <main className="workspace">
         <ViewerErrorBoundary>
           <ViewerPanel />
         </ViewerErrorBoundary>
         <aside className="side-panel">
+          {/* In the order of the work: the project, the rig, binding the points, solving, correcting (the keys and the
+              sliders that pose them), exporting. */}
           <ProjectPanel />
           <RigInfoPanel />
+          <CorrespondencePanel />
           <SolvePanel />
           <CorrectionPanel />
-          <ExportPanel />
-          <CorrespondencePanel />
           <SliderPanel />
+          <ExportPanel />
         </aside>
       </main>
       <TimelineStrip />
       <StatusBar />
       <RigDropZone />
+      <ConfirmDialog />
     </div>
   );
 }

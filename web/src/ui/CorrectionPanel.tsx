@@ -1,6 +1,6 @@
 import { useStore } from 'zustand';
 import { CORRECTION_MODES, TEACH_MODES, type CorrectionMode, type TeachMode } from '../solver/glissoir-api';
-import { correctionsStore, undoLabel, type CorrectionSettings } from '../store/corrections-store';
+import { correctionsStore, type CorrectionSettings } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
 import { LabelledSelect } from './LabelledSelect';
@@ -123,9 +123,6 @@ export function CorrectionPanel() {
   const blendError = useStore(correctionsStore, (s) => s.blendError);
   const pending = useStore(correctionsStore, (s) => s.blendPending);
   const teachPending = useStore(correctionsStore, (s) => s.teachPending);
-  const canUndo = useStore(correctionsStore, (s) => s.past.length > 0);
-  const canRedo = useStore(correctionsStore, (s) => s.future.length > 0);
-  const label = useStore(correctionsStore, undoLabel);
   const { frame } = useClock();
   const store = correctionsStore.getState();
   const corrected = (f: number) => influence.find((i) => i.frame === f)?.runs.reduce((sum, [a, b]) => sum + b - a + 1, 0) ?? 0;
@@ -151,12 +148,6 @@ export function CorrectionPanel() {
         </button>
       </div>
       <div className="row">
-        <button type="button" disabled={!canUndo} onClick={() => store.undo()} title={label ? `Undo ${label} (Ctrl+Z)` : 'Undo (Ctrl+Z)'} data-testid="correction-undo">
-          undo
-        </button>
-        <button type="button" disabled={!canRedo} onClick={() => store.redo()} title="Redo (Ctrl+Shift+Z)">
-          redo
-        </button>
         {/* The figure of the last key edit; the blend a solve runs with no key is not one. */}
         {pending && <span className="muted" data-testid="correction-blend-pending">re-blending…</span>}
         {!pending && lastBlendMs !== null && keys.length > 0 && (

@@ -19,7 +19,6 @@ export function CorrespondencePanel() {
   const placement = useStore(correspondenceStore, (s) => s.placement);
   const bindMode = useStore(correspondenceStore, (s) => s.bindMode);
   const allLinks = useStore(correspondenceStore, (s) => s.allLinks);
-  const history = useStore(correspondenceStore, (s) => s.history);
   const [newZone, setNewZone] = useState('');
   const [renaming, setRenaming] = useState<{ id: string; label: string } | null>(null);
   const fileInput = useRef<HTMLInputElement>(null);
@@ -83,9 +82,6 @@ export function CorrespondencePanel() {
           Load map…
         </button>
         <input ref={fileInput} type="file" accept=".json" hidden onChange={(e) => void load(e)} data-testid="map-file-input" />
-        <button disabled={history.length === 0} onClick={() => store.undo()} title={history[history.length - 1]?.label}>
-          Undo
-        </button>
         <button onClick={() => correspondenceController.clearMap()} data-testid="clear-map">
           Clear
         </button>

@@ -1,12 +1,21 @@
 import { useEffect, useState, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
 import { performanceController, type DemoPerformance } from '../app/performance-controller';
+import { projectController } from '../app/project-controller';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 
 const PERFORMANCE_FILE = /\.(csv|trc|c3d|json)$/i;
 const isPerformanceFile = (f: File) => PERFORMANCE_FILE.test(f.name) && !/\.rig\.json$/i.test(f.name) && !/\.map\.json$/i.test(f.name);
 
-/** Header control: choose a demo performance or open / drop a tracking file (OpenFace, generic CSV, TRC, C3D…). */
+/** The picker's value for the take on screen: its demo id, or '' for a user's file. */
+function shownDemoId(): string {
+  return performanceController.demo && currentPerformance(performanceStore.getState()) ? performanceController.demo.id : '';
+}
+
+/**
+ * Header control: choose a demo performance or open / drop a tracking file (OpenFace, generic CSV, TRC, C3D…). Over
+ * solved curves or keys the project controller asks first; every replacement is undoable.
+ */
 export function PerformancePicker() {
   const [demos, setDemos] = useState<DemoPerformance[]>([]);
   const [selected, setSelected] = useState('');
@@ -35,29 +44,27 @@ export function PerformancePicker() {
       e.preventDefault();
       e.stopPropagation();
       window.dispatchEvent(new DragEvent('dragleave', { dataTransfer: e.dataTransfer })); // closes the rig drop hint
-      setSelected('');
-      void performanceController.loadPerformanceFile(files[0]);
+      void projectController.openPerformanceFile(files[0]).then(() => setSelected(shownDemoId()));
     };
     window.addEventListener('drop', drop, { capture: true });
     return () => window.removeEventListener('drop', drop, { capture: true });
   }, []);
 
-  // A refused file changes nothing: the picker goes back to the take still loaded.
+  // The picker names the take on screen once a load is over: the new one, or the one kept (a refused file, a
+  // declined replacement), or the one an undo brought back.
   useEffect(() => {
-    if (status.state === 'error') setSelected(performanceController.demo && shown ? performanceController.demo.id : '');
+    if (status.state !== 'loading') setSelected(shownDemoId());
   }, [status, shown]);
 
   const chooseDemo = (event: ChangeEvent<HTMLSelectElement>) => {
     const entry = demos.find((p) => p.id === event.target.value);
     setSelected(event.target.value);
-    if (entry) void performanceController.loadDemoPerformance(entry);
+    // Declined (or refused): the picker shows the take still on screen.
+    if (entry) void projectController.openDemoPerformance(entry).then(() => setSelected(shownDemoId()));
   };
   const openFile = (event: ChangeEvent<HTMLInputElement>) => {
     const file = event.target.files?.[0];
-    if (file) {
-      setSelected('');
-      void performanceController.loadPerformanceFile(file);
-    }
+    if (file) void projectController.openPerformanceFile(file).then(() => setSelected(shownDemoId()));
     event.target.value = '';
   };
 

@@ -1,16 +1,13 @@
 import { useEffect, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
 import { projectController } from '../app/project-controller';
-import { historyStore } from '../project/edit-history';
 import { PROJECT_EXTENSION } from '../project/project-io';
 import { projectStore } from '../project/project-store';
 import './ProjectPanel.css';
 
-/** Side panel: save / open a project file, app-wide undo and redo (with what they would do), autosave state. */
+/** Side panel: save / open a project file, autosave state (the app-wide undo and redo are in the top bar). */
 export function ProjectPanel() {
   useEffect(() => projectController.start(), []);
-  const undoLabel = useStore(historyStore, (s) => s.past.at(-1)?.label ?? null);
-  const redoLabel = useStore(historyStore, (s) => s.future[0]?.label ?? null);
   const message = useStore(projectStore, (s) => s.message);
   const autosave = useStore(projectStore, (s) => s.autosave);
 
@@ -35,14 +32,6 @@ export function ProjectPanel() {
           Open project…
           <input type="file" accept=".json" onChange={open} data-testid="project-file-input" hidden />
         </label>
-      </div>
-      <div className="project-row">
-        <button type="button" disabled={!undoLabel} onClick={() => projectController.step('undo')} data-testid="history-undo" title="Undo (Ctrl+Z)">
-          {undoLabel ? `undo: ${undoLabel}` : 'undo'}
-        </button>
-        <button type="button" disabled={!redoLabel} onClick={() => projectController.step('redo')} data-testid="history-redo" title="Redo (Ctrl+Shift+Z or Ctrl+Y)">
-          {redoLabel ? `redo: ${redoLabel}` : 'redo'}
-        </button>
       </div>
       <span data-testid="autosave-status" className={autosave.state === 'error' ? 'error' : 'muted'}>
         {autosaveText}

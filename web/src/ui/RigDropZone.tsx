@@ -1,6 +1,6 @@
 import { useEffect, useState } from 'react';
 import './SliderPanel.css';
-import { appController } from '../app/app-controller';
+import { projectController } from '../app/project-controller';
 
 /** Drop a .glb/.gltf (and optionally its NAME.rig.json) anywhere on the page to load it; shows a hint while dragging. */
 export function RigDropZone() {
@@ -27,7 +27,7 @@ export function RigDropZone() {
       depth = 0;
       setDragging(false);
       const files = Array.from(e.dataTransfer?.files ?? []);
-      if (files.length > 0) void appController.loadRigFiles(files);
+      if (files.length > 0) void projectController.openRigFiles(files);
     };
     window.addEventListener('dragenter', enter);
     window.addEventListener('dragleave', leave);

@@ -1,5 +1,6 @@
 import { useEffect, useState, type ChangeEvent } from 'react';
 import { appController, type DemoRig } from '../app/app-controller';
+import { projectController } from '../app/project-controller';
 import { useAppStore } from './use-app-store';
 
 /** Header control: choose a demo rig or open a glTF/GLB file. */
@@ -28,11 +29,12 @@ export function RigPicker() {
   const chooseDemo = (event: ChangeEvent<HTMLSelectElement>) => {
     const rig = demos.find((r) => r.id === event.target.value);
     setSelected(event.target.value);
-    if (rig) void appController.loadDemoRig(rig);
+    // Declined (or refused): the picker shows the rig still on screen.
+    if (rig) void projectController.openDemoRig(rig).then(() => setSelected(appController.rigSource?.demo?.id ?? ''));
   };
   const openFile = (event: ChangeEvent<HTMLInputElement>) => {
     const files = Array.from(event.target.files ?? []);
-    if (files.length > 0) void appController.loadRigFiles(files);
+    if (files.length > 0) void projectController.openRigFiles(files);
     event.target.value = '';
   };
 
