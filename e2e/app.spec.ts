@@ -125,3 +125,33 @@ test('a refused performance file changes nothing: the solved take stays loaded, 
   expect(await timeline((t) => t.keys())).toEqual([40]);
   expect(errors).toEqual([]);
 });
+
+test('the face and its tracked points fill the view; F (or the button) frames them again after a zoom', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  const faceRect = () => callHook(page, null, (h: { faceRect(): Rect | null }) => h.faceRect());
+  const viewer = (await page.getByTestId('viewer').boundingBox())!;
+  // The framing settles once the points are placed beside the face.
+  let framed: Rect | null = null;
+  await expect(async () => {
+    const a = await faceRect();
+    await page.waitForFunction(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true)))));
+    const b = await faceRect();
+    expect(a && b && Math.abs(a.width - b.width) < 0.5).toBe(true);
+    framed = b;
+  }).toPass({ timeout: 30_000 });
+  // At 1280x800 the head is a good part of the view, not a thumbnail (it was 140 px wide).
+  expect(framed!.height).toBeGreaterThan(viewer.height * 0.6);
+  await page.mouse.move(viewer.x + viewer.width / 2, viewer.y + viewer.height / 2);
+  await page.mouse.wheel(0, 600);
+  await expect.poll(async () => (await faceRect())!.width).toBeLessThan(framed!.width * 0.9);
+  await page.keyboard.press('f');
+  await expect.poll(async () => Math.abs((await faceRect())!.width - framed!.width)).toBeLessThan(1);
+  await page.mouse.wheel(0, -600);
+  await expect.poll(async () => (await faceRect())!.width).toBeGreaterThan(framed!.width * 1.1);
+  await page.getByTestId('viewer-frame').click();
+  await expect.poll(async () => Math.abs((await faceRect())!.width - framed!.width)).toBeLessThan(1);
+  await page.screenshot({ path: 'test-results/screenshots/framed.png' });
+  expect(errors).toEqual([]);
+});

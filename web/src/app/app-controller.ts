@@ -10,6 +10,7 @@ import { SceneDriver } from '../rig/scene-driver';
 import { slidersStore } from '../store/sliders-store';
 import { SolverClient } from '../solver/solver-client';
 import { appStore, type RigStatus, type RigSummary } from '../store/app-store';
+import { focusKind } from './key-focus';
 import type { RigViewer } from '../viewer/rig-viewer';
 
 /** Asked once a new rig or take has parsed, before it replaces the one on screen: false keeps what is open. */
@@ -60,7 +61,19 @@ export class AppController {
     this.removeDriverHook = null;
     this.viewer = viewer;
     if (viewer && this.rig) viewer.setRig(this.rig.gltf.scene);
-    if (viewer) this.removeDriverHook = viewer.onBeforeRender(() => this.driver?.update());
+    if (!viewer) return;
+    const removeHook = viewer.onBeforeRender(() => this.driver?.update());
+    // F frames the view again (the face and the tracked points beside it), whatever control has the focus.
+    const onKey = (event: KeyboardEvent) => {
+      if ((event.key !== 'f' && event.key !== 'F') || event.ctrlKey || event.metaKey || event.altKey || focusKind(event.target) === 'text') return;
+      event.preventDefault();
+      viewer.reframe();
+    };
+    window.addEventListener('keydown', onKey);
+    this.removeDriverHook = () => {
+      removeHook();
+      window.removeEventListener('keydown', onKey);
+    };
   }
 
   async listDemoRigs(): Promise<{ rigs: DemoRig[]; default: string }> {

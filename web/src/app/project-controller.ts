@@ -108,7 +108,19 @@ export class ProjectController {
    * curves, correction keys, bindings made by hand) approve asks the user first; undo (Ctrl+Z) restores the project
    * as it was, redo the one that replaced it.
    */
-  async replace(what: { kind: 'take' | 'rig' | 'project'; name: string }, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
+  replace(what: { kind: 'take' | 'rig' | 'project'; name: string }, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
+    // One at a time, in the order asked: a take chosen while the rig chosen just before still lands waits for it.
+    const next = this.replacing.then(() => this.replaceNow(what, load));
+    this.replacing = next.then(
+      () => undefined,
+      () => undefined,
+    );
+    return next;
+  }
+
+  private replacing: Promise<void> = Promise.resolve();
+
+  private async replaceNow(what: { kind: 'take' | 'rig' | 'project'; name: string }, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
     if (swapInProgress()) {
       projectStore.getState().setMessage({ kind: 'info', text: `wait: ${this.swapLabel ?? 'the project'} is still being restored` });
       return false;

@@ -1,6 +1,7 @@
 // Wires the timeline outside React: the playback clock drives the rig through the sliders store (so the viewer and
 // the slider panel show the frame), follows and leads the performance store's frame (the point cloud's scrubber),
 // and turns the keyboard into transport and correction actions. React components only call these functions.
+import { focusKind } from '../app/key-focus';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { slidersStore } from '../store/sliders-store';
 import { correctionsStore } from '../store/corrections-store';
@@ -92,20 +93,6 @@ export function revertFrame(): void {
 }
 
 /** What has the keyboard: text entry keeps every key; a slider keeps arrows and space but not K or undo. */
-/**
- * What has the keyboard focus: a text field the user types in (its keys are its own), or anything else — a slider,
- * a select, a button, nothing — where the transport keys drive the timeline, not that control (an animator's arrows
- * step the frame whatever was touched last).
- */
-function focusKind(target: EventTarget | null): 'text' | 'other' {
-  const element = target as HTMLElement | null;
-  if (!element || !element.tagName) return 'other';
-  if (element.isContentEditable || element.tagName === 'TEXTAREA') return 'text';
-  if (element.tagName !== 'INPUT') return 'other';
-  const type = (element as HTMLInputElement).type;
-  return type === 'range' || type === 'checkbox' || type === 'button' || type === 'radio' || type === 'color' || type === 'file' ? 'other' : 'text';
-}
-
 /**
  * Space: play/pause; ←/→: step (Shift: 10 frames); Home/End; K: set a key; Ctrl+Z / Ctrl+Shift+Z: undo/redo — with
  * any control focused except a text field (the control's own use of the key is prevented).

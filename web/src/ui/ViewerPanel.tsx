@@ -26,6 +26,11 @@ export function ViewerPanel() {
 
   return (
     <div className="viewer" ref={host} data-testid="viewer">
+      {!failure && (
+        <button type="button" className="viewer-frame" onClick={() => appController.viewer?.reframe()} title="Frame the face and the tracked points again (F)" data-testid="viewer-frame">
+          frame view (F)
+        </button>
+      )}
       {failure && (
         <div className="viewer-message" role="alert" data-testid="viewer-error">
           The 3D view cannot be shown: {failure}

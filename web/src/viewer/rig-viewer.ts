@@ -65,6 +65,7 @@ export class RigViewer {
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = true;
     this.controls.addEventListener('change', () => this.requestRender());
+    this.controls.addEventListener('start', () => (this.userMoved = true));
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
@@ -81,17 +82,39 @@ export class RigViewer {
     this.requestRender();
   }
 
-  /** Frames the face, and also `extra` when given (e.g. the tracked points shown beside the rig). */
+  /**
+   * Frames the face, and also `extra` when given (e.g. the tracked points shown beside the rig): the box fills the
+   * view's width or height, whichever it meets first, with a small margin. Remembered for reframe() (F) and for a
+   * resize before the user moved the camera.
+   */
   frameFace(extra?: THREE.Box3): void {
+    this.framedExtra = extra?.clone() ?? null;
+    this.userMoved = false;
+    this.applyFrame();
+  }
+
+  /** Frames what was framed last (the face, and the points beside it): the view key F. */
+  reframe(): void {
+    this.frameFace(this.framedExtra ?? undefined);
+  }
+
+  private framedExtra: THREE.Box3 | null = null;
+  /** The user orbited, zoomed or panned since the last framing: a resize keeps their view. */
+  private userMoved = false;
+
+  private applyFrame(): void {
     if (this.face.isEmpty()) return;
-    const box = extra ? this.face.clone().union(extra) : this.face;
+    const box = this.framedExtra ? this.face.clone().union(this.framedExtra) : this.face;
     const center = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3());
+    const tanV = Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2);
+    const tanH = tanV * this.camera.aspect;
+    // The nearer of the two fits, 8% margin, from the box's front face (the camera looks down -z).
+    const distance = Math.max(size.y / 2 / tanV, size.x / 2 / tanH) * 1.08 + size.z / 2;
     const radius = Math.max(size.x, size.y, size.z) * 0.5;
-    const distance = (radius / Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2)) * 1.25;
-    this.camera.near = distance / 100;
-    this.camera.far = distance * 100;
-    this.camera.position.copy(center).add(new THREE.Vector3(0, radius * 0.1, distance));
+    this.camera.near = Math.max(distance / 100, 1e-4);
+    this.camera.far = (distance + radius) * 100;
+    this.camera.position.copy(center).add(new THREE.Vector3(0, 0, distance));
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(center);
     this.controls.update();
@@ -156,6 +179,7 @@ export class RigViewer {
     this.renderer.setSize(width, height);
     this.camera.aspect = width / height;
     this.camera.updateProjectionMatrix();
+    if (!this.userMoved) this.applyFrame(); // the framing follows the view's new shape until the user moves the camera
     this.requestRender(); // resizing clears the canvas
   }
 
