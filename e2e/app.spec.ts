@@ -4,7 +4,8 @@ test('the app shell shows the lit demo face with a ready solver', async ({ page 
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('solver-status')).toContainText('solver ready', { timeout: 30_000 });
-  await expect(page.getByTestId('solver-status')).toContainText('wasm32-emscripten');
+  // The build is in the tooltip (for bug reports), not in the artist's way.
+  await expect(page.getByTestId('solver-status')).toHaveAttribute('title', /glissoir \d+\.\d+\.\d+ \(wasm32-emscripten/);
   await expect(page.getByTestId('rig-status')).toContainText('facecap.glb: 4368 vertices, 52 morph targets');
 
   // Until the face is framed and drawn (the viewer draws on demand, once the rig is placed), read the canvas back.

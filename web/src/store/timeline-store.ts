@@ -69,6 +69,8 @@ export interface SolveSummary {
   smoothness?: number;
   /** Sliders this map barely sees (regularised toward rest), by name. */
   unseenSliders?: string[];
+  /** The face's width in rig units (fit-words.ts): distances are shown as a share of it. */
+  faceWidth?: number;
 }
 
 export type SolveStatus =

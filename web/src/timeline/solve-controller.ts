@@ -12,6 +12,7 @@ import { correctionsStore, type CorrectionSettings } from '../store/corrections-
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
 import { expectRedraw } from './redraw-timing';
+import { faceWidth } from './fit-words';
 import { fastSolvePass } from './solve-progress';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 
@@ -153,6 +154,7 @@ export async function startSolve(): Promise<void> {
         ...(result.identity ? { identity: { mode: result.identity.mode, offsetRms: result.identity.offsetRms } } : {}),
         unseenSliders: result.unseen.map((j) => space.sliderNames[j]),
         smoothness: result.smoothness,
+        faceWidth: faceWidth(inputs.space.neutral),
       },
     });
     // Keys set before this solve (same take) apply to the new solve too.

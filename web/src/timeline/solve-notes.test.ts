@@ -23,6 +23,8 @@ describe('solve summary notes', () => {
     expect(identityNote({ ...summary, identity: { mode: 'envelope', offsetRms: 0.05312 } })).toBe("actor's face: envelope, offset 0.053");
     expect(identityNote({ ...summary, identity: { mode: 'residual', offsetRms: 0.0012345 } })).toBe("actor's face: residual, offset 0.0012");
     expect(identityNote({ ...summary, identity: { mode: 'none', offsetRms: 0 } })).toBe("actor's face: the rig's own (no offset)");
+    // With the face's width known, as a share of it.
+    expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'envelope', offsetRms: 0.00525 } })).toBe("actor's face: 3.5% of the face width from the rig's (envelope)");
   });
 
   it('lists the sliders the map cannot see, six at most, with the count of the rest', () => {

@@ -1,6 +1,7 @@
 // The solve panel's words about the 'actor' neutral, framework-free: the "neutral here" marking of the actor's
 // neutral frames, and the summary's notes on the identity the solve estimated and the sliders the map cannot see.
 import type { SolveSummary } from '../store/timeline-store';
+import { percentOfFace } from './fit-words';
 
 /** The neutral frames [first, last] after "Neutral here" at `frame`: that frame alone, or the marked range stretched to it. */
 export function markNeutralFrame(frames: [number, number] | null, frame: number): [number, number] {
@@ -13,13 +14,15 @@ export function neutralFramesLabel(frames: [number, number]): string {
 }
 
 /**
- * "actor's face: envelope, offset 0.053" (the mode that ran, the identity offset's RMS over the points in rig units);
- * "actor's face: the rig's own (no offset)" when none ran (asked, or auto found the actor is the rig); null without.
+ * "actor's face: 3.5% of the face width from the rig's (envelope)" (the identity offset's RMS over the points, the
+ * mode that ran); in rig units when the face width is unknown; "actor's face: the rig's own (no offset)" when none
+ * ran (asked, or auto found the actor is the rig); null without.
  */
 export function identityNote(summary: SolveSummary): string | null {
   if (!summary.identity) return null;
   const { mode, offsetRms } = summary.identity;
   if (mode === 'none') return "actor's face: the rig's own (no offset)";
+  if (summary.faceWidth && summary.faceWidth > 0) return `actor's face: ${percentOfFace(offsetRms, summary.faceWidth)} of the face width from the rig's (${mode})`;
   return `actor's face: ${mode}, offset ${Number(offsetRms.toPrecision(2))}`;
 }
 

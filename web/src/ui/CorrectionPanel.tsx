@@ -68,7 +68,7 @@ function EditSummary() {
   const moved = useStore(correctionsStore, (s) => s.moved);
   const teach = useStore(correctionsStore, (s) => s.lastTeach);
   const teaching = useStore(correctionsStore, (s) => s.teachPending && !s.blendPending);
-  if (teaching) return <p className="muted" data-testid="correction-teach-pending">re-solving the take with what the keys taught…</p>;
+  if (teaching) return <p className="report" data-testid="correction-teach-pending">re-solving the take with what the keys taught…</p>;
   if (!moved) return null;
   let frames = 0;
   let max = 0;
@@ -77,7 +77,7 @@ function EditSummary() {
     max = Math.max(max, m);
   }
   return (
-    <p className="muted" data-testid="correction-moved">
+    <p className="report" data-testid="correction-moved">
       last edit moved {frames} frame{frames === 1 ? '' : 's'}
       {frames > 0 ? ` (at most ${max.toFixed(3)})` : ''}
       {teach && teach.keys > 0 ? ` · taught by ${teach.keys} key${teach.keys === 1 ? '' : 's'}, re-solved in ${teach.solverMs.toFixed(0)} ms` : ''}

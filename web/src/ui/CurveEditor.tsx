@@ -1,5 +1,6 @@
 import { useEffect, useMemo, useRef, useState } from 'react';
 import { useStore } from 'zustand';
+import { percentOfFace } from '../timeline/fit-words';
 import { correctionsStore } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { CURVE_COLOURS, CurvePlotRenderer, plotLayout, rowAt, type PlotContent } from '../timeline/curve-plot';
@@ -30,6 +31,7 @@ export function CurveEditor() {
   const neutralFrames = useStore(timelineStore, (s) => (s.solveSettings.neutral === 'actor' ? s.solveSettings.neutralFrames : null));
   const [size, setSize] = useState({ width: 0, height: 0 });
   const error = useMemo(() => (residuals ? errorStripData(residuals) : null), [residuals]);
+  const face = useStore(timelineStore, (s) => (s.solve.state === 'done' ? (s.solve.summary.faceWidth ?? 0) : 0));
 
   const renderer = useRef<CurvePlotRenderer | null>(null);
   renderer.current ??= new CurvePlotRenderer(); // made once: it holds the plot's cached layers
@@ -163,7 +165,9 @@ export function CurveEditor() {
       />
       {error && (
         <span className="curve-legend" data-testid="error-legend">
-          fit residual (RMS, rig units): median {error.median.toPrecision(3)}, max {error.max.toPrecision(3)}
+          {face > 0
+            ? `fit error, % of the face width: median ${percentOfFace(error.median, face)}, worst ${percentOfFace(error.max, face)}`
+            : `fit error (rig units): median ${error.median.toPrecision(3)}, worst ${error.max.toPrecision(3)}`}
         </span>
       )}
     </div>

@@ -2,6 +2,7 @@ import { useStore } from 'zustand';
 import { correspondenceStore } from '../store/correspondence-store';
 import { playbackClock, timelineStore, type IdentityMode, type NeutralMethod, type SolveMethod, type SolveSummary } from '../store/timeline-store';
 import { cancelSolve, solveReadiness, startSolve } from '../timeline/solve-controller';
+import { fitSentence } from '../timeline/fit-words';
 import { identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from '../timeline/solve-notes';
 import { LabelledSelect } from './LabelledSelect';
 import { useAppStore } from './use-app-store';
@@ -176,6 +177,9 @@ export function SolvePanel() {
   useStore(correspondenceStore, (s) => s.map);
   const readiness = solveReadiness();
   const running = status.state === 'running';
+  // The fit of the curves shown (after keys too), as a share of the face: the engineer's energies are in the tooltip.
+  const residuals = useStore(timelineStore, (s) => s.residuals);
+  const fit = status.state === 'done' && residuals ? fitSentence(residuals, status.summary.faceWidth ?? 0) : null;
 
   return (
     <section className="panel" aria-label="Solve" data-testid="solve-panel">
@@ -227,9 +231,13 @@ export function SolvePanel() {
         </div>
       )}
       {status.state === 'done' && (
-        <p className="report" data-testid="solve-summary">
+        <p
+          className="report"
+          data-testid="solve-summary"
+          title={`energy ${status.summary.energyFixed.toPrecision(4)} (fixed target), ${status.summary.energyRealigned.toPrecision(4)} (realigned), ${status.summary.iterations} iterations`}
+        >
           {status.summary.frames} frames in {status.summary.seconds.toFixed(2)} s ({status.summary.framesPerSecond.toFixed(0)} frames/s, {status.summary.method})
-          {'\n'}energy {status.summary.energyFixed.toPrecision(4)} (fixed target), {status.summary.energyRealigned.toPrecision(4)} (realigned)
+          {fit && `\n${fit}`}
           <SummaryNotes summary={status.summary} />
         </p>
       )}

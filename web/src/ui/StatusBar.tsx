@@ -7,7 +7,8 @@ export function StatusBar() {
   const rig = useAppStore((s) => s.rig);
   const project = useStore(projectStore, (s) => s.message);
   let solverText = 'solver starting…';
-  if (solver.state === 'ready') solverText = `solver ready — glissoir ${solver.info.version} (${solver.info.build})`;
+  // The build is for bug reports: in the tooltip, not in the artist's way.
+  if (solver.state === 'ready') solverText = 'solver ready';
   if (solver.state === 'error') solverText = `solver error: ${solver.message}`;
   let rigText = 'no rig';
   if (rig.state === 'loading') rigText = `loading ${rig.name}…`;
@@ -15,7 +16,9 @@ export function StatusBar() {
   if (rig.state === 'error') rigText = rig.message;
   return (
     <footer className="status-bar">
-      <span data-testid="solver-status" className={`status-${solver.state}`}>{solverText}</span>
+      <span data-testid="solver-status" className={`status-${solver.state}`} title={solver.state === 'ready' ? `glissoir ${solver.info.version} (${solver.info.build})` : undefined}>
+        {solverText}
+      </span>
       {project && (
         <span data-testid="status-project" className={project.kind === 'error' ? 'status-error' : 'muted'}>
           {project.text}
