@@ -2,6 +2,8 @@
 // picks or drops, through the importers (web/src/performance/import-performance.ts). Writes performance-store.
 import type { Performance } from '../domain/performance';
 import { currentPerformance, performanceStore, type PerformanceState } from '../store/performance-store';
+import type { ImportOptions } from '../performance/import-options';
+import { importQuestions, type ImportAnswers, type ImportQuestions } from '../performance/import-questions';
 import type { Approve } from './app-controller';
 import { defaultImporter, type PerformanceImporter } from './performance-importer';
 
@@ -48,8 +50,8 @@ export class PerformanceController {
     try {
       const response = await fetch(`rigs/${entry.file}`);
       if (!response.ok) throw new Error(`rigs/${entry.file}: HTTP ${response.status}`);
-      const performance = await this.importer(await response.arrayBuffer(), entry.file);
-      if (ticket !== this.latestLoad) return;
+      const performance = await this.importAsking(await response.arrayBuffer(), entry.file, ticket);
+      if (!performance || ticket !== this.latestLoad) return this.declined(ticket, before);
       if (!(await this.approved(approve, ticket, before))) return;
       this.accept(performance, entry);
     } catch (error) {
@@ -62,8 +64,8 @@ export class PerformanceController {
     const before = performanceStore.getState().status;
     performanceStore.getState().setStatus({ state: 'loading', name: file.name, previous: currentPerformance(performanceStore.getState()) });
     try {
-      const performance = await this.importer(await file.arrayBuffer(), file.name);
-      if (ticket !== this.latestLoad) return;
+      const performance = await this.importAsking(await file.arrayBuffer(), file.name, ticket);
+      if (!performance || ticket !== this.latestLoad) return this.declined(ticket, before);
       if (!(await this.approved(approve, ticket, before))) return;
       this.accept(performance, null);
     } catch (error) {
@@ -74,6 +76,36 @@ export class PerformanceController {
   /** A performance set another way (a project opened or restored) wins over any load still in flight. */
   supersedePendingLoads(): void {
     this.latestLoad++;
+  }
+
+  /**
+   * Asked when a file leaves something open that the take needs (its axes, unit or rate: import-questions.ts): the
+   * answers, or null when the user cancels. Unset (Node, the CLI's own path), nothing is asked and the take lands
+   * as the file gives it, with the importer's warning.
+   */
+  askImport: ((questions: ImportQuestions) => Promise<ImportAnswers | null>) | null = null;
+
+  /** Imports, asking what the file leaves open and importing again with the answers; null: cancelled or superseded. */
+  private async importAsking(data: ArrayBuffer, fileName: string, ticket: number): Promise<Performance | null> {
+    let options: ImportOptions = {};
+    for (;;) {
+      const result = await this.importer(data, fileName, options);
+      data = result.data;
+      if (ticket !== this.latestLoad) return null;
+      const questions = this.askImport ? importQuestions(fileName, result.performance, result.error, options) : null;
+      if (!questions) {
+        if (result.error !== null) throw new Error(result.error);
+        return result.performance;
+      }
+      const answers = await this.askImport!(questions);
+      if (!answers || ticket !== this.latestLoad) return null;
+      options = { ...options, ...answers };
+    }
+  }
+
+  /** A load that did not land (cancelled in a question, or superseded): the status from before it, if still ours. */
+  private declined(ticket: number, before: PerformanceState['status']): void {
+    if (ticket === this.latestLoad && performanceStore.getState().status.state === 'loading') performanceStore.setState({ status: before });
   }
 
   /** Whether the parsed take may land; declined, the status from before the load comes back (the same object). */

@@ -1,25 +1,41 @@
 // Where the app imports performances: in a Web Worker (performance/import.worker.ts) when the platform has one, so
 // a long take never freezes the tab; directly otherwise (Node: the tests). Both run the same importPerformance.
+// The file's bytes come back with the answer (transferred both ways, never copied): a file that leaves a question
+// open (its axes, its rate: import-questions.ts) is imported again with the user's answers.
 import type { Performance } from '../domain/performance';
+import type { ImportOptions } from '../performance/import-options';
 import { importPerformance } from '../performance/import-performance';
 import type { ImportResponse } from '../performance/import.worker';
 
-export type PerformanceImporter = (data: ArrayBuffer, fileName: string) => Promise<Performance>;
+/** The take, or the import's error (naming the file, line, frame…), and the file's bytes back. */
+export interface ImportResult {
+  performance: Performance | null;
+  error: string | null;
+  data: ArrayBuffer;
+}
 
-export const importInProcess: PerformanceImporter = async (data, fileName) => importPerformance(data, fileName);
+export type PerformanceImporter = (data: ArrayBuffer, fileName: string, options?: ImportOptions) => Promise<ImportResult>;
+
+export const importInProcess: PerformanceImporter = async (data, fileName, options) => {
+  try {
+    return { performance: importPerformance(data, fileName, options), error: null, data };
+  } catch (error) {
+    return { performance: null, error: error instanceof Error ? error.message : String(error), data };
+  }
+};
 
 export function workerImporter(): PerformanceImporter {
   let worker: Worker | null = null;
   let nextId = 1;
-  const pending = new Map<number, { resolve: (p: Performance) => void; reject: (e: Error) => void }>();
+  const pending = new Map<number, { resolve: (r: ImportResult) => void; reject: (e: Error) => void }>();
   const start = (): Worker => {
     const w = new Worker(new URL('../performance/import.worker.ts', import.meta.url), { type: 'module' });
     w.onmessage = (event: MessageEvent<ImportResponse>) => {
       const entry = pending.get(event.data.id);
       if (!entry) return;
       pending.delete(event.data.id);
-      if ('error' in event.data) entry.reject(new Error(event.data.error));
-      else entry.resolve(event.data.performance);
+      const r = event.data;
+      entry.resolve('error' in r ? { performance: null, error: r.error, data: r.data } : { performance: r.performance, error: null, data: r.data });
     };
     w.onerror = (event) => {
       // A crashed import worker fails what it held and is started again for the next file.
@@ -31,12 +47,12 @@ export function workerImporter(): PerformanceImporter {
     };
     return w;
   };
-  return (data, fileName) =>
-    new Promise<Performance>((resolve, reject) => {
+  return (data, fileName, options) =>
+    new Promise<ImportResult>((resolve, reject) => {
       worker ??= start();
       const id = nextId++;
       pending.set(id, { resolve, reject });
-      worker.postMessage({ id, data, fileName }, [data]);
+      worker.postMessage({ id, data, fileName, options }, [data]);
     });
 }
 

@@ -13,6 +13,7 @@ import { parseProject, PROJECT_EXTENSION, serializeProject } from '../project/pr
 import { projectStore } from '../project/project-store';
 import { appStore } from '../store/app-store';
 import { ask } from '../store/confirm-store';
+import { askImport } from '../store/import-question-store';
 import { correctionsStore } from '../store/corrections-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
@@ -49,6 +50,8 @@ export class ProjectController {
     this.started = true;
     startEditHistory();
     solverSupervisor.start();
+    // A take's file that leaves its axes, unit or rate open asks the user before it lands (import-questions.ts).
+    performanceController.askImport = askImport;
     // Undo may bring back another zone assignment: the point cloud's colours follow.
     onSnapshotApplied((snap) => snap.map && correspondenceController.cloud?.setZones(snap.map.points.map((p) => p.zone)));
     window.addEventListener('keydown', (event) => this.onKey(event), { capture: true });

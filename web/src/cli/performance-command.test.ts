@@ -24,6 +24,14 @@ describe('glissoir performance', () => {
     expect(r.dropout.missingSamples).toBe(before.dropout.missingSamples - r.gapFill.filledSamples);
   });
 
+  it('suggests the axes a file leaves open, as the flags to give (what the app asks, with the same guess)', () => {
+    const open = performanceReport(readShared('mocap/Facial-Sing.c3d'), 'Facial-Sing.c3d', {});
+    expect(open.suggested?.flags).toBe('--up +z --forward -y');
+    expect(open.suggested?.why).toContain('mirror-symmetric');
+    const given = performanceReport(readShared('mocap/Facial-Sing.c3d'), 'Facial-Sing.c3d', { up: '+z', forward: '-y' });
+    expect(given.suggested).toBeUndefined();
+  });
+
   it('names the flag when a value is wrong', () => {
     expect(() => importOptionsFromFlags({ units: 'inch' })).toThrow('--units "inch": expected mm, cm, m');
     expect(() => importOptionsFromFlags({ fps: '0' })).toThrow('--fps "0": expected a positive number');

@@ -11,6 +11,7 @@ import {
   PERFORMANCE_FLAGS_USAGE,
 } from '../performance/import-args';
 import { importPerformance } from '../performance/import-performance';
+import { importQuestions, suggestedFlags } from '../performance/import-questions';
 import { readArrayBuffer } from '../node/read-array-buffer';
 
 export const PERFORMANCE_USAGE = `usage: glissoir performance --performance FILE [options]
@@ -18,7 +19,10 @@ ${PERFORMANCE_FLAGS_USAGE}`;
 
 /** The JSON report of an imported performance (also used by tests). */
 export function performanceReport(data: ArrayBuffer, fileName: string, flags: Parameters<typeof importOptionsFromFlags>[0]) {
-  const p = importPerformance(data, fileName, importOptionsFromFlags(flags));
+  const options = importOptionsFromFlags(flags);
+  const p = importPerformance(data, fileName, options);
+  // What the app would ask before this take lands, with its guesses: the flags to give (import-questions.ts).
+  const questions = importQuestions(fileName, p, null, options);
   const stats = dropoutStatistics(p);
   const round = (v: number, digits: number) => Number(v.toFixed(digits));
   return {
@@ -37,6 +41,7 @@ export function performanceReport(data: ArrayBuffer, fileName: string, flags: Pa
     trim: p.conversion!.trim,
     gapFill: { method: p.conversion!.gapFill, filledSamples: p.conversion!.filledSamples },
     warnings: p.conversion!.warnings,
+    ...(questions ? { suggested: { flags: suggestedFlags(questions), why: [questions.axes?.why, questions.units?.why].filter(Boolean).join('; ') } } : {}),
     dropout: {
       missingSamples: stats.missingSamples,
       fraction: round(stats.missingSamples / Math.max(1, stats.frames * stats.points), 6),

@@ -13,7 +13,8 @@ export interface ImportRequest {
   options?: ImportOptions;
 }
 
-export type ImportResponse = { id: number; performance: Performance } | { id: number; error: string };
+/** data: the request's bytes, transferred back (a file re-imported with the user's answers is not read again). */
+export type ImportResponse = { id: number; performance: Performance; data: ArrayBuffer } | { id: number; error: string; data: ArrayBuffer };
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
 
@@ -21,9 +22,9 @@ scope.onmessage = (event: MessageEvent<ImportRequest>) => {
   const { id, data, fileName, options } = event.data;
   try {
     const performance = importPerformance(data, fileName, options);
-    const transfer = [performance.positions.buffer, performance.frameNumbers.buffer, performance.times.buffer];
-    scope.postMessage({ id, performance } satisfies ImportResponse, transfer as Transferable[]);
+    const transfer = [performance.positions.buffer, performance.frameNumbers.buffer, performance.times.buffer, data];
+    scope.postMessage({ id, performance, data } satisfies ImportResponse, transfer as Transferable[]);
   } catch (error) {
-    scope.postMessage({ id, error: error instanceof Error ? error.message : String(error) } satisfies ImportResponse);
+    scope.postMessage({ id, error: error instanceof Error ? error.message : String(error), data } satisfies ImportResponse, [data]);
   }
 };

@@ -8,6 +8,7 @@ import { timelineTestApi } from './timeline-test-hook';
 import { correspondenceTestApi } from './correspondence-test-hook';
 import { projectTestApi } from './project-test-hook';
 import { slidersStore } from '../store/sliders-store';
+import { currentPerformance, performanceStore } from '../store/performance-store';
 
 export function installTestHook(controller: AppController): void {
   const hook = {
@@ -18,6 +19,23 @@ export function installTestHook(controller: AppController): void {
     timeline: timelineTestApi(),
     correspondence: correspondenceTestApi(),
     project: projectTestApi(),
+    /** Each tracked point's mean height (Y, metres) over the take on screen, by name: is the take upright? */
+    performancePointHeights: () => {
+      const p = currentPerformance(performanceStore.getState());
+      if (!p) return null;
+      const k = p.pointNames.length;
+      const out: Record<string, number> = {};
+      p.pointNames.forEach((name, i) => {
+        let sum = 0;
+        let n = 0;
+        for (let t = 0; t < p.frameCount; t++) {
+          const y = p.positions[(t * k + i) * 3 + 1];
+          if (Number.isFinite(y)) (sum += y), n++;
+        }
+        if (n) out[name] = sum / n;
+      });
+      return out;
+    },
     sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),
     sliderValues: () => Array.from(slidersStore.getState().values),
     /** Sets a slider by name; returns false if the rig has no such slider. */

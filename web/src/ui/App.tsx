@@ -13,6 +13,7 @@ import { ViewerErrorBoundary } from './ViewerErrorBoundary';
 import { ViewerPanel } from './ViewerPanel';
 import { ConfirmDialog } from './ConfirmDialog';
 import { HistoryButtons } from './HistoryButtons';
+import { ImportDialog } from './ImportDialog';
 import { TimelineStrip } from './TimelineStrip';
 
 export function App() {
@@ -44,6 +45,7 @@ export function App() {
       <StatusBar />
       <RigDropZone />
       <ConfirmDialog />
+      <ImportDialog />
     </div>
   );
 }

@@ -1,6 +1,9 @@
 import { useEffect, useRef } from 'react';
 import { useStore } from 'zustand';
 import { answer, confirmStore } from '../store/confirm-store';
+import { useEscapeKey } from './use-escape-key';
+
+const keepOpen = () => answer(false);
 
 /**
  * The app's question before replacing the user's work (store/confirm-store.ts): a modal dialog, the safe answer
@@ -10,17 +13,9 @@ export function ConfirmDialog() {
   const question = useStore(confirmStore, (s) => s.question);
   const keep = useRef<HTMLButtonElement>(null);
   useEffect(() => {
-    if (!question) return;
-    keep.current?.focus();
-    const onKey = (event: KeyboardEvent) => {
-      if (event.key !== 'Escape') return;
-      event.preventDefault();
-      event.stopImmediatePropagation();
-      answer(false);
-    };
-    window.addEventListener('keydown', onKey, { capture: true });
-    return () => window.removeEventListener('keydown', onKey, { capture: true });
+    if (question) keep.current?.focus();
   }, [question]);
+  useEscapeKey(question !== null, keepOpen);
   if (!question) return null;
   return (
     <div className="dialog-backdrop" data-testid="confirm-dialog">
