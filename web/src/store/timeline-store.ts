@@ -92,6 +92,8 @@ export interface TimelineState {
   correctionMask: Float32Array | null;
   /** Sliders drawn in the curve editor, by name. */
   selected: string[];
+  /** While one curve is soloed: the selection to bring back when the solo ends. */
+  soloRestore: string[] | null;
   view: ViewRange | null;
   /** Show the tracked points and the fitted rig points in the viewer. */
   showPoints: boolean;
@@ -109,6 +111,8 @@ export interface TimelineState {
   setTaught(solved: SliderCurves, residuals: Float32Array | null, curves: SliderCurves, mask: Float32Array | null): void;
   setSelected(names: string[]): void;
   toggleSelected(name: string): void;
+  /** Shows that one curve alone; soloing it again (or another toggle) brings the selection back. */
+  toggleSolo(name: string): void;
   setView(view: ViewRange): void;
   resetView(): void;
   setShowPoints(show: boolean): void;
@@ -148,6 +152,7 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   residuals: null,
   correctionMask: null,
   selected: [],
+  soloRestore: null,
   view: null,
   showPoints: false,
   showResiduals: true,
@@ -177,10 +182,15 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   },
   setCorrected: (curves, mask) => set({ curves, correctionMask: mask }),
   setTaught: (solved, residuals, curves, mask) => set({ solved, residuals, curves, correctionMask: mask }),
-  setSelected: (selected) => set({ selected }),
+  setSelected: (selected) => set({ selected, soloRestore: null }),
   toggleSelected: (name) => {
     const selected = get().selected;
-    set({ selected: selected.includes(name) ? selected.filter((s) => s !== name) : [...selected, name] });
+    set({ selected: selected.includes(name) ? selected.filter((s) => s !== name) : [...selected, name], soloRestore: null });
+  },
+  toggleSolo: (name) => {
+    const { selected, soloRestore } = get();
+    if (soloRestore && selected.length === 1 && selected[0] === name) set({ selected: soloRestore, soloRestore: null });
+    else set({ selected: [name], soloRestore: soloRestore ?? selected });
   },
   setView: (view) => set({ view }),
   resetView: () => {

@@ -2,7 +2,9 @@
 // solve status, re-blend time), and a seek so a test can go to a frame without pixel hunting.
 import { correctionsStore } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
+import { plotLayout } from '../timeline/curve-plot';
 import { fitOverlayState } from '../timeline/fit-overlay-controller';
+import { viewMapping } from '../timeline/view-range';
 
 function valueOf(which: 'curves' | 'solved', slider: string, frame: number): number | null {
   const curves = timelineStore.getState()[which];
@@ -78,5 +80,19 @@ export function timelineTestApi() {
       watched = { values, stop };
     },
     watchedValues: () => watched?.values.slice() ?? [],
+    /** Where a slider's curve is drawn at a frame, or a key's diamond (slider null), in page pixels. */
+    canvasPoint: (slider: string | null, frame: number) => {
+      const canvas = document.querySelector<HTMLCanvasElement>('[data-testid="timeline-canvas"]');
+      const view = timelineStore.getState().view;
+      if (!canvas || !view) return null;
+      const rect = canvas.getBoundingClientRect();
+      const layout = plotLayout(rect.width, rect.height);
+      const m = viewMapping(view, rect.width, layout.curvesHeight);
+      const x = rect.left + m.frameToX(frame);
+      if (slider === null) return { x, y: rect.top + layout.curvesHeight + layout.keysHeight / 2 - 1 };
+      const value = valueOf('curves', slider, frame);
+      return value === null ? null : { x, y: rect.top + m.valueToY(value) };
+    },
+    selected: () => timelineStore.getState().selected.slice(),
   };
 }

@@ -6,7 +6,16 @@ import type { SliderCurves } from '../export/slider-curves';
 import { binLevels, levelColour } from './error-strip';
 import { tickStep, viewMapping, type ViewRange } from './view-range';
 
-export const CURVE_COLOURS = ['#e0a050', '#6cb6ff', '#8fd18f', '#d58cf0', '#ff8c7a', '#5fd4c8', '#f0d060', '#b0b8c4'];
+/**
+ * A slider's curve colour, by its index in the rig: the same slider keeps its colour whatever else is shown, and
+ * neighbouring sliders (jawOpen, jawLeft…) differ. Hues step by the golden angle (137.5°), so no two of the first
+ * few dozen land close; two lightness levels alternate to separate the ones that do.
+ */
+export function curveColour(slider: number): string {
+  const hue = (35 + slider * 137.508) % 360;
+  const light = slider % 2 === 0 ? 62 : 72;
+  return `hsl(${hue.toFixed(1)} 70% ${light}%)`;
+}
 
 export interface PlotLayout {
   width: number;
@@ -48,7 +57,48 @@ export interface PlotContent {
   moved?: Float32Array | null;
   /** Frames [first, last] marked as the actor's neutral ("neutral here"), shaded behind the curves. */
   neutralFrames?: [number, number] | null;
+  /** The slider under the pointer (an index into curves.sliderNames): drawn bold, the others dimmed. */
+  hovered?: number | null;
+  /** A key being dragged in time: drawn at `to`, its old place hollow. */
+  keyDrag?: { from: number; to: number } | null;
   frame: number;
+}
+
+/** The curve nearest the pointer (within `tolerance` px) at the pointer's frame: slider index, frame, value. */
+export function curveAt(content: Omit<PlotContent, 'frame'>, layout: PlotLayout, x: number, y: number, tolerance = 6): { slider: number; frame: number; value: number } | null {
+  if (!content.curves || rowAt(layout, y) !== 'curves') return null;
+  const m = viewMapping(content.view, layout.width, layout.curvesHeight);
+  const frame = Math.round(m.xToFrame(x));
+  const curves = content.curves;
+  if (frame < 0 || frame >= curves.frameCount) return null;
+  const n = curves.sliderNames.length;
+  let best: { slider: number; frame: number; value: number } | null = null;
+  let bestDistance = tolerance;
+  for (const j of content.sliders) {
+    const value = curves.values[frame * n + j];
+    const d = Math.abs(m.valueToY(value) - y);
+    if (d <= bestDistance) {
+      bestDistance = d;
+      best = { slider: j, frame, value };
+    }
+  }
+  return best;
+}
+
+/** The key whose diamond is under x in the key track (within 7 px), or null. */
+export function keyAt(content: Pick<PlotContent, 'view' | 'keyFrames'>, layout: PlotLayout, x: number, y: number): number | null {
+  if (rowAt(layout, y) !== 'keys') return null;
+  const m = viewMapping(content.view, layout.width, 1);
+  let best: number | null = null;
+  let bestDistance = 7;
+  for (const f of content.keyFrames) {
+    const d = Math.abs(m.frameToX(f) - x);
+    if (d <= bestDistance) {
+      bestDistance = d;
+      best = f;
+    }
+  }
+  return best;
 }
 
 function drawCurve(ctx: CanvasRenderingContext2D, curves: SliderCurves, j: number, view: ViewRange, layout: PlotLayout): void {
@@ -92,10 +142,10 @@ function drawSolvedCurves(ctx: CanvasRenderingContext2D, layout: PlotLayout, con
   ctx.globalAlpha = 0.45;
   ctx.setLineDash([4, 3]);
   ctx.lineWidth = 1;
-  content.sliders.forEach((j, i) => {
-    ctx.strokeStyle = CURVE_COLOURS[i % CURVE_COLOURS.length];
+  for (const j of content.sliders) {
+    ctx.strokeStyle = curveColour(j);
     drawCurve(ctx, solved, j, content.view, layout);
-  });
+  }
   ctx.setLineDash([]);
   ctx.globalAlpha = 1;
 }
@@ -150,11 +200,22 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
   ctx.drawImage(solvedLayer, 0, 0, width, curvesHeight);
   if (content.curves) {
     const curves = content.curves;
+    const hovered = content.hovered ?? null;
+    const shown = hovered !== null && content.sliders.includes(hovered);
     ctx.lineWidth = 1.5;
-    content.sliders.forEach((j, i) => {
-      ctx.strokeStyle = CURVE_COLOURS[i % CURVE_COLOURS.length];
+    for (const j of content.sliders) {
+      if (shown && j === hovered) continue;
+      ctx.globalAlpha = shown ? 0.3 : 1;
+      ctx.strokeStyle = curveColour(j);
       drawCurve(ctx, curves, j, view, layout);
-    });
+    }
+    ctx.globalAlpha = 1;
+    if (shown) {
+      // The one under the pointer, on top and bold.
+      ctx.lineWidth = 3;
+      ctx.strokeStyle = curveColour(hovered);
+      drawCurve(ctx, curves, hovered, view, layout);
+    }
   }
 
   // Key track: the mask (how much of the correction each frame takes) as a band, then each key's influence runs
@@ -196,10 +257,9 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
       ctx.fillRect(x0, keysTop + 3, Math.max(1, x1 - x0), keysHeight - 8);
     }
   });
-  ctx.fillStyle = '#e0a050';
-  for (const f of content.keyFrames) {
+  const diamond = (f: number, fill: boolean) => {
     const x = m.frameToX(f);
-    if (x < -6 || x > width + 6) continue;
+    if (x < -6 || x > width + 6) return;
     const cy = keysTop + keysHeight / 2 - 1;
     ctx.beginPath();
     ctx.moveTo(x, cy - 5);
@@ -207,7 +267,17 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
     ctx.lineTo(x, cy + 5);
     ctx.lineTo(x - 5, cy);
     ctx.closePath();
-    ctx.fill();
+    if (fill) ctx.fill();
+    else ctx.stroke();
+  };
+  ctx.fillStyle = '#e0a050';
+  ctx.strokeStyle = '#e0a050';
+  ctx.lineWidth = 1;
+  const drag = content.keyDrag ?? null;
+  for (const f of content.keyFrames) diamond(f, !(drag && f === drag.from));
+  if (drag) {
+    ctx.fillStyle = '#ffffff';
+    diamond(drag.to, true);
   }
 
   // Error strip: worst residual level per pixel column.
@@ -272,7 +342,8 @@ export class CurvePlotRenderer {
     const view = [content.view.frameStart, content.view.frameEnd, content.view.valueMin, content.view.valueMax];
     const solvedInputs = [...view, content.solved, content.curves === content.solved, sliders, width, curvesHeight, dpr];
     this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => drawSolvedCurves(layer, layout, content));
-    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, content.moved ?? null, String(content.neutralFrames ?? ''), height];
+    const drag = content.keyDrag ? `${content.keyDrag.from}>${content.keyDrag.to}` : '';
+    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, content.moved ?? null, String(content.neutralFrames ?? ''), height, content.hovered ?? null, drag];
     this.base.update(baseInputs, width, height, dpr, (layer) => drawBase(layer, layout, content, this.solved.canvas));
     ctx.clearRect(0, 0, width, height);
     ctx.drawImage(this.base.canvas, 0, 0, width, height);

@@ -14,6 +14,7 @@ import { ViewerPanel } from './ViewerPanel';
 import { ConfirmDialog } from './ConfirmDialog';
 import { HistoryButtons } from './HistoryButtons';
 import { ImportDialog } from './ImportDialog';
+import { ShortcutsHelp } from './ShortcutsHelp';
 import { TimelineStrip } from './TimelineStrip';
 
 export function App() {
@@ -46,6 +47,7 @@ export function App() {
       <RigDropZone />
       <ConfirmDialog />
       <ImportDialog />
+      <ShortcutsHelp />
     </div>
   );
 }

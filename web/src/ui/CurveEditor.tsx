@@ -3,17 +3,18 @@ import { useStore } from 'zustand';
 import { percentOfFace } from '../timeline/fit-words';
 import { correctionsStore } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
-import { CURVE_COLOURS, CurvePlotRenderer, plotLayout, rowAt, type PlotContent } from '../timeline/curve-plot';
+import { curveAt, curveColour, CurvePlotRenderer, keyAt, plotLayout, type PlotContent } from '../timeline/curve-plot';
 import { noteCurvesDrawn } from '../timeline/redraw-timing';
 import { errorStripData } from '../timeline/error-strip';
 import { pan, viewMapping, zoomTime, zoomValue, VIEW_LIMIT_DEFAULTS, type ViewRange } from '../timeline/view-range';
 
-type Drag = { kind: 'scrub' } | { kind: 'pan'; x: number; y: number; view: ViewRange };
+type Drag = { kind: 'scrub' } | { kind: 'pan'; x: number; y: number; view: ViewRange } | { kind: 'key'; from: number; to: number };
 
 /**
  * The curve editor: the selected sliders over time on a canvas, with the correction keys and their influence, the
- * per-frame error strip and the playhead. Left drag scrubs; right or middle drag (or Alt + drag) pans; the wheel
- * zooms time about the pointer, Shift + wheel zooms value.
+ * per-frame error strip and the playhead. Left drag scrubs; a key's diamond drags it to another frame; right or
+ * middle drag (or Alt + drag) pans; the wheel zooms time about the pointer, Shift + wheel zooms value. The curve
+ * under the pointer is named and drawn bold; a double-click on it shows it alone (again: all of them back).
  */
 export function CurveEditor() {
   const wrap = useRef<HTMLDivElement>(null);
@@ -32,6 +33,8 @@ export function CurveEditor() {
   const [size, setSize] = useState({ width: 0, height: 0 });
   const error = useMemo(() => (residuals ? errorStripData(residuals) : null), [residuals]);
   const face = useStore(timelineStore, (s) => (s.solve.state === 'done' ? (s.solve.summary.faceWidth ?? 0) : 0));
+  const [hover, setHover] = useState<{ slider: number; frame: number; value: number; x: number; y: number } | null>(null);
+  const [keyDrag, setKeyDrag] = useState<{ from: number; to: number } | null>(null);
 
   const renderer = useRef<CurvePlotRenderer | null>(null);
   renderer.current ??= new CurvePlotRenderer(); // made once: it holds the plot's cached layers
@@ -49,6 +52,8 @@ export function CurveEditor() {
         mask,
         moved,
         neutralFrames,
+        hovered: hover?.slider ?? null,
+        keyDrag,
       }
     : null;
 
@@ -114,10 +119,19 @@ export function CurveEditor() {
     const rect = canvas.current!.getBoundingClientRect();
     return viewMapping(view!, rect.width, 1).xToFrame(event.clientX - rect.left);
   };
+  const local = (event: React.PointerEvent | React.MouseEvent) => {
+    const rect = canvas.current!.getBoundingClientRect();
+    return { x: event.clientX - rect.left, y: event.clientY - rect.top, layout: plotLayout(rect.width, rect.height) };
+  };
   const onPointerDown = (event: React.PointerEvent<HTMLCanvasElement>) => {
-    if (!view) return;
+    if (!view || !content.current) return;
     event.currentTarget.setPointerCapture(event.pointerId);
-    if (event.button === 1 || event.button === 2 || event.altKey) {
+    const { x, y, layout } = local(event);
+    const key = event.button === 0 && !event.altKey ? keyAt(content.current, layout, x, y) : null;
+    if (key !== null) {
+      drag.current = { kind: 'key', from: key, to: key };
+      setKeyDrag({ from: key, to: key });
+    } else if (event.button === 1 || event.button === 2 || event.altKey) {
       drag.current = { kind: 'pan', x: event.clientX, y: event.clientY, view };
     } else {
       drag.current = { kind: 'scrub' };
@@ -127,9 +141,24 @@ export function CurveEditor() {
   };
   const onPointerMove = (event: React.PointerEvent<HTMLCanvasElement>) => {
     const d = drag.current;
-    if (!d || !view) return;
+    if (!view) return;
+    if (!d) {
+      // Hovering: name the curve under the pointer.
+      const { x, y, layout } = local(event);
+      const hit = content.current ? curveAt(content.current, layout, x, y) : null;
+      setHover(hit ? { ...hit, x, y } : null);
+      return;
+    }
     if (d.kind === 'scrub') {
       playbackClock.seek(frameAt(event));
+      return;
+    }
+    if (d.kind === 'key') {
+      const to = Math.max(0, Math.min(limits.frameCount - 1, Math.round(frameAt(event))));
+      if (to !== d.to) {
+        d.to = to;
+        setKeyDrag({ from: d.from, to });
+      }
       return;
     }
     const rect = canvas.current!.getBoundingClientRect();
@@ -139,15 +168,21 @@ export function CurveEditor() {
     timelineStore.getState().setView(pan(d.view, -(event.clientX - d.x) * framesPerPixel, (event.clientY - d.y) * valuesPerPixel, limits));
   };
   const onPointerUp = () => {
+    const d = drag.current;
     drag.current = null;
+    if (d?.kind !== 'key') return;
+    setKeyDrag(null);
+    // A key dropped on another frame moves there (one undoable edit); on another key, it replaces it.
+    if (d.to !== d.from) correctionsStore.getState().moveKey(d.from, d.to);
   };
   const onDoubleClick = (event: React.MouseEvent<HTMLCanvasElement>) => {
-    // Double-click on a key diamond jumps exactly to it.
-    const rect = canvas.current!.getBoundingClientRect();
-    if (!view || rowAt(plotLayout(rect.width, rect.height), event.clientY - rect.top) !== 'keys') return;
-    const m = viewMapping(view, rect.width, 1);
-    const near = keys.find((k) => Math.abs(m.frameToX(k.frame) - (event.clientX - rect.left)) < 7);
-    if (near) playbackClock.seek(near.frame);
+    if (!view || !content.current) return;
+    const { x, y, layout } = local(event);
+    // On a key diamond: jump exactly to it. On a curve: show it alone, or all of them again.
+    const key = keyAt(content.current, layout, x, y);
+    if (key !== null) return playbackClock.seek(key);
+    const hit = curveAt(content.current, layout, x, y);
+    if (hit && curves) timelineStore.getState().toggleSolo(curves.sliderNames[hit.slider]);
   };
 
   return (
@@ -159,10 +194,28 @@ export function CurveEditor() {
         onPointerMove={onPointerMove}
         onPointerUp={onPointerUp}
         onPointerCancel={onPointerUp}
+        onPointerLeave={() => setHover(null)}
         onDoubleClick={onDoubleClick}
         onContextMenu={(e) => e.preventDefault()}
         aria-label="Slider curves, correction keys and per-frame fit error"
       />
+      {hover && curves && (
+        <span className="curve-hover" data-testid="curve-hover" style={{ left: hover.x + 12, top: Math.max(0, hover.y - 22), borderColor: curveColour(hover.slider) }}>
+          {curves.sliderNames[hover.slider]} {hover.value.toFixed(3)} · frame {hover.frame}
+        </span>
+      )}
+      {keyDrag && keyDrag.to !== keyDrag.from && (
+        <span className="curve-hover" data-testid="key-drag">
+          move key {keyDrag.from} → {keyDrag.to}
+        </span>
+      )}
+      {size.height > 0 && (keys.length > 0 || error) && (
+        // What the rows under the curves mean, at their right end.
+        <span className="track-legend" style={{ top: plotLayout(size.width, size.height).curvesHeight }} data-testid="track-legend">
+          <span className="legend-key">◆</span> key <span className="legend-reach">▬</span> frames it reaches <span className="legend-moved">▮</span> moved by the last edit
+          {error ? ' · below: fit error per frame, green (good) to red (worst)' : ''}
+        </span>
+      )}
       {error && (
         <span className="curve-legend" data-testid="error-legend">
           {face > 0
@@ -178,6 +231,7 @@ export function CurveEditor() {
 export function CurveSliderList() {
   const curves = useStore(timelineStore, (s) => s.curves);
   const selected = useStore(timelineStore, (s) => s.selected);
+  const soloed = useStore(timelineStore, (s) => (s.soloRestore && s.selected.length === 1 ? s.selected[0] : null));
   const [query, setQuery] = useState('');
   if (!curves) return <div className="timeline-sliders muted">no curves yet</div>;
   const needle = query.trim().toLowerCase();
@@ -187,13 +241,25 @@ export function CurveSliderList() {
     <div className="timeline-sliders" data-testid="curve-sliders">
       <input type="search" placeholder="sliders…" value={query} onChange={(e) => setQuery(e.target.value)} />
       {ordered.map((name) => {
-        const i = selected.indexOf(name);
+        const shown = selected.includes(name);
         return (
-          <label key={name}>
-            <input type="checkbox" checked={i >= 0} onChange={() => timelineStore.getState().toggleSelected(name)} />
-            <span className="swatch" style={{ background: i >= 0 ? CURVE_COLOURS[i % CURVE_COLOURS.length] : 'transparent' }} />
-            {name}
-          </label>
+          <div key={name} className="slider-row">
+            <label>
+              <input type="checkbox" checked={shown} onChange={() => timelineStore.getState().toggleSelected(name)} />
+              <span className="swatch" style={{ background: shown ? curveColour(curves.sliderNames.indexOf(name)) : 'transparent' }} />
+              {name}
+            </label>
+            <button
+              type="button"
+              className={soloed === name ? 'solo primary' : 'solo'}
+              aria-pressed={soloed === name}
+              onClick={() => timelineStore.getState().toggleSolo(name)}
+              title={soloed === name ? 'Show the other curves again' : `Show ${name} alone`}
+              data-testid={`solo-${name}`}
+            >
+              S
+            </button>
+          </div>
         );
       })}
     </div>

@@ -1,5 +1,6 @@
 import { useSyncExternalStore } from 'react';
 import { useStore } from 'zustand';
+import { openShortcutsHelp } from './ShortcutsHelp';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { formatTimecode } from '../timeline/timecode';
 
@@ -61,6 +62,9 @@ export function TimelineTransport() {
         residual colours
       </label>
       <button type="button" onClick={() => timelineStore.getState().resetView()} title="Show the whole take">fit view</button>
+      <button type="button" onClick={() => openShortcutsHelp()} title="Keys and gestures (?)" aria-label="Keys and gestures" data-testid="help-open">
+        ?
+      </button>
     </div>
   );
 }
