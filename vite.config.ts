@@ -4,7 +4,8 @@ import react from '@vitejs/plugin-react';
 
 // The built app's Content-Security-Policy: nothing beyond its own origin, no eval and no inline script.
 // 'wasm-unsafe-eval' only allows compiling WebAssembly (the solver, the meshopt decoder); blob: is where GLTFLoader
-// puts embedded images. The dev server is left without it: its React refresh preamble is an inline script.
+// puts embedded images, and media-src blob: is the reference video the user opens (its bytes, never a remote URL).
+// The dev server is left without it: its React refresh preamble is an inline script.
 export const CONTENT_SECURITY_POLICY = [
   "default-src 'self'",
   "script-src 'self' 'wasm-unsafe-eval'",
@@ -12,6 +13,7 @@ export const CONTENT_SECURITY_POLICY = [
   "style-src 'self'",
   "img-src 'self' data: blob:",
   "connect-src 'self' data: blob:",
+  "media-src 'self' blob:",
   "object-src 'none'",
   "base-uri 'self'",
   "form-action 'none'",

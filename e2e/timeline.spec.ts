@@ -114,7 +114,7 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   const solve = await timeline(page, (t) => t.solve());
   expect(solve.state).toBe('done');
   expect(await timeline(page, (t) => t.sliderNames().length)).toBe(52);
-  await expect(page.getByTestId('error-legend')).toContainText('fit residual');
+  await expect(page.getByTestId('error-legend')).toContainText('fit error, % of the face width');
 
   // Tracked and fitted points together, the tracked ones coloured by their residual.
   await timeline(page, (t) => t.seek(200));

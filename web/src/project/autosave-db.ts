@@ -104,7 +104,20 @@ function done(tx: IDBTransaction): Promise<void> {
   });
 }
 
+/** The reference video: its bytes (a reload cannot read the user's disk again) and how it lines up with the take. */
+export interface StoredVideo {
+  name: string;
+  sha256: string;
+  type: string;
+  bytes: ArrayBuffer;
+  fps: number;
+  offsetFrames: number;
+  layout: 'split' | 'overlay';
+  opacity: number;
+}
+
 export interface SessionRecords {
+  video?: StoredVideo | null;
   rig?: StoredRig;
   performance?: StoredSession['performance'];
   state?: StoredState;
@@ -150,6 +163,17 @@ export async function readSession(): Promise<StoredSession | null> {
   const stored = state as StoredSession['state'];
   if (stored.solveSettings) stored.solveSettings = { ...SOLVE_DEFAULTS, ...stored.solveSettings };
   return { rig: (rig as StoredRig | undefined) ?? null, performance: (performance as StoredSession['performance'] | undefined) ?? null, state: state as StoredSession['state'] };
+}
+
+/** The reference video record, or null (none stored, or closed). */
+export async function readVideoRecord(): Promise<StoredVideo | null> {
+  const tx = (await database()).transaction(STORE, 'readonly');
+  const r = tx.objectStore(STORE).get('video');
+  const value = await new Promise<unknown>((resolve, reject) => {
+    r.onsuccess = () => resolve(r.result);
+    r.onerror = () => reject(new Error(`autosave: cannot read video: ${r.error?.message}`));
+  });
+  return ((await unpack(value)) as StoredVideo | undefined) ?? null;
 }
 
 export async function clearSession(): Promise<void> {

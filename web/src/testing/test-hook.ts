@@ -8,6 +8,8 @@ import { timelineTestApi } from './timeline-test-hook';
 import { correspondenceTestApi } from './correspondence-test-hook';
 import { projectTestApi } from './project-test-hook';
 import { slidersStore } from '../store/sliders-store';
+import { VideoFollower } from '../video/video-follower';
+import { flushVideoAutosave } from '../app/video-autosave';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 
 export function installTestHook(controller: AppController): void {
@@ -36,6 +38,9 @@ export function installTestHook(controller: AppController): void {
       });
       return out;
     },
+    /** The reference video: what the follower put it on and what the browser presented; the autosave flushed. */
+    video: () => VideoFollower.state(),
+    flushVideoAutosave: () => flushVideoAutosave(),
     sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),
     sliderValues: () => Array.from(slidersStore.getState().values),
     /** Sets a slider by name; returns false if the rig has no such slider. */

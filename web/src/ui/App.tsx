@@ -15,7 +15,23 @@ import { ConfirmDialog } from './ConfirmDialog';
 import { HistoryButtons } from './HistoryButtons';
 import { ImportDialog } from './ImportDialog';
 import { ShortcutsHelp } from './ShortcutsHelp';
+import { VideoPanel, VideoStage } from './VideoPanel';
+import { useStore } from 'zustand';
+import { videoStore } from '../store/video-store';
 import { TimelineStrip } from './TimelineStrip';
+
+/** The rig, and the reference video beside it (split) or over it (overlay). */
+function Stage() {
+  const layout = useStore(videoStore, (s) => (s.video ? s.layout : 'none'));
+  return (
+    <div className={`stage stage-${layout}`} data-testid="stage">
+      <ViewerErrorBoundary>
+        <ViewerPanel />
+      </ViewerErrorBoundary>
+      <VideoStage />
+    </div>
+  );
+}
 
 export function App() {
   return (
@@ -27,9 +43,7 @@ export function App() {
         <HistoryButtons />
       </header>
       <main className="workspace">
-        <ViewerErrorBoundary>
-          <ViewerPanel />
-        </ViewerErrorBoundary>
+        <Stage />
         <aside className="side-panel">
           {/* In the order of the work: the project, the rig, binding the points, solving, correcting (the keys and the
               sliders that pose them), exporting. */}
@@ -39,6 +53,7 @@ export function App() {
           <SolvePanel />
           <CorrectionPanel />
           <SliderPanel />
+          <VideoPanel />
           <ExportPanel />
         </aside>
       </main>

@@ -2,6 +2,7 @@ import { useEffect, useState, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
 import { performanceController, type DemoPerformance } from '../app/performance-controller';
 import { projectController } from '../app/project-controller';
+import { useFileDrop } from './use-file-drop';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 
 const PERFORMANCE_FILE = /\.(csv|trc|c3d|json)$/i;
@@ -36,19 +37,8 @@ export function PerformancePicker() {
       .catch((error: Error) => console.warn(`demo performances unavailable: ${error.message}`));
   }, []);
 
-  // Tracking files dropped anywhere on the page are taken here, before the rig drop zone (bubble phase) sees them.
-  useEffect(() => {
-    const drop = (e: DragEvent) => {
-      const files = Array.from(e.dataTransfer?.files ?? []);
-      if (files.length !== 1 || !isPerformanceFile(files[0])) return;
-      e.preventDefault();
-      e.stopPropagation();
-      window.dispatchEvent(new DragEvent('dragleave', { dataTransfer: e.dataTransfer })); // closes the rig drop hint
-      void projectController.openPerformanceFile(files[0]).then(() => setSelected(shownDemoId()));
-    };
-    window.addEventListener('drop', drop, { capture: true });
-    return () => window.removeEventListener('drop', drop, { capture: true });
-  }, []);
+  // Tracking files dropped anywhere on the page are taken here, before the rig drop zone sees them.
+  useFileDrop(isPerformanceFile, (file) => void projectController.openPerformanceFile(file).then(() => setSelected(shownDemoId())));
 
   // The picker names the take on screen once a load is over: the new one, or the one kept (a refused file, a
   // declined replacement), or the one an undo brought back.

@@ -1,0 +1,92 @@
+// The actor's reference video beside the take: opened from a file, its rate measured, shown beside the rig or over
+// it, and on the take's frame exactly — paused, each frame the timeline shows is the video frame that covers it (the
+// picture the browser presented, read with requestVideoFrameCallback); playing, both run; an offset moves it; a
+// reload brings it back from the autosave; a file the browser cannot play is refused by name, the video kept.
+import { readFileSync } from 'node:fs';
+import { expect, test, type Page, callHook, watchConsole } from './support';
+
+const CLIP = '../shared/data/video/WolfgangLanger_Pexels.mp4';
+
+interface VideoState {
+  presented: { takeFrame: number; mediaTime: number | null } | null;
+  outside: boolean;
+  currentTime: number;
+  paused: boolean;
+  seeking: boolean;
+}
+const videoState = (page: Page) => callHook(page, null, (g: { video(): VideoState | null }) => g.video());
+const seek = (page: Page, frame: number) => callHook(page, 'timeline', (t: { seek(f: number): void }, f: number) => t.seek(f), frame);
+
+/** Waits until the video presented the picture for take frame `frame`, and returns its video frame index. */
+async function presentedFrame(page: Page, frame: number, fps: number): Promise<number> {
+  await expect.poll(async () => {
+    const s = await videoState(page);
+    return s && !s.seeking && s.presented?.takeFrame === frame && s.presented.mediaTime !== null;
+  }, { timeout: 20_000 }).toBe(true);
+  const s = (await videoState(page))!;
+  // mediaTime is the start (presentation time) of the frame shown: k / fps, to rounding.
+  return Math.round(s.presented!.mediaTime! * fps);
+}
+
+test('the reference video follows the take frame by frame, with an offset, split or overlay, and survives a reload', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await page.getByTestId('video-file-input').setInputFiles(CLIP);
+  await expect(page.getByTestId('video-message')).toContainText('WolfgangLanger_Pexels.mp4: 640×360, 19.69 s', { timeout: 30_000 });
+  await expect(page.getByTestId('video-message')).toContainText('fps (measured)');
+  const fps = Number(await page.getByTestId('video-fps').inputValue());
+  console.log(`reference video: measured ${fps} fps`);
+  expect(fps).toBeGreaterThan(20);
+  await expect(page.getByTestId('stage')).toHaveClass(/stage-split/);
+
+  // Paused: each take frame shows the video frame that covers it (the take is 30 fps, offset 0).
+  const expected = (frame: number, offset: number) => Math.floor(((frame - offset) / 30) * fps + 1e-9);
+  for (const frame of [50, 51, 0, 99]) {
+    await seek(page, frame);
+    expect(await presentedFrame(page, frame, fps)).toBe(expected(frame, 0));
+  }
+  // Stepping with the arrow keys.
+  await seek(page, 20);
+  await presentedFrame(page, 20, fps);
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('ArrowRight');
+  expect(await presentedFrame(page, 21, fps)).toBe(expected(21, 0));
+
+  // An offset: the video's first frame at take frame 10; before it, no picture.
+  await page.getByTestId('video-offset').fill('10');
+  await seek(page, 60);
+  expect(await presentedFrame(page, 60, fps)).toBe(expected(60, 10));
+  await seek(page, 5);
+  await expect.poll(async () => (await videoState(page))?.outside).toBe(true);
+  await expect(page.getByTestId('video-stage')).toContainText('no video at this frame');
+
+  // Playing runs the video; pausing puts it on the timeline's frame.
+  await seek(page, 10);
+  await page.locator('body').click({ position: { x: 5, y: 5 } }); // out of the offset field: Space is the transport's
+  await page.keyboard.press(' ');
+  await expect.poll(async () => (await videoState(page))?.paused).toBe(false);
+  await page.keyboard.press(' ');
+  const stopped = await callHook(page, 'timeline', (t: { frame(): number }) => t.frame());
+  expect(await presentedFrame(page, stopped, fps)).toBe(expected(stopped, 10));
+  await page.screenshot({ path: 'test-results/screenshots/video-split.png' });
+
+  await page.getByTestId('video-layout').selectOption('overlay');
+  await expect(page.getByTestId('stage')).toHaveClass(/stage-overlay/);
+  await page.screenshot({ path: 'test-results/screenshots/video-overlay.png' });
+
+  // A reload brings the video back from the autosave, with its offset and layout.
+  await callHook(page, null, (g: { flushVideoAutosave(): Promise<void> }) => g.flushVideoAutosave());
+  await page.reload();
+  await expect(page.getByTestId('video-message')).toContainText('WolfgangLanger_Pexels.mp4', { timeout: 30_000 });
+  await expect(page.getByTestId('video-offset')).toHaveValue('10');
+  await expect(page.getByTestId('video-layout')).toHaveValue('overlay');
+
+  // Not a video the browser can play: refused by name, the open one kept.
+  const bytes = readFileSync(CLIP).subarray(0, 4000);
+  await page.getByTestId('video-file-input').setInputFiles({ name: 'cut.mp4', mimeType: 'video/mp4', buffer: Buffer.from(bytes) });
+  await expect(page.getByTestId('video-message')).toContainText('cut.mp4:', { timeout: 30_000 });
+  await expect(page.getByTestId('video-message')).toContainText('kept WolfgangLanger_Pexels.mp4');
+  expect(errors).toEqual([]);
+});

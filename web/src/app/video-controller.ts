@@ -1,0 +1,108 @@
+// Opens the reference video: reads the file, hashes it (the project names it by content), lets the browser read its
+// metadata (a file it cannot play is refused with its name and what failed, and the video already open stays), and
+// measures its frame rate from the frames the browser presents (requestVideoFrameCallback: the media times of
+// consecutive frames), since a <video> element does not say it.
+import { sha256Hex } from '../project/content-hash';
+import { videoStore, type ReferenceVideo } from '../store/video-store';
+
+const VIDEO_FILE = /\.(mp4|m4v|webm|mov|mkv|ogv)$/i;
+/** The rates cameras record at; a measured rate snaps to the nearest within 2%. */
+const COMMON_RATES = [23.976, 24, 25, 29.97, 30, 48, 50, 59.94, 60, 90, 100, 120];
+
+export function isVideoFile(file: File): boolean {
+  return VIDEO_FILE.test(file.name) || file.type.startsWith('video/');
+}
+
+function mimeOf(name: string, given: string): string {
+  if (given) return given;
+  if (/\.webm$/i.test(name)) return 'video/webm';
+  if (/\.mov$/i.test(name)) return 'video/quicktime';
+  return 'video/mp4';
+}
+
+/** The metadata the browser reads, or an error naming what failed. */
+function probe(url: string, name: string): Promise<{ duration: number; width: number; height: number; element: HTMLVideoElement }> {
+  return new Promise((resolve, reject) => {
+    const element = document.createElement('video');
+    element.muted = true;
+    element.preload = 'auto';
+    element.playsInline = true;
+    const fail = () => {
+      const code = element.error?.code;
+      const why = code === 4 ? 'this browser cannot play its format or codec' : code === 3 ? 'its data could not be decoded' : `the browser could not read it${element.error?.message ? ` (${element.error.message})` : ''}`;
+      reject(new Error(`${name}: ${why}`));
+    };
+    element.onerror = fail;
+    element.onloadedmetadata = () => {
+      if (!(element.duration > 0) || !Number.isFinite(element.duration)) return reject(new Error(`${name}: the video has no duration the browser can read`));
+      if (!element.videoWidth) return reject(new Error(`${name}: no picture (an audio-only file?)`));
+      resolve({ duration: element.duration, width: element.videoWidth, height: element.videoHeight, element });
+    };
+    element.src = url;
+  });
+}
+
+/** The video's rate from the media times of the frames presented over a short muted play; null when unknown. */
+export async function measureFrameRate(element: HTMLVideoElement, frames = 12): Promise<number | null> {
+  if (typeof element.requestVideoFrameCallback !== 'function') return null;
+  const times: number[] = [];
+  const done = new Promise<void>((resolve) => {
+    const onFrame = (_now: number, meta: VideoFrameCallbackMetadata) => {
+      times.push(meta.mediaTime);
+      if (times.length >= frames) return resolve();
+      element.requestVideoFrameCallback(onFrame);
+    };
+    element.requestVideoFrameCallback(onFrame);
+    setTimeout(resolve, 3000); // a video that will not play: give up on measuring
+  });
+  try {
+    await element.play();
+  } catch {
+    return null;
+  }
+  await done;
+  element.pause();
+  const steps = times.slice(1).map((t, i) => t - times[i]).filter((d) => d > 1e-4);
+  if (steps.length < 3) return null;
+  const step = Math.min(...steps); // a dropped frame doubles a step; the shortest is one frame
+  const rate = 1 / step;
+  const near = COMMON_RATES.find((r) => Math.abs(r - rate) / r < 0.02);
+  return near ?? Math.round(rate * 100) / 100;
+}
+
+/** Opens `bytes` as the reference video; refused (an error naming the file) without touching the one open. */
+export async function openVideoBytes(bytes: ArrayBuffer, name: string, type = '', sync?: { fps?: number; offsetFrames?: number }): Promise<ReferenceVideo> {
+  const mime = mimeOf(name, type);
+  const url = URL.createObjectURL(new Blob([bytes], { type: mime }));
+  try {
+    const [sha256, meta] = await Promise.all([sha256Hex(bytes), probe(url, name)]);
+    const fps = sync?.fps ?? (await measureFrameRate(meta.element)) ?? 30;
+    meta.element.removeAttribute('src');
+    meta.element.load();
+    const video: ReferenceVideo = { name, sha256, type: mime, bytes, url, duration: meta.duration, width: meta.width, height: meta.height };
+    videoStore.getState().setVideo(video, fps);
+    if (sync?.offsetFrames !== undefined) videoStore.getState().setSync({ offsetFrames: sync.offsetFrames });
+    videoStore.getState().setMessage({ kind: 'info', text: `${name}: ${meta.width}×${meta.height}, ${meta.duration.toFixed(2)} s, ${Number(fps.toFixed(3))} fps${sync?.fps ? '' : ' (measured)'}` });
+    return video;
+  } catch (error) {
+    URL.revokeObjectURL(url);
+    throw error;
+  }
+}
+
+/** A video file picked or dropped: opened, or refused with a message (the video already open stays). */
+export async function openVideoFile(file: File): Promise<boolean> {
+  try {
+    await openVideoBytes(await file.arrayBuffer(), file.name, file.type);
+    return true;
+  } catch (error) {
+    const open = videoStore.getState().video;
+    videoStore.getState().setMessage({ kind: 'error', text: `${(error as Error).message}${open ? ` — kept ${open.name}` : ''}` });
+    return false;
+  }
+}
+
+export function closeVideo(): void {
+  videoStore.getState().setVideo(null);
+  videoStore.getState().setMessage(null);
+}

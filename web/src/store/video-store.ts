@@ -1,0 +1,48 @@
+// The take's reference video (framework-free zustand store): the file as opened (name, content hash, bytes kept for
+// the autosave), what the browser read of it, and how it lines up with the take (video/video-sync.ts).
+import { createStore } from 'zustand/vanilla';
+
+export type VideoLayout = 'split' | 'overlay';
+
+export interface ReferenceVideo {
+  name: string;
+  sha256: string;
+  type: string;
+  bytes: ArrayBuffer;
+  /** An object URL of the bytes, for the <video> element (revoked when the video is replaced). */
+  url: string;
+  duration: number;
+  width: number;
+  height: number;
+}
+
+export interface VideoState {
+  video: ReferenceVideo | null;
+  /** The video's frame rate: measured when it opened (video-controller.ts), or set by the user. */
+  fps: number;
+  /** The take frame the video's first frame shows. */
+  offsetFrames: number;
+  layout: VideoLayout;
+  /** Overlay: the video's opacity over the rig. */
+  opacity: number;
+  message: { kind: 'info' | 'error'; text: string } | null;
+  setVideo(video: ReferenceVideo | null, fps?: number): void;
+  setSync(sync: Partial<Pick<VideoState, 'fps' | 'offsetFrames' | 'layout' | 'opacity'>>): void;
+  setMessage(message: VideoState['message']): void;
+}
+
+export const videoStore = createStore<VideoState>()((set, get) => ({
+  video: null,
+  fps: 30,
+  offsetFrames: 0,
+  layout: 'split',
+  opacity: 0.5,
+  message: null,
+  setVideo: (video, fps) => {
+    const old = get().video;
+    if (old && old.url !== video?.url && typeof URL.revokeObjectURL === 'function') URL.revokeObjectURL(old.url);
+    set({ video, ...(fps ? { fps } : {}) });
+  },
+  setSync: (sync) => set(sync),
+  setMessage: (message) => set({ message }),
+}));
