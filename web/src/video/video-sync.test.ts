@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { driftFrames, offsetFromTimecodes, takeFrameAt, videoFrameAt, videoTimeAt } from './video-sync';
+import { driftFrames, videoFrameAt, videoTimeAt } from './video-sync';
 
 describe('reference video sync', () => {
   const same = { takeFps: 30, videoFps: 30, offsetFrames: 0, duration: 19.69 };
@@ -20,13 +20,11 @@ describe('reference video sync', () => {
     expect(videoFrameAt(13, s)).toBe(0);
     expect(videoFrameAt(14, s)).toBe(1);
     expect(videoFrameAt(12 + 600 - 1, s)).toBe(299);
-    expect(takeFrameAt(1, s)).toBe(72);
     // The last frame stays inside the video.
     expect(videoTimeAt(12 + 599, s)!).toBeLessThan(10);
   });
 
-  it('reads the offset off two timecodes and measures drift in video frames', () => {
-    expect(offsetFromTimecodes(3600 + 2.5, 3600, 60)).toBe(150);
+  it('measures drift in video frames', () => {
     expect(driftFrames(1.1, 30, same)).toBeCloseTo(3, 9);
   });
 });

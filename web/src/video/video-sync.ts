@@ -32,19 +32,6 @@ export function videoFrameAt(frame: number, s: VideoSync): number | null {
   return t === null ? null : Math.floor(t * s.videoFps);
 }
 
-/** The take frame (fractional) a video time shows: the inverse, for a video played on its own. */
-export function takeFrameAt(videoTime: number, s: VideoSync): number {
-  return videoTime * s.takeFps + s.offsetFrames;
-}
-
-/**
- * The offset that lines up two timecodes: the video's first frame at `videoStart` seconds of the day, the take's
- * first frame at `takeStart` (both from their files' timecodes), in take frames, rounded.
- */
-export function offsetFromTimecodes(videoStart: number, takeStart: number, takeFps: number): number {
-  return Math.round((videoStart - takeStart) * takeFps);
-}
-
 /** How far (in video frames) the playing video is from where the take's frame says it should be. */
 export function driftFrames(videoTime: number, frame: number, s: VideoSync): number {
   const t = (frame - s.offsetFrames) / s.takeFps;
