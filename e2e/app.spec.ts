@@ -40,6 +40,11 @@ test('a file that is not a rig gets a message naming it, and the demo rig stays 
   await expect(page.getByTestId('rig-error')).toContainText('broken.glb');
   await expect(page.getByTestId('rig-error')).toContainText('keeping facecap.glb');
   await expect(page.getByTestId('rig-facts')).toContainText('4368');
+  // The newest problem, in full, over the stage; it goes once a rig loads again.
+  await expect(page.getByTestId('notice-rig')).toContainText('broken.glb');
+  await expect(page.getByTestId('notice-rig')).toContainText('kept facecap.glb');
+  await page.getByTestId('rig-file-input').setInputFiles('public/rigs/facecap.glb');
+  await expect(page.getByTestId('notice-rig')).toHaveCount(0);
   expect(errors).toEqual([]);
 });
 
@@ -111,6 +116,9 @@ test('a refused performance file changes nothing: the solved take stays loaded, 
   ]) {
     await page.getByTestId('performance-file-input').setInputFiles(bad);
     await expect(page.getByTestId('performance-status')).toContainText(bad.name);
+    // In full where the user looks, not only in the cut-off status beside the picker.
+    await expect(page.getByTestId('notice-performance')).toContainText(`${bad.name}`);
+    await expect(page.getByTestId('notice-performance')).toContainText('kept openface-test.csv');
     await expect(page.getByTestId('performance-status')).toContainText('kept openface-test.csv');
     // The picker names the take still there, the map is still bound, the curves and the key are still on the timeline.
     await expect(page.getByTestId('demo-performance-select')).toHaveValue('openface-test');

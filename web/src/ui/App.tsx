@@ -15,6 +15,7 @@ import { ConfirmDialog } from './ConfirmDialog';
 import { HistoryButtons } from './HistoryButtons';
 import { ImportDialog } from './ImportDialog';
 import { ShortcutsHelp } from './ShortcutsHelp';
+import { NoticeBar } from './NoticeBar';
 import { VideoPanel, VideoStage } from './VideoPanel';
 import { useStore } from 'zustand';
 import { videoStore } from '../store/video-store';
@@ -25,6 +26,7 @@ function Stage() {
   const layout = useStore(videoStore, (s) => (s.video ? s.layout : 'none'));
   return (
     <div className={`stage stage-${layout}`} data-testid="stage">
+      <NoticeBar />
       <ViewerErrorBoundary>
         <ViewerPanel />
       </ViewerErrorBoundary>
