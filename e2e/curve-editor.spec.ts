@@ -1,6 +1,7 @@
 // The curve editor as an animator reads it: each slider keeps its colour whatever else is shown; the curve under the
 // pointer is named and drawn bold; a double-click (or S) shows one curve alone and brings the others back; a key's
-// diamond drags to another frame (one undoable edit); the rows under the curves have a legend; ? lists every key.
+// diamond drags to another frame (one undoable edit); "keyed" shows the sliders the keys change; the rows under
+// the curves have a legend; ? lists every key.
 import { expect, test, type Page, callHook, watchConsole } from './support';
 
 interface TimelineHook {
@@ -47,9 +48,13 @@ test('stable colours, a named curve under the pointer, solo, keys dragged in tim
 
   // A key, dragged from frame 40 to 60: one edit, undone by Ctrl+Z.
   await timeline(page, (t) => t.seek(40));
+  await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }) => g.setSlider('jawOpen', 0.9));
   await page.keyboard.press('k');
   await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([40]);
   await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+  // "keyed" shows the sliders the keys change: here the jaw alone.
+  await page.getByTestId('show-keyed').click();
+  await expect.poll(() => timeline(page, (t) => t.selected())).toEqual(['jawOpen']);
   await expect(page.getByTestId('track-legend')).toContainText('frames it reaches');
   const from = (await timeline(page, (t) => t.canvasPoint(null, 40)))!;
   const to = (await timeline(page, (t) => t.canvasPoint(null, 60)))!;

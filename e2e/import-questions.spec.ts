@@ -33,6 +33,8 @@ test('a C3D without axes asks up and forward with a guess; cancel keeps the take
   await page.getByTestId('import-forward').selectOption('-y');
   await page.getByTestId('import-open').click();
   await expect(page.getByTestId('performance-status')).toContainText('Facial-Sing.c3d: 38 points, 3000 frames', { timeout: 30_000 });
+  // What the tracking lost, said on import.
+  await expect(page.getByTestId('performance-status')).toContainText('3.3% of samples missing (most: Unlabeled1, 99%)');
   // Upright: the head markers (root-*, on the crown) are above the mouth's (section*, the face), Y up.
   const heights = await callHook(page, null, (g: { performancePointHeights?(): Record<string, number> }) => g.performancePointHeights?.() ?? null);
   expect(heights).not.toBeNull();

@@ -232,6 +232,22 @@ export function CurveSliderList() {
   const curves = useStore(timelineStore, (s) => s.curves);
   const selected = useStore(timelineStore, (s) => s.selected);
   const soloed = useStore(timelineStore, (s) => (s.soloRestore && s.selected.length === 1 ? s.selected[0] : null));
+  const solved = useStore(timelineStore, (s) => s.solved);
+  const keys = useStore(correctionsStore, (s) => s.keys);
+  // The sliders the keys are about: at a key's frame, those it sets furthest from the automatic solve (at least a
+  // quarter of that key's largest change, and 0.02); a key also nudges sliders it does not mean to change.
+  const keyed = useMemo(() => {
+    if (!solved) return [];
+    const n = solved.sliderNames.length;
+    const chosen = new Set<number>();
+    for (const k of keys) {
+      if (k.frame >= solved.frameCount) continue;
+      const diff = Array.from({ length: n }, (_, j) => Math.abs(k.values[j] - solved.values[k.frame * n + j]));
+      const floor = Math.max(0.02, 0.25 * Math.max(...diff));
+      diff.forEach((d, j) => d >= floor && chosen.add(j));
+    }
+    return solved.sliderNames.filter((_, j) => chosen.has(j));
+  }, [solved, keys]);
   const [query, setQuery] = useState('');
   if (!curves) return <div className="timeline-sliders muted">no curves yet</div>;
   const needle = query.trim().toLowerCase();
@@ -239,7 +255,12 @@ export function CurveSliderList() {
   const ordered = [...names.filter((n) => selected.includes(n)), ...names.filter((n) => !selected.includes(n))];
   return (
     <div className="timeline-sliders" data-testid="curve-sliders">
-      <input type="search" placeholder="sliders…" value={query} onChange={(e) => setQuery(e.target.value)} />
+      <div className="slider-list-tools">
+        <input type="search" placeholder="sliders…" value={query} onChange={(e) => setQuery(e.target.value)} />
+        <button type="button" disabled={keyed.length === 0} onClick={() => timelineStore.getState().setSelected(keyed)} title="Show the sliders the correction keys change" data-testid="show-keyed">
+          keyed
+        </button>
+      </div>
       {ordered.map((name) => {
         const shown = selected.includes(name);
         return (

@@ -1,12 +1,23 @@
-import { useEffect, useState, type ChangeEvent } from 'react';
+import { useEffect, useMemo, useState, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
 import { performanceController, type DemoPerformance } from '../app/performance-controller';
 import { projectController } from '../app/project-controller';
 import { useFileDrop } from './use-file-drop';
 import { currentPerformance, performanceStore } from '../store/performance-store';
+import type { Performance } from '../domain/performance';
+import { dropoutStatistics } from '../performance/dropout-statistics';
 
 const PERFORMANCE_FILE = /\.(csv|trc|c3d|json)$/i;
 const isPerformanceFile = (f: File) => PERFORMANCE_FILE.test(f.name) && !/\.rig\.json$/i.test(f.name) && !/\.map\.json$/i.test(f.name);
+
+/** "3.3% of samples missing (most: Unlabeled1, 99%)", or null for a complete take. */
+function dropoutSummary(p: Performance): string | null {
+  const d = dropoutStatistics(p);
+  if (d.missingSamples === 0) return null;
+  const worst = d.perPoint.reduce((a, b) => (b.fraction > a.fraction ? b : a));
+  const pct = (x: number) => `${Number((100 * x).toPrecision(2))}%`;
+  return `${pct(d.missingSamples / Math.max(1, d.frames * d.points))} of samples missing (most: ${worst.name}, ${pct(worst.fraction)})`;
+}
 
 /** The picker's value for the take on screen: its demo id, or '' for a user's file. */
 function shownDemoId(): string {
@@ -22,6 +33,12 @@ export function PerformancePicker() {
   const [selected, setSelected] = useState('');
   const status = useStore(performanceStore, (s) => s.status);
   const shown = useStore(performanceStore, (s) => currentPerformance(s));
+  // What the tracking lost, said on import (the worst point by name): the solve skips missing samples.
+  const dropout = useMemo(() => (status.state === 'loaded' ? dropoutSummary(status.performance) : null), [status]);
+  let statusText = '';
+  if (status.state === 'loading') statusText = `loading ${status.name}…`;
+  if (status.state === 'loaded') statusText = `${status.performance.source}: ${status.performance.pointNames.length} points, ${status.performance.frameCount} frames${dropout ? `, ${dropout}` : ''}`;
+  if (status.state === 'error') statusText = `${status.message} — ${status.previous ? `kept ${status.previous.source}` : 'no performance loaded'}`;
 
   useEffect(() => {
     performanceController
@@ -75,10 +92,9 @@ export function PerformancePicker() {
         Open performance…
         <input type="file" accept=".csv,.trc,.c3d,.json" onChange={openFile} data-testid="performance-file-input" hidden />
       </label>
-      <span data-testid="performance-status" className={`performance-status ${status.state === 'error' ? 'error' : 'muted'}`} title={status.state === 'error' ? status.message : undefined}>
-        {status.state === 'loading' && `loading ${status.name}…`}
-        {status.state === 'loaded' && `${status.performance.source}: ${status.performance.pointNames.length} points, ${status.performance.frameCount} frames`}
-        {status.state === 'error' && `${status.message} — ${status.previous ? `kept ${status.previous.source}` : 'no performance loaded'}`}
+      {/* Cut to fit the bar: the whole line is its tooltip, and an error is also shown in full over the stage. */}
+      <span data-testid="performance-status" className={`performance-status ${status.state === 'error' ? 'error' : 'muted'}`} title={statusText}>
+        {statusText}
       </span>
     </div>
   );
