@@ -165,7 +165,9 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     // Neutral frames marked on one take mean nothing on another (and may lie past its end).
     const settings = get().solveSettings;
     const solveSettings = settings.neutralFrames ? { ...settings, neutralFrames: null } : settings;
-    set({ take, solved: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings });
+    // The last solve's summary is another take's: a new take has none (the solve panel says so, not old figures).
+    const solve = get().solve.state === 'running' ? get().solve : { state: 'idle' as const };
+    set({ take, solved: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
     if (take) playbackClock.setTake(take.frameCount, take.fps);
   },
   setSolved: (solved, residuals) => {

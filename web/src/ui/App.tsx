@@ -16,6 +16,7 @@ import { HistoryButtons } from './HistoryButtons';
 import { ImportDialog } from './ImportDialog';
 import { ShortcutsHelp } from './ShortcutsHelp';
 import { NoticeBar } from './NoticeBar';
+import { WorkflowBar } from './WorkflowBar';
 import { VideoPanel, VideoStage } from './VideoPanel';
 import { useStore } from 'zustand';
 import { videoStore } from '../store/video-store';
@@ -47,6 +48,7 @@ export function App() {
       <main className="workspace">
         <Stage />
         <aside className="side-panel">
+          <WorkflowBar />
           {/* In the order of the work: the project, the rig, binding the points, solving, correcting (the keys and the
               sliders that pose them), exporting. */}
           <ProjectPanel />

@@ -37,7 +37,12 @@ export function CurveEditor() {
   const [keyDrag, setKeyDrag] = useState<{ from: number; to: number } | null>(null);
 
   const renderer = useRef<CurvePlotRenderer | null>(null);
-  renderer.current ??= new CurvePlotRenderer(); // made once: it holds the plot's cached layers
+  // One per take: its cached layers belong to that take's curves.
+  const rendererTake = useRef<typeof take>(null);
+  if (!renderer.current || rendererTake.current !== take) {
+    renderer.current = new CurvePlotRenderer();
+    rendererTake.current = take;
+  }
   const influenceRuns = useMemo(() => influence.map((i) => i.runs), [influence]);
   const content = useRef<Omit<PlotContent, 'frame'> | null>(null);
   content.current = view
