@@ -83,6 +83,21 @@ test('the reference video follows the take frame by frame, with an offset, split
   await expect(page.getByTestId('video-offset')).toHaveValue('10');
   await expect(page.getByTestId('video-layout')).toHaveValue('overlay');
 
+  // The project file names the video by content, with its offset; opened where the video is not open, it says so,
+  // and the video opened then takes the project's offset and rate.
+  const download = page.waitForEvent('download');
+  await page.getByTestId('project-save').click();
+  const text = await (await (await download).createReadStream()).toArray().then((chunks) => Buffer.concat(chunks).toString('utf8'));
+  const saved = JSON.parse(text);
+  expect(saved.video).toMatchObject({ name: 'WolfgangLanger_Pexels.mp4', offsetFrames: 10, fps, layout: 'overlay' });
+  expect(saved.video.sha256).toMatch(/^[0-9a-f]{64}$/);
+  await page.getByTestId('video-close').click();
+  await page.getByTestId('project-file-input').setInputFiles({ name: 'with-video.glissoir.json', mimeType: 'application/json', buffer: Buffer.from(text) });
+  await expect(page.getByTestId('project-message')).toContainText("the project's reference video WolfgangLanger_Pexels.mp4 is not open");
+  await page.getByTestId('video-file-input').setInputFiles(CLIP);
+  await expect(page.getByTestId('video-message')).toContainText('offset and rate from the project', { timeout: 30_000 });
+  await expect(page.getByTestId('video-offset')).toHaveValue('10');
+
   // Not a video the browser can play: refused by name, the open one kept.
   const bytes = readFileSync(CLIP).subarray(0, 4000);
   await page.getByTestId('video-file-input').setInputFiles({ name: 'cut.mp4', mimeType: 'video/mp4', buffer: Buffer.from(bytes) });

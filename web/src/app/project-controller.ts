@@ -23,6 +23,7 @@ import { appController, type Approve, type DemoRig } from './app-controller';
 import { correspondenceController } from './correspondence-controller';
 import { performanceController, type DemoPerformance } from './performance-controller';
 import { solverSupervisor } from './solver-supervisor';
+import { applyVideoReference, videoReference } from './video-controller';
 
 const AUTOSAVE_DELAY_MS = 400;
 /** How long a reload waits for the start-up demo rig and performance before restoring over them. */
@@ -244,6 +245,7 @@ export class ProjectController {
       solveSettings: timeline.solveSettings,
       corrections: { settings: corrections.settings, keys: corrections.keys },
       results: timeline.solved ? { solved: timeline.solved, residuals: timeline.residuals, corrected } : null,
+      video: videoReference(),
     };
   }
 
@@ -281,10 +283,11 @@ export class ProjectController {
     return this.replace({ kind: 'project', name: fileName }, async (approve) => {
       if (!(await approve())) return false;
       try {
-        await this.restore(doc, null, { keepHistory: true }).catch((error: Error) => {
+        const notes = await this.restore(doc, null, { keepHistory: true }).catch((error: Error) => {
           throw new Error(`${fileName}: ${error.message}`);
         });
-        projectStore.getState().setMessage({ kind: 'info', text: `opened ${fileName}: ${describe(doc)}` });
+        // What could not come with it (the rig differs, the video is not open) is said with it.
+        projectStore.getState().setMessage({ kind: 'info', text: `opened ${fileName}: ${describe(doc)}${notes.length ? `; ${notes.join('; ')}` : ''}` });
         return true;
       } catch (error) {
         projectStore.getState().setMessage({ kind: 'error', text: `${(error as Error).message} — the current project is unchanged` });
@@ -351,6 +354,11 @@ export class ProjectController {
         timelineStore.setState({ solved: null, curves: null, residuals: null, correctionMask: null });
       }
       correctionsStore.setState({ keys: doc.corrections.keys, settings: doc.corrections.settings, past: [], future: [] });
+      // The reference video by name and content: its sync when it is open, else a note (it opens with its sync).
+      if (doc.video) {
+        const note = applyVideoReference(doc.video);
+        if (note) notes.push(note);
+      }
       if (!options.keepHistory) clearHistory();
       return notes;
     } finally {
@@ -546,6 +554,7 @@ export function describe(doc: ProjectDocument): string {
   if (doc.map) parts.push(`${boundCount(doc.map)} of ${doc.map.points.length} points bound`);
   parts.push(`${doc.corrections.keys.length} correction key${doc.corrections.keys.length === 1 ? '' : 's'}`);
   if (doc.results) parts.push(`solved curves (${doc.results.solved.sliderNames.length} sliders)`);
+  if (doc.video) parts.push(`reference video ${doc.video.name}`);
   return parts.join(', ');
 }
 

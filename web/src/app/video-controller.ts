@@ -3,6 +3,7 @@
 // measures its frame rate from the frames the browser presents (requestVideoFrameCallback: the media times of
 // consecutive frames), since a <video> element does not say it.
 import { sha256Hex } from '../project/content-hash';
+import type { VideoReference } from '../project/project-document';
 import { videoStore, type ReferenceVideo } from '../store/video-store';
 
 const VIDEO_FILE = /\.(mp4|m4v|webm|mov|mkv|ogv)$/i;
@@ -76,13 +77,21 @@ export async function openVideoBytes(bytes: ArrayBuffer, name: string, type = ''
   const url = URL.createObjectURL(new Blob([bytes], { type: mime }));
   try {
     const [sha256, meta] = await Promise.all([sha256Hex(bytes), probe(url, name)]);
-    const fps = sync?.fps ?? (await measureFrameRate(meta.element)) ?? 30;
+    // The project that named this video gives its rate and offset; else the rate is measured.
+    const pending = videoStore.getState().pending;
+    const named = pending && pending.sha256 === sha256 ? pending : null;
+    const fps = sync?.fps ?? named?.fps ?? (await measureFrameRate(meta.element)) ?? 30;
     meta.element.removeAttribute('src');
     meta.element.load();
     const video: ReferenceVideo = { name, sha256, type: mime, bytes, url, duration: meta.duration, width: meta.width, height: meta.height };
     videoStore.getState().setVideo(video, fps);
     if (sync?.offsetFrames !== undefined) videoStore.getState().setSync({ offsetFrames: sync.offsetFrames });
-    videoStore.getState().setMessage({ kind: 'info', text: `${name}: ${meta.width}×${meta.height}, ${meta.duration.toFixed(2)} s, ${Number(fps.toFixed(3))} fps${sync?.fps ? '' : ' (measured)'}` });
+    if (named) {
+      videoStore.getState().setSync({ offsetFrames: named.offsetFrames, ...(named.layout ? { layout: named.layout } : {}), ...(named.opacity !== undefined ? { opacity: named.opacity } : {}) });
+      videoStore.setState({ pending: null });
+    }
+    const how = sync?.fps ? '' : named ? ', offset and rate from the project' : ' (measured)';
+    videoStore.getState().setMessage({ kind: 'info', text: `${name}: ${meta.width}×${meta.height}, ${meta.duration.toFixed(2)} s, ${Number(fps.toFixed(3))} fps${how}` });
     return video;
   } catch (error) {
     URL.revokeObjectURL(url);
@@ -105,4 +114,24 @@ export async function openVideoFile(file: File): Promise<boolean> {
 export function closeVideo(): void {
   videoStore.getState().setVideo(null);
   videoStore.getState().setMessage(null);
+}
+
+/**
+ * A project's reference video: its sync applied when that video (same SHA-256) is open; else kept until the user
+ * opens it. Returns a note for the user then (null when nothing is missing).
+ */
+export function applyVideoReference(ref: VideoReference): string | null {
+  const s = videoStore.getState();
+  if (s.video?.sha256 === ref.sha256) {
+    s.setSync({ fps: ref.fps, offsetFrames: ref.offsetFrames, ...(ref.layout ? { layout: ref.layout } : {}), ...(ref.opacity !== undefined ? { opacity: ref.opacity } : {}) });
+    return null;
+  }
+  videoStore.setState({ pending: ref });
+  return `the project's reference video ${ref.name} is not open: open it (Reference video → Open video…) and its offset and rate come with it`;
+}
+
+/** The open video as the project names it, or null. */
+export function videoReference(): VideoReference | null {
+  const s = videoStore.getState();
+  return s.video ? { name: s.video.name, sha256: s.video.sha256, fps: s.fps, offsetFrames: s.offsetFrames, layout: s.layout, opacity: s.opacity } : null;
 }

@@ -21,6 +21,16 @@ export interface RigReference {
   sidecar?: { name: string; text: string };
 }
 
+/** The take's reference video, by name and SHA-256, and how it lines up with the take (store/video-store.ts). */
+export interface VideoReference {
+  name: string;
+  sha256: string;
+  fps: number;
+  offsetFrames: number;
+  layout?: 'split' | 'overlay';
+  opacity?: number;
+}
+
 export interface ProjectDocument {
   rig: RigReference | null;
   /** The performance is embedded (its decoded points), so a project opens without the original take file. */
@@ -33,4 +43,6 @@ export interface ProjectDocument {
    * kept so a reopened project exports the same file before the solver has re-blended anything.
    */
   results: { solved: SliderCurves; residuals: Float32Array | null; corrected: { values: Float64Array; mask: Float32Array | null } | null } | null;
+  /** Absent: the document says nothing of a video (an older file, the autosave, which keeps the video itself). */
+  video?: VideoReference | null;
 }

@@ -99,6 +99,18 @@ describe('project file', () => {
     expect(serializeProject(back, '2026-12-12T12:00:00.000Z')).toBe(text);
   });
 
+  it('names the reference video by content and sync (not its bytes); a file without one has none; a bad hash is refused', async () => {
+    const doc = await realProject();
+    const video = { name: 'WolfgangLanger_Pexels.mp4', sha256: await sha256Hex(new Uint8Array([1, 2, 3]).buffer), fps: 23.976, offsetFrames: -12, layout: 'overlay' as const, opacity: 0.6 };
+    const text = serializeProject({ ...doc, video }, '2026-12-12T12:00:00.000Z');
+    expect(JSON.parse(text).video).toEqual(video);
+    expect(parseProject(text, 'take.glissoir.json').video).toEqual(video);
+    expect(parseProject(serializeProject(doc), 'take.glissoir.json').video).toBeNull();
+    const bad = JSON.parse(text);
+    bad.video.sha256 = 'nope';
+    expect(() => parseProject(JSON.stringify(bad), 'take.glissoir.json')).toThrow(/\/video\/sha256/);
+  });
+
   it('opens a version-1 file saved before the identity settings: they take their defaults, the neutral is kept', async () => {
     const text = await edited((j) => {
       j.solveSettings = { neutral: 'rbf-zones', method: 'fast', realignEvery: 1, smoothness: 0, zoneWeights: {} };

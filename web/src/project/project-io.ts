@@ -60,6 +60,7 @@ interface StoredProject {
     keys: { frame: number; values: number[] }[];
   };
   results: { solved: StoredCurves; residuals?: string; corrected?: string; mask?: string } | null;
+  video?: ProjectDocument['video'];
 }
 
 // ---------------------------------------------------------------- writing
@@ -115,6 +116,7 @@ export function serializeProject(doc: ProjectDocument, savedAt = new Date().toIS
           ...(doc.results.corrected?.mask ? { mask: typedToBase64(doc.results.corrected.mask) } : {}),
         }
       : null,
+    ...(doc.video ? { video: doc.video } : {}),
   };
   return `${JSON.stringify(stored, null, 1)}\n`;
 }
@@ -299,5 +301,5 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
     mode: s.corrections.settings.mode ?? RECORDED_CORRECTION_MODE_BEFORE_MODES,
     teach: s.corrections.settings.teach ?? RECORDED_TEACH_BEFORE_TEACHING,
   };
-  return { rig: s.rig, performance, map, solveSettings, corrections: { settings: correctionSettings, keys }, results };
+  return { rig: s.rig, performance, map, solveSettings, corrections: { settings: correctionSettings, keys }, results, video: s.video ?? null };
 }

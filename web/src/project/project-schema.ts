@@ -126,6 +126,21 @@ const CURVES = {
   },
 } as const;
 
+/** The reference video by name and content (its bytes stay out of the file; the autosave keeps them). */
+const VIDEO_REFERENCE = {
+  type: nullableObject,
+  required: ['name', 'sha256', 'fps', 'offsetFrames'],
+  additionalProperties: false,
+  properties: {
+    name: { type: 'string' },
+    sha256: { type: 'string', pattern: '^[0-9a-f]{64}$' },
+    fps: { type: 'number', exclusiveMinimum: 0 },
+    offsetFrames: { type: 'integer' },
+    layout: { enum: ['split', 'overlay'] },
+    opacity: { type: 'number', minimum: 0, maximum: 1 },
+  },
+} as const;
+
 const RESULTS = {
   type: nullableObject,
   required: ['solved'],
@@ -154,6 +169,7 @@ export const PROJECT_SCHEMA_V1 = {
     solveSettings: SOLVE_SETTINGS,
     corrections: CORRECTIONS,
     results: RESULTS,
+    video: VIDEO_REFERENCE,
   },
 } as const;
 

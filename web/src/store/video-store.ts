@@ -26,6 +26,8 @@ export interface VideoState {
   /** Overlay: the video's opacity over the rig. */
   opacity: number;
   message: { kind: 'info' | 'error'; text: string } | null;
+  /** A project's video not open yet: its sync applies when the file with that SHA-256 is opened. */
+  pending: { name: string; sha256: string; fps: number; offsetFrames: number; layout?: VideoLayout; opacity?: number } | null;
   setVideo(video: ReferenceVideo | null, fps?: number): void;
   setSync(sync: Partial<Pick<VideoState, 'fps' | 'offsetFrames' | 'layout' | 'opacity'>>): void;
   setMessage(message: VideoState['message']): void;
@@ -38,6 +40,7 @@ export const videoStore = createStore<VideoState>()((set, get) => ({
   layout: 'split',
   opacity: 0.5,
   message: null,
+  pending: null,
   setVideo: (video, fps) => {
     const old = get().video;
     if (old && old.url !== video?.url && typeof URL.revokeObjectURL === 'function') URL.revokeObjectURL(old.url);
