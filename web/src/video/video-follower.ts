@@ -55,9 +55,11 @@ export class VideoFollower {
       if (typeof element.requestVideoFrameCallback !== 'function' && this.wanted !== null) this.presented = { takeFrame: this.wanted, mediaTime: element.currentTime };
       this.onChange();
     };
+    const onLoaded = () => this.follow(true);
     element.addEventListener('seeked', onSeeked);
-    element.addEventListener('loadeddata', () => this.follow(true));
+    element.addEventListener('loadeddata', onLoaded);
     this.stops.push(() => element.removeEventListener('seeked', onSeeked));
+    this.stops.push(() => element.removeEventListener('loadeddata', onLoaded));
     this.follow(true);
     VideoFollower.current = this;
   }
