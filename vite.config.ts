@@ -1,11 +1,13 @@
 /// <reference types="vitest/config" />
 import { defineConfig, type Plugin } from 'vite';
 import react from '@vitejs/plugin-react';
+import { trackerPlugin } from './web/src/tracking/vite-tracker-plugin';
 
 // The built app's Content-Security-Policy: nothing beyond its own origin, no eval and no inline script.
 // 'wasm-unsafe-eval' only allows compiling WebAssembly (the solver, the meshopt decoder); blob: is where GLTFLoader
 // puts embedded images, and media-src blob: is the reference video the user opens (its bytes, never a remote URL).
-// The dev server is left without it: its React refresh preamble is an inline script.
+// The dev server is left without it: its React refresh preamble is an inline script. The face tracker, which needs
+// 'unsafe-eval', runs in its own sandboxed document with its own policy (web/src/tracking/tracker-page.ts).
 export const CONTENT_SECURITY_POLICY = [
   "default-src 'self'",
   "script-src 'self' 'wasm-unsafe-eval'",
@@ -34,7 +36,7 @@ export default defineConfig({
   root: 'web',
   publicDir: '../public',
   base: './',
-  plugins: [react(), contentSecurityPolicy()],
+  plugins: [react(), contentSecurityPolicy(), trackerPlugin()],
   build: {
     outDir: process.env.GLISSOIR_DIST_DIR ?? '../dist',
     emptyOutDir: true,

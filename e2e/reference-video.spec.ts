@@ -35,10 +35,10 @@ test('the reference video follows the take frame by frame, with an offset, split
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
   await page.getByTestId('video-file-input').setInputFiles(CLIP);
   await expect(page.getByTestId('video-message')).toContainText('WolfgangLanger_Pexels.mp4: 640×360, 19.69 s', { timeout: 30_000 });
-  await expect(page.getByTestId('video-message')).toContainText('fps (measured)');
+  // The rate and the frames come from the file's sample tables (24000/1001 fps, 472 frames).
+  await expect(page.getByTestId('video-message')).toContainText('23.976 fps, 472 frames');
   const fps = Number(await page.getByTestId('video-fps').inputValue());
-  console.log(`reference video: measured ${fps} fps`);
-  expect(fps).toBeGreaterThan(20);
+  expect(fps).toBeCloseTo(24000 / 1001, 6);
   await expect(page.getByTestId('stage')).toHaveClass(/stage-split/);
 
   // Paused: each take frame shows the video frame that covers it (the take is 30 fps, offset 0).

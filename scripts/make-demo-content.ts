@@ -9,12 +9,15 @@
 //    decimetre).
 // 3. facecap97-facecap.map.json (each point bound to the vertex it was sampled from) and facecap97-rocketbox.map.json
 //    (auto-suggest from the same seven anchors).
+// 4. mediapipe468-facecap.map.json, mediapipe468-rocketbox.map.json: MediaPipe Face Mesh's 468 points (what the
+//    in-browser tracker gives) bound by auto-suggest from the same seven anchors, on a real tracked face (the
+//    fixture web/src/tracking/fixtures/single_face.mediapipe.json, tracked from ../shared/data/video/single_face.mp4).
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { suggestBindings, type FitSimilarity } from '../web/src/correspondence/auto-suggest';
-import { OPENFACE_68 } from '../web/src/correspondence/layouts';
+import { MEDIAPIPE_468, OPENFACE_68 } from '../web/src/correspondence/layouts';
 import { bindMany, bindPoint, createMap, type EditableMap } from '../web/src/correspondence/map-editor';
 import { serializeMap } from '../web/src/correspondence/map-io';
 import { medianNeutral } from '../web/src/correspondence/neutral';
@@ -58,6 +61,8 @@ const ANCHORS: Record<string, { head: { mesh: string; primitive: number }; verti
 };
 
 const OPENFACE_ANCHORS: Record<AnchorName, number> = { eyeROuter: 36, eyeRInner: 39, eyeLInner: 42, eyeLOuter: 45, noseTip: 30, mouthR: 48, mouthL: 54 };
+const MEDIAPIPE_ANCHORS: Record<AnchorName, string> = { eyeROuter: 'P33', eyeRInner: 'P133', eyeLInner: 'P362', eyeLOuter: 'P263', noseTip: 'P1', mouthR: 'P61', mouthL: 'P291' };
+const MEDIAPIPE_FIXTURE = join(ROOT, 'web', 'src', 'tracking', 'fixtures', 'single_face.mediapipe.json');
 
 async function loadRig(file: string): Promise<GLTF> {
   const path = existsSync(join(OUT, file)) ? join(OUT, file) : join(SHARED, file);
@@ -231,6 +236,11 @@ async function main(): Promise<void> {
   };
   const toRocketbox = await autoMap(track, ROCKETBOX, rocketbox, trackAnchors, fit);
   write('facecap97-rocketbox.map.json', serializeMap({ ...toRocketbox, zones: own.zones, points: toRocketbox.points.map((p, i) => ({ ...p, zone: own.points[i].zone })) }));
+
+  const mediaPipe = importPerformance(readFileSync(MEDIAPIPE_FIXTURE, 'utf8'), 'single_face.mediapipe.json');
+  if (mediaPipe.layout !== MEDIAPIPE_468.id) throw new Error(`single_face.mediapipe.json: layout ${mediaPipe.layout}, expected ${MEDIAPIPE_468.id}`);
+  write('mediapipe468-facecap.map.json', serializeMap(await autoMap(mediaPipe, FACECAP, facecap, MEDIAPIPE_ANCHORS, fit)));
+  write('mediapipe468-rocketbox.map.json', serializeMap(await autoMap(mediaPipe, ROCKETBOX, rocketbox, MEDIAPIPE_ANCHORS, fit)));
 }
 
 await main();

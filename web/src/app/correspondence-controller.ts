@@ -168,10 +168,10 @@ export class CorrespondenceController {
   }
 
   private async loadShippedMap(): Promise<void> {
-    const file = this.rigName ? performanceController.demo?.maps?.[this.rigName] : undefined;
-    if (!file) return;
     const performance = this.performance;
     const fresh = correspondenceStore.getState().map;
+    const file = this.rigName ? await performanceController.shippedMapFor(this.rigName, performance?.layout) : null;
+    if (!file || this.performance !== performance || correspondenceStore.getState().map !== fresh) return;
     try {
       const response = await fetch(`rigs/${file}`);
       if (!response.ok) throw new Error(`rigs/${file}: HTTP ${response.status}`);

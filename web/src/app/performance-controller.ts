@@ -19,6 +19,8 @@ export interface DemoPerformance {
 interface DemoIndex {
   performances?: DemoPerformance[];
   defaultPerformance?: string;
+  /** Shipped maps for any take in a known layout (e.g. a video tracked in the app): layout id → rig file → map. */
+  layoutMaps?: Record<string, Record<string, string>>;
 }
 
 export class PerformanceController {
@@ -30,13 +32,26 @@ export class PerformanceController {
   /** Each load takes a ticket; only the newest one may land, so a slow earlier load never replaces a later choice. */
   private latestLoad = 0;
 
-  async listDemoPerformances(): Promise<{ performances: DemoPerformance[]; default: string | null }> {
+  private demoIndex(): Promise<DemoIndex> {
     this.index ??= fetch('rigs/index.json').then(async (response) => {
       if (!response.ok) throw new Error(`rigs/index.json: HTTP ${response.status}`);
       return (await response.json()) as DemoIndex;
     });
-    const index = await this.index;
+    return this.index;
+  }
+
+  async listDemoPerformances(): Promise<{ performances: DemoPerformance[]; default: string | null }> {
+    const index = await this.demoIndex();
     return { performances: index.performances ?? [], default: index.defaultPerformance ?? null };
+  }
+
+  /** The shipped map for the take on screen and a rig: the demo take's own, else its layout's; null when none. */
+  async shippedMapFor(rigName: string, layout: string | undefined): Promise<string | null> {
+    const own = this.demo?.maps?.[rigName];
+    if (own) return own;
+    if (!layout) return null;
+    const index = await this.demoIndex().catch(() => null);
+    return index?.layoutMaps?.[layout]?.[rigName] ?? null;
   }
 
   /**

@@ -5,6 +5,7 @@
 import { sha256Hex } from '../project/content-hash';
 import type { VideoReference } from '../project/project-document';
 import { videoStore, type ReferenceVideo } from '../store/video-store';
+import { readVideoFrameTable } from '../video/mp4-frames';
 
 const VIDEO_FILE = /\.(mp4|m4v|webm|mov|mkv|ogv)$/i;
 /** The rates cameras record at; a measured rate snaps to the nearest within 2%. */
@@ -80,17 +81,19 @@ export async function openVideoBytes(bytes: ArrayBuffer, name: string, type = ''
     // The project that named this video gives its rate and offset; else the rate is measured.
     const pending = videoStore.getState().pending;
     const named = pending && pending.sha256 === sha256 ? pending : null;
-    const fps = sync?.fps ?? named?.fps ?? (await measureFrameRate(meta.element)) ?? 30;
+    // The file's own frame times when it has sample tables (exact, variable rates too); else the presented frames'.
+    const table = readVideoFrameTable(bytes);
+    const fps = sync?.fps ?? named?.fps ?? table?.fps ?? (await measureFrameRate(meta.element)) ?? 30;
     meta.element.removeAttribute('src');
     meta.element.load();
-    const video: ReferenceVideo = { name, sha256, type: mime, bytes, url, duration: meta.duration, width: meta.width, height: meta.height };
+    const video: ReferenceVideo = { name, sha256, type: mime, bytes, url, duration: meta.duration, width: meta.width, height: meta.height, frameTable: table };
     videoStore.getState().setVideo(video, fps);
     if (sync?.offsetFrames !== undefined) videoStore.getState().setSync({ offsetFrames: sync.offsetFrames });
     if (named) {
       videoStore.getState().setSync({ offsetFrames: named.offsetFrames, ...(named.layout ? { layout: named.layout } : {}), ...(named.opacity !== undefined ? { opacity: named.opacity } : {}) });
       videoStore.setState({ pending: null });
     }
-    const how = sync?.fps ? '' : named ? ', offset and rate from the project' : ' (measured)';
+    const how = sync?.fps ? '' : named ? ', offset and rate from the project' : table ? `, ${table.times.length} frames` : ' (measured)';
     videoStore.getState().setMessage({ kind: 'info', text: `${name}: ${meta.width}×${meta.height}, ${meta.duration.toFixed(2)} s, ${Number(fps.toFixed(3))} fps${how}` });
     return video;
   } catch (error) {

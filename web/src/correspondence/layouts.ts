@@ -39,13 +39,13 @@ export const OPENFACE_68: KnownLayout = {
   zoneOf: openFace68Zone,
   extraZones: [],
   anchors: [
-    { index: 36, label: 'right eye, outer corner' },
-    { index: 39, label: 'right eye, inner corner' },
-    { index: 42, label: 'left eye, inner corner' },
-    { index: 45, label: 'left eye, outer corner' },
-    { index: 30, label: 'nose tip' },
-    { index: 48, label: 'right mouth corner' },
-    { index: 54, label: 'left mouth corner' },
+  { index: 36, label: 'right eye, outer corner' },
+  { index: 39, label: 'right eye, inner corner' },
+  { index: 42, label: 'left eye, inner corner' },
+  { index: 45, label: 'left eye, outer corner' },
+  { index: 30, label: 'nose tip' },
+  { index: 48, label: 'right mouth corner' },
+  { index: 54, label: 'left mouth corner' },
   ],
 };
 
@@ -86,6 +86,16 @@ for (const [zone, indices] of [
   for (const i of indices) MEDIAPIPE_ZONES.set(i, zone);
 }
 
+const MEDIAPIPE_ANCHORS: KnownLayout['anchors'] = [
+  { index: 33, label: 'right eye, outer corner' },
+  { index: 133, label: 'right eye, inner corner' },
+  { index: 362, label: 'left eye, inner corner' },
+  { index: 263, label: 'left eye, outer corner' },
+  { index: 1, label: 'nose tip' },
+  { index: 61, label: 'right mouth corner' },
+  { index: 291, label: 'left mouth corner' },
+];
+
 export const MEDIAPIPE_478: KnownLayout = {
   id: 'mediapipe-478',
   label: 'MediaPipe Face Mesh 478 (468 + irises)',
@@ -95,18 +105,20 @@ export const MEDIAPIPE_478: KnownLayout = {
     { id: 'irisL', label: 'Iris L', closed: true },
     { id: 'irisR', label: 'Iris R', closed: true },
   ],
-  anchors: [
-    { index: 33, label: 'right eye, outer corner' },
-    { index: 133, label: 'right eye, inner corner' },
-    { index: 362, label: 'left eye, inner corner' },
-    { index: 263, label: 'left eye, outer corner' },
-    { index: 1, label: 'nose tip' },
-    { index: 61, label: 'right mouth corner' },
-    { index: 291, label: 'left mouth corner' },
-  ],
+  anchors: MEDIAPIPE_ANCHORS,
 };
 
-export const KNOWN_LAYOUTS: KnownLayout[] = [OPENFACE_68, MEDIAPIPE_478];
+/** Face Mesh without the irises: what its metric face geometry (Glissoir's tracker) and refineLandmarks off give. */
+export const MEDIAPIPE_468: KnownLayout = {
+  id: 'mediapipe-468',
+  label: 'MediaPipe Face Mesh 468',
+  pointCount: 468,
+  zoneOf: (i) => MEDIAPIPE_ZONES.get(i) ?? '',
+  extraZones: [],
+  anchors: MEDIAPIPE_ANCHORS,
+};
+
+export const KNOWN_LAYOUTS: KnownLayout[] = [OPENFACE_68, MEDIAPIPE_478, MEDIAPIPE_468];
 
 /** The layout index of a point name: its trailing integer ("X_48", "48", "lm48" → 48), or -1. */
 export function layoutIndexOf(name: string): number {

@@ -24,6 +24,16 @@ export interface Performance {
   layout?: string;
   /** What the importer read and converted (units, axes, rate, trim, gap filling); absent when built in code. */
   conversion?: PerformanceConversion;
+  /** The camera the points are in, when they are a video's (a face geometry take, read-mediapipe-json.ts): the
+   *  points project onto the video's picture through it, to be drawn over the reference video. */
+  camera?: PerformanceCamera;
+}
+
+/** A pinhole camera at the origin looking down −Z, Y up (the performance's own axes and metres). */
+export interface PerformanceCamera {
+  imageWidth: number;
+  imageHeight: number;
+  verticalFovDegrees: number;
 }
 
 /** The record of an import, so a user can see what was assumed and what was changed (docs/formats.md). */

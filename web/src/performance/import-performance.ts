@@ -175,6 +175,7 @@ export function importPerformance(
     times: frameTimes(raw, fps, fpsFrom === 'option'),
     layout: raw.layout,
     conversion,
+    ...(raw.camera ? { camera: raw.camera } : {}),
   };
 }
 

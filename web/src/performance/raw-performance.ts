@@ -24,6 +24,8 @@ export interface RawPerformance {
   layout?: string;
   /** For coordinates that are not a length (MediaPipe's image-width units): the unit's name and size in metres. */
   nonMetricUnit?: { name: string; metresPerUnit: number };
+  /** The video camera the points are in (Face Mesh geometry), when known. */
+  camera?: import('../domain/performance').PerformanceCamera;
   /** Things the reader noticed and worked around. */
   warnings: string[];
 }

@@ -1,6 +1,8 @@
 // The take's reference video (framework-free zustand store): the file as opened (name, content hash, bytes kept for
 // the autosave), what the browser read of it, and how it lines up with the take (video/video-sync.ts).
 import { createStore } from 'zustand/vanilla';
+import type { VideoFrameTable } from '../video/mp4-frames';
+import type { VideoSync } from '../video/video-sync';
 
 export type VideoLayout = 'split' | 'overlay';
 
@@ -14,6 +16,8 @@ export interface ReferenceVideo {
   duration: number;
   width: number;
   height: number;
+  /** The frames' presentation times from the file's sample tables (MP4/QuickTime), or null (video/mp4-frames.ts). */
+  frameTable: VideoFrameTable | null;
 }
 
 export interface VideoState {
@@ -31,6 +35,15 @@ export interface VideoState {
   setVideo(video: ReferenceVideo | null, fps?: number): void;
   setSync(sync: Partial<Pick<VideoState, 'fps' | 'offsetFrames' | 'layout' | 'opacity'>>): void;
   setMessage(message: VideoState['message']): void;
+}
+
+/** The take's and the video's rates and the offset, as video-sync.ts takes them (null without a video). The file's
+ *  frame times count while the rate is the file's own; a rate the user typed over it is taken as it is. */
+export function videoSyncOf(v: VideoState, takeFps: number): VideoSync | null {
+  if (!v.video) return null;
+  const table = v.video.frameTable;
+  const frameTimes = table && Math.abs(table.fps - v.fps) <= 1e-6 * table.fps ? table.times : null;
+  return { takeFps, videoFps: v.fps, offsetFrames: v.offsetFrames, duration: v.video.duration, frameTimes };
 }
 
 export const videoStore = createStore<VideoState>()((set, get) => ({

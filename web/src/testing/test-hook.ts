@@ -11,6 +11,7 @@ import { slidersStore } from '../store/sliders-store';
 import { VideoFollower } from '../video/video-follower';
 import { flushVideoAutosave } from '../app/video-autosave';
 import { currentPerformance, performanceStore } from '../store/performance-store';
+import { trackingStore } from '../store/tracking-store';
 
 export function installTestHook(controller: AppController): void {
   const hook = {
@@ -41,6 +42,27 @@ export function installTestHook(controller: AppController): void {
     /** The reference video: what the follower put it on and what the browser presented; the autosave flushed. */
     video: () => VideoFollower.state(),
     flushVideoAutosave: () => flushVideoAutosave(),
+    /** The face tracker's state, and the take on screen as the tracker's tests read it. */
+    tracking: () => {
+      const s = trackingStore.getState();
+      const p = currentPerformance(performanceStore.getState());
+      const K = p?.pointNames.length ?? 0;
+      const faceless: number[] = [];
+      for (let t = 0; p && t < p.frameCount; t++) {
+        let any = false;
+        for (let i = 0; i < K * 3 && !any; i++) any = Number.isFinite(p.positions[t * K * 3 + i]);
+        if (!any) faceless.push(t);
+      }
+      return {
+        phase: s.phase,
+        frames: s.frames,
+        total: s.total,
+        framesPerSecond: s.framesPerSecond,
+        message: s.message?.text ?? null,
+        missing: s.lastTake?.missing ?? null,
+        take: p ? { source: p.source, frames: p.frameCount, points: K, fps: p.fps, layout: p.layout ?? null, faceless, camera: p.camera ?? null } : null,
+      };
+    },
     sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),
     sliderValues: () => Array.from(slidersStore.getState().values),
     /** Sets a slider by name; returns false if the rig has no such slider. */

@@ -1,9 +1,14 @@
 import { useEffect, useRef, useState, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
+import { cancelTracking, lastTrackedTakeOnScreen, trackReferenceVideo } from '../app/tracking-controller';
 import { closeVideo, isVideoFile, openVideoFile } from '../app/video-controller';
 import { startVideoAutosave } from '../app/video-autosave';
+import { downloadFile } from '../export/download';
+import { currentPerformance, performanceStore } from '../store/performance-store';
+import { trackingStore } from '../store/tracking-store';
+import { projectToImage } from '../tracking/camera-projection';
 import { timelineStore } from '../store/timeline-store';
-import { videoStore } from '../store/video-store';
+import { videoStore, videoSyncOf } from '../store/video-store';
 import { VideoFollower } from '../video/video-follower';
 import { videoFrameAt, type VideoSync } from '../video/video-sync';
 import { useClock } from './TimelineTransport';
@@ -11,12 +16,9 @@ import { useFileDrop } from './use-file-drop';
 
 /** The take's and the video's rates and the offset, as video-sync.ts takes them (null without a video or a take). */
 function currentSync(): VideoSync | null {
-  const v = videoStore.getState();
   const take = timelineStore.getState().take;
-  if (!v.video || !take) return null;
-  return { takeFps: take.fps, videoFps: v.fps, offsetFrames: v.offsetFrames, duration: v.video.duration };
+  return take ? videoSyncOf(videoStore.getState(), take.fps) : null;
 }
-
 
 /** The reference video on the stage, beside the rig (split) or over it (overlay), following the timeline's frame. */
 export function VideoStage() {
@@ -33,9 +35,108 @@ export function VideoStage() {
   if (!video) return null;
   return (
     <div className={`video-stage ${layout}`} style={layout === 'overlay' ? { opacity } : undefined} data-testid="video-stage">
-      <video ref={element} src={video.url} muted playsInline preload="auto" data-testid="reference-video" />
+      <div className="video-frame">
+        <video ref={element} src={video.url} muted playsInline preload="auto" data-testid="reference-video" />
+        <TrackedPointsOverlay />
+      </div>
       {outside && <div className="video-outside">no video at this frame</div>}
     </div>
+  );
+}
+
+/** The take's points at the timeline's frame, drawn over the video through the take's camera (tracked takes). */
+function TrackedPointsOverlay() {
+  const canvas = useRef<HTMLCanvasElement>(null);
+  const show = useStore(trackingStore, (s) => s.showPoints);
+  const performance = useStore(performanceStore, (s) => currentPerformance(s));
+  const { frame } = useClock();
+  const camera = performance?.camera;
+  useEffect(() => {
+    const c = canvas.current;
+    if (!c || !performance || !camera) return;
+    const width = c.clientWidth;
+    const height = c.clientHeight;
+    const ratio = window.devicePixelRatio || 1;
+    c.width = Math.round(width * ratio);
+    c.height = Math.round(height * ratio);
+    const g = c.getContext('2d');
+    if (!g) return;
+    g.setTransform(ratio, 0, 0, ratio, 0, 0);
+    g.clearRect(0, 0, width, height);
+    const K = performance.pointNames.length;
+    const t = Math.min(Math.max(0, Math.round(frame)), performance.frameCount - 1);
+    g.fillStyle = 'rgba(80, 220, 255, 0.85)';
+    let drawn = 0;
+    for (let i = 0; i < K; i++) {
+      const at = (t * K + i) * 3;
+      const uv = projectToImage(camera, performance.positions[at], performance.positions[at + 1], performance.positions[at + 2]);
+      if (!uv) continue;
+      g.fillRect(uv[0] * width - 1, uv[1] * height - 1, 2, 2);
+      drawn++;
+    }
+    c.dataset.points = String(drawn);
+    c.dataset.frame = String(t);
+  });
+  if (!show || !camera) return null;
+  return <canvas ref={canvas} className="tracked-points" data-testid="tracked-points" />;
+}
+
+/** Tracking the open video into a take: the button, the progress with frames/s and cancel, what was found. */
+function TrackingControls() {
+  const phase = useStore(trackingStore, (s) => s.phase);
+  const frames = useStore(trackingStore, (s) => s.frames);
+  const total = useStore(trackingStore, (s) => s.total);
+  const rate = useStore(trackingStore, (s) => s.framesPerSecond);
+  const message = useStore(trackingStore, (s) => s.message);
+  const show = useStore(trackingStore, (s) => s.showPoints);
+  const lastTake = useStore(trackingStore, (s) => s.lastTake);
+  const camera = useStore(performanceStore, (s) => currentPerformance(s)?.camera);
+  useStore(performanceStore, (s) => s.status);
+  const busy = phase === 'loading' || phase === 'tracking';
+  const save = async () => {
+    if (!lastTake) return;
+    downloadFile(lastTake.file.name, 'application/json', new Uint8Array(await lastTake.file.arrayBuffer()));
+  };
+  return (
+    <>
+      <div className="row">
+        <button
+          type="button"
+          disabled={busy}
+          onClick={() => void trackReferenceVideo()}
+          title="Track the face in every frame of this video (MediaPipe Face Mesh, in this browser: nothing is sent anywhere) and open it as the take, in sync with the video"
+          data-testid="video-track"
+        >
+          Track face → take
+        </button>
+        {busy && (
+          <button type="button" onClick={cancelTracking} data-testid="video-track-cancel">
+            cancel
+          </button>
+        )}
+        {lastTake && lastTrackedTakeOnScreen() && !busy && (
+          <button type="button" onClick={() => void save()} title="Save the tracked points as MediaPipe JSON (opens again as a take)" data-testid="video-track-save">
+            save points…
+          </button>
+        )}
+      </div>
+      {busy && (
+        <p className="report" data-testid="video-track-progress">
+          <progress max={total || 1} value={frames} /> {phase === 'loading' ? 'loading the tracker…' : `${frames} / ${total} frames · ${rate.toFixed(1)} frames/s`}
+        </p>
+      )}
+      {message && (
+        <p className={`report ${message.kind === 'error' ? 'error' : ''}`} data-testid="video-track-message">
+          {message.text}
+        </p>
+      )}
+      {camera && (
+        <label className="row" title="Draw the take's points over the video, through the camera they were tracked with">
+          <input type="checkbox" checked={show} onChange={(e) => trackingStore.getState().set({ showPoints: e.target.checked })} data-testid="video-points" />
+          points over the video
+        </label>
+      )}
+    </>
   );
 }
 
@@ -60,8 +161,9 @@ export function VideoPanel() {
     if (file) void openVideoFile(file);
     event.target.value = '';
   };
-  const sync = video && take ? { takeFps: take.fps, videoFps: fps, offsetFrames: offset, duration: video.duration } : null;
+  const sync = take ? videoSyncOf(videoStore.getState(), take.fps) : null;
   const shownFrame = sync ? videoFrameAt(frame, sync) : null;
+  const shownTime = sync && shownFrame !== null ? (sync.frameTimes?.[shownFrame] ?? shownFrame / fps) : 0;
   return (
     <section className="panel" aria-label="Reference video" data-testid="video-panel">
       <h2>Reference video</h2>
@@ -103,8 +205,9 @@ export function VideoPanel() {
               <input id="video-opacity" type="range" min={0.1} max={1} step={0.05} value={opacity} onChange={(e) => set({ opacity: Number(e.target.value) })} />
             </div>
           )}
+          <TrackingControls />
           <p className="report" data-testid="video-readout">
-            {shownFrame !== null ? `take frame ${frame} shows video frame ${shownFrame} (${((shownFrame + 0.5) / fps).toFixed(3)} s)` : `take frame ${frame}: no video here`}
+            {shownFrame !== null ? `take frame ${frame} shows video frame ${shownFrame} (${shownTime.toFixed(3)} s)` : `take frame ${frame}: no video here`}
           </p>
         </>
       )}

@@ -1,0 +1,111 @@
+// The app's side of the face tracker: opens the tracker document in a sandboxed iframe (no allow-same-origin, so it
+// has an opaque origin and its own CSP: tracker-page.ts), hands it the Face Mesh files and the video, and gathers
+// the frames it posts back. The app's page never runs the tracker's code. Browser only.
+import { FACE_MESH_DIR, TRACKER_PAGE } from './tracker-page';
+import { FACE_MESH_FILES, type FromTracker, type ToTracker } from './tracker-protocol';
+
+export interface TrackProgress {
+  frames: number;
+  total: number;
+  /** Frames tracked per second since the first frame. */
+  framesPerSecond: number;
+}
+
+export interface TrackResult {
+  width: number;
+  height: number;
+  meshes: (Float32Array | null)[];
+  poses: (Float32Array | null)[];
+  /** Loading Face Mesh and the video, then tracking, milliseconds. */
+  initMilliseconds: number;
+  trackMilliseconds: number;
+}
+
+export class TrackingCancelled extends Error {
+  constructor(readonly frames: number) {
+    super(`tracking cancelled after ${frames} frames`);
+  }
+}
+
+async function fetchAssets(): Promise<Record<string, ArrayBuffer>> {
+  const entries = await Promise.all(
+    FACE_MESH_FILES.map(async (name) => {
+      const url = new URL(`${FACE_MESH_DIR}${name}`, document.baseURI);
+      const response = await fetch(url);
+      if (!response.ok) throw new Error(`${FACE_MESH_DIR}${name}: HTTP ${response.status} (the face tracker's files are missing from this build)`);
+      return [name, await response.arrayBuffer()] as const;
+    }),
+  );
+  return Object.fromEntries(entries);
+}
+
+/**
+ * Tracks every frame of `video` (seeking to `seekTimes`). Rejects with TrackingCancelled when `signal` aborts, or
+ * with the tracker's error; the iframe is removed either way.
+ */
+export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: TrackProgress) => void, signal?: AbortSignal): Promise<TrackResult> {
+  const frame = document.createElement('iframe');
+  frame.sandbox.add('allow-scripts');
+  frame.title = 'face tracker';
+  frame.className = 'tracker-frame';
+  frame.setAttribute('aria-hidden', 'true');
+  frame.src = new URL(TRACKER_PAGE, document.baseURI).href;
+  const total = seekTimes.length;
+  const meshes: (Float32Array | null)[] = new Array(total).fill(null);
+  const poses: (Float32Array | null)[] = new Array(total).fill(null);
+  let received = 0;
+  let initMilliseconds = 0;
+  let size = { width: 0, height: 0 };
+  let started = 0;
+
+  return new Promise<TrackResult>((resolve, reject) => {
+    const send = (message: ToTracker, transfer: Transferable[] = []) => frame.contentWindow?.postMessage(message, '*', transfer);
+    const finish = () => {
+      window.removeEventListener('message', onMessage);
+      signal?.removeEventListener('abort', onAbort);
+      frame.remove();
+    };
+    const onAbort = () => send({ type: 'cancel' });
+    const onMessage = (event: MessageEvent<FromTracker>) => {
+      if (event.source !== frame.contentWindow) return;
+      const message = event.data;
+      switch (message.type) {
+        case 'ready':
+          fetchAssets().then(
+            (assets) => send({ type: 'track', assets, video, seekTimes }, Object.values(assets)),
+            (error: Error) => {
+              finish();
+              reject(error);
+            },
+          );
+          break;
+        case 'initialized':
+          initMilliseconds = message.milliseconds;
+          size = { width: message.width, height: message.height };
+          started = performance.now();
+          break;
+        case 'frame':
+          meshes[message.index] = message.mesh;
+          poses[message.index] = message.pose;
+          received = message.index + 1;
+          onProgress({ frames: received, total, framesPerSecond: received / Math.max(1e-3, (performance.now() - started) / 1000) });
+          break;
+        case 'done':
+          finish();
+          resolve({ ...size, meshes, poses, initMilliseconds, trackMilliseconds: message.milliseconds });
+          break;
+        case 'cancelled':
+          finish();
+          reject(new TrackingCancelled(message.frames));
+          break;
+        case 'error':
+          finish();
+          reject(new Error(`face tracker: ${message.message}`));
+          break;
+      }
+    };
+    window.addEventListener('message', onMessage);
+    signal?.addEventListener('abort', onAbort);
+    document.body.append(frame);
+  });
+}
