@@ -1,6 +1,7 @@
 // A face video tracked in the browser into a take (issue 15): MediaPipe Face Mesh in its own sandboxed document,
 // every frame of the video once (the file's sample tables), 468 metric points per frame, frames without a face
 // missing and reported, the take opened in sync with the video, bound by the shipped map and solved.
+import { readFileSync } from 'node:fs';
 import { expect, test, type Page, callHook, watchConsole } from './support';
 
 const VIDEO = '../shared/data/video';
@@ -44,4 +45,100 @@ test('single_face.mp4: tracked to 468 points in every frame, bound by the shippe
   // The points are drawn over the video.
   await expect.poll(async () => Number(await page.getByTestId('tracked-points').getAttribute('data-points'))).toBe(468);
   expect(errors).toEqual([]);
+});
+
+/** Mean of a slider's exported values over frames [a, b]. */
+function meanOver(values: number[], a: number, b: number): number {
+  let sum = 0;
+  for (let f = a; f <= b; f++) sum += values[f];
+  return sum / (b - a + 1);
+}
+
+/** Roll (radians) of a head rotation quaternion, about the face's axis (export/head-angles.ts's convention). */
+function roll([x, y, z, w]: number[]): number {
+  return Math.atan2(2 * (x * y + z * w), 1 - 2 * (x * x + z * z));
+}
+
+/** Roll of a Face Mesh pose (column-major 4×4), the same convention: its own estimate, independent of our solve. */
+function poseRoll(m: number[]): number {
+  return Math.atan2(m[1], m[5]);
+}
+
+test('WolfgangLanger_Pexels.mp4: eyes closed and open in the blink curves, her head tilt in the solved head rotation', async ({ page }) => {
+  test.setTimeout(600_000);
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  const state = await trackClip(page, 'WolfgangLanger_Pexels.mp4', 472);
+  expect(state.take).toMatchObject({ frames: 472, points: 468, faceless: [] });
+  await expect(page.getByTestId('bound-count')).toHaveText('468 / 468 bound', { timeout: 30_000 });
+  // The tracked points as saved (MediaPipe JSON with face geometry) for the pose check below.
+  let download = page.waitForEvent('download');
+  await page.getByTestId('video-track-save').click();
+  const take = JSON.parse(readFileSync(await (await download).path(), 'utf8')) as { frames: { faceGeometry: { poseTransformMatrix: number[] }[] }[] };
+  expect(take.frames).toHaveLength(472);
+
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 300_000 });
+  await page.getByTestId('export-format').selectOption('json');
+  download = page.waitForEvent('download');
+  await page.getByTestId('export-run').click();
+  const curves = JSON.parse(readFileSync(await (await download).path(), 'utf8')) as { frameCount: number; sliders: { name: string; values: number[] }[]; head: { rotation: number[][] } };
+  expect(curves.frameCount).toBe(472);
+  const values = (name: string) => curves.sliders.find((s) => s.name === name)!.values;
+
+  // Looked at frame by frame (every 4th frame, cropped to the eyes): her eyes are closed over frames 0–136 (a frown,
+  // then a hand at her face from about 96) and from about 444 to the end (laughing, head down); wide open, looking
+  // up, over 148–284. The blink curves are high where they are closed and low where they are open.
+  const closed: [number, number] = [8, 90];
+  const open: [number, number] = [160, 280];
+  for (const side of ['eyeBlink_L', 'eyeBlink_R']) {
+    const v = values(side);
+    const [c, o] = [meanOver(v, ...closed), meanOver(v, ...open)];
+    console.log(`${side}: mean ${c.toFixed(2)} over closed frames ${closed.join('–')}, ${o.toFixed(2)} over open frames ${open.join('–')}`);
+    expect(c).toBeGreaterThan(o + 0.15);
+    expect(o).toBeLessThan(0.15);
+  }
+  expect(meanOver(values('eyeBlink_L'), 452, 471)).toBeGreaterThan(0.4);
+
+  // Her head tilts one way around frames 400–436 and the other way at 452–471 (she laughs, head down to the side).
+  // Face Mesh's own pose says by how much; the solve's head roll follows it in sign and rough size.
+  const solved = curves.head.rotation.map(roll);
+  const tracked = take.frames.map((f) => poseRoll(f.faceGeometry[0].poseTransformMatrix));
+  const deg = (r: number) => (r * 180) / Math.PI;
+  for (const [a, b] of [[408, 432], [452, 471]] as const) {
+    const s = deg(meanOver(solved, a, b));
+    const t = deg(meanOver(tracked, a, b));
+    console.log(`head roll over frames ${a}–${b}: solved ${s.toFixed(1)}°, Face Mesh's pose ${t.toFixed(1)}°`);
+    expect(Math.sign(s)).toBe(Math.sign(t));
+    expect(Math.abs(s)).toBeGreaterThan(10);
+    expect(Math.abs(s)).toBeGreaterThan(Math.abs(t) / 2);
+    expect(Math.abs(s)).toBeLessThan(Math.abs(t) * 2);
+  }
+  expect(errors).toEqual([]);
+});
+
+// face_noface.mov is not H.264 as its source said: its video track is HEVC (hvc1), which Debian's Chromium cannot
+// decode (no picture at all). It is refused by name with what to do, and what was open stays open. Frames without
+// a face are tested on the real tracked take with a gap (web/src/tracking/tracked-take.test.ts: missing, reported
+// by range, the solve holding across them).
+test('face_noface.mov: a video this browser cannot decode is refused with its codec named, and nothing open is lost', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await page.getByTestId('video-file-input').setInputFiles(`${VIDEO}/single_face.mp4`);
+  await expect(page.getByTestId('video-message')).toContainText('72 frames', { timeout: 30_000 });
+  await page.getByTestId('video-file-input').setInputFiles(`${VIDEO}/face_noface.mov`);
+  await expect(page.getByTestId('video-message')).toContainText(
+    'face_noface.mov: its video is HEVC (H.265) (hvc1), which this browser cannot decode',
+    { timeout: 30_000 },
+  );
+  await expect(page.getByTestId('video-message')).toContainText('re-encode it as H.264 MP4');
+  await expect(page.getByTestId('video-message')).toContainText('kept single_face.mp4');
+  // The video that was open, and the take, are still there; tracking it still works.
+  const take = (await tracking(page)).take!;
+  expect(take.source).toBe('openface-test.csv');
+  await expect(page.getByTestId('video-track')).toBeEnabled();
+  expect(errors.filter((e) => !/face_noface|MEDIA_ERR|DEMUXER|PIPELINE/i.test(e))).toEqual([]);
 });

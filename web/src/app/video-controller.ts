@@ -5,7 +5,7 @@
 import { sha256Hex } from '../project/content-hash';
 import type { VideoReference } from '../project/project-document';
 import { videoStore, type ReferenceVideo } from '../store/video-store';
-import { readVideoFrameTable } from '../video/mp4-frames';
+import { codecName, readVideoFrameTable } from '../video/mp4-frames';
 
 const VIDEO_FILE = /\.(mp4|m4v|webm|mov|mkv|ogv)$/i;
 /** The rates cameras record at; a measured rate snaps to the nearest within 2%. */
@@ -77,12 +77,20 @@ export async function openVideoBytes(bytes: ArrayBuffer, name: string, type = ''
   const mime = mimeOf(name, type);
   const url = URL.createObjectURL(new Blob([bytes], { type: mime }));
   try {
-    const [sha256, meta] = await Promise.all([sha256Hex(bytes), probe(url, name)]);
+    // The sample tables first: they name the codec when the browser cannot show the picture.
+    const table = readVideoFrameTable(bytes);
+    const [sha256, meta] = await Promise.all([
+      sha256Hex(bytes),
+      probe(url, name).catch((error: Error) => {
+        throw table?.codec && !/^avc/.test(table.codec)
+          ? new Error(`${name}: its video is ${codecName(table.codec)}, which this browser cannot decode (${error.message.replace(`${name}: `, '')}); re-encode it as H.264 MP4, e.g. ffmpeg -i ${name} -c:v libx264 -crf 18 out.mp4`)
+          : error;
+      }),
+    ]);
     // The project that named this video gives its rate and offset; else the rate is measured.
     const pending = videoStore.getState().pending;
     const named = pending && pending.sha256 === sha256 ? pending : null;
     // The file's own frame times when it has sample tables (exact, variable rates too); else the presented frames'.
-    const table = readVideoFrameTable(bytes);
     const fps = sync?.fps ?? named?.fps ?? table?.fps ?? (await measureFrameRate(meta.element)) ?? 30;
     meta.element.removeAttribute('src');
     meta.element.load();

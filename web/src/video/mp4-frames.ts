@@ -12,6 +12,25 @@ export interface VideoFrameTable {
   times: Float64Array;
   /** The mean rate over the track, frames per second. */
   fps: number;
+  /** The video track's sample entry (its codec: 'avc1' H.264, 'hvc1'/'hev1' HEVC, …), when the file says. */
+  codec?: string;
+}
+
+const CODEC_NAMES: Record<string, string> = {
+  avc1: 'H.264', avc3: 'H.264', hvc1: 'HEVC (H.265)', hev1: 'HEVC (H.265)', vp09: 'VP9', av01: 'AV1', mp4v: 'MPEG-4 Part 2',
+  apch: 'ProRes', apcn: 'ProRes', apcs: 'ProRes', apco: 'ProRes', ap4h: 'ProRes 4444', jpeg: 'Motion JPEG',
+};
+
+/** "HEVC (H.265) (hvc1)" for a sample entry, for messages. */
+export function codecName(codec: string): string {
+  return CODEC_NAMES[codec] ? `${CODEC_NAMES[codec]} (${codec})` : codec;
+}
+
+function sampleEntryOf(view: DataView, stbl: Box): string | undefined {
+  const stsd = child(view, stbl, 'stsd');
+  if (!stsd || stsd.end - stsd.start < 16) return undefined;
+  const at = stsd.start + 12;
+  return String.fromCharCode(view.getUint8(at), view.getUint8(at + 1), view.getUint8(at + 2), view.getUint8(at + 3));
 }
 
 interface Box {
@@ -135,7 +154,8 @@ export function readVideoFrameTable(bytes: ArrayBuffer): VideoFrameTable | null 
     times.sort();
     const span = count > 1 ? times[count - 1] - times[0] : 0;
     const fps = span > 0 ? (count - 1) / span : decode > 0 ? timescale / decode : 0;
-    return { times, fps };
+    const codec = sampleEntryOf(view, stbl);
+    return { times, fps, ...(codec ? { codec } : {}) };
   }
   return null;
 }
