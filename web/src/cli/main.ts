@@ -6,6 +6,7 @@ import { exportCommand } from './export-command';
 import { rigCommand } from './rig-command';
 import { solveCommand } from './solve-command';
 import { benchCommand } from './bench-command';
+import { batchCommand } from './batch-command';
 
 type Command = (args: string[]) => Promise<number>;
 
@@ -16,6 +17,8 @@ commands:
   rig                load a rig (--rig FILE [--rig-def FILE.rig.json]) and print meshes, joints, sliders, linearisation error
   export             write curves as json|csv|glb|livelink (--rig R --curves C --format F [--reduce TOL] --out F)
   solve              solve slider curves (--rig R --performance P --map M --out C.json [--neutral N] [--method fast|reference] ...)
+  batch              solve many takes on worker threads (--rig R --map M --performances DIR|GLOB --out DIR
+                     [--jobs N] [--force] [solve options], or --manifest takes.json): a JSON line per take
   bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case (JSON figures)
   help               this text`;
 
@@ -24,6 +27,7 @@ const commands: Record<string, Command> = {
   export: exportCommand,
   rig: rigCommand,
   solve: solveCommand,
+  batch: batchCommand,
   bench: benchCommand,
   async version() {
     const api = await loadGlissoirNode();
