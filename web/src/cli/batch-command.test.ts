@@ -151,7 +151,7 @@ describe('glissoir batch', () => {
     expect(await usage(['--manifest', manifest])).toMatch(/^glissoir batch: takes\.json: not valid JSON \(/);
     expect(await usage(['--manifest', manifest, '--neutral', 'mean'])).toBe('glissoir batch: --manifest: give --neutral in the manifest (its options apply to its takes)');
     const flags = ['--rig', 'r.glb', '--map', 'm.json', '--out', join(dir, 'o')];
-    expect(await usage([...flags, '--performances', join(dir, 'nowhere')])).toBe(`glissoir batch: --performances ${join(dir, 'nowhere')}: no such folder (give a folder or a glob such as "takes/*.c3d")`);
+    expect(await usage([...flags, '--performances', join(dir, 'nowhere')])).toBe(`glissoir batch: --performances ${join(dir, 'nowhere')}: no such folder or file (give a folder, a take or a glob such as "takes/*.c3d")`);
     expect(await usage([...flags, '--performances', join(dir, '*.c3d')])).toBe(`glissoir batch: --performances ${join(dir, '*.c3d')}: the glob matches no file`);
     expect(await usage([...flags, '--performances', dir, '--jobs', '0'])).toBe('glissoir batch: --jobs "0": expected a whole number >= 1');
     expect(await usage(['--performances', dir])).toBe('glissoir batch: --rig is required (or give --manifest)');

@@ -15,7 +15,7 @@ import { parseSolveFlags, SOLVE_FLAGS, SOLVE_OPTIONS_USAGE, type SolveJob } from
 
 export const BATCH_USAGE = `usage: glissoir batch --rig R.glb --map M.json --performances DIR|GLOB --out DIR [--jobs N] [--force] [options]
        glissoir batch --manifest takes.json [--out DIR] [--jobs N] [--force]
-  --performances P       a folder (its .csv, .trc, .c3d, .json takes) or a quoted glob ("takes/**/*.c3d")
+  --performances P       a folder (its .csv, .trc, .c3d, .json takes), a quoted glob ("takes/**/*.c3d") or one take
   --manifest FILE        a glissoir.batch manifest: takes, each with its own rig, map or options (docs/batch.md)
   --rig FILE, --rig-def FILE, --map FILE   as for glissoir solve, for every take
   --out DIR              where each take's curves go: DIR/<take name>.curves.json

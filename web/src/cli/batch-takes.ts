@@ -16,8 +16,9 @@ export class BatchUsageError extends Error {}
 const NOT_TAKES = /\.(map|rig|curves|glissoir)\.json$/i;
 const TAKE_EXTENSIONS = new Set(['.csv', '.trc', '.c3d', '.json']);
 
-/** The take files of a folder (not its subfolders) or of a glob, sorted by path. */
+/** The take files of a folder (not its subfolders) or of a glob, sorted by path; or one take file (a scheduler's task). */
 export async function findTakes(pattern: string): Promise<string[]> {
+  if (existsSync(pattern) && statSync(pattern).isFile()) return [pattern];
   if (existsSync(pattern) && statSync(pattern).isDirectory()) {
     const files = readdirSync(pattern, { withFileTypes: true })
       .filter((e) => e.isFile() && TAKE_EXTENSIONS.has(extname(e.name).toLowerCase()) && !NOT_TAKES.test(e.name))
@@ -26,7 +27,7 @@ export async function findTakes(pattern: string): Promise<string[]> {
     if (files.length === 0) throw new BatchUsageError(`--performances ${pattern}: the folder holds no take (.csv, .trc, .c3d, .json)`);
     return files;
   }
-  if (!/[*?[\]{}]/.test(pattern)) throw new BatchUsageError(`--performances ${pattern}: no such folder (give a folder or a glob such as "takes/*.c3d")`);
+  if (!/[*?[\]{}]/.test(pattern)) throw new BatchUsageError(`--performances ${pattern}: no such folder or file (give a folder, a take or a glob such as "takes/*.c3d")`);
   const files = (await glob(pattern, { onlyFiles: true, absolute: false, expandDirectories: false })).sort();
   if (files.length === 0) throw new BatchUsageError(`--performances ${pattern}: the glob matches no file`);
   return files;

@@ -3,6 +3,7 @@
 // 52 sliders, and runs side by side in one process: the fast method and the thesis' reference (Algorithms 1-2) in
 // WASM under Node, then the same case in the native build (build/native/glissoir_bench, fed a binary copy of the
 // case written under build/bench/). Prints one JSON object: frames/s, energies, ratios, peak memory.
+// `glissoir bench --batch` prints the batch figures instead (bench-batch.ts: takes per hour, cores vs one by one).
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -137,9 +138,16 @@ export async function benchCommand(args: string[]): Promise<number> {
       'exact-frames': { type: 'string' },
       'exact-iterations': { type: 'string' },
       'no-native': { type: 'boolean' },
+      batch: { type: 'boolean' },
     },
     strict: true,
   });
+  // Batch throughput is its own run (about a minute more): the default bench keeps to the solver's figures.
+  if (values.batch) {
+    const { benchBatch } = await import('./bench-batch');
+    process.stdout.write(`${JSON.stringify({ batch: await benchBatch() }, null, 2)}\n`);
+    return 0;
+  }
   const frames = values.frames ? Number(values.frames) : BENCH_FRAMES;
   if (!(Number.isInteger(frames) && frames > 0)) throw new Error(`--frames "${values.frames}": expected a positive integer`);
   const referenceFrames = values['reference-frames'] ? Number(values['reference-frames']) : Math.min(frames, 522);

@@ -19,7 +19,8 @@ commands:
   solve              solve slider curves (--rig R --performance P --map M --out C.json [--neutral N] [--method fast|reference] ...)
   batch              solve many takes on worker threads (--rig R --map M --performances DIR|GLOB --out DIR
                      [--jobs N] [--force] [solve options], or --manifest takes.json): a JSON line per take
-  bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case (JSON figures)
+  bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case (JSON figures);
+                     --batch: takes per hour with glissoir batch on the cores against one after another
   help               this text`;
 
 const commands: Record<string, Command> = {
