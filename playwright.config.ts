@@ -25,6 +25,9 @@ export default defineConfig({
     baseURL: `http://127.0.0.1:${PORT}`,
     viewport: { width: 1280, height: 800 },
     launchOptions: { executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS },
+    // The built site's service worker (vite.config.ts) would precache the whole build in every spec's fresh
+    // context and take over its requests mid-test; only e2e/static-site.spec.ts, which is about it, allows it.
+    serviceWorkers: 'block',
   },
   projects: [
     { name: 'chromium' },

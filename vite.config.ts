@@ -1,6 +1,7 @@
 /// <reference types="vitest/config" />
 import { defineConfig, type Plugin } from 'vite';
 import react from '@vitejs/plugin-react';
+import { VitePWA } from 'vite-plugin-pwa';
 
 // The built app's Content-Security-Policy: nothing beyond its own origin, no eval and no inline script.
 // 'wasm-unsafe-eval' only allows compiling WebAssembly (the solver, the meshopt decoder); blob: is where GLTFLoader
@@ -29,12 +30,36 @@ function contentSecurityPolicy(): Plugin {
   };
 }
 
+// The built site runs from any static host under any path, and offline once loaded: a Workbox service worker
+// (vite-plugin-pwa) precaches every file of the build — the app, the solver's .wasm, the demo rigs of public/ and
+// whatever else the build holds (other pages, model folders): the pattern is all of dist, not a list that goes
+// stale. Its registration is an external script (registerSW.js, 'self' under the CSP: no inline script), with a
+// relative scope, so the site works under a sub-path; worker-src 'self' covers the service worker. No web app
+// manifest: the site is not offered for installation, it only keeps working without a network.
+function offline() {
+  return VitePWA({
+    injectRegister: 'script-defer',
+    registerType: 'autoUpdate',
+    manifest: false,
+    workbox: {
+      globPatterns: ['**/*'],
+      // The default (2 MiB) would silently leave big assets (a model's data file) out of the precache.
+      maximumFileSizeToCacheInBytes: 64 * 2 ** 20,
+      cleanupOutdatedCaches: true,
+      // The page of the first visit is taken over as soon as the worker is active, so what it fetches later (another
+      // demo rig, once the network is gone) comes from the precache too, without a reload first.
+      clientsClaim: true,
+      skipWaiting: true,
+    },
+  });
+}
+
 // The app lives in web/ (index.html, src/); static assets (demo rigs) in public/ at the root.
 export default defineConfig({
   root: 'web',
   publicDir: '../public',
   base: './',
-  plugins: [react(), contentSecurityPolicy()],
+  plugins: [react(), contentSecurityPolicy(), offline()],
   build: {
     outDir: process.env.GLISSOIR_DIST_DIR ?? '../dist',
     emptyOutDir: true,

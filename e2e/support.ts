@@ -84,3 +84,13 @@ export async function readCanvasRegion(page: Page, rect: Rect): Promise<number[]
     return Array.from(data);
   }, rect);
 }
+
+/** Exports the curves as CSV from the export panel and reads the download: its suggested name and its lines. */
+export async function downloadCsvExport(page: Page): Promise<{ fileName: string; lines: string[] }> {
+  await page.getByTestId('export-format').selectOption('csv');
+  const download = page.waitForEvent('download');
+  await page.getByTestId('export-run').click();
+  const file = await download;
+  const text = Buffer.concat(await (await file.createReadStream()).toArray()).toString('utf8');
+  return { fileName: file.suggestedFilename(), lines: text.trim().split('\n') };
+}

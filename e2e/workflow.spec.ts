@@ -3,7 +3,7 @@
 // screenshot of each under test-results/tutorial/ (copied to docs/tutorial/, used by docs/tutorial.md, by
 // `npm run tutorial-screenshots`; a test run never rewrites committed files).
 import { readFileSync } from 'node:fs';
-import { expect, test, type Page } from './support';
+import { downloadCsvExport, expect, test, type Page } from './support';
 
 interface Ref {
   mesh: string;
@@ -150,12 +150,8 @@ test('a new user goes from the start page to an exported, corrected take', async
   await shot(page, '08-corrected');
 
   // 8. Export the corrected curves as CSV: one row per frame, a column per slider, the keyed values in it.
-  await page.getByTestId('export-format').selectOption('csv');
-  const download = page.waitForEvent('download');
-  await page.getByTestId('export-run').click();
-  const file = await download;
-  expect(file.suggestedFilename()).toMatch(/^openface-test.*\.csv$/);
-  const csv = Buffer.concat(await (await file.createReadStream()).toArray()).toString('utf8').trim().split('\n');
+  const { fileName, lines: csv } = await downloadCsvExport(page);
+  expect(fileName).toMatch(/^openface-test.*\.csv$/);
   expect(csv).toHaveLength(101);
   const header = csv[0].split(',');
   expect(header.slice(0, 2)).toEqual(['frame', 'time_s']);

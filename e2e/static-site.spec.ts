@@ -1,0 +1,52 @@
+// The built site as a static host serves it: dist/ under the sub-path /tools/glissoir/ (e2e/static-server.ts, no
+// server code, nothing at the host's root), the workflow's core path there — the demo rig and take, solve, export —
+// then the network cut (the server stopped and the browser offline) and the page reloaded: the service worker's
+// precache serves the whole app, the solver's WASM and the demo content, and the same path works again.
+import { downloadCsvExport, expect, test, watchConsole, type Page } from './support';
+import { DIST_DIR, serveStatic } from './static-server';
+
+// The other specs block service workers (playwright.config.ts); this one is about it.
+test.use({ serviceWorkers: 'allow' });
+
+async function loadSolveExport(page: Page): Promise<void> {
+  await expect(page.getByTestId('solver-status')).toContainText('solver ready', { timeout: 30_000 });
+  await expect(page.getByTestId('rig-status')).toContainText('52 morph targets');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 60_000 });
+  const { fileName, lines: csv } = await downloadCsvExport(page);
+  expect(fileName).toMatch(/^openface-test.*\.csv$/);
+  expect(csv).toHaveLength(101);
+  expect(csv[0].split(',')).toHaveLength(2 + 52);
+  await expect(page.getByTestId('export-report')).toContainText('100 frames × 52 sliders');
+}
+
+test('the built site runs under a sub-path, and offline once loaded', async ({ page, context }) => {
+  test.setTimeout(180_000);
+  const server = await serveStatic(DIST_DIR, '/tools/glissoir/');
+  const errors = watchConsole(page);
+  const foreign: string[] = [];
+  page.on('request', (request) => {
+    const url = request.url();
+    if (!url.startsWith(server.url) && !/^(data|blob):/.test(url)) foreign.push(url);
+  });
+  try {
+    await page.goto(server.url);
+    await loadSolveExport(page);
+    // The service worker is active (its install precached every file) and controls the page.
+    expect(await page.evaluate(async () => (await navigator.serviceWorker.ready).active?.scriptURL)).toBe(`${server.url}sw.js`);
+    await expect.poll(() => page.evaluate(() => navigator.serviceWorker.controller?.scriptURL ?? null)).toBe(`${server.url}sw.js`);
+    expect(server.outside).toEqual([]);
+    expect(foreign).toEqual([]);
+    const csp = await page.locator('meta[http-equiv="Content-Security-Policy"]').getAttribute('content');
+    expect(csp).toContain("worker-src 'self'");
+    expect(await page.locator('script:not([src])').count()).toBe(0);
+  } finally {
+    await server.close();
+  }
+  await context.setOffline(true);
+  await page.reload();
+  await loadSolveExport(page);
+  expect(errors).toEqual([]);
+});
