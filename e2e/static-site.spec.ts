@@ -48,5 +48,12 @@ test('the built site runs under a sub-path, and offline once loaded', async ({ p
   await context.setOffline(true);
   await page.reload();
   await loadSolveExport(page);
-  expect(errors).toEqual([]);
+  // The face tracker's page is sandboxed (an opaque origin), which no service worker serves: offline, tracking says
+  // so by name, and the take and video on screen stay (docs/tracking.md).
+  await page.getByTestId('video-file-input').setInputFiles('../shared/data/video/single_face.mp4');
+  await expect(page.getByTestId('video-message')).toContainText('72 frames', { timeout: 30_000 });
+  await page.getByTestId('video-track').click();
+  await expect(page.getByTestId('video-track-message')).toContainText('its page (tracker.html) did not load: tracking needs the server that serves the app', { timeout: 60_000 });
+  await expect(page.getByTestId('video-track')).toBeEnabled();
+  expect(errors.filter((e) => !/tracker\.html|ERR_INTERNET_DISCONNECTED/.test(e))).toEqual([]);
 });

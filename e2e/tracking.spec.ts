@@ -47,6 +47,16 @@ test('single_face.mp4: tracked to 468 points in every frame, bound by the shippe
   expect(errors).toEqual([]);
 });
 
+/** Seeks the timeline and waits until the video presented that frame and the points are drawn over it. */
+async function showFrame(page: Page, frame: number): Promise<void> {
+  await callHook(page, 'timeline', (t: { seek(f: number): void }, f: number) => t.seek(f), frame);
+  await expect.poll(async () => {
+    const v = await callHook(page, null, (g: { video(): { presented: { takeFrame: number } | null; seeking: boolean } | null }) => g.video());
+    return !!v && !v.seeking && v.presented?.takeFrame === frame;
+  }).toBe(true);
+  await expect(page.getByTestId('tracked-points')).toHaveAttribute('data-frame', String(frame));
+}
+
 /** Mean of a slider's exported values over frames [a, b]. */
 function meanOver(values: number[], a: number, b: number): number {
   let sum = 0;
@@ -80,6 +90,14 @@ test('WolfgangLanger_Pexels.mp4: eyes closed and open in the blink curves, her h
 
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 300_000 });
+  // The tutorial's pictures (scripts/tutorial-screenshots.mjs copies them to docs/tutorial/): the tracked points over
+  // her video beside the solved rig, then the video over the rig.
+  await showFrame(page, 300);
+  await page.screenshot({ path: 'test-results/tutorial/11-tracked.png' });
+  await page.getByTestId('video-layout').selectOption('overlay');
+  await showFrame(page, 300);
+  await page.screenshot({ path: 'test-results/tutorial/12-overlay.png' });
+  await page.getByTestId('video-layout').selectOption('split');
   await page.getByTestId('export-format').selectOption('json');
   download = page.waitForEvent('download');
   await page.getByTestId('export-run').click();

@@ -1,10 +1,11 @@
-// Refreshes the tutorial's screenshots (docs/tutorial/*.png): runs the workflow spec, which writes them under
+// Refreshes the tutorial's screenshots (docs/tutorial/*.png): runs the workflow spec and the tracking spec's Pexels
+// clip (the video panel and its overlay), which write them under
 // test-results/tutorial/, then copies them into docs/. Tests never write committed files themselves.
 import { copyFileSync, mkdirSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, log, runOrExit } from './lib.mjs';
 
-runOrExit(join(ROOT, 'node_modules', '.bin', 'playwright'), ['test', 'e2e/workflow.spec.ts']);
+runOrExit(join(ROOT, 'node_modules', '.bin', 'playwright'), ['test', 'e2e/workflow.spec.ts', 'e2e/tracking.spec.ts', '-g', 'new user|Pexels', '--project', 'chromium']);
 const from = join(ROOT, 'test-results', 'tutorial');
 const to = join(ROOT, 'docs', 'tutorial');
 mkdirSync(to, { recursive: true });

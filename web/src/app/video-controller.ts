@@ -83,7 +83,7 @@ export async function openVideoBytes(bytes: ArrayBuffer, name: string, type = ''
       sha256Hex(bytes),
       probe(url, name).catch((error: Error) => {
         throw table?.codec && !/^avc/.test(table.codec)
-          ? new Error(`${name}: its video is ${codecName(table.codec)}, which this browser cannot decode (${error.message.replace(`${name}: `, '')}); re-encode it as H.264 MP4, e.g. ffmpeg -i ${name} -c:v libx264 -crf 18 out.mp4`)
+          ? new Error(`${name}: its video is ${codecName(table.codec)}, which this browser cannot decode (it shows no picture); re-encode it as H.264 MP4, e.g. ffmpeg -i ${name} -c:v libx264 -crf 18 out.mp4`)
           : error;
       }),
     ]);

@@ -60,6 +60,7 @@ export function installTestHook(controller: AppController): void {
         framesPerSecond: s.framesPerSecond,
         message: s.message?.text ?? null,
         missing: s.lastTake?.missing ?? null,
+        lastTakeFramesPerSecond: s.lastTake?.framesPerSecond ?? null,
         take: p ? { source: p.source, frames: p.frameCount, points: K, fps: p.fps, layout: p.layout ?? null, faceless, camera: p.camera ?? null } : null,
       };
     },

@@ -27,6 +27,9 @@ export class TrackingCancelled extends Error {
   }
 }
 
+/** How long a loaded tracker page may take to say it is ready. */
+const READY_GRACE_MS = 3000;
+
 async function fetchAssets(): Promise<Record<string, ArrayBuffer>> {
   const entries = await Promise.all(
     FACE_MESH_FILES.map(async (name) => {
@@ -57,6 +60,10 @@ export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: Tra
   let initMilliseconds = 0;
   let size = { width: 0, height: 0 };
   let started = 0;
+  let ready = false;
+  // Fetched while the tracker's page loads.
+  const assets = fetchAssets();
+  assets.catch(() => undefined); // reported when the page asks for them
 
   return new Promise<TrackResult>((resolve, reject) => {
     const send = (message: ToTracker, transfer: Transferable[] = []) => frame.contentWindow?.postMessage(message, '*', transfer);
@@ -71,7 +78,8 @@ export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: Tra
       const message = event.data;
       switch (message.type) {
         case 'ready':
-          fetchAssets().then(
+          ready = true;
+          assets.then(
             (assets) => send({ type: 'track', assets, video, seekTimes }, Object.values(assets)),
             (error: Error) => {
               finish();
@@ -106,6 +114,17 @@ export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: Tra
     };
     window.addEventListener('message', onMessage);
     signal?.addEventListener('abort', onAbort);
+    // The page's script says 'ready' as it loads; a page that loaded and stays silent is an error page (offline: a
+    // sandboxed page is not served by the service worker, docs/tracking.md) or not the tracker. Its message and the
+    // load event come from two task sources, so the message gets a grace period after the load.
+    frame.addEventListener('load', () => {
+      if (ready) return;
+      window.setTimeout(() => {
+        if (ready) return;
+        finish();
+        reject(new Error(`its page (${TRACKER_PAGE}) did not load: tracking needs the server that serves the app (it does not run offline)`));
+      }, READY_GRACE_MS);
+    });
     document.body.append(frame);
   });
 }
