@@ -6,6 +6,7 @@ import { exportCommand } from './export-command';
 import { rigCommand } from './rig-command';
 import { solveCommand } from './solve-command';
 import { benchCommand } from './bench-command';
+import { bundleCommand } from './bundle-command';
 
 type Command = (args: string[]) => Promise<number>;
 
@@ -15,7 +16,8 @@ commands:
   performance        import a performance (--performance FILE) and print its frames, rate, units, dropout
   rig                load a rig (--rig FILE [--rig-def FILE.rig.json]) and print meshes, joints, sliders, linearisation error
   export             write curves as json|csv|glb|livelink (--rig R --curves C --format F [--reduce TOL] --out F)
-  solve              solve slider curves (--rig R --performance P --map M --out C.json [--neutral N] [--method fast|reference] ...)
+  solve              solve slider curves (--rig R --performance P --map M | --bundle B, --out C.json [--neutral N] [--method fast|reference] ...)
+  bundle             create a bundle (rig, take, map, curves, video: one .glissoir.zip) or print one's contents (create | info)
   bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case (JSON figures)
   help               this text`;
 
@@ -25,6 +27,7 @@ const commands: Record<string, Command> = {
   rig: rigCommand,
   solve: solveCommand,
   bench: benchCommand,
+  bundle: bundleCommand,
   async version() {
     const api = await loadGlissoirNode();
     process.stdout.write(`${JSON.stringify({ version: api.version(), build: api.buildInfo() })}\n`);

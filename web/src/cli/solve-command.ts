@@ -20,8 +20,17 @@ import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
 import { readArrayBuffer } from '../node/read-array-buffer';
+import { PROJECT_ENTRY } from '../bundle/bundle-manifest';
+import { readBundle } from '../bundle/bundle-read';
+import type { CorrespondenceMap } from '../domain/correspondence';
+import type { Performance } from '../domain/performance';
+import type { ProjectDocument } from '../project/project-document';
+import type { Rig } from '../rig/rig-model';
 
 export const SOLVE_USAGE = `usage: glissoir solve --rig R.glb --performance P --map M.json --out C.json [options]
+       glissoir solve --bundle B.glissoir.zip --out C.json [options]
+  --bundle FILE          a bundle (docs/bundle.md): its rig, take, map, keys and solve options; the options below
+                         given as well override the bundle's
   --rig FILE             the glTF/GLB rig
   --rig-def FILE         its sidecar NAME.rig.json (default: next to the rig if it exists)
   --map FILE             correspondence map (glissoir.map JSON)
@@ -92,15 +101,25 @@ export function readCorrections(path: string): CorrectionKeyRecord[] {
   return (json as { corrections: CorrectionKeyRecord[] }).corrections;
 }
 
+/** What `solve` and `bundle create` read the same way: the rig and its sidecar, the take, the map, the output. */
+export const INPUT_FLAGS = {
+  ...PERFORMANCE_FLAGS,
+  rig: { type: 'string' },
+  'rig-def': { type: 'string' },
+  map: { type: 'string' },
+  out: { type: 'string' },
+} as const;
+
+/** --rig-def, or the NAME.rig.json next to the rig when there is one. */
+export function sidecarPathFor(rigPath: string, rigDef: string | undefined): string | undefined {
+  return rigDef ?? (existsSync(sidecarNameFor(rigPath)) ? sidecarNameFor(rigPath) : undefined);
+}
+
 export async function solveCommand(args: string[]): Promise<number> {
   const { values } = parseArgs({
     args: joinAxisArguments(args),
     options: {
-      ...PERFORMANCE_FLAGS,
-      rig: { type: 'string' },
-      'rig-def': { type: 'string' },
-      map: { type: 'string' },
-      out: { type: 'string' },
+      ...INPUT_FLAGS,
       neutral: { type: 'string' },
       method: { type: 'string' },
       realign: { type: 'string' },
@@ -118,6 +137,7 @@ export async function solveCommand(args: string[]): Promise<number> {
       corrections: { type: 'string' },
       'correction-mode': { type: 'string' },
       teach: { type: 'string' },
+      bundle: { type: 'string' },
       help: { type: 'boolean' },
     },
     strict: true,
@@ -126,53 +146,52 @@ export async function solveCommand(args: string[]): Promise<number> {
     process.stdout.write(`${SOLVE_USAGE}\n`);
     return 0;
   }
-  for (const flag of ['rig', 'performance', 'map', 'out'] as const)
-    if (!values[flag]) throw new Error(`--${flag} is required\n${SOLVE_USAGE}`);
-  const neutral = oneOf<NeutralMethod>('neutral', values.neutral, NEUTRAL_METHODS, DEFAULT_NEUTRAL);
-  const identity = oneOf<IdentityMode>('identity', values.identity, IDENTITY_MODES, SOLVE_DEFAULTS.identity);
-  const neutralFrames = values['neutral-frames'] !== undefined ? parseFrameRange('neutral-frames', values['neutral-frames']) : null;
-  if ((values.identity !== undefined || neutralFrames) && neutral !== 'actor')
+  const bundled = values.bundle ? await readBundleForSolve(values.bundle) : null;
+  if (bundled) {
+    // One source for each input: the bundle's, or the files named.
+    for (const flag of ['rig', 'rig-def', 'performance', 'map', 'corrections', ...Object.keys(PERFORMANCE_FLAGS)])
+      if ((values as Record<string, unknown>)[flag] !== undefined) throw new Error(`--${flag} cannot be given with --bundle: the rig, take, map and keys come from the bundle`);
+  } else {
+    for (const flag of ['rig', 'performance', 'map'] as const) if (!values[flag]) throw new Error(`--${flag} is required (or --bundle)\n${SOLVE_USAGE}`);
+  }
+  if (!values.out) throw new Error(`--out is required\n${SOLVE_USAGE}`);
+  // The bundle's solve options are the defaults; a flag given overrides one.
+  const saved = bundled?.project.solveSettings;
+  const savedKeys = bundled?.project.corrections.settings;
+  const neutral = oneOf<NeutralMethod>('neutral', values.neutral, NEUTRAL_METHODS, saved?.neutral ?? DEFAULT_NEUTRAL);
+  const identity = oneOf<IdentityMode>('identity', values.identity, IDENTITY_MODES, saved?.identity ?? SOLVE_DEFAULTS.identity);
+  if ((values.identity !== undefined || values['neutral-frames'] !== undefined) && neutral !== 'actor')
     throw new Error(`--identity and --neutral-frames apply to --neutral actor (not "${neutral}")`);
+  // The app keeps marked neutral frames with any neutral and solves with them only under 'actor': so does this.
+  const neutralFrames = values['neutral-frames'] !== undefined ? parseFrameRange('neutral-frames', values['neutral-frames']) : neutral === 'actor' ? (saved?.neutralFrames ?? null) : null;
   const minVisibility = number('min-visibility', values['min-visibility'], SOLVE_DEFAULTS.minVisibility);
-  const method = oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, 'fast');
+  const method = oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, saved?.method ?? 'fast');
   const realignMode = oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global');
-  const correctionMode = oneOf<CorrectionMode>('correction-mode', values['correction-mode'], CORRECTION_MODES, DEFAULT_CORRECTION_MODE);
-  const teach = oneOf<TeachMode>('teach', values.teach, TEACH_MODES, DEFAULT_TEACH_MODE);
-  const realign = Math.round(number('realign', values.realign, 1));
-  const smooth: number | 'auto' = values.smooth === undefined || values.smooth === 'auto' ? SOLVE_DEFAULTS.smooth : Number(values.smooth);
+  const correctionMode = oneOf<CorrectionMode>('correction-mode', values['correction-mode'], CORRECTION_MODES, savedKeys?.mode ?? DEFAULT_CORRECTION_MODE);
+  const teach = oneOf<TeachMode>('teach', values.teach, TEACH_MODES, savedKeys?.teach ?? DEFAULT_TEACH_MODE);
+  const realign = Math.round(number('realign', values.realign, saved?.realignEvery ?? 1));
+  const smooth: number | 'auto' = values.smooth === undefined ? (saved?.smoothness ?? SOLVE_DEFAULTS.smooth) : values.smooth === 'auto' ? 'auto' : Number(values.smooth);
   if (smooth !== 'auto' && !(Number.isFinite(smooth) && smooth >= 0)) throw new Error(`--smooth "${values.smooth}": expected auto or a number >= 0`);
   const smoothSweeps = Math.round(number('smooth-sweeps', values['smooth-sweeps'], SOLVE_DEFAULTS.smoothSweeps));
   const sparsity = number('sparsity', values.sparsity, 0);
   const referenceFrames = values['reference-frames'] !== undefined ? Math.round(number('reference-frames', values['reference-frames'], 1, 1)) : undefined;
-  const refineNeutral = Math.round(number('refine-neutral', values['refine-neutral'], 0));
-  const zoneWeights: Record<string, number> = {};
+  const refineNeutral = Math.round(number('refine-neutral', values['refine-neutral'], saved?.refineNeutral ?? 0));
+  const zoneWeights: Record<string, number> = { ...saved?.zoneWeights };
   for (const item of values['zone-weight'] ?? []) {
     const m = /^([^=]+)=(.+)$/.exec(item);
     if (!m) throw new Error(`--zone-weight "${item}": expected ZONE=WEIGHT`);
     zoneWeights[m[1]] = number('zone-weight', m[2], 1);
   }
 
-  const rigPath = values.rig!;
-  const sidecarPath = values['rig-def'] ?? (existsSync(sidecarNameFor(rigPath)) ? sidecarNameFor(rigPath) : undefined);
-  const { rig } = await loadRig(
-    readArrayBuffer(rigPath),
-    basename(rigPath),
-    sidecarPath ? { name: basename(sidecarPath), text: readFileSync(sidecarPath, 'utf8') } : undefined,
-  );
-  const mapName = basename(values.map!);
-  const map = parseMap(readFileSync(values.map!, 'utf8'), mapName);
+  const { rig, rigName, map, mapName, performance, perfName, keys, keyFile } = bundled ?? (await filesForSolve(values));
   for (const z of Object.keys(zoneWeights))
     if (!map.zones.some((m) => m.id === z)) throw new Error(`--zone-weight: ${mapName} has no zone "${z}" (zones: ${map.zones.map((m) => m.id).join(', ')})`);
-  const perfName = basename(values.performance!);
-  const performance = importPerformance(readArrayBuffer(values.performance!), perfName, importOptionsFromFlags(values));
   const points = retargetPoints(performance, map, mapName);
   const space = buildRigSpace(rig, points.vertices);
   const n = space.sliderNames.length;
 
   // Corrections: named sliders take the key's value, the others their automatic value at that frame (filled
   // after the solve, below, through a second pass over the automatic curves).
-  const keys = values.corrections ? readCorrections(values.corrections) : [];
-  const keyFile = values.corrections ? basename(values.corrections) : '';
   for (const [i, key] of keys.entries()) {
     if (key.frame >= points.frameCount) throw new Error(`${keyFile}: /corrections/${i}/frame: frame ${key.frame} is outside the take (0..${points.frameCount - 1})`);
     for (const name of Object.keys(key.values))
@@ -192,7 +211,8 @@ export async function solveCommand(args: string[]): Promise<number> {
       for (let j = 0; j < n; j++) v[j] = key.values[space.sliderNames[j]] ?? first.automatic[j * p + key.frame];
       return { frame: key.frame, values: v };
     });
-    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections, correctionMode, teach });
+    const correctionOptions = savedKeys && { threshold: savedKeys.threshold, widthFrames: savedKeys.widthFrames, radiusScale: savedKeys.radiusScale };
+    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections, correctionMode, teach, ...(correctionOptions ? { correctionOptions } : {}) });
   }
   const ranges = space.sliderNames.map((_, j) => sliderRange(space, j));
   const round = (v: number) => Number(v.toPrecision(9));
@@ -237,8 +257,9 @@ export async function solveCommand(args: string[]): Promise<number> {
       ...summary,
       energyFixed: summary.energy.fixed,
       energyRealigned: summary.energy.realigned,
-      rig: basename(rigPath),
+      rig: rigName,
       performance: perfName,
+      ...(values.bundle ? { bundle: basename(values.bundle) } : {}),
       map: mapName,
       solver: `${api.version()} ${api.buildInfo()}`,
     },
@@ -247,3 +268,43 @@ export async function solveCommand(args: string[]): Promise<number> {
   process.stdout.write(`${JSON.stringify(summary)}\n`);
   return 0;
 }
+
+interface SolveInputs {
+  rig: Rig;
+  rigName: string;
+  map: CorrespondenceMap;
+  mapName: string;
+  performance: Performance;
+  perfName: string;
+  keys: CorrectionKeyRecord[];
+  keyFile: string;
+}
+
+/** The inputs named by --rig, --rig-def, --map, --performance (with the import flags) and --corrections. */
+async function filesForSolve(values: Record<string, string | boolean | string[] | undefined>): Promise<SolveInputs> {
+  const rigPath = values.rig as string;
+  const sidecarPath = sidecarPathFor(rigPath, values['rig-def'] as string | undefined);
+  const { rig } = await loadRig(readArrayBuffer(rigPath), basename(rigPath), sidecarPath ? { name: basename(sidecarPath), text: readFileSync(sidecarPath, 'utf8') } : undefined);
+  const mapName = basename(values.map as string);
+  const map = parseMap(readFileSync(values.map as string, 'utf8'), mapName);
+  const perfName = basename(values.performance as string);
+  const performance = importPerformance(readArrayBuffer(values.performance as string), perfName, importOptionsFromFlags(values as never));
+  const corrections = values.corrections as string | undefined;
+  return { rig, rigName: basename(rigPath), map, mapName, performance, perfName, keys: corrections ? readCorrections(corrections) : [], keyFile: corrections ? basename(corrections) : '' };
+}
+
+/** A bundle's rig (with its sidecar), decoded take, map and keys (by slider name), and its project's settings. */
+async function readBundleForSolve(path: string): Promise<SolveInputs & { project: ProjectDocument }> {
+  const name = basename(path);
+  const { project, files } = await readBundle(new Uint8Array(readFileSync(path)), name);
+  if (!files.rig || !project.rig) throw new Error(`${name}: the bundle holds no rig to solve`);
+  if (!project.performance) throw new Error(`${name}: the bundle's project holds no take to solve`);
+  if (!project.map) throw new Error(`${name}: the bundle's project holds no correspondence map`);
+  const { rig } = await loadRig(bufferOf(files.rig.bytes), files.rig.name, project.rig.sidecar);
+  const sliders = project.results?.solved.sliderNames ?? [];
+  const keys = project.corrections.keys.map((k) => ({ frame: k.frame, values: Object.fromEntries(sliders.map((n, j) => [n, k.values[j]])) }));
+  const performance = project.performance.performance;
+  return { project, rig, rigName: files.rig.name, map: project.map, mapName: `${name} (map)`, performance, perfName: performance.source, keys, keyFile: `${name} (${PROJECT_ENTRY})` };
+}
+
+const bufferOf = (bytes: Uint8Array) => bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer;

@@ -18,6 +18,8 @@ export interface SolveTakeOptions {
   corrections?: { frame: number; values: Float64Array }[];
   /** How the corrections reach similar frames (default DEFAULT_CORRECTION_MODE, as the app and the CLI). */
   correctionMode?: CorrectionMode;
+  /** The blend's reach (the app's correction settings, e.g. from a bundle's project); default the core's own. */
+  correctionOptions?: { threshold: number; widthFrames: number; radiusScale: number };
   /** Fast method: whether and how the keys teach the solve, which is then re-solved (default DEFAULT_TEACH_MODE). */
   teach?: TeachMode;
   /** Fast method: rounds of neutral refinement, each followed by a new solve (beyond the thesis; default 0). */
@@ -108,6 +110,8 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     const t2 = performance.now();
     // The shared default (the app's and the CLI's), never the core's own.
     session.setCorrectionMode(options.correctionMode ?? DEFAULT_CORRECTION_MODE);
+    const o = options.correctionOptions;
+    if (o) session.setCorrectionOptions(o.threshold, o.widthFrames, o.radiusScale);
     for (const c of options.corrections ?? []) session.setCorrection(c.frame, c.values);
     // Keys that teach (core/teach.h): the actor's offset from the keys, then the take re-solved with it.
     const teachMode = options.teach ?? DEFAULT_TEACH_MODE;
