@@ -26,6 +26,8 @@ export class PerformanceController {
 
   /** The demo entry of the loaded performance (null for a user's file). */
   demo: DemoPerformance | null = null;
+  /** The file the last take came from, in its original bytes (a bundle carries them: app/bundle-controller.ts). */
+  imported: { name: string; bytes: ArrayBuffer; performance: Performance } | null = null;
   private index: Promise<DemoIndex> | null = null;
   /** Each load takes a ticket; only the newest one may land, so a slow earlier load never replaces a later choice. */
   private latestLoad = 0;
@@ -95,6 +97,7 @@ export class PerformanceController {
       const questions = this.askImport ? importQuestions(fileName, result.performance, result.error, options) : null;
       if (!questions) {
         if (result.error !== null) throw new Error(result.error);
+        if (result.performance) this.imported = { name: fileName, bytes: data, performance: result.performance };
         return result.performance;
       }
       const answers = await this.askImport!(questions);

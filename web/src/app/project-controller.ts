@@ -21,6 +21,7 @@ import { timelineStore } from '../store/timeline-store';
 import { correctionsSynced } from '../timeline/solve-controller';
 import { appController, type Approve, type DemoRig } from './app-controller';
 import { correspondenceController } from './correspondence-controller';
+import { onFileDrop } from './file-drop';
 import { performanceController, type DemoPerformance } from './performance-controller';
 import { solverSupervisor } from './solver-supervisor';
 import { applyVideoReference, videoReference } from './video-controller';
@@ -562,17 +563,4 @@ export const projectController = new ProjectController();
 
 // A dropped .glissoir.json opens as a project. Registered when this module loads — before the components' own drop
 // handlers (performance files, rigs), which would otherwise take any .json — and only for project files.
-if (typeof window !== 'undefined') {
-  window.addEventListener(
-    'drop',
-    (event) => {
-      const files = Array.from(event.dataTransfer?.files ?? []);
-      if (files.length !== 1 || !files[0].name.toLowerCase().endsWith(PROJECT_EXTENSION)) return;
-      event.preventDefault();
-      event.stopImmediatePropagation();
-      window.dispatchEvent(new DragEvent('dragleave', { dataTransfer: event.dataTransfer })); // closes the drop hint
-      void projectController.openProjectFile(files[0]);
-    },
-    { capture: true },
-  );
-}
+onFileDrop((file) => file.name.toLowerCase().endsWith(PROJECT_EXTENSION), (file) => void projectController.openProjectFile(file));

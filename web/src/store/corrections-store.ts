@@ -84,6 +84,8 @@ export interface CorrectionsState {
   moveKey(from: number, to: number): void;
   setSettings(settings: Partial<CorrectionSettings>): void;
   clearKeys(): void;
+  /** Replaces the keys in one named edit (a partner's keys merged in: app/bundle-controller.ts). */
+  replaceKeys(label: string, keys: CorrectionKey[]): void;
   undo(): void;
   redo(): void;
   /** Drops keys and history (a new take or a new solve of another take). */
@@ -158,6 +160,7 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
     clearKeys: () => {
       if (get().keys.length) commit('delete all keys', { keys: [] });
     },
+    replaceKeys: (label, keys) => commit(label, { keys: [...keys].sort(byFrame) }),
     undo: () => {
       const { past, future, keys, settings } = get();
       const last = past[past.length - 1];

@@ -1,6 +1,8 @@
 import { useEffect, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
+import { bundleController } from '../app/bundle-controller';
 import { projectController } from '../app/project-controller';
+import { BUNDLE_EXTENSION } from '../bundle/bundle-manifest';
 import { PROJECT_EXTENSION } from '../project/project-io';
 import { projectStore } from '../project/project-store';
 import './ProjectPanel.css';
@@ -11,9 +13,10 @@ export function ProjectPanel() {
   const message = useStore(projectStore, (s) => s.message);
   const autosave = useStore(projectStore, (s) => s.autosave);
 
-  const open = (event: ChangeEvent<HTMLInputElement>) => {
+  /** The file picked by an input, handed to `take`; the input cleared so the same file can be picked again. */
+  const picked = (take: (file: File) => Promise<boolean>) => (event: ChangeEvent<HTMLInputElement>) => {
     const file = event.target.files?.[0];
-    if (file) void projectController.openProjectFile(file);
+    if (file) void take(file);
     event.target.value = '';
   };
   let autosaveText = '';
@@ -30,7 +33,20 @@ export function ProjectPanel() {
         </button>
         <label className="file-button" title={`Open a ${PROJECT_EXTENSION} project`}>
           Open project…
-          <input type="file" accept=".json" onChange={open} data-testid="project-file-input" hidden />
+          <input type="file" accept=".json" onChange={picked((f) => projectController.openProjectFile(f))} data-testid="project-file-input" hidden />
+        </label>
+      </div>
+      <div className="project-row">
+        <button type="button" onClick={() => void bundleController.saveBundle()} data-testid="bundle-save" title={`Save the project with its rig, take and video as one ${BUNDLE_EXTENSION} (to send to a partner)`}>
+          Save bundle…
+        </button>
+        <label className="file-button" title={`Open a ${BUNDLE_EXTENSION} bundle (or drop it on the app)`}>
+          Open bundle…
+          <input type="file" accept=".zip" onChange={picked((f) => bundleController.openBundleFile(f))} data-testid="bundle-file-input" hidden />
+        </label>
+        <label className="file-button" title="Take only the correction keys of a partner's bundle or project for this take (merged by frame; on a frame keyed on both sides the partner's key wins; undoable)">
+          Import corrections…
+          <input type="file" accept=".zip,.json" onChange={picked((f) => bundleController.importCorrectionsFile(f))} data-testid="corrections-import-input" hidden />
         </label>
       </div>
       <span data-testid="autosave-status" className={autosave.state === 'error' ? 'error' : 'muted'}>
