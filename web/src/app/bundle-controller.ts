@@ -148,8 +148,10 @@ export class BundleController {
     if (!shown || !solved) throw new Error(`${from}: there are no solved curves here to take keys onto: open the take and solve it first`);
     if (!theirs.performance) throw new Error(`${from}: it holds no take, so its keys cannot be matched to this one`);
     const t = theirs.performance.performance;
-    if ((await takeHash(t)) !== (await takeHash(shown))) {
-      throw new Error(`${from}: its take (${t.source}, ${t.frameCount} frames) is not the take open here (${shown.source}, ${shown.frameCount} frames): its keys would land on other frames`);
+    const [theirHash, ourHash] = [await takeHash(t), await takeHash(shown)];
+    if (theirHash !== ourHash) {
+      const what = (p: typeof t, hash: string) => `${p.source}, ${p.frameCount} frames at ${p.fps} fps, content ${hash.slice(0, 8)}…`;
+      throw new Error(`${from}: its take (${what(t, theirHash)}) is not the take open here (${what(shown, ourHash)}): its keys would land on other frames`);
     }
     return mergeCorrections(
       { keys: correctionsStore.getState().keys, sliderNames: solved.sliderNames },

@@ -10,7 +10,7 @@ import { jsonSyntaxPlace } from '../domain/json-text';
 import { sha256Hex } from '../project/content-hash';
 import type { ProjectDocument } from '../project/project-document';
 import { parseProject, ProjectFileError } from '../project/project-io';
-import { BUNDLE_FORMAT, BUNDLE_VERSION, MANIFEST_PATH, MAX_MANIFEST_BYTES, MAX_UNPACKED_BYTES, type BundleEntry, type BundleManifest, type BundleRole } from './bundle-manifest';
+import { BUNDLE_FORMAT, BUNDLE_VERSION, MANIFEST_PATH, MAX_MANIFEST_BYTES, MAX_UNPACKED_BYTES, type BundleManifest, type BundleRole } from './bundle-manifest';
 import validateManifest from './bundle-validate.generated.js';
 import type { BundleFile } from './bundle-write';
 
@@ -186,7 +186,16 @@ function parseManifest(bytes: Uint8Array, fileName: string): BundleManifest {
   return json as BundleManifest;
 }
 
-export async function readBundle(data: Uint8Array | ArrayBuffer, fileName: string, limits: BundleLimits = {}): Promise<OpenedBundle> {
+/** A bundle unzipped and its manifest read, before the hashes are compared (they need an await: readBundle). */
+export interface UnpackedBundle {
+  fileName: string;
+  manifest: BundleManifest;
+  unpacked: Map<string, Uint8Array>;
+  packedBytes: number;
+}
+
+/** Steps 1–3 of reading: the zip's directory, its data inflated under the caps, the manifest and the set of entries. */
+export function unpackBundle(data: Uint8Array | ArrayBuffer, fileName: string, limits: BundleLimits = {}): UnpackedBundle {
   const bytes = data instanceof Uint8Array ? data : new Uint8Array(data);
   const maxTotal = limits.maxUnpackedBytes ?? MAX_UNPACKED_BYTES;
   const fail = (entry: string | null, message: string): never => {
@@ -213,35 +222,44 @@ export async function readBundle(data: Uint8Array | ArrayBuffer, fileName: strin
   // 2. The data, each entry capped at its declared size while it inflates.
   const unpacked = inflate(bytes, listed, fileName, maxTotal);
 
-  // 3. The manifest, and the zip's entries against it: the same set, sizes and hashes.
+  // 3. The manifest, and the zip's entries against it: the same set and sizes.
   const manifest = parseManifest(unpacked.get(MANIFEST_PATH)!, fileName);
   const listedPaths = new Set(manifest.entries.map((e) => e.path));
-  const roles = new Map<BundleRole, BundleEntry>();
+  const roles = new Set<BundleRole>();
   for (const [i, e] of manifest.entries.entries()) {
     const unsafe = unsafePath(e.path);
     if (unsafe) fail(e.path, `${unsafe} (manifest entry ${i}): refused`);
     if (e.path === MANIFEST_PATH) fail(MANIFEST_PATH, `lists itself (entry ${i})`);
     if (manifest.entries.findIndex((x) => x.path === e.path) !== i) fail(e.path, `is listed twice in ${MANIFEST_PATH}`);
-    if (roles.has(e.role)) fail(e.path, `is a second "${e.role}" entry (the first is ${roles.get(e.role)!.path})`);
-    roles.set(e.role, e);
+    if (roles.has(e.role)) fail(e.path, `is a second "${e.role}" entry (the first is ${manifest.entries.find((x) => x.role === e.role)!.path})`);
+    roles.add(e.role);
   }
   for (const l of listed) if (l.name !== MANIFEST_PATH && !listedPaths.has(l.name)) fail(l.name, `is in the zip but not listed in ${MANIFEST_PATH}: refused (the bundle was altered)`);
   for (const e of manifest.entries) {
     const got = unpacked.get(e.path);
     if (!got) fail(e.path, `is listed in ${MANIFEST_PATH} but missing from the zip`);
     if (got!.length !== e.bytes) fail(e.path, `holds ${got!.length} bytes, ${MANIFEST_PATH} says ${e.bytes}: the entry was changed after the bundle was made`);
-    const sha = await sha256Hex(got!);
+  }
+  if (!roles.has('project')) fail(MANIFEST_PATH, 'lists no project entry (role "project")');
+  if (roles.has('rig-sidecar') && !roles.has('rig')) fail(manifest.entries.find((e) => e.role === 'rig-sidecar')!.path, 'is a rig sidecar without a rig');
+  return { fileName, manifest, unpacked, packedBytes: bytes.length };
+}
+
+/** Step 4: each entry's SHA-256 (`hashes`, by path) against the manifest, then the project and what ties it to the other entries. */
+export function assembleBundle(u: UnpackedBundle, hashes: ReadonlyMap<string, string>): OpenedBundle {
+  const { fileName, manifest, unpacked } = u;
+  const fail = (entry: string | null, message: string): never => {
+    throw new BundleFileError(fileName, entry, message);
+  };
+  for (const e of manifest.entries) {
+    const sha = hashes.get(e.path) ?? '';
     if (sha !== e.sha256) fail(e.path, `its SHA-256 ${sha.slice(0, 12)}… is not the manifest's ${e.sha256.slice(0, 12)}…: the entry was changed after the bundle was made`);
   }
-  const projectEntry = roles.get('project');
-  if (!projectEntry) fail(MANIFEST_PATH, 'lists no project entry (role "project")');
-  if (roles.has('rig-sidecar') && !roles.has('rig')) fail(roles.get('rig-sidecar')!.path, 'is a rig sidecar without a rig');
-
+  const roles = new Map(manifest.entries.map((e) => [e.role, e]));
   const files: OpenedBundle['files'] = {};
   for (const [role, e] of roles) files[role] = { path: e.path, name: e.path.split('/').pop()!, bytes: unpacked.get(e.path)! };
 
-  // 4. The project, and what ties it to the other entries.
-  const projectPath = projectEntry!.path;
+  const projectPath = roles.get('project')!.path;
   let project: ProjectDocument;
   try {
     project = parseProject(new TextDecoder().decode(files.project!.bytes), projectPath);
@@ -261,5 +279,12 @@ export async function readBundle(data: Uint8Array | ArrayBuffer, fileName: strin
     if (!project.video || project.video.sha256 !== roles.get('video')!.sha256) fail(projectPath, `/video does not name the bundled video ${files.video.path} (by SHA-256)`);
   }
   const unpackedBytes = [...unpacked.values()].reduce((n, b) => n + b.length, 0);
-  return { fileName, manifest, project, files, packedBytes: bytes.length, unpackedBytes };
+  return { fileName, manifest, project, files, packedBytes: u.packedBytes, unpackedBytes };
+}
+
+export async function readBundle(data: Uint8Array | ArrayBuffer, fileName: string, limits: BundleLimits = {}): Promise<OpenedBundle> {
+  const u = unpackBundle(data, fileName, limits);
+  const hashes = new Map<string, string>();
+  for (const e of u.manifest.entries) hashes.set(e.path, await sha256Hex(u.unpacked.get(e.path)!));
+  return assembleBundle(u, hashes);
 }

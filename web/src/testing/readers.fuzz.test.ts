@@ -24,6 +24,10 @@ import { importPerformance, readRawPerformance } from '../performance/import-per
 import { PerformanceFileError } from '../performance/performance-file-error';
 import type { PerformanceFormat, RawPerformance } from '../performance/raw-performance';
 import { ProjectFileError, parseProject, serializeProject } from '../project/project-io';
+import { createHash } from 'node:crypto';
+import { unzipSync, zipSync, type Zippable } from 'fflate';
+import { assembleBundle, BundleFileError, unpackBundle } from '../bundle/bundle-read';
+import { writeBundle } from '../bundle/bundle-write';
 import { buildRig } from '../rig/build-rig';
 import { loadGltf } from '../rig/load-gltf';
 import { applyRigDef, parseRigDef, RigDefError } from '../rig/rig-def';
@@ -407,6 +411,58 @@ describe('JSON readers, fuzzed from the real files', () => {
     },
     ownError: named(ProjectFileError),
     runs: 200,
+  });
+});
+
+// ---------------------------------------------------------------- bundles
+
+/** The fields of each zip header a 'field' mutation writes extreme values into: methods, sizes (each half), name lengths, offsets. */
+function zipFields(bytes: Uint8Array): BinaryField[] {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const fields: BinaryField[] = [];
+  const at = (offset: number, what: string) => fields.push({ offset, type: 'uint16', littleEndian: true, what });
+  for (let i = 0; i + 4 <= bytes.length; i++) {
+    const sig = view.getUint32(i, true);
+    if (sig === 0x04034b50) [[8, 'method'], [18, 'packed size'], [20, 'packed size, high'], [22, 'size'], [24, 'size, high'], [26, 'name length']].forEach(([o, w]) => at(i + (o as number), `local ${w}`));
+    if (sig === 0x02014b50) [[10, 'method'], [20, 'packed size'], [22, 'size'], [24, 'size, high'], [28, 'name length'], [42, 'offset']].forEach(([o, w]) => at(i + (o as number), `directory ${w}`));
+    if (sig === 0x06054b50) [[8, 'entries'], [10, 'entries'], [12, 'directory size'], [16, 'directory offset']].forEach(([o, w]) => at(i + (o as number), `end ${w}`));
+  }
+  return fields.filter((f) => f.offset + 2 <= bytes.length);
+}
+
+describe('bundle reader, fuzzed from a real bundle', () => {
+  // A real bundle: the project below, the take's first lines and the shipped map as files (the rig and video left
+  // out to keep each case small; the tests in bundle.test.ts cover them).
+  let seed: SeedFile;
+  beforeAll(async () => {
+    const take = head(rigsFile('facecap-track-97.csv'), 41);
+    const bytes = await writeBundle({
+      project: realProject(),
+      take: { name: take.name, bytes: take.bytes },
+      map: rigsFile('facecap97-facecap.map.json'),
+      createdBy: 'glissoir fuzz',
+      createdAt: '2026-12-17T12:00:00.000Z',
+    });
+    seed = { name: 'take.glissoir.zip', bytes };
+    // The same entries stored, not deflated: the mutations then reach the manifest's and the project's text.
+    stored = { name: 'stored.glissoir.zip', bytes: zipSync(Object.fromEntries(Object.entries(unzipSync(bytes)).map(([path, b]) => [path, [b, { level: 0 }]])) as Zippable) };
+  });
+  let stored: SeedFile;
+  fuzz({
+    reader: 'bundle',
+    seeds: () => [seed, stored],
+    read: (bytes, fileName) => {
+      // The reader's own steps, with the hashes from node:crypto (the same SHA-256 WebCrypto gives, without an await).
+      const unpacked = unpackBundle(bytes, fileName);
+      const hashes = new Map([...unpacked.unpacked].map(([path, b]) => [path, createHash('sha256').update(b).digest('hex')]));
+      const opened = assembleBundle(unpacked, hashes);
+      const p = opened.project.performance?.performance;
+      return (p && performanceProblem(p)) ?? nonFinite(opened.project, 'project', new Set(['positions']));
+    },
+    ownError: named(BundleFileError),
+    runs: 200,
+    binary: true,
+    context: { fields: zipFields },
   });
 });
 
