@@ -14,6 +14,7 @@ import type { RetargetPoints } from '../solver/retarget-input';
 import type { SolverSession } from '../solver/glissoir-api';
 import { setUpSession } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
+import { benchBundle } from './bench-bundle';
 import type { RigSpace } from '../domain/rig-space';
 
 export const BENCH_FRAMES = 5220;
@@ -137,9 +138,14 @@ export async function benchCommand(args: string[]): Promise<number> {
       'exact-frames': { type: 'string' },
       'exact-iterations': { type: 'string' },
       'no-native': { type: 'boolean' },
+      bundle: { type: 'boolean' },
     },
     strict: true,
   });
+  if (values.bundle) {
+    process.stdout.write(`${JSON.stringify({ bundle: await benchBundle() })}\n`);
+    return 0;
+  }
   const frames = values.frames ? Number(values.frames) : BENCH_FRAMES;
   if (!(Number.isInteger(frames) && frames > 0)) throw new Error(`--frames "${values.frames}": expected a positive integer`);
   const referenceFrames = values['reference-frames'] ? Number(values['reference-frames']) : Math.min(frames, 522);
