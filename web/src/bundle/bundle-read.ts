@@ -65,17 +65,25 @@ interface Listed {
   compression: number;
 }
 
+/**
+ * A bundle has a handful of entries; a directory claiming more (a zip64 count can say four billion, each one a step
+ * of the directory walk) is refused at the first one past this, before the walk goes on.
+ */
+export const MAX_ENTRIES = 1000;
+
 /** The zip's central directory: names and declared sizes, nothing inflated. */
 function directory(bytes: Uint8Array, fileName: string): Listed[] {
   const listed: Listed[] = [];
   try {
     unzipSync(bytes, {
       filter: (f) => {
+        if (listed.length === MAX_ENTRIES) throw new BundleFileError(fileName, null, `holds more than ${MAX_ENTRIES} entries: not a Glissoir bundle`);
         listed.push({ name: f.name, packed: f.size, declared: f.originalSize, compression: f.compression });
         return false;
       },
     });
   } catch (error) {
+    if (error instanceof BundleFileError) throw error;
     throw new BundleFileError(fileName, truncatedEntry(bytes), `not a complete zip archive (${(error as Error).message}): truncated, damaged, or not a bundle`);
   }
   return listed;

@@ -180,6 +180,11 @@ describe('bundle', () => {
     const e = await errorOf(lying);
     expect(e.message).toBe('take.glissoir.zip: take/zeros.csv: inflates past the 1000 bytes the zip declares for it: refused (a zip bomb, or a damaged zip)');
     expect(performance.now() - start).toBeLessThan(5000);
+    // A directory of more entries than a bundle ever has is refused as it is walked.
+    const many = rezip((files) => {
+      for (let i = 0; i < 1001; i++) files[`take/${i}.txt`] = strToU8('');
+    });
+    expect((await errorOf(many)).message).toBe('take.glissoir.zip: holds more than 1000 entries: not a Glissoir bundle');
   });
 
   it('refuses a project entry that does not name the bundled rig or video, and a bad project naming its field', async () => {
