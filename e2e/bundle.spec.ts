@@ -97,7 +97,10 @@ test('a bundle opens in a fresh browser equal to the project saved: curves, keys
   await expect(other.getByTestId('project-message')).toHaveText(/^cut\.glissoir\.zip: video\/WolfgangLanger_Pexels\.mp4: not a complete zip archive .* — the current project is unchanged$/);
   expect(await projectOf(other)).toEqual(opened);
 
-  // Dropped on the app, a bundle opens as a bundle (not as a rig or a take).
+  // Dropped on the app, a bundle opens as a bundle (not as a rig or a take); with the video closed first, undo
+  // closes the bundle's video again and redo brings it back (the project document names the video, it does not hold it).
+  await other.getByTestId('video-close').click();
+  await expect(other.getByTestId('reference-video')).toHaveCount(0);
   await other.evaluate(async (data) => {
     const dt = new DataTransfer();
     dt.items.add(new File([new Uint8Array(data)], 'dropped.glissoir.zip'));
@@ -107,6 +110,14 @@ test('a bundle opens in a fresh browser equal to the project saved: curves, keys
   await expect(other.getByTestId('confirm-dialog')).toBeVisible();
   await other.getByTestId('confirm-yes').click();
   await expect(other.getByTestId('project-message')).toContainText('opened dropped.glissoir.zip');
+  await expect(other.getByTestId('reference-video')).toHaveCount(1);
+  await expect(other.getByTestId('history-undo')).toHaveText('undo: open project dropped.glissoir.zip');
+  await other.getByTestId('history-undo').click();
+  await expect(other.getByTestId('reference-video')).toHaveCount(0);
+  expect(await projectOf(other)).toEqual({ ...opened, video: undefined }); // no video named: the one before the bundle
+  await other.getByTestId('history-redo').click();
+  await expect(other.getByTestId('reference-video')).toHaveCount(1);
+  await expect.poll(async () => (await projectOf(other)).video).toEqual(opened.video);
 });
 
 test('partner round trip: the partner adds two keys to the studio bundle, the studio imports only the corrections, undo removes them', async ({ page, browser }, info) => {

@@ -17,18 +17,37 @@ import { projectStore } from '../project/project-store';
 import { correctionsStore } from '../store/corrections-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore } from '../store/timeline-store';
-import { videoStore } from '../store/video-store';
+import { videoStore, type ReferenceVideo, type VideoState } from '../store/video-store';
 import { correctionsSynced } from '../timeline/solve-controller';
 import { appController } from './app-controller';
 import { onFileDrop } from './file-drop';
 import { performanceController } from './performance-controller';
 import { describe, projectController } from './project-controller';
-import { applyVideoReference, openVideoBytes } from './video-controller';
+import { applyVideoReference, closeVideo, openVideoBytes } from './video-controller';
 
 const bytesOf = (data: ArrayBuffer) => new Uint8Array(data);
 const bufferOf = (bytes: Uint8Array) => bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength) as ArrayBuffer;
 const say = (kind: 'info' | 'error', text: string) => projectStore.getState().setMessage({ kind, text });
 const frames = (list: number[]) => list.join(', ');
+
+interface OpenVideo {
+  video: ReferenceVideo;
+  sync: Pick<VideoState, 'fps' | 'offsetFrames' | 'layout' | 'opacity'>;
+}
+
+function openVideo(): OpenVideo | null {
+  const s = videoStore.getState();
+  return s.video ? { video: s.video, sync: { fps: s.fps, offsetFrames: s.offsetFrames, layout: s.layout, opacity: s.opacity } } : null;
+}
+
+/** Puts a video back as it was open (a new object URL: the store revoked the old one when it was replaced). */
+function putVideo(v: OpenVideo | null): void {
+  if (videoStore.getState().video?.sha256 === v?.video.sha256) return v ? videoStore.getState().setSync(v.sync) : undefined;
+  if (!v) return closeVideo();
+  const url = URL.createObjectURL(new Blob([v.video.bytes], { type: v.video.type }));
+  videoStore.getState().setVideo({ ...v.video, url }, v.sync.fps);
+  videoStore.getState().setSync(v.sync);
+}
 
 export function isBundleFile(file: File): boolean {
   return /\.zip$/i.test(file.name);
@@ -87,8 +106,13 @@ export class BundleController {
       return false;
     }
     const { project, files } = opened;
-    return projectController.replace({ kind: 'project', name: fileName }, async (approve) => {
+    // The project document holds the video by reference only: undo puts back the video that was open before.
+    let before: OpenVideo | null = null;
+    let after: OpenVideo | null = null;
+    const what = { kind: 'project' as const, name: fileName, alsoUndo: () => putVideo(before), alsoRedo: () => putVideo(after) };
+    return projectController.replace(what, async (approve) => {
       if (!(await approve())) return false;
+      before = openVideo();
       try {
         // The video after the project (a project that fails to land leaves the video open untouched), with its sync.
         const notes = await projectController.restore({ ...project, video: null }, files.rig ? bufferOf(files.rig.bytes) : null, { keepHistory: true });
@@ -104,6 +128,7 @@ export class BundleController {
             notes.push(`its video could not be opened: ${(error as Error).message}`);
           }
         }
+        after = openVideo();
         this.notes = opened.manifest.notes;
         const note = opened.manifest.notes ? `; note: “${opened.manifest.notes}”` : '';
         say(notes.length ? 'error' : 'info', `opened ${fileName}: ${describe(project)}${note}${notes.length ? `; ${notes.join('; ')}` : ''}`);

@@ -27,6 +27,14 @@ import { solverSupervisor } from './solver-supervisor';
 import { applyVideoReference, videoReference } from './video-controller';
 
 const AUTOSAVE_DELAY_MS = 400;
+
+/** What a replacement opens; what the project document does not hold (a bundle's video) is undone by the hooks. */
+export interface ReplaceWhat {
+  kind: 'take' | 'rig' | 'project';
+  name: string;
+  alsoUndo?: () => void | Promise<void>;
+  alsoRedo?: () => void | Promise<void>;
+}
 /** How long a reload waits for the start-up demo rig and performance before restoring over them. */
 const STARTUP_SETTLE_MS = 20_000;
 
@@ -113,7 +121,7 @@ export class ProjectController {
    * curves, correction keys, bindings made by hand) approve asks the user first; undo (Ctrl+Z) restores the project
    * as it was, redo the one that replaced it.
    */
-  replace(what: { kind: 'take' | 'rig' | 'project'; name: string }, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
+  replace(what: ReplaceWhat, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
     // One at a time, in the order asked: a take chosen while the rig chosen just before still lands waits for it.
     const next = this.replacing.then(() => this.replaceNow(what, load));
     this.replacing = next.then(
@@ -125,7 +133,7 @@ export class ProjectController {
 
   private replacing: Promise<void> = Promise.resolve();
 
-  private async replaceNow(what: { kind: 'take' | 'rig' | 'project'; name: string }, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
+  private async replaceNow(what: ReplaceWhat, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
     if (swapInProgress()) {
       projectStore.getState().setMessage({ kind: 'info', text: `wait: ${this.swapLabel ?? 'the project'} is still being restored` });
       return false;
@@ -160,9 +168,11 @@ export class ProjectController {
         undo: async () => {
           after = { doc: await this.document(), rig: appController.rig?.data ?? null };
           await this.restore(was.doc, was.rig, { keepHistory: true });
+          await what.alsoUndo?.();
         },
         redo: async () => {
           if (after) await this.restore(after.doc, after.rig, { keepHistory: true });
+          await what.alsoRedo?.();
         },
       };
     });
