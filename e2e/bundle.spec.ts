@@ -2,8 +2,10 @@
 // saved as one .glissoir.zip and opened in a fresh browser (another context: no autosave, nothing shared) equal to
 // the byte; a bad bundle refused naming the entry with the project on screen kept; and the partner round trip — the
 // partner opens the studio's bundle, adds two keys and saves a bundle, the studio imports only its corrections,
-// sees the two keys, and one undo takes them back.
-import { readFileSync } from 'node:fs';
+// sees the two keys, and one undo takes them back; and a bundle made by the CLI opens in the app with its curves.
+import { execFileSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
+import { readFileSync, writeFileSync } from 'node:fs';
 import type { Browser } from '@playwright/test';
 import { callHook, expect, test, type Page } from './support';
 
@@ -162,4 +164,34 @@ test('partner round trip: the partner adds two keys to the studio bundle, the st
     /^other\.glissoir\.json: its take \(openface-test\.csv, 100 frames at 25 fps, content [0-9a-f]{8}…\) is not the take open here \(openface-test\.csv, 100 frames at 30 fps, content [0-9a-f]{8}…\): its keys would land on other frames — no keys were imported$/,
   );
   expect(await hook(page, (g) => g.timeline.keys())).toEqual([30, 70]);
+});
+
+test('CLI → bundle → app: a bundle made by glissoir bundle create opens with the CLI’s curves to 1e-9, its key and the video bytes', async ({ page }, info) => {
+  const rigs = (name: string) => `public/rigs/${name}`;
+  const files = ['--rig', rigs('facecap.glb'), '--performance', rigs('facecap-track-97.csv'), '--map', rigs('facecap97-facecap.map.json')];
+  const keys = info.outputPath('keys.json');
+  writeFileSync(keys, JSON.stringify({ corrections: [{ frame: 100, values: { jawOpen: 0.55 } }] }));
+  const curvesPath = info.outputPath('cli.curves.json');
+  const bundlePath = info.outputPath('cli.glissoir.zip');
+  const cli = (args: string[]) => execFileSync(process.execPath, ['bin/glissoir.mjs', ...args], { encoding: 'utf8' });
+  cli(['solve', ...files, '--corrections', keys, '--out', curvesPath]);
+  cli(['bundle', 'create', ...files, '--curves', curvesPath, '--video', CLIP, '--video-fps', '25', '--video-offset', '-2', '--out', bundlePath]);
+
+  await openApp(page);
+  await page.getByTestId('bundle-file-input').setInputFiles(bundlePath);
+  await expect(page.getByTestId('project-message')).toContainText('opened cli.glissoir.zip: rig facecap.glb, facecap-track-97.csv (335 frames), 97 of 97 points bound, 1 correction key, solved curves (52 sliders)');
+  await expect(page.getByTestId('video-message')).toContainText('WolfgangLanger_Pexels.mp4: 640×360', { timeout: 30_000 });
+  const doc = await projectOf(page);
+  // The app's solved curves are the CLI's (frame-major doubles in the project, slider tracks in the curves file).
+  const curves = JSON.parse(readFileSync(curvesPath, 'utf8')) as { sliders: { name: string; values: number[] }[] };
+  const buf = Buffer.from(doc.results.solved.values, 'base64');
+  const values = new Float64Array(buf.buffer, buf.byteOffset, buf.byteLength / 8);
+  expect(doc.results.solved.sliderNames).toEqual(curves.sliders.map((c) => c.name));
+  let worst = 0;
+  curves.sliders.forEach((c, j) => c.values.forEach((v, t) => (worst = Math.max(worst, Math.abs(values[t * 52 + j] - v)))));
+  expect(worst).toBeLessThanOrEqual(1e-9);
+  expect(doc.corrections.keys.map((k: { frame: number }) => k.frame)).toEqual([100]);
+  expect(doc.corrections.keys[0].values[doc.results.solved.sliderNames.indexOf('jawOpen')]).toBe(0.55);
+  // The video the app opened is the file, byte for byte (its SHA-256), with the bundle's rate and offset.
+  expect(doc.video).toMatchObject({ name: 'WolfgangLanger_Pexels.mp4', sha256: createHash('sha256').update(readFileSync(CLIP)).digest('hex'), fps: 25, offsetFrames: -2 });
 });

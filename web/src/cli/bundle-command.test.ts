@@ -38,7 +38,7 @@ describe('glissoir bundle', () => {
     expect((await cli(['solve', ...files, '--corrections', keys, '--out', direct])).code).toBe(0);
 
     const bundle = join(dir, 'take.glissoir.zip');
-    const created = await cli(['bundle', 'create', ...files, '--curves', direct, '--video', VIDEO_PATH, '--video-fps', '25', '--video-offset', '4', '--notes', 'fix frame 120', '--out', bundle]);
+    const created = await cli(['bundle', 'create', ...files, '--curves', direct, '--video', VIDEO_PATH, '--video-fps', '25', '--video-offset', '-4', '--notes', 'fix frame 120', '--out', bundle]);
     expect(created.err).toBe('');
     expect(created.code).toBe(0);
     const info = await cli(['bundle', 'info', bundle]);
@@ -57,7 +57,7 @@ describe('glissoir bundle', () => {
       { path: 'video/WolfgangLanger_Pexels.mp4', role: 'video', bytes: video.length, sha256: await sha256Hex(video) },
     ]);
     expect(report.project).toMatchObject({ rig: 'facecap.glb', take: { source: 'facecap-track-97.csv', frames: 335, points: 97, fps: 30 }, map: { points: 97, bound: 97 }, sliders: 52, keys: [120] });
-    expect(report.project.video).toMatchObject({ name: 'WolfgangLanger_Pexels.mp4', fps: 25, offsetFrames: 4 });
+    expect(report.project.video).toMatchObject({ name: 'WolfgangLanger_Pexels.mp4', fps: 25, offsetFrames: -4 });
 
     // CLI → bundle → app: the reader the app uses sees the take as imported from the file, the curves as solved.
     const opened = await readBundle(new Uint8Array(readFileSync(bundle)), 'take.glissoir.zip');

@@ -64,9 +64,14 @@ function settingsFromCurves(solve: CurvesDocument['solve']): { solveSettings: So
   return { solveSettings: s, corrections: c };
 }
 
+/** parseArgs takes "-2" after --video-offset for a flag: glue a negative offset on ("--video-offset=-2") first. */
+function joinNegativeOffset(args: string[]): string[] {
+  return args.flatMap((a, i) => (a === '--video-offset' && /^-\d+$/.test(args[i + 1] ?? '') ? [`${a}=${args[i + 1]}`] : i > 0 && args[i - 1] === '--video-offset' && /^-\d+$/.test(a) ? [] : [a]));
+}
+
 async function create(args: string[]): Promise<number> {
   const { values } = parseArgs({
-    args: joinAxisArguments(args),
+    args: joinNegativeOffset(joinAxisArguments(args)),
     options: {
       ...INPUT_FLAGS,
       curves: { type: 'string' },
