@@ -19,7 +19,6 @@ import { importOptionsFromFlags, joinAxisArguments, PERFORMANCE_FLAGS_USAGE } fr
 import { importPerformance } from '../performance/import-performance';
 import { sha256Hex } from '../project/content-hash';
 import type { ProjectDocument } from '../project/project-document';
-import { PROJECT_VERSION } from '../project/project-schema';
 import { loadRig } from '../rig/load-rig';
 import { CORRECTION_MODES, IDENTITY_MODES, NEUTRAL_METHODS, SOLVE_METHODS, TEACH_MODES } from '../solver/glissoir-api';
 import { loadGlissoirNode } from '../solver/wasm-node';
@@ -154,7 +153,8 @@ async function info(bytes: Uint8Array, name: string) {
     unpackedBytes: b.unpackedBytes,
     format: b.manifest.format,
     version: b.manifest.version,
-    projectVersion: PROJECT_VERSION,
+    // The project entry's own version as written (an older one was migrated on reading).
+    projectVersion: (JSON.parse(new TextDecoder().decode(b.files.project!.bytes)) as { version: number }).version,
     createdBy: b.manifest.createdBy,
     createdAt: b.manifest.createdAt,
     ...(b.manifest.notes ? { notes: b.manifest.notes } : {}),
