@@ -6,6 +6,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it, vi } from 'vitest';
 import { readBundle } from '../bundle/bundle-read';
+import { writeBundle } from '../bundle/bundle-write';
 import { VIDEO_PATH } from '../bundle/bundle-fixtures';
 import { parseCurves } from '../curves/curves-json';
 import { importPerformance } from '../performance/import-performance';
@@ -87,6 +88,18 @@ describe('glissoir bundle', () => {
     a.sliders.forEach((s, j) => s.values.forEach((v, t) => (worst = Math.max(worst, Math.abs(v - b.sliders[j].values[t])))));
     expect(worst).toBeLessThanOrEqual(1e-6);
     expect(b.solve).toMatchObject({ bundle: 'take.glissoir.zip', rig: 'facecap.glb', performance: 'facecap-track-97.csv' });
+
+    // The bundle's correction reach is the app's setting, and solve --bundle honours it as the app does.
+    const f = opened.files;
+    const wider = join(dir, 'wider.glissoir.zip');
+    const project = { ...opened.project, corrections: { ...opened.project.corrections, settings: { ...opened.project.corrections.settings, radiusScale: 2, threshold: 0.2 } } };
+    writeFileSync(wider, await writeBundle({ project, rig: f.rig, take: f.take, map: f.map, curves: f.curves, video: f.video, createdBy: 'test' }));
+    const widerCurves = join(dir, 'wider.curves.json');
+    expect((await cli(['solve', '--bundle', wider, '--out', widerCurves])).code).toBe(0);
+    const c = parseCurves(readFileSync(widerCurves, 'utf8'), 'c');
+    let moved = 0;
+    c.sliders.forEach((s, j) => s.values.forEach((v, t) => (moved = Math.max(moved, Math.abs(v - b.sliders[j].values[t])))));
+    expect(moved).toBeGreaterThan(1e-3); // a wider reach moves other frames (0.09 here)
 
     // The files and the bundle are one source or the other, never both.
     const both = await cli(['solve', '--bundle', bundle, '--map', rigs('facecap97-facecap.map.json'), '--out', fromBundle]);
