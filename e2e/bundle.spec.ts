@@ -7,6 +7,7 @@ import { execFileSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { readFileSync, writeFileSync } from 'node:fs';
 import type { Browser } from '@playwright/test';
+import { unzipSync } from 'fflate';
 import { callHook, expect, test, type Page } from './support';
 
 const CLIP = '../shared/data/video/WolfgangLanger_Pexels.mp4';
@@ -77,6 +78,8 @@ test('a bundle opens in a fresh browser equal to the project saved: curves, keys
   expect(studio.video).toMatchObject({ name: 'WolfgangLanger_Pexels.mp4', offsetFrames: 6 });
   const path = info.outputPath('studio.glissoir.zip');
   const bytes = await saveBundle(page, path);
+  // The video in the bundle the app wrote is the file, byte for byte.
+  expect(Buffer.compare(Buffer.from(unzipSync(bytes)['video/WolfgangLanger_Pexels.mp4']), readFileSync(CLIP))).toBe(0);
 
   const other = await freshPage(browser);
   const started = Date.now();
