@@ -21,11 +21,20 @@ import { timelineStore } from '../store/timeline-store';
 import { correctionsSynced } from '../timeline/solve-controller';
 import { appController, type Approve, type DemoRig } from './app-controller';
 import { correspondenceController } from './correspondence-controller';
+import { onFileDrop } from './file-drop';
 import { performanceController, type DemoPerformance } from './performance-controller';
 import { solverSupervisor } from './solver-supervisor';
 import { applyVideoReference, videoReference } from './video-controller';
 
 const AUTOSAVE_DELAY_MS = 400;
+
+/** What a replacement opens; what the project document does not hold (a bundle's video) is undone by the hooks. */
+export interface ReplaceWhat {
+  kind: 'take' | 'rig' | 'project';
+  name: string;
+  alsoUndo?: () => void | Promise<void>;
+  alsoRedo?: () => void | Promise<void>;
+}
 /** How long a reload waits for the start-up demo rig and performance before restoring over them. */
 const STARTUP_SETTLE_MS = 20_000;
 
@@ -112,7 +121,7 @@ export class ProjectController {
    * curves, correction keys, bindings made by hand) approve asks the user first; undo (Ctrl+Z) restores the project
    * as it was, redo the one that replaced it.
    */
-  replace(what: { kind: 'take' | 'rig' | 'project'; name: string }, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
+  replace(what: ReplaceWhat, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
     // One at a time, in the order asked: a take chosen while the rig chosen just before still lands waits for it.
     const next = this.replacing.then(() => this.replaceNow(what, load));
     this.replacing = next.then(
@@ -124,7 +133,7 @@ export class ProjectController {
 
   private replacing: Promise<void> = Promise.resolve();
 
-  private async replaceNow(what: { kind: 'take' | 'rig' | 'project'; name: string }, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
+  private async replaceNow(what: ReplaceWhat, load: (approve: Approve) => Promise<boolean>): Promise<boolean> {
     if (swapInProgress()) {
       projectStore.getState().setMessage({ kind: 'info', text: `wait: ${this.swapLabel ?? 'the project'} is still being restored` });
       return false;
@@ -159,9 +168,11 @@ export class ProjectController {
         undo: async () => {
           after = { doc: await this.document(), rig: appController.rig?.data ?? null };
           await this.restore(was.doc, was.rig, { keepHistory: true });
+          await what.alsoUndo?.();
         },
         redo: async () => {
           if (after) await this.restore(after.doc, after.rig, { keepHistory: true });
+          await what.alsoRedo?.();
         },
       };
     });
@@ -562,17 +573,4 @@ export const projectController = new ProjectController();
 
 // A dropped .glissoir.json opens as a project. Registered when this module loads — before the components' own drop
 // handlers (performance files, rigs), which would otherwise take any .json — and only for project files.
-if (typeof window !== 'undefined') {
-  window.addEventListener(
-    'drop',
-    (event) => {
-      const files = Array.from(event.dataTransfer?.files ?? []);
-      if (files.length !== 1 || !files[0].name.toLowerCase().endsWith(PROJECT_EXTENSION)) return;
-      event.preventDefault();
-      event.stopImmediatePropagation();
-      window.dispatchEvent(new DragEvent('dragleave', { dataTransfer: event.dataTransfer })); // closes the drop hint
-      void projectController.openProjectFile(files[0]);
-    },
-    { capture: true },
-  );
-}
+onFileDrop((file) => file.name.toLowerCase().endsWith(PROJECT_EXTENSION), (file) => void projectController.openProjectFile(file));

@@ -90,8 +90,11 @@ describe('glissoir batch', () => {
     expect(again.summary).toMatchObject({ ok: 0, skipped: 2, failed: 1 });
 
     // A newer map makes every take stale; other options make them stale too (the hash in the file), --force always.
-    const later = new Date(Date.now() + 5000);
-    utimesSync(map, later, later);
+    // (Made by moving the outputs back in time, not the map forward: a map dated in the future would stay newer
+    // than the outputs the next runs write, and whether they skip would depend on how fast they ran.)
+    const ago = (seconds: number) => new Date(Date.now() - seconds * 1000);
+    for (const name of ['openface-test.curves.json', 'OpenFace_Test.curves.json']) utimesSync(join(out, name), ago(120), ago(120));
+    utimesSync(map, ago(60), ago(60));
     expect((await batch(args)).summary).toMatchObject({ ok: 2, skipped: 0, failed: 1 });
     expect((await batch([...args, '--smooth', '0.5'])).summary).toMatchObject({ ok: 2, skipped: 0, failed: 1 });
     expect((await batch([...args, '--smooth', '0.5'])).summary).toMatchObject({ ok: 0, skipped: 2, failed: 1 });

@@ -15,6 +15,7 @@ import type { RetargetPoints } from '../solver/retarget-input';
 import type { SolverSession } from '../solver/glissoir-api';
 import { setUpSession } from '../solver/solve-take';
 import { loadGlissoirNode } from '../solver/wasm-node';
+import { benchBundle } from './bench-bundle';
 import type { RigSpace } from '../domain/rig-space';
 
 export const BENCH_FRAMES = 5220;
@@ -139,6 +140,7 @@ export async function benchCommand(args: string[]): Promise<number> {
       'exact-iterations': { type: 'string' },
       'no-native': { type: 'boolean' },
       batch: { type: 'boolean' },
+      bundle: { type: 'boolean' },
     },
     strict: true,
   });
@@ -146,6 +148,10 @@ export async function benchCommand(args: string[]): Promise<number> {
   if (values.batch) {
     const { benchBatch } = await import('./bench-batch');
     process.stdout.write(`${JSON.stringify({ batch: await benchBatch() }, null, 2)}\n`);
+    return 0;
+  }
+  if (values.bundle) {
+    process.stdout.write(`${JSON.stringify({ bundle: await benchBundle() })}\n`);
     return 0;
   }
   const frames = values.frames ? Number(values.frames) : BENCH_FRAMES;

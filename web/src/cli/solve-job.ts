@@ -20,6 +20,9 @@ import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_NEUTRAL, DEFAULT_TEA
 import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { readArrayBuffer } from '../node/read-array-buffer';
+import type { CorrespondenceMap } from '../domain/correspondence';
+import type { Performance } from '../domain/performance';
+import type { Rig } from '../rig/rig-model';
 
 /** The flags that say how to solve (and import) a take: the same set for `solve`, `batch` and a batch manifest. */
 export const SOLVE_FLAGS = {
@@ -92,6 +95,8 @@ export interface SolveOptions {
   corrections: string | null;
   correctionMode: CorrectionMode;
   teach: TeachMode;
+  /** The keys' reach (a bundle's correction settings); absent: the solver's defaults. */
+  correctionOptions?: { threshold: number; widthFrames: number; radiusScale: number };
   importOptions: ImportOptions;
 }
 
@@ -117,16 +122,20 @@ export function parseFrameRange(flag: string, text: string): [number, number] {
   return [first, last];
 }
 
-/** Checks the solve flags and fills in the defaults; throws naming the flag (`--neutral "x": expected ...`). */
-export function parseSolveFlags(values: SolveFlagValues): SolveOptions {
-  const neutral = oneOf<NeutralMethod>('neutral', values.neutral, NEUTRAL_METHODS, DEFAULT_NEUTRAL);
-  const identity = oneOf<IdentityMode>('identity', values.identity, IDENTITY_MODES, SOLVE_DEFAULTS.identity);
-  const neutralFrames = values['neutral-frames'] !== undefined ? parseFrameRange('neutral-frames', values['neutral-frames']) : null;
-  if ((values.identity !== undefined || neutralFrames) && neutral !== 'actor')
+/**
+ * Checks the solve flags and fills in the defaults; throws naming the flag (`--neutral "x": expected ...`).
+ * `saved`: defaults of their own (a bundle's solve settings), which a flag given overrides.
+ */
+export function parseSolveFlags(values: SolveFlagValues, saved: Partial<SolveOptions> = {}): SolveOptions {
+  const neutral = oneOf<NeutralMethod>('neutral', values.neutral, NEUTRAL_METHODS, saved.neutral ?? DEFAULT_NEUTRAL);
+  const identity = oneOf<IdentityMode>('identity', values.identity, IDENTITY_MODES, saved.identity ?? SOLVE_DEFAULTS.identity);
+  if ((values.identity !== undefined || values['neutral-frames'] !== undefined) && neutral !== 'actor')
     throw new Error(`--identity and --neutral-frames apply to --neutral actor (not "${neutral}")`);
-  const smooth: number | 'auto' = values.smooth === undefined || values.smooth === 'auto' ? SOLVE_DEFAULTS.smooth : Number(values.smooth);
+  // The app keeps marked neutral frames with any neutral and solves with them only under 'actor': so does this.
+  const neutralFrames = values['neutral-frames'] !== undefined ? parseFrameRange('neutral-frames', values['neutral-frames']) : neutral === 'actor' ? (saved.neutralFrames ?? null) : null;
+  const smooth: number | 'auto' = values.smooth === undefined ? (saved.smooth ?? SOLVE_DEFAULTS.smooth) : values.smooth === 'auto' ? 'auto' : Number(values.smooth);
   if (smooth !== 'auto' && !(Number.isFinite(smooth) && smooth >= 0)) throw new Error(`--smooth "${values.smooth}": expected auto or a number >= 0`);
-  const zoneWeights: Record<string, number> = {};
+  const zoneWeights: Record<string, number> = { ...saved.zoneWeights };
   for (const item of values['zone-weight'] ?? []) {
     const m = /^([^=]+)=(.+)$/.exec(item);
     if (!m) throw new Error(`--zone-weight "${item}": expected ZONE=WEIGHT`);
@@ -137,19 +146,20 @@ export function parseSolveFlags(values: SolveFlagValues): SolveOptions {
     identity,
     neutralFrames,
     minVisibility: number('min-visibility', values['min-visibility'], SOLVE_DEFAULTS.minVisibility),
-    method: oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, 'fast'),
-    realign: Math.round(number('realign', values.realign, 1)),
+    method: oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, saved.method ?? 'fast'),
+    realign: Math.round(number('realign', values.realign, saved.realign ?? 1)),
     realignMode: oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global'),
     smooth,
     smoothSweeps: Math.round(number('smooth-sweeps', values['smooth-sweeps'], SOLVE_DEFAULTS.smoothSweeps)),
     sparsity: number('sparsity', values.sparsity, 0),
     referenceFrames: values['reference-frames'] !== undefined ? Math.round(number('reference-frames', values['reference-frames'], 1, 1)) : undefined,
     referenceExact: !!values['reference-exact'],
-    refineNeutral: Math.round(number('refine-neutral', values['refine-neutral'], 0)),
+    refineNeutral: Math.round(number('refine-neutral', values['refine-neutral'], saved.refineNeutral ?? 0)),
     zoneWeights,
     corrections: values.corrections !== undefined ? resolve(values.corrections) : null,
-    correctionMode: oneOf<CorrectionMode>('correction-mode', values['correction-mode'], CORRECTION_MODES, DEFAULT_CORRECTION_MODE),
-    teach: oneOf<TeachMode>('teach', values.teach, TEACH_MODES, DEFAULT_TEACH_MODE),
+    correctionMode: oneOf<CorrectionMode>('correction-mode', values['correction-mode'], CORRECTION_MODES, saved.correctionMode ?? DEFAULT_CORRECTION_MODE),
+    teach: oneOf<TeachMode>('teach', values.teach, TEACH_MODES, saved.teach ?? DEFAULT_TEACH_MODE),
+    ...(saved.correctionOptions ? { correctionOptions: saved.correctionOptions } : {}),
     importOptions: importOptionsFromFlags(values),
   };
 }
@@ -199,9 +209,22 @@ export function solveJobHash(job: SolveJob): string {
 
 export type SolveSummary = Record<string, unknown> & { frames: number; seconds: number; energy: { fixed: number; realigned: number } };
 
-/** Solves one job and writes its curves file; returns the summary `glissoir solve` prints. Throws naming the file. */
-export async function solveJob(api: GlissoirApi, job: SolveJob): Promise<SolveSummary> {
-  const o = job.options;
+/** What a solve reads: the rig, the map, the take and the correction keys, loaded (from files or a bundle). */
+export interface SolveInputs {
+  rig: Rig;
+  rigName: string;
+  map: CorrespondenceMap;
+  mapName: string;
+  performance: Performance;
+  perfName: string;
+  keys: CorrectionKeyRecord[];
+  keyFile: string;
+  /** Recorded in the curves file's solve record beside rig, performance and map (e.g. the bundle's name). */
+  source?: Record<string, string>;
+}
+
+/** A job's files, read and parsed; throws naming the file. */
+export async function loadJobInputs(job: SolveJob): Promise<SolveInputs> {
   const sidecarPath = jobSidecar(job);
   const { rig } = await loadRig(
     readArrayBuffer(job.rig),
@@ -210,18 +233,28 @@ export async function solveJob(api: GlissoirApi, job: SolveJob): Promise<SolveSu
   );
   const mapName = basename(job.map);
   const map = parseMap(readFileSync(job.map, 'utf8'), mapName);
+  const perfName = basename(job.performance);
+  const performance = importPerformance(readArrayBuffer(job.performance), perfName, job.options.importOptions);
+  const corrections = job.options.corrections;
+  return { rig, rigName: basename(job.rig), map, mapName, performance, perfName, keys: corrections ? readCorrections(corrections) : [], keyFile: corrections ? basename(corrections) : '' };
+}
+
+/** Solves one job and writes its curves file; returns the summary `glissoir solve` prints. Throws naming the file. */
+export async function solveJob(api: GlissoirApi, job: SolveJob): Promise<SolveSummary> {
+  return solveInputs(api, await loadJobInputs(job), job.options, job.out, solveJobHash(job));
+}
+
+/** Solves loaded inputs with `o` and writes the curves file `out` (its solve record carries `optionsHash`). */
+export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptions, out: string, optionsHash: string): SolveSummary {
+  const { rig, map, mapName, performance, perfName, keys, keyFile } = inputs;
   for (const z of Object.keys(o.zoneWeights))
     if (!map.zones.some((m) => m.id === z)) throw new Error(`--zone-weight: ${mapName} has no zone "${z}" (zones: ${map.zones.map((m) => m.id).join(', ')})`);
-  const perfName = basename(job.performance);
-  const performance = importPerformance(readArrayBuffer(job.performance), perfName, o.importOptions);
   const points = retargetPoints(performance, map, mapName);
   const space = buildRigSpace(rig, points.vertices);
   const n = space.sliderNames.length;
 
   // Corrections: named sliders take the key's value, the others their automatic value at that frame (filled
   // after the solve, below, through a second pass over the automatic curves).
-  const keys = o.corrections ? readCorrections(o.corrections) : [];
-  const keyFile = o.corrections ? basename(o.corrections) : '';
   for (const [i, key] of keys.entries()) {
     if (key.frame >= points.frameCount) throw new Error(`${keyFile}: /corrections/${i}/frame: frame ${key.frame} is outside the take (0..${points.frameCount - 1})`);
     for (const name of Object.keys(key.values))
@@ -241,7 +274,8 @@ export async function solveJob(api: GlissoirApi, job: SolveJob): Promise<SolveSu
       for (let j = 0; j < n; j++) v[j] = key.values[space.sliderNames[j]] ?? first.automatic[j * p + key.frame];
       return { frame: key.frame, values: v };
     });
-    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections, correctionMode, teach });
+    const correctionOptions = o.correctionOptions ? { correctionOptions: o.correctionOptions } : {};
+    result = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral, corrections, correctionMode, teach, ...correctionOptions });
   }
   const ranges = space.sliderNames.map((_, j) => sliderRange(space, j));
   const round = (v: number) => Number(v.toPrecision(9));
@@ -286,13 +320,14 @@ export async function solveJob(api: GlissoirApi, job: SolveJob): Promise<SolveSu
       ...summary,
       energyFixed: summary.energy.fixed,
       energyRealigned: summary.energy.realigned,
-      rig: basename(job.rig),
+      rig: inputs.rigName,
       performance: perfName,
+      ...inputs.source,
       map: mapName,
       solver: `${api.version()} ${api.buildInfo()}`,
-      optionsHash: solveJobHash(job),
+      optionsHash,
     },
   });
-  writeFileSync(job.out, serializeCurves(doc));
+  writeFileSync(out, serializeCurves(doc));
   return summary;
 }
