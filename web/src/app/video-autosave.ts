@@ -22,8 +22,21 @@ async function write(): Promise<void> {
     written = { bytes, sync };
   } catch (error) {
     const mb = ((bytes?.byteLength ?? 0) / 1e6).toFixed(1);
-    videoStore.getState().setMessage({ kind: 'error', text: `${s.video?.name ?? 'the video'} (${mb} MB) stays open, but the browser's storage would not keep it for a reload: ${(error as Error).message}` });
+    const e = error as Error & { name?: string };
+    const why = e.name === 'QuotaExceededError' || /quota/i.test(e.message) ? await quotaText() : e.message;
+    videoStore.getState().setMessage({ kind: 'error', text: `${s.video?.name ?? 'the video'} (${mb} MB) stays open, but the browser's storage would not keep it for a reload: ${why}` });
   }
+}
+
+/** "storage is full (1.0 MB allowed for this site, 0.3 MB used)", as far as the browser says. */
+async function quotaText(): Promise<string> {
+  try {
+    const { quota, usage } = await navigator.storage.estimate();
+    if (quota !== undefined && usage !== undefined) return `its storage is full (${(quota / 1e6).toFixed(1)} MB allowed for this site, ${(usage / 1e6).toFixed(1)} MB used); the project file keeps its name and sync`;
+  } catch {
+    // no estimate: the plain message below
+  }
+  return "its storage is full; the project file keeps the video's name and sync";
 }
 
 /** Restores the stored video (if any), then writes every change. */
