@@ -162,5 +162,17 @@ test('the face and its tracked points fill the view; F (or the button) frames th
   await page.getByTestId('viewer-frame').click();
   await expect.poll(async () => Math.abs((await faceRect())!.width - framed!.width)).toBeLessThan(1);
   await page.screenshot({ path: 'test-results/screenshots/framed.png' });
+  // P hides the points and bindings over the rig (the face alone), and shows them again; the view draws each change.
+  const overlay = () => callHook(page, null, (h: { viewerOverlayVisible(): boolean | null }) => h.viewerOverlayVisible());
+  const frames = () => callHook(page, null, (h: { viewerFrames(): number | null }) => h.viewerFrames());
+  expect(await overlay()).toBe(true);
+  const before = (await frames())!;
+  await page.keyboard.press('p');
+  await expect.poll(overlay).toBe(false);
+  await expect.poll(async () => (await frames())!).toBeGreaterThan(before);
+  await expect(page.getByTestId('viewer-points')).toHaveText('show points (P)');
+  await page.screenshot({ path: 'test-results/screenshots/points-hidden.png' });
+  await page.getByTestId('viewer-points').click();
+  await expect.poll(overlay).toBe(true);
   expect(errors).toEqual([]);
 });

@@ -63,15 +63,26 @@ export class AppController {
     if (viewer && this.rig) viewer.setRig(this.rig.gltf.scene);
     if (!viewer) return;
     const removeHook = viewer.onBeforeRender(() => this.driver?.update());
-    // F frames the view again (the face and the tracked points beside it), whatever control has the focus.
+    // F frames the view again (the face and the tracked points beside it), P shows or hides the points over the
+    // rig, whatever control has the focus.
     const onKey = (event: KeyboardEvent) => {
-      if ((event.key !== 'f' && event.key !== 'F') || event.ctrlKey || event.metaKey || event.altKey || focusKind(event.target) === 'text') return;
+      if (event.ctrlKey || event.metaKey || event.altKey || focusKind(event.target) === 'text') return;
+      const key = event.key.toLowerCase();
+      if (key === 'f') viewer.reframe();
+      else if (key === 'p') appStore.getState().setShowViewerPoints(!appStore.getState().showViewerPoints);
+      else return;
       event.preventDefault();
-      viewer.reframe();
     };
+    const showPoints = (show: boolean) => {
+      viewer.overlay.visible = show;
+      viewer.requestRender();
+    };
+    showPoints(appStore.getState().showViewerPoints);
+    const unsubscribe = appStore.subscribe((s, before) => s.showViewerPoints !== before.showViewerPoints && showPoints(s.showViewerPoints));
     window.addEventListener('keydown', onKey);
     this.removeDriverHook = () => {
       removeHook();
+      unsubscribe();
       window.removeEventListener('keydown', onKey);
     };
   }

@@ -25,13 +25,18 @@ export type RigStatus =
 export interface AppState {
   solver: SolverStatus;
   rig: RigStatus;
+  /** The 3D view's overlays (tracked points, bindings) shown over the rig, or hidden to see the face alone (P). */
+  showViewerPoints: boolean;
   setSolver(status: SolverStatus): void;
   setRig(status: RigStatus): void;
+  setShowViewerPoints(show: boolean): void;
 }
 
 export const appStore = createStore<AppState>()((set) => ({
   solver: { state: 'starting' },
   rig: { state: 'none' },
+  showViewerPoints: true,
   setSolver: (solver) => set({ solver }),
   setRig: (rig) => set({ rig }),
+  setShowViewerPoints: (showViewerPoints) => set({ showViewerPoints }),
 }));

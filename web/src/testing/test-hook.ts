@@ -19,6 +19,8 @@ export function installTestHook(controller: AppController): void {
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
     /** Frames the viewer has drawn (it draws on demand, so an idle view adds none). */
     viewerFrames: () => controller.viewer?.renderedFrames ?? null,
+    /** Whether the points and bindings are drawn over the rig (P). */
+    viewerOverlayVisible: () => controller.viewer?.overlay.visible ?? null,
     timeline: timelineTestApi(),
     correspondence: correspondenceTestApi(),
     project: projectTestApi(),

@@ -10,6 +10,7 @@ const SHORTCUTS: [string, string][] = [
   ['K', 'set a correction key at this frame from the sliders'],
   ['Ctrl+Z / Ctrl+Shift+Z', 'undo / redo any edit (the top bar says which)'],
   ['F', 'frame the face and the tracked points again'],
+  ['P', 'show / hide the tracked points and bindings over the rig'],
   ['B, Esc', 'correspondence: bind mode on / off (Alt+click binds once)'],
   ['Delete', 'unbind the selected point'],
   ['drag in the curves', 'scrub; right drag or Alt+drag pans; wheel zooms time, Shift+wheel zooms values'],
