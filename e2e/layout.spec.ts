@@ -60,3 +60,50 @@ for (const [width, height] of [
     expect(errors).toEqual([]);
   });
 }
+
+// The side panel and the curve editor are resizable: drag a handle (or focus it and press the arrows), the size is
+// kept over a reload, a double-click puts the default back; the curve editor's canvas follows its box.
+test('the side panel and the curve editor resize by their handles, and keep their sizes over a reload', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  const side = page.locator('aside.side-panel');
+  const canvas = page.getByTestId('timeline-canvas');
+  const width = async () => (await side.boundingBox())!.width;
+  const plot = async () => (await canvas.boundingBox())!.height;
+  const [w0, h0] = [await width(), await plot()];
+  expect(Math.round(w0)).toBe(320);
+
+  // Drag the side panel's handle 200 px to the left: the panel is 200 px wider, the stage 200 px narrower.
+  const handle = (await page.getByTestId('splitter-sideWidth').boundingBox())!;
+  await page.mouse.move(handle.x + handle.width / 2, handle.y + handle.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(handle.x + handle.width / 2 - 200, handle.y + handle.height / 2, { steps: 5 });
+  await page.mouse.up();
+  await expect.poll(width).toBeCloseTo(w0 + 200, 0);
+  // Past its limit it stops (720 px), whatever the drag.
+  await page.mouse.move(handle.x - 200 + 2, handle.y + 40);
+  await page.mouse.down();
+  await page.mouse.move(0, handle.y + 40, { steps: 5 });
+  await page.mouse.up();
+  await expect.poll(width).toBeCloseTo(720, 0);
+
+  // The curve editor's handle, by keyboard: up makes the editor taller, 16 px a press, 64 with Shift.
+  await page.getByTestId('splitter-plotHeight').focus();
+  await page.keyboard.press('ArrowUp');
+  await page.keyboard.press('Shift+ArrowUp');
+  await expect.poll(plot).toBeCloseTo(h0 + 80, 0);
+  // The arrows moved the handle, not the frame.
+  expect(await callHook(page, 'timeline', (t: { frame(): number }) => t.frame())).toBe(0);
+  await page.screenshot({ path: 'test-results/screenshots/layout-resized.png' });
+
+  await page.reload();
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await expect.poll(width).toBeCloseTo(720, 0);
+  await expect.poll(plot).toBeCloseTo(h0 + 80, 0);
+  await page.getByTestId('splitter-sideWidth').dblclick();
+  await page.getByTestId('splitter-plotHeight').dblclick();
+  await expect.poll(width).toBeCloseTo(w0, 0);
+  await expect.poll(plot).toBeCloseTo(h0, 0);
+  expect(errors).toEqual([]);
+});

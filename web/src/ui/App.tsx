@@ -21,6 +21,8 @@ import { VideoPanel, VideoStage } from './VideoPanel';
 import { useStore } from 'zustand';
 import { videoStore } from '../store/video-store';
 import { TimelineStrip } from './TimelineStrip';
+import { Splitter } from './Splitter';
+import { layoutStore } from '../store/layout-store';
 
 /** The rig, and the reference video beside it (split) or over it (overlay). */
 function Stage() {
@@ -37,8 +39,10 @@ function Stage() {
 }
 
 export function App() {
+  const sideWidth = useStore(layoutStore, (s) => s.sideWidth);
+  const plotHeight = useStore(layoutStore, (s) => s.plotHeight);
   return (
-    <div className="app">
+    <div className="app" style={{ ['--side-width' as string]: `${sideWidth}px`, ['--plot-height' as string]: `${plotHeight}px` }}>
       <header className="top-bar">
         <h1>Glissoir</h1>
         <RigPicker />
@@ -47,6 +51,7 @@ export function App() {
       </header>
       <main className="workspace">
         <Stage />
+        <Splitter size="sideWidth" orientation="vertical" grow={-1} label="side panel width" />
         <aside className="side-panel">
           <WorkflowBar />
           {/* In the order of the work: the project, the rig, binding the points, solving, correcting (the keys and the
@@ -61,6 +66,7 @@ export function App() {
           <ExportPanel />
         </aside>
       </main>
+      <Splitter size="plotHeight" orientation="horizontal" grow={-1} label="curve editor height" />
       <TimelineStrip />
       <StatusBar />
       <RigDropZone />
