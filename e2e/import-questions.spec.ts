@@ -44,6 +44,16 @@ test('a C3D without axes asks up and forward with a guess; cancel keeps the take
   };
   console.log(`Facial-Sing.c3d opened with up +z, forward -y: root markers at ${mean('root').toFixed(3)} m, section markers at ${mean('section').toFixed(3)} m`);
   expect(mean('root')).toBeGreaterThan(mean('section'));
+  // No known layout: the zones come from where the markers are (brows, nose, mouth, jaw, cheeks, forehead), not all
+  // in one, and the points to bind first are suggested by name (the brow ends, the nose tip, the mouth corners).
+  for (const [zone, count] of [['browL', 4], ['browR', 4], ['nose', 5], ['outerLips', 8], ['jaw', 4]] as const) {
+    await expect(page.getByTestId(`zone-${zone}`)).toContainText(`0/${count}`);
+  }
+  await expect(page.getByTestId('correspondence-panel')).toContainText('Bind first (suggested from where the points are)');
+  await expect(page.getByTestId('anchor-section7-2')).toHaveText('section7-2 (nose tip),');
+  await expect(page.getByTestId('anchor-section12-1')).toContainText('right mouth corner');
+  await page.getByTestId('anchor-section7-2').click();
+  await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'true');
   await page.screenshot({ path: 'test-results/screenshots/import-c3d-upright.png' });
   expect(errors).toEqual([]);
 });

@@ -9,6 +9,8 @@ import { addZone, applyLoadedMap, bindMany, bindPoint, boundCount, createMap, re
 import { parseMap, serializeMap } from '../correspondence/map-io';
 import { medianNeutral } from '../correspondence/neutral';
 import { pickingOrder } from '../correspondence/ordering';
+import { findLayout, layoutIndexOf } from '../correspondence/layouts';
+import { guessZonesFromPositions } from '../correspondence/positional-zones';
 import type { VertexRef } from '../domain/correspondence';
 import type { Performance } from '../domain/performance';
 import { appStore } from '../store/app-store';
@@ -442,6 +444,23 @@ export class CorrespondenceController {
     } catch (error) {
       store.setMessage({ kind: 'error', text: (error as Error).message });
     }
+  }
+
+  /**
+   * The points to bind first so auto-suggest can run: the known layout's anchors (eye corners, nose tip, mouth
+   * corners), or for a set of no known layout the ones its geometry suggests (positional-zones.ts).
+   */
+  anchorsToBindFirst(map: EditableMap): { name: string; label: string }[] {
+    const layout = findLayout(map.points.map((p) => p.name), map.layout);
+    if (layout) {
+      return layout.anchors.flatMap((a) => {
+        const name = map.points.find((p) => layoutIndexOf(p.name) === a.index)?.name;
+        return name ? [{ name, label: a.label }] : [];
+      });
+    }
+    if (!this.neutral || !this.performance || this.performance.pointNames.length !== map.points.length) return [];
+    const names = this.performance.pointNames;
+    return guessZonesFromPositions(this.neutral, names.length).anchors.map((a) => ({ name: names[a.index], label: a.label }));
   }
 
   get minAnchors(): number {

@@ -5,6 +5,7 @@
 // Sides are the SUBJECT's: "eyeL" is the subject's left eye, which sits on +X once the importer has converted the
 // performance to Y up, face toward +Z (web/src/domain/performance.ts).
 import { DEFAULT_ZONES, type Zone } from '../domain/correspondence';
+import { guessZonesFromPositions } from './positional-zones';
 
 export interface KnownLayout {
   id: string;
@@ -141,9 +142,9 @@ export function findLayout(pointNames: string[], declared?: string): KnownLayout
 }
 
 /**
- * The zones of a set of points. Known layouts assign them from their index; points a layout leaves open, and all
- * points of an unknown layout, are put by position (neutral, 3K, Y up): above the brows' mean height → forehead,
- * else cheeks. With no neutral they all go to cheeks, for the user to sort.
+ * The zones of a set of points. Known layouts assign them from their index; points a layout leaves open are put by
+ * position (neutral, 3K, Y up): above the brows' mean height → forehead, else cheeks. An unknown layout's zones are
+ * guessed from the face's geometry (positional-zones.ts). With no neutral they all go to cheeks, for the user to sort.
  */
 export function assignZones(
   pointNames: string[],
@@ -151,6 +152,7 @@ export function assignZones(
   neutral: ArrayLike<number> | null,
 ): { zones: Zone[]; zoneOfPoint: string[] } {
   const zones = [...DEFAULT_ZONES.map((z) => ({ ...z })), ...(layout?.extraZones ?? []).map((z) => ({ ...z }))];
+  if (!layout && neutral) return { zones, zoneOfPoint: guessZonesFromPositions(neutral, pointNames.length).zoneOfPoint };
   const zoneOfPoint = pointNames.map((name) => (layout ? layout.zoneOf(layoutIndexOf(name)) : ''));
   let browHeight = Infinity;
   if (neutral) {

@@ -35,6 +35,7 @@ export function CorrespondencePanel() {
   const bound = boundCount(map);
   const proposed = new Map((suggestion?.bindings ?? []).map((b) => [b.name, b]));
   const layout = findLayout(map.points.map((p) => p.name), map.layout);
+  const anchors = correspondenceController.anchorsToBindFirst(map);
   const byName = new Map(map.points.map((p) => [p.name, p]));
   const store = correspondenceStore.getState();
 
@@ -120,26 +121,23 @@ export function CorrespondencePanel() {
             ? `${selected} selected. Press Bind (B) and click the rig where it goes, or Alt+click; Delete unbinds.`
             : 'Select a point (list or cloud), press Bind (B), then click the rig where it goes.'}{' '}
         Order: clockwise in closed zones, top to bottom then left to right in open ones.
-        {layout && bound < correspondenceController.minAnchors && (
+        {bound < correspondenceController.minAnchors && anchors.length > 0 && (
           <>
-            {' '}Bind first:{' '}
-            {layout.anchors.map((a, k) => {
-              const name = map.points.find((p) => Number(/(\d+)$/.exec(p.name)?.[1]) === a.index)?.name;
-              return name ? (
-                <button
-                  key={a.index}
-                  className="link"
-                  onClick={() => {
-                    // Choosing an anchor to bind is asking to bind it: bind mode on.
-                    store.select(name);
-                    store.setBindMode(true);
-                  }}
-                  data-testid={`anchor-${name}`}
-                >
-                  {name} ({a.label}){k < layout.anchors.length - 1 ? ',' : ''}
-                </button>
-              ) : null;
-            })}
+            {' '}Bind first{layout ? '' : ' (suggested from where the points are)'}:{' '}
+            {anchors.map(({ name, label }, k) => (
+              <button
+                key={name}
+                className="link"
+                onClick={() => {
+                  // Choosing an anchor to bind is asking to bind it: bind mode on.
+                  store.select(name);
+                  store.setBindMode(true);
+                }}
+                data-testid={`anchor-${name}`}
+              >
+                {name} ({label}){k < anchors.length - 1 ? ',' : ''}
+              </button>
+            ))}
           </>
         )}
       </p>
