@@ -24,7 +24,7 @@ for (const [width, height] of [
     await page.setViewportSize({ width, height });
     await page.goto('/');
     await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
-    const shot = (name: string) => page.screenshot({ path: `test-results/screenshots/layout-${width}x${height}-${name}.png` });
+    const shot = (name: string) => page.screenshot({ path: `test-results/tutorial/layout-${width}x${height}-${name}.png` });
 
     // Bound already (the demo's map): the next step is Solve, here.
     await expect(page.getByTestId('step-bind')).toHaveText('✓ bind 68/68');

@@ -5,7 +5,7 @@ import { copyFileSync, mkdirSync, readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, log, runOrExit } from './lib.mjs';
 
-runOrExit(join(ROOT, 'node_modules', '.bin', 'playwright'), ['test', 'e2e/workflow.spec.ts', 'e2e/tracking.spec.ts', '-g', 'new user|Pexels', '--project', 'chromium']);
+runOrExit(join(ROOT, 'node_modules', '.bin', 'playwright'), ['test', 'e2e/workflow.spec.ts', 'e2e/tracking.spec.ts', 'e2e/layout.spec.ts', '-g', 'new user|Pexels|primary action', '--project', 'chromium']);
 const from = join(ROOT, 'test-results', 'tutorial');
 const to = join(ROOT, 'docs', 'tutorial');
 mkdirSync(to, { recursive: true });
