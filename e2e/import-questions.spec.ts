@@ -19,7 +19,17 @@ test('a C3D without axes asks up and forward with a guess; cancel keeps the take
   await expect(dialog).toContainText('does not say which axis is up');
   await expect(page.getByTestId('import-up')).toHaveValue('+z');
   await expect(page.getByTestId('import-forward')).toHaveValue('-y');
+  // The live preview: with the guess a crown marker is on top and the nose tip in front; upside down, the chin.
+  const preview = page.getByTestId('import-preview');
+  await expect(preview).toHaveAttribute('data-top', /^root-/);
+  await expect(preview).toHaveAttribute('data-front', 'section7-2');
   await page.screenshot({ path: 'test-results/screenshots/import-question.png' });
+  await page.getByTestId('import-up').selectOption('-z');
+  await page.getByTestId('import-forward').selectOption('+y');
+  await expect(preview).toHaveAttribute('data-top', /^section14-/);
+  await page.getByTestId('import-up').selectOption('+z');
+  await page.getByTestId('import-forward').selectOption('-y');
+  await expect(preview).toHaveAttribute('data-top', /^root-/);
   await page.keyboard.press('Escape');
   await expect(dialog).toBeHidden();
   await expect(page.getByTestId('performance-status')).toContainText('openface-test.csv');

@@ -7,8 +7,9 @@ import { describe, expect, it } from 'vitest';
 import type { Performance } from '../domain/performance';
 import { readArrayBuffer } from '../node/read-array-buffer';
 import { axisVector } from './axes';
-import { SIGNED_AXES, type SignedAxis } from './import-options';
+import { METRES_PER_UNIT, SIGNED_AXES, type SignedAxis } from './import-options';
 import { importPerformance } from './import-performance';
+import { previewView } from './import-preview';
 import { answersProblem, guessAxes, importQuestions } from './import-questions';
 
 const RIGS = join(__dirname, '..', '..', '..', 'public', 'rigs');
@@ -56,6 +57,15 @@ describe('import questions', () => {
     expect(q?.axes).toBeDefined();
     expect(q?.units).toBeUndefined(); // the C3D states millimetres
     console.log(`Facial-Sing.c3d: guessed up ${q!.axes!.up}, forward ${q!.axes!.forward} (${q!.axes!.why})`);
+    // The live preview: with the guess the crown marker is on top and the nose tip in front, the face about 25 cm
+    // tall; upside down (-z up), the chin is on top.
+    const upright = previewView(q!.preview!, q!.axes!.up, q!.axes!.forward, METRES_PER_UNIT[q!.importedUnits!])!;
+    expect(upright.top).toMatch(/^root-/);
+    expect(upright.front).toBe('section7-2');
+    expect(upright.heightMetres).toBeGreaterThan(0.15);
+    expect(upright.heightMetres).toBeLessThan(0.35);
+    expect(previewView(q!.preview!, '-z', '+y', METRES_PER_UNIT.mm)!.top).toMatch(/^section14-/);
+    expect(previewView(q!.preview!, '+y', '-y', 1)).toBeNull();
     // Answered: nothing more to ask.
     expect(importQuestions('Facial-Sing.c3d', c3d, null, { up: q!.axes!.up, forward: q!.axes!.forward })).toBeNull();
     const openface = importPerformance(readFileSync(join(RIGS, 'openface-test.csv'), 'utf8'), 'openface-test.csv');

@@ -4,6 +4,7 @@
 // Framework-free.
 import type { Performance } from '../domain/performance';
 import { LENGTH_UNITS, METRES_PER_UNIT, SIGNED_AXES, type ImportOptions, type LengthUnit, type SignedAxis } from './import-options';
+import { importPreview, type ImportPreview } from './import-preview';
 
 export interface ImportQuestions {
   file: string;
@@ -13,6 +14,10 @@ export interface ImportQuestions {
   units?: { guess: LengthUnit; why: string };
   /** Asked when there is no rate at all (a generic CSV without a time column). */
   fps?: { guess: number };
+  /** The points to preview the answers on (axes or unit asked): their means in the file's axes and units. */
+  preview?: ImportPreview;
+  /** Metres per file unit as imported (the unit the preview's numbers are in). */
+  importedUnits?: LengthUnit;
 }
 
 /** The answers, as import options (what the CLI's flags give). */
@@ -40,7 +45,10 @@ export function importQuestions(file: string, performance: Performance | null, e
     const units = guessUnits(performance);
     if (units.guess !== c.sourceUnits) q.units = units;
   }
-  return q.axes || q.units ? q : null;
+  if (!q.axes && !q.units) return null;
+  q.preview = importPreview(performance);
+  if (LENGTH_UNITS.includes(c.sourceUnits as LengthUnit)) q.importedUnits = c.sourceUnits as LengthUnit;
+  return q;
 }
 
 /** Each point's mean over the take (file axes, metres as imported), NaN-free points only. */

@@ -4,6 +4,7 @@ import { LENGTH_UNITS, SIGNED_AXES, type LengthUnit, type SignedAxis } from '../
 import { answersProblem, type ImportAnswers } from '../performance/import-questions';
 import { importQuestionStore, replyImport } from '../store/import-question-store';
 import { useEscapeKey } from './use-escape-key';
+import { ImportPreview } from './ImportPreview';
 
 const cancel = () => replyImport(null);
 
@@ -95,6 +96,14 @@ export function ImportDialog() {
               <input id="import-fps" type="number" min={1} step="any" value={fps} onChange={(e) => setFps(e.target.value)} data-testid="import-fps" ref={questions.axes || questions.units ? undefined : (el) => void (first.current = el)} />
             </div>
           </>
+        )}
+        {questions.preview && (questions.axes || questions.units) && (
+          <ImportPreview
+            preview={questions.preview}
+            up={questions.axes ? up : '+y'}
+            forward={questions.axes ? forward : '+z'}
+            unit={questions.units ? units : (questions.importedUnits ?? 'm')}
+          />
         )}
         {problem && (
           <p className="error" role="alert">
