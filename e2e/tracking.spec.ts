@@ -88,6 +88,29 @@ test('WolfgangLanger_Pexels.mp4: eyes closed and open in the blink curves, her h
   const take = JSON.parse(readFileSync(await (await download).path(), 'utf8')) as { frames: { faceGeometry: { poseTransformMatrix: number[] }[] }[] };
   expect(take.frames).toHaveLength(472);
 
+  // In sync by construction: take frame f shows video frame f (the picture the browser presented starts at the
+  // file's time for frame f), over the whole clip — seeking, stepping, and after playing.
+  const fps = 24000 / 1001;
+  const presented = async (frame: number) => {
+    await expect.poll(async () => {
+      const v = await callHook(page, null, (g: { video(): { presented: { takeFrame: number; mediaTime: number | null } | null; seeking: boolean } | null }) => g.video());
+      return v && !v.seeking && v.presented?.takeFrame === frame && v.presented.mediaTime !== null ? Math.round(v.presented.mediaTime * fps) : null;
+    }, { timeout: 20_000 }).toBe(frame);
+  };
+  for (const frame of [0, 137, 300, 471]) {
+    await callHook(page, 'timeline', (t: { seek(f: number): void }, f: number) => t.seek(f), frame);
+    await presented(frame);
+  }
+  await callHook(page, 'timeline', (t: { seek(f: number): void }) => t.seek(200));
+  await presented(200);
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  await page.keyboard.press('ArrowRight');
+  await presented(201);
+  await page.keyboard.press(' ');
+  await expect.poll(() => callHook(page, 'timeline', (t: { frame(): number }) => t.frame()), { timeout: 20_000 }).toBeGreaterThan(230);
+  await page.keyboard.press(' ');
+  await presented(await callHook(page, 'timeline', (t: { frame(): number }) => t.frame()));
+
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 300_000 });
   // The tutorial's pictures (scripts/tutorial-screenshots.mjs copies them to docs/tutorial/): the tracked points over
