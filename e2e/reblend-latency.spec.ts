@@ -16,7 +16,7 @@ interface TimelineHook {
   lastRedrawMs(): number | null;
   clearRedrawMs(): void;
   blendPending(): boolean;
-  lastTeach(): { keys: number; solverMs: number; ms: number } | null;
+  lastTeach(): { keys: number; solverMs: number; ms: number; phases?: { teachMs: number; resolveMs: number; blendMs: number; residualsMs: number } } | null;
 }
 
 const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
@@ -65,6 +65,7 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     const jawAtKey = await timeline(page, (t, frame) => t.curveValue('jawOpen', frame), edit.frame);
     expect(jawAtKey).toBeCloseTo(edit.jaw, 6); // the key's own frame takes the key's values
     figures.push({ redraw: (await timeline(page, (t) => t.lastRedrawMs()))!, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))!, teach: teach.solverMs, taught: teach.ms });
+    if (teach.phases) console.log(`teach phases (ms): offset ${teach.phases.teachMs.toFixed(0)}, re-solve ${teach.phases.resolveMs.toFixed(0)}, corrected curves ${teach.phases.blendMs.toFixed(0)}, residual strip ${teach.phases.residualsMs.toFixed(0)}`);
   }
   expect(await timeline(page, (t) => t.keys())).toEqual([1000, 2600, 4100]);
   const delta = (await timeline(page, (t) => t.correctionDelta()))!;

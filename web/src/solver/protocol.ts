@@ -40,6 +40,9 @@ export interface TeachResponse extends CurvesPayload {
   summary: SolveSummary;
   /** Teach and re-solve, in the worker. */
   seconds: number;
+  /** Where those went, milliseconds: the keys' offset, the re-solve of the take, the corrected curves and the
+   *  residual strip computed for the answer. */
+  phases: { teachMs: number; resolveMs: number; blendMs: number; residualsMs: number };
   /** A newer edit cancelled it: the curves are those of the last finished state and must not be shown. */
   cancelled: boolean;
 }

@@ -134,12 +134,16 @@ export class SolverService {
       if (!this.applied) throw new Error('teach: solve the take first');
       const settings = this.applied;
       const report = s.teach(mode);
+      const taught = performance.now();
       let cancelled = false;
+      let resolveMs = 0;
       if (report.resolve) {
         // The same steps as the solve, the first pass warm-started per frame from the solve the keys teach from.
         // Chunks small enough that a newer edit's cancel is read within a few tens of milliseconds.
         for (const step of resolveSteps(s.frameCount, chunkFrames ?? 250, s.smoothness(), settings.smoothSweeps)) {
+          const start = performance.now();
           runFastSolveStep(s, step);
+          resolveMs += performance.now() - start;
           await context.yieldToMessages();
           if (context.isCancelled()) {
             cancelled = true;
@@ -147,14 +151,22 @@ export class SolverService {
           }
         }
       }
+      const beforeBlend = performance.now();
+      const payload = this.curvesPayload(t0);
+      const automatic = s.curves('frame-major');
+      const head = s.headRotations();
+      const beforeResiduals = performance.now();
+      const residuals = s.fitResiduals(true);
+      const end = performance.now();
       return {
-        ...this.curvesPayload(t0),
-        automatic: s.curves('frame-major'),
-        head: s.headRotations(),
-        residuals: s.fitResiduals(true),
+        ...payload,
+        automatic,
+        head,
+        residuals,
         report,
         summary: s.summary(),
-        seconds: (performance.now() - t0) / 1000,
+        seconds: (end - t0) / 1000,
+        phases: { teachMs: taught - t0, resolveMs, blendMs: beforeResiduals - beforeBlend, residualsMs: end - beforeResiduals },
         cancelled,
       };
     },

@@ -18,7 +18,17 @@ const cancelled = new Set<number>();
 let queue: Promise<void> = Promise.resolve();
 
 // A macrotask boundary: lets queued messages (cancel) be dispatched before the next chunk.
-const yieldToMessages = () => new Promise<void>((resolve) => setTimeout(resolve, 0));
+// Between chunks the worker lets the messages that came meanwhile (a cancel) run. A MessageChannel task, not
+// setTimeout(0): nested timers are clamped to 4 ms, which over the 21 chunks of a 5,220-frame re-solve cost
+// about 150 ms (measured with TeachResponse.phases).
+const yieldChannel = new MessageChannel();
+const yieldQueue: (() => void)[] = [];
+yieldChannel.port1.onmessage = () => yieldQueue.shift()?.();
+const yieldToMessages = () =>
+  new Promise<void>((resolve) => {
+    yieldQueue.push(resolve);
+    yieldChannel.port2.postMessage(null);
+  });
 
 async function run(message: RequestMessage): Promise<void> {
   let service: SolverService;
