@@ -128,18 +128,27 @@ test('a bundle opens in a fresh browser equal to the project saved: curves, keys
 test('partner round trip: the partner adds two keys to the studio bundle, the studio imports only the corrections, undo removes them', async ({ page, browser }, info) => {
   await openApp(page);
   await solve(page);
+  // The studio's note to the partner travels in the bundle.
+  await page.locator('.bundle-notes summary').click();
+  await page.getByTestId('bundle-notes').fill('jaw too open around frame 30; check 70');
   const sent = info.outputPath('studio.glissoir.zip');
   await saveBundle(page, sent);
 
   const partner = await freshPage(browser);
   await partner.getByTestId('bundle-file-input').setInputFiles(sent);
   await expect(partner.getByTestId('project-message')).toContainText('opened studio.glissoir.zip');
+  await expect(partner.getByTestId('project-message')).toContainText('note: “jaw too open around frame 30; check 70”');
+  await expect(partner.getByTestId('bundle-notes')).toHaveValue('jaw too open around frame 30; check 70');
+  await partner.getByTestId('bundle-notes').fill('jaw fixed at 30, 70 keyed');
   await solve(partner);
   await key(partner, 30, 0.8);
   await key(partner, 70, 0.1);
   const back = info.outputPath('partner.glissoir.zip');
   await saveBundle(partner, back);
 
+  // The partner's answer is in the bundle that came back.
+  const manifest = JSON.parse(Buffer.from(unzipSync(new Uint8Array(readFileSync(back)))['manifest.json']).toString('utf8')) as { notes?: string };
+  expect(manifest.notes).toBe('jaw fixed at 30, 70 keyed');
   // Meanwhile the studio changed a setting: importing corrections takes only the keys.
   await page.getByTestId('solve-method').selectOption('reference');
   await page.getByTestId('corrections-import-input').setInputFiles(back);

@@ -11,6 +11,7 @@ import { writeBundle, type BundleFile } from '../bundle/bundle-write';
 import { mergeCorrections, takeHash } from '../bundle/merge-corrections';
 import { serializeMap } from '../correspondence/map-io';
 import { downloadFile } from '../export/download';
+import { bundleNotesStore } from '../store/bundle-notes-store';
 import type { ProjectDocument } from '../project/project-document';
 import { parseProject } from '../project/project-io';
 import { projectStore } from '../project/project-store';
@@ -54,8 +55,10 @@ export function isBundleFile(file: File): boolean {
 }
 
 export class BundleController {
-  /** The notes of the bundle last opened, written again into the next one saved (the partner's reply keeps them). */
-  notes: string | undefined;
+  /** The bundle's notes: typed in the project panel, or those of the bundle last opened (a reply keeps them). */
+  get notes(): string | undefined {
+    return bundleNotesStore.getState().notes.trim() || undefined;
+  }
 
   /** The project on screen as a bundle: its name and bytes. */
   async bundle(): Promise<{ name: string; bytes: Uint8Array }> {
@@ -129,7 +132,7 @@ export class BundleController {
           }
         }
         after = openVideo();
-        this.notes = opened.manifest.notes;
+        bundleNotesStore.getState().setNotes(opened.manifest.notes ?? '');
         const note = opened.manifest.notes ? `; note: “${opened.manifest.notes}”` : '';
         say(notes.length ? 'error' : 'info', `opened ${fileName}: ${describe(project)}${note}${notes.length ? `; ${notes.join('; ')}` : ''}`);
         return true;

@@ -5,6 +5,7 @@ import { projectController } from '../app/project-controller';
 import { BUNDLE_EXTENSION } from '../bundle/bundle-manifest';
 import { PROJECT_EXTENSION } from '../project/project-io';
 import { projectStore } from '../project/project-store';
+import { bundleNotesStore } from '../store/bundle-notes-store';
 import './ProjectPanel.css';
 
 /** Side panel: save / open a project file, autosave state (the app-wide undo and redo are in the top bar). */
@@ -12,6 +13,7 @@ export function ProjectPanel() {
   useEffect(() => projectController.start(), []);
   const message = useStore(projectStore, (s) => s.message);
   const autosave = useStore(projectStore, (s) => s.autosave);
+  const notes = useStore(bundleNotesStore, (s) => s.notes);
 
   /** The file picked by an input, handed to `take`; the input cleared so the same file can be picked again. */
   const picked = (take: (file: File) => Promise<boolean>) => (event: ChangeEvent<HTMLInputElement>) => {
@@ -49,6 +51,17 @@ export function ProjectPanel() {
           <input type="file" accept=".zip,.json" onChange={picked((f) => bundleController.importCorrectionsFile(f))} data-testid="corrections-import-input" hidden />
         </label>
       </div>
+      <details className="bundle-notes" open={notes !== ''}>
+        <summary>notes for the partner{notes ? ' (in the bundle)' : ''}</summary>
+        <textarea
+          value={notes}
+          onChange={(e) => bundleNotesStore.getState().setNotes(e.target.value)}
+          rows={3}
+          placeholder="What to fix, what was done: saved in the next bundle, shown when it is opened"
+          aria-label="notes for the partner"
+          data-testid="bundle-notes"
+        />
+      </details>
       <span data-testid="autosave-status" className={autosave.state === 'error' ? 'error' : 'muted'}>
         {autosaveText}
       </span>
