@@ -35,6 +35,7 @@ import type { Rig } from '../rig/rig-model';
 import { DEMO_RIGS, PUBLIC_RIGS, SHARED_DATA } from '../rig/testing/shared-rigs';
 import { CORRECTION_DEFAULTS } from '../store/corrections-store';
 import { SOLVE_DEFAULTS } from '../store/timeline-store';
+import { readVideoFrameTable } from '../video/mp4-frames';
 import { applyMutations, type BinaryField, describeMutations, type Mutation, type MutationContext, mutationsArbitrary } from './fuzz-mutations';
 
 const FIXED_SEED = 20261217;
@@ -340,10 +341,83 @@ describe('performance readers, fuzzed from the real files', () => {
   });
   fuzz({
     reader: 'MediaPipe JSON',
-    seeds: () => [{ name: 'openface-derived.mediapipe.json', bytes: bytesOf(join(__dirname, '..', 'performance', 'fixtures', 'openface-derived.mediapipe.json')) }],
+    seeds: () => [
+      { name: 'openface-derived.mediapipe.json', bytes: bytesOf(join(__dirname, '..', 'performance', 'fixtures', 'openface-derived.mediapipe.json')) },
+      trackedGeometrySeed(),
+    ],
     read: performanceReader('mediapipe-json'),
     ownError: named(PerformanceFileError),
     runs: 200,
+  });
+});
+
+/** The real tracked take (single_face.mp4 through the app's tracker: face geometry), its first four frames. */
+function trackedGeometrySeed(): SeedFile {
+  const doc = JSON.parse(readFileSync(join(__dirname, '..', 'tracking', 'fixtures', 'single_face.mediapipe.json'), 'utf8')) as { frames: unknown[] };
+  doc.frames = doc.frames.slice(0, 4);
+  return { name: 'single_face.mediapipe.json', bytes: new TextEncoder().encode(JSON.stringify(doc)) };
+}
+
+// ---------------------------------------------------------------- video metadata
+
+/** The boxes' size and type fields of an MP4/QuickTime file and the counts of its sample tables, for 'field' cases. */
+function mp4Fields(bytes: Uint8Array): BinaryField[] {
+  const fields: BinaryField[] = [];
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const walk = (start: number, end: number, depth: number) => {
+    let at = start;
+    while (at + 8 <= end && depth < 8) {
+      const size = view.getUint32(at);
+      const type = String.fromCharCode(...bytes.subarray(at + 4, at + 8));
+      // The low halves of the big-endian 32-bit fields: where a real file's values live.
+      fields.push({ offset: at + 2, type: 'uint16', littleEndian: false, what: `${type} size` });
+      if (['stts', 'ctts', 'elst', 'stsd'].includes(type) && at + 16 <= end) fields.push({ offset: at + 14, type: 'uint16', littleEndian: false, what: `${type} entry count` });
+      if (type === 'mdhd' && at + 24 <= end) fields.push({ offset: at + 22, type: 'uint16', littleEndian: false, what: 'timescale' });
+      if (size < 8 || at + size > end) return;
+      if (['moov', 'trak', 'mdia', 'minf', 'stbl', 'edts'].includes(type)) walk(at + 8, at + size, depth + 1);
+      at += size;
+    }
+  };
+  walk(0, bytes.length, 0);
+  return fields;
+}
+
+describe('video metadata, fuzzed from the real clips', () => {
+  // Only the metadata matters to the reader: each clip's moov box and what leads to it, the picture data cut out.
+  const metadataOf = (name: string): SeedFile => {
+    const bytes = bytesOf(join(SHARED_DATA, 'video', name));
+    const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+    const parts: Uint8Array[] = [];
+    for (let at = 0; at + 8 <= bytes.length; ) {
+      const size = view.getUint32(at);
+      const type = String.fromCharCode(...bytes.subarray(at + 4, at + 8));
+      if (size < 8 || at + size > bytes.length) break;
+      if (type !== 'mdat') parts.push(bytes.subarray(at, at + size));
+      at += size;
+    }
+    const out = new Uint8Array(parts.reduce((n, p) => n + p.length, 0));
+    let at = 0;
+    for (const p of parts) (out.set(p, at), (at += p.length));
+    return { name, bytes: out };
+  };
+  fuzz({
+    reader: 'video frame table',
+    seeds: () => ['WolfgangLanger_Pexels.mp4', 'single_face.mp4', 'face_noface.mov'].map(metadataOf),
+    read: (bytes) => {
+      const table = readVideoFrameTable(bufferOf(bytes));
+      if (!table) return null; // not a video it can read: the app measures the rate instead
+      if (!(table.fps > 0 && Number.isFinite(table.fps))) return `fps ${table.fps}`;
+      for (let i = 0; i < table.times.length; i++) {
+        if (!Number.isFinite(table.times[i])) return `times[${i}] is ${table.times[i]}`;
+        if (i > 0 && !(table.times[i] > table.times[i - 1])) return `times[${i}] ${table.times[i]} does not follow ${table.times[i - 1]}`;
+      }
+      return null;
+    },
+    // It never throws: a file it cannot read is null.
+    ownError: () => false,
+    runs: 200,
+    binary: true,
+    context: { fields: mp4Fields },
   });
 });
 

@@ -57,4 +57,15 @@ describe('video frame tables from MP4 and QuickTime sample tables', () => {
     expect(table.times[at]).toBeLessThanOrEqual(5 + 1e-9);
     expect(table.times[at + 1]).toBeGreaterThan(5);
   });
+
+  // Found by the readers' fuzz test (testing/readers.fuzz.test.ts): tables that put two frames at one time gave a
+  // table with a repeated time, which would track one picture twice and seek between nothing.
+  it('refuses tables that put two frames at one time (a zero time step)', () => {
+    const bytes = new Uint8Array(readShared('video/single_face.mp4').slice(0));
+    const at = Buffer.from(bytes).indexOf('stts');
+    const view = new DataView(bytes.buffer);
+    expect(view.getUint32(at + 8)).toBeGreaterThan(0); // entry count
+    view.setUint32(at + 16, 0); // the first run's time step
+    expect(readVideoFrameTable(bytes.buffer)).toBeNull();
+  });
 });

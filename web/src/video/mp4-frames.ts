@@ -80,9 +80,9 @@ function handlerOf(view: DataView, trak: Box): string {
 }
 
 function timescaleOf(view: DataView, box: Box | null): number {
-  if (!box) return 0;
-  const version = view.getUint8(box.start);
-  return view.getUint32(box.start + (version === 1 ? 20 : 12));
+  if (!box || box.end - box.start < 4) return 0;
+  const at = box.start + (view.getUint8(box.start) === 1 ? 20 : 12);
+  return at + 4 <= box.end ? view.getUint32(at) : 0;
 }
 
 /** Runs of (count, value) from stts or ctts. Composition offsets are read signed in either version, as demuxers do:
@@ -102,7 +102,7 @@ function runs(view: DataView, box: Box | null, signed: boolean): [number, number
 /** The edit list's effect: a delay (movie seconds) before the track, and the media time its first media edit shows. */
 function editOf(view: DataView, trak: Box, movieTimescale: number): { delay: number; mediaStart: number } {
   const elst = path(view, trak, ['edts', 'elst']);
-  if (!elst) return { delay: 0, mediaStart: 0 };
+  if (!elst || elst.end - elst.start < 8) return { delay: 0, mediaStart: 0 };
   const version = view.getUint8(elst.start);
   const count = view.getUint32(elst.start + 4);
   const entry = version === 1 ? 20 : 12;
@@ -136,7 +136,8 @@ export function readVideoFrameTable(bytes: ArrayBuffer): VideoFrameTable | null 
     const deltas = runs(view, child(view, stbl, 'stts'), false);
     const offsets = runs(view, child(view, stbl, 'ctts'), true);
     const count = deltas.reduce((n, [c]) => n + c, 0);
-    if (count === 0 || count > 10_000_000) return null;
+    // Every frame takes at least a byte of the file: a table claiming more is broken, not a long video.
+    if (count === 0 || count > bytes.byteLength) return null;
     const { delay, mediaStart } = editOf(view, trak, movieTimescale);
     const times = new Float64Array(count);
     // Composition offsets run beside the samples (a shorter table leaves the rest at 0).
@@ -154,6 +155,9 @@ export function readVideoFrameTable(bytes: ArrayBuffer): VideoFrameTable | null 
     times.sort();
     const span = count > 1 ? times[count - 1] - times[0] : 0;
     const fps = span > 0 ? (count - 1) / span : decode > 0 ? timescale / decode : 0;
+    // Two frames at one time, or a rate that is no rate: tables that do not describe a playable video.
+    if (!(fps > 0 && Number.isFinite(fps)) || !times.every(Number.isFinite)) return null;
+    for (let i = 1; i < count; i++) if (!(times[i] > times[i - 1])) return null;
     const codec = sampleEntryOf(view, stbl);
     return { times, fps, ...(codec ? { codec } : {}) };
   }
