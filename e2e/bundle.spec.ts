@@ -207,3 +207,23 @@ test('CLI → bundle → app: a bundle made by glissoir bundle create opens with
   // The video the app opened is the file, byte for byte (its SHA-256), with the bundle's rate and offset.
   expect(doc.video).toMatchObject({ name: 'WolfgangLanger_Pexels.mp4', sha256: createHash('sha256').update(readFileSync(CLIP)).digest('hex'), fps: 25, offsetFrames: -2 });
 });
+
+// The take's own file is kept by the autosave like a user's rig: after a reload a bundle still holds it, byte for byte.
+test('a take opened from a file is in a bundle saved after a reload, byte for byte', async ({ page }, info) => {
+  await openApp(page);
+  const takePath = '../shared/data/OpenFace_Test.csv';
+  await page.getByTestId('performance-file-input').setInputFiles(takePath);
+  await expect(page.getByTestId('performance-status')).toContainText('OpenFace_Test.csv: 68 points', { timeout: 30_000 });
+  await callHook(page, 'project', (p: { flushAutosave(): Promise<void> }) => p.flushAutosave());
+  await page.reload();
+  await expect(page.getByTestId('project-message')).toContainText('restored your last session', { timeout: 30_000 });
+  await expect(page.getByTestId('performance-status')).toContainText('OpenFace_Test.csv');
+  const download = page.waitForEvent('download');
+  await page.getByTestId('bundle-save').click();
+  const path = info.outputPath('after-reload.glissoir.zip');
+  await (await download).saveAs(path);
+  const entries = Object.entries(unzipSync(new Uint8Array(readFileSync(path))));
+  const take = entries.find(([name]) => name.startsWith('take/'));
+  expect(take?.[0]).toBe('take/OpenFace_Test.csv');
+  expect(Buffer.from(take![1]).equals(readFileSync(takePath))).toBe(true);
+});

@@ -397,7 +397,13 @@ export class ProjectController {
     if (rig && (rig.data !== this.written.rigData || sidecar !== this.written.rigSidecar)) {
       records.rig = { reference: doc.rig!, ...(doc.rig!.kind === 'file' ? { bytes: rig.data } : {}) };
     }
-    if (doc.performance && doc.performance.performance !== this.written.performance) records.performance = doc.performance;
+    if (doc.performance && doc.performance.performance !== this.written.performance) {
+      // The take's own file too, when the take on screen came from one: a reload cannot read the user's disk again,
+      // and a bundle saved after it should hold the file as the partner would get it.
+      const imported = performanceController.imported;
+      const file = imported && imported.performance === doc.performance.performance ? { name: imported.name, bytes: imported.bytes } : null;
+      records.performance = { ...doc.performance, ...(file ? { file } : {}) };
+    }
     const refs = stateRefs(doc);
     const stateChanged = refs.some((r, i) => r !== this.written.state[i]);
     const solved = doc.results?.solved ?? null;
@@ -483,6 +489,9 @@ export class ProjectController {
       };
       try {
         const notes = await this.restore(doc, session.rig?.bytes ?? null);
+        const file = session.performance?.file;
+        const restored = currentPerformance(performanceStore.getState());
+        if (file && restored) performanceController.imported = { name: file.name, bytes: file.bytes, performance: restored };
         const when = new Date(session.state.savedAt).toLocaleTimeString();
         projectStore.getState().setMessage({ kind: notes.length ? 'error' : 'info', text: `restored your last session (saved ${when}): ${describe(doc)}${notes.length ? `; ${notes.join('; ')}` : ''}` });
       } catch (error) {

@@ -72,7 +72,8 @@ export function splitState(state: StoredSession['state']): { state: StoredState;
 
 export interface StoredSession {
   rig: StoredRig | null;
-  performance: { demo: string | null; performance: Performance } | null;
+  /** file: the take's own file, when the take came from one (a bundle saved after a reload holds it again). */
+  performance: { demo: string | null; performance: Performance; file?: { name: string; bytes: ArrayBuffer } } | null;
   state: Omit<ProjectDocument, 'rig' | 'performance'> & { savedAt: string };
 }
 
