@@ -18,8 +18,10 @@ interface Tracking {
 const tracking = (page: Page) => callHook(page, null, (g: { tracking(): Tracking }) => g.tracking());
 
 /** Opens a clip as the reference video and tracks it; returns the tracker's state once the take landed. */
-async function trackClip(page: Page, clip: string, frames: number): Promise<Tracking> {
-  await page.getByTestId('video-file-input').setInputFiles(`${VIDEO}/${clip}`);
+async function trackClip(page: Page, clip: string, frames: number, fromDemo = false): Promise<Tracking> {
+  // The demo face video ships with the app (public/rigs): a new user tries tracking without a video of their own.
+  if (fromDemo) await page.getByTestId('video-demo-select').selectOption('pexels-woman');
+  else await page.getByTestId('video-file-input').setInputFiles(`${VIDEO}/${clip}`);
   await expect(page.getByTestId('video-message')).toContainText(`${frames} frames`, { timeout: 30_000 });
   await page.getByTestId('video-track').click();
   await expect.poll(async () => (await tracking(page)).phase, { timeout: 600_000, intervals: [500] }).toMatch(/done|error|cancelled/);
@@ -79,7 +81,7 @@ test('WolfgangLanger_Pexels.mp4: eyes closed and open in the blink curves, her h
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
-  const state = await trackClip(page, 'WolfgangLanger_Pexels.mp4', 472);
+  const state = await trackClip(page, 'WolfgangLanger_Pexels.mp4', 472, true);
   expect(state.take).toMatchObject({ frames: 472, points: 468, faceless: [] });
   await expect(page.getByTestId('bound-count')).toHaveText('468 / 468 bound', { timeout: 30_000 });
   // The tracked points as saved (MediaPipe JSON with face geometry) for the pose check below.

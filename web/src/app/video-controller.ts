@@ -122,6 +122,32 @@ export async function openVideoFile(file: File): Promise<boolean> {
   }
 }
 
+/** A face video shipped with the app (public/rigs/index.json `videos`): to try tracking without one's own. */
+export interface DemoVideo {
+  id: string;
+  name: string;
+  file: string;
+  credit: string;
+}
+
+export async function listDemoVideos(): Promise<DemoVideo[]> {
+  const response = await fetch('rigs/index.json');
+  if (!response.ok) throw new Error(`rigs/index.json: HTTP ${response.status}`);
+  return ((await response.json()) as { videos?: DemoVideo[] }).videos ?? [];
+}
+
+/** A demo video fetched and opened like a file (refused with a message, the open one kept). */
+export async function openDemoVideo(entry: DemoVideo): Promise<boolean> {
+  try {
+    const response = await fetch(`rigs/${entry.file}`);
+    if (!response.ok) throw new Error(`rigs/${entry.file}: HTTP ${response.status}`);
+    return await openVideoFile(new File([await response.arrayBuffer()], entry.file, { type: 'video/mp4' }));
+  } catch (error) {
+    videoStore.getState().setMessage({ kind: 'error', text: (error as Error).message });
+    return false;
+  }
+}
+
 export function closeVideo(): void {
   videoStore.getState().setVideo(null);
   videoStore.getState().setMessage(null);

@@ -1,7 +1,7 @@
 import { useEffect, useRef, useState, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
 import { cancelTracking, lastTrackedTakeOnScreen, trackReferenceVideo } from '../app/tracking-controller';
-import { closeVideo, isVideoFile, openVideoFile } from '../app/video-controller';
+import { closeVideo, isVideoFile, listDemoVideos, openDemoVideo, openVideoFile, type DemoVideo } from '../app/video-controller';
 import { startVideoAutosave } from '../app/video-autosave';
 import { downloadFile } from '../export/download';
 import { currentPerformance, performanceStore } from '../store/performance-store';
@@ -153,6 +153,11 @@ export function VideoPanel() {
   const { frame } = useClock();
   const set = videoStore.getState().setSync;
 
+  const [demos, setDemos] = useState<DemoVideo[]>([]);
+  useEffect(() => {
+    listDemoVideos().then(setDemos, () => setDemos([]));
+  }, []);
+
   // A video file dropped anywhere opens here, before the rig drop zone sees it.
   useFileDrop(isVideoFile, (file) => void openVideoFile(file));
 
@@ -172,6 +177,24 @@ export function VideoPanel() {
           {video ? 'Replace video…' : 'Open video…'}
           <input type="file" accept="video/*,.mp4,.webm,.mov,.m4v" onChange={open} data-testid="video-file-input" hidden />
         </label>
+        {!video && demos.length > 0 && (
+          <select
+            value=""
+            onChange={(e) => {
+              const demo = demos.find((d) => d.id === e.target.value);
+              if (demo) void openDemoVideo(demo);
+            }}
+            title="A face video shipped with the app, to try tracking (credits in rigs/CREDITS.md)"
+            data-testid="video-demo-select"
+          >
+            <option value="">or a demo video…</option>
+            {demos.map((d) => (
+              <option key={d.id} value={d.id} title={d.credit}>
+                {d.name}
+              </option>
+            ))}
+          </select>
+        )}
         {video && (
           <button type="button" onClick={() => closeVideo()} data-testid="video-close">
             close
