@@ -185,3 +185,31 @@ test('face_noface.mov: a video this browser cannot decode is refused with its co
   await expect(page.getByTestId('video-track')).toBeEnabled();
   expect(errors.filter((e) => !/face_noface|MEDIA_ERR|DEMUXER|PIPELINE/i.test(e))).toEqual([]);
 });
+
+// While the tracker works the page keeps answering (the timeline steps, the progress counts up with its frames/s),
+// and cancel stops it: nothing is opened, the take on screen stays.
+test('tracking shows its progress, leaves the page answering, and cancel keeps what is open', async ({ page }) => {
+  test.setTimeout(180_000);
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await page.getByTestId('video-demo-select').selectOption('pexels-woman');
+  await expect(page.getByTestId('video-message')).toContainText('472 frames', { timeout: 30_000 });
+  await page.getByTestId('video-track').click();
+  await expect(page.getByTestId('video-track-progress')).toContainText(/\d+ \/ 472 frames · [\d.]+ frames\/s/, { timeout: 60_000 });
+  // The page answers: the arrow keys step the timeline while frames are being tracked.
+  const frameNow = () => callHook(page, 'timeline', (t: { frame(): number }) => t.frame());
+  await page.locator('body').click({ position: { x: 5, y: 5 } });
+  const before = await frameNow();
+  await page.keyboard.press('ArrowRight');
+  await expect.poll(frameNow).toBe(before + 1);
+  expect((await tracking(page)).phase).toBe('tracking');
+  await page.getByTestId('video-track-cancel').click();
+  await expect.poll(async () => (await tracking(page)).phase, { timeout: 30_000 }).toBe('cancelled');
+  await expect(page.getByTestId('video-track-message')).toContainText(/tracking cancelled after \d+ frames; nothing was opened/);
+  expect((await tracking(page)).take?.source).toBe('openface-test.csv');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(page.locator('iframe.tracker-frame')).toHaveCount(0);
+  await expect(page.getByTestId('video-track')).toBeEnabled();
+  expect(errors).toEqual([]);
+});
