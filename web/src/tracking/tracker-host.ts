@@ -29,6 +29,8 @@ export class TrackingCancelled extends Error {
 
 /** How long a loaded tracker page may take to say it is ready. */
 const READY_GRACE_MS = 3000;
+/** How long one frame may take before the tracker counts as stuck (a frame takes 0.1–0.3 s here). */
+const STALL_SECONDS = 60;
 
 async function fetchAssets(): Promise<Record<string, ArrayBuffer>> {
   const entries = await Promise.all(
@@ -67,12 +69,29 @@ export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: Tra
 
   return new Promise<TrackResult>((resolve, reject) => {
     const send = (message: ToTracker, transfer: Transferable[] = []) => frame.contentWindow?.postMessage(message, '*', transfer);
+    let watchdog: ReturnType<typeof setTimeout> | null = null;
     const finish = () => {
       window.removeEventListener('message', onMessage);
       signal?.removeEventListener('abort', onAbort);
+      if (watchdog) clearTimeout(watchdog);
       frame.remove();
     };
-    const onAbort = () => send({ type: 'cancel' });
+    // Cancel does not wait for the tracker to agree: a tracker stuck inside Face Mesh would never answer. Removing
+    // its document stops it.
+    const onAbort = () => {
+      send({ type: 'cancel' });
+      finish();
+      reject(new TrackingCancelled(received));
+    };
+    // A tracker that stops sending frames (Face Mesh aborted inside its WASM without a word) is an error, not a wait
+    // for ever: the app's page stays usable and says where it stopped.
+    const armWatchdog = () => {
+      if (watchdog) clearTimeout(watchdog);
+      watchdog = setTimeout(() => {
+        finish();
+        reject(new Error(`face tracker: no answer for ${STALL_SECONDS} s after frame ${received} of ${total}; nothing was kept of this run`));
+      }, STALL_SECONDS * 1000);
+    };
     const onMessage = (event: MessageEvent<FromTracker>) => {
       if (event.source !== frame.contentWindow) return;
       const message = event.data;
@@ -91,8 +110,10 @@ export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: Tra
           initMilliseconds = message.milliseconds;
           size = { width: message.width, height: message.height };
           started = performance.now();
+          armWatchdog();
           break;
         case 'frame':
+          armWatchdog();
           meshes[message.index] = message.mesh;
           poses[message.index] = message.pose;
           received = message.index + 1;
