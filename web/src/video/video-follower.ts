@@ -90,8 +90,11 @@ export class VideoFollower {
       this.target = null;
       return;
     }
-    if (!this.element.paused) this.element.pause();
-    if (!force && this.wanted === frame && Math.abs(this.element.currentTime - time) < 0.25 / s.videoFps) return;
+    // Just stopped playing: seek anyway. The playing picture was counted as the frame it was asked for while it ran,
+    // and where the video stopped may be the frame before (a video at the take's own rate stops within the frame).
+    const wasPlaying = !this.element.paused;
+    if (wasPlaying) this.element.pause();
+    if (!force && !wasPlaying && this.wanted === frame && Math.abs(this.element.currentTime - time) < 0.25 / s.videoFps) return;
     this.wanted = frame;
     this.presented = null;
     this.target = time;
