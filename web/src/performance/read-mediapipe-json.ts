@@ -123,14 +123,8 @@ export function readMediaPipeJson(text: string, file: string): RawPerformance {
     `scale assumed: outer eye corners (landmarks 33, 263) ${OUTER_CANTHAL_WIDTH_M * 1000} mm apart, ` +
       `so one image width is ${metresPerImageWidth.toFixed(3)} m`,
   );
-  const fps = typeof root.fps === 'number' && root.fps > 0 && root.fps < Infinity ? root.fps : null;
   return {
-    format: 'mediapipe-json',
-    pointNames: Array.from({ length: K }, (_, i) => `P${i}`),
-    positions,
-    frameNumbers: Int32Array.from({ length: P }, (_, t) => t),
-    times: haveTimes ? times : null,
-    fps,
+    ...commonFields(root, K, positions, haveTimes ? times : null),
     units: null,
     up: '-y',
     forward: '-z',
@@ -195,14 +189,8 @@ function readGeometryFrames(file: string, root: Record<string, unknown>, frames:
     faces++;
   });
   if (faces === 0) throw new PerformanceFileError(file, 'no frame with a face', { field: 'faceGeometry' });
-  const fps = typeof root.fps === 'number' && root.fps > 0 && root.fps < Infinity ? root.fps : null;
   return {
-    format: 'mediapipe-json',
-    pointNames: Array.from({ length: K }, (_, i) => `P${i}`),
-    positions,
-    frameNumbers: Int32Array.from({ length: P }, (_, t) => t),
-    times: haveTimes ? times : null,
-    fps,
+    ...commonFields(root, K, positions, haveTimes ? times : null),
     units: 'cm',
     up: '+y',
     forward: '+z',
@@ -213,5 +201,18 @@ function readGeometryFrames(file: string, root: Record<string, unknown>, frames:
       ? { camera: { imageWidth: root.imageWidth as number, imageHeight: root.imageHeight as number, verticalFovDegrees: FACE_MESH_VERTICAL_FOV_DEGREES } }
       : {}),
     warnings: [],
+  };
+}
+
+/** What both kinds of MediaPipe file give alike: the format, the points P0…, one frame number per frame, the rate. */
+function commonFields(root: Record<string, unknown>, K: number, positions: Float64Array, times: Float64Array | null) {
+  const P = positions.length / (K * 3);
+  return {
+    format: 'mediapipe-json' as const,
+    pointNames: Array.from({ length: K }, (_, i) => `P${i}`),
+    positions,
+    frameNumbers: Int32Array.from({ length: P }, (_, t) => t),
+    times,
+    fps: typeof root.fps === 'number' && root.fps > 0 && root.fps < Infinity ? root.fps : null,
   };
 }
