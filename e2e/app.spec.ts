@@ -176,3 +176,56 @@ test('the face and its tracked points fill the view; F (or the button) frames th
   await expect.poll(overlay).toBe(true);
   expect(errors).toEqual([]);
 });
+
+test('F frames the face from the angle orbited to; Home over the view resets it to the front, Home elsewhere goes to the first frame', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  const direction = async () => (await callHook(page, null, (h: { viewDirection(): number[] | null }) => h.viewDirection()))!;
+  const faceRect = async () => (await callHook(page, null, (h: { faceRect(): Rect | null }) => h.faceRect()))!;
+  const frame = () => callHook(page, 'timeline', (t: { frame(): number }) => t.frame());
+  const viewer = (await page.getByTestId('viewer').boundingBox())!;
+  await expect.poll(async () => (await direction())[2]).toBeGreaterThan(0.999);
+  // An orbit (a drag over the view, not in bind mode) turns the head to three-quarters, then a wheel zooms out.
+  const cx = viewer.x + viewer.width / 2;
+  const cy = viewer.y + viewer.height / 2;
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  await page.mouse.move(cx + 50, cy + 20, { steps: 8 });
+  await page.mouse.up();
+  await page.mouse.wheel(0, 1200);
+  await expect.poll(async () => (await direction())[2]).toBeLessThan(0.97);
+  // Damping has settled when the direction stops changing.
+  let orbited: number[] = [];
+  await expect(async () => {
+    const a = await direction();
+    await page.waitForFunction(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true)))));
+    const b = await direction();
+    expect(Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2])).toBeLessThan(1e-4);
+    orbited = b;
+  }).toPass({ timeout: 15_000 });
+  const zoomedOut = await faceRect();
+  await page.keyboard.press('f');
+  // The same angle, the face larger again and inside the view.
+  await expect.poll(async () => (await faceRect()).height).toBeGreaterThan(zoomedOut.height * 1.2);
+  await page.screenshot({ path: 'test-results/screenshots/framed-orbited.png' });
+  const after = await direction();
+  expect(Math.hypot(after[0] - orbited[0], after[1] - orbited[1], after[2] - orbited[2])).toBeLessThan(1e-3);
+  const rect = await faceRect();
+  expect(rect.x).toBeGreaterThanOrEqual(-1);
+  expect(rect.x + rect.width).toBeLessThanOrEqual(viewer.width + 1);
+  // End goes to the last frame; Home with the pointer over the view resets the view and keeps the frame.
+  await page.keyboard.press('End');
+  const last = await frame();
+  expect(last).toBeGreaterThan(0);
+  await page.keyboard.press('Home');
+  await expect.poll(async () => (await direction())[2]).toBeGreaterThan(0.999);
+  expect(await frame()).toBe(last);
+  // Home with the pointer over the timeline goes to the first frame and leaves the view.
+  const timelineBox = (await page.getByTestId('timeline').boundingBox())!;
+  await page.mouse.move(timelineBox.x + timelineBox.width / 2, timelineBox.y + timelineBox.height / 2);
+  await page.keyboard.press('Home');
+  await expect.poll(frame).toBe(0);
+  expect((await direction())[2]).toBeGreaterThan(0.999);
+  expect(errors).toEqual([]);
+});

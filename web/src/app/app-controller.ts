@@ -10,7 +10,7 @@ import { SceneDriver } from '../rig/scene-driver';
 import { slidersStore } from '../store/sliders-store';
 import { SolverClient } from '../solver/solver-client';
 import { appStore, type RigStatus, type RigSummary } from '../store/app-store';
-import { focusKind } from './key-focus';
+import { focusKind, homeResetsView, setPointerOverView } from './key-focus';
 import type { RigViewer } from '../viewer/rig-viewer';
 
 /** Asked once a new rig or take has parsed, before it replaces the one on screen: false keeps what is open. */
@@ -63,12 +63,14 @@ export class AppController {
     if (viewer && this.rig) viewer.setRig(this.rig.gltf.scene);
     if (!viewer) return;
     const removeHook = viewer.onBeforeRender(() => this.driver?.update());
-    // F frames the view again (the face and the tracked points beside it), P shows or hides the points over the
-    // rig, whatever control has the focus.
+    // F frames the face and the tracked points beside it from where the user looks, Home over the view resets it to
+    // the front, P shows or hides the points over the rig, whatever control has the focus.
+    setPointerOverView(() => viewer.pointerOver);
     const onKey = (event: KeyboardEvent) => {
       if (event.ctrlKey || event.metaKey || event.altKey || focusKind(event.target) === 'text') return;
       const key = event.key.toLowerCase();
       if (key === 'f') viewer.reframe();
+      else if (event.key === 'Home' && homeResetsView()) viewer.resetView();
       else if (key === 'p') appStore.getState().setShowViewerPoints(!appStore.getState().showViewerPoints);
       else return;
       event.preventDefault();
@@ -83,6 +85,7 @@ export class AppController {
     this.removeDriverHook = () => {
       removeHook();
       unsubscribe();
+      setPointerOverView(null);
       window.removeEventListener('keydown', onKey);
     };
   }

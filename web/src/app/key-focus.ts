@@ -9,3 +9,18 @@ export function focusKind(target: EventTarget | null): 'text' | 'other' {
   const type = (element as HTMLInputElement).type;
   return type === 'range' || type === 'checkbox' || type === 'button' || type === 'radio' || type === 'color' || type === 'file' ? 'other' : 'text';
 }
+
+let pointerOverView: () => boolean = () => false;
+
+/** The 3D view says whether the pointer is over it (app-controller.ts attaches it; null when it goes). */
+export function setPointerOverView(query: (() => boolean) | null): void {
+  pointerOverView = query ?? (() => false);
+}
+
+/**
+ * Home acts on the region under the pointer, as in Blender: over the 3D view it resets the view, anywhere else it
+ * goes to the take's first frame (End always goes to the last).
+ */
+export function homeResetsView(): boolean {
+  return pointerOverView();
+}

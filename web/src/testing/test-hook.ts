@@ -21,6 +21,12 @@ export function installTestHook(controller: AppController): void {
     viewerFrames: () => controller.viewer?.renderedFrames ?? null,
     /** Whether the points and bindings are drawn over the rig (P). */
     viewerOverlayVisible: () => controller.viewer?.overlay.visible ?? null,
+    /** The unit vector from the orbit's centre to the camera ([0, 0, 1]: the front view). */
+    viewDirection: () => {
+      const viewer = controller.viewer;
+      if (!viewer) return null;
+      return viewer.camera.position.clone().sub(viewer.orbitTarget).normalize().toArray();
+    },
     timeline: timelineTestApi(),
     correspondence: correspondenceTestApi(),
     project: projectTestApi(),

@@ -3,19 +3,12 @@
 // Canvas 2D, no React: the component redraws on a store change, the playhead redraws on a clock tick (over cached
 // layers, CurvePlotRenderer).
 import type { SliderCurves } from '../export/slider-curves';
+import { sliderColour } from './curve-colours';
 import { binLevels, levelColour } from './error-strip';
 import { tickStep, viewMapping, type ViewRange } from './view-range';
 
-/**
- * A slider's curve colour, by its index in the rig: the same slider keeps its colour whatever else is shown, and
- * neighbouring sliders (jawOpen, jawLeft…) differ. Hues step by the golden angle (137.5°), so no two of the first
- * few dozen land close; two lightness levels alternate to separate the ones that do.
- */
-export function curveColour(slider: number): string {
-  const hue = (35 + slider * 137.508) % 360;
-  const light = slider % 2 === 0 ? 62 : 72;
-  return `hsl(${hue.toFixed(1)} 70% ${light}%)`;
-}
+/** A slider's curve colour, by its index in the rig: the same slider keeps its colour whatever else is shown. */
+export const curveColour = sliderColour;
 
 export interface PlotLayout {
   width: number;

@@ -1,7 +1,7 @@
 // Wires the timeline outside React: the playback clock drives the rig through the sliders store (so the viewer and
 // the slider panel show the frame), follows and leads the performance store's frame (the point cloud's scrubber),
 // and turns the keyboard into transport and correction actions. React components only call these functions.
-import { focusKind } from '../app/key-focus';
+import { focusKind, homeResetsView } from '../app/key-focus';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { slidersStore } from '../store/sliders-store';
 import { correctionsStore } from '../store/corrections-store';
@@ -94,7 +94,7 @@ export function revertFrame(): void {
 
 /** What has the keyboard: text entry keeps every key; a slider keeps arrows and space but not K or undo. */
 /**
- * Space: play/pause; ←/→: step (Shift: 10 frames); Home/End; K: set a key; Ctrl+Z / Ctrl+Shift+Z: undo/redo — with
+ * Space: play/pause; ←/→: step (Shift: 10 frames); Home (unless the pointer is over the 3D view)/End; K: set a key; Ctrl+Z / Ctrl+Shift+Z: undo/redo — with
  * any control focused except a text field (the control's own use of the key is prevented).
  */
 export function handleTimelineKey(event: KeyboardEvent): boolean {
@@ -104,7 +104,7 @@ export function handleTimelineKey(event: KeyboardEvent): boolean {
   if (event.key === ' ' && !mod) playbackClock.toggle();
   else if (event.key === 'ArrowRight' && !mod) playbackClock.step(event.shiftKey ? 10 : 1);
   else if (event.key === 'ArrowLeft' && !mod) playbackClock.step(event.shiftKey ? -10 : -1);
-  else if (event.key === 'Home') playbackClock.seek(0);
+  else if (event.key === 'Home' && !homeResetsView()) playbackClock.seek(0);
   else if (event.key === 'End') playbackClock.seek(playbackClock.frameCount - 1);
   else if ((event.key === 'k' || event.key === 'K') && !mod) setKeyAtCurrentFrame();
   else if (mod && (event.key === 'z' || event.key === 'Z')) {

@@ -6,10 +6,10 @@ import { useEscapeKey } from './use-escape-key';
 const SHORTCUTS: [string, string][] = [
   ['Space', 'play / pause'],
   ['← / →  (Shift: 10)', 'step a frame (ten frames)'],
-  ['Home / End', 'first / last frame'],
+  ['Home / End', 'first / last frame (Home over the 3D view: reset the view to the front)'],
   ['K', 'set a correction key at this frame from the sliders'],
   ['Ctrl+Z / Ctrl+Shift+Z', 'undo / redo any edit (the top bar says which)'],
-  ['F', 'frame the face and the tracked points again'],
+  ['F', 'frame the face and the tracked points, keeping the angle you orbited to'],
   ['P', 'show / hide the tracked points and bindings over the rig'],
   ['B, Esc', 'correspondence: bind mode on / off (Alt+click binds once)'],
   ['Delete', 'unbind the selected point'],

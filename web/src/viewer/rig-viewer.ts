@@ -66,6 +66,11 @@ export class RigViewer {
     this.controls.enableDamping = true;
     this.controls.addEventListener('change', () => this.requestRender());
     this.controls.addEventListener('start', () => (this.userMoved = true));
+    // Which view the pointer is over decides what Home means (the reset of this view, or the take's first frame),
+    // as in Blender, where a key acts on the region under the pointer.
+    const canvas = this.renderer.domElement;
+    canvas.addEventListener('pointerenter', () => (this.pointerOver = true));
+    canvas.addEventListener('pointerleave', () => (this.pointerOver = false));
     this.resizeObserver = new ResizeObserver(() => this.resize());
     this.resizeObserver.observe(container);
     this.resize();
@@ -93,28 +98,59 @@ export class RigViewer {
     this.applyFrame();
   }
 
-  /** Frames what was framed last (the face, and the points beside it): the view key F. */
+  /**
+   * Frames what was framed last (the face, and the points beside it) from the direction the user is looking: the view
+   * key F, as Maya's "frame", which fits the distance and the centre and keeps the orbit.
+   */
   reframe(): void {
+    this.userMoved = false;
+    this.applyFrame(this.camera.position.clone().sub(this.controls.target));
+  }
+
+  /** Back to the default view, the face and its points from the front: Home over the view. */
+  resetView(): void {
     this.frameFace(this.framedExtra ?? undefined);
   }
+
+  /** The point the camera orbits about (the framed box's centre after a framing). */
+  get orbitTarget(): THREE.Vector3 {
+    return this.controls.target;
+  }
+
+  /** The pointer is over the 3D view (Home then resets the view rather than going to the first frame). */
+  pointerOver = false;
 
   private framedExtra: THREE.Box3 | null = null;
   /** The user orbited, zoomed or panned since the last framing: a resize keeps their view. */
   private userMoved = false;
 
-  private applyFrame(): void {
+  /** Fits the framed box in the view, looking along -`direction` (default: from the front, down -z). */
+  private applyFrame(direction?: THREE.Vector3): void {
     if (this.face.isEmpty()) return;
     const box = this.framedExtra ? this.face.clone().union(this.framedExtra) : this.face;
     const center = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3());
     const tanV = Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2);
     const tanH = tanV * this.camera.aspect;
-    // The nearer of the two fits, 8% margin, from the box's front face (the camera looks down -z).
-    const distance = Math.max(size.y / 2 / tanV, size.x / 2 / tanH) * 1.08 + size.z / 2;
+    // The camera's axes looking along -back (up kept, as the orbit keeps it).
+    const back = direction && direction.lengthSq() > 0 ? direction.clone().normalize() : new THREE.Vector3(0, 0, 1);
+    const right = new THREE.Vector3().crossVectors(this.camera.up, back);
+    if (right.lengthSq() < 1e-12) right.set(1, 0, 0);
+    right.normalize();
+    const up = new THREE.Vector3().crossVectors(back, right);
+    // The nearest distance at which every corner of the box is inside the view with an 8% margin: a corner at
+    // (x, y) across the view and d toward the camera is seen at depth D - d, so D >= 1.08 |x| / tanH + d (and y).
+    let distance = 0;
+    const corner = new THREE.Vector3();
+    for (let c = 0; c < 8; c++) {
+      corner.set(c & 1 ? size.x / 2 : -size.x / 2, c & 2 ? size.y / 2 : -size.y / 2, c & 4 ? size.z / 2 : -size.z / 2);
+      const fit = Math.max(Math.abs(corner.dot(right)) / tanH, Math.abs(corner.dot(up)) / tanV) * 1.08 + corner.dot(back);
+      distance = Math.max(distance, fit);
+    }
     const radius = Math.max(size.x, size.y, size.z) * 0.5;
     this.camera.near = Math.max(distance / 100, 1e-4);
     this.camera.far = (distance + radius) * 100;
-    this.camera.position.copy(center).add(new THREE.Vector3(0, 0, distance));
+    this.camera.position.copy(center).addScaledVector(back, distance);
     this.camera.updateProjectionMatrix();
     this.controls.target.copy(center);
     this.controls.update();
