@@ -186,7 +186,16 @@ test('F frames the face from the angle orbited to; Home over the view resets it 
   const frame = () => callHook(page, 'timeline', (t: { frame(): number }) => t.frame());
   const viewer = (await page.getByTestId('viewer').boundingBox())!;
   await expect.poll(async () => (await direction())[2]).toBeGreaterThan(0.999);
-  // An orbit (a drag over the view, not in bind mode) turns the head to three-quarters, then a wheel zooms out.
+  // The framing settles once the points are placed beside the face.
+  let settled: Rect | null = null;
+  await expect(async () => {
+    const a = await faceRect();
+    await page.waitForFunction(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true)))));
+    const b = await faceRect();
+    expect(Math.abs(a.width - b.width)).toBeLessThan(0.5);
+    settled = b;
+  }).toPass({ timeout: 30_000 });
+  // An orbit (a drag over the view, not in bind mode: about 37 degrees to the side), then a wheel zooms out.
   const cx = viewer.x + viewer.width / 2;
   const cy = viewer.y + viewer.height / 2;
   await page.mouse.move(cx, cy);
@@ -194,23 +203,18 @@ test('F frames the face from the angle orbited to; Home over the view resets it 
   await page.mouse.move(cx + 50, cy + 20, { steps: 8 });
   await page.mouse.up();
   await page.mouse.wheel(0, 1200);
-  await expect.poll(async () => (await direction())[2]).toBeLessThan(0.97);
-  // Damping has settled when the direction stops changing.
-  let orbited: number[] = [];
-  await expect(async () => {
-    const a = await direction();
-    await page.waitForFunction(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true)))));
-    const b = await direction();
-    expect(Math.hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2])).toBeLessThan(1e-4);
-    orbited = b;
-  }).toPass({ timeout: 15_000 });
+  await expect.poll(async () => (await faceRect()).height).toBeLessThan(settled!.height * 0.8);
   const zoomedOut = await faceRect();
+  // F at once, the orbit perhaps still gliding: the glide ends where it was heading and the view stays as framed.
   await page.keyboard.press('f');
-  // The same angle, the face larger again and inside the view.
   await expect.poll(async () => (await faceRect()).height).toBeGreaterThan(zoomedOut.height * 1.2);
+  const framed = await direction();
+  await page.waitForFunction(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true)))));
+  const later = await direction();
+  expect(Math.hypot(later[0] - framed[0], later[1] - framed[1], later[2] - framed[2])).toBeLessThan(1e-9);
+  // The angle orbited to is kept (not the front view), and the face is inside the view.
+  expect(framed[2]).toBeLessThan(0.97);
   await page.screenshot({ path: 'test-results/screenshots/framed-orbited.png' });
-  const after = await direction();
-  expect(Math.hypot(after[0] - orbited[0], after[1] - orbited[1], after[2] - orbited[2])).toBeLessThan(1e-3);
   const rect = await faceRect();
   expect(rect.x).toBeGreaterThanOrEqual(-1);
   expect(rect.x + rect.width).toBeLessThanOrEqual(viewer.width + 1);

@@ -103,13 +103,25 @@ export class RigViewer {
    * key F, as Maya's "frame", which fits the distance and the centre and keeps the orbit.
    */
   reframe(): void {
+    this.stopOrbit();
     this.userMoved = false;
     this.applyFrame(this.camera.position.clone().sub(this.controls.target));
   }
 
   /** Back to the default view, the face and its points from the front: Home over the view. */
   resetView(): void {
+    this.stopOrbit();
     this.frameFace(this.framedExtra ?? undefined);
+  }
+
+  /**
+   * Ends an orbit's glide (the damping's remaining turn and pan) where it was heading, so that a framing is the last
+   * move: the view then stays as framed instead of drifting on by what the drag left.
+   */
+  private stopOrbit(): void {
+    this.controls.enableDamping = false;
+    this.controls.update();
+    this.controls.enableDamping = true;
   }
 
   /** The point the camera orbits about (the framed box's centre after a framing). */
