@@ -16,7 +16,7 @@ interface TimelineHook {
   lastRedrawMs(): number | null;
   clearRedrawMs(): void;
   blendPending(): boolean;
-  lastTeach(): { keys: number; solverMs: number; ms: number; phases?: { teachMs: number; resolveMs: number; blendMs: number; residualsMs: number } } | null;
+  lastTeach(): { keys: number; solverMs: number; ms: number; helperUsed?: boolean; phases?: { teachMs: number; resolveMs: number; blendMs: number; residualsMs: number } } | null;
 }
 
 const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
@@ -34,6 +34,12 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 180_000 });
   expect(await timeline(page, (t) => t.take()?.frameCount)).toBe(5220);
+  // The worker's helper (resolve-helper.ts) is started and has done its copy of the solve: from now on each key's
+  // re-solve is shared with it (the curves are the same either way: resolve-parts.test.ts).
+  type HelperStatus = { helper: boolean; enabled: boolean; behind: boolean };
+  const helper = (enabled?: boolean) =>
+    callHook(page, 'project', (p: { solverHelper(enabled?: boolean): Promise<HelperStatus> | null }, e: boolean | undefined) => p.solverHelper(e), enabled);
+  await expect.poll(() => helper(), { timeout: 180_000 }).toEqual({ helper: true, enabled: true, behind: false });
 
   // Key, re-key and key again as an artist would: each edit is timed from its sending to the curve editor's draw.
   const edits = [
@@ -42,9 +48,13 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     { frame: 2600, jaw: 0.8 },
     { frame: 4100, jaw: 0.7 },
     { frame: 2600, jaw: 0.3 },
+    { frame: 4100, jaw: 0.5 },
   ];
-  const figures: { redraw: number; solver: number; teach: number; taught: number }[] = [];
-  for (const edit of edits) {
+  // Every other edit re-solves without the helper, so both are timed in the same run, under the same load.
+  const figures: { redraw: number; solver: number; teach: number; taught: number; resolve: number; helper: boolean }[] = [];
+  for (const [index, edit] of edits.entries()) {
+    const withHelper = index % 2 === 0;
+    await helper(withHelper);
     // The previous edit's second state (the take re-solved with what the keys taught) first.
     await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
     await timeline(page, (t) => t.clearRedrawMs());
@@ -62,10 +72,11 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     // Then the keys teach the solve and the worker re-solves the take: wait for that second state before reading.
     await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
     const teach = (await timeline(page, (t) => t.lastTeach()))!;
+    expect(teach.helperUsed).toBe(withHelper);
     const jawAtKey = await timeline(page, (t, frame) => t.curveValue('jawOpen', frame), edit.frame);
     expect(jawAtKey).toBeCloseTo(edit.jaw, 6); // the key's own frame takes the key's values
-    figures.push({ redraw: (await timeline(page, (t) => t.lastRedrawMs()))!, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))!, teach: teach.solverMs, taught: teach.ms });
-    if (teach.phases) console.log(`teach phases (ms): offset ${teach.phases.teachMs.toFixed(0)}, re-solve ${teach.phases.resolveMs.toFixed(0)}, corrected curves ${teach.phases.blendMs.toFixed(0)}, residual strip ${teach.phases.residualsMs.toFixed(0)}`);
+    figures.push({ redraw: (await timeline(page, (t) => t.lastRedrawMs()))!, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))!, teach: teach.solverMs, taught: teach.ms, resolve: teach.phases?.resolveMs ?? NaN, helper: withHelper });
+    if (teach.phases) console.log(`teach phases (ms): offset ${teach.phases.teachMs.toFixed(0)}, re-solve ${teach.phases.resolveMs.toFixed(0)} (${teach.helperUsed ? 'half of it on the helper worker' : 'all in the worker'}), corrected curves ${teach.phases.blendMs.toFixed(0)}, residual strip ${teach.phases.residualsMs.toFixed(0)}`);
   }
   expect(await timeline(page, (t) => t.keys())).toEqual([1000, 2600, 4100]);
   const delta = (await timeline(page, (t) => t.correctionDelta()))!;
@@ -75,11 +86,14 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
   expect(delta[4100 + 198]).toBeGreaterThan(0.01);
   const untouched = delta.filter((d) => d < 1e-9).length;
   const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
+  const shared = figures.filter((f) => f.helper), alone = figures.filter((f) => !f.helper);
   console.log(
     `[${test.info().project.name}] 5,220 frames, ${edits.length} key edits: re-blended and redrawn in ${figures.map((f) => f.redraw.toFixed(0)).join(', ')} ms ` +
       `(median ${median(figures.map((f) => f.redraw)).toFixed(0)} ms); solver ${figures.map((f) => f.solver.toFixed(1)).join(', ')} ms; ` +
-      `${untouched} frames untouched; keys teach and the take is re-solved in ${figures.map((f) => f.teach.toFixed(0)).join(', ')} ms in the worker ` +
-      `(median ${median(figures.map((f) => f.teach)).toFixed(0)} ms), on the timeline ${figures.map((f) => f.taught.toFixed(0)).join(', ')} ms after the key`,
+      `${untouched} frames untouched; keys teach and the take is re-solved in the worker with its helper in ${shared.map((f) => f.teach.toFixed(0)).join(', ')} ms ` +
+      `(median ${median(shared.map((f) => f.teach)).toFixed(0)} ms, the re-solve ${median(shared.map((f) => f.resolve)).toFixed(0)} ms), alone in ` +
+      `${alone.map((f) => f.teach.toFixed(0)).join(', ')} ms (median ${median(alone.map((f) => f.teach)).toFixed(0)} ms, the re-solve ${median(alone.map((f) => f.resolve)).toFixed(0)} ms): ` +
+      `${(median(alone.map((f) => f.teach)) / median(shared.map((f) => f.teach))).toFixed(2)}x; on the timeline ${figures.map((f) => f.taught.toFixed(0)).join(', ')} ms after the key`,
   );
   for (const f of figures) expect(f.solver).toBeGreaterThan(0);
   await page.screenshot({ path: `test-results/timeline/timeline-5220-keys-${test.info().project.name}.png` });

@@ -53,7 +53,7 @@ class Case {
     const int steps = uniform(8, 40);
     for (int step = 0; step < steps && !::testing::Test::HasFailure(); ++step) {
       // Early steps favour the set-up calls, so that most cases reach a solve; any call may come at any time.
-      const int op = step < 3 && chance(0.7) ? step : uniform(0, 27);
+      const int op = step < 3 && chance(0.7) ? step : uniform(0, 30);
       // GLISSOIR_TRACE=1 prints each case's seed and calls, to find the one a crash or a report stopped at.
       if (trace_) std::fprintf(stderr, "case %u step %d: call %d\n", seed_, step, op);
       call(op);
@@ -336,6 +336,32 @@ class Case {
                                            maybe_null(reached));
         break;
       }
+      case 27: {  // keys that teach, then a re-solve of some frames (out of order as often as not)
+        std::vector<double> report(5, 0.0);
+        code = gl_session_teach(s_, chance(0.9) ? uniform(0, 2) : uniform(-1, 4), chance(0.9) ? -1.0 : real(-1.0, 2.0),
+                                chance(0.1) ? nullptr : report.data());
+        if (code == 0 && chance(0.7)) {
+          EXPECT_TRUE(is_status(s_, code, "teach"));
+          code = gl_session_resolve_range(s_, frame_arg(), frame_arg());
+        }
+        break;
+      }
+      case 28: code = gl_session_set_resolve_part(s_, frame_arg(), chance(0.2) ? 0 : frame_arg()); break;
+      case 29: {  // a part's frame state out, perhaps damaged, and back in
+        const int size = gl_session_frame_state_size(s_);
+        EXPECT_GE(size, 0);
+        const int first = frame_arg(), count = chance(0.9) ? uniform(0, std::max(pp, 1)) : frame_arg();
+        std::vector<double> state(static_cast<size_t>(std::max(size, 1)) * std::max(0, std::min(count, pp + 1)) + 1, 0.0);
+        if (count <= pp + 1) {
+          code = gl_session_frame_state(s_, first, count, maybe_null(state));
+          if (chance(0.2)) state[uniform(0, static_cast<int>(state.size()) - 1)] = chance(0.5) ? kNan : 1e308;
+          if (code == 0 || chance(0.5)) {
+            EXPECT_TRUE(is_status(s_, code, "frame_state"));
+            code = gl_session_set_frame_state(s_, first, count, maybe_null(state), chance(0.9) ? uniform(0, 100) : -1.0);
+          }
+        }
+        break;
+      }
       default: {
         std::vector<double> out13(13, 0.0);
         std::vector<double> src(3 * std::max(kk, 1)), dst(src.size()), w(src.size() / 3);
@@ -484,6 +510,22 @@ TEST(CAbiRegression, AnAllNanTakeLeavesThePreviousTakeWhole) {
   std::vector<double> curves(2 * 5);
   EXPECT_EQ(gl_session_blended_curves(r.s, curves.data(), nullptr, 0), 0);
   EXPECT_EQ(gl_session_solve_range(r.s, 0, 5), 0);  // the neutral and the take are still there
+}
+
+TEST(CAbiRegression, AReferenceBlockOfAnEarlierTakeIsNotIteratedOnANewOne) {
+  // The reference block [0, 8) of an 8-frame take, then a 3-frame take: reference_iterate wrote the old block's 8
+  // frames into the new take's 3 (a heap overflow; found by CAbiRandom once teach and the frame state joined it).
+  Ready r(6, 2, 8);
+  EXPECT_EQ(gl_session_reference_begin(r.s, 0, 8), 0);
+  std::vector<float> shorter(r.take.begin(), r.take.begin() + 3 * 6 * 3);
+  EXPECT_EQ(gl_session_set_performance(r.s, 6, 3, shorter.data()), 0);
+  int done = 0;
+  EXPECT_EQ(gl_session_reference_iterate(r.s, 5, &done), 4);
+  EXPECT_EQ(r.error(), "reference: call reference_begin first");
+  // Begun again on the new take, it runs.
+  EXPECT_EQ(gl_session_estimate_neutral(r.s, 0), 0);
+  EXPECT_EQ(gl_session_reference_begin(r.s, 0, 3), 0);
+  EXPECT_EQ(gl_session_reference_iterate(r.s, 5, &done), 0);
 }
 
 }  // namespace

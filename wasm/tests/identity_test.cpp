@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -192,6 +193,77 @@ TEST(Teach, AKeyTeachesTheActorsFaceAndTheWholeTakeComesBackRight) {
   ASSERT_TRUE(take.session.resolve_range(0, take.session.frame_count()).ok());
   ASSERT_TRUE(take.session.solve_range(0, take.session.frame_count()).ok());
   EXPECT_LT((take.session.automatic_curves() - base).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+// The re-solve after teach in parts (session.h set_resolve_part): the worker re-solves one part while its helper
+// session re-solves the other and hands it back (frame_state / set_frame_state); both must give what one session gives
+// part by part, bit for bit. Without the part rule, the second part would read the first part's new frames at the seam.
+TEST(Teach, PartsReSolvedBySeparateSessionsAreWhatOneSessionGivesPartByPart) {
+  constexpr int kFrames = 90, kHalf = 45;
+  ActorTake one, first_half, second_half, seamless;
+  for (ActorTake* take : {&one, &first_half, &second_half, &seamless}) {
+    take->make(kFrames, 0.25, 0.05, false, 0.002, /*smooth_motion=*/true);
+    SolveOptions o;
+    o.min_visibility = 0.0;
+    o.smoothness = 0.2;
+    ASSERT_TRUE(take->session.set_solve_options(o).ok());
+    IdentityOptions io;
+    IdentityReport rep;
+    ASSERT_TRUE(take->session.estimate_identity(io, &rep).ok());
+    ASSERT_TRUE(take->session.solve_range(0, kFrames).ok());
+    ASSERT_TRUE(take->session.smooth_sweep(0, kFrames, true, 1.0).ok());
+    ASSERT_TRUE(take->session.set_correction(20, take->truth.col(20).data()).ok());
+    ASSERT_TRUE(take->session.set_correction(70, take->truth.col(70).data()).ok());
+    TeachReport taught;
+    bool resolve = false;
+    ASSERT_TRUE(take->session.teach(TeachOptions(), &taught, &resolve).ok());
+    ASSERT_TRUE(resolve);
+  }
+  const auto sweep_part = [](Session& s, int first, int count) {
+    ASSERT_TRUE(s.set_resolve_part(first, count).ok());
+    ASSERT_TRUE(s.smooth_sweep(first, count, true, 1.8).ok());
+    ASSERT_TRUE(s.smooth_sweep(first, count, false, 1.0).ok());
+  };
+  // One session, part after part.
+  sweep_part(one.session, 0, kHalf);
+  sweep_part(one.session, kHalf, kFrames - kHalf);
+  ASSERT_TRUE(one.session.set_resolve_part(0, 0).ok());
+  // Two sessions at once, the second part handed back to the first.
+  sweep_part(first_half.session, 0, kHalf);
+  sweep_part(second_half.session, kHalf, kFrames - kHalf);
+  const int size = second_half.session.frame_state_size();
+  ASSERT_EQ(size, second_half.session.slider_count() + Session::kFrameStateExtra);
+  std::vector<double> state(static_cast<size_t>(size) * (kFrames - kHalf));
+  ASSERT_TRUE(second_half.session.frame_state(kHalf, kFrames - kHalf, state.data()).ok());
+  ASSERT_TRUE(first_half.session.set_frame_state(kHalf, kFrames - kHalf, state.data(), 7).ok());
+  EXPECT_EQ((first_half.session.automatic_curves() - one.session.automatic_curves()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((first_half.session.frame_energies() - one.session.frame_energies()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((first_half.session.head_rotations() - one.session.head_rotations()).cwiseAbs().maxCoeff(), 0.0);
+  // Without parts the second half sees the first half's new frames at the seam: not what the sessions give apart.
+  ASSERT_TRUE(seamless.session.smooth_sweep(0, kHalf, true, 1.8).ok());
+  ASSERT_TRUE(seamless.session.smooth_sweep(0, kHalf, false, 1.0).ok());
+  ASSERT_TRUE(seamless.session.smooth_sweep(kHalf, kFrames - kHalf, true, 1.8).ok());
+  ASSERT_TRUE(seamless.session.smooth_sweep(kHalf, kFrames - kHalf, false, 1.0).ok());
+  const double seam = (seamless.session.automatic_curves() - one.session.automatic_curves()).cwiseAbs().maxCoeff();
+  std::printf("parts: the seam rule moves the curves by at most %.2e\n", seam);
+  EXPECT_GT(seam, 0.0);
+  EXPECT_LT(seam, 0.05);
+
+  // What is wrong is named, and changes nothing.
+  const Eigen::MatrixXd before = first_half.session.automatic_curves();
+  state[3] = std::numeric_limits<double>::quiet_NaN();
+  const Status nan = first_half.session.set_frame_state(kHalf, kFrames - kHalf, state.data(), 0);
+  EXPECT_EQ(nan.code, StatusCode::kInvalidArgument);
+  EXPECT_NE(nan.message.find("frame 45, value 3 is not a finite number"), std::string::npos) << nan.message;
+  EXPECT_EQ((first_half.session.automatic_curves() - before).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(first_half.session.frame_state(80, 20, state.data()).code, StatusCode::kInvalidArgument);
+  EXPECT_EQ(first_half.session.set_resolve_part(-1, 5).code, StatusCode::kInvalidArgument);
+  ActorTake untaught;
+  untaught.make(kFrames, 0.25, 0.05);
+  ASSERT_TRUE(untaught.session.solve_range(0, kFrames).ok());
+  const Status early = untaught.session.set_frame_state(kHalf, 1, state.data() + size, 0);
+  EXPECT_EQ(early.code, StatusCode::kNotReady);
+  EXPECT_NE(early.message.find("only after teach"), std::string::npos) << early.message;
 }
 
 TEST(Identity, NamesWhatIsWrong) {

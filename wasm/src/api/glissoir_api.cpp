@@ -442,6 +442,30 @@ int gl_session_resolve_range(gl_session* s, int first, int count) {
   return report(s, s->session.resolve_range(first, count));
 }
 
+int gl_session_set_resolve_part(gl_session* s, int first, int count) {
+  const Status st = range_fits("re-solve part", first, count);
+  if (!st.ok()) return report(s, st);
+  return report(s, s->session.set_resolve_part(first, count));
+}
+
+int gl_session_frame_state_size(const gl_session* s) { return s ? s->session.frame_state_size() : 0; }
+
+int gl_session_frame_state(gl_session* s, int first, int count, double* out) {
+  Status st = nonnull("frame state", {{"out", out}});
+  if (st.ok()) st = range_fits("frame state", first, count);
+  if (!st.ok()) return report(s, st);
+  return report(s, s->session.frame_state(first, count, out));
+}
+
+int gl_session_set_frame_state(gl_session* s, int first, int count, const double* in, double iterations) {
+  Status st = nonnull("frame state", {{"in", in}});
+  if (st.ok()) st = range_fits("frame state", first, count);
+  if (st.ok() && !(iterations >= 0.0 && iterations < 9e15))
+    st = Status::Error(StatusCode::kInvalidArgument, "frame state: iterations must be a count >= 0");
+  if (!st.ok()) return report(s, st);
+  return report(s, s->session.set_frame_state(first, count, in, static_cast<long long>(iterations)));
+}
+
 int gl_session_fit_residuals(gl_session* s, int blended, double* out) {
   Status st = nonnull("fit residuals", {{"out", out}});
   if (st.ok()) st = ready(s, "fit residuals");

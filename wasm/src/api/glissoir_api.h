@@ -147,6 +147,16 @@ int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned c
 int gl_session_teach(gl_session* s, int mode, double prior_weight, double* out);
 // After gl_session_teach: the fast solve of [first, first + count) again, each frame from its own current sliders.
 int gl_session_resolve_range(gl_session* s, int first, int count);
+// The part of the take the next re-solve calls work on (core/session.h set_resolve_part): neighbours outside it are
+// read from the solve the keys teach from, so parts re-solved by separate sessions give what one session gives
+// part by part. count 0: no part.
+int gl_session_set_resolve_part(gl_session* s, int first, int count);
+// Doubles per frame of gl_session_frame_state: n sliders, 12 pose values, 2 energies.
+int gl_session_frame_state_size(const gl_session* s);
+// Frames [first, first + count) into out (count x frame_state_size doubles), and back (after teach), with the
+// iterations the other session spent on them.
+int gl_session_frame_state(gl_session* s, int first, int count, double* out);
+int gl_session_set_frame_state(gl_session* s, int first, int count, const double* in, double iterations);
 // Per frame (p doubles into out), the RMS distance per point between the rigidly aligned target and the model at the
 // automatic curves (blended = 0) or the curves with the corrections blended in (1); NaN for frames under 3 points.
 int gl_session_fit_residuals(gl_session* s, int blended, double* out);

@@ -31,6 +31,9 @@ Status Session::set_rig_space(int k, int n, const int* state_offsets, const doub
   fast_ready_ = false;
   observability_ready_ = false;
   has_neutral_ = false;
+  has_base_ = taught_ = false;
+  reference_count_ = 0;
+  part_count_ = 0;
   track_.resize(0, 0);
   return Status::Ok();
 }
@@ -46,6 +49,7 @@ Status Session::set_zones(int zone_count, const int* point_zone, const std::vect
   fast_ready_ = false;
   observability_ready_ = false;
   has_neutral_ = false;
+  reference_count_ = 0;  // the reference block realigns per zone: begin it again with these
   return Status::Ok();
 }
 
@@ -92,6 +96,10 @@ Status Session::set_performance(int k, int p, const float* positions) {
   held_.assign(p, 0);
   corrections_.reset(nullptr, nullptr, space_.slider_count);
   has_base_ = taught_ = false;
+  // A reference block begun on the old take names its frames: begin again (found by c_abi_random_test: a shorter
+  // take, then reference_iterate, wrote past the curves).
+  reference_count_ = 0;
+  part_count_ = 0;
   return Status::Ok();
 }
 
@@ -299,9 +307,73 @@ Status Session::resolve_range(int first, int count) {
     // Its own earlier pose too (the base solve's): with the sliders, most of the answer already.
     if (poses_.col(t).head<9>().squaredNorm() > 0.0)
       fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
-    solve_fast_frame(t, has_previous && smoothness() > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
+    solve_fast_frame(t, has_previous && smoothness() > 0.0 ? neighbour_sliders(t - 1) : nullptr, 1.0);
   }
   fast_.set_iteration_cap(0);
+  return Status::Ok();
+}
+
+const double* Session::neighbour_sliders(int u) const {
+  const bool outside = has_base_ && part_count_ > 0 && (u < part_first_ || u >= part_first_ + part_count_);
+  return outside ? base_curves_.col(u).data() : curves_.col(u).data();
+}
+
+Status Session::set_resolve_part(int first, int count) {
+  if (count != 0) {
+    Status st = need_frames("re-solve part", first, count);
+    if (!st.ok()) return st;
+  }
+  part_first_ = count == 0 ? 0 : first;
+  part_count_ = count;
+  // Afresh, as a session re-solving only this part starts (its linearisation and pose do not come from the frame
+  // another part ended on).
+  fast_ready_ = false;
+  return Status::Ok();
+}
+
+Status Session::frame_state(int first, int count, double* out) const {
+  Status st = need_frames("frame state", first, count);
+  if (!st.ok()) return st;
+  const int n = space_.slider_count, size = frame_state_size();
+  for (int c = 0; c < count; ++c) {
+    double* o = out + static_cast<size_t>(c) * size;
+    const int t = first + c;
+    for (int j = 0; j < n; ++j) o[j] = curves_(j, t);
+    for (int r = 0; r < 12; ++r) o[n + r] = poses_(r, t);
+    o[n + 12] = frame_energy_(0, t);
+    o[n + 13] = frame_energy_(1, t);
+  }
+  return Status::Ok();
+}
+
+Status Session::set_frame_state(int first, int count, const double* in, long long iterations) {
+  Status st = need_frames("frame state", first, count);
+  if (!st.ok()) return st;
+  if (!taught())
+    return Status::Error(StatusCode::kNotReady, "frame state: a part re-solved elsewhere comes back only after teach");
+  const int n = space_.slider_count, size = frame_state_size();
+  // Checked whole before anything is written: a bad part changes nothing.
+  for (int c = 0; c < count; ++c) {
+    const double* v = in + static_cast<size_t>(c) * size;
+    const std::string where = "frame state: frame " + std::to_string(first + c);
+    for (int i = 0; i < size; ++i)
+      if (!std::isfinite(v[i])) return Status::Error(StatusCode::kInvalidArgument, where + ", value " + std::to_string(i) + " is not a finite number");
+    const Eigen::Map<const Eigen::Matrix3d> rotation(v + n);
+    // A frame never posed (held, or solved without the pose stage) keeps a zero pose; otherwise a rotation.
+    const bool unposed = rotation.squaredNorm() == 0.0;
+    if (!unposed && (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm() > 1e-6)
+      return Status::Error(StatusCode::kInvalidArgument, where + ": its pose is not a rotation");
+    if (v[n + 12] < 0.0 || v[n + 13] < 0.0) return Status::Error(StatusCode::kInvalidArgument, where + ": a negative energy");
+  }
+  for (int c = 0; c < count; ++c) {
+    const double* v = in + static_cast<size_t>(c) * size;
+    const int t = first + c;
+    for (int j = 0; j < n; ++j) curves_(j, t) = space_.clamp(j, v[j]);
+    for (int r = 0; r < 12; ++r) poses_(r, t) = v[n + r];
+    frame_energy_(0, t) = v[n + 12];
+    frame_energy_(1, t) = v[n + 13];
+  }
+  iterations_ += std::max(0LL, iterations);
   return Status::Ok();
 }
 
@@ -364,7 +436,7 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
     int m = 0;
     for (const int u : {t - 1, t + 1}) {
       if (u < 0 || u >= p || !solved_[u] || held_[u]) continue;
-      anchor_ += curves_.col(u);
+      anchor_ += Eigen::Map<const Eigen::VectorXd>(neighbour_sliders(u), space_.slider_count);
       ++m;
     }
     if (m == 0) continue;

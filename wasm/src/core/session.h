@@ -107,6 +107,19 @@ class Session {
   // (after teach: the base solve, close to the answer), the causal smoothing anchor as solve_range's.
   Status resolve_range(int first, int count);
   bool taught() const { return has_base_ && taught_; }
+  // Parts of a re-solve after teach (beyond the thesis): the take re-solved in independent parts, each by its own
+  // session at the same time (the worker and its helper worker) or one after another in one session, with the same
+  // result bit for bit: while a part is set, a frame's neighbour outside it is read from the solve the keys teach
+  // from (the base), never from a part re-solved before, and the fast solver starts afresh, as a session that
+  // re-solves only this part would. count 0: no part (the whole take, one seam-free re-solve).
+  Status set_resolve_part(int first, int count);
+  // Per frame of [first, first + count): its sliders (N), whole-face pose (12: the rotation column-major, then the
+  // translation) and energies (2: fixed, realigned target), frame_state_size() doubles per frame; set_frame_state
+  // (after teach) puts a part another session re-solved into this one and adds its iterations to the summary.
+  static constexpr int kFrameStateExtra = 14;
+  int frame_state_size() const { return slider_count() + kFrameStateExtra; }
+  Status frame_state(int first, int count, double* out) const;
+  Status set_frame_state(int first, int count, const double* in, long long iterations);
   // Per frame, how far the model at `curves` (N by P: the automatic or the blended curves) is from the tracked
   // points: the RMS distance per valid point after the rigid fit of the frame's target onto f(S_t) + delta, rig
   // units; NaN for a frame with fewer than 3 points. What the error strip shows, for the curves the artist sees.
@@ -197,6 +210,9 @@ class Session {
   Eigen::VectorXd base_identity_;
   Eigen::MatrixXd base_curves_, base_energy_, base_poses_;
   double base_prior_scale_ = 1.0;
+  int part_first_ = 0, part_count_ = 0;  // set_resolve_part (count 0: none)
+  // Frame u's sliders as a neighbour in a re-solve: the base's when u lies outside the part being re-solved.
+  const double* neighbour_sliders(int u) const;
   std::string warnings_;
   int held_reported_ = 0;
 };

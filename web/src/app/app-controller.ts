@@ -42,8 +42,10 @@ export class AppController {
     if (this.solver) return;
     const store = appStore.getState();
     try {
-      const client: SolverClient = new SolverClient((message) =>
-        this.onSolverFatal ? this.onSolverFatal(message, client) : appStore.getState().setSolver({ state: 'error', message }),
+      const worker = new Worker(new URL('../solver/solver.worker.ts', import.meta.url), { type: 'module' });
+      const client: SolverClient = new SolverClient(
+        (message) => (this.onSolverFatal ? this.onSolverFatal(message, client) : appStore.getState().setSolver({ state: 'error', message })),
+        worker,
       );
       this.solver = client;
     } catch (error) {

@@ -9,7 +9,7 @@ import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { parseArgs } from 'node:util';
 import { DEFAULT_NEUTRAL, DEFAULT_TEACH_MODE, REALIGN_MODES, SOLVE_DEFAULTS, type RealignMode, type NeutralMethod, NEUTRAL_METHODS } from '../solver/glissoir-api';
-import { fastSolveSteps, resolveSteps, runFastSolveStep } from '../solver/fast-solve-steps';
+import { fastSolveSteps, resolveTake, runFastSolveStep } from '../solver/fast-solve-steps';
 import { loadFacecapCase, REPO_ROOT, weightMae } from '../solver/facecap-ground-truth';
 import type { RetargetPoints } from '../solver/retarget-input';
 import type { SolverSession } from '../solver/glissoir-api';
@@ -110,7 +110,7 @@ export function measureTeaching(session: SolverSession, frames: number, recorded
   const teachOnce = () => {
     const t0 = performance.now();
     const report = session.teach(DEFAULT_TEACH_MODE);
-    if (report.resolve) for (const step of resolveSteps(frames, 250, session.smoothness(), smoothSweeps)) runFastSolveStep(session, step);
+    if (report.resolve) resolveTake(session, 250, smoothSweeps);
     return (performance.now() - t0) / 1000;
   };
   const seconds: number[] = [];

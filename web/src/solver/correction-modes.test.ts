@@ -9,7 +9,7 @@
 // the re-solve moved them is printed beside).
 import { beforeAll, describe, expect, it } from 'vitest';
 import { makeActorCase } from './actor-cases';
-import { fastSolveSteps, resolveSteps, runFastSolveStep } from './fast-solve-steps';
+import { fastSolveSteps, resolveTake, runFastSolveStep } from './fast-solve-steps';
 import { loadFacecapCase, type FacecapCase } from './facecap-ground-truth';
 import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, type CorrectionMode, type GlissoirApi, type NeutralMethod, type SolveSettings, type SolverSession, type TeachMode } from './glissoir-api';
 import type { RetargetPoints } from './retarget-input';
@@ -49,7 +49,7 @@ function solvedSession(api: GlissoirApi, facecap: FacecapCase, points: RetargetP
 /** What the worker does after each edit: the keys teach, then the take is re-solved (or the base restored). */
 export function teachAndResolve(session: SolverSession, settings: SolveSettings, teach: TeachMode): void {
   const report = session.teach(teach);
-  if (report.resolve) for (const step of resolveSteps(session.frameCount, 500, session.smoothness(), settings.smoothSweeps)) runFastSolveStep(session, step);
+  if (report.resolve) resolveTake(session, 500, settings.smoothSweeps);
 }
 
 function measure(session: SolverSession, settings: SolveSettings, truth: Float64Array, n: number, p: number, mode: CorrectionMode, teach: TeachMode): ModeFigures {

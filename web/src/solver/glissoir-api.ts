@@ -539,4 +539,29 @@ export class SolverSession {
   resolveRange(first: number, count: number): void {
     this.check(this.api.raw._gl_session_resolve_range(this.ptr, first, count));
   }
+
+  /**
+   * The part of the take the next re-solve steps work on (core/session.h set_resolve_part): parts re-solved by
+   * separate sessions give, bit for bit, what one session gives part by part. count 0: no part.
+   */
+  setResolvePart(first: number, count: number): void {
+    this.check(this.api.raw._gl_session_set_resolve_part(this.ptr, first, count));
+  }
+
+  /** Doubles per frame of frameState: the sliders, 12 pose values, 2 energies. */
+  get frameStateSize(): number {
+    return this.api.raw._gl_session_frame_state_size(this.ptr);
+  }
+
+  /** Frames [first, first + count): sliders, whole-face pose and energies, frameStateSize doubles per frame. */
+  frameState(first: number, count: number): Float64Array {
+    return this.readDoubles(count * this.frameStateSize, (ptr) => this.api.raw._gl_session_frame_state(this.ptr, first, count, ptr));
+  }
+
+  /** After teach: a part another session re-solved, from its frameState, and the iterations it spent. */
+  setFrameState(first: number, count: number, state: Float64Array, iterations: number): void {
+    if (state.length !== count * this.frameStateSize)
+      throw new SolverError(5, `frame state: ${state.length} values for ${count} frames (expected ${count * this.frameStateSize})`);
+    this.withHeap([state], (p) => this.check(this.api.raw._gl_session_set_frame_state(this.ptr, first, count, p[0], iterations)));
+  }
 }

@@ -43,8 +43,23 @@ export interface TeachResponse extends CurvesPayload {
   /** Where those went, milliseconds: the keys' offset, the re-solve of the take, the corrected curves and the
    *  residual strip computed for the answer. */
   phases: { teachMs: number; resolveMs: number; blendMs: number; residualsMs: number };
+  /** The helper worker re-solved part of the take beside the worker (otherwise the worker did all of it). */
+  helperUsed: boolean;
   /** A newer edit cancelled it: the curves are those of the last finished state and must not be shown. */
   cancelled: boolean;
+}
+
+/** The helper worker's part of a re-solve after keys taught (solver-service.ts ResolveHelper). */
+export interface TeachPartResponse {
+  /** The solve it taught from and its keys (solver-service.ts teachFingerprint): the worker takes the part only when
+   *  they are its own. */
+  fingerprint: number[];
+  /** false: the keys restored the base solve, nothing to re-solve. */
+  resolved: boolean;
+  cancelled: boolean;
+  /** The part's frames, SolverSession.frameState. */
+  state: Float64Array;
+  iterations: number;
 }
 
 export interface SolveResponse extends CurvesPayload {
@@ -95,6 +110,11 @@ export interface SolverRequests {
   clearCorrections: { request: Record<string, never>; response: CurvesPayload };
   /** Keys teach the solve (after a fast solve): the actor's offset from the keys, then the take re-solved. */
   teach: { request: { mode: TeachMode; chunkFrames?: number }; response: TeachResponse };
+  /** Whether the worker has its helper (resolve-helper.ts) and uses it, and whether the helper is still busy with a
+   *  solve. `enabled` switches its use (the benchmark spec times a re-solve with it and without it, in one run). */
+  helperStatus: { request: { enabled?: boolean }; response: { helper: boolean; enabled: boolean; behind: boolean } };
+  /** To the helper worker: teach with the same keys, then re-solve only `part` (solver-service.ts ResolveHelper). */
+  teachPart: { request: { mode: TeachMode; part: { first: number; count: number }; chunkFrames: number }; response: TeachPartResponse };
   setCorrectionOptions: { request: { mode: CorrectionMode; threshold: number; widthFrames: number; radiusScale: number }; response: CurvesPayload };
 }
 

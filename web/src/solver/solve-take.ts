@@ -3,7 +3,7 @@
 // and the tests call it with a GlissoirApi they loaded; the worker runs the same steps chunk by chunk.
 import type { RigSpace } from '../domain/rig-space';
 import { DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, type CorrectionMode, type TeachMode, type TeachReport, type GlissoirApi, type IdentityReport, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolveSummary, type SolverSession } from './glissoir-api';
-import { fastSolveSteps, resolveSteps, runFastSolveStep } from './fast-solve-steps';
+import { fastSolveSteps, resolveTake, runFastSolveStep } from './fast-solve-steps';
 import type { RetargetPoints } from './retarget-input';
 
 export interface SolveTakeOptions {
@@ -119,7 +119,7 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
     const t3 = performance.now();
     if (settings.method === 'fast' && teachMode !== 'off' && session.correctionCount() > 0) {
       teach = session.teach(teachMode);
-      if (teach.resolve) for (const step of resolveSteps(frames, options.chunkFrames ?? 500, session.smoothness(), settings.smoothSweeps)) runFastSolveStep(session, step);
+      if (teach.resolve) resolveTake(session, options.chunkFrames ?? 500, settings.smoothSweeps);
     }
     const teachSeconds = (performance.now() - t3) / 1000;
     const automatic = session.curves();

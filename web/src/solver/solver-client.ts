@@ -14,8 +14,10 @@ export class SolverClient {
   private nextId = 1;
   private fatal: string | null = null;
 
-  constructor(private readonly onFatal: (message: string) => void) {
-    this.worker = new Worker(new URL('./solver.worker.ts', import.meta.url), { type: 'module' });
+  /** worker: the solver worker (app-controller.ts starts it), or the helper worker the solver worker starts
+   * (resolve-helper.ts); not started here, or the solver worker's bundle would hold a worker starting itself. */
+  constructor(private readonly onFatal: (message: string) => void, worker: Worker) {
+    this.worker = worker;
     this.worker.onmessage = (event: MessageEvent<WorkerMessage>) => this.receive(event.data);
     this.worker.onerror = (event: ErrorEvent) => {
       // A module worker that fails to load reports no message: say so instead of showing nothing.

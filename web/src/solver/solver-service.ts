@@ -2,8 +2,8 @@
 // solver.worker.ts is only the message shell around it. One session per service.
 import { SOLVE_DEFAULTS, type GlissoirApi, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolverSession } from './glissoir-api';
 import { prepareIdentity } from './solve-take';
-import { fastSolveSteps, resolveSteps, runFastSolveStep } from './fast-solve-steps';
-import type { CurvesPayload, SolverRequests, SolverRequestType, TeachResponse } from './protocol';
+import { fastSolveSteps, resolveParts, resolveSteps, runFastSolveStep, type FramePart } from './fast-solve-steps';
+import type { CurvesPayload, SolverRequests, SolverRequestType, TeachPartResponse, TeachResponse } from './protocol';
 
 /** What a running request may use: progress reports, a cancel flag, and a pause that lets messages in. */
 export interface RequestContext {
@@ -22,6 +22,25 @@ type Handlers = {
 
 const NO_CONTEXT: RequestContext = { onProgress: () => {}, isCancelled: () => false, yieldToMessages: async () => {} };
 
+/**
+ * A second session that has been given every request this one has (resolve-helper.ts: the helper worker) and so
+ * holds the same solve: it re-solves one part of the take after keys taught while this session re-solves the other.
+ * null when it cannot answer (not started, behind, failed): the part is then re-solved here, with the same result.
+ */
+export interface ResolveHelper {
+  teachPart(request: SolverRequests['teachPart']['request']): Promise<TeachPartResponse> | null;
+  /** Still busy with a long request (a solve) the worker has finished: not asked for a part. */
+  readonly behind: boolean;
+  /** A newer edit cancelled the teach: the helper drops its part too. */
+  cancelTeachPart(): void;
+}
+
+/** What says two sessions teach from the same solve: the base's energies (teach restores them) and the keys. */
+function teachFingerprint(s: SolverSession): number[] {
+  const summary = s.summary();
+  return [summary.energyFixed, summary.energyRealigned, summary.framesSolved, s.correctionCount()];
+}
+
 export class SolverService {
   private session: SolverSession | null = null;
   /** The method of the session's last neutral estimate (refineNeutral moves that neutral). */
@@ -29,7 +48,33 @@ export class SolverService {
   /** The settings of the session's last solve (teach re-solves with them). */
   private applied: SolveSettings | null = null;
 
+  private helper: ResolveHelper | null = null;
+  private helperEnabled = true;
+
   constructor(private readonly api: GlissoirApi) {}
+
+  /** The worker gives its helper here (solver.worker.ts); without one, every part is re-solved in this session. */
+  attachHelper(helper: ResolveHelper | null): void {
+    this.helper = helper;
+  }
+
+  /**
+   * Re-solves one part after teach, chunk by chunk with a pause for messages between chunks; false when a newer
+   * edit cancelled it.
+   */
+  private async resolvePart(s: SolverSession, part: FramePart, chunkFrames: number, smoothSweeps: number, context: RequestContext): Promise<boolean> {
+    s.setResolvePart(part.first, part.count);
+    try {
+      for (const step of resolveSteps(part, chunkFrames, s.smoothness(), smoothSweeps)) {
+        runFastSolveStep(s, step);
+        await context.yieldToMessages();
+        if (context.isCancelled()) return false;
+      }
+      return true;
+    } finally {
+      s.setResolvePart(0, 0);
+    }
+  }
 
   private need(): SolverSession {
     if (!this.session) throw new Error('solver: open a rig space first');
@@ -45,6 +90,10 @@ export class SolverService {
 
   private readonly handlers: Handlers = {
     hello: () => ({ version: this.api.version(), build: this.api.buildInfo() }),
+    helperStatus: ({ enabled }) => {
+      if (enabled !== undefined) this.helperEnabled = enabled;
+      return { helper: this.helper !== null, enabled: this.helperEnabled, behind: this.helper?.behind ?? false };
+    },
     fitSimilarity: ({ src, dst, allowScale }) => this.api.fitSimilarity(src, dst, allowScale),
     openRigSpace: ({ space }) => {
       this.session?.dispose();
@@ -137,19 +186,35 @@ export class SolverService {
       const taught = performance.now();
       let cancelled = false;
       let resolveMs = 0;
+      let helperUsed = false;
       if (report.resolve) {
-        // The same steps as the solve, the first pass warm-started per frame from the solve the keys teach from.
-        // Chunks small enough that a newer edit's cancel is read within a few tens of milliseconds.
-        for (const step of resolveSteps(s.frameCount, chunkFrames ?? 250, s.smoothness(), settings.smoothSweeps)) {
-          const start = performance.now();
-          runFastSolveStep(s, step);
-          resolveMs += performance.now() - start;
-          await context.yieldToMessages();
-          if (context.isCancelled()) {
+        // The take in its parts (fast-solve-steps.ts resolveParts): the helper re-solves the last while this session
+        // re-solves the others, each part from the solve the keys teach from, so the curves are the same bit for
+        // bit whether the helper answered or the part was re-solved here. Chunks small enough that a newer edit's
+        // cancel is read within a few tens of milliseconds.
+        const start = performance.now();
+        const parts = resolveParts(s.frameCount);
+        const chunk = chunkFrames ?? 250;
+        const fingerprint = teachFingerprint(s);
+        const remotePart = parts.length > 1 ? parts[parts.length - 1] : null;
+        const remote = remotePart && this.helperEnabled ? (this.helper?.teachPart({ mode, part: remotePart, chunkFrames: chunk }) ?? null) : null;
+        const local = remote ? parts.slice(0, -1) : parts;
+        for (const part of local) {
+          if (!(await this.resolvePart(s, part, chunk, settings.smoothSweeps, context))) {
             cancelled = true;
             break;
           }
         }
+        if (remote && remotePart) {
+          if (cancelled) this.helper?.cancelTeachPart();
+          const answer = await remote.catch(() => null);
+          if (!cancelled && context.isCancelled()) cancelled = true;
+          const usable = answer && answer.resolved && !answer.cancelled && answer.fingerprint.every((v, i) => Object.is(v, fingerprint[i]));
+          if (!cancelled && usable) s.setFrameState(remotePart.first, remotePart.count, answer.state, answer.iterations);
+          else if (!cancelled && !(await this.resolvePart(s, remotePart, chunk, settings.smoothSweeps, context))) cancelled = true;
+          helperUsed = !cancelled && !!usable;
+        }
+        resolveMs = performance.now() - start;
       }
       const beforeBlend = performance.now();
       const payload = this.curvesPayload(t0);
@@ -167,8 +232,19 @@ export class SolverService {
         summary: s.summary(),
         seconds: (end - t0) / 1000,
         phases: { teachMs: taught - t0, resolveMs, blendMs: beforeResiduals - beforeBlend, residualsMs: end - beforeResiduals },
+        helperUsed,
         cancelled,
       };
+    },
+    teachPart: async ({ mode, part, chunkFrames }, context): Promise<TeachPartResponse> => {
+      const s = this.need();
+      if (!this.applied) throw new Error('teach: solve the take first');
+      const report = s.teach(mode);
+      const fingerprint = teachFingerprint(s);
+      if (!report.resolve) return { fingerprint, resolved: false, cancelled: false, state: new Float64Array(0), iterations: 0 };
+      const before = s.summary().iterations;
+      const done = await this.resolvePart(s, part, chunkFrames, this.applied.smoothSweeps, context);
+      return { fingerprint, resolved: true, cancelled: !done, state: done ? s.frameState(part.first, part.count) : new Float64Array(0), iterations: s.summary().iterations - before };
     },
     setCorrection: ({ frame, values }) => {
       const since = performance.now();

@@ -1,69 +1,36 @@
 /// <reference lib="webworker" />
-// The solver Web Worker: loads the WASM module once and answers typed requests (protocol.ts) through SolverService.
-// Requests run one at a time, in order; a cancel message marks the running one, which checks it between chunks.
+// The solver Web Worker: loads the WASM module once and answers typed requests (protocol.ts) through SolverService
+// (worker-loop.ts). It starts a helper worker (solver-helper.worker.ts, resolve-helper.ts) that gets every request
+// changing the session and re-solves half of the take after keys taught, beside this one.
 import createGlissoirModule from '../wasm-build/glissoir.js';
 import { GlissoirApi } from './glissoir-api';
-import { transferablesOf, type RequestMessage, type ToWorkerMessage, type WorkerMessage } from './protocol';
+import { MirroredHelper } from './resolve-helper';
+import { SolverClient } from './solver-client';
 import { SolverService } from './solver-service';
+import { runWorkerLoop } from './worker-loop';
 
 const scope = self as unknown as DedicatedWorkerGlobalScope;
-const post = (message: WorkerMessage, transfer: Transferable[] = []) => scope.postMessage(message, transfer);
 
-const ready: Promise<SolverService> = createGlissoirModule({ printErr: (t) => console.warn(`[solver] ${t}`) }).then(
-  (raw) => new SolverService(new GlissoirApi(raw)),
-);
-ready.catch((error: unknown) => post({ kind: 'fatal', message: `could not load the WASM solver: ${String(error)}` }));
-
-const cancelled = new Set<number>();
-let queue: Promise<void> = Promise.resolve();
-
-// A macrotask boundary: lets queued messages (cancel) be dispatched before the next chunk.
-// Between chunks the worker lets the messages that came meanwhile (a cancel) run. A MessageChannel task, not
-// setTimeout(0): nested timers are clamped to 4 ms, which over the 21 chunks of a 5,220-frame re-solve cost
-// about 150 ms (measured with TeachResponse.phases).
-const yieldChannel = new MessageChannel();
-const yieldQueue: (() => void)[] = [];
-yieldChannel.port1.onmessage = () => yieldQueue.shift()?.();
-const yieldToMessages = () =>
-  new Promise<void>((resolve) => {
-    yieldQueue.push(resolve);
-    yieldChannel.port2.postMessage(null);
-  });
-
-async function run(message: RequestMessage): Promise<void> {
-  let service: SolverService;
+/** The helper, or null where a worker cannot start one (the take is then re-solved here alone, the same curves). */
+function startHelper(): MirroredHelper | null {
   try {
-    service = await ready;
+    const worker = new Worker(new URL('./solver-helper.worker.ts', import.meta.url), { type: 'module', name: 'glissoir-solver-helper' });
+    const client = new SolverClient((message) => console.warn(`[solver] the helper stopped: ${message}`), worker);
+    return new MirroredHelper({ request: (type, payload, transfer, signal) => client.request(type, payload, transfer, undefined, signal) });
   } catch (error) {
-    post({ kind: 'error', id: message.id, message: `solver not loaded: ${String(error)}` });
-    return;
-  }
-  try {
-    const payload = await service.handle(message.type, message.payload as never, {
-      onProgress: (done, total, framesPerSecond) => post({ kind: 'progress', id: message.id, done, total, framesPerSecond }),
-      isCancelled: () => cancelled.has(message.id),
-      yieldToMessages,
-    });
-    post({ kind: 'response', id: message.id, type: message.type, payload }, transferablesOf(payload));
-  } catch (error) {
-    post({ kind: 'error', id: message.id, message: error instanceof Error ? error.message : String(error) });
-  } finally {
-    cancelled.delete(message.id);
+    console.warn(`[solver] no helper worker: ${String(error)}`);
+    return null;
   }
 }
 
-scope.onmessage = (event: MessageEvent<ToWorkerMessage>) => {
-  const message = event.data;
-  if (message.kind === 'cancel') {
-    cancelled.add(message.id);
-    return;
-  }
-  // Test hook (e2e/project.spec.ts): an uncaught error from a timer, as a crash in the WASM glue would raise.
-  if ((message as { kind: string }).kind === 'crash-for-test') {
-    setTimeout(() => {
-      throw new Error('worker crash requested by the test hook');
-    });
-    return;
-  }
-  queue = queue.then(() => run(message));
-};
+const helper = startHelper();
+const ready: Promise<SolverService> = createGlissoirModule({ printErr: (t) => console.warn(`[solver] ${t}`) }).then((raw) => {
+  const service = new SolverService(new GlissoirApi(raw));
+  service.attachHelper(helper);
+  return service;
+});
+
+runWorkerLoop(scope, ready, {
+  beforeRequest: (message) => helper?.mirror(message.id, message.type, message.payload),
+  onCancel: (id) => helper?.cancel(id),
+});

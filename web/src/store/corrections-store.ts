@@ -76,7 +76,7 @@ export interface CorrectionsState {
    */
   teachPending: boolean;
   /** What the last teaching did, and how long the teach and re-solve took in the worker and end to end (ms). */
-  lastTeach: (TeachReport & { solverMs: number; phases?: TeachPhases; ms: number }) | null;
+  lastTeach: (TeachReport & { solverMs: number; phases?: TeachPhases; helperUsed?: boolean; ms: number }) | null;
   /**
    * How much the last edit moved each frame: max over sliders of |curves after - curves before| (the instant blend,
    * then the re-solved take), shown in the key track. Null before any edit.
@@ -108,7 +108,7 @@ export interface CorrectionsState {
   setBlendPending(pending: boolean): void;
   setTeachPending(pending: boolean): void;
   /** What the keys taught, and the keys' reach as the re-solved take's blend computed it. */
-  setTeachResult(result: (TeachReport & { solverMs: number; phases?: TeachPhases; ms: number }) | { error: string }, influence?: KeyInfluence[]): void;
+  setTeachResult(result: (TeachReport & { solverMs: number; phases?: TeachPhases; helperUsed?: boolean; ms: number }) | { error: string }, influence?: KeyInfluence[]): void;
   setMoved(moved: Float32Array | null): void;
 }
 

@@ -1,6 +1,8 @@
 // window.__glissoir.project: the project file, autosave, app-wide history and solver supervisor, for e2e tests.
 import { projectController } from '../app/project-controller';
 import { solverSupervisor } from '../app/solver-supervisor';
+import { appController } from '../app/app-controller';
+import type { SolverClient } from '../solver/solver-client';
 import { historyStore } from '../project/edit-history';
 import { projectStore } from '../project/project-store';
 import type { Performance } from '../domain/performance';
@@ -52,6 +54,8 @@ export function projectTestApi() {
     undo: () => projectController.step('undo'),
     redo: () => projectController.step('redo'),
     crashSolver: () => solverSupervisor.crashForTest(),
+    /** The solver worker's helper (resolve-helper.ts): started, used, still busy with a solve; `enabled` switches its use. */
+    solverHelper: (enabled?: boolean) => (appController.solver as SolverClient | null)?.request('helperStatus', enabled === undefined ? {} : { enabled }) ?? null,
     supervisor: () => ({ ...solverSupervisor.stats }),
     loadStretchedTake,
     /** Chromium's JS heap in use (bytes), or null elsewhere. */

@@ -211,7 +211,7 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
   // (The redraw figure stays the instant blend's: this second state is timed by lastTeach.)
   timelineStore.getState().setTaught(solved, Float32Array.from(result.residuals), curves, result.corrections > 0 ? Float32Array.from(result.mask) : null);
   correctionsStore.getState().setMoved(movedPerFrame(before, result.curves, owner.shape.sliderNames.length));
-  correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, phases: result.phases, ms: performance.now() - started }, result.influence);
+  correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, phases: result.phases, helperUsed: result.helperUsed, ms: performance.now() - started }, result.influence);
   if (edit === editCount) correctionsStore.getState().setTeachPending(false);
 }
 

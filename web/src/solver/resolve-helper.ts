@@ -1,0 +1,78 @@
+// The solver worker's helper (beyond the thesis; the corrections issue asks a key's whole-take update back within a
+// second for 5,220 frames): a second worker with its own session, given every request that changes the session in
+// the same order as the worker handles them, so that it holds the same solve bit for bit. After keys taught, it
+// re-solves the last part of the take (fast-solve-steps.ts resolveParts) while the worker re-solves the first: the
+// re-solve's time halves on a machine with two cores or more. The helper is never trusted blindly: it answers only
+// when it has done every request before, and the worker takes its part only when the solve it taught from is the
+// worker's own (solver-service.ts teachFingerprint); otherwise the worker re-solves that part itself, with the same
+// curves, so the helper changes how fast the answer comes, never what it is.
+import type { ResolveHelper } from './solver-service';
+import { transferablesOf, type SolverRequests, type SolverRequestType } from './protocol';
+
+/** The requests that change a session's state: the helper gets each, in order. */
+export const MIRRORED_REQUESTS: ReadonlySet<SolverRequestType> = new Set<SolverRequestType>([
+  'openRigSpace',
+  'loadPerformance',
+  'estimateNeutral',
+  'solve',
+  'setCorrection',
+  'removeCorrection',
+  'clearCorrections',
+  'setCorrectionOptions',
+]);
+
+/** The mirrored requests that take long (a solve): while one runs on the helper it is behind, and not asked. The
+ * others (a key set) take milliseconds, and the helper answers them before the part, in order. */
+const LONG_REQUESTS: ReadonlySet<SolverRequestType> = new Set<SolverRequestType>(['openRigSpace', 'loadPerformance', 'estimateNeutral', 'solve']);
+
+/** How the helper is reached: solver-client.ts over the helper worker, or a service in the same thread (tests). */
+export interface HelperTransport {
+  request<T extends SolverRequestType>(type: T, payload: SolverRequests[T]['request'], transfer: Transferable[], signal: AbortSignal): Promise<SolverRequests[T]['response']>;
+}
+
+export class MirroredHelper implements ResolveHelper {
+  /** Long mirrored requests the helper has not answered yet: while any is, it is behind and not asked for a part. */
+  private longPending = 0;
+  private readonly cancels = new Map<number, AbortController>();
+  private teachAbort: AbortController | null = null;
+
+  constructor(private readonly transport: HelperTransport) {}
+
+  /** Before the worker handles request `id`: the helper gets its own copy (the worker's arrays stay the worker's). */
+  mirror<T extends SolverRequestType>(id: number, type: T, payload: SolverRequests[T]['request']): void {
+    if (!MIRRORED_REQUESTS.has(type)) return;
+    const copy = structuredClone(payload);
+    const controller = new AbortController();
+    const long = LONG_REQUESTS.has(type);
+    this.cancels.set(id, controller);
+    if (long) this.longPending++;
+    this.transport
+      .request(type, copy, transferablesOf(copy), controller.signal)
+      // The worker reports the same refusal to the app; a helper that failed is caught by the fingerprint.
+      .catch(() => undefined)
+      .finally(() => {
+        if (long) this.longPending--;
+        this.cancels.delete(id);
+      });
+  }
+
+  /** The app cancelled request `id` (a solve): the helper's copy stops too. */
+  cancel(id: number): void {
+    this.cancels.get(id)?.abort();
+  }
+
+  /** Still busy with a solve (or another long request) the worker has finished. */
+  get behind(): boolean {
+    return this.longPending > 0;
+  }
+
+  teachPart(request: SolverRequests['teachPart']['request']): Promise<SolverRequests['teachPart']['response']> | null {
+    if (this.behind) return null;
+    this.teachAbort = new AbortController();
+    return this.transport.request('teachPart', request, [], this.teachAbort.signal);
+  }
+
+  cancelTeachPart(): void {
+    this.teachAbort?.abort();
+  }
+}
