@@ -25,6 +25,14 @@ export const MIRRORED_REQUESTS: ReadonlySet<SolverRequestType> = new Set<SolverR
  * others (a key set) take milliseconds, and the helper answers them before the part, in order. */
 const LONG_REQUESTS: ReadonlySet<SolverRequestType> = new Set<SolverRequestType>(['openRigSpace', 'loadPerformance', 'estimateNeutral', 'solve']);
 
+/**
+ * Takes longer than this are not given to the helper: its copy of the take and of every solve would double the
+ * memory and, on a machine with two cores, slow the solve the user waits for (a 100,000-frame take solved 2.3x slower
+ * with it here), while a key's re-solve of such a take takes many seconds either way. 20,000 frames: 5.5 minutes at
+ * 60 fps, longer than a take usually is.
+ */
+export const HELPER_MAX_FRAMES = 20_000;
+
 /** How the helper is reached: solver-client.ts over the helper worker, or a service in the same thread (tests). */
 export interface HelperTransport {
   request<T extends SolverRequestType>(type: T, payload: SolverRequests[T]['request'], transfer: Transferable[], signal: AbortSignal): Promise<SolverRequests[T]['response']>;
@@ -35,12 +43,17 @@ export class MirroredHelper implements ResolveHelper {
   private longPending = 0;
   private readonly cancels = new Map<number, AbortController>();
   private teachAbort: AbortController | null = null;
+  /** The take on the worker is too long for the helper (HELPER_MAX_FRAMES): nothing is mirrored until the next take. */
+  private offline = false;
 
   constructor(private readonly transport: HelperTransport) {}
 
   /** Before the worker handles request `id`: the helper gets its own copy (the worker's arrays stay the worker's). */
   mirror<T extends SolverRequestType>(id: number, type: T, payload: SolverRequests[T]['request']): void {
     if (!MIRRORED_REQUESTS.has(type)) return;
+    // A new rig always goes (the helper must not keep an old one); a take decides whether the helper follows.
+    if (type === 'loadPerformance') this.offline = (payload as SolverRequests['loadPerformance']['request']).frameCount > HELPER_MAX_FRAMES;
+    if (this.offline && type !== 'openRigSpace') return;
     const copy = structuredClone(payload);
     const controller = new AbortController();
     const long = LONG_REQUESTS.has(type);
@@ -67,7 +80,7 @@ export class MirroredHelper implements ResolveHelper {
   }
 
   teachPart(request: SolverRequests['teachPart']['request']): Promise<SolverRequests['teachPart']['response']> | null {
-    if (this.behind) return null;
+    if (this.behind || this.offline) return null;
     this.teachAbort = new AbortController();
     return this.transport.request('teachPart', request, [], this.teachAbort.signal);
   }

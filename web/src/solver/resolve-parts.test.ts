@@ -10,7 +10,7 @@ import { loadFacecapCase, weightMae, type FacecapCase } from './facecap-ground-t
 import { resolveParts, resolveSteps, runFastSolveStep } from './fast-solve-steps';
 import type { GlissoirApi } from './glissoir-api';
 import type { SolverRequests, SolverRequestType } from './protocol';
-import { MirroredHelper, type HelperTransport } from './resolve-helper';
+import { HELPER_MAX_FRAMES, MirroredHelper, type HelperTransport } from './resolve-helper';
 import { SolverService, type RequestContext } from './solver-service';
 import { loadGlissoirNode } from './wasm-node';
 
@@ -119,6 +119,22 @@ describe('the re-solve after keys taught, in two parts', () => {
     const distrusted = await stranger.worker.request('teach', { mode: 'points' });
     expect(distrusted.helperUsed).toBe(false);
     expect(Array.from(distrusted.automatic)).toEqual(Array.from(expected.automatic));
+  });
+
+  it('is not given a take longer than HELPER_MAX_FRAMES, and follows again with the next take', async () => {
+    const sent: string[] = [];
+    const helper = new MirroredHelper({ request: (type) => (sent.push(type), Promise.resolve(undefined as never)) });
+    const take = (frameCount: number) => ({ pointCount: 1, frameCount, positions: new Float32Array(3), pointZone: new Int32Array(1), zoneNames: ['all'] });
+    helper.mirror(1, 'openRigSpace', { space: facecap.space });
+    helper.mirror(2, 'loadPerformance', take(HELPER_MAX_FRAMES + 1));
+    helper.mirror(3, 'estimateNeutral', { method: 'actor' });
+    helper.mirror(4, 'openRigSpace', { space: facecap.space });
+    helper.mirror(5, 'solve', { settings: {} });
+    await Promise.resolve();
+    expect(helper.teachPart({ mode: 'points', part: { first: 0, count: 1 }, chunkFrames: 250 })).toBeNull();
+    helper.mirror(6, 'loadPerformance', take(HELPER_MAX_FRAMES));
+    helper.mirror(7, 'estimateNeutral', { method: 'actor' });
+    expect(sent).toEqual(['openRigSpace', 'openRigSpace', 'loadPerformance', 'estimateNeutral']);
   });
 
   it('costs nothing measurable at the seam against a re-solve in one piece (figures printed)', async () => {
