@@ -1,8 +1,11 @@
 // The built site as a static host serves it: dist/ under the sub-path /tools/glissoir/ (e2e/static-server.ts, no
 // server code, nothing at the host's root), the workflow's core path there — the demo rig and take, solve, export —
 // then the network cut (the server stopped and the browser offline) and the page reloaded: the service worker's
-// precache serves the whole app, the solver's WASM and the demo content, and the same path works again.
-import { downloadCsvExport, expect, test, watchConsole, type Page } from './support';
+// precache serves the whole app, the solver's WASM and the demo content, and the same path works again; and a
+// partner's path, offline: the studio's bundle (saved from the site before) opened, a frame keyed, a bundle saved.
+import { readFileSync } from 'node:fs';
+import { unzipSync } from 'fflate';
+import { callHook, downloadCsvExport, expect, test, watchConsole, type Page } from './support';
 import { DIST_DIR, serveStatic } from './static-server';
 
 // The other specs block service workers (playwright.config.ts); this one is about it.
@@ -22,7 +25,22 @@ async function loadSolveExport(page: Page): Promise<void> {
   await expect(page.getByTestId('export-report')).toContainText('100 frames × 52 sliders');
 }
 
-test('the built site runs under a sub-path, and offline once loaded', async ({ page, context }) => {
+async function saveBundle(page: Page, path: string): Promise<Buffer> {
+  const download = page.waitForEvent('download');
+  await page.getByTestId('bundle-save').click();
+  await (await download).saveAs(path);
+  return readFileSync(path);
+}
+
+/** The keys a bundle's project holds, by frame. */
+function bundleKeys(bundle: Buffer): number[] {
+  const entries = unzipSync(new Uint8Array(bundle));
+  const name = 'project.glissoir.json';
+  const project = JSON.parse(Buffer.from(entries[name]).toString('utf8')) as { corrections: { keys: { frame: number }[] } };
+  return project.corrections.keys.map((k) => k.frame);
+}
+
+test('the built site runs under a sub-path, and offline once loaded', async ({ page, context }, info) => {
   test.setTimeout(180_000);
   const server = await serveStatic(DIST_DIR, '/tools/glissoir/');
   const errors = watchConsole(page);
@@ -42,12 +60,28 @@ test('the built site runs under a sub-path, and offline once loaded', async ({ p
     const csp = await page.locator('meta[http-equiv="Content-Security-Policy"]').getAttribute('content');
     expect(csp).toContain("worker-src 'self'");
     expect(await page.locator('script:not([src])').count()).toBe(0);
+    // The studio's bundle, saved from the site, for the partner below.
+    await saveBundle(page, info.outputPath('studio.glissoir.zip'));
   } finally {
     await server.close();
   }
   await context.setOffline(true);
   await page.reload();
   await loadSolveExport(page);
+  // A partner with only this browser, offline: opens the studio's bundle, keys a frame, saves a bundle to send back.
+  await page.getByTestId('bundle-file-input').setInputFiles(info.outputPath('studio.glissoir.zip'));
+  // The solve on screen would be replaced: the app asks first.
+  await page.getByTestId('confirm-yes').click();
+  await expect(page.getByTestId('project-message')).toContainText('opened studio.glissoir.zip', { timeout: 30_000 });
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 60_000 });
+  await callHook(page, 'timeline', (t: { seek(frame: number): void }) => t.seek(30));
+  await callHook(page, null, (g: { setSlider(name: string, value: number): boolean }) => g.setSlider('jawOpen', 0.8));
+  await page.getByTestId('timeline-canvas').hover();
+  await page.keyboard.press('k');
+  await expect.poll(() => callHook(page, 'timeline', (t: { keys(): number[] }) => t.keys())).toEqual([30]);
+  await expect.poll(() => callHook(page, 'timeline', (t: { blendPending(): boolean }) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+  expect(bundleKeys(await saveBundle(page, info.outputPath('partner.glissoir.zip')))).toEqual([30]);
   // The face tracker's page is sandboxed (an opaque origin), which no service worker serves: offline, tracking says
   // so by name, and the take and video on screen stay (docs/tracking.md).
   await page.getByTestId('video-file-input').setInputFiles('../shared/data/video/single_face.mp4');
