@@ -34,12 +34,12 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 180_000 });
   expect(await timeline(page, (t) => t.take()?.frameCount)).toBe(5220);
-  // The worker's helper (resolve-helper.ts) is started and has done its copy of the solve: from now on each key's
-  // re-solve is shared with it (the curves are the same either way: resolve-parts.test.ts).
+  // The worker's helper (resolve-helper.ts; it would start at the first key) is started now and has done its copy of
+  // the solve: from now on each key's re-solve is shared with it (the same curves either way: resolve-parts.test.ts).
   type HelperStatus = { helper: boolean; enabled: boolean; behind: boolean };
   const helper = (enabled?: boolean) =>
     callHook(page, 'project', (p: { solverHelper(enabled?: boolean): Promise<HelperStatus> | null }, e: boolean | undefined) => p.solverHelper(e), enabled);
-  await expect.poll(() => helper(), { timeout: 180_000 }).toEqual({ helper: true, enabled: true, behind: false });
+  await expect.poll(() => helper(true), { timeout: 180_000 }).toEqual({ helper: true, enabled: true, behind: false });
 
   // Key, re-key and key again as an artist would: each edit is timed from its sending to the curve editor's draw.
   const edits = [

@@ -5,7 +5,8 @@
 // re-solve's time halves on a machine with two cores or more. The helper is never trusted blindly: it answers only
 // when it has done every request before, and the worker takes its part only when the solve it taught from is the
 // worker's own (solver-service.ts teachFingerprint); otherwise the worker re-solves that part itself, with the same
-// curves, so the helper changes how fast the answer comes, never what it is.
+// curves, so the helper changes how fast the answer comes, never what it is. It starts at the first key, and is then
+// given what the worker did since the rig was opened.
 import type { ResolveHelper } from './solver-service';
 import { transferablesOf, type SolverRequests, type SolverRequestType } from './protocol';
 
@@ -39,27 +40,60 @@ export interface HelperTransport {
 }
 
 export class MirroredHelper implements ResolveHelper {
+  private transport: HelperTransport | null = null;
   /** Long mirrored requests the helper has not answered yet: while any is, it is behind and not asked for a part. */
   private longPending = 0;
   private readonly cancels = new Map<number, AbortController>();
   private teachAbort: AbortController | null = null;
   /** The take on the worker is too long for the helper (HELPER_MAX_FRAMES): nothing is mirrored until the next take. */
   private offline = false;
+  /**
+   * Every mirrored request since the last rig, kept until the helper starts: it starts at the first key (a session
+   * with no key never needs it, and costs no second solve) and is then given them all, in order.
+   */
+  private log: { id: number; type: SolverRequestType; payload: unknown }[] = [];
 
-  constructor(private readonly transport: HelperTransport) {}
+  /** startHelper: starts the helper worker (solver.worker.ts), or the service of a test. */
+  constructor(private readonly startHelper: () => HelperTransport) {}
 
-  /** Before the worker handles request `id`: the helper gets its own copy (the worker's arrays stay the worker's). */
+  get started(): boolean {
+    return this.transport !== null;
+  }
+
+  /** Starts the helper and gives it what the worker has done since the last rig (a no-op once started). */
+  start(): void {
+    if (this.transport) return;
+    this.transport = this.startHelper();
+    const log = this.log;
+    this.log = [];
+    for (const entry of log) this.send(entry.id, entry.type, entry.payload as never);
+  }
+
+  /**
+   * Before the worker handles request `id`. The payload is kept as it is (the worker copies what it needs into its
+   * session and keeps no reference to it); the helper gets its own copy when it is sent.
+   */
   mirror<T extends SolverRequestType>(id: number, type: T, payload: SolverRequests[T]['request']): void {
     if (!MIRRORED_REQUESTS.has(type)) return;
     // A new rig always goes (the helper must not keep an old one); a take decides whether the helper follows.
     if (type === 'loadPerformance') this.offline = (payload as SolverRequests['loadPerformance']['request']).frameCount > HELPER_MAX_FRAMES;
     if (this.offline && type !== 'openRigSpace') return;
+    if (!this.transport) {
+      if (type === 'openRigSpace') this.log = [];
+      this.log.push({ id, type, payload });
+      if (type === 'setCorrection') this.start();
+      return;
+    }
+    this.send(id, type, payload);
+  }
+
+  private send<T extends SolverRequestType>(id: number, type: T, payload: SolverRequests[T]['request']): void {
     const copy = structuredClone(payload);
     const controller = new AbortController();
     const long = LONG_REQUESTS.has(type);
     this.cancels.set(id, controller);
     if (long) this.longPending++;
-    this.transport
+    this.transport!
       .request(type, copy, transferablesOf(copy), controller.signal)
       // The worker reports the same refusal to the app; a helper that failed is caught by the fingerprint.
       .catch(() => undefined)
@@ -74,13 +108,13 @@ export class MirroredHelper implements ResolveHelper {
     this.cancels.get(id)?.abort();
   }
 
-  /** Still busy with a solve (or another long request) the worker has finished. */
+  /** Not started yet, or still busy with a solve (or another long request) the worker has finished. */
   get behind(): boolean {
-    return this.longPending > 0;
+    return !this.transport || this.longPending > 0;
   }
 
   teachPart(request: SolverRequests['teachPart']['request']): Promise<SolverRequests['teachPart']['response']> | null {
-    if (this.behind || this.offline) return null;
+    if (!this.transport || this.behind || this.offline) return null;
     this.teachAbort = new AbortController();
     return this.transport.request('teachPart', request, [], this.teachAbort.signal);
   }

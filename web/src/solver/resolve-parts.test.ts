@@ -61,7 +61,7 @@ class Worker {
 
 async function openWorker(withHelper: boolean): Promise<{ worker: Worker; transport: ReturnType<typeof queuedTransport> | null }> {
   const transport = withHelper ? queuedTransport(new SolverService(api)) : null;
-  const worker = new Worker(new SolverService(api), transport ? new MirroredHelper(transport) : null);
+  const worker = new Worker(new SolverService(api), transport ? new MirroredHelper(() => transport) : null);
   const pts = take.points;
   await worker.request('openRigSpace', { space: facecap.space });
   await worker.request('loadPerformance', { pointCount: pts.names.length, frameCount: pts.frameCount, positions: pts.positions, pointZone: pts.pointZone, zoneNames: pts.zoneNames });
@@ -84,9 +84,14 @@ describe('the re-solve after keys taught, in two parts', () => {
       ['key at 200 changed', (w) => w.request('setCorrection', { frame: 200, values: keyAt(201) })],
       ['key at 800 removed', (w) => w.request('removeCorrection', { frame: 800 })],
     ];
+    // The helper starts at the first key and is given the rig, the take, the neutral and the solve first.
+    expect(parallel.worker.helper!.started).toBe(false);
     for (const [name, edit] of edits) {
       await edit(parallel.worker);
       await edit(alone.worker);
+      expect(parallel.worker.helper!.started).toBe(true);
+      // Caught up: everything sent before has been answered (the worker would not ask it while it solves).
+      await parallel.transport!.request('hello', {}, [], new AbortController().signal);
       const a = await parallel.worker.request('teach', { mode: 'points' });
       const b = await alone.worker.request('teach', { mode: 'points' });
       expect(a.helperUsed, name).toBe(true);
@@ -105,6 +110,7 @@ describe('the re-solve after keys taught, in two parts', () => {
     // Behind: a long request (here a new neutral estimate) still waiting on the helper.
     const late = await openWorker(true);
     await late.worker.request('setCorrection', { frame: 300, values: keyAt(300) });
+    await late.transport!.request('hello', {}, [], new AbortController().signal);
     const release = late.transport!.hold();
     late.worker.helper!.mirror(10_000, 'estimateNeutral', { method: 'actor' });
     expect(late.worker.helper!.behind).toBe(true);
@@ -116,25 +122,37 @@ describe('the re-solve after keys taught, in two parts', () => {
     const stranger = await openWorker(true);
     await stranger.worker.request('setCorrection', { frame: 300, values: keyAt(300) });
     stranger.worker.helper!.mirror(10_001, 'setCorrection', { frame: 900, values: keyAt(900) });
+    await stranger.transport!.request('hello', {}, [], new AbortController().signal);
     const distrusted = await stranger.worker.request('teach', { mode: 'points' });
     expect(distrusted.helperUsed).toBe(false);
     expect(Array.from(distrusted.automatic)).toEqual(Array.from(expected.automatic));
   });
 
-  it('is not given a take longer than HELPER_MAX_FRAMES, and follows again with the next take', async () => {
+  it('starts at the first key with what the worker did since the rig; a take longer than HELPER_MAX_FRAMES is not given to it', async () => {
     const sent: string[] = [];
-    const helper = new MirroredHelper({ request: (type) => (sent.push(type), Promise.resolve(undefined as never)) });
+    const helper = new MirroredHelper(() => ({ request: (type) => (sent.push(type), Promise.resolve(undefined as never)) }));
     const take = (frameCount: number) => ({ pointCount: 1, frameCount, positions: new Float32Array(3), pointZone: new Int32Array(1), zoneNames: ['all'] });
     helper.mirror(1, 'openRigSpace', { space: facecap.space });
-    helper.mirror(2, 'loadPerformance', take(HELPER_MAX_FRAMES + 1));
-    helper.mirror(3, 'estimateNeutral', { method: 'actor' });
-    helper.mirror(4, 'openRigSpace', { space: facecap.space });
-    helper.mirror(5, 'solve', { settings: {} });
+    helper.mirror(2, 'loadPerformance', take(100));
+    helper.mirror(3, 'openRigSpace', { space: facecap.space });
+    helper.mirror(4, 'loadPerformance', take(200));
+    helper.mirror(5, 'estimateNeutral', { method: 'actor' });
+    helper.mirror(6, 'solve', { settings: {} });
+    expect(sent).toEqual([]);
+    expect(helper.behind).toBe(true);
+    helper.mirror(7, 'setCorrection', { frame: 3, values: new Float64Array(52) });
+    expect(helper.started).toBe(true);
+    expect(sent).toEqual(['openRigSpace', 'loadPerformance', 'estimateNeutral', 'solve', 'setCorrection']);
+    sent.length = 0;
+    helper.mirror(8, 'loadPerformance', take(HELPER_MAX_FRAMES + 1));
+    helper.mirror(9, 'estimateNeutral', { method: 'actor' });
+    helper.mirror(10, 'openRigSpace', { space: facecap.space });
+    helper.mirror(11, 'solve', { settings: {} });
     await Promise.resolve();
     expect(helper.teachPart({ mode: 'points', part: { first: 0, count: 1 }, chunkFrames: 250 })).toBeNull();
-    helper.mirror(6, 'loadPerformance', take(HELPER_MAX_FRAMES));
-    helper.mirror(7, 'estimateNeutral', { method: 'actor' });
-    expect(sent).toEqual(['openRigSpace', 'openRigSpace', 'loadPerformance', 'estimateNeutral']);
+    helper.mirror(12, 'loadPerformance', take(HELPER_MAX_FRAMES));
+    helper.mirror(13, 'estimateNeutral', { method: 'actor' });
+    expect(sent).toEqual(['openRigSpace', 'loadPerformance', 'estimateNeutral']);
   });
 
   it('costs nothing measurable at the seam against a re-solve in one piece (figures printed)', async () => {

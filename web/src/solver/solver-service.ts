@@ -29,8 +29,11 @@ const NO_CONTEXT: RequestContext = { onProgress: () => {}, isCancelled: () => fa
  */
 export interface ResolveHelper {
   teachPart(request: SolverRequests['teachPart']['request']): Promise<TeachPartResponse> | null;
-  /** Still busy with a long request (a solve) the worker has finished: not asked for a part. */
+  /** Still busy with a long request (a solve) the worker has finished, or not started: not asked for a part. */
   readonly behind: boolean;
+  /** Started (at the first key, or by start()). */
+  readonly started: boolean;
+  start(): void;
   /** A newer edit cancelled the teach: the helper drops its part too. */
   cancelTeachPart(): void;
 }
@@ -92,7 +95,8 @@ export class SolverService {
     hello: () => ({ version: this.api.version(), build: this.api.buildInfo() }),
     helperStatus: ({ enabled }) => {
       if (enabled !== undefined) this.helperEnabled = enabled;
-      return { helper: this.helper !== null, enabled: this.helperEnabled, behind: this.helper?.behind ?? false };
+      if (enabled) this.helper?.start();
+      return { helper: this.helper?.started ?? false, enabled: this.helperEnabled, behind: this.helper?.behind ?? false };
     },
     fitSimilarity: ({ src, dst, allowScale }) => this.api.fitSimilarity(src, dst, allowScale),
     openRigSpace: ({ space }) => {
