@@ -18,7 +18,10 @@ export default defineConfig({
   testMatch: '**/*.spec.ts',
   outputDir: 'test-results/playwright',
   workers: 1,
-  timeout: 90_000,
+  // A test's time limit only catches a hang: every step waits on a state. Five minutes, so that a two-page test
+  // on a loaded two-core machine is never cut off (the bundle round trip took 84-96 s beside another run); the
+  // two longest specs (100,000 frames, tracking a 472-frame clip) set their own.
+  timeout: 300_000,
   expect: { timeout: 30_000 },
   reporter: [['list']],
   use: {

@@ -62,7 +62,6 @@ test('without WebGL the viewer says so instead of showing a blank page', async (
 });
 
 test('the viewer draws on demand: nothing while idle, a frame when a slider or the camera moves', async ({ page }) => {
-  test.setTimeout(240_000);
   const errors = watchConsole(page);
   type Hook = { viewerFrames(): number | null; setSlider(name: string, value: number): boolean };
   const frames = () => callHook(page, null, (h: Hook) => h.viewerFrames()!);
@@ -96,7 +95,6 @@ test('the viewer draws on demand: nothing while idle, a frame when a slider or t
 });
 
 test('a refused performance file changes nothing: the solved take stays loaded, bound, keyed and solvable', async ({ page }) => {
-  test.setTimeout(120_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });

@@ -50,7 +50,6 @@ async function otherActorTake(): Promise<{ path: string; weights: Float64Array; 
 }
 
 test("an artist's session: pose and key three frames, the error drops where the keys reach, undo and redo are exact", async ({ page }) => {
-  test.setTimeout(180_000);
   const errors = watchConsole(page);
   const take = await otherActorTake();
   const n = take.sliders.length;

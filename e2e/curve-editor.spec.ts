@@ -14,7 +14,6 @@ interface TimelineHook {
 const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
 
 test('stable colours, a named curve under the pointer, solo, keys dragged in time, a legend and the help overlay', async ({ page }) => {
-  test.setTimeout(180_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });

@@ -6,7 +6,6 @@ import { expect, test, callHook, watchConsole } from './support';
 const SHARED = '../shared/data/';
 
 test('a C3D without axes asks up and forward with a guess; cancel keeps the take, open brings it in upright', async ({ page }) => {
-  test.setTimeout(120_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });

@@ -19,7 +19,6 @@ for (const [width, height] of [
   [1920, 1080],
 ] as const) {
   test(`at ${width}×${height} each step's primary action is in view without scrolling`, async ({ page }) => {
-    test.setTimeout(180_000);
     const errors = watchConsole(page);
     await page.setViewportSize({ width, height });
     await page.goto('/');

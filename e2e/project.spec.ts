@@ -316,7 +316,6 @@ test('a 100,000-frame take loads and solves without freezing the tab; memory is 
 });
 
 test('cancel stops a 30,000-frame solve mid-way within seconds, without a crash', async ({ page }) => {
-  test.setTimeout(240_000);
   await openDemo(page);
   await page.evaluate(() => (window as unknown as { __glissoir: { project: { loadStretchedTake(n: number): unknown } } }).__glissoir.project.loadStretchedTake(30_000));
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');

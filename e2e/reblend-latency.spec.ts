@@ -22,7 +22,6 @@ interface TimelineHook {
 const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
 
 test('a 5,220-frame take: every key edit re-blends the whole take and redraws it (figures printed)', async ({ page }) => {
-  test.setTimeout(240_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });

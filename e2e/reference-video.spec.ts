@@ -29,7 +29,6 @@ async function presentedFrame(page: Page, frame: number, fps: number): Promise<n
 }
 
 test('the reference video follows the take frame by frame, with an offset, split or overlay, and survives a reload', async ({ page }) => {
-  test.setTimeout(180_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });

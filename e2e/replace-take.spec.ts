@@ -28,7 +28,6 @@ async function solveDemoWithAKey(page: Page, frame: number): Promise<number[]> {
 }
 
 test('opening another take over curves and keys asks first; keep changes nothing; open is undone and redone exactly', async ({ page }) => {
-  test.setTimeout(240_000);
   const errors = watchConsole(page);
   const curves = await solveDemoWithAKey(page, 40);
   const dialog = page.getByTestId('confirm-dialog');
@@ -91,7 +90,6 @@ test('opening another take over curves and keys asks first; keep changes nothing
 });
 
 test('opening another rig over curves and keys asks first, and undo brings the rig, its map and the keys back', async ({ page }) => {
-  test.setTimeout(240_000);
   const errors = watchConsole(page);
   const curves = await solveDemoWithAKey(page, 30);
   await page.getByTestId('demo-rig-select').selectOption('rocketbox-bones');

@@ -31,7 +31,6 @@ test('the app requests nothing beyond its own origin and runs under a strict CSP
 // scripts only, so it has an opaque origin — no access to the app's storage or DOM — and its own CSP; the app's
 // page keeps refusing eval while it runs, and nothing is fetched from another origin (docs/tracking.md).
 test('the face tracker runs isolated: sandboxed, opaque origin, its own CSP; the app page still refuses eval', async ({ page, baseURL }) => {
-  test.setTimeout(180_000);
   const origin = new URL(baseURL!).origin;
   const foreign: string[] = [];
   page.on('request', (request) => {

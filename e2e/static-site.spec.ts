@@ -41,7 +41,6 @@ function bundleKeys(bundle: Buffer): number[] {
 }
 
 test('the built site runs under a sub-path, and offline once loaded', async ({ page, context }, info) => {
-  test.setTimeout(180_000);
   const server = await serveStatic(DIST_DIR, '/tools/glissoir/');
   const errors = watchConsole(page);
   const foreign: string[] = [];

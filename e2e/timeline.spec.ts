@@ -106,7 +106,6 @@ async function reopenCurves(page: Page, path: string, keys: number): Promise<voi
 }
 
 test('solve the demo, set a correction key, neighbours change, export JSON valid against the schema', async ({ page }) => {
-  test.setTimeout(180_000);
   const errors = watchConsole(page);
   await openFacecapTake(page);
   await page.getByTestId('solve-start').click();
@@ -231,7 +230,6 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
 });
 
 test('export at once after K and reopen at once, the main thread 4× slower: the file and the timeline hold the key throughout', async ({ page }) => {
-  test.setTimeout(240_000);
   const errors = watchConsole(page);
   // Worker replies then land later relative to the page's own steps, as on a loaded machine (whatever
   // GLISSOIR_E2E_CPU_THROTTLE says: this case is about that).
@@ -270,7 +268,6 @@ test('export at once after K and reopen at once, the main thread 4× slower: the
 });
 
 test('the actor neutral: the default solve names the actor\'s face and the unseen sliders; "Neutral here" marks a range the solve uses', async ({ page }) => {
-  test.setTimeout(180_000);
   const errors = watchConsole(page);
   await openFacecapTake(page);
   await expect(page.getByTestId('solve-neutral')).toHaveValue('actor');
@@ -303,7 +300,6 @@ test('the actor neutral: the default solve names the actor\'s face and the unsee
 });
 
 test('the solve panel refines the neutral and smooths both ways: lower energy, then smoother curves', async ({ page }) => {
-  test.setTimeout(180_000);
   const errors = watchConsole(page);
   await openFacecapTake(page);
   // Refinement and smoothing matter with a thesis neutral: the default 'actor' solves facecap's own take exactly

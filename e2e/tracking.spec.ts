@@ -32,7 +32,6 @@ async function trackClip(page: Page, clip: string, frames: number, fromDemo = fa
 }
 
 test('single_face.mp4: tracked to 468 points in every frame, bound by the shipped map, solved and exported', async ({ page }) => {
-  test.setTimeout(300_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
@@ -166,7 +165,6 @@ test('WolfgangLanger_Pexels.mp4: eyes closed and open in the blink curves, her h
 // a face are tested on the real tracked take with a gap (web/src/tracking/tracked-take.test.ts: missing, reported
 // by range, the solve holding across them).
 test('face_noface.mov: a video this browser cannot decode is refused with its codec named, and nothing open is lost', async ({ page }) => {
-  test.setTimeout(180_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
@@ -189,7 +187,6 @@ test('face_noface.mov: a video this browser cannot decode is refused with its co
 // While the tracker works the page keeps answering (the timeline steps, the progress counts up with its frames/s),
 // and cancel stops it: nothing is opened, the take on screen stays.
 test('tracking shows its progress, leaves the page answering, and cancel keeps what is open', async ({ page }) => {
-  test.setTimeout(180_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });

@@ -42,7 +42,6 @@ const anchorRef = (name: string): Ref => {
 };
 
 test('a new user goes from the start page to an exported, corrected take', async ({ page }) => {
-  test.setTimeout(240_000);
   const pageErrors: string[] = [];
   page.on('pageerror', (e) => pageErrors.push(e.message));
 

@@ -28,8 +28,8 @@ const LONG_REQUESTS: ReadonlySet<SolverRequestType> = new Set<SolverRequestType>
 
 /**
  * Takes longer than this are not given to the helper: its copy of the take and of every solve would double the
- * memory and, on a machine with two cores, slow the solve the user waits for (a 100,000-frame take solved 2.3x slower
- * with it here), while a key's re-solve of such a take takes many seconds either way. 20,000 frames: 5.5 minutes at
+ * memory and, on a machine with two cores, slow the solve the user waits for (the 100,000-frame spec's solve took 3.8 min
+ * with it, against 1.5-2.2 min in earlier runs under other load), while a key's re-solve of such a take takes many seconds either way. 20,000 frames: 5.5 minutes at
  * 60 fps, longer than a take usually is.
  */
 export const HELPER_MAX_FRAMES = 20_000;
