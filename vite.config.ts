@@ -74,6 +74,9 @@ export default defineConfig({
     root: '.',
     include: ['web/src/**/*.test.ts'],
     environment: 'node',
-    testTimeout: 60_000,
+    // Hang guards, not speed limits (speed is measured by `npm run bench`): a test of the 5,220-frame or the
+    // Rocketbox case takes 40-140 s when two suites share two cores, and a time limit must not fail it.
+    testTimeout: 300_000,
+    hookTimeout: 300_000,
   },
 });

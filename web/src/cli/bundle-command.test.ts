@@ -105,7 +105,7 @@ describe('glissoir bundle', () => {
     const both = await cli(['solve', '--bundle', bundle, '--map', rigs('facecap97-facecap.map.json'), '--out', fromBundle]);
     expect(both.code).toBe(1);
     expect(both.err).toContain('--map cannot be given with --bundle');
-  }, 120_000);
+  });
 
   it('info refuses a truncated bundle with the entry named, exit code 1', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-bundle-'));
@@ -117,5 +117,5 @@ describe('glissoir bundle', () => {
     const { code, err } = await cli(['bundle', 'info', cut]);
     expect(code).toBe(1);
     expect(err).toMatch(/^glissoir bundle: cut\.glissoir\.zip: video\/WolfgangLanger_Pexels\.mp4: not a complete zip archive/);
-  }, 60_000);
+  });
 });

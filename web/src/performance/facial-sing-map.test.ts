@@ -82,7 +82,7 @@ describe('Facial-Sing.c3d retargeted onto facecap through that map', () => {
     }
     expect(Math.max(...open)).toBeGreaterThan(0.3);
     expect(correlation(gap, open)).toBeGreaterThan(0.85);
-  }, 60_000);
+  });
 });
 
 function correlation(x: number[], y: number[]): number {

@@ -23,7 +23,7 @@ let facecap: FacecapCase;
 beforeAll(async () => {
   api = await loadGlissoirNode();
   facecap = await loadFacecapCase();
-}, 60000);
+});
 
 interface Scored {
   mae: number;

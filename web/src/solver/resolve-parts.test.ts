@@ -24,7 +24,7 @@ beforeAll(async () => {
   const p = facecap.points.frameCount;
   const forward = Array.from({ length: p }, (_, t) => t);
   take = makeActorCase(api, facecap, { identitySeed: 2, noise: 0.0035, missing: 0.05, frames: [...forward, ...[...forward].reverse(), ...forward] });
-}, 60000);
+});
 
 const context = (isCancelled: () => boolean = () => false): RequestContext => ({ onProgress: () => {}, isCancelled, yieldToMessages: async () => {} });
 

@@ -8,7 +8,7 @@ import { loadGlissoirNode } from './wasm-node';
 let facecap: FacecapCase;
 beforeAll(async () => {
   facecap = await loadFacecapCase();
-}, 60000);
+});
 
 async function openService() {
   const service = new SolverService(await loadGlissoirNode());

@@ -17,7 +17,7 @@ let facecap: FacecapCase;
 beforeAll(async () => {
   api = await loadGlissoirNode();
   facecap = await loadFacecapCase();
-}, 60000);
+});
 
 describe('facecap solved back to its recorded weights', () => {
   it('fast: every frame, weight MAE and energies', () => {

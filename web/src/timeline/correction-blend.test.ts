@@ -144,5 +144,5 @@ describe('correction blend (thesis §3.4) on the demo take', () => {
       expect(blended[jaw * frames + frame]).toBeCloseTo(values[jaw], 3);
     }
     big.dispose();
-  }, 120_000);
+  });
 });

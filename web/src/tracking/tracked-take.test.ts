@@ -103,5 +103,5 @@ describe('a tracked take (Face Mesh geometry) as a performance', () => {
         expect(s.values[t]).toBeLessThanOrEqual(hi);
       }
     }
-  }, 120_000);
+  });
 });
