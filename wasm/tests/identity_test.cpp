@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include "core/fast_solver.h"
 #include "core/identity.h"
 #include "core/observability.h"
 #include "core/session.h"
@@ -293,9 +295,91 @@ TEST(Observability, ASliderThatMovesNoPointIsUnseenAndHeldAtRest) {
   slider_observability(space, single_zone(flat.k), kDefaultMinVisibility, &o);
   ASSERT_EQ(o.unseen.size(), 1u);
   EXPECT_EQ(o.unseen[0], 2);
-  EXPECT_GT(o.prior[2], 0.0);
-  EXPECT_EQ(o.prior[0], 0.0);
+  EXPECT_GT(o.prior(2, 2), 0.0);
+  EXPECT_LT(std::abs(o.prior(0, 0)), 1e-9 * o.prior(2, 2));
   EXPECT_GT(o.visibility[0], 100 * o.visibility[2]);
+}
+
+// Two sliders that move the points the same way: each alone is unseen (the other reproduces it), their sum is well
+// seen. The prior holds their difference at rest and leaves the sum exact; the same strength slider by slider (the
+// diagonal) would shrink the sum. A high threshold, so that the shrinkage shows.
+TEST(Observability, TwoSlidersDoingTheSameThingKeepTheirSumExact) {
+  testing_rigs::FlatRig flat = testing_rigs::make_rig(20, 4, 3);
+  const size_t stride = 3 * static_cast<size_t>(flat.k);
+  const size_t on0 = static_cast<size_t>(flat.offsets[0]) + 1, on2 = static_cast<size_t>(flat.offsets[2]) + 1;
+  std::copy(flat.positions.begin() + on0 * stride, flat.positions.begin() + (on0 + 1) * stride,
+            flat.positions.begin() + on2 * stride);
+  RigSpace space;
+  ASSERT_TRUE(testing_rigs::build(flat, &space).ok());
+  const Zones zones = single_zone(flat.k);
+  Observability o;
+  slider_observability(space, zones, 0.05, &o);
+  EXPECT_EQ(o.unseen, (std::vector<int>{0, 2}));
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(flat.n), difference = sum;
+  sum[0] = sum[2] = 1.0;
+  difference[0] = 1.0;
+  difference[2] = -1.0;
+  EXPECT_LT((o.prior * sum).norm(), 1e-9 * o.prior.norm());
+  EXPECT_GT(difference.dot(o.prior * difference), 0.0);
+
+  Eigen::VectorXd truth = space.rest_values;
+  truth[0] = 0.8;
+  truth[1] = 0.3;
+  Eigen::VectorXd target(3 * flat.k);
+  evaluate_rig(space, truth.data(), target.data());
+  const std::vector<unsigned char> valid(flat.k, 1);
+  auto solve = [&](const auto& prior) {
+    FastSolver solver;
+    solver.set_slider_prior(prior);
+    FastSolverOptions options;
+    options.realign_every = 0;
+    solver.precompute(space, zones, options);
+    Eigen::VectorXd s = space.rest_values;
+    solver.solve_frame(target.data(), valid.data(), nullptr, s.data());
+    return s;
+  };
+  const Eigen::VectorXd s = solve(o.prior);
+  EXPECT_NEAR(s[0] + s[2], 0.8, 1e-6);
+  EXPECT_NEAR(s[0], s[2], 1e-6);
+  EXPECT_NEAR(s[1], 0.3, 1e-6);
+  const Eigen::VectorXd per_slider = solve(Eigen::VectorXd(o.prior.diagonal()));
+  std::printf("same-motion pair: sum %.6f with the prior on combinations, %.6f slider by slider (truth 0.8)\n",
+              s[0] + s[2], per_slider[0] + per_slider[2]);
+  EXPECT_LT(per_slider[0] + per_slider[2], 0.8 - 1e-3);
+}
+
+// What the model misses of an actor (here a field no slider makes, left in with the identity estimate off) pushes
+// a weak slider frame after frame: the threshold rises to the mismatch and the slider is held. A clean take keeps
+// the default threshold, and the noise-free identity off take of the rig's own face has no mismatch.
+TEST(Identity, WhatTheModelMissesOfTheActorRaisesTheVisibilityThreshold) {
+  auto take_with = [](double identity_free, ActorTake* take) {
+    // Slider 2 moves the points 50 times less than the others: seen (about 0.5% of the face), but weakly.
+    const size_t stride = 3 * static_cast<size_t>(take->flat.k), on2 = static_cast<size_t>(take->flat.offsets[2]) + 1;
+    for (size_t i = 0; i < stride; ++i) {
+      double& v = take->flat.positions[on2 * stride + i];
+      v = take->flat.neutral[i] + 0.02 * (v - take->flat.neutral[i]);
+    }
+    take->make(80, 0.0, identity_free);
+    ASSERT_TRUE(take->session.set_solve_options(SolveOptions()).ok());  // the default threshold
+    IdentityOptions io;
+    io.mode = IdentityMode::kNone;
+    ASSERT_TRUE(take->session.estimate_identity(io, nullptr).ok());
+  };
+  ActorTake clean, other;
+  take_with(0.0, &clean);
+  take_with(0.05, &other);
+  const IdentityReport& a = clean.session.identity_report();
+  const IdentityReport& b = other.session.identity_report();
+  const double weak = clean.session.observability().visibility[2];
+  std::printf("weak slider visibility %.4f; threshold: clean take %.4f (mismatch %.2e), another actor %.4f (mismatch %.2e)\n",
+              weak, a.min_visibility, a.mismatch, b.min_visibility, b.mismatch);
+  EXPECT_GT(weak, kDefaultMinVisibility);
+  EXPECT_EQ(a.min_visibility, kDefaultMinVisibility);
+  const std::vector<int>& seen_clean = clean.session.observability().unseen;
+  EXPECT_EQ(std::count(seen_clean.begin(), seen_clean.end(), 2), 0);
+  EXPECT_GT(b.min_visibility, weak);
+  const std::vector<int>& seen_other = other.session.observability().unseen;
+  EXPECT_EQ(std::count(seen_other.begin(), seen_other.end(), 2), 1);
 }
 
 }  // namespace

@@ -257,6 +257,8 @@ int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sa
     out[7] = r.prior_scale;
     out[8] = r.smoothness;
     out[9] = r.jitter;
+    out[10] = r.mismatch;
+    out[11] = r.min_visibility;
   }
   return code;
 }

@@ -87,17 +87,19 @@ int gl_session_refine_neutral(gl_session* s, double* shift);
 // rig's own neutral), 1 residual, 2 envelope, 3 smooth, 4 auto; rounds >= 0; max_sample_frames >= 1 (frames solved
 // per round); quantile in [0, 0.5) (a slider's robust minimum); smooth_width > 0 (x the face's RMS radius); a
 // negative value for any of these four keeps its default (core/identity.h: 8, 250, 0.02, 0.35);
-// neutral_first..neutral_last: frames the user marked neutral, or -1 -1. out (10 doubles or null): the mode that
+// neutral_first..neutral_last: frames the user marked neutral, or -1 -1. out (12 doubles or null): the mode that
 // ran, sample frames, rounds, RMS offset (rig units), sample energy on the rig's neutral and with the offset, the
 // RMS residual per coordinate (rig units), the share of the observability prior applied, the automatic smoothness,
-// the tracking noise it follows (the residual's frame-to-frame change per coordinate, rig units).
+// the tracking noise it follows (the residual's frame-to-frame change per coordinate, rig units), what the model
+// misses of the actor (the residual less that noise, rig units), the visibility threshold the solve applies.
 // Solve the take again afterwards.
 int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sample_frames, double quantile,
                                  double smooth_width, int neutral_first, int neutral_last, double* out);
 // The identity offset now, 3k doubles (zeros before any estimate).
 int gl_session_identity_offset(const gl_session* s, double* out);
 // Sliders the map barely sees get a prior toward rest (core/observability.h): the visibility threshold, a fraction
-// of the face's RMS radius, 0 = no prior. Default 0.004.
+// of the face's RMS radius, 0 = no prior. Default 0.002 (kDefaultMinVisibility); the actor's identity estimate
+// raises it to what the model misses of the actor.
 int gl_session_set_prior_options(gl_session* s, double min_visibility);
 // Per slider, its visibility with the current map and zone weights (core/observability.h), n doubles, then the
 // threshold in use, then each slider's peak point motion over its range (/ the face's RMS radius): 2n + 1 doubles.

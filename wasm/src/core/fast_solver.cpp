@@ -35,7 +35,9 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   for (int j = 0; j < n_; ++j) multi_segment_ |= space.segment_offsets[j + 1] - space.segment_offsets[j] > 1;
   pose_v_.resize(k_, 4);
   if (offset_.size() != 3 * k_) offset_.setZero(3 * k_);
-  if (prior_.size() != n_) prior_.setZero(n_);
+  if (prior_.rows() != n_) prior_.setZero(n_, n_);
+  prior_rest_ = prior_ * space.rest_values;
+  prior_s_.resize(n_);
   f0_ = space.neutral + offset_;
   for (int j = 0; j < n_; ++j) set_segment(j, space.segment_of(j, space.rest_values[j]));
   hess_data_.resize(n_, n_);
@@ -65,7 +67,12 @@ void FastSolver::set_model_offset(const Eigen::VectorXd& offset) {
   pose_base_dirty_ = true;
 }
 
-void FastSolver::set_slider_prior(const Eigen::VectorXd& weights) { prior_ = weights; }
+void FastSolver::set_slider_prior(const Eigen::VectorXd& weights) { set_slider_prior(Eigen::MatrixXd(weights.asDiagonal())); }
+
+void FastSolver::set_slider_prior(const Eigen::MatrixXd& weights) {
+  prior_ = weights;
+  if (space_ && prior_.rows() == n_) prior_rest_ = prior_ * space_->rest_values;
+}
 
 void FastSolver::set_segment(int j, int seg) {
   if (seg_[j] == seg) return;
@@ -247,13 +254,14 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
         hess_ = hess_data_;
         kernels::gemv_t(3 * k_, n_, jac_.data(), 3 * k_, resid_.data(), c_.data());
       }
-      hess_.diagonal().array() += prior_.array() + (ridge_ + smooth);
+      hess_ += prior_;
+      hess_.diagonal().array() += ridge_ + smooth;
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
         lo_[j] = sp.segment_lower[s];
         hi_[j] = sp.segment_upper[s];
         sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
-        c_[j] += (ridge_ + prior_[j]) * sp.rest_values[j] - 0.5 * sparse_ * sign_[j];
+        c_[j] += ridge_ * sp.rest_values[j] + prior_rest_[j] - 0.5 * sparse_ * sign_[j];
         if (anchor) c_[j] += smooth * anchor[j];
       }
       solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
@@ -280,9 +288,11 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
       resid_.array() *= w3_.array();
       // Segment moves: a slider on an inner state whose neighbouring segment still descends.
       bool moved = false;
+      prior_s_.noalias() = prior_ * s_;
+      prior_s_ -= prior_rest_;
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
-        const double reg = (ridge_ + prior_[j]) * (s_[j] - sp.rest_values[j]) + (anchor ? smooth * (s_[j] - anchor[j]) : 0.0);
+        const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + prior_s_[j] + (anchor ? smooth * (s_[j] - anchor[j]) : 0.0);
         if (s_[j] >= hi_[j] && s + 1 < sp.segment_offsets[j + 1]) {
           const double slope = -sp.segment_slopes.col(s + 1).dot(resid_) + reg +
                                0.5 * sparse_ * (sp.segment_lower[s + 1] >= sp.rest_values[j] ? 1.0 : -1.0);

@@ -79,6 +79,9 @@ class FastSolver {
   // Per-slider prior weights (N, in Hessian units: added to H's diagonal), pulling each slider toward its rest
   // value: the regularisation of sliders the map barely sees (observability.h). Kept across precompute().
   void set_slider_prior(const Eigen::VectorXd& weights);
+  // The same as an N by N matrix (symmetric, positive semi-definite): a prior on combinations of sliders, such as
+  // two antagonists pulling at once, which the map cannot tell from rest (observability.h).
+  void set_slider_prior(const Eigen::MatrixXd& weights);
   // The whole-face pose of the last frame solved (realigned target y = R x + t; identity without a pose stage).
   const Eigen::Matrix3d& pose_rotation() const { return pose_r_; }
   // The next solve_frame starts its pose from this one (a re-solve from a frame's own earlier solution).
@@ -140,7 +143,9 @@ class FastSolver {
   Eigen::VectorXd base_target_;
   double face_size_ = 1.0;
   Eigen::VectorXd offset_;         // 3K identity offset in f0_
-  Eigen::VectorXd prior_;          // N prior weights toward rest
+  Eigen::MatrixXd prior_;          // N by N prior toward rest: energy (S - rest)^T P (S - rest)
+  Eigen::VectorXd prior_rest_;     // P rest
+  Eigen::VectorXd prior_s_;        // scratch: P (S - rest)
 };
 
 }  // namespace glissoir

@@ -51,6 +51,8 @@ struct IdentityReport {
   double prior_scale = 1.0;       // share of the observability prior the solve applies
   double jitter = 0.0;            // the residual's frame-to-frame change per coordinate, rig units: the tracking noise
   double smoothness = 0.0;        // smoothness_for_noise(jitter): what an automatic smoothness solves with
+  double mismatch = 0.0;          // what the model misses of the actor: sqrt(noise^2 - jitter^2), rig units
+  double min_visibility = 0.0;    // the observability threshold the solve applies after this estimate
 };
 
 // The rounds stop once the take's scale moves by less than this (relative) and the offset by less than this
@@ -61,6 +63,10 @@ constexpr double kAutoOffsetThreshold = 0.01;
 // The observability prior applies in full once the residual noise (or the identity offset) reaches this fraction
 // of the face's RMS radius, and as its square below it.
 constexpr double kPriorNoiseLevel = 0.005;
+// The visibility threshold after the identity estimate: at least the RMS of what the model still misses of the
+// actor (the residual less its white part), as a fraction of the face's RMS radius, times this. 1: a combination
+// whose full-range move is smaller than the mismatch is not measured (docs/solver.md gives the figures).
+constexpr double kVisibilityPerMismatch = 1.0;
 
 // Smoothing from the tracking noise (beyond the thesis; SolveOptions::smoothness < 0, the app's and the CLI's
 // default). Noise on the points comes back as jitter on the sliders the map sees least; the temporal prior

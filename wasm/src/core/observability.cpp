@@ -1,6 +1,7 @@
 #include "core/observability.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -32,22 +33,34 @@ void slider_observability(const RigSpace& space, const Zones& zones, double min_
   const Eigen::MatrixXd inverse = h.ldlt().solve(Eigen::MatrixXd::Identity(n + 6, n + 6));
   const double size = std::max(1e-300, face_size(space.neutral));
   out->visibility.resize(n);
-  out->prior.setZero(n);
   out->peak.resize(n);
   out->unseen.clear();
+  Eigen::VectorXd range(n);
   for (int j = 0; j < n; ++j) {
-    const double range = space.range_max[j] - space.range_min[j];
+    range[j] = std::max(1e-300, space.range_max[j] - space.range_min[j]);
     const double curvature = 1.0 / std::max(1e-300, inverse(j, j));
-    out->visibility[j] = std::sqrt(curvature / k) * range / size;
+    out->visibility[j] = std::sqrt(curvature / k) * range[j] / size;
     double peak = 0.0;
-    for (int i = 0; i < k; ++i) peak = std::max(peak, cols.block<3, 1>(3 * i, j).norm() * range / size);
+    for (int i = 0; i < k; ++i) peak = std::max(peak, cols.block<3, 1>(3 * i, j).norm() * range[j] / size);
     out->peak[j] = peak;
-    if (out->visibility[j] < min_visibility) {
-      out->unseen.push_back(j);
-      const double wanted = k * std::pow(min_visibility * size / range, 2.0);
-      out->prior[j] = std::max(0.0, wanted - curvature);
-    }
+    if (out->visibility[j] < min_visibility) out->unseen.push_back(j);
   }
+  // The prior acts on combinations, not on sliders one by one: two antagonists pulling at once (a mouth corner's
+  // up and down bones) move the points as little as a slider no point sees, while each alone is well seen. The
+  // sliders' curvature once the pose has explained what it can (the Schur complement of the pose block), per
+  // full-range move, is split into its eigen-directions; each direction whose RMS motion over the points is under
+  // min_visibility is lifted to it: P = sum (wanted - lambda_e) v_e v_e^T, in slider units D^-1 P D^-1.
+  const Eigen::MatrixXd pose_inverse = h.bottomRightCorner(6, 6).ldlt().solve(Eigen::MatrixXd::Identity(6, 6));
+  Eigen::MatrixXd reduced = h.topLeftCorner(n, n) - h.topRightCorner(n, 6) * pose_inverse * h.bottomLeftCorner(6, n);
+  reduced = range.asDiagonal() * reduced * range.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (reduced + reduced.transpose()));
+  const double wanted = k * std::pow(min_visibility * size, 2.0);
+  Eigen::MatrixXd lifted = Eigen::MatrixXd::Zero(n, n);
+  for (int e = 0; e < n; ++e) {
+    const double lambda = std::max(0.0, eigen.eigenvalues()[e]);
+    if (lambda < wanted) lifted += (wanted - lambda) * eigen.eigenvectors().col(e) * eigen.eigenvectors().col(e).transpose();
+  }
+  out->prior = range.cwiseInverse().asDiagonal() * lifted * range.cwiseInverse().asDiagonal();
 }
 
 }  // namespace glissoir

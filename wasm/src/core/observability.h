@@ -7,9 +7,13 @@
 // six rigid head-pose unknowns the fast solve estimates with them): 1 / (H^-1)_jj is the curvature of the energy
 // along slider j once every other slider and the head pose have moved to explain what they can, so visibility_j
 // is the RMS motion over the K points, of a full-range move of slider j, that nothing else can reproduce, as a
-// fraction of the face's RMS radius. Sliders under `min_visibility` get a prior toward their rest value that
-// lifts that curvature to the one a slider of visibility min_visibility would have (FastSolver::set_slider_prior);
-// the others none, so well-seen sliders are solved exactly as before.
+// fraction of the face's RMS radius; sliders under `min_visibility` are reported as unseen.
+// The prior acts on slider combinations, not on sliders one by one: the sliders' curvature once the head pose has
+// explained what it can (the Schur complement of the pose block, per full-range move) is split into eigen-
+// directions, and each direction whose RMS motion over the points is under min_visibility is lifted to it. Two
+// antagonists pulling at once (a mouth corner's up and down bones: each alone well seen, together no motion) are
+// held at rest while their difference is free; two sliders doing the same thing keep their sum exact; a slider no
+// point sees is held at rest, as before. Well-seen combinations are solved exactly as without the prior.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,12 +27,13 @@ namespace glissoir {
 struct Observability {
   Eigen::VectorXd visibility;  // N, fraction of the face's RMS radius
   Eigen::VectorXd peak;        // N: the largest point displacement of a full-range move, fraction of the RMS radius
-  Eigen::VectorXd prior;       // N, Hessian units (0 for well-seen sliders)
+  Eigen::MatrixXd prior;       // N by N, Hessian units: the prior on the slider combinations the map cannot see
   std::vector<int> unseen;     // sliders with visibility < min_visibility
 };
 
-// Default threshold: 0.4% of the face's RMS radius (about 0.25 mm on a 147 mm-wide face, half the tracking noise
-// of a good tracker); docs/solver.md gives the figures it was chosen from.
+// Default threshold: 0.2% of the face's RMS radius (about 0.1 mm on a 147 mm-wide face, a fifth of a good
+// tracker's noise); the actor's identity estimate raises it to what the model misses of the actor (identity.h
+// kVisibilityPerMismatch). docs/solver.md gives the figures.
 constexpr double kDefaultMinVisibility = 0.002;
 
 void slider_observability(const RigSpace& space, const Zones& zones, double min_visibility, Observability* out);

@@ -123,6 +123,7 @@ Status Session::estimate_neutral(NeutralMethod method, const NeutralOptions& opt
   identity_.setZero(3 * space_.point_count);
   identity_report_ = IdentityReport();
   prior_scale_ = 1.0;
+  set_visibility_floor(0.0);
   auto_smoothness_ = 0.0;
   if (method == NeutralMethod::kActor)
     build_actor_targets();
@@ -151,9 +152,18 @@ Status Session::set_solve_options(const SolveOptions& options) {
   return Status::Ok();
 }
 
+void Session::set_visibility_floor(double floor) {
+  if (floor == visibility_floor_) return;
+  visibility_floor_ = floor;
+  observability_ready_ = false;
+  fast_ready_ = false;
+}
+
 const Observability& Session::observability() {
   if (!observability_ready_ && has_space_) {
-    slider_observability(space_, zones_, options_.min_visibility > 0.0 ? options_.min_visibility : 0.0, &observability_);
+    slider_observability(space_, zones_,
+                         options_.min_visibility > 0.0 ? std::max(options_.min_visibility, visibility_floor_) : 0.0,
+                         &observability_);
     observability_ready_ = true;
   }
   return observability_;
@@ -175,7 +185,7 @@ void Session::prepare_fast() {
   if (fast_ready_) return;
   const FastSolverOptions fo = fast_solver_options();
   fast_.set_model_offset(identity_);
-  fast_.set_slider_prior(prior_scale_ * observability().prior);
+  fast_.set_slider_prior(Eigen::MatrixXd(prior_scale_ * observability().prior));
   fast_.precompute(space_, zones_, fo);
   fast_ready_ = true;
 }
@@ -690,6 +700,7 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   const bool automatic = !marked && options.mode == IdentityMode::kAuto;
   rep.mode = marked || automatic ? IdentityMode::kResidual : options.mode;
   prior_scale_ = 1.0;
+  set_visibility_floor(0.0);
   identity_.setZero(3 * k);
 
   // The sample: frames with >= 3 valid points, evenly spread.
@@ -820,8 +831,17 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   const double level = std::max(noise, std::sqrt(identity_.squaredNorm() / k)) / (kPriorNoiseLevel * face);
   prior_scale_ = std::min(1.0, level * level);
   rep.prior_scale = prior_scale_;
+
   rep.noise = noise;
   rep.jitter = tracking_jitter(&probe, identity_);
+  // What the model still cannot explain of this actor (the residual less its white part, the jitter) pushes the
+  // sliders consistently, frame after frame: a slider combination whose full-range move changes the points by less
+  // than that is not measured by this take, only pushed by the mismatch, so the threshold of the observability
+  // prior rises to it (docs/solver.md, "Sliders the map cannot see"). White noise is left to the smoothing.
+  const double mismatch = std::sqrt(std::max(0.0, noise * noise - rep.jitter * rep.jitter));
+  rep.mismatch = mismatch;
+  set_visibility_floor(kVisibilityPerMismatch * mismatch / face);
+  rep.min_visibility = options_.min_visibility > 0.0 ? std::max(options_.min_visibility, visibility_floor_) : 0.0;
   rep.smoothness = auto_smoothness_ = smoothness_for_noise(rep.jitter, face);
   if (rounds == 0) rep.energy_start = rep.energy_end;
   rep.offset_rms = std::sqrt(identity_.squaredNorm() / k);

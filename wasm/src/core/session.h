@@ -188,6 +188,8 @@ class Session {
   IdentityReport identity_report_;
   double prior_scale_ = 1.0;             // how much of the observability prior applies (estimate_identity)
   Observability observability_;
+  double visibility_floor_ = 0.0;        // the visibility threshold's floor from the take's residual (estimate_identity)
+  void set_visibility_floor(double floor);
   bool observability_ready_ = false;
   Eigen::MatrixXd targets_;              // 3K by P
   Eigen::MatrixXd curves_;               // N by P

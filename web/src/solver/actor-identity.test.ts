@@ -117,7 +117,8 @@ describe('another actor: the rig neutral deformed by a smooth identity field', (
       expect(rows['actor auto'].mode).toBe('envelope');
       expect(rows['actor auto'].mae).toBeLessThan(0.7 * rows['thesis mean'].mae);
       expect(rows['actor auto'].mae).toBeLessThan(0.08);
-      expect(rows['actor auto'].mae).toBeLessThan(0.4 * rows['actor none'].mae);
+      // Without the identity estimate (none) the actor's face is read as expression: about twice the error.
+      expect(rows['actor auto'].mae).toBeLessThan(0.6 * rows['actor none'].mae);
       expect(rows['actor auto'].falseSliders).toEqual([]);
     });
   }
@@ -179,7 +180,7 @@ function correlation(a: number[], b: number[]): number {
 }
 
 describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
-  it('the jaw and the brows follow their recorded counterparts (figures printed for every counterpart)', async () => {
+  it('every counterpart but the blinks follows, and the antagonist bones stay off their bounds (figures printed for every counterpart)', async () => {
     const { rig } = await loadRig(readArrayBuffer(join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.glb')), 'rocketbox_Female_Adult_01.glb', {
       name: 'rocketbox_Female_Adult_01.rig.json',
       text: readFileSync(join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.rig.json'), 'utf8'),
@@ -207,16 +208,20 @@ describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
         }
         return count > 0.1 * p;
       });
-      console.log(`rocketbox, neutral ${neutral}${r.identity ? ` [${r.identity.mode}]` : ''}: r = ${Object.entries(r2).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; at a bound > 10% of frames: ${atBound.length} (${atBound.join(' ')}); unseen ${r.unseenSliders.join(' ')}`);
+      console.log(`rocketbox, neutral ${neutral}${r.identity ? ` [${r.identity.mode}; mismatch ${(r.identity.mismatch * 1000).toFixed(2)} mm, visibility threshold ${(100 * r.identity.minVisibility).toFixed(2)}%]` : ''}: r = ${Object.entries(r2).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; at a bound > 10% of frames: ${atBound.length} (${atBound.join(' ')}); unseen ${r.unseenSliders.join(' ')}`);
       return { r: r2, atBound };
     };
     const thesis = summary('mean');
     const actor = summary('actor');
-    // Not yet the issue's target (every counterpart r >= 0.8, few sliders at a bound): the blinks stay wrong with
-    // either neutral, and the actor neutral puts more sliders at a bound on this rig (docs/solver.md, "Another rig").
-    for (const r of [thesis.r, actor.r]) {
-      expect(r.jawOpen).toBeGreaterThan(0.95);
-      expect(Math.min(r.browOuterUp_L, r.browOuterUp_R)).toBeGreaterThan(0.85);
-    }
+    expect(thesis.r.jawOpen).toBeGreaterThan(0.95);
+    expect(Math.min(thesis.r.browOuterUp_L, thesis.r.browOuterUp_R)).toBeGreaterThan(0.85);
+    // The default: what the model misses of this actor on this rig raises the observability threshold, so the
+    // antagonist bones (a mouth corner's up / down / in / out, a brow's up / down) no longer pull against each other
+    // to their bounds. Every counterpart but the blinks follows (the 97 points have no upper-lid point:
+    // docs/solver.md, "Another rig"); at most the jaw (the actor opens it wider than this rig's range) and the
+    // blinks sit at a bound.
+    for (const [name, r] of Object.entries(actor.r)) if (!name.startsWith('eyeBlink')) expect(r, name).toBeGreaterThan(0.75);
+    expect(actor.atBound.filter((name) => !['jawOpen', 'eyeBlink_L', 'eyeBlink_R'].includes(name))).toEqual([]);
+    expect(thesis.atBound.length).toBeGreaterThan(3 * actor.atBound.length);
   });
 });

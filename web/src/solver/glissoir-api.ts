@@ -127,6 +127,11 @@ export interface IdentityReport {
   jitter: number;
   /** The smoothness an 'auto' solve uses after this estimate (from the jitter). */
   smoothness: number;
+  /** What the model misses of the actor per coordinate (rig units): the residual less its white part, the jitter. */
+  mismatch: number;
+  /** The visibility threshold the solve applies after this estimate: the setting, raised to the mismatch as a
+   * fraction of the face's RMS radius (core/identity.h kVisibilityPerMismatch); 0 with the prior off. */
+  minVisibility: number;
 }
 
 /** Per slider, how well the map sees it (core/observability.h). */
@@ -362,10 +367,10 @@ export class SolverSession {
     const index = IDENTITY_MODES.indexOf(mode);
     if (index < 0) throw new SolverError(5, `identity: unknown mode "${mode}" (expected ${IDENTITY_MODES.join(', ')})`);
     const [first, last] = neutralFrames ?? [-1, -1];
-    const out = this.readDoubles(10, (ptr) =>
+    const out = this.readDoubles(12, (ptr) =>
       this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? -1, tuning.sampleFrames ?? -1, tuning.quantile ?? -1, tuning.smoothWidth ?? -1, first, last, ptr),
     );
-    return { mode: IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7], smoothness: out[8], jitter: out[9] };
+    return { mode: IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7], smoothness: out[8], jitter: out[9], mismatch: out[10], minVisibility: out[11] };
   }
 
   /** The smoothness the fast solve uses now: the setting, or with 'auto' the one the identity estimate chose. */
