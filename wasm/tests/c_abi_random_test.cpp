@@ -330,6 +330,9 @@ class Case {
       case 25: {
         const int keys = gl_session_correction_count(s_);
         EXPECT_GE(keys, 0);
+        const double checksum = gl_session_correction_checksum(s_);
+        EXPECT_TRUE(checksum >= 0.0 && checksum < 9007199254740992.0) << checksum;
+        if (keys == 0) EXPECT_EQ(checksum, 0.0);
         int frame = -1;
         std::vector<unsigned char> reached(pp);
         code = gl_session_correction_reach(s_, uniform(-1, keys), chance(0.05) ? nullptr : &frame,

@@ -104,5 +104,22 @@ TEST(Corrections, BlendTakesTheKeysValues) {
   }
 }
 
+TEST(Corrections, TheChecksumNamesTheKeysNotTheOrderTheyWereSetIn) {
+  Take a(CorrectionMode::kOffset), b(CorrectionMode::kOffset);
+  EXPECT_EQ(a.corrections.checksum(), 0.0);
+  const Eigen::Vector2d first(0.2, 0.7), second(0.5, 0.1);
+  ASSERT_TRUE(a.corrections.set_key(20, first.data()).ok());
+  ASSERT_TRUE(a.corrections.set_key(60, second.data()).ok());
+  ASSERT_TRUE(b.corrections.set_key(60, second.data()).ok());
+  ASSERT_TRUE(b.corrections.set_key(20, first.data()).ok());
+  EXPECT_EQ(a.corrections.checksum(), b.corrections.checksum());
+  const Eigen::Vector2d edited(0.2, 0.7000001);
+  ASSERT_TRUE(b.corrections.set_key(20, edited.data()).ok());  // the same count, one value edited
+  EXPECT_NE(a.corrections.checksum(), b.corrections.checksum());
+  ASSERT_TRUE(b.corrections.set_key(20, first.data()).ok());
+  EXPECT_EQ(a.corrections.checksum(), b.corrections.checksum());
+  EXPECT_LT(a.corrections.checksum(), 9007199254740992.0);  // 2^53: exact as a double
+}
+
 }  // namespace
 }  // namespace glissoir

@@ -416,6 +416,8 @@ int gl_session_clear_corrections(gl_session* s) {
 
 int gl_session_correction_count(const gl_session* s) { return s->session.correction_count(); }
 
+double gl_session_correction_checksum(const gl_session* s) { return s->session.correction_checksum(); }
+
 int gl_session_teach(gl_session* s, int mode, double prior_weight, double* out) {
   if (mode < 0 || mode > 2)
     return report(s, Status::Error(StatusCode::kInvalidArgument,

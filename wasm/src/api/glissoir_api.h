@@ -139,6 +139,9 @@ int gl_session_set_correction(gl_session* s, int frame, const double* values);
 int gl_session_remove_correction(gl_session* s, int frame);
 int gl_session_clear_corrections(gl_session* s);
 int gl_session_correction_count(const gl_session* s);
+// A checksum of the corrections' frames and values (an integer below 2^53; 0 without keys): two sessions with the
+// same keys give the same, whatever the order the keys were set in.
+double gl_session_correction_checksum(const gl_session* s);
 // Correction `index` (0 .. count-1): its frame into *frame, and reached[t] = 1 where the key reaches frame t
 // (phi_k(t) >= threshold), else 0 (p bytes).
 int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned char* reached);

@@ -1,5 +1,7 @@
 #include "core/corrections.h"
 
+#include <cstdint>
+
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -12,6 +14,22 @@ void Corrections::reset(const Eigen::MatrixXd* points, const std::vector<unsigne
   valid_ = valid;
   n_ = slider_count;
   keys_.clear();
+}
+
+double Corrections::checksum() const {
+  // FNV-1a over each key's frame and value bytes; the keys' hashes summed, so the order they were set in is moot.
+  uint64_t total = 0;
+  for (const CorrectionKey& key : keys_) {
+    uint64_t h = 14695981039346656037ull;
+    auto mix = [&h](const void* data, size_t bytes) {
+      const unsigned char* p = static_cast<const unsigned char*>(data);
+      for (size_t b = 0; b < bytes; ++b) h = (h ^ p[b]) * 1099511628211ull;
+    };
+    mix(&key.frame, sizeof key.frame);
+    mix(key.values.data(), sizeof(double) * static_cast<size_t>(key.values.size()));
+    total += h;
+  }
+  return static_cast<double>(total & ((1ull << 53) - 1));
 }
 
 Status Corrections::set_key(int frame, const double* values) {

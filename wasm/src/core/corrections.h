@@ -56,6 +56,9 @@ class Corrections {
   bool remove_key(int frame);
   void clear() { keys_.clear(); }
   int key_count() const { return static_cast<int>(keys_.size()); }
+  // A checksum of the keys' frames and values, whatever the order they were set in (an integer below 2^53, exact
+  // as a double): two sessions with the same count but one key's values edited differ.
+  double checksum() const;
   const std::vector<CorrectionKey>& keys() const { return keys_; }
   // automatic: N by P; out: N by P (may not alias); mask: P (may be null). lower/upper: N slider ranges or null;
   // with them the offset mode clamps the frames it moves (the session clamps every frame after the blend anyway).

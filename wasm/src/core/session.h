@@ -96,6 +96,7 @@ class Session {
   Status remove_correction(int frame);
   void clear_corrections() { corrections_.clear(); }
   int correction_count() const { return corrections_.key_count(); }
+  double correction_checksum() const { return corrections_.checksum(); }
   // Keys that teach (teach.h), after a fast solve of the whole take. The first call after a solve keeps that solve
   // (curves, energies, poses, delta) as the base, and every call starts from the base, so the same keys always give
   // the same curves, bit for bit (an undo is exact). With no key or mode kOff it restores the base exactly and sets

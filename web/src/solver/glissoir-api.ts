@@ -526,6 +526,11 @@ export class SolverSession {
     return this.api.raw._gl_session_correction_count(this.ptr);
   }
 
+  /** A checksum of the keys' frames and values (core/corrections.h): equal for equal keys, in any order set. */
+  correctionChecksum(): number {
+    return this.api.raw._gl_session_correction_checksum(this.ptr);
+  }
+
   /** Keys that teach, after a fast solve of the whole take (core/session.h teach); priorWeight < 0: the core's. */
   teach(mode: TeachMode, priorWeight = -1): TeachReport {
     const code = TEACH_MODES.indexOf(mode);

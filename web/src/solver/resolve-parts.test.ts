@@ -126,6 +126,14 @@ describe('the re-solve after keys taught, in two parts', () => {
     const distrusted = await stranger.worker.request('teach', { mode: 'points' });
     expect(distrusted.helperUsed).toBe(false);
     expect(Array.from(distrusted.automatic)).toEqual(Array.from(expected.automatic));
+    // The same count of keys, one with other values (the helper missed a key's edit).
+    const edited = await openWorker(true);
+    await edited.worker.request('setCorrection', { frame: 300, values: keyAt(300) });
+    edited.worker.helper!.mirror(10_002, 'setCorrection', { frame: 300, values: keyAt(900) });
+    await edited.transport!.request('hello', {}, [], new AbortController().signal);
+    const stale = await edited.worker.request('teach', { mode: 'points' });
+    expect(stale.helperUsed).toBe(false);
+    expect(Array.from(stale.automatic)).toEqual(Array.from(expected.automatic));
   });
 
   it('starts at the first key with what the worker did since the rig; a take longer than HELPER_MAX_FRAMES is not given to it', async () => {

@@ -38,10 +38,11 @@ export interface ResolveHelper {
   cancelTeachPart(): void;
 }
 
-/** What says two sessions teach from the same solve: the base's energies (teach restores them) and the keys. */
+/** What says two sessions teach from the same solve: the base's energies (teach restores them) and the keys, their
+ * frames and values. */
 function teachFingerprint(s: SolverSession): number[] {
   const summary = s.summary();
-  return [summary.energyFixed, summary.energyRealigned, summary.framesSolved, s.correctionCount()];
+  return [summary.energyFixed, summary.energyRealigned, summary.framesSolved, s.correctionCount(), s.correctionChecksum()];
 }
 
 export class SolverService {
