@@ -66,9 +66,10 @@ struct ActorTake {
     ASSERT_TRUE(session.set_solve_options(o).ok());
   }
 
-  double solve_mae(IdentityMode mode, int neutral_first = -1, int neutral_last = -1) {
+  double solve_mae(IdentityMode mode, int neutral_first = -1, int neutral_last = -1, double bound_extension = -1.0) {
     IdentityOptions io;
     io.mode = mode;
+    if (bound_extension >= 0.0) io.probe_bound_extension = bound_extension;
     io.neutral_first = neutral_first;
     io.neutral_last = neutral_last;
     IdentityReport rep;
@@ -96,6 +97,21 @@ TEST(Identity, AnotherActorNeedsTheIdentityEstimate) {
   EXPECT_GT(without, 0.02);  // the offset along slider 0 is read as expression, the rest pushes the others
   EXPECT_LT(with, 0.25 * without);
   EXPECT_LT(with, 0.01);
+}
+
+TEST(Identity, AFaceBelowASlidersRestIsMeasuredNotClippedAtTheBound) {
+  // The actor's face lies against slider 0's delta (thinner where the rig's shape adds): a bounded solve holds
+  // slider 0 at 0 on every frame whose value is under 0.25, so its low quantile is 0 and the envelope moves
+  // nothing; the probe's extended range measures the offset as a negative value.
+  ActorTake bounded, extended;
+  bounded.make(120, -0.25, 0.0);
+  extended.make(120, -0.25, 0.0);
+  const double clipped = bounded.solve_mae(IdentityMode::kEnvelope, -1, -1, /*bound_extension=*/0.0);
+  const double measured = extended.solve_mae(IdentityMode::kEnvelope);
+  std::printf("a face below slider 0's rest: MAE with the probe bounded %.4f, extended %.4f\n", clipped, measured);
+  EXPECT_GT(clipped, 0.01);
+  EXPECT_LT(measured, 0.2 * clipped);
+  EXPECT_LT(measured, 0.005);
 }
 
 TEST(Identity, AMarkedNeutralFrameGivesTheIdentity) {

@@ -67,11 +67,14 @@ void FastSolver::set_model_offset(const Eigen::VectorXd& offset) {
   pose_base_dirty_ = true;
 }
 
-void FastSolver::set_slider_prior(const Eigen::VectorXd& weights) { set_slider_prior(Eigen::MatrixXd(weights.asDiagonal())); }
+void FastSolver::set_slider_prior(const Eigen::VectorXd& weights) {
+  set_slider_prior(Eigen::MatrixXd(weights.asDiagonal()));
+}
 
 void FastSolver::set_slider_prior(const Eigen::MatrixXd& weights) {
   prior_ = weights;
   if (space_ && prior_.rows() == n_) prior_rest_ = prior_ * space_->rest_values;
+  hess_full_valid_ = false;  // the prior is folded into hess_data_
 }
 
 void FastSolver::set_segment(int j, int seg) {
@@ -98,6 +101,8 @@ void FastSolver::rebuild_hessian(const unsigned char* valid) {
     if (valid[i]) continue;
     hess_data_.noalias() -= point_weight_[i] * jac_.middleRows<3>(3 * i).transpose() * jac_.middleRows<3>(3 * i);
   }
+  // The prior is constant across rounds and frames: added here, once per segment or validity change, not per round.
+  hess_data_ += prior_;
   hess_full_valid_ = all_valid;
 }
 
@@ -254,12 +259,16 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
         hess_ = hess_data_;
         kernels::gemv_t(3 * k_, n_, jac_.data(), 3 * k_, resid_.data(), c_.data());
       }
-      hess_ += prior_;
       hess_.diagonal().array() += ridge_ + smooth;
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
         lo_[j] = sp.segment_lower[s];
         hi_[j] = sp.segment_upper[s];
+        if (options_.bound_extension > 0.0) {
+          const double reach = options_.bound_extension * (sp.range_max[j] - sp.range_min[j]);
+          if (s == sp.segment_offsets[j]) lo_[j] -= reach;
+          if (s + 1 == sp.segment_offsets[j + 1]) hi_[j] += reach;
+        }
         sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
         c_[j] += ridge_ * sp.rest_values[j] + prior_rest_[j] - 0.5 * sparse_ * sign_[j];
         if (anchor) c_[j] += smooth * anchor[j];

@@ -36,6 +36,7 @@ struct IdentityOptions {
   int max_sample_frames = 250;    // frames the estimation solves per round (evenly spread over the take)
   double envelope_quantile = 0.02;  // kEnvelope: the "minimum" of a slider over the take, robust to noise
   double smooth_width = 0.35;     // kSmooth: Gaussian width, x the face's RMS radius
+  double probe_bound_extension = 0.5;  // the rounds' solves reach this share of each range beyond its bounds
   int neutral_first = -1;         // frames [first, last] the user marked as the actor's neutral (-1: none)
   int neutral_last = -1;
 };

@@ -58,7 +58,8 @@ void slider_observability(const RigSpace& space, const Zones& zones, double min_
   Eigen::MatrixXd lifted = Eigen::MatrixXd::Zero(n, n);
   for (int e = 0; e < n; ++e) {
     const double lambda = std::max(0.0, eigen.eigenvalues()[e]);
-    if (lambda < wanted) lifted += (wanted - lambda) * eigen.eigenvectors().col(e) * eigen.eigenvectors().col(e).transpose();
+    if (lambda < wanted)
+      lifted += (wanted - lambda) * eigen.eigenvectors().col(e) * eigen.eigenvectors().col(e).transpose();
   }
   out->prior = range.cwiseInverse().asDiagonal() * lifted * range.cwiseInverse().asDiagonal();
 }

@@ -685,9 +685,10 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
                          std::string("identity: needs the neutral \"actor\" (the thesis' neutral \"") +
                              neutral_method_name(neutral_method_) + "\" already carries the actor's face in Neutral_track)");
   if (options.rounds < 0 || options.max_sample_frames < 1 || !(options.envelope_quantile >= 0.0 && options.envelope_quantile < 0.5) ||
-      !(options.smooth_width > 0.0))
+      !(options.smooth_width > 0.0) || !(options.probe_bound_extension >= 0.0))
     return Status::Error(StatusCode::kInvalidArgument,
-                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0");
+                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0, "
+                         "probe bound extension >= 0");
   const int k = space_.point_count, n = space_.slider_count, p = frame_count();
   const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
   if (marked && !(options.neutral_first >= 0 && options.neutral_first <= options.neutral_last && options.neutral_last < p))
@@ -765,6 +766,13 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   for (int round = 0; round < rounds; ++round) {
     rep.rounds = round + 1;
     before = identity_;
+    // The modes that place part of delta along the sliders solve with each slider's range extended (linearly)
+    // beyond its bounds: an actor whose face lies below a slider's rest (thinner lips where the rig's are fuller)
+    // shows it as a negative value, measured, where a bounded solve clips it at the bound for most frames and
+    // neither the envelope nor the smoothest shift can see it. The residual modes keep the bounds: what a
+    // bounded slider cannot explain is what they move into delta.
+    const bool along_sliders = rep.mode == IdentityMode::kEnvelope || rep.mode == IdentityMode::kSmooth;
+    probe.set_bound_extension(along_sliders ? options.probe_bound_extension : 0.0);
     const double energy = solve_sample(&probe, sample, identity_, &sliders, &residual, &scale_fit);
     if (round == 0) rep.energy_start = energy;
     // One scale for the take (a per-frame scale would absorb expression): refitted while it still moves by more
@@ -820,6 +828,11 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
       break;
     }
   }
+  if (probe.options().bound_extension > 0.0) {
+    // What follows measures the model the user's solve has: the sliders within their ranges.
+    probe.set_bound_extension(0.0);
+    converged_energy = -1.0;
+  }
   rep.energy_end = converged_energy >= 0.0 ? converged_energy
                                            : solve_sample(&probe, sample, identity_, &sliders, &residual, nullptr);
   // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
@@ -831,7 +844,6 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   const double level = std::max(noise, std::sqrt(identity_.squaredNorm() / k)) / (kPriorNoiseLevel * face);
   prior_scale_ = std::min(1.0, level * level);
   rep.prior_scale = prior_scale_;
-
   rep.noise = noise;
   rep.jitter = tracking_jitter(&probe, identity_);
   // What the model still cannot explain of this actor (the residual less its white part, the jitter) pushes the

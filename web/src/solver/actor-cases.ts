@@ -24,6 +24,9 @@ export interface ActorCaseOptions {
   subset?: number[];
   /** Frames kept (in order); default all. */
   frames?: number[];
+  /** Frames of the actor's neutral face (every weight 0, the first kept frame's head pose) before the take, as the
+   * neutral pose at the head of a capture. Default 0. */
+  leadingNeutral?: number;
   seed?: number;
 }
 
@@ -121,7 +124,10 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
   const identity = options.identitySeed == null ? new Float64Array(3 * k) : identityField(facecap, options.identitySeed, options.identityRms ?? 0.04, width);
   const session = api.createSession();
   const subset = options.subset ?? Array.from({ length: k }, (_, i) => i);
-  const frames = options.frames ?? Array.from({ length: p }, (_, t) => t);
+  const kept = options.frames ?? Array.from({ length: p }, (_, t) => t);
+  const lead = options.leadingNeutral ?? 0;
+  // -1: a neutral frame, posed as the first kept frame.
+  const frames = [...Array.from({ length: lead }, () => -1), ...kept];
   const random = seededRandom(options.seed ?? 7);
   const noise = (options.noise ?? 0) * FACE_WIDTH_M;
   const missing = options.missing ?? 0;
@@ -131,11 +137,13 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
   try {
     session.setRigSpace(space);
     frames.forEach((t, c) => {
-      const w = weights.subarray(t * n, (t + 1) * n);
+      const w = t < 0 ? new Float64Array(n) : weights.subarray(t * n, (t + 1) * n);
       keptWeights.set(w, c * n);
       const model = session.evaluate(Float64Array.from(w));
-      const track = Float64Array.from(points.positions.subarray(3 * k * t, 3 * k * (t + 1)));
-      const pose = api.fitSimilarity(model, track, true);
+      const posed = t < 0 ? kept[0] : t;
+      const recorded = t < 0 ? session.evaluate(Float64Array.from(weights.subarray(posed * n, (posed + 1) * n))) : model;
+      const track = Float64Array.from(points.positions.subarray(3 * k * posed, 3 * k * (posed + 1)));
+      const pose = api.fitSimilarity(recorded, track, true);
       if (!pose) throw new Error(`facecap take, frame ${t}: no head pose`);
       const r = pose.rotation;
       subset.forEach((i, c2) => {

@@ -61,6 +61,7 @@ function report(name: string, c: ActorCase): Record<string, Scored> {
     'thesis rbf-zones': score(c, 'rbf-zones'),
     'actor none': score(c, 'actor', 'none'),
     'actor envelope': score(c, 'actor', 'envelope'),
+    'actor smooth': score(c, 'actor', 'smooth'),
     'actor auto': score(c, 'actor', 'auto'),
   };
   const identity = c.identityRms > 0 ? ` (identity ${(100 * c.identityRms).toFixed(1)}% RMS, peak ${(100 * c.identityPeak).toFixed(1)}% of the face width)` : '';
@@ -140,16 +141,25 @@ describe('another actor: the rig neutral deformed by a smooth identity field', (
     expect(rows['actor auto'].falseSliders).toEqual([]);
   });
 
-  it('a marked neutral frame gives the identity directly', () => {
-    // The recorded take's most neutral frame, marked as the user would with "neutral here".
+  it('a neutral pose at the head of the take, marked, gives the identity directly', () => {
+    // Ten frames of the actor's neutral face before the take (as a capture starts), marked as the user would
+    // with "Neutral here"; beside it, the take's own most neutral frame marked (it still carries an expression).
     const n = facecap.space.sliderNames.length;
-    const frame = framesByNeutrality(facecap.weights, n)[0];
-    const c = makeActorCase(api, facecap, { identitySeed: 3 });
-    const marked = solveTake(api, facecap.space, c.points, { neutral: 'actor', settings: { neutralFrames: [frame, frame] } });
+    const c = makeActorCase(api, facecap, { identitySeed: 3, leadingNeutral: 10 });
+    const solve = (neutralFrames: [number, number]) =>
+      weightMae(solveTake(api, facecap.space, c.points, { neutral: 'actor', settings: { neutralFrames } }).curves, c.weights, n, c.points.frameCount);
+    const marked = solve([0, 9]);
+    const mostNeutral = 10 + framesByNeutrality(facecap.weights, n)[0];
+    const inTake = solve([mostNeutral, mostNeutral]);
     const auto = score(c, 'actor');
-    const mae = weightMae(marked.curves, c.weights, n, c.points.frameCount);
-    console.log(`identity 3, neutral frame ${frame} marked: weight MAE ${mae.toFixed(4)} (auto ${auto.mae.toFixed(4)})`);
-    expect(mae).toBeLessThan(auto.mae);
+    console.log(
+      `identity 3 with a 10-frame neutral head: weight MAE marked 0-9 ${marked.toFixed(4)}, the take's most neutral frame ` +
+        `(${mostNeutral}) marked ${inTake.toFixed(4)}, auto ${auto.mae.toFixed(4)} [${auto.mode}]`,
+    );
+    // What is left is mostly the sliders no point sees (eyeWide, the gaze), held at rest where the take has them.
+    expect(marked).toBeLessThan(0.03);
+    expect(marked).toBeLessThanOrEqual(auto.mae);
+    expect(marked).toBeLessThan(inTake);
   });
 });
 
