@@ -105,6 +105,11 @@ describe('glissoir solve', () => {
     expect(report.unseenSliders).toEqual(expect.arrayContaining(['eyeLookUp_L', 'eyeLookUp_R', 'tongueOut']));
     expect(report.unseenSliders).not.toContain('eyeBlink_L');
     const doc = parseCurves(readFileSync(out, 'utf8'), 'c.json');
+    // What the model misses of this actor (nothing: the actor is the rig) and the threshold it leaves, in the report
+    // and in the curves file's solve record alike.
+    expect(report.identity.mismatch).toBeLessThan(1e-3);  // rig units: under 0.1% of facecap's face width
+    expect(report.identity.minVisibility).toBe(0.002);
+    expect(doc.solve).toMatchObject({ identity: { mismatch: report.identity.mismatch, minVisibility: 0.002 } });
     const mae = maeAgainstRecorded(doc);
     console.log(`glissoir solve facecap, default (actor): weight MAE ${mae.toFixed(4)}`);
     expect(mae).toBeLessThan(0.01);

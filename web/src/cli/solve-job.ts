@@ -16,7 +16,7 @@ import type { ImportOptions } from '../performance/import-options';
 import { importPerformance } from '../performance/import-performance';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
-import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_NEUTRAL, DEFAULT_TEACH_MODE, IDENTITY_MODES, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, TEACH_MODES, type CorrectionMode, type GlissoirApi, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod, type TeachMode } from '../solver/glissoir-api';
+import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_NEUTRAL, DEFAULT_TEACH_MODE, IDENTITY_MODES, identitySummary, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, TEACH_MODES, type CorrectionMode, type GlissoirApi, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod, type TeachMode } from '../solver/glissoir-api';
 import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { readArrayBuffer } from '../node/read-array-buffer';
@@ -294,7 +294,7 @@ export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptio
     sparsity,
     ...(refineNeutral > 0 ? { refineNeutral } : {}),
     ...(result.identity
-      ? { identity: { mode: result.identity.mode, asked: identity, offsetRms: round(result.identity.offsetRms), sampleFrames: result.identity.sampleFrames, ...(neutralFrames ? { neutralFrames } : {}) } }
+      ? { identity: { ...identitySummary(result.identity), asked: identity, sampleFrames: result.identity.sampleFrames, ...(neutralFrames ? { neutralFrames } : {}) } }
       : {}),
     minVisibility,
     unseenSliders: result.unseenSliders,

@@ -134,6 +134,16 @@ export interface IdentityReport {
   minVisibility: number;
 }
 
+/**
+ * What a solve's summary and record say of the identity estimate, the same in the app, the worker and the CLI
+ * (the solve panel's note, the curves file's solve record, `glissoir solve`'s report): the mode that ran, the
+ * offset's RMS and what the model still misses of the actor (rig units), and the visibility threshold applied.
+ */
+export function identitySummary(r: IdentityReport): { mode: IdentityMode; offsetRms: number; mismatch: number; minVisibility: number } {
+  const round = (v: number) => Number(v.toPrecision(9));
+  return { mode: r.mode, offsetRms: round(r.offsetRms), mismatch: round(r.mismatch), minVisibility: round(r.minVisibility) };
+}
+
 /** Per slider, how well the map sees it (core/observability.h). */
 export interface SliderVisibility {
   /** Fraction of the face's RMS radius, per slider (rig space order). */

@@ -63,8 +63,11 @@ export interface SolveSummary {
   energyFixed: number;
   energyRealigned: number;
   iterations: number;
-  /** With the 'actor' neutral: the identity mode that ran and the offset's RMS (rig units). */
-  identity?: { mode: IdentityMode; offsetRms: number };
+  /**
+   * With the 'actor' neutral: the identity mode that ran, the offset's RMS and what the model still misses of the
+   * actor (rig units, per coordinate), and the visibility threshold the solve applied (share of the face's radius).
+   */
+  identity?: { mode: IdentityMode; offsetRms: number; mismatch?: number; minVisibility?: number };
   /** The temporal smoothness solved with (the setting, or what 'auto' chose). */
   smoothness?: number;
   /** Sliders this map barely sees (regularised toward rest), by name. */

@@ -53,7 +53,7 @@ export function solveRecord(): SolveRecord {
     record.seconds = solve.summary.seconds;
     // The 'actor' neutral's identity and the sliders the map barely sees, named as the CLI's solve record names them.
     const identity = solve.summary.identity;
-    if (identity) record.identity = { mode: identity.mode, asked: s.identity, offsetRms: identity.offsetRms, ...(s.neutralFrames ? { neutralFrames: s.neutralFrames } : {}) };
+    if (identity) record.identity = { ...identity, asked: s.identity, ...(s.neutralFrames ? { neutralFrames: s.neutralFrames } : {}) };
     if (solve.summary.unseenSliders) record.unseenSliders = solve.summary.unseenSliders;
   }
   if (solver.state === 'ready') record.solver = `glissoir ${solver.info.version}`;

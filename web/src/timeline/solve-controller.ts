@@ -5,6 +5,7 @@
 import { appController } from '../app/app-controller';
 import type { SliderCurves } from '../export/slider-curves';
 import { sliderRange } from '../domain/rig-space';
+import { identitySummary } from '../solver/glissoir-api';
 import type { CurvesPayload, SolveResponse, TeachResponse } from '../solver/protocol';
 import { appStore } from '../store/app-store';
 import { correspondenceStore } from '../store/correspondence-store';
@@ -151,7 +152,7 @@ export async function startSolve(): Promise<void> {
         energyFixed: result.summary.energyFixed,
         energyRealigned: result.summary.energyRealigned,
         iterations: result.summary.iterations,
-        ...(result.identity ? { identity: { mode: result.identity.mode, offsetRms: result.identity.offsetRms } } : {}),
+        ...(result.identity ? { identity: identitySummary(result.identity) } : {}),
         unseenSliders: result.unseen.map((j) => space.sliderNames[j]),
         smoothness: result.smoothness,
         faceWidth: faceWidth(inputs.space.neutral),

@@ -25,6 +25,11 @@ describe('solve summary notes', () => {
     expect(identityNote({ ...summary, identity: { mode: 'none', offsetRms: 0 } })).toBe("actor's face: the rig's own (no offset)");
     // With the face's width known, as a share of it.
     expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'envelope', offsetRms: 0.00525 } })).toBe("actor's face: 3.5% of the face width from the rig's (envelope)");
+    // What the rig still misses of the face, from 0.1% of its width.
+    expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'envelope', offsetRms: 0.00525, mismatch: 0.0018 } })).toBe(
+      "actor's face: 3.5% of the face width from the rig's (envelope); the rig misses 1.2% of it",
+    );
+    expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'none', offsetRms: 0, mismatch: 0.0001 } })).toBe("actor's face: the rig's own (no offset)");
   });
 
   it('lists the sliders the map cannot see, six at most, with the count of the rest', () => {

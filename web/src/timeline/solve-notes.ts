@@ -14,15 +14,19 @@ export function neutralFramesLabel(frames: [number, number]): string {
 }
 
 /**
- * "actor's face: 3.5% of the face width from the rig's (envelope)" (the identity offset's RMS over the points, the
- * mode that ran); in rig units when the face width is unknown; "actor's face: the rig's own (no offset)" when none
- * ran (asked, or auto found the actor is the rig); null without.
+ * "actor's face: 3.5% of the face width from the rig's (envelope); the rig misses 0.9% of it" (the identity
+ * offset's RMS over the points, the mode that ran, and what the model still cannot match of this face once the
+ * tracking noise is set apart: docs/solver.md, "Sliders the map cannot see"); in rig units when the face width is
+ * unknown; "actor's face: the rig's own (no offset)" when none ran (asked, or auto found the actor is the rig);
+ * null without. The missed part is named from 0.1% of the width (about 0.15 mm) up.
  */
 export function identityNote(summary: SolveSummary): string | null {
   if (!summary.identity) return null;
-  const { mode, offsetRms } = summary.identity;
-  if (mode === 'none') return "actor's face: the rig's own (no offset)";
-  if (summary.faceWidth && summary.faceWidth > 0) return `actor's face: ${percentOfFace(offsetRms, summary.faceWidth)} of the face width from the rig's (${mode})`;
+  const { mode, offsetRms, mismatch } = summary.identity;
+  const face = summary.faceWidth && summary.faceWidth > 0 ? summary.faceWidth : 0;
+  const missed = face && mismatch !== undefined && mismatch >= 0.001 * face ? `; the rig misses ${percentOfFace(mismatch, face)} of it` : '';
+  if (mode === 'none') return `actor's face: the rig's own (no offset)${missed}`;
+  if (face) return `actor's face: ${percentOfFace(offsetRms, face)} of the face width from the rig's (${mode})${missed}`;
   return `actor's face: ${mode}, offset ${Number(offsetRms.toPrecision(2))}`;
 }
 
