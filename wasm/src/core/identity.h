@@ -56,6 +56,9 @@ struct IdentityReport {
   double min_visibility = 0.0;    // the observability threshold the solve applies after this estimate
 };
 
+// kEnvelope, a slider below its rest in the probe's extended range: the quantile of its values that is the shift
+// (a face below the rest holds most relaxed frames there; an antagonist's action, on fewer frames, does not count).
+constexpr double kBelowRestQuantile = 0.25;
 // The rounds stop once the take's scale moves by less than this (relative) and the offset by less than this
 // fraction of the face's RMS radius in a round.
 constexpr double kIdentityTolerance = 1e-4;

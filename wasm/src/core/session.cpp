@@ -808,8 +808,16 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
       for (int j = 0; j < n; ++j) {
         const double rest = space_.rest_values[j];
         double shift = 0.0;
-        if (rest <= space_.range_min[j]) shift = row_quantile(sliders, j, options.envelope_quantile, &scratch) - rest;
-        else if (rest >= space_.range_max[j]) shift = row_quantile(sliders, j, 1.0 - options.envelope_quantile, &scratch) - rest;
+        // Below rest (the probe's extended range): a face below the slider's rest holds it there on every frame
+        // the actor relaxes it, an antagonist's action (a brow raised read as a brow lowered less than zero) only
+        // on the frames it acts. So a shift below rest is the value a quarter of the frames lie under: it needs
+        // that many frames there, and the antagonist's tail, on fewer frames, does not move it.
+        const double side = rest <= space_.range_min[j] ? 1.0 : rest >= space_.range_max[j] ? -1.0 : 0.0;
+        if (side != 0.0) {
+          const double low = side * (row_quantile(sliders, j, side > 0 ? options.envelope_quantile : 1.0 - options.envelope_quantile, &scratch) - rest);
+          const double below = side * (row_quantile(sliders, j, side > 0 ? kBelowRestQuantile : 1.0 - kBelowRestQuantile, &scratch) - rest);
+          shift = side * (low >= 0.0 ? low : std::min(0.0, below));
+        }
         identity_ += shift * jac.col(j);
       }
     } else if (rep.mode == IdentityMode::kSmooth) {
