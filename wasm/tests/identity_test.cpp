@@ -28,10 +28,9 @@ struct ActorTake {
 
   // identity_along: the offset's part along slider 0's delta; identity_free: a smooth field no slider makes.
   // noise: Gaussian tracking noise per coordinate, in the take's units (2.5 x the rig's); smooth_motion: sliders
-  // that move smoothly over time (as a face does) instead of anew each frame; often_relaxed: each slider relaxes
-  // on 2 frames in 5 instead of 1 in 7.
+  // that move smoothly over time (as a face does) instead of anew each frame.
   void make(int frames, double identity_along, double identity_free, bool marked_neutral_first = false, double noise = 0.0,
-            bool smooth_motion = false, bool often_relaxed = false) {
+            bool smooth_motion = false) {
     ASSERT_TRUE(session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
                                       flat.neutral.data(), flat.rest.data()).ok());
     const RigSpace& sp = session.rig_space();
@@ -41,9 +40,7 @@ struct ActorTake {
     truth = Eigen::MatrixXd::Zero(flat.n, frames);
     for (int t = 0; t < frames; ++t)
       for (int j = 0; j < flat.n; j += 2)  // the one-sided sliders; each relaxes to 0 on some frames
-        truth(j, t) = smooth_motion                         ? std::max(0.0, std::sin(0.05 * t + j))
-                      : (often_relaxed ? (t + j) % 5 < 2 : (t + j) % 7 == 0) ? 0.0
-                                                                            : u(rng);
+        truth(j, t) = smooth_motion ? std::max(0.0, std::sin(0.05 * t + j)) : (t + j) % 7 == 0 ? 0.0 : u(rng);
     if (marked_neutral_first) truth.col(0).setZero();
     Eigen::VectorXd identity = identity_along * sp.segment_slopes.col(sp.segment_of(0, 0.0));
     for (int i = 0; i < flat.k; ++i)
@@ -69,10 +66,9 @@ struct ActorTake {
     ASSERT_TRUE(session.set_solve_options(o).ok());
   }
 
-  double solve_mae(IdentityMode mode, int neutral_first = -1, int neutral_last = -1, double bound_extension = -1.0) {
+  double solve_mae(IdentityMode mode, int neutral_first = -1, int neutral_last = -1) {
     IdentityOptions io;
     io.mode = mode;
-    if (bound_extension >= 0.0) io.probe_bound_extension = bound_extension;
     io.neutral_first = neutral_first;
     io.neutral_last = neutral_last;
     IdentityReport rep;
@@ -100,22 +96,6 @@ TEST(Identity, AnotherActorNeedsTheIdentityEstimate) {
   EXPECT_GT(without, 0.02);  // the offset along slider 0 is read as expression, the rest pushes the others
   EXPECT_LT(with, 0.25 * without);
   EXPECT_LT(with, 0.01);
-}
-
-TEST(Identity, AFaceBelowASlidersRestIsMeasuredNotClippedAtTheBound) {
-  // The actor's face lies against slider 0's delta (thinner where the rig's shape adds): a bounded solve holds
-  // slider 0 at 0 on every frame whose value is under 0.25, so its low quantile is 0 and the envelope moves
-  // nothing; the probe's extended range measures the offset as a negative value, held on the frames where the
-  // slider relaxes (2 in 5).
-  ActorTake bounded, extended;
-  bounded.make(120, -0.25, 0.0, false, 0.0, false, /*often_relaxed=*/true);
-  extended.make(120, -0.25, 0.0, false, 0.0, false, /*often_relaxed=*/true);
-  const double clipped = bounded.solve_mae(IdentityMode::kEnvelope, -1, -1, /*bound_extension=*/0.0);
-  const double measured = extended.solve_mae(IdentityMode::kEnvelope);
-  std::printf("a face below slider 0's rest: MAE with the probe bounded %.4f, extended %.4f\n", clipped, measured);
-  EXPECT_GT(clipped, 0.005);
-  EXPECT_LT(measured, 0.25 * clipped);
-  EXPECT_LT(measured, 0.002);
 }
 
 TEST(Identity, AMarkedNeutralFrameGivesTheIdentity) {

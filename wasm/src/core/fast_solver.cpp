@@ -264,11 +264,6 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
         const int s = seg_[j];
         lo_[j] = sp.segment_lower[s];
         hi_[j] = sp.segment_upper[s];
-        if (options_.bound_extension > 0.0) {
-          const double reach = options_.bound_extension * (sp.range_max[j] - sp.range_min[j]);
-          if (s == sp.segment_offsets[j]) lo_[j] -= reach;
-          if (s + 1 == sp.segment_offsets[j + 1]) hi_[j] += reach;
-        }
         sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
         c_[j] += ridge_ * sp.rest_values[j] + prior_rest_[j] - 0.5 * sparse_ * sign_[j];
         if (anchor) c_[j] += smooth * anchor[j];

@@ -49,10 +49,6 @@ struct FastSolverOptions {
   RealignOptions realign;
   int max_iterations = 20;
   double relative_tolerance = 1e-6;
-  // The outermost segments reach this fraction of the slider's range beyond its bounds (the rig extrapolated
-  // linearly). 0 for every solve the user sees; the identity estimate's probe (session.cpp) measures an actor's
-  // offset that lies below a slider's rest instead of clipping it at the bound.
-  double bound_extension = 0.0;
 };
 
 struct FrameResult {
@@ -74,8 +70,6 @@ class FastSolver {
                           double anchor_weight = 1.0);
 
   const FastSolverOptions& options() const { return options_; }
-  // FastSolverOptions::bound_extension for the next solve_frame calls (no precompute needed).
-  void set_bound_extension(double extension) { options_.bound_extension = extension; }
   // Caps the iterations of the next solve_frame calls below options().max_iterations (0: no cap): a re-solve whose
   // warm start is its own solution needs a step, not a search (Session::resolve_range, smooth_sweep after teach).
   void set_iteration_cap(int cap) { iteration_cap_ = cap; }

@@ -36,7 +36,6 @@ struct IdentityOptions {
   int max_sample_frames = 250;    // frames the estimation solves per round (evenly spread over the take)
   double envelope_quantile = 0.02;  // kEnvelope: the "minimum" of a slider over the take, robust to noise
   double smooth_width = 0.35;     // kSmooth: Gaussian width, x the face's RMS radius
-  double probe_bound_extension = 0.5;  // the rounds' solves reach this share of each range beyond its bounds
   int neutral_first = -1;         // frames [first, last] the user marked as the actor's neutral (-1: none)
   int neutral_last = -1;
 };
@@ -56,9 +55,6 @@ struct IdentityReport {
   double min_visibility = 0.0;    // the observability threshold the solve applies after this estimate
 };
 
-// kEnvelope, a slider below its rest in the probe's extended range: the quantile of its values that is the shift
-// (a face below the rest holds most relaxed frames there; an antagonist's action, on fewer frames, does not count).
-constexpr double kBelowRestQuantile = 0.25;
 // The rounds stop once the take's scale moves by less than this (relative) and the offset by less than this
 // fraction of the face's RMS radius in a round.
 constexpr double kIdentityTolerance = 1e-4;

@@ -685,10 +685,9 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
                          std::string("identity: needs the neutral \"actor\" (the thesis' neutral \"") +
                              neutral_method_name(neutral_method_) + "\" already carries the actor's face in Neutral_track)");
   if (options.rounds < 0 || options.max_sample_frames < 1 || !(options.envelope_quantile >= 0.0 && options.envelope_quantile < 0.5) ||
-      !(options.smooth_width > 0.0) || !(options.probe_bound_extension >= 0.0))
+      !(options.smooth_width > 0.0))
     return Status::Error(StatusCode::kInvalidArgument,
-                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0, "
-                         "probe bound extension >= 0");
+                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0");
   const int k = space_.point_count, n = space_.slider_count, p = frame_count();
   const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
   if (marked && !(options.neutral_first >= 0 && options.neutral_first <= options.neutral_last && options.neutral_last < p))
@@ -766,13 +765,6 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   for (int round = 0; round < rounds; ++round) {
     rep.rounds = round + 1;
     before = identity_;
-    // The modes that place part of delta along the sliders solve with each slider's range extended (linearly)
-    // beyond its bounds: an actor whose face lies below a slider's rest (thinner lips where the rig's are fuller)
-    // shows it as a negative value, measured, where a bounded solve clips it at the bound for most frames and
-    // neither the envelope nor the smoothest shift can see it. The residual modes keep the bounds: what a
-    // bounded slider cannot explain is what they move into delta.
-    const bool along_sliders = rep.mode == IdentityMode::kEnvelope || rep.mode == IdentityMode::kSmooth;
-    probe.set_bound_extension(along_sliders ? options.probe_bound_extension : 0.0);
     const double energy = solve_sample(&probe, sample, identity_, &sliders, &residual, &scale_fit);
     if (round == 0) rep.energy_start = energy;
     // One scale for the take (a per-frame scale would absorb expression): refitted while it still moves by more
@@ -808,16 +800,8 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
       for (int j = 0; j < n; ++j) {
         const double rest = space_.rest_values[j];
         double shift = 0.0;
-        // Below rest (the probe's extended range): a face below the slider's rest holds it there on every frame
-        // the actor relaxes it, an antagonist's action (a brow raised read as a brow lowered less than zero) only
-        // on the frames it acts. So a shift below rest is the value a quarter of the frames lie under: it needs
-        // that many frames there, and the antagonist's tail, on fewer frames, does not move it.
-        const double side = rest <= space_.range_min[j] ? 1.0 : rest >= space_.range_max[j] ? -1.0 : 0.0;
-        if (side != 0.0) {
-          const double low = side * (row_quantile(sliders, j, side > 0 ? options.envelope_quantile : 1.0 - options.envelope_quantile, &scratch) - rest);
-          const double below = side * (row_quantile(sliders, j, side > 0 ? kBelowRestQuantile : 1.0 - kBelowRestQuantile, &scratch) - rest);
-          shift = side * (low >= 0.0 ? low : std::min(0.0, below));
-        }
+        if (rest <= space_.range_min[j]) shift = row_quantile(sliders, j, options.envelope_quantile, &scratch) - rest;
+        else if (rest >= space_.range_max[j]) shift = row_quantile(sliders, j, 1.0 - options.envelope_quantile, &scratch) - rest;
         identity_ += shift * jac.col(j);
       }
     } else if (rep.mode == IdentityMode::kSmooth) {
@@ -835,11 +819,6 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
       converged_energy = energy;  // nothing moved since this solve: its energy is the final one
       break;
     }
-  }
-  if (probe.options().bound_extension > 0.0) {
-    // What follows measures the model the user's solve has: the sliders within their ranges.
-    probe.set_bound_extension(0.0);
-    converged_energy = -1.0;
   }
   rep.energy_end = converged_energy >= 0.0 ? converged_energy
                                            : solve_sample(&probe, sample, identity_, &sliders, &residual, nullptr);

@@ -3,10 +3,14 @@
 // rig's neutral deformed by a smooth identity field (a wider jaw, a longer nose, eyes set apart, fuller lips and a
 // broad change of proportions, amplitudes seeded), with tracking noise and missing points on request. Shared by
 // the Vitest suite and the CLI's bench. Positions are metres like facecap-track-97.csv.
+import type { VertexRef } from '../domain/correspondence';
+import type { Performance } from '../domain/performance';
+import type { Rig } from '../rig/rig-model';
+import { buildRigSpace } from '../rig/rig-space-builder';
+import { seededRandom } from '../rig/seeded-random';
 import type { FacecapCase } from './facecap-ground-truth';
 import type { GlissoirApi } from './glissoir-api';
 import type { RetargetPoints } from './retarget-input';
-import { seededRandom } from '../rig/seeded-random';
 
 /** facecap's face width in the track (metres): the x extent of its 97 points is 0.147 m. */
 export const FACE_WIDTH_M = 0.147;
@@ -208,4 +212,55 @@ export function mergeSmallZones(points: RetargetPoints): RetargetPoints {
     zoneNames: kept.map((z) => points.zoneNames[z]),
     pointZone: Int32Array.from(points.pointZone, (z) => index.get(counts.get(z)! >= 3 ? z : largest)!),
   };
+}
+
+/**
+ * The vertex of a rig's primitive that a slider's full move displaces most (rig units), as an artist would click
+ * the upper lid's middle for a blink. Errors name the rig, primitive and slider.
+ */
+export function mostMovedVertex(rig: Rig, mesh: string, primitive: number, slider: string): VertexRef {
+  const prim = rig.primitives.find((p) => rig.meshes[p.mesh].key === mesh && p.primitive === primitive);
+  if (!prim) throw new Error(`${rig.name}: no primitive ${primitive} of mesh "${mesh}"`);
+  const refs = Array.from({ length: prim.vertexCount }, (_, vertex) => ({ mesh, primitive, vertex }));
+  const space = buildRigSpace(rig, refs);
+  const j = space.sliderNames.indexOf(slider);
+  if (j < 0) throw new Error(`${rig.name}: no slider "${slider}"`);
+  const last = space.stateOffsets[j + 1] - 1, k = space.pointCount;
+  let best = 0, moved = -1;
+  for (let i = 0; i < k; i++) {
+    const d = Math.hypot(...[0, 1, 2].map((a) => space.statePositions[3 * (last * k + i) + a] - space.neutral[3 * i + a]));
+    if (d > moved) [best, moved] = [i, d];
+  }
+  return refs[best];
+}
+
+/**
+ * facecap's take with more of facecap's vertices tracked (named `extra`): each posed by the recorded weights and
+ * moved by the recorded head motion (each frame's similarity from the 97-point model to facecap-track-97.csv), as
+ * a tracker with those points would have seen the actor.
+ */
+export function facecapTakeWith(api: GlissoirApi, facecap: FacecapCase, rig: Rig, extra: { name: string; vertex: VertexRef }[]): Performance {
+  const { points, weights, performance } = facecap;
+  const space = buildRigSpace(rig, [...points.vertices, ...extra.map((e) => e.vertex)]);
+  const k0 = points.vertices.length, k = space.pointCount, n = space.sliderNames.length, p = points.frameCount;
+  if (space.sliderNames.join() !== facecap.space.sliderNames.join()) throw new Error(`${rig.name}: not the rig of facecap's take`);
+  const positions = new Float32Array(3 * k * p);
+  const session = api.createSession();
+  try {
+    session.setRigSpace(space);
+    for (let t = 0; t < p; t++) {
+      const model = session.evaluate(Float64Array.from(weights.subarray(t * n, (t + 1) * n)));
+      const track = Float64Array.from(points.positions.subarray(3 * k0 * t, 3 * k0 * (t + 1)));
+      const pose = api.fitSimilarity(model.subarray(0, 3 * k0), track, true);
+      if (!pose) throw new Error(`facecap take, frame ${t}: no head pose`);
+      const r = pose.rotation;
+      for (let i = 0; i < k; i++) {
+        const x = [model[3 * i], model[3 * i + 1], model[3 * i + 2]];
+        for (let a = 0; a < 3; a++) positions[3 * (t * k + i) + a] = pose.scale * (r[a] * x[0] + r[3 + a] * x[1] + r[6 + a] * x[2]) + pose.translation[a];
+      }
+    }
+  } finally {
+    session.dispose();
+  }
+  return { ...performance, source: `${performance.source} with ${extra.map((e) => e.name).join(', ')}`, pointNames: [...points.names, ...extra.map((e) => e.name)], positions };
 }

@@ -10,7 +10,9 @@ import { parseMap } from '../correspondence/map-io';
 import { loadRig } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
 import { readArrayBuffer } from '../node/read-array-buffer';
-import { framesByNeutrality, landmarkSubset68, makeActorCase, mergeSmallZones, subsetSpace, type ActorCase } from './actor-cases';
+import type { RigSpace } from '../domain/rig-space';
+import type { Rig } from '../rig/rig-model';
+import { facecapTakeWith, framesByNeutrality, landmarkSubset68, makeActorCase, mergeSmallZones, mostMovedVertex, subsetSpace, type ActorCase } from './actor-cases';
 import { loadFacecapCase, PUBLIC_RIGS, weightMae, type FacecapCase } from './facecap-ground-truth';
 import type { GlissoirApi, IdentityMode, NeutralMethod } from './glissoir-api';
 import { retargetPoints } from './retarget-input';
@@ -189,35 +191,54 @@ function correlation(a: number[], b: number[]): number {
   return aa > 0 && bb > 0 ? ab / Math.sqrt(aa * bb) : 0;
 }
 
+/** Slider names at a bound (at max, or at a min below rest) for more than 10% of the frames. */
+function atBoundOverTenPercent(space: RigSpace, curves: Float64Array, p: number): string[] {
+  return space.sliderNames.filter((_, j) => {
+    let count = 0;
+    for (let t = 0; t < p; t++) {
+      const v = curves[j * p + t];
+      const lo = space.stateValues[space.stateOffsets[j]], hi = space.stateValues[space.stateOffsets[j + 1] - 1];
+      if (v >= hi - 1e-6 || (v <= lo + 1e-6 && lo < space.restValues[j])) count++;
+    }
+    return count > 0.1 * p;
+  });
+}
+
+/** Each Rocketbox counterpart's correlation with the recorded facecap weight. */
+function counterpartCorrelations(space: RigSpace, curves: Float64Array, p: number): Record<string, number> {
+  const nf = facecap.space.sliderNames.length;
+  return Object.fromEntries(
+    Object.entries(ROCKETBOX_COUNTERPARTS).map(([rb, fc]) => {
+      const j = space.sliderNames.indexOf(rb), jf = facecap.space.sliderNames.indexOf(fc);
+      const solved = Array.from({ length: p }, (_, t) => curves[j * p + t]);
+      const recorded = Array.from({ length: p }, (_, t) => facecap.weights[t * nf + jf]);
+      return [rb, correlation(solved, recorded)];
+    }),
+  );
+}
+
+const ROCKETBOX_MESH = 'f001_hipoly_81_bones_opacity';
+
 describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
-  it('every counterpart but the blinks follows, and the antagonist bones stay off their bounds (figures printed for every counterpart)', async () => {
-    const { rig } = await loadRig(readArrayBuffer(join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.glb')), 'rocketbox_Female_Adult_01.glb', {
+  let rocketbox: Rig;
+  let mapText: string;
+  const mapFile = 'facecap97-rocketbox.map.json';
+  beforeAll(async () => {
+    ({ rig: rocketbox } = await loadRig(readArrayBuffer(join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.glb')), 'rocketbox_Female_Adult_01.glb', {
       name: 'rocketbox_Female_Adult_01.rig.json',
       text: readFileSync(join(PUBLIC_RIGS, 'rocketbox_Female_Adult_01.rig.json'), 'utf8'),
-    });
-    const mapFile = 'facecap97-rocketbox.map.json';
-    const points = retargetPoints(facecap.performance, parseMap(readFileSync(join(PUBLIC_RIGS, mapFile), 'utf8'), mapFile), mapFile);
-    const space = buildRigSpace(rig, points.vertices);
-    const p = points.frameCount, nf = facecap.space.sliderNames.length;
+    }));
+    mapText = readFileSync(join(PUBLIC_RIGS, mapFile), 'utf8');
+  });
+
+  it('every counterpart but the blinks follows, and the antagonist bones stay off their bounds (figures printed for every counterpart)', () => {
+    const points = retargetPoints(facecap.performance, parseMap(mapText, mapFile), mapFile);
+    const space = buildRigSpace(rocketbox, points.vertices);
+    const p = points.frameCount;
     const summary = (neutral: NeutralMethod) => {
       const r = solveTake(api, space, points, { neutral, settings: {} });
-      const r2 = Object.fromEntries(
-        Object.entries(ROCKETBOX_COUNTERPARTS).map(([rb, fc]) => {
-          const j = space.sliderNames.indexOf(rb), jf = facecap.space.sliderNames.indexOf(fc);
-          const solved = Array.from({ length: p }, (_, t) => r.curves[j * p + t]);
-          const recorded = Array.from({ length: p }, (_, t) => facecap.weights[t * nf + jf]);
-          return [rb, correlation(solved, recorded)];
-        }),
-      );
-      const atBound = space.sliderNames.filter((_, j) => {
-        let count = 0;
-        for (let t = 0; t < p; t++) {
-          const v = r.curves[j * p + t];
-          const lo = space.stateValues[space.stateOffsets[j]], hi = space.stateValues[space.stateOffsets[j + 1] - 1];
-          if (v >= hi - 1e-6 || (v <= lo + 1e-6 && lo < space.restValues[j])) count++;
-        }
-        return count > 0.1 * p;
-      });
+      const r2 = counterpartCorrelations(space, r.curves, p);
+      const atBound = atBoundOverTenPercent(space, r.curves, p);
       console.log(`rocketbox, neutral ${neutral}${r.identity ? ` [${r.identity.mode}; mismatch ${(r.identity.mismatch * 1000).toFixed(2)} mm, visibility threshold ${(100 * r.identity.minVisibility).toFixed(2)}%]` : ''}: r = ${Object.entries(r2).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; at a bound > 10% of frames: ${atBound.length} (${atBound.join(' ')}); unseen ${r.unseenSliders.join(' ')}`);
       return { r: r2, atBound };
     };
@@ -233,5 +254,60 @@ describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
     for (const [name, r] of Object.entries(actor.r)) if (!name.startsWith('eyeBlink')) expect(r, name).toBeGreaterThan(0.75);
     expect(actor.atBound.filter((name) => !['jawOpen', 'eyeBlink_L', 'eyeBlink_R'].includes(name))).toEqual([]);
     expect(thesis.atBound.length).toBeGreaterThan(3 * actor.atBound.length);
+  });
+
+  it('with an upper-lid point on each eye, the blinks are measured and follow the lids', async () => {
+    // The take tracked with one more point per eye: the facecap vertex a full blink moves most (the upper lid's
+    // middle), bound to Rocketbox's vertex its blink bone moves most, as an artist would click them.
+    const { rig: facecapRig } = await loadRig(readArrayBuffer(join(PUBLIC_RIGS, 'facecap.glb')), 'facecap.glb');
+    const { mesh, primitive } = facecap.points.vertices[0];
+    const lids = (['L', 'R'] as const).map((side) => ({
+      name: `upperLid${side}`,
+      zone: `eye${side}`,
+      facecap: mostMovedVertex(facecapRig, mesh, primitive, `eyeBlink_${side}`),
+      rocketbox: mostMovedVertex(rocketbox, ROCKETBOX_MESH, 1, `eyeBlink_${side}`),
+    }));
+    const performance = facecapTakeWith(api, facecap, facecapRig, lids.map((l) => ({ name: l.name, vertex: l.facecap })));
+    const map = parseMap(mapText, mapFile);
+    map.points.push(...lids.map((l) => ({ name: l.name, zone: l.zone, vertex: l.rocketbox })));
+    const points = retargetPoints(performance, map, mapFile);
+    const space = buildRigSpace(rocketbox, points.vertices);
+    const p = points.frameCount;
+    const r = solveTake(api, space, points, { neutral: 'actor', settings: {} });
+    const correlations = counterpartCorrelations(space, r.curves, p);
+    // What each lid really did on facecap: its drop (rig units) at the recorded weights.
+    const lidSpace = buildRigSpace(facecapRig, lids.map((l) => l.facecap));
+    const session = api.createSession();
+    const n = facecap.space.sliderNames.length;
+    const drop: number[][] = [[], []];
+    try {
+      session.setRigSpace(lidSpace);
+      for (let t = 0; t < p; t++) {
+        const model = session.evaluate(Float64Array.from(facecap.weights.subarray(t * n, (t + 1) * n)));
+        for (let e = 0; e < 2; e++) drop[e].push(lidSpace.neutral[3 * e + 1] - model[3 * e + 1]);
+      }
+    } finally {
+      session.dispose();
+    }
+    const followsLid = lids.map((l, e) => {
+      const j = space.sliderNames.indexOf(`eyeBlink_${l.name.slice(-1)}`);
+      return correlation(Array.from({ length: p }, (_, t) => r.curves[j * p + t]), drop[e]);
+    });
+    const recordedMax = (['eyeBlink_L', 'eyeBlink_R'] as const).map((s) => {
+      const jf = facecap.space.sliderNames.indexOf(s);
+      return Math.max(...Array.from({ length: p }, (_, t) => facecap.weights[t * n + jf]));
+    });
+    console.log(
+      `rocketbox with upper-lid points (facecap ${lids.map((l) => l.facecap.vertex).join(' / ')} -> rocketbox ${lids.map((l) => l.rocketbox.vertex).join(' / ')}): ` +
+        `r = ${Object.entries(correlations).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; eyeBlink L / R against the lid's drop ${followsLid.map((v) => v.toFixed(2)).join(' / ')} ` +
+        `(recorded blink peaks ${recordedMax.map((v) => v.toFixed(2)).join(' / ')}); at a bound > 10% of frames: ${atBoundOverTenPercent(space, r.curves, p).join(' ') || 'none'}; unseen ${r.unseenSliders.join(' ')}`,
+    );
+    // Seen now, and no longer inverted; the left eye, which blinks in this take, follows its lid.
+    expect(r.unseenSliders).not.toContain('eyeBlink_L');
+    expect(r.unseenSliders).not.toContain('eyeBlink_R');
+    expect(correlations.eyeBlink_L).toBeGreaterThan(0.7);
+    expect(followsLid[0]).toBeGreaterThan(0.8);
+    expect(correlations.eyeBlink_R).toBeGreaterThan(0);
+    expect(followsLid[1]).toBeGreaterThan(0);
   });
 });
