@@ -276,8 +276,16 @@ test('the actor neutral: the default solve names the actor\'s face and the unsee
   await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 120_000 }).toBe('done');
   // facecap's own take: auto keeps the rig's own face, and the fit is exact.
   await expect(page.getByTestId('solve-identity')).toHaveAttribute('data-mode', 'none');
-  const summary = (await timeline(page, (t) => t.solve().summary)) as { energyRealigned: number; unseenSliders: string[] };
+  const summary = (await timeline(page, (t) => t.solve().summary)) as {
+    energyRealigned: number;
+    unseenSliders: string[];
+    identity: { mode: string; mismatch: number; minVisibility: number };
+  };
   expect(summary.energyRealigned).toBeLessThan(1e-3);
+  // What the model misses of this actor (nothing: the actor is the rig) and the threshold it leaves, as the CLI's
+  // report gives them (web/src/cli/solve-command.test.ts).
+  expect(summary.identity).toMatchObject({ mode: 'none', minVisibility: 0.002 });
+  expect(summary.identity.mismatch).toBeLessThan(1e-3);
   expect(summary.unseenSliders).toEqual(expect.arrayContaining(['eyeLookUp_L', 'tongueOut']));
   await expect(page.getByTestId('solve-unseen')).toHaveAttribute('data-count', String(summary.unseenSliders.length));
   // The slider panel tags the same sliders, and only those.

@@ -118,22 +118,19 @@ describe('the re-solve after keys taught, in two parts', () => {
     release();
     expect(behind.helperUsed).toBe(false);
     expect(Array.from(behind.automatic)).toEqual(Array.from(expected.automatic));
-    // Taught from other keys: the helper got a key the worker does not have (as if it had missed an edit).
-    const stranger = await openWorker(true);
-    await stranger.worker.request('setCorrection', { frame: 300, values: keyAt(300) });
-    stranger.worker.helper!.mirror(10_001, 'setCorrection', { frame: 900, values: keyAt(900) });
-    await stranger.transport!.request('hello', {}, [], new AbortController().signal);
-    const distrusted = await stranger.worker.request('teach', { mode: 'points' });
-    expect(distrusted.helperUsed).toBe(false);
-    expect(Array.from(distrusted.automatic)).toEqual(Array.from(expected.automatic));
-    // The same count of keys, one with other values (the helper missed a key's edit).
-    const edited = await openWorker(true);
-    await edited.worker.request('setCorrection', { frame: 300, values: keyAt(300) });
-    edited.worker.helper!.mirror(10_002, 'setCorrection', { frame: 300, values: keyAt(900) });
-    await edited.transport!.request('hello', {}, [], new AbortController().signal);
-    const stale = await edited.worker.request('teach', { mode: 'points' });
-    expect(stale.helperUsed).toBe(false);
-    expect(Array.from(stale.automatic)).toEqual(Array.from(expected.automatic));
+    // The worker keys frame 300; its helper got another key instead (as if it had missed an edit): it is not
+    // trusted, and the worker alone gives the expected take.
+    const distrustedWith = async (sequence: number, key: { frame: number; values: Float64Array }) => {
+      const opened = await openWorker(true);
+      await opened.worker.request('setCorrection', { frame: 300, values: keyAt(300) });
+      opened.worker.helper!.mirror(sequence, 'setCorrection', key);
+      await opened.transport!.request('hello', {}, [], new AbortController().signal);
+      const taught = await opened.worker.request('teach', { mode: 'points' });
+      expect(taught.helperUsed).toBe(false);
+      expect(Array.from(taught.automatic)).toEqual(Array.from(expected.automatic));
+    };
+    await distrustedWith(10_001, { frame: 900, values: keyAt(900) });  // a key at another frame
+    await distrustedWith(10_002, { frame: 300, values: keyAt(900) });  // the same count of keys, other values
   });
 
   it('starts at the first key with what the worker did since the rig; a take longer than HELPER_MAX_FRAMES is not given to it', async () => {
