@@ -10,8 +10,12 @@
 // 3. facecap97-facecap.map.json (each point bound to the vertex it was sampled from) and facecap97-rocketbox.map.json
 //    (auto-suggest from the same seven anchors).
 // 4. mediapipe468-facecap.map.json, mediapipe468-rocketbox.map.json: MediaPipe Face Mesh's 468 points (what the
-//    in-browser tracker gives) bound by auto-suggest from the same seven anchors, on a real tracked face (the
-//    fixture web/src/tracking/fixtures/single_face.mediapipe.json, tracked from ../shared/data/video/single_face.mp4).
+//    in-browser tracker gives) bound symmetrically from the same seven anchors, on a real tracked face (the
+//    fixture web/src/tracking/fixtures/single_face.mediapipe.json, tracked from ../shared/data/video/single_face.mp4):
+//    the face's median neutral mirror-symmetrised through MediaPipe's mirror pairing (its canonical face,
+//    web/src/correspondence/mediapipe-canonical.ts), aligned on the anchors, and each mirror pair bound together to
+//    a rig vertex and that vertex's mirror (web/src/correspondence/map-symmetry.ts), lip points to their lip and
+//    contour (web/src/correspondence/lip-contours.ts).
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as THREE from 'three';
@@ -20,6 +24,12 @@ import { suggestBindings, type FitSimilarity } from '../web/src/correspondence/a
 import { MEDIAPIPE_468, OPENFACE_68 } from '../web/src/correspondence/layouts';
 import { bindMany, bindPoint, createMap, type EditableMap } from '../web/src/correspondence/map-editor';
 import { serializeMap } from '../web/src/correspondence/map-io';
+import { findRigLips, fitsLip, mediaPipeLip } from '../web/src/correspondence/lip-contours';
+import { fitMirrorPlane, mapAsymmetry, mirrorPairing, nearestMirrors, planeFromPairing, symmetrise, X_MIRROR } from '../web/src/correspondence/map-symmetry';
+import { readCanonicalFace } from '../web/src/correspondence/mediapipe-canonical';
+import { applySimilarity } from '../web/src/correspondence/auto-suggest';
+import { loadRig as loadRigModel } from '../web/src/rig/load-rig';
+import { findSlider, restSliderValues, sliderMax } from '../web/src/rig/rig-model';
 import { medianNeutral } from '../web/src/correspondence/neutral';
 import type { VertexRef } from '../web/src/domain/correspondence';
 import type { Performance } from '../web/src/domain/performance';
@@ -63,6 +73,11 @@ const ANCHORS: Record<string, { head: { mesh: string; primitive: number }; verti
 const OPENFACE_ANCHORS: Record<AnchorName, number> = { eyeROuter: 36, eyeRInner: 39, eyeLInner: 42, eyeLOuter: 45, noseTip: 30, mouthR: 48, mouthL: 54 };
 const MEDIAPIPE_ANCHORS: Record<AnchorName, string> = { eyeROuter: 'P33', eyeRInner: 'P133', eyeLInner: 'P362', eyeLOuter: 'P263', noseTip: 'P1', mouthR: 'P61', mouthL: 'P291' };
 const MEDIAPIPE_FIXTURE = join(ROOT, 'web', 'src', 'tracking', 'fixtures', 'single_face.mediapipe.json');
+const MEDIAPIPE_PACKAGE = join(ROOT, 'node_modules', '@mediapipe', 'face_mesh');
+/** Millimetres per rig unit: facecap's world unit is the decimetre, Rocketbox's the metre. */
+const MM_PER_UNIT: Record<string, number> = { [FACECAP]: 100, [ROCKETBOX]: 1000 };
+/** A rig vertex whose nearest mirror is farther than this is never bound by the symmetric map (mm). */
+const MIRROR_TOLERANCE_MM = 1;
 
 async function loadRig(file: string): Promise<GLTF> {
   const path = existsSync(join(OUT, file)) ? join(OUT, file) : join(SHARED, file);
@@ -98,6 +113,101 @@ async function autoMap(
       `${suggestion.bindings.length} suggested, distance median ${distances[distances.length >> 1].toFixed(4)} max ${distances[distances.length - 1].toFixed(4)} (rig units)`,
   );
   return bindMany(map, suggestion.bindings);
+}
+
+/** MediaPipe 468's mirror pairing, from its canonical face (exactly symmetric about x = 0). */
+function mediaPipeMirror(): Int32Array {
+  const canonical = readCanonicalFace(
+    readFileSync(join(MEDIAPIPE_PACKAGE, 'face_mesh_solution_packed_assets_loader.js'), 'utf8'),
+    new Uint8Array(readFileSync(join(MEDIAPIPE_PACKAGE, 'face_mesh_solution_packed_assets.data'))),
+  );
+  return mirrorPairing(canonical, X_MIRROR, 1e-4);
+}
+
+/**
+ * The MediaPipe map, symmetric by construction: the anchors bound by hand (mirror pairs on both rigs: 0.00 mm), the
+ * tracked neutral symmetrised and aligned on them (similarity, the WASM fit), then each mirror pair (i, m(i)) bound
+ * to the vertex v and its mirror v' minimising |a_i − x_v|² + |a_m(i) − x_v'|² (a: aligned points, x: the rig's rest
+ * positions as the solver poses them), over the head vertices whose mirror is within MIRROR_TOLERANCE_MM (midline
+ * points: the vertices that are their own mirror), lip points only on their lip and contour.
+ */
+async function symmetricMediaPipeMap(performance: Performance, rigFile: string, fit: FitSimilarity): Promise<EditableMap> {
+  const { head, vertices } = ANCHORS[rigFile];
+  const mm = MM_PER_UNIT[rigFile];
+  const sidecarPath = join(OUT, rigFile.replace(/\.glb$/, '.rig.json'));
+  const sidecar = existsSync(sidecarPath) ? { name: rigFile.replace(/\.glb$/, '.rig.json'), text: readFileSync(sidecarPath, 'utf8') } : undefined;
+  const { rig } = await loadRigModel(readArrayBuffer(existsSync(join(OUT, rigFile)) ? join(OUT, rigFile) : join(SHARED, rigFile)), rigFile, sidecar);
+  const headPrimitive = rig.primitives.find((p) => rig.meshes[p.mesh].key === head.mesh && p.primitive === head.primitive)!;
+  const refs = Array.from({ length: headPrimitive.vertexCount }, (_, v) => ({ ...head, vertex: v }));
+  const evaluator = new RigEvaluator(rig, refs);
+  const rest = evaluator.positions(restSliderValues(rig));
+  const open = restSliderValues(rig);
+  const jaw = findSlider(rig, 'jawOpen');
+  open[jaw] = sliderMax(rig.sliders[jaw]);
+  const lips = findRigLips({ rest, jawOpen: evaluator.positions(open), corners: [vertices.mouthR, vertices.mouthL], mmPerUnit: mm });
+  const plane = fitMirrorPlane(rest);
+  const rigMirror = nearestMirrors(rest, plane);
+  const usable = (v: number) => rigMirror.index[rigMirror.index[v]] === v && rigMirror.residual[v] * mm <= MIRROR_TOLERANCE_MM;
+
+  const mirror = mediaPipeMirror();
+  const neutral = medianNeutral(performance);
+  const index = performance.pointNames.map((n) => Number(/^P(\d+)$/.exec(n)![1]));
+  const byLayout = new Float64Array(468 * 3);
+  index.forEach((l, k) => byLayout.set(neutral.subarray(3 * k, 3 * k + 3), 3 * l));
+  const actorPlane = planeFromPairing(byLayout, mirror);
+  const face = symmetrise(byLayout, mirror, actorPlane);
+
+  let map = createMap(performance, rigFile, neutral);
+  const anchorLayout = Object.fromEntries((Object.keys(vertices) as AnchorName[]).map((a) => [Number(MEDIAPIPE_ANCHORS[a].slice(1)), vertices[a]]));
+  for (const anchor of Object.keys(vertices) as AnchorName[]) map = bindPoint(map, MEDIAPIPE_ANCHORS[anchor], { ...head, vertex: vertices[anchor] });
+  const anchorIds = Object.keys(anchorLayout).map(Number);
+  const src = new Float64Array(anchorIds.flatMap((l) => [face[3 * l], face[3 * l + 1], face[3 * l + 2]]));
+  const dst = new Float64Array(anchorIds.flatMap((l) => [0, 1, 2].map((a) => rest[3 * anchorLayout[l] + a])));
+  const similarity = await fit(src, dst);
+  if (!similarity) throw new Error(`${rigFile}: the anchors define no alignment`);
+  const aligned = new Float64Array(468 * 3);
+  for (let l = 0; l < 468; l++) aligned.set(applySimilarity(similarity, face[3 * l], face[3 * l + 1], face[3 * l + 2]), 3 * l);
+
+  const vertexOf = new Int32Array(468).fill(-1);
+  for (const l of anchorIds) vertexOf[l] = anchorLayout[l];
+  const squared = (l: number, v: number) => (aligned[3 * l] - rest[3 * v]) ** 2 + (aligned[3 * l + 1] - rest[3 * v + 1]) ** 2 + (aligned[3 * l + 2] - rest[3 * v + 2]) ** 2;
+  const distances: number[] = [];
+  for (let i = 0; i < 468; i++) {
+    const j = mirror[i];
+    if (j < i || vertexOf[i] >= 0) continue;
+    const lip = mediaPipeLip(i);
+    // A midline point goes to a vertex within half the tolerance of the plane (its own mirror then); where the rig
+    // has none on that contour (facecap's upper lip rim: a pair straddles the midline), within twice the tolerance.
+    const offPlane = (v: number) => 2 * Math.abs(plane.normal[0] * rest[3 * v] + plane.normal[1] * rest[3 * v + 1] + plane.normal[2] * rest[3 * v + 2] - plane.offset) * mm;
+    let best = -1;
+    for (const reach of i === j ? [MIRROR_TOLERANCE_MM, 4 * MIRROR_TOLERANCE_MM] : [MIRROR_TOLERANCE_MM]) {
+      let bestCost = Infinity;
+      for (let v = 0; v < headPrimitive.vertexCount; v++) {
+        const w = i === j ? v : rigMirror.index[v];
+        if (i === j ? offPlane(v) > reach : !usable(v) || w === v) continue;
+        if (lip && (!fitsLip(lips, v, lip) || !fitsLip(lips, w, mediaPipeLip(j)!))) continue;
+        const cost = squared(i, v) + squared(j, w);
+        if (cost < bestCost) {
+          bestCost = cost;
+          best = v;
+        }
+      }
+      if (best >= 0) break;
+    }
+    if (best < 0) throw new Error(`${rigFile}: no symmetric vertex for P${i}`);
+    vertexOf[i] = best;
+    vertexOf[j] = i === j ? best : rigMirror.index[best];
+    distances.push(Math.sqrt(squared(i, best)), Math.sqrt(squared(j, vertexOf[j])));
+  }
+  const bound = new Float64Array(468 * 3);
+  for (let l = 0; l < 468; l++) bound.set(rest.subarray(3 * vertexOf[l], 3 * vertexOf[l] + 3), 3 * l);
+  const asymmetry = mapAsymmetry(bound, mirror, plane, mm);
+  distances.sort((a, b) => a - b);
+  console.log(
+    `${performance.source} -> ${rigFile} (symmetric): ${distances.length} bound, distance median ${(distances[distances.length >> 1] * mm).toFixed(1)} mm ` +
+      `max ${(distances[distances.length - 1] * mm).toFixed(1)} mm; asymmetry mean ${asymmetry.mean.toFixed(3)} max ${asymmetry.max.toFixed(3)} mm`,
+  );
+  return bindMany(map, index.map((l, k) => ({ name: performance.pointNames[k], vertex: { ...head, vertex: vertexOf[l] } })).filter((b) => !anchorIds.includes(Number(b.name.slice(1)))));
 }
 
 // ---- the 97-point track ----
@@ -239,8 +349,8 @@ async function main(): Promise<void> {
 
   const mediaPipe = importPerformance(readFileSync(MEDIAPIPE_FIXTURE, 'utf8'), 'single_face.mediapipe.json');
   if (mediaPipe.layout !== MEDIAPIPE_468.id) throw new Error(`single_face.mediapipe.json: layout ${mediaPipe.layout}, expected ${MEDIAPIPE_468.id}`);
-  write('mediapipe468-facecap.map.json', serializeMap(await autoMap(mediaPipe, FACECAP, facecap, MEDIAPIPE_ANCHORS, fit)));
-  write('mediapipe468-rocketbox.map.json', serializeMap(await autoMap(mediaPipe, ROCKETBOX, rocketbox, MEDIAPIPE_ANCHORS, fit)));
+  write('mediapipe468-facecap.map.json', serializeMap(await symmetricMediaPipeMap(mediaPipe, FACECAP, fit)));
+  write('mediapipe468-rocketbox.map.json', serializeMap(await symmetricMediaPipeMap(mediaPipe, ROCKETBOX, fit)));
 }
 
 await main();
