@@ -53,7 +53,7 @@ class Case {
     const int steps = uniform(8, 40);
     for (int step = 0; step < steps && !::testing::Test::HasFailure(); ++step) {
       // Early steps favour the set-up calls, so that most cases reach a solve; any call may come at any time.
-      const int op = step < 3 && chance(0.7) ? step : uniform(0, 30);
+      const int op = step < 3 && chance(0.7) ? step : uniform(0, 31);
       // GLISSOIR_TRACE=1 prints each case's seed and calls, to find the one a crash or a report stopped at.
       if (trace_) std::fprintf(stderr, "case %u step %d: call %d\n", seed_, step, op);
       call(op);
@@ -365,6 +365,9 @@ class Case {
         }
         break;
       }
+      case 30:  // a camera take: depth weighed, in range or not
+        code = gl_session_set_camera(s_, uniform(0, 1), chance(0.9) ? real(0.01, 1.0) : real(-1.0, 2.0));
+        break;
       default: {
         std::vector<double> out13(13, 0.0);
         std::vector<double> src(3 * std::max(kk, 1)), dst(src.size()), w(src.size() / 3);

@@ -111,6 +111,116 @@ TEST(FastSolver, GlobalRealignmentRemovesARigidHeadMotion) {
   EXPECT_LT(r.energy_realigned, 1e-6 * r.energy_fixed);  // the fixed target still carries the head motion
 }
 
+// The depth weight (a monocular tracker's points): W = I - (1 - w) c c^T per point is the same as an isotropic
+// solve of the problem carried by A = W^(1/2) = I - (1 - sqrt w) c c^T, rig and target alike.
+TEST(FastSolver, ADepthWeightSolvesTheWeightedProblem) {
+  FastSolverOptions options = without_realignment();
+  options.depth_weight = 0.05;
+  const testing_rigs::FlatRig flat = make_rig(30, 10, 21);
+  const Eigen::Vector3d c = Eigen::Vector3d(0.2, -0.3, 1.0).normalized();
+  const Eigen::Matrix3d a = Eigen::Matrix3d::Identity() - (1.0 - std::sqrt(options.depth_weight)) * c * c.transpose();
+  testing_rigs::FlatRig carried = flat;
+  for (size_t at = 0; at + 3 <= carried.positions.size(); at += 3)
+    Eigen::Map<Eigen::Vector3d>(carried.positions.data() + at) = a * Eigen::Map<const Eigen::Vector3d>(flat.positions.data() + at);
+  for (size_t at = 0; at + 3 <= carried.neutral.size(); at += 3)
+    Eigen::Map<Eigen::Vector3d>(carried.neutral.data() + at) = a * Eigen::Map<const Eigen::Vector3d>(flat.neutral.data() + at);
+  RigSpace space, carried_space;
+  ASSERT_TRUE(build(flat, &space).ok());
+  ASSERT_TRUE(build(carried, &carried_space).ok());
+  const Zones zones = single_zone(space.point_count);
+  FastSolver weighted, isotropic;
+  weighted.precompute(space, zones, options);
+  isotropic.precompute(carried_space, zones, without_realignment());
+  std::vector<unsigned char> valid(space.point_count, 1);
+  std::mt19937 rng(4);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int frame = 0; frame < 6; ++frame) {
+    const Eigen::VectorXd truth = random_sliders(space, &rng) * 0.7;
+    Eigen::VectorXd target(3 * space.point_count), carried_target(3 * space.point_count);
+    evaluate_rig(space, truth.data(), target.data());
+    for (int i = 0; i < space.point_count; ++i) {
+      // Much more noise along the axis than across it.
+      target.segment<3>(3 * i) += 0.3 * g(rng) * c + 0.02 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+      carried_target.segment<3>(3 * i) = a * target.segment<3>(3 * i);
+    }
+    if (frame == 3) {
+      valid[7] = 0;  // a missing point's depth term leaves the Hessian with it
+      target.segment<3>(21).setConstant(std::nan(""));
+      carried_target.segment<3>(21).setConstant(std::nan(""));
+    }
+    Eigen::VectorXd s = space.rest_values, s_iso = space.rest_values;
+    const FrameResult r = weighted.solve_frame(target.data(), valid.data(), nullptr, s.data(), 1.0, c.data());
+    const FrameResult r_iso = isotropic.solve_frame(carried_target.data(), valid.data(), nullptr, s_iso.data());
+    EXPECT_LT((s - s_iso).cwiseAbs().maxCoeff(), 1e-7) << "frame " << frame;
+    EXPECT_NEAR(r.energy_weighted, r_iso.energy_realigned, 1e-7 * (1.0 + r_iso.energy_realigned));
+  }
+}
+
+// With the whole-face pose solved jointly, the weighted solution is a minimum of the weighted energy over the
+// sliders and the pose (W along the frame's starting direction R c), and it finds the truth better than the
+// isotropic solve when the noise is mostly along the axis.
+TEST(FastSolver, ADepthWeightWithThePoseMinimisesTheWeightedEnergy) {
+  FastSolverOptions options;
+  options.realign_every = 1;
+  options.realign.mode = RealignMode::kGlobal;
+  options.realign.global.allow_scale = false;
+  options.max_iterations = 200;
+  options.relative_tolerance = 1e-12;
+  FastSolverOptions weighted_options = options;
+  weighted_options.depth_weight = 0.02;
+  SolverOnRig fx(80, 6, 8, weighted_options);
+  SolverOnRig iso(80, 6, 8, options);
+  const RigSpace& space = fx.space;
+  std::mt19937 rng(12);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const Eigen::Vector3d c = Eigen::Vector3d(0.1, 0.2, 1.0).normalized();
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.15, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  const Eigen::Vector3d shift(0.1, -0.05, 0.02);
+  double error_weighted = 0.0, error_iso = 0.0;
+  for (int frame = 0; frame < 8; ++frame) {
+    Eigen::VectorXd truth = random_sliders(space, &rng) * 0.5;
+    Eigen::VectorXd clean(3 * space.point_count), moved(3 * space.point_count);
+    evaluate_rig(space, truth.data(), clean.data());
+    for (int i = 0; i < space.point_count; ++i)
+      moved.segment<3>(3 * i) = rot * clean.segment<3>(3 * i) + shift + 0.2 * g(rng) * c +
+                                0.005 * Eigen::Vector3d(g(rng), g(rng), g(rng));
+    // Both start from the true pose (realigned y = R^T (x - shift)), so the weight's direction is R^T c.
+    fx.solver.warm_start_pose(rot.transpose(), -rot.transpose() * shift);
+    iso.solver.warm_start_pose(rot.transpose(), -rot.transpose() * shift);
+    Eigen::VectorXd s = space.rest_values, s_iso = space.rest_values;
+    const FrameResult r = fx.solver.solve_frame(moved.data(), fx.valid.data(), nullptr, s.data(), 1.0, c.data());
+    iso.solver.solve_frame(moved.data(), iso.valid.data(), nullptr, s_iso.data());
+    error_weighted += (s - truth).cwiseAbs().sum();
+    error_iso += (s_iso - truth).cwiseAbs().sum();
+    const Eigen::Vector3d d = rot.transpose() * c;
+    const Eigen::Matrix3d w = Eigen::Matrix3d::Identity() - (1.0 - weighted_options.depth_weight) * d * d.transpose();
+    const auto energy = [&](const Eigen::VectorXd& sliders, const Eigen::Matrix3d& r_pose, const Eigen::Vector3d& t_pose) {
+      Eigen::VectorXd fit(3 * space.point_count);
+      evaluate_rig(space, sliders.data(), fit.data());
+      double e = 0.0;
+      for (int i = 0; i < space.point_count; ++i) {
+        const Eigen::Vector3d res = r_pose * moved.segment<3>(3 * i) + t_pose - fit.segment<3>(3 * i);
+        e += res.dot(w * res);
+      }
+      return e;
+    };
+    const Eigen::Matrix3d r_star = fx.solver.pose_rotation();
+    const Eigen::Vector3d t_star = fx.solver.pose_translation();
+    const double e_star = energy(s, r_star, t_star);
+    EXPECT_NEAR(e_star, r.energy_weighted, 1e-9 * (1.0 + e_star));
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 20; ++trial) {
+      Eigen::VectorXd s2 = s;
+      for (int j = 0; j < space.slider_count; ++j) s2[j] = space.clamp(j, s2[j] + 1e-3 * u(rng));
+      const Eigen::Matrix3d r2 =
+          Eigen::AngleAxisd(1e-3 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix() * r_star;
+      const Eigen::Vector3d t2 = t_star + 1e-3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+      EXPECT_GE(energy(s2, r2, t2), e_star * (1.0 - 1e-9)) << "frame " << frame << " trial " << trial;
+    }
+  }
+  EXPECT_LT(error_weighted, 0.5 * error_iso);
+}
+
 TEST(ReferenceSolver, Algorithm2LowersTheEnergyAndApproachesTheAnswer) {
   const auto flat = make_rig(30, 6, 8);
   RigSpace space;

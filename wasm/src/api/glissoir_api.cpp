@@ -281,6 +281,17 @@ int gl_session_set_prior_options(gl_session* s, double min_visibility) {
   return report(s, s->session.set_solve_options(o));
 }
 
+int gl_session_set_camera(gl_session* s, int present, double depth_weight) {
+  if (!(depth_weight > 0.0 && depth_weight <= 1.0))
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
+                                   "camera: the depth weight must be in (0, 1] (1: depth weighed as the picture)"));
+  glissoir::SolveOptions o = s->session.solve_options();
+  o.depth_weight = depth_weight;
+  Status st = s->session.set_solve_options(o);
+  if (st.ok()) st = s->session.set_camera(present != 0);
+  return report(s, st);
+}
+
 int gl_session_slider_visibility(gl_session* s, double* out) {
   if (!out) return refuse(s, StatusCode::kInvalidArgument, "visibility: out is null");
   if (s->session.slider_count() == 0)

@@ -101,6 +101,9 @@ int gl_session_identity_offset(const gl_session* s, double* out);
 // of the face's RMS radius, 0 = no prior. Default 0.002 (kDefaultMinVisibility); the actor's identity estimate
 // raises it to what the model misses of the actor.
 int gl_session_set_prior_options(gl_session* s, double min_visibility);
+// The take's points are in one camera's frame, at the origin (1; 0: not): the fast solve weighs each residual's
+// component along the camera's viewing direction by depth_weight (in (0, 1]; 1: isotropic). After set_performance.
+int gl_session_set_camera(gl_session* s, int present, double depth_weight);
 // Per slider, its visibility with the current map and zone weights (core/observability.h), n doubles, then the
 // threshold in use, then each slider's peak point motion over its range (/ the face's RMS radius): 2n + 1 doubles.
 int gl_session_slider_visibility(gl_session* s, double* out);

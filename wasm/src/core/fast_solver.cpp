@@ -34,6 +34,12 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   multi_segment_ = false;
   for (int j = 0; j < n_; ++j) multi_segment_ |= space.segment_offsets[j + 1] - space.segment_offsets[j] > 1;
   pose_v_.resize(k_, 4);
+  depth_jac_.setZero(k_, n_);
+  depth_scaled_.setZero(k_, n_);
+  depth_p0_.setZero(4, n_);
+  depth_q_.setZero(n_);
+  depth_f0_.setZero(k_);
+  depth_on_ = false;
   if (offset_.size() != 3 * k_) offset_.setZero(3 * k_);
   if (prior_.rows() != n_) prior_.setZero(n_, n_);
   prior_rest_ = prior_ * space.rest_values;
@@ -104,6 +110,41 @@ void FastSolver::rebuild_hessian(const unsigned char* valid) {
   // The prior is constant across rounds and frames: added here, once per segment or validity change, not per round.
   hess_data_ += prior_;
   hess_full_valid_ = all_valid;
+  depth_in_hessian_ = depth_on_;
+  if (depth_on_) {
+    // J^T W J with W = I - drop d d^T: minus drop D^T diag(w) D, D = d^T J per point. The direction is the frame's,
+    // so the Hessian is rebuilt at the next frame (solve_frame clears hess_full_valid_).
+    update_depth_jacobian();
+    hess_data_.noalias() -= depth_drop_ * depth_jac_.transpose() * depth_scaled_;
+  }
+}
+
+void FastSolver::update_depth_jacobian() {
+  depth_jac_ = depth_d_.x() * jac_axis_[0] + depth_d_.y() * jac_axis_[1] + depth_d_.z() * jac_axis_[2];
+  for (int i = 0; i < k_; ++i) depth_scaled_.row(i) = w3_[3 * i] * depth_jac_.row(i);
+}
+
+void FastSolver::set_depth_axis(const double* axis, const Eigen::Matrix3d& rotation) {
+  // The axis in the target's space, carried into the rig's by the frame's starting pose (y = R x + t) and kept for
+  // the frame: the pose moves it by far less than the depth's uncertainty.
+  depth_on_ = axis && options_.depth_weight < 1.0;
+  if (!depth_on_) return;
+  const Eigen::Vector3d d = rotation * Eigen::Map<const Eigen::Vector3d>(axis);
+  if (!(d.norm() > 0.0) || !d.allFinite()) {
+    depth_on_ = false;
+    return;
+  }
+  depth_d_ = d.normalized();
+  depth_drop_ = 1.0 - std::max(0.0, options_.depth_weight);
+  pose_base_dirty_ = true;
+}
+
+void FastSolver::weigh_depth(Eigen::VectorXd* r) const {
+  if (!depth_on_) return;
+  for (int i = 0; i < k_; ++i) {
+    auto ri = r->segment<3>(3 * i);
+    ri -= (depth_drop_ * depth_d_.dot(ri)) * depth_d_;
+  }
 }
 
 bool FastSolver::try_escape() {
@@ -162,6 +203,11 @@ void FastSolver::pose_moments() {
     if (w <= 0.0) continue;
     const Eigen::Vector3d u = target_r_.segment<3>(3 * i) - cent;
     rot_block += w * (u.squaredNorm() * Eigen::Matrix3d::Identity() - u * u.transpose());
+    if (depth_on_) {
+      // Q^T W Q's rotation block: [u]x^T (I - drop d d^T) [u]x = |u|^2 I - u u^T - drop (u x d)(u x d)^T.
+      const Eigen::Vector3d ud = u.cross(depth_d_);
+      rot_block -= (w * depth_drop_) * ud * ud.transpose();
+    }
     const Eigen::Vector3d r = resid_.segment<3>(3 * i);  // already weighted
     pose_g_.head<3>() += u.cross(r);
     pose_g_.tail<3>() += r;
@@ -184,6 +230,14 @@ void FastSolver::pose_moments() {
                       pose_v_.col(2).data(), pose_v_.col(3).data(), pose_p0_[a].col(j).data());
     delta_ = f0_.cwiseProduct(w3_);
     kernels::gemv_t(3 * k_, n_, jac_.data(), 3 * k_, delta_.data(), jtwf0_.data());
+    if (depth_on_) {
+      // The same moments of D = d^T J (V^T D, 4 by N) and D^T (w (d . f0)): the depth weight's share of B and c.
+      for (int j = 0; j < n_; ++j)
+        kernels::dot4(k_, depth_jac_.col(j).data(), pose_v_.col(0).data(), pose_v_.col(1).data(),
+                      pose_v_.col(2).data(), pose_v_.col(3).data(), depth_p0_.col(j).data());
+      for (int i = 0; i < k_; ++i) depth_f0_[i] = w3_[3 * i] * depth_d_.dot(f0_.segment<3>(3 * i));
+      depth_q_.noalias() = depth_jac_.transpose() * depth_f0_;
+    }
     pose_base_dirty_ = false;
   }
   // P_a = [1 0; (t - c) R] P0_a (4 by N), one slider at a time, straight into the rows of B:
@@ -200,10 +254,18 @@ void FastSolver::pose_moments() {
     pose_bt_(j, 1) = p(3, 0) - p(1, 2);
     pose_bt_(j, 2) = p(1, 1) - p(2, 0);
     for (int a = 0; a < 3; ++a) pose_bt_(j, 3 + a) = p(0, a);
+    if (depth_on_) {
+      // B = sum w Q^T W J: minus drop sum w [u x d; d] D_i, with sum w u D_i = R (V^T D)[1..3] + (t - c) (V^T D)[0].
+      const auto p0 = depth_p0_.col(j);
+      const Eigen::Vector3d moment = pose_r_ * p0.tail<3>() + shift * p0[0];
+      pose_bt_.row(j).head<3>() -= depth_drop_ * moment.cross(depth_d_).transpose();
+      pose_bt_.row(j).tail<3>() -= (depth_drop_ * p0[0]) * depth_d_.transpose();
+    }
   }
   Eigen::Matrix<double, 6, 6> cm = Eigen::Matrix<double, 6, 6>::Zero();
   cm.topLeftCorner<3, 3>() = rot_block;
   cm.bottomRightCorner<3, 3>() = wsum * Eigen::Matrix3d::Identity();
+  if (depth_on_) cm.bottomRightCorner<3, 3>() -= (wsum * depth_drop_) * depth_d_ * depth_d_.transpose();
   cm.diagonal().array() += 1e-12 * std::max(1.0, cm.diagonal().maxCoeff());
   // C = L L^T (lower triangle of pose_l_), then Z^T = B^T L^-T column by column (forward substitution on whole
   // columns of length N) and L^-1 g. C is positive definite (the 1e-12 ridge); were it not, the pose is left out
@@ -242,6 +304,7 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
         *hess_dirty = false;
       }
       resid_ = (target_r_ - f0_).cwiseProduct(w3_);
+      weigh_depth(&resid_);
       if (joint_pose) {
         pose_moments();
         // J^T W (R x + t - f0) from the per-frame moments: sum_a (sum_b R_ab P0_a[1+b] + t_a P0_a[0]) - J^T W f0,
@@ -250,6 +313,12 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
         for (int a = 0; a < 3; ++a) {
           c_.noalias() += pose_t_[a] * pose_p0_[a].row(0).transpose();
           for (int b = 0; b < 3; ++b) c_.noalias() += pose_r_(a, b) * pose_p0_[a].row(1 + b).transpose();
+        }
+        if (depth_on_) {
+          // Minus drop D^T w (d . (R x + t - f0)) = drop (D^T w (d . f0) - (V^T D)[1..3]^T R^T d - (d . t) (V^T D)[0]).
+          const Eigen::Vector3d rd = pose_r_.transpose() * depth_d_;
+          c_.noalias() -= depth_drop_ * (depth_p0_.bottomRows<3>().transpose() * rd +
+                                         depth_d_.dot(pose_t_) * depth_p0_.row(0).transpose() - depth_q_);
         }
         // The rigid pose increment p = (omega, tau) eliminated in closed form: H - B^T C^-1 B = H - Z^T Z,
         // c - B^T C^-1 g = c - Z^T (L^-1 g).
@@ -290,6 +359,7 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
         }
       }
       resid_.array() *= w3_.array();
+      weigh_depth(&resid_);
       // Segment moves: a slider on an inner state whose neighbouring segment still descends.
       bool moved = false;
       prior_s_.noalias() = prior_ * s_;
@@ -343,7 +413,7 @@ void FastSolver::apply_pose(const double* target, const unsigned char* valid) {
 }
 
 FrameResult FastSolver::solve_frame(const double* target, const unsigned char* valid, const double* anchor,
-                                    double* sliders, double anchor_weight) {
+                                    double* sliders, double anchor_weight, const double* depth_axis) {
   FrameResult result;
   const RigSpace& sp = *space_;
   raw_target_ = target;
@@ -359,6 +429,9 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   }
   update_fit();
   bool hess_dirty = true;
+  depth_on_ = false;  // set below, once the frame's starting pose is known
+  // The depth term is the frame's own (its direction): the Hessian is rebuilt for a frame with it, or after one.
+  if ((depth_axis && options_.depth_weight < 1.0) || depth_in_hessian_) hess_full_valid_ = false;
   const RealignMode mode = options_.realign.mode;
   const bool realign = options_.realign_every > 0;
   const bool pose_stage = realign && mode != RealignMode::kZones;
@@ -382,6 +455,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
       }
       pose_valid_ = true;
     }
+    set_depth_axis(depth_axis, pose_r_);
     apply_pose(target, valid);
     for (; it < max_iterations; ++it) {
       solve_sliders(valid, anchor, anchor_weight, true, &hess_dirty);
@@ -412,6 +486,7 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   } else {
     pose_r_.setIdentity();
     pose_t_.setZero();
+    set_depth_axis(depth_axis, pose_r_);
     for (int r = 0; r < 3 * k_; ++r) target_r_[r] = valid[r / 3] ? target[r] : 0.0;
   }
   base_target_ = target_r_;
@@ -443,6 +518,10 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   result.iterations = it;
   result.energy_realigned = target_energy(target_r_.data(), valid);
   result.energy_fixed = target_energy(target, valid);
+  result.energy_weighted = result.energy_realigned;
+  if (depth_on_)
+    for (int i = 0; i < k_; ++i)
+      if (valid[i]) result.energy_weighted -= depth_drop_ * std::pow(depth_d_.dot(target_r_.segment<3>(3 * i) - fit_.segment<3>(3 * i)), 2);
   for (int j = 0; j < n_; ++j) sliders[j] = s_[j];
   return result;
 }

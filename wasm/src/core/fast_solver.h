@@ -49,11 +49,16 @@ struct FastSolverOptions {
   RealignOptions realign;
   int max_iterations = 20;
   double relative_tolerance = 1e-6;
+  // Monocular takes (a video tracker's points: precise across the picture, poor in depth): the weight of each
+  // residual's component along the camera's axis, against 1 across it — W = I - (1 - depth_weight) d d^T per
+  // point, d the frame's viewing direction (solve_frame's depth_axis). 1: isotropic, as the thesis.
+  double depth_weight = 1.0;
 };
 
 struct FrameResult {
   double energy_fixed = 0.0;      // sum over valid points of ||Target - f(S)||^2, fixed target (eq. 3.17)
   double energy_realigned = 0.0;  // same against the realigned target (eq. 3.30)
+  double energy_weighted = 0.0;   // the realigned one with the depth weight: sum r^T W r (= energy_realigned without)
   int iterations = 0;
   int valid_points = 0;
 };
@@ -65,9 +70,10 @@ class FastSolver {
 
   // One frame. target: 3K (NaN where missing), valid: K flags, anchor: N sliders the smoothness pulls toward with
   // weight anchor_weight (the mean of the frame's solved neighbours and their number; null for none), sliders:
-  // in = warm start, out = solution (N). Needs >= 1 valid point. Allocation-free.
+  // in = warm start, out = solution (N). depth_axis: the camera's viewing direction in the target's space (3, unit;
+  // null: none, isotropic), weighted by options().depth_weight. Needs >= 1 valid point. Allocation-free.
   FrameResult solve_frame(const double* target, const unsigned char* valid, const double* anchor, double* sliders,
-                          double anchor_weight = 1.0);
+                          double anchor_weight = 1.0, const double* depth_axis = nullptr);
 
   const FastSolverOptions& options() const { return options_; }
   // Caps the iterations of the next solve_frame calls below options().max_iterations (0: no cap): a re-solve whose
@@ -102,6 +108,10 @@ class FastSolver {
                      bool* hess_dirty);
   double target_energy(const double* target, const unsigned char* valid) const;
   void apply_pose(const double* target, const unsigned char* valid);
+  // The depth weight (options_.depth_weight, depth_d_): r <- W r per point, and D = sum_a d_a J_a (K by N).
+  void weigh_depth(Eigen::VectorXd* r) const;
+  void update_depth_jacobian();
+  void set_depth_axis(const double* axis, const Eigen::Matrix3d& rotation);
 
   const RigSpace* space_ = nullptr;
   const Zones* zones_ = nullptr;
@@ -146,6 +156,16 @@ class FastSolver {
   Eigen::MatrixXd prior_;          // N by N prior toward rest: energy (S - rest)^T P (S - rest)
   Eigen::VectorXd prior_rest_;     // P rest
   Eigen::VectorXd prior_s_;        // scratch: P (S - rest)
+  // The depth weight of this frame: W = I - depth_drop_ d d^T, d = depth_d_ in rig space (the posed target's).
+  bool depth_on_ = false;
+  bool depth_in_hessian_ = false;  // hess_data_ holds a depth term
+  double depth_drop_ = 0.0;        // 1 - depth_weight
+  Eigen::Vector3d depth_d_ = Eigen::Vector3d::UnitZ();
+  Eigen::MatrixXd depth_jac_;      // K by N: d^T J_i per point
+  Eigen::MatrixXd depth_scaled_;   // K by N scratch: w_i d^T J_i
+  Eigen::Matrix<double, 4, Eigen::Dynamic> depth_p0_;  // V^T D, as pose_p0_
+  Eigen::VectorXd depth_q_;        // D^T (w (d . f0)) for the current segments
+  Eigen::VectorXd depth_f0_;       // K scratch: w (d . f0)
 };
 
 }  // namespace glissoir

@@ -100,7 +100,44 @@ Status Session::set_performance(int k, int p, const float* positions) {
   // take, then reference_iterate, wrote past the curves).
   reference_count_ = 0;
   part_count_ = 0;
+  camera_ = false;
+  depth_axes_.resize(3, 0);
   return Status::Ok();
+}
+
+Status Session::set_camera(bool present) {
+  if (track_.cols() == 0) return Status::Error(StatusCode::kNotReady, "camera: set the performance first");
+  if (present == camera_) return Status::Ok();
+  camera_ = present;
+  build_depth_axes();
+  fast_ready_ = false;
+  return Status::Ok();
+}
+
+void Session::build_depth_axes() {
+  // The camera is at the track's origin: a frame's viewing direction is the ray to its points' centroid, carried
+  // into the targets' space by the neutral's rotation (track -> rig; the first zone's for the per-zone neutrals).
+  const int k = space_.point_count, p = frame_count();
+  depth_axes_.setZero(3, camera_ ? p : 0);
+  if (!camera_) return;
+  const Eigen::Matrix3d rot = has_neutral_ && !neutral_.transforms.empty() ? neutral_.transforms[0].rotation
+                                                                            : Eigen::Matrix3d::Identity();
+  for (int t = 0; t < p; ++t) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int i = 0; i < k; ++i)
+      if (valid_[static_cast<size_t>(t) * k + i]) centroid += track_.block<3, 1>(3 * i, t);
+    if (centroid.norm() > 0.0) depth_axes_.col(t) = rot * centroid.normalized();
+  }
+}
+
+const double* Session::depth_axis(int t) const {
+  if (!camera_ || t < 0 || t >= depth_axes_.cols() || depth_axes_.col(t).isZero()) return nullptr;
+  return depth_axes_.col(t).data();
+}
+
+double Session::weighted_coordinates(int valid_points) const {
+  const double w = camera_ ? std::min(1.0, std::max(0.0, options_.depth_weight)) : 1.0;
+  return (2.0 + w) * valid_points;
 }
 
 Status Session::need(bool performance, bool neutral) const {
@@ -130,6 +167,7 @@ Status Session::estimate_neutral(NeutralMethod method, const NeutralOptions& opt
   else
     build_targets(track_, valid_, neutral_.track_neutral, space_.neutral, zones_, neutral_.transforms, &targets_);
   has_neutral_ = true;
+  build_depth_axes();
   iterations_ = evaluations_ = 0;
   const int p = frame_count();
   for (int t = 0; t < p; ++t) curves_.col(t) = space_.rest_values;
@@ -178,6 +216,7 @@ FastSolverOptions Session::fast_solver_options() const {
   fo.realign_every = options_.realign_every;
   fo.realign = options_.realign;
   fo.max_iterations = options_.max_iterations;
+  fo.depth_weight = options_.depth_weight;
   return fo;
 }
 
@@ -414,7 +453,7 @@ void Session::fit_residuals(const Eigen::MatrixXd& curves, Eigen::VectorXd* out)
 void Session::solve_fast_frame(int t, const double* anchor, double anchor_weight) {
   const int k = space_.point_count;
   const FrameResult r = fast_.solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k, anchor,
-                                          curves_.col(t).data(), anchor_weight);
+                                          curves_.col(t).data(), anchor_weight, depth_axis(t));
   frame_energy_(0, t) = r.energy_fixed;
   frame_energy_(1, t) = r.energy_realigned;
   Eigen::Map<Eigen::Matrix3d>(poses_.col(t).data()) = fast_.pose_rotation();
@@ -606,8 +645,10 @@ double Session::solve_sample(FastSolver* solver, const std::vector<int>& frames,
   double energy = 0.0;
   for (int c = 0; c < m; ++c) {
     const int t = frames[c];
-    energy += solver->solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k, nullptr, s.data())
-                  .energy_realigned;
+    // The depth-weighted energy (= the realigned one without a camera): what the noise is measured from.
+    energy += solver->solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k, nullptr, s.data(),
+                                  1.0, depth_axis(t))
+                  .energy_weighted;
     sliders->col(c) = s;
     accumulate_residual(t, s.data(), solver->pose_rotation(), solver->pose_translation(), delta, mean_residual, &seen,
                         scale_fit);
@@ -628,8 +669,7 @@ double Session::tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta
   solver->set_model_offset(delta);
   Eigen::VectorXd s, fit(3 * k), previous(3 * k), current(3 * k);
   std::vector<unsigned char> previous_valid(k), current_valid(k);
-  double sum = 0.0;
-  long long coordinates = 0;
+  double sum = 0.0, coordinates = 0.0;
   const int windows = std::max(1, std::min(kWindows, p / kWindowFrames));
   for (int w = 0; w < windows; ++w) {
     const int first = static_cast<int>((static_cast<long long>(w) * p) / windows);
@@ -641,7 +681,7 @@ double Session::tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta
         continue;
       }
       const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
-      solver->solve_frame(targets_.col(t).data(), valid, nullptr, s.data());
+      solver->solve_frame(targets_.col(t).data(), valid, nullptr, s.data(), 1.0, depth_axis(t));
       evaluate_rig(space_, s.data(), fit.data());
       fit += delta;
       const Eigen::Matrix3d rot = solver->pose_rotation();
@@ -650,18 +690,23 @@ double Session::tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta
         current_valid[i] = valid[i];
         if (valid[i]) current.segment<3>(3 * i) = rot * targets_.block<3, 1>(3 * i, t) + tr - fit.segment<3>(3 * i);
       }
+      // With a camera, the change is measured as the solve weighs it (the depth by depth_weight).
+      const double* axis = depth_axis(t);
+      const Eigen::Vector3d depth = axis ? Eigen::Vector3d(rot * Eigen::Map<const Eigen::Vector3d>(axis)) : Eigen::Vector3d::Zero();
+      const double drop = axis ? 1.0 - std::min(1.0, std::max(0.0, options_.depth_weight)) : 0.0;
       if (have_previous)
         for (int i = 0; i < k; ++i) {
           if (!current_valid[i] || !previous_valid[i]) continue;
-          sum += (current.segment<3>(3 * i) - previous.segment<3>(3 * i)).squaredNorm();
-          coordinates += 3;
+          const Eigen::Vector3d change = current.segment<3>(3 * i) - previous.segment<3>(3 * i);
+          sum += change.squaredNorm() - drop * std::pow(depth.dot(change), 2);
+          coordinates += 3.0 - drop;
         }
       previous.swap(current);
       previous_valid.swap(current_valid);
       have_previous = true;
     }
   }
-  return coordinates > 0 ? std::sqrt(sum / (2.0 * static_cast<double>(coordinates))) : 0.0;
+  return coordinates > 0.0 ? std::sqrt(sum / (2.0 * coordinates)) : 0.0;
 }
 
 namespace {
@@ -825,9 +870,9 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
   // the tracking noise the solve leaves (per coordinate) and the identity offset, against 0.5% of the face's radius
   // (about 0.25 mm, half a good tracker's noise). A clean take of the rig's own face needs none, and gets its exact solve.
-  long long coordinates = 0;
-  for (int t : sample) coordinates += 3LL * valid_count_[t];
-  const double noise = coordinates > 0 ? std::sqrt(rep.energy_end / static_cast<double>(coordinates)) : 0.0;
+  double coordinates = 0.0;
+  for (int t : sample) coordinates += weighted_coordinates(valid_count_[t]);
+  const double noise = coordinates > 0.0 ? std::sqrt(rep.energy_end / coordinates) : 0.0;
   const double level = std::max(noise, std::sqrt(identity_.squaredNorm() / k)) / (kPriorNoiseLevel * face);
   prior_scale_ = std::min(1.0, level * level);
   rep.prior_scale = prior_scale_;

@@ -25,6 +25,11 @@ namespace glissoir {
 
 enum class SolveMethod { kFast = 0, kReference = 1 };
 
+// The default weight of the depth component of a camera take's residuals: 1, isotropic. A monocular tracker's depth
+// is less precise than its position across the picture, but on Face Mesh's takes a lower weight measured worse
+// (docs/tracking.md, "Depth"): the option stays for trackers whose depth is noise.
+constexpr double kDefaultDepthWeight = 1.0;
+
 struct SolveOptions {
   SolveMethod method = SolveMethod::kFast;
   int realign_every = 1;
@@ -40,6 +45,9 @@ struct SolveOptions {
   bool reference_monotone = false;
   // Sliders the map barely sees get a prior toward rest (observability.h); <= 0 turns it off.
   double min_visibility = kDefaultMinVisibility;
+  // A take seen by one camera (set_camera): the weight of each residual's component along the camera's viewing
+  // direction, against 1 across it (fast_solver.h depth_weight). 1: isotropic. Ignored for takes without a camera.
+  double depth_weight = kDefaultDepthWeight;
 };
 
 struct SolveSummary {
@@ -59,6 +67,10 @@ class Session {
                    const double* weights);
   // positions: frame-major 3K x P floats (frame t, point i, axis a at (t K + i) 3 + a); NaN = missing.
   Status set_performance(int k, int p, const float* positions);
+  // The take's points are in the frame of one camera at the origin (a video tracker's): the fast solve weighs
+  // their depth by SolveOptions::depth_weight. Reset by set_performance.
+  Status set_camera(bool present);
+  bool has_camera() const { return camera_; }
   Status estimate_neutral(NeutralMethod method, const NeutralOptions& options = NeutralOptions());
   Status set_solve_options(const SolveOptions& options);
   const SolveOptions& solve_options() const { return options_; }
@@ -170,6 +182,11 @@ class Session {
   // with `solver` and the offset delta (whatever changes slowly — the identity the model misses — cancels out).
   double tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta);
   void update_actor_neutral();
+  // The camera's viewing direction of frame t in the targets' space (3, unit), or null without a camera.
+  const double* depth_axis(int t) const;
+  void build_depth_axes();
+  // The per-coordinate count a frame's depth-weighted energy is spread over: (2 + w) per valid point with a camera.
+  double weighted_coordinates(int valid_points) const;
   // A new solve, neutral or identity starts from the untaught delta: puts the base's delta back and forgets the base.
   void drop_teaching();
   void build_actor_targets();
@@ -180,6 +197,8 @@ class Session {
   Zones zones_;
   bool zones_explicit_ = false;
   Eigen::MatrixXd track_;                // 3K by P
+  bool camera_ = false;                  // set_camera
+  Eigen::MatrixXd depth_axes_;           // 3 by P: each frame's viewing direction in the targets' space
   std::vector<unsigned char> valid_;     // K * P
   std::vector<int> valid_count_;         // P
   NeutralEstimate neutral_;

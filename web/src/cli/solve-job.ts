@@ -41,6 +41,7 @@ export const SOLVE_FLAGS = {
   identity: { type: 'string' },
   'neutral-frames': { type: 'string' },
   'min-visibility': { type: 'string' },
+  'depth-weight': { type: 'string' },
   corrections: { type: 'string' },
   'correction-mode': { type: 'string' },
   teach: { type: 'string' },
@@ -54,6 +55,8 @@ export const SOLVE_OPTIONS_USAGE = `  --neutral M            actor | mean | mean
   --neutral-frames A-B   with --neutral actor: frames A..B (or one frame A) hold the actor's neutral pose
   --min-visibility V     sliders the map barely sees (visibility < V x the face's radius) are held near rest;
                          0 turns it off (default 0.002)
+  --depth-weight W       a face video's take (points in its camera's frame): the weight in (0, 1] of each point's
+                         depth against the picture's two directions (default 1: isotropic)
   --method M             fast | reference (default fast)
   --realign N            realign every N iterations, 0 = never (default 1)
   --realign-mode M       global | zones | global+zones (default global)
@@ -81,6 +84,7 @@ export interface SolveOptions {
   identity: IdentityMode;
   neutralFrames: [number, number] | null;
   minVisibility: number;
+  depthWeight: number;
   method: SolveMethod;
   realign: number;
   realignMode: RealignMode;
@@ -146,6 +150,7 @@ export function parseSolveFlags(values: SolveFlagValues, saved: Partial<SolveOpt
     identity,
     neutralFrames,
     minVisibility: number('min-visibility', values['min-visibility'], SOLVE_DEFAULTS.minVisibility),
+    depthWeight: number('depth-weight', values['depth-weight'], SOLVE_DEFAULTS.depthWeight),
     method: oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, saved.method ?? 'fast'),
     realign: Math.round(number('realign', values.realign, saved.realign ?? 1)),
     realignMode: oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global'),
@@ -263,8 +268,8 @@ export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptio
 
   if (o.neutralFrames && o.neutralFrames[1] >= points.frameCount)
     throw new Error(`--neutral-frames ${o.neutralFrames.join('-')}: ${perfName} has frames 0-${points.frameCount - 1}`);
-  const { neutral, method, realign, realignMode, smooth, smoothSweeps, sparsity, identity, neutralFrames, minVisibility, zoneWeights, referenceFrames, refineNeutral, correctionMode, teach } = o;
-  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !o.referenceExact, identity, neutralFrames, minVisibility };
+  const { neutral, method, realign, realignMode, smooth, smoothSweeps, sparsity, identity, neutralFrames, minVisibility, depthWeight, zoneWeights, referenceFrames, refineNeutral, correctionMode, teach } = o;
+  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !o.referenceExact, identity, neutralFrames, minVisibility, depthWeight };
   const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral });
   let result = first;
   if (keys.length > 0) {
@@ -297,6 +302,8 @@ export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptio
       ? { identity: { ...identitySummary(result.identity), asked: identity, sampleFrames: result.identity.sampleFrames, ...(neutralFrames ? { neutralFrames } : {}) } }
       : {}),
     minVisibility,
+    // A face video's take: its points' depth weighed by depthWeight (the take's camera).
+    ...(result.camera ? { depthWeight } : {}),
     unseenSliders: result.unseenSliders,
     ...(Object.keys(zoneWeights).length ? { zoneWeights } : {}),
     ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations, referenceExact: o.referenceExact } : {}),

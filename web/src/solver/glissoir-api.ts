@@ -86,6 +86,10 @@ export interface SolveSettings {
   /** Sliders the map barely sees (visibility under this fraction of the face's radius) get a prior toward rest;
    * 0 turns it off (core/observability.h). */
   minVisibility: number;
+  /** A take seen by one camera (a face video's): the weight of each residual's component along the camera's viewing
+   * direction, against 1 across the picture (core/fast_solver.h); 1 weighs depth as the picture. Takes without a
+   * camera ignore it. */
+  depthWeight: number;
 }
 
 export const SOLVE_DEFAULTS: SolveSettings = {
@@ -106,6 +110,7 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   identity: 'auto',
   neutralFrames: null,
   minVisibility: 0.002,
+  depthWeight: 1,
 };
 
 /** What the identity estimation did (gl_session_estimate_identity). */
@@ -249,6 +254,7 @@ export class SolverSession {
   private sliders = 0;
   private points = 0;
   private frames = 0;
+  private camera = false;
 
   constructor(readonly api: GlissoirApi) {
     this.ptr = api.raw._gl_session_create();
@@ -328,10 +334,13 @@ export class SolverSession {
     }
   }
 
-  /** positions: frame-major 3K x P (Performance.positions, in the rig space's point order), NaN = missing. */
-  setPerformance(pointCount: number, frameCount: number, positions: Float32Array): void {
+  /** positions: frame-major 3K x P (Performance.positions, in the rig space's point order), NaN = missing. camera:
+   * the points are in one camera's frame at the origin (RetargetPoints.camera). */
+  setPerformance(pointCount: number, frameCount: number, positions: Float32Array, camera = false): void {
     this.withHeap([positions], (p) => this.check(this.api.raw._gl_session_set_performance(this.ptr, pointCount, frameCount, p[0])));
     this.frames = frameCount;
+    this.camera = camera;
+    this.check(this.api.raw._gl_session_set_camera(this.ptr, camera ? 1 : 0, SOLVE_DEFAULTS.depthWeight));
   }
 
   estimateNeutral(method: NeutralMethod): NeutralInfo {
@@ -365,6 +374,8 @@ export class SolverSession {
     );
     this.check(raw._gl_session_set_reference_options(this.ptr, s.epsilon, s.gamma, s.referenceMaxIterations, s.referenceMonotone ? 1 : 0));
     this.check(raw._gl_session_set_prior_options(this.ptr, s.minVisibility));
+    if (!(s.depthWeight > 0 && s.depthWeight <= 1)) throw new SolverError(5, `solve: depthWeight must be in (0, 1] (got ${s.depthWeight})`);
+    if (this.frames > 0) this.check(raw._gl_session_set_camera(this.ptr, this.camera ? 1 : 0, s.depthWeight));
     return s;
   }
 

@@ -95,7 +95,7 @@ export interface SolverRequests {
   openRigSpace: { request: { space: RigSpace }; response: { sliders: number; points: number } };
   /** Points in the rig space's order (retarget-input.ts), zones, and optional zone weights. */
   loadPerformance: {
-    request: { pointCount: number; frameCount: number; positions: Float32Array; pointZone: Int32Array; zoneNames: string[]; zoneWeights?: Float64Array };
+    request: { pointCount: number; frameCount: number; positions: Float32Array; pointZone: Int32Array; zoneNames: string[]; zoneWeights?: Float64Array; camera?: boolean };
     response: { frames: number; warnings: string[] };
   };
   estimateNeutral: { request: { method: NeutralMethod }; response: NeutralInfo };

@@ -11,6 +11,9 @@ export interface RetargetPoints {
   /** Frame-major 3K x P positions in solver order (NaN = missing). */
   positions: Float32Array;
   frameCount: number;
+  /** The points are in one camera's frame, at the origin (a video tracker's take: Performance.camera): the solve
+   * weighs their depth by SolveSettings.depthWeight. */
+  camera: boolean;
   /** Zone of each point (index into zoneNames). */
   pointZone: Int32Array;
   zoneNames: string[];
@@ -86,6 +89,7 @@ export function retargetPoints(
     vertices: bound.map((b) => b.vertex!),
     positions,
     frameCount: p,
+    camera: performance.camera !== undefined,
     pointZone,
     zoneNames: kept,
     notes,

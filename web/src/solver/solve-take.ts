@@ -47,6 +47,8 @@ export interface SolveTakeResult {
   identity: IdentityReport | null;
   /** Sliders the map barely sees (regularised toward rest), by name. */
   unseenSliders: string[];
+  /** The take's points are a camera's: their depth was weighed by settings.depthWeight. */
+  camera: boolean;
   /** With keys on a fast solve: what they taught (null when they did not teach). `automatic` is then the taught solve. */
   teach: TeachReport | null;
   /** Seconds the teaching and the re-solve took. */
@@ -71,7 +73,7 @@ export function setUpSession(session: SolverSession, space: RigSpace, points: Re
   session.setRigSpace(space);
   const weights = Float64Array.from(points.zoneNames.map((z) => zoneWeights[z] ?? 1));
   session.setZones(points.pointZone, points.zoneNames, weights);
-  session.setPerformance(points.names.length, points.frameCount, points.positions);
+  session.setPerformance(points.names.length, points.frameCount, points.positions, points.camera);
 }
 
 export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoints, options: SolveTakeOptions): SolveTakeResult {
@@ -138,6 +140,7 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
       warnings: session.warnings(),
       identity,
       unseenSliders: unseenSliderNames(session, space),
+      camera: points.camera,
       teach,
       teachSeconds,
     };

@@ -108,10 +108,10 @@ export class SolverService {
       this.session.setRigSpace(space);
       return { sliders: this.session.sliderCount, points: this.session.pointCount };
     },
-    loadPerformance: ({ pointCount, frameCount, positions, pointZone, zoneNames, zoneWeights }) => {
+    loadPerformance: ({ pointCount, frameCount, positions, pointZone, zoneNames, zoneWeights, camera }) => {
       const s = this.need();
       s.setZones(pointZone, zoneNames, zoneWeights);
-      s.setPerformance(pointCount, frameCount, positions);
+      s.setPerformance(pointCount, frameCount, positions, camera ?? false);
       return { frames: frameCount, warnings: s.warnings() };
     },
     estimateNeutral: ({ method }) => {

@@ -95,6 +95,7 @@ export async function startSolve(): Promise<void> {
       pointZone: inputs.pointZone,
       zoneNames: inputs.zoneIds,
       zoneWeights,
+      camera: inputs.camera,
     });
     running('finding the neutral');
     const neutral = await client.request('estimateNeutral', { method: settings.neutral });

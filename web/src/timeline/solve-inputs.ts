@@ -15,6 +15,8 @@ export interface SolveInputs {
   /** Frame-major 3·K·P positions of those points (NaN where missing). */
   positions: Float32Array;
   frameCount: number;
+  /** The points are a camera's (RetargetPoints.camera): the solve weighs their depth. */
+  camera: boolean;
   fps: number;
   zoneIds: string[];
   /** Zone index of each solved point. */
@@ -29,6 +31,7 @@ export function gatherSolveInputs(rig: Rig, performance: Performance, map: Corre
     pointNames: points.names,
     positions: points.positions,
     frameCount: points.frameCount,
+    camera: points.camera,
     fps: performance.fps,
     zoneIds: points.zoneNames,
     pointZone: points.pointZone,
