@@ -12,6 +12,7 @@ import { VideoFollower } from '../video/video-follower';
 import { flushVideoAutosave } from '../app/video-autosave';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { trackingStore } from '../store/tracking-store';
+import { trackRenderedTake, type RenderedTakeRequest } from '../app/rendered-take-controller';
 
 export function installTestHook(controller: AppController): void {
   const hook = {
@@ -72,6 +73,13 @@ export function installTestHook(controller: AppController): void {
         take: p ? { source: p.source, frames: p.frameCount, points: K, fps: p.fps, layout: p.layout ?? null, faceless, camera: p.camera ?? null } : null,
       };
     },
+    /**
+     * The rig on screen rendered with known curves, tracked by Face Mesh like a video and opened as the take
+     * (app/rendered-take-controller.ts): the chain's truth case, e2e/video-truth.spec.ts.
+     */
+    trackRenderedTake: (request: RenderedTakeRequest) => trackRenderedTake(request),
+    /** The rig's sliders as the slider panel has them (range and rest), for building curves to render. */
+    sliderInfo: () => slidersStore.getState().sliders.map((s) => ({ name: s.name, zone: s.zone, min: s.min, max: s.max, rest: s.rest })),
     sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),
     sliderValues: () => Array.from(slidersStore.getState().values),
     /** Sets a slider by name; returns false if the rig has no such slider. */

@@ -1,7 +1,8 @@
 // The tracker document's script (web/tracker.html), built as a classic script (vite.config.ts: the sandboxed page
 // has an opaque origin, and a module script would need CORS from whatever host serves the app). It loads MediaPipe
-// Face Mesh from the bytes the app posts (blob: URLs of this document), seeks the posted video to each frame and
-// posts back each frame's face geometry. It never reaches the app but by postMessage.
+// Face Mesh from the bytes the app posts (blob: URLs of this document), seeks the posted video to each frame (or
+// draws each posted frame on a canvas: a rendered rig, tracker-host.ts trackFrames) and posts back each frame's face
+// geometry. It never reaches the app but by postMessage.
 import { FACE_MESH_FILES, FACE_MESH_POINTS, type FromTracker, type ToTracker, type TrackRequest } from './tracker-protocol';
 
 interface FaceMeshResults {
@@ -11,7 +12,7 @@ interface FaceMeshInstance {
   setOptions(options: Record<string, unknown>): void;
   onResults(listener: (results: FaceMeshResults) => void): void;
   initialize(): Promise<void>;
-  send(input: { image: HTMLVideoElement }): Promise<void>;
+  send(input: { image: HTMLVideoElement | HTMLCanvasElement }): Promise<void>;
   close(): Promise<void>;
 }
 declare const FaceMesh: new (config: { locateFile: (file: string) => string }) => FaceMeshInstance;
@@ -82,30 +83,59 @@ async function track(request: TrackRequest): Promise<void> {
   });
   const start = performance.now();
   await faceMesh.initialize();
-  const video = document.createElement('video');
-  video.muted = true;
-  video.playsInline = true;
-  video.preload = 'auto';
-  video.src = URL.createObjectURL(request.video);
-  await waitFor(video, 'loadeddata');
-  post({ type: 'initialized', milliseconds: performance.now() - start, width: video.videoWidth, height: video.videoHeight, duration: video.duration });
+  const source = request.source;
+  const total = source.kind === 'video' ? source.seekTimes.length : source.frames.length;
+  // The picture each frame is sent from: the video seeked to the frame, or a canvas the posted frame is drawn on.
+  let image: HTMLVideoElement | HTMLCanvasElement;
+  let show: (index: number) => Promise<void>;
+  if (source.kind === 'video') {
+    const video = document.createElement('video');
+    video.muted = true;
+    video.playsInline = true;
+    video.preload = 'auto';
+    video.src = URL.createObjectURL(source.video);
+    await waitFor(video, 'loadeddata');
+    post({ type: 'initialized', milliseconds: performance.now() - start, width: video.videoWidth, height: video.videoHeight, duration: video.duration });
+    image = video;
+    show = async (index) => {
+      video.currentTime = source.seekTimes[index];
+      await waitFor(video, 'seeked');
+    };
+  } else {
+    const first = source.frames[0];
+    const canvas = document.createElement('canvas');
+    canvas.width = first?.width ?? 1;
+    canvas.height = first?.height ?? 1;
+    const context = canvas.getContext('2d');
+    if (!context) throw new Error('no 2D canvas to draw the frames on');
+    post({ type: 'initialized', milliseconds: performance.now() - start, width: canvas.width, height: canvas.height, duration: 0 });
+    image = canvas;
+    show = async (index) => {
+      const frame = source.frames[index];
+      context.drawImage(frame, 0, 0, canvas.width, canvas.height);
+      frame.close();
+    };
+  }
+  const closeRest = (from: number) => {
+    if (source.kind === 'frames') for (let i = from; i < source.frames.length; i++) source.frames[i].close();
+  };
   const trackStart = performance.now();
-  for (let index = 0; index < request.seekTimes.length; index++) {
+  for (let index = 0; index < total; index++) {
     if (cancelled) {
+      closeRest(index);
       post({ type: 'cancelled', frames: index });
       await faceMesh.close();
       return;
     }
-    video.currentTime = request.seekTimes[index];
-    await waitFor(video, 'seeked');
+    await show(index);
     latest = null;
-    await faceMesh.send({ image: video }); // the results callback has run when send resolves
+    await faceMesh.send({ image }); // the results callback has run when send resolves
     const geometry = (latest as FaceMeshResults | null)?.multiFaceGeometry?.[0];
     const mesh = geometry ? meshPositions(geometry.getMesh().getVertexBufferList()) : null;
     const pose = geometry && mesh ? Float32Array.from(geometry.getPoseTransformMatrix().getPackedDataList()) : null;
     post({ type: 'frame', index, mesh, pose: pose && pose.length === 16 ? pose : null }, mesh && pose ? [mesh.buffer, pose.buffer] : []);
   }
-  post({ type: 'done', frames: request.seekTimes.length, milliseconds: performance.now() - trackStart });
+  post({ type: 'done', frames: total, milliseconds: performance.now() - trackStart });
   await faceMesh.close();
 }
 

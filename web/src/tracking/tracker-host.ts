@@ -1,8 +1,9 @@
 // The app's side of the face tracker: opens the tracker document in a sandboxed iframe (no allow-same-origin, so it
-// has an opaque origin and its own CSP: tracker-page.ts), hands it the Face Mesh files and the video, and gathers
-// the frames it posts back. The app's page never runs the tracker's code. Browser only.
+// has an opaque origin and its own CSP: tracker-page.ts), hands it the Face Mesh files and the video (or frames
+// already drawn, as ImageBitmaps: a rendered rig), and gathers the frames it posts back. The app's page never runs
+// the tracker's code. Browser only.
 import { FACE_MESH_DIR, TRACKER_PAGE } from './tracker-page';
-import { FACE_MESH_FILES, type FromTracker, type ToTracker } from './tracker-protocol';
+import { FACE_MESH_FILES, type FromTracker, type ToTracker, type TrackSource } from './tracker-protocol';
 
 export interface TrackProgress {
   frames: number;
@@ -49,13 +50,26 @@ async function fetchAssets(): Promise<Record<string, ArrayBuffer>> {
  * with the tracker's error; the iframe is removed either way.
  */
 export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: TrackProgress) => void, signal?: AbortSignal): Promise<TrackResult> {
+  return runTracker({ kind: 'video', video, seekTimes }, onProgress, signal);
+}
+
+/**
+ * Tracks frames already drawn (a rig rendered with known curves, viewer/rendered-take.ts), in order, the same way as
+ * a video's: the same tracker document, the same Face Mesh settings, the same result. The bitmaps are transferred
+ * to the tracker (unusable here afterwards) and closed there once sent; all of them should have one size.
+ */
+export function trackFrames(frames: ImageBitmap[], onProgress: (p: TrackProgress) => void, signal?: AbortSignal): Promise<TrackResult> {
+  return runTracker({ kind: 'frames', frames }, onProgress, signal);
+}
+
+function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void, signal?: AbortSignal): Promise<TrackResult> {
   const frame = document.createElement('iframe');
   frame.sandbox.add('allow-scripts');
   frame.title = 'face tracker';
   frame.className = 'tracker-frame';
   frame.setAttribute('aria-hidden', 'true');
   frame.src = new URL(TRACKER_PAGE, document.baseURI).href;
-  const total = seekTimes.length;
+  const total = source.kind === 'video' ? source.seekTimes.length : source.frames.length;
   const meshes: (Float32Array | null)[] = new Array(total).fill(null);
   const poses: (Float32Array | null)[] = new Array(total).fill(null);
   let received = 0;
@@ -70,7 +84,10 @@ export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: Tra
   return new Promise<TrackResult>((resolve, reject) => {
     const send = (message: ToTracker, transfer: Transferable[] = []) => frame.contentWindow?.postMessage(message, '*', transfer);
     let watchdog: ReturnType<typeof setTimeout> | null = null;
+    let sent = false;
     const finish = () => {
+      // Frames never handed over are still this page's to free.
+      if (!sent && source.kind === 'frames') for (const bitmap of source.frames) bitmap.close();
       window.removeEventListener('message', onMessage);
       signal?.removeEventListener('abort', onAbort);
       if (watchdog) clearTimeout(watchdog);
@@ -99,7 +116,10 @@ export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: Tra
         case 'ready':
           ready = true;
           assets.then(
-            (assets) => send({ type: 'track', assets, video, seekTimes }, Object.values(assets)),
+            (assets) => {
+              sent = true;
+              send({ type: 'track', assets, source }, [...Object.values(assets), ...(source.kind === 'frames' ? source.frames : [])]);
+            },
             (error: Error) => {
               finish();
               reject(error);

@@ -1,7 +1,8 @@
 // The messages between the app and the tracker document (web/tracker.html, docs/tracking.md). The tracker runs
 // MediaPipe Face Mesh, which needs 'unsafe-eval', in a sandboxed iframe with an opaque origin and its own CSP, so
 // the app's own policy stays as strict as it is; everything it needs comes in by postMessage: the model files' bytes
-// (it cannot fetch from the app's origin) and the video as a Blob.
+// (it cannot fetch from the app's origin) and the video as a Blob, or the frames themselves as ImageBitmaps (a rig
+// rendered with known curves: the chain measured against its truth, docs/tracking.md).
 
 /** The @mediapipe/face_mesh version served from our origin (../shared/docs/TOOLCHAIN.md: the newest aborts). */
 export const FACE_MESH_VERSION = '0.4.1633559619';
@@ -21,13 +22,21 @@ export const FACE_MESH_FILES = [
 /** Face Mesh's point count with its face geometry (refineLandmarks off: geometry fails with the 10 iris points). */
 export const FACE_MESH_POINTS = 468;
 
+/** What is tracked: a video seeked frame by frame, or frames already drawn (transferred, closed once sent). */
+export type TrackSource =
+  | {
+      kind: 'video';
+      video: Blob;
+      /** The video time to seek to for each frame (the middle of its presentation interval). */
+      seekTimes: number[];
+    }
+  | { kind: 'frames'; frames: ImageBitmap[] };
+
 export interface TrackRequest {
   type: 'track';
   /** File name → bytes, for every name in FACE_MESH_FILES. */
   assets: Record<string, ArrayBuffer>;
-  video: Blob;
-  /** The video time to seek to for each frame (the middle of its presentation interval). */
-  seekTimes: number[];
+  source: TrackSource;
 }
 
 export type ToTracker = TrackRequest | { type: 'cancel' };
