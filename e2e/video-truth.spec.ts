@@ -118,7 +118,7 @@ function curvesCsv(c: Curves): string {
 }
 
 /** Renders, tracks, solves and scores one rig; saves everything under test-results/video-truth/NAME.*. */
-async function measure(page: Page, name: string, truth: Curves, rest: (slider: string) => number, heads: number[][] | null): Promise<{ score: TruthScore; track: RenderedTakeResult; seconds: Record<string, number> }> {
+async function measure(page: Page, name: string, truth: Curves, rest: (slider: string) => number, heads: number[][] | null, render?: Record<string, unknown>): Promise<{ score: TruthScore; track: RenderedTakeResult; seconds: Record<string, number> }> {
   mkdirSync(OUT, { recursive: true });
   const started = Date.now();
   const track = await renderAndTrack(page, {
@@ -129,6 +129,7 @@ async function measure(page: Page, name: string, truth: Curves, rest: (slider: s
     headRotations: heads,
     snapshotFrames: [0, Math.floor(truth.frames / 3), Math.floor((2 * truth.frames) / 3)],
     fileName: `${name}.rendered.mediapipe.json`,
+    render,
   });
   const tracked = Date.now();
   writeFileSync(`${OUT}/${name}.rendered.mediapipe.json`, track.json);
@@ -167,10 +168,16 @@ test('facecap rendered with its recorded weights, tracked by Face Mesh and solve
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
   const { score } = await measure(page, 'facecap', facecapTruth(), () => 0, headRotations(FACECAP_FRAMES));
-  // Bounds the solve meets with margin (docs/tracking.md has the measured figures) but a broken chain does not.
-  expect(slider(score, 'jawOpen').correlation).toBeGreaterThan(0.5);
-  expect(score.overall.mae).toBeLessThan(0.2);
-  expect(group(score, 'jaw').mae).toBeLessThan(group(score, 'jaw').restMae);
+  // Bounds the solve meets with margin (measured: docs/tracking.md) that a broken chain does not: the map, the
+  // take's axes or the tracker's frames wrong leave the jaw, the smile and the blink uncorrelated with the truth.
+  expect(slider(score, 'jawOpen').correlation).toBeGreaterThan(0.8);
+  expect(slider(score, 'mouthSmile_L').correlation).toBeGreaterThan(0.8);
+  expect(slider(score, 'eyeBlink_L').correlation).toBeGreaterThan(0.6);
+  expect(score.overall.correlation).toBeGreaterThan(0.35);
+  expect(score.overall.mae).toBeLessThan(0.21);
+  // The solve beats curves left at rest, over the whole face and on the mouth.
+  expect(score.overall.mae).toBeLessThan(score.overall.restMae);
+  expect(group(score, 'mouth/smile').mae).toBeLessThan(group(score, 'mouth/smile').restMae);
   expect(errors).toEqual([]);
 });
 
@@ -183,9 +190,15 @@ test('Rocketbox rendered through a range of motion, tracked by Face Mesh and sol
   await expect.poll(() => callHook(page, null, (g: { sliderNames(): string[] }) => g.sliderNames())).toContain('mouthCornerUp_L');
   const sliders = await callHook(page, null, (g: { sliderInfo(): SliderInfo[] }) => g.sliderInfo());
   const restOf = new Map(sliders.map((s) => [s.name, s.rest]));
-  const { score } = await measure(page, 'rocketbox', rangeOfMotion(sliders), (n) => restOf.get(n) ?? 0, headRotations(FACECAP_FRAMES));
-  expect(slider(score, 'jawOpen').correlation).toBeGreaterThan(0.5);
-  expect(score.overall.mae).toBeLessThan(0.2);
-  expect(group(score, 'jaw').mae).toBeLessThan(group(score, 'jaw').restMae);
+  // Rocketbox's face box is her facial joints' (brows to chin), not the whole head as facecap's: framed smaller.
+  const { score } = await measure(page, 'rocketbox', rangeOfMotion(sliders), (n) => restOf.get(n) ?? 0, headRotations(FACECAP_FRAMES), { faceHeightShare: 0.4 });
+  // Measured (docs/tracking.md): the jaw, the smile and the inner brows follow; the other sliders move where the
+  // truth rests, so the MAE is above curves left at rest (a range of motion rests most of the time) and bounded here
+  // only against getting worse.
+  expect(slider(score, 'jawOpen').correlation).toBeGreaterThan(0.8);
+  expect(slider(score, 'mouthCornerUp_L').correlation).toBeGreaterThan(0.6);
+  expect(slider(score, 'browInnerUp_L').correlation).toBeGreaterThan(0.75);
+  expect(score.overall.correlation).toBeGreaterThan(0.25);
+  expect(score.overall.mae).toBeLessThan(0.19);
   expect(errors).toEqual([]);
 });

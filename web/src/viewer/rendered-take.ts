@@ -7,8 +7,8 @@
 // face from the front, the face filling `faceHeightShare` of the picture's height (a webcam's framing, not a body
 // shot: Rocketbox has a body). The head turns about the face's centre by a per-frame rotation (facecap's recorded
 // head pose) so the tracker's pose stage is exercised. Neither rig has a texture today (facecap's is KTX2, which the
-// loader does not decode; Rocketbox's GLB has none), so the default material is skin-coloured, eyes dark, teeth
-// light; 'rig' keeps the rig's own materials.
+// loader does not decode; Rocketbox's GLB has none), so the default material is skin-coloured, eyes dark (a mesh of
+// their own, or the vertices on an eyeball joint), teeth light; 'rig' keeps the rig's own materials.
 import * as THREE from 'three';
 import { applyPoseToScene } from '../rig/apply-pose';
 import type { Rig } from '../rig/rig-model';
@@ -56,14 +56,39 @@ function nameChain(object: THREE.Object3D): string {
   return names.join('/');
 }
 
+/** An eyeball's joint (Rocketbox's "Bip01 LEye"), not a lid's or a brow's. */
+const EYE_JOINT = /eye(ball)?$/i;
+
+/**
+ * Per-vertex colours for a skinned mesh whose eyeballs are part of it (Rocketbox): the vertices weighted mostly to
+ * an eyeball joint dark, the rest skin. Null when the mesh has no eyeball joint.
+ */
+function eyeVertexColours(mesh: THREE.SkinnedMesh): THREE.BufferAttribute | null {
+  const eyes = new Set<number>();
+  mesh.skeleton.bones.forEach((bone, i) => EYE_JOINT.test(bone.name) && eyes.add(i));
+  const index = mesh.geometry.getAttribute('skinIndex');
+  const weight = mesh.geometry.getAttribute('skinWeight');
+  if (eyes.size === 0 || !index || !weight) return null;
+  const [skin, eye] = [new THREE.Color(SKIN), new THREE.Color(EYE)];
+  const colours = new Float32Array(index.count * 3);
+  for (let v = 0; v < index.count; v++) {
+    let w = 0;
+    for (let c = 0; c < 4; c++) if (eyes.has(index.getComponent(v, c))) w += weight.getComponent(v, c);
+    (w > 0.5 ? eye : skin).toArray(colours, v * 3);
+  }
+  return new THREE.BufferAttribute(colours, 3);
+}
+
 function skinMaterials(root: THREE.Object3D): THREE.Material[] {
   const made: THREE.Material[] = [];
   root.traverse((o) => {
     const mesh = o as THREE.Mesh;
     if (!mesh.isMesh) return;
     const chain = nameChain(mesh);
-    const colour = /eye(?!lash|brow)/i.test(chain) && !/head|body/i.test(mesh.name) ? EYE : /teeth|tooth/i.test(chain) ? TEETH : SKIN;
-    const material = new THREE.MeshStandardMaterial({ color: colour, roughness: colour === EYE ? 0.3 : 0.65, metalness: 0 });
+    const colours = (mesh as THREE.SkinnedMesh).isSkinnedMesh ? eyeVertexColours(mesh as THREE.SkinnedMesh) : null;
+    if (colours) mesh.geometry.setAttribute('color', colours);
+    const colour = colours ? 0xffffff : /eye(?!lash|brow)/i.test(chain) && !/head|body/i.test(mesh.name) ? EYE : /teeth|tooth/i.test(chain) ? TEETH : SKIN;
+    const material = new THREE.MeshStandardMaterial({ color: colour, vertexColors: !!colours, roughness: colour === EYE ? 0.3 : 0.65, metalness: 0 });
     made.push(material);
     mesh.material = material;
   });
@@ -138,14 +163,17 @@ export class RigFrameRenderer {
     const face = restFaceBox(root);
     const centre = face.getCenter(new THREE.Vector3());
     const size = face.getSize(new THREE.Vector3());
-    root.position.sub(centre);
-    this.pivot.add(root);
+    // The rig's own root may be one of its posed nodes (posing resets it), so the offset is a group of ours.
+    const offset = new THREE.Group();
+    offset.position.copy(centre).negate();
+    offset.add(root);
+    this.pivot.add(offset);
     this.pivot.position.copy(centre);
     this.scene.add(this.pivot);
     const fov = this.options.verticalFovDegrees;
     this.camera = new THREE.PerspectiveCamera(fov, width / height, 0.01, 1000);
     const tanHalf = Math.tan(THREE.MathUtils.degToRad(fov) / 2);
-    const distance = size.y / (this.options.faceHeightShare * 2 * tanHalf) + size.z / 2;
+    const distance = size.y / (this.options.faceHeightShare * 2 * tanHalf);
     this.camera.near = distance / 100;
     this.camera.far = distance * 100;
     this.camera.position.copy(centre).add(new THREE.Vector3(0, 0, distance));
