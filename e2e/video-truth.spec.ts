@@ -11,6 +11,11 @@ import { expect, test, type Page, callHook, watchConsole } from './support';
 import { formatTruthScore, scoreAgainstTruth, type Curves, type TruthScore } from '../web/src/tracking/truth-score';
 
 const OUT = 'test-results/video-truth';
+/**
+ * Another render variant to measure by hand, e.g. GLISSOIR_TRUTH_RENDER='{"lighting":"flat","material":"rig"}'
+ * (viewer/rendered-take.ts RenderedTakeOptions); the bounds below hold for the default (studio light, skin material).
+ */
+const RENDER_OVERRIDE = JSON.parse(process.env.GLISSOIR_TRUTH_RENDER ?? '{}') as Record<string, unknown>;
 const DATA = '../shared/data';
 
 interface RenderedTakeResult {
@@ -129,7 +134,7 @@ async function measure(page: Page, name: string, truth: Curves, rest: (slider: s
     headRotations: heads,
     snapshotFrames: [0, Math.floor(truth.frames / 3), Math.floor((2 * truth.frames) / 3)],
     fileName: `${name}.rendered.mediapipe.json`,
-    render,
+    render: { ...render, ...RENDER_OVERRIDE },
   });
   const tracked = Date.now();
   writeFileSync(`${OUT}/${name}.rendered.mediapipe.json`, track.json);
