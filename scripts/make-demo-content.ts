@@ -15,7 +15,8 @@
 //    the face's median neutral mirror-symmetrised through MediaPipe's mirror pairing (its canonical face,
 //    web/src/correspondence/mediapipe-canonical.ts), aligned on the anchors, and each mirror pair bound together to
 //    a rig vertex and that vertex's mirror (web/src/correspondence/map-symmetry.ts), lip points to their lip and
-//    contour (web/src/correspondence/lip-contours.ts).
+//    contour (web/src/correspondence/lip-contours.ts), eyelid points to the lid margin in order along the lid and
+//    every other point off the margin and the eye opening (web/src/correspondence/eyelid-contours.ts).
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import * as THREE from 'three';
@@ -25,7 +26,8 @@ import { MEDIAPIPE_468, OPENFACE_68 } from '../web/src/correspondence/layouts';
 import { bindMany, bindPoint, createMap, type EditableMap } from '../web/src/correspondence/map-editor';
 import { serializeMap } from '../web/src/correspondence/map-io';
 import { findRigLips, fitsLip, mediaPipeLip } from '../web/src/correspondence/lip-contours';
-import { fitMirrorPlane, mapAsymmetry, mirrorPairing, nearestMirrors, planeFromPairing, symmetrise, X_MIRROR } from '../web/src/correspondence/map-symmetry';
+import { arcFractions, bindInOrder, findRigEyeLids, MP_LEFT_EYE, type RigEyeLids } from '../web/src/correspondence/eyelid-contours';
+import { fitMirrorPlane, mapAsymmetry, mirrorPairing, nearestMirrors, nearestPoint, planeFromPairing, reflect, symmetrise, X_MIRROR } from '../web/src/correspondence/map-symmetry';
 import { readCanonicalFace } from '../web/src/correspondence/mediapipe-canonical';
 import { applySimilarity } from '../web/src/correspondence/auto-suggest';
 import { loadRig as loadRigModel } from '../web/src/rig/load-rig';
@@ -147,6 +149,16 @@ async function symmetricMediaPipeMap(performance: Performance, rigFile: string, 
   const lips = findRigLips({ rest, jawOpen: evaluator.positions(open), corners: [vertices.mouthR, vertices.mouthL], mmPerUnit: mm });
   const plane = fitMirrorPlane(rest);
   const rigMirror = nearestMirrors(rest, plane);
+  const triangles = headPrimitive.object.geometry.index?.array ?? Uint32Array.from({ length: headPrimitive.vertexCount }, (_, v) => v);
+  const eyeLids = (side: 'L' | 'R', corners: [number, number]): RigEyeLids => {
+    const blink = restSliderValues(rig);
+    const s = findSlider(rig, `eyeBlink_${side}`);
+    blink[s] = sliderMax(rig.sliders[s]);
+    return findRigEyeLids({ rest, blink: evaluator.positions(blink), triangles, corners, mmPerUnit: mm });
+  };
+  const leftLids = eyeLids('L', [vertices.eyeLOuter, vertices.eyeLInner]);
+  const rightLids = eyeLids('R', [vertices.eyeROuter, vertices.eyeRInner]);
+  const offEyes = (v: number) => !leftLids.margin.has(v) && !leftLids.inside.has(v) && !rightLids.margin.has(v) && !rightLids.inside.has(v);
   const usable = (v: number) => rigMirror.index[rigMirror.index[v]] === v && rigMirror.residual[v] * mm <= MIRROR_TOLERANCE_MM;
 
   const mirror = mediaPipeMirror();
@@ -172,6 +184,29 @@ async function symmetricMediaPipeMap(performance: Performance, rigFile: string, 
   for (const l of anchorIds) vertexOf[l] = anchorLayout[l];
   const squared = (l: number, v: number) => (aligned[3 * l] - rest[3 * v]) ** 2 + (aligned[3 * l + 1] - rest[3 * v + 1]) ** 2 + (aligned[3 * l + 2] - rest[3 * v + 2]) ** 2;
   const distances: number[] = [];
+  // The lids: each left-eye lid point (and its right-eye mirror) on the left (right) lid margin, in order from the
+  // outer corner to the inner one, matched by their places along the lid (arcFractions: landmarks between the two
+  // MediaPipe corners on the aligned face, margin vertices between the rig's two corners); the right-eye vertex is
+  // the right margin's vertex nearest to the left one's mirror image (the margins are not mutual nearest mirrors
+  // everywhere: Rocketbox's lower lid, 0.74 mm at most).
+  const q = [0, 0, 0];
+  const lidBindings: string[] = [];
+  const [outerCorner, innerCorner] = MP_LEFT_EYE.corners;
+  for (const [points, left, right] of [[MP_LEFT_EYE.upper, leftLids.upper, rightLids.upper], [MP_LEFT_EYE.lower, leftLids.lower, rightLids.lower]] as const) {
+    const partner = left.map((v) => {
+      reflect(plane, rest, v, q);
+      return nearestPoint(rest, q, right).index;
+    });
+    const along = arcFractions(aligned, [outerCorner, ...points, innerCorner]).slice(1, -1);
+    const margin = arcFractions(rest, [leftLids.corners[0], ...left, leftLids.corners[1]]).slice(1, -1);
+    bindInOrder(points.length, left.length, (k, j) => (along[k] - margin[j]) ** 2).forEach((j, k) => {
+      vertexOf[points[k]] = left[j];
+      vertexOf[mirror[points[k]]] = partner[j];
+      distances.push(Math.sqrt(squared(points[k], left[j])), Math.sqrt(squared(mirror[points[k]], partner[j])));
+      lidBindings.push(`P${points[k]}→${left[j]}`);
+    });
+  }
+  console.log(`${rigFile}: lid margin ${leftLids.upper.length} upper + ${leftLids.lower.length} lower vertices (opening ${leftLids.heightMm.toFixed(1)} mm high); ${lidBindings.join(' ')}`);
   for (let i = 0; i < 468; i++) {
     const j = mirror[i];
     if (j < i || vertexOf[i] >= 0) continue;
@@ -186,6 +221,7 @@ async function symmetricMediaPipeMap(performance: Performance, rigFile: string, 
         const w = i === j ? v : rigMirror.index[v];
         if (i === j ? offPlane(v) > reach : !usable(v) || w === v) continue;
         if (lip && (!fitsLip(lips, v, lip) || !fitsLip(lips, w, mediaPipeLip(j)!))) continue;
+        if (!offEyes(v) || !offEyes(w)) continue;
         const cost = squared(i, v) + squared(j, w);
         if (cost < bestCost) {
           bestCost = cost;

@@ -9,6 +9,7 @@ import { loadRig } from '../rig/load-rig';
 import { RigEvaluator } from '../rig/rig-evaluator';
 import { findSlider, restSliderValues, sliderMax, type Rig } from '../rig/rig-model';
 import { readArrayBuffer } from '../node/read-array-buffer';
+import { findRigEyeLids, MP_LEFT_EYE, MP_RIGHT_EYE, type MediaPipeEye, type RigEyeLids } from './eyelid-contours';
 import { findRigLips, fitsLip, mediaPipeLip, MP_INNER_LOWER, MP_INNER_UPPER, MP_OUTER_LOWER, MP_OUTER_UPPER } from './lip-contours';
 import { parseMap } from './map-io';
 import { fitMirrorPlane, isInvolution, mapAsymmetry, mirrorPairing, type MirrorPlane, X_MIRROR } from './map-symmetry';
@@ -24,20 +25,22 @@ interface RigCase {
   head: { mesh: string; primitive: number };
   mmPerUnit: number;
   corners: [number, number];
+  /** Eye-corner anchors (outer, inner), subject's left (+X) and right. */
+  eyes: { L: [number, number]; R: [number, number] };
   /** A symmetric expression: these sliders at 0.6. */
   expression: string[];
 }
 
 const CASES: RigCase[] = [
-  { file: 'facecap.glb', map: 'mediapipe468-facecap.map.json', head: { mesh: '#2', primitive: 0 }, mmPerUnit: 100, corners: [1440, 1550], expression: ['mouthSmile_L', 'mouthSmile_R'] },
+  { file: 'facecap.glb', map: 'mediapipe468-facecap.map.json', head: { mesh: '#2', primitive: 0 }, mmPerUnit: 100, corners: [1440, 1550], eyes: { L: [1744, 1758], R: [1206, 1253] }, expression: ['mouthSmile_L', 'mouthSmile_R'] },
   {
     file: 'rocketbox_Female_Adult_01.glb', map: 'mediapipe468-rocketbox.map.json', head: { mesh: 'f001_hipoly_81_bones_opacity', primitive: 1 }, mmPerUnit: 1000,
-    corners: [760, 1345], expression: ['mouthCornerUp_L', 'mouthCornerUp_R'],
+    corners: [760, 1345], eyes: { L: [1703, 1713], R: [1288, 1298] }, expression: ['mouthCornerUp_L', 'mouthCornerUp_R'],
   },
 ];
 
 let mirror: Int32Array;
-const loaded = new Map<string, { rig: Rig; rest: Float64Array; evaluator: RigEvaluator; plane: MirrorPlane; vertexOf: Int32Array }>();
+const loaded = new Map<string, { rig: Rig; rest: Float64Array; evaluator: RigEvaluator; plane: MirrorPlane; vertexOf: Int32Array; blink: { L: Float64Array; R: Float64Array }; lids: { L: RigEyeLids; R: RigEyeLids } }>();
 
 beforeAll(async () => {
   const canonical = readCanonicalFace(readFileSync(join(MP, 'face_mesh_solution_packed_assets_loader.js'), 'utf8'), new Uint8Array(readFileSync(join(MP, 'face_mesh_solution_packed_assets.data'))));
@@ -55,7 +58,16 @@ beforeAll(async () => {
       expect({ mesh: p.vertex!.mesh, primitive: p.vertex!.primitive }).toEqual(c.head);
       vertexOf[Number(p.name.slice(1))] = p.vertex!.vertex;
     }
-    loaded.set(c.file, { rig, rest, evaluator, plane: fitMirrorPlane(rest), vertexOf });
+    const triangles = head.object.geometry.index!.array;
+    const blinkOf = (side: 'L' | 'R') => {
+      const values = restSliderValues(rig);
+      const s = findSlider(rig, `eyeBlink_${side}`);
+      values[s] = sliderMax(rig.sliders[s]);
+      return evaluator.positions(values);
+    };
+    const blink = { L: blinkOf('L'), R: blinkOf('R') };
+    const lids = { L: findRigEyeLids({ rest, blink: blink.L, triangles, corners: c.eyes.L, mmPerUnit: c.mmPerUnit }), R: findRigEyeLids({ rest, blink: blink.R, triangles, corners: c.eyes.R, mmPerUnit: c.mmPerUnit }) };
+    loaded.set(c.file, { rig, rest, evaluator, plane: fitMirrorPlane(rest), vertexOf, blink, lids });
   }
 }, 60_000);
 
@@ -74,6 +86,32 @@ describe("MediaPipe 468's mirror pairing", () => {
     for (const [a, b] of [[33, 263], [133, 362], [61, 291], [78, 308], [1, 1], [0, 0], [17, 17], [13, 13], [14, 14]]) expect(mirror[a]).toBe(b);
     // The lip rings map onto themselves: outer lower ↔ outer lower, inner upper ↔ inner upper…
     for (const ring of [MP_OUTER_LOWER, MP_OUTER_UPPER, MP_INNER_LOWER, MP_INNER_UPPER]) expect([...ring].map((i) => mirror[i]).sort((x, y) => x - y)).toEqual([...ring].sort((x, y) => x - y));
+  });
+
+  it('has the eye contours of the canonical face: upper lid above lower, corners at the ends, left the mirror of right', () => {
+    const canonical = readCanonicalFace(readFileSync(join(MP, 'face_mesh_solution_packed_assets_loader.js'), 'utf8'), new Uint8Array(readFileSync(join(MP, 'face_mesh_solution_packed_assets.data'))));
+    for (const [key, list] of Object.entries(MP_RIGHT_EYE) as [keyof MediaPipeEye, number[]][]) expect(list.map((i) => mirror[i]), key).toEqual(MP_LEFT_EYE[key]);
+    for (const eye of [MP_RIGHT_EYE, MP_LEFT_EYE]) {
+      const [outer, inner] = eye.corners;
+      const x = (i: number) => canonical[3 * i];
+      const y = (i: number) => canonical[3 * i + 1];
+      // Outer corner farther from the midline; every lid and ring point between the corners, in order outer → inner.
+      expect(Math.abs(x(outer))).toBeGreaterThan(Math.abs(x(inner)));
+      for (const lid of [eye.upper, eye.lower]) {
+        const xs = [outer, ...lid, inner].map((i) => Math.abs(x(i)));
+        for (let k = 1; k < xs.length; k++) expect(xs[k]).toBeLessThan(xs[k - 1]);
+      }
+      const cornerY = (y(outer) + y(inner)) / 2;
+      eye.upper.forEach((u, k) => {
+        expect(y(u)).toBeGreaterThan(cornerY);
+        expect(y(u)).toBeGreaterThan(y(eye.lower[k]));
+      });
+      for (const l of eye.lower) expect(y(l)).toBeLessThan(cornerY);
+      // The ring just outside: above the upper lid, below the lower lid, at the nearest column.
+      const nearest = (i: number, lid: number[]) => lid.reduce((b, k) => (Math.abs(x(k) - x(i)) < Math.abs(x(b) - x(i)) ? k : b), lid[0]);
+      for (const a of eye.aboveRing) if (Math.abs(x(a)) < Math.abs(x(outer)) && Math.abs(x(a)) > Math.abs(x(inner))) expect(y(a)).toBeGreaterThan(y(nearest(a, eye.upper)));
+      for (const b of eye.belowRing) if (Math.abs(x(b)) < Math.abs(x(outer)) && Math.abs(x(b)) > Math.abs(x(inner))) expect(y(b)).toBeLessThan(y(nearest(b, eye.lower)));
+    }
   });
 
   it("puts the inner lip ring inside the outer one on the real tracked face (the fixture's canonical-space meshes)", () => {
@@ -141,5 +179,50 @@ describe.each(CASES)('$map', (c) => {
     console.log(`${c.map}: ${c.expression.join(' + ')} at 0.6 moves the bound points up to ${biggest.toFixed(2)} mm; left against mirrored right differs by up to ${worst.toFixed(3)} mm`);
     expect(biggest).toBeGreaterThan(2);
     expect(worst).toBeLessThan(0.05 * biggest);
+  });
+});
+
+// A blink seen through the map (issue 27 item 3, the lids): old maps (HEAD before the eyelid rule) bound Rocketbox's
+// lid points to its eye shell (a dome no slider moves: a full eyeBlink_L moved no bound point by over 0.5 mm) and
+// facecap's outer upper-lid points to the lower lid; both fail below.
+describe.each(CASES)('$map: the eyelids', (c) => {
+  it('binds the lid points to the lid margin, the ring around them off the margin and off the eye', () => {
+    const { lids, vertexOf } = loaded.get(c.file)!;
+    const wrong: string[] = [];
+    for (const [eye, side] of [[MP_LEFT_EYE, 'L'], [MP_RIGHT_EYE, 'R']] as const) {
+      const rig = lids[side];
+      for (const p of eye.upper) if (!rig.upper.includes(vertexOf[p])) wrong.push(`P${p} (${side} upper lid) on ${vertexOf[p]}`);
+      for (const p of eye.lower) if (!rig.lower.includes(vertexOf[p])) wrong.push(`P${p} (${side} lower lid) on ${vertexOf[p]}`);
+      for (const p of [...eye.aboveRing, ...eye.belowRing]) {
+        const v = vertexOf[p];
+        if (lids.L.margin.has(v) || lids.R.margin.has(v) || lids.L.inside.has(v) || lids.R.inside.has(v)) wrong.push(`P${p} (${side} ring) on the margin or the eye: ${v}`);
+      }
+      // In order along the lid, outer corner to inner.
+      for (const [points, margin] of [[eye.upper, rig.upper], [eye.lower, rig.lower]] as const) {
+        const at = points.map((p) => margin.indexOf(vertexOf[p]));
+        for (let k = 1; k < at.length; k++) if (at[k] < at[k - 1]) wrong.push(`P${points[k]} before P${points[k - 1]} along the ${side} lid`);
+      }
+    }
+    expect(wrong).toEqual([]);
+  });
+
+  it.each(['L', 'R'] as const)('sees eyeBlink_%s: its upper lid down, its lower lid little, the other eye not at all (printed)', (side) => {
+    const { rest, blink, lids, vertexOf } = loaded.get(c.file)!;
+    const [eye, other] = side === 'L' ? [MP_LEFT_EYE, MP_RIGHT_EYE] : [MP_RIGHT_EYE, MP_LEFT_EYE];
+    const height = lids[side].heightMm;
+    const down = (p: number) => (rest[3 * vertexOf[p] + 1] - blink[side][3 * vertexOf[p] + 1]) * c.mmPerUnit;
+    const moved = (p: number) => Math.hypot(...[0, 1, 2].map((a) => blink[side][3 * vertexOf[p] + a] - rest[3 * vertexOf[p] + a])) * c.mmPerUnit;
+    const upper = eye.upper.map(down);
+    const lower = eye.lower.map(down);
+    const mean = upper.reduce((s, d) => s + d, 0) / upper.length;
+    const otherEye = Math.max(...[...other.corners, ...other.upper, ...other.lower, ...other.aboveRing, ...other.belowRing].map(moved));
+    console.log(
+      `${c.map}: eyeBlink_${side} (opening ${height.toFixed(2)} mm high) moves the upper-lid points down ${upper.map((d) => d.toFixed(2)).join(' ')} mm ` +
+        `(mean ${mean.toFixed(2)} = ${(mean / height).toFixed(2)} of the height, least ${(Math.min(...upper) / height).toFixed(2)}), the lower-lid points ${lower.map((d) => d.toFixed(2)).join(' ')} mm, the other eye's up to ${otherEye.toFixed(4)} mm`,
+    );
+    for (const d of upper) expect(d).toBeGreaterThan(0.15 * height);
+    expect(mean).toBeGreaterThan(0.4 * height);
+    for (const d of lower) expect(Math.abs(d)).toBeLessThan(0.2 * height);
+    expect(otherEye).toBeLessThan(0.01);
   });
 });

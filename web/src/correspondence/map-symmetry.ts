@@ -8,7 +8,7 @@
 // |x(v(m(i))) − R x(v(i))|, the rest position of the vertex bound to m(i) against the mirror image of the vertex
 // bound to i, R the reflection in the rig's mirror plane.
 //
-// Measured (scripts/make-demo-content.ts, the test map-symmetry.test.ts):
+// Measured (scripts/make-demo-content.ts, the test map-symmetry.test.ts; the eyelids: eyelid-contours.ts):
 // - MediaPipe's canonical face (the pinned Face Mesh's geometry metadata, mediapipe-canonical.ts) is exactly
 //   symmetric about x = 0: 220 pairs and 28 midline points, an involution, nearest mirror residual 0, the second
 //   nearest ≥ 1.2 mm away. The real actor's tracked face (the fixture's per-frame canonical-space meshes, mean over
