@@ -9,7 +9,7 @@
 //   over a quarter of the most the blink moves any front vertex in the box). facecap: the head mesh's own eye hole
 //   (24 vertices, its corners the anchors); Rocketbox: the head's eye hole is closed by a fan to a vertex 23 mm
 //   inside the head and covered by an eye shell (a separate dome that no slider moves), so the opening is the ring
-//   the hidden fan leaves (17 vertices).
+//   the hidden fan leaves (16 vertices).
 // - Corners: the opening's vertices nearest to the two corner anchors; the two arcs between them are the upper lid
 //   (the higher) and the lower lid, each ordered from the outer corner to the inner one, corners left out.
 // - Inside (the eye, not the skin around it): a vertex of the box inside the opening's outline seen from the front,
