@@ -269,7 +269,7 @@ class Case {
       }
       case 10: out.assign(3 * kk, 0.0); code = gl_session_identity_offset(s_, maybe_null(out)); break;
       case 11: code = gl_session_set_prior_options(s_, chance(0.9) ? real(0.0, 0.02) : real(-1.0, 2.0)); break;
-      case 12: out.assign(2 * nn + 1, 0.0); code = gl_session_slider_visibility(s_, maybe_null(out)); break;
+      case 12: out.assign(3 * nn + 1, 0.0); code = gl_session_slider_visibility(s_, maybe_null(out)); break;
       case 13: code = gl_session_reference_begin(s_, frame_arg(), chance(0.5) ? frame_arg() : std::min(pp, 8)); break;
       case 14: {
         int done = 0;

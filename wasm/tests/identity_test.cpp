@@ -314,7 +314,9 @@ TEST(Observability, TwoSlidersDoingTheSameThingKeepTheirSumExact) {
   const Zones zones = single_zone(flat.k);
   Observability o;
   slider_observability(space, zones, 0.05, &o);
-  EXPECT_EQ(o.unseen, (std::vector<int>{0, 2}));
+  // Neither alone is seen (the other reproduces it), yet neither is held: each moves, the prior only splits the sum.
+  EXPECT_LT(std::max(o.visibility[0], o.visibility[2]), 0.05);
+  EXPECT_TRUE(o.unseen.empty());
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(flat.n), difference = sum;
   sum[0] = sum[2] = 1.0;
   difference[0] = 1.0;
@@ -348,9 +350,9 @@ TEST(Observability, TwoSlidersDoingTheSameThingKeepTheirSumExact) {
   EXPECT_LT(per_slider[0] + per_slider[2], 0.8 - 1e-3);
 }
 
-// What the model misses of an actor (here a field no slider makes, left in with the identity estimate off) pushes
-// a weak slider frame after frame: the threshold rises to the mismatch and the slider is held. A clean take keeps
-// the default threshold, and the noise-free identity off take of the rig's own face has no mismatch.
+// What the model misses of an actor (here a field no slider makes, left in with the identity estimate off) raises
+// the threshold to the mismatch; a clean take keeps the default threshold. The raised threshold holds only what the
+// points cannot tell apart (observability.h kAmbiguousShare): a weak slider that nothing else mimics stays free.
 TEST(Identity, WhatTheModelMissesOfTheActorRaisesTheVisibilityThreshold) {
   auto take_with = [](double identity_free, ActorTake* take) {
     // Slider 2 moves the points 50 times less than the others: seen (about 0.5% of the face), but weakly.
@@ -379,7 +381,39 @@ TEST(Identity, WhatTheModelMissesOfTheActorRaisesTheVisibilityThreshold) {
   EXPECT_EQ(std::count(seen_clean.begin(), seen_clean.end(), 2), 0);
   EXPECT_GT(b.min_visibility, weak);
   const std::vector<int>& seen_other = other.session.observability().unseen;
-  EXPECT_EQ(std::count(seen_other.begin(), seen_other.end(), 2), 1);
+  EXPECT_EQ(std::count(seen_other.begin(), seen_other.end(), 2), 0);
+}
+
+// The mismatch threshold holds a combination the points cannot tell from another — two sliders that almost do the
+// same thing, whose difference moves the points little — and never a slider as weak that nothing else mimics.
+TEST(Observability, TheMismatchHoldsWhatThePointsCannotTellApartNotWhatIsWeak) {
+  testing_rigs::FlatRig flat = testing_rigs::make_rig(30, 6, 5);
+  const size_t stride = 3 * static_cast<size_t>(flat.k);
+  const size_t on0 = static_cast<size_t>(flat.offsets[0]) + 1, on2 = static_cast<size_t>(flat.offsets[2]) + 1,
+               on4 = static_cast<size_t>(flat.offsets[4]) + 1;
+  std::mt19937 rng(2);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (size_t i = 0; i < stride; ++i) {
+    // Slider 2 is slider 0 plus a little of its own; slider 4 moves a little more, its own way (the pair's
+    // difference and the weak slider are eigen-directions apart: far apart in size, they do not mix).
+    flat.positions[on2 * stride + i] = flat.positions[on0 * stride + i] + 0.002 * g(rng);
+    flat.positions[on4 * stride + i] = flat.neutral[i] + 0.01 * g(rng);
+  }
+  RigSpace space;
+  ASSERT_TRUE(testing_rigs::build(flat, &space).ok());
+  const Zones zones = single_zone(flat.k);
+  Observability base, raised;
+  slider_observability(space, zones, kDefaultMinVisibility, &base);
+  slider_observability(space, zones, kDefaultMinVisibility, &raised, 10.0 * base.visibility[4]);
+  std::printf("weak slider visibility %.4f, the pair's %.4f / %.4f; held at the default threshold: %zu, raised: %zu\n",
+              base.visibility[4], base.visibility[0], base.visibility[2], base.unseen.size(), raised.unseen.size());
+  EXPECT_TRUE(base.unseen.empty());
+  Eigen::VectorXd difference = Eigen::VectorXd::Zero(flat.n);
+  difference[0] = 1.0;
+  difference[2] = -1.0;
+  // The raised threshold lifts the pair's difference and leaves the weak slider's own axis as the points see it.
+  EXPECT_GT(difference.dot(raised.prior * difference), 100.0 * std::abs(raised.prior(4, 4)) + 1e-300);
+  EXPECT_EQ(std::count(raised.unseen.begin(), raised.unseen.end(), 4), 0);
 }
 
 }  // namespace

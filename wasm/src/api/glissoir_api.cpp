@@ -300,6 +300,8 @@ int gl_session_slider_visibility(gl_session* s, double* out) {
   const int n = s->session.slider_count();
   for (int j = 0; j < n; ++j) out[j] = o.visibility[j];
   for (int j = 0; j < n; ++j) out[n + 1 + j] = o.peak[j];
+  for (int j = 0; j < n; ++j) out[2 * n + 1 + j] = 0.0;
+  for (int j : o.unseen) out[2 * n + 1 + j] = 1.0;
   out[n] = s->session.solve_options().min_visibility;
   return report(s, Status::Ok());
 }

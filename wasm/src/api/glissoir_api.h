@@ -105,7 +105,8 @@ int gl_session_set_prior_options(gl_session* s, double min_visibility);
 // component along the camera's viewing direction by depth_weight (in (0, 1]; 1: isotropic). After set_performance.
 int gl_session_set_camera(gl_session* s, int present, double depth_weight);
 // Per slider, its visibility with the current map and zone weights (core/observability.h), n doubles, then the
-// threshold in use, then each slider's peak point motion over its range (/ the face's RMS radius): 2n + 1 doubles.
+// threshold in use, then each slider's peak point motion over its range (/ the face's RMS radius), then per slider
+// 1 where the prior holds it (Observability::unseen), else 0: 3n + 1 doubles.
 int gl_session_slider_visibility(gl_session* s, double* out);
 int gl_session_reference_begin(gl_session* s, int first, int count);
 int gl_session_reference_iterate(gl_session* s, int n, int* done);

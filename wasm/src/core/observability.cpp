@@ -9,7 +9,8 @@
 
 namespace glissoir {
 
-void slider_observability(const RigSpace& space, const Zones& zones, double min_visibility, Observability* out) {
+void slider_observability(const RigSpace& space, const Zones& zones, double min_visibility, Observability* out,
+                          double mismatch_visibility) {
   const int k = space.point_count, n = space.slider_count;
   // Columns: the sliders' rest-segment slopes (eq. 3.12), then the rigid pose's rotation about the centroid and
   // translation (the unknowns the fast solve eliminates, fast_solver.h).
@@ -43,7 +44,6 @@ void slider_observability(const RigSpace& space, const Zones& zones, double min_
     double peak = 0.0;
     for (int i = 0; i < k; ++i) peak = std::max(peak, cols.block<3, 1>(3 * i, j).norm() * range[j] / size);
     out->peak[j] = peak;
-    if (out->visibility[j] < min_visibility) out->unseen.push_back(j);
   }
   // The prior acts on combinations, not on sliders one by one: two antagonists pulling at once (a mouth corner's
   // up and down bones) move the points as little as a slider no point sees, while each alone is well seen. The
@@ -53,15 +53,33 @@ void slider_observability(const RigSpace& space, const Zones& zones, double min_
   const Eigen::MatrixXd pose_inverse = h.bottomRightCorner(6, 6).ldlt().solve(Eigen::MatrixXd::Identity(6, 6));
   Eigen::MatrixXd reduced = h.topLeftCorner(n, n) - h.topRightCorner(n, 6) * pose_inverse * h.bottomLeftCorner(6, n);
   reduced = range.asDiagonal() * reduced * range.asDiagonal();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(0.5 * (reduced + reduced.transpose()));
+  reduced = 0.5 * (reduced + reduced.transpose());
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(reduced);
   const double wanted = k * std::pow(min_visibility * size, 2.0);
+  // The mismatch threshold holds only the combinations the points cannot tell apart: a direction whose motion is
+  // under kAmbiguousShare of what its sliders move alone (the pose eliminated; their weighted sum) — they cancel:
+  // antagonists, a slider another mimics. A slider whose own motion the points see (a blink, a mouth corner) keeps
+  // min_visibility's threshold however far the model misses the actor.
+  const double wanted_ambiguous = k * std::pow(std::max(min_visibility, mismatch_visibility) * size, 2.0);
+  const Eigen::VectorXd alone = reduced.diagonal().cwiseMax(0.0);
   Eigen::MatrixXd lifted = Eigen::MatrixXd::Zero(n, n);
+  Eigen::VectorXd held_share = Eigen::VectorXd::Zero(n);  // per slider, how much of its axis the held directions span
   for (int e = 0; e < n; ++e) {
     const double lambda = std::max(0.0, eigen.eigenvalues()[e]);
-    if (lambda < wanted)
-      lifted += (wanted - lambda) * eigen.eigenvectors().col(e) * eigen.eigenvectors().col(e).transpose();
+    const auto v = eigen.eigenvectors().col(e);
+    const double own = v.cwiseAbs2().dot(alone);
+    const double target = lambda < kAmbiguousShare * own ? std::max(wanted, wanted_ambiguous) : wanted;
+    if (lambda < target) {
+      lifted += (target - lambda) * v * v.transpose();
+      held_share += v.cwiseAbs2();
+    }
   }
   out->prior = range.cwiseInverse().asDiagonal() * lifted * range.cwiseInverse().asDiagonal();
+  // Held: three quarters of the slider's axis lie in the held directions (a slider no point sees, a gaze only the
+  // lids' sliders reproduce), not a slider that shares a held direction with an antagonist (half its axis) and moves
+  // freely against it.
+  for (int j = 0; j < n; ++j)
+    if (held_share[j] > kHeldShare) out->unseen.push_back(j);
 }
 
 }  // namespace glissoir

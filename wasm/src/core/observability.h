@@ -28,14 +28,26 @@ struct Observability {
   Eigen::VectorXd visibility;  // N, fraction of the face's RMS radius
   Eigen::VectorXd peak;        // N: the largest point displacement of a full-range move, fraction of the RMS radius
   Eigen::MatrixXd prior;       // N by N, Hessian units: the prior on the slider combinations the map cannot see
-  std::vector<int> unseen;     // sliders with visibility < min_visibility
+  std::vector<int> unseen;     // sliders the prior holds: most of the slider's axis in the lifted directions
 };
+
+// The mismatch threshold (what the model misses of the actor, identity.h) holds only the combinations the points
+// cannot tell from another combination: a direction whose motion is under this share of what its sliders move
+// alone (they cancel: two antagonists, a slider another one mimics). A slider whose own motion the points see — a
+// blink, a mouth corner — is never held by the mismatch, only by min_visibility.
+constexpr double kAmbiguousShare = 0.25;
+// A slider is reported held (Observability::unseen) when this share of its axis lies in the directions the prior
+// lifts.
+constexpr double kHeldShare = 0.75;
 
 // Default threshold: 0.2% of the face's RMS radius (about 0.1 mm on a 147 mm-wide face, a fifth of a good
 // tracker's noise); the actor's identity estimate raises it to what the model misses of the actor (identity.h
 // kVisibilityPerMismatch). docs/solver.md gives the figures.
 constexpr double kDefaultMinVisibility = 0.002;
 
-void slider_observability(const RigSpace& space, const Zones& zones, double min_visibility, Observability* out);
+// min_visibility holds every combination under it; mismatch_visibility (>= 0; the identity's raised threshold) only
+// the ambiguous ones (kAmbiguousShare).
+void slider_observability(const RigSpace& space, const Zones& zones, double min_visibility, Observability* out,
+                          double mismatch_visibility = 0.0);
 
 }  // namespace glissoir

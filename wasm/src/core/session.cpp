@@ -199,9 +199,9 @@ void Session::set_visibility_floor(double floor) {
 
 const Observability& Session::observability() {
   if (!observability_ready_ && has_space_) {
-    slider_observability(space_, zones_,
-                         options_.min_visibility > 0.0 ? std::max(options_.min_visibility, visibility_floor_) : 0.0,
-                         &observability_);
+    // The identity's raised threshold holds only what the points cannot tell apart (observability.h).
+    slider_observability(space_, zones_, std::max(0.0, options_.min_visibility), &observability_,
+                         options_.min_visibility > 0.0 ? visibility_floor_ : 0.0);
     observability_ready_ = true;
   }
   return observability_;

@@ -25,9 +25,12 @@ describe('glissoir rig', () => {
     expect(code).toBe(0);
     const o = JSON.parse(out).observability;
     expect(o).toMatchObject({ map: 'facecap97-facecap.map.json', points: 97, threshold: 0.002 });
-    expect([...o.unseen].sort()).toEqual(
-      ['eyeLookDown_L', 'eyeLookDown_R', 'eyeLookIn_L', 'eyeLookIn_R', 'eyeLookOut_L', 'eyeLookOut_R', 'eyeLookUp_L', 'eyeLookUp_R', 'eyeWide_L', 'eyeWide_R', 'tongueOut'].sort(),
-    );
+    // Held by the prior: what no point sees (the gaze up and out, the eyes wide, the tongue). The gaze down and in
+    // are barely seen apart from the lids' sliders (visibility under the threshold) but move the points alone, so
+    // the prior holds only their combinations with those and they stay free.
+    expect([...o.unseen].sort()).toEqual(['eyeLookUp_L', 'eyeLookUp_R', 'eyeLookOut_L', 'eyeLookOut_R', 'eyeWide_L', 'eyeWide_R', 'tongueOut'].sort());
+    for (const name of ['eyeLookDown_L', 'eyeLookDown_R', 'eyeLookIn_L', 'eyeLookIn_R'])
+      expect(o.sliders.find((s: { name: string }) => s.name === name).visibility, name).toBeLessThan(o.threshold);
     const jaw = o.sliders.find((s: { name: string }) => s.name === 'jawOpen');
     expect(jaw.visibility).toBeGreaterThan(10 * o.threshold);
   });

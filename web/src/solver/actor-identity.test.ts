@@ -246,14 +246,17 @@ describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
     const actor = summary('actor');
     expect(thesis.r.jawOpen).toBeGreaterThan(0.95);
     expect(Math.min(thesis.r.browOuterUp_L, thesis.r.browOuterUp_R)).toBeGreaterThan(0.85);
-    // The default: what the model misses of this actor on this rig raises the observability threshold, so the
-    // antagonist bones (a mouth corner's up / down / in / out, a brow's up / down) no longer pull against each other
-    // to their bounds. Every counterpart but the blinks follows (the 97 points have no upper-lid point:
-    // docs/solver.md, "Another rig"); at most the jaw (the actor opens it wider than this rig's range) and the
-    // blinks sit at a bound.
-    for (const [name, r] of Object.entries(actor.r)) if (!name.startsWith('eyeBlink')) expect(r, name).toBeGreaterThan(0.75);
-    expect(actor.atBound.filter((name) => !['jawOpen', 'eyeBlink_L', 'eyeBlink_R'].includes(name))).toEqual([]);
-    expect(thesis.atBound.length).toBeGreaterThan(3 * actor.atBound.length);
+    // The default: what the model misses of this actor on this rig raises the observability threshold for the
+    // combinations the points cannot tell apart (core/observability.h), so the antagonist bones (a mouth corner's
+    // up / down / in / out, a brow's up / down) no longer pull against each other to their bounds, while a slider
+    // the points see alone stays free however weak. Every counterpart but the blinks follows (the 97 points have
+    // no upper-lid point: docs/solver.md, "Another rig"); the antagonists stay off their bounds; what does sit at
+    // a bound is a slider the actor drives past this rig's range (the jaw, the smile, the lip raise).
+    for (const [name, r] of Object.entries(actor.r)) if (!name.startsWith('eyeBlink')) expect(r, name).toBeGreaterThan(0.65);
+    const antagonists = ['jawLeft', 'jawRight', 'mouthCornerDown_L', 'mouthCornerDown_R', 'mouthCornerIn_L', 'mouthCornerIn_R', 'browInnerDown_L', 'browInnerDown_R', 'upperLipDown', 'lowerLipDown'];
+    expect(actor.atBound.filter((name) => antagonists.includes(name))).toEqual([]);
+    expect(thesis.atBound.filter((name) => antagonists.includes(name)).length).toBeGreaterThan(4);
+    expect(thesis.atBound.length).toBeGreaterThan(1.5 * actor.atBound.length);
   });
 
   it('with an upper-lid point on each eye, the blinks are measured and follow the lids', async () => {

@@ -156,7 +156,8 @@ export interface SliderVisibility {
   /** Per slider, the largest point displacement of a full-range move, fraction of the face's RMS radius. */
   peak: Float64Array;
   threshold: number;
-  /** Indices of the sliders under the threshold (regularised toward rest). */
+  /** Indices of the sliders the prior holds toward rest (core/observability.h: along the slider's own axis the
+   * prior outweighs the points). */
   unseen: number[];
 }
 
@@ -406,12 +407,13 @@ export class SolverSession {
 
   /** Per slider, how well the map sees it, with the threshold under which a slider is regularised toward rest. */
   sliderVisibility(): SliderVisibility {
-    const out = this.readDoubles(2 * this.sliders + 1, (ptr) => this.api.raw._gl_session_slider_visibility(this.ptr, ptr));
-    const visibility = out.slice(0, this.sliders);
-    const peak = out.slice(this.sliders + 1);
-    const threshold = out[this.sliders];
+    const n = this.sliders;
+    const out = this.readDoubles(3 * n + 1, (ptr) => this.api.raw._gl_session_slider_visibility(this.ptr, ptr));
+    const visibility = out.slice(0, n);
+    const peak = out.slice(n + 1, 2 * n + 1);
+    const threshold = out[n];
     const unseen: number[] = [];
-    visibility.forEach((v, j) => v < threshold && unseen.push(j));
+    for (let j = 0; j < n; j++) if (out[2 * n + 1 + j] === 1) unseen.push(j);
     return { visibility, peak, threshold, unseen };
   }
 
