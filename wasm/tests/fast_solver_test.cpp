@@ -111,6 +111,38 @@ TEST(FastSolver, GlobalRealignmentRemovesARigidHeadMotion) {
   EXPECT_LT(r.energy_realigned, 1e-6 * r.energy_fixed);  // the fixed target still carries the head motion
 }
 
+// An escape (a jump to another segment of a multi-state slider) is judged on the whole energy the bounded solve
+// minimises, the smoothness anchor and the prior on combinations included (one code path: the anchor here). Judged on the data alone it was taken, undone by the
+// solve and the segment move back, taken again, n + 1 times per solve, and the frame ended on the jump's value: the
+// data's -1 here, against an anchor at +0.5 that outweighs it (README "Benchmark", Rocketbox with 468 points).
+TEST(FastSolver, EscapesWeighTheWholeEnergy) {
+  FastSolverOptions options = without_realignment();
+  options.smoothness = 20.0;
+  SolverOnRig fx(30, 4, 8, options);
+  const RigSpace& space = fx.space;
+  // Slider 1 has states {-1, 0, 1}: the points ask for its -1 state, the anchor for +0.5.
+  Eigen::VectorXd posed = space.rest_values;
+  posed[1] = -1.0;
+  Eigen::VectorXd target(3 * space.point_count);
+  evaluate_rig(space, posed.data(), target.data());
+  Eigen::VectorXd anchor = space.rest_values;
+  anchor[1] = 0.5;
+  // The whole energy at the solve's answer and at the points' answer: data + W_s g ||S - anchor||^2, g the mean
+  // squared slope (fast_solver.h).
+  const double g = space.segment_slopes.colwise().squaredNorm().mean();
+  auto energy = [&](const Eigen::VectorXd& s) {
+    Eigen::VectorXd f(3 * space.point_count);
+    evaluate_rig(space, s.data(), f.data());
+    return (f - target).squaredNorm() + options.smoothness * g * (s - anchor).squaredNorm();
+  };
+  Eigen::VectorXd s = anchor;
+  fx.solver.solve_frame(target.data(), fx.valid.data(), anchor.data(), s.data());
+  EXPECT_GT(s[1], 0.0);
+  // No higher than where it started (the energy cannot rise: fast_solver.h), nor than the points' answer.
+  EXPECT_LE(energy(s), energy(anchor));
+  EXPECT_LT(energy(s), energy(posed));
+}
+
 TEST(ReferenceSolver, Algorithm2LowersTheEnergyAndApproachesTheAnswer) {
   const auto flat = make_rig(30, 6, 8);
   RigSpace space;

@@ -106,28 +106,40 @@ void FastSolver::rebuild_hessian(const unsigned char* valid) {
   hess_full_valid_ = all_valid;
 }
 
-bool FastSolver::try_escape() {
+bool FastSolver::try_escape(const double* anchor, double smooth) {
   // resid_ holds W (target - fit) for the current solution.
   const RigSpace& sp = *space_;
   double best_gain = 0.0;
   int best_j = -1, best_seg = -1;
   double best_value = 0.0;
+  prior_s_.noalias() = prior_ * s_;
+  prior_s_ -= prior_rest_;
   for (int j = 0; j < n_; ++j) {
     const int first = sp.segment_offsets[j], last = sp.segment_offsets[j + 1];
     if (last - first < 2) continue;
     const int s = seg_[j];
+    const double x = s_[j], rest = sp.rest_values[j];
+    // The terms the bounded solve minimises besides the data, along S_j with the others fixed: (y - x)^2 q +
+    // 2 (y - x) g + sparse |y - rest| (ridge, the prior on combinations, the smoothness anchor, the L1 term).
+    // Judged on the data alone, an escape the prior or the anchor undoes was taken again at once: escape, solve,
+    // segment move back, escape... up to n + 1 times a solve (README "Benchmark": Rocketbox with 468 points).
+    const double q = ridge_ + prior_(j, j) + (anchor ? smooth : 0.0);
+    const double g = ridge_ * (x - rest) + prior_s_[j] + (anchor ? smooth * (x - anchor[j]) : 0.0);
+    const double l1_x = sparse_ * std::abs(x - rest);
     for (int s2 = first; s2 < last; ++s2) {
       if (s2 == s) continue;
       // Moving S_j from x in segment s to y in s2 changes f by d0 + y a2, d0 = base2 - base - x a.
-      delta_ = sp.segment_bases.col(s2) - sp.segment_bases.col(s) - s_[j] * sp.segment_slopes.col(s);
+      delta_ = sp.segment_bases.col(s2) - sp.segment_bases.col(s) - x * sp.segment_slopes.col(s);
       const auto a2 = sp.segment_slopes.col(s2);
       const double ra = resid_.dot(a2), rd = resid_.dot(delta_);
       const double aa = a2.dot(a2.cwiseProduct(w3_)), da = delta_.dot(a2.cwiseProduct(w3_));
       const double dd = delta_.dot(delta_.cwiseProduct(w3_));
-      double y = aa > 0.0 ? (ra - da) / aa : sp.segment_lower[s2];
+      const double sign2 = sp.segment_lower[s2] >= rest ? 1.0 : -1.0;  // no segment straddles the rest value
+      double y = aa + q > 0.0 ? (ra - da - g + x * q - 0.5 * sparse_ * sign2) / (aa + q) : sp.segment_lower[s2];
       y = std::min(std::max(y, sp.segment_lower[s2]), sp.segment_upper[s2]);
-      // Energy change: -2 r.(d0 + y a2) + |d0 + y a2|^2_W.
-      const double change = -2.0 * (rd + y * ra) + dd + 2.0 * y * da + y * y * aa;
+      // Energy change: -2 r.(d0 + y a2) + |d0 + y a2|^2_W, plus the other terms'.
+      const double change = -2.0 * (rd + y * ra) + dd + 2.0 * y * da + y * y * aa + (y - x) * (y - x) * q +
+                            2.0 * (y - x) * g + sparse_ * std::abs(y - rest) - l1_x;
       if (change < best_gain) {
         best_gain = change;
         best_j = j;
@@ -320,7 +332,7 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
     // segment of a multi-state slider (its -1 state is not the mirror of its +1 state). Each such slider's best
     // value in each other segment, with the others fixed, is found in closed form; if one lowers the energy the
     // slider jumps there and the local solve runs again.
-    if (!multi_segment_ || !try_escape()) break;
+    if (!multi_segment_ || !try_escape(anchor, smooth)) break;
     *hess_dirty = true;
   }
 }

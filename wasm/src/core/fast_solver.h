@@ -95,7 +95,7 @@ class FastSolver {
  private:
   void set_segment(int j, int seg);
   void rebuild_hessian(const unsigned char* valid);
-  bool try_escape();
+  bool try_escape(const double* anchor, double smooth);
   void pose_moments();
   void update_fit();  // fit_ = f0 + J S
   void solve_sliders(const unsigned char* valid, const double* anchor, double anchor_weight, bool joint_pose,
