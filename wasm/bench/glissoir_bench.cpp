@@ -1,7 +1,7 @@
 // The native side of `glissoir bench` (web/src/cli/bench-command.ts): reads the case the TypeScript side wrote
 // (rig space, zones, performance, settings; layout in read_case below), runs the same C ABI as the WASM module —
 // fast on every frame, the reference on the first `reference_frames` — and prints one JSON object of figures.
-// Figures, not a timed test: nothing here passes or fails.
+// With --default, only the CLI's default solve (run_default). Figures, not a timed test: nothing here passes or fails.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -84,11 +84,57 @@ gl_session* open_session(const Case& c, int method) {
   return s;
 }
 
+// --default (web/src/cli/bench-tracked.ts): the CLI's default solve alone — actor neutral, identity auto, the
+// automatic smoothness, the causal pass then its sweeps as web/src/solver/fast-solve-steps.ts cuts them (backward
+// first, over-relaxed by 1.8 but the last), chunks of 500 — the best of three fresh sessions, identity included.
+int run_default(const Case& c) {
+  constexpr int kChunk = 500, kSweeps = 4;
+  constexpr double kRelaxation = 1.8;
+  double best = 1e300, best_identity = 0.0, best_smooth = 0.0, summary[6] = {0};
+  for (int run = 0; run < 3; ++run) {
+    gl_session* s = open_session(c, 0);
+    if (!s) return 1;
+    const double t0 = now();
+    if (gl_session_estimate_neutral(s, 4) ||
+        gl_session_set_solve_options(s, 0, 1, -1.0, 0.0, 0, 1.02, 3.0, 0.01, 20) ||
+        gl_session_estimate_identity(s, 4, -1, -1, -1.0, -1.0, -1, -1, nullptr)) {
+      std::fprintf(stderr, "glissoir_bench: %s\n", gl_session_error(s));
+      gl_session_destroy(s);
+      return 1;
+    }
+    const double identity_end = now();
+    for (int first = 0; first < c.p; first += kChunk) gl_session_solve_range(s, first, std::min(kChunk, c.p - first));
+    const double smooth = gl_session_smoothness(s);
+    const int chunks = (c.p + kChunk - 1) / kChunk;
+    for (int sweep = 0; smooth > 0.0 && sweep < kSweeps; ++sweep) {
+      const bool backward = sweep % 2 == 0;
+      const double relaxation = sweep == kSweeps - 1 ? 1.0 : kRelaxation;
+      for (int i = 0; i < chunks; ++i) {
+        const int first = (backward ? chunks - 1 - i : i) * kChunk;
+        gl_session_smooth_sweep(s, first, std::min(kChunk, c.p - first), backward ? 1 : 0, relaxation);
+      }
+    }
+    const double seconds = now() - t0;
+    if (seconds < best) {
+      best = seconds;
+      best_identity = identity_end - t0;
+      best_smooth = smooth;
+      gl_session_summary(s, summary);
+    }
+    gl_session_destroy(s);
+  }
+  std::printf(
+      "{\"build\":\"%s\",\"default\":{\"frames\":%d,\"seconds\":%.6f,\"msPerFrame\":%.4f,\"identitySeconds\":%.6f,"
+      "\"iterationsPerFrame\":%.4f,\"energyRealigned\":%.9g,\"smoothness\":%.4f}}\n",
+      gl_build_info(), c.p, best, 1000.0 * best / c.p, best_identity, summary[4] / c.p, summary[1], best_smooth);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: glissoir_bench CASE.bin   (written by `glissoir bench`)\n");
+    std::fprintf(stderr, "usage: glissoir_bench CASE.bin [--default]   (written by `glissoir bench`)\n");
     return 2;
   }
   Case c;
@@ -96,6 +142,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "glissoir_bench: %s: cannot read the case (truncated or missing)\n", argv[1]);
     return 1;
   }
+  if (argc > 2 && std::string(argv[2]) == "--default") return run_default(c);
   double summary[6];
   // Fast, every frame, in chunks of 500 as the worker does; the best of three runs on fresh sessions (the WASM
   // side measures the same way).

@@ -2,7 +2,8 @@
 // frames — by tiling facecap's own 97-point take back and forth (web/src/solver/facecap-ground-truth.ts), with all
 // 52 sliders, and runs side by side in one process: the fast method and the thesis' reference (Algorithms 1-2) in
 // WASM under Node, then the same case in the native build (build/native/glissoir_bench, fed a binary copy of the
-// case written under build/bench/). Prints one JSON object: frames/s, energies, ratios, peak memory.
+// case written under build/bench/). Prints one JSON object: frames/s, energies, ratios, peak memory; then the
+// dense-points case (bench-tracked.ts, `bench --tracked` alone): 468 tracked points onto facecap and Rocketbox.
 // `glissoir bench --batch` prints the batch figures instead (bench-batch.ts: takes per hour, cores vs one by one).
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
@@ -36,7 +37,8 @@ export function tilePoints(points: RetargetPoints, frames: number): { points: Re
   return { points: { ...points, positions, frameCount: frames }, sourceFrame };
 }
 
-function writeCase(path: string, space: RigSpace, points: RetargetPoints, settings: { neutral: number; realign: number; mode: number; referenceFrames: number; gamma: number; monotone: number }): void {
+/** The binary case build/native/glissoir_bench reads (layout: wasm/bench/glissoir_bench.cpp read_case). */
+export function writeCase(path: string, space: RigSpace, points: RetargetPoints, settings: { neutral: number; realign: number; mode: number; referenceFrames: number; gamma: number; monotone: number }): void {
   const k = space.pointCount;
   const n = space.sliderNames.length;
   const states = space.stateValues.length;
@@ -141,6 +143,7 @@ export async function benchCommand(args: string[]): Promise<number> {
       'no-native': { type: 'boolean' },
       batch: { type: 'boolean' },
       bundle: { type: 'boolean' },
+      tracked: { type: 'boolean' },
     },
     strict: true,
   });
@@ -152,6 +155,12 @@ export async function benchCommand(args: string[]): Promise<number> {
   }
   if (values.bundle) {
     process.stdout.write(`${JSON.stringify({ bundle: await benchBundle() })}\n`);
+    return 0;
+  }
+  // The dense-points case alone (bench-tracked.ts: 468 tracked points onto facecap and Rocketbox, WASM and native).
+  if (values.tracked) {
+    const { benchTracked } = await import('./bench-tracked');
+    process.stdout.write(`${JSON.stringify({ tracked468: await benchTracked(await loadGlissoirNode(), { native: !values['no-native'] }) }, null, 2)}\n`);
     return 0;
   }
   const frames = values.frames ? Number(values.frames) : BENCH_FRAMES;
@@ -363,6 +372,9 @@ export async function benchCommand(args: string[]): Promise<number> {
       native = run.status === 0 ? JSON.parse(run.stdout) : { error: run.stderr.trim() || `exit ${run.status}` };
     }
   }
+  // 468 tracked points onto facecap and Rocketbox (bench-tracked.ts), after the facecap case's native run.
+  const { benchTracked } = await import('./bench-tracked');
+  const tracked468 = await benchTracked(api, { native: !values['no-native'] });
   const nativeFast = (native as { fast?: { framesPerSecond: number } } | null)?.fast;
   const nativeActor = (native as { actor?: { framesPerSecond: number } } | null)?.actor;
   const result = {
@@ -377,6 +389,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     },
     wasm,
     native,
+    tracked468,
     ratios: {
       fastOverReferenceSpeed: round(fastFps / refFps, 4),
       fastOverReferenceSpeedAtEqualEnergy: equalEnergy.fastSpeedRatioAtEqualEnergy,
@@ -393,6 +406,7 @@ export async function benchCommand(args: string[]): Promise<number> {
       wasmWithin1_5xNative: nativeFast ? nativeFast.framesPerSecond / fastFps <= 1.5 : null,
       actorDefaultUnderOneSecondInWasm: actorSeconds < 1,
       actorDefaultWasmWithin1_5xNative: nativeActor ? nativeActor.framesPerSecond / (frames / actorSeconds) <= 1.5 : null,
+      tracked468RocketboxWithin3xFacecapWasm: tracked468.ratios.rocketboxOverFacecapWasm <= 3,
     },
     peakMemoryMB: { nodeRss: round(process.memoryUsage().rss / 2 ** 20, 4), wasmHeap: round(heapMB, 4), native: (native as { peakRssMB?: number } | null)?.peakRssMB ?? null },
   };

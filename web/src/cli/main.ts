@@ -21,7 +21,8 @@ commands:
   bundle             create a bundle (rig, take, map, curves, video: one .glissoir.zip) or print one's contents (create | info)
   batch              solve many takes on worker threads (--rig R --map M --performances DIR|GLOB --out DIR
                      [--jobs N] [--force] [solve options], or --manifest takes.json): a JSON line per take
-  bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case (JSON figures);
+  bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case, and a 468-point
+                     tracked take onto facecap and Rocketbox (JSON figures); --tracked: that take alone;
                      --batch: takes per hour with glissoir batch on the cores against one after another
   help               this text`;
 

@@ -1,0 +1,119 @@
+// The bench's dense-points case (`glissoir bench`, `bench --tracked` alone): a real MediaPipe Face Mesh take, 468
+// points per frame (web/src/tracking/fixtures/single_face.mediapipe.json, 72 frames tracked from
+// ../shared/data/video/single_face.mp4 by the app's tracker), tiled back and forth to TRACKED_FRAMES frames, solved
+// with the CLI's defaults (actor neutral, identity auto, automatic smoothing and its sweeps) onto facecap (52 morph
+// sliders) and onto Rocketbox (37 bone sliders, several with inner states), each through its shipped 468-point map;
+// in WASM under Node and natively (build/native/glissoir_bench --default, fed a binary copy of each case). The
+// figure is the time per frame, identity estimation included, and Rocketbox's over facecap's (issue 27: within 3x).
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { parseMap } from '../correspondence/map-io';
+import { importPerformance } from '../performance/import-performance';
+import { loadRig, sidecarNameFor } from '../rig/load-rig';
+import { buildRigSpace } from '../rig/rig-space-builder';
+import { readArrayBuffer } from '../node/read-array-buffer';
+import { fastSolveSteps, runFastSolveStep } from '../solver/fast-solve-steps';
+import { PUBLIC_RIGS, REPO_ROOT } from '../solver/facecap-ground-truth';
+import { DEFAULT_NEUTRAL, NEUTRAL_METHODS, type GlissoirApi, type SolveSummary } from '../solver/glissoir-api';
+import { retargetPoints } from '../solver/retarget-input';
+import { prepareIdentity, setUpSession } from '../solver/solve-take';
+import { tilePoints, writeCase } from './bench-command';
+
+/** The length of issue 27's take (472 frames, 468 points): the fixture's 72 frames tiled back and forth. */
+export const TRACKED_FRAMES = 472;
+const FIXTURE = join(REPO_ROOT, 'web', 'src', 'tracking', 'fixtures', 'single_face.mediapipe.json');
+const RIGS = [
+  { rig: 'facecap', file: 'facecap.glb', map: 'mediapipe468-facecap.map.json' },
+  { rig: 'rocketbox', file: 'rocketbox_Female_Adult_01.glb', map: 'mediapipe468-rocketbox.map.json' },
+] as const;
+
+const round = (v: number, digits = 6) => Number(v.toPrecision(digits));
+
+async function trackedCase(file: string, mapFile: string, frames: number) {
+  const path = join(PUBLIC_RIGS, file);
+  const sidecar = sidecarNameFor(path);
+  const { rig } = await loadRig(readArrayBuffer(path), file, existsSync(sidecar) ? { name: file.replace(/\.glb$/, '.rig.json'), text: readFileSync(sidecar, 'utf8') } : undefined);
+  const map = parseMap(readFileSync(join(PUBLIC_RIGS, mapFile), 'utf8'), mapFile);
+  const performance = importPerformance(readFileSync(FIXTURE, 'utf8'), 'single_face.mediapipe.json');
+  const source = retargetPoints(performance, map, mapFile);
+  const space = buildRigSpace(rig, source.vertices);
+  return { space, points: tilePoints(source, frames).points, sourceFrames: source.frameCount };
+}
+
+/** The CLI's default solve of each rig's case, best of `runs` fresh sessions in WASM, then natively. */
+export async function benchTracked(api: GlissoirApi, options: { frames?: number; runs?: number; native?: boolean } = {}) {
+  const frames = options.frames ?? TRACKED_FRAMES;
+  const runs = options.runs ?? 3;
+  const nativeBin = join(REPO_ROOT, 'build', 'native', 'glissoir_bench');
+  const out: Record<string, unknown> = {};
+  const perFrame: Record<string, { wasm: number; native: number | null }> = {};
+  let sourceFrames = 0;
+  for (const { rig, file, map } of RIGS) {
+    const c = await trackedCase(file, map, frames);
+    sourceFrames = c.sourceFrames;
+    const times: number[] = [];
+    let best: { identitySeconds: number; summary: SolveSummary; smoothness: number; minVisibility: number } | null = null;
+    for (let run = 0; run < runs; run++) {
+      const session = api.createSession();
+      try {
+        setUpSession(session, c.space, c.points);
+        const t0 = performance.now();
+        session.estimateNeutral(DEFAULT_NEUTRAL);
+        const settings = session.setSolveSettings({});
+        const identity = prepareIdentity(session, DEFAULT_NEUTRAL, settings);
+        const t1 = performance.now();
+        for (const step of fastSolveSteps(frames, 500, session.smoothness(), settings.smoothSweeps)) runFastSolveStep(session, step);
+        const seconds = (performance.now() - t0) / 1000;
+        times.push(seconds);
+        if (seconds <= Math.min(...times)) best = { identitySeconds: (t1 - t0) / 1000, summary: session.summary(), smoothness: session.smoothness(), minVisibility: identity?.minVisibility ?? 0 };
+      } finally {
+        session.dispose();
+      }
+    }
+    const seconds = Math.min(...times);
+    let native: Record<string, number> | { error: string } | null = null;
+    if (options.native !== false) {
+      if (!existsSync(nativeBin)) native = { error: `${nativeBin} is missing: run "npm run bench" (it builds build/native first)` };
+      else {
+        const dir = join(REPO_ROOT, 'build', 'bench');
+        mkdirSync(dir, { recursive: true });
+        const casePath = join(dir, `tracked468-${rig}-${frames}.bin`);
+        writeCase(casePath, c.space, c.points, { neutral: NEUTRAL_METHODS.indexOf(DEFAULT_NEUTRAL), realign: 1, mode: 0, referenceFrames: 0, gamma: 0, monotone: 1 });
+        const r = spawnSync(nativeBin, [casePath, '--default'], { encoding: 'utf8' });
+        native = r.status === 0 ? JSON.parse(r.stdout).default : { error: r.stderr.trim() || `exit ${r.status}` };
+      }
+    }
+    const nativeMs = native && 'msPerFrame' in native ? native.msPerFrame : null;
+    perFrame[rig] = { wasm: round((1000 * seconds) / frames, 4), native: nativeMs };
+    out[rig] = {
+      sliders: c.space.sliderNames.length,
+      wasm: {
+        seconds: round(seconds),
+        runs: times.map((s) => round(s, 4)),
+        msPerFrame: round((1000 * seconds) / frames, 4),
+        identitySeconds: round(best!.identitySeconds),
+        // Gauss-Newton iterations of the pass and the sweeps (the identity's sample solves are not counted).
+        iterationsPerFrame: round(best!.summary.iterations / frames, 4),
+        energyRealigned: round(best!.summary.energyRealigned),
+        smoothness: round(best!.smoothness, 4),
+        minVisibility: round(best!.minVisibility, 4),
+      },
+      native,
+    };
+  }
+  return {
+    case: {
+      frames,
+      points: 468,
+      source: `single_face.mediapipe.json (${sourceFrames} frames, MediaPipe Face Mesh on single_face.mp4) tiled back and forth`,
+      solve: 'the CLI defaults: actor neutral, identity auto, smoothing auto with its sweeps; identity included',
+    },
+    ...out,
+    msPerFrame: perFrame,
+    ratios: {
+      rocketboxOverFacecapWasm: round(perFrame.rocketbox.wasm / perFrame.facecap.wasm, 4),
+      rocketboxOverFacecapNative: perFrame.rocketbox.native && perFrame.facecap.native ? round(perFrame.rocketbox.native / perFrame.facecap.native, 4) : null,
+    },
+  };
+}
