@@ -219,10 +219,12 @@ TEST(FastSolver, ADepthWeightWithThePoseMinimisesTheWeightedEnergy) {
     }
   }
   EXPECT_LT(error_weighted, 0.5 * error_iso);
+}
 
 // An escape (a jump to another segment of a multi-state slider) is judged on the whole energy the bounded solve
-// minimises, the smoothness anchor and the prior on combinations included (one code path: the anchor here). Judged on the data alone it was taken, undone by the
-// solve and the segment move back, taken again, n + 1 times per solve, and the frame ended on the jump's value: the
+// minimises, the smoothness anchor and the prior on combinations included (one code path: the anchor here). Judged
+// on the data alone it was taken, undone by the solve and the segment move back, taken again, n + 1 times per solve,
+// and the frame ended on the jump's value: the
 // data's -1 here, against an anchor at +0.5 that outweighs it (README "Benchmark", Rocketbox with 468 points).
 TEST(FastSolver, EscapesWeighTheWholeEnergy) {
   FastSolverOptions options = without_realignment();
