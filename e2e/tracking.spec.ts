@@ -142,6 +142,12 @@ test('WolfgangLanger_Pexels.mp4: eyes closed and open in the blink curves, her h
     expect(o).toBeLessThan(0.15);
   }
   expect(meanOver(values('eyeBlink_L'), 452, 471)).toBeGreaterThan(0.4);
+  // Issue 27's targets that hold (docs/tracking.md gives the rest): her left eye shut reads as a blink, and her
+  // broad laugh over frames 290–420 as a smile on the left; the other figures are printed.
+  expect(meanOver(values('eyeBlink_L'), ...closed)).toBeGreaterThan(0.5);
+  expect(meanOver(values('mouthSmile_L'), 290, 420)).toBeGreaterThan(0.4);
+  const laugh = ['mouthSmile_L', 'mouthSmile_R', 'mouthFunnel', 'mouthPucker', 'jawLeft'].map((n) => `${n} ${meanOver(values(n), 290, 420).toFixed(2)}`);
+  console.log(`over her laugh (frames 290–420): ${laugh.join(', ')}; jawOpen ${meanOver(values('jawOpen'), 290, 380).toFixed(2)} over 290–380`);
 
   // Her head tilts one way around frames 400–436 and the other way at 452–471 (she laughs, head down to the side).
   // Face Mesh's own pose says by how much; the solve's head roll follows it in sign and rough size.
