@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -252,6 +253,78 @@ TEST(FastSolver, EscapesWeighTheWholeEnergy) {
   // No higher than where it started (the energy cannot rise: fast_solver.h), nor than the points' answer.
   EXPECT_LE(energy(s), energy(anchor));
   EXPECT_LT(energy(s), energy(posed));
+}
+
+// Robust points (fast_solver.h): one point thrown 20x the noise off its place, with the whole-face pose solved as
+// the default does. The plain least squares moves the sliders by more than the noise does; with the robust weights
+// (scale: 3 sqrt(3) x the noise, as Session sets it; the default Cauchy tail) the glitch moves them by less than the
+// noise, close to the solve without the point, the point is counted as rejected, and a frame with no glitch solves exactly as without them.
+TEST(FastSolver, AGlitchedPointDoesNotMoveTheSliders) {
+  FastSolverOptions plain;
+  plain.realign.mode = RealignMode::kGlobal;
+  FastSolverOptions robust = plain;
+  const testing_rigs::FlatRig flat = make_rig(24, 6, 31);
+  RigSpace space;
+  ASSERT_TRUE(build(flat, &space).ok());
+  const double sigma = 1e-3 * face_size(space.neutral);
+  robust.robust_scale = 3.0 * std::sqrt(3.0) * sigma;
+  for (const RobustLoss loss : {RobustLoss::kHuber, RobustLoss::kCauchy}) {
+    robust.robust_loss = loss;
+    const Zones zones = single_zone(space.point_count);
+    std::mt19937 rng(12);
+    std::normal_distribution<double> g(0.0, 1.0);
+    std::vector<unsigned char> valid(space.point_count, 1);
+    double noise_error = 0.0, plain_move = 0.0, robust_move = 0.0, from_dropped = 0.0;
+    for (int frame = 0; frame < 12; ++frame) {
+      const Eigen::VectorXd truth = random_sliders(space, &rng) * 0.6;
+      Eigen::VectorXd noisy(3 * space.point_count);
+      evaluate_rig(space, truth.data(), noisy.data());
+      for (int r = 0; r < noisy.size(); ++r) noisy[r] += sigma * g(rng);
+      Eigen::VectorXd glitched = noisy;
+      const Eigen::Vector3d direction = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      glitched.segment<3>(3 * (frame % space.point_count)) += 20.0 * sigma * direction;
+      // Each solve from the truth with a fresh solver, so the frames are independent.
+      auto solve = [&](const FastSolverOptions& options, const Eigen::VectorXd& target, FrameResult* result,
+                       const std::vector<unsigned char>& points) {
+        FastSolver solver;
+        solver.precompute(space, zones, options);
+        Eigen::VectorXd s = truth;
+        *result = solver.solve_frame(target.data(), points.data(), nullptr, s.data());
+        return s;
+      };
+      std::vector<unsigned char> without = valid;
+      without[frame % space.point_count] = 0;
+      FrameResult r_plain, r_noisy, r_robust_noisy, r_robust, r_dropped;
+      const Eigen::VectorXd s_noisy = solve(plain, noisy, &r_noisy, valid);
+      const Eigen::VectorXd s_plain = solve(plain, glitched, &r_plain, valid);
+      const Eigen::VectorXd s_robust_noisy = solve(robust, noisy, &r_robust_noisy, valid);
+      const Eigen::VectorXd s_robust = solve(robust, glitched, &r_robust, valid);
+      const Eigen::VectorXd s_dropped = solve(plain, noisy, &r_dropped, without);
+      from_dropped = std::max(from_dropped, (s_robust - s_dropped).cwiseAbs().maxCoeff());
+      noise_error = std::max(noise_error, (s_noisy - truth).cwiseAbs().maxCoeff());
+      plain_move = std::max(plain_move, (s_plain - s_noisy).cwiseAbs().maxCoeff());
+      robust_move = std::max(robust_move, (s_robust - s_noisy).cwiseAbs().maxCoeff());
+      EXPECT_EQ(r_plain.rejected_points, 0);
+      EXPECT_EQ(r_robust.rejected_points, 1) << "frame " << frame;
+      EXPECT_GE(r_robust.robust_rounds, 1);
+      // The noise alone stays under the scale: no re-solve, the plain solve bit for bit.
+      EXPECT_EQ(r_robust_noisy.robust_rounds, 0) << "frame " << frame;
+      EXPECT_EQ((s_robust_noisy - s_noisy).cwiseAbs().maxCoeff(), 0.0) << "frame " << frame;
+    }
+    SCOPED_TRACE(loss == RobustLoss::kHuber ? "Huber" : "Cauchy");
+    EXPECT_GT(plain_move, noise_error);
+    // Huber's weight keeps the pull of a point at the scale (5.2 sigma here: a quarter of the glitch's), the Cauchy
+    // tail's lets it fall: nearly the solve without the point, within the noise.
+    if (loss == RobustLoss::kCauchy) {
+      EXPECT_LT(robust_move, noise_error);
+      EXPECT_LT(from_dropped, 0.2 * plain_move);
+    } else {
+      EXPECT_LT(robust_move, 0.6 * plain_move);
+    }
+    std::printf("glitch 20x the noise (%s): sliders' noise error %.4f, moved by the glitch %.4f plain, %.4f robust "
+                "(%.4f from the solve without the point)\n",
+                loss == RobustLoss::kHuber ? "Huber" : "Cauchy", noise_error, plain_move, robust_move, from_dropped);
+  }
 }
 
 TEST(ReferenceSolver, Algorithm2LowersTheEnergyAndApproachesTheAnswer) {

@@ -26,6 +26,7 @@ TEST(FastSolverNoMalloc, SolveFrameAllocatesNothing) {
     options.realign.mode = mode;
     options.smoothness = 0.1;
     options.sparsity = 0.01;
+    options.robust_scale = 1e-3 * face_size(space.neutral);  // every frame's glitch below re-solved with weights
     FastSolver solver;
     solver.precompute(space, zones, options);
     std::mt19937 rng(5);
@@ -38,6 +39,7 @@ TEST(FastSolverNoMalloc, SolveFrameAllocatesNothing) {
       evaluate_rig(space, truth.data(), target.data());
       valid[frame % space.point_count] = frame % 2;  // missing points too
       if (!valid[frame % space.point_count]) target.segment<3>(3 * (frame % space.point_count)).setConstant(NAN);
+      target.segment<3>(3 * ((frame + 7) % space.point_count)).array() += 0.05 * face_size(space.neutral);  // a glitch
       Eigen::internal::set_is_malloc_allowed(false);
       const FrameResult r = solver.solve_frame(target.data(), valid.data(), previous.data(), sliders.data());
       Eigen::internal::set_is_malloc_allowed(true);

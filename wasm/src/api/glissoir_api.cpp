@@ -281,6 +281,25 @@ int gl_session_set_prior_options(gl_session* s, double min_visibility) {
   return report(s, s->session.set_solve_options(o));
 }
 
+int gl_session_set_robust(gl_session* s, int on) {
+  if (on != 0 && on != 1)
+    return report(s, Status::Error(StatusCode::kInvalidArgument, "robust: on must be 0 or 1 (got " + std::to_string(on) + ")"));
+  glissoir::SolveOptions o = s->session.solve_options();
+  o.robust = on == 1;
+  return report(s, s->session.set_solve_options(o));
+}
+
+double gl_session_robust_scale(const gl_session* s) { return s->session.robust_scale(); }
+
+int gl_session_rejected_points(const gl_session* s, int* out) {
+  Status st = nonnull("rejected points", {{"out", out}});
+  if (st.ok()) st = ready(s, "rejected points");
+  if (!st.ok()) return report(s, st);
+  const std::vector<int>& r = s->session.rejected_points();
+  std::copy(r.begin(), r.end(), out);
+  return report(s, Status::Ok());
+}
+
 int gl_session_set_camera(gl_session* s, int present, double depth_weight) {
   if (!(depth_weight > 0.0 && depth_weight <= 1.0))
     return report(s, Status::Error(StatusCode::kInvalidArgument,

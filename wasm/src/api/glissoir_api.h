@@ -104,6 +104,15 @@ int gl_session_set_prior_options(gl_session* s, double min_visibility);
 // The take's points are in one camera's frame, at the origin (1; 0: not): the fast solve weighs each residual's
 // component along the camera's viewing direction by depth_weight (in (0, 1]; 1: isotropic). After set_performance.
 int gl_session_set_camera(gl_session* s, int present, double depth_weight);
+// Robust points (core/fast_solver.h, docs/solver.md "Robust points"): on (1, the default) the fast solve with the
+// actor neutral down-weights each point far off its fit beyond the take's measured tracking noise (IRLS); 0: least
+// squares on every point, the thesis'.
+int gl_session_set_robust(gl_session* s, int on);
+// The residual norm per point beyond which the fast solve down-weights a point now (rig units; 0: off, until an
+// identity estimate measures the noise, or on a clean take).
+double gl_session_robust_scale(const gl_session* s);
+// Per frame, the points the fast solve rejected (robust weight under 0.5): p ints into out (0 where unsolved).
+int gl_session_rejected_points(const gl_session* s, int* out);
 // Per slider, its visibility with the current map and zone weights (core/observability.h), n doubles, then the
 // threshold in use, then each slider's peak point motion over its range (/ the face's RMS radius), then per slider
 // 1 where the prior holds it (Observability::unseen), else 0: 3n + 1 doubles.
@@ -160,7 +169,7 @@ int gl_session_resolve_range(gl_session* s, int first, int count);
 // read from the solve the keys teach from, so parts re-solved by separate sessions give what one session gives
 // part by part. count 0: no part.
 int gl_session_set_resolve_part(gl_session* s, int first, int count);
-// Doubles per frame of gl_session_frame_state: n sliders, 12 pose values, 2 energies.
+// Doubles per frame of gl_session_frame_state: n sliders, 12 pose values, 2 energies, the rejected points.
 int gl_session_frame_state_size(const gl_session* s);
 // Frames [first, first + count) into out (count x frame_state_size doubles), and back (after teach), with the
 // iterations the other session spent on them.

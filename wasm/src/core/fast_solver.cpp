@@ -50,6 +50,8 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   hess_.resize(n_, n_);
   hess_full_valid_ = false;
   last_valid_.assign(k_, 1);
+  robust_w_.setOnes(k_);
+  robust_active_ = false;
   w3_.resize(3 * k_);
   delta_.resize(3 * k_);
   target_r_.resize(3 * k_);
@@ -96,16 +98,17 @@ void FastSolver::set_segment(int j, int seg) {
 }
 
 void FastSolver::rebuild_hessian(const unsigned char* valid) {
-  bool all_valid = true;
+  bool all_valid = !robust_active_;
   for (int i = 0; i < k_ && all_valid; ++i) all_valid = valid[i] != 0;
   if (all_valid && hess_full_valid_) return;
   // Gather of the precomputed Gram matrix for the current segments (eq. 3.12 columns).
   for (int a = 0; a < n_; ++a)
     for (int b = 0; b < n_; ++b) hess_data_(a, b) = gram_(seg_[a], seg_[b]);
-  // Minus the rank-3 contribution of each missing point.
+  // Minus the rank-3 contribution of each missing point, and (1 - w) of it for a point the robust weights lower.
   for (int i = 0; i < k_; ++i) {
-    if (valid[i]) continue;
-    hess_data_.noalias() -= point_weight_[i] * jac_.middleRows<3>(3 * i).transpose() * jac_.middleRows<3>(3 * i);
+    const double drop = valid[i] ? 1.0 - robust_w_[i] : 1.0;
+    if (drop <= 0.0) continue;
+    hess_data_.noalias() -= (drop * point_weight_[i]) * jac_.middleRows<3>(3 * i).transpose() * jac_.middleRows<3>(3 * i);
   }
   // The prior is constant across rounds and frames: added here, once per segment or validity change, not per round.
   hess_data_ += prior_;
@@ -407,6 +410,31 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
   }
 }
 
+bool FastSolver::reweigh(const unsigned char* valid) {
+  // IRLS (fast_solver.h, "Robust points"): w_i = psi(r_i) / r_i of the loss at the current residual.
+  const double c = options_.robust_scale;
+  bool changed = false, active = false;
+  for (int i = 0; i < k_; ++i) {
+    double w = 1.0;
+    if (valid[i]) {
+      Eigen::Vector3d r = target_r_.segment<3>(3 * i) - fit_.segment<3>(3 * i);
+      double r2 = r.squaredNorm();
+      if (depth_on_) r2 -= depth_drop_ * std::pow(depth_d_.dot(r), 2);
+      if (r2 > c * c) {
+        const double ratio = c / std::sqrt(r2);
+        w = options_.robust_loss == RobustLoss::kHuber ? ratio : ratio * ratio;
+      }
+    }
+    changed |= std::abs(w - robust_w_[i]) > 0.01;
+    active |= w < 1.0;
+    robust_w_[i] = w;
+    w3_.segment<3>(3 * i).setConstant(valid[i] ? point_weight_[i] * w : 0.0);
+  }
+  if (active || robust_active_) hess_full_valid_ = false;
+  robust_active_ = active;
+  return changed;
+}
+
 double FastSolver::target_energy(const double* target, const unsigned char* valid) const {
   double e = 0.0;
   for (int r = 0; r < 3 * k_; ++r)
@@ -430,6 +458,9 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   const RigSpace& sp = *space_;
   raw_target_ = target;
   pose_base_dirty_ = true;
+  if (robust_active_) hess_full_valid_ = false;  // the last frame's robust weights are in hess_data_
+  robust_active_ = false;
+  robust_w_.setOnes();
   for (int i = 0; i < k_; ++i) {
     const double w = valid[i] ? point_weight_[i] : 0.0;
     w3_.segment<3>(3 * i).setConstant(w);
@@ -448,13 +479,9 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   const bool realign = options_.realign_every > 0;
   const bool pose_stage = realign && mode != RealignMode::kZones;
   const bool zone_stage = realign && mode != RealignMode::kGlobal;
-  int it = 0;
-  bool pose_converged = false;
   const int max_iterations =
       iteration_cap_ > 0 ? std::min(iteration_cap_, options_.max_iterations) : options_.max_iterations;
-
-  // Stage 1, the whole-face realignment solved jointly with the sliders (Gauss-Newton on the rigid pose, which is
-  // eliminated from each bounded solve): warm-started from the previous frame's pose.
+  const bool robust = options_.robust_scale > 0.0;
   if (pose_stage) {
     if (!pose_valid_) {
       Similarity start;
@@ -468,66 +495,83 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
       pose_valid_ = true;
     }
     set_depth_axis(depth_axis, pose_r_);
-    apply_pose(target, valid);
-    for (; it < max_iterations; ++it) {
-      solve_sliders(valid, anchor, anchor_weight, true, &hess_dirty);
-      const Eigen::Vector3d omega = pose_step_.head<3>(), tau = pose_step_.tail<3>();
-      const double angle = omega.norm();
-      const Eigen::Matrix3d step = angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
-                                               : Eigen::Matrix3d::Identity();
-      // y -> step (y - c) + c + tau, composed into the pose.
-      pose_r_ = step * pose_r_;
-      pose_t_ = step * (pose_t_ - centroid_) + centroid_ + tau;
-      // Keep the rotation bounded like the Procrustes realignment (options.realign.global).
-      const double max_angle = options_.realign.global.max_rotation;
-      if (max_angle > 0.0) {
-        Eigen::AngleAxisd aa(pose_r_);
-        if (aa.angle() > max_angle) {
-          aa.angle() = max_angle;
-          pose_r_ = aa.toRotationMatrix();
-        }
-      }
-      apply_pose(target, valid);
-      if (angle < 1e-6 && tau.norm() < 1e-6 * face_size_) {
-        ++it;
-        pose_converged = true;
-        break;
-      }
-    }
-    update_fit();
   } else {
     pose_r_.setIdentity();
     pose_t_.setZero();
     set_depth_axis(depth_axis, pose_r_);
-    for (int r = 0; r < 3 * k_; ++r) target_r_[r] = valid[r / 3] ? target[r] : 0.0;
   }
-  base_target_ = target_r_;
 
-  // Stage 2: the per-zone realignment (eq. 3.30–3.31) every `realign_every` iterations, alternating with bounded
-  // solves; or, without realignment, the one bounded solve that is the exact minimiser.
-  double previous_energy = -1.0;
-  const int first_zone_iteration = it;
-  RealignOptions zone_options = options_.realign;
-  zone_options.mode = RealignMode::kZones;
-  // After a converged pose stage the last step moved the pose by < 1e-6: the sliders are optimal for it to second
-  // order, and the final bounded solve is skipped unless zones follow (saves one solve in four on facecap).
-  const bool skip_final = pose_converged && !zone_stage;
-  if (!skip_final) do {
-    if (zone_stage && (it - first_zone_iteration) % options_.realign_every == 0) {
-      realign_frame(base_target_.data(), fit_.data(), valid, *zones_, all_points_, zone_options, face_size_,
-                    target_r_.data());
-      for (int r = 0; r < 3 * k_; ++r)
-        if (!valid[r / 3]) target_r_[r] = 0.0;
+  // The frame's solve; with robust points, again with the weights of its residual (IRLS), warm-started from itself.
+  for (int robust_round = 0;; ++robust_round) {
+    int it = 0;
+    bool pose_converged = false;
+    // Stage 1, the whole-face realignment solved jointly with the sliders (Gauss-Newton on the rigid pose, which is
+    // eliminated from each bounded solve): warm-started from the previous frame's pose.
+    if (pose_stage) {
+      apply_pose(target, valid);
+      for (; it < max_iterations; ++it) {
+        solve_sliders(valid, anchor, anchor_weight, true, &hess_dirty);
+        const Eigen::Vector3d omega = pose_step_.head<3>(), tau = pose_step_.tail<3>();
+        const double angle = omega.norm();
+        const Eigen::Matrix3d step = angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
+                                                 : Eigen::Matrix3d::Identity();
+        // y -> step (y - c) + c + tau, composed into the pose.
+        pose_r_ = step * pose_r_;
+        pose_t_ = step * (pose_t_ - centroid_) + centroid_ + tau;
+        // Keep the rotation bounded like the Procrustes realignment (options.realign.global).
+        const double max_angle = options_.realign.global.max_rotation;
+        if (max_angle > 0.0) {
+          Eigen::AngleAxisd aa(pose_r_);
+          if (aa.angle() > max_angle) {
+            aa.angle() = max_angle;
+            pose_r_ = aa.toRotationMatrix();
+          }
+        }
+        apply_pose(target, valid);
+        if (angle < 1e-6 && tau.norm() < 1e-6 * face_size_) {
+          ++it;
+          pose_converged = true;
+          break;
+        }
+      }
+      update_fit();
+    } else {
+      for (int r = 0; r < 3 * k_; ++r) target_r_[r] = valid[r / 3] ? target[r] : 0.0;
     }
-    solve_sliders(valid, anchor, anchor_weight, false, &hess_dirty);
-    ++it;
-    const double energy = target_energy(target_r_.data(), valid);
-    if (!zone_stage) break;
-    if (previous_energy >= 0.0 && std::abs(previous_energy - energy) <= options_.relative_tolerance * previous_energy)
-      break;
-    previous_energy = energy;
-  } while (it < max_iterations + first_zone_iteration);
-  result.iterations = it;
+    base_target_ = target_r_;
+
+    // Stage 2: the per-zone realignment (eq. 3.30–3.31) every `realign_every` iterations, alternating with bounded
+    // solves; or, without realignment, the one bounded solve that is the exact minimiser.
+    double previous_energy = -1.0;
+    const int first_zone_iteration = it;
+    RealignOptions zone_options = options_.realign;
+    zone_options.mode = RealignMode::kZones;
+    // After a converged pose stage the last step moved the pose by < 1e-6: the sliders are optimal for it to second
+    // order, and the final bounded solve is skipped unless zones follow (saves one solve in four on facecap).
+    const bool skip_final = pose_converged && !zone_stage;
+    if (!skip_final) do {
+      if (zone_stage && (it - first_zone_iteration) % options_.realign_every == 0) {
+        realign_frame(base_target_.data(), fit_.data(), valid, *zones_, all_points_, zone_options, face_size_,
+                      target_r_.data());
+        for (int r = 0; r < 3 * k_; ++r)
+          if (!valid[r / 3]) target_r_[r] = 0.0;
+      }
+      solve_sliders(valid, anchor, anchor_weight, false, &hess_dirty);
+      ++it;
+      const double energy = target_energy(target_r_.data(), valid);
+      if (!zone_stage) break;
+      if (previous_energy >= 0.0 && std::abs(previous_energy - energy) <= options_.relative_tolerance * previous_energy)
+        break;
+      previous_energy = energy;
+    } while (it < max_iterations + first_zone_iteration);
+    result.iterations += it;
+    if (!robust || robust_round >= options_.robust_rounds || !reweigh(valid)) break;
+    // New weights: the Hessian (rebuild_hessian), the pose moments and the residual follow w3_.
+    hess_dirty = true;
+    pose_base_dirty_ = true;
+    result.robust_rounds = robust_round + 1;
+  }
+  for (int i = 0; i < k_; ++i) result.rejected_points += valid[i] && robust_w_[i] < kRejectedWeight ? 1 : 0;
   result.energy_realigned = target_energy(target_r_.data(), valid);
   result.energy_fixed = target_energy(target, valid);
   result.energy_weighted = result.energy_realigned;

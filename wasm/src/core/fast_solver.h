@@ -27,6 +27,13 @@
 //    Tried first: alternating a Procrustes of the whole face with bounded solves (the thesis' way, applied to the
 //    head pose). On facecap's take it needed ~36 solves per frame (0.8 s for 335 frames in WASM); the joint
 //    Gauss-Newton needs 3–5, at the same energy.
+// Robust points (beyond the thesis; docs/solver.md "Robust points"): a glitch (one point thrown off for a frame or
+// two) must not move the sliders. M-estimation by iteratively reweighted least squares: after the frame's solve, each
+// valid point whose residual norm r_i (realigned target minus fit, depth-weighted as the solve weighs it) exceeds
+// options.robust_scale gets a weight w_i < 1 (RobustLoss) and the frame is solved again with w3_ = zone weight x w_i,
+// its Hessian the Gram gather minus (1 - w_i) of each down-weighted point's rank-3 term (as a missing point's all of
+// it), at most robust_rounds times, until no weight changes by more than 0.01. A frame with every point under the
+// scale costs one pass over the points. robust_scale 0: off, the thesis' least squares.
 // A tiny ridge (1e-9 g) toward the rest value keeps H positive definite for sliders with no effect on the points
 // (facecap's tongueOut): they stay at rest instead of drifting.
 // Measured figures are in README.md ("Benchmark"); the energy reported is the unweighted data term of eq. 3.7.
@@ -42,6 +49,15 @@
 
 namespace glissoir {
 
+// Weight of a point whose residual norm r exceeds the scale c (1 under it, so a clean frame is plain least squares):
+enum class RobustLoss {
+  kHuber = 0,   // w = c / r: rho = r^2 / 2 under c, c r - c^2 / 2 over it (influence bounded, never zero)
+  kCauchy = 1,  // w = (c / r)^2: rho = c^2 / 2 (1 + 2 ln(r / c)) over c, the Cauchy loss' log tail on a quadratic
+                // core (influence c^2 / r, falling: a point far off stops pulling)
+};
+// A point whose robust weight is under this counts as rejected (FrameResult::rejected_points).
+constexpr double kRejectedWeight = 0.5;
+
 struct FastSolverOptions {
   double smoothness = 0.0;
   double sparsity = 0.0;
@@ -53,6 +69,10 @@ struct FastSolverOptions {
   // residual's component along the camera's axis, against 1 across it — W = I - (1 - depth_weight) d d^T per
   // point, d the frame's viewing direction (solve_frame's depth_axis). 1: isotropic, as the thesis.
   double depth_weight = 1.0;
+  // Robust points (above): the residual norm per point (rig units) beyond which a point is down-weighted; 0: off.
+  double robust_scale = 0.0;
+  RobustLoss robust_loss = RobustLoss::kCauchy;
+  int robust_rounds = 3;  // re-solves per frame at most
 };
 
 struct FrameResult {
@@ -61,6 +81,8 @@ struct FrameResult {
   double energy_weighted = 0.0;   // the realigned one with the depth weight: sum r^T W r (= energy_realigned without)
   int iterations = 0;
   int valid_points = 0;
+  int rejected_points = 0;        // valid points whose robust weight ended under kRejectedWeight
+  int robust_rounds = 0;          // re-solves with robust weights (0: every point under the scale, or robust off)
 };
 
 class FastSolver {
@@ -101,6 +123,8 @@ class FastSolver {
  private:
   void set_segment(int j, int seg);
   void rebuild_hessian(const unsigned char* valid);
+  // The robust weights from the residual of the current solution (robust_w_, w3_); true if one changed by > 0.01.
+  bool reweigh(const unsigned char* valid);
   bool try_escape(const double* anchor, double smooth);
   void pose_moments();
   void update_fit();  // fit_ = f0 + J S
@@ -131,6 +155,8 @@ class FastSolver {
   Eigen::MatrixXd hess_;           // with ridge and smoothness
   bool hess_full_valid_ = false;   // hess_data_ holds the all-points-valid Hessian for seg_
   std::vector<unsigned char> last_valid_;
+  Eigen::VectorXd robust_w_;       // K robust weights of the frame (1: full weight)
+  bool robust_active_ = false;     // some weight < 1 this frame: hess_data_ holds the reweighted Hessian
   // Scratch.
   Eigen::VectorXd w3_, delta_, target_r_, fit_, resid_, c_, s_, lo_, hi_, sign_;
   BoxQpWorkspace qp_;

@@ -94,6 +94,7 @@ Status Session::set_performance(int k, int p, const float* positions) {
   poses_.setZero(12, p);
   solved_.assign(p, 0);
   held_.assign(p, 0);
+  rejected_.assign(p, 0);
   corrections_.reset(nullptr, nullptr, space_.slider_count);
   has_base_ = taught_ = false;
   // A reference block begun on the old take names its frames: begin again (found by c_abi_random_test: a shorter
@@ -207,6 +208,13 @@ const Observability& Session::observability() {
   return observability_;
 }
 
+double Session::robust_scale() const {
+  if (!options_.robust || options_.method != SolveMethod::kFast || neutral_method_ != NeutralMethod::kActor) return 0.0;
+  const double sigma = identity_report_.jitter;
+  if (!(sigma >= kSmoothNoiseFloor * kPriorNoiseLevel * face_size(space_.neutral))) return 0.0;
+  return kRobustScalePerNoise * std::sqrt(3.0) * sigma;
+}
+
 double Session::smoothness() const { return options_.smoothness >= 0.0 ? options_.smoothness : auto_smoothness_; }
 
 FastSolverOptions Session::fast_solver_options() const {
@@ -217,6 +225,7 @@ FastSolverOptions Session::fast_solver_options() const {
   fo.realign = options_.realign;
   fo.max_iterations = options_.max_iterations;
   fo.depth_weight = options_.depth_weight;
+  fo.robust_scale = robust_scale();
   return fo;
 }
 
@@ -391,6 +400,7 @@ Status Session::frame_state(int first, int count, double* out) const {
     for (int r = 0; r < 12; ++r) o[n + r] = poses_(r, t);
     o[n + 12] = frame_energy_(0, t);
     o[n + 13] = frame_energy_(1, t);
+    o[n + 14] = rejected_[t];
   }
   return Status::Ok();
 }
@@ -413,6 +423,8 @@ Status Session::set_frame_state(int first, int count, const double* in, long lon
     if (!unposed && (rotation.transpose() * rotation - Eigen::Matrix3d::Identity()).norm() > 1e-6)
       return Status::Error(StatusCode::kInvalidArgument, where + ": its pose is not a rotation");
     if (v[n + 12] < 0.0 || v[n + 13] < 0.0) return Status::Error(StatusCode::kInvalidArgument, where + ": a negative energy");
+    if (v[n + 14] < 0.0 || v[n + 14] > space_.point_count)
+      return Status::Error(StatusCode::kInvalidArgument, where + ": its rejected points are not a count of its points");
   }
   for (int c = 0; c < count; ++c) {
     const double* v = in + static_cast<size_t>(c) * size;
@@ -421,6 +433,7 @@ Status Session::set_frame_state(int first, int count, const double* in, long lon
     for (int r = 0; r < 12; ++r) poses_(r, t) = v[n + r];
     frame_energy_(0, t) = v[n + 12];
     frame_energy_(1, t) = v[n + 13];
+    rejected_[t] = static_cast<int>(v[n + 14]);
   }
   iterations_ += std::max(0LL, iterations);
   return Status::Ok();
@@ -459,6 +472,7 @@ void Session::solve_fast_frame(int t, const double* anchor, double anchor_weight
   Eigen::Map<Eigen::Matrix3d>(poses_.col(t).data()) = fast_.pose_rotation();
   poses_.col(t).tail<3>() = fast_.pose_translation();
   iterations_ += r.iterations;
+  rejected_[t] = r.rejected_points;
   solved_[t] = 1;
   held_[t] = 0;
 }
@@ -1009,6 +1023,8 @@ SolveSummary Session::summary() const {
     s.held_frames += held_[t];
     s.energy_fixed += frame_energy_(0, t);
     s.energy_realigned += frame_energy_(1, t);
+    s.rejected_points += rejected_[t];
+    s.rejected_frames += rejected_[t] > 0 ? 1 : 0;
   }
   s.iterations = iterations_;
   s.energy_evaluations = evaluations_;

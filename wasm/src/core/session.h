@@ -30,6 +30,12 @@ enum class SolveMethod { kFast = 0, kReference = 1 };
 // (docs/tracking.md, "Depth"): the option stays for trackers whose depth is noise.
 constexpr double kDefaultDepthWeight = 1.0;
 
+// Robust points (fast_solver.h, docs/solver.md "Robust points"): with the actor neutral, a point whose residual norm
+// exceeds kRobustScalePerNoise x sqrt(3) x the tracking noise per coordinate (IdentityReport::jitter) is
+// down-weighted; off on a take whose noise is under kSmoothNoiseFloor noise units (identity.h: a clean take keeps its
+// exact solve) and with the thesis' neutrals.
+constexpr double kRobustScalePerNoise = 3.0;
+
 struct SolveOptions {
   SolveMethod method = SolveMethod::kFast;
   int realign_every = 1;
@@ -48,6 +54,8 @@ struct SolveOptions {
   // A take seen by one camera (set_camera): the weight of each residual's component along the camera's viewing
   // direction, against 1 across it (fast_solver.h depth_weight). 1: isotropic. Ignored for takes without a camera.
   double depth_weight = kDefaultDepthWeight;
+  // Robust points (above); false: the thesis' least squares on every point.
+  bool robust = true;
 };
 
 struct SolveSummary {
@@ -57,6 +65,8 @@ struct SolveSummary {
   int held_frames = 0;             // frames with no valid point: sliders held from the previous frame
   long long iterations = 0;        // fast: bounded solves; reference: Algorithm 2 iterations
   long long energy_evaluations = 0;  // reference only
+  long long rejected_points = 0;   // fast: point-frames whose robust weight ended under kRejectedWeight
+  int rejected_frames = 0;         // solved frames with at least one
 };
 
 class Session {
@@ -76,6 +86,10 @@ class Session {
   const SolveOptions& solve_options() const { return options_; }
   // The smoothness the fast solve uses: the option, or the automatic one when the option is < 0.
   double smoothness() const;
+  // The per-point residual norm beyond which the fast solve down-weights a point (rig units; 0: off).
+  double robust_scale() const;
+  // Per frame, the points the fast solve rejected (robust weight under kRejectedWeight; 0 unsolved).
+  const std::vector<int>& rejected_points() const { return rejected_; }
   Status solve_range(int first, int count);
   // Two-sided smoothing (beyond the thesis; fast method, smoothness > 0, after solve_range has solved the range):
   // re-solves frames [first, first + count), in order or backward, each against the mean of both its neighbours
@@ -127,9 +141,10 @@ class Session {
   // re-solves only this part would. count 0: no part (the whole take, one seam-free re-solve).
   Status set_resolve_part(int first, int count);
   // Per frame of [first, first + count): its sliders (N), whole-face pose (12: the rotation column-major, then the
-  // translation) and energies (2: fixed, realigned target), frame_state_size() doubles per frame; set_frame_state
+  // translation), energies
   // (after teach) puts a part another session re-solved into this one and adds its iterations to the summary.
-  static constexpr int kFrameStateExtra = 14;
+  // (2: fixed, realigned target) and its rejected points (1), frame_state_size() doubles per frame; set_frame_state
+  static constexpr int kFrameStateExtra = 15;
   int frame_state_size() const { return slider_count() + kFrameStateExtra; }
   Status frame_state(int first, int count, double* out) const;
   Status set_frame_state(int first, int count, const double* in, long long iterations);
@@ -217,6 +232,7 @@ class Session {
   Eigen::MatrixXd poses_;                // 12 by P: R (column-major), t of each frame's whole-face pose
   std::vector<unsigned char> solved_;    // P
   std::vector<unsigned char> held_;      // P
+  std::vector<int> rejected_;            // P: FrameResult::rejected_points
   SolveOptions options_;
   FastSolver fast_;
   bool fast_ready_ = false;

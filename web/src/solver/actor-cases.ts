@@ -1,7 +1,7 @@
 // Test cases where the truth is known, made from real data (docs/solver.md): facecap's recorded weights and head
 // motion, posed on facecap's own 97 mapped vertices, as the actor the rig was made from or as another actor — the
 // rig's neutral deformed by a smooth identity field (a wider jaw, a longer nose, eyes set apart, fuller lips and a
-// broad change of proportions, amplitudes seeded), with tracking noise and missing points on request. Shared by
+// broad change of proportions, amplitudes seeded), with tracking noise, missing points and glitches on request. Shared by
 // the Vitest suite and the CLI's bench. Positions are metres like facecap-track-97.csv.
 import type { VertexRef } from '../domain/correspondence';
 import type { Performance } from '../domain/performance';
@@ -24,6 +24,9 @@ export interface ActorCaseOptions {
   noise?: number;
   /** Fraction of (frame, point) pairs missing (NaN). */
   missing?: number;
+  /** Fraction of the tracked (frame, point) pairs thrown off: a glitch of 5–10 mm in a random direction, drawn from
+   * its own seeded stream, so a glitched case is the same case's noise and missing points plus the glitches. */
+  glitch?: number;
   /** Points kept (indices into the 97, in order); default all. */
   subset?: number[];
   /** Frames kept (in order); default all. */
@@ -135,6 +138,8 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
   const random = seededRandom(options.seed ?? 7);
   const noise = (options.noise ?? 0) * FACE_WIDTH_M;
   const missing = options.missing ?? 0;
+  const glitch = options.glitch ?? 0;
+  const glitchRandom = seededRandom((options.seed ?? 7) + 1000);
   const kk = subset.length;
   const positions = new Float32Array(3 * kk * frames.length);
   const keptWeights = new Float64Array(n * frames.length);
@@ -160,6 +165,11 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
         for (let a = 0; a < 3; a++) {
           const v = pose.scale * (r[a] * x[0] + r[3 + a] * x[1] + r[6 + a] * x[2]) + pose.translation[a];
           positions[out + a] = v + noise * gaussian(random);
+        }
+        if (glitch > 0 && glitchRandom() < glitch) {
+          const d = [gaussian(glitchRandom), gaussian(glitchRandom), gaussian(glitchRandom)];
+          const size = (0.005 + 0.005 * glitchRandom()) / Math.max(1e-12, Math.hypot(d[0], d[1], d[2]));
+          for (let a = 0; a < 3; a++) positions[out + a] += size * d[a];
         }
       });
     });

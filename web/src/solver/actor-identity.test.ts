@@ -314,3 +314,59 @@ describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
     expect(followsLid[1]).toBeGreaterThan(0);
   });
 });
+
+/** Mean |change per frame| of slider-major curves (slider j, frame t at [j p + t]) over sliders and frames. */
+function curveJitter(curves: Float64Array, n: number, p: number): number {
+  let sum = 0;
+  for (let j = 0; j < n; j++) for (let t = 1; t < p; t++) sum += Math.abs(curves[j * p + t] - curves[j * p + t - 1]);
+  return sum / (n * (p - 1));
+}
+
+describe('robust points: a glitch does not move the sliders (core/fast_solver.h, docs/solver.md "Robust points")', () => {
+  it('clean / noisy / glitched, the thesis\' mean and the default (actor auto), robust on and off (table printed)', () => {
+    const n = facecap.space.sliderNames.length;
+    const variants = {
+      clean: {},
+      noisy: { noise: 0.0035, missing: 0.05 },
+      // noisy plus 1% of the point-frames thrown 5–10 mm off (0.5 mm noise: 10–20x it).
+      glitched: { noise: 0.0035, missing: 0.05, glitch: 0.01 },
+    };
+    const methods = {
+      'thesis mean': { neutral: 'mean' as NeutralMethod, settings: {} },
+      'actor auto, robust off': { neutral: 'actor' as NeutralMethod, settings: { robust: false } },
+      'actor auto (default)': { neutral: 'actor' as NeutralMethod, settings: {} },
+    };
+    const table: Record<string, Record<string, Record<string, { mae: number; jitter: number; rejected: number; frames: number }>>> = {};
+    const lines: string[] = [];
+    for (const [caseName, identitySeed] of [['facecap self', null], ['identity 1', 1], ['identity 2', 2], ['identity 3', 3]] as const) {
+      table[caseName] = {};
+      for (const [variant, extra] of Object.entries(variants)) {
+        const c = makeActorCase(api, facecap, { identitySeed, ...extra });
+        const p = c.points.frameCount;
+        const truth = new Float64Array(n * p);
+        for (let t = 0; t < p; t++) for (let j = 0; j < n; j++) truth[j * p + t] = c.weights[t * n + j];
+        const truthJitter = curveJitter(truth, n, p);
+        table[caseName][variant] = {};
+        const cells: string[] = [];
+        for (const [method, m] of Object.entries(methods)) {
+          const r = solveTake(api, facecap.space, c.points, { neutral: m.neutral, settings: m.settings });
+          const rejected = r.rejectedPoints.reduce((a, b) => a + b, 0);
+          const frames = r.rejectedPoints.filter((v) => v > 0).length;
+          const cell = { mae: weightMae(r.curves, c.weights, n, p), jitter: curveJitter(r.curves, n, p), rejected, frames };
+          table[caseName][variant][method] = cell;
+          cells.push(`${method} ${cell.mae.toFixed(4)} (jitter ${cell.jitter.toFixed(4)}${rejected ? `; rejected ${rejected} in ${frames} frames` : ''})`);
+        }
+        lines.push(`  ${caseName}, ${variant} (truth's jitter ${truthJitter.toFixed(4)}): weight MAE ${cells.join(', ')}`);
+      }
+    }
+    console.log(`robust points, weight MAE and curve jitter (mean |change per frame|):\n${lines.join('\n')}`);
+    // The rig's own clean face: robust off there (no noise measured), the exact solve.
+    expect(table['facecap self'].clean['actor auto (default)'].mae).toBeLessThanOrEqual(0.002);
+    expect(table['facecap self'].clean['actor auto (default)'].rejected).toBe(0);
+    for (const caseName of Object.keys(table)) {
+      const d = table[caseName];
+      expect(d.glitched['actor auto (default)'].mae, caseName).toBeLessThanOrEqual(d.noisy['actor auto (default)'].mae + 0.005);
+      expect(d.glitched['actor auto (default)'].rejected, caseName).toBeGreaterThan(0);
+    }
+  }, 600_000);
+});

@@ -90,6 +90,9 @@ export interface SolveSettings {
    * direction, against 1 across the picture (core/fast_solver.h); 1 weighs depth as the picture. Takes without a
    * camera ignore it. */
   depthWeight: number;
+  /** Robust points (core/fast_solver.h): with the actor neutral, a point far off its fit beyond the take's measured
+   * tracking noise is down-weighted (a glitch does not move the sliders); false: least squares on every point. */
+  robust: boolean;
 }
 
 export const SOLVE_DEFAULTS: SolveSettings = {
@@ -111,6 +114,7 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   neutralFrames: null,
   minVisibility: 0.002,
   depthWeight: 1,
+  robust: true,
 };
 
 /** What the identity estimation did (gl_session_estimate_identity). */
@@ -377,6 +381,8 @@ export class SolverSession {
     this.check(raw._gl_session_set_prior_options(this.ptr, s.minVisibility));
     if (!(s.depthWeight > 0 && s.depthWeight <= 1)) throw new SolverError(5, `solve: depthWeight must be in (0, 1] (got ${s.depthWeight})`);
     if (this.frames > 0) this.check(raw._gl_session_set_camera(this.ptr, this.camera ? 1 : 0, s.depthWeight));
+    if (typeof s.robust !== 'boolean') throw new SolverError(5, `solve: robust must be true or false (got ${String(s.robust)})`);
+    this.check(raw._gl_session_set_robust(this.ptr, s.robust ? 1 : 0));
     return s;
   }
 
@@ -398,6 +404,23 @@ export class SolverSession {
   /** The smoothness the fast solve uses now: the setting, or with 'auto' the one the identity estimate chose. */
   smoothness(): number {
     return this.api.raw._gl_session_smoothness(this.ptr);
+  }
+
+  /** The residual norm per point beyond which the fast solve down-weights a point now (rig units; 0: off). */
+  robustScale(): number {
+    return this.api.raw._gl_session_robust_scale(this.ptr);
+  }
+
+  /** Per frame, the points the fast solve rejected (robust weight under 0.5; 0 where unsolved). */
+  rejectedPoints(): Int32Array {
+    const raw = this.api.raw;
+    const ptr = raw._malloc(Math.max(4, 4 * this.frames));
+    try {
+      this.check(raw._gl_session_rejected_points(this.ptr, ptr));
+      return raw.HEAP32.slice(ptr / 4, ptr / 4 + this.frames);
+    } finally {
+      raw._free(ptr);
+    }
   }
 
   /** The identity offset now, 3K in rig units (zeros before any estimate). */
@@ -581,7 +604,7 @@ export class SolverSession {
     this.check(this.api.raw._gl_session_set_resolve_part(this.ptr, first, count));
   }
 
-  /** Doubles per frame of frameState: the sliders, 12 pose values, 2 energies. */
+  /** Doubles per frame of frameState: the sliders, 12 pose values, 2 energies, the rejected points. */
   get frameStateSize(): number {
     return this.api.raw._gl_session_frame_state_size(this.ptr);
   }

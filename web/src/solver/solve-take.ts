@@ -53,6 +53,10 @@ export interface SolveTakeResult {
   teach: TeachReport | null;
   /** Seconds the teaching and the re-solve took. */
   teachSeconds: number;
+  /** Robust points (core/fast_solver.h): the residual norm per point beyond which a point was down-weighted (rig
+   * units; 0: off), and per frame the points rejected (robust weight under 0.5). */
+  robustScale: number;
+  rejectedPoints: Int32Array;
 }
 
 /**
@@ -143,6 +147,8 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
       camera: points.camera,
       teach,
       teachSeconds,
+      robustScale: session.robustScale(),
+      rejectedPoints: session.rejectedPoints(),
     };
   } finally {
     session.dispose();
