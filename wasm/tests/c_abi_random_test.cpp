@@ -53,7 +53,7 @@ class Case {
     const int steps = uniform(8, 40);
     for (int step = 0; step < steps && !::testing::Test::HasFailure(); ++step) {
       // Early steps favour the set-up calls, so that most cases reach a solve; any call may come at any time.
-      const int op = step < 3 && chance(0.7) ? step : uniform(0, 31);
+      const int op = step < 3 && chance(0.7) ? step : uniform(0, 33);
       // GLISSOIR_TRACE=1 prints each case's seed and calls, to find the one a crash or a report stopped at.
       if (trace_) std::fprintf(stderr, "case %u step %d: call %d\n", seed_, step, op);
       call(op);
@@ -368,6 +368,17 @@ class Case {
       case 30:  // a camera take: depth weighed, in range or not
         code = gl_session_set_camera(s_, uniform(0, 1), chance(0.9) ? real(0.01, 1.0) : real(-1.0, 2.0));
         break;
+      case 32:  // robust points on or off, or a value that is neither
+        code = gl_session_set_robust(s_, chance(0.9) ? uniform(0, 1) : uniform(-3, 5));
+        EXPECT_TRUE(std::isfinite(gl_session_robust_scale(s_)) && gl_session_robust_scale(s_) >= 0.0) << "robust scale";
+        break;
+      case 33: {  // the rejected points per frame: a count of the frame's points each
+        std::vector<int> rejected(static_cast<size_t>(std::max(pp, 1)), -1);
+        code = gl_session_rejected_points(s_, maybe_null(rejected));
+        if (code == 0)
+          for (int t = 0; t < pp; ++t) EXPECT_TRUE(rejected[t] >= 0 && rejected[t] <= kk) << "rejected points: frame " << t;
+        break;
+      }
       default: {
         std::vector<double> out13(13, 0.0);
         std::vector<double> src(3 * std::max(kk, 1)), dst(src.size()), w(src.size() / 3);
