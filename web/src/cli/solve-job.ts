@@ -42,6 +42,7 @@ export const SOLVE_FLAGS = {
   'neutral-frames': { type: 'string' },
   'min-visibility': { type: 'string' },
   'depth-weight': { type: 'string' },
+  robust: { type: 'string' },
   corrections: { type: 'string' },
   'correction-mode': { type: 'string' },
   teach: { type: 'string' },
@@ -57,6 +58,9 @@ export const SOLVE_OPTIONS_USAGE = `  --neutral M            actor | mean | mean
                          0 turns it off (default 0.002)
   --depth-weight W       a face video's take (points in its camera's frame): the weight in (0, 1] of each point's
                          depth against the picture's two directions (default 1: isotropic)
+  --robust on|off        with --neutral actor: points far off their fit beyond the measured tracking noise (a
+                         glitch) are down-weighted and counted per frame (default on; off: least squares on every
+                         point, the thesis')
   --method M             fast | reference (default fast)
   --realign N            realign every N iterations, 0 = never (default 1)
   --realign-mode M       global | zones | global+zones (default global)
@@ -85,6 +89,7 @@ export interface SolveOptions {
   neutralFrames: [number, number] | null;
   minVisibility: number;
   depthWeight: number;
+  robust: boolean;
   method: SolveMethod;
   realign: number;
   realignMode: RealignMode;
@@ -151,6 +156,7 @@ export function parseSolveFlags(values: SolveFlagValues, saved: Partial<SolveOpt
     neutralFrames,
     minVisibility: number('min-visibility', values['min-visibility'], SOLVE_DEFAULTS.minVisibility),
     depthWeight: number('depth-weight', values['depth-weight'], SOLVE_DEFAULTS.depthWeight),
+    robust: oneOf<'on' | 'off'>('robust', values.robust, ['on', 'off'], SOLVE_DEFAULTS.robust ? 'on' : 'off') === 'on',
     method: oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, saved.method ?? 'fast'),
     realign: Math.round(number('realign', values.realign, saved.realign ?? 1)),
     realignMode: oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global'),
@@ -268,8 +274,8 @@ export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptio
 
   if (o.neutralFrames && o.neutralFrames[1] >= points.frameCount)
     throw new Error(`--neutral-frames ${o.neutralFrames.join('-')}: ${perfName} has frames 0-${points.frameCount - 1}`);
-  const { neutral, method, realign, realignMode, smooth, smoothSweeps, sparsity, identity, neutralFrames, minVisibility, depthWeight, zoneWeights, referenceFrames, refineNeutral, correctionMode, teach } = o;
-  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !o.referenceExact, identity, neutralFrames, minVisibility, depthWeight };
+  const { neutral, method, realign, realignMode, smooth, smoothSweeps, sparsity, identity, neutralFrames, minVisibility, depthWeight, robust, zoneWeights, referenceFrames, refineNeutral, correctionMode, teach } = o;
+  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !o.referenceExact, identity, neutralFrames, minVisibility, depthWeight, robust };
   const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral });
   let result = first;
   if (keys.length > 0) {
@@ -305,6 +311,14 @@ export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptio
     // A face video's take: its points' depth weighed by depthWeight (the take's camera).
     ...(result.camera ? { depthWeight } : {}),
     unseenSliders: result.unseenSliders,
+    // Robust points (core/fast_solver.h): the residual norm per point beyond which a point was down-weighted (rig
+    // units; 0: off, as on a clean take), the point-frames rejected (weight under 0.5) and the frames with any.
+    robust: {
+      on: robust,
+      scale: round(result.robustScale),
+      rejectedPoints: result.rejectedPoints.reduce((a, b) => a + b, 0),
+      rejectedFrames: result.rejectedPoints.filter((v) => v > 0).length,
+    },
     ...(Object.keys(zoneWeights).length ? { zoneWeights } : {}),
     ...(method === 'reference' ? { referenceFrames: result.summary.framesSolved, iterations: result.summary.iterations, referenceExact: o.referenceExact } : {}),
     corrections: keys.length,
