@@ -1,9 +1,13 @@
 #include "core/identity.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/box_qp.h"
+#include "core/realign.h"
+#include "core/targets.h"
 
 namespace glissoir {
 
@@ -65,6 +69,333 @@ double smoothness_for_noise(double noise, double face) {
   if (!(noise > 0.0) || !(face > 0.0)) return 0.0;
   const double level = noise / (kPriorNoiseLevel * face);
   return std::min(kMaxAutoSmoothness, kSmoothPerNoiseLevel * std::max(0.0, level - kSmoothNoiseFloor));
+}
+
+void accumulate_residual(const RigSpace& space, const Eigen::MatrixXd& targets, const std::vector<unsigned char>& valid_all,
+                         int t, const double* sliders, const Eigen::Matrix3d& rot, const Eigen::Vector3d& tr,
+                         const Eigen::VectorXd& delta, Eigen::VectorXd* sum, std::vector<int>* seen,
+                         Eigen::Vector2d* scale_fit) {
+  const int k = space.point_count;
+  const unsigned char* valid = valid_all.data() + static_cast<size_t>(t) * k;
+  Eigen::VectorXd fit(3 * k);
+  evaluate_rig(space, sliders, fit.data());
+  fit += delta;
+  Eigen::Vector3d ybar = Eigen::Vector3d::Zero(), fbar = Eigen::Vector3d::Zero();
+  int count = 0;
+  for (int i = 0; i < k; ++i) {
+    if (!valid[i]) continue;
+    const Eigen::Vector3d y = rot * targets.block<3, 1>(3 * i, t) + tr;
+    sum->segment<3>(3 * i) += y - fit.segment<3>(3 * i);
+    ++(*seen)[i];
+    ybar += y;
+    fbar += fit.segment<3>(3 * i);
+    ++count;
+  }
+  if (!scale_fit || count == 0) return;
+  // The take's one scale: min over c of sum ||c (y - ybar) - (f - fbar)||^2, accumulated over the frames.
+  ybar /= count;
+  fbar /= count;
+  for (int i = 0; i < k; ++i) {
+    if (!valid[i]) continue;
+    const Eigen::Vector3d y = rot * targets.block<3, 1>(3 * i, t) + tr - ybar;
+    scale_fit->x() += y.dot(fit.segment<3>(3 * i) - fbar);
+    scale_fit->y() += y.squaredNorm();
+  }
+}
+
+Status check_identity_options(const IdentityOptions& options, int frames) {
+  if (options.rounds < 0 || options.max_sample_frames < 1 || !(options.envelope_quantile >= 0.0 && options.envelope_quantile < 0.5) ||
+      !(options.smooth_width > 0.0))
+    return Status::Error(StatusCode::kInvalidArgument,
+                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0");
+  const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
+  if (marked && !(options.neutral_first >= 0 && options.neutral_first <= options.neutral_last && options.neutral_last < frames))
+    return Status::Error(StatusCode::kInvalidArgument,
+                         "identity: neutral frames " + std::to_string(options.neutral_first) + "-" +
+                             std::to_string(options.neutral_last) + " are not a range inside the take (frames 0-" +
+                             std::to_string(frames - 1) + ")");
+  return Status::Ok();
+}
+
+namespace {
+
+// The rounds' view of the take: the inputs, the targets (rebuilt by the scale refit) and the probe solver's calls.
+struct Take {
+  const IdentityInputs& in;
+  const Eigen::MatrixXd& targets;  // 3K by P, rebuilt in place by the scale refit
+  int p;                           // frames
+
+  // The camera's viewing direction of frame t in the targets' space (3, unit), or null without a camera (as
+  // Session::depth_axis).
+  const double* depth_axis(int t) const {
+    const Eigen::MatrixXd& axes = *in.depth_axes;
+    if (!in.camera || t < 0 || t >= axes.cols() || axes.col(t).isZero()) return nullptr;
+    return axes.col(t).data();
+  }
+  // The per-coordinate count a frame's depth-weighted energy is spread over: (2 + w) per valid point with a camera.
+  double weighted_coordinates(int valid_points) const {
+    const double w = in.camera ? std::min(1.0, std::max(0.0, in.fast.depth_weight)) : 1.0;
+    return (2.0 + w) * valid_points;
+  }
+};
+
+// Fast solves of the frames (in order, warm-started from each other, no smoothing) with `solver` and the offset
+// delta; fills sliders (N by frames), the mean rig-space residual per point (3K) and, if asked, the scale sums.
+// Returns the realigned energy.
+double solve_sample(const Take& take, FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
+                    Eigen::MatrixXd* sliders, Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit) {
+  const RigSpace& space = *take.in.space;
+  const std::vector<unsigned char>& valid = *take.in.valid;
+  const int k = space.point_count, n = space.slider_count, m = static_cast<int>(frames.size());
+  if (scale_fit) scale_fit->setZero();
+  solver->set_model_offset(delta);
+  sliders->resize(n, m);
+  mean_residual->setZero(3 * k);
+  std::vector<int> seen(k, 0);
+  Eigen::VectorXd s = space.rest_values;
+  double energy = 0.0;
+  for (int c = 0; c < m; ++c) {
+    const int t = frames[c];
+    // The depth-weighted energy (= the realigned one without a camera): what the noise is measured from.
+    energy += solver->solve_frame(take.targets.col(t).data(), valid.data() + static_cast<size_t>(t) * k, nullptr, s.data(),
+                                  1.0, take.depth_axis(t))
+                  .energy_weighted;
+    sliders->col(c) = s;
+    accumulate_residual(space, take.targets, valid, t, s.data(), solver->pose_rotation(), solver->pose_translation(), delta,
+                        mean_residual, &seen, scale_fit);
+  }
+  for (int i = 0; i < k; ++i)
+    if (seen[i] > 0) mean_residual->segment<3>(3 * i) /= seen[i];
+  return energy;
+}
+
+// The tracking noise per coordinate (rig units), from how the residual changes between consecutive frames, solved
+// with `solver` and the offset delta (whatever changes slowly — the identity the model misses — cancels out).
+double tracking_jitter(const Take& take, FastSolver* solver, const Eigen::VectorXd& delta) {
+  // White tracking noise changes from one frame to the next; what the model misses of the actor's face (its
+  // identity, a marker placed off its vertex) changes slowly with the expression. So the frame-to-frame change of
+  // the residual measures the noise alone: for noise sigma per coordinate, E ||r_t+1 - r_t||^2 / 2 per coordinate
+  // is sigma^2 times the share the model cannot absorb, as the residual's own RMS is. Windows of consecutive frames
+  // spread over the take, each solved warm-started from the frame before.
+  constexpr int kWindows = 8, kWindowFrames = 9;
+  const RigSpace& space = *take.in.space;
+  const std::vector<unsigned char>& valid_all = *take.in.valid;
+  const std::vector<int>& valid_count = *take.in.valid_count;
+  const Eigen::MatrixXd& targets = take.targets;
+  const int k = space.point_count, p = take.p;
+  solver->set_model_offset(delta);
+  Eigen::VectorXd s, fit(3 * k), previous(3 * k), current(3 * k);
+  std::vector<unsigned char> previous_valid(k), current_valid(k);
+  double sum = 0.0, coordinates = 0.0;
+  const int windows = std::max(1, std::min(kWindows, p / kWindowFrames));
+  for (int w = 0; w < windows; ++w) {
+    const int first = static_cast<int>((static_cast<long long>(w) * p) / windows);
+    bool have_previous = false;
+    s = space.rest_values;
+    for (int t = first; t < std::min(p, first + kWindowFrames); ++t) {
+      if (valid_count[t] < 3) {
+        have_previous = false;
+        continue;
+      }
+      const unsigned char* valid = valid_all.data() + static_cast<size_t>(t) * k;
+      solver->solve_frame(targets.col(t).data(), valid, nullptr, s.data(), 1.0, take.depth_axis(t));
+      evaluate_rig(space, s.data(), fit.data());
+      fit += delta;
+      const Eigen::Matrix3d rot = solver->pose_rotation();
+      const Eigen::Vector3d tr = solver->pose_translation();
+      for (int i = 0; i < k; ++i) {
+        current_valid[i] = valid[i];
+        if (valid[i]) current.segment<3>(3 * i) = rot * targets.block<3, 1>(3 * i, t) + tr - fit.segment<3>(3 * i);
+      }
+      // With a camera, the change is measured as the solve weighs it (the depth by depth_weight).
+      const double* axis = take.depth_axis(t);
+      const Eigen::Vector3d depth = axis ? Eigen::Vector3d(rot * Eigen::Map<const Eigen::Vector3d>(axis)) : Eigen::Vector3d::Zero();
+      const double drop = axis ? 1.0 - std::min(1.0, std::max(0.0, take.in.fast.depth_weight)) : 0.0;
+      if (have_previous)
+        for (int i = 0; i < k; ++i) {
+          if (!current_valid[i] || !previous_valid[i]) continue;
+          const Eigen::Vector3d change = current.segment<3>(3 * i) - previous.segment<3>(3 * i);
+          sum += change.squaredNorm() - drop * std::pow(depth.dot(change), 2);
+          coordinates += 3.0 - drop;
+        }
+      previous.swap(current);
+      previous_valid.swap(current_valid);
+      have_previous = true;
+    }
+  }
+  return coordinates > 0.0 ? std::sqrt(sum / (2.0 * coordinates)) : 0.0;
+}
+
+double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<double>* scratch) {
+  scratch->resize(static_cast<size_t>(m.cols()));
+  for (Eigen::Index c = 0; c < m.cols(); ++c) (*scratch)[static_cast<size_t>(c)] = m(row, c);
+  const size_t at = std::min(scratch->size() - 1, static_cast<size_t>(q * (scratch->size() - 1) + 0.5));
+  std::nth_element(scratch->begin(), scratch->begin() + static_cast<long>(at), scratch->end());
+  return (*scratch)[at];
+}
+
+}  // namespace
+
+Status estimate_identity(const IdentityInputs& in, const IdentityOptions& options, std::vector<Similarity>* transforms,
+                         Eigen::MatrixXd* targets, IdentityEstimate* out) {
+  const RigSpace& space = *in.space;
+  const std::vector<unsigned char>& valid_all = *in.valid;
+  const std::vector<int>& valid_count = *in.valid_count;
+  const int k = space.point_count, n = space.slider_count, p = static_cast<int>(in.track->cols());
+  Status st = check_identity_options(options, p);
+  if (!st.ok()) return st;
+  const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
+  const Take take{in, *targets, p};
+  IdentityReport rep;
+  // kAuto starts as kResidual and decides after the first identity round (below).
+  const bool automatic = !marked && options.mode == IdentityMode::kAuto;
+  rep.mode = marked || automatic ? IdentityMode::kResidual : options.mode;
+  Eigen::VectorXd identity = Eigen::VectorXd::Zero(3 * k);
+
+  // The sample: frames with >= 3 valid points, evenly spread.
+  std::vector<int> usable;
+  for (int t = 0; t < p; ++t)
+    if (valid_count[t] >= 3) usable.push_back(t);
+  if (usable.empty()) return Status::Error(StatusCode::kInvalidPerformance, "identity: no frame has 3 valid points");
+  std::vector<int> sample;
+  const int size = std::min<int>(static_cast<int>(usable.size()), options.max_sample_frames);
+  for (int c = 0; c < size; ++c) sample.push_back(usable[static_cast<size_t>((static_cast<long long>(c) * usable.size()) / size)]);
+  rep.sample_frames = size;
+
+  // The probe solver: the session's fast settings without smoothing, always with the whole-face pose (the model's).
+  FastSolverOptions fo = in.fast;
+  fo.smoothness = 0.0;
+  fo.realign_every = std::max(1, in.fast.realign_every);
+  if (fo.realign.mode == RealignMode::kZones) fo.realign.mode = RealignMode::kGlobal;
+  FastSolver probe;
+  probe.set_slider_prior(*in.prior);
+  probe.set_model_offset(identity);
+  probe.precompute(space, *in.zones, fo);
+
+  Eigen::MatrixXd sliders;
+  Eigen::VectorXd residual;
+  if (marked) {
+    // The user's neutral frames: their mean shape in rig space, each frame brought onto the model by its rigid pose.
+    for (int pass = 0; pass < 3; ++pass) {
+      Eigen::VectorXd sum = Eigen::VectorXd::Zero(3 * k), model = space.neutral + identity;
+      std::vector<int> seen(k, 0);
+      std::vector<int> all(k);
+      for (int i = 0; i < k; ++i) all[i] = i;
+      for (int t = options.neutral_first; t <= options.neutral_last; ++t) {
+        const unsigned char* valid = valid_all.data() + static_cast<size_t>(t) * k;
+        Similarity pose;
+        SimilarityOptions rigid;
+        rigid.allow_scale = false;
+        if (fit_similarity_subset(targets->col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
+          continue;
+        for (int i = 0; i < k; ++i) {
+          if (!valid[i]) continue;
+          sum.segment<3>(3 * i) += pose.rotation * targets->block<3, 1>(3 * i, t) + pose.translation;
+          ++seen[i];
+        }
+      }
+      for (int i = 0; i < k; ++i)
+        if (seen[i] > 0) identity.segment<3>(3 * i) = sum.segment<3>(3 * i) / seen[i] - space.neutral.segment<3>(3 * i);
+    }
+  }
+
+  const Eigen::MatrixXd smoother = rep.mode == IdentityMode::kSmooth
+                                       ? face_smoother(space.neutral, options.smooth_width * face_size(space.neutral))
+                                       : Eigen::MatrixXd();
+  Eigen::MatrixXd jac(3 * k, n);
+  for (int j = 0; j < n; ++j) jac.col(j) = space.segment_slopes.col(space.segment_of(j, space.rest_values[j]));
+  std::vector<double> scratch;
+  const int rounds = options.rounds;
+  Eigen::Vector2d scale_fit;
+  const double face = face_size(space.neutral);
+  bool decided = false;
+  Eigen::VectorXd before;
+  double previous_step = 0.0, converged_energy = -1.0;
+  for (int round = 0; round < rounds; ++round) {
+    rep.rounds = round + 1;
+    before = identity;
+    const double energy = solve_sample(take, &probe, sample, identity, &sliders, &residual, &scale_fit);
+    if (round == 0) rep.energy_start = energy;
+    // One scale for the take (a per-frame scale would absorb expression): refitted while it still moves by more
+    // than 0.1%, before the identity takes what is left (a uniform scale is also a smooth identity field).
+    const double c = scale_fit.y() > 0.0 ? scale_fit.x() / scale_fit.y() : 1.0;
+    if (std::isfinite(c) && c > 0.5 && c < 2.0 && std::abs(c - 1.0) > 1e-9) {
+      // The sliders take up part of a scale error at each solve, so the refits shrink geometrically: Aitken's
+      // extrapolation of that series (ratio r of successive log-steps) applies its whole sum at once.
+      double step = std::log(c);
+      const double r = previous_step != 0.0 ? step / previous_step : 0.0;
+      previous_step = step;
+      if (r > 0.0 && r < 0.9) step /= 1.0 - r;
+      for (Similarity& tz : *transforms) tz.scale *= std::exp(step);
+      build_actor_targets(*in.track, valid_all, (*transforms)[0], targets);
+      if (std::abs(c - 1.0) > 1e-3) continue;
+    }
+    // kNone: the rig's own neutral, at the take's scale; the others: what no slider explained, on average.
+    if (rep.mode != IdentityMode::kNone) identity += residual;
+    if (automatic && !decided) {
+      // The choice, from the take alone: if what the rig's own face leaves unexplained is below 1% of the face's
+      // radius (about 0.5 mm), the actor is the rig (kNone: no offset); otherwise the actor's face differs and the
+      // lower envelope places it along the sliders (kEnvelope). docs/solver.md gives the figures.
+      decided = true;
+      if (std::sqrt(identity.squaredNorm() / k) < kAutoOffsetThreshold * face) {
+        rep.mode = IdentityMode::kNone;
+        identity.setZero();
+      } else {
+        rep.mode = IdentityMode::kEnvelope;
+      }
+    }
+    if (rep.mode == IdentityMode::kEnvelope) {
+      // Each one-sided slider relaxes at some frame: its low quantile over the take is the actor's face.
+      for (int j = 0; j < n; ++j) {
+        const double rest = space.rest_values[j];
+        double shift = 0.0;
+        if (rest <= space.range_min[j]) shift = row_quantile(sliders, j, options.envelope_quantile, &scratch) - rest;
+        else if (rest >= space.range_max[j]) shift = row_quantile(sliders, j, 1.0 - options.envelope_quantile, &scratch) - rest;
+        identity += shift * jac.col(j);
+      }
+    } else if (rep.mode == IdentityMode::kSmooth) {
+      // Shifts that keep (nearly) every frame's sliders in range: S - m within [min, max].
+      Eigen::VectorXd lo(n), hi(n);
+      for (int j = 0; j < n; ++j) {
+        lo[j] = std::min(0.0, row_quantile(sliders, j, 1.0 - options.envelope_quantile, &scratch) - space.range_max[j]);
+        hi[j] = std::max(0.0, row_quantile(sliders, j, options.envelope_quantile, &scratch) - space.range_min[j]);
+      }
+      identity += jac * smoothest_shift(identity, jac, smoother, lo, hi);
+    }
+    // Converged: the scale and the offset have stopped moving (each round is a solve of the whole sample).
+    const bool scale_settled = std::isfinite(c) && std::abs(c - 1.0) <= kIdentityTolerance;
+    if (scale_settled && std::sqrt((identity - before).squaredNorm() / k) <= kIdentityTolerance * face) {
+      converged_energy = energy;  // nothing moved since this solve: its energy is the final one
+      break;
+    }
+  }
+  rep.energy_end = converged_energy >= 0.0 ? converged_energy
+                                           : solve_sample(take, &probe, sample, identity, &sliders, &residual, nullptr);
+  // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
+  // the tracking noise the solve leaves (per coordinate) and the identity offset, against 0.5% of the face's radius
+  // (about 0.25 mm, half a good tracker's noise). A clean take of the rig's own face needs none, and gets its exact solve.
+  double coordinates = 0.0;
+  for (int t : sample) coordinates += take.weighted_coordinates(valid_count[t]);
+  const double noise = coordinates > 0.0 ? std::sqrt(rep.energy_end / coordinates) : 0.0;
+  const double level = std::max(noise, std::sqrt(identity.squaredNorm() / k)) / (kPriorNoiseLevel * face);
+  out->prior_scale = std::min(1.0, level * level);
+  rep.prior_scale = out->prior_scale;
+  rep.noise = noise;
+  rep.jitter = tracking_jitter(take, &probe, identity);
+  // What the model still cannot explain of this actor (the residual less its white part, the jitter) pushes the
+  // sliders consistently, frame after frame: a slider combination whose full-range move changes the points by less
+  // than that is not measured by this take, only pushed by the mismatch, so the threshold of the observability
+  // prior rises to it (docs/solver.md, "Sliders the map cannot see"). White noise is left to the smoothing.
+  const double mismatch = std::sqrt(std::max(0.0, noise * noise - rep.jitter * rep.jitter));
+  rep.mismatch = mismatch;
+  out->visibility_floor = kVisibilityPerMismatch * mismatch / face;
+  rep.min_visibility = in.min_visibility > 0.0 ? std::max(in.min_visibility, out->visibility_floor) : 0.0;
+  rep.smoothness = out->smoothness = smoothness_for_noise(rep.jitter, face);
+  if (rounds == 0) rep.energy_start = rep.energy_end;
+  rep.offset_rms = std::sqrt(identity.squaredNorm() / k);
+  out->report = rep;
+  out->offset = std::move(identity);
+  return Status::Ok();
 }
 
 }  // namespace glissoir

@@ -24,7 +24,11 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/fast_solver.h"
 #include "core/rig_space.h"
+#include "core/similarity.h"
+#include "core/status.h"
+#include "core/zones.h"
 
 namespace glissoir {
 
@@ -71,7 +75,7 @@ constexpr double kVisibilityPerMismatch = 1.0;
 // Smoothing from the tracking noise (beyond the thesis; SolveOptions::smoothness < 0, the app's and the CLI's
 // default). Noise on the points comes back as jitter on the sliders the map sees least; the temporal prior
 // (fast_solver.h, W_s) removes it but lags fast motion (a blink), so its weight follows the tracking noise
-// (Session::tracking_jitter: the residual's frame-to-frame change), in units of kPriorNoiseLevel x the face's
+// (tracking_jitter in identity.cpp: the residual's frame-to-frame change), in units of kPriorNoiseLevel x the face's
 // radius: none below kSmoothNoiseFloor (a clean take keeps its exact solve), then kSmoothPerNoiseLevel per unit, at
 // most kMaxAutoSmoothness. docs/solver.md ("Smoothing") gives the figures it was chosen on: facecap's take with
 // 0.15-0.7% of the face's width of noise, and the cases where the actor is not the rig.
@@ -89,5 +93,48 @@ Eigen::MatrixXd face_smoother(const Eigen::VectorXd& neutral, double sigma);
 // ridge ||J m||^2 subject to lo <= m <= hi. jac: 3K by N slopes; smoother: K by K (face_smoother).
 Eigen::VectorXd smoothest_shift(const Eigen::VectorXd& delta, const Eigen::MatrixXd& jac, const Eigen::MatrixXd& smoother,
                                 const Eigen::VectorXd& lo, const Eigen::VectorXd& hi);
+
+// What the estimate reads of the session's take, all borrowed for the call (Session::estimate_identity fills it).
+struct IdentityInputs {
+  const RigSpace* space = nullptr;
+  const Zones* zones = nullptr;
+  const Eigen::MatrixXd* track = nullptr;               // 3K by P, the take in track space
+  const std::vector<unsigned char>* valid = nullptr;    // K * P flags (valid[t K + i])
+  const std::vector<int>* valid_count = nullptr;        // P: valid points per frame
+  bool camera = false;                                  // one camera at the track's origin (Session::set_camera)
+  const Eigen::MatrixXd* depth_axes = nullptr;          // 3 by P viewing directions in the targets' space (camera)
+  const Eigen::MatrixXd* prior = nullptr;               // N by N observability prior (observability.h), unscaled
+  FastSolverOptions fast;                               // the session's fast settings (the probe's start from them)
+  double min_visibility = 0.0;                          // SolveOptions::min_visibility
+};
+
+// What the session keeps of the estimate.
+struct IdentityEstimate {
+  Eigen::VectorXd offset;         // 3K: delta, rig units
+  IdentityReport report;
+  double prior_scale = 1.0;       // share of the observability prior the solve applies (= report.prior_scale)
+  double visibility_floor = 0.0;  // the visibility threshold's floor from the take's mismatch, x the face's radius
+  double smoothness = 0.0;        // the automatic smoothness (= report.smoothness)
+};
+
+// The options and the marked neutral frames against a take of `frames` frames; a status naming the bad option.
+Status check_identity_options(const IdentityOptions& options, int frames);
+
+// The estimate (the header's model): the sample solved in rounds by a probe fast solver (no smoothing, the
+// whole-face pose); the take's one scale refitted first (Aitken's extrapolation of the refits), each transform's
+// scale multiplied and `targets` rebuilt (build_actor_targets, from transforms[0]); then the residual, envelope or
+// smooth update of delta, kAuto's decision after the first residual round, until the scale and delta stop moving.
+// Then the noise, the tracking jitter, the mismatch, and what they set (prior scale, visibility floor, smoothness).
+// transforms: the actor neutral's (one per zone, all the take's similarity); targets: 3K by P, built from them.
+Status estimate_identity(const IdentityInputs& in, const IdentityOptions& options, std::vector<Similarity>* transforms,
+                         Eigen::MatrixXd* targets, IdentityEstimate* out);
+
+// Adds frame t's residual in rig space, R Target + t - (f(S) + delta), to sum for each valid point (seen counts
+// them) and, if asked, to the sums whose ratio is the take's scale correction (x: sum y.f, y: sum |y|^2, centred).
+// targets: 3K by P; valid: K * P flags; sliders: N.
+void accumulate_residual(const RigSpace& space, const Eigen::MatrixXd& targets, const std::vector<unsigned char>& valid,
+                         int t, const double* sliders, const Eigen::Matrix3d& rot, const Eigen::Vector3d& tr,
+                         const Eigen::VectorXd& delta, Eigen::VectorXd* sum, std::vector<int>* seen,
+                         Eigen::Vector2d* scale_fit);
 
 }  // namespace glissoir

@@ -135,11 +135,6 @@ const double* Session::depth_axis(int t) const {
   return depth_axes_.col(t).data();
 }
 
-double Session::weighted_coordinates(int valid_points) const {
-  const double w = camera_ ? std::min(1.0, std::max(0.0, options_.depth_weight)) : 1.0;
-  return (2.0 + w) * valid_points;
-}
-
 Status Session::need(bool performance, bool neutral) const {
   if (!has_space_) return Status::Error(StatusCode::kNotReady, "session: no rig space set");
   if (performance && track_.cols() == 0) return Status::Error(StatusCode::kNotReady, "session: no performance set");
@@ -163,7 +158,7 @@ Status Session::estimate_neutral(NeutralMethod method, const NeutralOptions& opt
   set_visibility_floor(0.0);
   auto_smoothness_ = 0.0;
   if (method == NeutralMethod::kActor)
-    build_actor_targets();
+    build_actor_targets(track_, valid_, neutral_.transforms[0], &targets_);
   else
     build_targets(track_, valid_, neutral_.track_neutral, space_.neutral, zones_, neutral_.transforms, &targets_);
   has_neutral_ = true;
@@ -533,8 +528,9 @@ Status Session::refine_neutral(double* shift) {
     std::vector<int> seen(k, 0);
     for (int t = 0; t < p; ++t) {
       if (held_[t]) continue;
-      accumulate_residual(t, curves_.col(t).data(), Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()),
-                          poses_.col(t).tail<3>(), identity_, &residual, &seen, nullptr);
+      accumulate_residual(space_, targets_, valid_, t, curves_.col(t).data(),
+                          Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>(), identity_,
+                          &residual, &seen, nullptr);
     }
     for (int i = 0; i < k; ++i)
       if (seen[i] > 0) residual.segment<3>(3 * i) /= seen[i];
@@ -576,23 +572,6 @@ Status Session::refine_neutral(double* shift) {
   return Status::Ok();
 }
 
-void Session::build_actor_targets() {
-  // Target = s R Track + t: the track carried into rig units by the take's one similarity, nothing subtracted (the
-  // actor's face is in the model: identity_); the per-frame head pose is solved with the sliders.
-  const Similarity& tr = neutral_.transforms[0];
-  const Eigen::Matrix3d sr = tr.scale * tr.rotation;
-  const int k = space_.point_count, p = frame_count();
-  targets_.resize(3 * k, p);
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (int t = 0; t < p; ++t)
-    for (int i = 0; i < k; ++i) {
-      if (valid_[static_cast<size_t>(t) * k + i])
-        targets_.block<3, 1>(3 * i, t) = sr * track_.block<3, 1>(3 * i, t) + tr.translation;
-      else
-        targets_.block<3, 1>(3 * i, t).setConstant(nan);
-    }
-}
-
 void Session::update_actor_neutral() {
   // Reported neutral in track space: T^-1(Neutral_rig + delta), the actor's face as the fit overlay draws it.
   const Similarity inv = neutral_.transforms[0].inverse();
@@ -602,125 +581,6 @@ void Session::update_actor_neutral() {
         inv.scale * inv.rotation * (space_.neutral.segment<3>(3 * i) + identity_.segment<3>(3 * i)) + inv.translation;
 }
 
-void Session::accumulate_residual(int t, const double* sliders, const Eigen::Matrix3d& rot, const Eigen::Vector3d& tr,
-                                  const Eigen::VectorXd& delta, Eigen::VectorXd* sum, std::vector<int>* seen,
-                                  Eigen::Vector2d* scale_fit) const {
-  const int k = space_.point_count;
-  const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
-  Eigen::VectorXd fit(3 * k);
-  evaluate_rig(space_, sliders, fit.data());
-  fit += delta;
-  Eigen::Vector3d ybar = Eigen::Vector3d::Zero(), fbar = Eigen::Vector3d::Zero();
-  int count = 0;
-  for (int i = 0; i < k; ++i) {
-    if (!valid[i]) continue;
-    const Eigen::Vector3d y = rot * targets_.block<3, 1>(3 * i, t) + tr;
-    sum->segment<3>(3 * i) += y - fit.segment<3>(3 * i);
-    ++(*seen)[i];
-    ybar += y;
-    fbar += fit.segment<3>(3 * i);
-    ++count;
-  }
-  if (!scale_fit || count == 0) return;
-  // The take's one scale: min over c of sum ||c (y - ybar) - (f - fbar)||^2, accumulated over the frames.
-  ybar /= count;
-  fbar /= count;
-  for (int i = 0; i < k; ++i) {
-    if (!valid[i]) continue;
-    const Eigen::Vector3d y = rot * targets_.block<3, 1>(3 * i, t) + tr - ybar;
-    scale_fit->x() += y.dot(fit.segment<3>(3 * i) - fbar);
-    scale_fit->y() += y.squaredNorm();
-  }
-}
-
-double Session::solve_sample(FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
-                             Eigen::MatrixXd* sliders, Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit) {
-  const int k = space_.point_count, n = space_.slider_count, m = static_cast<int>(frames.size());
-  if (scale_fit) scale_fit->setZero();
-  solver->set_model_offset(delta);
-  sliders->resize(n, m);
-  mean_residual->setZero(3 * k);
-  std::vector<int> seen(k, 0);
-  Eigen::VectorXd s = space_.rest_values;
-  double energy = 0.0;
-  for (int c = 0; c < m; ++c) {
-    const int t = frames[c];
-    // The depth-weighted energy (= the realigned one without a camera): what the noise is measured from.
-    energy += solver->solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k, nullptr, s.data(),
-                                  1.0, depth_axis(t))
-                  .energy_weighted;
-    sliders->col(c) = s;
-    accumulate_residual(t, s.data(), solver->pose_rotation(), solver->pose_translation(), delta, mean_residual, &seen,
-                        scale_fit);
-  }
-  for (int i = 0; i < k; ++i)
-    if (seen[i] > 0) mean_residual->segment<3>(3 * i) /= seen[i];
-  return energy;
-}
-
-double Session::tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta) {
-  // White tracking noise changes from one frame to the next; what the model misses of the actor's face (its
-  // identity, a marker placed off its vertex) changes slowly with the expression. So the frame-to-frame change of
-  // the residual measures the noise alone: for noise sigma per coordinate, E ||r_t+1 - r_t||^2 / 2 per coordinate
-  // is sigma^2 times the share the model cannot absorb, as the residual's own RMS is. Windows of consecutive frames
-  // spread over the take, each solved warm-started from the frame before.
-  constexpr int kWindows = 8, kWindowFrames = 9;
-  const int k = space_.point_count, p = frame_count();
-  solver->set_model_offset(delta);
-  Eigen::VectorXd s, fit(3 * k), previous(3 * k), current(3 * k);
-  std::vector<unsigned char> previous_valid(k), current_valid(k);
-  double sum = 0.0, coordinates = 0.0;
-  const int windows = std::max(1, std::min(kWindows, p / kWindowFrames));
-  for (int w = 0; w < windows; ++w) {
-    const int first = static_cast<int>((static_cast<long long>(w) * p) / windows);
-    bool have_previous = false;
-    s = space_.rest_values;
-    for (int t = first; t < std::min(p, first + kWindowFrames); ++t) {
-      if (valid_count_[t] < 3) {
-        have_previous = false;
-        continue;
-      }
-      const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
-      solver->solve_frame(targets_.col(t).data(), valid, nullptr, s.data(), 1.0, depth_axis(t));
-      evaluate_rig(space_, s.data(), fit.data());
-      fit += delta;
-      const Eigen::Matrix3d rot = solver->pose_rotation();
-      const Eigen::Vector3d tr = solver->pose_translation();
-      for (int i = 0; i < k; ++i) {
-        current_valid[i] = valid[i];
-        if (valid[i]) current.segment<3>(3 * i) = rot * targets_.block<3, 1>(3 * i, t) + tr - fit.segment<3>(3 * i);
-      }
-      // With a camera, the change is measured as the solve weighs it (the depth by depth_weight).
-      const double* axis = depth_axis(t);
-      const Eigen::Vector3d depth = axis ? Eigen::Vector3d(rot * Eigen::Map<const Eigen::Vector3d>(axis)) : Eigen::Vector3d::Zero();
-      const double drop = axis ? 1.0 - std::min(1.0, std::max(0.0, options_.depth_weight)) : 0.0;
-      if (have_previous)
-        for (int i = 0; i < k; ++i) {
-          if (!current_valid[i] || !previous_valid[i]) continue;
-          const Eigen::Vector3d change = current.segment<3>(3 * i) - previous.segment<3>(3 * i);
-          sum += change.squaredNorm() - drop * std::pow(depth.dot(change), 2);
-          coordinates += 3.0 - drop;
-        }
-      previous.swap(current);
-      previous_valid.swap(current_valid);
-      have_previous = true;
-    }
-  }
-  return coordinates > 0.0 ? std::sqrt(sum / (2.0 * coordinates)) : 0.0;
-}
-
-namespace {
-
-double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<double>* scratch) {
-  scratch->resize(static_cast<size_t>(m.cols()));
-  for (Eigen::Index c = 0; c < m.cols(); ++c) (*scratch)[static_cast<size_t>(c)] = m(row, c);
-  const size_t at = std::min(scratch->size() - 1, static_cast<size_t>(q * (scratch->size() - 1) + 0.5));
-  std::nth_element(scratch->begin(), scratch->begin() + static_cast<long>(at), scratch->end());
-  return (*scratch)[at];
-}
-
-}  // namespace
-
 Status Session::estimate_identity(const IdentityOptions& options, IdentityReport* report) {
   Status st = need(true, true);
   if (!st.ok()) return st;
@@ -729,168 +589,32 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
     return Status::Error(StatusCode::kInvalidArgument,
                          std::string("identity: needs the neutral \"actor\" (the thesis' neutral \"") +
                              neutral_method_name(neutral_method_) + "\" already carries the actor's face in Neutral_track)");
-  if (options.rounds < 0 || options.max_sample_frames < 1 || !(options.envelope_quantile >= 0.0 && options.envelope_quantile < 0.5) ||
-      !(options.smooth_width > 0.0))
-    return Status::Error(StatusCode::kInvalidArgument,
-                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0");
-  const int k = space_.point_count, n = space_.slider_count, p = frame_count();
-  const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
-  if (marked && !(options.neutral_first >= 0 && options.neutral_first <= options.neutral_last && options.neutral_last < p))
-    return Status::Error(StatusCode::kInvalidArgument,
-                         "identity: neutral frames " + std::to_string(options.neutral_first) + "-" +
-                             std::to_string(options.neutral_last) + " are not a range inside the take (frames 0-" +
-                             std::to_string(p - 1) + ")");
-  IdentityReport rep;
-  // kAuto starts as kResidual and decides after the first identity round (below).
-  const bool automatic = !marked && options.mode == IdentityMode::kAuto;
-  rep.mode = marked || automatic ? IdentityMode::kResidual : options.mode;
+  st = check_identity_options(options, frame_count());
+  if (!st.ok()) return st;
   prior_scale_ = 1.0;
   set_visibility_floor(0.0);
-  identity_.setZero(3 * k);
-
-  // The sample: frames with >= 3 valid points, evenly spread.
-  std::vector<int> usable;
-  for (int t = 0; t < p; ++t)
-    if (valid_count_[t] >= 3) usable.push_back(t);
-  if (usable.empty()) return Status::Error(StatusCode::kInvalidPerformance, "identity: no frame has 3 valid points");
-  std::vector<int> sample;
-  const int size = std::min<int>(static_cast<int>(usable.size()), options.max_sample_frames);
-  for (int c = 0; c < size; ++c) sample.push_back(usable[static_cast<size_t>((static_cast<long long>(c) * usable.size()) / size)]);
-  rep.sample_frames = size;
-
-  // The probe solver: the session's fast settings without smoothing, always with the whole-face pose (the model's).
-  FastSolverOptions fo = fast_solver_options();
-  fo.smoothness = 0.0;
-  fo.realign_every = std::max(1, options_.realign_every);
-  if (fo.realign.mode == RealignMode::kZones) fo.realign.mode = RealignMode::kGlobal;
-  FastSolver probe;
-  probe.set_slider_prior(observability().prior);
-  probe.set_model_offset(identity_);
-  probe.precompute(space_, zones_, fo);
-
-  Eigen::MatrixXd sliders;
-  Eigen::VectorXd residual;
-  if (marked) {
-    // The user's neutral frames: their mean shape in rig space, each frame brought onto the model by its rigid pose.
-    for (int pass = 0; pass < 3; ++pass) {
-      Eigen::VectorXd sum = Eigen::VectorXd::Zero(3 * k), model = space_.neutral + identity_;
-      std::vector<int> seen(k, 0);
-      std::vector<int> all(k);
-      for (int i = 0; i < k; ++i) all[i] = i;
-      for (int t = options.neutral_first; t <= options.neutral_last; ++t) {
-        const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
-        Similarity pose;
-        SimilarityOptions rigid;
-        rigid.allow_scale = false;
-        if (fit_similarity_subset(targets_.col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
-          continue;
-        for (int i = 0; i < k; ++i) {
-          if (!valid[i]) continue;
-          sum.segment<3>(3 * i) += pose.rotation * targets_.block<3, 1>(3 * i, t) + pose.translation;
-          ++seen[i];
-        }
-      }
-      for (int i = 0; i < k; ++i)
-        if (seen[i] > 0) identity_.segment<3>(3 * i) = sum.segment<3>(3 * i) / seen[i] - space_.neutral.segment<3>(3 * i);
-    }
-  }
-
-  const Eigen::MatrixXd smoother = rep.mode == IdentityMode::kSmooth
-                                       ? face_smoother(space_.neutral, options.smooth_width * face_size(space_.neutral))
-                                       : Eigen::MatrixXd();
-  Eigen::MatrixXd jac(3 * k, n);
-  for (int j = 0; j < n; ++j) jac.col(j) = space_.segment_slopes.col(space_.segment_of(j, space_.rest_values[j]));
-  std::vector<double> scratch;
-  const int rounds = options.rounds;
-  Eigen::Vector2d scale_fit;
-  const double face = face_size(space_.neutral);
-  bool decided = false;
-  Eigen::VectorXd before;
-  double previous_step = 0.0, converged_energy = -1.0;
-  for (int round = 0; round < rounds; ++round) {
-    rep.rounds = round + 1;
-    before = identity_;
-    const double energy = solve_sample(&probe, sample, identity_, &sliders, &residual, &scale_fit);
-    if (round == 0) rep.energy_start = energy;
-    // One scale for the take (a per-frame scale would absorb expression): refitted while it still moves by more
-    // than 0.1%, before the identity takes what is left (a uniform scale is also a smooth identity field).
-    const double c = scale_fit.y() > 0.0 ? scale_fit.x() / scale_fit.y() : 1.0;
-    if (std::isfinite(c) && c > 0.5 && c < 2.0 && std::abs(c - 1.0) > 1e-9) {
-      // The sliders take up part of a scale error at each solve, so the refits shrink geometrically: Aitken's
-      // extrapolation of that series (ratio r of successive log-steps) applies its whole sum at once.
-      double step = std::log(c);
-      const double r = previous_step != 0.0 ? step / previous_step : 0.0;
-      previous_step = step;
-      if (r > 0.0 && r < 0.9) step /= 1.0 - r;
-      for (Similarity& tz : neutral_.transforms) tz.scale *= std::exp(step);
-      build_actor_targets();
-      if (std::abs(c - 1.0) > 1e-3) continue;
-    }
-    // kNone: the rig's own neutral, at the take's scale; the others: what no slider explained, on average.
-    if (rep.mode != IdentityMode::kNone) identity_ += residual;
-    if (automatic && !decided) {
-      // The choice, from the take alone: if what the rig's own face leaves unexplained is below 1% of the face's
-      // radius (about 0.5 mm), the actor is the rig (kNone: no offset); otherwise the actor's face differs and the
-      // lower envelope places it along the sliders (kEnvelope). docs/solver.md gives the figures.
-      decided = true;
-      if (std::sqrt(identity_.squaredNorm() / k) < kAutoOffsetThreshold * face) {
-        rep.mode = IdentityMode::kNone;
-        identity_.setZero();
-      } else {
-        rep.mode = IdentityMode::kEnvelope;
-      }
-    }
-    if (rep.mode == IdentityMode::kEnvelope) {
-      // Each one-sided slider relaxes at some frame: its low quantile over the take is the actor's face.
-      for (int j = 0; j < n; ++j) {
-        const double rest = space_.rest_values[j];
-        double shift = 0.0;
-        if (rest <= space_.range_min[j]) shift = row_quantile(sliders, j, options.envelope_quantile, &scratch) - rest;
-        else if (rest >= space_.range_max[j]) shift = row_quantile(sliders, j, 1.0 - options.envelope_quantile, &scratch) - rest;
-        identity_ += shift * jac.col(j);
-      }
-    } else if (rep.mode == IdentityMode::kSmooth) {
-      // Shifts that keep (nearly) every frame's sliders in range: S - m within [min, max].
-      Eigen::VectorXd lo(n), hi(n);
-      for (int j = 0; j < n; ++j) {
-        lo[j] = std::min(0.0, row_quantile(sliders, j, 1.0 - options.envelope_quantile, &scratch) - space_.range_max[j]);
-        hi[j] = std::max(0.0, row_quantile(sliders, j, options.envelope_quantile, &scratch) - space_.range_min[j]);
-      }
-      identity_ += jac * smoothest_shift(identity_, jac, smoother, lo, hi);
-    }
-    // Converged: the scale and the offset have stopped moving (each round is a solve of the whole sample).
-    const bool scale_settled = std::isfinite(c) && std::abs(c - 1.0) <= kIdentityTolerance;
-    if (scale_settled && std::sqrt((identity_ - before).squaredNorm() / k) <= kIdentityTolerance * face) {
-      converged_energy = energy;  // nothing moved since this solve: its energy is the final one
-      break;
-    }
-  }
-  rep.energy_end = converged_energy >= 0.0 ? converged_energy
-                                           : solve_sample(&probe, sample, identity_, &sliders, &residual, nullptr);
-  // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
-  // the tracking noise the solve leaves (per coordinate) and the identity offset, against 0.5% of the face's radius
-  // (about 0.25 mm, half a good tracker's noise). A clean take of the rig's own face needs none, and gets its exact solve.
-  double coordinates = 0.0;
-  for (int t : sample) coordinates += weighted_coordinates(valid_count_[t]);
-  const double noise = coordinates > 0.0 ? std::sqrt(rep.energy_end / coordinates) : 0.0;
-  const double level = std::max(noise, std::sqrt(identity_.squaredNorm() / k)) / (kPriorNoiseLevel * face);
-  prior_scale_ = std::min(1.0, level * level);
-  rep.prior_scale = prior_scale_;
-  rep.noise = noise;
-  rep.jitter = tracking_jitter(&probe, identity_);
-  // What the model still cannot explain of this actor (the residual less its white part, the jitter) pushes the
-  // sliders consistently, frame after frame: a slider combination whose full-range move changes the points by less
-  // than that is not measured by this take, only pushed by the mismatch, so the threshold of the observability
-  // prior rises to it (docs/solver.md, "Sliders the map cannot see"). White noise is left to the smoothing.
-  const double mismatch = std::sqrt(std::max(0.0, noise * noise - rep.jitter * rep.jitter));
-  rep.mismatch = mismatch;
-  set_visibility_floor(kVisibilityPerMismatch * mismatch / face);
-  rep.min_visibility = options_.min_visibility > 0.0 ? std::max(options_.min_visibility, visibility_floor_) : 0.0;
-  rep.smoothness = auto_smoothness_ = smoothness_for_noise(rep.jitter, face);
-  if (rounds == 0) rep.energy_start = rep.energy_end;
-  rep.offset_rms = std::sqrt(identity_.squaredNorm() / k);
-  identity_report_ = rep;
-  if (report) *report = rep;
+  identity_.setZero(3 * space_.point_count);
+  IdentityInputs in;
+  in.space = &space_;
+  in.zones = &zones_;
+  in.track = &track_;
+  in.valid = &valid_;
+  in.valid_count = &valid_count_;
+  in.camera = camera_;
+  in.depth_axes = &depth_axes_;
+  in.prior = &observability().prior;  // without the floor of an earlier estimate (reset above)
+  in.fast = fast_solver_options();
+  in.min_visibility = options_.min_visibility;
+  IdentityEstimate est;
+  // The scale refit rebuilds the targets as it goes (the neutral's transforms carry the take's one scale).
+  st = glissoir::estimate_identity(in, options, &neutral_.transforms, &targets_, &est);
+  if (!st.ok()) return st;
+  identity_ = std::move(est.offset);
+  prior_scale_ = est.prior_scale;
+  set_visibility_floor(est.visibility_floor);
+  auto_smoothness_ = est.smoothness;
+  identity_report_ = est.report;
+  if (report) *report = est.report;
   update_actor_neutral();
   std::fill(solved_.begin(), solved_.end(), 0);
   std::fill(held_.begin(), held_.end(), 0);

@@ -168,28 +168,12 @@ class Session {
   void solve_fast_frame(int t, const double* anchor, double anchor_weight);
   void prepare_fast();
   FastSolverOptions fast_solver_options() const;
-  // Adds frame t's residual in rig space, R Target + t - (f(S) + delta), to sum for each valid point (seen counts
-  // them) and, if asked, to the sums whose ratio is the take's scale correction.
-  void accumulate_residual(int t, const double* sliders, const Eigen::Matrix3d& rot, const Eigen::Vector3d& tr,
-                           const Eigen::VectorXd& delta, Eigen::VectorXd* sum, std::vector<int>* seen,
-                           Eigen::Vector2d* scale_fit) const;
-  // Fast solves of the frames (in order, warm-started from each other, no smoothing) with `solver` and the offset
-  // delta; fills sliders (N by frames), the mean rig-space residual per point (3K) and, if asked, the scale sums.
-  // Returns the realigned energy.
-  double solve_sample(FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
-                      Eigen::MatrixXd* sliders, Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit);
-  // The tracking noise per coordinate (rig units), from how the residual changes between consecutive frames, solved
-  // with `solver` and the offset delta (whatever changes slowly — the identity the model misses — cancels out).
-  double tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta);
   void update_actor_neutral();
   // The camera's viewing direction of frame t in the targets' space (3, unit), or null without a camera.
   const double* depth_axis(int t) const;
   void build_depth_axes();
-  // The per-coordinate count a frame's depth-weighted energy is spread over: (2 + w) per valid point with a camera.
-  double weighted_coordinates(int valid_points) const;
   // A new solve, neutral or identity starts from the untaught delta: puts the base's delta back and forgets the base.
   void drop_teaching();
-  void build_actor_targets();
 
   RigSpace space_;
   double auto_smoothness_ = 0.0;        // set by estimate_identity, reset by estimate_neutral

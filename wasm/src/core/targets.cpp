@@ -25,4 +25,20 @@ void build_targets(const Eigen::MatrixXd& track, const std::vector<unsigned char
   }
 }
 
+void build_actor_targets(const Eigen::MatrixXd& track, const std::vector<unsigned char>& valid,
+                         const Similarity& transform, Eigen::MatrixXd* targets) {
+  const Similarity& tr = transform;
+  const Eigen::Matrix3d sr = tr.scale * tr.rotation;
+  const int k = static_cast<int>(track.rows() / 3), p = static_cast<int>(track.cols());
+  targets->resize(3 * k, p);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int t = 0; t < p; ++t)
+    for (int i = 0; i < k; ++i) {
+      if (valid[static_cast<size_t>(t) * k + i])
+        targets->block<3, 1>(3 * i, t) = sr * track.block<3, 1>(3 * i, t) + tr.translation;
+      else
+        targets->block<3, 1>(3 * i, t).setConstant(nan);
+    }
+}
+
 }  // namespace glissoir

@@ -16,4 +16,10 @@ void build_targets(const Eigen::MatrixXd& track, const std::vector<unsigned char
                    const Eigen::VectorXd& track_neutral, const Eigen::VectorXd& rig_neutral, const Zones& zones,
                    const std::vector<Similarity>& transforms, Eigen::MatrixXd* targets);
 
+// The actor neutral's targets (neutral kActor, identity.h): Target = s R Track + t, the track carried into rig units
+// by the take's one similarity, nothing subtracted (the actor's face is in the model: the identity offset); the
+// per-frame head pose is solved with the sliders. track, targets: 3K by P; valid: K*P flags.
+void build_actor_targets(const Eigen::MatrixXd& track, const std::vector<unsigned char>& valid,
+                         const Similarity& transform, Eigen::MatrixXd* targets);
+
 }  // namespace glissoir
