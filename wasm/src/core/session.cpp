@@ -258,7 +258,7 @@ Status Session::solve_range(int first, int count) {
       solved_[t] = 1;
       continue;
     }
-    solve_fast_frame(t, has_previous && smoothness() > 0.0 ? curves_.col(t - 1).data() : nullptr, 1.0);
+    solve_fast_frame(t, causal_anchor(t, solved_, smoothness(), [this](int u) { return curves_.col(u).data(); }), 1.0);
   }
   return Status::Ok();
 }
@@ -347,11 +347,10 @@ Status Session::resolve_range(int first, int count) {
       frame_energy_.col(t).setZero();
       continue;
     }
-    const bool has_previous = t > 0 && solved_[t - 1];
     // Its own earlier pose too (the base solve's): with the sliders, most of the answer already.
     if (poses_.col(t).head<9>().squaredNorm() > 0.0)
       fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
-    solve_fast_frame(t, has_previous && smoothness() > 0.0 ? neighbour_sliders(t - 1) : nullptr, 1.0);
+    solve_fast_frame(t, causal_anchor(t, solved_, smoothness(), [this](int u) { return neighbour_sliders(u); }), 1.0);
   }
   fast_.set_iteration_cap(0);
   return Status::Ok();
@@ -469,34 +468,17 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
     return Status::Error(StatusCode::kInvalidArgument, "smooth sweep: relaxation must be in (0, 2)");
   if (smoothness() <= 0.0) return Status::Ok();  // nothing couples the frames
   prepare_fast();  // after teach, the model changed and a re-solve may start with the sweeps
-  const int p = frame_count();
-  anchor_.resize(space_.slider_count);
   fast_.set_iteration_cap(taught_ ? kResolveIterations : 0);
-  for (int c = 0; c < count; ++c) {
-    const int t = backward ? first + count - 1 - c : first + c;
-    if (held_[t]) continue;
-    // The frame's share of W sum ||S_t - S_t-1||^2: m ||S_t - mean of its m neighbours||^2 (fast_solver.h).
-    anchor_.setZero();
-    int m = 0;
-    for (const int u : {t - 1, t + 1}) {
-      if (u < 0 || u >= p || !solved_[u] || held_[u]) continue;
-      anchor_ += Eigen::Map<const Eigen::VectorXd>(neighbour_sliders(u), space_.slider_count);
-      ++m;
-    }
-    if (m == 0) continue;
-    anchor_ /= m;
-    before_sweep_ = curves_.col(t);
-    // Warm-started from its own solution: its sliders and, in a re-solve after teach, its own pose too (the solve
-    // this sweep refines found it; the pose of the frame solved just before is a frame away from it).
-    if (has_base_ && poses_.col(t).head<9>().squaredNorm() > 0.0)
-      fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
-    solve_fast_frame(t, anchor_.data(), m);
-    if (relaxation != 1.0) {
-      // Projected over-relaxation: S <- clamp(S_old + omega (S_gs - S_old)).
-      for (int j = 0; j < space_.slider_count; ++j)
-        curves_(j, t) = space_.clamp(j, before_sweep_[j] + relaxation * (curves_(j, t) - before_sweep_[j]));
-    }
-  }
+  // Block Gauss-Seidel with projected over-relaxation (temporal.h, T4-T5).
+  sweep_.run(space_, solved_, held_, first, count, backward, relaxation, [this](int u) { return neighbour_sliders(u); },
+             [this](int t, const double* anchor, double anchor_weight) {
+               // Warm-started from its own solution: its sliders and, in a re-solve after teach, its own pose too
+               // (the solve this sweep refines found it; the pose of the frame solved just before is a frame away).
+               if (has_base_ && poses_.col(t).head<9>().squaredNorm() > 0.0)
+                 fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
+               solve_fast_frame(t, anchor, anchor_weight);
+             },
+             &curves_);
   fast_.set_iteration_cap(0);
   return Status::Ok();
 }

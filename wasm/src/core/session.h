@@ -19,6 +19,7 @@
 #include "core/status.h"
 #include "core/targets.h"
 #include "core/teach.h"
+#include "core/temporal.h"
 #include "core/zones.h"
 
 namespace glissoir {
@@ -79,7 +80,7 @@ class Session {
   Status solve_range(int first, int count);
   // Two-sided smoothing (beyond the thesis; fast method, smoothness > 0, after solve_range has solved the range):
   // re-solves frames [first, first + count), in order or backward, each against the mean of both its neighbours
-  // (fast_solver.h) — a block Gauss-Seidel sweep over the whole take's problem — so the curves stop lagging behind
+  // (temporal.h, T4) — a block Gauss-Seidel sweep over the whole take's problem — so the curves stop lagging behind
   // the motion the way the causal first pass makes them. relaxation > 1 over-relaxes each frame's move (projected
   // onto the sliders' ranges); the energies and pose kept are those of the plain solve, so end with a sweep at 1.
   // A no-op without smoothness.
@@ -204,8 +205,7 @@ class Session {
   SolveOptions options_;
   FastSolver fast_;
   bool fast_ready_ = false;
-  Eigen::VectorXd anchor_;               // N: a smooth sweep's mean of neighbours
-  Eigen::VectorXd before_sweep_;         // N: a frame's sliders before its sweep solve
+  SmoothingSweep sweep_;                 // smooth_sweep's (temporal.h)
   ReferenceSolver reference_;
   int reference_first_ = 0, reference_count_ = 0;
   Eigen::MatrixXd reference_targets_;
