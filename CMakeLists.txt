@@ -30,6 +30,8 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+# Every .cpp of the core, one per algorithm: a new file joins the core library (native and WASM) and the
+# EIGEN_RUNTIME_NO_MALLOC binary below without being listed.
 file(GLOB GLISSOIR_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/wasm/src/core/*.cpp)
 add_library(glissoir_core STATIC ${GLISSOIR_CORE_SOURCES} ${CMAKE_SOURCE_DIR}/wasm/src/api/glissoir_api.cpp)
 target_include_directories(glissoir_core PUBLIC ${CMAKE_SOURCE_DIR}/wasm/src)
