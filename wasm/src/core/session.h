@@ -19,6 +19,7 @@
 #include "core/status.h"
 #include "core/targets.h"
 #include "core/teach.h"
+#include "core/temporal.h"
 #include "core/zones.h"
 
 namespace glissoir {
@@ -93,7 +94,7 @@ class Session {
   Status solve_range(int first, int count);
   // Two-sided smoothing (beyond the thesis; fast method, smoothness > 0, after solve_range has solved the range):
   // re-solves frames [first, first + count), in order or backward, each against the mean of both its neighbours
-  // (fast_solver.h) — a block Gauss-Seidel sweep over the whole take's problem — so the curves stop lagging behind
+  // (temporal.h, T4) — a block Gauss-Seidel sweep over the whole take's problem — so the curves stop lagging behind
   // the motion the way the causal first pass makes them. relaxation > 1 over-relaxes each frame's move (projected
   // onto the sliders' ranges); the energies and pose kept are those of the plain solve, so end with a sweep at 1.
   // A no-op without smoothness.
@@ -183,28 +184,12 @@ class Session {
   void solve_fast_frame(int t, const double* anchor, double anchor_weight);
   void prepare_fast();
   FastSolverOptions fast_solver_options() const;
-  // Adds frame t's residual in rig space, R Target + t - (f(S) + delta), to sum for each valid point (seen counts
-  // them) and, if asked, to the sums whose ratio is the take's scale correction.
-  void accumulate_residual(int t, const double* sliders, const Eigen::Matrix3d& rot, const Eigen::Vector3d& tr,
-                           const Eigen::VectorXd& delta, Eigen::VectorXd* sum, std::vector<int>* seen,
-                           Eigen::Vector2d* scale_fit) const;
-  // Fast solves of the frames (in order, warm-started from each other, no smoothing) with `solver` and the offset
-  // delta; fills sliders (N by frames), the mean rig-space residual per point (3K) and, if asked, the scale sums.
-  // Returns the realigned energy.
-  double solve_sample(FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
-                      Eigen::MatrixXd* sliders, Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit);
-  // The tracking noise per coordinate (rig units), from how the residual changes between consecutive frames, solved
-  // with `solver` and the offset delta (whatever changes slowly — the identity the model misses — cancels out).
-  double tracking_jitter(FastSolver* solver, const Eigen::VectorXd& delta);
   void update_actor_neutral();
   // The camera's viewing direction of frame t in the targets' space (3, unit), or null without a camera.
   const double* depth_axis(int t) const;
   void build_depth_axes();
-  // The per-coordinate count a frame's depth-weighted energy is spread over: (2 + w) per valid point with a camera.
-  double weighted_coordinates(int valid_points) const;
   // A new solve, neutral or identity starts from the untaught delta: puts the base's delta back and forgets the base.
   void drop_teaching();
-  void build_actor_targets();
 
   RigSpace space_;
   double auto_smoothness_ = 0.0;        // set by estimate_identity, reset by estimate_neutral
@@ -236,8 +221,7 @@ class Session {
   SolveOptions options_;
   FastSolver fast_;
   bool fast_ready_ = false;
-  Eigen::VectorXd anchor_;               // N: a smooth sweep's mean of neighbours
-  Eigen::VectorXd before_sweep_;         // N: a frame's sliders before its sweep solve
+  SmoothingSweep sweep_;                 // smooth_sweep's (temporal.h)
   ReferenceSolver reference_;
   int reference_first_ = 0, reference_count_ = 0;
   Eigen::MatrixXd reference_targets_;
