@@ -374,10 +374,13 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
   // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
   // the tracking noise the solve leaves (per coordinate) and the identity offset, against 0.5% of the face's radius
   // (about 0.25 mm, half a good tracker's noise). A clean take of the rig's own face needs none, and gets its exact solve.
+  // With neutral frames marked the offset is measured, not guessed: only the noise counts, so another actor's clean
+  // take with its neutral marked solves as freely as the rig's own face (issue 28: 0.028 -> 0.020 MAE).
   double coordinates = 0.0;
   for (int t : sample) coordinates += take.weighted_coordinates(valid_count[t]);
   const double noise = coordinates > 0.0 ? std::sqrt(rep.energy_end / coordinates) : 0.0;
-  const double level = std::max(noise, std::sqrt(identity.squaredNorm() / k)) / (kPriorNoiseLevel * face);
+  const double guessed = marked ? 0.0 : std::sqrt(identity.squaredNorm() / k);
+  const double level = std::max(noise, guessed) / (kPriorNoiseLevel * face);
   out->prior_scale = std::min(1.0, level * level);
   rep.prior_scale = out->prior_scale;
   rep.noise = noise;

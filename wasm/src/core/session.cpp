@@ -205,8 +205,13 @@ const Observability& Session::observability() {
 
 double Session::robust_scale() const {
   if (!options_.robust || options_.method != SolveMethod::kFast || neutral_method_ != NeutralMethod::kActor) return 0.0;
-  const double sigma = identity_report_.jitter;
-  if (!(sigma >= kSmoothNoiseFloor * kPriorNoiseLevel * face_size(space_.neutral))) return 0.0;
+  // On when the take has tracking noise (its white part, the jitter); the scale is the whole residual the model
+  // leaves, the jitter and the mismatch together: what the model misses of another actor on another rig (a brow the
+  // rig cannot shape as she does) is no glitch, and a scale from the jitter alone rejected it (the 97-point take on
+  // Rocketbox: browInnerUp_L r 0.95 -> 0.15).
+  const double jitter = identity_report_.jitter;
+  if (!(jitter >= kSmoothNoiseFloor * kPriorNoiseLevel * face_size(space_.neutral))) return 0.0;
+  const double sigma = std::max(jitter, identity_report_.noise);
   return kRobustScalePerNoise * std::sqrt(3.0) * sigma;
 }
 
