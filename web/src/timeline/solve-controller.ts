@@ -314,4 +314,35 @@ export function startCorrectionSync(): void {
   performanceStore.subscribe((state, previous) => {
     if (currentPerformance(state) !== currentPerformance(previous)) session = null;
   });
+  // So does a new rig, and with it the curves and the keys: they are the old rig's sliders (issue 31 item 1).
+  let rigShown = loadedRig(appStore.getState().rig);
+  appStore.subscribe((state, previous) => {
+    if (state.rig === previous.rig) return;
+    const rig = loadedRig(state.rig);
+    if (!rig || rig === rigShown) return;  // loading, refused, or the rig on screen kept (a declined replacement)
+    const had = rigShown;
+    rigShown = rig;
+    if (had) forgetRigWork();
+  });
+}
+
+function loadedRig(status: ReturnType<typeof appStore.getState>['rig']): object | null {
+  return status.state === 'loaded' ? status.rig : null;
+}
+
+/**
+ * Another rig landed: the solve, its curves and the correction keys are the old rig's (its slider names), so they go,
+ * like a new take's (timeline-store setTake, timeline-controller): the session first, so that no reply or sync in
+ * flight brings them back, then the curves (the solve is not done: the workflow bar offers Solve), then the keys.
+ * Inside a replacement (project-controller replace()) this is part of its one undoable edit, which restores them.
+ */
+function forgetRigWork(): void {
+  session = null;
+  abort?.abort();
+  teachAbort?.abort();
+  const timeline = timelineStore.getState();
+  if (timeline.solved || timeline.curves || timeline.solve.state !== 'idle') {
+    timelineStore.setState({ solved: null, curves: null, residuals: null, correctionMask: null, solve: timeline.solve.state === 'running' ? timeline.solve : { state: 'idle' } });
+  }
+  correctionsStore.getState().reset();
 }
