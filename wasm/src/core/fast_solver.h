@@ -11,8 +11,8 @@
 // Options:
 //  - smoothness W_s: + W_s * g * sum_t ||S_t - S_{t-1}||^2 over the take. A frame's own share is
 //    W_s * g * m * ||S_t - a||^2 up to a constant, with a the mean of its m solved neighbours (the "anchor"): in
-//    the first pass only the frame before (m = 1, causal, which lags behind fast motion); Session::smooth_sweep (temporal.h)
-//    then re-solves frames against both neighbours (m = 2), block Gauss-Seidel on the whole take's problem;
+//    the first pass only the frame before (m = 1, causal, which lags behind fast motion); Session::smooth_sweep
+//    (temporal.h) then re-solves frames against both neighbours (m = 2), block Gauss-Seidel on the whole take;
 //  - sparsity W_l: + W_l * g * sum_j |S_j - rest_j| (L1; linear inside a segment, since no segment straddles the
 //    rest value, which is a state);
 //    with g = mean diagonal of G (the average squared slope), so both weights are dimensionless;
