@@ -291,6 +291,35 @@ int gl_session_set_robust(gl_session* s, int on) {
 
 double gl_session_robust_scale(const gl_session* s) { return s->session.robust_scale(); }
 
+int gl_session_set_temporal(gl_session* s, int model) {
+  if (model != 0 && model != 1)
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
+                                   "temporal: the model must be 0 (global) or 1 (directional) (got " + std::to_string(model) + ")"));
+  glissoir::SolveOptions o = s->session.solve_options();
+  o.temporal = model == 1 ? glissoir::TemporalModel::kDirectional : glissoir::TemporalModel::kGlobal;
+  return report(s, s->session.set_solve_options(o));
+}
+
+int gl_session_smooth_take(gl_session* s) { return report(s, s->session.smooth_take()); }
+
+int gl_session_temporal_model(const gl_session* s, double* out) {
+  if (!out) return refuse(s, StatusCode::kInvalidArgument, "temporal model: out is null");
+  const glissoir::DirectionalModel& m = s->session.directional_model();
+  std::fill(out, out + 5, 0.0);
+  const int n = static_cast<int>(m.process.size());
+  if (n > 0) {
+    std::vector<double> reach(n);
+    for (int k = 0; k < n; ++k) reach[k] = m.reach(k);
+    std::sort(reach.begin(), reach.end());
+    out[0] = 1.0;
+    out[1] = n;
+    out[2] = reach.front();
+    out[3] = reach[n / 2];
+    out[4] = reach.back();
+  }
+  return report(s, Status::Ok());
+}
+
 int gl_session_rejected_points(const gl_session* s, int* out) {
   Status st = nonnull("rejected points", {{"out", out}});
   if (st.ok()) st = ready(s, "rejected points");

@@ -108,6 +108,15 @@ int gl_session_set_camera(gl_session* s, int present, double depth_weight);
 // actor neutral down-weights each point far off its fit beyond the take's measured tracking noise (IRLS); 0: least
 // squares on every point, the thesis'.
 int gl_session_set_robust(gl_session* s, int on);
+// How the smoothness weighs the change between frames (core/temporal.h): 0 one weight for every slider (global),
+// 1 per direction, measured from the take (directional: the first pass solves each frame alone, then
+// gl_session_smooth_take fits the model and smooths, then the sweeps).
+int gl_session_set_temporal(gl_session* s, int model);
+// The directional model's step, after the whole take's first pass and before the sweeps (a no-op otherwise).
+int gl_session_smooth_take(gl_session* s);
+// The model the last smooth_take fitted: out[0] 1 if the directional model applies, out[1] its directions, then
+// the smoothing reach in frames of its least, median and most smoothed direction (5 doubles; zeros before one).
+int gl_session_temporal_model(const gl_session* s, double* out);
 // The residual norm per point beyond which the fast solve down-weights a point now (rig units; 0: off, until an
 // identity estimate measures the noise, or on a clean take).
 double gl_session_robust_scale(const gl_session* s);

@@ -44,6 +44,10 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   if (prior_.rows() != n_) prior_.setZero(n_, n_);
   prior_rest_ = prior_ * space.rest_values;
   prior_s_.resize(n_);
+  if (metric_.size() > 0 && metric_.rows() != n_) metric_.resize(0, 0);
+  metric_a_.setZero(n_);
+  metric_s_.setZero(n_);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
   f0_ = space.neutral + offset_;
   for (int j = 0; j < n_; ++j) set_segment(j, space.segment_of(j, space.rest_values[j]));
   hess_data_.resize(n_, n_);
@@ -150,7 +154,7 @@ void FastSolver::weigh_depth(Eigen::VectorXd* r) const {
   }
 }
 
-bool FastSolver::try_escape(const double* anchor, double smooth) {
+bool FastSolver::try_escape(const double* anchor, double smooth, double metric_weight) {
   // resid_ holds W (target - fit) for the current solution.
   const RigSpace& sp = *space_;
   double best_gain = 0.0;
@@ -158,6 +162,8 @@ bool FastSolver::try_escape(const double* anchor, double smooth) {
   double best_value = 0.0;
   prior_s_.noalias() = prior_ * s_;
   prior_s_ -= prior_rest_;
+  // With the metric (T9; metric_weight m > 0), its pull m A (S - a) (metric_a_ holds m A a).
+  if (metric_weight > 0.0) metric_s_.noalias() = metric_weight * (metric_ * s_) - metric_a_;
   for (int j = 0; j < n_; ++j) {
     const int first = sp.segment_offsets[j], last = sp.segment_offsets[j + 1];
     if (last - first < 2) continue;
@@ -167,8 +173,9 @@ bool FastSolver::try_escape(const double* anchor, double smooth) {
     // 2 (y - x) g + sparse |y - rest| (ridge, the prior on combinations, the smoothness anchor, the L1 term).
     // Judged on the data alone, an escape the prior or the anchor undoes was taken again at once: escape, solve,
     // segment move back, escape... up to n + 1 times a solve (README "Benchmark": Rocketbox with 468 points).
-    const double q = ridge_ + prior_(j, j) + (anchor ? smooth : 0.0);
-    const double g = ridge_ * (x - rest) + prior_s_[j] + (anchor ? smooth * (x - anchor[j]) : 0.0);
+    const double q = ridge_ + prior_(j, j) + (anchor ? smooth : 0.0) + (metric_weight > 0.0 ? metric_weight * metric_(j, j) : 0.0);
+    const double g = ridge_ * (x - rest) + prior_s_[j] + (anchor ? smooth * (x - anchor[j]) : 0.0) +
+                     (metric_weight > 0.0 ? metric_s_[j] : 0.0);
     const double l1_x = sparse_ * std::abs(x - rest);
     for (int s2 = first; s2 < last; ++s2) {
       if (s2 == s) continue;
@@ -310,7 +317,10 @@ void FastSolver::update_fit() {
 void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor, double anchor_weight, bool joint_pose,
                                bool* hess_dirty) {
   const RigSpace& sp = *space_;
-  const double smooth = anchor ? smooth_ * anchor_weight : 0.0;
+  // The smoothness toward the anchor: W_s g m (the option), or the metric m A (temporal.h T9).
+  const bool metric = anchor && metric_.size() > 0;
+  const double smooth = anchor && !metric ? smooth_ * anchor_weight : 0.0;
+  if (metric) metric_a_.noalias() = anchor_weight * (metric_ * Eigen::Map<const Eigen::VectorXd>(anchor, n_));
   for (int escape = 0; escape <= n_; ++escape) {
     // Bounded solve inside the current segments; move across inner states while that lowers the energy.
     for (int round = 0; round < 4 * n_ + 4; ++round) {
@@ -344,13 +354,17 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
         kernels::gemv_t(3 * k_, n_, jac_.data(), 3 * k_, resid_.data(), c_.data());
       }
       hess_.diagonal().array() += ridge_ + smooth;
+      if (metric) {
+        hess_.noalias() += anchor_weight * metric_;
+        c_ += metric_a_;
+      }
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
         lo_[j] = sp.segment_lower[s];
         hi_[j] = sp.segment_upper[s];
         sign_[j] = sp.segment_lower[s] >= sp.rest_values[j] ? 1.0 : -1.0;
         c_[j] += ridge_ * sp.rest_values[j] + prior_rest_[j] - 0.5 * sparse_ * sign_[j];
-        if (anchor) c_[j] += smooth * anchor[j];
+        if (anchor && !metric) c_[j] += smooth * anchor[j];
       }
       solve_box_qp(hess_, c_, lo_, hi_, &s_, &qp_);
       if (joint_pose) {
@@ -379,9 +393,11 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
       bool moved = false;
       prior_s_.noalias() = prior_ * s_;
       prior_s_ -= prior_rest_;
+      if (metric) metric_s_.noalias() = anchor_weight * (metric_ * s_);
       for (int j = 0; j < n_; ++j) {
         const int s = seg_[j];
-        const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + prior_s_[j] + (anchor ? smooth * (s_[j] - anchor[j]) : 0.0);
+        const double pull = metric ? metric_s_[j] - metric_a_[j] : (anchor ? smooth * (s_[j] - anchor[j]) : 0.0);
+        const double reg = ridge_ * (s_[j] - sp.rest_values[j]) + prior_s_[j] + pull;
         if (s_[j] >= hi_[j] && s + 1 < sp.segment_offsets[j + 1]) {
           const double slope = -sp.segment_slopes.col(s + 1).dot(resid_) + reg +
                                0.5 * sparse_ * (sp.segment_lower[s + 1] >= sp.rest_values[j] ? 1.0 : -1.0);
@@ -405,7 +421,7 @@ void FastSolver::solve_sliders(const unsigned char* valid, const double* anchor,
     // segment of a multi-state slider (its -1 state is not the mirror of its +1 state). Each such slider's best
     // value in each other segment, with the others fixed, is found in closed form; if one lowers the energy the
     // slider jumps there and the local solve runs again.
-    if (!multi_segment_ || !try_escape(anchor, smooth)) break;
+    if (!multi_segment_ || !try_escape(metric ? nullptr : anchor, smooth, metric ? anchor_weight : 0.0)) break;
     *hess_dirty = true;
   }
 }
@@ -450,6 +466,19 @@ void FastSolver::apply_pose(const double* target, const unsigned char* valid) {
     }
     target_r_.segment<3>(3 * i) = pose_r_ * Eigen::Map<const Eigen::Vector3d>(target + 3 * i) + pose_t_;
   }
+}
+
+void FastSolver::set_temporal_metric(const Eigen::MatrixXd& metric) { metric_ = metric; }
+
+void FastSolver::unbounded_estimate(double* y) {
+  Eigen::Map<Eigen::VectorXd> out(y, n_);
+  llt_.compute(hess_);
+  if (llt_.info() != Eigen::Success) {
+    out = s_;  // not positive definite (cannot happen with the ridge): the bounded solution stands for it
+    return;
+  }
+  out = c_;
+  llt_.solveInPlace(out);
 }
 
 FrameResult FastSolver::solve_frame(const double* target, const unsigned char* valid, const double* anchor,

@@ -39,6 +39,7 @@
 // Measured figures are in README.md ("Benchmark"); the energy reported is the unweighted data term of eq. 3.7.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -110,6 +111,15 @@ class FastSolver {
   // The same as an N by N matrix (symmetric, positive semi-definite): a prior on combinations of sliders, such as
   // two antagonists pulling at once, which the map cannot tell from rest (observability.h).
   void set_slider_prior(const Eigen::MatrixXd& weights);
+  // The smoothness term as a metric (temporal.h T9): m (S - a)^T A (S - a) in place of W_s g m ||S - a||^2, A N by N
+  // in Hessian units (symmetric, positive semi-definite); an empty matrix goes back to options().smoothness. Kept
+  // across precompute().
+  void set_temporal_metric(const Eigen::MatrixXd& metric);
+  // The last frame's unbounded minimiser (temporal.h T6): y = H^-1 c of its last bounded solve (the head pose
+  // eliminated, the prior, ridge and anchor included), written to y (N). The frame's measurement, before the box.
+  void unbounded_estimate(double* y);
+  // That solve's Gauss-Newton matrix H (N by N).
+  const Eigen::MatrixXd& frame_hessian() const { return hess_; }
   // The whole-face pose of the last frame solved (realigned target y = R x + t; identity without a pose stage).
   const Eigen::Matrix3d& pose_rotation() const { return pose_r_; }
   // The next solve_frame starts its pose from this one (a re-solve from a frame's own earlier solution).
@@ -125,7 +135,8 @@ class FastSolver {
   void rebuild_hessian(const unsigned char* valid);
   // The robust weights from the residual of the current solution (robust_w_, w3_); true if one changed by > 0.01.
   bool reweigh(const unsigned char* valid);
-  bool try_escape(const double* anchor, double smooth);
+  // anchor, smooth: the isotropic smoothness; metric_weight m > 0: the metric's (metric_a_ = m A a, set by solve_sliders).
+  bool try_escape(const double* anchor, double smooth, double metric_weight);
   void pose_moments();
   void update_fit();  // fit_ = f0 + J S
   void solve_sliders(const unsigned char* valid, const double* anchor, double anchor_weight, bool joint_pose,
@@ -182,6 +193,10 @@ class FastSolver {
   Eigen::MatrixXd prior_;          // N by N prior toward rest: energy (S - rest)^T P (S - rest)
   Eigen::VectorXd prior_rest_;     // P rest
   Eigen::VectorXd prior_s_;        // scratch: P (S - rest)
+  Eigen::MatrixXd metric_;         // N by N temporal metric A (T9), or empty: the smoothness option
+  Eigen::VectorXd metric_a_;       // scratch: m A a, the anchor's pull
+  Eigen::VectorXd metric_s_;       // scratch: m A S
+  Eigen::LLT<Eigen::MatrixXd> llt_;  // unbounded_estimate's factor
   // The depth weight of this frame: W = I - depth_drop_ d d^T, d = depth_d_ in rig space (the posed target's).
   bool depth_on_ = false;
   bool depth_in_hessian_ = false;  // hess_data_ holds a depth term

@@ -262,6 +262,19 @@ Status Session::solve_range(int first, int count) {
     return Status::Error(StatusCode::kInvalidArgument, "solve: solve_range runs the fast method; use reference_*");
   drop_teaching();
   prepare_fast();
+  // The directional model's first pass solves each frame alone and keeps its measurement (temporal.h T6).
+  const bool directional = directional_active();
+  if (first == 0) {
+    // A new solve of the take: the metric of the last one goes, and with it its model.
+    fast_.set_temporal_metric(Eigen::MatrixXd());
+    directional_ = DirectionalModel();
+    hessian_sum_.setZero(space_.slider_count, space_.slider_count);
+    hessian_frames_ = 0;
+    if (directional) {
+      measured_.setZero(space_.slider_count, frame_count());
+      measured_share_.assign(frame_count(), 0.0);
+    }
+  }
   for (int t = first; t < first + count; ++t) {
     // Warm start from the frame before (solved just now, or in the previous chunk).
     const bool has_previous = t > 0 && solved_[t - 1];
@@ -272,8 +285,46 @@ Status Session::solve_range(int first, int count) {
       solved_[t] = 1;
       continue;
     }
-    solve_fast_frame(t, causal_anchor(t, solved_, smoothness(), [this](int u) { return curves_.col(u).data(); }), 1.0);
+    if (directional) {
+      solve_fast_frame(t, nullptr, 1.0);
+      record_measurement(t);
+    } else {
+      solve_fast_frame(t, causal_anchor(t, solved_, smoothness(), [this](int u) { return curves_.col(u).data(); }), 1.0);
+    }
   }
+  return Status::Ok();
+}
+
+bool Session::directional_active() const {
+  return options_.temporal == TemporalModel::kDirectional && options_.method == SolveMethod::kFast &&
+         smoothness() > 0.0 && identity_report_.jitter > 0.0;
+}
+
+void Session::record_measurement(int t) {
+  if (measured_.cols() != frame_count()) return;
+  fast_.unbounded_estimate(measured_.col(t).data());
+  measured_share_[t] = static_cast<double>(valid_count_[t]) / space_.point_count;
+  hessian_sum_ += fast_.frame_hessian();
+  ++hessian_frames_;
+}
+
+Status Session::smooth_take() {
+  Status st = need_frames("smooth take", 0, frame_count());
+  if (!st.ok()) return st;
+  if (!directional_active()) return Status::Ok();
+  const int p = frame_count();
+  for (int t = 0; t < p; ++t)
+    if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "smooth take: frame " + std::to_string(t) + " is not solved yet");
+  if (hessian_frames_ == 0 || measured_.cols() != p)
+    return Status::Error(StatusCode::kNotReady, "smooth take: solve the take with solve_range first");
+  directional_ = fit_directional_model(measured_, measured_share_, hessian_sum_ / hessian_frames_, identity_report_.jitter);
+  Eigen::MatrixXd smoothed;
+  smooth_directions(directional_, measured_, measured_share_, &smoothed);
+  for (int t = 0; t < p; ++t) {
+    if (held_[t]) continue;
+    for (int j = 0; j < space_.slider_count; ++j) curves_(j, t) = space_.clamp(j, smoothed(j, t));
+  }
+  fast_.set_temporal_metric(directional_.metric());
   return Status::Ok();
 }
 

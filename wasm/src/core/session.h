@@ -57,6 +57,9 @@ struct SolveOptions {
   double depth_weight = kDefaultDepthWeight;
   // Robust points (above); false: the thesis' least squares on every point.
   bool robust = true;
+  // How the smoothness weighs the change between frames (temporal.h): one weight for every slider, or per direction,
+  // measured from the take (T6-T9). The directional model needs the tracking noise the actor's identity measures.
+  TemporalModel temporal = TemporalModel::kGlobal;
 };
 
 struct SolveSummary {
@@ -99,6 +102,14 @@ class Session {
   // onto the sliders' ranges); the energies and pose kept are those of the plain solve, so end with a sweep at 1.
   // A no-op without smoothness.
   Status smooth_sweep(int first, int count, bool backward, double relaxation = 1.0);
+  // The directional model's step (temporal.h T7-T9), after solve_range has solved the whole take and before the
+  // sweeps: fits the model to the first pass's measurements, puts the smoother's curves (clamped) on the take and
+  // the model's metric on the sweeps. A no-op unless directional_active().
+  Status smooth_take();
+  // The directional model applies: chosen, the fast method, smoothing on and a measured tracking noise.
+  bool directional_active() const;
+  // The model smooth_take fitted (empty basis before one ran).
+  const DirectionalModel& directional_model() const { return directional_; }
   // Neutral refinement (beyond the thesis): after a fast solve of every frame, moves the actor's neutral by the
   // mean residual of the solve (brought back through each frame's whole-face pose), so that what the sliders did
   // not explain on average stops being "expression"; then the targets are rebuilt and the curves must be solved
@@ -222,6 +233,14 @@ class Session {
   FastSolver fast_;
   bool fast_ready_ = false;
   SmoothingSweep sweep_;                 // smooth_sweep's (temporal.h)
+  // The directional model (temporal.h T6-T9): the first pass's measurements y_t (N by P), each frame's share of
+  // valid points (0: none measured), the sum of the frames' Gauss-Newton matrices; the model smooth_take fitted.
+  Eigen::MatrixXd measured_;
+  std::vector<double> measured_share_;
+  Eigen::MatrixXd hessian_sum_;
+  int hessian_frames_ = 0;
+  DirectionalModel directional_;
+  void record_measurement(int t);
   ReferenceSolver reference_;
   int reference_first_ = 0, reference_count_ = 0;
   Eigen::MatrixXd reference_targets_;

@@ -18,6 +18,26 @@
 //    energies and pose a frame keeps are those of its plain (T4) solve, so the last sweep runs at omega = 1.
 // A re-solve in parts (Session::set_resolve_part) reads a neighbour outside its part from the base solve: the
 // neighbour's sliders come through a callable, so the session decides where they live.
+//
+// The measured model (TemporalModel::kDirectional, beyond the thesis): (T1)'s one weight W_s treats every slider
+// alike, so a weight that calms a barely seen slider (eyeWide) makes the well-seen ones (the jaw) lag. Read (T1) as
+// the MAP of a Gaussian model instead, and let the take say how fast each direction moves:
+//  - (T6) A frame's measurement: its unbounded minimiser y_t = H_t^-1 c_t (FastSolver::unbounded_estimate; H_t the
+//    frame's Gauss-Newton matrix with the head pose eliminated, its prior included), an estimate of S_t with
+//    covariance sigma^2 H_t^-1, sigma the tracking noise per coordinate (IdentityReport::jitter). The first pass
+//    solves each frame alone (no anchor) to read it.
+//  - (T7) Directions: H_bar = mean_t H_t = U diag(mu) U^T. In U's basis z_t = U^T y_t has components of variance
+//    sigma^2 / (mu_k rho_t), rho_t the frame's share of valid points (0: a held frame measures nothing); the
+//    frames' H_t differ from H_bar by their missing points and their segments, which the sweeps below honour.
+//  - (T8) Per direction a local level: x_t = x_{t-1} + w_t, w_t ~ N(0, q_k). q_k maximises the likelihood of the
+//    take's innovations (the Kalman filter's prediction-error decomposition; a golden-section search over log q_k):
+//    no hand-set constant, a well-seen, fast direction keeps its motion and a barely seen one is averaged over
+//    many frames. q_k >= sigma^2 / (mu_k kMaxSmoothingFrames^2): a direction is never averaged over more than that
+//    many frames (its Kalman gain's reach), which also bounds (T9)'s conditioning. The Rauch-Tung-Striebel smoother
+//    gives the directions' curves, S_t = U x_t, clamped into the sliders' boxes.
+//  - (T9) The same model as (T1): A = sigma^2 U diag(1 / q_k) U^T in place of W_s g I (FastSolver::
+//    set_temporal_metric), so sum_t E_t + sum_t (S_t - S_t-1)^T A (S_t - S_t-1) is the model's MAP, and the sweeps
+//    (T4) solve it within the boxes and the rig's non-linearity, starting from the smoother's curves.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,5 +73,39 @@ class SmoothingSweep {
   Eigen::VectorXd anchor_;  // N: a_t, the mean of the frame's neighbours (T2)
   Eigen::VectorXd before_;  // N: the frame's sliders before its solve (T5)
 };
+
+// How (T1) weighs the change between frames.
+enum class TemporalModel {
+  kGlobal = 0,       // one weight W_s for every slider (T1-T5)
+  kDirectional = 1,  // per direction, measured from the take (T6-T9)
+};
+
+// (T8) No direction is averaged over more frames than this. Measured (2026-12-23, actor-identity.test.ts): 100 gave
+// facecap's noisy take 0.0390 (4: 0.0397, against 0.0415 with the global model), but on facecap's take onto Rocketbox the
+// sum of an antagonist pair (mouthCornerUp_L + Down_L: both on cancel, barely seen) was averaged over the take and
+// held mouthCornerDown_L on its bound in more than 10% of the frames, as at 6 and 10; at 4 it follows the frames.
+constexpr double kMaxSmoothingFrames = 4.0;
+
+// The measured model of a take (T7-T8).
+struct DirectionalModel {
+  Eigen::MatrixXd basis;    // N by N: U, one direction per column
+  Eigen::VectorXd info;     // N: mu_k / sigma^2, a direction's information at a frame with every point
+  Eigen::VectorXd process;  // N: q_k, the variance of a direction's change per frame
+  double noise = 0.0;       // sigma
+
+  // (T9) sigma^2 U diag(1 / q_k) U^T, in Hessian units (FastSolver::set_temporal_metric).
+  Eigen::MatrixXd metric() const;
+  // A direction's smoothing reach in frames, sqrt(1 / (info_k q_k)): how many frames its estimate averages.
+  double reach(int k) const;
+};
+
+// (T7-T8) The model from the first pass's measurements. measured: N by P (y_t, T6); share: P (rho_t, 0 for a frame
+// that measured nothing); mean_hessian: H_bar; noise: sigma (> 0).
+DirectionalModel fit_directional_model(const Eigen::MatrixXd& measured, const std::vector<double>& share,
+                                       const Eigen::MatrixXd& mean_hessian, double noise);
+
+// (T8) The Rauch-Tung-Striebel smoother of every direction: *smoothed (N by P) = U x_hat, unclamped.
+void smooth_directions(const DirectionalModel& model, const Eigen::MatrixXd& measured, const std::vector<double>& share,
+                       Eigen::MatrixXd* smoothed);
 
 }  // namespace glissoir

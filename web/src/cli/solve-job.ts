@@ -16,7 +16,7 @@ import type { ImportOptions } from '../performance/import-options';
 import { importPerformance } from '../performance/import-performance';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
-import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_NEUTRAL, DEFAULT_TEACH_MODE, IDENTITY_MODES, identitySummary, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, TEACH_MODES, type CorrectionMode, type GlissoirApi, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod, type TeachMode } from '../solver/glissoir-api';
+import { CORRECTION_MODES, DEFAULT_CORRECTION_MODE, DEFAULT_NEUTRAL, DEFAULT_TEACH_MODE, IDENTITY_MODES, identitySummary, NEUTRAL_METHODS, REALIGN_MODES, SOLVE_DEFAULTS, SOLVE_METHODS, TEACH_MODES, TEMPORAL_MODELS, type CorrectionMode, type GlissoirApi, type IdentityMode, type NeutralMethod, type RealignMode, type SolveMethod, type TeachMode, type TemporalModelName } from '../solver/glissoir-api';
 import { retargetPoints } from '../solver/retarget-input';
 import { solveTake } from '../solver/solve-take';
 import { readArrayBuffer } from '../node/read-array-buffer';
@@ -43,6 +43,7 @@ export const SOLVE_FLAGS = {
   'min-visibility': { type: 'string' },
   'depth-weight': { type: 'string' },
   robust: { type: 'string' },
+  temporal: { type: 'string' },
   corrections: { type: 'string' },
   'correction-mode': { type: 'string' },
   teach: { type: 'string' },
@@ -61,6 +62,9 @@ export const SOLVE_OPTIONS_USAGE = `  --neutral M            actor | mean | mean
   --robust on|off        with --neutral actor: points far off their fit beyond the measured tracking noise (a
                          glitch) are down-weighted and counted per frame (default on; off: least squares on every
                          point, the thesis')
+  --temporal M           with smoothing: directional (the default: each direction of the sliders smoothed as
+                         much as the take shows it moves against the noise, a Kalman / RTS smoother then the
+                         sweeps in its metric) | global (one weight, --smooth, for every slider)
   --method M             fast | reference (default fast)
   --realign N            realign every N iterations, 0 = never (default 1)
   --realign-mode M       global | zones | global+zones (default global)
@@ -90,6 +94,7 @@ export interface SolveOptions {
   minVisibility: number;
   depthWeight: number;
   robust: boolean;
+  temporal: TemporalModelName;
   method: SolveMethod;
   realign: number;
   realignMode: RealignMode;
@@ -157,6 +162,7 @@ export function parseSolveFlags(values: SolveFlagValues, saved: Partial<SolveOpt
     minVisibility: number('min-visibility', values['min-visibility'], SOLVE_DEFAULTS.minVisibility),
     depthWeight: number('depth-weight', values['depth-weight'], SOLVE_DEFAULTS.depthWeight),
     robust: oneOf<'on' | 'off'>('robust', values.robust, ['on', 'off'], SOLVE_DEFAULTS.robust ? 'on' : 'off') === 'on',
+    temporal: oneOf<TemporalModelName>('temporal', values.temporal, TEMPORAL_MODELS, SOLVE_DEFAULTS.temporal),
     method: oneOf<SolveMethod>('method', values.method, SOLVE_METHODS, saved.method ?? 'fast'),
     realign: Math.round(number('realign', values.realign, saved.realign ?? 1)),
     realignMode: oneOf<RealignMode>('realign-mode', values['realign-mode'], REALIGN_MODES, 'global'),
@@ -274,8 +280,8 @@ export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptio
 
   if (o.neutralFrames && o.neutralFrames[1] >= points.frameCount)
     throw new Error(`--neutral-frames ${o.neutralFrames.join('-')}: ${perfName} has frames 0-${points.frameCount - 1}`);
-  const { neutral, method, realign, realignMode, smooth, smoothSweeps, sparsity, identity, neutralFrames, minVisibility, depthWeight, robust, zoneWeights, referenceFrames, refineNeutral, correctionMode, teach } = o;
-  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !o.referenceExact, identity, neutralFrames, minVisibility, depthWeight, robust };
+  const { neutral, method, realign, realignMode, smooth, smoothSweeps, sparsity, identity, neutralFrames, minVisibility, depthWeight, robust, temporal, zoneWeights, referenceFrames, refineNeutral, correctionMode, teach } = o;
+  const settings = { method, realign, realignMode, smooth, smoothSweeps, sparsity, referenceMonotone: !o.referenceExact, identity, neutralFrames, minVisibility, depthWeight, robust, temporal };
   const first = solveTake(api, space, points, { neutral, settings, zoneWeights, referenceFrames, refineNeutral });
   let result = first;
   if (keys.length > 0) {
@@ -301,7 +307,11 @@ export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptio
     // The smoothness solved with; smoothAuto: chosen from the tracking noise (--smooth auto, the default).
     smooth: round(result.smoothness),
     ...(smooth === 'auto' ? { smoothAuto: true } : {}),
-    ...(result.smoothness > 0 ? { smoothSweeps } : {}),
+    ...(result.smoothness > 0 ? { smoothSweeps, temporal } : {}),
+    // The directional model (core/temporal.h): its directions' smoothing reach in frames (least, median, most).
+    ...(result.temporalModel.applied
+      ? { temporalModel: { directions: result.temporalModel.directions, reachFrames: [result.temporalModel.reachMin, result.temporalModel.reachMedian, result.temporalModel.reachMax].map(round) } }
+      : {}),
     sparsity,
     ...(refineNeutral > 0 ? { refineNeutral } : {}),
     ...(result.identity

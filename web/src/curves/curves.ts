@@ -28,6 +28,8 @@ export interface SolveRecord {
   smooth?: number;
   /** With smoothing: the two-sided sweeps after the causal pass (0 = causal only). */
   smoothSweeps?: number;
+  /** With smoothing: the temporal model ('directional' | 'global', core/temporal.h). */
+  temporal?: string;
   sparsity?: number;
   zoneWeights?: Record<string, number>;
   /** Sum over frames of the squared distances to the fixed target (eq. 3.17), in rig units squared. */

@@ -323,7 +323,7 @@ function curveJitter(curves: Float64Array, n: number, p: number): number {
 }
 
 describe('robust points: a glitch does not move the sliders (core/fast_solver.h, docs/solver.md "Robust points")', () => {
-  it('clean / noisy / glitched, the thesis\' mean and the default (actor auto), robust on and off (table printed)', () => {
+  it('clean / noisy / glitched, the thesis\' mean and the default (actor auto), robust on and off, the global and the directional temporal model (table printed)', () => {
     const n = facecap.space.sliderNames.length;
     const variants = {
       clean: {},
@@ -334,6 +334,9 @@ describe('robust points: a glitch does not move the sliders (core/fast_solver.h,
     const methods = {
       'thesis mean': { neutral: 'mean' as NeutralMethod, settings: {} },
       'actor auto, robust off': { neutral: 'actor' as NeutralMethod, settings: { robust: false } },
+      // The temporal model (core/temporal.h): one smoothing weight for every slider, against the default's
+      // directional model measured from the take.
+      'actor auto, temporal global': { neutral: 'actor' as NeutralMethod, settings: { temporal: 'global' as const } },
       'actor auto (default)': { neutral: 'actor' as NeutralMethod, settings: {} },
     };
     const table: Record<string, Record<string, Record<string, { mae: number; jitter: number; rejected: number; frames: number }>>> = {};
@@ -367,6 +370,10 @@ describe('robust points: a glitch does not move the sliders (core/fast_solver.h,
       const d = table[caseName];
       expect(d.glitched['actor auto (default)'].mae, caseName).toBeLessThanOrEqual(d.noisy['actor auto (default)'].mae + 0.005);
       expect(d.glitched['actor auto (default)'].rejected, caseName).toBeGreaterThan(0);
+      // The directional model is closer to the truth and calmer than the one weight on every noisy case.
+      for (const variant of ['noisy', 'glitched'])
+        expect(d[variant]['actor auto (default)'].mae, `${caseName} ${variant}`).toBeLessThan(d[variant]['actor auto, temporal global'].mae);
+      expect(d.noisy['actor auto (default)'].jitter, caseName).toBeLessThan(0.9 * d.noisy['actor auto, temporal global'].jitter);
     }
   }, 600_000);
 });

@@ -12,8 +12,9 @@
 import type { SolverSession } from './glissoir-api';
 
 export interface FastSolveStep {
-  /** solve: solve_range (warm start from the frame before); resolve: resolve_range after teach (from its own). */
-  kind: 'solve' | 'resolve' | 'sweep';
+  /** solve: solve_range (warm start from the frame before); resolve: resolve_range after teach (from its own);
+   * smooth: the directional model's fit and smoother over the whole take (smooth_take), between pass and sweeps. */
+  kind: 'solve' | 'resolve' | 'smooth' | 'sweep';
   first: number;
   count: number;
   backward: boolean;
@@ -38,6 +39,9 @@ export function fastSolveSteps(frames: number, chunkFrames: number, smoothness: 
 
 function passSteps(chunks: { first: number; count: number }[], smoothness: number, smoothSweeps: number): FastSolveStep[] {
   const steps: FastSolveStep[] = chunks.map((c) => ({ kind: 'solve', ...c, backward: false, relaxation: 1 }));
+  // The directional model smooths the whole take once its pass is done (a no-op with the global model). It counts
+  // no frames in the progress: a smoother over the directions costs a small fraction of a pass.
+  if (smoothness > 0 && chunks.length > 0) steps.push({ kind: 'smooth', first: chunks[0].first, count: 0, backward: false, relaxation: 1 });
   const sweeps = smoothness > 0 ? smoothSweeps : 0;
   for (let sweep = 0; sweep < sweeps; sweep++) {
     const backward = sweep % 2 === 0;
@@ -86,7 +90,7 @@ export function resolveParts(frames: number): FramePart[] {
 export function resolveSteps(part: FramePart, chunkFrames: number, smoothness: number, smoothSweeps: number): FastSolveStep[] {
   const steps = passSteps(chunksOf(part.first, part.count, chunkFrames), smoothness, Math.min(RESOLVE_SWEEPS, smoothSweeps));
   const sweeps = steps.filter((s) => s.kind === 'sweep');
-  return sweeps.length > 0 ? sweeps : steps.map((s) => ({ ...s, kind: 'resolve' }));
+  return sweeps.length > 0 ? sweeps : steps.filter((s) => s.kind === 'solve').map((s) => ({ ...s, kind: 'resolve' }));
 }
 
 /** The whole re-solve after keys taught, part after part in this session (the CLI, the benchmark, the tests). */
@@ -101,5 +105,6 @@ export function resolveTake(session: SolverSession, chunkFrames: number, smoothS
 export function runFastSolveStep(session: SolverSession, step: FastSolveStep): void {
   if (step.kind === 'solve') session.solveRange(step.first, step.count);
   else if (step.kind === 'resolve') session.resolveRange(step.first, step.count);
+  else if (step.kind === 'smooth') session.smoothTake();
   else session.smoothSweep(step.first, step.count, step.backward, step.relaxation);
 }

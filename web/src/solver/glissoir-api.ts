@@ -93,6 +93,22 @@ export interface SolveSettings {
   /** Robust points (core/fast_solver.h): with the actor neutral, a point far off its fit beyond the take's measured
    * tracking noise is down-weighted (a glitch does not move the sliders); false: least squares on every point. */
   robust: boolean;
+  /** How the smoothness weighs the change between frames (core/temporal.h): 'global', one weight for every slider
+   * (`smooth`); 'directional', per direction of the sliders, measured from the take (each frame's estimate weighed
+   * by what it measures, a Kalman / Rauch-Tung-Striebel smoother, then the sweeps in that metric). */
+  temporal: TemporalModelName;
+}
+
+export const TEMPORAL_MODELS = ['global', 'directional'] as const;
+export type TemporalModelName = (typeof TEMPORAL_MODELS)[number];
+
+/** The directional model a solve fitted (gl_session_temporal_model): its directions' smoothing reach in frames. */
+export interface TemporalModelSummary {
+  applied: boolean;
+  directions: number;
+  reachMin: number;
+  reachMedian: number;
+  reachMax: number;
 }
 
 export const SOLVE_DEFAULTS: SolveSettings = {
@@ -115,6 +131,7 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   minVisibility: 0.002,
   depthWeight: 1,
   robust: true,
+  temporal: 'directional',
 };
 
 /** What the identity estimation did (gl_session_estimate_identity). */
@@ -383,6 +400,9 @@ export class SolverSession {
     if (this.frames > 0) this.check(raw._gl_session_set_camera(this.ptr, this.camera ? 1 : 0, s.depthWeight));
     if (typeof s.robust !== 'boolean') throw new SolverError(5, `solve: robust must be true or false (got ${String(s.robust)})`);
     this.check(raw._gl_session_set_robust(this.ptr, s.robust ? 1 : 0));
+    const temporal = TEMPORAL_MODELS.indexOf(s.temporal);
+    if (temporal < 0) throw new SolverError(5, `solve: unknown temporal model "${s.temporal}" (expected ${TEMPORAL_MODELS.join(' or ')})`);
+    this.check(raw._gl_session_set_temporal(this.ptr, temporal));
     return s;
   }
 
@@ -449,6 +469,17 @@ export class SolverSession {
    * `relaxation` over-relaxes each frame's move (1 = plain Gauss-Seidel; core/session.h). */
   smoothSweep(first: number, count: number, backward: boolean, relaxation = 1): void {
     this.check(this.api.raw._gl_session_smooth_sweep(this.ptr, first, count, backward ? 1 : 0, relaxation));
+  }
+
+  /** The directional model's step after the whole take's first pass, before the sweeps (no-op otherwise). */
+  smoothTake(): void {
+    this.check(this.api.raw._gl_session_smooth_take(this.ptr));
+  }
+
+  /** The directional model the last solve fitted. */
+  temporalModel(): TemporalModelSummary {
+    const out = this.readDoubles(5, (ptr) => this.api.raw._gl_session_temporal_model(this.ptr, ptr));
+    return { applied: out[0] === 1, directions: out[1], reachMin: out[2], reachMedian: out[3], reachMax: out[4] };
   }
 
   /** Neutral refinement after a fast solve of every frame (beyond the thesis); solve again afterwards. Returns the

@@ -2,7 +2,7 @@
 // (§3.3.1), solve (fast in chunks, or the thesis' reference), corrections. Platform-free: the CLI, the benchmark
 // and the tests call it with a GlissoirApi they loaded; the worker runs the same steps chunk by chunk.
 import type { RigSpace } from '../domain/rig-space';
-import { DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, type CorrectionMode, type TeachMode, type TeachReport, type GlissoirApi, type IdentityReport, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolveSummary, type SolverSession } from './glissoir-api';
+import { DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, type CorrectionMode, type TeachMode, type TeachReport, type GlissoirApi, type IdentityReport, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolveSummary, type SolverSession, type TemporalModelSummary } from './glissoir-api';
 import { fastSolveSteps, resolveTake, runFastSolveStep } from './fast-solve-steps';
 import type { RetargetPoints } from './retarget-input';
 
@@ -57,6 +57,8 @@ export interface SolveTakeResult {
    * units; 0: off), and per frame the points rejected (robust weight under 0.5). */
   robustScale: number;
   rejectedPoints: Int32Array;
+  /** The directional temporal model the solve fitted (core/temporal.h; applied false with the global one). */
+  temporalModel: TemporalModelSummary;
 }
 
 /**
@@ -149,6 +151,7 @@ export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoi
       teachSeconds,
       robustScale: session.robustScale(),
       rejectedPoints: session.rejectedPoints(),
+      temporalModel: session.temporalModel(),
     };
   } finally {
     session.dispose();

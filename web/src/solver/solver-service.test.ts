@@ -56,8 +56,9 @@ describe('SolverService', () => {
       isCancelled: () => false,
       yieldToMessages: async () => {},
     });
-    // The causal pass in two chunks, then a backward sweep (its chunks last first) and a forward one.
-    expect(progress).toEqual([200, 335, 470, 670, 870, 1005].map((done) => [done, 1005]));
+    // The first pass in two chunks, the directional model's smoother (no frames counted), then a backward sweep (its
+    // chunks last first) and a forward one.
+    expect(progress).toEqual([200, 335, 335, 470, 670, 870, 1005].map((done) => [done, 1005]));
     expect(r.cancelled).toBe(false);
     expect(r.settings.smoothSweeps).toBe(2);
     service.dispose();

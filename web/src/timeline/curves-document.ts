@@ -46,7 +46,10 @@ export function solveRecord(): SolveRecord {
     zoneWeights: s.zoneWeights,
     corrections: correctionsStore.getState().settings,
   };
-  if ((record.smooth ?? 0) > 0) record.smoothSweeps = SOLVER_DEFAULTS.smoothSweeps;
+  if ((record.smooth ?? 0) > 0) {
+    record.smoothSweeps = SOLVER_DEFAULTS.smoothSweeps;
+    record.temporal = SOLVER_DEFAULTS.temporal;
+  }
   if (solve.state === 'done') {
     record.energyFixed = solve.summary.energyFixed;
     record.energyRealigned = solve.summary.energyRealigned;

@@ -1,0 +1,130 @@
+// The directional temporal model (temporal.h T6-T9): the metric in the fast solver, the model's fit and its smoother.
+#include "core/temporal.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/fast_solver.h"
+#include "test_rigs.h"
+
+namespace glissoir {
+namespace {
+
+using testing_rigs::build;
+using testing_rigs::make_rig;
+
+// (T9) A metric W_s g I is the smoothness option itself: the same frame solved both ways lands on the same sliders,
+// escapes across a multi-state slider's segments included (the rig's slider 1 has states {-1, 0, 1}).
+TEST(Temporal, AnIsotropicMetricIsTheSmoothnessOption) {
+  RigSpace space;
+  ASSERT_TRUE(build(make_rig(30, 4, 8), &space).ok());
+  const Zones zones = single_zone(space.point_count);
+  FastSolverOptions options;
+  options.realign_every = 0;
+  options.smoothness = 20.0;
+  FastSolver scalar, metric;
+  scalar.precompute(space, zones, options);
+  FastSolverOptions without = options;
+  without.smoothness = 0.0;
+  metric.precompute(space, zones, without);
+  const double g = space.segment_slopes.colwise().squaredNorm().mean();
+  metric.set_temporal_metric(options.smoothness * g * Eigen::MatrixXd::Identity(space.slider_count, space.slider_count));
+  std::vector<unsigned char> valid(space.point_count, 1);
+  Eigen::VectorXd posed = space.rest_values;
+  posed[1] = -1.0;
+  posed[2] = 0.4;
+  Eigen::VectorXd target(3 * space.point_count);
+  evaluate_rig(space, posed.data(), target.data());
+  Eigen::VectorXd anchor = space.rest_values;
+  anchor[1] = 0.5;
+  for (const double m : {1.0, 2.0}) {
+    Eigen::VectorXd a = anchor, b = anchor;
+    scalar.solve_frame(target.data(), valid.data(), anchor.data(), a.data(), m);
+    metric.solve_frame(target.data(), valid.data(), anchor.data(), b.data(), m);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9) << "anchor weight " << m;
+  }
+}
+
+// (T6) Without an anchor and away from the bounds, the unbounded estimate is the bounded solution; against a bound it
+// goes past it, where the points ask.
+TEST(Temporal, TheUnboundedEstimateGoesPastABound) {
+  RigSpace space;
+  ASSERT_TRUE(build(make_rig(40, 6, 3), &space).ok());
+  const Zones zones = single_zone(space.point_count);
+  FastSolverOptions options;
+  options.realign_every = 0;
+  FastSolver solver;
+  solver.precompute(space, zones, options);
+  std::vector<unsigned char> valid(space.point_count, 1);
+  Eigen::VectorXd posed = space.rest_values;
+  posed[3] = 0.5 * (space.range_min[3] + space.range_max[3]) + 0.25;
+  Eigen::VectorXd target(3 * space.point_count);
+  evaluate_rig(space, posed.data(), target.data());
+  Eigen::VectorXd s = space.rest_values, y(space.slider_count);
+  solver.solve_frame(target.data(), valid.data(), nullptr, s.data());
+  solver.unbounded_estimate(y.data());
+  EXPECT_LT((y - s).cwiseAbs().maxCoeff(), 1e-6);
+  // The points ask for 1.5 of a slider whose range ends at 1: its one segment's straight continuation.
+  int j = 0;
+  while (j < space.slider_count && space.segment_offsets[j + 1] - space.segment_offsets[j] != 1) ++j;
+  ASSERT_LT(j, space.slider_count) << "the rig has a slider with one segment";
+  const int seg = space.segment_offsets[j];
+  // f = neutral + base + S slope inside the segment (rig_space.h), the other sliders at rest.
+  const Eigen::VectorXd beyond = space.neutral + space.segment_bases.col(seg) + 1.5 * space.segment_slopes.col(seg);
+  s = space.rest_values;
+  solver.solve_frame(beyond.data(), valid.data(), nullptr, s.data());
+  solver.unbounded_estimate(y.data());
+  EXPECT_NEAR(s[j], space.segment_upper[seg], 1e-9);
+  EXPECT_NEAR(y[j], 1.5, 1e-6);
+}
+
+// (T8) On a take made by the model itself — two directions, one moving fast and seen well, one barely moving and
+// barely seen — the innovations' likelihood finds each direction's process noise, and the smoother's curves are
+// closer to the truth than the measurements, most for the barely seen direction.
+TEST(Temporal, TheModelFindsEachDirectionsMotionAndTheSmootherBeatsTheMeasurements) {
+  const int n = 2, p = 3000;
+  const double sigma = 0.01;
+  // H_bar = U diag(mu) U^T with U a rotation by 30 degrees: directions that are not the sliders.
+  const double c = std::cos(0.5236), s = std::sin(0.5236);
+  Eigen::Matrix2d u;
+  u << c, -s, s, c;
+  const Eigen::Vector2d mu(4.0, 0.04);  // info mu / sigma^2: measurement std sigma / sqrt(mu) = 0.005 and 0.05
+  const Eigen::Vector2d q(1e-3, 2.5e-4);  // the truth's change per frame: std 0.032 and 0.016 (reach 0.16, 3.2 frames)
+  const Eigen::Matrix2d h = u * mu.asDiagonal() * u.transpose();
+  std::mt19937 rng(4);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::MatrixXd truth(n, p), measured(n, p);
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  std::vector<double> share(p, 1.0);
+  for (int t = 0; t < p; ++t) {
+    for (int k = 0; k < n; ++k) x[k] += std::sqrt(q[k]) * normal(rng);
+    Eigen::Vector2d z;
+    for (int k = 0; k < n; ++k) z[k] = x[k] + sigma / std::sqrt(mu[k]) * normal(rng);
+    truth.col(t) = u * x;
+    measured.col(t) = u * z;
+  }
+  share[1500] = 0.0;  // a held frame measures nothing
+  const DirectionalModel model = fit_directional_model(measured, share, h, sigma);
+  // Eigen sorts the eigenvalues ascending: direction 0 is the barely seen one.
+  ASSERT_NEAR(model.info[0] * sigma * sigma, mu[1], 1e-9);
+  EXPECT_NEAR(std::log10(model.process[0]), std::log10(q[1]), 0.3);
+  EXPECT_NEAR(std::log10(model.process[1]), std::log10(q[0]), 0.15);
+  Eigen::MatrixXd smoothed;
+  smooth_directions(model, measured, share, &smoothed);
+  const double measured_error = (measured - truth).cwiseAbs().mean(), smoothed_error = (smoothed - truth).cwiseAbs().mean();
+  std::printf("directional model: q %.2g / %.2g (truth %.2g / %.2g), reach %.1f / %.1f frames, |error| measured %.4f, smoothed %.4f\n",
+              model.process[1], model.process[0], q[0], q[1], model.reach(1), model.reach(0), measured_error, smoothed_error);
+  EXPECT_LT(smoothed_error, 0.6 * measured_error);
+  // The barely seen direction is averaged over several frames (within kMaxSmoothingFrames), the well-seen one over few.
+  EXPECT_GT(model.reach(0), 2.0);
+  EXPECT_LE(model.reach(0), kMaxSmoothingFrames + 1e-9);
+  EXPECT_LT(model.reach(1), 2.0);
+  // (T9) The metric is sigma^2 U diag(1 / q) U^T.
+  const Eigen::MatrixXd a = model.metric();
+  EXPECT_NEAR((model.basis.transpose() * a * model.basis)(0, 0), sigma * sigma / model.process[0], 1e-6 * sigma * sigma / model.process[0]);
+}
+
+}  // namespace
+}  // namespace glissoir
