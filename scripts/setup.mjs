@@ -1,14 +1,18 @@
 // Installs what is missing, and nothing else: the Debian packages (when root), the npm packages (when the lockfile
 // changed), the WASM module (when its sources changed) and, with --native, the native build for ctest and the
-// benchmark and the sanitizer build for ctest (build/asan). Run by `npm start`, `npm test` and `npm run bench`; a
-// second run with nothing changed rebuilds nothing.
+// benchmark and the sanitizer build for ctest (build/asan), and Blender as a Python module (build/blender-venv, below;
+// --blender alone adds only that, as `glissoir convert` and the FBX export ask for it). Run by `npm start`,
+// `npm test` and `npm run bench`; a second run with nothing changed rebuilds nothing.
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT, contentHash, log, readStamp, runOrExit, writeStamp } from './lib.mjs';
 
-const APT_PACKAGES = ['cmake', 'ninja-build', 'g++', 'libgtest-dev', 'libeigen3-dev', 'emscripten', 'chromium'];
 const wantNative = process.argv.includes('--native');
+const wantBlender = wantNative || process.argv.includes('--blender');
+// Blender's `bpy` wheel is built for CPython 3.11 only: Debian bookworm's python3.11 and its venv module.
+const APT_PACKAGES = ['cmake', 'ninja-build', 'g++', 'libgtest-dev', 'libeigen3-dev', 'emscripten', 'chromium',
+  ...(wantBlender ? ['python3.11', 'python3.11-venv'] : [])];
 
 function missingAptPackages() {
   return APT_PACKAGES.filter((name) => {
@@ -82,11 +86,32 @@ function ensureSanitized() {
   runOrExit('cmake', ['--build', 'build/asan']);
 }
 
+// Blender 5.0.1 as a Python module (`bpy`, a 374 MB wheel, about 0.97 GB installed) in a virtual environment of
+// its own, the exact versions of blender/requirements.txt, for `glissoir convert` and `glissoir export --format fbx`
+// (blender/*.py). Reinstalled only when that file changed; about 20 s from PyPI. Debian's own blender 3.4 cannot
+// export these rigs to glTF (../shared/docs/TOOLCHAIN.md).
+function ensureBlender() {
+  const venv = join(ROOT, 'build', 'blender-venv');
+  const python = join(venv, 'bin', 'python');
+  const stampFile = join(venv, '.glissoir-requirements.sha256');
+  const requirementsHash = contentHash(['blender/requirements.txt']);
+  if (readStamp(stampFile) === requirementsHash && existsSync(python)) return;
+  log('installing Blender as a Python module (bpy 5.0.1) into build/blender-venv');
+  if (!existsSync(python)) runOrExit('/usr/bin/python3.11', ['-m', 'venv', venv]);
+  runOrExit(python, ['-m', 'pip', 'install', '--disable-pip-version-check', '--no-deps', '-r', 'blender/requirements.txt']);
+  writeStamp(stampFile, requirementsHash);
+}
+
 ensureAptPackages();
-ensureNodeModules();
-ensureWasm();
-if (wantNative) {
-  ensureNative();
-  ensureSanitized();
+if (process.argv.includes('--blender') && !wantNative) {
+  ensureBlender();
+} else {
+  ensureNodeModules();
+  ensureWasm();
+  if (wantNative) {
+    ensureNative();
+    ensureSanitized();
+    ensureBlender();
+  }
 }
 log('set-up complete');

@@ -1,6 +1,6 @@
-// `glissoir export --rig R.glb --curves C.json --format json|csv|glb|livelink [--reduce TOL] --out F`: writes the
-// curves in a format an engine or DCC reads, and prints one JSON report (frames, sliders, bytes, keys per frame and
-// largest error when reduced, notes).
+// `glissoir export --rig R.glb --curves C.json --format json|csv|glb|livelink|fbx [--reduce TOL] --out F`: writes
+// the curves in a format an engine or DCC reads, and prints one JSON report (frames, sliders, bytes, keys per frame
+// and largest error when reduced, notes). fbx goes through Blender onto the studio's FBX rig (fbx-export.ts).
 import { existsSync, readFileSync, writeFileSync } from 'node:fs';
 import { basename, dirname, join } from 'node:path';
 import { parseArgs } from 'node:util';
@@ -8,12 +8,15 @@ import { EXPORT_FORMATS, exportCurves, isExportFormat } from '../export/export-c
 import { readCurvesFile } from '../export/read-curves-file';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
 import { writeCurvesJson } from '../curves/curves-json';
+import { exportFbx } from './fbx-export';
 
-export const EXPORT_USAGE = `usage: glissoir export --rig R.glb --curves C.json --format ${EXPORT_FORMATS.join('|')} [--reduce TOL] --out F
-  --rig FILE       the rig the curves drive (needed by glb; its NAME.rig.json sidecar is read when present)
+export const EXPORT_USAGE = `usage: glissoir export --rig R.glb --curves C.json --format ${EXPORT_FORMATS.join('|')}|fbx [--reduce TOL] --out F
+  --rig FILE       the rig the curves drive (needed by glb; its NAME.rig.json sidecar is read when present);
+                   for fbx the studio's own RIG.fbx (or .blend), its sidecar RIG.rig.json
   --rig-def FILE   a sidecar to use instead of NAME.rig.json
   --curves FILE    glissoir.curves JSON (or a curves CSV)
-  --format F       json | csv | glb | livelink
+  --format F       json | csv | glb | livelink | fbx (through Blender: every frame keyed on the rig's shape keys,
+                   bone sliders as bone keys through the sidecar's states, the head rotation on the head bone)
   --reduce TOL     keep the fewest linear keys per slider within TOL (slider units); reports keys per frame
   --out FILE       where to write`;
 
@@ -43,8 +46,9 @@ export async function exportCommand(args: string[]): Promise<number> {
     return 2;
   }
   const format = values.format!;
+  if (format === 'fbx') return exportFbxCommand(values);
   if (!isExportFormat(format)) {
-    process.stderr.write(`glissoir export: --format must be one of ${EXPORT_FORMATS.join(', ')}, got "${format}"\n`);
+    process.stderr.write(`glissoir export: --format must be one of ${EXPORT_FORMATS.join(', ')}, fbx, got "${format}"\n`);
     return 2;
   }
   let reduceTolerance: number | null = null;
@@ -87,5 +91,22 @@ export async function exportCommand(args: string[]): Promise<number> {
   });
   writeFileSync(values.out!, file.data);
   process.stdout.write(`${JSON.stringify({ out: values.out, ...file.report, notes: [...notes, ...file.report.notes] })}\n`);
+  return 0;
+}
+
+async function exportFbxCommand(values: { rig?: string; 'rig-def'?: string; curves?: string; reduce?: string; out?: string }): Promise<number> {
+  if (!values.rig) {
+    process.stderr.write('glissoir export: --format fbx needs --rig RIG.fbx (the rig the animation is written onto)\n');
+    return 2;
+  }
+  if (values.reduce !== undefined) {
+    process.stderr.write('glissoir export: --reduce is not applied to fbx: every frame is keyed\n');
+    return 2;
+  }
+  const curvesPath = values.curves!;
+  const curves = readCurvesFile(basename(curvesPath), readFileSync(curvesPath, 'utf8'));
+  const report = await exportFbx({ rigPath: values.rig, rigDefPath: values['rig-def'], curves, out: values.out! });
+  const { curves: c } = curves;
+  process.stdout.write(`${JSON.stringify({ format: 'fbx', frames: c.frameCount, sliders: c.sliderNames.length, ...report })}\n`);
   return 0;
 }

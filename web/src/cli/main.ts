@@ -3,6 +3,7 @@
 import { loadGlissoirNode } from '../solver/wasm-node';
 import { performanceCommand } from './performance-command';
 import { exportCommand } from './export-command';
+import { convertCommand } from './convert-command';
 import { rigCommand } from './rig-command';
 import { solveCommand } from './solve-command';
 import { benchCommand } from './bench-command';
@@ -16,7 +17,10 @@ commands:
   version            print the solver's version and build as JSON
   performance        import a performance (--performance FILE) and print its frames, rate, units, dropout
   rig                load a rig (--rig FILE [--rig-def FILE.rig.json]) and print meshes, joints, sliders, linearisation error
-  export             write curves as json|csv|glb|livelink (--rig R --curves C --format F [--reduce TOL] --out F)
+  export             write curves as json|csv|glb|livelink (--rig R --curves C --format F [--reduce TOL] --out F),
+                     or fbx onto the studio's FBX rig through Blender (--format fbx --rig RIG.fbx)
+  convert            a rig from FBX, .blend or OBJ to GLB through Blender (--in RIG.fbx --out RIG.glb
+                     [--textures embed|none]); pose takes become a proposed sidecar RIG.rig.json
   solve              solve slider curves (--rig R --performance P --map M | --bundle B, --out C.json [--neutral N] [--method fast|reference] ...)
   bundle             create a bundle (rig, take, map, curves, video: one .glissoir.zip) or print one's contents (create | info)
   batch              solve many takes on worker threads (--rig R --map M --performances DIR|GLOB --out DIR
@@ -29,6 +33,7 @@ commands:
 const commands: Record<string, Command> = {
   performance: performanceCommand,
   export: exportCommand,
+  convert: convertCommand,
   rig: rigCommand,
   solve: solveCommand,
   batch: batchCommand,
