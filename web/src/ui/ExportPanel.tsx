@@ -88,6 +88,11 @@ export function ExportPanel() {
           <input type="file" accept=".json,.csv" hidden onChange={(e) => void open(e.target.files?.[0])} data-testid="curves-open" />
         </label>
       </div>
+      <p className="report" data-testid="export-fbx-hint">
+        FBX onto your studio's own rig is made through Blender, which the app cannot run: export the glissoir.curves
+        JSON, then <code>npx glissoir export --format fbx --rig RIG.fbx --curves C.json --out OUT.fbx</code>
+        (docs/export.md).
+      </p>
       {message && (
         <p className={message.kind === 'error' ? 'report error' : 'report'} data-testid="export-report" role={message.kind === 'error' ? 'alert' : undefined}>
           {message.text}
