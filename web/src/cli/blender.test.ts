@@ -203,7 +203,7 @@ describe.sequential('through Blender (bpy 5.0.1)', () => {
 
   it('keeps the subject\'s left through convert, solve and FBX: mouthLeft, eyeBlink_L and the head\'s yaw', async () => {
     // Only the 52 ARKit shapes as sliders, four of them renamed: the FBX export maps names back to shape keys.
-    const renames: Record<string, string> = { AK_33_MouthLeft: 'mouthLeft', AK_34_MouthRight: 'mouthRight', AK_09_EyeBlinkLeft: 'eyeBlink_L', AK_10_EyeBlinkRight: 'eyeBlink_R' };
+    const renames: Record<string, string> = { AK_33_MouthLeft: 'mouthLeft', AK_39_MouthRight: 'mouthRight', AK_09_EyeBlinkLeft: 'eyeBlink_L', AK_10_EyeBlinkRight: 'eyeBlink_R' };
     const converted = (await loadGlb(facialGlb)).rig;
     const sidecar = join(dir, 'Female_Adult_01_facial.rig.json');
     writeFileSync(sidecar, JSON.stringify({
