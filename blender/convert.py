@@ -2,9 +2,9 @@
 #   python convert.py IN.fbx|IN.blend|IN.obj OUT.glb TEXTURES(embed|none) SIDECAR.rig.json
 # Writes a GLB with the morph targets (shape keys, by name), the skin and bones, and the textures Blender found
 # (embedded, or none). When the file carries named pose takes (FBX takes / Blender actions that move bones), writes
-# SIDECAR.rig.json proposing one bone slider per take: state 0 the rest pose, state 1 the take's last frame, each
-# moved bone as a world-axis rotate + translate (docs/rigs.md), read back by the rig loader exactly as authored
-# sliders are. Prints one line `GLISSOIR {json}`.
+# SIDECAR.rig.json (unless SIDECAR is '') proposing one bone slider per take: state 0 the rest pose, state 1 the
+# take's last frame, each moved bone as a world-axis rotate + translate (docs/rigs.md), read back by the rig loader
+# exactly as authored sliders are. Prints one line `GLISSOIR {json}`.
 import json
 import math
 import os
@@ -93,7 +93,7 @@ def main(src, out, textures, sidecar):
     except RuntimeError as error:
         fail(f'{src}: Blender could not write {out}: {str(error).strip()}')
     written = time.perf_counter()
-    if sliders:
+    if sliders and sidecar:
         with open(sidecar, 'w', encoding='utf-8') as f:
             json.dump({'format': 'glissoir.rig', 'version': 1, 'rig': os.path.basename(out),
                        'description': f'Proposed by glissoir convert from the pose takes of {os.path.basename(src)}: '
@@ -101,7 +101,7 @@ def main(src, out, textures, sidecar):
                        'sliders': sliders}, f, indent=1)
     report({'in': src, 'out': out, 'meshes': len(meshes), 'shapeKeys': len(shape_keys), 'bones': bones,
             'missingImages': sorted({i.filepath for i in bpy.data.images if i.source == 'FILE' and not i.has_data}),
-            'takes': [s['name'] for s in sliders], 'sidecar': sidecar if sliders else None,
+            'takes': [s['name'] for s in sliders], 'sidecar': sidecar if sliders and sidecar else None,
             'seconds': {'open': opened - started, 'write': written - opened}})
 
 

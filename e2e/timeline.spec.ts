@@ -179,6 +179,9 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   expect(json.solve.energyRealigned).toBeGreaterThan(0);
   expect(json.head.rotation).toHaveLength(335); // the head motion the realignment removed, per frame
 
+  // FBX is made by the CLI through Blender: the panel names the command.
+  await expect(page.getByTestId('export-fbx-hint')).toContainText('npx glissoir export --format fbx --rig RIG.fbx');
+
   // Live Link Face CSV and the baked GLB download too.
   const exportAs = async (format: string) => {
     await page.getByTestId('export-format').selectOption(format);

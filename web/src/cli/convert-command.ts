@@ -2,7 +2,7 @@
 // rig as a GLB through Blender (blender/convert.py, Blender 5.0.1 as a Python module): morph targets named as the
 // shape keys, the bones and skin, the textures Blender found embedded. When the file carries named pose takes, a
 // sidecar proposal NAME.rig.json beside the GLB: one bone slider per take (docs/rigs.md). Prints one JSON report.
-import { readFileSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { basename, dirname, extname, join } from 'node:path';
 import { parseArgs } from 'node:util';
 import { readGlb } from '../rig/glb-container';
@@ -70,10 +70,13 @@ export async function convertCommand(args: string[]): Promise<number> {
     return 2;
   }
   const sidecar = values['rig-def'] ?? join(dirname(values.out), sidecarNameFor(basename(values.out)));
+  // An authored sidecar is never overwritten by a proposal.
+  const keep = existsSync(sidecar);
   const started = performance.now();
-  const report = await runBlenderScript<BlenderConvertReport>('convert.py', [values.in, values.out, textures, sidecar]);
+  const report = await runBlenderScript<BlenderConvertReport>('convert.py', [values.in, values.out, textures, keep ? '' : sidecar]);
   const { missingImages, ...rest } = report;
   const notes = missingImages.map((p) => `texture not found, not embedded: ${p}`);
+  if (keep && report.takes.length) notes.push(`${sidecar} exists: the sliders proposed from the takes were not written (give --rig-def to write them elsewhere)`);
   if (extname(values.in).toLowerCase() === '.obj') notes.push('OBJ carries no shape keys: the GLB has no morph targets');
   const seconds = { ...report.seconds, total: (performance.now() - started) / 1000 };
   process.stdout.write(`${JSON.stringify({ ...rest, ...glbContents(values.out), seconds, notes })}\n`);
