@@ -19,6 +19,8 @@ GLTF_FROM_BLENDER = Matrix(((1, 0, 0, 0), (0, 0, 1, 0), (0, -1, 0, 0), (0, 0, 0,
 BLENDER_FROM_GLTF = GLTF_FROM_BLENDER.inverted()
 # The joint that carries the head rotation, as web/src/export/head-node.ts picks it ("Bip01 Head", "mixamorig:Head").
 HEAD_JOINT = re.compile(r'(^|[^a-z])head$', re.IGNORECASE)
+# Keys are linear between frames, as the GLB bake's samplers; foreach_set takes the enum's integer value.
+LINEAR = bpy.types.Keyframe.bl_rna.properties['interpolation'].enum_items['LINEAR'].value
 
 
 class CurvesError(Exception):
@@ -191,7 +193,7 @@ def key_fcurve(action, owner, path, index, frames, values):
     fcurve.keyframe_points.clear()
     fcurve.keyframe_points.add(len(frames))
     fcurve.keyframe_points.foreach_set('co', [c for fv in zip(frames, values) for c in fv])
-    fcurve.keyframe_points.foreach_set('interpolation', [bpy.types.Keyframe.bl_rna.properties['interpolation'].enum_items['LINEAR'].value] * len(frames))
+    fcurve.keyframe_points.foreach_set('interpolation', [LINEAR] * len(frames))
     fcurve.update()
     return len(frames)
 

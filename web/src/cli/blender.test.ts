@@ -222,7 +222,7 @@ describe.sequential('through Blender (bpy 5.0.1)', () => {
     const [mouthLeft, mouthRight, blinkL, blinkR] = ['mouthLeft', 'mouthRight', 'eyeBlink_L', 'eyeBlink_R'].map((n) => valuesOf(doc, n));
     const yaw = (t: number) => THREE.MathUtils.radToDeg(headAngles(...(Array.from(doc.head!.subarray(4 * t, 4 * t + 4)) as [number, number, number, number])).yaw);
     const figures = {
-      points: take.points, mouthLeft: mean(mouthLeft, 12, 18), mouthRight: mean(mouthRight, 12, 18),
+      points: take.points, worstBindingMm: take.worstBinding * 1000, mouthLeft: mean(mouthLeft, 12, 18), mouthRight: mean(mouthRight, 12, 18),
       eyeBlink_L: mean(blinkL, 22, 28), eyeBlink_R: mean(blinkR, 22, 28), yawDegrees: yaw(35), solveSeconds: solved.wallSeconds,
     };
     console.log(`sides through convert -> solve: ${JSON.stringify(figures)}`);
