@@ -2,25 +2,13 @@
 import { defineConfig, type Plugin } from 'vite';
 import react from '@vitejs/plugin-react';
 import { VitePWA } from 'vite-plugin-pwa';
+import { CONTENT_SECURITY_POLICY } from './web/src/content-security-policy';
 import { trackerPlugin } from './web/src/tracking/vite-tracker-plugin';
 
-// The built app's Content-Security-Policy: nothing beyond its own origin, no eval and no inline script.
-// 'wasm-unsafe-eval' only allows compiling WebAssembly (the solver, the meshopt decoder); blob: is where GLTFLoader
-// puts embedded images, and media-src blob: is the reference video the user opens (its bytes, never a remote URL).
-// The dev server is left without it: its React refresh preamble is an inline script. The face tracker, which needs
-// 'unsafe-eval', runs in its own sandboxed document with its own policy (web/src/tracking/tracker-page.ts).
-export const CONTENT_SECURITY_POLICY = [
-  "default-src 'self'",
-  "script-src 'self' 'wasm-unsafe-eval'",
-  "worker-src 'self'",
-  "style-src 'self'",
-  "img-src 'self' data: blob:",
-  "connect-src 'self' data: blob:",
-  "media-src 'self' blob:",
-  "object-src 'none'",
-  "base-uri 'self'",
-  "form-action 'none'",
-].join('; ');
+// The built app's Content-Security-Policy (web/src/content-security-policy.ts): no eval, no inline script. The dev
+// server is left without it: its React refresh preamble is an inline script. The face tracker's document has the
+// same policy (web/src/tracking/tracker-page.ts): its Face Mesh glue is rewritten without eval at build time.
+export { CONTENT_SECURITY_POLICY };
 
 function contentSecurityPolicy(): Plugin {
   return {

@@ -1,7 +1,7 @@
 // A face video tracked in the browser into a take (issue 15): MediaPipe Face Mesh in its own sandboxed document,
 // every frame of the video once (the file's sample tables), 468 metric points per frame, frames without a face
 // missing and reported, the take opened in sync with the video, bound by the shipped map and solved.
-import { readFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { expect, test, type Page, callHook, watchConsole } from './support';
 
 const VIDEO = '../shared/data/video';
@@ -86,7 +86,11 @@ test('WolfgangLanger_Pexels.mp4: eyes closed and open in the blink curves, her h
   // The tracked points as saved (MediaPipe JSON with face geometry) for the pose check below.
   let download = page.waitForEvent('download');
   await page.getByTestId('video-track-save').click();
-  const take = JSON.parse(readFileSync(await (await download).path(), 'utf8')) as { frames: { faceGeometry: { poseTransformMatrix: number[] }[] }[] };
+  const takeText = readFileSync(await (await download).path(), 'utf8');
+  // Kept for comparing two trackers' points (docs/tracking.md: the glue without eval gives the same digits).
+  mkdirSync('test-results/tracking', { recursive: true });
+  writeFileSync('test-results/tracking/WolfgangLanger_Pexels.mediapipe.json', takeText);
+  const take = JSON.parse(takeText) as { frames: { faceGeometry: { poseTransformMatrix: number[] }[] }[] };
   expect(take.frames).toHaveLength(472);
 
   // In sync by construction: take frame f shows video frame f (the picture the browser presented starts at the

@@ -1,9 +1,10 @@
-// The tracker document's script (web/tracker.html), built as a classic script (vite.config.ts: the sandboxed page
-// has an opaque origin, and a module script would need CORS from whatever host serves the app). It loads MediaPipe
-// Face Mesh from the bytes the app posts (blob: URLs of this document), seeks the posted video to each frame (or
-// draws each posted frame on a canvas: a rendered rig, tracker-host.ts trackFrames) and posts back each frame's face
-// geometry. It never reaches the app but by postMessage.
-import { FACE_MESH_FILES, FACE_MESH_POINTS, type FromTracker, type ToTracker, type TrackRequest } from './tracker-protocol';
+// The tracker document's script (tracker.html), built as a classic script (vite-tracker-plugin.ts). It loads
+// MediaPipe Face Mesh from `mediapipe/` beside the page (the pinned files, the glue without eval), seeks the posted
+// video to each frame (or draws each posted frame on a canvas: a rendered rig, tracker-host.ts trackFrames) and posts
+// back each frame's face geometry: to the parent page (the app's iframe), or to the driver's callback
+// (`window.glissoirTracker`, the CLI's headless Chromium).
+import { FACE_MESH_DIR } from './tracker-page';
+import { FACE_MESH_FILES, FACE_MESH_POINTS, type FromTracker, type ToTracker, type TrackerDriver, type TrackRequest } from './tracker-protocol';
 
 interface FaceMeshResults {
   multiFaceGeometry?: { getMesh(): { getVertexBufferList(): Float32Array }; getPoseTransformMatrix(): { getPackedDataList(): number[] } }[];
@@ -17,27 +18,29 @@ interface FaceMeshInstance {
 }
 declare const FaceMesh: new (config: { locateFile: (file: string) => string }) => FaceMeshInstance;
 
-const post = (message: FromTracker, transfer: Transferable[] = []) => window.parent.postMessage(message, '*', transfer);
+type Post = (message: FromTracker, transfer?: Transferable[]) => void;
 let cancelled = false;
 let busy = false;
-
-function mimeOf(name: string): string {
-  if (name.endsWith('.wasm')) return 'application/wasm';
-  if (name.endsWith('.js')) return 'text/javascript';
-  return 'application/octet-stream';
-}
 
 function loadScript(url: string): Promise<void> {
   return new Promise((resolve, reject) => {
     const script = document.createElement('script');
     script.src = url;
     script.onload = () => resolve();
-    script.onerror = () => reject(new Error('face_mesh.js did not load'));
+    script.onerror = () => reject(new Error(`${url} did not load`));
     document.head.append(script);
   });
 }
 
-function waitFor(target: EventTarget, event: string): Promise<void> {
+/** What the browser says of a video it cannot read (MediaError's code and message). */
+function videoError(video: HTMLVideoElement): string {
+  const error = video.error;
+  if (!error) return 'the browser could not read it';
+  const why = error.code === 4 ? 'this browser cannot play its format or codec' : error.code === 3 ? 'its data could not be decoded' : 'the browser could not read it';
+  return error.message ? `${why} (${error.message})` : why;
+}
+
+function waitFor(target: HTMLVideoElement, event: string): Promise<void> {
   return new Promise((resolve, reject) => {
     const ok = () => {
       target.removeEventListener('error', fail);
@@ -45,7 +48,7 @@ function waitFor(target: EventTarget, event: string): Promise<void> {
     };
     const fail = () => {
       target.removeEventListener(event, ok);
-      reject(new Error(`the video failed while waiting for ${event}`));
+      reject(new Error(`the video failed while waiting for ${event}: ${videoError(target)}`));
     };
     target.addEventListener(event, ok, { once: true });
     target.addEventListener('error', fail, { once: true });
@@ -60,19 +63,14 @@ function meshPositions(buffer: Float32Array): Float32Array | null {
   return out;
 }
 
-async function track(request: TrackRequest): Promise<void> {
-  const urls = new Map<string, string>();
-  for (const name of FACE_MESH_FILES) {
-    const bytes = request.assets[name];
-    if (!bytes) throw new Error(`the tracker was not given ${name}`);
-    urls.set(name, URL.createObjectURL(new Blob([bytes], { type: mimeOf(name) })));
-  }
-  await loadScript(urls.get('face_mesh.js')!);
+async function track(request: TrackRequest, post: Post): Promise<void> {
+  const served = new Set<string>(FACE_MESH_FILES);
+  const urlOf = (file: string) => new URL(`${FACE_MESH_DIR}${file}`, document.baseURI).href;
+  await loadScript(urlOf('face_mesh.js'));
   const faceMesh = new FaceMesh({
     locateFile: (file) => {
-      const url = urls.get(file);
-      if (!url) throw new Error(`Face Mesh asked for ${file}, which the app does not serve`);
-      return url;
+      if (!served.has(file)) throw new Error(`Face Mesh asked for ${file}, which the app does not serve`);
+      return urlOf(file);
     },
   });
   // CPU inference: under software WebGL it is about 10× faster than the GPU path (TOOLCHAIN.md, measured).
@@ -139,16 +137,32 @@ async function track(request: TrackRequest): Promise<void> {
   await faceMesh.close();
 }
 
-window.addEventListener('message', (event: MessageEvent<ToTracker>) => {
-  if (event.source !== window.parent) return;
-  const message = event.data;
-  if (message?.type === 'cancel') {
-    cancelled = true;
-    return;
+/** One run at a time; its failure is posted as an error message, never thrown at the driver. */
+function run(request: TrackRequest, post: Post): Promise<void> {
+  if (busy) {
+    post({ type: 'error', message: 'the tracker is already tracking' });
+    return Promise.resolve();
   }
-  if (message?.type !== 'track' || busy) return;
   busy = true;
   cancelled = false;
-  track(message).catch((error: unknown) => post({ type: 'error', message: error instanceof Error ? error.message : String(error) }));
-});
-post({ type: 'ready' });
+  return track(request, post)
+    .catch((error: unknown) => post({ type: 'error', message: error instanceof Error ? error.message : String(error) }))
+    .finally(() => {
+      busy = false;
+    });
+}
+
+const driver: TrackerDriver = { track: (request, post) => run(request, (message) => post(message)) };
+(window as unknown as { glissoirTracker: TrackerDriver }).glissoirTracker = driver;
+
+// In the app's iframe: the parent page posts the request and gets the frames back the same way.
+if (window.parent !== window) {
+  const toParent: Post = (message, transfer = []) => window.parent.postMessage(message, location.origin, transfer);
+  window.addEventListener('message', (event: MessageEvent<ToTracker>) => {
+    if (event.source !== window.parent || event.origin !== location.origin) return;
+    const message = event.data;
+    if (message?.type === 'cancel') cancelled = true;
+    else if (message?.type === 'track') void run(message, toParent);
+  });
+  toParent({ type: 'ready' });
+}

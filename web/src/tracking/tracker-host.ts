@@ -1,9 +1,8 @@
-// The app's side of the face tracker: opens the tracker document in a sandboxed iframe (no allow-same-origin, so it
-// has an opaque origin and its own CSP: tracker-page.ts), hands it the Face Mesh files and the video (or frames
-// already drawn, as ImageBitmaps: a rendered rig), and gathers the frames it posts back. The app's page never runs
-// the tracker's code. Browser only.
-import { FACE_MESH_DIR, TRACKER_PAGE } from './tracker-page';
-import { FACE_MESH_FILES, type FromTracker, type ToTracker, type TrackSource } from './tracker-protocol';
+// The app's side of the face tracker: opens the tracker document (tracker-page.ts: the app's origin and policy) in an
+// iframe, so Face Mesh's globals and GL context live and die with the frame, hands it the video (or frames already
+// drawn, as ImageBitmaps: a rendered rig), and gathers the frames it posts back. Browser only.
+import { TRACKER_PAGE } from './tracker-page';
+import type { FromTracker, ToTracker, TrackSource } from './tracker-protocol';
 
 export interface TrackProgress {
   frames: number;
@@ -33,18 +32,6 @@ const READY_GRACE_MS = 3000;
 /** How long one frame may take before the tracker counts as stuck (a frame takes 0.1–0.3 s here). */
 const STALL_SECONDS = 60;
 
-async function fetchAssets(): Promise<Record<string, ArrayBuffer>> {
-  const entries = await Promise.all(
-    FACE_MESH_FILES.map(async (name) => {
-      const url = new URL(`${FACE_MESH_DIR}${name}`, document.baseURI);
-      const response = await fetch(url);
-      if (!response.ok) throw new Error(`${FACE_MESH_DIR}${name}: HTTP ${response.status} (the face tracker's files are missing from this build)`);
-      return [name, await response.arrayBuffer()] as const;
-    }),
-  );
-  return Object.fromEntries(entries);
-}
-
 /**
  * Tracks every frame of `video` (seeking to `seekTimes`). Rejects with TrackingCancelled when `signal` aborts, or
  * with the tracker's error; the iframe is removed either way.
@@ -64,7 +51,6 @@ export function trackFrames(frames: ImageBitmap[], onProgress: (p: TrackProgress
 
 function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void, signal?: AbortSignal): Promise<TrackResult> {
   const frame = document.createElement('iframe');
-  frame.sandbox.add('allow-scripts');
   frame.title = 'face tracker';
   frame.className = 'tracker-frame';
   frame.setAttribute('aria-hidden', 'true');
@@ -77,12 +63,9 @@ function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void,
   let size = { width: 0, height: 0 };
   let started = 0;
   let ready = false;
-  // Fetched while the tracker's page loads.
-  const assets = fetchAssets();
-  assets.catch(() => undefined); // reported when the page asks for them
 
   return new Promise<TrackResult>((resolve, reject) => {
-    const send = (message: ToTracker, transfer: Transferable[] = []) => frame.contentWindow?.postMessage(message, '*', transfer);
+    const send = (message: ToTracker, transfer: Transferable[] = []) => frame.contentWindow?.postMessage(message, location.origin, transfer);
     let watchdog: ReturnType<typeof setTimeout> | null = null;
     let sent = false;
     const finish = () => {
@@ -110,21 +93,13 @@ function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void,
       }, STALL_SECONDS * 1000);
     };
     const onMessage = (event: MessageEvent<FromTracker>) => {
-      if (event.source !== frame.contentWindow) return;
+      if (event.source !== frame.contentWindow || event.origin !== location.origin) return;
       const message = event.data;
       switch (message.type) {
         case 'ready':
           ready = true;
-          assets.then(
-            (assets) => {
-              sent = true;
-              send({ type: 'track', assets, source }, [...Object.values(assets), ...(source.kind === 'frames' ? source.frames : [])]);
-            },
-            (error: Error) => {
-              finish();
-              reject(error);
-            },
-          );
+          sent = true;
+          send({ type: 'track', source }, source.kind === 'frames' ? source.frames : []);
           break;
         case 'initialized':
           initMilliseconds = message.milliseconds;
@@ -155,15 +130,15 @@ function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void,
     };
     window.addEventListener('message', onMessage);
     signal?.addEventListener('abort', onAbort);
-    // The page's script says 'ready' as it loads; a page that loaded and stays silent is an error page (offline: a
-    // sandboxed page is not served by the service worker, docs/tracking.md) or not the tracker. Its message and the
-    // load event come from two task sources, so the message gets a grace period after the load.
+    // The page's script says 'ready' as it loads; a page that loaded and stays silent is an error page (a build
+    // without the tracker, a server that lost it) or not the tracker. Its message and the load event come from two
+    // task sources, so the message gets a grace period after the load.
     frame.addEventListener('load', () => {
       if (ready) return;
       window.setTimeout(() => {
         if (ready) return;
         finish();
-        reject(new Error(`its page (${TRACKER_PAGE}) did not load: tracking needs the server that serves the app (it does not run offline)`));
+        reject(new Error(`its page (${TRACKER_PAGE}) did not load: this build or its server does not have the face tracker`));
       }, READY_GRACE_MS);
     });
     document.body.append(frame);

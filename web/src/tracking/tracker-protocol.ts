@@ -1,13 +1,14 @@
-// The messages between the app and the tracker document (web/tracker.html, docs/tracking.md). The tracker runs
-// MediaPipe Face Mesh, which needs 'unsafe-eval', in a sandboxed iframe with an opaque origin and its own CSP, so
-// the app's own policy stays as strict as it is; everything it needs comes in by postMessage: the model files' bytes
-// (it cannot fetch from the app's origin) and the video as a Blob, or the frames themselves as ImageBitmaps (a rig
-// rendered with known curves: the chain measured against its truth, docs/tracking.md).
+// The messages between the app and the tracker document (tracker.html, docs/tracking.md). The tracker runs MediaPipe
+// Face Mesh (its glue rewritten without eval, face-mesh-glue.ts) in a document of the app's origin under the app's
+// policy; it loads the model files from `mediapipe/` beside it, and gets by postMessage the video as a Blob, or the
+// frames themselves as ImageBitmaps (a rig rendered with known curves: the chain measured against its truth). The
+// CLI drives the same document through `window.glissoirTracker` with the same messages (cli/track-command.ts).
 
 /** The @mediapipe/face_mesh version served from our origin (../shared/docs/TOOLCHAIN.md: the newest aborts). */
 export const FACE_MESH_VERSION = '0.4.1633559619';
 
-/** The package's files the tracker may ask for by name through locateFile (all served under `mediapipe/`). */
+/** The package's files the tracker may ask for by name through locateFile (all served under `mediapipe/`, pinned by
+ * SHA-256 in face-mesh-glue.ts). */
 export const FACE_MESH_FILES = [
   'face_mesh.js',
   'face_mesh.binarypb',
@@ -34,8 +35,6 @@ export type TrackSource =
 
 export interface TrackRequest {
   type: 'track';
-  /** File name → bytes, for every name in FACE_MESH_FILES. */
-  assets: Record<string, ArrayBuffer>;
   source: TrackSource;
 }
 
@@ -48,6 +47,11 @@ export interface TrackedFrame {
   mesh: Float32Array | null;
   /** Column-major 4×4 from face-local to camera space (centimetres; the camera looks down −Z, Y up). */
   pose: Float32Array | null;
+}
+
+/** The tracker document's entry for a driver that is not its parent page (the CLI, through Playwright). */
+export interface TrackerDriver {
+  track(request: TrackRequest, post: (message: FromTracker) => void): Promise<void>;
 }
 
 export type FromTracker =

@@ -1,24 +1,19 @@
 // Vite plugin: serves and builds the tracker document beside the app (docs/tracking.md). It emits
-//   tracker.html       the isolated page with its own CSP (tracker-page.ts),
-//   tracker-frame.js   tracker-frame.ts bundled as a classic script (the sandboxed page has an opaque origin, so a
-//                      module script would need CORS headers that a static host may not send),
-//   mediapipe/*        the pinned @mediapipe/face_mesh files, copied from node_modules (never committed, never
-//                      fetched from elsewhere).
-// The dev server answers the same paths from memory.
-import { readFileSync } from 'node:fs';
-import { createRequire } from 'node:module';
+//   tracker.html       the tracker's page, under the app's own policy (tracker-page.ts),
+//   tracker-frame.js   tracker-frame.ts bundled as a classic script (an IIFE: Face Mesh's own scripts are classic
+//                      and define globals),
+//   mediapipe/*        the pinned @mediapipe/face_mesh files from node_modules, each checked against its SHA-256 and
+//                      the glue rewritten without eval (face-mesh-glue.ts: another release fails the build, naming
+//                      the file); never committed, never fetched from elsewhere.
+// The dev server answers the same paths from memory; the CLI's `track` serves `trackerFiles()` (cli/track-command.ts).
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { build, type Plugin } from 'vite';
+import { faceMeshFile } from './face-mesh-glue';
 import { FACE_MESH_FILES } from './tracker-protocol';
 import { FACE_MESH_DIR, TRACKER_PAGE, TRACKER_SCRIPT, trackerPageHtml } from './tracker-page';
 
 const here = dirname(fileURLToPath(import.meta.url));
-
-function faceMeshDir(): string {
-  const require = createRequire(import.meta.url);
-  return dirname(require.resolve('@mediapipe/face_mesh/package.json'));
-}
 
 async function bundleTrackerScript(): Promise<string> {
   const result = await build({
@@ -41,6 +36,16 @@ async function bundleTrackerScript(): Promise<string> {
   throw new Error('the tracker script did not build');
 }
 
+/** Every file of the tracker by its path beside the app's page: the page, its script and the Face Mesh files. */
+export async function trackerFiles(): Promise<Map<string, string | Buffer>> {
+  const files = new Map<string, string | Buffer>([
+    [TRACKER_PAGE, trackerPageHtml()],
+    [TRACKER_SCRIPT, await bundleTrackerScript()],
+  ]);
+  for (const name of FACE_MESH_FILES) files.set(`${FACE_MESH_DIR}${name}`, faceMeshFile(name));
+  return files;
+}
+
 export function trackerPlugin(): Plugin {
   let script: Promise<string> | null = null;
   const trackerScript = () => (script ??= bundleTrackerScript());
@@ -61,7 +66,7 @@ export function trackerPlugin(): Plugin {
         const name = path.split(`/${FACE_MESH_DIR}`)[1];
         if (name && (FACE_MESH_FILES as readonly string[]).includes(name)) {
           const type = name.endsWith('.wasm') ? 'application/wasm' : name.endsWith('.js') ? 'text/javascript' : 'application/octet-stream';
-          return send(type, readFileSync(join(faceMeshDir(), name)));
+          return send(type, faceMeshFile(name as (typeof FACE_MESH_FILES)[number]));
         }
         next();
       });
@@ -69,9 +74,7 @@ export function trackerPlugin(): Plugin {
     async generateBundle() {
       this.emitFile({ type: 'asset', fileName: TRACKER_PAGE, source: trackerPageHtml() });
       this.emitFile({ type: 'asset', fileName: TRACKER_SCRIPT, source: await trackerScript() });
-      for (const name of FACE_MESH_FILES) {
-        this.emitFile({ type: 'asset', fileName: `${FACE_MESH_DIR}${name}`, source: readFileSync(join(faceMeshDir(), name)) });
-      }
+      for (const name of FACE_MESH_FILES) this.emitFile({ type: 'asset', fileName: `${FACE_MESH_DIR}${name}`, source: faceMeshFile(name) });
     },
   };
 }
