@@ -1,18 +1,9 @@
 import { defineConfig } from '@playwright/test';
+import { CHROMIUM_ARGS, CHROMIUM_PATH } from './web/src/node/chromium';
 
-// Debian's Chromium, never a downloaded browser; WebGL through SwiftShader (../shared/docs/TOOLCHAIN.md).
+// Debian's Chromium, never a downloaded browser; WebGL through SwiftShader (web/src/node/chromium.ts).
 // GLISSOIR_E2E_PORT / GLISSOIR_DIST_DIR let several checkouts' runs coexist on one machine.
 const PORT = Number(process.env.GLISSOIR_E2E_PORT ?? 4173);
-const CHROMIUM_ARGS = [
-  '--use-angle=swiftshader',
-  '--enable-unsafe-swiftshader',
-  '--no-sandbox',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-  '--no-first-run',
-  '--disable-quic',
-];
 export default defineConfig({
   testDir: 'e2e',
   testMatch: '**/*.spec.ts',
@@ -27,7 +18,7 @@ export default defineConfig({
   use: {
     baseURL: `http://127.0.0.1:${PORT}`,
     viewport: { width: 1280, height: 800 },
-    launchOptions: { executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS },
+    launchOptions: { executablePath: CHROMIUM_PATH, args: CHROMIUM_ARGS },
     // The built site's service worker (vite.config.ts) would precache the whole build in every spec's fresh
     // context and take over its requests mid-test; only e2e/static-site.spec.ts, which is about it, allows it.
     serviceWorkers: 'block',
@@ -39,7 +30,7 @@ export default defineConfig({
     {
       name: 'reblend-latency-no-input-deferral',
       testMatch: 'reblend-latency.spec.ts',
-      use: { launchOptions: { executablePath: '/usr/bin/chromium', args: [...CHROMIUM_ARGS, '--disable-features=DeferRendererTasksAfterInput'] } },
+      use: { launchOptions: { executablePath: CHROMIUM_PATH, args: [...CHROMIUM_ARGS, '--disable-features=DeferRendererTasksAfterInput'] } },
     },
   ],
   webServer: {

@@ -1,8 +1,9 @@
 // The built site as a static host serves it: dist/ under the sub-path /tools/glissoir/ (e2e/static-server.ts, no
 // server code, nothing at the host's root), the workflow's core path there — the demo rig and take, solve, export —
 // then the network cut (the server stopped and the browser offline) and the page reloaded: the service worker's
-// precache serves the whole app, the solver's WASM and the demo content, and the same path works again; and a
-// partner's path, offline: the studio's bundle (saved from the site before) opened, a frame keyed, a bundle saved.
+// precache serves the whole app, the solver's WASM and the demo content, and the same path works again; a partner's
+// path, offline: the studio's bundle (saved from the site before) opened, a frame keyed, a bundle saved; and a face
+// video tracked offline (the tracker's page and Face Mesh's files come from the precache too).
 import { readFileSync } from 'node:fs';
 import { unzipSync } from 'fflate';
 import { callHook, downloadCsvExport, expect, test, watchConsole, type Page } from './support';
@@ -81,12 +82,14 @@ test('the built site runs under a sub-path, and offline once loaded', async ({ p
   await expect.poll(() => callHook(page, 'timeline', (t: { keys(): number[] }) => t.keys())).toEqual([30]);
   await expect.poll(() => callHook(page, 'timeline', (t: { blendPending(): boolean }) => t.blendPending()), { timeout: 60_000 }).toBe(false);
   expect(bundleKeys(await saveBundle(page, info.outputPath('partner.glissoir.zip')))).toEqual([30]);
-  // The face tracker's page is sandboxed (an opaque origin), which no service worker serves: offline, tracking says
-  // so by name, and the take and video on screen stay (docs/tracking.md).
+  // Tracking offline: the tracker's page and the Face Mesh files are the app's own (same origin, the app's policy),
+  // so the service worker serves them from its precache like the rest (docs/tracking.md).
   await page.getByTestId('video-file-input').setInputFiles('../shared/data/video/single_face.mp4');
   await expect(page.getByTestId('video-message')).toContainText('72 frames', { timeout: 30_000 });
   await page.getByTestId('video-track').click();
-  await expect(page.getByTestId('video-track-message')).toContainText('its page (tracker.html) did not load: tracking needs the server that serves the app', { timeout: 60_000 });
-  await expect(page.getByTestId('video-track')).toBeEnabled();
-  expect(errors.filter((e) => !/tracker\.html|ERR_INTERNET_DISCONNECTED/.test(e))).toEqual([]);
+  // The tracked take would replace the keyed solve on screen: the app asks first.
+  await page.getByTestId('confirm-yes').click({ timeout: 180_000 });
+  await expect(page.getByTestId('video-track-message')).toContainText('tracked 72 frames of single_face.mp4', { timeout: 180_000 });
+  await expect(page.getByTestId('video-track-message')).toContainText('a face in 72 (100.0%)');
+  expect(errors).toEqual([]);
 });

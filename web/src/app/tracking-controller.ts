@@ -1,5 +1,5 @@
 // Tracks the reference video into a take (issue 15, docs/tracking.md): the video's frames from its sample tables
-// (every frame once; a WebM without tables: its duration at its rate), Face Mesh in the isolated tracker document
+// (every frame once; a WebM without tables: its duration at its rate), Face Mesh in the tracker document
 // (tracking/tracker-host.ts), the frames written as MediaPipe JSON with face geometry (tracking/tracked-take.ts) and
 // opened like any take file — asked over work on screen, one undoable edit — with the video locked to it frame for
 // frame (offset 0, the video's own rate).
@@ -8,17 +8,10 @@ import { trackingStore } from '../store/tracking-store';
 import { videoStore } from '../store/video-store';
 import { describeRanges, missingRanges, trackedTakeJson } from '../tracking/tracked-take';
 import { TrackingCancelled, trackVideo } from '../tracking/tracker-host';
-import { frameSeekTime, type VideoFrameTable } from '../video/mp4-frames';
+import { frameSeekTime, framesToTrack } from '../video/mp4-frames';
 import { projectController } from './project-controller';
 
 let running: AbortController | null = null;
-
-/** The frames to track: the file's own, or (no sample tables) one per 1/fps over the duration. */
-function framesOf(table: VideoFrameTable | null, duration: number, fps: number): VideoFrameTable {
-  if (table) return table;
-  const count = Math.max(1, Math.floor(duration * fps + 1e-6));
-  return { times: Float64Array.from({ length: count }, (_, i) => i / fps), fps };
-}
 
 function baseName(name: string): string {
   return name.replace(/\.[^.]+$/, '');
@@ -28,7 +21,7 @@ export async function trackReferenceVideo(): Promise<boolean> {
   const { video, fps } = videoStore.getState();
   const tracking = trackingStore.getState();
   if (!video || running) return false;
-  const table = framesOf(video.frameTable, video.duration, fps);
+  const table = framesToTrack(video.frameTable, video.duration, fps);
   const seekTimes = Array.from(table.times, (_, i) => frameSeekTime(table, i));
   running = new AbortController();
   tracking.set({ phase: 'loading', frames: 0, total: seekTimes.length, framesPerSecond: 0, message: { kind: 'info', text: `loading the face tracker for ${video.name}…` } });

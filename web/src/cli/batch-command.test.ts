@@ -159,4 +159,24 @@ describe('glissoir batch', () => {
     expect(await usage([...flags, '--performances', dir, '--jobs', '0'])).toBe('glissoir batch: --jobs "0": expected a whole number >= 1');
     expect(await usage(['--performances', dir])).toBe('glissoir batch: --rig is required (or give --manifest)');
   });
+
+  // A video among the takes (the shortest shared clip, 72 frames): tracked by the app's tracker in Chromium (as
+  // glissoir track does), then solved like any take; a re-run keeps the tracked take and skips the solved one.
+  it('tracks a video among the takes, then solves it; a re-run keeps both', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-batch-video-'));
+    const takes = join(dir, 'takes');
+    mkdirSync(takes);
+    copyFileSync(join(SHARED_DATA, 'video', 'single_face.mp4'), join(takes, 'single_face.mp4'));
+    const out = join(dir, 'curves');
+    const args = ['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--map', join(PUBLIC_RIGS, 'mediapipe468-facecap.map.json'), '--performances', takes, '--out', out, '--jobs', '1'];
+    const first = await batch(args);
+    expect(first.code, first.err).toBe(0);
+    expect(first.takes).toHaveLength(1);
+    expect(first.takes[0]).toMatchObject({ take: join(out, 'single_face.mediapipe.json'), status: 'ok', frames: 72, out: join(out, 'single_face.curves.json') });
+    expect((first.takes[0] as { tracking?: object }).tracking).toMatchObject({ video: join(takes, 'single_face.mp4'), status: 'tracked', frames: 72, faces: 72, noFace: [] });
+    expect(parseCurves(readFileSync(join(out, 'single_face.curves.json'), 'utf8'), 'single_face.curves.json').frameCount).toBe(72);
+    const again = await batch(args);
+    expect(again.code).toBe(0);
+    expect(again.takes[0]).toMatchObject({ status: 'skipped', tracking: { status: 'kept' } });
+  });
 });

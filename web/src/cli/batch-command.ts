@@ -10,12 +10,15 @@ import { parseArgs } from 'node:util';
 import { Worker } from 'node:worker_threads';
 import { joinAxisArguments } from '../performance/import-args';
 import { BatchUsageError, findTakes, isUpToDate, outputFor, readManifest, type BatchPlan } from './batch-takes';
+import { trackVideoJobs, type VideoTracking } from './batch-videos';
 import type { WorkerReply } from './batch-protocol';
 import { parseSolveFlags, SOLVE_FLAGS, SOLVE_OPTIONS_USAGE, type SolveJob } from './solve-job';
 
 export const BATCH_USAGE = `usage: glissoir batch --rig R.glb --map M.json --performances DIR|GLOB --out DIR [--jobs N] [--force] [options]
        glissoir batch --manifest takes.json [--out DIR] [--jobs N] [--force]
-  --performances P       a folder (its .csv, .trc, .c3d, .json takes), a quoted glob ("takes/**/*.c3d") or one take
+  --performances P       a folder (its .csv, .trc, .c3d, .json takes), a quoted glob ("takes/**/*.c3d") or one take;
+                         videos (.mp4, .mov, .webm, …) are tracked first into DIR/<name>.mediapipe.json (as
+                         glissoir track does; kept for a re-run unless the video is newer)
   --manifest FILE        a glissoir.batch manifest: takes, each with its own rig, map or options (docs/batch.md)
   --rig FILE, --rig-def FILE, --map FILE   as for glissoir solve, for every take
   --out DIR              where each take's curves go: DIR/<take name>.curves.json
@@ -197,12 +200,20 @@ export async function batchCommand(args: string[]): Promise<number> {
     return 2;
   }
   const { plan, jobs, force } = planned;
-  const lines = await runBatch(plan.jobs, {
+  // Videos first: each tracked into a take beside its curves; a line names the video and how it was tracked.
+  const videos = await trackVideoJobs(plan.jobs, force);
+  const print = (line: TakeLine & { tracking?: VideoTracking }) => process.stdout.write(`${JSON.stringify(line)}\n`);
+  videos.failed.forEach(print);
+  const solved = await runBatch(videos.jobs, {
     jobs,
     force,
-    onLine: (line) => process.stdout.write(`${JSON.stringify(line)}\n`),
+    onLine: (line) => {
+      const tracking = videos.tracked.get(line.take);
+      print(tracking ? { ...line, tracking } : line);
+    },
     onProgress: progressReporter(process.stderr, startedAt),
   });
+  const lines = [...videos.failed, ...solved];
   const count = (status: TakeLine['status']) => lines.filter((l) => l.status === status).length;
   const summary = { takes: lines.length, ok: count('ok'), skipped: count('skipped'), failed: count('error'), jobs: Math.min(jobs, lines.length), seconds: round((performance.now() - startedAt) / 1000), ...(plan.manifest ? { manifest: plan.manifest } : {}) };
   process.stdout.write(`${JSON.stringify({ summary })}\n`);

@@ -1,5 +1,5 @@
 // What `glissoir batch` solves: the takes found by --performances DIR|GLOB (one rig, map and set of options for
-// all), or the takes a manifest lists (docs/batch.md: each may name its own rig, map and options). Either way the
+// all; videos among them are tracked first, batch-videos.ts), or the takes a manifest lists (docs/batch.md: each may name its own rig, map and options). Either way the
 // result is one SolveJob per take, checked before any solve starts, and the skip rule that lets a re-run pass over
 // takes already solved. Node-only; the manifest is checked with ajv directly (the CLI has no CSP to respect).
 import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
@@ -14,7 +14,9 @@ export class BatchUsageError extends Error {}
 
 /** Files a performance folder holds that are not takes: maps, rig sidecars, curves, projects (their own formats). */
 const NOT_TAKES = /\.(map|rig|curves|glissoir)\.json$/i;
-const TAKE_EXTENSIONS = new Set(['.csv', '.trc', '.c3d', '.json']);
+/** Videos, tracked first (batch-videos.ts). */
+export const VIDEO_EXTENSIONS = new Set(['.mp4', '.m4v', '.mov', '.webm', '.mkv']);
+const TAKE_EXTENSIONS = new Set(['.csv', '.trc', '.c3d', '.json', ...VIDEO_EXTENSIONS]);
 
 /** The take files of a folder (not its subfolders) or of a glob, sorted by path; or one take file (a scheduler's task). */
 export async function findTakes(pattern: string): Promise<string[]> {
@@ -24,7 +26,7 @@ export async function findTakes(pattern: string): Promise<string[]> {
       .filter((e) => e.isFile() && TAKE_EXTENSIONS.has(extname(e.name).toLowerCase()) && !NOT_TAKES.test(e.name))
       .map((e) => join(pattern, e.name))
       .sort();
-    if (files.length === 0) throw new BatchUsageError(`--performances ${pattern}: the folder holds no take (.csv, .trc, .c3d, .json)`);
+    if (files.length === 0) throw new BatchUsageError(`--performances ${pattern}: the folder holds no take (.csv, .trc, .c3d, .json, or a video: .mp4, .mov, .webm, …)`);
     return files;
   }
   if (!/[*?[\]{}]/.test(pattern)) throw new BatchUsageError(`--performances ${pattern}: no such folder or file (give a folder, a take or a glob such as "takes/*.c3d")`);

@@ -8,6 +8,7 @@ import { solveCommand } from './solve-command';
 import { benchCommand } from './bench-command';
 import { batchCommand } from './batch-command';
 import { bundleCommand } from './bundle-command';
+import { trackCommand } from './track-command';
 
 type Command = (args: string[]) => Promise<number>;
 
@@ -17,10 +18,13 @@ commands:
   performance        import a performance (--performance FILE) and print its frames, rate, units, dropout
   rig                load a rig (--rig FILE [--rig-def FILE.rig.json]) and print meshes, joints, sliders, linearisation error
   export             write curves as json|csv|glb|livelink (--rig R --curves C --format F [--reduce TOL] --out F)
+  track              track a face video headless into a take (VIDEO --out TAKE.json [--max-frames N] [--fps F]):
+                     the app's tracker in Debian's Chromium; prints frames, faces, the frames without a face, frames/s
   solve              solve slider curves (--rig R --performance P --map M | --bundle B, --out C.json [--neutral N] [--method fast|reference] ...)
   bundle             create a bundle (rig, take, map, curves, video: one .glissoir.zip) or print one's contents (create | info)
   batch              solve many takes on worker threads (--rig R --map M --performances DIR|GLOB --out DIR
-                     [--jobs N] [--force] [solve options], or --manifest takes.json): a JSON line per take
+                     [--jobs N] [--force] [solve options], or --manifest takes.json): a JSON line per take;
+                     videos among the takes are tracked first (as glissoir track does)
   bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case, and a 468-point
                      tracked take onto facecap and Rocketbox (JSON figures); --tracked: that take alone;
                      --batch: takes per hour with glissoir batch on the cores against one after another
@@ -32,6 +36,7 @@ const commands: Record<string, Command> = {
   rig: rigCommand,
   solve: solveCommand,
   batch: batchCommand,
+  track: trackCommand,
   bench: benchCommand,
   bundle: bundleCommand,
   async version() {

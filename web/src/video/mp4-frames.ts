@@ -173,3 +173,10 @@ export function frameSeekTime(table: VideoFrameTable, i: number): number {
   const next = i + 1 < times.length ? times[i + 1] : times[i] + (i > 0 ? times[i] - times[i - 1] : 1 / (table.fps || 30));
   return (times[i] + next) / 2;
 }
+
+/** The frames to track: the file's own, or (no sample tables) one per 1/fps over the duration. */
+export function framesToTrack(table: VideoFrameTable | null, duration: number, fps: number): VideoFrameTable {
+  if (table) return table;
+  const count = Math.max(1, Math.floor(duration * fps + 1e-6));
+  return { times: Float64Array.from({ length: count }, (_, i) => i / fps), fps };
+}
