@@ -1,4 +1,4 @@
-// A face video tracked in the browser into a take (issue 15): MediaPipe Face Mesh in its own sandboxed document,
+// A face video tracked in the browser into a take (issue 15): MediaPipe Face Mesh in the tracker document (no eval),
 // every frame of the video once (the file's sample tables), 468 metric points per frame, frames without a face
 // missing and reported, the take opened in sync with the video, bound by the shipped map and solved.
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';

@@ -1,6 +1,6 @@
 // A take with known truth through the whole chain (issue 27, docs/tracking.md "Known truth through the chain"): the
 // rig on screen rendered with given slider curves (viewer/rendered-take.ts, a copy of the rig in its own scene),
-// the frames tracked by Face Mesh in the isolated tracker document exactly as a video's are
+// the frames tracked by Face Mesh in the tracker document exactly as a video's are
 // (tracking/tracker-host.ts trackFrames), written as the same MediaPipe JSON (tracking/tracked-take.ts) and opened
 // like any take file, so the shipped layout map binds it and Solve is the app's own. The caller compares the solve
 // with the curves it rendered.
