@@ -1,8 +1,8 @@
 // `glissoir track VIDEO --out TAKE.json [--max-frames N] [--fps F]`: a face video tracked headless by the app's own
 // tracker (track-video.ts), the take written as the MediaPipe JSON with face geometry the app saves; prints one JSON
 // object (frames, faces, the frames without a face, frames/s), progress on stderr.
-import { writeFileSync } from 'node:fs';
-import { basename, resolve } from 'node:path';
+import { existsSync, writeFileSync } from 'node:fs';
+import { basename, dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { describeRanges } from '../tracking/tracked-take';
 import { trackVideoFile } from './track-video';
@@ -63,6 +63,11 @@ export async function trackCommand(args: string[]): Promise<number> {
   }
   const video = positionals[0];
   const out = resolve(values.out!);
+  // Said before tracking, not after: a long video is not tracked for nothing.
+  if (!existsSync(dirname(out))) {
+    process.stderr.write(`glissoir track: --out ${values.out}: no folder ${dirname(out)}\n`);
+    return 2;
+  }
   const result = await trackVideoFile(video, { maxFrames, fps, onProgress: trackProgress(basename(video)) });
   writeFileSync(out, result.json);
   const share = (100 * result.faces) / result.frames;
