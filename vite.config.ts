@@ -2,11 +2,15 @@
 import { defineConfig, type Plugin } from 'vite';
 import react from '@vitejs/plugin-react';
 import { VitePWA } from 'vite-plugin-pwa';
+import { basisTranscoderPlugin } from './web/src/rig/vite-basis-plugin';
 import { trackerPlugin } from './web/src/tracking/vite-tracker-plugin';
 
 // The built app's Content-Security-Policy: nothing beyond its own origin, no eval and no inline script.
-// 'wasm-unsafe-eval' only allows compiling WebAssembly (the solver, the meshopt decoder); blob: is where GLTFLoader
-// puts embedded images, and media-src blob: is the reference video the user opens (its bytes, never a remote URL).
+// 'wasm-unsafe-eval' only allows compiling WebAssembly (the solver, the meshopt decoder, the KTX2 transcoder); blob:
+// is where GLTFLoader puts embedded images (img-src for PNG/JPEG/WebP, connect-src for the KTX2 bytes it fetches
+// back), and media-src blob: is the reference video the user opens (its bytes, never a remote URL). The KTX2
+// transcoder's worker is a file of our own (worker-src 'self', no blob: worker) whose glue needs no eval
+// (web/src/rig/basis-transcoder-source.ts).
 // The dev server is left without it: its React refresh preamble is an inline script. The face tracker, which needs
 // 'unsafe-eval', runs in its own sandboxed document with its own policy (web/src/tracking/tracker-page.ts).
 export const CONTENT_SECURITY_POLICY = [
@@ -61,7 +65,7 @@ export default defineConfig({
   root: 'web',
   publicDir: '../public',
   base: './',
-  plugins: [react(), contentSecurityPolicy(), trackerPlugin(), offline()],
+  plugins: [react(), contentSecurityPolicy(), trackerPlugin(), basisTranscoderPlugin(), offline()],
   build: {
     outDir: process.env.GLISSOIR_DIST_DIR ?? '../dist',
     emptyOutDir: true,

@@ -3,7 +3,9 @@
 // the previous rig on screen when a new one fails to load.
 import type * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { appKtx2Loader } from '../rig/ktx2-textures';
 import { loadRig, sidecarNameFor, type SidecarText } from '../rig/load-rig';
+import type { LoadGltfOptions } from '../rig/load-gltf';
 import type { Rig } from '../rig/rig-model';
 import { summarizeRig } from '../rig/rig-summary';
 import { SceneDriver } from '../rig/scene-driver';
@@ -166,7 +168,7 @@ export class AppController {
   }
 
   private async loadRigData(data: ArrayBuffer, name: string, sidecar?: SidecarText, demo: DemoRig | null = null, asking?: { approve: Approve; before: RigStatus }): Promise<void> {
-    const { rig: model, gltf, notes } = await loadRig(data, name, sidecar);
+    const { rig: model, gltf, notes } = await loadRig(data, name, sidecar, this.textureDecoders());
     if (asking && !(await asking.approve())) {
       // Declined: the rig on screen stays, its status object too (so nothing that follows the rig rebuilds).
       disposeScene(gltf.scene);
@@ -188,6 +190,11 @@ export class AppController {
     appStore.getState().setRig({ state: 'loaded', rig: summary, notes });
   }
 
+  /** The loaders a rig's textures need here: KTX2 transcoded for the viewer's GPU (plain RGBA before it exists). */
+  textureDecoders(): LoadGltfOptions {
+    return { ktx2Loader: appKtx2Loader(this.viewer?.renderer) };
+  }
+
   private reportRigError(error: unknown): void {
     const message = error instanceof Error ? error.message : String(error);
     appStore.getState().setRig({ state: 'error', message, previous: this.rig?.summary ?? null });
@@ -200,7 +207,10 @@ function disposeScene(root: THREE.Object3D): void {
     if (!mesh.isMesh) return;
     mesh.geometry.dispose();
     const materials = Array.isArray(mesh.material) ? mesh.material : [mesh.material];
-    for (const m of materials) m.dispose();
+    for (const m of materials) {
+      for (const value of Object.values(m)) if ((value as THREE.Texture | null)?.isTexture) (value as THREE.Texture).dispose();
+      m.dispose();
+    }
   });
 }
 

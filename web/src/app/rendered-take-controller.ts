@@ -48,7 +48,7 @@ export async function trackRenderedTake(request: RenderedTakeRequest): Promise<R
   const shown = appController.rig;
   if (!shown) throw new Error('rendered take: no rig is open');
   // A copy of the rig from its bytes: posing it never touches the scene on screen.
-  const { rig, gltf } = await loadRig(shown.data.slice(0), shown.name, appController.rigSource?.sidecar);
+  const { rig, gltf } = await loadRig(shown.data.slice(0), shown.name, appController.rigSource?.sidecar, appController.textureDecoders());
   const rest = restSliderValues(rig);
   const columns = request.sliderNames.map((name) => rig.sliders.findIndex((s) => s.name === name));
   const unknownSliders = request.sliderNames.filter((_, i) => columns[i] < 0);

@@ -27,7 +27,7 @@ exit code: 0 every take solved or up to date, 1 a take failed, 2 a usage error (
 
 /** What the batch says about one take, as its JSON line. */
 export type TakeLine =
-  | { take: string; status: 'ok'; frames: number; seconds: number; solveSeconds: number; energy: { fixed: number; realigned: number }; out: string; warnings?: string[] }
+  | { take: string; status: 'ok'; frames: number; seconds: number; solveSeconds: number; energy: { fixed: number; realigned: number }; out: string; warnings?: string[]; notes?: string[] }
   | { take: string; status: 'skipped'; out: string; reason: 'up to date' }
   | { take: string; status: 'error'; error: string; out?: string };
 
@@ -100,7 +100,8 @@ export async function runBatch(jobs: SolveJob[], options: BatchOptions): Promise
         if (message.ok) {
           const s = message.summary;
           const warnings = (s.warnings as string[] | undefined) ?? [];
-          finish(message.id, { take: job.performance, status: 'ok', frames: s.frames, seconds, solveSeconds: s.seconds, energy: s.energy, out: job.out, ...(warnings.length ? { warnings } : {}) });
+          const notes = (s.notes as string[] | undefined) ?? [];
+          finish(message.id, { take: job.performance, status: 'ok', frames: s.frames, seconds, solveSeconds: s.seconds, energy: s.energy, out: job.out, ...(warnings.length ? { warnings } : {}), ...(notes.length ? { notes } : {}) });
         } else {
           finish(message.id, { take: job.performance, status: 'error', error: message.error });
         }

@@ -139,8 +139,8 @@ export async function rigCommand(args: string[]): Promise<number> {
   if (!sidecarPath && !values['no-rig-def'] && existsSync(sidecarNameFor(values.rig))) sidecarPath = sidecarNameFor(values.rig);
   if (sidecarPath && !existsSync(sidecarPath)) throw new Error(`${sidecarPath}: no such file`);
   const sidecar = sidecarPath ? { name: basename(sidecarPath), text: readFileSync(sidecarPath, 'utf8') } : undefined;
-  const { rig } = await loadRig(readArrayBuffer(values.rig), basename(values.rig), sidecar);
-  const report: Record<string, unknown> = rigReport(rig, sidecarPath, { trials, seed, states });
+  const { rig, notes } = await loadRig(readArrayBuffer(values.rig), basename(values.rig), sidecar);
+  const report: Record<string, unknown> = { ...rigReport(rig, sidecarPath, { trials, seed, states }), notes };
   if (values.map) report.observability = await mapObservability(rig, values.map);
   process.stdout.write(`${JSON.stringify(report)}\n`);
   return 0;

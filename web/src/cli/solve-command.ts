@@ -85,7 +85,7 @@ async function readBundleForSolve(path: string): Promise<{ inputs: SolveInputs; 
   if (!files.rig || !project.rig) throw new Error(`${name}: the bundle holds no rig to solve`);
   if (!project.performance) throw new Error(`${name}: the bundle's project holds no take to solve`);
   if (!project.map) throw new Error(`${name}: the bundle's project holds no correspondence map`);
-  const { rig } = await loadRig(bufferOf(files.rig.bytes), files.rig.name, project.rig.sidecar);
+  const { rig, notes: rigNotes } = await loadRig(bufferOf(files.rig.bytes), files.rig.name, project.rig.sidecar);
   const sliders = project.results?.solved.sliderNames ?? [];
   const keys = project.corrections.keys.map((k) => ({ frame: k.frame, values: Object.fromEntries(sliders.map((n, j) => [n, k.values[j]])) }));
   const performance = project.performance.performance;
@@ -105,7 +105,7 @@ async function readBundleForSolve(path: string): Promise<{ inputs: SolveInputs; 
     correctionOptions: { threshold: k.threshold, widthFrames: k.widthFrames, radiusScale: k.radiusScale },
   };
   const inputs: SolveInputs = {
-    rig, rigName: files.rig.name, map: project.map, mapName: `${name} (map)`, performance, perfName: performance.source,
+    rig, rigName: files.rig.name, rigNotes, map: project.map, mapName: `${name} (map)`, performance, perfName: performance.source,
     keys, keyFile: `${name} (${PROJECT_ENTRY})`, source: { bundle: name },
   };
   return { inputs, saved };

@@ -224,6 +224,8 @@ export type SolveSummary = Record<string, unknown> & { frames: number; seconds: 
 export interface SolveInputs {
   rig: Rig;
   rigName: string;
+  /** What loading the rig skipped or changed (e.g. its textures, not decoded under Node: gltf-prepare.ts). */
+  rigNotes: string[];
   map: CorrespondenceMap;
   mapName: string;
   performance: Performance;
@@ -237,7 +239,7 @@ export interface SolveInputs {
 /** A job's files, read and parsed; throws naming the file. */
 export async function loadJobInputs(job: SolveJob): Promise<SolveInputs> {
   const sidecarPath = jobSidecar(job);
-  const { rig } = await loadRig(
+  const { rig, notes: rigNotes } = await loadRig(
     readArrayBuffer(job.rig),
     basename(job.rig),
     sidecarPath ? { name: basename(sidecarPath), text: readFileSync(sidecarPath, 'utf8') } : undefined,
@@ -247,7 +249,7 @@ export async function loadJobInputs(job: SolveJob): Promise<SolveInputs> {
   const perfName = basename(job.performance);
   const performance = importPerformance(readArrayBuffer(job.performance), perfName, job.options.importOptions);
   const corrections = job.options.corrections;
-  return { rig, rigName: basename(job.rig), map, mapName, performance, perfName, keys: corrections ? readCorrections(corrections) : [], keyFile: corrections ? basename(corrections) : '' };
+  return { rig, rigName: basename(job.rig), rigNotes, map, mapName, performance, perfName, keys: corrections ? readCorrections(corrections) : [], keyFile: corrections ? basename(corrections) : '' };
 }
 
 /** Solves one job and writes its curves file; returns the summary `glissoir solve` prints. Throws naming the file. */
@@ -330,7 +332,7 @@ export function solveInputs(api: GlissoirApi, inputs: SolveInputs, o: SolveOptio
     solveSeconds: round(result.solveSeconds),
     neutralIterations: result.neutral.iterations,
     heldFrames: result.summary.heldFrames,
-    notes: points.notes,
+    notes: [...inputs.rigNotes, ...points.notes],
     warnings: [...(performance.conversion?.warnings ?? []), ...result.warnings],
   };
   const doc = curvesFromSliderMajor(space.sliderNames, ranges, result.curves, result.frameCount, performance.fps, {

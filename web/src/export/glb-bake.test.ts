@@ -4,6 +4,9 @@ import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { loadGltf } from '../rig/load-gltf';
 import { buildRig } from '../rig/build-rig';
 import { poseFromSliders, POSE_STRIDE } from '../rig/rig-pose';
+import { join } from 'node:path';
+import { readGlb } from '../rig/glb-container';
+import { readArrayBuffer } from '../node/read-array-buffer';
 import { bakeAnimationGlb } from './glb-bake';
 import { reduceKeys } from './key-reduction';
 import type { SliderCurves } from './slider-curves';
@@ -167,6 +170,32 @@ describe('baked GLB', () => {
     const { gltf } = await loadGltf(baked.data, 'baked.glb');
     const node = rig.nodes.find((n) => /Bip01[ _]Head$/.test(n.name))!.gltfIndex;
     expect(headError(gltf, node, head, frameCount)).toBeLessThan(1e-5);
+  });
+
+  // The bake copies the rig's own bytes (issue 30 item 2): whatever the loader could or could not decode — under Node
+  // it skips every texture — the baked file has the rig's images, textures, samplers and materials, byte for byte.
+  it.each([
+    ['facecap.glb (KTX2)', join(__dirname, '..', '..', '..', 'public', 'rigs', 'facecap.glb')],
+    ['facecap-png.glb', join(__dirname, '..', 'rig', 'fixtures', 'facecap-png.glb')],
+    ['facecap-jpeg.glb', join(__dirname, '..', 'rig', 'fixtures', 'facecap-jpeg.glb')],
+  ])('keeps the textures of %s: the same images, byte for byte, and the same materials', async (_, path) => {
+    const file = readArrayBuffer(path);
+    const loaded = await loadGltf(file, 'rig.glb');
+    expect(loaded.notes.join(' ')).toMatch(/skipped 1 texture image/);
+    const rig = buildRig(loaded.gltf, 'rig.glb');
+    const baked = bakeAnimationGlb(file, 'rig.glb', rig, facecapTakeCurves());
+    const imageBytes = (glb: ArrayBuffer) => {
+      const { json, bin } = readGlb(glb, 'rig.glb');
+      const views = json.bufferViews as { byteOffset?: number; byteLength: number }[];
+      return {
+        json: { images: json.images, textures: json.textures, samplers: json.samplers, materials: json.materials, used: json.extensionsUsed, required: json.extensionsRequired },
+        bytes: (json.images as { bufferView: number }[]).map((i) => Buffer.from(bin!.subarray(views[i.bufferView].byteOffset ?? 0, (views[i.bufferView].byteOffset ?? 0) + views[i.bufferView].byteLength)).toString('base64')),
+      };
+    };
+    const before = imageBytes(file);
+    const after = imageBytes(baked.data);
+    expect(before.bytes).toHaveLength(1);
+    expect(after).toEqual(before);
   });
 
   it('names curve sliders the rig does not have', async () => {

@@ -2,7 +2,8 @@
 // one glTF animation whose channels are the morph weights of every morphed mesh node and the local TRS of every joint
 // a slider moves, sampled from the curves through the same slider → pose function the viewer uses (rig-pose.ts).
 // Written by hand rather than with three's GLTFExporter: re-exporting would decompress meshopt geometry, lose
-// KTX2 textures, and needs browser-only FileReader under Node.
+// KTX2 textures, and needs browser-only FileReader under Node. The images are the rig file's own bytes, so the baked
+// GLB keeps every texture (PNG, JPEG, WebP, KTX2) even where the loader skipped them (under Node: gltf-prepare.ts).
 //
 // When the curves carry the actor's head rotation (SliderCurves.head), it is baked too, as the rotation of the head
 // node (head-node.ts) about its own origin; the head's translation is not part of the curves.

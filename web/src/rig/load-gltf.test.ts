@@ -10,7 +10,7 @@ const SHARED = join(__dirname, '..', '..', '..', '..', 'shared', 'data');
 const read = (name: string) => readArrayBuffer(join(SHARED, name));
 
 describe('loading glTF rigs in Node', () => {
-  it('loads facecap (meshopt, quantised, KTX2 dropped) with its 52 morph targets', async () => {
+  it('loads facecap (meshopt, quantised, its KTX2 texture skipped under Node) with its 52 morph targets', async () => {
     const { gltf, notes } = await loadGltf(read('facecap.glb'), 'facecap.glb');
     const summary = summarizeRig('facecap.glb', gltf.scene);
     expect(summary.meshes).toBe(4);

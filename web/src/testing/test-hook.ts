@@ -18,6 +18,38 @@ export function installTestHook(controller: AppController): void {
   const hook = {
     state: () => appStore.getState(),
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
+    /** The textures on the shown rig's materials: which slot, what three made of it (CompressedTexture for KTX2), its size. */
+    rigTextures: () => {
+      const found: { mesh: string; slot: string; type: string; width: number; height: number }[] = [];
+      controller.rig?.gltf.scene.traverse((o) => {
+        const mesh = o as THREE.Mesh;
+        if (!mesh.isMesh) return;
+        for (const material of Array.isArray(mesh.material) ? mesh.material : [mesh.material]) {
+          for (const [slot, value] of Object.entries(material)) {
+            const texture = value as THREE.Texture | null;
+            if (!texture?.isTexture) continue;
+            const image = texture.image as { width?: number; height?: number } | null;
+            const mip = (texture as THREE.CompressedTexture).mipmaps?.[0] as { width?: number; height?: number } | undefined;
+            found.push({ mesh: mesh.name, slot, type: texture.constructor.name, width: image?.width ?? mip?.width ?? 0, height: image?.height ?? mip?.height ?? 0 });
+          }
+        }
+      });
+      return found;
+    },
+    /** Takes the base colour maps off the shown rig (false) or puts them back (true), and redraws: textured vs not. */
+    showRigTextures: (on: boolean) => {
+      controller.rig?.gltf.scene.traverse((o) => {
+        const mesh = o as THREE.Mesh;
+        if (!mesh.isMesh) return;
+        for (const material of (Array.isArray(mesh.material) ? mesh.material : [mesh.material]) as THREE.MeshStandardMaterial[]) {
+          const data = material.userData as { hiddenMap?: THREE.Texture | null };
+          if (!on && material.map) [data.hiddenMap, material.map] = [material.map, null];
+          else if (on && data.hiddenMap) [material.map, data.hiddenMap] = [data.hiddenMap, null];
+          material.needsUpdate = true;
+        }
+      });
+      controller.viewer?.requestRender();
+    },
     /** Frames the viewer has drawn (it draws on demand, so an idle view adds none). */
     viewerFrames: () => controller.viewer?.renderedFrames ?? null,
     /** Whether the points and bindings are drawn over the rig (P). */

@@ -1,0 +1,30 @@
+// Vite plugin: serves and builds the KTX2 transcoder beside the app (ktx2-files.ts): the worker script made by
+// basis-transcoder-source.ts and three's basis_transcoder.wasm, copied from node_modules (never committed). The dev
+// server answers the same paths from memory; in the build they are plain files, so the service worker precaches them.
+import type { Plugin } from 'vite';
+import { basisTranscoderWasm, ktx2WorkerScript } from './basis-transcoder-source';
+import { BASIS_WASM_FILE, KTX2_WORKER_FILE } from './ktx2-files';
+
+export function basisTranscoderPlugin(): Plugin {
+  let script: string | null = null;
+  const workerScript = () => (script ??= ktx2WorkerScript());
+  return {
+    name: 'glissoir-basis-transcoder',
+    configureServer(server) {
+      server.middlewares.use((req, res, next) => {
+        const path = (req.url ?? '').split('?')[0];
+        const send = (type: string, body: string | Buffer) => {
+          res.setHeader('Content-Type', type);
+          res.end(body);
+        };
+        if (path.endsWith(`/${KTX2_WORKER_FILE}`)) return send('text/javascript', workerScript());
+        if (path.endsWith(`/${BASIS_WASM_FILE}`)) return send('application/wasm', basisTranscoderWasm());
+        next();
+      });
+    },
+    generateBundle() {
+      this.emitFile({ type: 'asset', fileName: KTX2_WORKER_FILE, source: workerScript() });
+      this.emitFile({ type: 'asset', fileName: BASIS_WASM_FILE, source: basisTranscoderWasm() });
+    },
+  };
+}
