@@ -1,6 +1,7 @@
 // window.__glissoir: a typed, read-mostly view of the app for the Playwright tests (numbers, not pixels alone).
 import type { AppController } from '../app/app-controller';
 import * as THREE from 'three';
+import { loadRig } from '../rig/load-rig';
 import { findSlider } from '../rig/rig-model';
 import { sliderActionPoints } from '../rig/slider-region';
 import { appStore } from '../store/app-store';
@@ -18,7 +19,7 @@ export function installTestHook(controller: AppController): void {
   const hook = {
     state: () => appStore.getState(),
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
-    /** The textures on the shown rig's materials: which slot, what three made of it (CompressedTexture for KTX2), its size. */
+    /** The textures on the shown rig's materials: which slot, 'compressed' (KTX2, transcoded) or 'image' (PNG, JPEG, WebP), its size. */
     rigTextures: () => {
       const found: { mesh: string; slot: string; type: string; width: number; height: number }[] = [];
       controller.rig?.gltf.scene.traverse((o) => {
@@ -30,7 +31,7 @@ export function installTestHook(controller: AppController): void {
             if (!texture?.isTexture) continue;
             const image = texture.image as { width?: number; height?: number } | null;
             const mip = (texture as THREE.CompressedTexture).mipmaps?.[0] as { width?: number; height?: number } | undefined;
-            found.push({ mesh: mesh.name, slot, type: texture.constructor.name, width: image?.width ?? mip?.width ?? 0, height: image?.height ?? mip?.height ?? 0 });
+            found.push({ mesh: mesh.name, slot, type: (texture as THREE.CompressedTexture).isCompressedTexture ? 'compressed' : 'image', width: image?.width ?? mip?.width ?? 0, height: image?.height ?? mip?.height ?? 0 });
           }
         }
       });
@@ -49,6 +50,15 @@ export function installTestHook(controller: AppController): void {
         }
       });
       controller.viewer?.requestRender();
+    },
+    /** Milliseconds to load a demo rig's bytes as the app does, with its textures decoded or (false) skipped. */
+    timeRigLoad: async (file: string, textures: boolean) => {
+      const data = await (await fetch(`rigs/${file}`)).arrayBuffer();
+      const start = performance.now();
+      const { gltf, notes } = await loadRig(data, file, undefined, textures ? controller.textureDecoders() : { ktx2Loader: null });
+      const milliseconds = performance.now() - start;
+      gltf.scene.traverse((o) => (o as THREE.Mesh).geometry?.dispose());
+      return { milliseconds, notes };
     },
     /** Frames the viewer has drawn (it draws on demand, so an idle view adds none). */
     viewerFrames: () => controller.viewer?.renderedFrames ?? null,

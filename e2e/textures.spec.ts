@@ -1,0 +1,94 @@
+// Textured rigs in the app (issue 30 item 2): facecap's KTX2 texture transcoded by three's KTX2Loader with the Basis
+// transcoder from our own origin (web/src/rig/ktx2-textures.ts) under the app's CSP, and PNG / JPEG textured rigs
+// (facecap re-textured, web/src/rig/fixtures) opened by the user. The face on screen is textured: its pixels change
+// when the texture is taken off (the base colour alone is white, lit), and vary more with it.
+import { callHook, expect, readCanvasRegion, settle, test, watchConsole, type Page, type Rect } from './support';
+
+interface Hook {
+  faceRect(): Rect | null;
+  rigTextures(): { mesh: string; slot: string; type: string; width: number; height: number }[];
+  showRigTextures(on: boolean): void;
+  timeRigLoad(file: string, textures: boolean): Promise<{ milliseconds: number; notes: string[] }>;
+  state(): { rig: { state: string; notes?: string[] } };
+}
+
+/** The middle of the face box on screen (brows to mouth, between the cheeks): mean RGB, the luminance's spread. */
+async function facePixels(page: Page): Promise<{ mean: number[]; spread: number; pixels: number[] }> {
+  const face = (await callHook(page, null, (g: Hook) => g.faceRect()))!;
+  const rect = { x: face.x + face.width * 0.25, y: face.y + face.height * 0.25, width: face.width * 0.5, height: face.height * 0.5 };
+  const pixels = await readCanvasRegion(page, rect);
+  const n = pixels.length / 4;
+  const mean = [0, 1, 2].map((c) => pixels.reduce((sum, v, i) => (i % 4 === c ? sum + v : sum), 0) / n);
+  const luminance = Array.from({ length: n }, (_, i) => 0.299 * pixels[4 * i] + 0.587 * pixels[4 * i + 1] + 0.114 * pixels[4 * i + 2]);
+  const average = luminance.reduce((a, b) => a + b, 0) / n;
+  const spread = Math.sqrt(luminance.reduce((a, b) => a + (b - average) ** 2, 0) / n);
+  return { mean, spread, pixels };
+}
+
+async function texturedAgainstPlain(page: Page, name: string, info: { outputPath(name: string): string }) {
+  await settle(page);
+  await page.getByTestId('viewer-canvas').screenshot({ path: info.outputPath(`${name}-textured.png`) });
+  const textured = await facePixels(page);
+  await callHook(page, null, (g: Hook) => g.showRigTextures(false));
+  await settle(page);
+  await page.getByTestId('viewer-canvas').screenshot({ path: info.outputPath(`${name}-untextured.png`) });
+  const plain = await facePixels(page);
+  await callHook(page, null, (g: Hook) => g.showRigTextures(true));
+  await settle(page);
+  let change = 0;
+  for (let i = 0; i < textured.pixels.length; i++) if (i % 4 !== 3) change += Math.abs(textured.pixels[i] - plain.pixels[i]);
+  change /= (textured.pixels.length / 4) * 3;
+  console.log(`${name}: face mean RGB textured ${textured.mean.map(Math.round)} (luminance spread ${textured.spread.toFixed(1)}), untextured ${plain.mean.map(Math.round)} (spread ${plain.spread.toFixed(1)}); mean change per channel ${change.toFixed(1)}`);
+  return { textured, plain, change };
+}
+
+test('facecap is textured: its KTX2 texture transcoded from our own origin, under the CSP, without eval', async ({ page, baseURL }, info) => {
+  const errors = watchConsole(page);
+  const violations: string[] = [];
+  page.on('console', (msg) => /Content Security Policy|Refused to/i.test(msg.text()) && violations.push(msg.text()));
+  const requested: string[] = [];
+  page.on('request', (request) => requested.push(request.url()));
+  await page.goto('/');
+  await expect(page.getByTestId('rig-status')).toContainText('52 morph targets');
+  await expect.poll(() => callHook(page, null, (g: Hook) => g.rigTextures().length)).toBeGreaterThan(0);
+  const textures = await callHook(page, null, (g: Hook) => g.rigTextures());
+  // One KTX2 image, one material shared by the head, the eyes and the teeth.
+  expect(new Set(textures.map((t) => `${t.slot} ${t.type} ${t.width}×${t.height}`))).toEqual(new Set(['map compressed 1024×1024']));
+  expect(textures.length).toBe(4);
+  expect((await callHook(page, null, (g: Hook) => g.state())).rig.notes ?? []).not.toContainEqual(expect.stringMatching(/skipped/));
+  const origin = new URL(baseURL!).origin;
+  expect(requested).toContain(`${origin}/basis/basis_transcoder.wasm`);
+  expect(requested).toContain(`${origin}/basis/ktx2-transcoder.js`);
+  expect(requested.filter((u) => /basis_transcoder\.js/.test(u))).toEqual([]); // three's own glue, with its eval, is never fetched
+
+  const { textured, plain, change } = await texturedAgainstPlain(page, 'facecap', info);
+  // Untextured the face is the white base colour lit; the texture darkens it to its grey skin and draws the brows,
+  // the lids and the nostrils (the screenshots beside the test's output).
+  expect(change).toBeGreaterThan(20);
+  expect(textured.mean[1]).toBeLessThan(plain.mean[1] - 20);
+
+  // Load time of the same file, textures transcoded or skipped (the transcoder already started by the first load).
+  const times = { textured: [] as number[], skipped: [] as number[] };
+  for (let i = 0; i < 3; i++) {
+    times.textured.push((await callHook(page, null, (g: Hook) => g.timeRigLoad('facecap.glb', true))).milliseconds);
+    times.skipped.push((await callHook(page, null, (g: Hook) => g.timeRigLoad('facecap.glb', false))).milliseconds);
+  }
+  console.log(`facecap.glb load, ms: textured ${times.textured.map(Math.round).join(', ')}; texture skipped ${times.skipped.map(Math.round).join(', ')}`);
+  expect(violations).toEqual([]);
+  expect(errors).toEqual([]);
+});
+
+test('a PNG- and a JPEG-textured rig opened by the user are textured', async ({ page }, info) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('rig-status')).toContainText('52 morph targets');
+  for (const [file, format] of [['facecap-png.glb', 'png'], ['facecap-jpeg.glb', 'jpeg']]) {
+    await page.getByTestId('rig-file-input').setInputFiles(`web/src/rig/fixtures/${file}`);
+    await expect(page.getByTestId('rig-status')).toContainText(new RegExp(`^${file}: .*52 morph targets`));
+    const textures = await callHook(page, null, (g: Hook) => g.rigTextures());
+    expect(new Set(textures.map((t) => `${t.slot} ${t.type} ${t.width}×${t.height}`))).toEqual(new Set(['map image 512×512']));
+    const { change } = await texturedAgainstPlain(page, format, info);
+    expect(change).toBeGreaterThan(20);
+  }
+  expect(errors).toEqual([]);
+});
