@@ -103,6 +103,13 @@ test('the Rocketbox facial variant (175 blendshapes, from ../shared/data) opens 
   await expect(page.getByTestId('rig-status')).toContainText('rocketbox_Female_Adult_01_facial.glb: ', { timeout: 60_000 });
   await expect(page.getByTestId('slider-row')).toHaveCount(175);
   await waitForStillView(page);
+  // A body with blendshapes is framed on its face (what its morph targets move) and the demo take's points beside
+  // it, not on the whole character: the 17 cm face box would be under 10% of the view's height with the 1.74 m body.
+  const face = (await hook(page, (h) => h.faceRect()))!;
+  const view = (await page.getByTestId('viewer-canvas').boundingBox())!;
+  console.log(`rocketbox facial: face box ${face.width.toFixed(0)}×${face.height.toFixed(0)} px in a ${view.width.toFixed(0)}×${view.height.toFixed(0)} view`);
+  await page.getByTestId('viewer-canvas').screenshot({ path: 'test-results/screenshots/rig-rocketbox-facial-framed.png' });
+  expect(face.height).toBeGreaterThan(view.height * 0.25);
   const jaw = 'AK_25_JawOpen';
   const chin = (await hook(page, (h, name) => h.sliderScreenRect(name), jaw))!;
   const before = await readRegion(page, chin);

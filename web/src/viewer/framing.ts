@@ -1,6 +1,13 @@
-// Where the face is in a loaded rig, so the camera can frame it: the meshes that carry morph targets (a blendshape
-// face), else the vertices weighted to head/facial joints of a skinned body, else the whole scene.
+// Where the face is in a loaded rig, so the camera can frame it. A blendshape rig: the region its morph targets move
+// when the meshes that carry them are a body (or a bust) around it — whatever the skin, the joints' names or the
+// exporter (issue 30 item 6: a GLB from Blender framed the whole character) — else, a head, the meshes themselves.
+// A bone rig: the vertices weighted to its facial joints, else to its head joints. Else the whole scene.
 import * as THREE from 'three';
+
+/** A vertex is in the morphs' region when some target moves it by at least this share of the rig's largest move. */
+const MOVED_SHARE = 0.01;
+/** The morphs' region is a face on a body when it is less than this share of the morphed meshes' height. */
+const BODY_SHARE = 0.5;
 
 const FACE_JOINT = /(head|jaw|eye|brow|lip|mouth|nose|cheek)/i;
 // Facial joints proper (not the whole head): a Biped's Head joint also weights the neck and collar, so framing on it
@@ -17,6 +24,41 @@ function morphMeshes(root: THREE.Object3D): THREE.Mesh[] {
 }
 
 const scratch = new THREE.Vector3();
+
+/** Each vertex's largest move over the mesh's position targets (glTF's are relative: three's morphTargetsRelative). */
+function largestMoves(mesh: THREE.Mesh): Float32Array {
+  const base = mesh.geometry.getAttribute('position');
+  const moves = new Float32Array(base.count);
+  const relative = mesh.geometry.morphTargetsRelative;
+  for (const target of mesh.geometry.morphAttributes.position ?? []) {
+    for (let v = 0; v < base.count; v++) {
+      const dx = target.getX(v) - (relative ? 0 : base.getX(v));
+      const dy = target.getY(v) - (relative ? 0 : base.getY(v));
+      const dz = target.getZ(v) - (relative ? 0 : base.getZ(v));
+      moves[v] = Math.max(moves[v], Math.hypot(dx, dy, dz));
+    }
+  }
+  return moves;
+}
+
+/**
+ * World boxes, at the pose on the scene (skinned where skinned), of the vertices the morph targets move and of the
+ * morphed meshes' vertices. (A mesh's geometry box is no use here: three's holds every target's reach.)
+ */
+export function morphRegion(meshes: THREE.Mesh[]): { moved: THREE.Box3; meshes: THREE.Box3 } {
+  const moves = meshes.map(largestMoves);
+  const largest = moves.reduce((m, list) => list.reduce((a, b) => Math.max(a, b), m), 0);
+  const moved = new THREE.Box3();
+  const all = new THREE.Box3();
+  meshes.forEach((mesh, i) => {
+    moves[i].forEach((move, v) => {
+      const p = mesh.getVertexPosition(v, scratch).applyMatrix4(mesh.matrixWorld);
+      all.expandByPoint(p);
+      if (largest > 0 && move >= MOVED_SHARE * largest) moved.expandByPoint(p);
+    });
+  });
+  return { moved, meshes: all };
+}
 
 function skinnedFaceBox(root: THREE.Object3D): THREE.Box3 | null {
   return skinnedBoxForJoints(root, FACIAL_JOINT) ?? skinnedBoxForJoints(root, FACE_JOINT);
@@ -46,12 +88,18 @@ function skinnedBoxForJoints(root: THREE.Object3D, pattern: RegExp): THREE.Box3 
 /** World-space box around the rig's face. */
 export function faceBounds(root: THREE.Object3D): THREE.Box3 {
   root.updateMatrixWorld(true);
-  // A skinned body with blendshapes (Rocketbox's facial variant) is framed by its facial joints, not the whole body.
-  const meshes = morphMeshes(root).filter((m) => !(m as THREE.SkinnedMesh).isSkinnedMesh);
-  if (meshes.length > 0) {
-    const box = new THREE.Box3();
-    for (const mesh of meshes) box.expandByObject(mesh);
-    return box;
+  const morphed = morphMeshes(root);
+  if (morphed.length > 0) {
+    const region = morphRegion(morphed);
+    const height = (box: THREE.Box3) => box.max.y - box.min.y;
+    if (!region.moved.isEmpty() && height(region.moved) < BODY_SHARE * height(region.meshes)) return region.moved;
+    // A head (facecap): its meshes, as their geometry boxes hold them.
+    const heads = morphed.filter((m) => !(m as THREE.SkinnedMesh).isSkinnedMesh);
+    if (heads.length > 0) {
+      const box = new THREE.Box3();
+      for (const mesh of heads) box.expandByObject(mesh);
+      return box;
+    }
   }
   return skinnedFaceBox(root) ?? new THREE.Box3().setFromObject(root);
 }

@@ -1,0 +1,46 @@
+// Face framing on real rigs (issue 30 item 6): a body with blendshapes (Rocketbox's facial variant, 1.74 m tall) is
+// framed on what its morph targets move — also with its joints named otherwise, as another exporter may name them —
+// a blendshape head (facecap) on its meshes as before, a bone rig on its facial joints.
+import { describe, expect, it } from 'vitest';
+import * as THREE from 'three';
+import { loadGltf } from '../rig/load-gltf';
+import { readArrayBuffer } from '../node/read-array-buffer';
+import { DEMO_RIGS } from '../rig/testing/shared-rigs';
+import { faceBounds } from './framing';
+
+async function scene(file: string): Promise<THREE.Object3D> {
+  const { gltf } = await loadGltf(readArrayBuffer(file), file);
+  gltf.scene.updateMatrixWorld(true);
+  return gltf.scene;
+}
+
+const size = (box: THREE.Box3) => box.getSize(new THREE.Vector3());
+
+describe('face framing', () => {
+  it('frames a body with blendshapes on the face its morph targets move, whatever its joints are called', async () => {
+    const root = await scene(DEMO_RIGS.rocketboxFacial.file);
+    const body = new THREE.Box3().setFromObject(root, true);
+    expect(size(body).y).toBeCloseTo(1.74, 2);
+    const face = faceBounds(root);
+    // Brows to chin, ear to ear: 17 cm high, 12 cm wide, at the height of the eyes (LEye joint y = 1.612).
+    expect(size(face).y).toBeGreaterThan(0.12);
+    expect(size(face).y).toBeLessThan(0.2);
+    expect(size(face).x).toBeLessThan(0.15);
+    expect(face.containsPoint(new THREE.Vector3(0.03, 1.612, 0.029))).toBe(true);
+    // The same rig with neutral joint names (no "jaw", "eye", "head"...): the face still, not the 1.74 m character.
+    root.traverse((o) => {
+      if ((o as THREE.Bone).isBone) o.name = `joint_${o.id}`;
+    });
+    expect(faceBounds(root).equals(face)).toBe(true);
+  });
+
+  it('frames a blendshape head on its meshes, as before (facecap), and a bone rig on its facial joints', async () => {
+    const facecap = await scene(DEMO_RIGS.facecap.file);
+    const head = facecap.getObjectByName('mesh_2')!;
+    expect(faceBounds(facecap).equals(new THREE.Box3().expandByObject(head))).toBe(true);
+    const bones = faceBounds(await scene(DEMO_RIGS.rocketboxBones.file));
+    expect(size(bones).y).toBeGreaterThan(0.1);
+    expect(size(bones).y).toBeLessThan(0.2);
+    expect(bones.containsPoint(new THREE.Vector3(0.03, 1.612, 0.029))).toBe(true);
+  });
+});
