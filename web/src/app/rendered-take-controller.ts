@@ -97,7 +97,7 @@ export async function trackRenderedTake(request: RenderedTakeRequest): Promise<R
     frames: request.frames,
     found,
     missing,
-    variant: describeRenderVariant(renderer.options),
+    variant: describeRenderVariant(renderer.options, renderer.textured),
     json,
     fileName,
     opened,

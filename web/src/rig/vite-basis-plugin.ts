@@ -1,6 +1,8 @@
 // Vite plugin: serves and builds the KTX2 transcoder beside the app (ktx2-files.ts): the worker script made by
 // basis-transcoder-source.ts and three's basis_transcoder.wasm, copied from node_modules (never committed). The dev
 // server answers the same paths from memory; in the build they are plain files, so the service worker precaches them.
+// The build also drops KTX2Loader's own default URLs of three's glue and .wasm (`new URL(…, import.meta.url)`, which
+// Vite would copy into assets/): our loader never fetches them, and three's glue needs eval.
 import type { Plugin } from 'vite';
 import { basisTranscoderWasm, ktx2WorkerScript } from './basis-transcoder-source';
 import { BASIS_WASM_FILE, KTX2_WORKER_FILE } from './ktx2-files';
@@ -10,6 +12,14 @@ export function basisTranscoderPlugin(): Plugin {
   const workerScript = () => (script ??= ktx2WorkerScript());
   return {
     name: 'glissoir-basis-transcoder',
+    enforce: 'pre',
+    transform(code, id) {
+      if (!id.replace(/\\/g, '/').endsWith('three/examples/jsm/loaders/KTX2Loader.js')) return null;
+      const defaults = /new URL\( '\.\.\/libs\/basis\/basis_transcoder\.(wasm|js)', import\.meta\.url \)\.toString\(\)/g;
+      const out = code.replace(defaults, "''");
+      if (out === code) throw new Error(`${id}: KTX2Loader's default transcoder URLs not found (three updated?): see vite-basis-plugin.ts`);
+      return { code: out, map: null };
+    },
     configureServer(server) {
       server.middlewares.use((req, res, next) => {
         const path = (req.url ?? '').split('?')[0];

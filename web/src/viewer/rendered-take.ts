@@ -6,9 +6,10 @@
 // The camera is Face Mesh's: a 63° vertical field of view (the face geometry's perspective camera), looking at the
 // face from the front, the face filling `faceHeightShare` of the picture's height (a webcam's framing, not a body
 // shot: Rocketbox has a body). The head turns about the face's centre by a per-frame rotation (facecap's recorded
-// head pose) so the tracker's pose stage is exercised. Neither rig has a texture today (facecap's is KTX2, which the
-// loader does not decode; Rocketbox's GLB has none), so the default material is skin-coloured, eyes dark (a mesh of
-// their own, or the vertices on an eyeball joint), teeth light; 'rig' keeps the rig's own materials.
+// head pose) so the tracker's pose stage is exercised. The default material ('skin', the variant the figures of
+// docs/tracking.md are for) is skin-coloured, eyes dark (a mesh of their own, or the vertices on an eyeball joint),
+// teeth light, the same on every rig; 'rig' keeps the rig's own materials, textured where the rig is (facecap's KTX2
+// texture, transcoded as in the viewer: the copy is loaded with the app's KTX2 loader; Rocketbox's GLB has none).
 import * as THREE from 'three';
 import { applyPoseToScene } from '../rig/apply-pose';
 import type { Rig } from '../rig/rig-model';
@@ -42,8 +43,19 @@ export const RENDERED_TAKE_DEFAULTS: RenderedTakeOptions = {
 };
 
 /** The variant in words, for the figures: "640×480, studio light, skin material". */
-export function describeRenderVariant(options: RenderedTakeOptions): string {
-  return `${options.width}×${options.height}, ${options.verticalFovDegrees}° vertical, ${options.lighting} light, ${options.material === 'skin' ? 'skin-coloured material (untextured)' : "the rig's own materials"}`;
+export function describeRenderVariant(options: RenderedTakeOptions, textured = false): string {
+  const material = options.material === 'skin' ? 'skin-coloured material (untextured)' : `the rig's own materials (${textured ? 'textured' : 'no texture'})`;
+  return `${options.width}×${options.height}, ${options.verticalFovDegrees}° vertical, ${options.lighting} light, ${material}`;
+}
+
+/** Whether any material under root has a base colour map. */
+export function hasTextures(root: THREE.Object3D): boolean {
+  let found = false;
+  root.traverse((o) => {
+    const mesh = o as THREE.Mesh;
+    if (mesh.isMesh) found ||= (Array.isArray(mesh.material) ? mesh.material : [mesh.material]).some((m) => (m as THREE.MeshStandardMaterial).map);
+  });
+  return found;
 }
 
 const SKIN = 0xd9a88c;
@@ -133,6 +145,8 @@ function restFaceBox(root: THREE.Object3D): THREE.Box3 {
 export class RigFrameRenderer {
   readonly options: RenderedTakeOptions;
   readonly canvas: HTMLCanvasElement;
+  /** The frames show the rig's own textures (material 'rig' on a textured rig). */
+  readonly textured: boolean;
   private readonly renderer: THREE.WebGLRenderer;
   private readonly scene = new THREE.Scene();
   private readonly camera: THREE.PerspectiveCamera;
@@ -156,6 +170,7 @@ export class RigFrameRenderer {
     this.renderer.outputColorSpace = THREE.SRGBColorSpace;
     this.scene.background = new THREE.Color(this.options.background);
     if (this.options.material === 'skin') this.materials = skinMaterials(root);
+    this.textured = hasTextures(root);
 
     // Frame the face at rest: the pivot sits at the face's centre, the rig hangs from it offset by that centre, so a
     // head rotation on the pivot turns the face about itself.
