@@ -4,7 +4,7 @@
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { describe, expect, it, vi } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { readBundle } from '../bundle/bundle-read';
 import { writeBundle } from '../bundle/bundle-write';
 import { VIDEO_PATH } from '../bundle/bundle-fixtures';
@@ -12,20 +12,7 @@ import { parseCurves } from '../curves/curves-json';
 import { importPerformance } from '../performance/import-performance';
 import { sha256Hex } from '../project/content-hash';
 import { PUBLIC_RIGS } from '../rig/testing/shared-rigs';
-import { main } from './main';
-
-async function cli(args: string[]): Promise<{ code: number; out: string; err: string }> {
-  let out = '';
-  let err = '';
-  const stdout = vi.spyOn(process.stdout, 'write').mockImplementation((chunk) => ((out += String(chunk)), true));
-  const stderr = vi.spyOn(process.stderr, 'write').mockImplementation((chunk) => ((err += String(chunk)), true));
-  try {
-    return { code: await main(args), out, err };
-  } finally {
-    stdout.mockRestore();
-    stderr.mockRestore();
-  }
-}
+import { runCli as cli } from './testing/run-cli';
 
 const rigs = (name: string) => join(PUBLIC_RIGS, name);
 const files = ['--rig', rigs('facecap.glb'), '--performance', rigs('facecap-track-97.csv'), '--map', rigs('facecap97-facecap.map.json')];

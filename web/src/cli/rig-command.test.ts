@@ -1,23 +1,9 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { describe, expect, it, vi } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { loadDemoRig, PUBLIC_RIGS, SHARED_DATA } from '../rig/testing/shared-rigs';
-import { main } from './main';
+import { runCli } from './testing/run-cli';
 import { rigReport } from './rig-command';
-
-async function runCli(args: string[]): Promise<{ code: number; out: string; err: string }> {
-  let out = '';
-  let err = '';
-  const stdout = vi.spyOn(process.stdout, 'write').mockImplementation((chunk) => ((out += String(chunk)), true));
-  const stderr = vi.spyOn(process.stderr, 'write').mockImplementation((chunk) => ((err += String(chunk)), true));
-  try {
-    const code = await main(args);
-    return { code, out, err };
-  } finally {
-    stdout.mockRestore();
-    stderr.mockRestore();
-  }
-}
 
 describe('glissoir rig', () => {
   it('with a map, names the sliders its points cannot see (the eye gaze of facecap\'s 97-point map, not the blinks)', async () => {

@@ -9,7 +9,11 @@ import { BASIS_WASM_FILE, KTX2_WORKER_FILE } from './ktx2-files';
 
 export function basisTranscoderPlugin(): Plugin {
   let script: string | null = null;
-  const workerScript = () => (script ??= ktx2WorkerScript());
+  // What is served and emitted: path in the build, content type, bytes.
+  const files: { path: string; type: string; source: () => string | Buffer }[] = [
+    { path: KTX2_WORKER_FILE, type: 'text/javascript', source: () => (script ??= ktx2WorkerScript()) },
+    { path: BASIS_WASM_FILE, type: 'application/wasm', source: basisTranscoderWasm },
+  ];
   return {
     name: 'glissoir-basis-transcoder',
     enforce: 'pre',
@@ -22,19 +26,14 @@ export function basisTranscoderPlugin(): Plugin {
     },
     configureServer(server) {
       server.middlewares.use((req, res, next) => {
-        const path = (req.url ?? '').split('?')[0];
-        const send = (type: string, body: string | Buffer) => {
-          res.setHeader('Content-Type', type);
-          res.end(body);
-        };
-        if (path.endsWith(`/${KTX2_WORKER_FILE}`)) return send('text/javascript', workerScript());
-        if (path.endsWith(`/${BASIS_WASM_FILE}`)) return send('application/wasm', basisTranscoderWasm());
-        next();
+        const file = files.find((f) => (req.url ?? '').split('?')[0].endsWith(`/${f.path}`));
+        if (!file) return next();
+        res.setHeader('Content-Type', file.type);
+        res.end(file.source());
       });
     },
     generateBundle() {
-      this.emitFile({ type: 'asset', fileName: KTX2_WORKER_FILE, source: workerScript() });
-      this.emitFile({ type: 'asset', fileName: BASIS_WASM_FILE, source: basisTranscoderWasm() });
+      for (const file of files) this.emitFile({ type: 'asset', fileName: file.path, source: file.source() });
     },
   };
 }
