@@ -167,8 +167,25 @@ export class AppController {
     }
   }
 
+  /** Counts the loads started: a load that finishes after a later one started is dropped (see loadRigData). */
+  private loadSerial = 0;
+
   private async loadRigData(data: ArrayBuffer, name: string, sidecar?: SidecarText, demo: DemoRig | null = null, asking?: { approve: Approve; before: RigStatus }): Promise<void> {
-    const { rig: model, gltf, notes } = await loadRig(data, name, sidecar, this.textureDecoders());
+    // The start-up demo rig can still be parsing (its texture transcoding) when the user picks another rig, which may
+    // parse sooner: the rig asked for last is the one that stays, whichever finishes first.
+    const serial = ++this.loadSerial;
+    let loaded: Awaited<ReturnType<typeof loadRig>>;
+    try {
+      loaded = await loadRig(data, name, sidecar, this.textureDecoders());
+    } catch (error) {
+      if (serial !== this.loadSerial) return;
+      throw error;
+    }
+    const { rig: model, gltf, notes } = loaded;
+    if (serial !== this.loadSerial) {
+      disposeScene(gltf.scene);
+      return;
+    }
     if (asking && !(await asking.approve())) {
       // Declined: the rig on screen stays, its status object too (so nothing that follows the rig rebuilds).
       disposeScene(gltf.scene);
