@@ -8,7 +8,7 @@ interface Hook {
   faceRect(): Rect | null;
   rigTextures(): { mesh: string; slot: string; type: string; width: number; height: number }[];
   showRigTextures(on: boolean): void;
-  timeRigLoad(file: string, textures: boolean): Promise<{ milliseconds: number; notes: string[] }>;
+  timeRigLoad(file: string, textures: 'warm' | 'cold' | 'skipped'): Promise<{ milliseconds: number; notes: string[] }>;
   state(): { rig: { state: string; notes?: string[] } };
 }
 
@@ -67,13 +67,18 @@ test('facecap is textured: its KTX2 texture transcoded from our own origin, unde
   expect(change).toBeGreaterThan(20);
   expect(textured.mean[1]).toBeLessThan(plain.mean[1] - 20);
 
-  // Load time of the same file, textures transcoded or skipped (the transcoder already started by the first load).
-  const times = { textured: [] as number[], skipped: [] as number[] };
+  // Load time of the same file: the texture transcoded by a new loader (its worker and transcoder started), by the
+  // app's (already started), or skipped.
+  const times = { cold: [] as number[], warm: [] as number[], skipped: [] as number[] };
   for (let i = 0; i < 3; i++) {
-    times.textured.push((await callHook(page, null, (g: Hook) => g.timeRigLoad('facecap.glb', true))).milliseconds);
-    times.skipped.push((await callHook(page, null, (g: Hook) => g.timeRigLoad('facecap.glb', false))).milliseconds);
+    for (const mode of ['cold', 'warm', 'skipped'] as const) {
+      const load = await callHook(page, null, (g: Hook, m) => g.timeRigLoad('facecap.glb', m), mode);
+      expect(load.notes.some((n) => /skipped/.test(n))).toBe(mode === 'skipped');
+      times[mode].push(load.milliseconds);
+    }
   }
-  console.log(`facecap.glb load, ms: textured ${times.textured.map(Math.round).join(', ')}; texture skipped ${times.skipped.map(Math.round).join(', ')}`);
+  const list = (ms: number[]) => ms.map(Math.round).join(', ');
+  console.log(`facecap.glb load, ms: texture transcoded, new loader ${list(times.cold)}; the app's loader ${list(times.warm)}; texture skipped ${list(times.skipped)}`);
   expect(violations).toEqual([]);
   expect(errors).toEqual([]);
 });

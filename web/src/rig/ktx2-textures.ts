@@ -39,6 +39,13 @@ class OwnOriginKTX2Loader extends KTX2Loader {
 
 let shared: OwnOriginKTX2Loader | null = null;
 
+/** A KTX2 loader of its own (its own workers, its own transcoder start): for measuring a cold start. dispose() it. */
+export function newKtx2Loader(renderer?: THREE.WebGLRenderer | null): KTX2Loader {
+  const loader = new OwnOriginKTX2Loader(document.baseURI);
+  if (renderer) loader.detectSupport(renderer);
+  return loader;
+}
+
 /**
  * The app's KTX2 loader. With a renderer, the transcoder targets the GPU formats it supports (for the workers it
  * starts from then on); without, plain RGBA.

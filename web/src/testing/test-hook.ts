@@ -1,6 +1,7 @@
 // window.__glissoir: a typed, read-mostly view of the app for the Playwright tests (numbers, not pixels alone).
 import type { AppController } from '../app/app-controller';
 import * as THREE from 'three';
+import { newKtx2Loader } from '../rig/ktx2-textures';
 import { loadRig } from '../rig/load-rig';
 import { findSlider } from '../rig/rig-model';
 import { sliderActionPoints } from '../rig/slider-region';
@@ -51,12 +52,18 @@ export function installTestHook(controller: AppController): void {
       });
       controller.viewer?.requestRender();
     },
-    /** Milliseconds to load a demo rig's bytes as the app does, with its textures decoded or (false) skipped. */
-    timeRigLoad: async (file: string, textures: boolean) => {
+    /**
+     * Milliseconds to load a demo rig's bytes as the app does: textures decoded by the app's KTX2 loader (warm), by
+     * a new one (cold: its worker started, the transcoder's .wasm fetched and compiled), or skipped.
+     */
+    timeRigLoad: async (file: string, textures: 'warm' | 'cold' | 'skipped') => {
       const data = await (await fetch(`rigs/${file}`)).arrayBuffer();
+      const cold = textures === 'cold' ? newKtx2Loader(controller.viewer?.renderer) : null;
       const start = performance.now();
-      const { gltf, notes } = await loadRig(data, file, undefined, textures ? controller.textureDecoders() : { ktx2Loader: null });
+      const options = textures === 'warm' ? controller.textureDecoders() : { ktx2Loader: cold };
+      const { gltf, notes } = await loadRig(data, file, undefined, options);
       const milliseconds = performance.now() - start;
+      cold?.dispose();
       gltf.scene.traverse((o) => (o as THREE.Mesh).geometry?.dispose());
       return { milliseconds, notes };
     },
