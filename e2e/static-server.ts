@@ -32,7 +32,8 @@ export interface StaticServer {
   close(): Promise<void>;
 }
 
-export async function serveStatic(root: string, prefix: string): Promise<StaticServer> {
+/** `headers`: sent with every file besides the type (e.g. a Content-Security-Policy, which then reaches workers too). */
+export async function serveStatic(root: string, prefix: string, headers: Record<string, string> = {}): Promise<StaticServer> {
   const outside: string[] = [];
   const server = createServer((request, response) => {
     const path = decodeURIComponent(new URL(request.url ?? '/', 'http://host').pathname);
@@ -51,7 +52,7 @@ export async function serveStatic(root: string, prefix: string): Promise<StaticS
       response.writeHead(404).end();
       return;
     }
-    response.writeHead(200, { 'Content-Type': TYPES[extname(file)] ?? 'application/octet-stream', 'Cache-Control': 'no-cache' });
+    response.writeHead(200, { 'Content-Type': TYPES[extname(file)] ?? 'application/octet-stream', 'Cache-Control': 'no-cache', ...headers });
     createReadStream(file).pipe(response);
   });
   await new Promise<void>((ready) => server.listen(0, '127.0.0.1', ready));

@@ -2,6 +2,9 @@
 // transcoder from our own origin (web/src/rig/ktx2-textures.ts) under the app's CSP, and PNG / JPEG textured rigs
 // (facecap re-textured, web/src/rig/fixtures) opened by the user. The face on screen is textured: its pixels change
 // when the texture is taken off (the base colour alone is white, lit), and vary more with it.
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { DIST_DIR, serveStatic } from './static-server';
 import { callHook, expect, readCanvasRegion, settle, test, watchConsole, type Page, type Rect } from './support';
 
 interface Hook {
@@ -96,4 +99,26 @@ test('a PNG- and a JPEG-textured rig opened by the user are textured', async ({ 
     expect(change).toBeGreaterThan(20);
   }
   expect(errors).toEqual([]);
+});
+
+// A host that sends the app's CSP as a header gives it to every file, the transcoder's worker included (a page's
+// <meta> policy does not reach a worker loaded from a URL): the texture is still transcoded — the worker's glue
+// needs no eval — and nothing is refused.
+test('facecap is textured when the host sends the CSP as a header, which reaches the transcoder worker', async ({ page }) => {
+  const csp = /http-equiv="Content-Security-Policy" content="([^"]+)"/.exec(readFileSync(join(DIST_DIR, 'index.html'), 'utf8'))![1].replace(/&#39;/g, "'");
+  expect(csp).not.toContain("'unsafe-eval'");
+  const server = await serveStatic(DIST_DIR, '/glissoir/', { 'Content-Security-Policy': csp });
+  const errors = watchConsole(page);
+  const violations: string[] = [];
+  page.on('console', (msg) => /Content Security Policy|Refused to/i.test(msg.text()) && violations.push(msg.text()));
+  try {
+    await page.goto(server.url);
+    await expect(page.getByTestId('rig-status')).toContainText('52 morph targets');
+    await expect.poll(() => callHook(page, null, (g: Hook) => g.rigTextures().length)).toBe(4);
+    expect((await callHook(page, null, (g: Hook) => g.rigTextures()))[0]).toMatchObject({ slot: 'map', type: 'compressed', width: 1024 });
+    expect(violations).toEqual([]);
+    expect(errors).toEqual([]);
+  } finally {
+    await server.close();
+  }
 });
