@@ -3,6 +3,7 @@ import { defineConfig, type Plugin } from 'vite';
 import react from '@vitejs/plugin-react';
 import { VitePWA } from 'vite-plugin-pwa';
 import { CONTENT_SECURITY_POLICY } from './web/src/content-security-policy';
+import { basisTranscoderPlugin } from './web/src/rig/vite-basis-plugin';
 import { trackerPlugin } from './web/src/tracking/vite-tracker-plugin';
 
 // The built app's Content-Security-Policy (web/src/content-security-policy.ts): no eval, no inline script. The dev
@@ -49,7 +50,7 @@ export default defineConfig({
   root: 'web',
   publicDir: '../public',
   base: './',
-  plugins: [react(), contentSecurityPolicy(), trackerPlugin(), offline()],
+  plugins: [react(), contentSecurityPolicy(), trackerPlugin(), basisTranscoderPlugin(), offline()],
   build: {
     outDir: process.env.GLISSOIR_DIST_DIR ?? '../dist',
     emptyOutDir: true,

@@ -135,16 +135,16 @@ describe.sequential('through Blender (bpy 5.0.1)', () => {
   });
 
   it('converts both Rocketbox FBX originals: morph names, bones, skin and an embedded texture; the CLI reads the GLBs', async () => {
-    const facial = await cli(['convert', '--in', FACIAL_FBX, '--out', facialGlb, '--textures', 'none']);
-    // The CLI cannot read a GLB with an embedded PNG yet ("self is not defined", issue 30 item 2): the GLBs it reads
-    // here are written with --textures none; the embedded texture is checked on a second conversion.
-    const textured = await cli(['convert', '--in', BONES_FBX, '--out', join(dir, 'textured.glb')]);
-    const bones = await cli(['convert', '--in', BONES_FBX, '--out', bonesGlb, '--textures', 'none']);
-    Object.assign(seconds, { convertFacial: facial.wallSeconds, convertBones: bones.wallSeconds, convertBonesTextured: textured.wallSeconds });
+    const facial = await cli(['convert', '--in', FACIAL_FBX, '--out', facialGlb]);
+    // The bone rig's GLB keeps its embedded PNG; the CLI reads it (skipping the texture, which a solve does not need,
+    // and saying so) and solves onto it below.
+    const bones = await cli(['convert', '--in', BONES_FBX, '--out', bonesGlb]);
+    Object.assign(seconds, { convertFacial: facial.wallSeconds, convertBones: bones.wallSeconds });
     expect(facial).toMatchObject({ meshes: 1, shapeKeys: 175, bones: 80, morphTargets: 175, joints: 80, images: [], takes: [], sidecar: null });
-    expect(textured).toMatchObject({ shapeKeys: 0, joints: 80, images: ['image/png'] });
-    expect(textured.notes.join('\n')).toMatch(/texture not found, not embedded: .*f001_head_color\.tga/);
-    expect(bones).toMatchObject({ morphTargets: 0, joints: 80 });
+    expect(bones).toMatchObject({ shapeKeys: 0, morphTargets: 0, joints: 80, images: ['image/png'] });
+    expect(bones.notes.join('\n')).toMatch(/texture not found, not embedded: .*f001_head_color\.tga/);
+    const bonesReport = await cli(['rig', '--rig', bonesGlb, '--rig-def', BONES_SIDECAR, '--trials', '2']);
+    expect(bonesReport.joints).toHaveLength(80);
 
     const reference = (await loadDemoRig('rocketboxFacial')).rig;
     const report = await cli(['rig', '--rig', facialGlb, '--trials', '2']);

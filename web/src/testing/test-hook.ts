@@ -1,6 +1,8 @@
 // window.__glissoir: a typed, read-mostly view of the app for the Playwright tests (numbers, not pixels alone).
 import type { AppController } from '../app/app-controller';
 import * as THREE from 'three';
+import { newKtx2Loader } from '../rig/ktx2-textures';
+import { loadRig } from '../rig/load-rig';
 import { findSlider } from '../rig/rig-model';
 import { sliderActionPoints } from '../rig/slider-region';
 import { appStore } from '../store/app-store';
@@ -18,6 +20,53 @@ export function installTestHook(controller: AppController): void {
   const hook = {
     state: () => appStore.getState(),
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
+    /** The textures on the shown rig's materials: which slot, 'compressed' (KTX2, transcoded) or 'image' (PNG, JPEG, WebP), its size. */
+    rigTextures: () => {
+      const found: { mesh: string; slot: string; type: string; width: number; height: number }[] = [];
+      controller.rig?.gltf.scene.traverse((o) => {
+        const mesh = o as THREE.Mesh;
+        if (!mesh.isMesh) return;
+        for (const material of Array.isArray(mesh.material) ? mesh.material : [mesh.material]) {
+          for (const [slot, value] of Object.entries(material)) {
+            const texture = value as THREE.Texture | null;
+            if (!texture?.isTexture) continue;
+            const image = texture.image as { width?: number; height?: number } | null;
+            const mip = (texture as THREE.CompressedTexture).mipmaps?.[0] as { width?: number; height?: number } | undefined;
+            found.push({ mesh: mesh.name, slot, type: (texture as THREE.CompressedTexture).isCompressedTexture ? 'compressed' : 'image', width: image?.width ?? mip?.width ?? 0, height: image?.height ?? mip?.height ?? 0 });
+          }
+        }
+      });
+      return found;
+    },
+    /** Takes the base colour maps off the shown rig (false) or puts them back (true), and redraws: textured vs not. */
+    showRigTextures: (on: boolean) => {
+      controller.rig?.gltf.scene.traverse((o) => {
+        const mesh = o as THREE.Mesh;
+        if (!mesh.isMesh) return;
+        for (const material of (Array.isArray(mesh.material) ? mesh.material : [mesh.material]) as THREE.MeshStandardMaterial[]) {
+          const data = material.userData as { hiddenMap?: THREE.Texture | null };
+          if (!on && material.map) [data.hiddenMap, material.map] = [material.map, null];
+          else if (on && data.hiddenMap) [material.map, data.hiddenMap] = [data.hiddenMap, null];
+          material.needsUpdate = true;
+        }
+      });
+      controller.viewer?.requestRender();
+    },
+    /**
+     * Milliseconds to load a demo rig's bytes as the app does: textures decoded by the app's KTX2 loader (warm), by
+     * a new one (cold: its worker started, the transcoder's .wasm fetched and compiled), or skipped.
+     */
+    timeRigLoad: async (file: string, textures: 'warm' | 'cold' | 'skipped') => {
+      const data = await (await fetch(`rigs/${file}`)).arrayBuffer();
+      const cold = textures === 'cold' ? newKtx2Loader(controller.viewer?.renderer) : null;
+      const start = performance.now();
+      const options = textures === 'warm' ? controller.textureDecoders() : { ktx2Loader: cold };
+      const { gltf, notes } = await loadRig(data, file, undefined, options);
+      const milliseconds = performance.now() - start;
+      cold?.dispose();
+      gltf.scene.traverse((o) => (o as THREE.Mesh).geometry?.dispose());
+      return { milliseconds, notes };
+    },
     /** Frames the viewer has drawn (it draws on demand, so an idle view adds none). */
     viewerFrames: () => controller.viewer?.renderedFrames ?? null,
     /** Whether the points and bindings are drawn over the rig (P). */

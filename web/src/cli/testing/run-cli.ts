@@ -1,4 +1,4 @@
-// Test helper: runs a `glissoir` command in-process (main.ts) and captures what it prints.
+// Test helper: runs `glissoir ARGS` in-process (cli/main.ts) and captures what it writes to stdout and stderr.
 import { vi } from 'vitest';
 import { main } from '../main';
 
@@ -8,8 +8,7 @@ export async function runCli(args: string[]): Promise<{ code: number; out: strin
   const stdout = vi.spyOn(process.stdout, 'write').mockImplementation((chunk) => ((out += String(chunk)), true));
   const stderr = vi.spyOn(process.stderr, 'write').mockImplementation((chunk) => ((err += String(chunk)), true));
   try {
-    const code = await main(args);
-    return { code, out, err };
+    return { code: await main(args), out, err };
   } finally {
     stdout.mockRestore();
     stderr.mockRestore();
