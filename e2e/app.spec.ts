@@ -43,8 +43,25 @@ test('a file that is not a rig gets a message naming it, and the demo rig stays 
   // The newest problem, in full, over the stage; it goes once a rig loads again.
   await expect(page.getByTestId('notice-rig')).toContainText('broken.glb');
   await expect(page.getByTestId('notice-rig')).toContainText('kept facecap.glb');
-  await page.getByTestId('rig-file-input').setInputFiles('public/rigs/facecap.glb');
+  // The header names the rig still on screen, not "no rig" (issue 31 item 3).
+  await expect(page.getByTestId('workflow-bar')).toContainText('facecap.glb · openface-test.csv');
+
+  // A take declined over solved curves is "not opened"; opened the next time, that line and the rig's refusal go.
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('step-solve')).toHaveText('✓ solve', { timeout: 60_000 });
+  const take = '../shared/data/OpenFace_Test.csv';
+  await page.getByTestId('performance-file-input').setInputFiles(take);
+  await page.getByTestId('confirm-no').click();
+  await expect(page.getByTestId('status-project')).toContainText('OpenFace_Test.csv was not opened');
+  await page.getByTestId('performance-file-input').setInputFiles(take);
+  await page.getByTestId('confirm-yes').click();
+  await expect(page.getByTestId('performance-status')).toContainText('OpenFace_Test.csv: 68 points');
+  await expect(page.getByTestId('status-project')).toHaveCount(0);
+  await expect(page.getByTestId('rig-error')).toHaveCount(0);
   await expect(page.getByTestId('notice-rig')).toHaveCount(0);
+  await expect(page.getByTestId('rig-status')).toContainText('facecap.glb: 4368 vertices, 52 morph targets');
+  await expect(page.getByTestId('rig-status')).not.toHaveClass(/status-error/);
   expect(errors).toEqual([]);
 });
 

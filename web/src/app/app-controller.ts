@@ -34,6 +34,8 @@ export class AppController {
   private removeDriverHook: (() => void) | null = null;
   /** Where the loaded rig came from (a demo entry or a user's file, and its sidecar), for projects and autosave. */
   rigSource: { demo: DemoRig | null; sidecar?: SidecarText } | null = null;
+  /** The status the rig on screen landed with: a refusal since is forgotten by putting it back (clearRigRefusal). */
+  private loadedStatus: RigStatus | null = null;
 
   /** Set by the solver supervisor (solver-supervisor.ts): a crashed worker is restarted instead of left in error. */
   onSolverFatal: ((message: string, client: SolverClient) => void) | null = null;
@@ -185,7 +187,17 @@ export class AppController {
     this.driver.update();
     this.viewer?.setRig(gltf.scene);
     if (previous) disposeScene(previous.gltf.scene);
-    appStore.getState().setRig({ state: 'loaded', rig: summary, notes });
+    this.loadedStatus = { state: 'loaded', rig: summary, notes };
+    appStore.getState().setRig(this.loadedStatus);
+  }
+
+  /**
+   * Another file opened since a rig file was refused (issue 31 item 3): the refusal is old news, the rig on screen
+   * is the one loaded before, so its status comes back (the Rig panel's red line and the notice go).
+   */
+  clearRigRefusal(): void {
+    const status = appStore.getState().rig;
+    if (status.state === 'error' && this.rig && this.loadedStatus?.state === 'loaded' && this.loadedStatus.rig === this.rig.summary) appStore.setState({ rig: this.loadedStatus });
   }
 
   private reportRigError(error: unknown): void {

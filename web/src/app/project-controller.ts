@@ -18,7 +18,7 @@ import { correctionsStore } from '../store/corrections-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore } from '../store/timeline-store';
-import { correctionsSynced } from '../timeline/solve-controller';
+import { correctionsSynced, currentSolvedFor } from '../timeline/solve-controller';
 import { appController, type Approve, type DemoRig } from './app-controller';
 import { correspondenceController } from './correspondence-controller';
 import { onFileDrop } from './file-drop';
@@ -139,6 +139,7 @@ export class ProjectController {
       return false;
     }
     let before: { doc: ProjectDocument; rig: ArrayBuffer | null } | null = null;
+    const messageBefore = projectStore.getState().message;
     const approve: Approve = async () => {
       const work = workOnScreen();
       if (work.length > 0) {
@@ -162,6 +163,9 @@ export class ProjectController {
     };
     return recordSwap(`open ${what.kind} ${what.name}`, async (): Promise<ProjectSwap | null> => {
       if (!(await load(approve)) || !before) return null;
+      // Opened: what the bar said of an earlier file ("… was not opened", a refusal) is old news (issue 31 item 3).
+      if (projectStore.getState().message === messageBefore) projectStore.getState().setMessage(null);
+      appController.clearRigRefusal();
       const was = before;
       let after: { doc: ProjectDocument; rig: ArrayBuffer | null } | null = null;
       return {
@@ -357,7 +361,8 @@ export class ProjectController {
       }
       timelineStore.setState({ solveSettings: { ...doc.solveSettings, zoneWeights: { ...doc.solveSettings.zoneWeights } } });
       if (doc.results) {
-        timelineStore.getState().setSolved(doc.results.solved, doc.results.residuals);
+        // The project's curves are the solve of its rig, take, map and settings, all restored above.
+        timelineStore.getState().setSolved(doc.results.solved, doc.results.residuals, currentSolvedFor());
         const c = doc.results.corrected;
         if (c) timelineStore.getState().setCorrected({ ...doc.results.solved, values: c.values }, c.mask);
       } else if (timelineStore.getState().solved) {

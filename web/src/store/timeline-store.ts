@@ -6,6 +6,7 @@ import { createStore } from 'zustand/vanilla';
 import type { SliderCurves } from '../export/slider-curves';
 import { PlaybackClock } from '../timeline/playback-clock';
 import { fullView, type ViewRange } from '../timeline/view-range';
+import type { SolvedFor } from '../timeline/solve-freshness';
 
 export const playbackClock = new PlaybackClock();
 
@@ -72,6 +73,9 @@ export interface SolveSummary {
   smoothness?: number;
   /** Sliders this map barely sees (regularised toward rest), by name. */
   unseenSliders?: string[];
+  /** The rig's slider count, and the map's bound and total points: whether the points bound can see the rig. */
+  sliderCount?: number;
+  points?: { bound: number; total: number };
   /** The face's width in rig units (fit-words.ts): distances are shown as a share of it. */
   faceWidth?: number;
 }
@@ -87,6 +91,8 @@ export interface TimelineState {
   take: TimelineTake | null;
   /** The automatic solve, before corrections. */
   solved: SliderCurves | null;
+  /** What `solved` was solved for (timeline/solve-freshness.ts): a change since makes the curves out of date. */
+  solvedFor: SolvedFor | null;
   /** What is shown, played and exported: the solve with the correction keys blended in. */
   curves: SliderCurves | null;
   /** Per-frame fit residual (RMS distance between target and fitted rig points), P values. */
@@ -108,7 +114,8 @@ export interface TimelineState {
   setSolveSettings(settings: Partial<SolveSettings>): void;
   setSolveStatus(status: SolveStatus): void;
   setTake(take: TimelineTake | null): void;
-  setSolved(solved: SliderCurves, residuals: Float32Array | null): void;
+  /** New automatic curves, solved for `solvedFor` (null: not known, never shown as out of date). */
+  setSolved(solved: SliderCurves, residuals: Float32Array | null, solvedFor?: SolvedFor | null): void;
   setCorrected(curves: SliderCurves, mask: Float32Array | null): void;
   /** The take re-solved after keys taught it: new automatic curves, their residuals and blend; view and selection kept. */
   setTaught(solved: SliderCurves, residuals: Float32Array | null, curves: SliderCurves, mask: Float32Array | null): void;
@@ -151,6 +158,7 @@ function viewFor(curves: SliderCurves): ViewRange {
 export const timelineStore = createStore<TimelineState>()((set, get) => ({
   take: null,
   solved: null,
+  solvedFor: null,
   curves: null,
   residuals: null,
   correctionMask: null,
@@ -170,13 +178,14 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     const solveSettings = settings.neutralFrames ? { ...settings, neutralFrames: null } : settings;
     // The last solve's summary is another take's: a new take has none (the solve panel says so, not old figures).
     const solve = get().solve.state === 'running' ? get().solve : { state: 'idle' as const };
-    set({ take, solved: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
+    set({ take, solved: null, solvedFor: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
     if (take) playbackClock.setTake(take.frameCount, take.fps);
   },
-  setSolved: (solved, residuals) => {
+  setSolved: (solved, residuals, solvedFor = null) => {
     const keepSelection = get().selected.filter((name) => solved.sliderNames.includes(name));
     set({
       solved,
+      solvedFor,
       curves: solved,
       residuals,
       correctionMask: null,
@@ -205,5 +214,5 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   },
   setShowPoints: (showPoints) => set({ showPoints }),
   setShowResiduals: (showResiduals) => set({ showResiduals }),
-  clear: () => set({ take: null, solved: null, curves: null, residuals: null, correctionMask: null, selected: [], view: null }),
+  clear: () => set({ take: null, solved: null, solvedFor: null, curves: null, residuals: null, correctionMask: null, selected: [], view: null }),
 }));

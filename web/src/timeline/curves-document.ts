@@ -10,7 +10,7 @@ import { CORRECTION_MODES, SOLVE_DEFAULTS as SOLVER_DEFAULTS, TEACH_MODES, type 
 import { appStore } from '../store/app-store';
 import { CORRECTION_DEFAULTS, RECORDED_CORRECTION_MODE_BEFORE_MODES, RECORDED_TEACH_BEFORE_TEACHING, correctionsStore, type CorrectionKey, type CorrectionSettings } from '../store/corrections-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
-import { forgetSolve } from './solve-controller';
+import { currentSolvedFor, forgetSolve } from './solve-controller';
 
 /** Correction keys by slider name, as the file stores them. */
 export function keysToRecords(keys: CorrectionKey[], sliderNames: string[]): CorrectionKeyRecord[] {
@@ -106,7 +106,8 @@ export function importCurvesFile(fileName: string, text: string): string {
   }
   forgetSolve();
   if (!state.take) state.setTake({ frameCount: curves.frameCount, fps: curves.fps, startTime: curves.startTime, source: fileName });
-  timelineStore.getState().setSolved(curves, null);
+  // Taken as the solve of what is on screen: a later change to it makes them out of date.
+  timelineStore.getState().setSolved(curves, null, currentSolvedFor());
   correctionsStore.getState().load(recordsToKeys(corrections, curves), recordedCorrectionSettings(solve));
   const keyNote = corrections.length ? `, ${corrections.length} correction key(s)` : '';
   return `${fileName}: ${curves.frameCount} frames × ${curves.sliderNames.length} sliders at ${Number(curves.fps.toFixed(3))} fps${keyNote}`;

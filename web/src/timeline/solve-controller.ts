@@ -16,6 +16,7 @@ import { expectRedraw } from './redraw-timing';
 import { faceWidth } from './fit-words';
 import { fastSolvePass } from './solve-progress';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
+import { solvedFor, staleReason, type SolvedFor } from './solve-freshness';
 
 /** Why the Solve button is disabled, or null when a solve can start. */
 export function solveReadiness(): string | null {
@@ -28,6 +29,20 @@ export function solveReadiness(): string | null {
   const bound = map ? map.points.filter((p) => p.vertex).length : 0;
   if (bound < 3) return `bind at least 3 tracked points to the rig (${bound} bound)`;
   return null;
+}
+
+/** What a solve started now would be solved for. */
+export function currentSolvedFor(): SolvedFor {
+  return solvedFor(appController.rig, currentPerformance(performanceStore.getState()), correspondenceStore.getState().map, timelineStore.getState().solveSettings);
+}
+
+/**
+ * Why the curves on the timeline are out of date ("the map changed since this solve"), or null when they are the
+ * solve of the rig, take, map and settings on screen (or there are none): the workflow bar then offers Solve again.
+ */
+export function solveStaleness(): string | null {
+  const { solved, solvedFor: was } = timelineStore.getState();
+  return solved ? staleReason(was, currentSolvedFor()) : null;
 }
 
 interface Session {
@@ -74,9 +89,12 @@ export async function startSolve(): Promise<void> {
   if (problem || !client) return;
   const store = timelineStore.getState();
   const settings = store.solveSettings;
+  // Recorded as the solve starts: an edit made while it runs leaves its curves out of date.
+  const solvingFor = currentSolvedFor();
+  const map = correspondenceStore.getState().map!;
   let inputs: SolveInputs;
   try {
-    inputs = gatherSolveInputs(appController.rig!.model, currentPerformance(performanceStore.getState())!, correspondenceStore.getState().map!);
+    inputs = gatherSolveInputs(appController.rig!.model, currentPerformance(performanceStore.getState())!, map);
   } catch (error) {
     store.setSolveStatus({ state: 'error', message: error instanceof Error ? error.message : String(error) });
     return;
@@ -142,7 +160,7 @@ export async function startSolve(): Promise<void> {
     };
     const solved: SliderCurves = { ...shape, values: result.automatic };
     // The error strip: each frame's fit residual (RMS distance per point to the aligned target), of the curves shown.
-    timelineStore.getState().setSolved(solved, Float32Array.from(result.residuals));
+    timelineStore.getState().setSolved(solved, Float32Array.from(result.residuals), solvingFor);
     timelineStore.getState().setSolveStatus({
       state: 'done',
       summary: {
@@ -155,6 +173,8 @@ export async function startSolve(): Promise<void> {
         iterations: result.summary.iterations,
         ...(result.identity ? { identity: identitySummary(result.identity) } : {}),
         unseenSliders: result.unseen.map((j) => space.sliderNames[j]),
+        sliderCount: space.sliderNames.length,
+        points: { bound: space.pointCount, total: map.points.length },
         smoothness: result.smoothness,
         faceWidth: faceWidth(inputs.space.neutral),
       },

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import type { SolveSummary } from '../store/timeline-store';
-import { identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from './solve-notes';
+import { coverageWarning, identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from './solve-notes';
 
 const summary: SolveSummary = { method: 'fast', frames: 100, seconds: 1, framesPerSecond: 100, energyFixed: 2, energyRealigned: 1, iterations: 3 };
 
@@ -39,5 +39,21 @@ describe('solve summary notes', () => {
     const names = ['a', 'b', 'c', 'd', 'e', 'f', 'g', 'h', 'i'];
     expect(unseenNote(names.slice(0, 6))).toBe('not seen by this map: a, b, c, d, e, f');
     expect(unseenNote(names)).toBe('not seen by this map: a, b, c, d, e, f, … (3 more)');
+  });
+});
+
+describe('too few points bound for the rig', () => {
+  const names = (n: number) => Array.from({ length: n }, (_, j) => `s${j}`);
+  it('warns when the map sees under half the sliders, naming the points bound and the sliders seen', () => {
+    expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: names(52), points: { bound: 5, total: 38 } })).toBe(
+      'too few points bound for this rig: 5 of 38 points bound see none of its 52 sliders (the rest held at rest); bind more points (Auto-suggest binds the rest from 5 anchors), then solve again',
+    );
+    expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: names(40), points: { bound: 68, total: 68 } })).toContain('68 of 68 points bound see only 12 of its 52 sliders');
+    expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: names(40), points: { bound: 68, total: 68 } })).toContain('this take tracks too few of the face');
+  });
+  it('says nothing when the map sees half the sliders or more, or when the counts are unknown', () => {
+    expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: names(26), points: { bound: 68, total: 68 } })).toBeNull();
+    expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: [], points: { bound: 68, total: 68 } })).toBeNull();
+    expect(coverageWarning({ ...summary, unseenSliders: names(52) })).toBeNull();
   });
 });

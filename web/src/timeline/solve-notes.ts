@@ -36,3 +36,25 @@ export function unseenNote(names: string[] | undefined, limit = 6): string | nul
   const shown = names.length <= limit ? names.join(', ') : `${names.slice(0, limit).join(', ')}, … (${names.length - limit} more)`;
   return `not seen by this map: ${shown}`;
 }
+
+/**
+ * The share of the rig's sliders a map must see for its solve to be worth reading (issue 31 item 2): below it the
+ * points bound are too few for what the rig can do, and the fit figure says nothing (a few points are easy to fit).
+ * With the demo maps fully bound facecap sees 40 of 52 sliders, Rocketbox most of its 37; five anchors see none.
+ */
+export const MIN_SEEN_SHARE = 0.5;
+
+/**
+ * "too few points bound for this rig: 5 of 68 points bound see none of its 52 sliders (held at rest); bind more
+ * points (Auto-suggest binds the rest from 5 anchors), then solve again", or null when the map sees enough of it.
+ */
+export function coverageWarning(summary: SolveSummary): string | null {
+  const sliders = summary.sliderCount ?? 0;
+  const unseen = summary.unseenSliders?.length ?? 0;
+  if (!sliders || !summary.points || sliders - unseen >= MIN_SEEN_SHARE * sliders) return null;
+  const seen = sliders - unseen;
+  const { bound, total } = summary.points;
+  const what = seen === 0 ? 'none' : `only ${seen}`;
+  const more = bound < total ? ' (Auto-suggest binds the rest from 5 anchors)' : ' (this take tracks too few of the face)';
+  return `too few points bound for this rig: ${bound} of ${total} points bound see ${what} of its ${sliders} sliders (the rest held at rest); bind more points${more}, then solve again`;
+}

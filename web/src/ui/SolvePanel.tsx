@@ -1,9 +1,9 @@
 import { useStore } from 'zustand';
 import { correspondenceStore } from '../store/correspondence-store';
 import { playbackClock, timelineStore, type IdentityMode, type NeutralMethod, type SolveMethod, type SolveSummary } from '../store/timeline-store';
-import { cancelSolve, solveReadiness, startSolve } from '../timeline/solve-controller';
+import { cancelSolve, solveReadiness, solveStaleness, startSolve } from '../timeline/solve-controller';
 import { fitSentence } from '../timeline/fit-words';
-import { identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from '../timeline/solve-notes';
+import { coverageWarning, identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from '../timeline/solve-notes';
 import { LabelledSelect } from './LabelledSelect';
 import { useAppStore } from './use-app-store';
 import { performanceStore } from '../store/performance-store';
@@ -175,11 +175,15 @@ export function SolvePanel() {
   useAppStore((s) => s.solver);
   useStore(performanceStore, (s) => s.status);
   useStore(correspondenceStore, (s) => s.map);
+  useStore(timelineStore, (s) => s.solved);
   const readiness = solveReadiness();
+  const stale = solveStaleness();
   const running = status.state === 'running';
+  // Too few points bound for the rig: the fit figure would look good and mean nothing, so the warning replaces it.
+  const coverage = status.state === 'done' ? coverageWarning(status.summary) : null;
   // The fit of the curves shown (after keys too), as a share of the face: the engineer's energies are in the tooltip.
   const residuals = useStore(timelineStore, (s) => s.residuals);
-  const fit = status.state === 'done' && residuals ? fitSentence(residuals, status.summary.faceWidth ?? 0) : null;
+  const fit = status.state === 'done' && residuals && !coverage ? fitSentence(residuals, status.summary.faceWidth ?? 0) : null;
 
   return (
     <section className="panel" aria-label="Solve" data-testid="solve-panel">
@@ -213,13 +217,23 @@ export function SolvePanel() {
       <ZoneWeights />
       <div className="row">
         <button type="button" disabled={running || readiness !== null} onClick={() => void startSolve()} data-testid="solve-start" title={readiness ?? 'Solve the take'}>
-          Solve
+          {stale ? 'Solve again' : 'Solve'}
         </button>
         <button type="button" disabled={!running} onClick={() => cancelSolve()} data-testid="solve-cancel">
           Cancel
         </button>
       </div>
       {readiness && !running && <p className="report">{readiness}</p>}
+      {stale && !running && (
+        <p className="report warning" role="status" data-testid="solve-stale">
+          out of date: {stale}; solve again
+        </p>
+      )}
+      {coverage && (
+        <p className="report warning" role="alert" data-testid="solve-coverage">
+          {coverage}
+        </p>
+      )}
       {running && (
         <div data-testid="solve-progress">
           <div className="progress" role="progressbar" aria-valuemin={0} aria-valuemax={status.total} aria-valuenow={status.done}>

@@ -1,15 +1,25 @@
 import { useStore } from 'zustand';
+import type { RigStatus } from '../store/app-store';
 import { boundCount } from '../correspondence/map-editor';
 import { correctionsStore } from '../store/corrections-store';
 import { correspondenceStore } from '../store/correspondence-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore } from '../store/timeline-store';
-import { solveReadiness, startSolve } from '../timeline/solve-controller';
+import { solveReadiness, solveStaleness, startSolve } from '../timeline/solve-controller';
+import { coverageWarning } from '../timeline/solve-notes';
 import { setKeyAtCurrentFrame } from '../timeline/timeline-controller';
 import { useClock } from './TimelineTransport';
 import { useAppStore } from './use-app-store';
 
 type Step = 'bind' | 'solve' | 'correct' | 'export';
+
+/** The rig on screen: a refused file keeps the one loaded before (issue 31 item 3), so the header names that one. */
+function rigName(rig: RigStatus): string {
+  if (rig.state === 'loaded') return rig.rig.name;
+  if (rig.state === 'error' && rig.previous) return rig.previous.name;
+  if (rig.state === 'loading') return `loading ${rig.name}…`;
+  return 'no rig';
+}
 
 const PANELS: Record<Step, string> = { bind: 'correspondence-panel', solve: 'solve-panel', correct: 'correction-panel', export: 'export-panel' };
 
@@ -29,25 +39,33 @@ export function WorkflowBar() {
   const map = useStore(correspondenceStore, (s) => s.map);
   const solve = useStore(timelineStore, (s) => s.solve);
   const solved = useStore(timelineStore, (s) => s.solved);
+  useStore(timelineStore, (s) => s.solveSettings);
   const keys = useStore(correctionsStore, (s) => s.keys);
   const { frame } = useClock();
   const bound = map ? boundCount(map) : 0;
   const readiness = solveReadiness();
   const running = solve.state === 'running';
+  // Curves out of date (an input changed since), or a solve of too few points for the rig: not done.
+  const stale = running ? null : solveStaleness();
+  const coverage = solve.state === 'done' && solved && !stale ? coverageWarning(solve.summary) : null;
   let next: Step = 'export';
-  if (!map || bound < 3) next = 'bind';
-  else if (!solved) next = 'solve';
+  if (!map || bound < 3 || (coverage && bound < map.points.length)) next = 'bind';
+  else if (!solved || stale) next = 'solve';
   else if (keys.length === 0) next = 'correct';
   const steps: { step: Step; label: string; done: boolean }[] = [
     { step: 'bind', label: map ? `bind ${bound}/${map.points.length}` : 'bind', done: !!map && bound === map.points.length },
-    { step: 'solve', label: running ? `solving ${Math.round((100 * solve.done) / Math.max(1, solve.total))}%` : 'solve', done: !!solved },
+    {
+      step: 'solve',
+      label: running ? `solving ${Math.round((100 * solve.done) / Math.max(1, solve.total))}%` : stale ? 'solve (out of date)' : coverage ? 'solve ⚠' : 'solve',
+      done: !!solved && !stale && !coverage,
+    },
     { step: 'correct', label: keys.length ? `correct (${keys.length} key${keys.length === 1 ? '' : 's'})` : 'correct', done: keys.length > 0 },
     { step: 'export', label: 'export', done: false },
   ];
   return (
     <nav className="workflow-bar" aria-label="Workflow" data-testid="workflow-bar">
       <div className="workflow-facts muted">
-        {rig.state === 'loaded' ? rig.rig.name : 'no rig'} · {take ? `${take.source} (${take.frameCount} frames)` : 'no take'}
+        {rigName(rig)} · {take ? `${take.source} (${take.frameCount} frames)` : 'no take'}
       </div>
       <ol className="workflow-steps">
         {steps.map((s) => (
@@ -66,9 +84,15 @@ export function WorkflowBar() {
           </button>
         )}
         {next === 'solve' && (
-          <button type="button" className="primary" disabled={running || readiness !== null} title={readiness ?? 'Solve the take'} onClick={() => void startSolve()} data-testid="action-solve">
-            {running ? 'solving…' : 'Solve'}
+          <button type="button" className="primary" disabled={running || readiness !== null} title={readiness ?? stale ?? 'Solve the take'} onClick={() => void startSolve()} data-testid="action-solve">
+            {running ? 'solving…' : stale ? 'Solve again' : 'Solve'}
           </button>
+        )}
+        {stale && next === 'solve' && <span className="warning" data-testid="workflow-stale">out of date: {stale}</span>}
+        {coverage && (
+          <span className="warning" data-testid="workflow-coverage" title={coverage}>
+            {coverage.split(';')[0]}
+          </span>
         )}
         {(next === 'correct' || next === 'export') && solved && (
           <button type="button" className={next === 'correct' ? 'primary' : ''} onClick={() => setKeyAtCurrentFrame()} title="Key the sliders' pose at the current frame (K)" data-testid="action-key">
