@@ -53,10 +53,16 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await page.mouse.move(canvas.x + p30!.x, canvas.y + p30!.y);
   await expect(page.getByTestId('point-label')).toContainText('P30 · Nose');
 
+  // "Bind points (B)" with nothing selected selects the first anchor, so the first click binds (issue 31 item 9).
+  expect(await hook(page, (c) => c.selected())).toBeNull();
+  await page.getByTestId('action-bind').click();
+  await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'true');
+  expect(await hook(page, (c) => c.selected())).toBe('P36');
+
   // Five anchors: outer eye corners, nose tip, mouth corners — select each, click the canvas on its vertex.
   const anchors = ['P36', 'P45', 'P30', 'P48', 'P54'];
   for (const name of anchors) {
-    await page.getByTestId(`anchor-${name}`).click();
+    if (name !== 'P36') await page.getByTestId(`anchor-${name}`).click();
     expect(await hook(page, (c) => c.selected())).toBe(name);
     // Panels above may reflow after an edit (longer labels) and resize the canvas: let the viewer settle first.
     await settle(page);
@@ -66,13 +72,35 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
     expect(at, `a clickable spot on vertex ${target.vertex} for ${name}`).not.toBeNull();
     await page.mouse.click(box.x + at!.x, box.y + at!.y);
     expect(await hook(page, (c, n) => c.binding(n as string), name)).toEqual(target);
+    // After an anchor, the next anchor to bind (P39, the right eye's inner corner), not the next point of the eye.
+    if (name === 'P36') expect(await hook(page, (c) => c.selected())).toBe('P39');
   }
   await expect(page.getByTestId('bound-count')).toHaveText('5 / 68 bound');
   await page.screenshot({ path: 'test-results/screenshots/correspondence-5-anchors.png' });
+
+  // Five points solve, but see too little of the rig: the solve says so, not a fit figure (issue 31 item 2).
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-coverage')).toContainText('too few points bound for this rig: 5 of 68 bound, which see only', { timeout: 60_000 });
+  await expect(page.getByTestId('solve-summary')).not.toContainText('points land within');
+  await expect(page.getByTestId('workflow-coverage')).toContainText('too few points bound for this rig');
+  await expect(page.getByTestId('step-solve')).toHaveText('solve ⚠');
+  console.log(`correspondence: 5 anchors bound: ${await page.getByTestId('solve-coverage').textContent()}`);
+  await page.screenshot({ path: 'test-results/screenshots/correspondence-5-anchors-solved.png' });
+
   await page.getByTestId('auto-suggest').click();
   await expect(page.getByTestId('accept-suggestions')).toHaveText('Accept 63');
   await page.getByTestId('accept-suggestions').click();
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  // The map changed: the curves are out of date until solved again.
+  await expect(page.getByTestId('step-solve')).toHaveText('solve (out of date)');
+  await expect(page.getByTestId('solve-stale')).toHaveText('out of date: the map changed since this solve; solve again');
+  await expect(page.getByTestId('action-solve')).toHaveText('Solve again');
+  await page.screenshot({ path: 'test-results/screenshots/correspondence-out-of-date.png' });
+  await page.getByTestId('action-solve').click();
+  await expect(page.getByTestId('step-solve')).toHaveText('✓ solve', { timeout: 60_000 });
+  await expect(page.getByTestId('solve-coverage')).toHaveCount(0);
+  await expect(page.getByTestId('solve-summary')).toContainText('points land within');
+  console.log(`correspondence: 68 points bound: ${await page.getByTestId('solve-unseen').getAttribute('data-count')} of 52 sliders unseen`);
   const ms = await hook(page, (c) => c.clickToFullMs());
   expect(ms).not.toBeNull();
   console.log(`correspondence: first click to a full 68-point map in ${(ms! / 1000).toFixed(1)} s (test-driven clicks)`);
@@ -86,6 +114,7 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   expect(await hook(page, (c) => c.selected())).toBe('P30');
   await page.keyboard.press('Delete');
   await expect(page.getByTestId('bound-count')).toHaveText('67 / 68 bound');
+  await expect(page.getByTestId('step-solve')).toHaveText('solve (out of date)');
   {
     // Out of bind mode (Esc) a click on the face is the start of an orbit: it never binds, even with a point selected.
     await page.keyboard.press('Escape');
@@ -104,6 +133,8 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
     await page.mouse.click(box.x + at!.x, box.y + at!.y);
     await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
     expect(await hook(page, (c) => c.binding('P30'))).toEqual(shippedRef('P30'));
+    // Bound again where it was: the map is the one solved, the curves current again.
+    await expect(page.getByTestId('step-solve')).toHaveText('✓ solve');
   }
 
   // Auto-suggest from 5 anchors against the shipped map (made from 7 anchors): how many points land on the same

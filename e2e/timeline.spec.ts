@@ -323,8 +323,14 @@ test('the solve panel refines the neutral and smooths both ways: lower energy, t
     return { energy: summary.energyRealigned, roughness };
   };
   const plain = await solve();
+  await expect(page.getByTestId('step-solve')).toHaveText('✓ solve');
   await page.getByTestId('solve-refine-neutral').fill('2');
+  // A setting changed: the curves are out of date until solved again (issue 31 item 2).
+  await expect(page.getByTestId('step-solve')).toHaveText('solve (out of date)');
+  await expect(page.getByTestId('solve-stale')).toHaveText('out of date: the solve settings changed since this solve; solve again');
+  await expect(page.getByTestId('solve-start')).toHaveText('Solve again');
   const refined = await solve();
+  await expect(page.getByTestId('step-solve')).toHaveText('✓ solve');
   // Smoothing is automatic by default (none on this clean take): a weight of one's own, unticking auto.
   await page.getByTestId('solve-smoothing-auto').uncheck();
   await page.locator('#solve-smoothing').fill('0.5');

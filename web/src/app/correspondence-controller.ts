@@ -8,7 +8,7 @@ import { MIN_ANCHORS, suggestBindings, type FitSimilarity, type SimilarityFit } 
 import { addZone, applyLoadedMap, bindMany, bindPoint, boundCount, createMap, renameZone, setPointZone, unbindPoint, type EditableMap } from '../correspondence/map-editor';
 import { parseMap, serializeMap } from '../correspondence/map-io';
 import { medianNeutral } from '../correspondence/neutral';
-import { pickingOrder } from '../correspondence/ordering';
+import { nextToBind, pickingOrder } from '../correspondence/ordering';
 import { findLayout, layoutIndexOf } from '../correspondence/layouts';
 import { guessZonesFromPositions } from '../correspondence/positional-zones';
 import type { VertexRef } from '../domain/correspondence';
@@ -66,6 +66,13 @@ export class CorrespondenceController {
       if (state.selected !== previous.selected) {
         this.cloud?.select(this.indexOf(state.selected));
         this.redraw();
+      }
+      // Bind mode with nothing selected would wait for a selection a new user does not know to make (issue 31 item
+      // 9): the first point to bind is selected, so the next click on the rig binds it.
+      if (state.bindMode && !previous.bindMode && state.selected === null && state.map) {
+        const first = this.nextToPick(null);
+        if (first) state.select(first);
+        else state.setMessage({ kind: 'info', text: 'every point is bound: select one (list or cloud) to bind it elsewhere' });
       }
     });
   }
@@ -349,17 +356,16 @@ export class CorrespondenceController {
     if (store.map) store.editMap(`unbind ${name}`, unbindPoint(store.map, name));
   }
 
-  /** The thesis' order (ordering.ts): the next unbound point after `name` in its zone, else in the next zones. */
-  nextToPick(name: string): string | null {
+  /**
+   * The point to bind after `name` (null: nothing selected): the next unbound anchor after an anchor, else the
+   * thesis' order (ordering.ts nextToBind): the next unbound point after `name` in its zone, else in the next zones.
+   */
+  nextToPick(name: string | null): string | null {
     const map = correspondenceStore.getState().map;
     if (!map) return null;
-    const sequence = this.pickingSequence(map);
-    const start = sequence.indexOf(name);
-    for (let k = 1; k <= sequence.length; k++) {
-      const candidate = sequence[(start + k) % sequence.length];
-      if (!map.points.find((p) => p.name === candidate)?.vertex) return candidate;
-    }
-    return null;
+    const bound = new Set(map.points.flatMap((p) => (p.vertex ? [p.name] : [])));
+    const anchors = this.anchorsToBindFirst(map).map((a) => a.name);
+    return nextToBind(this.pickingSequence(map), anchors, (n) => bound.has(n), name);
   }
 
   /** Every point name, zone by zone (zones in map order), each zone in picking order. */

@@ -4,7 +4,7 @@ import { describe, expect, it } from 'vitest';
 import { importPerformance } from '../performance/import-performance';
 import { assignZones, findLayout, MEDIAPIPE_478, OPENFACE_68 } from './layouts';
 import { medianNeutral } from './neutral';
-import { pickingOrder } from './ordering';
+import { nextToBind, pickingOrder } from './ordering';
 
 const openFace = () => importPerformance(readFileSync(join(__dirname, '..', '..', '..', '..', 'shared', 'data', 'OpenFace_Test.csv'), 'utf8'), 'OpenFace_Test.csv');
 
@@ -65,5 +65,27 @@ describe('zones of known layouts and the thesis picking order', () => {
     expect(zoneOfPoint[151]).toBe('forehead');
     expect(zoneOfPoint[50]).toBe('cheeks');
     expect(zones.map((z) => z.id)).toContain('irisR');
+  });
+});
+
+describe('the point bind mode selects next', () => {
+  const sequence = ['P17', 'P18', 'P36', 'P37', 'P39', 'P30', 'P31'];
+  const anchors = ['P36', 'P39', 'P30'];
+  it('goes from an anchor to the next unbound anchor, not to the next point of its zone', () => {
+    const bound = new Set(['P36']);
+    expect(nextToBind(sequence, anchors, (n) => bound.has(n), 'P36')).toBe('P39');
+    bound.add('P39');
+    expect(nextToBind(sequence, anchors, (n) => bound.has(n), 'P39')).toBe('P30');
+    bound.add('P30');
+    // Every anchor bound: the picking order again, from the point just bound.
+    expect(nextToBind(sequence, anchors, (n) => bound.has(n), 'P30')).toBe('P31');
+  });
+  it('with nothing selected picks the first unbound anchor, then the first unbound point; null when all are bound', () => {
+    expect(nextToBind(sequence, anchors, () => false, null)).toBe('P36');
+    expect(nextToBind(sequence, anchors, (n) => anchors.includes(n), null)).toBe('P17');
+    expect(nextToBind(sequence, anchors, () => true, null)).toBeNull();
+  });
+  it('after a point that is no anchor keeps the picking order', () => {
+    expect(nextToBind(sequence, anchors, (n) => n === 'P17', 'P17')).toBe('P18');
   });
 });

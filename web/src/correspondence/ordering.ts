@@ -51,3 +51,25 @@ function readingOrder(points: OrderedPoint[]): OrderedPoint[] {
   }
   return rows.flatMap((row) => row.sort((a, b) => a.x - b.x));
 }
+
+/**
+ * The point bind mode selects for the next click (issue 31 item 9): after an anchor, or with nothing selected, the
+ * next unbound anchor while one is left (the anchors are what auto-suggest needs, wherever they are in the zones);
+ * otherwise the next unbound point after `after` in picking order (the first one, with nothing selected). Null when
+ * every point is bound.
+ */
+export function nextToBind(sequence: string[], anchors: string[], isBound: (name: string) => boolean, after: string | null): string | null {
+  const following = (names: string[], from: string | null) => {
+    const start = from === null ? -1 : names.indexOf(from);
+    for (let k = 1; k <= names.length; k++) {
+      const candidate = names[(start + k + names.length) % names.length];
+      if (!isBound(candidate)) return candidate;
+    }
+    return null;
+  };
+  if (after === null || anchors.includes(after)) {
+    const anchor = following(anchors, after);
+    if (anchor) return anchor;
+  }
+  return following(sequence, after);
+}

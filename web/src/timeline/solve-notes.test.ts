@@ -46,9 +46,9 @@ describe('too few points bound for the rig', () => {
   const names = (n: number) => Array.from({ length: n }, (_, j) => `s${j}`);
   it('warns when the map sees under half the sliders, naming the points bound and the sliders seen', () => {
     expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: names(52), points: { bound: 5, total: 38 } })).toBe(
-      'too few points bound for this rig: 5 of 38 points bound see none of its 52 sliders (the rest held at rest); bind more points (Auto-suggest binds the rest from 5 anchors), then solve again',
+      'too few points bound for this rig: 5 of 38 bound, which see none of its 52 sliders (the rest are held at rest); bind more points (Auto-suggest binds the rest from 5 anchors), then solve again',
     );
-    expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: names(40), points: { bound: 68, total: 68 } })).toContain('68 of 68 points bound see only 12 of its 52 sliders');
+    expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: names(40), points: { bound: 68, total: 68 } })).toContain('68 of 68 bound, which see only 12 of its 52 sliders');
     expect(coverageWarning({ ...summary, sliderCount: 52, unseenSliders: names(40), points: { bound: 68, total: 68 } })).toContain('this take tracks too few of the face');
   });
   it('says nothing when the map sees half the sliders or more, or when the counts are unknown', () => {

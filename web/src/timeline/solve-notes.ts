@@ -40,13 +40,15 @@ export function unseenNote(names: string[] | undefined, limit = 6): string | nul
 /**
  * The share of the rig's sliders a map must see for its solve to be worth reading (issue 31 item 2): below it the
  * points bound are too few for what the rig can do, and the fit figure says nothing (a few points are easy to fit).
- * With the demo maps fully bound facecap sees 40 of 52 sliders, Rocketbox most of its 37; five anchors see none.
+ * Measured on facecap and the OpenFace take (e2e/correspondence.spec.ts): its 68 points bound see 51 of the 52
+ * sliders, its five anchors alone 14.
  */
 export const MIN_SEEN_SHARE = 0.5;
 
 /**
- * "too few points bound for this rig: 5 of 68 points bound see none of its 52 sliders (held at rest); bind more
- * points (Auto-suggest binds the rest from 5 anchors), then solve again", or null when the map sees enough of it.
+ * "too few points bound for this rig: 5 of 38 bound, which see none of its 52 sliders (the rest are held at rest);
+ * bind more points (Auto-suggest binds the rest from 5 anchors), then solve again", or null when the map sees
+ * enough of it.
  */
 export function coverageWarning(summary: SolveSummary): string | null {
   const sliders = summary.sliderCount ?? 0;
@@ -56,5 +58,5 @@ export function coverageWarning(summary: SolveSummary): string | null {
   const { bound, total } = summary.points;
   const what = seen === 0 ? 'none' : `only ${seen}`;
   const more = bound < total ? ' (Auto-suggest binds the rest from 5 anchors)' : ' (this take tracks too few of the face)';
-  return `too few points bound for this rig: ${bound} of ${total} points bound see ${what} of its ${sliders} sliders (the rest held at rest); bind more points${more}, then solve again`;
+  return `too few points bound for this rig: ${bound} of ${total} bound, which see ${what} of its ${sliders} sliders (the rest are held at rest); bind more points${more}, then solve again`;
 }

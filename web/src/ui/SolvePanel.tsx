@@ -229,7 +229,7 @@ export function SolvePanel() {
           out of date: {stale}; solve again
         </p>
       )}
-      {coverage && (
+      {coverage && !stale && (
         <p className="report warning" role="alert" data-testid="solve-coverage">
           {coverage}
         </p>
