@@ -67,6 +67,25 @@ test('stable colours, a named curve under the pointer, solo, keys dragged in tim
   await expect(page.getByTestId('history-undo')).toHaveText('undo: move key from frame 40 to 60');
   await page.keyboard.press('Control+z');
   await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([40]);
+
+  // A key at frame 90 of 100 is in view at 1280 px: nothing over the curve editor covers the key row (issue 31 item 8).
+  await timeline(page, (t) => t.seek(90));
+  await page.keyboard.press('k');
+  await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([40, 90]);
+  await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+  const key90 = (await timeline(page, (t) => t.canvasPoint(null, 90)))!;
+  const covering = await page.evaluate(({ x, y }) => {
+    const wrap = document.querySelector('[data-testid="timeline-canvas"]')!.parentElement!;
+    return [...wrap.children]
+      .filter((e) => e.tagName !== 'CANVAS')
+      .filter((e) => {
+        const r = e.getBoundingClientRect();
+        return x >= r.left - 6 && x <= r.right + 6 && y >= r.top - 7 && y <= r.bottom + 7;
+      })
+      .map((e) => e.textContent);
+  }, key90);
+  expect(covering).toEqual([]);
+  await expect(page.getByTestId('track-legend')).toBeVisible();
   await page.screenshot({ path: 'test-results/screenshots/curve-editor.png' });
 
   // ? lists the keys; Esc closes it.

@@ -214,13 +214,6 @@ export function CurveEditor() {
           move key {keyDrag.from} → {keyDrag.to}
         </span>
       )}
-      {size.height > 0 && (keys.length > 0 || error) && (
-        // What the rows under the curves mean, at their right end.
-        <span className="track-legend" style={{ top: plotLayout(size.width, size.height).curvesHeight }} data-testid="track-legend">
-          <span className="legend-key">◆</span> key <span className="legend-reach">▬</span> frames it reaches <span className="legend-moved">▮</span> moved by the last edit
-          {error ? ' · below: fit error per frame, green (good) to red (worst)' : ''}
-        </span>
-      )}
       {error && (
         <span className="curve-legend" data-testid="error-legend">
           {face > 0
@@ -229,6 +222,23 @@ export function CurveEditor() {
         </span>
       )}
     </div>
+  );
+}
+
+/**
+ * What the rows under the curves mean, in the transport row above them: over the key row it hid the keys at its
+ * right end (issue 31 item 8: about 45% of the row at 1280 px).
+ */
+export function TrackLegend() {
+  const keys = useStore(correctionsStore, (s) => s.keys.length);
+  const error = useStore(timelineStore, (s) => s.residuals !== null);
+  if (!keys && !error) return <span className="spacer" />;
+  const text = `key, frames it reaches, moved by the last edit${error ? '; below: fit error per frame, green (good) to red (worst)' : ''}`;
+  return (
+    <span className="track-legend" data-testid="track-legend" title={`The rows under the curves: ${text}`}>
+      <span className="legend-key">◆</span> key <span className="legend-reach">▬</span> frames it reaches <span className="legend-moved">▮</span> moved by the last edit
+      {error ? ' · below: fit error, green (good) to red (worst)' : ''}
+    </span>
   );
 }
 

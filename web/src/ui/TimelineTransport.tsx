@@ -1,6 +1,7 @@
 import { useSyncExternalStore } from 'react';
 import { useStore } from 'zustand';
 import { openShortcutsHelp } from './ShortcutsHelp';
+import { TrackLegend } from './CurveEditor';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { formatTimecode } from '../timeline/timecode';
 
@@ -52,7 +53,7 @@ export function TimelineTransport() {
       <button type="button" onClick={() => playbackClock.step(1)} title="Next frame (→, Shift: 10)">▶|</button>
       <FrameReadout />
       {take && <span className="muted">{take.fps} fps · {take.source}</span>}
-      <span className="spacer" />
+      <TrackLegend />
       <label title="Show the tracked points and the fitted rig points together">
         <input type="checkbox" checked={showPoints} onChange={(e) => timelineStore.getState().setShowPoints(e.target.checked)} data-testid="timeline-show-points" />
         tracked + fitted points
