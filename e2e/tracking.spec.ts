@@ -18,12 +18,19 @@ interface Tracking {
 const tracking = (page: Page) => callHook(page, null, (g: { tracking(): Tracking }) => g.tracking());
 
 /** Opens a clip as the reference video and tracks it; returns the tracker's state once the take landed. */
-async function trackClip(page: Page, clip: string, frames: number, fromDemo = false): Promise<Tracking> {
+async function trackClip(page: Page, clip: string, frames: number, from: 'demo' | 'video panel' | 'open performance' = 'video panel'): Promise<Tracking> {
   // The demo face video ships with the app (public/rigs): a new user tries tracking without a video of their own.
-  if (fromDemo) await page.getByTestId('video-demo-select').selectOption('pexels-woman');
-  else await page.getByTestId('video-file-input').setInputFiles(`${VIDEO}/${clip}`);
+  if (from === 'demo') await page.getByTestId('video-demo-select').selectOption('pexels-woman');
+  else await page.getByTestId(from === 'video panel' ? 'video-file-input' : 'performance-file-input').setInputFiles(`${VIDEO}/${clip}`);
   await expect(page.getByTestId('video-message')).toContainText(`${frames} frames`, { timeout: 30_000 });
-  await page.getByTestId('video-track').click();
+  // Picked as a performance, the video is the take's reference (not a take read as text), and the workflow bar,
+  // always in view, offers to track it (issue 31 item 6).
+  if (from === 'open performance') {
+    await expect(page.getByTestId('performance-status')).toContainText('openface-test.csv: 68 points');
+    await expect(page.getByTestId('notice-performance')).toHaveCount(0);
+    await page.screenshot({ path: 'test-results/screenshots/video-as-performance.png' });
+    await page.getByTestId('action-track').click();
+  } else await page.getByTestId('video-track').click();
   await expect.poll(async () => (await tracking(page)).phase, { timeout: 600_000, intervals: [500] }).toMatch(/done|error|cancelled/);
   const state = await tracking(page);
   console.log(`tracking ${clip}: ${state.message}`);
@@ -35,7 +42,12 @@ test('single_face.mp4: tracked to 468 points in every frame, bound by the shippe
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
-  const state = await trackClip(page, 'single_face.mp4', 72);
+  // The first screen says where a face video goes; "Open performance…" offers it.
+  await expect(page.getByTestId('file-guide')).toContainText('a face video (.mp4, .mov, .webm)');
+  expect(await page.getByTestId('performance-file-input').getAttribute('accept')).toMatch(/\.mp4.*\.mov.*\.webm/);
+  const state = await trackClip(page, 'single_face.mp4', 72, 'open performance');
+  // The take on screen is the video's tracking: nothing more to offer.
+  await expect(page.getByTestId('action-track')).toHaveCount(0);
   expect(state.take).toMatchObject({ source: 'single_face.mediapipe.json', frames: 72, points: 468, layout: 'mediapipe-468' });
   expect(state.take!.fps).toBeCloseTo(30, 6);
   expect(state.take!.faceless).toEqual([]);
@@ -80,7 +92,7 @@ test('WolfgangLanger_Pexels.mp4: eyes closed and open in the blink curves, her h
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
-  const state = await trackClip(page, 'WolfgangLanger_Pexels.mp4', 472, true);
+  const state = await trackClip(page, 'WolfgangLanger_Pexels.mp4', 472, 'demo');
   expect(state.take).toMatchObject({ frames: 472, points: 468, faceless: [] });
   await expect(page.getByTestId('bound-count')).toHaveText('468 / 468 bound', { timeout: 30_000 });
   // The tracked points as saved (MediaPipe JSON with face geometry) for the pose check below.

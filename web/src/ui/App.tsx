@@ -17,6 +17,7 @@ import { ImportDialog } from './ImportDialog';
 import { ShortcutsHelp } from './ShortcutsHelp';
 import { NoticeBar } from './NoticeBar';
 import { WorkflowBar } from './WorkflowBar';
+import { FileGuide } from './FileGuide';
 import { VideoPanel, VideoStage } from './VideoPanel';
 import { useStore } from 'zustand';
 import { videoStore } from '../store/video-store';
@@ -54,8 +55,9 @@ export function App() {
         <Splitter size="sideWidth" orientation="vertical" grow={-1} label="side panel width" />
         <aside className="side-panel">
           <WorkflowBar />
-          {/* In the order of the work: the project, the rig, binding the points, solving, correcting (the keys and the
+          {/* In the order of the work: what each file opens, the project, the rig, binding the points, solving, correcting (the keys and the
               sliders that pose them), exporting. */}
+          <FileGuide />
           <ProjectPanel />
           <RigInfoPanel />
           <CorrespondencePanel />

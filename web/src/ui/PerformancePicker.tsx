@@ -2,12 +2,15 @@ import { useEffect, useMemo, useState, type ChangeEvent } from 'react';
 import { useStore } from 'zustand';
 import { performanceController, type DemoPerformance } from '../app/performance-controller';
 import { projectController } from '../app/project-controller';
+import { isVideoFile, openVideoFile } from '../app/video-controller';
 import { useFileDrop } from './use-file-drop';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import type { Performance } from '../domain/performance';
 import { dropoutStatistics } from '../performance/dropout-statistics';
 
 const PERFORMANCE_FILE = /\.(csv|trc|c3d|json)$/i;
+/** What "Open performance…" offers: the take files, and face videos (opened as the reference video, to track). */
+const PERFORMANCE_ACCEPT = '.csv,.trc,.c3d,.json,.mp4,.m4v,.mov,.webm';
 const isPerformanceFile = (f: File) => PERFORMANCE_FILE.test(f.name) && !/\.rig\.json$/i.test(f.name) && !/\.map\.json$/i.test(f.name);
 
 /** "3.3% of samples missing (most: Unlabeled1, 99%)", or null for a complete take. */
@@ -71,7 +74,10 @@ export function PerformancePicker() {
   };
   const openFile = (event: ChangeEvent<HTMLInputElement>) => {
     const file = event.target.files?.[0];
-    if (file) void projectController.openPerformanceFile(file).then(() => setSelected(shownDemoId()));
+    // A face video is no take yet: it opens as the reference video of the take on screen, and the workflow bar
+    // offers to track it into a take (issue 31 item 6); read as a take it showed its bytes.
+    if (file && isVideoFile(file)) void openVideoFile(file);
+    else if (file) void projectController.openPerformanceFile(file).then(() => setSelected(shownDemoId()));
     event.target.value = '';
   };
 
@@ -88,9 +94,9 @@ export function PerformancePicker() {
           ))}
         </select>
       </label>
-      <label className="file-button">
+      <label className="file-button" title="A tracked take (OpenFace or generic CSV, TRC, C3D, MediaPipe JSON), or a face video (MP4, MOV, WebM) to track into one">
         Open performance…
-        <input type="file" accept=".csv,.trc,.c3d,.json" onChange={openFile} data-testid="performance-file-input" hidden />
+        <input type="file" accept={PERFORMANCE_ACCEPT} onChange={openFile} data-testid="performance-file-input" hidden />
       </label>
       {/* Cut to fit the bar: the whole line is its tooltip, and an error is also shown in full over the stage. */}
       <span data-testid="performance-status" className={`performance-status ${status.state === 'error' ? 'error' : 'muted'}`} title={statusText}>

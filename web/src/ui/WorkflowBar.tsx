@@ -8,6 +8,9 @@ import { timelineStore } from '../store/timeline-store';
 import { solveReadiness, solveStaleness, startSolve } from '../timeline/solve-controller';
 import { coverageWarning } from '../timeline/solve-notes';
 import { setKeyAtCurrentFrame } from '../timeline/timeline-controller';
+import { lastTrackedTakeOnScreen, trackReferenceVideo } from '../app/tracking-controller';
+import { trackingStore } from '../store/tracking-store';
+import { videoStore } from '../store/video-store';
 import { useClock } from './TimelineTransport';
 import { useAppStore } from './use-app-store';
 
@@ -25,6 +28,37 @@ const PANELS: Record<Step, string> = { bind: 'correspondence-panel', solve: 'sol
 
 function show(step: Step): void {
   document.querySelector(`[data-testid="${PANELS[step]}"]`)?.scrollIntoView({ block: 'start', behavior: 'smooth' });
+}
+
+/**
+ * The video path (issue 31 item 6): a face video open (picked as a performance, dropped, or opened in its panel) is
+ * the take's reference, and tracking it makes it the take; offered here until the take on screen is its tracking.
+ */
+function VideoAction() {
+  const video = useStore(videoStore, (s) => s.video);
+  const phase = useStore(trackingStore, (s) => s.phase);
+  const frames = useStore(trackingStore, (s) => s.frames);
+  const total = useStore(trackingStore, (s) => s.total);
+  useStore(trackingStore, (s) => s.lastTake);
+  useStore(performanceStore, (s) => s.status);
+  if (!video || lastTrackedTakeOnScreen()) return null;
+  const busy = phase === 'loading' || phase === 'tracking';
+  return (
+    <div className="workflow-action" data-testid="workflow-video">
+      <button
+        type="button"
+        disabled={busy}
+        onClick={() => void trackReferenceVideo()}
+        title={`Track the face in every frame of ${video.name} (in this browser) and open it as the take, in sync with the video`}
+        data-testid="action-track"
+      >
+        {busy ? `tracking ${phase === 'loading' ? '…' : `${frames}/${total}`}` : 'Track this video → take'}
+      </button>
+      <button type="button" className="link muted" onClick={() => document.querySelector('[data-testid="video-panel"]')?.scrollIntoView({ block: 'start', behavior: 'smooth' })}>
+        {video.name}: the reference video
+      </button>
+    </div>
+  );
 }
 
 /**
@@ -106,6 +140,7 @@ export function WorkflowBar() {
         )}
         {readiness && next === 'solve' && !running && <span className="muted">{readiness}</span>}
       </div>
+      <VideoAction />
     </nav>
   );
 }
