@@ -1,4 +1,6 @@
-import { expect, test, callHook, readCanvasRegion, watchConsole, type Rect } from './support';
+import AxeBuilder from '@axe-core/playwright';
+import type { FileChooser } from '@playwright/test';
+import { expect, test, callHook, readCanvasRegion, watchConsole, type Page, type Rect } from './support';
 
 test('the app shell shows the lit demo face with a ready solver', async ({ page }) => {
   const errors = watchConsole(page);
@@ -29,6 +31,48 @@ test('the app shell shows the lit demo face with a ready solver', async ({ page 
   }).toPass({ timeout: 30_000 });
 
   await page.screenshot({ path: 'test-results/screenshots/app-shell.png' });
+  expect(errors).toEqual([]);
+});
+
+/** Presses Tab until the control with this test id has the focus (at most `limit` presses); fails otherwise. */
+async function tabTo(page: Page, testId: string, limit = 120): Promise<void> {
+  for (let i = 0; i < limit; i++) {
+    if ((await page.evaluate(() => document.activeElement?.getAttribute('data-testid'))) === testId) return;
+    await page.keyboard.press('Tab');
+  }
+  throw new Error(`Tab never reached ${testId} in ${limit} presses`);
+}
+
+test('every file-open control is reached by Tab and opens its picker with Enter; axe finds nothing serious', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await expect(page.getByTestId('solver-status')).toContainText('solver ready', { timeout: 30_000 });
+  // Rig, performance, project, bundle (issue 31 item 7): each a button in the Tab order, Enter opens the picker.
+  // (Space stays the timeline's play/pause whatever button has the focus: timeline.spec.ts, "transport keys".)
+  // The pickers are caught from before the first press: Playwright intercepts them only once it listens.
+  const pickers: FileChooser[] = [];
+  page.on('filechooser', (picker) => pickers.push(picker));
+  await page.evaluate(() => 0);
+  for (const control of ['rig-file-input', 'performance-file-input', 'project-file-input', 'bundle-file-input']) {
+    await page.locator('body').click({ position: { x: 5, y: 5 } });
+    await tabTo(page, `${control}-button`);
+    const opened = pickers.length;
+    await page.keyboard.press('Enter');
+    await expect.poll(() => pickers.length).toBe(opened + 1);
+    const picker = pickers[opened];
+    expect(await picker.element().getAttribute('data-testid')).toBe(control);
+    if (control === 'performance-file-input') {
+      // And the file picked opens.
+      await picker.setFiles('../shared/data/OpenFace_Test.csv');
+      await expect(page.getByTestId('performance-status')).toContainText('OpenFace_Test.csv: 68 points');
+    }
+  }
+  // No serious or critical accessibility violation on the first screen.
+  const result = await new AxeBuilder({ page }).analyze();
+  const bad = result.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+  console.log(`axe: ${result.violations.length} violation rule(s), ${bad.length} serious or critical${result.violations.length ? `: ${result.violations.map((v) => `${v.id} (${v.impact}, ${v.nodes.length})`).join(', ')}` : ''}`);
+  expect(bad.map((v) => `${v.id}: ${v.help} — ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`)).toEqual([]);
   expect(errors).toEqual([]);
 });
 

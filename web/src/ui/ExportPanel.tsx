@@ -8,6 +8,7 @@ import { correctionsSynced } from '../timeline/solve-controller';
 import { timelineStore } from '../store/timeline-store';
 import { LabelledSelect } from './LabelledSelect';
 import './Timeline.css';
+import { FileButton } from './FileButton';
 
 const LABELS: Record<ExportFormat, string> = {
   json: 'glissoir.curves JSON',
@@ -77,16 +78,17 @@ export function ExportPanel() {
         <label>
           <input type="checkbox" checked={reduce} onChange={(e) => setReduce(e.target.checked)} /> reduce keys
         </label>
-        <input type="number" min={0} step={0.001} value={tolerance} disabled={!reduce} onChange={(e) => setTolerance(Number(e.target.value))} title="largest error allowed per slider (slider units)" />
+        <label title="largest error allowed per slider (slider units)">
+          within <input type="number" min={0} step={0.001} value={tolerance} disabled={!reduce} onChange={(e) => setTolerance(Number(e.target.value))} />
+        </label>
       </div>
       <div className="row">
         <button type="button" onClick={() => void run()} disabled={!curves} data-testid="export-run">
           Export
         </button>
-        <label className="file-button" title="Open a glissoir.curves JSON or a curves CSV onto the timeline">
+        <FileButton accept=".json,.csv" onChange={(e) => void open(e.target.files?.[0])} testId="curves-open" title="Open a glissoir.curves JSON or a curves CSV onto the timeline">
           open curves…
-          <input type="file" accept=".json,.csv" hidden onChange={(e) => void open(e.target.files?.[0])} data-testid="curves-open" />
-        </label>
+        </FileButton>
       </div>
       {message && (
         <p className={message.kind === 'error' ? 'report error' : 'report'} data-testid="export-report" role={message.kind === 'error' ? 'alert' : undefined}>

@@ -7,6 +7,7 @@ import { useFileDrop } from './use-file-drop';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import type { Performance } from '../domain/performance';
 import { dropoutStatistics } from '../performance/dropout-statistics';
+import { FileButton } from './FileButton';
 
 const PERFORMANCE_FILE = /\.(csv|trc|c3d|json)$/i;
 /** What "Open performance…" offers: the take files, and face videos (opened as the reference video, to track). */
@@ -94,10 +95,9 @@ export function PerformancePicker() {
           ))}
         </select>
       </label>
-      <label className="file-button" title="A tracked take (OpenFace or generic CSV, TRC, C3D, MediaPipe JSON), or a face video (MP4, MOV, WebM) to track into one">
+      <FileButton accept={PERFORMANCE_ACCEPT} onChange={openFile} testId="performance-file-input" title="A tracked take (OpenFace or generic CSV, TRC, C3D, MediaPipe JSON), or a face video (MP4, MOV, WebM) to track into one">
         Open performance…
-        <input type="file" accept={PERFORMANCE_ACCEPT} onChange={openFile} data-testid="performance-file-input" hidden />
-      </label>
+      </FileButton>
       {/* Cut to fit the bar: the whole line is its tooltip, and an error is also shown in full over the stage. */}
       <span data-testid="performance-status" className={`performance-status ${status.state === 'error' ? 'error' : 'muted'}`} title={statusText}>
         {statusText}

@@ -7,6 +7,7 @@ import { PROJECT_EXTENSION } from '../project/project-io';
 import { projectStore } from '../project/project-store';
 import { bundleNotesStore } from '../store/bundle-notes-store';
 import './ProjectPanel.css';
+import { FileButton } from './FileButton';
 
 /** Side panel: save / open a project file, autosave state (the app-wide undo and redo are in the top bar). */
 export function ProjectPanel() {
@@ -33,23 +34,25 @@ export function ProjectPanel() {
         <button type="button" onClick={() => void projectController.saveProjectFile()} data-testid="project-save" title={`Save the whole project as one ${PROJECT_EXTENSION} file`}>
           Save project
         </button>
-        <label className="file-button" title={`Open a ${PROJECT_EXTENSION} project`}>
+        <FileButton accept=".json" onChange={picked((f) => projectController.openProjectFile(f))} testId="project-file-input" title={`Open a ${PROJECT_EXTENSION} project`}>
           Open project…
-          <input type="file" accept=".json" onChange={picked((f) => projectController.openProjectFile(f))} data-testid="project-file-input" hidden />
-        </label>
+        </FileButton>
       </div>
       <div className="project-row">
         <button type="button" onClick={() => void bundleController.saveBundle()} data-testid="bundle-save" title={`Save the project with its rig, take and video as one ${BUNDLE_EXTENSION} (to send to a partner)`}>
           Save bundle…
         </button>
-        <label className="file-button" title={`Open a ${BUNDLE_EXTENSION} bundle (or drop it on the app)`}>
+        <FileButton accept=".zip" onChange={picked((f) => bundleController.openBundleFile(f))} testId="bundle-file-input" title={`Open a ${BUNDLE_EXTENSION} bundle (or drop it on the app)`}>
           Open bundle…
-          <input type="file" accept=".zip" onChange={picked((f) => bundleController.openBundleFile(f))} data-testid="bundle-file-input" hidden />
-        </label>
-        <label className="file-button" title="Take only the correction keys of a partner's bundle or project for this take (merged by frame; on a frame keyed on both sides the partner's key wins; undoable)">
+        </FileButton>
+        <FileButton
+          accept=".zip,.json"
+          onChange={picked((f) => bundleController.importCorrectionsFile(f))}
+          testId="corrections-import-input"
+          title="Take only the correction keys of a partner's bundle or project for this take (merged by frame; on a frame keyed on both sides the partner's key wins; undoable)"
+        >
           Import corrections…
-          <input type="file" accept=".zip,.json" onChange={picked((f) => bundleController.importCorrectionsFile(f))} data-testid="corrections-import-input" hidden />
-        </label>
+        </FileButton>
       </div>
       <details className="bundle-notes" open={notes !== ''}>
         <summary>notes for the partner{notes ? ' (in the bundle)' : ''}</summary>

@@ -2,6 +2,7 @@ import { useEffect, useState, type ChangeEvent } from 'react';
 import { appController, type DemoRig } from '../app/app-controller';
 import { projectController } from '../app/project-controller';
 import { useAppStore } from './use-app-store';
+import { FileButton } from './FileButton';
 
 /** Header control: choose a demo rig or open a glTF/GLB file. */
 export function RigPicker() {
@@ -55,10 +56,9 @@ export function RigPicker() {
           ))}
         </select>
       </label>
-      <label className="file-button">
+      <FileButton accept=".glb,.gltf,.json" multiple onChange={openFile} testId="rig-file-input" title="A glTF rig (.glb or .gltf), with its NAME.rig.json if it has one">
         Open rig…
-        <input type="file" accept=".glb,.gltf,.json" multiple onChange={openFile} data-testid="rig-file-input" hidden />
-      </label>
+      </FileButton>
     </div>
   );
 }

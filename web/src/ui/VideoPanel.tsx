@@ -13,6 +13,7 @@ import { VideoFollower } from '../video/video-follower';
 import { videoFrameAt, type VideoSync } from '../video/video-sync';
 import { useClock } from './TimelineTransport';
 import { useFileDrop } from './use-file-drop';
+import { FileButton } from './FileButton';
 
 /** The take's and the video's rates and the offset, as video-sync.ts takes them (null without a video or a take). */
 function currentSync(): VideoSync | null {
@@ -173,10 +174,9 @@ export function VideoPanel() {
     <section className="panel" aria-label="Reference video" data-testid="video-panel">
       <h2>Reference video</h2>
       <div className="row">
-        <label className="file-button" title="Open the actor's video (MP4, WebM, MOV) to review the take against; or drop it on the page">
+        <FileButton accept="video/*,.mp4,.webm,.mov,.m4v" onChange={open} testId="video-file-input" title="Open the actor's video (MP4, WebM, MOV) to review the take against; or drop it on the page">
           {video ? 'Replace video…' : 'Open video…'}
-          <input type="file" accept="video/*,.mp4,.webm,.mov,.m4v" onChange={open} data-testid="video-file-input" hidden />
-        </label>
+        </FileButton>
         {!video && demos.length > 0 && (
           <select
             value=""
@@ -185,6 +185,7 @@ export function VideoPanel() {
               if (demo) void openDemoVideo(demo);
             }}
             title="A face video shipped with the app, to try tracking (credits in rigs/CREDITS.md)"
+            aria-label="demo video"
             data-testid="video-demo-select"
           >
             <option value="">or a demo video…</option>
