@@ -1,6 +1,6 @@
 import AxeBuilder from '@axe-core/playwright';
 import type { FileChooser } from '@playwright/test';
-import { expect, test, callHook, readCanvasRegion, watchConsole, type Page, type Rect } from './support';
+import { expect, test, callHook, readCanvasRegion, settle, watchConsole, type Page, type Rect } from './support';
 
 test('the app shell shows the lit demo face with a ready solver', async ({ page }) => {
   const errors = watchConsole(page);
@@ -73,6 +73,40 @@ test('every file-open control is reached by Tab and opens its picker with Enter;
   const bad = result.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
   console.log(`axe: ${result.violations.length} violation rule(s), ${bad.length} serious or critical${result.violations.length ? `: ${result.violations.map((v) => `${v.id} (${v.impact}, ${v.nodes.length})`).join(', ')}` : ''}`);
   expect(bad.map((v) => `${v.id}: ${v.help} — ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`)).toEqual([]);
+  expect(errors).toEqual([]);
+});
+
+test('the viewer turns the head by the solved head rotation at each frame; the toggle keeps it still', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  // No curves, no head rotation to show: no toggle.
+  await expect(page.getByTestId('viewer-head')).toHaveCount(0);
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('step-solve')).toHaveText('✓ solve', { timeout: 60_000 });
+  type Turn = { node: string; turn: number; expected: number | null } | null;
+  const headTurn = () => callHook(page, null, (g: { headTurn(): Turn }) => g.headTurn());
+  // On by default once the curves carry the head's rotation (issue 31 item 4): the frame the take turns most.
+  await expect(page.getByTestId('viewer-head')).toHaveAttribute('aria-pressed', 'true');
+  let frame = 0;
+  let most = 0;
+  for (let f = 0; f < 100; f += 3) {
+    await callHook(page, 'timeline', (t: { seek(f: number): void }, at: number) => t.seek(at), f);
+    const e = (await headTurn())!.expected ?? 0;
+    if (e > most) [frame, most] = [f, e];
+  }
+  await callHook(page, 'timeline', (t: { seek(f: number): void }, at: number) => t.seek(at), frame);
+  await expect.poll(async () => Math.abs((await headTurn())!.turn - most)).toBeLessThan(1e-4);
+  console.log(`head motion: facecap's ${(await headTurn())!.node} turned ${((most * 180) / Math.PI).toFixed(2)}° at frame ${frame}, the most of the take's sampled frames`);
+  expect(most).toBeGreaterThan(0.005);
+  await settle(page);
+  await page.screenshot({ path: 'test-results/screenshots/head-motion-on.png' });
+  await page.getByTestId('viewer-head').click();
+  await expect(page.getByTestId('viewer-head')).toHaveText('head motion: off');
+  // (At rest to float precision: the rest rotation is stored in 32 bits.)
+  await expect.poll(async () => (await headTurn())!.turn).toBeLessThan(1e-3);
+  await settle(page);
+  await page.screenshot({ path: 'test-results/screenshots/head-motion-off.png' });
   expect(errors).toEqual([]);
 });
 

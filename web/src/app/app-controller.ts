@@ -12,6 +12,9 @@ import { SolverClient } from '../solver/solver-client';
 import { appStore, type RigStatus, type RigSummary } from '../store/app-store';
 import { focusKind, homeResetsView, setPointerOverView } from './key-focus';
 import type { RigViewer } from '../viewer/rig-viewer';
+import { playbackClock, timelineStore } from '../store/timeline-store';
+import type { SliderCurves } from '../export/slider-curves';
+import { headMotionOverrides } from './head-motion';
 
 /** Asked once a new rig or take has parsed, before it replaces the one on screen: false keeps what is open. */
 export type Approve = () => Promise<boolean>;
@@ -66,7 +69,10 @@ export class AppController {
     this.viewer = viewer;
     if (viewer && this.rig) viewer.setRig(this.rig.gltf.scene);
     if (!viewer) return;
-    const removeHook = viewer.onBeforeRender(() => this.driver?.update());
+    const removeHook = viewer.onBeforeRender(() => {
+      this.followHead();
+      return this.driver?.update();
+    });
     // F frames the face and the tracked points beside it from where the user looks, Home over the view resets it to
     // the front, P shows or hides the points over the rig, whatever control has the focus.
     setPointerOverView(() => viewer.pointerOver);
@@ -92,6 +98,22 @@ export class AppController {
       setPointerOverView(null);
       window.removeEventListener('keydown', onKey);
     };
+  }
+
+  /** What the head override was last set for: set again only when the frame, the curves, the toggle or the rig change. */
+  private headShown: { driver: SceneDriver; curves: SliderCurves | null; frame: number; on: boolean } | null = null;
+
+  /** The solved head rotation at the timeline's frame on the head node, or none (head-motion.ts), before each draw. */
+  private followHead(): void {
+    const driver = this.driver;
+    if (!driver || !this.rig) return;
+    const curves = timelineStore.getState().curves;
+    const on = appStore.getState().showHeadMotion;
+    const frame = playbackClock.frame;
+    const was = this.headShown;
+    if (was && was.driver === driver && was.curves === curves && was.on === on && (was.frame === frame || !curves?.head || !on)) return;
+    this.headShown = { driver, curves, frame, on };
+    driver.setOverrides(on ? headMotionOverrides(this.rig.model, curves, frame) : null);
   }
 
   async listDemoRigs(): Promise<{ rigs: DemoRig[]; default: string }> {

@@ -9,11 +9,10 @@
 //
 // The rig's previous animations are dropped (a recorded take such as facecap's would fight the baked one), except
 // "slider:NAME" clips, which define bone sliders and must survive a reload.
-import * as THREE from 'three';
 import { readGlb, writeGlb, type GltfJson } from '../rig/glb-container';
 import type { Rig } from '../rig/rig-model';
 import { poseFromSliders, POSE_STRIDE } from '../rig/rig-pose';
-import { findHeadNode } from './head-node';
+import { findHeadNode, headLocalRotation } from './head-node';
 import { unionKeyFrames, type KeyReduction } from './key-reduction';
 import { type SliderCurves, validateCurves } from './slider-curves';
 
@@ -169,9 +168,9 @@ export function bakeAnimationGlb(rigFile: ArrayBuffer, fileName: string, rig: Ri
 }
 
 /**
- * The head node's local rotation at each baked frame: the curves' head rotation q (rig space, relative to the
- * neutral) applied in world axes about the node's origin, L' = P^-1 q P L with P the parent's world rotation and L
- * the node's rest rotation. Null, with a note, when the rig has no head node or a slider already turns it.
+ * The head node's local rotation at each baked frame (head-node.ts headLocalRotation: the curves' head rotation
+ * applied in world axes about the node's origin). Null, with a note, when the rig has no head node or a slider
+ * already turns it.
  */
 function bakeHeadRotation(rig: Rig, head: Float64Array, frames: Int32Array, jointNodes: number[], notes: string[]): { node: number; rotations: Float32Array } | null {
   const found = findHeadNode(rig);
@@ -183,17 +182,13 @@ function bakeHeadRotation(rig: Rig, head: Float64Array, frames: Int32Array, join
     notes.push(`head rotation not baked: sliders already turn ${found.reason}`);
     return null;
   }
-  const parent = new THREE.Quaternion();
-  for (let at = rig.nodes[found.node].parent; at >= 0; at = rig.nodes[at].parent) parent.premultiply(new THREE.Quaternion(...rig.nodes[at].restRotation));
-  const parentInverse = parent.clone().invert();
-  const rest = new THREE.Quaternion(...rig.nodes[found.node].restRotation);
   const rotations = new Float32Array(4 * frames.length);
-  const q = new THREE.Quaternion();
+  const q = new Float64Array(4);
   frames.forEach((frame, k) => {
-    q.fromArray(head, 4 * frame).premultiply(parentInverse).multiply(parent).multiply(rest);
+    headLocalRotation(rig, found.node, head, frame, q);
     // One hemisphere from key to key, as for the joints.
-    const flip = k > 0 && q.x * rotations[4 * k - 4] + q.y * rotations[4 * k - 3] + q.z * rotations[4 * k - 2] + q.w * rotations[4 * k - 1] < 0 ? -1 : 1;
-    rotations.set([flip * q.x, flip * q.y, flip * q.z, flip * q.w], 4 * k);
+    const flip = k > 0 && q[0] * rotations[4 * k - 4] + q[1] * rotations[4 * k - 3] + q[2] * rotations[4 * k - 2] + q[3] * rotations[4 * k - 1] < 0 ? -1 : 1;
+    rotations.set([flip * q[0], flip * q[1], flip * q[2], flip * q[3]], 4 * k);
   });
   notes.push(`head rotation baked on ${found.reason} (about its origin; the curves carry no head translation)`);
   return { node: found.node, rotations };

@@ -30,3 +30,31 @@ export function findHeadNode(rig: Rig): HeadNode | null {
   if (common < 0) return null;
   return { node: common, reason: `"${rig.nodes[common].name}", the node holding every mesh` };
 }
+
+/** a b, quaternions x y z w. */
+function multiply(a: ArrayLike<number>, b: ArrayLike<number>, out: Float64Array): Float64Array {
+  const [ax, ay, az, aw] = [a[0], a[1], a[2], a[3]];
+  const [bx, by, bz, bw] = [b[0], b[1], b[2], b[3]];
+  out[0] = aw * bx + ax * bw + ay * bz - az * by;
+  out[1] = aw * by - ax * bz + ay * bw + az * bx;
+  out[2] = aw * bz + ax * by - ay * bx + az * bw;
+  out[3] = aw * bw - ax * bx - ay * by - az * bz;
+  return out;
+}
+
+/**
+ * Turns the head node by the curves' head rotation (SliderCurves.head, rig space, relative to the neutral): for
+ * `frame`, the node's local rotation L' = P⁻¹ q P L, the rotation q applied in world axes about the node's origin,
+ * with P the parent's world rest rotation and L the node's rest rotation. The baked GLB (glb-bake.ts) and the
+ * viewer (app/head-motion.ts) turn the head the same way.
+ */
+export function headLocalRotation(rig: Rig, node: number, head: ArrayLike<number>, frame: number, out = new Float64Array(4)): Float64Array {
+  const parent = new Float64Array([0, 0, 0, 1]);
+  for (let at = rig.nodes[node].parent; at >= 0; at = rig.nodes[at].parent) multiply(rig.nodes[at].restRotation, parent.slice(), parent);
+  const inverse = [-parent[0], -parent[1], -parent[2], parent[3]];
+  const q = [head[4 * frame], head[4 * frame + 1], head[4 * frame + 2], head[4 * frame + 3]];
+  const t = new Float64Array(4);
+  multiply(inverse, q, t);
+  multiply(t.slice(), parent, t);
+  return multiply(t, rig.nodes[node].restRotation, out);
+}

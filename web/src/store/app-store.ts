@@ -27,16 +27,21 @@ export interface AppState {
   rig: RigStatus;
   /** The 3D view's overlays (tracked points, bindings) shown over the rig, or hidden to see the face alone (P). */
   showViewerPoints: boolean;
+  /** The viewer turns the head by the solved head rotation at the timeline's frame, when the curves carry one. */
+  showHeadMotion: boolean;
   setSolver(status: SolverStatus): void;
   setRig(status: RigStatus): void;
   setShowViewerPoints(show: boolean): void;
+  setShowHeadMotion(show: boolean): void;
 }
 
 export const appStore = createStore<AppState>()((set) => ({
   solver: { state: 'starting' },
   rig: { state: 'none' },
   showViewerPoints: true,
+  showHeadMotion: true,
   setSolver: (solver) => set({ solver }),
   setRig: (rig) => set({ rig }),
   setShowViewerPoints: (showViewerPoints) => set({ showViewerPoints }),
+  setShowHeadMotion: (showHeadMotion) => set({ showHeadMotion }),
 }));

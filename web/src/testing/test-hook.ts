@@ -4,6 +4,8 @@ import * as THREE from 'three';
 import { findSlider } from '../rig/rig-model';
 import { sliderActionPoints } from '../rig/slider-region';
 import { appStore } from '../store/app-store';
+import { headMotionNode } from '../app/head-motion';
+import { playbackClock, timelineStore } from '../store/timeline-store';
 import { timelineTestApi } from './timeline-test-hook';
 import { correspondenceTestApi } from './correspondence-test-hook';
 import { projectTestApi } from './project-test-hook';
@@ -20,6 +22,21 @@ export function installTestHook(controller: AppController): void {
     faceRect: () => controller.viewer?.faceScreenRect() ?? null,
     /** Frames the viewer has drawn (it draws on demand, so an idle view adds none). */
     viewerFrames: () => controller.viewer?.renderedFrames ?? null,
+    /**
+     * The head node's turn in the scene from its rest rotation (radians), and the solved head rotation's angle at the
+     * timeline's frame (head-motion.ts); null without a head node.
+     */
+    headTurn: () => {
+      const rig = controller.rig;
+      const found = rig && headMotionNode(rig.model);
+      if (!rig || !found) return null;
+      const node = rig.model.nodes[found.node];
+      const turn = node.object.quaternion.angleTo(new THREE.Quaternion(...node.restRotation));
+      const head = timelineStore.getState().curves?.head;
+      const frame = playbackClock.frame;
+      const expected = head ? new THREE.Quaternion().fromArray(head, 4 * frame).angleTo(new THREE.Quaternion()) : null;
+      return { node: node.name, turn, expected };
+    },
     /** Whether the points and bindings are drawn over the rig (P). */
     viewerOverlayVisible: () => controller.viewer?.overlay.visible ?? null,
     /** The unit vector from the orbit's centre to the camera ([0, 0, 1]: the front view). */

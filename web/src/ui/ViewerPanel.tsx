@@ -1,7 +1,9 @@
 import { useEffect, useRef, useState } from 'react';
 import { useStore } from 'zustand';
 import { appController } from '../app/app-controller';
+import { headMotionNode } from '../app/head-motion';
 import { appStore } from '../store/app-store';
+import { timelineStore } from '../store/timeline-store';
 import { RigViewer } from '../viewer/rig-viewer';
 
 /** Hosts the framework-free RigViewer; reports WebGL failure or a lost context as a message. */
@@ -9,6 +11,11 @@ export function ViewerPanel() {
   const host = useRef<HTMLDivElement>(null);
   const [failure, setFailure] = useState<string | null>(null);
   const showPoints = useStore(appStore, (s) => s.showViewerPoints);
+  const showHead = useStore(appStore, (s) => s.showHeadMotion);
+  useStore(appStore, (s) => s.rig);
+  // The head-motion toggle, when the curves carry the head's rotation and the rig has a head to turn (issue 31 item 4).
+  const hasHead = useStore(timelineStore, (s) => !!s.curves?.head);
+  const headNode = hasHead && appController.rig ? headMotionNode(appController.rig.model) : null;
 
   useEffect(() => {
     if (!host.current) return;
@@ -40,6 +47,17 @@ export function ViewerPanel() {
           >
             {showPoints ? 'hide points (P)' : 'show points (P)'}
           </button>
+          {headNode && (
+            <button
+              type="button"
+              aria-pressed={showHead}
+              onClick={() => appStore.getState().setShowHeadMotion(!showHead)}
+              title={`Turn the head with the actor's head rotation the solve found at each frame (on ${headNode.reason}, as the GLB export bakes it), or keep it still`}
+              data-testid="viewer-head"
+            >
+              {showHead ? 'head motion: on' : 'head motion: off'}
+            </button>
+          )}
           <button type="button" onClick={() => appController.viewer?.reframe()} title="Frame the face and the tracked points again (F)" data-testid="viewer-frame">
             frame view (F)
           </button>
