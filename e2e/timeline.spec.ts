@@ -127,6 +127,24 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   await page.screenshot({ path: 'test-results/timeline/timeline-fit-points.png' });
   await page.getByTestId('timeline-show-points').uncheck();
 
+  // A pose not keyed is kept over frame steps with its "unkeyed" cue, until keyed or discarded (issue 31 item 5).
+  const sliderValue = (name: string) => callHook(page, null, (g: { sliderNames(): string[]; sliderValues(): number[] }, n: string) => g.sliderValues()[g.sliderNames().indexOf(n)], name);
+  await timeline(page, (t) => t.seek(100));
+  const jaw = [(await timeline(page, (t) => t.curveValue('jawOpen', 100)))!, (await timeline(page, (t) => t.curveValue('jawOpen', 101)))!];
+  const unkeyedJaw = jaw[0] > 0.5 ? jaw[0] - 0.3 : jaw[0] + 0.3;
+  await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }, v: number) => g.setSlider('jawOpen', v), unkeyedJaw);
+  await expect(page.getByTestId('unkeyed-pose')).toContainText('unkeyed: jawOpen');
+  await expect(page.locator('[data-testid="slider-row"][data-slider="jawOpen"]')).toHaveAttribute('data-unkeyed', 'true');
+  await page.getByTestId('timeline-canvas').hover();
+  await page.keyboard.press('ArrowRight');
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(101);
+  expect(await sliderValue('jawOpen')).toBeCloseTo(unkeyedJaw, 9);
+  await expect(page.getByTestId('unkeyed-pose')).toHaveAttribute('data-count', '1');
+  await page.screenshot({ path: 'test-results/timeline/timeline-unkeyed.png' });
+  await page.getByTestId('unkeyed-discard').click();
+  await expect(page.getByTestId('unkeyed-pose')).toHaveCount(0);
+  expect(await sliderValue('jawOpen')).toBeCloseTo(jaw[1], 9);
+
   // Pose the rig at frame 120 with the slider panel's values and key it (K): jaw wider open than the solve.
   const keyFrame = 120;
   await timeline(page, (t) => t.seek(120));
@@ -137,6 +155,7 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   await page.getByTestId('timeline-canvas').hover();
   await page.keyboard.press('k');
   await expect.poll(() => timeline(page, (t) => t.keys())).toEqual([keyFrame]);
+  await expect(page.getByTestId('unkeyed-pose')).toHaveCount(0);
   // The instant blend, then the take re-solved with what the key taught: read once both are on the timeline.
   await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
   expect(await timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(posed, 6);

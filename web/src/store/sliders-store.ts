@@ -19,6 +19,9 @@ export interface SlidersState {
   sliders: SliderInfo[];
   /** Current value of each slider, in rig.sliders order. A new array on every change. */
   values: Float64Array;
+  /** Sliders (indices) holding a pose the artist made and did not key (timeline/playback-driver.ts): the cue. */
+  unkeyed: number[];
+  setUnkeyed(sliders: number[]): void;
   setRig(rigName: string, sliders: SliderInfo[]): void;
   setValue(index: number, value: number): void;
   /** Sets every value at once (e.g. a frame of solved curves), in rig.sliders order. */
@@ -33,7 +36,9 @@ export const slidersStore = createStore<SlidersState>()((set, get) => ({
   rigName: null,
   sliders: [],
   values: new Float64Array(0),
-  setRig: (rigName, sliders) => set({ rigName, sliders, values: Float64Array.from(sliders, (s) => s.rest) }),
+  unkeyed: [],
+  setUnkeyed: (unkeyed) => set({ unkeyed }),
+  setRig: (rigName, sliders) => set({ rigName, sliders, values: Float64Array.from(sliders, (s) => s.rest), unkeyed: [] }),
   setValue: (index, value) => {
     const { sliders, values } = get();
     if (index < 0 || index >= sliders.length || !Number.isFinite(value)) return;

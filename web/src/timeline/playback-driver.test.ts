@@ -1,5 +1,6 @@
-// The playback driver puts the curves of the current frame on the rig, and keeps an artist's pose at that frame when
-// new curves land meanwhile (a take re-solved after a key), unless the new curves are that pose (a key there).
+// The playback driver puts the curves of the current frame on the rig, and keeps an artist's unkeyed pose over new
+// curves (a take re-solved after a key) and over frame changes, unless the new curves are that pose (a key there),
+// until it is keyed or discarded.
 import { describe, expect, it } from 'vitest';
 import type { SliderCurves } from '../export/slider-curves';
 import { PlaybackClock } from './playback-clock';
@@ -21,9 +22,11 @@ function setUp() {
   const clock = new PlaybackClock();
   clock.setTake(3, 30);
   let rig: ArrayLike<number> = [0, 0];
-  const sink: SliderSink = { names: () => ['jawOpen', 'blink'], current: () => rig, write: (v) => (rig = v) };
+  const names = ['jawOpen', 'blink'];
+  const told: number[][] = [];
+  const sink: SliderSink = { names: () => names, current: () => rig, write: (v) => (rig = v), setUnkeyed: (sliders) => told.push(sliders) };
   const driver = new PlaybackDriver(clock, sink);
-  return { clock, driver, rig: () => Array.from(rig), pose: (v: number[]) => (rig = Float64Array.from(v)) };
+  return { clock, driver, told, rig: () => Array.from(rig), pose: (v: number[]) => (rig = Float64Array.from(v)) };
 }
 
 describe('PlaybackDriver', () => {
@@ -48,8 +51,37 @@ describe('PlaybackDriver', () => {
     expect(rig()).toEqual([0.9, 0]);
     driver.setCurves(curvesOf([[0.1, 0], [0.2, 0], [0.3, 0]])); // undo: the curves show again
     expect(rig()).toEqual([0.2, 0]);
-    pose([0.7, 0]);
-    clock.seek(2); // another frame: its curves, the pose is gone
-    expect(rig()).toEqual([0.3, 0]);
+  });
+
+  it('keeps an unkeyed pose over frame steps, the other sliders following the curves, until keyed or discarded', () => {
+    const { clock, driver, told, rig, pose } = setUp();
+    const curves = curvesOf([[0.1, 0], [0.2, 0.4], [0.3, 0.6]]);
+    driver.setCurves(curves);
+    pose([0.7, 0]); // the jaw posed at frame 0, not keyed
+    driver.notePose();
+    expect(driver.unkeyed()).toEqual([0]);
+    expect(told).toEqual([[0]]);
+    clock.seek(1); // a step: the jaw keeps the pose, the blink follows the curves
+    expect(rig()).toEqual([0.7, 0.4]);
+    clock.seek(2);
+    expect(rig()).toEqual([0.7, 0.6]);
+    pose([0.7, 0.9]); // the blink too
+    clock.seek(1);
+    expect(rig()).toEqual([0.7, 0.9]);
+    expect(driver.unkeyed()).toEqual([0, 1]);
+    // Discarded: the curves again, at this frame and the next.
+    driver.discardPose();
+    expect(rig()).toEqual([0.2, 0.4]);
+    expect(driver.unkeyed()).toEqual([]);
+    expect(told[told.length - 1]).toEqual([]);
+    clock.seek(2);
+    expect(rig()).toEqual([0.3, 0.6]);
+    // Keyed (K): the pose is the key's, the next frame shows the curves.
+    pose([0.5, 0.6]);
+    driver.notePose();
+    driver.dropPose();
+    clock.seek(1);
+    expect(rig()).toEqual([0.2, 0.4]);
+    expect(driver.unkeyed()).toEqual([]);
   });
 });

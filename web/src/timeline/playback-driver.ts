@@ -1,6 +1,8 @@
 // Runs playback: a requestAnimationFrame loop advances the clock while playing, and whenever the frame changes (or
 // the curves do) the frame's slider values are handed to a sink — the app's sliders store, which the viewer's
 // scene driver applies before rendering. Values are mapped by slider name once per curves/rig change, not per frame.
+// A pose the artist made and did not key (issue 31 item 5) is kept over frame changes, those sliders holding their
+// posed values over the curves, and told to the sink (the "unkeyed" cue), until a key takes it or it is discarded.
 import type { SliderCurves } from '../export/slider-curves';
 import type { PlaybackClock } from './playback-clock';
 
@@ -10,6 +12,8 @@ export interface SliderSink {
   /** Current values in the sink's order (to keep sliders the curves do not carry). */
   current(): ArrayLike<number>;
   write(values: Float64Array): void;
+  /** The sliders (sink order) holding an unkeyed pose, told on every change (empty: none). */
+  setUnkeyed?(sliders: number[]): void;
 }
 
 export class PlaybackDriver {
@@ -19,7 +23,11 @@ export class PlaybackDriver {
   private raf = 0;
   private last = 0;
   /** What the driver last put on the rig, and at which frame: a rig that differs from it was posed by the artist. */
-  private written: { frame: number; values: ArrayLike<number> } | null = null;
+  private written: { frame: number; values: ArrayLike<number>; names: string[] } | null = null;
+  /** The artist's pose not keyed yet: slider (sink order, of `written.names`) → value, over the curves at every frame. */
+  private readonly pending = new Map<number, number>();
+  /** While the driver writes the sink: what the sink tells meanwhile is the driver's own write, no pose. */
+  private writing = false;
   private readonly unsubscribe: () => void;
 
   constructor(
@@ -35,24 +43,79 @@ export class PlaybackDriver {
   }
 
   /**
-   * New curves (a solve, a re-blend, the take re-solved after a key taught it): the current frame shows them — unless
-   * the artist has posed the rig at this frame since the driver last wrote it, and the pose is not what the new
-   * curves say there: a re-solve landing seconds after a key must not wipe the next pose being made. Moving to
-   * another frame (or playing) puts the curves back on the rig as always.
+   * New curves (a solve, a re-blend, the take re-solved after a key taught it): the current frame shows them, except
+   * on the sliders of the artist's unkeyed pose, which keep it (a re-solve landing seconds after a key must not wipe
+   * the next pose being made) — unless the new curves are that pose there (a key at this frame took it).
    */
   setCurves(curves: SliderCurves | null): void {
+    this.notePose();
     this.curves = curves;
     this.mappedFor = null;
-    if (!curves) return;
-    const frame = this.clock.frame;
-    const posed = !this.clock.playing && this.written?.frame === frame && !sameValues(this.sink.current(), this.written.values);
-    if (posed) {
-      const next = this.valuesAt(frame);
-      // The pose became the curves (a key at this frame): it is what the driver shows from now on.
-      if (next && sameValues(next, this.sink.current())) this.written = { frame, values: this.sink.current() };
+    if (!curves) {
+      // Nothing to key a pose against.
+      this.clearPending();
       return;
     }
+    const frame = this.clock.frame;
+    const next = this.valuesAt(frame);
+    const current = this.sink.current();
+    // The pose became the curves (a key at this frame): it is what the driver shows from now on.
+    if (next && this.pending.size && [...this.pending.keys()].every((i) => next[i] === current[i])) this.clearPending();
     this.writeFrame(frame);
+  }
+
+  /**
+   * Notes the sliders the artist moved since the driver last wrote the rig: they join the unkeyed pose (call on every
+   * slider edit, so the cue shows at once; a frame change or new curves note it too).
+   */
+  notePose(): void {
+    if (!this.written || this.writing) return;
+    const current = this.sink.current();
+    if (this.written.names !== this.sink.names()) {
+      // Another rig: what the driver wrote, and the pose, were the old one's.
+      this.clearPending();
+      this.written = null;
+      return;
+    }
+    const was = this.written.values;
+    if (current.length !== was.length) return;
+    let changed = false;
+    for (let i = 0; i < current.length; i++) {
+      if (current[i] !== was[i] && this.pending.get(i) !== current[i]) {
+        changed ||= !this.pending.has(i);
+        this.pending.set(i, current[i]);
+      }
+    }
+    this.written = { ...this.written, values: current };
+    if (changed) this.tellPending();
+  }
+
+  /** The sliders holding an unkeyed pose (sink order). */
+  unkeyed(): number[] {
+    return [...this.pending.keys()].sort((a, b) => a - b);
+  }
+
+  /** A key took the pose (K), or the artist discards it: the curves show again from the next write. */
+  dropPose(): void {
+    this.clearPending();
+  }
+
+  /** Discards the unkeyed pose: the curves' values at the current frame go back on every slider. */
+  discardPose(): void {
+    this.clearPending();
+    this.written = null;
+    this.writeFrame(this.clock.frame);
+  }
+
+  private clearPending(): void {
+    if (this.pending.size) {
+      this.pending.clear();
+      this.tellPending();
+    }
+  }
+
+  private tellPending(): void {
+    this.sink.setUnkeyed?.(this.unkeyed());
   }
 
   /** Slider values of the curves at a frame, in the sink's order (sliders missing from the curves keep theirs). */
@@ -76,10 +139,18 @@ export class PlaybackDriver {
   }
 
   private writeFrame(frame: number): void {
+    this.notePose();
     const values = this.valuesAt(frame);
     if (values && values.length > 0) {
-      this.sink.write(values);
-      this.written = { frame, values };
+      for (const [i, v] of this.pending) values[i] = v;
+      this.writing = true;
+      try {
+        this.sink.write(values);
+      } finally {
+        this.writing = false;
+      }
+      // What the sink holds (it may clamp): a difference from it later is the artist's.
+      this.written = { frame, values: this.sink.current(), names: this.sink.names() };
     }
   }
 
@@ -99,10 +170,4 @@ export class PlaybackDriver {
     this.raf = 0;
     this.unsubscribe();
   }
-}
-
-function sameValues(a: ArrayLike<number>, b: ArrayLike<number>): boolean {
-  if (a.length !== b.length) return false;
-  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
-  return true;
 }

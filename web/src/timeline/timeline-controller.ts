@@ -22,6 +22,7 @@ const sliderSink: SliderSink = {
   },
   current: () => slidersStore.getState().values,
   write: (values) => slidersStore.getState().setValues(values),
+  setUnkeyed: (sliders) => slidersStore.getState().setUnkeyed(sliders),
 };
 
 let driver: PlaybackDriver | null = null;
@@ -37,6 +38,10 @@ export function startTimeline(): void {
   });
   timelineStore.subscribe((state, previous) => {
     if (state.curves !== previous.curves) driver?.setCurves(state.curves);
+  });
+  // A slider moved by the artist joins the unkeyed pose at once (its cue shows before the next frame step).
+  slidersStore.subscribe((state, previous) => {
+    if (state.values !== previous.values) driver?.notePose();
   });
   // A frame chosen elsewhere (the point cloud's own scrubber) moves the playhead.
   performanceStore.subscribe((state, previous) => {
@@ -84,12 +89,14 @@ export function setKeyAtCurrentFrame(): boolean {
     if (changed.length) timelineStore.getState().setSelected([...changed, ...selected]);
   }
   correctionsStore.getState().setKey(frame, values);
+  // The pose is the key's now: the next frame shows the curves.
+  driver?.dropPose();
   return true;
 }
 
-/** Re-applies the curves at the current frame to the rig (discarding unsaved slider edits). */
+/** Re-applies the curves at the current frame to the rig, discarding the unkeyed pose. */
 export function revertFrame(): void {
-  driver?.setCurves(timelineStore.getState().curves);
+  driver?.discardPose();
 }
 
 /** What has the keyboard: text entry keeps every key; a slider keeps arrows and space but not K or undo. */

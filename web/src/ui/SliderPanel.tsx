@@ -10,10 +10,12 @@ const unseenOf = (s: ReturnType<typeof timelineStore.getState>) => (s.solve.stat
 
 function SliderRow({ index, slider, unseen }: { index: number; slider: SliderInfo; unseen: boolean }) {
   const value = useStore(slidersStore, (s) => s.values[index] ?? slider.rest);
+  // Posed by the artist and not keyed: kept over frame steps until keyed or discarded (playback-driver.ts).
+  const unkeyed = useStore(slidersStore, (s) => s.unkeyed.includes(index));
   const id = `slider-${index}`;
   const step = (slider.max - slider.min) / 1000;
   return (
-    <div className={value === slider.rest ? 'slider-row' : 'slider-row moved'} data-testid="slider-row" data-slider={slider.name}>
+    <div className={`slider-row${value === slider.rest ? '' : ' moved'}${unkeyed ? ' unkeyed' : ''}`} data-testid="slider-row" data-slider={slider.name} data-unkeyed={unkeyed || undefined}>
       <label htmlFor={id} title={`${slider.name}: ${slider.min} … ${slider.max}, states ${slider.states.join(', ')}; double-click to reset`}>
         {unseen && (
           <span className="slider-unseen" data-testid="slider-unseen" title="the tracked points barely move when this slider moves; it is held near rest">
@@ -21,6 +23,11 @@ function SliderRow({ index, slider, unseen }: { index: number; slider: SliderInf
           </span>
         )}
         {slider.name}
+        {unkeyed && (
+          <span className="slider-unkeyed" title="posed and not keyed: K keys it, discard (or revert sliders) puts the curves back">
+            {' '}unkeyed
+          </span>
+        )}
         {(slider.min !== 0 || slider.max !== 1) && <span className="slider-range"> {slider.min}…{slider.max}</span>}
       </label>
       <input

@@ -2,6 +2,8 @@ import { useSyncExternalStore } from 'react';
 import { useStore } from 'zustand';
 import { openShortcutsHelp } from './ShortcutsHelp';
 import { TrackLegend } from './CurveEditor';
+import { slidersStore } from '../store/sliders-store';
+import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { formatTimecode } from '../timeline/timecode';
 
@@ -39,6 +41,29 @@ function PlayButton() {
   );
 }
 
+/**
+ * The artist's pose not keyed yet (issue 31 item 5), like Maya's channel box: which sliders hold it over frame steps,
+ * and the two ways out, key it here or discard it.
+ */
+function UnkeyedPose() {
+  const unkeyed = useStore(slidersStore, (s) => s.unkeyed);
+  const sliders = useStore(slidersStore, (s) => s.sliders);
+  if (!unkeyed.length) return null;
+  const names = unkeyed.map((i) => sliders[i]?.name ?? `#${i}`);
+  const shown = names.length <= 2 ? names.join(', ') : `${names.slice(0, 2).join(', ')} +${names.length - 2}`;
+  return (
+    <span className="unkeyed-pose" data-testid="unkeyed-pose" data-count={names.length} title={`A pose not keyed yet, kept on these sliders over frame steps: ${names.join(', ')}. K keys it at the current frame; discard puts the curves back.`}>
+      ● unkeyed: {shown}
+      <button type="button" onClick={() => setKeyAtCurrentFrame()} data-testid="unkeyed-key">
+        key (K)
+      </button>
+      <button type="button" onClick={() => revertFrame()} data-testid="unkeyed-discard">
+        discard
+      </button>
+    </span>
+  );
+}
+
 /** Transport row: play/pause, step, frame and timecode, and the viewer's display toggles. */
 export function TimelineTransport() {
   const take = useStore(timelineStore, (s) => s.take);
@@ -52,7 +77,8 @@ export function TimelineTransport() {
       <PlayButton />
       <button type="button" onClick={() => playbackClock.step(1)} title="Next frame (→, Shift: 10)">▶|</button>
       <FrameReadout />
-      {take && <span className="muted">{take.fps} fps · {take.source}</span>}
+      {take && <span className="muted take-source">{take.fps} fps · {take.source}</span>}
+      <UnkeyedPose />
       <TrackLegend />
       <label title="Show the tracked points and the fitted rig points together">
         <input type="checkbox" checked={showPoints} onChange={(e) => timelineStore.getState().setShowPoints(e.target.checked)} data-testid="timeline-show-points" />
