@@ -1,4 +1,6 @@
-import { expect, test, callHook, readCanvasRegion, watchConsole, type Rect } from './support';
+import AxeBuilder from '@axe-core/playwright';
+import type { FileChooser } from '@playwright/test';
+import { expect, test, callHook, readCanvasRegion, settle, watchConsole, type Page, type Rect } from './support';
 
 test('the app shell shows the lit demo face with a ready solver', async ({ page }) => {
   const errors = watchConsole(page);
@@ -32,6 +34,82 @@ test('the app shell shows the lit demo face with a ready solver', async ({ page 
   expect(errors).toEqual([]);
 });
 
+/** Presses Tab until the control with this test id has the focus (at most `limit` presses); fails otherwise. */
+async function tabTo(page: Page, testId: string, limit = 120): Promise<void> {
+  for (let i = 0; i < limit; i++) {
+    if ((await page.evaluate(() => document.activeElement?.getAttribute('data-testid'))) === testId) return;
+    await page.keyboard.press('Tab');
+  }
+  throw new Error(`Tab never reached ${testId} in ${limit} presses`);
+}
+
+test('every file-open control is reached by Tab and opens its picker with Enter; axe finds nothing serious', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await expect(page.getByTestId('solver-status')).toContainText('solver ready', { timeout: 30_000 });
+  // Rig, performance, project, bundle (issue 31 item 7): each a button in the Tab order, Enter opens the picker.
+  // (Space stays the timeline's play/pause whatever button has the focus: timeline.spec.ts, "transport keys".)
+  // The pickers are caught from before the first press: Playwright intercepts them only once it listens.
+  const pickers: FileChooser[] = [];
+  page.on('filechooser', (picker) => pickers.push(picker));
+  await page.evaluate(() => 0);
+  for (const control of ['rig-file-input', 'performance-file-input', 'project-file-input', 'bundle-file-input']) {
+    await page.locator('body').click({ position: { x: 5, y: 5 } });
+    await tabTo(page, `${control}-button`);
+    const opened = pickers.length;
+    await page.keyboard.press('Enter');
+    await expect.poll(() => pickers.length).toBe(opened + 1);
+    const picker = pickers[opened];
+    expect(await picker.element().getAttribute('data-testid')).toBe(control);
+    if (control === 'performance-file-input') {
+      // And the file picked opens.
+      await picker.setFiles('../shared/data/OpenFace_Test.csv');
+      await expect(page.getByTestId('performance-status')).toContainText('OpenFace_Test.csv: 68 points');
+    }
+  }
+  // No serious or critical accessibility violation on the first screen.
+  const result = await new AxeBuilder({ page }).analyze();
+  const bad = result.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+  console.log(`axe: ${result.violations.length} violation rule(s), ${bad.length} serious or critical${result.violations.length ? `: ${result.violations.map((v) => `${v.id} (${v.impact}, ${v.nodes.length})`).join(', ')}` : ''}`);
+  expect(bad.map((v) => `${v.id}: ${v.help} — ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`)).toEqual([]);
+  expect(errors).toEqual([]);
+});
+
+test('the viewer turns the head by the solved head rotation at each frame; the toggle keeps it still', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  // No curves, no head rotation to show: no toggle.
+  await expect(page.getByTestId('viewer-head')).toHaveCount(0);
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('step-solve')).toHaveText('✓ solve', { timeout: 60_000 });
+  type Turn = { node: string; turn: number; expected: number | null } | null;
+  const headTurn = () => callHook(page, null, (g: { headTurn(): Turn }) => g.headTurn());
+  // On by default once the curves carry the head's rotation (issue 31 item 4): the frame the take turns most.
+  await expect(page.getByTestId('viewer-head')).toHaveAttribute('aria-pressed', 'true');
+  let frame = 0;
+  let most = 0;
+  for (let f = 0; f < 100; f += 3) {
+    await callHook(page, 'timeline', (t: { seek(f: number): void }, at: number) => t.seek(at), f);
+    const e = (await headTurn())!.expected ?? 0;
+    if (e > most) [frame, most] = [f, e];
+  }
+  await callHook(page, 'timeline', (t: { seek(f: number): void }, at: number) => t.seek(at), frame);
+  await expect.poll(async () => Math.abs((await headTurn())!.turn - most)).toBeLessThan(1e-4);
+  console.log(`head motion: facecap's ${(await headTurn())!.node} turned ${((most * 180) / Math.PI).toFixed(2)}° at frame ${frame}, the most of the take's sampled frames`);
+  expect(most).toBeGreaterThan(0.005);
+  await settle(page);
+  await page.screenshot({ path: 'test-results/screenshots/head-motion-on.png' });
+  await page.getByTestId('viewer-head').click();
+  await expect(page.getByTestId('viewer-head')).toHaveText('head motion: off');
+  // (At rest to float precision: the rest rotation is stored in 32 bits.)
+  await expect.poll(async () => (await headTurn())!.turn).toBeLessThan(1e-3);
+  await settle(page);
+  await page.screenshot({ path: 'test-results/screenshots/head-motion-off.png' });
+  expect(errors).toEqual([]);
+});
+
 test('a file that is not a rig gets a message naming it, and the demo rig stays loaded', async ({ page }) => {
   const errors = watchConsole(page);
   await page.goto('/');
@@ -43,8 +121,25 @@ test('a file that is not a rig gets a message naming it, and the demo rig stays 
   // The newest problem, in full, over the stage; it goes once a rig loads again.
   await expect(page.getByTestId('notice-rig')).toContainText('broken.glb');
   await expect(page.getByTestId('notice-rig')).toContainText('kept facecap.glb');
-  await page.getByTestId('rig-file-input').setInputFiles('public/rigs/facecap.glb');
+  // The header names the rig still on screen, not "no rig" (issue 31 item 3).
+  await expect(page.getByTestId('workflow-bar')).toContainText('facecap.glb · openface-test.csv');
+
+  // A take declined over solved curves is "not opened"; opened the next time, that line and the rig's refusal go.
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('step-solve')).toHaveText('✓ solve', { timeout: 60_000 });
+  const take = '../shared/data/OpenFace_Test.csv';
+  await page.getByTestId('performance-file-input').setInputFiles(take);
+  await page.getByTestId('confirm-no').click();
+  await expect(page.getByTestId('status-project')).toContainText('OpenFace_Test.csv was not opened');
+  await page.getByTestId('performance-file-input').setInputFiles(take);
+  await page.getByTestId('confirm-yes').click();
+  await expect(page.getByTestId('performance-status')).toContainText('OpenFace_Test.csv: 68 points');
+  await expect(page.getByTestId('status-project')).toHaveCount(0);
+  await expect(page.getByTestId('rig-error')).toHaveCount(0);
   await expect(page.getByTestId('notice-rig')).toHaveCount(0);
+  await expect(page.getByTestId('rig-status')).toContainText('facecap.glb: 4368 vertices, 52 morph targets');
+  await expect(page.getByTestId('rig-status')).not.toHaveClass(/status-error/);
   expect(errors).toEqual([]);
 });
 

@@ -14,6 +14,9 @@ import { SolverClient } from '../solver/solver-client';
 import { appStore, type RigStatus, type RigSummary } from '../store/app-store';
 import { focusKind, homeResetsView, setPointerOverView } from './key-focus';
 import type { RigViewer } from '../viewer/rig-viewer';
+import { playbackClock, timelineStore } from '../store/timeline-store';
+import type { SliderCurves } from '../export/slider-curves';
+import { headMotionOverrides } from './head-motion';
 
 /** Asked once a new rig or take has parsed, before it replaces the one on screen: false keeps what is open. */
 export type Approve = () => Promise<boolean>;
@@ -36,6 +39,8 @@ export class AppController {
   private removeDriverHook: (() => void) | null = null;
   /** Where the loaded rig came from (a demo entry or a user's file, and its sidecar), for projects and autosave. */
   rigSource: { demo: DemoRig | null; sidecar?: SidecarText } | null = null;
+  /** The status the rig on screen landed with: a refusal since is forgotten by putting it back (clearRigRefusal). */
+  private loadedStatus: RigStatus | null = null;
 
   /** Set by the solver supervisor (solver-supervisor.ts): a crashed worker is restarted instead of left in error. */
   onSolverFatal: ((message: string, client: SolverClient) => void) | null = null;
@@ -66,7 +71,10 @@ export class AppController {
     this.viewer = viewer;
     if (viewer && this.rig) viewer.setRig(this.rig.gltf.scene);
     if (!viewer) return;
-    const removeHook = viewer.onBeforeRender(() => this.driver?.update());
+    const removeHook = viewer.onBeforeRender(() => {
+      this.followHead();
+      return this.driver?.update();
+    });
     // F frames the face and the tracked points beside it from where the user looks, Home over the view resets it to
     // the front, P shows or hides the points over the rig, whatever control has the focus.
     setPointerOverView(() => viewer.pointerOver);
@@ -92,6 +100,22 @@ export class AppController {
       setPointerOverView(null);
       window.removeEventListener('keydown', onKey);
     };
+  }
+
+  /** What the head override was last set for: set again only when the frame, the curves, the toggle or the rig change. */
+  private headShown: { driver: SceneDriver; curves: SliderCurves | null; frame: number; on: boolean } | null = null;
+
+  /** The solved head rotation at the timeline's frame on the head node, or none (head-motion.ts), before each draw. */
+  private followHead(): void {
+    const driver = this.driver;
+    if (!driver || !this.rig) return;
+    const curves = timelineStore.getState().curves;
+    const on = appStore.getState().showHeadMotion;
+    const frame = playbackClock.frame;
+    const was = this.headShown;
+    if (was && was.driver === driver && was.curves === curves && was.on === on && (was.frame === frame || !curves?.head || !on)) return;
+    this.headShown = { driver, curves, frame, on };
+    driver.setOverrides(on ? headMotionOverrides(this.rig.model, curves, frame) : null);
   }
 
   async listDemoRigs(): Promise<{ rigs: DemoRig[]; default: string }> {
@@ -204,7 +228,17 @@ export class AppController {
     this.driver.update();
     this.viewer?.setRig(gltf.scene);
     if (previous) disposeScene(previous.gltf.scene);
-    appStore.getState().setRig({ state: 'loaded', rig: summary, notes });
+    this.loadedStatus = { state: 'loaded', rig: summary, notes };
+    appStore.getState().setRig(this.loadedStatus);
+  }
+
+  /**
+   * Another file opened since a rig file was refused (issue 31 item 3): the refusal is old news, the rig on screen
+   * is the one loaded before, so its status comes back (the Rig panel's red line and the notice go).
+   */
+  clearRigRefusal(): void {
+    const status = appStore.getState().rig;
+    if (status.state === 'error' && this.rig && this.loadedStatus?.state === 'loaded' && this.loadedStatus.rig === this.rig.summary) appStore.setState({ rig: this.loadedStatus });
   }
 
   /** The loaders a rig's textures need here: KTX2 transcoded for the viewer's GPU (plain RGBA before it exists). */
