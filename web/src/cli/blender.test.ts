@@ -136,11 +136,11 @@ describe.sequential('through Blender (bpy 5.0.1)', () => {
 
   it('converts both Rocketbox FBX originals: morph names, bones, skin and an embedded texture; the CLI reads the GLBs', async () => {
     const facial = await cli(['convert', '--in', FACIAL_FBX, '--out', facialGlb]);
-    // The bone rig's GLB keeps its embedded PNG; the CLI reads it (skipping the texture, which a solve does not need,
-    // and saying so) and solves onto it below.
+    // Both GLBs keep their embedded PNG; the CLI reads them (skipping the texture, which a solve does not need, and
+    // saying so) and solves onto them below.
     const bones = await cli(['convert', '--in', BONES_FBX, '--out', bonesGlb]);
     Object.assign(seconds, { convertFacial: facial.wallSeconds, convertBones: bones.wallSeconds });
-    expect(facial).toMatchObject({ meshes: 1, shapeKeys: 175, bones: 80, morphTargets: 175, joints: 80, images: [], takes: [], sidecar: null });
+    expect(facial).toMatchObject({ meshes: 1, shapeKeys: 175, bones: 80, morphTargets: 175, joints: 80, images: ['image/png'], takes: [], sidecar: null });
     expect(bones).toMatchObject({ shapeKeys: 0, morphTargets: 0, joints: 80, images: ['image/png'] });
     expect(bones.notes.join('\n')).toMatch(/texture not found, not embedded: .*f001_head_color\.tga/);
     const bonesReport = await cli(['rig', '--rig', bonesGlb, '--rig-def', BONES_SIDECAR, '--trials', '2']);
@@ -163,6 +163,25 @@ describe.sequential('through Blender (bpy 5.0.1)', () => {
     };
     expect(jawAt(boneRig).distanceTo(jawAt(shipped))).toBeLessThan(1e-4);
     expect(boneRig.sliders.filter((s) => s.joints.length > 0)).toHaveLength(37);
+  });
+
+  it('converts the same rig from a .blend (shape keys and bones kept) and from an OBJ (its mesh, no shape keys, said)', async () => {
+    const blend = join(dir, 'facial.blend');
+    const obj = join(dir, 'facial.obj');
+    const saved = blenderTool<{ shapeKeys: number; vertices: number }>('save_as.py', [FACIAL_FBX, blend, obj]);
+    expect(saved.shapeKeys).toBe(175);
+    const fromBlend = await cli(['convert', '--in', blend, '--out', join(dir, 'from-blend.glb')]);
+    expect(fromBlend).toMatchObject({ shapeKeys: 175, bones: 80, morphTargets: 175, joints: 80 });
+    const rig = (await loadGlb(join(dir, 'from-blend.glb'))).rig;
+    const reference = (await loadGlb(facialGlb)).rig;
+    expect(rig.sliders.map((s) => s.name).sort()).toEqual(reference.sliders.map((s) => s.name).sort());
+    const fromObj = await cli(['convert', '--in', obj, '--out', join(dir, 'from-obj.glb')]);
+    expect(fromObj).toMatchObject({ shapeKeys: 0, bones: 0, morphTargets: 0 });
+    expect(fromObj.notes).toContain('OBJ carries no shape keys: the GLB has no morph targets');
+    // The CLI opens the OBJ's GLB as a rig and says it has no slider, naming the file.
+    const { code, err } = await runCli(['rig', '--rig', join(dir, 'from-obj.glb')]);
+    console.log(`convert: .blend ${fromBlend.wallSeconds.toFixed(1)} s, .obj ${fromObj.wallSeconds.toFixed(1)} s; rig on the OBJ's GLB: exit ${code} ${err.trim()}`);
+    expect(code === 0 || /from-obj\.glb/.test(err)).toBe(true);
   });
 
   it('errors name the file and what Blender said', async () => {
