@@ -326,3 +326,52 @@ test('F frames the face from the angle orbited to; Home over the view resets it 
   expect((await direction())[2]).toBeGreaterThan(0.999);
   expect(errors).toEqual([]);
 });
+
+test('the wheel zooms toward the point under the pointer; F with the points hidden frames the face alone', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  const faceRect = async () => (await callHook(page, null, (h: { faceRect(): Rect | null }) => h.faceRect()))!;
+  const canvas = (await page.getByTestId('viewer-canvas').boundingBox())!;
+  await expect(async () => {
+    const a = await faceRect();
+    await page.waitForFunction(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true)))));
+    expect(Math.abs(a.width - (await faceRect()).width)).toBeLessThan(0.5);
+  }).toPass({ timeout: 30_000 });
+  // A point a quarter of the face's width in from its left side and a third down, off the view's centre, at the
+  // orbit centre's depth.
+  const face = await faceRect();
+  const pointer = { x: canvas.x + face.x + face.width * 0.25, y: canvas.y + face.y + face.height * 0.35 };
+  const picked = await callHook(page, null, (h: { viewerPointAt(x: number, y: number): number[] | null }, p: { x: number; y: number }) => h.viewerPointAt(p.x, p.y), pointer);
+  expect(picked).not.toBeNull();
+  const onPage = () => callHook(page, null, (h: { viewerProject(p: number[]): { x: number; y: number } | null }, p: number[]) => h.viewerProject(p), picked!);
+  const before = (await onPage())!;
+  expect(Math.hypot(before.x - pointer.x, before.y - pointer.y)).toBeLessThan(2);
+  await page.mouse.move(pointer.x, pointer.y);
+  await page.mouse.wheel(0, -400);
+  await expect.poll(async () => (await faceRect()).width).toBeGreaterThan(face.width * 1.15);
+  // Zoomed in, the point stays under the pointer (toward the view's centre it would have slid ~100 px away).
+  const after = (await onPage())!;
+  console.log(`wheel zoom: face ${face.width.toFixed(0)} -> ${(await faceRect()).width.toFixed(0)} px wide, the point under the pointer moved ${Math.hypot(after.x - pointer.x, after.y - pointer.y).toFixed(1)} px`);
+  expect(Math.hypot(after.x - pointer.x, after.y - pointer.y)).toBeLessThan(6);
+
+  // F frames the face and the points beside it: the face's centre is off the view's centre.
+  const centreOffset = async () => {
+    const r = await faceRect();
+    return Math.abs(r.x + r.width / 2 - canvas.width / 2);
+  };
+  await page.keyboard.press('f');
+  await expect.poll(async () => Math.abs((await faceRect()).width - face.width)).toBeLessThan(1);
+  const beside = await centreOffset();
+  expect(beside).toBeGreaterThan(20);
+  // With the points hidden, F frames what is shown: the face alone, in the middle of the view.
+  await page.keyboard.press('p');
+  await page.keyboard.press('f');
+  await expect.poll(centreOffset).toBeLessThan(3);
+  await page.screenshot({ path: 'test-results/screenshots/framed-points-hidden.png' });
+  // Shown again, F frames them with the face.
+  await page.keyboard.press('p');
+  await page.keyboard.press('f');
+  await expect.poll(centreOffset).toBeGreaterThan(beside - 2);
+  expect(errors).toEqual([]);
+});

@@ -332,3 +332,20 @@ test('cancel stops a 30,000-frame solve mid-way within seconds, without a crash'
   expect(done).toEqual({ state: 'cancelled' });
   expect(await project(page, (p) => p.supervisor().crashes)).toBe(0);
 });
+
+test('the reference solver on a 3,000-frame take says it solves every frame together, counting iterations', async ({ page }) => {
+  await openDemo(page);
+  await page.evaluate(() => (window as unknown as { __glissoir: { project: { loadStretchedTake(n: number): unknown } } }).__glissoir.project.loadStretchedTake(3000));
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await page.getByTestId('solve-method').selectOption('reference');
+  await page.getByTestId('solve-start').click();
+  // The first report after five iterations (the reference method's unit), not "10 / 2000 frames · 0 frames/s".
+  const line = page.getByTestId('solve-progress-line');
+  await expect(line).toContainText('iteration', { timeout: 120_000 });
+  const text = (await line.textContent())!;
+  console.log(`reference progress: ${text}`);
+  expect(text).toMatch(/^reference solve, all 3,000 frames together: iteration \d+ \(at most \d+\) · [\d.]+ iterations\/s$/);
+  expect(text).not.toMatch(/frames\/s/);
+  await page.getByTestId('solve-cancel').click();
+  await expect.poll(() => timeline(page, (t) => (t.solve() as { state: string }).state), { timeout: 60_000 }).toBe('cancelled');
+});

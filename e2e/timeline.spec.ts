@@ -436,3 +436,32 @@ test('transport keys drive the timeline whatever control has the focus, except a
   await expect(page.getByTestId('slider-search')).toHaveValue('ja w');
   expect(errors).toEqual([]);
 });
+
+test('a frame number typed in the transport row goes there; Escape and nonsense leave the frame; the rate is written short', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  const field = page.getByTestId('frame-field');
+  await expect(field).toHaveValue('0');
+  await field.fill('42');
+  await field.press('Enter');
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(42);
+  await expect(field).toHaveValue('42');
+  // Past the end: the last frame. Not a number, or Escape: the frame stays.
+  await field.fill('5000');
+  await field.press('Enter');
+  await expect.poll(() => timeline(page, (t) => t.frame())).toBe(99);
+  await field.fill('abc');
+  await field.press('Enter');
+  await expect(field).toHaveValue('99');
+  await field.fill('12');
+  await field.press('Escape');
+  await expect(field).toHaveValue('99');
+  expect(await timeline(page, (t) => t.frame())).toBe(99);
+  // The arrows step the frame again once the field is left, and the field follows.
+  await page.keyboard.press('ArrowLeft');
+  await expect(field).toHaveValue('98');
+  await expect(page.getByTestId('timeline-frame')).toHaveAttribute('data-frame', '98');
+  await page.screenshot({ path: 'test-results/screenshots/frame-field.png' });
+  expect(errors).toEqual([]);
+});

@@ -5,6 +5,7 @@
 // reference video and its sync. Import corrections… takes only a partner's correction keys (from a bundle or a
 // project file) onto the project open here, for the same take: merged by frame, the partner's key winning a
 // conflict (bundle/merge-corrections.ts), one undoable edit, re-blended as keys set by hand.
+import { formatFps } from '../timeline/timecode';
 import { BUNDLE_EXTENSION } from '../bundle/bundle-manifest';
 import { readBundle, type OpenedBundle } from '../bundle/bundle-read';
 import { writeBundle, type BundleFile } from '../bundle/bundle-write';
@@ -178,7 +179,7 @@ export class BundleController {
     const t = theirs.performance.performance;
     const [theirHash, ourHash] = [await takeHash(t), await takeHash(shown)];
     if (theirHash !== ourHash) {
-      const what = (p: typeof t, hash: string) => `${p.source}, ${p.frameCount} frames at ${p.fps} fps, content ${hash.slice(0, 8)}…`;
+      const what = (p: typeof t, hash: string) => `${p.source}, ${p.frameCount} frames at ${formatFps(p.fps)} fps, content ${hash.slice(0, 8)}…`;
       throw new Error(`${from}: its take (${what(t, theirHash)}) is not the take open here (${what(shown, ourHash)}): its keys would land on other frames`);
     }
     return mergeCorrections(

@@ -4,7 +4,8 @@
 // reload, and routes Ctrl/Cmd+Z, Ctrl/Cmd+Shift+Z and Ctrl+Y to the app-wide edit history.
 import { boundCount } from '../correspondence/map-editor';
 import { downloadFile } from '../export/download';
-import { readSession, splitState, writeSession, writeSessionNow, type SessionRecords, type StoredSession } from '../project/autosave-db';
+import { isQuotaError, readSession, splitState, storageEstimate, writeRecordsApart, writeSession, writeSessionNow, type RecordKey, type SessionRecords, type StoredSession } from '../project/autosave-db';
+import { unsavedMessage } from '../project/autosave-quota';
 import { sha256Hex } from '../project/content-hash';
 import { clearHistory, historyShortcut, historyStore, onSnapshotApplied, recordSwap, redoStep, startEditHistory, swapInProgress, undoStep, type ProjectSwap } from '../project/edit-history';
 import type { Performance } from '../domain/performance';
@@ -434,12 +435,61 @@ export class ProjectController {
     try {
       const { records, commit } = this.changes(await this.document());
       if (Object.keys(records).length === 0) return;
-      await writeSession(records);
+      let failed: { key: RecordKey; bytes: number }[] = [];
+      try {
+        await writeSession(this.withoutUnsavedTake(records));
+      } catch (error) {
+        if (!isQuotaError(error)) throw error;
+        // The browser's storage is full: keep what fits, say what does not (issue 31 item 14).
+        failed = await this.writeApart(records);
+      }
+      // Every record counts as written (one that did not fit is tried again when it changes, not on every edit).
       commit();
-      projectStore.getState().setAutosave({ state: 'saved', at: new Date().toISOString() });
+      for (const key of Object.keys(records) as RecordKey[]) if (!failed.some((f) => f.key === key)) this.unsaved.delete(key);
+      for (const f of failed) this.unsaved.set(f.key, f.bytes);
+      if (this.unsaved.size === 0) return projectStore.getState().setAutosave({ state: 'saved', at: new Date().toISOString() });
+      const unsaved = [...this.unsaved].map(([key, bytes]) => ({ key, bytes }));
+      const perf = currentPerformance(performanceStore.getState());
+      const text = unsavedMessage(unsaved, await storageEstimate(), { take: perf?.source ?? null, rig: appController.rig?.name ?? null, keys: correctionsStore.getState().keys.length });
+      projectStore.getState().setAutosave({ state: 'error', message: text, unsaved: unsaved.map((u) => u.key) });
     } catch (error) {
       projectStore.getState().setAutosave({ state: 'error', message: (error as Error).message });
     }
+  }
+
+  /** The records that did not fit the browser's storage, with their sizes (autosave-quota.ts says them). */
+  private readonly unsaved = new Map<RecordKey, number>();
+
+  /**
+   * While the take on screen is not in the database (it did not fit), the stored state holds no keys or corrected
+   * curves and no solve: they belong to that take, and a reload would put them on another.
+   */
+  private withoutUnsavedTake(records: SessionRecords): SessionRecords {
+    const takeUnsaved = this.unsaved.has('performance') && !records.performance;
+    if (!takeUnsaved || !records.state) return records;
+    return { ...records, state: { ...records.state, corrections: { ...records.state.corrections, keys: [] }, corrected: null }, results: null };
+  }
+
+  /**
+   * The records one by one when together they did not fit (autosave-db writeRecordsApart: what does not fit is
+   * deleted, never left stale). A take that did not fit takes its keys, corrected curves and solve out of the stored
+   * state too (withoutUnsavedTake). Nothing in memory is touched.
+   */
+  private async writeApart(records: SessionRecords): Promise<{ key: RecordKey; bytes: number }[]> {
+    const failed = await writeRecordsApart(records);
+    if (failed.some((f) => f.key === 'performance')) {
+      this.unsaved.set('performance', failed.find((f) => f.key === 'performance')!.bytes);
+      const rest = this.withoutUnsavedTake({ state: records.state ?? (await this.storedStateNow()), results: null });
+      const again = await writeRecordsApart(rest.state ? { state: rest.state, results: null } : { results: null });
+      return [...failed.filter((f) => f.key !== 'state' && f.key !== 'results'), ...again];
+    }
+    return failed;
+  }
+
+  /** The small state record of the project on screen (for rewriting it without the keys of a take not stored). */
+  private async storedStateNow(): Promise<SessionRecords['state']> {
+    const doc = await this.document();
+    return splitState({ map: doc.map, solveSettings: doc.solveSettings, corrections: doc.corrections, results: doc.results, savedAt: new Date().toISOString() }).state;
   }
 
   /** The same, started synchronously (the page is going away: a later task would never run). */
@@ -449,7 +499,7 @@ export class ProjectController {
     if (!doc) return void this.autosave();
     try {
       const { records, commit } = this.changes(doc);
-      if (Object.keys(records).length && writeSessionNow(records)) commit();
+      if (Object.keys(records).length && writeSessionNow(this.withoutUnsavedTake(records))) commit();
     } catch (error) {
       projectStore.getState().setAutosave({ state: 'error', message: (error as Error).message });
     }

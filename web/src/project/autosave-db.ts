@@ -99,9 +99,10 @@ const database = () =>
 function done(tx: IDBTransaction): Promise<void> {
   return new Promise((resolve, reject) => {
     tx.oncomplete = () => resolve();
-    tx.onerror = () => reject(new Error(`autosave: ${tx.error?.message ?? 'write failed'}`));
+    // The DOMException's name is kept: a QuotaExceededError is told apart from other failures (isQuotaError).
+    tx.onerror = () => reject(Object.assign(new Error(`autosave: ${tx.error?.message ?? 'write failed'}`), { name: tx.error?.name ?? 'Error' }));
     // Quota exceeded lands here: the caller reports it, the session in memory is untouched.
-    tx.onabort = () => reject(new Error(`autosave: ${tx.error?.message ?? 'write aborted'}`));
+    tx.onabort = () => reject(Object.assign(new Error(`autosave: ${tx.error?.message ?? 'write aborted'}`), { name: tx.error?.name ?? 'AbortError' }));
   });
 }
 
@@ -131,6 +132,59 @@ export async function writeSession(records: SessionRecords): Promise<void> {
   const store = tx.objectStore(STORE);
   for (const [key, value] of Object.entries(records)) store.put(pack(value), key);
   await done(tx);
+}
+
+/** The browser refused a write for want of storage (IndexedDB's QuotaExceededError). */
+export function isQuotaError(error: unknown): boolean {
+  const e = error as { name?: string; message?: string } | null;
+  return !!e && (e.name === 'QuotaExceededError' || /quota/i.test(e.message ?? ''));
+}
+
+/** About how many bytes a record takes: its typed arrays and buffers (the rest is small). */
+export function recordBytes(value: unknown, depth = 0): number {
+  if (value instanceof ArrayBuffer) return value.byteLength;
+  if (ArrayBuffer.isView(value)) return value.byteLength;
+  if (value instanceof Blob) return value.size;
+  if (depth > 6 || value === null || typeof value !== 'object') return typeof value === 'string' ? value.length : 8;
+  let sum = 0;
+  for (const v of Array.isArray(value) ? value.slice(0, 10_000) : Object.values(value)) sum += recordBytes(v, depth + 1);
+  return sum;
+}
+
+export type RecordKey = keyof SessionRecords;
+
+/**
+ * Writes the records one transaction each, smallest first, when writing them together was refused for want of
+ * storage: what fits is kept, and a record that does not fit is deleted, so that a reload never pairs the new state
+ * with an older take, rig or solve. Returns the records that could not be written, with their sizes.
+ */
+export async function writeRecordsApart(records: SessionRecords): Promise<{ key: RecordKey; bytes: number; error: Error }[]> {
+  const failed: { key: RecordKey; bytes: number; error: Error }[] = [];
+  const entries = (Object.entries(records) as [RecordKey, unknown][]).map(([key, value]) => ({ key, value, bytes: recordBytes(value) }));
+  entries.sort((a, b) => a.bytes - b.bytes);
+  for (const { key, value, bytes } of entries) {
+    try {
+      await writeSession({ [key]: value } as SessionRecords);
+    } catch (error) {
+      failed.push({ key, bytes, error: error as Error });
+    }
+  }
+  if (failed.length) {
+    const tx = (await database()).transaction(STORE, 'readwrite');
+    for (const f of failed) tx.objectStore(STORE).delete(f.key);
+    await done(tx);
+  }
+  return failed;
+}
+
+/** The site's storage quota and use, in bytes, as far as the browser says (null when it does not). */
+export async function storageEstimate(): Promise<{ quota: number; usage: number } | null> {
+  try {
+    const { quota, usage } = await navigator.storage.estimate();
+    return quota !== undefined && usage !== undefined ? { quota, usage } : null;
+  } catch {
+    return null;
+  }
 }
 
 /**

@@ -9,7 +9,7 @@ export interface ProjectMessage {
 
 export interface ProjectState {
   message: ProjectMessage | null;
-  autosave: { state: 'off' } | { state: 'restoring' } | { state: 'saved'; at: string } | { state: 'error'; message: string } | { state: 'idle' };
+  autosave: { state: 'off' } | { state: 'restoring' } | { state: 'saved'; at: string } | { state: 'error'; message: string; unsaved?: string[] } | { state: 'idle' };
   setMessage(message: ProjectMessage | null): void;
   setAutosave(autosave: ProjectState['autosave']): void;
 }

@@ -152,10 +152,12 @@ export class SolverService {
       } else {
         const count = Math.min(frames, referenceFrames ?? frames);
         s.referenceBegin(0, count);
+        const begun = performance.now();
         let iterations = 0;
         while (!s.referenceIterate(5)) {
           iterations += 5;
-          context.onProgress(iterations, applied.referenceMaxIterations, 0);
+          // Iterations over the whole take (the reference method solves every frame together), and their rate.
+          context.onProgress(iterations, applied.referenceMaxIterations, iterations / Math.max(1e-9, (performance.now() - begun) / 1000));
           await context.yieldToMessages();
           if (context.isCancelled()) {
             cancelled = true;

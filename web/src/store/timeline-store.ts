@@ -7,6 +7,7 @@ import type { SliderCurves } from '../export/slider-curves';
 import { PlaybackClock } from '../timeline/playback-clock';
 import { fullView, type ViewRange } from '../timeline/view-range';
 import type { SolvedFor } from '../timeline/solve-freshness';
+import { defaultSelection } from '../timeline/curve-selection';
 
 export const playbackClock = new PlaybackClock();
 
@@ -82,7 +83,7 @@ export interface SolveSummary {
 
 export type SolveStatus =
   | { state: 'idle' }
-  | { state: 'running'; done: number; total: number; framesPerSecond: number; phase: string }
+  | { state: 'running'; done: number; total: number; framesPerSecond: number; phase: string; unit?: 'frames' | 'iterations' }
   | { state: 'done'; summary: SolveSummary }
   | { state: 'cancelled' }
   | { state: 'error'; message: string };
@@ -114,8 +115,11 @@ export interface TimelineState {
   setSolveSettings(settings: Partial<SolveSettings>): void;
   setSolveStatus(status: SolveStatus): void;
   setTake(take: TimelineTake | null): void;
-  /** New automatic curves, solved for `solvedFor` (null: not known, never shown as out of date). */
-  setSolved(solved: SliderCurves, residuals: Float32Array | null, solvedFor?: SolvedFor | null): void;
+  /**
+   * New automatic curves, solved for `solvedFor` (null: not known, never shown as out of date). `unseen`: the sliders
+   * the map cannot see, left out of the default selection (timeline/curve-selection.ts).
+   */
+  setSolved(solved: SliderCurves, residuals: Float32Array | null, solvedFor?: SolvedFor | null, unseen?: readonly string[]): void;
   setCorrected(curves: SliderCurves, mask: Float32Array | null): void;
   /** The take re-solved after keys taught it: new automatic curves, their residuals and blend; view and selection kept. */
   setTaught(solved: SliderCurves, residuals: Float32Array | null, curves: SliderCurves, mask: Float32Array | null): void;
@@ -128,25 +132,6 @@ export interface TimelineState {
   setShowPoints(show: boolean): void;
   setShowResiduals(show: boolean): void;
   clear(): void;
-}
-
-function defaultSelection(curves: SliderCurves): string[] {
-  // The sliders that move most over the take: what an artist looks at first.
-  const n = curves.sliderNames.length;
-  const spread = curves.sliderNames.map((_, j) => {
-    let lo = Infinity;
-    let hi = -Infinity;
-    for (let t = 0; t < curves.frameCount; t++) {
-      const v = curves.values[t * n + j];
-      if (v < lo) lo = v;
-      if (v > hi) hi = v;
-    }
-    return { j, spread: hi - lo };
-  });
-  return spread
-    .sort((a, b) => b.spread - a.spread)
-    .slice(0, 4)
-    .map((s) => curves.sliderNames[s.j]);
 }
 
 function viewFor(curves: SliderCurves): ViewRange {
@@ -181,7 +166,7 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     set({ take, solved: null, solvedFor: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
     if (take) playbackClock.setTake(take.frameCount, take.fps);
   },
-  setSolved: (solved, residuals, solvedFor = null) => {
+  setSolved: (solved, residuals, solvedFor = null, unseen = []) => {
     const keepSelection = get().selected.filter((name) => solved.sliderNames.includes(name));
     set({
       solved,
@@ -189,7 +174,7 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
       curves: solved,
       residuals,
       correctionMask: null,
-      selected: keepSelection.length ? keepSelection : defaultSelection(solved),
+      selected: keepSelection.length ? keepSelection : defaultSelection(solved, unseen),
       view: get().curves && get().view ? get().view : viewFor(solved),
     });
     playbackClock.setTake(solved.frameCount, solved.fps);

@@ -88,6 +88,30 @@ export function installTestHook(controller: AppController): void {
     },
     /** Whether the points and bindings are drawn over the rig (P). */
     viewerOverlayVisible: () => controller.viewer?.overlay.visible ?? null,
+    /**
+     * The world point under a page point (CSS pixels) on the plane through the orbit's centre facing the camera: the
+     * depth a wheel zoom toward the pointer keeps still (the wheel's zoom-to-pointer test).
+     */
+    viewerPointAt: (clientX: number, clientY: number) => {
+      const viewer = controller.viewer;
+      if (!viewer) return null;
+      const rect = viewer.renderer.domElement.getBoundingClientRect();
+      const ndc = new THREE.Vector2(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1);
+      const ray = new THREE.Raycaster();
+      ray.setFromCamera(ndc, viewer.camera);
+      const normal = viewer.camera.getWorldDirection(new THREE.Vector3());
+      const plane = new THREE.Plane().setFromNormalAndCoplanarPoint(normal, viewer.orbitTarget);
+      const at = ray.ray.intersectPlane(plane, new THREE.Vector3());
+      return at ? at.toArray() : null;
+    },
+    /** A world point on the page (CSS pixels). */
+    viewerProject: (point: [number, number, number]) => {
+      const viewer = controller.viewer;
+      if (!viewer) return null;
+      const at = viewer.projectToCanvas(new THREE.Vector3(...point));
+      const rect = viewer.renderer.domElement.getBoundingClientRect();
+      return { x: at.x + rect.left, y: at.y + rect.top };
+    },
     /** The unit vector from the orbit's centre to the camera ([0, 0, 1]: the front view). */
     viewDirection: () => {
       const viewer = controller.viewer;

@@ -94,5 +94,20 @@ export function timelineTestApi() {
       return value === null ? null : { x, y: rect.top + m.valueToY(value) };
     },
     selected: () => timelineStore.getState().selected.slice(),
+    /** A key at `frame`: the curves shown there with one slider set (the edit an artist makes with the panel and K). */
+    keyAt: (frame: number, slider: string, value: number) => {
+      const curves = timelineStore.getState().curves;
+      if (!curves) throw new Error('keyAt: no curves');
+      const n = curves.sliderNames.length;
+      const values = curves.values.slice(frame * n, frame * n + n);
+      const j = curves.sliderNames.indexOf(slider);
+      if (j < 0) throw new Error(`keyAt: no slider ${slider}`);
+      values[j] = value;
+      correctionsStore.getState().setKey(frame, values);
+    },
+    moveKey: (from: number, to: number) => correctionsStore.getState().moveKey(from, to),
+    removeKey: (frame: number) => correctionsStore.getState().removeKey(frame),
+    /** Every key with its values (frame order). */
+    keyValues: () => correctionsStore.getState().keys.map((k) => ({ frame: k.frame, values: Array.from(k.values) })),
   };
 }

@@ -14,7 +14,7 @@ import { currentPerformance, performanceStore } from '../store/performance-store
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
 import { expectRedraw } from './redraw-timing';
 import { faceWidth } from './fit-words';
-import { fastSolvePass } from './solve-progress';
+import { fastSolvePass, referenceSolvePass } from './solve-progress';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 import { solvedFor, staleReason, type SolvedFor } from './solve-freshness';
 
@@ -131,7 +131,7 @@ export async function startSolve(): Promise<void> {
       (done, total, fps) =>
         timelineStore.getState().setSolveStatus({
           state: 'running',
-          ...(settings.method === 'fast' ? fastSolvePass(done, total, inputs.frameCount, rounds) : { phase: 'solving', done, total }),
+          ...(settings.method === 'fast' ? fastSolvePass(done, total, inputs.frameCount, rounds) : { phase: referenceSolvePass(inputs.frameCount), done, total, unit: 'iterations' as const }),
           framesPerSecond: fps,
         }),
       abort.signal,
@@ -160,7 +160,7 @@ export async function startSolve(): Promise<void> {
     };
     const solved: SliderCurves = { ...shape, values: result.automatic };
     // The error strip: each frame's fit residual (RMS distance per point to the aligned target), of the curves shown.
-    timelineStore.getState().setSolved(solved, Float32Array.from(result.residuals), solvingFor);
+    timelineStore.getState().setSolved(solved, Float32Array.from(result.residuals), solvingFor, result.unseen.map((j) => space.sliderNames[j]));
     timelineStore.getState().setSolveStatus({
       state: 'done',
       summary: {

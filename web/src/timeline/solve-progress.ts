@@ -13,3 +13,31 @@ export function fastSolvePass(done: number, total: number, frames: number, round
   const what = within === 0 ? 'solving' : `smoothing both ways (sweep ${within} of ${passes - 1})`;
   return { phase: rounds > 0 ? `${round === 0 ? 'first solve' : `neutral refined ${round} of ${rounds}`}: ${what}` : what, done: done - pass * frames, total: frames };
 }
+
+/**
+ * The reference method (Algorithms 1-2) solves every frame of the take together and counts iterations, not frames:
+ * the line says so, with the take's frame count, rather than "10 / 2000 frames · 0 frames/s" on a 3,000-frame take
+ * (issue 31 item 10). It stops when it converges, usually well before the most it may take.
+ */
+export function referenceSolvePass(frames: number): string {
+  return `reference solve, all ${frames.toLocaleString('en-US')} frames together`;
+}
+
+export interface RunningProgress {
+  phase: string;
+  done: number;
+  total: number;
+  /** Frames per second, or iterations per second with unit 'iterations'. */
+  framesPerSecond: number;
+  unit?: 'frames' | 'iterations';
+}
+
+/** The solve panel's progress line under the bar. */
+export function progressLine(p: RunningProgress): string {
+  if (p.unit === 'iterations') {
+    const rate = p.framesPerSecond > 0 ? ` · ${p.framesPerSecond.toFixed(p.framesPerSecond < 10 ? 1 : 0)} iterations/s` : '';
+    return `${p.phase}: iteration ${p.done} (at most ${p.total})${rate}`;
+  }
+  const rate = p.framesPerSecond > 0 ? ` · ${p.framesPerSecond.toFixed(0)} frames/s` : '';
+  return `${p.phase}: ${p.done} / ${p.total} frames${rate}`;
+}

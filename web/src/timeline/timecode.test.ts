@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { formatLiveLinkTimecode, formatTimecode, timecodeAt } from './timecode';
+import { formatFps, formatLiveLinkTimecode, formatTimecode, parseFrameEntry, timecodeAt } from './timecode';
 
 describe('timecode', () => {
   it('labels frames at the take rate', () => {
@@ -27,5 +27,21 @@ describe('timecode', () => {
   it('rejects a bad rate or negative time', () => {
     expect(() => formatTimecode(0, 0)).toThrow(/frame rate/);
     expect(() => timecodeAt(-1, 30)).toThrow(/≥ 0/);
+  });
+});
+
+describe('frame rates and typed frames', () => {
+  it('writes a rate with at most three decimals', () => {
+    expect(formatFps(23.976024)).toBe('23.976');
+    expect(formatFps(30)).toBe('30');
+    expect(formatFps(29.97002997)).toBe('29.97');
+  });
+  it('reads a typed frame number, rounded and kept inside the take', () => {
+    expect(parseFrameEntry('40', 100)).toBe(40);
+    expect(parseFrameEntry(' 12.6 ', 100)).toBe(13);
+    expect(parseFrameEntry('250', 100)).toBe(99);
+    expect(parseFrameEntry('-3', 100)).toBe(0);
+    expect(parseFrameEntry('', 100)).toBeNull();
+    expect(parseFrameEntry('abc', 100)).toBeNull();
   });
 });

@@ -50,3 +50,21 @@ export function formatLiveLinkTimecode(seconds: number, fps: number): string {
   const milli = Math.min(999, Math.round(tc.subframe * 1000));
   return `${pad(tc.hours)}:${pad(tc.minutes)}:${pad(tc.seconds)}:${pad(tc.frames)}.${pad(milli, 3)}`;
 }
+
+/**
+ * A frame rate as people write it: at most three decimals, trailing zeros dropped ("23.976", "30", "29.97"); a
+ * take's rate read off its timestamps is often 23.976024 (issue 31 item 12).
+ */
+export function formatFps(fps: number): string {
+  return String(Number(fps.toFixed(3)));
+}
+
+/**
+ * The frame a typed entry asks for, in [0, frameCount - 1], or null when it is not a number. Rounded: a frame is a
+ * whole number; a number past either end goes to that end.
+ */
+export function parseFrameEntry(text: string, frameCount: number): number | null {
+  const value = Number(text.trim());
+  if (text.trim() === '' || !Number.isFinite(value)) return null;
+  return Math.max(0, Math.min(Math.max(0, frameCount - 1), Math.round(value)));
+}

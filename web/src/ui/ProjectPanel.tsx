@@ -25,7 +25,7 @@ export function ProjectPanel() {
   let autosaveText = '';
   if (autosave.state === 'restoring') autosaveText = 'restoring last session…';
   if (autosave.state === 'saved') autosaveText = `autosaved ${new Date(autosave.at).toLocaleTimeString()}`;
-  if (autosave.state === 'error') autosaveText = `autosave failed: ${autosave.message}`;
+  if (autosave.state === 'error') autosaveText = autosave.unsaved ? autosave.message : `autosave failed: ${autosave.message}`;
 
   return (
     <section className="panel project-panel" aria-label="Project" data-testid="project-panel">

@@ -1,4 +1,5 @@
 import { useStore } from 'zustand';
+import { progressLine } from '../timeline/solve-progress';
 import { correspondenceStore } from '../store/correspondence-store';
 import { playbackClock, timelineStore, type IdentityMode, type NeutralMethod, type SolveMethod, type SolveSummary } from '../store/timeline-store';
 import { cancelSolve, solveReadiness, solveStaleness, startSolve } from '../timeline/solve-controller';
@@ -239,8 +240,8 @@ export function SolvePanel() {
           <div className="progress" role="progressbar" aria-valuemin={0} aria-valuemax={status.total} aria-valuenow={status.done}>
             <div style={{ width: `${(100 * status.done) / Math.max(1, status.total)}%` }} />
           </div>
-          <p className="report">
-            {status.phase}: {status.done} / {status.total} frames · {status.framesPerSecond.toFixed(0)} frames/s
+          <p className="report" data-testid="solve-progress-line">
+            {progressLine(status)}
           </p>
         </div>
       )}

@@ -1,11 +1,11 @@
-import { useSyncExternalStore } from 'react';
+import { useEffect, useRef, useState, useSyncExternalStore } from 'react';
 import { useStore } from 'zustand';
 import { openShortcutsHelp } from './ShortcutsHelp';
 import { TrackLegend } from './CurveEditor';
 import { slidersStore } from '../store/sliders-store';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
 import { playbackClock, timelineStore } from '../store/timeline-store';
-import { formatTimecode } from '../timeline/timecode';
+import { formatFps, formatTimecode, parseFrameEntry } from '../timeline/timecode';
 
 const subscribeClock = (onChange: () => void) => playbackClock.subscribe(onChange);
 
@@ -16,6 +16,55 @@ export function useClock(): { frame: number; playing: boolean } {
   return { frame, playing };
 }
 
+/**
+ * The current frame as a field: type a frame number and Enter (or leave the field) goes there; Escape puts the
+ * current frame back. While the field has the focus its arrows are its own (key-focus.ts: a text field).
+ */
+function FrameField({ frame, frameCount }: { frame: number; frameCount: number }) {
+  const [text, setText] = useState(String(frame));
+  const [editing, setEditing] = useState(false);
+  // Escape blurs the field: that blur must not go to the frame typed.
+  const cancelled = useRef(false);
+  useEffect(() => {
+    if (!editing) setText(String(frame));
+  }, [frame, editing]);
+  const go = () => {
+    const to = parseFrameEntry(text, frameCount);
+    setEditing(false);
+    if (to === null) return setText(String(playbackClock.frame));
+    playbackClock.pause();
+    playbackClock.seek(to);
+    setText(String(to));
+  };
+  return (
+    <input
+      className="frame-field"
+      type="text"
+      inputMode="numeric"
+      value={text}
+      size={Math.max(3, String(frameCount - 1).length)}
+      aria-label="Frame number: type one and press Enter to go there"
+      title="Type a frame number and press Enter to go there"
+      data-testid="frame-field"
+      onFocus={(e) => (setEditing(true), e.currentTarget.select())}
+      onChange={(e) => (setEditing(true), setText(e.target.value))}
+      onBlur={() => (cancelled.current ? (cancelled.current = false) : go())}
+      onKeyDown={(e) => {
+        if (e.key === 'Enter') {
+          go();
+          e.currentTarget.blur();
+        } else if (e.key === 'Escape') {
+          cancelled.current = true;
+          setEditing(false);
+          setText(String(playbackClock.frame));
+          e.currentTarget.blur();
+        }
+        e.stopPropagation();
+      }}
+    />
+  );
+}
+
 function FrameReadout() {
   const { frame } = useClock();
   const take = useStore(timelineStore, (s) => s.take);
@@ -23,9 +72,9 @@ function FrameReadout() {
   return (
     <>
       <span className="frame" data-testid="timeline-frame" data-frame={frame}>
-        frame {frame} / {take.frameCount - 1}
+        frame <FrameField frame={frame} frameCount={take.frameCount} /> / {take.frameCount - 1}
       </span>
-      <span className="timecode" data-testid="timeline-timecode" title={`timecode at ${take.fps} fps`}>
+      <span className="timecode" data-testid="timeline-timecode" title={`timecode at ${formatFps(take.fps)} fps`}>
         {formatTimecode(frame, take.fps, Math.max(0, take.startTime))}
       </span>
     </>
@@ -77,7 +126,7 @@ export function TimelineTransport() {
       <PlayButton />
       <button type="button" onClick={() => playbackClock.step(1)} title="Next frame (→, Shift: 10)">▶|</button>
       <FrameReadout />
-      {take && <span className="muted take-source">{take.fps} fps · {take.source}</span>}
+      {take && <span className="muted take-source" title={`${take.fps} frames per second · ${take.source}`}>{formatFps(take.fps)} fps · {take.source}</span>}
       <UnkeyedPose />
       <TrackLegend />
       <label title="Show the tracked points and the fitted rig points together">

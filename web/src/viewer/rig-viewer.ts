@@ -64,6 +64,9 @@ export class RigViewer {
 
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
     this.controls.enableDamping = true;
+    // The wheel zooms toward what is under the pointer, as Maya and Blender do (issue 31 item 10: it zoomed to the
+    // view's centre, so a mouth corner zoomed at slid out of the view).
+    this.controls.zoomToCursor = true;
     this.controls.addEventListener('change', () => this.requestRender());
     this.controls.addEventListener('start', () => (this.userMoved = true));
     // Which view the pointer is over decides what Home means (the reset of this view, or the take's first frame),
@@ -136,10 +139,13 @@ export class RigViewer {
   /** The user orbited, zoomed or panned since the last framing: a resize keeps their view. */
   private userMoved = false;
 
-  /** Fits the framed box in the view, looking along -`direction` (default: from the front, down -z). */
+  /**
+   * Fits the framed box in the view, looking along -`direction` (default: from the front, down -z). The points beside
+   * the face count only while they are shown (P): F with the points hidden frames the face alone (issue 31 item 10).
+   */
   private applyFrame(direction?: THREE.Vector3): void {
     if (this.face.isEmpty()) return;
-    const box = this.framedExtra ? this.face.clone().union(this.framedExtra) : this.face;
+    const box = this.framedExtra && this.overlay.visible ? this.face.clone().union(this.framedExtra) : this.face;
     const center = box.getCenter(new THREE.Vector3());
     const size = box.getSize(new THREE.Vector3());
     const tanV = Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2);
