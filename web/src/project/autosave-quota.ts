@@ -38,8 +38,12 @@ function what(r: UnsavedRecord, c: UnsavedContext): string {
  */
 export function unsavedMessage(failed: UnsavedRecord[], estimate: { quota: number; usage: number } | null, c: UnsavedContext): string {
   const names = failed.map((r) => what(r, c));
-  const list = names.length === 1 ? names[0] : `${names.slice(0, -1).join(', ')} and ${names[names.length - 1]}`;
-  const room = estimate ? ` (${MB(estimate.quota)} allowed for this site, ${MB(estimate.usage)} used)` : '';
+  // The browser's estimate, when it agrees that the record did not fit (Chromium's quota override, DevTools' "custom
+  // storage quota", refuses the write while estimate() still reports the disk's quota: figures that would say there
+  // was room are left out).
+  const largest = Math.max(...failed.map((r) => r.bytes));
+  const agrees = estimate && estimate.quota - estimate.usage < largest;
+  const room = agrees ? ` (${MB(estimate.quota)} allowed for this site, ${MB(estimate.usage)} used)` : '';
   const keys = failed.some((r) => r.key === 'state' || r.key === 'performance');
   const lost: string[] = [];
   if (failed.some((r) => r.key === 'rig')) lost.push('the rig');
@@ -47,10 +51,11 @@ export function unsavedMessage(failed: UnsavedRecord[], estimate: { quota: numbe
   else if (failed.some((r) => r.key === 'results')) lost.push('the solved curves (solve again)');
   if (keys && c.keys > 0) lost.push(`the ${c.keys} correction key${c.keys === 1 ? '' : 's'}`);
   if (failed.some((r) => r.key === 'state')) lost.push('the map and settings');
-  const kept = ['rig', 'map and settings'].filter((k) => !lost.some((l) => l.includes(k === 'rig' ? 'the rig' : 'the map')));
+  const kept = ['the rig', 'the map and settings'].filter((k) => !lost.includes(k));
+  const and = (xs: string[]) => (xs.length < 2 ? xs.join('') : `${xs.slice(0, -1).join(', ')} and ${xs[xs.length - 1]}`);
   return (
-    `not autosaved: ${list} — the browser's storage for this site is full${room}. ` +
-    `Nothing on screen is lost; after a reload ${lost.join(', ')} would not come back${kept.length ? ` (the ${kept.join(' and the ')} would)` : ''}: ` +
+    `not autosaved: ${and(names)} — the browser's storage for this site is full${room}. ` +
+    `Nothing on screen is lost; after a reload ${and(lost)} would not come back${kept.length ? ` (${and(kept)} would)` : ''}: ` +
     `save the project (Save project…) to keep everything.`
   );
 }

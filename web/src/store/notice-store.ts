@@ -8,7 +8,7 @@ import { currentPerformance, performanceStore } from './performance-store';
 import { timelineStore } from './timeline-store';
 import { videoStore } from './video-store';
 
-export type NoticeSource = 'rig' | 'performance' | 'project' | 'video' | 'solve';
+export type NoticeSource = 'rig' | 'performance' | 'project' | 'video' | 'solve' | 'autosave';
 
 export interface Notice {
   id: number;
@@ -59,6 +59,14 @@ export function startNotices(): void {
   projectStore.subscribe((s, p) => {
     if (s.message === p.message) return;
     if (s.message?.kind === 'error') report('project', s.message.text);
+  });
+  // What the autosave could not keep (the browser's storage full: issue 31 item 14) is said where the user looks,
+  // not only in the project panel's status line; it goes once everything is saved again.
+  projectStore.subscribe((s, p) => {
+    if (s.autosave === p.autosave) return;
+    const before = p.autosave.state === 'error' ? p.autosave.message : null;
+    if (s.autosave.state === 'error' && s.autosave.message !== before) report('autosave', s.autosave.message);
+    else if (s.autosave.state === 'saved') resolve('autosave');
   });
   videoStore.subscribe((s, p) => {
     if (s.message === p.message) return;
