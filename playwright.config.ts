@@ -1,5 +1,6 @@
 import { defineConfig } from '@playwright/test';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from './web/src/node/chromium';
+import { LIVE_CAMERA_FILE } from './e2e/live-camera-file';
 
 // Debian's Chromium, never a downloaded browser; WebGL through SwiftShader (web/src/node/chromium.ts).
 // GLISSOIR_E2E_PORT / GLISSOIR_DIST_DIR let several checkouts' runs coexist on one machine.
@@ -24,7 +25,17 @@ export default defineConfig({
     serviceWorkers: 'block',
   },
   projects: [
-    { name: 'chromium' },
+    // live.spec.ts needs its fake camera: its own project below.
+    { name: 'chromium', testIgnore: ['live.spec.ts', '*.setup.ts'] },
+    // Live mode for real (issue 29): Chromium's fake camera plays a .y4m made from a shared clip by ffmpeg in the
+    // set-up project; the spec grants or refuses the camera per context.
+    { name: 'live-camera-setup', testMatch: 'live-camera.setup.ts' },
+    {
+      name: 'live-camera',
+      testMatch: 'live.spec.ts',
+      dependencies: ['live-camera-setup'],
+      use: { launchOptions: { executablePath: CHROMIUM_PATH, args: [...CHROMIUM_ARGS, '--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${LIVE_CAMERA_FILE}`] } },
+    },
     // The re-blend latency once more without Chromium's deferral of tasks after input (e2e/reblend-latency.spec.ts
     // says why): the two figures side by side in one run.
     {

@@ -12,7 +12,7 @@ const wantNative = process.argv.includes('--native');
 const wantBlender = wantNative || process.argv.includes('--blender');
 // Blender's `bpy` wheel is built for CPython 3.11 only: Debian bookworm's python3.11 and its venv module; its
 // module links the X11 and GL client libraries even headless (ldd of bpy/__init__.so; chromium pulls them too).
-const APT_PACKAGES = ['cmake', 'ninja-build', 'g++', 'libgtest-dev', 'libeigen3-dev', 'emscripten', 'chromium',
+const APT_PACKAGES = ['cmake', 'ninja-build', 'g++', 'libgtest-dev', 'libeigen3-dev', 'emscripten', 'chromium', 'ffmpeg',
   ...(wantBlender ? ['python3.11', 'python3.11-venv', 'libx11-6', 'libxrender1', 'libxfixes3', 'libxi6', 'libxext6',
     'libxkbcommon0', 'libsm6', 'libgl1'] : [])];
 

@@ -126,5 +126,54 @@ TEST(Temporal, TheModelFindsEachDirectionsMotionAndTheSmootherBeatsTheMeasuremen
   EXPECT_NEAR((model.basis.transpose() * a * model.basis)(0, 0), sigma * sigma / model.process[0], 1e-6 * sigma * sigma / model.process[0]);
 }
 
+// (T10) The live solve's causal filter: the anchored solve against the frame before in filter_metric() is the
+// steady-state Kalman filter of the same model, and it beats the measurements (not the smoother, which sees both
+// sides).
+TEST(Temporal, TheFilterMetricIsTheSteadyKalmanFilter) {
+  const int n = 2, p = 3000;
+  const double sigma = 0.01;
+  const double c = std::cos(0.5236), s = std::sin(0.5236);
+  Eigen::Matrix2d u;
+  u << c, -s, s, c;
+  const Eigen::Vector2d mu(4.0, 0.04);
+  const Eigen::Vector2d q(1e-3, 2.5e-4);
+  const Eigen::Matrix2d h = u * mu.asDiagonal() * u.transpose();
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::MatrixXd truth(n, p), measured(n, p);
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  std::vector<double> share(p, 1.0);
+  for (int t = 0; t < p; ++t) {
+    for (int k = 0; k < n; ++k) x[k] += std::sqrt(q[k]) * normal(rng);
+    Eigen::Vector2d z;
+    for (int k = 0; k < n; ++k) z[k] = x[k] + sigma / std::sqrt(mu[k]) * normal(rng);
+    truth.col(t) = u * x;
+    measured.col(t) = u * z;
+  }
+  const DirectionalModel model = fit_directional_model(measured, share, h, sigma);
+  // The scalar filter's predicted variance, iterated to its fixed point, per direction.
+  const Eigen::MatrixXd af = model.filter_metric();
+  for (int k = 0; k < n; ++k) {
+    const double r = 1.0 / model.info[k], qk = model.process[k];
+    double v = r;
+    for (int it = 0; it < 10000; ++it) v = (v + qk) * r / (v + qk + r);
+    const double weight = (model.basis.col(k).transpose() * af * model.basis.col(k))(0, 0);
+    EXPECT_NEAR(weight, sigma * sigma / (v + qk), 1e-9 * sigma * sigma / (v + qk));
+  }
+  // The anchored solve S_t = argmin (S - y_t)^T H (S - y_t) / sigma^2-scaled + (S - S_t-1)^T A_f (S - S_t-1): the
+  // data term of a frame is (S - y)^T H (S - y) in the fast solver's units (temporal.h T6).
+  Eigen::MatrixXd filtered(n, p);
+  filtered.col(0) = measured.col(0);
+  const Eigen::Matrix2d lhs = (h + af).inverse();
+  for (int t = 1; t < p; ++t) filtered.col(t) = lhs * (h * measured.col(t) + af * filtered.col(t - 1));
+  Eigen::MatrixXd smoothed;
+  smooth_directions(model, measured, share, &smoothed);
+  const double measured_error = (measured - truth).cwiseAbs().mean(), filtered_error = (filtered - truth).cwiseAbs().mean(),
+               smoothed_error = (smoothed - truth).cwiseAbs().mean();
+  std::printf("causal filter: |error| measured %.4f, filtered %.4f, smoothed %.4f\n", measured_error, filtered_error, smoothed_error);
+  EXPECT_LT(filtered_error, 0.8 * measured_error);
+  EXPECT_GT(filtered_error, smoothed_error);
+}
+
 }  // namespace
 }  // namespace glissoir

@@ -300,6 +300,28 @@ int gl_session_set_temporal(gl_session* s, int model) {
   return report(s, s->session.set_solve_options(o));
 }
 
+int gl_session_stream_begin(gl_session* s) { return report(s, s->session.stream_begin()); }
+
+int gl_session_stream_frame(gl_session* s, const float* positions, double* out) {
+  if (!positions) return refuse(s, StatusCode::kInvalidArgument, "stream: positions is null");
+  if (!out) return refuse(s, StatusCode::kInvalidArgument, "stream: out is null");
+  const int n = s->session.slider_count();
+  glissoir::Session::StreamFrame info;
+  std::vector<double> sliders(static_cast<size_t>(n)), head(4);
+  const int code = report(s, s->session.stream_frame(positions, sliders.data(), head.data(), &info));
+  if (code != 0) return code;
+  std::copy(sliders.begin(), sliders.end(), out);
+  std::copy(head.begin(), head.end(), out + n);
+  double* extra = out + n + 4;
+  extra[0] = info.held ? 1.0 : 0.0;
+  extra[1] = info.filtered ? 1.0 : 0.0;
+  extra[2] = info.energy;
+  extra[3] = info.rejected_points;
+  extra[4] = info.iterations;
+  extra[5] = info.model_fits;
+  return 0;
+}
+
 int gl_session_smooth_take(gl_session* s) { return report(s, s->session.smooth_take()); }
 
 int gl_session_temporal_model(const gl_session* s, double* out) {

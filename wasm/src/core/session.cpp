@@ -674,6 +674,140 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   return Status::Ok();
 }
 
+Status Session::stream_begin() {
+  Status st = need(true, true);
+  if (!st.ok()) return st;
+  if (options_.method != SolveMethod::kFast)
+    return Status::Error(StatusCode::kInvalidArgument, "stream: the live solve runs the fast method");
+  drop_teaching();
+  const int k = space_.point_count, n = space_.slider_count;
+  prepare_fast();
+  fast_.set_temporal_metric(Eigen::MatrixXd());
+  streaming_ = true;
+  stream_frames_ = 0;
+  stream_previous_ = false;
+  stream_target_.resize(3 * k);
+  stream_valid_.assign(k, 0);
+  stream_sliders_ = space_.rest_values;
+  stream_measure_ = space_.rest_values;
+  stream_head_ = Eigen::Vector4d(0, 0, 0, 1);
+  stream_window_.setZero(n, kStreamWindow);
+  stream_share_.assign(kStreamWindow, 0.0);
+  stream_window_count_ = stream_window_next_ = stream_since_fit_ = stream_fits_ = 0;
+  stream_hessian_sum_.setZero(n, n);
+  stream_hessian_frames_ = 0;
+  stream_metric_.resize(0, 0);
+  return Status::Ok();
+}
+
+void Session::stream_fit() {
+  // (T11) The window in time order, then the model (T7-T8) and its filter's metric (T10).
+  const int n = space_.slider_count, w = stream_window_count_;
+  Eigen::MatrixXd measured(n, w);
+  std::vector<double> share(w);
+  const int oldest = w < kStreamWindow ? 0 : stream_window_next_;
+  for (int c = 0; c < w; ++c) {
+    const int slot = (oldest + c) % kStreamWindow;
+    measured.col(c) = stream_window_.col(slot);
+    share[c] = stream_share_[slot];
+  }
+  const DirectionalModel model =
+      fit_directional_model(measured, share, stream_hessian_sum_ / stream_hessian_frames_, identity_report_.jitter);
+  stream_metric_ = model.filter_metric();
+  fast_.set_temporal_metric(stream_metric_);
+  ++stream_fits_;
+  stream_since_fit_ = 0;
+}
+
+Status Session::stream_frame(const float* positions, double* sliders, double* head, StreamFrame* info) {
+  if (!streaming_) return Status::Error(StatusCode::kNotReady, "stream: call stream_begin first");
+  prepare_fast();  // a no-op unless the options changed since stream_begin
+  const int k = space_.point_count, n = space_.slider_count;
+  StreamFrame out;
+  // The frame's target, as set_performance and estimate_neutral build a take's (targets.h).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Similarity& whole = neutral_.transforms[0];
+  int valid = 0;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (int i = 0; i < k; ++i) {
+    const float* x = positions + 3 * i;
+    const bool ok = std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
+    stream_valid_[i] = ok ? 1 : 0;
+    if (!ok) {
+      stream_target_.segment<3>(3 * i).setConstant(nan);
+      continue;
+    }
+    ++valid;
+    const Eigen::Vector3d p(x[0], x[1], x[2]);
+    centroid += p;
+    if (neutral_method_ == NeutralMethod::kActor) {
+      stream_target_.segment<3>(3 * i) = whole.scale * whole.rotation * p + whole.translation;
+    } else {
+      const Similarity& tz = neutral_.transforms[zones_.point_zone[i]];
+      stream_target_.segment<3>(3 * i) =
+          tz.scale * tz.rotation * (p - neutral_.track_neutral.segment<3>(3 * i)) + space_.neutral.segment<3>(3 * i);
+    }
+  }
+  ++stream_frames_;
+  if (valid == 0) {
+    // Held, as a take's empty frame is (solve_range).
+    out.held = true;
+    std::copy(stream_sliders_.data(), stream_sliders_.data() + n, sliders);
+    std::copy(stream_head_.data(), stream_head_.data() + 4, head);
+    if (info) *info = out;
+    return Status::Ok();
+  }
+  const double* axis = nullptr;
+  if (camera_ && centroid.norm() > 0.0) {
+    stream_axis_ = whole.rotation * centroid.normalized();
+    axis = stream_axis_.data();
+  }
+  const bool directional = directional_active();
+  const bool anchored = stream_previous_ && smoothness() > 0.0;
+  if (directional) {
+    // (T6) The frame alone: its measurement y_t for the model's fit (T11).
+    stream_measure_ = stream_sliders_;
+    const FrameResult alone = fast_.solve_frame(stream_target_.data(), stream_valid_.data(), nullptr,
+                                                stream_measure_.data(), 1.0, axis);
+    out.iterations += alone.iterations;
+    const int slot = stream_window_next_;
+    fast_.unbounded_estimate(stream_window_.col(slot).data());
+    stream_share_[slot] = static_cast<double>(valid) / k;
+    stream_window_next_ = (slot + 1) % kStreamWindow;
+    stream_window_count_ = std::min(kStreamWindow, stream_window_count_ + 1);
+    stream_hessian_sum_ += fast_.frame_hessian();
+    ++stream_hessian_frames_;
+    ++stream_since_fit_;
+    if (!anchored) {
+      out.energy = alone.energy_realigned;
+      out.rejected_points = alone.rejected_points;
+      stream_sliders_ = stream_measure_;
+    }
+  }
+  if (anchored || !directional) {
+    // (T10) against the frame before in the filter's metric, or (T3) in the global one before the first fit; a
+    // frame with no frame before is solved alone.
+    Eigen::VectorXd previous = stream_sliders_;
+    if (directional) stream_sliders_ = stream_measure_;  // the warm start: this frame's own solution alone
+    const FrameResult r = fast_.solve_frame(stream_target_.data(), stream_valid_.data(),
+                                            anchored ? previous.data() : nullptr, stream_sliders_.data(), 1.0, axis);
+    out.iterations += r.iterations;
+    out.energy = r.energy_realigned;
+    out.rejected_points = r.rejected_points;
+  }
+  out.filtered = anchored && directional && stream_metric_.size() > 0;
+  stream_previous_ = true;
+  if (directional && stream_window_count_ >= kStreamMinFrames && (stream_fits_ == 0 || stream_since_fit_ >= kStreamRefit))
+    stream_fit();
+  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::Matrix3d(fast_.pose_rotation().transpose())).normalized();
+  stream_head_ << q.x(), q.y(), q.z(), q.w();
+  std::copy(stream_sliders_.data(), stream_sliders_.data() + n, sliders);
+  std::copy(stream_head_.data(), stream_head_.data() + 4, head);
+  out.model_fits = stream_fits_;
+  if (info) *info = out;
+  return Status::Ok();
+}
+
 Status Session::reference_begin(int first, int count) {
   Status st = need(true, true);
   if (!st.ok()) return st;

@@ -121,6 +121,27 @@ class Session {
   Status estimate_identity(const IdentityOptions& options, IdentityReport* report);
   const Eigen::VectorXd& identity_offset() const { return identity_; }
   const IdentityReport& identity_report() const { return identity_report_; }
+  // Live (issue 29, temporal.h T10-T11): a streaming solve, one frame in, sliders out, causal. After the neutral
+  // (and, with the actor neutral, the identity) estimated on the frames set as the performance (the actor's neutral
+  // capture) and set_solve_options: stream_begin starts the stream, stream_frame solves each new frame as it
+  // arrives, with the offline defaults made causal: the same robust points and, with the directional model, its
+  // Kalman filter (T10) in place of the smoother, fitted on the stream's own past (T11); the global model's causal
+  // anchor (T3) until the first fit. The take's arrays (curves, energies) are not touched.
+  Status stream_begin();
+  struct StreamFrame {
+    bool held = false;      // no valid point: the sliders held from the frame before
+    bool filtered = false;  // solved with the directional model's filter (T10); false: the causal anchor (T3) or none
+    double energy = 0.0;    // the realigned energy of the frame's solve
+    int rejected_points = 0;
+    int iterations = 0;
+    int model_fits = 0;     // the directional model's fits so far (T11)
+  };
+  // positions: 3K floats, this frame's points in the performance's space (NaN = missing); sliders: N out; head: 4
+  // out, the head rotation as head_rotations() gives it (x, y, z, w).
+  Status stream_frame(const float* positions, double* sliders, double* head, StreamFrame* info);
+  int stream_frame_count() const { return stream_frames_; }
+  // The filter's metric in use (N by N; empty before the first fit), for the tests.
+  const Eigen::MatrixXd& stream_filter_metric() const { return stream_metric_; }
   // Per slider, how well the map sees it (observability.h), with the current zones' weights.
   const Observability& observability();
   Status reference_begin(int first, int count);
@@ -254,6 +275,23 @@ class Session {
   int part_first_ = 0, part_count_ = 0;  // set_resolve_part (count 0: none)
   // Frame u's sliders as a neighbour in a re-solve: the base's when u lies outside the part being re-solved.
   const double* neighbour_sliders(int u) const;
+  // The stream (stream_begin, stream_frame).
+  bool streaming_ = false;
+  int stream_frames_ = 0;
+  bool stream_previous_ = false;         // a frame solved before this one (the anchor)
+  Eigen::VectorXd stream_target_;        // 3K: this frame's target (eq. 3.17, or the actor's)
+  std::vector<unsigned char> stream_valid_;  // K
+  Eigen::VectorXd stream_sliders_;       // N: the last frame's sliders (the anchor and the warm start)
+  Eigen::VectorXd stream_measure_;       // N: this frame solved alone, its bounded solution
+  Eigen::Vector4d stream_head_ = Eigen::Vector4d(0, 0, 0, 1);
+  Eigen::Vector3d stream_axis_;
+  Eigen::MatrixXd stream_window_;        // N by kStreamWindow: the last frames' measurements y_t (T6), a ring
+  std::vector<double> stream_share_;     // kStreamWindow: their shares of valid points
+  int stream_window_count_ = 0, stream_window_next_ = 0, stream_since_fit_ = 0, stream_fits_ = 0;
+  Eigen::MatrixXd stream_hessian_sum_;   // N by N: over every measured frame of the stream (H_bar, T7)
+  int stream_hessian_frames_ = 0;
+  Eigen::MatrixXd stream_metric_;        // N by N: the filter's metric (T10), empty before the first fit
+  void stream_fit();
   std::string warnings_;
   int held_reported_ = 0;
 };

@@ -102,6 +102,19 @@ Eigen::MatrixXd DirectionalModel::metric() const {
   return basis * (s2 * process.cwiseInverse()).asDiagonal() * basis.transpose();
 }
 
+Eigen::MatrixXd DirectionalModel::filter_metric() const {
+  const double s2 = noise * noise;
+  const int n = static_cast<int>(process.size());
+  Eigen::VectorXd weight(n);
+  for (int k = 0; k < n; ++k) {
+    // (T10) The steady predicted variance of a local level, q the process and r the measurement variance.
+    const double q = process[k], r = 1.0 / info[k];
+    const double predicted = 0.5 * (q + std::sqrt(q * q + 4.0 * q * r));
+    weight[k] = s2 / predicted;
+  }
+  return basis * weight.asDiagonal() * basis.transpose();
+}
+
 double DirectionalModel::reach(int k) const { return std::sqrt(1.0 / (info[k] * process[k])); }
 
 DirectionalModel fit_directional_model(const Eigen::MatrixXd& measured, const std::vector<double>& share,

@@ -38,6 +38,17 @@
 //  - (T9) The same model as (T1): A = sigma^2 U diag(1 / q_k) U^T in place of W_s g I (FastSolver::
 //    set_temporal_metric), so sum_t E_t + sum_t (S_t - S_t-1)^T A (S_t - S_t-1) is the model's MAP, and the sweeps
 //    (T4) solve it within the boxes and the rig's non-linearity, starting from the smoother's curves.
+//
+// Live (Session::stream_frame): the same model, causal. A frame's estimate may use only the frames before it.
+//  - (T10) The forward filter: per direction, the local level's Kalman filter (T8) without the smoother. At a frame
+//    with every point the filter's predicted variance settles (Riccati) at P_k = (q_k + sqrt(q_k^2 + 4 q_k r_k)) / 2,
+//    r_k = 1 / info_k the measurement's variance; so the frame's update is the MAP of its data term against the
+//    previous estimate with the metric A_f = sigma^2 U diag(1 / P_k) U^T (P_k >= q_k: the filter trusts its past
+//    less than the smoother (T9) trusts both neighbours). Solved within the boxes and the rig's non-linearity as
+//    (T3)'s anchored solve: S_t = argmin E_t(S) + (S - S_t-1)^T A_f (S - S_t-1).
+//  - (T11) The model (T7-T8) is fitted on the stream's own past: the last kStreamWindow frames' measurements y_t
+//    (each frame is solved alone first, T6), refitted every kStreamRefit frames once kStreamMinFrames are in;
+//    before the first fit the global model's causal anchor (T3) runs, as the offline global model's first pass.
 #pragma once
 
 #include <Eigen/Core>
@@ -86,6 +97,13 @@ enum class TemporalModel {
 // held mouthCornerDown_L on its bound in more than 10% of the frames, as at 6 and 10; at 4 it follows the frames.
 constexpr double kMaxSmoothingFrames = 4.0;
 
+// (T11) The stream's window, its first fit and its refit period, in frames. 300 frames is 10 s at 30 fps (50 s at
+// the 6 frames/s Face Mesh tracks on this machine): long enough for the likelihood to see each direction move, short
+// enough to follow a change of actor or light.
+constexpr int kStreamWindow = 300;
+constexpr int kStreamMinFrames = 30;
+constexpr int kStreamRefit = 30;
+
 // The measured model of a take (T7-T8).
 struct DirectionalModel {
   Eigen::MatrixXd basis;    // N by N: U, one direction per column
@@ -97,6 +115,8 @@ struct DirectionalModel {
   Eigen::MatrixXd metric() const;
   // A direction's smoothing reach in frames, sqrt(1 / (info_k q_k)): how many frames its estimate averages.
   double reach(int k) const;
+  // (T10) The forward filter's metric at a frame with every point, sigma^2 U diag(1 / P_k) U^T.
+  Eigen::MatrixXd filter_metric() const;
 };
 
 // (T7-T8) The model from the first pass's measurements. measured: N by P (y_t, T6); share: P (rho_t, 0 for a frame

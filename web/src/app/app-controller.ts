@@ -16,7 +16,8 @@ import { focusKind, homeResetsView, setPointerOverView } from './key-focus';
 import type { RigViewer } from '../viewer/rig-viewer';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import type { SliderCurves } from '../export/slider-curves';
-import { headMotionOverrides } from './head-motion';
+import { headMotionNode, headMotionOverrides } from './head-motion';
+import { headLocalRotation } from '../export/head-node';
 
 /** Asked once a new rig or take has parsed, before it replaces the one on screen: false keeps what is open. */
 export type Approve = () => Promise<boolean>;
@@ -103,12 +104,28 @@ export class AppController {
   }
 
   /** What the head override was last set for: set again only when the frame, the curves, the toggle or the rig change. */
-  private headShown: { driver: SceneDriver; curves: SliderCurves | null; frame: number; on: boolean } | null = null;
+  private headShown: { driver: SceneDriver; curves: SliderCurves | null; frame: number; on: boolean; live?: Float64Array } | null = null;
+
+  /** Live mode's head rotation (x, y, z, w; live-controller.ts): shown in place of the curves' while set. */
+  private liveHead: Float64Array | null = null;
+
+  setLiveHead(head: Float64Array | null): void {
+    this.liveHead = head;
+    this.headShown = null;
+    this.viewer?.requestRender();
+  }
 
   /** The solved head rotation at the timeline's frame on the head node, or none (head-motion.ts), before each draw. */
   private followHead(): void {
     const driver = this.driver;
     if (!driver || !this.rig) return;
+    if (this.liveHead) {
+      if (this.headShown?.driver === driver && this.headShown.live === this.liveHead) return;
+      this.headShown = { driver, curves: null, frame: 0, on: true, live: this.liveHead };
+      const node = appStore.getState().showHeadMotion ? headMotionNode(this.rig.model) : null;
+      driver.setOverrides(node ? { [`#${this.rig.model.nodes[node.node].gltfIndex}`]: { rotation: headLocalRotation(this.rig.model, node.node, this.liveHead, 0) } } : null);
+      return;
+    }
     const curves = timelineStore.getState().curves;
     const on = appStore.getState().showHeadMotion;
     const frame = playbackClock.frame;

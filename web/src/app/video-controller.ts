@@ -5,6 +5,7 @@
 import { sha256Hex } from '../project/content-hash';
 import type { VideoReference } from '../project/project-document';
 import { videoStore, type ReferenceVideo } from '../store/video-store';
+import { readWebmFrameTable } from '../video/webm-frames';
 import { codecName, readVideoFrameTable } from '../video/mp4-frames';
 
 const VIDEO_FILE = /\.(mp4|m4v|webm|mov|mkv|ogv)$/i;
@@ -36,7 +37,8 @@ function probe(url: string, name: string): Promise<{ duration: number; width: nu
     };
     element.onerror = fail;
     element.onloadedmetadata = () => {
-      if (!(element.duration > 0) || !Number.isFinite(element.duration)) return reject(new Error(`${name}: the video has no duration the browser can read`));
+      // Infinity: a WebM MediaRecorder wrote (no duration in its header); its frame times give it (openVideoBytes).
+      if (!(element.duration > 0)) return reject(new Error(`${name}: the video has no duration the browser can read`));
       if (!element.videoWidth) return reject(new Error(`${name}: no picture (an audio-only file?)`));
       resolve({ duration: element.duration, width: element.videoWidth, height: element.videoHeight, element });
     };
@@ -78,7 +80,7 @@ export async function openVideoBytes(bytes: ArrayBuffer, name: string, type = ''
   const url = URL.createObjectURL(new Blob([bytes], { type: mime }));
   try {
     // The sample tables first: they name the codec when the browser cannot show the picture.
-    const table = readVideoFrameTable(bytes);
+    const table = readVideoFrameTable(bytes) ?? readWebmFrameTable(bytes);
     const [sha256, meta] = await Promise.all([
       sha256Hex(bytes),
       probe(url, name).catch((error: Error) => {
@@ -94,7 +96,10 @@ export async function openVideoBytes(bytes: ArrayBuffer, name: string, type = ''
     const fps = sync?.fps ?? named?.fps ?? table?.fps ?? (await measureFrameRate(meta.element)) ?? 30;
     meta.element.removeAttribute('src');
     meta.element.load();
-    const video: ReferenceVideo = { name, sha256, type: mime, bytes, url, duration: meta.duration, width: meta.width, height: meta.height, frameTable: table };
+    // A WebM from MediaRecorder (a live recording) says no duration (Infinity): its last frame's end is it.
+    if (!Number.isFinite(meta.duration) && !table?.times.length) throw new Error(`${name}: the video has no duration the browser can read`);
+    const duration = Number.isFinite(meta.duration) ? meta.duration : table!.times[table!.times.length - 1] + 1 / table!.fps;
+    const video: ReferenceVideo = { name, sha256, type: mime, bytes, url, duration, width: meta.width, height: meta.height, frameTable: table };
     videoStore.getState().setVideo(video, fps);
     if (sync?.offsetFrames !== undefined) videoStore.getState().setSync({ offsetFrames: sync.offsetFrames });
     if (named) {
@@ -102,7 +107,7 @@ export async function openVideoBytes(bytes: ArrayBuffer, name: string, type = ''
       videoStore.setState({ pending: null });
     }
     const how = sync?.fps ? '' : named ? ', offset and rate from the project' : table ? `, ${table.times.length} frames` : ' (measured)';
-    videoStore.getState().setMessage({ kind: 'info', text: `${name}: ${meta.width}×${meta.height}, ${meta.duration.toFixed(2)} s, ${Number(fps.toFixed(3))} fps${how}` });
+    videoStore.getState().setMessage({ kind: 'info', text: `${name}: ${meta.width}×${meta.height}, ${duration.toFixed(2)} s, ${Number(fps.toFixed(3))} fps${how}` });
     return video;
   } catch (error) {
     URL.revokeObjectURL(url);

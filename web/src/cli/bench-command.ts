@@ -144,6 +144,7 @@ export async function benchCommand(args: string[]): Promise<number> {
       batch: { type: 'boolean' },
       bundle: { type: 'boolean' },
       tracked: { type: 'boolean' },
+      live: { type: 'boolean' },
     },
     strict: true,
   });
@@ -161,6 +162,12 @@ export async function benchCommand(args: string[]): Promise<number> {
   if (values.tracked) {
     const { benchTracked } = await import('./bench-tracked');
     process.stdout.write(`${JSON.stringify({ tracked468: await benchTracked(await loadGlissoirNode(), { native: !values['no-native'] }) }, null, 2)}\n`);
+    return 0;
+  }
+  // The live case alone (bench-live.ts: the streaming solve's time per frame, 468 points, facecap and Rocketbox).
+  if (values.live) {
+    const { benchLive } = await import('./bench-live');
+    process.stdout.write(`${JSON.stringify({ live468: await benchLive(await loadGlissoirNode()) }, null, 2)}\n`);
     return 0;
   }
   const frames = values.frames ? Number(values.frames) : BENCH_FRAMES;
@@ -375,6 +382,9 @@ export async function benchCommand(args: string[]): Promise<number> {
   // 468 tracked points onto facecap and Rocketbox (bench-tracked.ts), after the facecap case's native run.
   const { benchTracked } = await import('./bench-tracked');
   const tracked468 = await benchTracked(api, { native: !values['no-native'] });
+  // The same points streamed one frame at a time, as live mode solves them (bench-live.ts).
+  const { benchLive } = await import('./bench-live');
+  const live468 = await benchLive(api);
   const nativeFast = (native as { fast?: { framesPerSecond: number } } | null)?.fast;
   const nativeActor = (native as { actor?: { framesPerSecond: number } } | null)?.actor;
   const result = {
@@ -390,6 +400,7 @@ export async function benchCommand(args: string[]): Promise<number> {
     wasm,
     native,
     tracked468,
+    live468,
     ratios: {
       fastOverReferenceSpeed: round(fastFps / refFps, 4),
       fastOverReferenceSpeedAtEqualEnergy: equalEnergy.fastSpeedRatioAtEqualEnergy,

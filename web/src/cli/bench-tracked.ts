@@ -23,14 +23,14 @@ import { tilePoints, writeCase } from './bench-command';
 /** The length of issue 27's take (472 frames, 468 points): the fixture's 72 frames tiled back and forth. */
 export const TRACKED_FRAMES = 472;
 const FIXTURE = join(REPO_ROOT, 'web', 'src', 'tracking', 'fixtures', 'single_face.mediapipe.json');
-const RIGS = [
+export const RIGS = [
   { rig: 'facecap', file: 'facecap.glb', map: 'mediapipe468-facecap.map.json' },
   { rig: 'rocketbox', file: 'rocketbox_Female_Adult_01.glb', map: 'mediapipe468-rocketbox.map.json' },
 ] as const;
 
 const round = (v: number, digits = 6) => Number(v.toPrecision(digits));
 
-async function trackedCase(file: string, mapFile: string, frames: number) {
+export async function trackedCase(file: string, mapFile: string, frames: number) {
   const path = join(PUBLIC_RIGS, file);
   const sidecar = sidecarNameFor(path);
   const { rig } = await loadRig(readArrayBuffer(path), file, existsSync(sidecar) ? { name: file.replace(/\.glb$/, '.rig.json'), text: readFileSync(sidecar, 'utf8') } : undefined);

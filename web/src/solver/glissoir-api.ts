@@ -204,6 +204,23 @@ export interface SolveSummary {
   energyEvaluations: number;
 }
 
+/** One frame of a streaming solve (SolverSession.streamFrame, gl_session_stream_frame). */
+export interface StreamFrameResult {
+  /** The frame's sliders, rig space order. */
+  sliders: Float64Array;
+  /** The actor's head rotation relative to the neutral, x, y, z, w (as headRotations gives a take's). */
+  head: Float64Array;
+  /** No tracked point: the sliders held from the frame before. */
+  held: boolean;
+  /** Solved with the directional model's forward filter (core/temporal.h T10); false before its first fit. */
+  filtered: boolean;
+  energy: number;
+  rejectedPoints: number;
+  iterations: number;
+  /** The directional model's fits on the stream so far (T11). */
+  modelFits: number;
+}
+
 /** A data error reported by the solver; the message names the input (frame, point, slider, zone). */
 export class SolverError extends Error {
   constructor(
@@ -294,8 +311,49 @@ export class SolverSession {
   }
 
   dispose(): void {
+    if (this.stream) {
+      this.api.raw._free(this.stream.positions);
+      this.api.raw._free(this.stream.out);
+      this.stream = null;
+    }
     if (this.ptr) this.api.raw._gl_session_destroy(this.ptr);
     this.ptr = 0;
+  }
+
+  /** The heap blocks a stream's frames go through, allocated once by streamBegin (a frame allocates nothing). */
+  private stream: { positions: number; out: number } | null = null;
+
+  /**
+   * Starts a streaming solve (core/session.h stream_begin) after the neutral, the identity and the solve settings were
+   * set on the performance (the actor's neutral capture): streamFrame then solves one frame at a time, causally.
+   */
+  streamBegin(): void {
+    this.check(this.api.raw._gl_session_stream_begin(this.ptr));
+    if (!this.stream) {
+      const raw = this.api.raw;
+      this.stream = { positions: raw._malloc(Math.max(4, 12 * this.points)), out: raw._malloc(8 * (this.sliders + 10)) };
+    }
+  }
+
+  /** One new frame (3K positions in the performance's space, NaN = missing): its sliders and head rotation. */
+  streamFrame(positions: Float32Array): StreamFrameResult {
+    const raw = this.api.raw;
+    if (!this.stream) throw new SolverError(4, 'stream: call streamBegin first');
+    if (positions.length !== 3 * this.points) throw new SolverError(5, `stream: ${positions.length / 3} points in the frame, the rig space has ${this.points}`);
+    raw.HEAPF32.set(positions, this.stream.positions / 4);
+    this.check(raw._gl_session_stream_frame(this.ptr, this.stream.positions, this.stream.out));
+    const n = this.sliders;
+    const out = raw.HEAPF64.subarray(this.stream.out / 8, this.stream.out / 8 + n + 10);
+    return {
+      sliders: out.slice(0, n),
+      head: out.slice(n, n + 4),
+      held: out[n + 4] === 1,
+      filtered: out[n + 5] === 1,
+      energy: out[n + 6],
+      rejectedPoints: out[n + 7],
+      iterations: out[n + 8],
+      modelFits: out[n + 9],
+    };
   }
 
   private check(code: number): void {

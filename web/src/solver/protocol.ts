@@ -4,7 +4,8 @@
 // request's id stops it (the response then says cancelled: true and holds the frames solved so far).
 // Typed arrays in payloads are transferred, not copied (see transferablesOf).
 import type { RigSpace } from '../domain/rig-space';
-import type { CorrectionMode, IdentityReport, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, TeachMode, TeachReport } from './glissoir-api';
+import type { LiveBeginResult, LivePoints } from './live-solve';
+import type { CorrectionMode, IdentityReport, StreamFrameResult, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, TeachMode, TeachReport } from './glissoir-api';
 
 export interface SolverInfo {
   version: string;
@@ -116,6 +117,11 @@ export interface SolverRequests {
   /** To the helper worker: teach with the same keys, then re-solve only `part` (solver-service.ts ResolveHelper). */
   teachPart: { request: { mode: TeachMode; part: { first: number; count: number }; chunkFrames: number }; response: TeachPartResponse };
   setCorrectionOptions: { request: { mode: CorrectionMode; threshold: number; widthFrames: number; radiusScale: number }; response: CurvesPayload };
+  /** Live (live-solve.ts): a session of its own, apart from the take's, set up on the capture, then streamed. */
+  liveBegin: { request: { space: RigSpace; points: LivePoints; neutral: boolean }; response: LiveBeginResult };
+  /** One camera frame's points (3K, solver order): its sliders, head rotation and the solve's time in the worker. */
+  liveFrame: { request: { positions: Float32Array }; response: StreamFrameResult & { solveMilliseconds: number } };
+  liveEnd: { request: Record<string, never>; response: { frames: number } };
 }
 
 export type SolverRequestType = keyof SolverRequests;

@@ -2,6 +2,7 @@
 // solver.worker.ts is only the message shell around it. One session per service.
 import { SOLVE_DEFAULTS, type GlissoirApi, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolverSession } from './glissoir-api';
 import { prepareIdentity } from './solve-take';
+import { beginLiveSolve, liveFrame } from './live-solve';
 import { fastSolveSteps, resolveParts, resolveSteps, runFastSolveStep, type FramePart } from './fast-solve-steps';
 import type { CurvesPayload, SolverRequests, SolverRequestType, TeachPartResponse, TeachResponse } from './protocol';
 
@@ -54,6 +55,8 @@ export class SolverService {
 
   private helper: ResolveHelper | null = null;
   private helperEnabled = true;
+  /** The live solve's own session (liveBegin), apart from the take's: live mode never touches the take's solve. */
+  private live: { session: SolverSession; frames: number } | null = null;
 
   constructor(private readonly api: GlissoirApi) {}
 
@@ -266,6 +269,33 @@ export class SolverService {
       this.need().clearCorrections();
       return this.curvesPayload(since);
     },
+    liveBegin: ({ space, points, neutral }) => {
+      this.live?.session.dispose();
+      this.live = null;
+      const session = this.api.createSession();
+      try {
+        session.setRigSpace(space);
+        const result = beginLiveSolve(session, space, points, neutral);
+        this.live = { session, frames: 0 };
+        return result;
+      } catch (error) {
+        session.dispose();
+        throw error;
+      }
+    },
+    liveFrame: ({ positions }) => {
+      if (!this.live) throw new Error('live: the live solve has not begun (capture first)');
+      const since = performance.now();
+      const result = liveFrame(this.live.session, positions);
+      this.live.frames++;
+      return { ...result, solveMilliseconds: performance.now() - since };
+    },
+    liveEnd: () => {
+      const frames = this.live?.frames ?? 0;
+      this.live?.session.dispose();
+      this.live = null;
+      return { frames };
+    },
     setCorrectionOptions: ({ mode, threshold, widthFrames, radiusScale }) => {
       const since = performance.now();
       this.need().setCorrectionMode(mode);
@@ -289,6 +319,8 @@ export class SolverService {
   dispose(): void {
     this.session?.dispose();
     this.session = null;
+    this.live?.session.dispose();
+    this.live = null;
   }
 }
 

@@ -17,6 +17,9 @@ import { flushVideoAutosave } from '../app/video-autosave';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { trackingStore } from '../store/tracking-store';
 import { trackRenderedTake, type RenderedTakeRequest } from '../app/rendered-take-controller';
+import { liveController } from '../app/live-controller';
+import { liveStore } from '../store/live-store';
+import { videoStore } from '../store/video-store';
 
 export function installTestHook(controller: AppController): void {
   const hook = {
@@ -144,6 +147,38 @@ export function installTestHook(controller: AppController): void {
      * (app/rendered-take-controller.ts): the chain's truth case, e2e/video-truth.spec.ts.
      */
     trackRenderedTake: (request: RenderedTakeRequest) => trackRenderedTake(request),
+    /** The reference video's bytes (base64), name and frame times, for a spec that checks them with ffprobe. */
+    referenceVideo: () => {
+      const v = videoStore.getState().video;
+      if (!v) return null;
+      const bytes = new Uint8Array(v.bytes);
+      let binary = '';
+      for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+      return { name: v.name, duration: v.duration, frameTimes: v.frameTable ? Array.from(v.frameTable.times) : null, fps: videoStore.getState().fps, offsetFrames: videoStore.getState().offsetFrames, base64: btoa(binary) };
+    },
+    /** Live mode: its phase, figures and message, and each live frame solved (capture time, when drawn, sliders by
+     * name for `sliders`, or all). */
+    live: (sliders?: string[]) => {
+      const s = liveStore.getState();
+      const names = liveController.sliderNames;
+      const pick = (sliders ?? names).map((n) => names.indexOf(n));
+      return {
+        phase: s.phase,
+        message: s.message?.text ?? null,
+        figures: s.figures,
+        identity: s.identity,
+        recording: s.recording,
+        interrupted: s.interrupted.map((r) => ({ name: r.name, frames: r.frames })),
+        frames: liveController.history.map((f) => ({
+          index: f.index,
+          recorded: f.recorded,
+          captureTime: f.captureTime,
+          drawnAt: f.drawnAt,
+          filtered: f.filtered,
+          sliders: Object.fromEntries(pick.map((j, i) => [(sliders ?? names)[i], j >= 0 ? f.sliders[j] : NaN])),
+        })),
+      };
+    },
     /** The rig's sliders as the slider panel has them (range and rest), for building curves to render. */
     sliderInfo: () => slidersStore.getState().sliders.map((s) => ({ name: s.name, zone: s.zone, min: s.min, max: s.max, rest: s.rest })),
     sliderNames: () => slidersStore.getState().sliders.map((s) => s.name),

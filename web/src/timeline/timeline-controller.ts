@@ -41,7 +41,7 @@ export function startTimeline(): void {
   });
   // A slider moved by the artist joins the unkeyed pose at once (its cue shows before the next frame step).
   slidersStore.subscribe((state, previous) => {
-    if (state.values !== previous.values) driver?.notePose();
+    if (state.values !== previous.values && !liveHeld) driver?.notePose();
   });
   // A frame chosen elsewhere (the point cloud's own scrubber) moves the playhead.
   performanceStore.subscribe((state, previous) => {
@@ -92,6 +92,24 @@ export function setKeyAtCurrentFrame(): boolean {
   // The pose is the key's now: the next frame shows the curves.
   driver?.dropPose();
   return true;
+}
+
+let liveHeld: Float64Array | null = null;
+
+/**
+ * Live mode drives the sliders from the camera (app/live-controller.ts): while it does, playback pauses and the
+ * values it writes are not the artist's pose; when it ends, the sliders go back to what they were before, so an
+ * unkeyed pose the artist had is still there, and nothing on the timeline changed.
+ */
+export function holdTimelineForLive(on: boolean): void {
+  if (on && !liveHeld) {
+    playbackClock.pause();
+    liveHeld = Float64Array.from(slidersStore.getState().values);
+  } else if (!on && liveHeld) {
+    const before = liveHeld;
+    liveHeld = null;
+    if (before.length === slidersStore.getState().sliders.length) slidersStore.getState().setValues(before);
+  }
 }
 
 /** Re-applies the curves at the current frame to the rig, discarding the unkeyed pose. */

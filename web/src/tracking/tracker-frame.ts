@@ -63,10 +63,11 @@ function meshPositions(buffer: Float32Array): Float32Array | null {
   return out;
 }
 
-async function track(request: TrackRequest, post: Post): Promise<void> {
+/** Face Mesh from `mediapipe/` beside the page, with the settings every run uses (a video, frames, live). */
+async function createFaceMesh(): Promise<{ faceMesh: FaceMeshInstance; latest: () => FaceMeshResults | null; clear: () => void }> {
   const served = new Set<string>(FACE_MESH_FILES);
   const urlOf = (file: string) => new URL(`${FACE_MESH_DIR}${file}`, document.baseURI).href;
-  await loadScript(urlOf('face_mesh.js'));
+  if (typeof FaceMesh === 'undefined') await loadScript(urlOf('face_mesh.js'));
   const faceMesh = new FaceMesh({
     locateFile: (file) => {
       if (!served.has(file)) throw new Error(`Face Mesh asked for ${file}, which the app does not serve`);
@@ -79,6 +80,19 @@ async function track(request: TrackRequest, post: Post): Promise<void> {
   faceMesh.onResults((results) => {
     latest = results;
   });
+  return { faceMesh, latest: () => latest, clear: () => (latest = null) };
+}
+
+/** The face geometry of Face Mesh's last results: the mesh's positions and its pose, or nulls without a face. */
+function geometryOf(results: FaceMeshResults | null): { mesh: Float32Array | null; pose: Float32Array | null } {
+  const geometry = results?.multiFaceGeometry?.[0];
+  const mesh = geometry ? meshPositions(geometry.getMesh().getVertexBufferList()) : null;
+  const pose = geometry && mesh ? Float32Array.from(geometry.getPoseTransformMatrix().getPackedDataList()) : null;
+  return pose && pose.length === 16 ? { mesh, pose } : { mesh: null, pose: null };
+}
+
+async function track(request: TrackRequest, post: Post): Promise<void> {
+  const { faceMesh, latest, clear } = await createFaceMesh();
   const start = performance.now();
   await faceMesh.initialize();
   const source = request.source;
@@ -126,16 +140,61 @@ async function track(request: TrackRequest, post: Post): Promise<void> {
       return;
     }
     await show(index);
-    latest = null;
+    clear();
     await faceMesh.send({ image }); // the results callback has run when send resolves
-    const geometry = (latest as FaceMeshResults | null)?.multiFaceGeometry?.[0];
-    const mesh = geometry ? meshPositions(geometry.getMesh().getVertexBufferList()) : null;
-    const pose = geometry && mesh ? Float32Array.from(geometry.getPoseTransformMatrix().getPackedDataList()) : null;
-    post({ type: 'frame', index, mesh, pose: pose && pose.length === 16 ? pose : null }, mesh && pose ? [mesh.buffer, pose.buffer] : []);
+    const { mesh, pose } = geometryOf(latest());
+    post({ type: 'frame', index, mesh, pose }, mesh && pose ? [mesh.buffer, pose.buffer] : []);
   }
   post({ type: 'done', frames: total, milliseconds: performance.now() - trackStart });
   await faceMesh.close();
 }
+
+/** Live: Face Mesh loaded once, then each posted camera frame drawn on a canvas and tracked, in order. */
+class LiveRun {
+  private ready: Promise<Awaited<ReturnType<typeof createFaceMesh>>>;
+  private canvas = document.createElement('canvas');
+  private chain: Promise<void> = Promise.resolve();
+  private stopped = false;
+
+  constructor(private readonly post: Post) {
+    const start = performance.now();
+    this.ready = createFaceMesh().then(async (mesh) => {
+      await mesh.faceMesh.initialize();
+      post({ type: 'live-ready', milliseconds: performance.now() - start });
+      return mesh;
+    });
+    this.ready.catch((error: unknown) => post({ type: 'error', message: error instanceof Error ? error.message : String(error) }));
+  }
+
+  frame(index: number, bitmap: ImageBitmap): void {
+    this.chain = this.chain.then(async () => {
+      if (this.stopped) return bitmap.close();
+      const { faceMesh, latest, clear } = await this.ready;
+      const started = performance.now();
+      if (this.canvas.width !== bitmap.width || this.canvas.height !== bitmap.height) {
+        this.canvas.width = bitmap.width;
+        this.canvas.height = bitmap.height;
+      }
+      const context = this.canvas.getContext('2d');
+      if (!context) throw new Error('no 2D canvas to draw the camera frames on');
+      context.drawImage(bitmap, 0, 0);
+      bitmap.close();
+      clear();
+      await faceMesh.send({ image: this.canvas });
+      const { mesh, pose } = geometryOf(latest());
+      this.post(
+        { type: 'live-frame', index, mesh, pose, width: this.canvas.width, height: this.canvas.height, trackMilliseconds: performance.now() - started },
+        mesh && pose ? [mesh.buffer, pose.buffer] : [],
+      );
+    }).catch((error: unknown) => this.post({ type: 'error', message: error instanceof Error ? error.message : String(error) }));
+  }
+
+  stop(): void {
+    this.stopped = true;
+    void this.ready.then(({ faceMesh }) => faceMesh.close()).catch(() => {});
+  }
+}
+let live: LiveRun | null = null;
 
 /** One run at a time; its failure is posted as an error message, never thrown at the driver. */
 function run(request: TrackRequest, post: Post): Promise<void> {
@@ -163,6 +222,14 @@ if (window.parent !== window) {
     const message = event.data;
     if (message?.type === 'cancel') cancelled = true;
     else if (message?.type === 'track') void run(message, toParent);
+    else if (message?.type === 'live-start') live ??= new LiveRun(toParent);
+    else if (message?.type === 'live-frame') {
+      if (live) live.frame(message.index, message.frame);
+      else message.frame.close();
+    } else if (message?.type === 'live-stop') {
+      live?.stop();
+      live = null;
+    }
   });
   toParent({ type: 'ready' });
 }

@@ -38,7 +38,22 @@ export interface TrackRequest {
   source: TrackSource;
 }
 
-export type ToTracker = TrackRequest | { type: 'cancel' };
+/** Live (live-tracker.ts): Face Mesh loaded once, then one camera frame at a time, each answered before the next is
+ * sent (the host drops the frames that come meanwhile, so the latency stays one frame's tracking). */
+export type ToLiveTracker = { type: 'live-start' } | { type: 'live-frame'; index: number; frame: ImageBitmap } | { type: 'live-stop' };
+
+export type ToTracker = TrackRequest | { type: 'cancel' } | ToLiveTracker;
+
+/** A live frame tracked: as a TrackedFrame, with the time Face Mesh took on it. */
+export interface LiveTrackedFrame {
+  type: 'live-frame';
+  index: number;
+  mesh: Float32Array | null;
+  pose: Float32Array | null;
+  width: number;
+  height: number;
+  trackMilliseconds: number;
+}
 
 export interface TrackedFrame {
   type: 'frame';
@@ -60,4 +75,6 @@ export type FromTracker =
   | TrackedFrame
   | { type: 'done'; frames: number; milliseconds: number }
   | { type: 'cancelled'; frames: number }
-  | { type: 'error'; message: string };
+  | { type: 'error'; message: string }
+  | { type: 'live-ready'; milliseconds: number }
+  | LiveTrackedFrame;

@@ -24,17 +24,20 @@ import { videoStore } from '../store/video-store';
 import { TimelineStrip } from './TimelineStrip';
 import { Splitter } from './Splitter';
 import { layoutStore } from '../store/layout-store';
+import { liveStore } from '../store/live-store';
+import { LiveButton, LivePanel, LiveStage } from './LivePanel';
 
 /** The rig, and the reference video beside it (split) or over it (overlay). */
 function Stage() {
-  const layout = useStore(videoStore, (s) => (s.video ? s.layout : 'none'));
+  const live = useStore(liveStore, (s) => s.stream !== null);
+  const layout = useStore(videoStore, (s) => (live ? 'split' : s.video ? s.layout : 'none'));
   return (
     <div className={`stage stage-${layout}`} data-testid="stage">
       <NoticeBar />
       <ViewerErrorBoundary>
         <ViewerPanel />
       </ViewerErrorBoundary>
-      <VideoStage />
+      {live ? <LiveStage /> : <VideoStage />}
     </div>
   );
 }
@@ -49,11 +52,13 @@ export function App() {
         <RigPicker />
         <PerformancePicker />
         <HistoryButtons />
+        <LiveButton />
       </header>
       <main className="workspace">
         <Stage />
         <Splitter size="sideWidth" orientation="vertical" grow={-1} label="side panel width" />
         <aside className="side-panel">
+          <LivePanel />
           <WorkflowBar />
           {/* In the order of the work: what each file opens, the project, the rig, binding the points, solving, correcting (the keys and the
               sliders that pose them), exporting. */}

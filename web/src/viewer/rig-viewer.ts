@@ -27,6 +27,7 @@ export class RigViewer {
   private rig: THREE.Object3D | null = null;
   private face = new THREE.Box3();
   private readonly beforeRender = new Set<() => boolean | void>();
+  private readonly afterRender = new Set<(drawnAt: number) => void>();
   private renderRequested = true;
   /** Frames actually drawn since the viewer was made (idle animation frames that draw nothing are not counted). */
   renderedFrames = 0;
@@ -183,6 +184,13 @@ export class RigViewer {
     return () => this.beforeRender.delete(callback);
   }
 
+  /** Runs a callback after each frame drawn, with the time it was drawn (live mode's latency: camera frame → rig
+   * drawn). Returns a remover. */
+  onAfterRender(callback: (drawnAt: number) => void): () => void {
+    this.afterRender.add(callback);
+    return () => this.afterRender.delete(callback);
+  }
+
   /** The face box projected to canvas pixels (CSS pixels, origin top-left), for tests and overlays. */
   faceScreenRect(): ScreenRect {
     const canvas = this.renderer.domElement;
@@ -239,6 +247,10 @@ export class RigViewer {
     this.renderRequested = false;
     this.renderer.render(this.scene, this.camera);
     this.renderedFrames++;
+    if (this.afterRender.size) {
+      const drawnAt = performance.now();
+      for (const callback of this.afterRender) callback(drawnAt);
+    }
   }
 
   dispose(): void {

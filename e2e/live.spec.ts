@@ -1,0 +1,182 @@
+// Live mode for real (issue 29 items 1-3), in the 'live-camera' project (playwright.config.ts): Chromium's fake camera
+// plays a stretch of the Pexels clip made into a .y4m by ffmpeg (e2e/live-camera.setup.ts). Face Mesh tracks each
+// camera frame in the tracker document, the worker solves each as it arrives, and the rig moves; a recording opens
+// as a take with its video, frame for frame, and its offline solve is what the live solve followed; a reload
+// mid-recording keeps it; a refused camera is said, with the way back.
+import { spawnSync } from 'node:child_process';
+import { mkdirSync, writeFileSync } from 'node:fs';
+import { expect, test, type Page, callHook, watchConsole } from './support';
+
+interface LiveHook {
+  phase: string;
+  message: string | null;
+  identity: string | null;
+  figures: { trackFps: number; latencyMs: number; latencyMedianMs: number; trackMs: number; solveMs: number; framesTracked: number; framesSolved: number; framesWithoutFace: number; filtered: boolean };
+  recording: { state: string; frames: number; seconds: number };
+  interrupted: { name: string; frames: number }[];
+  frames: { index: number; recorded: number; captureTime: number; drawnAt: number | null; filtered: boolean; sliders: Record<string, number> }[];
+}
+const SLIDERS = ['jawOpen', 'eyeBlink_L', 'eyeBlink_R'];
+const live = (page: Page) => callHook(page, null, (g: { live(s: string[]): LiveHook }, s: string[]) => g.live(s), SLIDERS);
+
+function correlation(a: number[], b: number[]): number {
+  const n = a.length;
+  const ma = a.reduce((s, v) => s + v, 0) / n;
+  const mb = b.reduce((s, v) => s + v, 0) / n;
+  let ab = 0, aa = 0, bb = 0;
+  for (let i = 0; i < n; i++) {
+    ab += (a[i] - ma) * (b[i] - mb);
+    aa += (a[i] - ma) ** 2;
+    bb += (b[i] - mb) ** 2;
+  }
+  return ab / Math.sqrt(aa * bb);
+}
+
+/** Waits for the recording to open as a take, answering yes if the app asks before replacing the take on screen. */
+async function takeOpened(page: Page): Promise<void> {
+  await expect.poll(async () => {
+    const confirm = page.getByTestId('confirm-yes');
+    if (await confirm.isVisible().catch(() => false)) await confirm.click();
+    return (await live(page)).message ?? '';
+  }, { timeout: 60_000, intervals: [250] }).toContain('opened as a take with its video, frame for frame');
+}
+
+async function startLive(page: Page): Promise<void> {
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 60_000 });
+  await expect(page.getByTestId('live-toggle')).toBeEnabled();
+  await page.getByTestId('live-toggle').click();
+  await expect(page.getByTestId('live-panel')).toHaveAttribute('data-phase', 'live', { timeout: 120_000 });
+}
+
+test.describe('with the camera allowed', () => {
+  test.use({ permissions: ['camera'] });
+
+  test('the live rig follows the clip; a recording opens as a take in sync with its video, and its offline solve agrees', async ({ page }) => {
+    test.setTimeout(300_000);
+    const errors = watchConsole(page);
+    await startLive(page);
+    await expect.poll(async () => (await live(page)).figures.framesSolved, { timeout: 60_000 }).toBeGreaterThan(5);
+    // The points over the camera picture, the rig moved by the solve.
+    await expect.poll(async () => Number(await page.getByTestId('live-points').getAttribute('data-points')), { timeout: 30_000 }).toBeGreaterThan(400);
+    mkdirSync('test-results/screenshots', { recursive: true });
+    await page.screenshot({ path: 'test-results/screenshots/live.png' });
+
+    // Capture neutral: the next second's frames become the identity the live solve uses.
+    await page.getByTestId('live-capture-neutral').click();
+    await expect.poll(async () => (await live(page)).identity, { timeout: 60_000 }).toBe('neutral');
+
+    // R records one loop of the clip, R stops: the take and its video open.
+    await page.locator('body').click({ position: { x: 5, y: 5 } });
+    await page.keyboard.press('r');
+    await expect.poll(async () => (await live(page)).recording.state, { timeout: 10_000 }).toBe('recording');
+    await expect.poll(async () => (await live(page)).recording.seconds, { timeout: 120_000, intervals: [500] }).toBeGreaterThan(11.5);
+    await page.keyboard.press('r');
+    await takeOpened(page);
+    const state = await live(page);
+    const figures = state.figures;
+    console.log(
+      `live on the fake camera (software WebGL): tracking ${figures.trackFps.toFixed(1)} frames/s (${figures.trackMs.toFixed(0)} ms a frame), ` +
+        `latency camera → rig drawn median ${figures.latencyMedianMs.toFixed(0)} ms, solve ${figures.solveMs.toFixed(2)} ms a frame, ${figures.framesSolved} solved, ${figures.framesWithoutFace} without a face`,
+    );
+    expect(figures.filtered).toBe(true);
+    expect(figures.latencyMedianMs).toBeGreaterThan(0);
+    const tracked = await callHook(page, null, (g: { tracking(): { take: { frames: number; points: number; camera: object | null; source: string } | null } }) => g.tracking());
+    expect(tracked.take).toMatchObject({ points: 468 });
+    const frames = tracked.take!.frames;
+    expect(frames).toBeGreaterThan(20);
+
+    // The video, read by ffmpeg's own parser: as many frames as the take, at the frame times the app locked it by.
+    const video = (await callHook(page, null, (g: { referenceVideo(): { name: string; frameTimes: number[] | null; fps: number; offsetFrames: number; base64: string } | null }) => g.referenceVideo()))!;
+    expect(video.name).toMatch(/^live-.*\.webm$/);
+    expect(video.frameTimes).toHaveLength(frames);
+    expect(video.offsetFrames).toBe(0);
+    mkdirSync('test-results/live', { recursive: true });
+    writeFileSync(`test-results/live/${video.name}`, Buffer.from(video.base64, 'base64'));
+    const probe = spawnSync('ffprobe', ['-v', 'error', '-select_streams', 'v:0', '-show_entries', 'frame=pts_time', '-of', 'csv=p=0', `test-results/live/${video.name}`], { encoding: 'utf8' });
+    expect(probe.status, probe.stderr).toBe(0);
+    const ffTimes = probe.stdout.trim().split('\n').map(Number);
+    expect(ffTimes).toHaveLength(frames);
+    ffTimes.forEach((t, i) => expect(Math.abs(t - ffTimes[0] - video.frameTimes![i])).toBeLessThan(0.0015));
+
+    // In sync: take frame f shows the video's frame f.
+    for (const frame of [0, Math.floor(frames / 2), frames - 1]) {
+      await callHook(page, 'timeline', (t: { seek(f: number): void }, f: number) => t.seek(f), frame);
+      await expect.poll(async () => {
+        const v = await callHook(page, null, (g: { video(): { presented: { takeFrame: number; mediaTime: number | null } | null; seeking: boolean } | null }) => g.video());
+        return v && !v.seeking && v.presented?.takeFrame === frame && v.presented.mediaTime !== null ? Math.abs(v.presented.mediaTime - video.frameTimes![frame]) < 0.002 : null;
+      }, { timeout: 20_000 }).toBe(true);
+    }
+
+    // The full offline solve of the recording, against what the live solve showed on the same frames.
+    await page.getByTestId('solve-start').click();
+    await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 300_000 });
+    const names = await callHook(page, 'timeline', (t: { sliderNames(): string[] }) => t.sliderNames());
+    const values = await callHook(page, 'timeline', (t: { curvesSnapshot(): number[] }) => t.curvesSnapshot());
+    const n = names.length;
+    const liveFrames = state.frames.filter((f) => f.recorded >= 0 && f.recorded < frames);
+    expect(liveFrames.length).toBeGreaterThan(frames * 0.8);
+    const report: Record<string, { r: number; liveMean: number; offlineMean: number; offlineStd: number }> = {};
+    for (const slider of SLIDERS) {
+      const j = names.indexOf(slider);
+      const a = liveFrames.map((f) => f.sliders[slider]);
+      const b = liveFrames.map((f) => values[f.recorded * n + j]);
+      const mean = b.reduce((s, v) => s + v, 0) / b.length;
+      report[slider] = { r: correlation(a, b), liveMean: a.reduce((s, v) => s + v, 0) / a.length, offlineMean: mean, offlineStd: Math.sqrt(b.reduce((s, v) => s + (v - mean) ** 2, 0) / b.length) };
+    }
+    console.log(`live against the offline solve of the recording (${liveFrames.length} frames): ${JSON.stringify(report)}`);
+    writeFileSync('test-results/live/figures.json', JSON.stringify({ figures, frames, liveFrames: liveFrames.length, report }, null, 1));
+    // The clip moves the jaw (her laugh) and the lids (shut, then open): both followed live.
+    expect(report.jawOpen.offlineStd).toBeGreaterThan(0.03);
+    expect(report.jawOpen.r).toBeGreaterThan(0.8);
+    expect(report.eyeBlink_L.offlineStd).toBeGreaterThan(0.05);
+    expect(report.eyeBlink_L.r).toBeGreaterThan(0.8);
+    await page.screenshot({ path: 'test-results/screenshots/live-recorded.png' });
+    await page.getByTestId('live-toggle').click();
+    await expect(page.getByTestId('live-stage')).toHaveCount(0);
+    expect(errors).toEqual([]);
+  });
+
+  test('a reload mid-recording keeps what was recorded: it opens as a take on the next load', async ({ page }) => {
+    test.setTimeout(300_000);
+    await startLive(page);
+    await page.getByTestId('live-record').click();
+    // Past two of the video's one-second chunks and a few frames' points in IndexedDB.
+    await expect.poll(async () => (await live(page)).recording.seconds, { timeout: 60_000, intervals: [500] }).toBeGreaterThan(3);
+    const before = (await live(page)).recording.frames;
+    await page.reload();
+    await expect(page.getByTestId('live-interrupted')).toBeVisible({ timeout: 60_000 });
+    const kept = (await live(page)).interrupted;
+    expect(kept).toHaveLength(1);
+    expect(kept[0].frames).toBeGreaterThan(4);
+    expect(kept[0].frames).toBeLessThanOrEqual(before + 5);
+    await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 60_000 });
+    await page.getByTestId('live-restore').click();
+    await takeOpened(page);
+    const take = await callHook(page, null, (g: { tracking(): { take: { frames: number; faceless: number[] } | null } }) => g.tracking());
+    const video = (await callHook(page, null, (g: { referenceVideo(): { frameTimes: number[] | null } | null }) => g.referenceVideo()))!;
+    console.log(`a reload after ${before} recorded frames: ${kept[0].frames} frames' points kept, the take ${take.take?.frames} frames (${take.take?.faceless.length} without points)`);
+    expect(take.take!.frames).toBe(video.frameTimes!.length);
+    expect(take.take!.frames).toBeGreaterThan(2);
+    await expect(page.getByTestId('live-interrupted')).toHaveCount(0);
+  });
+});
+
+test('a refused camera permission is said, with the way back to the workspace', async ({ browser }) => {
+  const context = await browser.newContext(); // no camera permission granted: the browser refuses it
+  const page = await context.newPage();
+  try {
+    await page.goto('/');
+    await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 60_000 });
+    await page.getByTestId('live-toggle').click();
+    await expect(page.getByTestId('live-message')).toContainText('Camera permission was refused', { timeout: 30_000 });
+    await expect(page.getByTestId('live-message')).toContainText('Your take, curves and keys are as they were');
+    await page.screenshot({ path: 'test-results/screenshots/live-refused.png' });
+    await page.getByTestId('live-back').click();
+    await expect(page.getByTestId('live-panel')).toHaveCount(0);
+    await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+    await expect(page.getByTestId('live-toggle')).toHaveText('Live camera');
+  } finally {
+    await context.close();
+  }
+});

@@ -1,0 +1,46 @@
+// A live recording as a take (issue 29 item 2): the recording's video holds exactly the frames the tracker saw (the
+// recorder draws each tracked camera frame into the video, app/live-recorder.ts), so take frame i is video frame i,
+// locked through the video's frame times (video/webm-frames.ts, video-sync.ts). The tracked frames are matched to the
+// video's frames by index, or, when the counts differ (the encoder dropped a frame, a crash cut the file), by time.
+// Framework-free.
+import type { RecordedFrame } from '../project/recording-db';
+import type { VideoFrameTable } from '../video/mp4-frames';
+import { missingRanges, trackedTakeJson } from './tracked-take';
+
+export interface RecordingTake {
+  json: string;
+  frames: number;
+  fps: number;
+  missing: [number, number][];
+  /** How the points were matched to the video's frames. */
+  matched: 'index' | 'time';
+}
+
+export function recordingTake(name: string, width: number, height: number, table: VideoFrameTable, recorded: RecordedFrame[]): RecordingTake {
+  const n = table.times.length;
+  const meshes: (Float32Array | null)[] = new Array(n).fill(null);
+  const poses: (Float32Array | null)[] = new Array(n).fill(null);
+  const sorted = [...recorded].sort((a, b) => a.index - b.index);
+  const byIndex = sorted.length === n && sorted.every((f, i) => f.index === i);
+  if (byIndex) {
+    sorted.forEach((f, i) => {
+      meshes[i] = f.mesh;
+      poses[i] = f.pose;
+    });
+  } else if (sorted.length > 0) {
+    // Nearest in time, within half the frame interval around it.
+    const t0 = sorted[0].time;
+    let k = 0;
+    for (let j = 0; j < n; j++) {
+      const tau = table.times[j] - table.times[0];
+      while (k + 1 < sorted.length && Math.abs(sorted[k + 1].time - t0 - tau) <= Math.abs(sorted[k].time - t0 - tau)) k++;
+      const gap = Math.min(j > 0 ? table.times[j] - table.times[j - 1] : Infinity, j + 1 < n ? table.times[j + 1] - table.times[j] : Infinity);
+      if (Math.abs(sorted[k].time - t0 - tau) <= 0.5 * (Number.isFinite(gap) ? gap : 1 / table.fps)) {
+        meshes[j] = sorted[k].mesh;
+        poses[j] = sorted[k].pose;
+      }
+    }
+  }
+  const json = trackedTakeJson({ name, width, height, fps: table.fps, frameTimes: table.times, meshes, poses });
+  return { json, frames: n, fps: table.fps, missing: missingRanges(meshes), matched: byIndex ? 'index' : 'time' };
+}
