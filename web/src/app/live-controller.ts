@@ -258,12 +258,11 @@ class LiveController {
       this.inputs = { space: inputs.space, indices: meshIndices(inputs.pointNames), sliderIndex };
       this.sliderNames = inputs.space.sliderNames;
       this.begun = true;
-      const noise = result.identity ? ` (tracking noise ${(result.identity.jitter * 1000).toFixed(2)} mm)` : '';
       liveStore.getState().set({
         phase: 'live',
         capture: null,
         identity: neutral ? 'neutral' : 'first-frames',
-        message: { kind: 'info', text: neutral ? `neutral captured from ${frames.length} frames${noise}: the live solve uses this face` : `live: the identity from the first ${frames.length} frames${noise}; hold a neutral face and press Capture neutral for a better one` },
+        message: { kind: 'info', text: neutral ? `neutral captured from ${frames.length} frames: the live solve uses this face` : `live: the identity from the first ${frames.length} frames; hold a neutral face and press Capture neutral for a better one` },
       });
     } catch (error) {
       if (run === this.run) this.fail(run, error as Error);

@@ -4,7 +4,7 @@
 // Framework-free: the video panel attaches it to its element; the tests read what it last presented.
 import { playbackClock } from '../store/timeline-store';
 import { videoStore } from '../store/video-store';
-import { driftFrames, videoTimeAt, type VideoSync } from './video-sync';
+import { driftFrames, videoFrameAt, videoTimeAt, type VideoSync } from './video-sync';
 
 export interface PresentedFrame {
   /** The take frame the follower last put the video on. */
@@ -45,7 +45,15 @@ export class VideoFollower {
       // A picture from before the last seek (its callback can run after the seek began) is not the one asked for:
       // only a picture within a frame of the time asked counts (the tests then check it is exactly that frame).
       const s = this.sync();
-      const near = this.target !== null && s !== null && Math.abs(meta.mediaTime - this.target) <= 1 / s.videoFps;
+      // With the file's frame times, only a picture of the wanted frame's own interval counts (a live recording's
+      // frames are as far apart as the tracker was slow, and the decoder may show the one before on its way there).
+      const index = s?.frameTimes?.length && this.wanted !== null ? videoFrameAt(this.wanted, s) : null;
+      const times = s?.frameTimes;
+      const near =
+        this.target !== null && s !== null &&
+        (index !== null && times
+          ? meta.mediaTime >= times[index] - 1e-3 && (index + 1 >= times.length || meta.mediaTime < times[index + 1] - 1e-3)
+          : Math.abs(meta.mediaTime - this.target) <= 1 / s.videoFps);
       if (this.wanted !== null && (near || playbackClock.playing)) this.presented = { takeFrame: this.wanted, mediaTime: meta.mediaTime };
       this.onChange();
       if (typeof element.requestVideoFrameCallback === 'function') element.requestVideoFrameCallback(onPresented);
