@@ -6,6 +6,7 @@
 import { spawnSync } from 'node:child_process';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { expect, test, type Page, callHook, watchConsole } from './support';
+import { LIVE_CLIP } from './live-camera-file';
 
 interface LiveHook {
   phase: string;
@@ -66,11 +67,11 @@ test.describe('with the camera allowed', () => {
     await page.locator('body').click({ position: { x: 5, y: 5 } });
     await page.keyboard.press('r');
     await expect.poll(async () => (await live(page)).recording.state, { timeout: 10_000 }).toBe('recording');
-    // One loop of the clip at least (her shut eyes, open eyes and laugh), and 40 frames whatever this machine's
+    // One loop of the clip at least, and 40 frames whatever this machine's
     // tracking rate: the comparison below is frame by frame on the frames recorded, so the rate does not matter.
     await expect.poll(async () => {
       const r = (await live(page)).recording;
-      return r.seconds > 11.5 && r.frames >= 40;
+      return r.seconds > LIVE_CLIP.seconds && r.frames >= 40;
     }, { timeout: 240_000, intervals: [500] }).toBe(true);
     await page.keyboard.press('r');
     await takeOpened(page);
@@ -100,7 +101,7 @@ test.describe('with the camera allowed', () => {
     ffTimes.forEach((t, i) => expect(Math.abs(t - ffTimes[0] - video.frameTimes![i])).toBeLessThan(0.0015));
 
     // Capture neutral: the next second's frames become the identity the live solve uses. (Not before the recording:
-    // this clip has no neutral face to hold, and her laugh taken as the neutral is a jaw that never opens.)
+    // the clip has no second of neutral face to hold: she speaks throughout.)
     expect(state.identity).toBe('first-frames');
     await page.getByTestId('live-capture-neutral').click();
     await expect.poll(async () => (await live(page)).identity, { timeout: 120_000 }).toBe('neutral');
@@ -142,15 +143,9 @@ test.describe('with the camera allowed', () => {
       const mean = b.reduce((s, v) => s + v, 0) / b.length;
       report[slider] = { r: correlation(a, b), liveMean: a.reduce((s, v) => s + v, 0) / a.length, offlineMean: mean, offlineStd: Math.sqrt(b.reduce((s, v) => s + (v - mean) ** 2, 0) / b.length) };
     }
-    for (const shift of [-2, -1, 0, 1, 2]) {
-      const j = names.indexOf('jawOpen');
-      const pairs = liveFrames.filter((f) => f.recorded + shift >= 0 && f.recorded + shift < frames);
-      console.log(`shift ${shift}: jawOpen r ${correlation(pairs.map((f) => f.sliders.jawOpen), pairs.map((f) => values[(f.recorded + shift) * n + j])).toFixed(2)}`);
-    }
-    console.log(`recorded indices ${JSON.stringify(liveFrames.map((f) => f.recorded))}, identity ${state.identity}, recording ${JSON.stringify(state.recording)}`);
     console.log(`live against the offline solve of the recording (${liveFrames.length} frames): ${JSON.stringify(report)}`);
     writeFileSync('test-results/live/figures.json', JSON.stringify({ figures, frames, liveFrames: liveFrames.length, report }, null, 1));
-    // The clip moves the jaw (her laugh) and the lids (shut, then open): both followed live.
+    // The clip moves the jaw (she speaks) and the lids (she blinks): both followed live.
     expect(report.jawOpen.offlineStd).toBeGreaterThan(0.03);
     expect(report.jawOpen.r).toBeGreaterThan(0.8);
     expect(report.eyeBlink_L.offlineStd).toBeGreaterThan(0.05);
