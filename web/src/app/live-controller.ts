@@ -249,7 +249,7 @@ class LiveController {
       const inputs = gatherSolveInputs(rig.model, performance_, this.map);
       const names = slidersStore.getState().sliders.map((s) => s.name);
       const sliderIndex = Int32Array.from(inputs.space.sliderNames, (name) => names.indexOf(name));
-      const result = await client.request('liveBegin', {
+      await client.request('liveBegin', {
         space: inputs.space,
         points: { pointCount: inputs.space.pointCount, positions: inputs.positions, frameCount: inputs.frameCount, pointZone: inputs.pointZone, zoneNames: inputs.zoneIds },
         neutral,
