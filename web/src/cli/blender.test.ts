@@ -178,10 +178,11 @@ describe.sequential('through Blender (bpy 5.0.1)', () => {
     const fromObj = await cli(['convert', '--in', obj, '--out', join(dir, 'from-obj.glb')]);
     expect(fromObj).toMatchObject({ shapeKeys: 0, bones: 0, morphTargets: 0 });
     expect(fromObj.notes).toContain('OBJ carries no shape keys: the GLB has no morph targets');
-    // The CLI opens the OBJ's GLB as a rig and says it has no slider, naming the file.
+    // The OBJ's GLB has nothing to solve for: the CLI says so, naming the file.
     const { code, err } = await runCli(['rig', '--rig', join(dir, 'from-obj.glb')]);
     console.log(`convert: .blend ${fromBlend.wallSeconds.toFixed(1)} s, .obj ${fromObj.wallSeconds.toFixed(1)} s; rig on the OBJ's GLB: exit ${code} ${err.trim()}`);
-    expect(code === 0 || /from-obj\.glb/.test(err)).toBe(true);
+    expect(code).toBe(1);
+    expect(err).toMatch(/from-obj\.glb: neither morph targets nor a skin: nothing to drive/);
   });
 
   it('errors name the file and what Blender said', async () => {
