@@ -2,6 +2,7 @@
 #include "core/temporal.h"
 
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include <cmath>
 #include <random>
@@ -164,7 +165,8 @@ TEST(Temporal, TheFilterMetricIsTheSteadyKalmanFilter) {
   // data term of a frame is (S - y)^T H (S - y) in the fast solver's units (temporal.h T6).
   Eigen::MatrixXd filtered(n, p);
   filtered.col(0) = measured.col(0);
-  const Eigen::Matrix2d lhs = (h + af).inverse();
+  const Eigen::Matrix2d sum = h + af;
+  const Eigen::Matrix2d lhs = sum.inverse();
   for (int t = 1; t < p; ++t) filtered.col(t) = lhs * (h * measured.col(t) + af * filtered.col(t - 1));
   Eigen::MatrixXd smoothed;
   smooth_directions(model, measured, share, &smoothed);
