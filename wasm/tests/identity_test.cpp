@@ -15,6 +15,7 @@
 #include "core/identity.h"
 #include "core/observability.h"
 #include "core/session.h"
+#include "core/similarity.h"
 #include "test_rigs.h"
 
 namespace glissoir {
@@ -165,6 +166,7 @@ TEST(Teach, AKeyTeachesTheActorsFaceAndTheWholeTakeComesBackRight) {
 
   ASSERT_TRUE(take.session.set_correction(10, take.truth.col(10).data()).ok());
   TeachOptions options;
+  options.mode = TeachMode::kPoints;  // the face at every frame from one frame (the reach method: the test below)
   ASSERT_TRUE(take.session.teach(options, &taught, &resolve).ok());
   ASSERT_TRUE(resolve);
   ASSERT_TRUE(take.session.resolve_range(0, take.session.frame_count()).ok());
@@ -195,6 +197,155 @@ TEST(Teach, AKeyTeachesTheActorsFaceAndTheWholeTakeComesBackRight) {
   ASSERT_TRUE(take.session.resolve_range(0, take.session.frame_count()).ok());
   ASSERT_TRUE(take.session.solve_range(0, take.session.frame_count()).ok());
   EXPECT_LT((take.session.automatic_curves() - base).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+// Teaching that stays with its expression (teach.h kReach). Slider 0 is a blink: it moves only the first 6 points
+// (the lids). The actor's lids travel 0.6 of the rig's, so her shut eyes solve to 0.6; a key says 1 at a shut frame.
+// Taught at every frame ('points'), the lids' offset lifts the model's open lids and the open eyes solve to ~0.4;
+// taught with its reach, the offset stays with the frames whose lids look like the key's: shut eyes read 1, open 0.
+struct BlinkTake {
+  testing_rigs::FlatRig flat = testing_rigs::make_rig(30, 6, 5);
+  Session session;
+  Eigen::MatrixXd truth;
+  static constexpr int kFrames = 120, kShut = 40, kLids = 6;
+
+  void make() {
+    // The blink slider moves the lids only, and the other sliders (the mouth, the brows) everything but the lids.
+    for (int j = 0; j < flat.n; ++j)
+      for (int s = flat.offsets[j]; s < flat.offsets[j + 1]; ++s)
+        for (int i = j == 0 ? kLids : 0; i < (j == 0 ? flat.k : kLids); ++i)
+          for (int a = 0; a < 3; ++a) flat.positions[static_cast<size_t>(s) * 3 * flat.k + 3 * i + a] = flat.neutral[3 * i + a];
+    ASSERT_TRUE(session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
+                                      flat.neutral.data(), flat.rest.data()).ok());
+    const RigSpace& sp = session.rig_space();
+    truth = Eigen::MatrixXd::Zero(flat.n, kFrames);
+    for (int t = 0; t < kFrames; ++t) {
+      truth(0, t) = t < kShut ? 1.0 : 0.0;
+      for (int j = 2; j < flat.n; j += 2) truth(j, t) = std::max(0.0, std::sin(0.05 * t + j));
+    }
+    std::vector<float> positions(static_cast<size_t>(3) * flat.k * kFrames);
+    Eigen::VectorXd f(3 * flat.k), s(flat.n);
+    for (int t = 0; t < kFrames; ++t) {
+      s = truth.col(t);
+      s[0] *= 0.6;  // her lids travel 0.6 of the rig's
+      evaluate_rig(sp, s.data(), f.data());
+      for (int i = 0; i < 3 * flat.k; ++i) positions[static_cast<size_t>(t) * 3 * flat.k + i] = static_cast<float>(f[i]);
+    }
+    ASSERT_TRUE(session.set_performance(flat.k, kFrames, positions.data()).ok());
+    ASSERT_TRUE(session.estimate_neutral(NeutralMethod::kActor).ok());
+    SolveOptions o;
+    o.min_visibility = 0.0;
+    ASSERT_TRUE(session.set_solve_options(o).ok());
+    IdentityOptions io;
+    io.mode = IdentityMode::kNone;
+    IdentityReport rep;
+    ASSERT_TRUE(session.estimate_identity(io, &rep).ok());
+    ASSERT_TRUE(session.solve_range(0, kFrames).ok());
+  }
+  // Mean of the blink over [first, last).
+  double blink(int first, int last) const { return session.automatic_curves().row(0).segment(first, last - first).mean(); }
+};
+
+TEST(Teach, ABlinkKeyClosesTheShutEyesAndLeavesTheOpenEyesOpen) {
+  BlinkTake take;
+  take.make();
+  if (::testing::Test::HasFatalFailure()) return;
+  const double shut0 = take.blink(0, BlinkTake::kShut), open0 = take.blink(BlinkTake::kShut, BlinkTake::kFrames);
+  Eigen::VectorXd key = take.session.automatic_curves().col(10);
+  key[0] = 1.0;
+  ASSERT_TRUE(take.session.set_correction(10, key.data()).ok());
+  double shut[2], open[2];
+  const TeachMode modes[2] = {TeachMode::kPoints, TeachMode::kReach};
+  for (int m = 0; m < 2; ++m) {
+    TeachOptions options;
+    options.mode = modes[m];
+    TeachReport taught;
+    bool resolve = false;
+    ASSERT_TRUE(take.session.teach(options, &taught, &resolve).ok());
+    ASSERT_TRUE(resolve);
+    ASSERT_TRUE(take.session.resolve_range(0, BlinkTake::kFrames).ok());
+    if (modes[m] == TeachMode::kReach) {
+      const TaughtReach& r = take.session.taught_reach();
+      std::printf("reach rows %d: g(0..%d) mean %.3f min %.3f, g(open) max %.3f; |e| %.4f, |face - 0| %.4f\n", static_cast<int>(r.reach.rows()),
+                  BlinkTake::kShut, r.reach.row(0).head(BlinkTake::kShut).mean(), r.reach.row(0).head(BlinkTake::kShut).minCoeff(),
+                  r.reach.row(0).tail(BlinkTake::kFrames - BlinkTake::kShut - 10).maxCoeff(), r.local.norm(), r.face.norm());
+    }
+    shut[m] = take.blink(0, BlinkTake::kShut);
+    open[m] = take.blink(BlinkTake::kShut + 10, BlinkTake::kFrames);  // past the mask's Gaussian tail
+  }
+  std::printf("blink key: untaught shut %.3f open %.3f; points shut %.3f open %.3f; reach shut %.3f open %.3f\n", shut0,
+              open0, shut[0], open[0], shut[1], open[1]);
+  EXPECT_NEAR(shut0, 0.6, 0.05);
+  EXPECT_LT(open0, 0.02);
+  EXPECT_GT(open[0], 0.2);   // taught at every frame, the open eyes close
+  EXPECT_GT(shut[1], 0.95);  // with its reach: every shut frame reads shut ...
+  EXPECT_LT(open[1], 0.02);  // ... and the open eyes stay open
+  // The reach is exact to undo too: no key restores the untaught solve.
+  take.session.clear_corrections();
+  TeachReport taught;
+  bool resolve = true;
+  ASSERT_TRUE(take.session.teach(TeachOptions(), &taught, &resolve).ok());
+  EXPECT_FALSE(resolve);
+  EXPECT_EQ(take.blink(0, BlinkTake::kShut), shut0);
+}
+
+// With no edit (the key keeps the solve's values) and no neighbours, the reach method teaches the face what one
+// frame's residual says, as 'points' does (teach.h: sigma_f^2 / tau^2 is points' lambda).
+TEST(Teach, WithoutAnEditTheReachMethodTeachesWhatPointsTeaches) {
+  ActorTake take;
+  take.make(60, 0.0, 0.05);
+  IdentityOptions io;
+  io.mode = IdentityMode::kNone;
+  IdentityReport rep;
+  ASSERT_TRUE(take.session.estimate_identity(io, &rep).ok());
+  ASSERT_TRUE(take.session.solve_range(0, 60).ok());
+  const Eigen::VectorXd same = take.session.automatic_curves().col(20);
+  ASSERT_TRUE(take.session.set_correction(20, same.data()).ok());
+  std::vector<TeachKey> keys = {{20, same.data()}};
+  TeachOptions points;
+  points.mode = TeachMode::kPoints;
+  points.noise = 0.001;
+  TeachOptions reach = points;
+  reach.mode = TeachMode::kReach;
+  reach.neighbours = 0;
+  std::vector<unsigned char> valid(static_cast<size_t>(take.flat.k) * 60, 1);
+  const Eigen::VectorXd prior = Eigen::VectorXd::Zero(3 * take.flat.k);
+  const Eigen::VectorXd a = taught_offset(take.session.rig_space(), take.session.targets(), valid, keys, prior, points, nullptr);
+  Eigen::MatrixXd poses = Eigen::MatrixXd::Zero(12, 60);
+  TeachReachInputs in;
+  const Eigen::MatrixXd curves = take.session.automatic_curves();
+  in.base_curves = &curves;
+  in.base_poses = &poses;
+  const TaughtReach b = taught_reach(take.session.rig_space(), take.session.targets(), valid, keys, prior, reach, in, nullptr);
+  // Up to the rigid move the reach method takes off (a rigid move of the face is no change of it).
+  const RigSpace& sp = take.session.rig_space();
+  Eigen::VectorXd src = sp.neutral + a, dst = sp.neutral;
+  std::vector<int> all(take.flat.k);
+  for (int i = 0; i < take.flat.k; ++i) all[i] = i;
+  SimilarityOptions rigid;
+  rigid.allow_scale = false;
+  Similarity move;
+  ASSERT_EQ(fit_similarity_subset(src.data(), dst.data(), all.data(), take.flat.k, nullptr, rigid, &move), SimilarityStatus::kOk);
+  apply_similarity_subset(move, src.data(), all.data(), take.flat.k, src.data());
+  EXPECT_GT(a.norm(), 1e-3);
+  std::printf("points vs reach without an edit: the face differs by %.2e of %.2e (the key frame's pose refitted in each pass)\n", (src - sp.neutral - b.face).cwiseAbs().maxCoeff(), a.cwiseAbs().maxCoeff());
+  EXPECT_LT((src - sp.neutral - b.face).cwiseAbs().maxCoeff(), 0.1 * a.cwiseAbs().maxCoeff());
+  EXPECT_EQ(b.local.cwiseAbs().maxCoeff(), 0.0);
+}
+
+// Bad settings are refused by name.
+TEST(Teach, TheReachSettingsAreChecked) {
+  BlinkTake take;
+  take.make();
+  if (::testing::Test::HasFatalFailure()) return;
+  ASSERT_TRUE(take.session.set_correction(10, take.truth.col(10).data()).ok());
+  TeachOptions options;
+  options.neighbours = -1;
+  TeachReport taught;
+  bool resolve = false;
+  const Status st = take.session.teach(options, &taught, &resolve);
+  EXPECT_EQ(st.code, StatusCode::kInvalidArgument);
+  EXPECT_NE(st.message.find("neighbours"), std::string::npos) << st.message;
 }
 
 // The re-solve after teach in parts (session.h set_resolve_part): the worker re-solves one part while its helper

@@ -21,6 +21,9 @@ using glissoir::StatusCode;
 
 struct gl_session {
   glissoir::Session session;
+  // The reach method's settings (gl_session_set_teach_reach), used by every gl_session_teach after.
+  int teach_neighbours = glissoir::kTeachNeighbours;
+  double teach_expression_share = glissoir::kTeachExpressionShare;
   mutable std::string error;  // the queries (const) report their refusals too
 };
 
@@ -480,11 +483,13 @@ int gl_session_correction_count(const gl_session* s) { return s->session.correct
 double gl_session_correction_checksum(const gl_session* s) { return s->session.correction_checksum(); }
 
 int gl_session_teach(gl_session* s, int mode, double prior_weight, double* out) {
-  if (mode < 0 || mode > 2)
+  if (mode < 0 || mode > 3)
     return report(s, Status::Error(StatusCode::kInvalidArgument,
-                                   "teach: mode must be 0 (off), 1 (points) or 2 (sliders), got " + std::to_string(mode)));
+                                   "teach: mode must be 0 (off), 1 (points), 2 (sliders) or 3 (reach), got " + std::to_string(mode)));
   glissoir::TeachOptions o;
   o.mode = static_cast<glissoir::TeachMode>(mode);
+  o.neighbours = s->teach_neighbours;
+  o.expression_share = s->teach_expression_share;
   if (prior_weight >= 0.0) o.prior_weight = prior_weight;
   else if (!(prior_weight < 0.0))
     return report(s, Status::Error(StatusCode::kInvalidArgument, "teach: the prior weight is not a number"));
@@ -499,6 +504,16 @@ int gl_session_teach(gl_session* s, int mode, double prior_weight, double* out) 
     out[4] = resolve ? 1.0 : 0.0;
   }
   return code;
+}
+
+int gl_session_set_teach_reach(gl_session* s, int neighbours, double expression_share) {
+  if (neighbours < 0 || neighbours > 1000 || !(expression_share >= 0.0) || !std::isfinite(expression_share))
+    return report(s, Status::Error(StatusCode::kInvalidArgument,
+                                   "teach reach: neighbours must be 0..1000 (got " + std::to_string(neighbours) +
+                                       ") and the expression share a number >= 0"));
+  s->teach_neighbours = neighbours;
+  s->teach_expression_share = expression_share;
+  return report(s, Status::Ok());
 }
 
 int gl_session_resolve_range(gl_session* s, int first, int count) {

@@ -32,6 +32,7 @@ Status Session::set_rig_space(int k, int n, const int* state_offsets, const doub
   observability_ready_ = false;
   has_neutral_ = false;
   has_base_ = taught_ = false;
+  reach_ = TaughtReach();
   reference_count_ = 0;
   part_count_ = 0;
   track_.resize(0, 0);
@@ -97,6 +98,7 @@ Status Session::set_performance(int k, int p, const float* positions) {
   rejected_.assign(p, 0);
   corrections_.reset(nullptr, nullptr, space_.slider_count);
   has_base_ = taught_ = false;
+  reach_ = TaughtReach();
   // A reference block begun on the old take names its frames: begin again (found by c_abi_random_test: a shorter
   // take, then reference_iterate, wrote past the curves).
   reference_count_ = 0;
@@ -233,6 +235,7 @@ void Session::prepare_fast() {
   if (fast_ready_) return;
   const FastSolverOptions fo = fast_solver_options();
   fast_.set_model_offset(identity_);
+  solver_local_ = false;
   fast_.set_slider_prior(Eigen::MatrixXd(prior_scale_ * observability().prior));
   fast_.precompute(space_, zones_, fo);
   fast_ready_ = true;
@@ -335,15 +338,39 @@ void Session::drop_teaching() {
     prior_scale_ = base_prior_scale_;
     fast_ready_ = false;
   }
+  reach_ = TaughtReach();
   has_base_ = taught_ = false;
+}
+
+void Session::offset_at(int t, Eigen::VectorXd* out) const {
+  if (reach_.local_at(t)) {
+    // reach_.face is identity_ (teach sets both).
+    reach_.offset_at(t, out);
+  } else {
+    *out = identity_;
+  }
+}
+
+void Session::apply_frame_offset(int t) {
+  if (reach_.local_at(t)) {
+    reach_.offset_at(t, &frame_offset_);
+    fast_.set_model_offset(frame_offset_);
+    solver_local_ = true;
+  } else if (solver_local_) {
+    fast_.set_model_offset(identity_);
+    solver_local_ = false;
+  }
 }
 
 Status Session::teach(const TeachOptions& options, TeachReport* report, bool* resolve) {
   *resolve = false;
   Status st = need(true, true);
   if (!st.ok()) return st;
-  if (options.mode != TeachMode::kOff && options.mode != TeachMode::kPoints && options.mode != TeachMode::kSliders)
-    return Status::Error(StatusCode::kInvalidArgument, "teach: mode must be off (0), points (1) or sliders (2)");
+  if (options.mode != TeachMode::kOff && options.mode != TeachMode::kPoints && options.mode != TeachMode::kSliders &&
+      options.mode != TeachMode::kReach)
+    return Status::Error(StatusCode::kInvalidArgument, "teach: mode must be off (0), points (1), sliders (2) or reach (3)");
+  if (options.neighbours < 0 || !(options.expression_share >= 0.0) || !std::isfinite(options.expression_share))
+    return Status::Error(StatusCode::kInvalidArgument, "teach: neighbours must be >= 0 and the expression share a number >= 0");
   if (!(options.prior_weight >= 0.0) || !std::isfinite(options.prior_weight))
     return Status::Error(StatusCode::kInvalidArgument, "teach: the prior weight must be a number >= 0");
   if (options_.method != SolveMethod::kFast)
@@ -363,8 +390,21 @@ Status Session::teach(const TeachOptions& options, TeachReport* report, bool* re
   std::vector<TeachKey> keys;
   for (const CorrectionKey& key : corrections_.keys()) keys.push_back({key.frame, key.values.data()});
   TeachReport rep;
+  reach_ = TaughtReach();
   if (options.mode == TeachMode::kOff || keys.empty()) {
     rep.keys = 0;
+  } else if (options.mode == TeachMode::kReach) {
+    TeachOptions o = options;
+    o.noise = identity_report_.jitter;
+    TeachReachInputs in;
+    in.base_curves = &base_curves_;
+    in.base_poses = &base_poses_;
+    const CorrectionOptions& co = corrections_.options();
+    in.threshold = co.threshold;
+    in.width_frames = co.width_frames;
+    in.radius_scale = co.radius_scale;
+    reach_ = glissoir::taught_reach(space_, targets_, valid_, keys, base_identity_, o, in, &rep);
+    identity_ = reach_.face;
   } else {
     TeachOptions o = options;
     o.noise = identity_report_.jitter;
@@ -372,6 +412,7 @@ Status Session::teach(const TeachOptions& options, TeachReport* report, bool* re
   }
   if (report) *report = rep;
   if (rep.keys == 0) {
+    reach_ = TaughtReach();
     // Back to the base exactly: its delta, curves, energies and poses.
     identity_ = base_identity_;
     prior_scale_ = base_prior_scale_;
@@ -495,14 +536,17 @@ void Session::fit_residuals(const Eigen::MatrixXd& curves, Eigen::VectorXd* out)
   if (!has_neutral_ || curves.cols() != p) return;
   std::vector<int> all(k);
   for (int i = 0; i < k; ++i) all[i] = i;
-  Eigen::VectorXd model(3 * k);
+  Eigen::VectorXd model(3 * k), offset;
   SimilarityOptions rigid;
   rigid.allow_scale = false;  // the take's one scale is in the targets (identity.h)
   for (int t = 0; t < p; ++t) {
     if (valid_count_[t] < 3) continue;
     const unsigned char* valid = valid_.data() + static_cast<size_t>(t) * k;
     evaluate_rig(space_, curves.col(t).data(), model.data());
-    if (identity_.size() == model.size()) model += identity_;
+    if (identity_.size() == model.size()) {
+      offset_at(t, &offset);
+      model += offset;
+    }
     Similarity pose;
     if (fit_similarity_subset(targets_.col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
       continue;
@@ -515,6 +559,7 @@ void Session::fit_residuals(const Eigen::MatrixXd& curves, Eigen::VectorXd* out)
 
 void Session::solve_fast_frame(int t, const double* anchor, double anchor_weight) {
   const int k = space_.point_count;
+  apply_frame_offset(t);
   const FrameResult r = fast_.solve_frame(targets_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k, anchor,
                                           curves_.col(t).data(), anchor_weight, depth_axis(t));
   frame_energy_(0, t) = r.energy_fixed;
@@ -570,6 +615,8 @@ Status Session::refine_neutral(double* shift) {
   Status st = need(true, true);
   if (!st.ok()) return st;
   has_base_ = taught_ = false;  // the refined neutral starts from the solve as it is, taught or not
+  reach_ = TaughtReach();
+  fast_ready_ = false;
   const int k = space_.point_count, p = frame_count();
   for (int t = 0; t < p; ++t)
     if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "refine neutral: solve every frame first (frame " + std::to_string(t) + " is not solved)");

@@ -146,6 +146,8 @@ class Session {
   // (after teach: the base solve, close to the answer), the causal smoothing anchor as solve_range's.
   Status resolve_range(int first, int count);
   bool taught() const { return has_base_ && taught_; }
+  // What the reach method taught (teach.h kReach): the face, each key's expression part and its reach per frame.
+  const TaughtReach& taught_reach() const { return reach_; }
   // Parts of a re-solve after teach (beyond the thesis): the take re-solved in independent parts, each by its own
   // session at the same time (the worker and its helper worker) or one after another in one session, with the same
   // result bit for bit: while a part is set, a frame's neighbour outside it is read from the solve the keys teach
@@ -249,6 +251,14 @@ class Session {
   Corrections corrections_;
   bool has_base_ = false, taught_ = false;  // teach(): the solve the keys teach from, and whether delta is taught
   Eigen::VectorXd base_identity_;
+  // The reach method's teaching (teach.h kReach): the expression parts and their reach, applied per frame on top of
+  // identity_ (the taught face); empty otherwise. solver_local_: the fast solver holds a frame's local offset.
+  TaughtReach reach_;
+  bool solver_local_ = false;
+  Eigen::VectorXd frame_offset_;
+  // The model offset of frame t: identity_, plus the taught expression parts that reach it.
+  void offset_at(int t, Eigen::VectorXd* out) const;
+  void apply_frame_offset(int t);
   Eigen::MatrixXd base_curves_, base_energy_, base_poses_;
   double base_prior_scale_ = 1.0;
   int part_first_ = 0, part_count_ = 0;  // set_resolve_part (count 0: none)

@@ -15,6 +15,7 @@ const char* teach_mode_name(TeachMode mode) {
     case TeachMode::kOff: return "off";
     case TeachMode::kPoints: return "points";
     case TeachMode::kSliders: return "sliders";
+    case TeachMode::kReach: return "reach";
   }
   return "?";
 }
@@ -121,6 +122,234 @@ Eigen::VectorXd taught_offset(const RigSpace& space, const Eigen::MatrixXd& targ
   rep.offset_change = std::sqrt((delta - prior).squaredNorm() / k);
   if (report) *report = rep;
   return delta;
+}
+
+}  // namespace glissoir
+
+namespace glissoir {
+
+void TaughtReach::offset_at(int t, Eigen::VectorXd* out) const {
+  *out = face;
+  if (reach.rows() == 0) return;
+  for (Eigen::Index a = 0; a < reach.rows(); ++a)
+    if (reach(a, t) != 0.0) *out += reach(a, t) * local.col(a);
+}
+
+namespace {
+
+// The thesis' reach (corrections.h) of one key on the points its edit moved: per frame, the RBF activation of the
+// E^2-weighted RMS distance between the frames' posed targets, past the threshold, then the Gaussian mask.
+Eigen::VectorXd edit_reach(const Eigen::MatrixXd& targets, const std::vector<unsigned char>& valid, const Eigen::MatrixXd& poses,
+                           int frame, const Eigen::VectorXd& edit, const TeachReachInputs& in) {
+  const int k = static_cast<int>(targets.rows() / 3), p = static_cast<int>(targets.cols());
+  auto posed = [&](int t, int i) -> Eigen::Vector3d {
+    const Eigen::Vector3d x = targets.block<3, 1>(3 * i, t);
+    const Eigen::Map<const Eigen::Matrix3d> r(poses.col(t).data());
+    if (r.squaredNorm() == 0.0) return x;  // unposed (held): as it is
+    return r * x + poses.col(t).tail<3>();
+  };
+  std::vector<Eigen::Vector3d> key(k);
+  for (int i = 0; i < k; ++i) key[i] = posed(frame, i);
+  const unsigned char* vk = valid.data() + static_cast<size_t>(frame) * k;
+  std::vector<double> d(p, -1.0);
+  for (int t = 0; t < p; ++t) {
+    const unsigned char* vt = valid.data() + static_cast<size_t>(t) * k;
+    // Along the edit only: the frame's points minus the key frame's, projected on each point's edit u_i, so that
+    // what else the face does (the mouth, a lid moved by a squint across the blink's direction) does not count.
+    double sum = 0.0, w = 0.0;
+    for (int i = 0; i < k; ++i) {
+      const Eigen::Vector3d u = edit.segment<3>(3 * i);
+      const double uu = u.squaredNorm();
+      if (!vk[i] || !vt[i] || uu <= 0.0) continue;
+      const double along = (posed(t, i) - key[i]).dot(u);
+      sum += along * along;
+      w += uu;
+    }
+    if (w > 0.0) d[t] = std::sqrt(sum / w);
+  }
+  std::vector<double> finite;
+  for (double v : d)
+    if (v > 0.0) finite.push_back(v);
+  double median = 0.0;
+  if (!finite.empty()) {
+    std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
+    median = finite[finite.size() / 2];
+  }
+  const double sigma = std::max(1e-12, in.radius_scale * median);
+  Eigen::VectorXd raw = Eigen::VectorXd::Zero(p);
+  for (int t = 0; t < p; ++t) {
+    if (d[t] < 0.0) continue;
+    const double x = d[t] / sigma;
+    raw[t] = std::exp(-0.5 * x * x) >= in.threshold ? 1.0 : 0.0;
+  }
+  raw[frame] = 1.0;
+  // The mask's Gaussian (FWHM width_frames, 3 sigma), as Corrections::blend smooths its reach.
+  const double s = std::max(1e-6, in.width_frames / 2.354820045);
+  const int radius = static_cast<int>(std::ceil(3.0 * s));
+  std::vector<double> kernel(2 * radius + 1);
+  double ksum = 0.0;
+  for (int o = -radius; o <= radius; ++o) ksum += kernel[o + radius] = std::exp(-0.5 * (o / s) * (o / s));
+  Eigen::VectorXd out(p);
+  for (int t = 0; t < p; ++t) {
+    double acc = 0.0;
+    for (int o = -radius; o <= radius; ++o) acc += kernel[o + radius] * raw[std::min(std::max(t + o, 0), p - 1)];
+    out[t] = acc / ksum;
+  }
+  out[frame] = 1.0;
+  return out;
+}
+
+}  // namespace
+
+TaughtReach taught_reach(const RigSpace& space, const Eigen::MatrixXd& targets, const std::vector<unsigned char>& valid,
+                         std::vector<TeachKey> keys, const Eigen::VectorXd& prior, const TeachOptions& options,
+                         const TeachReachInputs& in, TeachReport* report) {
+  const int k = space.point_count, n = space.slider_count, p = static_cast<int>(targets.cols());
+  const Eigen::MatrixXd& base = *in.base_curves;
+  TeachReport rep;
+  TaughtReach out;
+  out.face = prior;
+  std::sort(keys.begin(), keys.end(), [](const TeachKey& a, const TeachKey& b) { return a.frame < b.frame; });
+  std::vector<int> all(k);
+  for (int i = 0; i < k; ++i) all[i] = i;
+  std::vector<unsigned char> is_key(p, 0);
+  for (const TeachKey& key : keys) is_key[key.frame] = 1;
+  auto seen = [&](int t) {
+    int c = 0;
+    const unsigned char* v = valid.data() + static_cast<size_t>(t) * k;
+    for (int i = 0; i < k; ++i) c += v[i];
+    return c;
+  };
+  // Per usable key: its frames (the key frame and its neighbours), their models, and the edit per point.
+  struct Taught {
+    int frame;
+    std::vector<int> frames;
+    std::vector<Eigen::VectorXd> models;
+    Eigen::VectorXd edit;          // K: E_a,i
+    Eigen::VectorXd edit_vectors;  // 3K: f(S_key) - f(S_base,k)
+  };
+  std::vector<Taught> taught;
+  Eigen::VectorXd f_key(3 * k), f_base(3 * k), s(n);
+  for (const TeachKey& key : keys) {
+    if (seen(key.frame) < 3) continue;
+    Taught a;
+    a.frame = key.frame;
+    const Eigen::Map<const Eigen::VectorXd> values(key.values, n);
+    evaluate_rig(space, values.data(), f_key.data());
+    evaluate_rig(space, base.col(key.frame).data(), f_base.data());
+    a.edit_vectors = f_key - f_base;
+    a.edit.resize(k);
+    for (int i = 0; i < k; ++i) a.edit[i] = a.edit_vectors.segment<3>(3 * i).norm();
+    const int h = std::max(0, options.neighbours);
+    for (int u = std::max(0, key.frame - h); u <= std::min(p - 1, key.frame + h); ++u) {
+      if (u != key.frame && (is_key[u] || seen(u) < 3)) continue;
+      for (int j = 0; j < n; ++j) s[j] = space.clamp(j, values[j] + base(j, u) - base(j, key.frame));
+      Eigen::VectorXd model(3 * k);
+      evaluate_rig(space, s.data(), model.data());
+      a.frames.push_back(u);
+      a.models.push_back(std::move(model));
+    }
+    taught.push_back(std::move(a));
+  }
+  const int m = static_cast<int>(taught.size());
+  rep.keys = m;
+  out.local.setZero(3 * k, m);
+  if (m == 0) {
+    if (report) *report = rep;
+    return out;
+  }
+  const double unit = kPriorNoiseLevel * face_size(space.neutral);
+  const double noise_units = options.noise / unit;
+  const double sigma_f2 = unit * unit * (noise_units * noise_units + options.prior_weight / kTeachNoiseWeight);
+  const double tau2 = unit * unit / kTeachNoiseWeight;
+  const double alpha2 = options.expression_share * options.expression_share;
+  Eigen::VectorXd r, delta(3 * k);
+  Eigen::MatrixXd mean(3 * k, m);
+  Eigen::MatrixXd count(k, m);
+  double before = 0.0;
+  for (const Taught& a : taught) {
+    const size_t c = std::find(a.frames.begin(), a.frames.end(), a.frame) - a.frames.begin();
+    before += std::pow(std::max(0.0, key_residual(targets, valid.data() + static_cast<size_t>(a.frame) * k, a.frame, a.models[c], prior, all, &r)), 2);
+  }
+  rep.key_fit_before = std::sqrt(before / m);
+  // The poses of the key's frames depend on the offset and the offset on the poses: a few alternations settle both.
+  for (int pass = 0; pass < 3; ++pass) {
+    mean.setZero();
+    count.setZero();
+    for (int a = 0; a < m; ++a) {
+      delta = out.face + out.local.col(a);
+      for (size_t c = 0; c < taught[a].frames.size(); ++c) {
+        const int u = taught[a].frames[c];
+        const unsigned char* v = valid.data() + static_cast<size_t>(u) * k;
+        if (key_residual(targets, v, u, taught[a].models[c], delta, all, &r) < 0.0) continue;
+        for (int i = 0; i < k; ++i)
+          if (v[i]) {
+            mean.block<3, 1>(3 * i, a) += r.segment<3>(3 * i);
+            count(i, a) += 1.0;
+          }
+      }
+    }
+    for (int i = 0; i < k; ++i) {
+      Eigen::Vector3d num = prior.segment<3>(3 * i) / tau2;
+      double den = 1.0 / tau2;
+      for (int a = 0; a < m; ++a) {
+        if (count(i, a) <= 0.0) continue;
+        mean.block<3, 1>(3 * i, a) /= count(i, a);
+        const double v = sigma_f2 / count(i, a) + alpha2 * taught[a].edit[i] * taught[a].edit[i];
+        num += mean.block<3, 1>(3 * i, a) / v;
+        den += 1.0 / v;
+      }
+      out.face.segment<3>(3 * i) = num / den;
+      for (int a = 0; a < m; ++a) {
+        if (count(i, a) <= 0.0) {
+          out.local.block<3, 1>(3 * i, a).setZero();
+          continue;
+        }
+        const double e2 = alpha2 * taught[a].edit[i] * taught[a].edit[i];
+        const double v = sigma_f2 / count(i, a) + e2;
+        out.local.block<3, 1>(3 * i, a) = (mean.block<3, 1>(3 * i, a) - out.face.segment<3>(3 * i)) * (e2 / v);
+      }
+    }
+    // A rigid move of the whole face is no change of the actor's face (every frame's pose takes it), but the key
+    // frames' poses leave one in d where the edit did not move points and in e where it did: a lid's e would then
+    // be measured against a face that moved under it, and the open eyes would read shut. The gauge: d's rigid part
+    // against delta_0 taken off d and every e (the face the frames see at the key, d + e, moves with it).
+    Eigen::VectorXd src = space.neutral + out.face, dst = space.neutral + prior;
+    SimilarityOptions rigid;
+    rigid.allow_scale = false;
+    Similarity move;
+    if (fit_similarity_subset(src.data(), dst.data(), all.data(), k, nullptr, rigid, &move) == SimilarityStatus::kOk) {
+      for (int a = 0; a < m; ++a) {
+        Eigen::VectorXd keyed = src + out.local.col(a);
+        apply_similarity_subset(move, keyed.data(), all.data(), k, keyed.data());
+        out.local.col(a) = keyed;  // the key frame's face, moved; its local part once d is moved too
+      }
+      apply_similarity_subset(move, src.data(), all.data(), k, src.data());
+      out.face = src - space.neutral;
+      for (int a = 0; a < m; ++a) out.local.col(a) -= src;
+    }
+  }
+  // The reach of each key's expression part, normalised where several keys reach one frame.
+  out.reach.setZero(m, p);
+  for (int a = 0; a < m; ++a) {
+    if (out.local.col(a).squaredNorm() == 0.0) continue;
+    out.reach.row(a) = edit_reach(targets, valid, *in.base_poses, taught[a].frame, taught[a].edit_vectors, in).transpose();
+  }
+  for (int t = 0; t < p; ++t) {
+    const double total = out.reach.col(t).sum();
+    if (total > 1.0) out.reach.col(t) /= total;
+  }
+  double after = 0.0;
+  for (int a = 0; a < m; ++a) {
+    const Taught& ta = taught[a];
+    const size_t c = std::find(ta.frames.begin(), ta.frames.end(), ta.frame) - ta.frames.begin();
+    out.offset_at(ta.frame, &delta);
+    after += std::pow(std::max(0.0, key_residual(targets, valid.data() + static_cast<size_t>(ta.frame) * k, ta.frame, ta.models[c], delta, all, &r)), 2);
+  }
+  rep.key_fit_after = std::sqrt(after / m);
+  rep.offset_change = std::sqrt((out.face - prior).squaredNorm() / k);
+  if (report) *report = rep;
+  return out;
 }
 
 }  // namespace glissoir

@@ -21,19 +21,27 @@
 
 namespace glissoir {
 
-enum class TeachMode { kOff = 0, kPoints = 1, kSliders = 2 };
+enum class TeachMode { kOff = 0, kPoints = 1, kSliders = 2, kReach = 3 };
 
 // lambda's noise term per squared noise unit (TeachOptions). Chosen on facecap's take as another actor with 0.5 mm
 // of tracking noise (docs/corrections.md): at 1 the take's MAE rose at some keys (a noisy key pulled the face), at 3
 // it falls with nearly every key; on clean takes the term is about 0 and one key teaches the face in full.
 constexpr double kTeachNoiseWeight = 3.0;
 
+// The reach method (kReach, below): frames either side of a key whose residuals it averages, and the share of the
+// artist's edit by which the actor's own version of the edited expression may differ from the rig's (alpha).
+constexpr int kTeachNeighbours = 0;
+constexpr double kTeachExpressionShare = 0.3;
+
 struct TeachOptions {
-  TeachMode mode = TeachMode::kPoints;
+  TeachMode mode = TeachMode::kReach;
   // lambda = prior_weight + kTeachNoiseWeight (noise / kPriorNoiseLevel x face radius)^2: the take's own estimate counts as this many
   // keys, more on a noisy take, where one key's tracking noise would otherwise become the actor's face.
   double prior_weight = 0.1;
   double noise = 0.0;  // the tracking noise per coordinate, rig units (the identity estimation's jitter)
+  // kReach only (below).
+  int neighbours = kTeachNeighbours;
+  double expression_share = kTeachExpressionShare;
 };
 
 struct TeachReport {
@@ -55,5 +63,46 @@ struct TeachKey {
 Eigen::VectorXd taught_offset(const RigSpace& space, const Eigen::MatrixXd& targets, const std::vector<unsigned char>& valid,
                               std::vector<TeachKey> keys, const Eigen::VectorXd& prior, const TeachOptions& options,
                               TeachReport* report);
+
+// Teaching that stays with its expression (kReach; issue 28 item 3). A key says two things: what the actor's face is
+// (true at every frame) and how her version of the edited expression differs from the rig's (true only where she
+// makes that expression). Per key a at frame k, with the artist's edit E_a,i = ||f(S_key) - f(S_base,k)||_i per point:
+//   1. Noise averaged: r_a = mean over the frames u in [k - h, k + h] of Pose_u(Target_u) - f(S_u), S_u = S_key +
+//      S_base,u - S_base,k clamped (the key's correction carried to its neighbours, as the offset blend carries it),
+//      n_a,i the frames where point i is tracked; its variance sigma_f^2 / n_a,i.
+//   2. Split by a Gaussian model per point: r_a,i = d_i + e_a,i + noise, d the actor's face with the prior
+//      N(delta_0,i, tau^2), e_a the key's expression part with the prior N(0, (alpha E_a,i)^2): a point the artist's
+//      edit did not move carries no expression part. Posterior means (per coordinate):
+//        d_i = (sum_a r_a,i / v_a,i + delta_0,i / tau^2) / (sum_a 1 / v_a,i + 1 / tau^2),  v_a,i = sigma_f^2 / n_a,i
+//              + (alpha E_a,i)^2;
+//        e_a,i = (r_a,i - d_i) (alpha E_a,i)^2 / v_a,i.
+//      In noise units (nu = (kPriorNoiseLevel x face radius)^2, u the tracking noise in units): one frame's variance
+//      sigma_f^2 = nu (u^2 + prior_weight / kTeachNoiseWeight), tau^2 = nu / kTeachNoiseWeight, so sigma_f^2 / tau^2
+//      is taught_offset's lambda and a key of one frame (h = 0) with no edit teaches what taught_offset teaches.
+//   3. Reach: e_a applies at frame t by g_a(t) in [0, 1], the thesis' reach (§3.4: an RBF activation past the
+//      threshold, smoothed by the Gaussian mask) measured along the edit: the frames' posed targets (the base poses)
+//      minus the key frame's, projected per point on the edit u_i = f(S_key)_i - f(S_base,k)_i,
+//      d(t)^2 = sum_i ((y_t,i - y_k,i) . u_i)^2 / sum_i |u_i|^2, the radius radius_scale x its median over the take.
+//      A blink key reaches the frames whose lids sit where the key's do; open eyes are far along the lids' drop,
+//      and what else the face does (the mouth, a squint across the drop) does not count.
+//   delta(t) = d + sum_a g_a(t) e_a / max(1, sum_b g_b(t)).
+struct TeachReachInputs {
+  const Eigen::MatrixXd* base_curves = nullptr;  // N by P: the solve the keys teach from
+  const Eigen::MatrixXd* base_poses = nullptr;   // 12 by P: its whole-face poses (R column-major, t); 0: unposed
+  double threshold = 0.5, width_frames = 10.0, radius_scale = 0.5;  // the corrections' reach (corrections.h)
+};
+
+struct TaughtReach {
+  Eigen::VectorXd face;    // 3K: d, at every frame
+  Eigen::MatrixXd local;   // 3K by keys: e_a (keys in frame order, the usable ones)
+  Eigen::MatrixXd reach;   // keys by P: g_a(t) / max(1, sum_b g_b(t))
+  // The frame's offset, d + local reach(:, t), into out (3K).
+  void offset_at(int t, Eigen::VectorXd* out) const;
+  bool local_at(int t) const { return reach.rows() > 0 && reach.col(t).cwiseAbs().maxCoeff() > 0.0; }
+};
+
+TaughtReach taught_reach(const RigSpace& space, const Eigen::MatrixXd& targets, const std::vector<unsigned char>& valid,
+                         std::vector<TeachKey> keys, const Eigen::VectorXd& prior, const TeachOptions& options,
+                         const TeachReachInputs& in, TeachReport* report);
 
 }  // namespace glissoir

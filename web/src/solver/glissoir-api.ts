@@ -30,14 +30,16 @@ export type CorrectionMode = (typeof CORRECTION_MODES)[number];
 export const DEFAULT_CORRECTION_MODE: CorrectionMode = 'offset';
 export type CurveOrder = 'slider-major' | 'frame-major';
 /**
- * Keys that teach (core/teach.h): 'off'; 'points', the keys' offset per tracked point; 'sliders', only its part along
- * the sliders' directions (what the take alone cannot tell from an expression). The order is the C ABI's code
- * (gl_session_teach).
+ * Keys that teach (core/teach.h): 'off'; 'points', the keys' offset per tracked point at every frame (one frame's
+ * residual, shrunk by the noise); 'sliders', only its part along the sliders' directions (what the take alone cannot
+ * tell from an expression); 'reach', the key frame's and its neighbours' residuals, split into the actor's face (at
+ * every frame) and the edited expression's part (only at the frames that look like the key where the edit moved
+ * points: a blink key closes shut eyes and leaves open eyes open). The order is the C ABI's code (gl_session_teach).
  */
-export const TEACH_MODES = ['off', 'points', 'sliders'] as const;
+export const TEACH_MODES = ['off', 'points', 'sliders', 'reach'] as const;
 export type TeachMode = (typeof TEACH_MODES)[number];
 /** The app's and the CLI's default, the better measured (web/src/solver/teach.test.ts, docs/corrections.md). */
-export const DEFAULT_TEACH_MODE: TeachMode = 'points';
+export const DEFAULT_TEACH_MODE: TeachMode = 'reach';
 
 /** What the keys taught (gl_session_teach). */
 export interface TeachReport {
@@ -614,6 +616,12 @@ export class SolverSession {
     if (code < 0) throw new SolverError(5, `teach: mode must be ${TEACH_MODES.join(', ')}, got ${String(mode)}`);
     const out = this.readDoubles(5, (ptr) => this.api.raw._gl_session_teach(this.ptr, code, priorWeight, ptr));
     return { keys: out[0], offsetChange: out[1], keyFitBefore: out[2], keyFitAfter: out[3], resolve: out[4] === 1 };
+  }
+
+  /** The reach method's settings for the teach calls after (core/teach.h): frames either side of a key whose
+   * residuals it averages, and the share of the edit by which the actor's expression may differ from the rig's. */
+  setTeachReach(neighbours: number, expressionShare: number): void {
+    this.check(this.api.raw._gl_session_set_teach_reach(this.ptr, neighbours, expressionShare));
   }
 
   /** Per frame the RMS distance per point between the rigidly aligned target and the model at the automatic or the

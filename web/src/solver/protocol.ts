@@ -36,6 +36,8 @@ export interface TeachResponse extends CurvesPayload {
   head: Float64Array;
   /** Per frame, the fit residual of the blended curves (rig units, NaN under 3 points): the error strip. */
   residuals: Float64Array;
+  /** Per frame, the points the re-solve's robust weights rejected (core/fast_solver.h): marked on the error strip. */
+  rejected: Int32Array;
   report: TeachReport;
   summary: SolveSummary;
   /** Teach and re-solve, in the worker. */
@@ -70,6 +72,8 @@ export interface SolveResponse extends CurvesPayload {
   energies: { fixed: Float64Array; realigned: Float64Array };
   /** Per frame, the fit residual of the blended curves (rig units, NaN under 3 points): the error strip. */
   residuals: Float64Array;
+  /** Per frame, the points the solve's robust weights rejected (core/fast_solver.h): marked on the error strip. */
+  rejected: Int32Array;
   summary: SolveSummary;
   settings: SolveSettings;
   /** The temporal smoothness solved with (settings.smooth, or what 'auto' chose from the tracking noise). */

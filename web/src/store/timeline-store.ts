@@ -97,6 +97,8 @@ export interface TimelineState {
   curves: SliderCurves | null;
   /** Per-frame fit residual (RMS distance between target and fitted rig points), P values. */
   residuals: Float32Array | null;
+  /** Per frame, the tracked points the solve's robust weights rejected (a glitch), P values; marked on the error strip. */
+  rejected: Int32Array | null;
   /** Per-frame correction mask in [0, 1] (how much of the corrected blend each frame takes), P values. */
   correctionMask: Float32Array | null;
   /** Sliders drawn in the curve editor, by name. */
@@ -115,10 +117,10 @@ export interface TimelineState {
   setSolveStatus(status: SolveStatus): void;
   setTake(take: TimelineTake | null): void;
   /** New automatic curves, solved for `solvedFor` (null: not known, never shown as out of date). */
-  setSolved(solved: SliderCurves, residuals: Float32Array | null, solvedFor?: SolvedFor | null): void;
+  setSolved(solved: SliderCurves, residuals: Float32Array | null, solvedFor?: SolvedFor | null, rejected?: Int32Array | null): void;
   setCorrected(curves: SliderCurves, mask: Float32Array | null): void;
   /** The take re-solved after keys taught it: new automatic curves, their residuals and blend; view and selection kept. */
-  setTaught(solved: SliderCurves, residuals: Float32Array | null, curves: SliderCurves, mask: Float32Array | null): void;
+  setTaught(solved: SliderCurves, residuals: Float32Array | null, curves: SliderCurves, mask: Float32Array | null, rejected?: Int32Array | null): void;
   setSelected(names: string[]): void;
   toggleSelected(name: string): void;
   /** Shows that one curve alone; soloing it again (or another toggle) brings the selection back. */
@@ -161,6 +163,7 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   solvedFor: null,
   curves: null,
   residuals: null,
+  rejected: null,
   correctionMask: null,
   selected: [],
   soloRestore: null,
@@ -178,16 +181,17 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     const solveSettings = settings.neutralFrames ? { ...settings, neutralFrames: null } : settings;
     // The last solve's summary is another take's: a new take has none (the solve panel says so, not old figures).
     const solve = get().solve.state === 'running' ? get().solve : { state: 'idle' as const };
-    set({ take, solved: null, solvedFor: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
+    set({ take, solved: null, solvedFor: null, curves: null, residuals: null, rejected: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
     if (take) playbackClock.setTake(take.frameCount, take.fps);
   },
-  setSolved: (solved, residuals, solvedFor = null) => {
+  setSolved: (solved, residuals, solvedFor = null, rejected = null) => {
     const keepSelection = get().selected.filter((name) => solved.sliderNames.includes(name));
     set({
       solved,
       solvedFor,
       curves: solved,
       residuals,
+      rejected,
       correctionMask: null,
       selected: keepSelection.length ? keepSelection : defaultSelection(solved),
       view: get().curves && get().view ? get().view : viewFor(solved),
@@ -195,7 +199,7 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     playbackClock.setTake(solved.frameCount, solved.fps);
   },
   setCorrected: (curves, mask) => set({ curves, correctionMask: mask }),
-  setTaught: (solved, residuals, curves, mask) => set({ solved, residuals, curves, correctionMask: mask }),
+  setTaught: (solved, residuals, curves, mask, rejected = null) => set({ solved, residuals, rejected, curves, correctionMask: mask }),
   setSelected: (selected) => set({ selected, soloRestore: null }),
   toggleSelected: (name) => {
     const selected = get().selected;
@@ -214,5 +218,5 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   },
   setShowPoints: (showPoints) => set({ showPoints }),
   setShowResiduals: (showResiduals) => set({ showResiduals }),
-  clear: () => set({ take: null, solved: null, solvedFor: null, curves: null, residuals: null, correctionMask: null, selected: [], view: null }),
+  clear: () => set({ take: null, solved: null, solvedFor: null, curves: null, residuals: null, rejected: null, correctionMask: null, selected: [], view: null }),
 }));

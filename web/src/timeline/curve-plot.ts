@@ -4,7 +4,7 @@
 // layers, CurvePlotRenderer).
 import type { SliderCurves } from '../export/slider-curves';
 import { sliderColour } from './curve-colours';
-import { binLevels, levelColour } from './error-strip';
+import { binLevels, binRejected, levelColour } from './error-strip';
 import { tickStep, viewMapping, type ViewRange } from './view-range';
 
 /** A slider's curve colour, by its index in the rig: the same slider keeps its colour whatever else is shown. */
@@ -35,6 +35,9 @@ export function rowAt(layout: PlotLayout, y: number): 'curves' | 'keys' | 'error
   return 'ruler';
 }
 
+/** The error strip's mark of a frame with rejected points (magenta: apart from the strip's green-to-red ramp). */
+export const REJECTED_COLOUR = '#ff4fd8';
+
 export interface PlotContent {
   view: ViewRange;
   curves: SliderCurves | null;
@@ -42,6 +45,8 @@ export interface PlotContent {
   /** Indices into curves.sliderNames, drawn in CURVE_COLOURS order. */
   sliders: number[];
   errorLevels: Float32Array | null;
+  /** Per frame, the points the robust weights rejected: a mark on top of the error strip where any were. */
+  rejected?: Int32Array | null;
   keyFrames: number[];
   /** Influence runs per key ([first, last] frames), drawn as bands in the key track. */
   influence: [number, number][][];
@@ -284,6 +289,12 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
       ctx.fillRect(x, errorTop + 1, 1, errorHeight - 2);
     }
   }
+  if (content.rejected) {
+    // A glitch the solve rejected: a magenta tick over the strip's top third (its colour is the fit's, not the glitch's).
+    const bins = binRejected(content.rejected, view.frameStart, view.frameEnd, Math.max(1, Math.floor(width)));
+    ctx.fillStyle = REJECTED_COLOUR;
+    for (let x = 0; x < bins.length; x++) if (bins[x] > 0) ctx.fillRect(x, errorTop, 1, Math.ceil(errorHeight / 3));
+  }
   ctx.fillStyle = '#16191e';
   ctx.fillRect(0, rulerTop, width, rulerHeight);
   for (let f = Math.ceil(view.frameStart / fStep) * fStep; f <= view.frameEnd; f += fStep) {
@@ -336,7 +347,7 @@ export class CurvePlotRenderer {
     const solvedInputs = [...view, content.solved, content.curves === content.solved, sliders, width, curvesHeight, dpr];
     this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => drawSolvedCurves(layer, layout, content));
     const drag = content.keyDrag ? `${content.keyDrag.from}>${content.keyDrag.to}` : '';
-    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, content.moved ?? null, String(content.neutralFrames ?? ''), height, content.hovered ?? null, drag];
+    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.rejected ?? null, content.keyFrames.join(','), content.influence, content.mask, content.moved ?? null, String(content.neutralFrames ?? ''), height, content.hovered ?? null, drag];
     this.base.update(baseInputs, width, height, dpr, (layer) => drawBase(layer, layout, content, this.solved.canvas));
     ctx.clearRect(0, 0, width, height);
     ctx.drawImage(this.base.canvas, 0, 0, width, height);

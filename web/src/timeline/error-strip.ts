@@ -35,6 +35,29 @@ export function errorStripData(residuals: ArrayLike<number>): ErrorStripData {
   return { levels, floor, scale, median: percentile(finite, 0.5), max: finite.length ? finite[finite.length - 1] : NaN };
 }
 
+/** The points the solve's robust weights rejected (per frame): in all, and the frames with any. */
+export function rejectedSummary(rejected: ArrayLike<number>): { points: number; frames: number } {
+  let points = 0, frames = 0;
+  for (let t = 0; t < rejected.length; t++) {
+    points += rejected[t];
+    frames += rejected[t] > 0 ? 1 : 0;
+  }
+  return { points, frames };
+}
+
+/** Per pixel column of frames [frameStart, frameEnd], the most points rejected in one of its frames (0: none), so a
+ * rejected point is never hidden by zooming out. */
+export function binRejected(rejected: ArrayLike<number>, frameStart: number, frameEnd: number, bins: number): Int32Array {
+  const out = new Int32Array(bins);
+  const span = frameEnd - frameStart;
+  for (let b = 0; b < bins; b++) {
+    const from = Math.max(0, Math.floor(frameStart + (b / bins) * span));
+    const to = Math.min(rejected.length - 1, Math.ceil(frameStart + ((b + 1) / bins) * span));
+    for (let t = from; t <= to; t++) out[b] = Math.max(out[b], rejected[t]);
+  }
+  return out;
+}
+
 /** Green → yellow → red for a level in [0, 1]; grey for NaN. As CSS rgb(). */
 export function levelColour(level: number): string {
   if (!Number.isFinite(level)) return 'rgb(90,90,90)';

@@ -160,7 +160,7 @@ export async function startSolve(): Promise<void> {
     };
     const solved: SliderCurves = { ...shape, values: result.automatic };
     // The error strip: each frame's fit residual (RMS distance per point to the aligned target), of the curves shown.
-    timelineStore.getState().setSolved(solved, Float32Array.from(result.residuals), solvingFor);
+    timelineStore.getState().setSolved(solved, Float32Array.from(result.residuals), solvingFor, Int32Array.from(result.rejected));
     timelineStore.getState().setSolveStatus({
       state: 'done',
       summary: {
@@ -231,7 +231,7 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
   const solved: SliderCurves = { ...owner.shape, values: result.automatic, head: result.head };
   const curves: SliderCurves = { ...owner.shape, values: result.curves, head: result.head };
   // (The redraw figure stays the instant blend's: this second state is timed by lastTeach.)
-  timelineStore.getState().setTaught(solved, Float32Array.from(result.residuals), curves, result.corrections > 0 ? Float32Array.from(result.mask) : null);
+  timelineStore.getState().setTaught(solved, Float32Array.from(result.residuals), curves, result.corrections > 0 ? Float32Array.from(result.mask) : null, Int32Array.from(result.rejected));
   correctionsStore.getState().setMoved(movedPerFrame(before, result.curves, owner.shape.sliderNames.length));
   correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, phases: result.phases, helperUsed: result.helperUsed, ms: performance.now() - started }, result.influence);
   if (edit === editCount) correctionsStore.getState().setTeachPending(false);
@@ -362,7 +362,7 @@ function forgetRigWork(): void {
   teachAbort?.abort();
   const timeline = timelineStore.getState();
   if (timeline.solved || timeline.curves || timeline.solve.state !== 'idle') {
-    timelineStore.setState({ solved: null, curves: null, residuals: null, correctionMask: null, solve: timeline.solve.state === 'running' ? timeline.solve : { state: 'idle' } });
+    timelineStore.setState({ solved: null, curves: null, residuals: null, rejected: null, correctionMask: null, solve: timeline.solve.state === 'running' ? timeline.solve : { state: 'idle' } });
   }
   correctionsStore.getState().reset();
 }

@@ -5,7 +5,7 @@ import { correctionsStore } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { curveAt, curveColour, CurvePlotRenderer, keyAt, plotLayout, type PlotContent } from '../timeline/curve-plot';
 import { noteCurvesDrawn } from '../timeline/redraw-timing';
-import { errorStripData } from '../timeline/error-strip';
+import { errorStripData, rejectedSummary } from '../timeline/error-strip';
 import { pan, viewMapping, zoomTime, zoomValue, VIEW_LIMIT_DEFAULTS, type ViewRange } from '../timeline/view-range';
 
 type Drag = { kind: 'scrub' } | { kind: 'pan'; x: number; y: number; view: ViewRange } | { kind: 'key'; from: number; to: number };
@@ -22,6 +22,8 @@ export function CurveEditor() {
   const curves = useStore(timelineStore, (s) => s.curves);
   const solved = useStore(timelineStore, (s) => s.solved);
   const residuals = useStore(timelineStore, (s) => s.residuals);
+  const rejected = useStore(timelineStore, (s) => s.rejected);
+  const rejectedCount = useMemo(() => (rejected ? rejectedSummary(rejected) : null), [rejected]);
   const mask = useStore(timelineStore, (s) => s.correctionMask);
   const selected = useStore(timelineStore, (s) => s.selected);
   const view = useStore(timelineStore, (s) => s.view);
@@ -52,6 +54,7 @@ export function CurveEditor() {
         solved,
         sliders: curves ? selected.map((name) => curves.sliderNames.indexOf(name)).filter((j) => j >= 0) : [],
         errorLevels: error?.levels ?? null,
+        rejected,
         keyFrames: keys.map((k) => k.frame),
         influence: influenceRuns,
         mask,
@@ -219,6 +222,11 @@ export function CurveEditor() {
           {face > 0
             ? `fit error, % of the face width: median ${percentOfFace(error.median, face)}, worst ${percentOfFace(error.max, face)}`
             : `fit error (rig units): median ${error.median.toPrecision(3)}, worst ${error.max.toPrecision(3)}`}
+          {rejectedCount && rejectedCount.points > 0 && (
+            <span className="rejected-legend" data-testid="rejected-legend">
+              {` · ${rejectedCount.points} glitched point${rejectedCount.points === 1 ? '' : 's'} rejected in ${rejectedCount.frames} frame${rejectedCount.frames === 1 ? '' : 's'} (magenta)`}
+            </span>
+          )}
         </span>
       )}
     </div>

@@ -1,0 +1,136 @@
+// Teaching that averages the noise and stays with its expression (issue 28 item 3; core/teach.h kReach), on real
+// data with known truth, beside the other ways of teaching in the same run (docs/corrections.md has the figures):
+//   - facecap's own take tracked with 0.5 mm of noise and 5% of the points missing (and clean, and glitched): one
+//     perfect key (the recorded weights) at the worst frame makes at most 5% of the frames it reaches worse;
+//   - another actor (identity seed 1), noisy: ten keys bring it within 0.01 of its clean take's figure;
+//   - the real Pexels video (her eyes shut over frames 0-136 and 444-471, open over 148-284 and 290-420): a blink key
+//     at a shut-eye frame keeps both blinks <= 0.15 over the open-eye frames.
+// The thesis' way (keys blend, nothing taught: teach off), the global teaching of one frame ('points') and the
+// default ('reach') are printed side by side, each with the curves' jitter.
+import { beforeAll, describe, expect, it } from 'vitest';
+import { makeActorCase } from './actor-cases';
+import { keyFiguresRow, measureKeys, solvedSession, teachAndResolve, type KeyFigures } from './correction-figures';
+import { fastSolveSteps, runFastSolveStep } from './fast-solve-steps';
+import { loadFacecapCase, type FacecapCase } from './facecap-ground-truth';
+import { DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, type CorrectionMode, type GlissoirApi, type TeachMode } from './glissoir-api';
+import { loadPexelsTake, PEXELS_OPEN, PEXELS_SHUT, type PexelsTake } from './pexels-take';
+import { prepareIdentity, setUpSession } from './solve-take';
+import { loadGlissoirNode } from './wasm-node';
+
+const NOISY = { noise: 0.0035, missing: 0.05 };
+const GLITCHED = { ...NOISY, glitch: 0.01 };
+
+/** The thesis' keys (blend, nothing taught), then the default mode with each way of teaching. */
+const CONFIGS: { mode: CorrectionMode; teach: TeachMode }[] = [
+  { mode: 'blend', teach: 'off' },
+  { mode: DEFAULT_CORRECTION_MODE, teach: 'off' },
+  { mode: DEFAULT_CORRECTION_MODE, teach: 'points' },
+  { mode: DEFAULT_CORRECTION_MODE, teach: 'reach' },
+];
+const label = (c: { mode: CorrectionMode; teach: TeachMode }) => `${c.mode}/${c.teach}`;
+
+describe('keys that teach, on real data with known truth', () => {
+  let api: GlissoirApi;
+  let facecap: FacecapCase;
+  beforeAll(async () => {
+    api = await loadGlissoirNode();
+    facecap = await loadFacecapCase();
+  });
+
+  const run = (name: string, options: Parameters<typeof makeActorCase>[2], keys = 10, configs = CONFIGS): Record<string, KeyFigures> => {
+    const c = makeActorCase(api, facecap, options);
+    const { session, settings } = solvedSession(api, facecap, c.points, 'actor');
+    try {
+      const n = facecap.space.sliderNames.length, p = c.points.frameCount;
+      const figures = configs.map((cfg) => measureKeys(session, settings, c.weights, n, p, cfg.mode, cfg.teach, keys));
+      console.log(`${name}, ${p} frames:\n  ${figures.map(keyFiguresRow).join('\n  ')}`);
+      return Object.fromEntries(figures.map((f, i) => [label(configs[i]), f]));
+    } finally {
+      session.dispose();
+    }
+  };
+
+  it("a perfect key on facecap's own noisy take makes at most 5% of the frames it reaches worse (clean, noisy, glitched)", () => {
+    const clean = run("facecap's own face, clean", {}, 3);
+    const noisy = run("facecap's own face, 0.5 mm noise, 5% missing", NOISY, 3);
+    const glitched = run("facecap's own face, noisy + 1% glitches", GLITCHED, 3);
+    const def = label({ mode: DEFAULT_CORRECTION_MODE, teach: DEFAULT_TEACH_MODE });
+    console.log(`one perfect key, reached frames made worse (thesis blend / offset untaught / points / reach): ` +
+      [['clean', clean], ['noisy', noisy], ['glitched', glitched]].map(([l, f]) => `${l as string} ${CONFIGS.map((cfg) => `${(100 * (f as Record<string, KeyFigures>)[label(cfg)].worseShare).toFixed(0)}%`).join(' / ')}`).join('; '));
+    for (const f of [noisy, glitched]) expect(f[def].worseShare).toBeLessThanOrEqual(0.05);
+    expect(clean[def].worseShare).toBeLessThanOrEqual(0.05);
+    // Mask-0 frames keep the automatic solve exactly, whatever taught it.
+    for (const f of [clean, noisy, glitched]) for (const v of Object.values(f)) expect(v.unreachedChange).toBeLessThanOrEqual(1e-12);
+  });
+
+  it('ten keys bring another actor tracked with noise within 0.01 of its clean take', () => {
+    const configs = CONFIGS.filter((c) => c.mode === DEFAULT_CORRECTION_MODE);
+    const clean = run('another actor (identity seed 1), clean', { identitySeed: 1 }, 10, configs);
+    const noisy = run('another actor (identity seed 1), 0.5 mm noise, 5% missing', { identitySeed: 1, ...NOISY }, 10, configs);
+    const glitched = run('another actor (identity seed 1), noisy + 1% glitches', { identitySeed: 1, ...GLITCHED }, 10, configs);
+    const def = label({ mode: DEFAULT_CORRECTION_MODE, teach: DEFAULT_TEACH_MODE });
+    console.log(`ten keys, MAE clean / noisy / glitched: ${configs.map((cfg) => `${label(cfg)} ${[clean, noisy, glitched].map((f) => f[label(cfg)].mae[3].toFixed(4)).join(' / ')}`).join('; ')}`);
+    expect(noisy[def].mae[3]).toBeLessThanOrEqual(clean[def].mae[3] + 0.01);
+    expect(glitched[def].mae[3]).toBeLessThanOrEqual(clean[def].mae[3] + 0.01);
+  });
+});
+
+describe('a blink key on the real Pexels video', () => {
+  let api: GlissoirApi;
+  let take: PexelsTake;
+  beforeAll(async () => {
+    api = await loadGlissoirNode();
+    take = await loadPexelsTake();
+  }, 900_000);
+
+  const meanOver = (v: Float64Array, j: number, p: number, [a, b]: [number, number]) => {
+    let s = 0;
+    for (let t = a; t <= b; t++) s += v[j * p + t];
+    return s / (b - a + 1);
+  };
+  const maxOver = (v: Float64Array, j: number, p: number, [a, b]: [number, number]) => {
+    let m = -Infinity;
+    for (let t = a; t <= b; t++) m = Math.max(m, v[j * p + t]);
+    return m;
+  };
+
+  it('one key with both blinks shut at frame 40 closes the shut eyes and leaves the open eyes open', () => {
+    const session = api.createSession();
+    try {
+      const { space, points } = take;
+      setUpSession(session, space, points);
+      session.estimateNeutral('actor');
+      const settings = session.setSolveSettings({});
+      prepareIdentity(session, 'actor', settings);
+      for (const step of fastSolveSteps(points.frameCount, 500, session.smoothness(), settings.smoothSweeps)) runFastSolveStep(session, step);
+      const n = space.sliderNames.length, p = points.frameCount;
+      const blinks = ['eyeBlink_L', 'eyeBlink_R'].map((name) => space.sliderNames.indexOf(name));
+      const auto = session.curves();
+      const key = Float64Array.from({ length: n }, (_, j) => auto[j * p + 40]);
+      for (const j of blinks) key[j] = 1;
+      session.setCorrectionMode(DEFAULT_CORRECTION_MODE);
+      session.setCorrection(40, key);
+      const figures: Record<string, { shut: number[]; open: number[]; openMax: number[] }> = {};
+      const describeCurves = (name: string, curves: Float64Array) => {
+        const f = {
+          shut: blinks.map((j) => Math.min(...PEXELS_SHUT.map((r) => meanOver(curves, j, p, r)))),
+          open: blinks.map((j) => Math.max(...PEXELS_OPEN.map((r) => meanOver(curves, j, p, r)))),
+          openMax: blinks.map((j) => Math.max(...PEXELS_OPEN.map((r) => maxOver(curves, j, p, r)))),
+        };
+        figures[name] = f;
+        return `${name.padEnd(14)} blinks L/R: shut frames' lower range mean ${f.shut.map((v) => v.toFixed(2)).join(' / ')}, ` +
+          `open frames' higher range mean ${f.open.map((v) => v.toFixed(2)).join(' / ')} (max ${f.openMax.map((v) => v.toFixed(2)).join(' / ')})`;
+      };
+      const lines = [describeCurves('no key', auto)];
+      for (const teach of ['off', 'points', 'reach'] as TeachMode[]) {
+        teachAndResolve(session, settings, teach);
+        lines.push(describeCurves(`key, ${teach}`, session.blendedCurves().values));
+      }
+      console.log(`Pexels take (${p} frames, ${points.names.length} points), a key at frame 40 with both blinks at 1 (shut ${PEXELS_SHUT.map((r) => r.join('-')).join(', ')}; open ${PEXELS_OPEN.map((r) => r.join('-')).join(', ')}):\n  ${lines.join('\n  ')}`);
+      const def = figures[`key, ${DEFAULT_TEACH_MODE}`];
+      for (const v of def.open) expect(v).toBeLessThanOrEqual(0.15);
+    } finally {
+      session.dispose();
+    }
+  }, 600_000);
+});
