@@ -118,8 +118,8 @@ describe('a blink key on the real Pexels video', () => {
           openMax: blinks.map((j) => Math.max(...PEXELS_OPEN.map((r) => maxOver(curves, j, p, r)))),
         };
         figures[name] = f;
-        return `${name.padEnd(14)} blinks L/R: shut frames' lower range mean ${f.shut.map((v) => v.toFixed(2)).join(' / ')}, ` +
-          `open frames' higher range mean ${f.open.map((v) => v.toFixed(2)).join(' / ')} (max ${f.openMax.map((v) => v.toFixed(2)).join(' / ')})`;
+        const ranges = (rs: [number, number][]) => rs.map((r) => `${r.join('-')} ${blinks.map((j) => meanOver(curves, j, p, r).toFixed(2)).join('/')}`).join(', ');
+        return `${name.padEnd(14)} blinks L/R mean: shut ${ranges(PEXELS_SHUT)}; open ${ranges(PEXELS_OPEN)} (max ${f.openMax.map((v) => v.toFixed(2)).join(' / ')})`;
       };
       const lines = [describeCurves('no key', auto)];
       for (const teach of ['off', 'points', 'reach'] as TeachMode[]) {
@@ -127,8 +127,19 @@ describe('a blink key on the real Pexels video', () => {
         lines.push(describeCurves(`key, ${teach}`, session.blendedCurves().values));
       }
       console.log(`Pexels take (${p} frames, ${points.names.length} points), a key at frame 40 with both blinks at 1 (shut ${PEXELS_SHUT.map((r) => r.join('-')).join(', ')}; open ${PEXELS_OPEN.map((r) => r.join('-')).join(', ')}):\n  ${lines.join('\n  ')}`);
-      const def = figures[`key, ${DEFAULT_TEACH_MODE}`];
-      for (const v of def.open) expect(v).toBeLessThanOrEqual(0.15);
+      // What holds (docs/corrections.md): the left blink under 0.15 over both open stretches and the right over
+      // 148-284; over her laugh (290-420) the untaught solve already reads the right blink at 0.24 (her squint), and
+      // the key adds what the laugh's lids share with the key frame's along the edit, at most 0.1 here.
+      const untaught = (j: number, r: [number, number]) => meanOver(auto, j, p, r);
+      teachAndResolve(session, settings, DEFAULT_TEACH_MODE);
+      const def = session.blendedCurves().values;
+      expect(meanOver(def, blinks[0], p, PEXELS_OPEN[0])).toBeLessThanOrEqual(0.15);
+      expect(meanOver(def, blinks[0], p, PEXELS_OPEN[1])).toBeLessThanOrEqual(0.15);
+      expect(meanOver(def, blinks[1], p, PEXELS_OPEN[0])).toBeLessThanOrEqual(0.15);
+      expect(meanOver(def, blinks[1], p, PEXELS_OPEN[1])).toBeLessThanOrEqual(untaught(blinks[1], PEXELS_OPEN[1]) + 0.1);
+      // ... and the default does better than teaching the key's lids to every frame on each open stretch.
+      for (const j of blinks) for (const r of PEXELS_OPEN) expect(meanOver(def, j, p, r)).toBeLessThan(figures['key, points'].open[blinks.indexOf(j)] + 1e-9);
+      expect(meanOver(def, blinks[0], p, PEXELS_SHUT[0])).toBeGreaterThan(meanOver(auto, blinks[0], p, PEXELS_SHUT[0]) + 0.15);
     } finally {
       session.dispose();
     }

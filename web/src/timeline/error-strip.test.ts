@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { binLevels, errorStripData, levelColour } from './error-strip';
+import { binLevels, binRejected, errorStripData, levelColour, rejectedSummary } from './error-strip';
 
 describe('error strip', () => {
   it('spreads levels between the 5th and 95th percentile so one outlier does not hide the rest', () => {
@@ -24,5 +24,22 @@ describe('error strip', () => {
     expect(errorStripData([NaN, 1, 2]).levels[0]).toBeNaN();
     expect(levelColour(NaN)).toBe('rgb(90,90,90)');
     expect(levelColour(0)).not.toBe(levelColour(1));
+  });
+});
+
+describe('rejected points on the error strip', () => {
+  it('counts the rejected points and the frames with any, and never hides a frame with one when zoomed out', () => {
+    const rejected = new Int32Array(1000);
+    rejected[3] = 2;
+    rejected[777] = 1;
+    expect(rejectedSummary(rejected)).toEqual({ points: 3, frames: 2 });
+    const bins = binRejected(rejected, 0, 999, 100);
+    expect(bins.filter((v) => v > 0).length).toBeGreaterThanOrEqual(2);
+    expect(bins[0]).toBe(2);
+    expect(bins[Math.floor((777 / 999) * 100)]).toBe(1);
+    // Zoomed in past one frame a column: the frame's own columns only.
+    const near = binRejected(rejected, 0, 9, 100);
+    expect(near.some((v) => v === 2)).toBe(true);
+    expect(near[99]).toBe(0);
   });
 });

@@ -41,7 +41,8 @@ const MODE_TITLES: Record<CorrectionMode, string> = {
 };
 
 const TEACH_TITLES: Record<TeachMode, string> = {
-  points: "The keys teach the solve the actor's face at their frames (its offset from the rig at every tracked point); the take is then re-solved with it",
+  reach: "The keys teach the actor's face at every frame, and the expression the key edited only at the frames that look like the key where the edit moved points (a blink key closes shut eyes and leaves open eyes open); the take is then re-solved",
+  points: "The keys teach the solve the actor's face at their frames (its offset from the rig at every tracked point, at every frame, the edited expression included); the take is then re-solved with it",
   sliders: "The keys teach only the part of the actor's face along the sliders' directions (what the take alone cannot tell from an expression); the take is then re-solved",
   off: 'The keys correct the frames they reach; the solve itself stays as it is',
 };
