@@ -168,7 +168,7 @@ double gl_session_correction_checksum(const gl_session* s);
 // (phi_k(t) >= threshold), else 0 (p bytes).
 int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned char* reached);
 // Keys that teach (core/teach.h), after a fast solve of the whole take: mode 0 = off, 1 = points, 2 = sliders,
-// 3 = reach (the face at every frame, the edited expression where the frames look like the key; the default);
+// 3 = reach (the face at every frame, the edited expression where the frames look like the key);
 // prior_weight >= 0 (< 0 keeps the core's default). out (5 doubles, may be null): keys that taught, RMS change of
 // the offset, RMS fit at the key frames before and after, and 1 when the take must be re-solved with
 // gl_session_resolve_range (and the smoothing sweeps), 0 when the solve the keys teach from was restored exactly.

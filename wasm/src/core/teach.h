@@ -34,7 +34,7 @@ constexpr int kTeachNeighbours = 0;
 constexpr double kTeachExpressionShare = 0.3;
 
 struct TeachOptions {
-  TeachMode mode = TeachMode::kReach;
+  TeachMode mode = TeachMode::kPoints;
   // lambda = prior_weight + kTeachNoiseWeight (noise / kPriorNoiseLevel x face radius)^2: the take's own estimate counts as this many
   // keys, more on a noisy take, where one key's tracking noise would otherwise become the actor's face.
   double prior_weight = 0.1;

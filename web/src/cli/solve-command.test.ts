@@ -35,7 +35,7 @@ function maeAgainstRecorded(doc: ReturnType<typeof parseCurves>): number {
 const base = ['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--performance', join(PUBLIC_RIGS, 'facecap-track-97.csv'), '--fps', '30', '--map', join(PUBLIC_RIGS, 'facecap97-facecap.map.json')];
 
 describe('glissoir solve', () => {
-  it('keys teach the solve (--teach points, the default): three keys with the recorded values bring the whole take closer', async () => {
+  it('keys teach the solve (--teach points, the default, and reach): three keys with the recorded values bring the whole take closer', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-teach-'));
     const header = readFileSync(join(SHARED_DATA, 'facecap_weights.csv'), 'utf8').split(/\r?\n/)[0].split(',').slice(1);
     const recorded = readRecordedWeights(join(SHARED_DATA, 'facecap_weights.csv'), header);
@@ -50,7 +50,10 @@ describe('glissoir solve', () => {
     };
     const off = await solveWith('off');
     const taught = await solveWith('points');
-    console.log(`glissoir solve --teach: weight MAE with three keys ${off.mae.toFixed(4)} (off) -> ${taught.mae.toFixed(4)} (points), taught ${JSON.stringify(taught.report.taught)}`);
+    const reach = await solveWith('reach');
+    console.log(`glissoir solve --teach: weight MAE with three keys ${off.mae.toFixed(4)} (off) -> ${taught.mae.toFixed(4)} (points), ${reach.mae.toFixed(4)} (reach); taught ${JSON.stringify(taught.report.taught)}`);
+    expect(reach.report).toMatchObject({ teach: 'reach', taught: { keys: 3 } });
+    expect(reach.mae).toBeLessThan(off.mae);
     expect(off.report).toMatchObject({ teach: 'off' });
     expect(off.report.taught).toBeUndefined();
     expect(taught.report).toMatchObject({ teach: 'points', taught: { keys: 3 } });
@@ -156,7 +159,7 @@ describe('glissoir solve', () => {
     await expect(run([...base, '--out', '/tmp/x.json', '--neutral', 'median'])).rejects.toThrow('--neutral "median": expected mean | mean-zones | rbf | rbf-zones');
     await expect(run([...base, '--out', '/tmp/x.json', '--smooth', '0.5', '--smooth-sweeps', 'many'])).rejects.toThrow('--smooth-sweeps "many": expected a number >= 0');
     await expect(run([...base, '--out', '/tmp/x.json', '--correction-mode', 'replace'])).rejects.toThrow('--correction-mode "replace": expected blend | offset');
-    await expect(run([...base, '--out', '/tmp/x.json', '--teach', 'all'])).rejects.toThrow('--teach "all": expected off | points | sliders');
+    await expect(run([...base, '--out', '/tmp/x.json', '--teach', 'all'])).rejects.toThrow('--teach "all": expected off | points | sliders | reach');
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
     const keys = join(dir, 'k.json');
     writeFileSync(keys, JSON.stringify({ corrections: [{ frame: 12, values: { noSuchSlider: 1 } }] }));

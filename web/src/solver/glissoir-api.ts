@@ -39,7 +39,7 @@ export type CurveOrder = 'slider-major' | 'frame-major';
 export const TEACH_MODES = ['off', 'points', 'sliders', 'reach'] as const;
 export type TeachMode = (typeof TEACH_MODES)[number];
 /** The app's and the CLI's default, the better measured (web/src/solver/teach.test.ts, docs/corrections.md). */
-export const DEFAULT_TEACH_MODE: TeachMode = 'reach';
+export const DEFAULT_TEACH_MODE: TeachMode = 'points';
 
 /** What the keys taught (gl_session_teach). */
 export interface TeachReport {
