@@ -47,7 +47,8 @@ void FastSolver::precompute(const RigSpace& space, const Zones& zones, const Fas
   if (metric_.size() > 0 && metric_.rows() != n_) metric_.resize(0, 0);
   metric_a_.setZero(n_);
   metric_s_.setZero(n_);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(n_);
+  // Allocated here, not per frame; a factorisation, not LLT(n) assigned: that copies an uninitialised status (UBSan).
+  llt_.compute(Eigen::MatrixXd::Identity(n_, n_));
   f0_ = space.neutral + offset_;
   for (int j = 0; j < n_; ++j) set_segment(j, space.segment_of(j, space.rest_values[j]));
   hess_data_.resize(n_, n_);
