@@ -98,6 +98,8 @@ export interface TimelineState {
   curves: SliderCurves | null;
   /** Per-frame fit residual (RMS distance between target and fitted rig points), P values. */
   residuals: Float32Array | null;
+  /** Per frame, the tracked points the solve's robust weights rejected (a glitch), P values; marked on the error strip. */
+  rejected: Int32Array | null;
   /** Per-frame correction mask in [0, 1] (how much of the corrected blend each frame takes), P values. */
   correctionMask: Float32Array | null;
   /** Sliders drawn in the curve editor, by name. */
@@ -117,12 +119,13 @@ export interface TimelineState {
   setTake(take: TimelineTake | null): void;
   /**
    * New automatic curves, solved for `solvedFor` (null: not known, never shown as out of date). `unseen`: the sliders
-   * the map cannot see, left out of the default selection (timeline/curve-selection.ts).
+   * the map cannot see, left out of the default selection (timeline/curve-selection.ts). `rejected`: per frame, the
+   * points the robust weights rejected (the error strip marks them).
    */
-  setSolved(solved: SliderCurves, residuals: Float32Array | null, solvedFor?: SolvedFor | null, unseen?: readonly string[]): void;
+  setSolved(solved: SliderCurves, residuals: Float32Array | null, solvedFor?: SolvedFor | null, unseen?: readonly string[], rejected?: Int32Array | null): void;
   setCorrected(curves: SliderCurves, mask: Float32Array | null): void;
   /** The take re-solved after keys taught it: new automatic curves, their residuals and blend; view and selection kept. */
-  setTaught(solved: SliderCurves, residuals: Float32Array | null, curves: SliderCurves, mask: Float32Array | null): void;
+  setTaught(solved: SliderCurves, residuals: Float32Array | null, curves: SliderCurves, mask: Float32Array | null, rejected?: Int32Array | null): void;
   setSelected(names: string[]): void;
   toggleSelected(name: string): void;
   /** Shows that one curve alone; soloing it again (or another toggle) brings the selection back. */
@@ -146,6 +149,7 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   solvedFor: null,
   curves: null,
   residuals: null,
+  rejected: null,
   correctionMask: null,
   selected: [],
   soloRestore: null,
@@ -163,16 +167,17 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     const solveSettings = settings.neutralFrames ? { ...settings, neutralFrames: null } : settings;
     // The last solve's summary is another take's: a new take has none (the solve panel says so, not old figures).
     const solve = get().solve.state === 'running' ? get().solve : { state: 'idle' as const };
-    set({ take, solved: null, solvedFor: null, curves: null, residuals: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
+    set({ take, solved: null, solvedFor: null, curves: null, residuals: null, rejected: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
     if (take) playbackClock.setTake(take.frameCount, take.fps);
   },
-  setSolved: (solved, residuals, solvedFor = null, unseen = []) => {
+  setSolved: (solved, residuals, solvedFor = null, unseen = [], rejected = null) => {
     const keepSelection = get().selected.filter((name) => solved.sliderNames.includes(name));
     set({
       solved,
       solvedFor,
       curves: solved,
       residuals,
+      rejected,
       correctionMask: null,
       selected: keepSelection.length ? keepSelection : defaultSelection(solved, unseen),
       view: get().curves && get().view ? get().view : viewFor(solved),
@@ -180,7 +185,7 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     playbackClock.setTake(solved.frameCount, solved.fps);
   },
   setCorrected: (curves, mask) => set({ curves, correctionMask: mask }),
-  setTaught: (solved, residuals, curves, mask) => set({ solved, residuals, curves, correctionMask: mask }),
+  setTaught: (solved, residuals, curves, mask, rejected = null) => set({ solved, residuals, rejected, curves, correctionMask: mask }),
   setSelected: (selected) => set({ selected, soloRestore: null }),
   toggleSelected: (name) => {
     const selected = get().selected;
@@ -199,5 +204,5 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   },
   setShowPoints: (showPoints) => set({ showPoints }),
   setShowResiduals: (showResiduals) => set({ showResiduals }),
-  clear: () => set({ take: null, solved: null, solvedFor: null, curves: null, residuals: null, correctionMask: null, selected: [], view: null }),
+  clear: () => set({ take: null, solved: null, solvedFor: null, curves: null, residuals: null, rejected: null, correctionMask: null, selected: [], view: null }),
 }));
