@@ -13,6 +13,8 @@ interface TimelineHook {
   correctionDelta(): number[] | null;
   keys(): number[];
   lastSolverBlendMs(): number | null;
+  lastBlendMs(): number | null;
+  lastApplyMs(): number | null;
   lastRedrawMs(): number | null;
   clearRedrawMs(): void;
   blendPending(): boolean;
@@ -50,7 +52,7 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     { frame: 4100, jaw: 0.5 },
   ];
   // Every other edit re-solves without the helper, so both are timed in the same run, under the same load.
-  const figures: { redraw: number; solver: number; teach: number; taught: number; resolve: number; helper: boolean }[] = [];
+  const figures: { redraw: number; solver: number; reply: number; apply: number; draw: number; teach: number; taught: number; resolve: number; helper: boolean }[] = [];
   for (const [index, edit] of edits.entries()) {
     const withHelper = index % 2 === 0;
     await helper(withHelper);
@@ -74,7 +76,12 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     expect(teach.helperUsed).toBe(withHelper);
     const jawAtKey = await timeline(page, (t, frame) => t.curveValue('jawOpen', frame), edit.frame);
     expect(jawAtKey).toBeCloseTo(edit.jaw, 6); // the key's own frame takes the key's values
-    figures.push({ redraw: (await timeline(page, (t) => t.lastRedrawMs()))!, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))!, teach: teach.solverMs, taught: teach.ms, resolve: teach.phases?.resolveMs ?? NaN, helper: withHelper });
+    // Where the time went: the reply handled (the worker's blend, the message, the main thread's queue), the blend put
+    // on the timeline, then the wait for the curve editor's draw.
+    const blend = (await timeline(page, (t) => t.lastBlendMs()))!;
+    const apply = (await timeline(page, (t) => t.lastApplyMs()))!;
+    const redraw = (await timeline(page, (t) => t.lastRedrawMs()))!;
+    figures.push({ redraw, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))!, reply: blend - apply, apply, draw: redraw - blend, teach: teach.solverMs, taught: teach.ms, resolve: teach.phases?.resolveMs ?? NaN, helper: withHelper });
     if (teach.phases) console.log(`teach phases (ms): offset ${teach.phases.teachMs.toFixed(0)}, re-solve ${teach.phases.resolveMs.toFixed(0)} (${teach.helperUsed ? 'half of it on the helper worker' : 'all in the worker'}), corrected curves ${teach.phases.blendMs.toFixed(0)}, residual strip ${teach.phases.residualsMs.toFixed(0)}`);
   }
   expect(await timeline(page, (t) => t.keys())).toEqual([1000, 2600, 4100]);
@@ -93,6 +100,10 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
       `(median ${median(shared.map((f) => f.teach)).toFixed(0)} ms, the re-solve ${median(shared.map((f) => f.resolve)).toFixed(0)} ms), alone in ` +
       `${alone.map((f) => f.teach.toFixed(0)).join(', ')} ms (median ${median(alone.map((f) => f.teach)).toFixed(0)} ms, the re-solve ${median(alone.map((f) => f.resolve)).toFixed(0)} ms): ` +
       `${(median(alone.map((f) => f.teach)) / median(shared.map((f) => f.teach))).toFixed(2)}x; on the timeline ${figures.map((f) => f.taught.toFixed(0)).join(', ')} ms after the key`,
+  );
+  console.log(
+    `[${test.info().project.name}] where the redraw's time went (medians, ms): the reply handled ${median(figures.map((f) => f.reply)).toFixed(1)} ` +
+      `(of it the worker's blend ${median(figures.map((f) => f.solver)).toFixed(1)}), put on the timeline ${median(figures.map((f) => f.apply)).toFixed(1)}, then to the draw ${median(figures.map((f) => f.draw)).toFixed(1)}`,
   );
   for (const f of figures) expect(f.solver).toBeGreaterThan(0);
   await page.screenshot({ path: `test-results/timeline/timeline-5220-keys-${test.info().project.name}.png` });

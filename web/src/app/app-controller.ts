@@ -15,7 +15,6 @@ import { appStore, type RigStatus, type RigSummary } from '../store/app-store';
 import { focusKind, homeResetsView, setPointerOverView } from './key-focus';
 import type { RigViewer } from '../viewer/rig-viewer';
 import { playbackClock, timelineStore } from '../store/timeline-store';
-import type { SliderCurves } from '../export/slider-curves';
 import { headMotionOverrides } from './head-motion';
 
 /** Asked once a new rig or take has parsed, before it replaces the one on screen: false keeps what is open. */
@@ -102,8 +101,13 @@ export class AppController {
     };
   }
 
-  /** What the head override was last set for: set again only when the frame, the curves, the toggle or the rig change. */
-  private headShown: { driver: SceneDriver; curves: SliderCurves | null; frame: number; on: boolean } | null = null;
+  /**
+   * What the head override was last set from: the head rotation's four numbers at the frame (null: none), the toggle
+   * and the driver. Compared by value, not by the curves object: a key's re-blend brings new curves with the same head
+   * rotation, and posing the rig again for it drew a frame (tens of ms in software WebGL) between the key and its
+   * redrawn curves (issue 31 item 11).
+   */
+  private headShown: { driver: SceneDriver; on: boolean; rotation: number[] | null } | null = null;
 
   /** The solved head rotation at the timeline's frame on the head node, or none (head-motion.ts), before each draw. */
   private followHead(): void {
@@ -111,10 +115,11 @@ export class AppController {
     if (!driver || !this.rig) return;
     const curves = timelineStore.getState().curves;
     const on = appStore.getState().showHeadMotion;
-    const frame = playbackClock.frame;
+    const frame = Math.floor(playbackClock.frame);
+    const head = on && curves?.head && frame >= 0 && frame < curves.head.length / 4 ? Array.from(curves.head.subarray(4 * frame, 4 * frame + 4)) : null;
     const was = this.headShown;
-    if (was && was.driver === driver && was.curves === curves && was.on === on && (was.frame === frame || !curves?.head || !on)) return;
-    this.headShown = { driver, curves, frame, on };
+    if (was && was.driver === driver && was.on === on && (was.rotation === head || (was.rotation && head && was.rotation.every((v, i) => v === head[i])))) return;
+    this.headShown = { driver, on, rotation: head };
     driver.setOverrides(on ? headMotionOverrides(this.rig.model, curves, frame) : null);
   }
 

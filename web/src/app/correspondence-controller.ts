@@ -266,7 +266,11 @@ export class CorrespondenceController {
     const { map, selected, hovered, allLinks } = correspondenceStore.getState();
     const frame = performanceStore.getState().frame;
     // The bindings are drawn at the posed vertices, so the slider values are part of what they depend on.
-    const inputs = [map, selected, hovered, allLinks, frame, this.cloud, this.rig, slidersStore.getState().values];
+    // The values by content: new values equal to the pose drawn (a key set from it) change no binding (issue 31 item 11).
+    const values = slidersStore.getState().values;
+    const drawnValues = this.drawnFrom[7] as Float64Array | undefined;
+    const sameValues = !!drawnValues && drawnValues.length === values.length && values.every((v, j) => v === drawnValues[j]);
+    const inputs = [map, selected, hovered, allLinks, frame, this.cloud, this.rig, sameValues ? drawnValues : values];
     if (inputs.length === this.drawnFrom.length && inputs.every((v, i) => v === this.drawnFrom[i])) return false;
     this.drawnFrom = inputs;
     this.cloud?.setFrame(frame);

@@ -24,9 +24,21 @@ export class SceneDriver {
     const values = this.readValues();
     if (values === this.applied && !this.overridesChanged) return false;
     if (values.length !== this.rig.sliders.length) return false;
+    // New values equal to those posed (a key set from the pose on screen, curves re-blended around the current frame):
+    // no new pose and no frame to draw, which in software WebGL costs tens of ms the next reply waits behind.
+    if (!this.overridesChanged && sameValues(values, this.applied)) {
+      this.applied = values;
+      return false;
+    }
     applyPoseToScene(this.rig, poseFromSliders(this.rig, values, this.overrides));
     this.applied = values;
     this.overridesChanged = false;
     return true;
   }
+}
+
+function sameValues(a: ArrayLike<number>, b: ArrayLike<number> | null): boolean {
+  if (!b || a.length !== b.length) return false;
+  for (let i = 0; i < a.length; i++) if (a[i] !== b[i]) return false;
+  return true;
 }

@@ -80,6 +80,9 @@ export interface SolveResponse extends CurvesPayload {
   neutral?: NeutralInfo;
   /** With the 'actor' neutral: what the identity estimation did (core/identity.h). */
   identity: IdentityReport | null;
+  /** Where the worker's time went (ms): the identity estimate, the passes (solve, smoother, sweeps), reading the
+   * curves, head, energies, residuals and visibility out; and how many progress reports it posted. */
+  phases?: { identityMs: number; passesMs: number; readoutMs: number; progressReports: number };
   /** Sliders this map barely sees (regularised toward rest; core/observability.h), as slider indices. */
   unseen: number[];
 }

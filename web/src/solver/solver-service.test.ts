@@ -11,7 +11,7 @@ beforeAll(async () => {
 });
 
 async function openService() {
-  const service = new SolverService(await loadGlissoirNode());
+  const service = new SolverService(await loadGlissoirNode(), 0);
   const pts = facecap.points;
   await service.handle('openRigSpace', { space: facecap.space });
   await service.handle('loadPerformance', { pointCount: pts.names.length, frameCount: pts.frameCount, positions: pts.positions, pointZone: pts.pointZone, zoneNames: pts.zoneNames });
@@ -96,8 +96,22 @@ describe('SolverService', () => {
     service.dispose();
   });
 
+  it('reports progress at most every interval, and always the end (each report is a frame the page draws)', async () => {
+    const service = new SolverService(await loadGlissoirNode(), 1e9);
+    const pts = facecap.points;
+    await service.handle('openRigSpace', { space: facecap.space });
+    await service.handle('loadPerformance', { pointCount: pts.names.length, frameCount: pts.frameCount, positions: pts.positions, pointZone: pts.pointZone, zoneNames: pts.zoneNames });
+    await service.handle('estimateNeutral', { method: 'mean' });
+    const progress: number[] = [];
+    const r = await service.handle('solve', { settings: {}, chunkFrames: 100 }, { onProgress: (done) => progress.push(done), isCancelled: () => false, yieldToMessages: async () => {} });
+    // Four chunks, two reports: the first chunk (the bar moves at once) and the last.
+    expect(progress).toEqual([100, 335]);
+    expect(r.phases?.progressReports).toBe(2);
+    service.dispose();
+  });
+
   it('refuses a solve before a rig space is open', async () => {
-    const service = new SolverService(await loadGlissoirNode());
+    const service = new SolverService(await loadGlissoirNode(), 0);
     await expect(service.handle('estimateNeutral', { method: 'mean' })).rejects.toThrow('solver: open a rig space first');
   });
 });

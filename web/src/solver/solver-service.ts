@@ -45,6 +45,9 @@ function teachFingerprint(s: SolverSession): number[] {
   return [summary.energyFixed, summary.energyRealigned, summary.framesSolved, s.correctionCount(), s.correctionChecksum()];
 }
 
+/** The fewest milliseconds between two progress reports of a solve (the last is always sent). */
+export const PROGRESS_INTERVAL_MS = 1000;
+
 export class SolverService {
   private session: SolverSession | null = null;
   /** The method of the session's last neutral estimate (refineNeutral moves that neutral). */
@@ -55,7 +58,11 @@ export class SolverService {
   private helper: ResolveHelper | null = null;
   private helperEnabled = true;
 
-  constructor(private readonly api: GlissoirApi) {}
+  /** progressIntervalMs: the fewest ms between two progress reports (PROGRESS_INTERVAL_MS; 0 in tests: every chunk). */
+  constructor(
+    private readonly api: GlissoirApi,
+    private readonly progressIntervalMs = PROGRESS_INTERVAL_MS,
+  ) {}
 
   /** The worker gives its helper here (solver.worker.ts); without one, every part is re-solved in this session. */
   attachHelper(helper: ResolveHelper | null): void {
@@ -126,6 +133,21 @@ export class SolverService {
       const t0 = performance.now();
       // The actor's identity (neutral 'actor'), the same step solveTake runs before the passes.
       const identity = prepareIdentity(s, this.neutralMethod ?? 'mean', applied);
+      const identityDone = performance.now();
+      // Progress at most every PROGRESS_INTERVAL_MS (and at the end), while the chunks stay small for a quick cancel:
+      // each report repaints the solve panel, and every repaint is a frame the compositor draws — in software
+      // (SwiftShader) about 60 ms of CPU in Chromium's GPU process (measured: 5.4 s over 87 reports), taken from this
+      // worker on a two-core machine. A report per 250-frame chunk was 2,000 frames drawn over a 100,000-frame solve
+      // (issue 31 item 11; the figures: e2e/app-solve.bench.ts).
+      let progressReports = 0;
+      let lastReport = -Infinity;
+      const report = (done: number, total: number, rate: number) => {
+        const now = performance.now();
+        if (done < total && now - lastReport < this.progressIntervalMs) return;
+        lastReport = now;
+        progressReports++;
+        context.onProgress(done, total, rate);
+      };
       let cancelled = false;
       let refined: NeutralInfo | undefined;
       if (applied.method === 'fast') {
@@ -140,7 +162,7 @@ export class SolverService {
           for (const step of steps) {
             runFastSolveStep(s, step);
             done += step.count;
-            context.onProgress(done, total, done / ((performance.now() - t0) / 1000));
+            report(done, total, done / ((performance.now() - t0) / 1000));
             await context.yieldToMessages();
             if (context.isCancelled() && done < total) {
               cancelled = true;
@@ -157,7 +179,7 @@ export class SolverService {
         while (!s.referenceIterate(5)) {
           iterations += 5;
           // Iterations over the whole take (the reference method solves every frame together), and their rate.
-          context.onProgress(iterations, applied.referenceMaxIterations, iterations / Math.max(1e-9, (performance.now() - begun) / 1000));
+          report(iterations, applied.referenceMaxIterations, iterations / Math.max(1e-9, (performance.now() - begun) / 1000));
           await context.yieldToMessages();
           if (context.isCancelled()) {
             cancelled = true;
@@ -165,7 +187,7 @@ export class SolverService {
           }
         }
       }
-      const seconds = (performance.now() - t0) / 1000;
+      const passesDone = performance.now();
       const response = {
         ...this.curvesPayload(),
         automatic: s.curves('frame-major'),
@@ -175,12 +197,16 @@ export class SolverService {
         summary: s.summary(),
         settings: applied,
         smoothness: s.smoothness(),
-        seconds,
+        seconds: 0,
         cancelled,
         ...(refined ? { neutral: refined } : {}),
         identity,
         unseen: s.sliderVisibility().unseen,
+        phases: { identityMs: identityDone - t0, passesMs: passesDone - identityDone, readoutMs: 0, progressReports },
       };
+      const end = performance.now();
+      response.phases.readoutMs = end - passesDone;
+      response.seconds = (end - t0) / 1000;
       warmUpCorrections(s, response.automatic);
       return response;
     },

@@ -79,6 +79,8 @@ export interface SolveSummary {
   points?: { bound: number; total: number };
   /** The face's width in rig units (fit-words.ts): distances are shown as a share of it. */
   faceWidth?: number;
+  /** Where the worker's time went (SolveResponse.phases). */
+  phases?: { identityMs: number; passesMs: number; readoutMs: number; progressReports: number };
 }
 
 export type SolveStatus =

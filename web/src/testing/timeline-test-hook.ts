@@ -107,6 +107,19 @@ export function timelineTestApi() {
     },
     moveKey: (from: number, to: number) => correctionsStore.getState().moveKey(from, to),
     removeKey: (frame: number) => correctionsStore.getState().removeKey(frame),
+    /** Resolves when the solve running (or the next one) ends: done, cancelled or failed. No polling: a benchmark's
+     * wait must not take the main thread from the page (Playwright's text polling cost seconds of it). */
+    whenSolveEnds: () =>
+      new Promise<string>((resolve) => {
+        let seenRunning = timelineStore.getState().solve.state === 'running';
+        const stop = timelineStore.subscribe((state) => {
+          if (state.solve.state === 'running') seenRunning = true;
+          else if (seenRunning && state.solve.state !== 'idle') {
+            stop();
+            resolve(state.solve.state);
+          }
+        });
+      }),
     /** Every key with its values (frame order). */
     keyValues: () => correctionsStore.getState().keys.map((k) => ({ frame: k.frame, values: Array.from(k.values) })),
   };

@@ -143,8 +143,13 @@ function drawSolvedCurves(ctx: CanvasRenderingContext2D, layout: PlotLayout, con
   ctx.globalAlpha = 1;
 }
 
-/** Everything but the playhead, over `solvedLayer`: the automatic solve's curves already drawn. */
-function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>, solvedLayer: CanvasImageSource): void {
+/**
+ * What changes only with the view, the size, a solve's residuals or the neutral frames: the background and grid,
+ * the marked neutral band, the key track's and the error strip's backgrounds, the error strip, the frame ruler. A
+ * key edit leaves it as drawn (issue 31 item 11: redrawing the 1,000-column error strip with every key was a good
+ * part of a key's redraw).
+ */
+function drawFrameLayer(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>): void {
   const { view } = content;
   const { width, curvesHeight, keysHeight, errorHeight, rulerHeight } = layout;
   const m = viewMapping(view, width, curvesHeight);
@@ -189,8 +194,45 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
     }
   }
 
-  // Curves: the automatic solve faint and dashed under the corrected curve, so a correction's effect is visible.
-  ctx.drawImage(solvedLayer, 0, 0, width, curvesHeight);
+  ctx.fillStyle = '#1d2127';
+  ctx.fillRect(0, curvesHeight, width, keysHeight);
+
+  // Error strip: worst residual level per pixel column.
+  const errorTop = curvesHeight + keysHeight;
+  ctx.fillStyle = '#1d2127';
+  ctx.fillRect(0, errorTop, width, errorHeight);
+  if (content.errorLevels) {
+    const bins = binLevels(content.errorLevels, view.frameStart, view.frameEnd, Math.max(1, Math.floor(width)));
+    for (let x = 0; x < bins.length; x++) {
+      ctx.fillStyle = levelColour(bins[x]);
+      ctx.fillRect(x, errorTop + 1, 1, errorHeight - 2);
+    }
+  }
+  ctx.fillStyle = '#16191e';
+  ctx.fillRect(0, rulerTop, width, rulerHeight);
+  ctx.fillStyle = '#8a94a2';
+  for (let f = Math.ceil(view.frameStart / fStep) * fStep; f <= view.frameEnd; f += fStep) {
+    ctx.fillText(String(f), Math.round(m.frameToX(f)) + 2, rulerTop + rulerHeight - 3);
+  }
+}
+
+/** Columns of one colour as one path and one fill (a fillRect per column cost a draw call each). */
+function fillColumns(ctx: CanvasRenderingContext2D, columns: { x: number; top: number; height: number }[]): void {
+  if (columns.length === 0) return;
+  const path = new Path2D();
+  for (const c of columns) path.rect(c.x, c.top, 1, c.height);
+  ctx.fill(path);
+}
+
+/**
+ * What a key edit changes, over a transparent layer: the corrected curves, and in the key track the mask, the last
+ * edit's bars, each key's influence and the diamonds.
+ */
+function drawEditLayer(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>): void {
+  const { view } = content;
+  const { width, curvesHeight, keysHeight } = layout;
+  const m = viewMapping(view, width, curvesHeight);
+  ctx.clearRect(0, 0, width, layout.height);
   if (content.curves) {
     const curves = content.curves;
     const hovered = content.hovered ?? null;
@@ -214,17 +256,20 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
   // Key track: the mask (how much of the correction each frame takes) as a band, then each key's influence runs
   // and its diamond.
   const keysTop = curvesHeight;
-  ctx.fillStyle = '#1d2127';
-  ctx.fillRect(0, keysTop, width, keysHeight);
   if (content.mask) {
     const bins = binLevels(content.mask, view.frameStart, view.frameEnd, Math.max(1, Math.floor(width)));
-    ctx.fillStyle = '#6cb6ff';
+    // Eight opacities, one path each: 0.25 + 0.6 level, the level rounded to eighths.
+    const byLevel: { x: number; top: number; height: number }[][] = Array.from({ length: 9 }, () => []);
     for (let x = 0; x < bins.length; x++) {
       const level = bins[x];
       if (!(level > 0.001)) continue;
-      ctx.globalAlpha = 0.25 + 0.6 * level;
-      ctx.fillRect(x, keysTop + keysHeight - 4, 1, 4);
+      byLevel[Math.round(Math.min(1, level) * 8)].push({ x, top: keysTop + keysHeight - 4, height: 4 });
     }
+    ctx.fillStyle = '#6cb6ff';
+    byLevel.forEach((columns, k) => {
+      ctx.globalAlpha = 0.25 + (0.6 * k) / 8;
+      fillColumns(ctx, columns);
+    });
     ctx.globalAlpha = 1;
   }
   if (content.moved) {
@@ -232,14 +277,16 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
     // least 0.05, so a tiny change stays a tiny bar).
     const bins = binLevels(content.moved, view.frameStart, view.frameEnd, Math.max(1, Math.floor(width)));
     let top = 0.05;
-    for (const m of content.moved) top = Math.max(top, m);
-    ctx.fillStyle = 'rgba(240,240,255,0.75)';
+    for (const v of content.moved) top = Math.max(top, v);
+    const columns: { x: number; top: number; height: number }[] = [];
     for (let x = 0; x < bins.length; x++) {
       const level = bins[x];
       if (!(level > 1e-6)) continue;
       const h = Math.max(1, Math.round((keysHeight - 4) * Math.min(1, level / top)));
-      ctx.fillRect(x, keysTop + keysHeight - 4 - h, 1, h);
+      columns.push({ x, top: keysTop + keysHeight - 4 - h, height: h });
     }
+    ctx.fillStyle = 'rgba(240,240,255,0.75)';
+    fillColumns(ctx, columns);
   }
   content.influence.forEach((runs) => {
     ctx.fillStyle = 'rgba(224,160,80,0.35)';
@@ -272,24 +319,6 @@ function drawBase(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Om
     ctx.fillStyle = '#ffffff';
     diamond(drag.to, true);
   }
-
-  // Error strip: worst residual level per pixel column.
-  const errorTop = curvesHeight + keysHeight;
-  ctx.fillStyle = '#1d2127';
-  ctx.fillRect(0, errorTop, width, errorHeight);
-  if (content.errorLevels) {
-    const bins = binLevels(content.errorLevels, view.frameStart, view.frameEnd, Math.max(1, Math.floor(width)));
-    for (let x = 0; x < bins.length; x++) {
-      ctx.fillStyle = levelColour(bins[x]);
-      ctx.fillRect(x, errorTop + 1, 1, errorHeight - 2);
-    }
-  }
-  ctx.fillStyle = '#16191e';
-  ctx.fillRect(0, rulerTop, width, rulerHeight);
-  for (let f = Math.ceil(view.frameStart / fStep) * fStep; f <= view.frameEnd; f += fStep) {
-    ctx.fillStyle = '#8a94a2';
-    ctx.fillText(String(f), Math.round(m.frameToX(f)) + 2, rulerTop + rulerHeight - 3);
-  }
 }
 
 function drawPlayhead(ctx: CanvasRenderingContext2D, layout: PlotLayout, view: ViewRange, frame: number): void {
@@ -309,14 +338,20 @@ class CachedLayer {
   private drawnFrom: unknown[] = [];
 
   /** Redraws the layer (CSS-pixel size width × height at `dpr`) if `inputs` differ from the last ones. */
-  update(inputs: unknown[], width: number, height: number, dpr: number, paint: (ctx: CanvasRenderingContext2D) => void): void {
-    if (inputs.length === this.drawnFrom.length && inputs.every((v, i) => v === this.drawnFrom[i])) return;
+  update(inputs: unknown[], width: number, height: number, dpr: number, paint: (ctx: CanvasRenderingContext2D) => void): boolean {
+    if (inputs.length === this.drawnFrom.length && inputs.every((v, i) => v === this.drawnFrom[i])) return false;
     this.drawnFrom = inputs;
-    this.canvas.width = Math.max(1, Math.floor(width * dpr));
-    this.canvas.height = Math.max(1, Math.floor(height * dpr));
+    // The backing store is kept at the same size (setting width or height reallocates and clears it).
+    const w = Math.max(1, Math.floor(width * dpr));
+    const h = Math.max(1, Math.floor(height * dpr));
+    if (this.canvas.width !== w) this.canvas.width = w;
+    if (this.canvas.height !== h) this.canvas.height = h;
     const ctx = this.canvas.getContext('2d')!;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.clearRect(0, 0, w, h);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     paint(ctx);
+    return true;
   }
 }
 
@@ -326,18 +361,33 @@ class CachedLayer {
  * corrected curves over the automatic ones (a 5,000-frame take has 5,000 values per slider to bin per draw).
  */
 export class CurvePlotRenderer {
+  private readonly frameLayer = new CachedLayer();
   private readonly solved = new CachedLayer();
+  private readonly edit = new CachedLayer();
   private readonly base = new CachedLayer();
 
   draw(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: PlotContent, dpr: number): void {
     const { width, height, curvesHeight } = layout;
     const sliders = content.sliders.join(',');
     const view = [content.view.frameStart, content.view.frameEnd, content.view.valueMin, content.view.valueMax];
+    const size = [width, height, dpr];
+    const frameInputs = [...view, ...size, content.errorLevels, String(content.neutralFrames ?? '')];
     const solvedInputs = [...view, content.solved, content.curves === content.solved, sliders, width, curvesHeight, dpr];
-    this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => drawSolvedCurves(layer, layout, content));
     const drag = content.keyDrag ? `${content.keyDrag.from}>${content.keyDrag.to}` : '';
-    const baseInputs = [...solvedInputs, content.curves, content.errorLevels, content.keyFrames.join(','), content.influence, content.mask, content.moved ?? null, String(content.neutralFrames ?? ''), height, content.hovered ?? null, drag];
-    this.base.update(baseInputs, width, height, dpr, (layer) => drawBase(layer, layout, content, this.solved.canvas));
+    const editInputs = [...view, ...size, sliders, content.curves, content.keyFrames.join(','), content.influence, content.mask, content.moved ?? null, content.hovered ?? null, drag];
+    const changed = [
+      this.frameLayer.update(frameInputs, width, height, dpr, (layer) => drawFrameLayer(layer, layout, content)),
+      this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => drawSolvedCurves(layer, layout, content)),
+      this.edit.update(editInputs, width, height, dpr, (layer) => drawEditLayer(layer, layout, content)),
+    ].some(Boolean);
+    if (changed) {
+      // The three layers flattened once, so a clock tick copies one image and draws the playhead.
+      this.base.update([...size, Symbol()], width, height, dpr, (layer) => {
+        layer.drawImage(this.frameLayer.canvas, 0, 0, width, height);
+        layer.drawImage(this.solved.canvas, 0, 0, width, curvesHeight);
+        layer.drawImage(this.edit.canvas, 0, 0, width, height);
+      });
+    }
     ctx.clearRect(0, 0, width, height);
     ctx.drawImage(this.base.canvas, 0, 0, width, height);
     drawPlayhead(ctx, layout, content.view, content.frame);

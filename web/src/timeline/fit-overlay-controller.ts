@@ -39,8 +39,12 @@ async function refresh(): Promise<void> {
   const { showPoints, curves, residuals } = timelineStore.getState();
   const context = fitContext();
   if (!showPoints || !curves || !context) {
-    overlay?.setVisible(false);
-    appController.viewer?.requestRender();
+    // Hidden already (each key's new curves land here): no frame to draw. A frame drawn for nothing held the next
+    // worker reply behind a software-WebGL draw (issue 31 item 11).
+    if (overlay?.object.visible) {
+      overlay.setVisible(false);
+      appController.viewer?.requestRender();
+    }
     return;
   }
   const { inputs, neutral } = context;

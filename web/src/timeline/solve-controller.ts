@@ -177,6 +177,7 @@ export async function startSolve(): Promise<void> {
         points: { bound: space.pointCount, total: map.points.length },
         smoothness: result.smoothness,
         faceWidth: faceWidth(inputs.space.neutral),
+        ...(result.phases ? { phases: result.phases } : {}),
       },
     });
     // Keys set before this solve (same take) apply to the new solve too.
