@@ -349,3 +349,42 @@ test('the reference solver on a 3,000-frame take says it solves every frame toge
   await page.getByTestId('solve-cancel').click();
   await expect.poll(() => timeline(page, (t) => (t.solve() as { state: string }).state), { timeout: 60_000 }).toBe('cancelled');
 });
+
+test('a take too large for the solver memory is refused before it is sent; run out for real, the worker restarts and the session goes on', async ({ page }) => {
+  test.setTimeout(600_000);
+  const errors = watchErrors(page);
+  await openDemo(page);
+  // 500,000 frames of the demo's 68 points (408 MB of positions): about 3 GB of solver memory, the module has 2 GB.
+  await page.evaluate(() => (window as unknown as { __glissoir: { project: { loadStretchedTake(n: number): unknown } } }).__glissoir.project.loadStretchedTake(500_000));
+  await expect(page.getByTestId('performance-status')).toContainText('500000 frames', { timeout: 120_000 });
+  const panel = page.getByTestId('solve-panel');
+  await expect(panel).toContainText("this take is too large for the solver's memory: 500,000 frames × 68 points × 52 sliders need about 3.", { timeout: 60_000 });
+  await expect(panel).toContainText('more than the 2.00 GB the solver (WebAssembly) can use');
+  await expect(page.getByTestId('solve-start')).toBeDisabled();
+  await page.screenshot({ path: 'test-results/screenshots/take-too-large.png' });
+  expect(await project(page, (p) => p.supervisor().crashes)).toBe(0);
+
+  // Sent anyway (the estimate bypassed once): the worker really runs out, the supervisor restarts it, the take and
+  // the map stay, and the restarted worker's re-solve is refused by the estimate instead of crashing again.
+  await page.evaluate(() => (window as unknown as { __glissoir: { project: { skipMemoryCheck(s: boolean): void } } }).__glissoir.project.skipMemoryCheck(true));
+  await page.getByTestId('solve-start').click();
+  await expect.poll(() => timeline(page, (t) => (t.solve() as { state: string }).state), { timeout: 30_000 }).toBe('running');
+  await page.evaluate(() => (window as unknown as { __glissoir: { project: { skipMemoryCheck(s: boolean): void } } }).__glissoir.project.skipMemoryCheck(false));
+  await expect.poll(() => project(page, (p) => p.supervisor().restarts), { timeout: 300_000 }).toBe(1);
+  const crash = await project(page, (p) => (p as unknown as { supervisor(): { lastCrash: string | null } }).supervisor().lastCrash);
+  console.log(`the worker ran out: ${crash}`);
+  expect(crash).toMatch(/Aborted|memory|OOM|RuntimeError/i);
+  await expect(page.getByTestId('project-message')).toContainText('the solver crashed');
+  await expect(page.getByTestId('project-message')).toContainText('your project is intact');
+  await expect(page.getByTestId('solver-status')).toContainText('solver ready', { timeout: 60_000 });
+  await expect(page.getByTestId('performance-status')).toContainText('500000 frames');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  await expect(panel).toContainText("this take is too large for the solver's memory");
+  expect(await project(page, (p) => p.supervisor().crashes)).toBe(1);
+  // The restarted worker solves a take that fits.
+  await page.evaluate(() => (window as unknown as { __glissoir: { project: { loadStretchedTake(n: number): unknown } } }).__glissoir.project.loadStretchedTake(300));
+  await expect(page.getByTestId('performance-status')).toContainText('300 frames');
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toContainText('300 frames', { timeout: 120_000 });
+  expect(errors).toEqual([]);
+});

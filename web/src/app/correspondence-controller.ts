@@ -2,6 +2,7 @@
 // store), keeps the map in correspondence-store, draws the tracked points and bindings in the viewer, and turns
 // canvas clicks into bindings (raycast on the rig → nearest vertex of the hit triangle → VertexRef). Auto-suggest's
 // Procrustes runs in the solver worker (request 'fitSimilarity').
+import { percentOfFace } from '../timeline/fit-words';
 import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MIN_ANCHORS, suggestBindings, type FitSimilarity, type SimilarityFit } from '../correspondence/auto-suggest';
@@ -391,10 +392,17 @@ export class CorrespondenceController {
     try {
       const suggestion = await suggestBindings(map, this.neutral, rig.candidates(primitives), (ref) => rig.worldPosition(ref)?.toArray() ?? null, this.fit);
       store.setSuggestion(suggestion);
-      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors (anchor fit RMS ${suggestion.anchorRms.toPrecision(2)} rig units)` });
+      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors, which fit their vertices within ${this.faceShare(suggestion.anchorRms)} (anchor fit RMS)` });
     } catch (error) {
       store.setMessage({ kind: 'error', text: (error as Error).message });
     }
+  }
+
+  /** A distance in rig units as a share of the face's width on screen (the words the solve panel uses), or in rig units. */
+  private faceShare(distance: number): string {
+    const box = appController.viewer?.faceBox();
+    const width = box && !box.isEmpty() ? box.max.x - box.min.x : 0;
+    return width > 0 ? `${percentOfFace(distance, width)} of the face width` : `${distance.toPrecision(2)} rig units`;
   }
 
   acceptSuggestion(): void {

@@ -1,6 +1,7 @@
 // The whole retargeting pipeline on one take, through a SolverSession: rig space, zones, performance, neutral
 // (§3.3.1), solve (fast in chunks, or the thesis' reference), corrections. Platform-free: the CLI, the benchmark
 // and the tests call it with a GlissoirApi they loaded; the worker runs the same steps chunk by chunk.
+import { memoryRefusal } from './memory-estimate';
 import type { RigSpace } from '../domain/rig-space';
 import { DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, type CorrectionMode, type TeachMode, type TeachReport, type GlissoirApi, type IdentityReport, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolveSummary, type SolverSession, type TemporalModelSummary } from './glissoir-api';
 import { fastSolveSteps, resolveTake, runFastSolveStep } from './fast-solve-steps';
@@ -83,6 +84,9 @@ export function setUpSession(session: SolverSession, space: RigSpace, points: Re
 }
 
 export function solveTake(api: GlissoirApi, space: RigSpace, points: RetargetPoints, options: SolveTakeOptions): SolveTakeResult {
+  // The app's check before it sends a take (solve-controller solveReadiness), for the same module under Node.
+  const tooLarge = memoryRefusal(points.frameCount, points.names.length, space.sliderNames.length);
+  if (tooLarge) throw new Error(tooLarge);
   const session = api.createSession();
   try {
     setUpSession(session, space, points, options.zoneWeights);

@@ -1,4 +1,5 @@
 // window.__glissoir.project: the project file, autosave, app-wide history and solver supervisor, for e2e tests.
+import { skipMemoryCheckForTest } from '../timeline/solve-controller';
 import { projectController } from '../app/project-controller';
 import { solverSupervisor } from '../app/solver-supervisor';
 import { appController } from '../app/app-controller';
@@ -54,6 +55,8 @@ export function projectTestApi() {
     undo: () => projectController.step('undo'),
     redo: () => projectController.step('redo'),
     crashSolver: () => solverSupervisor.crashForTest(),
+    /** Sends a take past the memory estimate anyway (solve-controller.ts), to run the worker out of memory for real. */
+    skipMemoryCheck: (skip: boolean) => skipMemoryCheckForTest(skip),
     /** The solver worker's helper (resolve-helper.ts): started, used, still busy with a solve; `enabled` switches its use. */
     solverHelper: (enabled?: boolean) => (appController.solver as SolverClient | null)?.request('helperStatus', enabled === undefined ? {} : { enabled }) ?? null,
     supervisor: () => ({ ...solverSupervisor.stats }),

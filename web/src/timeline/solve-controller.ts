@@ -15,6 +15,7 @@ import { timelineStore, type SolveSettings } from '../store/timeline-store';
 import { expectRedraw } from './redraw-timing';
 import { faceWidth } from './fit-words';
 import { fastSolvePass, referenceSolvePass } from './solve-progress';
+import { memoryRefusal } from '../solver/memory-estimate';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 import { solvedFor, staleReason, type SolvedFor } from './solve-freshness';
 
@@ -28,7 +29,16 @@ export function solveReadiness(): string | null {
   const map = correspondenceStore.getState().map;
   const bound = map ? map.points.filter((p) => p.vertex).length : 0;
   if (bound < 3) return `bind at least 3 tracked points to the rig (${bound} bound)`;
+  // Said before anything is sent (issue 31 item 15): a take past the solver's memory would abort the worker.
+  if (memoryCheck) return memoryRefusal(currentPerformance(performanceStore.getState())!.frameCount, bound, appController.rig.model.sliders.length);
   return null;
+}
+
+let memoryCheck = true;
+
+/** Test hook (e2e/project.spec.ts): sends a take past the memory estimate anyway, to run the worker out for real. */
+export function skipMemoryCheckForTest(skip: boolean): void {
+  memoryCheck = !skip;
 }
 
 /** What a solve started now would be solved for. */

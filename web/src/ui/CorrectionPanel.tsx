@@ -1,5 +1,5 @@
 import { useStore } from 'zustand';
-import { CORRECTION_MODES, TEACH_MODES, type CorrectionMode, type TeachMode } from '../solver/glissoir-api';
+import { CORRECTION_MODES, type CorrectionMode, type TeachMode } from '../solver/glissoir-api';
 import { correctionsStore, type CorrectionSettings } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
@@ -46,17 +46,22 @@ const TEACH_TITLES: Record<TeachMode, string> = {
   off: 'The keys correct the frames they reach; the solve itself stays as it is',
 };
 
-const TEACH_LABELS: Record<TeachMode, string> = Object.fromEntries(TEACH_MODES.map((m) => [m, m])) as Record<TeachMode, string>;
+// What each does for the user; the mode's name (points, sliders, off) is in the tooltip.
+const TEACH_LABELS: Record<TeachMode, string> = {
+  points: "learn the actor's face everywhere",
+  sliders: 'learn it along the sliders only',
+  off: 'correct the frames only',
+};
 
 function TeachSelect() {
   const teach = useStore(correctionsStore, (s) => s.settings.teach);
   return (
     <LabelledSelect
       id="correction-teach"
-      label="keys teach the solve"
+      label="keys also"
       labels={TEACH_LABELS}
       value={teach}
-      title={TEACH_TITLES[teach]}
+      title={`${TEACH_TITLES[teach]} (teach mode: ${teach})`}
       testId="correction-teach"
       onChange={(v) => correctionsStore.getState().setSettings({ teach: v })}
     />
@@ -178,7 +183,7 @@ export function CorrectionPanel() {
       <TeachSelect />
       <SettingInput field="threshold" label="threshold" min={0.01} max={1} step={0.05} title="RBF activation a frame must reach to some key to be corrected" />
       <SettingInput field="widthFrames" label="mask width (frames)" min={0} step={1} title="Full width at half maximum of the Gaussian smoothing the mask (thesis: 10)" />
-      <SettingInput field="radiusScale" label="RBF radius" min={0.05} step={0.05} title="RBF width of each key, as a multiple of the median distance from its frame to all frames" />
+      <SettingInput field="radiusScale" label="how far a key spreads" min={0.05} step={0.05} title="RBF radius: the width of each key's radial basis function, as a multiple of the median distance from its frame to all frames (thesis §3.4)" />
     </section>
   );
 }

@@ -13,31 +13,39 @@ import './Timeline.css';
 
 // The default first; then the thesis' four (§3.3.1), each of which averages frames of the take.
 const NEUTRALS: Record<NeutralMethod, string> = {
-  actor: 'actor (rig neutral + identity; default)',
-  mean: 'thesis: global mean',
-  'mean-zones': 'thesis: per-zone mean',
-  rbf: 'thesis: global RBF',
-  'rbf-zones': 'thesis: per-zone RBF (its best)',
+  actor: "the actor's own face, found from the take (default)",
+  mean: 'the average of all frames',
+  'mean-zones': 'the average of all frames, per face zone',
+  rbf: 'the frames nearest rest',
+  'rbf-zones': 'the frames nearest rest, per face zone',
 };
 // How the 'actor' neutral estimates the actor's identity offset (core/identity.h).
 // Short, so the row stays one line; the label's tooltip says what each does.
 const IDENTITIES: Record<IdentityMode, string> = {
-  auto: 'auto (from the take)',
-  envelope: 'envelope',
-  residual: 'residual',
-  smooth: 'smooth',
-  none: 'none (actor = rig)',
+  auto: 'automatic (from the take)',
+  envelope: 'from the frames at rest',
+  residual: 'only what no slider explains',
+  smooth: 'a smooth difference',
+  none: "none: the actor is the rig's face",
 };
 const IDENTITY_TITLE = [
   "How the actor's neutral face is told from the rig's (an offset added to the rig's neutral):",
-  'auto: none when the take fits the rig as it is, envelope otherwise;',
-  'envelope: every slider rests at some frame of the take;',
-  'residual: only what no slider can explain;',
-  'smooth: the difference of faces is smooth and large-scale;',
+  'automatic (auto): none when the take fits the rig as it is, from the frames at rest otherwise;',
+  'from the frames at rest (envelope): every slider rests at some frame of the take;',
+  'only what no slider explains (residual);',
+  'a smooth difference (smooth): the difference of faces is smooth and large-scale;',
   "none: the rig's own neutral.",
   'Marked neutral frames take precedence: their mean shape is the offset.',
 ].join('\n');
-const METHODS: Record<SolveMethod, string> = { fast: 'fast (bounded LSQ)', reference: 'thesis reference' };
+const METHODS: Record<SolveMethod, string> = { fast: 'fast (default)', reference: "the thesis' method (slow, every frame together)" };
+// The technical names, in the tooltips (issue 31 item 12: the words shown say what each does for the user).
+const NEUTRAL_TITLE = [
+  "The actor's face at rest, which every frame is measured against:",
+  "the actor's own face (actor): the rig's neutral plus the actor's identity, estimated from the take;",
+  "the average of all frames (thesis §3.3.1: global mean), per face zone (per-zone mean);",
+  "the frames nearest rest (thesis: global RBF), per face zone (per-zone RBF, the thesis' best).",
+].join('\n');
+const METHOD_TITLE = 'fast: bounded least squares per frame (fast LSQ), then smoothing over frames; the thesis\' method: its reference optimiser (Algorithms 1-2), every frame of the take solved together — for comparisons';
 
 function ZoneWeights() {
   const map = useStore(correspondenceStore, (s) => s.map);
@@ -189,7 +197,7 @@ export function SolvePanel() {
   return (
     <section className="panel" aria-label="Solve" data-testid="solve-panel">
       <h2>Solve</h2>
-      <LabelledSelect id="solve-neutral" label="neutral" labels={NEUTRALS} value={settings.neutral} disabled={running} onChange={(neutral) => set({ neutral })} testId="solve-neutral" />
+      <LabelledSelect id="solve-neutral" label="rest face" labels={NEUTRALS} value={settings.neutral} disabled={running} onChange={(neutral) => set({ neutral })} testId="solve-neutral" title={NEUTRAL_TITLE} />
       {settings.neutral === 'actor' && (
         <>
           <LabelledSelect
@@ -205,14 +213,14 @@ export function SolvePanel() {
           <NeutralFrames disabled={running} />
         </>
       )}
-      <LabelledSelect id="solve-method" label="optimiser" labels={METHODS} value={settings.method} disabled={running} onChange={(method) => set({ method })} testId="solve-method" />
+      <LabelledSelect id="solve-method" label="solver" labels={METHODS} value={settings.method} disabled={running} onChange={(method) => set({ method })} testId="solve-method" title={METHOD_TITLE} />
       <div className="row">
-        <label htmlFor="solve-realign" title="Per-frame, per-zone realignment every N iterations (0: never)">realign every</label>
+        <label htmlFor="solve-realign" title="Follow the head's motion zone by zone: per-frame, per-zone realignment every N iterations (thesis §3.3.2; 0: never)">follow the head every</label>
         <input id="solve-realign" type="number" min={0} step={1} value={settings.realignEvery} disabled={running} onChange={(e) => Number(e.target.value) >= 0 && set({ realignEvery: Math.round(Number(e.target.value)) })} />
       </div>
       <Smoothing disabled={running || settings.method !== 'fast'} solved={status.state === 'done' ? status.summary.smoothness : undefined} />
       <div className="row">
-        <label htmlFor="solve-refine-neutral" title="Beyond the thesis: after the solve, move the actor's neutral by the solve's mean residual and solve again, this many times (fast optimiser)">refine neutral</label>
+        <label htmlFor="solve-refine-neutral" title="Refine neutral (beyond the thesis): after the solve, move the actor's neutral by the solve's mean residual and solve again, this many times (fast optimiser only)">re-solve with a better rest face</label>
         <input id="solve-refine-neutral" type="number" min={0} max={10} step={1} value={settings.refineNeutral} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ refineNeutral: Math.min(10, Math.round(Number(e.target.value))) })} data-testid="solve-refine-neutral" />
       </div>
       <ZoneWeights />

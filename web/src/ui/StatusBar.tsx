@@ -20,11 +20,13 @@ export function StatusBar() {
         {solverText}
       </span>
       {project && (
-        <span data-testid="status-project" className={project.kind === 'error' ? 'status-error' : 'muted'}>
+        <span data-testid="status-project" className={project.kind === 'error' ? 'status-error' : 'muted'} title={project.text}>
           {project.text}
         </span>
       )}
-      <span data-testid="rig-status" className={rig.state === 'error' ? 'status-error' : ''}>{rigText}</span>
+      <span data-testid="rig-status" className={rig.state === 'error' ? 'status-error' : ''} title={rigText}>
+        {rigText}
+      </span>
     </footer>
   );
 }
