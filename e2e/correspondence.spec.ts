@@ -52,6 +52,13 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   const canvas = (await page.getByTestId('viewer-canvas').boundingBox())!;
   await page.mouse.move(canvas.x + p30!.x, canvas.y + p30!.y);
   await expect(page.getByTestId('point-label')).toContainText('P30 · Nose');
+  // With the points hidden (P) nothing is under the pointer: no label (issue 31 item 12).
+  await page.keyboard.press('p');
+  await page.mouse.move(canvas.x + p30!.x + 1, canvas.y + p30!.y);
+  await expect(page.getByTestId('point-label')).toBeHidden();
+  await page.keyboard.press('p');
+  await page.mouse.move(canvas.x + p30!.x, canvas.y + p30!.y);
+  await expect(page.getByTestId('point-label')).toContainText('P30 · Nose');
 
   // "Bind points (B)" with nothing selected selects the first anchor, so the first click binds (issue 31 item 9).
   expect(await hook(page, (c) => c.selected())).toBeNull();

@@ -354,11 +354,14 @@ test('a take too large for the solver memory is refused before it is sent; run o
   test.setTimeout(600_000);
   const errors = watchErrors(page);
   await openDemo(page);
-  // 500,000 frames of the demo's 68 points (408 MB of positions): about 3 GB of solver memory, the module has 2 GB.
-  await page.evaluate(() => (window as unknown as { __glissoir: { project: { loadStretchedTake(n: number): unknown } } }).__glissoir.project.loadStretchedTake(500_000));
-  await expect(page.getByTestId('performance-status')).toContainText('500000 frames', { timeout: 120_000 });
+  // 1,000,000 frames of the demo's 68 points (816 MB of positions): about 5.7 GB of solver memory, the module has
+  // 2 GB; sent anyway, the take's own copy into the heap and the session's track (3K doubles a frame) already pass it.
+  const loading = Date.now();
+  await page.evaluate(() => (window as unknown as { __glissoir: { project: { loadStretchedTake(n: number): unknown } } }).__glissoir.project.loadStretchedTake(1_000_000));
+  await expect(page.getByTestId('performance-status')).toContainText('1000000 frames', { timeout: 300_000 });
+  console.log(`the 1,000,000-frame take taken in by the app in ${((Date.now() - loading) / 1000).toFixed(1)} s`);
   const panel = page.getByTestId('solve-panel');
-  await expect(panel).toContainText("this take is too large for the solver's memory: 500,000 frames × 68 points × 52 sliders need about 3.", { timeout: 60_000 });
+  await expect(panel).toContainText("this take is too large for the solver's memory: 1,000,000 frames × 68 points × 52 sliders need about 5.69 GB", { timeout: 60_000 });
   await expect(panel).toContainText('more than the 2.00 GB the solver (WebAssembly) can use');
   await expect(page.getByTestId('solve-start')).toBeDisabled();
   await page.screenshot({ path: 'test-results/screenshots/take-too-large.png' });
@@ -366,8 +369,11 @@ test('a take too large for the solver memory is refused before it is sent; run o
 
   // Sent anyway (the estimate bypassed once): the worker really runs out, the supervisor restarts it, the take and
   // the map stay, and the restarted worker's re-solve is refused by the estimate instead of crashing again.
-  await page.evaluate(() => (window as unknown as { __glissoir: { project: { skipMemoryCheck(s: boolean): void } } }).__glissoir.project.skipMemoryCheck(true));
-  await page.getByTestId('solve-start').click();
+  await page.evaluate(() => {
+    const p = (window as unknown as { __glissoir: { project: { skipMemoryCheck(s: boolean): void; solveNow(): void } } }).__glissoir.project;
+    p.skipMemoryCheck(true);
+    p.solveNow();
+  });
   await expect.poll(() => timeline(page, (t) => (t.solve() as { state: string }).state), { timeout: 30_000 }).toBe('running');
   await page.evaluate(() => (window as unknown as { __glissoir: { project: { skipMemoryCheck(s: boolean): void } } }).__glissoir.project.skipMemoryCheck(false));
   await expect.poll(() => project(page, (p) => p.supervisor().restarts), { timeout: 300_000 }).toBe(1);
@@ -377,7 +383,7 @@ test('a take too large for the solver memory is refused before it is sent; run o
   await expect(page.getByTestId('project-message')).toContainText('the solver crashed');
   await expect(page.getByTestId('project-message')).toContainText('your project is intact');
   await expect(page.getByTestId('solver-status')).toContainText('solver ready', { timeout: 60_000 });
-  await expect(page.getByTestId('performance-status')).toContainText('500000 frames');
+  await expect(page.getByTestId('performance-status')).toContainText('1000000 frames');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
   await expect(panel).toContainText("this take is too large for the solver's memory");
   expect(await project(page, (p) => p.supervisor().crashes)).toBe(1);

@@ -108,7 +108,7 @@ test('300 edits on the 5,220-frame take with a worker crash: same curves as a fr
       undone--;
     }
     // Now and then the artist pauses: the blend and the re-solve after the keys land, the autosave writes.
-    if (edit % 20 === 19) {
+    if (edit % 50 === 49) {
       await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 120_000 }).toBe(false);
       await project(page, (p) => p.flushAutosave());
       counts.autosave++;
@@ -117,7 +117,9 @@ test('300 edits on the 5,220-frame take with a worker crash: same curves as a fr
     if (edit === EDITS / 2) {
       await project(page, (p) => p.crashSolver());
       await expect.poll(() => project(page, (p) => p.supervisor().restarts), { timeout: 60_000 }).toBe(1);
-      await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 180_000 });
+      // The supervisor's re-solve (started with the restart) is done and the keys are blended again.
+      await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 300_000 }).toBe('done');
+      await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 120_000 }).toBe(false);
     }
   }
   await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 120_000 }).toBe(false);

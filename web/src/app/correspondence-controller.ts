@@ -294,6 +294,8 @@ export class CorrespondenceController {
 
   private pointAt(clientX: number, clientY: number): number {
     if (!this.viewer || !this.cloud || Number.isNaN(clientX)) return -1;
+    // Hidden points (P) are not under the pointer: no hover, no label, no pick (issue 31 item 12: labels showed).
+    if (!this.viewer.overlay.visible) return -1;
     // The marker's radius (plus a little), from pixels to world units at the cloud's distance, to performance units.
     const camera = this.viewer.camera;
     const distance = camera.position.distanceTo(this.cloud.worldPosition(0));

@@ -4,7 +4,7 @@
 // reload, and routes Ctrl/Cmd+Z, Ctrl/Cmd+Shift+Z and Ctrl+Y to the app-wide edit history.
 import { boundCount } from '../correspondence/map-editor';
 import { downloadFile } from '../export/download';
-import { isQuotaError, readSession, splitState, storageEstimate, writeRecordsApart, writeSession, writeSessionNow, type RecordKey, type SessionRecords, type StoredSession } from '../project/autosave-db';
+import { isQuotaError, readSession, splitState, storageEstimate, writeRecordsApart, writeSession, writeSessionNow, type RecordKey, type SessionRecords, type StoredReview, type StoredSession } from '../project/autosave-db';
 import { unsavedMessage } from '../project/autosave-quota';
 import { sha256Hex } from '../project/content-hash';
 import { clearHistory, historyShortcut, historyStore, onSnapshotApplied, recordSwap, redoStep, startEditHistory, swapInProgress, undoStep, type ProjectSwap } from '../project/edit-history';
@@ -414,7 +414,7 @@ export class ProjectController {
     const stateChanged = refs.some((r, i) => r !== this.written.state[i]);
     const solved = doc.results?.solved ?? null;
     if (stateChanged || solved !== this.written.solved) {
-      const split = splitState({ map: doc.map, solveSettings: doc.solveSettings, corrections: doc.corrections, results: doc.results, savedAt: new Date().toISOString() });
+      const split = splitState({ map: doc.map, solveSettings: doc.solveSettings, corrections: doc.corrections, results: doc.results, savedAt: new Date().toISOString(), review: reviewNow() });
       records.state = split.state;
       // The solve's curves are written only when there is a new solve, not with every key.
       if (solved !== this.written.solved) records.results = split.results;
@@ -544,6 +544,7 @@ export class ProjectController {
       };
       try {
         const notes = await this.restore(doc, session.rig?.bytes ?? null);
+        restoreReview(session.state.review);
         const file = session.performance?.file;
         const restored = currentPerformance(performanceStore.getState());
         if (file && restored) performanceController.imported = { name: file.name, bytes: file.bytes, performance: restored };
@@ -584,7 +585,23 @@ function waitFor(done: () => boolean, stores: { subscribe(f: () => void): () => 
 
 /** What the small 'state' record is made of, by reference: any change means a write. */
 function stateRefs(doc: ProjectDocument): unknown[] {
-  return [doc.map, doc.solveSettings, doc.corrections.keys, doc.corrections.settings, doc.results?.corrected?.values, doc.performance?.demo];
+  const { selected, solve } = timelineStore.getState();
+  return [doc.map, doc.solveSettings, doc.corrections.keys, doc.corrections.settings, doc.results?.corrected?.values, doc.performance?.demo, selected, solve.state === 'done' ? solve.summary : null];
+}
+
+/** The review kept over a reload (autosave-db StoredReview): the curves shown and the last solve's summary. */
+function reviewNow(): StoredReview {
+  const { selected, solve } = timelineStore.getState();
+  return { selected, summary: solve.state === 'done' ? solve.summary : null };
+}
+
+/** Puts a stored review back on the restored curves: their selection, and the summary of the solve they came from. */
+function restoreReview(review: StoredReview | undefined): void {
+  const { curves } = timelineStore.getState();
+  if (!review || !curves) return;
+  const selected = review.selected.filter((name) => curves.sliderNames.includes(name));
+  if (selected.length) timelineStore.setState({ selected, soloRestore: null });
+  if (review.summary && review.summary.frames === curves.frameCount) timelineStore.getState().setSolveStatus({ state: 'done', summary: review.summary });
 }
 
 /** Same points, frames and samples: restoring it again would only rebuild the point cloud and drop the frame. */

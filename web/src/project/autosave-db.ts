@@ -4,7 +4,7 @@
 // are), and the editable state (map, settings, keys, results). Structured clone stores typed arrays directly, so a
 // 100,000-frame take is not turned into JSON on every change.
 import type { Performance } from '../domain/performance';
-import { SOLVE_DEFAULTS } from '../store/timeline-store';
+import { SOLVE_DEFAULTS, type SolveSummary } from '../store/timeline-store';
 import type { ProjectDocument, RigReference } from './project-document';
 
 /**
@@ -70,11 +70,21 @@ export function splitState(state: StoredSession['state']): { state: StoredState;
   return { state: { ...rest, corrected: results?.corrected ?? null }, results: results ? { solved: results.solved, residuals: results.residuals } : null };
 }
 
+/**
+ * How the take was being reviewed, kept over a reload (not in the project file): the curves shown and the last
+ * solve's summary, whose face width the fit error is said in (issue 31 item 12: after a reload it fell back to rig
+ * units, and the selection to the default).
+ */
+export interface StoredReview {
+  selected: string[];
+  summary: SolveSummary | null;
+}
+
 export interface StoredSession {
   rig: StoredRig | null;
   /** file: the take's own file, when the take came from one (a bundle saved after a reload holds it again). */
   performance: { demo: string | null; performance: Performance; file?: { name: string; bytes: ArrayBuffer } } | null;
-  state: Omit<ProjectDocument, 'rig' | 'performance'> & { savedAt: string };
+  state: Omit<ProjectDocument, 'rig' | 'performance'> & { savedAt: string; review?: StoredReview };
 }
 
 function open(): Promise<IDBDatabase> {

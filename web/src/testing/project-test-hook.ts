@@ -1,5 +1,5 @@
 // window.__glissoir.project: the project file, autosave, app-wide history and solver supervisor, for e2e tests.
-import { skipMemoryCheckForTest } from '../timeline/solve-controller';
+import { skipMemoryCheckForTest, startSolve } from '../timeline/solve-controller';
 import { projectController } from '../app/project-controller';
 import { solverSupervisor } from '../app/solver-supervisor';
 import { appController } from '../app/app-controller';
@@ -57,6 +57,8 @@ export function projectTestApi() {
     crashSolver: () => solverSupervisor.crashForTest(),
     /** Sends a take past the memory estimate anyway (solve-controller.ts), to run the worker out of memory for real. */
     skipMemoryCheck: (skip: boolean) => skipMemoryCheckForTest(skip),
+    /** Starts a solve as the Solve button does (past the memory check, whose refusal disables the button). */
+    solveNow: () => void startSolve(),
     /** The solver worker's helper (resolve-helper.ts): started, used, still busy with a solve; `enabled` switches its use. */
     solverHelper: (enabled?: boolean) => (appController.solver as SolverClient | null)?.request('helperStatus', enabled === undefined ? {} : { enabled }) ?? null,
     supervisor: () => ({ ...solverSupervisor.stats }),
