@@ -2,6 +2,7 @@
 // store), keeps the map in correspondence-store, draws the tracked points and bindings in the viewer, and turns
 // canvas clicks into bindings (raycast on the rig → nearest vertex of the hit triangle → VertexRef). Auto-suggest's
 // Procrustes runs in the solver worker (request 'fitSimilarity').
+import { percentOfFace } from '../timeline/fit-words';
 import * as THREE from 'three';
 import type { GLTF } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { MIN_ANCHORS, suggestBindings, type FitSimilarity, type SimilarityFit } from '../correspondence/auto-suggest';
@@ -266,7 +267,11 @@ export class CorrespondenceController {
     const { map, selected, hovered, allLinks } = correspondenceStore.getState();
     const frame = performanceStore.getState().frame;
     // The bindings are drawn at the posed vertices, so the slider values are part of what they depend on.
-    const inputs = [map, selected, hovered, allLinks, frame, this.cloud, this.rig, slidersStore.getState().values];
+    // The values by content: new values equal to the pose drawn (a key set from it) change no binding (issue 31 item 11).
+    const values = slidersStore.getState().values;
+    const drawnValues = this.drawnFrom[7] as Float64Array | undefined;
+    const sameValues = !!drawnValues && drawnValues.length === values.length && values.every((v, j) => v === drawnValues[j]);
+    const inputs = [map, selected, hovered, allLinks, frame, this.cloud, this.rig, sameValues ? drawnValues : values];
     if (inputs.length === this.drawnFrom.length && inputs.every((v, i) => v === this.drawnFrom[i])) return false;
     this.drawnFrom = inputs;
     this.cloud?.setFrame(frame);
@@ -289,6 +294,8 @@ export class CorrespondenceController {
 
   private pointAt(clientX: number, clientY: number): number {
     if (!this.viewer || !this.cloud || Number.isNaN(clientX)) return -1;
+    // Hidden points (P) are not under the pointer: no hover, no label, no pick (issue 31 item 12: labels showed).
+    if (!this.viewer.overlay.visible) return -1;
     // The marker's radius (plus a little), from pixels to world units at the cloud's distance, to performance units.
     const camera = this.viewer.camera;
     const distance = camera.position.distanceTo(this.cloud.worldPosition(0));
@@ -387,10 +394,17 @@ export class CorrespondenceController {
     try {
       const suggestion = await suggestBindings(map, this.neutral, rig.candidates(primitives), (ref) => rig.worldPosition(ref)?.toArray() ?? null, this.fit);
       store.setSuggestion(suggestion);
-      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors (anchor fit RMS ${suggestion.anchorRms.toPrecision(2)} rig units)` });
+      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors, which fit their vertices within ${this.faceShare(suggestion.anchorRms)} (anchor fit RMS)` });
     } catch (error) {
       store.setMessage({ kind: 'error', text: (error as Error).message });
     }
+  }
+
+  /** A distance in rig units as a share of the face's width on screen (the words the solve panel uses), or in rig units. */
+  private faceShare(distance: number): string {
+    const box = appController.viewer?.faceBox();
+    const width = box && !box.isEmpty() ? box.max.x - box.min.x : 0;
+    return width > 0 ? `${percentOfFace(distance, width)} of the face width` : `${distance.toPrecision(2)} rig units`;
   }
 
   acceptSuggestion(): void {
