@@ -394,3 +394,26 @@ test('a take too large for the solver memory is refused before it is sent; run o
   await expect(page.getByTestId('solve-summary')).toContainText('300 frames', { timeout: 120_000 });
   expect(errors).toEqual([]);
 });
+
+test('after a reload the fit error keeps its units and the curve editor its selection', async ({ page }) => {
+  const errors = watchErrors(page);
+  await openDemo(page);
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 120_000 });
+  await expect(page.getByTestId('error-legend')).toContainText('fit error, % of the face width');
+  // Two curves of the artist's choosing.
+  await page.getByTestId('curve-sliders').getByRole('checkbox').first().waitFor();
+  const chosen = ['jawOpen', 'mouthSmile_L'];
+  const shown = await timeline(page, (t) => t.selected() as string[]);
+  for (const name of [...shown.filter((n) => !chosen.includes(n)), ...chosen.filter((n) => !shown.includes(n))]) {
+    await page.getByTestId('curve-sliders').getByText(name, { exact: true }).click();
+  }
+  await expect.poll(() => timeline(page, (t) => (t.selected() as string[]).slice().sort())).toEqual(chosen);
+  const legend = (await page.getByTestId('error-legend').textContent())!;
+  await project(page, (p) => p.flushAutosave());
+  await page.reload();
+  await expect(page.getByTestId('project-message')).toContainText('restored your last session', { timeout: 60_000 });
+  await expect(page.getByTestId('error-legend')).toHaveText(legend);
+  expect((await timeline(page, (t) => t.selected() as string[])).slice().sort()).toEqual(chosen);
+  expect(errors).toEqual([]);
+});

@@ -47,6 +47,15 @@ export function runWorkerLoop(scope: DedicatedWorkerGlobalScope, ready: Promise<
       });
       post({ kind: 'response', id: message.id, type: message.type, payload }, transferablesOf(payload));
     } catch (error) {
+      // A C++ exception out of the WASM (emscripten throws its pointer, a number: std::bad_alloc when the heap cannot
+      // grow past the module's 2 GB) or an abort leaves the module's state unknown: the worker says it is dead, and
+      // the supervisor starts a new one with the project intact (app/solver-supervisor.ts). Shown as
+      // "solve: 5279152" before (issue 31 item 15).
+      const dead = typeof error === 'number' || (error instanceof Error && /Aborted\(|Cannot enlarge memory|out of memory/i.test(error.message));
+      if (dead) {
+        post({ kind: 'fatal', message: `the solver ran out of memory during ${message.type} (its WebAssembly memory is limited to 2 GB)` });
+        return;
+      }
       post({ kind: 'error', id: message.id, message: error instanceof Error ? error.message : String(error) });
     } finally {
       cancelled.delete(message.id);
