@@ -39,8 +39,12 @@ describe('face framing', () => {
     const head = facecap.getObjectByName('mesh_2')!;
     expect(faceBounds(facecap).equals(new THREE.Box3().expandByObject(head))).toBe(true);
     const bones = faceBounds(await scene(DEMO_RIGS.rocketboxBones.file));
+    // Chin to hairline: a face, not the head and neck.
     expect(size(bones).y).toBeGreaterThan(0.1);
-    expect(size(bones).y).toBeLessThan(0.2);
+    expect(size(bones).y).toBeLessThan(0.23);
     expect(bones.containsPoint(new THREE.Vector3(0.03, 1.612, 0.029))).toBe(true);
+    // The forehead above the brows (1.628 m) and the chin's tip are framed too (issue 31 item 12: they were cut off).
+    expect(bones.max.y).toBeGreaterThan(1.68);
+    expect(bones.min.y).toBeLessThan(1.5);
   });
 });

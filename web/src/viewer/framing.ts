@@ -61,7 +61,22 @@ export function morphRegion(meshes: THREE.Mesh[]): { moved: THREE.Box3; meshes: 
 }
 
 function skinnedFaceBox(root: THREE.Object3D): THREE.Box3 | null {
-  return skinnedBoxForJoints(root, FACIAL_JOINT) ?? skinnedBoxForJoints(root, FACE_JOINT);
+  const facial = skinnedBoxForJoints(root, FACIAL_JOINT);
+  if (!facial) return skinnedBoxForJoints(root, FACE_JOINT);
+  // The facial joints weight the brows to the jaw: the forehead above them and the chin's tip under them are the
+  // head joint's (issue 31 item 12: Rocketbox's framing cut both off). Measured on Rocketbox: the facial box spans
+  // 1.507-1.647 m, the brows at 1.628, the hairline about 5 cm above: 35% of its height up, 10% down, kept
+  // inside the head's own box.
+  const height = facial.max.y - facial.min.y;
+  const framed = facial.clone();
+  framed.max.y += 0.35 * height;
+  framed.min.y -= 0.1 * height;
+  const head = skinnedBoxForJoints(root, FACE_JOINT);
+  if (head) {
+    framed.max.y = Math.min(framed.max.y, Math.max(facial.max.y, head.max.y));
+    framed.min.y = Math.max(framed.min.y, Math.min(facial.min.y, head.min.y));
+  }
+  return framed;
 }
 
 function skinnedBoxForJoints(root: THREE.Object3D, pattern: RegExp): THREE.Box3 | null {
