@@ -39,6 +39,16 @@ test('the reference video follows the take frame by frame, with an offset, split
   const fps = Number(await page.getByTestId('video-fps').inputValue());
   expect(fps).toBeCloseTo(24000 / 1001, 6);
   await expect(page.getByTestId('stage')).toHaveClass(/stage-split/);
+  // Beside the video the head is still a good size at 1280x800 (issue 31 item 12: it was about 130 px wide).
+  const faceWidth = async () => (await callHook(page, null, (h: { faceRect(): { width: number } | null }) => h.faceRect()))!.width;
+  await expect(async () => {
+    const a = await faceWidth();
+    await page.waitForFunction(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(() => r(true)))));
+    expect(Math.abs(a - (await faceWidth()))).toBeLessThan(0.5);
+  }).toPass({ timeout: 30_000 });
+  console.log(`the head beside the video: ${(await faceWidth()).toFixed(0)} px wide`);
+  expect(await faceWidth()).toBeGreaterThan(170);
+  await page.screenshot({ path: 'test-results/screenshots/video-beside.png' });
 
   // Paused: each take frame shows the video frame that covers it (the take is 30 fps, offset 0).
   const expected = (frame: number, offset: number) => Math.floor(((frame - offset) / 30) * fps + 1e-9);
