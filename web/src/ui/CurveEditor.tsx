@@ -92,6 +92,18 @@ export function CurveEditor() {
 
   // The playhead moves without a React render: redraw on each clock tick.
   useEffect(() => playbackClock.subscribe(() => drawRef.current()), []);
+  // A key's re-blend lands in the store: drawn at once, in the reply's own task, not after React's render (a task
+  // later, behind whatever the main thread does meanwhile: about 30 ms of a key's redraw, issue 31 item 11). The
+  // render that follows draws the same again from its cached layers.
+  useEffect(
+    () =>
+      timelineStore.subscribe((state, previous) => {
+        if (!content.current || (state.curves === previous.curves && state.correctionMask === previous.correctionMask)) return;
+        content.current = { ...content.current, curves: state.curves, mask: state.correctionMask };
+        drawRef.current();
+      }),
+    [],
+  );
   useEffect(draw);
 
   const limits = { frameCount: take?.frameCount ?? curves?.frameCount ?? 1, ...VIEW_LIMIT_DEFAULTS };
