@@ -237,8 +237,9 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   await page.getByTestId('solve-method').selectOption('reference');
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-progress')).toBeVisible();
-  await expect(page.getByTestId('solve-progress')).toContainText('frames/s');
-  await expect.poll(() => timeline(page, (t) => { const s = t.solve(); return s.state === 'running' && s.phase === 'solving' && (s.done as number) > 0; })).toBe(true);
+  // It counts iterations over the whole take (issue 31 item 10), not frames.
+  await expect(page.getByTestId('solve-progress')).toContainText('iterations/s');
+  await expect.poll(() => timeline(page, (t) => { const s = t.solve(); return s.state === 'running' && String(s.phase).startsWith('reference solve, all') && (s.done as number) > 0; })).toBe(true);
   await page.getByTestId('solve-cancel').click();
   await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 60_000 }).toBe('cancelled');
   expect(await timeline(page, (t) => t.curveValue('jawOpen', 120))).toBeCloseTo(after[0]!, 9);
