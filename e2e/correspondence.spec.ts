@@ -167,6 +167,9 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   expect(savedJson.rig).toBe('facecap.glb');
   expect(savedJson.points.filter((p) => p.vertex !== undefined)).toHaveLength(68);
 
+  // The reload must find the session as it is on screen: the last edits' autosave written first (on a loaded machine
+  // the reload came while it was still being written, and the session came back with the 5-anchor map).
+  await callHook(page, 'project', (p: { flushAutosave(): Promise<void> }) => p.flushAutosave());
   await page.reload();
   await openDemo(page);
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
