@@ -260,7 +260,7 @@ export class ProjectController {
       map: correspondenceStore.getState().map,
       solveSettings: timeline.solveSettings,
       corrections: { settings: corrections.settings, keys: corrections.keys },
-      results: timeline.solved ? { solved: timeline.solved, residuals: timeline.residuals, corrected } : null,
+      results: timeline.solved ? { solved: timeline.solved, residuals: timeline.residuals, rejected: timeline.rejected, corrected } : null,
       video: videoReference(),
     };
   }
@@ -363,12 +363,12 @@ export class ProjectController {
       timelineStore.setState({ solveSettings: { ...doc.solveSettings, zoneWeights: { ...doc.solveSettings.zoneWeights } } });
       if (doc.results) {
         // The project's curves are the solve of its rig, take, map and settings, all restored above.
-        timelineStore.getState().setSolved(doc.results.solved, doc.results.residuals, currentSolvedFor());
+        timelineStore.getState().setSolved(doc.results.solved, doc.results.residuals, currentSolvedFor(), [], doc.results.rejected ?? null);
         const c = doc.results.corrected;
         if (c) timelineStore.getState().setCorrected({ ...doc.results.solved, values: c.values }, c.mask);
       } else if (timelineStore.getState().solved) {
         // A project without results on the same take: the curves on screen are not the project's.
-        timelineStore.setState({ solved: null, curves: null, residuals: null, correctionMask: null });
+        timelineStore.setState({ solved: null, curves: null, residuals: null, rejected: null, correctionMask: null });
       }
       correctionsStore.setState({ keys: doc.corrections.keys, settings: doc.corrections.settings, past: [], future: [] });
       // The reference video by name and content: its sync when it is open, else a note (it opens with its sync).

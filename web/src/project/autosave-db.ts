@@ -56,7 +56,7 @@ export interface StoredRig {
 
 type Results = NonNullable<ProjectDocument['results']>;
 /** The 'results' record: the solve, without the corrected curves (those change with every key). */
-export type StoredResults = { solved: Results['solved']; residuals: Results['residuals'] };
+export type StoredResults = { solved: Results['solved']; residuals: Results['residuals']; rejected?: Results['rejected'] };
 /** The 'state' record as stored: the results split off, the corrected curves kept. */
 type StoredState = Omit<StoredSession['state'], 'results'> & { results?: unknown; corrected?: Results['corrected'] };
 
@@ -67,7 +67,7 @@ function merge(results: StoredResults | null, corrected: Results['corrected']): 
 /** Splits a session's state into the small 'state' record and the 'results' record. */
 export function splitState(state: StoredSession['state']): { state: StoredState; results: StoredResults | null } {
   const { results, ...rest } = state;
-  return { state: { ...rest, corrected: results?.corrected ?? null }, results: results ? { solved: results.solved, residuals: results.residuals } : null };
+  return { state: { ...rest, corrected: results?.corrected ?? null }, results: results ? { solved: results.solved, residuals: results.residuals, ...(results.rejected ? { rejected: results.rejected } : {}) } : null };
 }
 
 /**

@@ -42,7 +42,7 @@ export interface ProjectDocument {
    * The solve's results: the automatic curves and, when keys were blended, the corrected ones (what is exported),
    * kept so a reopened project exports the same file before the solver has re-blended anything.
    */
-  results: { solved: SliderCurves; residuals: Float32Array | null; corrected: { values: Float64Array; mask: Float32Array | null } | null } | null;
+  results: { solved: SliderCurves; residuals: Float32Array | null; rejected?: Int32Array | null; corrected: { values: Float64Array; mask: Float32Array | null } | null } | null;
   /** Absent: the document says nothing of a video (an older file, the autosave, which keeps the video itself). */
   video?: VideoReference | null;
 }

@@ -34,7 +34,7 @@ async function realProject(): Promise<ProjectDocument> {
     map,
     solveSettings: { ...SOLVE_DEFAULTS, neutral: 'mean-zones', zoneWeights: { jaw: 2 } },
     corrections: { settings: { ...CORRECTION_DEFAULTS, widthFrames: 14 }, keys: [key(40), key(200)] },
-    results: { solved, residuals, corrected: { values: corrected, mask } },
+    results: { solved, residuals, rejected: Int32Array.from({ length: solved.frameCount }, (_, t) => (t % 17 === 3 ? 2 : 0)), corrected: { values: corrected, mask } },
   };
 }
 
@@ -56,7 +56,7 @@ async function edited(edit: (json: Record<string, any>) => void): Promise<string
 }
 
 describe('project file', () => {
-  it('round-trips every part of a real project exactly (NaN samples, keys, settings, curves, residuals)', async () => {
+  it('round-trips every part of a real project exactly (NaN samples, keys, settings, curves, residuals, rejected points)', async () => {
     const doc = await realProject();
     const text = serializeProject(doc, '2026-12-12T12:00:00.000Z');
     const back = parseProject(text, 'take.glissoir.json');
@@ -81,6 +81,8 @@ describe('project file', () => {
     expect(back.results!.solved.sliderNames).toEqual(doc.results!.solved.sliderNames);
     expect(Array.from(back.results!.solved.head!)).toEqual(Array.from(doc.results!.solved.head!));
     expect(Array.from(back.results!.residuals!)).toEqual(Array.from(doc.results!.residuals!));
+    // The frames whose points the robust weights rejected: the error strip marks them again after a reload.
+    expect(Array.from(back.results!.rejected!)).toEqual(Array.from(doc.results!.rejected!));
     expect(Array.from(back.results!.corrected!.values)).toEqual(Array.from(doc.results!.corrected!.values));
     expect(Array.from(back.results!.corrected!.mask!)).toEqual(Array.from(doc.results!.corrected!.mask!));
     // Saving what was read gives the same file: nothing is lost or reordered on the way.

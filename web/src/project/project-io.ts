@@ -59,7 +59,7 @@ interface StoredProject {
     settings: Omit<ProjectDocument['corrections']['settings'], 'mode' | 'teach'> & Partial<Pick<ProjectDocument['corrections']['settings'], 'mode' | 'teach'>>;
     keys: { frame: number; values: number[] }[];
   };
-  results: { solved: StoredCurves; residuals?: string; corrected?: string; mask?: string } | null;
+  results: { solved: StoredCurves; residuals?: string; rejected?: string; corrected?: string; mask?: string } | null;
   video?: ProjectDocument['video'];
 }
 
@@ -112,6 +112,7 @@ export function serializeProject(doc: ProjectDocument, savedAt = new Date().toIS
       ? {
           solved: storeCurves(doc.results.solved),
           ...(doc.results.residuals ? { residuals: typedToBase64(doc.results.residuals) } : {}),
+          ...(doc.results.rejected ? { rejected: typedToBase64(doc.results.rejected) } : {}),
           ...(doc.results.corrected ? { corrected: typedToBase64(doc.results.corrected.values) } : {}),
           ...(doc.results.corrected?.mask ? { mask: typedToBase64(doc.results.corrected.mask) } : {}),
         }
@@ -250,6 +251,7 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
     const values = curveValues('/results/solved/values', c.values);
     const r = s.results;
     const residuals = r.residuals === undefined ? null : bulk('/results/residuals', () => base64ToFloat32(r.residuals!, c.frameCount));
+    const rejected = r.rejected === undefined ? null : bulk('/results/rejected', () => base64ToInt32(r.rejected!, c.frameCount));
     if (r.mask !== undefined && r.corrected === undefined) fail('/results/mask', 'is given without /results/corrected');
     const corrected =
       r.corrected === undefined
@@ -264,6 +266,7 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
     results = {
       solved: { fps: c.fps, startTime: c.startTime, frameCount: c.frameCount, sliderNames: c.sliderNames, ranges: c.ranges, values, ...(head ? { head } : {}) },
       residuals,
+      rejected,
       corrected,
     };
   }

@@ -148,6 +148,7 @@ const RESULTS = {
   properties: {
     solved: CURVES,
     residuals: { type: 'string', description: 'Float32 × frameCount per-frame fit residual, base64.' },
+    rejected: { type: 'string', description: 'Int32 × frameCount: per frame, the tracked points the robust weights rejected (glitches), base64.' },
     corrected: { type: 'string', description: 'The curves with the correction keys blended in, same shape as solved, Float64 base64.' },
     mask: { type: 'string', description: 'Float32 × frameCount correction blend mask in [0, 1], base64.' },
   },
