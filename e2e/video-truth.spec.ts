@@ -16,6 +16,9 @@ const OUT = 'test-results/video-truth';
  * (viewer/rendered-take.ts RenderedTakeOptions); the bounds below hold for the default (studio light, skin material).
  */
 const RENDER_OVERRIDE = JSON.parse(process.env.GLISSOIR_TRUTH_RENDER ?? '{}') as Record<string, unknown>;
+/** The tracker mode to measure (tracking/tracker-protocol.ts TrackerMode), e.g. GLISSOIR_TRUTH_TRACKER=geometry;
+ * absent: the app's default. */
+const TRACKER = process.env.GLISSOIR_TRUTH_TRACKER;
 const DATA = '../shared/data';
 
 interface RenderedTakeResult {
@@ -38,6 +41,7 @@ interface RenderRequest {
   fps: number;
   headRotations: number[][] | null;
   snapshotFrames: number[];
+  tracker?: string;
   fileName: string;
   render?: Record<string, unknown>;
 }
@@ -135,6 +139,7 @@ async function measure(page: Page, name: string, truth: Curves, rest: (slider: s
     snapshotFrames: [0, Math.floor(truth.frames / 3), Math.floor((2 * truth.frames) / 3)],
     fileName: `${name}.rendered.mediapipe.json`,
     render: { ...render, ...RENDER_OVERRIDE },
+    ...(TRACKER ? { tracker: TRACKER } : {}),
   });
   const tracked = Date.now();
   writeFileSync(`${OUT}/${name}.rendered.mediapipe.json`, track.json);

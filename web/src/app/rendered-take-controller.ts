@@ -7,12 +7,15 @@
 import { loadRig } from '../rig/load-rig';
 import { restSliderValues } from '../rig/rig-model';
 import { missingRanges, trackedTakeJson } from '../tracking/tracked-take';
-import { trackFrames } from '../tracking/tracker-host';
+import type { TrackerMode } from '../tracking/tracker-protocol';
+import { facesOf, trackFrames, trackedVideoOf } from '../tracking/tracker-host';
 import { describeRenderVariant, RigFrameRenderer, type RenderedTakeOptions } from '../viewer/rendered-take';
 import { appController } from './app-controller';
 import { projectController } from './project-controller';
 
 export interface RenderedTakeRequest {
+  /** How Face Mesh runs; absent: the default (tracker-protocol.ts). */
+  tracker?: TrackerMode;
   /** The curves to render: slider names and their values, frame-major (frames × names). Sliders not named rest. */
   sliderNames: string[];
   values: number[];
@@ -79,19 +82,13 @@ export async function trackRenderedTake(request: RenderedTakeRequest): Promise<R
   }
   const renderMilliseconds = performance.now() - renderStart;
 
-  const result = await trackFrames(bitmaps, () => undefined);
-  const missing = missingRanges(result.meshes);
-  const found = result.meshes.length - missing.reduce((n, [a, b]) => n + b - a + 1, 0);
+  const result = await trackFrames(bitmaps, () => undefined, undefined, request.tracker);
+  const missing = missingRanges(facesOf(result));
+  const found = result.landmarks.length - missing.reduce((n, [a, b]) => n + b - a + 1, 0);
   const fileName = request.fileName ?? `${shown.name.replace(/\.[^.]+$/, '')}.rendered.mediapipe.json`;
-  const json = trackedTakeJson({
-    name: `${shown.name} rendered (${request.frames} frames)`,
-    width: result.width,
-    height: result.height,
-    fps: request.fps,
-    frameTimes: Float64Array.from({ length: request.frames }, (_, t) => t / request.fps),
-    meshes: result.meshes,
-    poses: result.poses,
-  });
+  const json = trackedTakeJson(
+    trackedVideoOf(result, `${shown.name} rendered (${request.frames} frames)`, request.fps, Float64Array.from({ length: request.frames }, (_, t) => t / request.fps)),
+  );
   const opened = found > 0 && (await projectController.openPerformanceFile(new File([json], fileName, { type: 'application/json' })));
   return {
     frames: request.frames,

@@ -7,7 +7,7 @@ import { performanceStore } from '../store/performance-store';
 import { trackingStore } from '../store/tracking-store';
 import { videoStore } from '../store/video-store';
 import { describeRanges, missingRanges, trackedTakeJson } from '../tracking/tracked-take';
-import { TrackingCancelled, trackVideo } from '../tracking/tracker-host';
+import { TrackingCancelled, facesOf, trackVideo, trackedVideoOf } from '../tracking/tracker-host';
 import { frameSeekTime, framesToTrack } from '../video/mp4-frames';
 import { projectController } from './project-controller';
 
@@ -31,15 +31,16 @@ export async function trackReferenceVideo(): Promise<boolean> {
       seekTimes,
       (p) => trackingStore.getState().set({ phase: 'tracking', frames: p.frames, framesPerSecond: p.framesPerSecond, message: null }),
       running.signal,
+      tracking.mode,
     );
-    const missing = missingRanges(result.meshes);
+    const missing = missingRanges(facesOf(result));
     const found = result.meshes.length - missing.reduce((n, [a, b]) => n + b - a + 1, 0);
     const framesPerSecond = result.meshes.length / Math.max(1e-3, result.trackMilliseconds / 1000);
     if (found === 0) {
       trackingStore.getState().set({ phase: 'error', message: { kind: 'error', text: `${video.name}: no face found in any of its ${result.meshes.length} frames; nothing was opened` } });
       return false;
     }
-    const json = trackedTakeJson({ name: video.name, width: result.width, height: result.height, fps: table.fps, frameTimes: table.times, meshes: result.meshes, poses: result.poses });
+    const json = trackedTakeJson(trackedVideoOf(result, video.name, table.fps, table.times));
     const file = new File([json], `${baseName(video.name)}.mediapipe.json`, { type: 'application/json' });
     const sha256 = video.sha256;
     const landed = await projectController.openPerformanceFile(file);

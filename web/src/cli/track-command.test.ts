@@ -31,9 +31,9 @@ interface Take {
 }
 
 describe('glissoir track', () => {
-  it(`tracks single_face.mp4 (first ${FRAMES} frames) into a take the importer reads, the same points as the app's tracker`, async () => {
+  it(`--tracker geometry tracks single_face.mp4 (first ${FRAMES} frames) into a take the importer reads, the same points as the app's tracker`, async () => {
     const out = join(mkdtempSync(join(tmpdir(), 'glissoir-track-')), 'single_face.mediapipe.json');
-    const run = await glissoir('track', join(VIDEO, 'single_face.mp4'), '--out', out, '--max-frames', String(FRAMES));
+    const run = await glissoir('track', join(VIDEO, 'single_face.mp4'), '--out', out, '--max-frames', String(FRAMES), '--tracker', 'geometry');
     expect(run.code, run.stderr).toBe(0);
     const report = JSON.parse(run.stdout) as { frames: number; faces: number; noFace: unknown[]; framesPerSecond: number; width: number; height: number; fps: number };
     expect(report).toMatchObject({ frames: FRAMES, faces: FRAMES, noFace: [], width: 640, height: 360, fps: 30 });
@@ -48,6 +48,24 @@ describe('glissoir track', () => {
     const take = JSON.parse(text) as Take;
     expect(take.video).toBe('single_face.mp4');
     expect(take.frames).toEqual(app.frames.slice(0, FRAMES));
+  });
+
+  it(`tracks single_face.mp4 by default as refined landmarks, unprojected through the camera estimated for the take`, async () => {
+    const out = join(mkdtempSync(join(tmpdir(), 'glissoir-track-')), 'single_face.mediapipe.json');
+    const run = await glissoir('track', join(VIDEO, 'single_face.mp4'), '--out', out, '--max-frames', String(FRAMES));
+    expect(run.code, run.stderr).toBe(0);
+    expect(JSON.parse(run.stdout)).toMatchObject({ tracker: 'refined', frames: FRAMES, faces: FRAMES, noFace: [] });
+    const text = readFileSync(out, 'utf8');
+    const take = JSON.parse(text) as { camera: { verticalFovDegrees: number; estimatedFrom: string }; frames: { faceLandmarks: unknown[][] }[] };
+    expect(take.frames.every((f) => f.faceLandmarks[0].length === 468)).toBe(true);
+    expect(take.camera.verticalFovDegrees).toBeGreaterThan(0);
+    expect(take.camera.estimatedFrom).toContain('RMS misfit');
+    const p = importPerformance(text, 'single_face.mediapipe.json');
+    expect(p).toMatchObject({ frameCount: FRAMES, layout: 'mediapipe-468', fps: 30, camera: { imageWidth: 640, imageHeight: 360, verticalFovDegrees: take.camera.verticalFovDegrees } });
+    expect(p.positions.every((v) => Number.isFinite(v))).toBe(true);
+    const bad = await glissoir('track', join(VIDEO, 'single_face.mp4'), '--out', out, '--tracker', 'mesh');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr).toContain('--tracker "mesh": expected refined or geometry');
   });
 
   it('refuses a file that is not a video, and one whose codec Chromium cannot decode, by name', async () => {

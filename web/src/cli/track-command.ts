@@ -5,12 +5,15 @@ import { existsSync, writeFileSync } from 'node:fs';
 import { basename, dirname, resolve } from 'node:path';
 import { parseArgs } from 'node:util';
 import { describeRanges } from '../tracking/tracked-take';
+import { DEFAULT_TRACKER_MODE, TRACKER_MODES, type TrackerMode } from '../tracking/tracker-protocol';
 import { trackVideoFile } from './track-video';
 
-export const TRACK_USAGE = `usage: glissoir track VIDEO --out TAKE.json [--max-frames N] [--fps F]
+export const TRACK_USAGE = `usage: glissoir track VIDEO --out TAKE.json [--tracker refined|geometry] [--max-frames N] [--fps F]
   VIDEO            a face video Chromium decodes: H.264 MP4 or QuickTime (its sample tables give every frame), WebM
   --out FILE       the take: MediaPipe JSON with face geometry, as the app's tracker saves it (open it in the app,
                    or give it to glissoir solve --performance)
+  --tracker MODE   refined (the default): Face Mesh's refined landmarks (lids, lips) unprojected through a camera
+                   estimated for the take; geometry: its face geometry through its 63° camera (docs/tracking.md)
   --max-frames N   track only the first N frames
   --fps F          the rate of a video without sample tables (WebM); MP4 and QuickTime give their own`;
 
@@ -38,7 +41,7 @@ export async function trackCommand(args: string[]): Promise<number> {
   try {
     parsed = parseArgs({
       args,
-      options: { out: { type: 'string' }, 'max-frames': { type: 'string' }, fps: { type: 'string' }, help: { type: 'boolean' } },
+      options: { out: { type: 'string' }, 'max-frames': { type: 'string' }, fps: { type: 'string' }, tracker: { type: 'string' }, help: { type: 'boolean' } },
       strict: true,
       allowPositionals: true,
     });
@@ -61,6 +64,11 @@ export async function trackCommand(args: string[]): Promise<number> {
     process.stderr.write(`glissoir track: ${(error as Error).message}\n${TRACK_USAGE}\n`);
     return 2;
   }
+  const mode = (values.tracker ?? DEFAULT_TRACKER_MODE) as TrackerMode;
+  if (!TRACKER_MODES.includes(mode)) {
+    process.stderr.write(`glissoir track: --tracker "${values.tracker}": expected ${TRACKER_MODES.join(' or ')}\n${TRACK_USAGE}\n`);
+    return 2;
+  }
   const video = positionals[0];
   const out = resolve(values.out!);
   // Said before tracking, not after: a long video is not tracked for nothing.
@@ -68,7 +76,7 @@ export async function trackCommand(args: string[]): Promise<number> {
     process.stderr.write(`glissoir track: --out ${values.out}: no folder ${dirname(out)}\n`);
     return 2;
   }
-  const result = await trackVideoFile(video, { maxFrames, fps, onProgress: trackProgress(basename(video)) });
+  const result = await trackVideoFile(video, { maxFrames, fps, mode, onProgress: trackProgress(basename(video)) });
   writeFileSync(out, result.json);
   const share = (100 * result.faces) / result.frames;
   const gaps = result.missing.length ? `; no face in frames ${describeRanges(result.missing)}` : '';
@@ -77,6 +85,7 @@ export async function trackCommand(args: string[]): Promise<number> {
   const report = {
     video,
     out,
+    tracker: mode,
     frames: result.frames,
     faces: result.faces,
     noFace: result.missing,

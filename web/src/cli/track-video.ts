@@ -12,7 +12,7 @@ import { chromium, type Browser } from '@playwright/test';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../node/chromium';
 import { missingRanges, trackedTakeJson } from '../tracking/tracked-take';
 import { TRACKER_PAGE } from '../tracking/tracker-page';
-import type { FromTracker } from '../tracking/tracker-protocol';
+import { DEFAULT_TRACKER_MODE, type FromTracker, type TrackerMode } from '../tracking/tracker-protocol';
 import { trackerFiles } from '../tracking/vite-tracker-plugin';
 import { codecName, frameSeekTime, framesToTrack, readVideoFrameTable } from '../video/mp4-frames';
 
@@ -21,6 +21,8 @@ export interface TrackVideoOptions {
   maxFrames?: number;
   /** The rate of a video without sample tables (WebM); MP4 and QuickTime give their own frame times. */
   fps?: number;
+  /** How Face Mesh is run (tracker-protocol.ts TrackerMode); absent: DEFAULT_TRACKER_MODE. */
+  mode?: TrackerMode;
   onProgress?: (frames: number, total: number, framesPerSecond: number) => void;
 }
 
@@ -75,11 +77,11 @@ const PROBE = `async () => {
     };
   });
 }`;
-const TRACK = `(seekTimes) => window.glissoirTracker.track({ type: 'track', source: { kind: 'video', video: window.__glissoirVideo, seekTimes } }, (m) =>
-  window.glissoirTrackerPost(m.type === 'frame' ? { type: 'frame', index: m.index, mesh: m.mesh && Array.from(m.mesh), pose: m.pose && Array.from(m.pose) } : m))`;
+const TRACK = `(seekTimes, mode) => window.glissoirTracker.track({ type: 'track', source: { kind: 'video', video: window.__glissoirVideo, seekTimes }, mode }, (m) =>
+  window.glissoirTrackerPost(m.type === 'frame' ? { type: 'frame', index: m.index, mesh: m.mesh && Array.from(m.mesh), pose: m.pose && Array.from(m.pose), landmarks: m.landmarks ? Array.from(m.landmarks) : null } : m))`;
 
 type Probe = { duration: number; width: number; height: number } | { error: string; detail: string };
-type Posted = Exclude<FromTracker, { type: 'frame' }> | { type: 'frame'; index: number; mesh: number[] | null; pose: number[] | null };
+type Posted = Exclude<FromTracker, { type: 'frame' }> | { type: 'frame'; index: number; mesh: number[] | null; pose: number[] | null; landmarks: number[] | null };
 
 /** Tracks `path`; rejects with an error naming the file when it cannot be read or decoded, or no face is found. */
 export async function trackVideoFile(path: string, options: TrackVideoOptions = {}): Promise<TrackedVideoFile> {
@@ -115,6 +117,8 @@ export async function trackVideoFile(path: string, options: TrackVideoOptions = 
     const seekTimes = Array.from({ length: count }, (_, i) => frameSeekTime(frames, i));
     const meshes: (Float32Array | null)[] = new Array(count).fill(null);
     const poses: (Float32Array | null)[] = new Array(count).fill(null);
+    const landmarks: (Float32Array | null)[] = new Array(count).fill(null);
+    const mode = options.mode ?? DEFAULT_TRACKER_MODE;
     let initialized = 0;
     const done = new Promise<{ loadSeconds: number; trackSeconds: number }>((resolve, reject) => {
       let watchdog: ReturnType<typeof setTimeout> | null = null;
@@ -130,6 +134,7 @@ export async function trackVideoFile(path: string, options: TrackVideoOptions = 
         else if (message.type === 'frame') {
           meshes[message.index] = message.mesh && Float32Array.from(message.mesh);
           poses[message.index] = message.pose && Float32Array.from(message.pose);
+          landmarks[message.index] = message.landmarks && Float32Array.from(message.landmarks);
           received = message.index + 1;
           options.onProgress?.(received, count, received / Math.max(1e-3, (performance.now() - started) / 1000));
         } else if (message.type === 'done' || message.type === 'error' || message.type === 'cancelled') {
@@ -140,12 +145,13 @@ export async function trackVideoFile(path: string, options: TrackVideoOptions = 
       };
     });
     const started = performance.now();
-    page.evaluate(`(${TRACK})(${JSON.stringify(seekTimes)})`).catch((error: Error) => onPosted({ type: 'error', message: error.message }));
+    page.evaluate(`(${TRACK})(${JSON.stringify(seekTimes)}, ${JSON.stringify(mode)})`).catch((error: Error) => onPosted({ type: 'error', message: error.message }));
     const { loadSeconds, trackSeconds } = await done;
-    const missing = missingRanges(meshes);
+    const found = mode === 'refined' ? landmarks : meshes;
+    const missing = missingRanges(found);
     const faces = count - missing.reduce((n, [a, b]) => n + b - a + 1, 0);
     if (faces === 0) throw new Error(`${name}: no face found in any of its ${count} frames`);
-    const json = trackedTakeJson({ name, width: probe.width, height: probe.height, fps: frames.fps, frameTimes: frames.times.subarray(0, count), meshes, poses });
+    const json = trackedTakeJson({ name, width: probe.width, height: probe.height, fps: frames.fps, frameTimes: frames.times.subarray(0, count), meshes, poses, ...(mode === 'refined' ? { landmarks } : {}) });
     return { json, frames: count, faces, missing, width: probe.width, height: probe.height, fps: frames.fps, loadSeconds, trackSeconds, framesPerSecond: count / Math.max(1e-3, trackSeconds) };
   } finally {
     await browser?.close();

@@ -21,14 +21,14 @@
 import { parseJsonText } from '../domain/json-text';
 import { PerformanceFileError } from './performance-file-error';
 import type { RawPerformance } from './raw-performance';
+import { OUTER_CANTHAL_WIDTH_M, OUTER_EYE_CORNERS, unprojectLandmarks } from './unproject-landmarks';
 
 export const MEDIAPIPE_POINTS = 478;
 /** The vertical field of view of the camera Face Mesh's face geometry assumes. */
 export const FACE_MESH_VERTICAL_FOV_DEGREES = 63;
 /** Face Mesh without its iris points, and the face geometry's vertex count. */
 export const MEDIAPIPE_MESH_POINTS = 468;
-export const OUTER_EYE_CORNERS: [number, number] = [33, 263];
-export const OUTER_CANTHAL_WIDTH_M = 0.09;
+export { OUTER_CANTHAL_WIDTH_M, OUTER_EYE_CORNERS };
 
 interface Frame {
   timestampMs?: unknown;
@@ -114,6 +114,20 @@ export function readMediaPipeJson(text: string, file: string): RawPerformance {
 
   const warnings: string[] = [];
   if (extraFaces > 0) warnings.push(`${extraFaces} frames hold more than one face: the first face is used`);
+  const fov = takeCameraFov(file, root);
+  if (fov > 0) {
+    // Glissoir's refined take: the landmarks unprojected through the camera estimated for the take (its header).
+    const normalised = positions.map((v, i) => (i % 3 === 1 ? v / aspect : v));
+    const metric = unprojectLandmarks(normalised, K, width, height, fov);
+    if (!metric.some((v) => !Number.isNaN(v))) throw new PerformanceFileError(file, 'no frame with a face', { field: 'faceLandmarks' });
+    return {
+      ...commonFields(root, K, metric, haveTimes ? times : null),
+      ...CAMERA_SPACE,
+      layout: K === MEDIAPIPE_POINTS ? 'mediapipe-478' : 'mediapipe-468',
+      camera: { imageWidth: width, imageHeight: height, verticalFovDegrees: fov },
+      warnings: [...warnings, `unprojected through the take's camera (${fov}° vertical field of view), the outer eye corners 90 mm apart`],
+    };
+  }
   const eye = medianEyeCornerDistance(positions, P, K);
   if (!(eye > 0)) {
     throw new PerformanceFileError(file, 'no frame with a face: cannot scale the landmarks', { field: 'faceLandmarks' });
@@ -135,6 +149,17 @@ export function readMediaPipeJson(text: string, file: string): RawPerformance {
   };
 }
 
+/** The take's camera (`camera.verticalFovDegrees`, Glissoir's refined takes): 0 or absent is weak perspective. */
+function takeCameraFov(file: string, root: Record<string, unknown>): number {
+  const camera = root.camera as { verticalFovDegrees?: unknown } | undefined;
+  if (camera === undefined) return 0;
+  const fov = camera?.verticalFovDegrees;
+  if (typeof fov !== 'number' || !(fov >= 0 && fov < 180)) {
+    throw new PerformanceFileError(file, 'camera.verticalFovDegrees must be a number of degrees in [0, 180) (0: weak perspective)', { field: 'camera.verticalFovDegrees' });
+  }
+  return fov;
+}
+
 function medianEyeCornerDistance(positions: Float64Array, P: number, K: number): number {
   const [a, b] = OUTER_EYE_CORNERS;
   const d: number[] = [];
@@ -147,6 +172,9 @@ function medianEyeCornerDistance(positions: Float64Array, P: number, K: number):
   d.sort((x, y) => x - y);
   return d.length ? d[Math.floor(d.length / 2)] : Number.NaN;
 }
+
+/** Points in a camera's space: centimetres, Y up, the face toward +Z (the camera looks down −Z). */
+const CAMERA_SPACE = { units: 'cm', up: '+y', forward: '+z', axesFrom: 'format' } as const;
 
 const finiteNumber = (v: unknown): v is number => typeof v === 'number' && Number.isFinite(v);
 
@@ -191,10 +219,7 @@ function readGeometryFrames(file: string, root: Record<string, unknown>, frames:
   if (faces === 0) throw new PerformanceFileError(file, 'no frame with a face', { field: 'faceGeometry' });
   return {
     ...commonFields(root, K, positions, haveTimes ? times : null),
-    units: 'cm',
-    up: '+y',
-    forward: '+z',
-    axesFrom: 'format',
+    ...CAMERA_SPACE,
     layout: 'mediapipe-468',
     // Face Mesh fits the pose for its default camera (FACE_GEOMETRY.DEFAULT_CAMERA_PARAMS in its index.d.ts).
     ...(Number.isFinite(root.imageWidth) && Number.isFinite(root.imageHeight)

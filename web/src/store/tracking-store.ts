@@ -1,6 +1,7 @@
 // The face tracker's state (framework-free zustand store): what the tracker is doing, its progress, and what the
 // last tracking found (frames without a face). The tracked take itself goes to the performance store like any take.
 import { createStore } from 'zustand/vanilla';
+import { DEFAULT_TRACKER_MODE, type TrackerMode } from '../tracking/tracker-protocol';
 
 export type TrackingPhase = 'idle' | 'loading' | 'tracking' | 'done' | 'cancelled' | 'error';
 
@@ -14,6 +15,8 @@ export interface TrackingState {
   lastTake: { file: File; video: string; missing: [number, number][]; framesPerSecond: number } | null;
   /** Draw the take's points over the reference video (takes with a camera: Face Mesh geometry). */
   showPoints: boolean;
+  /** How Face Mesh runs (tracker-protocol.ts TrackerMode): the refined landmarks or its face geometry. */
+  mode: TrackerMode;
   set(partial: Partial<Omit<TrackingState, 'set'>>): void;
 }
 
@@ -25,5 +28,6 @@ export const trackingStore = createStore<TrackingState>()((set) => ({
   message: null,
   lastTake: null,
   showPoints: true,
+  mode: DEFAULT_TRACKER_MODE,
   set: (partial) => set(partial),
 }));

@@ -4,9 +4,10 @@
 // back each frame's face geometry: to the parent page (the app's iframe), or to the driver's callback
 // (`window.glissoirTracker`, the CLI's headless Chromium).
 import { FACE_MESH_DIR } from './tracker-page';
-import { FACE_MESH_FILES, FACE_MESH_POINTS, type FromTracker, type ToTracker, type TrackerDriver, type TrackRequest } from './tracker-protocol';
+import { DEFAULT_TRACKER_MODE, FACE_MESH_FILES, FACE_MESH_POINTS, type FromTracker, type ToTracker, type TrackerDriver, type TrackerMode, type TrackRequest } from './tracker-protocol';
 
 interface FaceMeshResults {
+  multiFaceLandmarks?: { x: number; y: number; z: number }[][];
   multiFaceGeometry?: { getMesh(): { getVertexBufferList(): Float32Array }; getPoseTransformMatrix(): { getPackedDataList(): number[] } }[];
 }
 interface FaceMeshInstance {
@@ -63,8 +64,8 @@ function meshPositions(buffer: Float32Array): Float32Array | null {
   return out;
 }
 
-/** Face Mesh from `mediapipe/` beside the page, with the settings every run uses (a video, frames, live). */
-async function createFaceMesh(): Promise<{ faceMesh: FaceMeshInstance; latest: () => FaceMeshResults | null; clear: () => void }> {
+/** Face Mesh from `mediapipe/` beside the page, with the settings every run of a mode uses (a video, frames, live). */
+async function createFaceMesh(mode: TrackerMode): Promise<{ faceMesh: FaceMeshInstance; latest: () => FaceMeshResults | null; clear: () => void }> {
   const served = new Set<string>(FACE_MESH_FILES);
   const urlOf = (file: string) => new URL(`${FACE_MESH_DIR}${file}`, document.baseURI).href;
   if (typeof FaceMesh === 'undefined') await loadScript(urlOf('face_mesh.js'));
@@ -75,7 +76,9 @@ async function createFaceMesh(): Promise<{ faceMesh: FaceMeshInstance; latest: (
     },
   });
   // CPU inference: under software WebGL it is about 10× faster than the GPU path (TOOLCHAIN.md, measured).
-  faceMesh.setOptions({ maxNumFaces: 1, refineLandmarks: false, enableFaceGeometry: true, useCpuInference: true, minDetectionConfidence: 0.5, minTrackingConfidence: 0.5 });
+  // Refined: the attention model's lids and lips; its face geometry is off (it fails with the iris points).
+  const refined = mode === 'refined';
+  faceMesh.setOptions({ maxNumFaces: 1, refineLandmarks: refined, enableFaceGeometry: !refined, useCpuInference: true, minDetectionConfidence: 0.5, minTrackingConfidence: 0.5 });
   let latest: FaceMeshResults | null = null;
   faceMesh.onResults((results) => {
     latest = results;
@@ -91,8 +94,22 @@ function geometryOf(results: FaceMeshResults | null): { mesh: Float32Array | nul
   return pose && pose.length === 16 ? { mesh, pose } : { mesh: null, pose: null };
 }
 
+/** The first 468 normalised landmarks of Face Mesh's last results (the irises dropped), or null without a face. */
+function landmarksOf(results: FaceMeshResults | null): Float32Array | null {
+  const face = results?.multiFaceLandmarks?.[0];
+  if (!face || face.length < FACE_MESH_POINTS) return null;
+  const out = new Float32Array(FACE_MESH_POINTS * 3);
+  for (let i = 0; i < FACE_MESH_POINTS; i++) {
+    out[i * 3] = face[i].x;
+    out[i * 3 + 1] = face[i].y;
+    out[i * 3 + 2] = face[i].z;
+  }
+  return out;
+}
+
 async function track(request: TrackRequest, post: Post): Promise<void> {
-  const { faceMesh, latest, clear } = await createFaceMesh();
+  const mode = request.mode ?? DEFAULT_TRACKER_MODE;
+  const { faceMesh, latest, clear } = await createFaceMesh(mode);
   const start = performance.now();
   await faceMesh.initialize();
   const source = request.source;
@@ -142,8 +159,13 @@ async function track(request: TrackRequest, post: Post): Promise<void> {
     await show(index);
     clear();
     await faceMesh.send({ image }); // the results callback has run when send resolves
-    const { mesh, pose } = geometryOf(latest());
-    post({ type: 'frame', index, mesh, pose }, mesh && pose ? [mesh.buffer, pose.buffer] : []);
+    if (mode === 'refined') {
+      const landmarks = landmarksOf(latest());
+      post({ type: 'frame', index, mesh: null, pose: null, landmarks }, landmarks ? [landmarks.buffer] : []);
+    } else {
+      const { mesh, pose } = geometryOf(latest());
+      post({ type: 'frame', index, mesh, pose }, mesh && pose ? [mesh.buffer, pose.buffer] : []);
+    }
   }
   post({ type: 'done', frames: total, milliseconds: performance.now() - trackStart });
   await faceMesh.close();
@@ -158,7 +180,8 @@ class LiveRun {
 
   constructor(private readonly post: Post) {
     const start = performance.now();
-    this.ready = createFaceMesh().then(async (mesh) => {
+    // Live stays on the face geometry: its points and pose go straight to the streaming solve (live-points.ts).
+    this.ready = createFaceMesh('geometry').then(async (mesh) => {
       await mesh.faceMesh.initialize();
       post({ type: 'live-ready', milliseconds: performance.now() - start });
       return mesh;

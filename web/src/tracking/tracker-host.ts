@@ -2,7 +2,8 @@
 // iframe, so Face Mesh's globals and GL context live and die with the frame, hands it the video (or frames already
 // drawn, as ImageBitmaps: a rendered rig), and gathers the frames it posts back. Browser only.
 import { TRACKER_PAGE } from './tracker-page';
-import type { FromTracker, ToTracker, TrackSource } from './tracker-protocol';
+import { DEFAULT_TRACKER_MODE, type FromTracker, type ToTracker, type TrackerMode, type TrackSource } from './tracker-protocol';
+import type { TrackedVideo } from './tracked-take';
 
 export interface TrackProgress {
   frames: number;
@@ -14,8 +15,11 @@ export interface TrackProgress {
 export interface TrackResult {
   width: number;
   height: number;
+  mode: TrackerMode;
   meshes: (Float32Array | null)[];
   poses: (Float32Array | null)[];
+  /** Mode `refined`: the normalised landmarks per frame (meshes and poses are then null). */
+  landmarks: (Float32Array | null)[];
   /** Loading Face Mesh and the video, then tracking, milliseconds. */
   initMilliseconds: number;
   trackMilliseconds: number;
@@ -36,8 +40,8 @@ const STALL_SECONDS = 60;
  * Tracks every frame of `video` (seeking to `seekTimes`). Rejects with TrackingCancelled when `signal` aborts, or
  * with the tracker's error; the iframe is removed either way.
  */
-export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: TrackProgress) => void, signal?: AbortSignal): Promise<TrackResult> {
-  return runTracker({ kind: 'video', video, seekTimes }, onProgress, signal);
+export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: TrackProgress) => void, signal?: AbortSignal, mode: TrackerMode = DEFAULT_TRACKER_MODE): Promise<TrackResult> {
+  return runTracker({ kind: 'video', video, seekTimes }, onProgress, signal, mode);
 }
 
 /**
@@ -45,11 +49,21 @@ export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: Tra
  * a video's: the same tracker document, the same Face Mesh settings, the same result. The bitmaps are transferred
  * to the tracker (unusable here afterwards) and closed there once sent; all of them should have one size.
  */
-export function trackFrames(frames: ImageBitmap[], onProgress: (p: TrackProgress) => void, signal?: AbortSignal): Promise<TrackResult> {
-  return runTracker({ kind: 'frames', frames }, onProgress, signal);
+export function trackFrames(frames: ImageBitmap[], onProgress: (p: TrackProgress) => void, signal?: AbortSignal, mode: TrackerMode = DEFAULT_TRACKER_MODE): Promise<TrackResult> {
+  return runTracker({ kind: 'frames', frames }, onProgress, signal, mode);
 }
 
-function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void, signal?: AbortSignal): Promise<TrackResult> {
+/** Per frame what was found (the landmarks of a refined run, else the mesh), null without a face. */
+export function facesOf(result: TrackResult): (Float32Array | null)[] {
+  return result.mode === 'refined' ? result.landmarks : result.meshes;
+}
+
+/** The take to write (tracked-take.ts) from a run, its name and frame times. */
+export function trackedVideoOf(result: TrackResult, name: string, fps: number, frameTimes: Float64Array): TrackedVideo {
+  return { name, width: result.width, height: result.height, fps, frameTimes, meshes: result.meshes, poses: result.poses, ...(result.mode === 'refined' ? { landmarks: result.landmarks } : {}) };
+}
+
+function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void, signal: AbortSignal | undefined, mode: TrackerMode): Promise<TrackResult> {
   const frame = document.createElement('iframe');
   frame.title = 'face tracker';
   frame.className = 'tracker-frame';
@@ -58,6 +72,7 @@ function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void,
   const total = source.kind === 'video' ? source.seekTimes.length : source.frames.length;
   const meshes: (Float32Array | null)[] = new Array(total).fill(null);
   const poses: (Float32Array | null)[] = new Array(total).fill(null);
+  const landmarks: (Float32Array | null)[] = new Array(total).fill(null);
   let received = 0;
   let initMilliseconds = 0;
   let size = { width: 0, height: 0 };
@@ -99,7 +114,7 @@ function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void,
         case 'ready':
           ready = true;
           sent = true;
-          send({ type: 'track', source }, source.kind === 'frames' ? source.frames : []);
+          send({ type: 'track', source, mode }, source.kind === 'frames' ? source.frames : []);
           break;
         case 'initialized':
           initMilliseconds = message.milliseconds;
@@ -111,12 +126,13 @@ function runTracker(source: TrackSource, onProgress: (p: TrackProgress) => void,
           armWatchdog();
           meshes[message.index] = message.mesh;
           poses[message.index] = message.pose;
+          landmarks[message.index] = message.landmarks ?? null;
           received = message.index + 1;
           onProgress({ frames: received, total, framesPerSecond: received / Math.max(1e-3, (performance.now() - started) / 1000) });
           break;
         case 'done':
           finish();
-          resolve({ ...size, meshes, poses, initMilliseconds, trackMilliseconds: message.milliseconds });
+          resolve({ ...size, mode, meshes, poses, landmarks, initMilliseconds, trackMilliseconds: message.milliseconds });
           break;
         case 'cancelled':
           finish();

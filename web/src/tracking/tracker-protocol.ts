@@ -20,8 +20,19 @@ export const FACE_MESH_FILES = [
   'face_mesh_solution_wasm_bin.wasm',
 ] as const;
 
-/** Face Mesh's point count with its face geometry (refineLandmarks off: geometry fails with the 10 iris points). */
+/** Face Mesh's point count with its face geometry (refineLandmarks off: geometry fails with the 10 iris points), and
+ * the points a refined take keeps (the 10 iris points dropped: the maps bind the 468 of the mesh). */
 export const FACE_MESH_POINTS = 468;
+
+/**
+ * How Face Mesh is run (docs/tracking.md, "Tracker modes"):
+ * - `refined` (the default): `refineLandmarks` on (its attention model refines the lids and lips), face geometry off;
+ *   the take is the normalised landmarks, unprojected through a camera estimated for the take (take-camera.ts).
+ * - `geometry`: `refineLandmarks` off, face geometry on: metric points through Face Mesh's 63° camera.
+ */
+export type TrackerMode = 'refined' | 'geometry';
+export const TRACKER_MODES: readonly TrackerMode[] = ['refined', 'geometry'];
+export const DEFAULT_TRACKER_MODE: TrackerMode = 'refined';
 
 /** What is tracked: a video seeked frame by frame, or frames already drawn (transferred, closed once sent). */
 export type TrackSource =
@@ -36,6 +47,8 @@ export type TrackSource =
 export interface TrackRequest {
   type: 'track';
   source: TrackSource;
+  /** Absent: DEFAULT_TRACKER_MODE. */
+  mode?: TrackerMode;
 }
 
 /** Live (live-tracker.ts): Face Mesh loaded once, then one camera frame at a time, each answered before the next is
@@ -62,6 +75,9 @@ export interface TrackedFrame {
   mesh: Float32Array | null;
   /** Column-major 4×4 from face-local to camera space (centimetres; the camera looks down −Z, Y up). */
   pose: Float32Array | null;
+  /** Mode `refined`: the 468 normalised landmarks (x right, y down in [0, 1] of the picture, z depth on x's scale),
+   * 468 × 3; null without a face (mesh and pose are then null). */
+  landmarks?: Float32Array | null;
 }
 
 /** The tracker document's entry for a driver that is not its parent page (the CLI, through Playwright). */

@@ -7,6 +7,7 @@ import { downloadFile } from '../export/download';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { trackingStore } from '../store/tracking-store';
 import { projectToImage } from '../tracking/camera-projection';
+import type { TrackerMode } from '../tracking/tracker-protocol';
 import { timelineStore } from '../store/timeline-store';
 import { videoStore, videoSyncOf } from '../store/video-store';
 import { VideoFollower } from '../video/video-follower';
@@ -94,6 +95,7 @@ function TrackingControls() {
   const camera = useStore(performanceStore, (s) => currentPerformance(s)?.camera);
   useStore(performanceStore, (s) => s.status);
   const busy = phase === 'loading' || phase === 'tracking';
+  const mode = useStore(trackingStore, (s) => s.mode);
   const save = async () => {
     if (!lastTake) return;
     downloadFile(lastTake.file.name, 'application/json', new Uint8Array(await lastTake.file.arrayBuffer()));
@@ -110,6 +112,13 @@ function TrackingControls() {
         >
           Track face → take
         </button>
+        <label title="refined: Face Mesh's refined landmarks (lids and lips), unprojected through a camera estimated for the take; face geometry: its metric mesh through its 63° camera">
+          tracker{' '}
+          <select value={mode} disabled={busy} onChange={(e) => trackingStore.getState().set({ mode: e.target.value as TrackerMode })} data-testid="video-track-mode">
+            <option value="refined">refined landmarks</option>
+            <option value="geometry">face geometry</option>
+          </select>
+        </label>
         {busy && (
           <button type="button" onClick={cancelTracking} data-testid="video-track-cancel">
             cancel
