@@ -3,7 +3,7 @@
 // missing and reported, the take opened in sync with the video, bound by the shipped map and solved.
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { expect, test, type Page, callHook, watchConsole } from './support';
-import { describeTargets, meanOver, pexelsTargets, type TargetRig } from '../web/src/tracking/clip-targets';
+import { describeTargets, meanOver, pexelsTargets, singleFaceTargets, type TargetRig } from '../web/src/tracking/clip-targets';
 
 const VIDEO = '../shared/data/video';
 
@@ -39,7 +39,8 @@ async function trackClip(page: Page, clip: string, frames: number, from: 'demo' 
   return state;
 }
 
-test('single_face.mp4: tracked to 468 points in every frame, bound by the shipped map, solved and exported', async ({ page }) => {
+test('single_face.mp4: tracked to 468 points in every frame, bound by the shipped map, solved on facecap and Rocketbox: his smile on both', async ({ page }) => {
+  test.setTimeout(600_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
@@ -58,6 +59,15 @@ test('single_face.mp4: tracked to 468 points in every frame, bound by the shippe
   await expect(page.getByTestId('bound-count')).toHaveText('468 / 468 bound', { timeout: 30_000 });
   // The points are drawn over the video.
   await expect.poll(async () => Number(await page.getByTestId('tracked-points').getAttribute('data-points'))).toBe(468);
+  // His face at rest, then a broad symmetric smile (clip-targets.ts): on facecap, then on Rocketbox.
+  await solve(page);
+  checkTargets('facecap', await exportCurves(page), 'single_face');
+  await page.getByTestId('demo-rig-select').selectOption('rocketbox-bones');
+  await page.getByTestId('confirm-yes').click();
+  await expect(page.getByTestId('rig-status')).toContainText('rocketbox_Female_Adult_01.glb', { timeout: 30_000 });
+  await expect(page.getByTestId('bound-count')).toHaveText('468 / 468 bound', { timeout: 30_000 });
+  await solve(page);
+  checkTargets('rocketbox', await exportCurves(page), 'single_face');
   expect(errors).toEqual([]);
 });
 
@@ -109,15 +119,36 @@ async function exportCurves(page: Page): Promise<ExportedCurves> {
  * default tracker asserted (docs/tracking.md's table gives the measured figures and the ones still short).
  */
 const HOLDING: Record<TargetRig, string[]> = {
-  facecap: [],
-  rocketbox: [],
+  facecap: [
+    'eyeBlink_L mean over 452–471 (shut, head tilted)',
+    'eyeBlink_L mean over 160–280 (open)',
+    'eyeBlink_R mean over 160–280 (open)',
+    'mouthSmile_R mean over 290–420',
+    'jawOpen mean over 290–380',
+    'jawRight mean over the take',
+  ],
+  rocketbox: [
+    'eyeBlink_L mean over 8–90 (shut)',
+    'eyeBlink_L mean over 452–471 (shut, head tilted)',
+    'eyeBlink_L mean over 160–280 (open)',
+    'eyeBlink_R mean over 8–90 (shut)',
+    'eyeBlink_R mean over 452–471 (shut, head tilted)',
+    'eyeBlink_R mean over 160–280 (open)',
+    'mouthCornerUp_L mean over 290–420',
+    'mouthCornerUp_R mean over 290–420',
+    'jawOpen mean over 290–380',
+    'sliders held unseen',
+  ],
 };
+/** The same on single_face.mp4 (clip-targets.ts singleFaceTargets): all but facecap's funnel and pucker. */
+const SINGLE_FACE_SHORT = ['mouthFunnel max over the smile', 'mouthPucker max over the smile'];
 
-function checkTargets(rig: TargetRig, curves: ExportedCurves): void {
+function checkTargets(rig: TargetRig, curves: ExportedCurves, clip: 'pexels' | 'single_face' = 'pexels'): void {
   const curve = (name: string) => curves.sliders.find((s) => s.name === name)!.values;
-  const targets = pexelsTargets(rig, curve, curves.solve?.unseenSliders?.length ?? 0);
-  console.log(`issue 27 targets on ${rig} (${targets.filter((t) => t.holds).length} / ${targets.length} met):\n${describeTargets(targets)}`);
-  for (const name of HOLDING[rig]) {
+  const targets = (clip === 'pexels' ? pexelsTargets : singleFaceTargets)(rig, curve, curves.solve?.unseenSliders?.length ?? 0);
+  console.log(`issue 27 targets on ${clip}, ${rig} (${targets.filter((t) => t.holds).length} / ${targets.length} met):\n${describeTargets(targets)}`);
+  const holding = clip === 'pexels' ? HOLDING[rig] : targets.map((t) => t.name).filter((n) => !SINGLE_FACE_SHORT.includes(n));
+  for (const name of holding) {
     const target = targets.find((t) => t.name === name);
     expect(target, `${rig}: target ${name}`).toBeDefined();
     expect(target!.holds, `${rig}: ${name} ${target!.value} (${target!.bound})`).toBe(true);

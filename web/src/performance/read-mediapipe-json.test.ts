@@ -38,6 +38,22 @@ describe('MediaPipe Face Landmarker JSON (fixture made from OpenFace_Test.csv ge
     expect(Math.abs(ratio - 1)).toBeLessThan(0.02);
   });
 
+  it('unprojects through the take\'s camera when its header names one: metric, Y up, the eye corners 90 mm apart, the camera kept', () => {
+    const withCamera = (camera: unknown) => JSON.stringify({ ...JSON.parse(json([4])), camera });
+    const p = importPerformance(withCamera({ verticalFovDegrees: 30, estimatedFrom: 'test' }), 'take.json');
+    expect(p.camera).toEqual({ imageWidth: FIXTURE_IMAGE.width, imageHeight: FIXTURE_IMAGE.height, verticalFovDegrees: 30 });
+    expect(p.conversion).toMatchObject({ format: 'mediapipe-json', sourceUnits: 'cm', sourceUp: '+y', sourceForward: '+z' });
+    const K = 478;
+    const at = (t: number, k: number) => [0, 1, 2].map((i) => p.positions[(t * K + k) * 3 + i]);
+    const eye = Math.hypot(...at(0, 33).map((v, i) => v - at(0, 263)[i]));
+    expect(Math.abs(eye - 0.09)).toBeLessThan(0.003);
+    expect(at(0, 152)[1]).toBeLessThan(at(0, 1)[1]); // chin below the nose tip
+    expect(Number.isNaN(p.positions[3 * K * 3])).toBe(true); // the frame without a face stays missing
+    // 0 is the weak-perspective reading, as without a camera.
+    expect(importPerformance(withCamera({ verticalFovDegrees: 0 }), 'take.json').positions).toEqual(importPerformance(json([4]), 'take.json').positions);
+    expect(() => importPerformance(withCamera({ verticalFovDegrees: 'wide' }), 'take.json')).toThrow(/camera\.verticalFovDegrees/);
+  });
+
   it('takes a bare array of results with timestamps, and names what is wrong', () => {
     const whole = mediapipeResultsFromOpenFace(CSV, ROWS) as { frames: { faceLandmarks: { x: unknown }[][] }[] };
     expect(() => importPerformance(JSON.stringify(whole.frames), 'bare.json')).toThrow(

@@ -71,6 +71,33 @@ export function pexelsTargets(rig: TargetRig, curve: (name: string) => ArrayLike
   return out;
 }
 
+/** single_face.mp4 (72 frames), read frame by frame: a man facing the camera, his face at rest over frames 0–19, a
+ * broad, symmetric, toothy smile from about 22 to the end, his eyes open but for a blink at 26–28. */
+export const SINGLE_FACE_RANGES = {
+  rest: [0, 17],
+  open: [0, 20],
+  smile: [30, 71],
+} as const satisfies Record<string, readonly [number, number]>;
+
+/** The same kind of targets on single_face.mp4 (its curves: 72 frames). */
+export function singleFaceTargets(rig: TargetRig, curve: (name: string) => ArrayLike<number>, held: number): ClipTarget[] {
+  const r = SINGLE_FACE_RANGES;
+  const out: ClipTarget[] = [];
+  for (const side of ['L', 'R']) out.push(atMost(`eyeBlink_${side} mean over ${r.open.join('–')} (open)`, meanOver(curve(`eyeBlink_${side}`), r.open), 0.15));
+  const smile = rig === 'facecap' ? 'mouthSmile' : 'mouthCornerUp';
+  const least = rig === 'facecap' ? 0.4 : 0.3;
+  const [sl, sr] = ['L', 'R'].map((side) => meanOver(curve(`${smile}_${side}`), r.smile));
+  for (const side of ['L', 'R']) out.push(atMost(`${smile}_${side} mean over ${r.rest.join('–')} (at rest)`, meanOver(curve(`${smile}_${side}`), r.rest), 0.15));
+  out.push(atLeast(`${smile}_L mean over ${r.smile.join('–')}`, sl, least));
+  out.push(atLeast(`${smile}_R mean over ${r.smile.join('–')}`, sr, least));
+  out.push(atMost(`|${smile}_L − ${smile}_R| over the smile`, Math.abs(sl - sr), 0.15));
+  if (rig === 'facecap') {
+    out.push(atMost('mouthFunnel max over the smile', maxOver(curve('mouthFunnel'), r.smile), 0.2));
+    out.push(atMost('mouthPucker max over the smile', maxOver(curve('mouthPucker'), r.smile), 0.2));
+  } else out.push(atMost('sliders held unseen', held, 6));
+  return out;
+}
+
 /** One line per target: "✓ eyeBlink_L mean over 8–90 (shut) 0.62 (≥ 0.5)". */
 export function describeTargets(targets: ClipTarget[]): string {
   return targets.map((t) => `${t.holds ? '✓' : '✗'} ${t.name} ${Number.isInteger(t.value) ? t.value : t.value.toFixed(3)} (${t.bound})`).join('\n');
