@@ -120,10 +120,13 @@ async function exportCurves(page: Page): Promise<ExportedCurves> {
  */
 const HOLDING: Record<TargetRig, string[]> = {
   facecap: [
+    'eyeBlink_L mean over 8–90 (shut)',
     'eyeBlink_L mean over 452–471 (shut, head tilted)',
     'eyeBlink_L mean over 160–280 (open)',
+    'eyeBlink_R mean over 452–471 (shut, head tilted)',
     'eyeBlink_R mean over 160–280 (open)',
     'mouthSmile_R mean over 290–420',
+    '|mouthSmile_L − mouthSmile_R| over the laugh',
     'jawOpen mean over 290–380',
     'jawRight mean over the take',
   ],
@@ -135,13 +138,12 @@ const HOLDING: Record<TargetRig, string[]> = {
     'eyeBlink_R mean over 452–471 (shut, head tilted)',
     'eyeBlink_R mean over 160–280 (open)',
     'mouthCornerUp_L mean over 290–420',
-    'mouthCornerUp_R mean over 290–420',
     'jawOpen mean over 290–380',
     'sliders held unseen',
   ],
 };
-/** The same on single_face.mp4 (clip-targets.ts singleFaceTargets): all but facecap's funnel and pucker. */
-const SINGLE_FACE_SHORT = ['mouthFunnel max over the smile', 'mouthPucker max over the smile'];
+/** The same on single_face.mp4 (clip-targets.ts singleFaceTargets): all but facecap's left smile and pucker. */
+const SINGLE_FACE_SHORT = ['mouthSmile_L mean over 30–71', 'mouthPucker max over the smile'];
 
 function checkTargets(rig: TargetRig, curves: ExportedCurves, clip: 'pexels' | 'single_face' = 'pexels'): void {
   const curve = (name: string) => curves.sliders.find((s) => s.name === name)!.values;

@@ -63,7 +63,7 @@ describe('take camera', () => {
     }
   });
 
-  for (const fov of [63, 30, 10]) {
+  for (const fov of [63, 45, 30]) {
     it(`picks the ${fov}° camera a turning face was seen through`, () => {
       const misfits = cameraMisfits(landmarksThrough(fov), W, H);
       const best = misfits.reduce((a, b) => (b.rms < a.rms ? b : a));

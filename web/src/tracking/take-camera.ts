@@ -1,7 +1,7 @@
 // The camera a refined take's landmarks are unprojected through (docs/tracking.md, "Tracker modes"). Face Mesh's
 // landmarks are where the camera saw each point (x, y) and a depth on x's scale (z); which camera saw them is not in
 // the picture of one frame, but it is in a take: through the wrong camera the face's rigid part (forehead, nose
-// bridge, eye corners, temples, cheekbones) changes shape as the head turns and moves across the picture, through
+// bridge, eye corners) changes shape as the head turns and moves across the picture, through
 // the right one it keeps it. So each candidate camera unprojects the take (performance/unproject-landmarks.ts), the
 // rigid points of every frame are fitted rigidly (Horn's quaternion method) to their mean shape (generalised
 // Procrustes, two rounds), and the camera with the smallest RMS misfit is the take's. Framework-free.
@@ -15,12 +15,18 @@ export interface TakeCamera {
   from: string;
 }
 
-/** The candidates, widest first: Face Mesh's own 63° camera down to a long lens (near weak perspective). */
-export const CANDIDATE_FOVS = [63, 45, 30, 20, 10] as const;
+/**
+ * The candidates, widest first: Face Mesh's own 63° camera down to 30° (a 38 mm lens, 35 mm-equivalent, on a 16:9
+ * picture). Narrower is not tried: Face Mesh's depth is its network's weak-perspective reading, so on a take with
+ * little perspective in it the misfit keeps falling toward weak perspective (the Pexels clip: 0.21 cm at 30°, 0.16 at
+ * 10°, 0.15 at 5°) and would put a close-up's camera metres away (her eye corners 145 pixels apart: 42 cm at 30°,
+ * 128 cm at 10°). docs/tracking.md "Tracker modes" gives what each camera meets.
+ */
+export const CANDIDATE_FOVS = [63, 45, 30] as const;
 
-/** Face Mesh landmarks that do not move with expressions: forehead, nose bridge and tip, eye corners, temples,
- * cheekbones (the lids, brows, lips and jaw left out). */
-export const RIGID_LANDMARKS = [10, 151, 9, 8, 168, 6, 197, 195, 5, 4, 1, 33, 133, 362, 263, 127, 356, 116, 345, 117, 346, 123, 352] as const;
+/** Face Mesh landmarks that do not move with expressions: the forehead, the nose bridge and the eye corners (the
+ * cheekbones rise in a laugh, the temples are on the face's silhouette, the lids, brows, lips and jaw move). */
+export const RIGID_LANDMARKS = [10, 151, 9, 8, 168, 6, 197, 195, 5, 33, 133, 362, 263] as const;
 
 /** At most this many frames are measured (evenly spread): the estimate's cost stays small on a long take. */
 const MAX_FRAMES = 240;
@@ -83,19 +89,19 @@ function procrustesRms(frames: Float64Array[], n: number): number {
 }
 
 /** Per candidate field of view, the rigid landmarks' RMS misfit (cm) through it. */
-export function cameraMisfits(landmarks: (ArrayLike<number> | null)[], width: number, height: number, fovs: readonly number[] = CANDIDATE_FOVS): { verticalFovDegrees: number; rms: number }[] {
+export function cameraMisfits(landmarks: (ArrayLike<number> | null)[], width: number, height: number, fovs: readonly number[] = CANDIDATE_FOVS, rigid: readonly number[] = RIGID_LANDMARKS): { verticalFovDegrees: number; rms: number }[] {
   const present = landmarks.map((l, t) => (l ? t : -1)).filter((t) => t >= 0);
   const step = Math.max(1, present.length / MAX_FRAMES);
   const chosen = Array.from({ length: Math.min(present.length, MAX_FRAMES) }, (_, i) => present[Math.floor(i * step)]);
   const K = FACE_MESH_POINTS;
-  const n = RIGID_LANDMARKS.length;
+  const n = rigid.length;
   const normalised = new Float64Array(chosen.length * K * 3);
   chosen.forEach((t, j) => normalised.set(Array.from(landmarks[t]!).slice(0, K * 3), j * K * 3));
   return fovs.map((fov) => {
     const metric = unprojectLandmarks(normalised, K, width, height, fov);
     const frames = chosen.map((_, j) => {
       const f = new Float64Array(n * 3);
-      RIGID_LANDMARKS.forEach((k, i) => f.set(metric.subarray((j * K + k) * 3, (j * K + k) * 3 + 3), i * 3));
+      rigid.forEach((k, i) => f.set(metric.subarray((j * K + k) * 3, (j * K + k) * 3 + 3), i * 3));
       return centred(f, n);
     });
     return { verticalFovDegrees: fov, rms: procrustesRms(frames, n) };
