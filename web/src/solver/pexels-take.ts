@@ -1,7 +1,8 @@
 // The real face video with known eye states (docs/tracking.md): WolfgangLanger_Pexels.mp4 tracked by the app's
 // tracker (`glissoir track`, Face Mesh in Debian's Chromium) into 468 points a frame, bound to facecap by the shipped
 // map. Tracking takes a few minutes on this machine, so the take is tracked once and kept under build/tracked/,
-// named by the video's SHA-256 (a changed clip is tracked again). Node only: the tests that need it.
+// named by the video's SHA-256 (a changed clip is tracked again). Tracked with `--tracker geometry`, the face
+// geometry its tests were measured on (docs/tracking.md "Tracker modes"). Node only: the tests that need it.
 import { execFile } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, mkdirSync, readFileSync, renameSync } from 'node:fs';
@@ -38,7 +39,7 @@ export async function trackedPexelsFile(): Promise<string> {
   mkdirSync(dir, { recursive: true });
   const partial = `${file}.partial.json`;
   try {
-    await promisify(execFile)(process.execPath, [join(REPO_ROOT, 'bin', 'glissoir.mjs'), 'track', PEXELS_VIDEO, '--out', partial], { cwd: REPO_ROOT, maxBuffer: 1 << 26 });
+    await promisify(execFile)(process.execPath, [join(REPO_ROOT, 'bin', 'glissoir.mjs'), 'track', PEXELS_VIDEO, '--tracker', 'geometry', '--out', partial], { cwd: REPO_ROOT, maxBuffer: 1 << 26 });
   } catch (error) {
     const e = error as { stderr?: string; message: string };
     throw new Error(`tracking ${PEXELS_VIDEO} with glissoir track failed: ${e.stderr || e.message}`);
