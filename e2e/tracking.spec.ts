@@ -18,11 +18,11 @@ interface Tracking {
 }
 const tracking = (page: Page) => callHook(page, null, (g: { tracking(): Tracking }) => g.tracking());
 
-/** Opens a clip as the reference video and tracks it; returns the tracker's state once the take landed. */
-async function trackClip(page: Page, clip: string, frames: number, from: 'demo' | 'video panel' | 'open performance' = 'video panel'): Promise<Tracking> {
+/** Opens a clip as the reference video (unless `open` is false: the caller did) and tracks it; returns the tracker's state once the take landed. */
+async function trackClip(page: Page, clip: string, frames: number, from: 'demo' | 'video panel' | 'open performance' = 'video panel', open = true): Promise<Tracking> {
   // The demo face video ships with the app (public/rigs): a new user tries tracking without a video of their own.
-  if (from === 'demo') await page.getByTestId('video-demo-select').selectOption('pexels-woman');
-  else await page.getByTestId(from === 'video panel' ? 'video-file-input' : 'performance-file-input').setInputFiles(`${VIDEO}/${clip}`);
+  if (open && from === 'demo') await page.getByTestId('video-demo-select').selectOption('pexels-woman');
+  else if (open) await page.getByTestId(from === 'video panel' ? 'video-file-input' : 'performance-file-input').setInputFiles(`${VIDEO}/${clip}`);
   await expect(page.getByTestId('video-message')).toContainText(`${frames} frames`, { timeout: 30_000 });
   // Picked as a performance, the video is the take's reference (not a take read as text), and the workflow bar,
   // always in view, offers to track it (issue 31 item 6).
@@ -68,6 +68,24 @@ test('single_face.mp4: tracked to 468 points in every frame, bound by the shippe
   await expect(page.getByTestId('bound-count')).toHaveText('468 / 468 bound', { timeout: 30_000 });
   await solve(page);
   checkTargets('rocketbox', await exportCurves(page), 'single_face');
+  expect(errors).toEqual([]);
+});
+
+test('the tracker select keeps the face geometry as a named mode: single_face.mp4 tracked with it gives the metric mesh through Face Mesh\'s 63° camera', async ({ page }) => {
+  const errors = watchConsole(page);
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await page.getByTestId('video-file-input').setInputFiles(`${VIDEO}/single_face.mp4`);
+  await expect(page.getByTestId('video-message')).toContainText('72 frames', { timeout: 30_000 });
+  await expect(page.getByTestId('video-track-mode')).toHaveValue('refined');
+  await page.getByTestId('video-track-mode').selectOption('geometry');
+  const state = await trackClip(page, 'single_face.mp4', 72, 'video panel', false);
+  expect(state.take).toMatchObject({ frames: 72, points: 468, layout: 'mediapipe-468', camera: { verticalFovDegrees: 63 } });
+  const download = page.waitForEvent('download');
+  await page.getByTestId('video-track-save').click();
+  const take = JSON.parse(readFileSync(await (await download).path(), 'utf8')) as { source: string; frames: { faceGeometry: unknown[] }[] };
+  expect(take.source).toContain('face geometry');
+  expect(take.frames.every((f) => f.faceGeometry.length === 1)).toBe(true);
   expect(errors).toEqual([]);
 });
 
