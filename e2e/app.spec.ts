@@ -1,6 +1,5 @@
-import AxeBuilder from '@axe-core/playwright';
 import type { FileChooser } from '@playwright/test';
-import { expect, test, callHook, readCanvasRegion, settle, watchConsole, type Page, type Rect } from './support';
+import { expect, test, callHook, readCanvasRegion, seriousAxeViolations, settle, watchConsole, type Page, type Rect } from './support';
 
 test('the app shell shows the lit demo face with a ready solver', async ({ page }) => {
   const errors = watchConsole(page);
@@ -69,10 +68,7 @@ test('every file-open control is reached by Tab and opens its picker with Enter;
     }
   }
   // No serious or critical accessibility violation on the first screen.
-  const result = await new AxeBuilder({ page }).analyze();
-  const bad = result.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
-  console.log(`axe: ${result.violations.length} violation rule(s), ${bad.length} serious or critical${result.violations.length ? `: ${result.violations.map((v) => `${v.id} (${v.impact}, ${v.nodes.length})`).join(', ')}` : ''}`);
-  expect(bad.map((v) => `${v.id}: ${v.help} — ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`)).toEqual([]);
+  expect(await seriousAxeViolations(page)).toEqual([]);
   expect(errors).toEqual([]);
 });
 

@@ -93,6 +93,10 @@ test("an artist's session: pose and key three frames, the error drops where the 
       .filter((s) => s.off > 0.01)
       .sort((a, b) => b.off - a.off);
     expect(wrong.length).toBeGreaterThan(0);
+    // The slider panel's zones are folded by default: the artist opens them.
+    for (const zone of await page.getByTestId('slider-zone').all()) {
+      if (!(await zone.evaluate((d) => (d as HTMLDetailsElement).open))) await zone.locator(':scope > summary').click();
+    }
     for (const s of wrong) {
       await page.locator(`[data-testid="slider-row"][data-slider="${s.name}"] input[type="range"]`).fill(String(s.value));
       await expect.poll(async () => Math.abs((await sliderValues(page))[names.indexOf(s.name)] - s.value)).toBeLessThan(2e-3);

@@ -8,7 +8,7 @@ import { createHash } from 'node:crypto';
 import { readFileSync, writeFileSync } from 'node:fs';
 import type { Browser } from '@playwright/test';
 import { unzipSync } from 'fflate';
-import { callHook, expect, test, type Page } from './support';
+import { callHook, expect, openFold, test, type Page } from './support';
 
 const CLIP = '../shared/data/video/WolfgangLanger_Pexels.mp4';
 
@@ -26,6 +26,8 @@ async function openApp(page: Page): Promise<void> {
   await expect(page.getByTestId('performance-status')).toContainText('openface-test.csv: 68 points, 100 frames');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
   await hook(page, (g) => g.project.ready());
+  // The solve's settings are folded by default.
+  await openFold(page, 'solve-settings');
 }
 
 async function solve(page: Page): Promise<void> {

@@ -96,6 +96,10 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
 
   await page.getByTestId('auto-suggest').click();
   await expect(page.getByTestId('accept-suggestions')).toHaveText('Accept 63');
+  // The anchors' fit in the user's words, the engineer's figure in the tooltip (issue 31 item 12).
+  await expect(page.getByTestId('correspondence-message')).toContainText(/anchors, which land on their vertices to within [\d.]+% of the face width/);
+  await expect(page.getByTestId('correspondence-message')).not.toContainText(/RMS|rig units/);
+  await expect(page.getByTestId('correspondence-message')).toHaveAttribute('title', /^anchor fit RMS [\d.e-]+ rig units/);
   await page.getByTestId('accept-suggestions').click();
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
   // The map changed: the curves are out of date until solved again.

@@ -2,7 +2,7 @@
 // top of the side panel names the steps, marks what is done and holds the next step's action — bind, solve, set a
 // key, export — and a step's name scrolls its panel into view. Screenshots of each step at both sizes.
 import type { Locator } from '@playwright/test';
-import { expect, test, type Page, callHook, watchConsole } from './support';
+import { expect, test, type Page, callHook, openFold, seriousAxeViolations, watchConsole } from './support';
 
 async function inView(page: Page, target: Locator): Promise<void> {
   await expect(target).toBeVisible();
@@ -104,5 +104,111 @@ test('the side panel and the curve editor resize by their handles, and keep thei
   await page.getByTestId('splitter-plotHeight').dblclick();
   await expect.poll(width).toBeCloseTo(w0, 0);
   await expect.poll(plot).toBeCloseTo(h0, 0);
+  expect(errors).toEqual([]);
+});
+
+// The side panel's length (issue 31 item 12: 2,818 px of content at 1280×800, 3,135 px on the solved demo before
+// its settings were folded). 1,400 px is under three of the panel's own heights at that size (480 px visible between
+// the top bar and the curve editor): with the defaults, an animator reaches the solve, the keys and the export
+// within two scrolls, where before the solve's settings, 52 open sliders and the correspondence help stood between.
+// Measured on the solved demo: 1,356 px (printed below), every fold open 2,888 px.
+const SIDE_PANEL_LIMIT = 1400;
+
+/** Each child of the side panel and its height, for the log. */
+const panelParts = (page: Page) =>
+  page.evaluate(() => {
+    const side = document.querySelector('aside.side-panel') as HTMLElement;
+    const parts = [...side.children].map((c) => `${c.getAttribute('aria-label') ?? c.getAttribute('data-testid') ?? c.className} ${Math.round(c.getBoundingClientRect().height)}`);
+    return { scrollHeight: side.scrollHeight, clientHeight: side.clientHeight, parts };
+  });
+
+/** The demo (facecap, its OpenFace take, the map bound), solved with the defaults. */
+async function solveDemo(page: Page): Promise<void> {
+  await page.goto('/');
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await expect(page.getByTestId('action-solve')).toBeEnabled({ timeout: 60_000 });
+  await page.getByTestId('action-solve').click();
+  await expect(page.getByTestId('step-solve')).toHaveText('✓ solve', { timeout: 60_000 });
+  await expect(page.getByTestId('solve-summary')).toBeVisible();
+}
+
+test('at 1280×800 the side panel is short with the defaults: settings folded, each fold reached and opened by the keyboard, axe finds nothing serious', async ({ page }) => {
+  const errors = watchConsole(page);
+  await solveDemo(page);
+  const solved = await panelParts(page);
+  console.log(`side panel at 1280×800, the demo solved: ${solved.scrollHeight} px of content in ${solved.clientHeight} px (${solved.parts.join(', ')})`);
+  expect(solved.scrollHeight).toBeLessThanOrEqual(SIDE_PANEL_LIMIT);
+  // Folded by default, each fold saying whether its settings are the defaults.
+  for (const id of ['solve-settings', 'correction-settings', 'export-fbx', 'correspondence-zones-bound']) {
+    await expect(page.getByTestId(`disclosure-${id}`)).not.toHaveAttribute('open', '');
+  }
+  await expect(page.getByTestId('disclosure-solve-settings')).toContainText('solve settings · defaults');
+  // The sliders' zones folded too.
+  await expect(page.locator('[data-testid="slider-zone"][open]')).toHaveCount(0);
+
+  // The keyboard reaches each fold's summary and Enter opens it: Tab from the solve panel's heading on.
+  await page.getByTestId('solve-panel').locator('h2').click();
+  const summary = page.getByTestId('disclosure-solve-settings').locator(':scope > summary');
+  await expect(async () => {
+    await page.keyboard.press('Tab');
+    await expect(summary).toBeFocused({ timeout: 200 });
+  }).toPass({ timeout: 10_000 });
+  await page.keyboard.press('Enter');
+  await expect(page.getByTestId('disclosure-solve-settings')).toHaveAttribute('open', '');
+  // Its controls follow in the Tab order.
+  await page.keyboard.press('Tab');
+  await expect(page.getByTestId('solve-neutral')).toBeFocused();
+  // A setting changed shows on the fold once closed.
+  await page.getByTestId('solve-method').selectOption('reference');
+  await summary.click();
+  await expect(page.getByTestId('disclosure-solve-settings')).toContainText('solve settings · 1 changed');
+  await openFold(page, 'solve-settings');
+  await page.getByTestId('solve-method').selectOption('fast');
+
+  // Every fold open, every slider zone open: all of it reachable, and axe finds nothing serious in it.
+  for (const id of ['correction-settings', 'export-fbx', 'correspondence-zones-bound']) await openFold(page, id);
+  for (const zone of await page.getByTestId('slider-zone').all()) await zone.locator(':scope > summary').click();
+  await expect(page.locator('[data-testid="slider-zone"]:not([open])')).toHaveCount(0);
+  const open = await panelParts(page);
+  console.log(`side panel with every fold open: ${open.scrollHeight} px`);
+  expect(await seriousAxeViolations(page, 'aside.side-panel')).toEqual([]);
+  // The folds stay open over a reload (the user's choice).
+  await page.reload();
+  await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
+  await expect(page.getByTestId('disclosure-solve-settings')).toHaveAttribute('open', '');
+  await page.screenshot({ path: 'test-results/screenshots/layout-side-panel-open.png' });
+  expect(errors).toEqual([]);
+});
+
+// The solver's words (issue 31 item 12): the side panel says what each setting does for the user; the technical
+// name stays in a tooltip. Checked with every fold open and the demo solved, over the visible text (the selects'
+// options included) and the titles.
+test("the side panel speaks the user's words: no solver jargon in its visible text, each technical name in a tooltip", async ({ page }) => {
+  const errors = watchConsole(page);
+  await solveDemo(page);
+  await expect(page.getByTestId('solve-identity')).toBeVisible();
+  for (const id of ['solve-settings', 'correction-settings', 'export-fbx']) await openFold(page, id);
+  const side = page.locator('aside.side-panel');
+  const visible = await side.innerText();
+  for (const jargon of ['bounded LSQ', 'LSQ', 'RBF', 'thesis:', 'envelope', '(residual)', 'realign every', 'refine neutral', 'rig units', 'RMS', 'keys teach the solve', 'mask width']) {
+    expect(visible, `"${jargon}" in the side panel's visible text`).not.toContain(jargon);
+  }
+  // The words shown, and the technical names in the tooltips.
+  const titled = async (label: string, name: RegExp) => {
+    const el = side.locator(`label:text-is("${label}")`);
+    await expect(el).toBeVisible();
+    await expect(el).toHaveAttribute('title', name);
+  };
+  await titled('solver', /bounded least squares per frame \(fast LSQ\)/);
+  await titled('rest face', /per-zone RBF/);
+  await titled('identity', /\(envelope\).*\n.*\(residual\)/s);
+  await titled('follow the head every', /realignment every N iterations/);
+  await titled('re-solve with a better rest face', /^Refine neutral/);
+  await titled('how far a key spreads', /^RBF radius/);
+  await titled('frames alike from', /^Threshold: the RBF activation/);
+  await titled('fade over (frames)', /^Mask width/);
+  await titled('keys also', /\(teach mode: points\)$/);
+  await titled('a key', /\(correction mode: offset\)$/);
+  await expect(page.getByTestId('solve-identity')).toHaveAttribute('title', /identity mode: (envelope|residual|smooth|none)/);
   expect(errors).toEqual([]);
 });

@@ -1,7 +1,7 @@
 // Projects and reliability in the real app: autosave and restore on reload, save and open a .glissoir.json (a bad one
 // refused with its field named, the current project intact), the app-wide undo/redo with its shortcuts and labels,
 // a crashed solver worker restarted with the project intact, and point names with HTML shown as text only.
-import { expect, test, type Page } from './support';
+import { expect, openFold, test, type Page } from './support';
 
 interface ProjectHook {
   text(): Promise<{ name: string; text: string }>;
@@ -38,6 +38,8 @@ async function openDemo(page: Page): Promise<void> {
   await expect(page.getByTestId('performance-status')).toContainText('openface-test.csv: 68 points, 100 frames');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
   await project(page, (p) => p.ready());
+  // The solve's settings are folded by default; open, they stay open over the reloads below.
+  await openFold(page, 'solve-settings');
 }
 
 test('every edit is undoable with labels and shortcuts, autosaved, and restored after a reload', async ({ page }) => {

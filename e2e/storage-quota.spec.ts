@@ -2,7 +2,7 @@
 // the app's origin a 4 MB quota, a 20,000-frame take (16 MB of positions) cannot be autosaved, and the app says so:
 // which part was not saved, its size, the quota, what would and would not come back after a reload. Nothing on
 // screen is lost, and what fits (the rig, the map, a solve setting changed after) is autosaved and restored.
-import { expect, test, callHook } from './support';
+import { expect, test, callHook, openFold } from './support';
 
 test('storage full: the user is told the take was not autosaved; the rest is kept and restored, nothing on screen lost', async ({ page, context }) => {
   test.setTimeout(180_000);
@@ -38,6 +38,7 @@ test('storage full: the user is told the take was not autosaved; the rest is kep
   await page.getByTestId('viewer-points').click();
   // Nothing on screen lost: the take is the one shown, and a setting changed now is autosaved (the message stays:
   // the take is still not in the database).
+  await openFold(page, 'solve-settings');
   await page.getByTestId('solve-refine-neutral').fill('2');
   await callHook(page, 'project', (p: { flushAutosave(): Promise<void> }) => p.flushAutosave());
   await expect(status).toContainText('not autosaved: the take openface-test-20000.csv');

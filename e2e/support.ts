@@ -1,6 +1,7 @@
 // What the e2e specs share: the `test` they run under (with the opt-in CPU throttle), the console-error watcher, the
 // test-hook accessor (window.__glissoir, installed by web/src/testing/test-hook.ts) and canvas read-backs.
-import { test as base, type CDPSession, type JSHandle, type Page } from '@playwright/test';
+import AxeBuilder from '@axe-core/playwright';
+import { expect as check, test as base, type CDPSession, type JSHandle, type Page } from '@playwright/test';
 
 export { expect, type Page } from '@playwright/test';
 
@@ -93,4 +94,26 @@ export async function downloadCsvExport(page: Page): Promise<{ fileName: string;
   const file = await download;
   const text = Buffer.concat(await (await file.createReadStream()).toArray()).toString('utf8');
   return { fileName: file.suggestedFilename(), lines: text.trim().split('\n') };
+}
+
+/**
+ * Opens a fold of the side panel (web/src/ui/Disclosure.tsx: a step's rarely needed settings, closed by default) by
+ * its summary, as a user would, unless it is open already; the user's choice is kept over a reload.
+ */
+export async function openFold(page: Page, id: string): Promise<void> {
+  const fold = page.getByTestId(`disclosure-${id}`);
+  if (!(await fold.evaluate((d) => (d as HTMLDetailsElement).open))) await fold.locator(':scope > summary').click();
+  await check(fold).toHaveAttribute('open', '');
+}
+
+/**
+ * axe-core's serious and critical violations on the page (or inside `include`), each as "rule: help — first nodes";
+ * every violation's rule and impact printed.
+ */
+export async function seriousAxeViolations(page: Page, include?: string): Promise<string[]> {
+  const builder = new AxeBuilder({ page });
+  const result = await (include ? builder.include(include) : builder).analyze();
+  const bad = result.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+  console.log(`axe: ${result.violations.length} violation rule(s), ${bad.length} serious or critical${result.violations.length ? `: ${result.violations.map((v) => `${v.id} (${v.impact}, ${v.nodes.length})`).join(', ')}` : ''}`);
+  return bad.map((v) => `${v.id}: ${v.help} — ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join('; ')}`);
 }

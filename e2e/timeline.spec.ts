@@ -1,7 +1,7 @@
 import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { CPU_THROTTLE, expect, test, throttleCpu, type Page, callHook, watchConsole } from './support';
+import { CPU_THROTTLE, expect, test, throttleCpu, type Page, callHook, openFold, watchConsole } from './support';
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 
@@ -234,6 +234,7 @@ test('solve the demo, set a correction key, neighbours change, export JSON valid
   expect(await timeline(page, (t) => t.blendError())).toContain('solve the take');
 
   // A thesis-reference solve shows its progress and can be cancelled mid-solve; the curves on the timeline stay.
+  await openFold(page, 'solve-settings');
   await page.getByTestId('solve-method').selectOption('reference');
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-progress')).toBeVisible();
@@ -295,6 +296,8 @@ test('the actor neutral: the default solve names the actor\'s face and the unsee
   await openFacecapTake(page);
   await expect(page.getByTestId('solve-neutral')).toHaveValue('actor');
   await expect(page.getByTestId('solve-identity-mode')).toHaveValue('auto');
+  // "Neutral here" is among the solve's settings, folded by default.
+  await openFold(page, 'solve-settings');
   await page.getByTestId('solve-start').click();
   await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 120_000 }).toBe('done');
   // facecap's own take: auto keeps the rig's own face, and the fit is exact.
@@ -335,6 +338,7 @@ test('the solve panel refines the neutral and smooths both ways: lower energy, t
   await openFacecapTake(page);
   // Refinement and smoothing matter with a thesis neutral: the default 'actor' solves facecap's own take exactly
   // (energy ~0, the recorded curves' own roughness), leaving nothing for either to improve.
+  await openFold(page, 'solve-settings');
   await page.getByTestId('solve-neutral').selectOption('rbf-zones');
   const solve = async () => {
     await page.getByTestId('solve-start').click();
@@ -404,7 +408,11 @@ test('transport keys drive the timeline whatever control has the focus, except a
   await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(100);
   await timeline(page, (t) => t.seek(10));
   await expect.poll(() => timeline(page, (t) => t.frame())).toBe(10);
+  // The slider's zone and the keys' settings are folded by default: opened as a user would.
+  await page.locator('[data-testid="slider-zone"][data-zone="jaw"] > summary').click();
+  await openFold(page, 'correction-settings');
   const jaw = page.locator('[data-testid="slider-row"][data-slider="jawOpen"] input[type="range"]');
+  await expect(jaw).toBeVisible();
   const jawValue = () => jaw.evaluate((e) => (e as HTMLInputElement).value);
   const before = await jawValue();
 

@@ -394,7 +394,7 @@ export class CorrespondenceController {
     try {
       const suggestion = await suggestBindings(map, this.neutral, rig.candidates(primitives), (ref) => rig.worldPosition(ref)?.toArray() ?? null, this.fit);
       store.setSuggestion(suggestion);
-      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors, which fit their vertices within ${this.faceShare(suggestion.anchorRms)} (anchor fit RMS)` });
+      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors, which land on their vertices to within ${this.faceShare(suggestion.anchorRms)} once the take is lined up with the rig`, detail: `anchor fit RMS ${suggestion.anchorRms.toPrecision(3)} rig units (Procrustes from the anchors)` });
     } catch (error) {
       store.setMessage({ kind: 'error', text: (error as Error).message });
     }

@@ -7,6 +7,8 @@ import type { EditableMap } from '../correspondence/map-editor';
 export interface EditorMessage {
   kind: 'info' | 'error';
   text: string;
+  /** The technical detail, for the message's tooltip (the text says it for the user). */
+  detail?: string;
 }
 
 export interface CorrespondenceState {

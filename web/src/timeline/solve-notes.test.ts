@@ -18,16 +18,16 @@ describe('neutral here', () => {
 });
 
 describe('solve summary notes', () => {
-  it("names the identity mode that ran and the offset's size", () => {
+  it("says how the identity mode that ran found the face (its name left to the tooltip) and the offset's size", () => {
     expect(identityNote(summary)).toBeNull();
-    expect(identityNote({ ...summary, identity: { mode: 'envelope', offsetRms: 0.05312 } })).toBe("actor's face: envelope, offset 0.053");
-    expect(identityNote({ ...summary, identity: { mode: 'residual', offsetRms: 0.0012345 } })).toBe("actor's face: residual, offset 0.0012");
+    expect(identityNote({ ...summary, identity: { mode: 'envelope', offsetRms: 0.05312 } })).toBe("actor's face: found from the frames at rest, offset 0.053 rig units");
+    expect(identityNote({ ...summary, identity: { mode: 'residual', offsetRms: 0.0012345 } })).toBe("actor's face: found from what no slider explains, offset 0.0012 rig units");
     expect(identityNote({ ...summary, identity: { mode: 'none', offsetRms: 0 } })).toBe("actor's face: the rig's own (no offset)");
     // With the face's width known, as a share of it.
-    expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'envelope', offsetRms: 0.00525 } })).toBe("actor's face: 3.5% of the face width from the rig's (envelope)");
+    expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'envelope', offsetRms: 0.00525 } })).toBe("actor's face: 3.5% of the face width from the rig's (found from the frames at rest)");
     // What the rig still misses of the face, from 0.1% of its width.
     expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'envelope', offsetRms: 0.00525, mismatch: 0.0018 } })).toBe(
-      "actor's face: 3.5% of the face width from the rig's (envelope); the rig misses 1.2% of it",
+      "actor's face: 3.5% of the face width from the rig's (found from the frames at rest); the rig misses 1.2% of it",
     );
     expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'none', offsetRms: 0, mismatch: 0.0001 } })).toBe("actor's face: the rig's own (no offset)");
   });

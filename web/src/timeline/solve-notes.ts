@@ -14,8 +14,19 @@ export function neutralFramesLabel(frames: [number, number]): string {
 }
 
 /**
- * "actor's face: 3.5% of the face width from the rig's (envelope); the rig misses 0.9% of it" (the identity
- * offset's RMS over the points, the mode that ran, and what the model still cannot match of this face once the
+ * How each identity mode found the actor's face, in the words the solve panel's settings use (the mode's own name,
+ * envelope, residual, smooth, is in the note's tooltip: issue 31 item 12).
+ */
+export const IDENTITY_MODE_WORDS: Record<string, string> = {
+  auto: 'found automatically',
+  envelope: 'found from the frames at rest',
+  residual: 'found from what no slider explains',
+  smooth: 'found as a smooth difference',
+};
+
+/**
+ * "actor's face: 3.5% of the face width from the rig's (found from the frames at rest); the rig misses 0.9% of it"
+ * (the identity offset's RMS over the points, the mode that ran in words, and what the model still cannot match of this face once the
  * tracking noise is set apart: docs/solver.md, "Sliders the map cannot see"); in rig units when the face width is
  * unknown; "actor's face: the rig's own (no offset)" when none ran (asked, or auto found the actor is the rig);
  * null without. The missed part is named from 0.1% of the width (about 0.15 mm) up.
@@ -26,8 +37,9 @@ export function identityNote(summary: SolveSummary): string | null {
   const face = summary.faceWidth && summary.faceWidth > 0 ? summary.faceWidth : 0;
   const missed = face && mismatch !== undefined && mismatch >= 0.001 * face ? `; the rig misses ${percentOfFace(mismatch, face)} of it` : '';
   if (mode === 'none') return `actor's face: the rig's own (no offset)${missed}`;
-  if (face) return `actor's face: ${percentOfFace(offsetRms, face)} of the face width from the rig's (${mode})${missed}`;
-  return `actor's face: ${mode}, offset ${Number(offsetRms.toPrecision(2))}`;
+  const how = IDENTITY_MODE_WORDS[mode] ?? mode;
+  if (face) return `actor's face: ${percentOfFace(offsetRms, face)} of the face width from the rig's (${how})${missed}`;
+  return `actor's face: ${how}, offset ${Number(offsetRms.toPrecision(2))} rig units`;
 }
 
 /** "not seen by this map: a, b, …": at most `limit` names, then how many more; null when the map sees every slider. */

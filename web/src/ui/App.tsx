@@ -60,16 +60,17 @@ export function App() {
         <aside className="side-panel">
           <LivePanel />
           <WorkflowBar />
-          {/* In the order of the work: what each file opens, the project, the rig, binding the points, solving, correcting (the keys and the
-              sliders that pose them), exporting. */}
+          {/* In the order of the work: what each file opens, the project, the rig, the take's reference video (or the video to track
+              into a take), binding the points, solving, correcting (the keys and the sliders that pose them), exporting. Each step's
+              rarely needed settings are folded (Disclosure.tsx), so the panel is short enough to reach every step (e2e/layout.spec.ts). */}
           <FileGuide />
           <ProjectPanel />
           <RigInfoPanel />
+          <VideoPanel />
           <CorrespondencePanel />
           <SolvePanel />
           <CorrectionPanel />
           <SliderPanel />
-          <VideoPanel />
           <ExportPanel />
         </aside>
       </main>

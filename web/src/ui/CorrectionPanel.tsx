@@ -1,9 +1,11 @@
 import { useStore } from 'zustand';
 import { CORRECTION_MODES, type CorrectionMode, type TeachMode } from '../solver/glissoir-api';
-import { correctionsStore, type CorrectionSettings } from '../store/corrections-store';
+import { CORRECTION_DEFAULTS, correctionsStore, type CorrectionSettings } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
+import { Disclosure } from './Disclosure';
 import { LabelledSelect } from './LabelledSelect';
+import { settingsNote } from './settings-note';
 import { useClock } from './TimelineTransport';
 import './Timeline.css';
 
@@ -38,6 +40,12 @@ function SettingInput({ field, label, min, max, step, title }: { field: Exclude<
 const MODE_TITLES: Record<CorrectionMode, string> = {
   offset: "Each frame a key reaches keeps its own solve and gains the key's correction (key values minus the solve at the key)",
   blend: "The thesis' blend: each frame a key reaches takes the key's slider values in place of its own solve",
+};
+
+// What each does for the user; the mode's name (offset, blend) is in the tooltip.
+const MODE_LABELS: Record<CorrectionMode, string> = {
+  offset: "adds the key's change to each frame",
+  blend: "puts the key's values on each frame",
 };
 
 const TEACH_TITLES: Record<TeachMode, string> = {
@@ -96,23 +104,37 @@ function ModeSelect() {
   const mode = useStore(correctionsStore, (s) => s.settings.mode);
   return (
     <div className="row">
-      <label htmlFor="correction-mode" title={MODE_TITLES[mode]}>
-        mode
+      <label htmlFor="correction-mode" title={`${MODE_TITLES[mode]} (correction mode: ${mode})`}>
+        a key
       </label>
       <select
         id="correction-mode"
         value={mode}
-        title={MODE_TITLES[mode]}
+        title={`${MODE_TITLES[mode]} (correction mode: ${mode})`}
         data-testid="correction-mode"
         onChange={(e) => correctionsStore.getState().setSettings({ mode: e.target.value as CorrectionMode })}
       >
         {CORRECTION_MODES.map((m) => (
-          <option key={m} value={m} title={MODE_TITLES[m]}>
-            {m}
+          <option key={m} value={m} title={`${MODE_TITLES[m]} (${m})`}>
+            {MODE_LABELS[m]}
           </option>
         ))}
       </select>
     </div>
+  );
+}
+
+/** How far and how a key corrects the take (thesis §3.4), under one fold; its note says whether they are the defaults. */
+function CorrectionSettingsSection() {
+  const settings = useStore(correctionsStore, (s) => s.settings);
+  return (
+    <Disclosure id="correction-settings" title="how keys correct the take" note={settingsNote(settings, CORRECTION_DEFAULTS)} tooltip="Correction mode, what the keys teach the solve, the RBF threshold, mask width and radius (thesis §3.4)">
+      <ModeSelect />
+      <TeachSelect />
+      <SettingInput field="threshold" label="frames alike from" min={0.01} max={1} step={0.05} title="Threshold: the RBF activation (0 to 1) a frame must reach to some key to be corrected; higher corrects only the frames most like a key" />
+      <SettingInput field="widthFrames" label="fade over (frames)" min={0} step={1} title="Mask width: the full width at half maximum of the Gaussian smoothing the mask, in frames (thesis: 10), so a correction fades in and out" />
+      <SettingInput field="radiusScale" label="how far a key spreads" min={0.05} step={0.05} title="RBF radius: the width of each key's radial basis function, as a multiple of the median distance from its frame to all frames (thesis §3.4)" />
+    </Disclosure>
   );
 }
 
@@ -181,11 +203,8 @@ export function CorrectionPanel() {
         ))}
       </ul>
       <EditSummary />
-      <ModeSelect />
-      <TeachSelect />
-      <SettingInput field="threshold" label="threshold" min={0.01} max={1} step={0.05} title="RBF activation a frame must reach to some key to be corrected" />
-      <SettingInput field="widthFrames" label="mask width (frames)" min={0} step={1} title="Full width at half maximum of the Gaussian smoothing the mask (thesis: 10)" />
-      <SettingInput field="radiusScale" label="how far a key spreads" min={0.05} step={0.05} title="RBF radius: the width of each key's radial basis function, as a multiple of the median distance from its frame to all frames (thesis §3.4)" />
+      {/* How a key reaches the take: settings an edit rarely needs, folded away (issue 31 item 12). */}
+      <CorrectionSettingsSection />
     </section>
   );
 }

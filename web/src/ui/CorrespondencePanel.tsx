@@ -5,6 +5,7 @@ import { findLayout } from '../correspondence/layouts';
 import { boundCount } from '../correspondence/map-editor';
 import { correspondenceStore } from '../store/correspondence-store';
 import { zoneColor } from '../viewer/point-cloud';
+import { Disclosure } from './Disclosure';
 import './CorrespondencePanel.css';
 
 const hex = (c: number) => `#${c.toString(16).padStart(6, '0')}`;
@@ -108,124 +109,136 @@ export function CorrespondencePanel() {
         </label>
       </div>
       {message && (
-        <p className={message.kind === 'error' ? 'error' : 'muted'} data-testid="correspondence-message">
+        <p className={message.kind === 'error' ? 'error' : 'muted'} data-testid="correspondence-message" title={message.detail}>
           {message.text}
         </p>
       )}
-      <p className="muted corr-help">
-        {bindMode
-          ? selected
-            ? `Bind mode: click the rig where ${selected} goes (Esc: leave bind mode, Delete: unbind).`
-            : 'Bind mode: select a point (list or cloud), then click the rig where it goes.'
-          : selected
-            ? `${selected} selected. Press Bind (B) and click the rig where it goes, or Alt+click; Delete unbinds.`
-            : 'Select a point (list or cloud), press Bind (B), then click the rig where it goes.'}{' '}
-        Order: clockwise in closed zones, top to bottom then left to right in open ones.
-        {bound < correspondenceController.minAnchors && anchors.length > 0 && (
-          <>
-            {' '}Bind first{layout ? '' : ' (suggested from where the points are)'}:{' '}
-            {anchors.map(({ name, label }, k) => (
-              <button
-                key={name}
-                className="link"
-                onClick={() => {
-                  // Choosing an anchor to bind is asking to bind it: bind mode on.
-                  store.select(name);
-                  store.setBindMode(true);
-                }}
-                data-testid={`anchor-${name}`}
-              >
-                {name} ({label}){k < anchors.length - 1 ? ',' : ''}
-              </button>
-            ))}
-          </>
-        )}
-      </p>
-      <div className="zones">
-        {map.zones.map((zone) => {
-          const names = sequence.filter((n) => byName.get(n)?.zone === zone.id);
-          const zoneBound = names.filter((n) => byName.get(n)?.vertex).length;
-          return (
-            <details key={zone.id} className="zone" open={names.includes(selected ?? '')} data-testid={`zone-${zone.id}`}>
-              <summary>
-                <span className="swatch" style={{ background: hex(zoneColor(zone.id)) }} />
-                {renaming?.id === zone.id ? (
-                  <input
-                    autoFocus
-                    value={renaming.label}
-                    onChange={(e) => setRenaming({ id: zone.id, label: e.target.value })}
-                    onBlur={() => {
-                      correspondenceController.renameZone(zone.id, renaming.label.trim() || zone.label);
-                      setRenaming(null);
-                    }}
-                    onKeyDown={(e) => e.key === 'Enter' && (e.target as HTMLInputElement).blur()}
-                    data-testid={`rename-${zone.id}`}
-                  />
-                ) : (
-                  <span onDoubleClick={() => setRenaming({ id: zone.id, label: zone.label })} title="double-click to rename">
-                    {zone.label}
-                  </span>
-                )}
-                <span className="muted">
-                  {' '}
-                  {zone.closed ? '⟳' : '↓→'} {zoneBound}/{names.length}
-                </span>
-              </summary>
-              <ol className="points">
-                {names.map((name) => {
-                  const point = byName.get(name)!;
-                  const proposal = proposed.get(name);
-                  return (
-                    <li
-                      key={name}
-                      className={`${name === selected ? 'selected' : ''} ${name === hovered ? 'hovered' : ''}`}
-                      onClick={() => store.select(name === selected ? null : name)}
-                      data-testid={`point-row-${name}`}
-                    >
-                      <span className="point-name">{name}</span>
-                      <span className="point-vertex">
-                        {point.vertex ? `${point.vertex.mesh}/${point.vertex.primitive}/${point.vertex.vertex}` : proposal ? <em>→ {proposal.vertex.vertex}?</em> : '—'}
-                      </span>
-                      {point.vertex && (
-                        <button
-                          className="link"
-                          title="unbind"
-                          onClick={(e) => {
-                            e.stopPropagation();
-                            correspondenceController.unbind(name);
-                          }}
-                        >
-                          ×
-                        </button>
-                      )}
-                      {name === selected && (
-                        <select value={point.zone} onClick={(e) => e.stopPropagation()} onChange={(e) => correspondenceController.movePoint(name, e.target.value)} title="move to zone">
-                          {map.zones.map((z) => (
-                            <option key={z.id} value={z.id}>
-                              {z.label}
-                            </option>
-                          ))}
-                        </select>
-                      )}
-                    </li>
-                  );
-                })}
-              </ol>
-            </details>
-          );
-        })}
-      </div>
-      <form
-        className="add-zone"
-        onSubmit={(e) => {
-          e.preventDefault();
-          if (newZone.trim()) correspondenceController.addZone(newZone.trim(), false);
-          setNewZone('');
-        }}
+      {/* How to bind, while there is binding to do (issue 31 item 12: with every point bound it was the panel's longest part). */}
+      {(bound < map.points.length || bindMode || selected) && (
+        <p className="muted corr-help" data-testid="correspondence-help">
+          {bindMode
+            ? selected
+              ? `Bind mode: click the rig where ${selected} goes (Esc: leave bind mode, Delete: unbind).`
+              : 'Bind mode: select a point (list or cloud), then click the rig where it goes.'
+            : selected
+              ? `${selected} selected. Press Bind (B) and click the rig where it goes, or Alt+click; Delete unbinds.`
+              : 'Select a point (list or cloud), press Bind (B), then click the rig where it goes.'}{' '}
+          Order: clockwise in closed zones, top to bottom then left to right in open ones.
+          {bound < correspondenceController.minAnchors && anchors.length > 0 && (
+            <>
+              {' '}Bind first{layout ? '' : ' (suggested from where the points are)'}:{' '}
+              {anchors.map(({ name, label }, k) => (
+                <button
+                  key={name}
+                  className="link"
+                  onClick={() => {
+                    // Choosing an anchor to bind is asking to bind it: bind mode on.
+                    store.select(name);
+                    store.setBindMode(true);
+                  }}
+                  data-testid={`anchor-${name}`}
+                >
+                  {name} ({label}){k < anchors.length - 1 ? ',' : ''}
+                </button>
+              ))}
+            </>
+          )}
+        </p>
+      )}
+      {/* The points zone by zone: open while points are left to bind, folded once all are (each state its own default). */}
+      <Disclosure
+        id={bound < map.points.length ? 'correspondence-zones-binding' : 'correspondence-zones-bound'}
+        key={bound < map.points.length ? 'binding' : 'bound'}
+        title={`points by zone (${map.zones.length})`}
+        defaultOpen={bound < map.points.length}
+        tooltip="The tracked points in the thesis' picking order, zone by zone: select, move to another zone, rename a zone (double-click), add one"
       >
-        <input value={newZone} onChange={(e) => setNewZone(e.target.value)} placeholder="new zone" data-testid="new-zone-name" />
-        <button type="submit">Add zone</button>
-      </form>
+        <div className="zones">
+          {map.zones.map((zone) => {
+            const names = sequence.filter((n) => byName.get(n)?.zone === zone.id);
+            const zoneBound = names.filter((n) => byName.get(n)?.vertex).length;
+            return (
+              <details key={zone.id} className="zone" open={names.includes(selected ?? '')} data-testid={`zone-${zone.id}`}>
+                <summary>
+                  <span className="swatch" style={{ background: hex(zoneColor(zone.id)) }} />
+                  {renaming?.id === zone.id ? (
+                    <input
+                      autoFocus
+                      value={renaming.label}
+                      onChange={(e) => setRenaming({ id: zone.id, label: e.target.value })}
+                      onBlur={() => {
+                        correspondenceController.renameZone(zone.id, renaming.label.trim() || zone.label);
+                        setRenaming(null);
+                      }}
+                      onKeyDown={(e) => e.key === 'Enter' && (e.target as HTMLInputElement).blur()}
+                      data-testid={`rename-${zone.id}`}
+                    />
+                  ) : (
+                    <span onDoubleClick={() => setRenaming({ id: zone.id, label: zone.label })} title="double-click to rename">
+                      {zone.label}
+                    </span>
+                  )}
+                  <span className="muted">
+                    {' '}
+                    {zone.closed ? '⟳' : '↓→'} {zoneBound}/{names.length}
+                  </span>
+                </summary>
+                <ol className="points">
+                  {names.map((name) => {
+                    const point = byName.get(name)!;
+                    const proposal = proposed.get(name);
+                    return (
+                      <li
+                        key={name}
+                        className={`${name === selected ? 'selected' : ''} ${name === hovered ? 'hovered' : ''}`}
+                        onClick={() => store.select(name === selected ? null : name)}
+                        data-testid={`point-row-${name}`}
+                      >
+                        <span className="point-name">{name}</span>
+                        <span className="point-vertex">
+                          {point.vertex ? `${point.vertex.mesh}/${point.vertex.primitive}/${point.vertex.vertex}` : proposal ? <em>→ {proposal.vertex.vertex}?</em> : '—'}
+                        </span>
+                        {point.vertex && (
+                          <button
+                            className="link"
+                            title="unbind"
+                            onClick={(e) => {
+                              e.stopPropagation();
+                              correspondenceController.unbind(name);
+                            }}
+                          >
+                            ×
+                          </button>
+                        )}
+                        {name === selected && (
+                          <select value={point.zone} onClick={(e) => e.stopPropagation()} onChange={(e) => correspondenceController.movePoint(name, e.target.value)} title="move to zone">
+                            {map.zones.map((z) => (
+                              <option key={z.id} value={z.id}>
+                                {z.label}
+                              </option>
+                            ))}
+                          </select>
+                        )}
+                      </li>
+                    );
+                  })}
+                </ol>
+              </details>
+            );
+          })}
+        </div>
+        <form
+          className="add-zone"
+          onSubmit={(e) => {
+            e.preventDefault();
+            if (newZone.trim()) correspondenceController.addZone(newZone.trim(), false);
+            setNewZone('');
+          }}
+        >
+          <input value={newZone} onChange={(e) => setNewZone(e.target.value)} placeholder="new zone" data-testid="new-zone-name" />
+          <button type="submit">Add zone</button>
+        </form>
+      </Disclosure>
     </section>
   );
 }

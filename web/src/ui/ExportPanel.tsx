@@ -6,6 +6,7 @@ import { exportCurves, type ExportFormat, type ExportReport } from '../export/ex
 import { curvesJsonWriter, importCurvesFile } from '../timeline/curves-document';
 import { correctionsSynced } from '../timeline/solve-controller';
 import { timelineStore } from '../store/timeline-store';
+import { Disclosure } from './Disclosure';
 import { LabelledSelect } from './LabelledSelect';
 import './Timeline.css';
 import { FileButton } from './FileButton';
@@ -90,11 +91,14 @@ export function ExportPanel() {
           open curves…
         </FileButton>
       </div>
-      <p className="report" data-testid="export-fbx-hint">
-        FBX onto your studio's own rig is made through Blender, which the app cannot run: export the glissoir.curves
-        JSON, then <code>npx glissoir export --format fbx --rig RIG.fbx --curves C.json --out OUT.fbx</code>
-        (docs/export.md).
-      </p>
+      {/* Folded: only a studio with its own FBX rig needs it (issue 31 item 12). */}
+      <Disclosure id="export-fbx" title="FBX onto your studio's rig">
+        <p className="report" data-testid="export-fbx-hint">
+          FBX onto your studio's own rig is made through Blender, which the app cannot run: export the glissoir.curves
+          JSON, then <code>npx glissoir export --format fbx --rig RIG.fbx --curves C.json --out OUT.fbx</code>
+          (docs/export.md).
+        </p>
+      </Disclosure>
       {message && (
         <p className={message.kind === 'error' ? 'report error' : 'report'} data-testid="export-report" role={message.kind === 'error' ? 'alert' : undefined}>
           {message.text}

@@ -71,6 +71,11 @@ export function SliderPanel() {
     return [...groups.entries()];
   }, [sliders, query]);
   const hidden = sliders.filter((s) => s.hidden).length;
+  // The zones start folded (issue 31 item 12: 52 sliders open were 1,150 px of the side panel); a search opens every
+  // zone it matches, and a zone holding an unkeyed pose says so on its fold.
+  const [opened, setOpened] = useState<ReadonlySet<string>>(() => new Set());
+  const searching = query.trim() !== '';
+  const unkeyed = useStore(slidersStore, (s) => s.unkeyed);
 
   return (
     <section className="panel" aria-label="Sliders" data-testid="slider-panel">
@@ -87,9 +92,24 @@ export function SliderPanel() {
       {sliders.length === 0 && <p className="muted">No sliders: load a rig.</p>}
       {sliders.length > 0 && zones.length === 0 && <p className="muted">No slider matches “{query}”.</p>}
       {zones.map(([zone, rows]) => (
-        <details className="slider-zone" key={zone} open data-testid="slider-zone" data-zone={zone}>
+        <details
+          className="slider-zone"
+          key={zone}
+          open={searching || opened.has(zone)}
+          onToggle={(e) => {
+            const open = (e.currentTarget as HTMLDetailsElement).open;
+            if (searching || open === opened.has(zone)) return;
+            const next = new Set(opened);
+            if (open) next.add(zone);
+            else next.delete(zone);
+            setOpened(next);
+          }}
+          data-testid="slider-zone"
+          data-zone={zone}
+        >
           <summary>
             {zone} ({rows.length})
+            {rows.some((r) => unkeyed.includes(r.index)) && <span className="slider-unkeyed"> · unkeyed</span>}
           </summary>
           {rows.map(({ index, slider }) => (
             <SliderRow key={`${slider.name}-${index}`} index={index} slider={slider} unseen={unseen.has(slider.name)} />

@@ -1,11 +1,13 @@
 import { useStore } from 'zustand';
 import { progressLine } from '../timeline/solve-progress';
 import { correspondenceStore } from '../store/correspondence-store';
-import { playbackClock, timelineStore, type IdentityMode, type NeutralMethod, type SolveMethod, type SolveSummary } from '../store/timeline-store';
+import { SOLVE_DEFAULTS, playbackClock, timelineStore, type IdentityMode, type NeutralMethod, type SolveMethod, type SolveSummary } from '../store/timeline-store';
 import { cancelSolve, solveReadiness, solveStaleness, startSolve } from '../timeline/solve-controller';
 import { fitSentence } from '../timeline/fit-words';
 import { coverageWarning, identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from '../timeline/solve-notes';
+import { Disclosure } from './Disclosure';
 import { LabelledSelect } from './LabelledSelect';
+import { settingsNote } from './settings-note';
 import { useAppStore } from './use-app-store';
 import { performanceStore } from '../store/performance-store';
 import { useClock } from './TimelineTransport';
@@ -154,7 +156,7 @@ function SummaryNotes({ summary }: { summary: SolveSummary }) {
   return (
     <>
       {identity && (
-        <span data-testid="solve-identity" data-mode={summary.identity!.mode} title="The actor's neutral face as an offset from the rig's: RMS over the tracked points, in rig units">
+        <span data-testid="solve-identity" data-mode={summary.identity!.mode} title={`The actor's neutral face as an offset from the rig's: RMS over the tracked points (identity mode: ${summary.identity!.mode})`}>
           {'\n'}
           {identity}
         </span>
@@ -197,33 +199,36 @@ export function SolvePanel() {
   return (
     <section className="panel" aria-label="Solve" data-testid="solve-panel">
       <h2>Solve</h2>
-      <LabelledSelect id="solve-neutral" label="rest face" labels={NEUTRALS} value={settings.neutral} disabled={running} onChange={(neutral) => set({ neutral })} testId="solve-neutral" title={NEUTRAL_TITLE} />
-      {settings.neutral === 'actor' && (
-        <>
-          <LabelledSelect
-            id="solve-identity"
-            label="identity"
-            labels={IDENTITIES}
-            value={settings.identity}
-            disabled={running}
-            onChange={(identity) => set({ identity })}
-            testId="solve-identity-mode"
-            title={IDENTITY_TITLE}
-          />
-          <NeutralFrames disabled={running} />
-        </>
-      )}
-      <LabelledSelect id="solve-method" label="solver" labels={METHODS} value={settings.method} disabled={running} onChange={(method) => set({ method })} testId="solve-method" title={METHOD_TITLE} />
-      <div className="row">
-        <label htmlFor="solve-realign" title="Follow the head's motion zone by zone: per-frame, per-zone realignment every N iterations (thesis §3.3.2; 0: never)">follow the head every</label>
-        <input id="solve-realign" type="number" min={0} step={1} value={settings.realignEvery} disabled={running} onChange={(e) => Number(e.target.value) >= 0 && set({ realignEvery: Math.round(Number(e.target.value)) })} />
-      </div>
-      <Smoothing disabled={running || settings.method !== 'fast'} solved={status.state === 'done' ? status.summary.smoothness : undefined} />
-      <div className="row">
-        <label htmlFor="solve-refine-neutral" title="Refine neutral (beyond the thesis): after the solve, move the actor's neutral by the solve's mean residual and solve again, this many times (fast optimiser only)">re-solve with a better rest face</label>
-        <input id="solve-refine-neutral" type="number" min={0} max={10} step={1} value={settings.refineNeutral} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ refineNeutral: Math.min(10, Math.round(Number(e.target.value))) })} data-testid="solve-refine-neutral" />
-      </div>
-      <ZoneWeights />
+      {/* The settings a first solve never needs, folded away (issue 31 item 12): the solve's button and its result stay near the top. */}
+      <Disclosure id="solve-settings" title="solve settings" note={settingsNote(settings, SOLVE_DEFAULTS)} tooltip="The rest face, the actor's identity, the optimiser, following the head, smoothing, zone weights">
+        <LabelledSelect id="solve-neutral" label="rest face" labels={NEUTRALS} value={settings.neutral} disabled={running} onChange={(neutral) => set({ neutral })} testId="solve-neutral" title={NEUTRAL_TITLE} />
+        {settings.neutral === 'actor' && (
+          <>
+            <LabelledSelect
+              id="solve-identity"
+              label="identity"
+              labels={IDENTITIES}
+              value={settings.identity}
+              disabled={running}
+              onChange={(identity) => set({ identity })}
+              testId="solve-identity-mode"
+              title={IDENTITY_TITLE}
+            />
+            <NeutralFrames disabled={running} />
+          </>
+        )}
+        <LabelledSelect id="solve-method" label="solver" labels={METHODS} value={settings.method} disabled={running} onChange={(method) => set({ method })} testId="solve-method" title={METHOD_TITLE} />
+        <div className="row">
+          <label htmlFor="solve-realign" title="Follow the head's motion zone by zone: per-frame, per-zone realignment every N iterations (thesis §3.3.2; 0: never)">follow the head every</label>
+          <input id="solve-realign" type="number" min={0} step={1} value={settings.realignEvery} disabled={running} onChange={(e) => Number(e.target.value) >= 0 && set({ realignEvery: Math.round(Number(e.target.value)) })} />
+        </div>
+        <Smoothing disabled={running || settings.method !== 'fast'} solved={status.state === 'done' ? status.summary.smoothness : undefined} />
+        <div className="row">
+          <label htmlFor="solve-refine-neutral" title="Refine neutral (beyond the thesis): after the solve, move the actor's neutral by the solve's mean residual and solve again, this many times (fast optimiser only)">re-solve with a better rest face</label>
+          <input id="solve-refine-neutral" type="number" min={0} max={10} step={1} value={settings.refineNeutral} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ refineNeutral: Math.min(10, Math.round(Number(e.target.value))) })} data-testid="solve-refine-neutral" />
+        </div>
+        <ZoneWeights />
+      </Disclosure>
       <div className="row">
         <button type="button" disabled={running || readiness !== null} onClick={() => void startSolve()} data-testid="solve-start" title={readiness ?? 'Solve the take'}>
           {stale ? 'Solve again' : 'Solve'}
