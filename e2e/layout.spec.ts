@@ -193,6 +193,10 @@ test("the side panel speaks the user's words: no solver jargon in its visible te
   for (const jargon of ['bounded LSQ', 'LSQ', 'RBF', 'thesis:', 'envelope', '(residual)', 'realign every', 'refine neutral', 'rig units', 'RMS', 'keys teach the solve', 'mask width']) {
     expect(visible, `"${jargon}" in the side panel's visible text`).not.toContain(jargon);
   }
+  // The transport row's point colours too.
+  const transport = page.locator('.timeline-transport');
+  await expect(transport).not.toContainText('residual');
+  await expect(transport.locator('label', { hasText: 'colour by fit error' })).toHaveAttribute('title', /^Residual colours/);
   // The words shown, and the technical names in the tooltips.
   const titled = async (label: string, name: RegExp) => {
     const el = side.locator(`label:text-is("${label}")`);

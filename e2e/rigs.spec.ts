@@ -72,7 +72,8 @@ for (const demo of DEMOS) {
     const before = await readRegion(page, region);
     const foreheadBefore = await readRegion(page, forehead);
 
-    // Move the slider through the UI, as a user would.
+    // Move the slider through the UI, as a user would: its zone opened (the zones are folded by default), then dragged.
+    await page.getByTestId('slider-zone').filter({ has: page.locator(`[data-slider="${demo.jaw}"]`) }).locator(':scope > summary').click();
     await page.locator(`[data-slider="${demo.jaw}"] input[type="range"]`).fill('1');
     await expect(page.locator(`[data-slider="${demo.jaw}"] output`)).toHaveText('1.00');
     await settle(page);
@@ -129,9 +130,15 @@ test('the slider panel is grouped by zone and searchable; sliders drive the face
   await expect(page.getByTestId('slider-row')).toHaveCount(52);
   const zones = await page.getByTestId('slider-zone').evaluateAll((els) => els.map((e) => e.getAttribute('data-zone')));
   expect(zones).toEqual(expect.arrayContaining(['brows', 'eyes', 'jaw', 'mouth', 'cheeks', 'nose']));
+  // Folded by default (issue 31 item 12: 52 open sliders were 1,150 px of the side panel); a search opens the zones
+  // it matches, and they fold again when it is cleared.
+  await expect(page.locator('[data-testid="slider-zone"][open]')).toHaveCount(0);
   await page.getByTestId('slider-search').fill('blink');
   await expect(page.getByTestId('slider-row')).toHaveCount(2);
+  await expect(page.locator('[data-testid="slider-zone"][open]')).toHaveCount(1);
+  await expect(page.locator('[data-slider="eyeBlink_L"] input[type="range"]')).toBeVisible();
   await page.getByTestId('slider-search').fill('');
+  await expect(page.locator('[data-testid="slider-zone"][open]')).toHaveCount(0);
 
   // A new slider value every frame for one second: count the frames the viewer drew.
   const fps = await page.evaluate(async () => {

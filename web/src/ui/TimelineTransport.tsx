@@ -133,9 +133,9 @@ export function TimelineTransport() {
         <input type="checkbox" checked={showPoints} onChange={(e) => timelineStore.getState().setShowPoints(e.target.checked)} data-testid="timeline-show-points" />
         tracked + fitted points
       </label>
-      <label title="Colour the current frame's points by their fit residual">
+      <label title="Residual colours: the current frame's points coloured by their fit residual (how far each tracked point is from the rig's fitted point)">
         <input type="checkbox" checked={showResiduals} disabled={!residuals} onChange={(e) => timelineStore.getState().setShowResiduals(e.target.checked)} />
-        residual colours
+        colour by fit error
       </label>
       <button type="button" onClick={() => timelineStore.getState().resetView()} title="Show the whole take">fit view</button>
       <button type="button" onClick={() => openShortcutsHelp()} title="Keys and gestures (?)" aria-label="Keys and gestures" data-testid="help-open">
