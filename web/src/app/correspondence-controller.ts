@@ -20,6 +20,7 @@ import { performanceStore } from '../store/performance-store';
 import { slidersStore } from '../store/sliders-store';
 import { BindingsOverlay } from '../viewer/bindings-overlay';
 import { besidePlacement, POINT_PX, similarityPlacement, TrackedPointCloud } from '../viewer/point-cloud';
+import { skinBoxAtFace } from '../viewer/framing';
 import type { RigViewer } from '../viewer/rig-viewer';
 import { RigVertices } from '../viewer/rig-vertices';
 import { appController } from './app-controller';
@@ -88,10 +89,11 @@ export class CorrespondenceController {
     this.gltf.scene.updateMatrixWorld(true);
     this.rig = new RigVertices(rig.gltf);
     this.attach(appController.viewer);
-    this.skin = this.rig.faceSkin(this.viewer?.faceBox() ?? new THREE.Box3().setFromObject(rig.gltf.scene));
-    // The skin as posed (skinning applied), so "beside the face" clears the cheeks and ears too.
-    this.skinBox = new THREE.Box3();
-    for (const mesh of this.skin) this.skinBox.union(new THREE.Box3().setFromObject(mesh, true));
+    const face = this.viewer?.faceBox() ?? new THREE.Box3().setFromObject(rig.gltf.scene);
+    this.skin = this.rig.faceSkin(face);
+    // The skin as posed (skinning applied) over the face's height, so "beside the face" clears the cheeks and ears
+    // too, and not a body's arms.
+    this.skinBox = skinBoxAtFace(this.skin, face);
     this.rebuild();
   }
 

@@ -6,7 +6,7 @@ import * as THREE from 'three';
 import { loadGltf } from '../rig/load-gltf';
 import { readArrayBuffer } from '../node/read-array-buffer';
 import { DEMO_RIGS } from '../rig/testing/shared-rigs';
-import { faceBounds } from './framing';
+import { faceBounds, skinBoxAtFace } from './framing';
 
 async function scene(file: string): Promise<THREE.Object3D> {
   const { gltf } = await loadGltf(readArrayBuffer(file), file);
@@ -46,5 +46,25 @@ describe('face framing', () => {
     // The forehead above the brows (1.628 m) and the chin's tip are framed too (issue 31 item 12: they were cut off).
     expect(bones.max.y).toBeGreaterThan(1.68);
     expect(bones.min.y).toBeLessThan(1.5);
+  });
+
+  it("measures the skin beside the face over the face's height only, not a body's arms", async () => {
+    const root = await scene(DEMO_RIGS.rocketboxFacial.file);
+    const face = faceBounds(root);
+    const meshes: THREE.Mesh[] = [];
+    root.traverse((o) => {
+      if ((o as THREE.Mesh).isMesh) meshes.push(o as THREE.Mesh);
+    });
+    const whole = new THREE.Box3();
+    for (const mesh of meshes) whole.union(new THREE.Box3().setFromObject(mesh, true));
+    const band = skinBoxAtFace(meshes, face);
+    console.log(`rocketbox facial: skin ${size(whole).x.toFixed(3)} m wide, ${size(band).x.toFixed(3)} m over the face's height (the face ${size(face).x.toFixed(3)} m)`);
+    // The head with its ears and hair: wider than the face, far narrower than the body with its arms.
+    expect(band.min.y).toBeGreaterThanOrEqual(face.min.y);
+    expect(band.max.y).toBeLessThanOrEqual(face.max.y);
+    expect(size(band).x).toBeGreaterThanOrEqual(size(face).x);
+    expect(size(band).x).toBeLessThan(0.3);
+    expect(size(whole).x).toBeGreaterThan(2 * size(band).x);
+    expect(skinBoxAtFace(meshes, new THREE.Box3()).isEmpty()).toBe(true);
   });
 });

@@ -118,3 +118,22 @@ export function faceBounds(root: THREE.Object3D): THREE.Box3 {
   }
   return skinnedFaceBox(root) ?? new THREE.Box3().setFromObject(root);
 }
+
+/**
+ * The posed skin's box over the face's height only: what the points placed beside the face must clear (the cheeks,
+ * the ears, the hair), not a body's shoulders and arms (issue 31 item 12: on Rocketbox's facial variant, one mesh from
+ * head to hands, the whole mesh's box set the points far to the right and the framing left the face small in a
+ * corner). Skinning and morphs applied (Mesh.getVertexPosition). Empty when no vertex lies in the band.
+ */
+export function skinBoxAtFace(meshes: THREE.Mesh[], face: THREE.Box3): THREE.Box3 {
+  const box = new THREE.Box3();
+  if (face.isEmpty()) return box;
+  for (const mesh of meshes) {
+    const count = mesh.geometry.getAttribute('position').count;
+    for (let v = 0; v < count; v++) {
+      const p = mesh.getVertexPosition(v, scratch).applyMatrix4(mesh.matrixWorld);
+      if (p.y >= face.min.y && p.y <= face.max.y) box.expandByPoint(p);
+    }
+  }
+  return box;
+}
