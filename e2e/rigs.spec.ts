@@ -111,6 +111,9 @@ test('the Rocketbox facial variant (175 blendshapes, from ../shared/data) opens 
   console.log(`rocketbox facial: face box ${face.width.toFixed(0)}×${face.height.toFixed(0)} px in a ${view.width.toFixed(0)}×${view.height.toFixed(0)} view`);
   await page.getByTestId('viewer-canvas').screenshot({ path: 'test-results/screenshots/rig-rocketbox-facial-framed.png' });
   expect(face.height).toBeGreaterThan(view.height * 0.25);
+  // The points beside it clear the head, not the body's arms (issue 31 item 12: the face was 132×138 px in a corner
+  // of a 956×480 view, the points far to the right; 257×405 px beside the head, forehead to chin).
+  expect(face.height).toBeGreaterThan(view.height * 0.5);
   const jaw = 'AK_25_JawOpen';
   const chin = (await hook(page, (h, name) => h.sliderScreenRect(name), jaw))!;
   const before = await readRegion(page, chin);

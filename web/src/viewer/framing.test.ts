@@ -22,9 +22,11 @@ describe('face framing', () => {
     const body = new THREE.Box3().setFromObject(root, true);
     expect(size(body).y).toBeCloseTo(1.74, 2);
     const face = faceBounds(root);
-    // Brows to chin, ear to ear: 17 cm high, 12 cm wide, at the height of the eyes (LEye joint y = 1.612).
-    expect(size(face).y).toBeGreaterThan(0.12);
-    expect(size(face).y).toBeLessThan(0.2);
+    // Forehead to chin, ear to ear: the morphs' 17 cm (brows to chin) and a quarter more above for the forehead,
+    // 12 cm wide, at the height of the eyes (LEye joint y = 1.612).
+    console.log(`rocketbox facial: framed ${size(face).y.toFixed(3)} m high, ${face.min.y.toFixed(3)}-${face.max.y.toFixed(3)} m`);
+    expect(size(face).y).toBeGreaterThan(0.15);
+    expect(size(face).y).toBeLessThan(0.25);
     expect(size(face).x).toBeLessThan(0.15);
     expect(face.containsPoint(new THREE.Vector3(0.03, 1.612, 0.029))).toBe(true);
     // The same rig with neutral joint names (no "jaw", "eye", "head"...): the face still, not the 1.74 m character.

@@ -107,7 +107,13 @@ export function faceBounds(root: THREE.Object3D): THREE.Box3 {
   if (morphed.length > 0) {
     const region = morphRegion(morphed);
     const height = (box: THREE.Box3) => box.max.y - box.min.y;
-    if (!region.moved.isEmpty() && height(region.moved) < BODY_SHARE * height(region.meshes)) return region.moved;
+    if (!region.moved.isEmpty() && height(region.moved) < BODY_SHARE * height(region.meshes)) {
+      // The morphs move the brows and down to the chin: the forehead above them is framed too (issue 31 item 12:
+      // on Rocketbox's facial variant the view cut it off at the hairline), a quarter of the region's height.
+      const framed = region.moved.clone();
+      framed.max.y += 0.25 * height(region.moved);
+      return framed;
+    }
     // A head (facecap): its meshes, as their geometry boxes hold them.
     const heads = morphed.filter((m) => !(m as THREE.SkinnedMesh).isSkinnedMesh);
     if (heads.length > 0) {
