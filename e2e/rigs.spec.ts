@@ -72,7 +72,8 @@ for (const demo of DEMOS) {
     const before = await readRegion(page, region);
     const foreheadBefore = await readRegion(page, forehead);
 
-    // Move the slider through the UI, as a user would.
+    // Move the slider through the UI, as a user would: its zone opened (the zones are folded by default), then dragged.
+    await page.getByTestId('slider-zone').filter({ has: page.locator(`[data-slider="${demo.jaw}"]`) }).locator(':scope > summary').click();
     await page.locator(`[data-slider="${demo.jaw}"] input[type="range"]`).fill('1');
     await expect(page.locator(`[data-slider="${demo.jaw}"] output`)).toHaveText('1.00');
     await settle(page);
@@ -110,6 +111,9 @@ test('the Rocketbox facial variant (175 blendshapes, from ../shared/data) opens 
   console.log(`rocketbox facial: face box ${face.width.toFixed(0)}×${face.height.toFixed(0)} px in a ${view.width.toFixed(0)}×${view.height.toFixed(0)} view`);
   await page.getByTestId('viewer-canvas').screenshot({ path: 'test-results/screenshots/rig-rocketbox-facial-framed.png' });
   expect(face.height).toBeGreaterThan(view.height * 0.25);
+  // The points beside it clear the head, not the body's arms (issue 31 item 12: the face was 132×138 px in a corner
+  // of a 956×480 view, the points far to the right; 257×405 px beside the head, forehead to chin).
+  expect(face.height).toBeGreaterThan(view.height * 0.5);
   const jaw = 'AK_25_JawOpen';
   const chin = (await hook(page, (h, name) => h.sliderScreenRect(name), jaw))!;
   const before = await readRegion(page, chin);
@@ -129,9 +133,15 @@ test('the slider panel is grouped by zone and searchable; sliders drive the face
   await expect(page.getByTestId('slider-row')).toHaveCount(52);
   const zones = await page.getByTestId('slider-zone').evaluateAll((els) => els.map((e) => e.getAttribute('data-zone')));
   expect(zones).toEqual(expect.arrayContaining(['brows', 'eyes', 'jaw', 'mouth', 'cheeks', 'nose']));
+  // Folded by default (issue 31 item 12: 52 open sliders were 1,150 px of the side panel); a search opens the zones
+  // it matches, and they fold again when it is cleared.
+  await expect(page.locator('[data-testid="slider-zone"][open]')).toHaveCount(0);
   await page.getByTestId('slider-search').fill('blink');
   await expect(page.getByTestId('slider-row')).toHaveCount(2);
+  await expect(page.locator('[data-testid="slider-zone"][open]')).toHaveCount(1);
+  await expect(page.locator('[data-slider="eyeBlink_L"] input[type="range"]')).toBeVisible();
   await page.getByTestId('slider-search').fill('');
+  await expect(page.locator('[data-testid="slider-zone"][open]')).toHaveCount(0);
 
   // A new slider value every frame for one second: count the frames the viewer drew.
   const fps = await page.evaluate(async () => {

@@ -20,6 +20,7 @@ import { performanceStore } from '../store/performance-store';
 import { slidersStore } from '../store/sliders-store';
 import { BindingsOverlay } from '../viewer/bindings-overlay';
 import { besidePlacement, POINT_PX, similarityPlacement, TrackedPointCloud } from '../viewer/point-cloud';
+import { skinBoxAtFace } from '../viewer/framing';
 import type { RigViewer } from '../viewer/rig-viewer';
 import { RigVertices } from '../viewer/rig-vertices';
 import { appController } from './app-controller';
@@ -88,10 +89,11 @@ export class CorrespondenceController {
     this.gltf.scene.updateMatrixWorld(true);
     this.rig = new RigVertices(rig.gltf);
     this.attach(appController.viewer);
-    this.skin = this.rig.faceSkin(this.viewer?.faceBox() ?? new THREE.Box3().setFromObject(rig.gltf.scene));
-    // The skin as posed (skinning applied), so "beside the face" clears the cheeks and ears too.
-    this.skinBox = new THREE.Box3();
-    for (const mesh of this.skin) this.skinBox.union(new THREE.Box3().setFromObject(mesh, true));
+    const face = this.viewer?.faceBox() ?? new THREE.Box3().setFromObject(rig.gltf.scene);
+    this.skin = this.rig.faceSkin(face);
+    // The skin as posed (skinning applied) over the face's height, so "beside the face" clears the cheeks and ears
+    // too, and not a body's arms.
+    this.skinBox = skinBoxAtFace(this.skin, face);
     this.rebuild();
   }
 
@@ -394,7 +396,7 @@ export class CorrespondenceController {
     try {
       const suggestion = await suggestBindings(map, this.neutral, rig.candidates(primitives), (ref) => rig.worldPosition(ref)?.toArray() ?? null, this.fit);
       store.setSuggestion(suggestion);
-      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors, which fit their vertices within ${this.faceShare(suggestion.anchorRms)} (anchor fit RMS)` });
+      store.setMessage({ kind: 'info', text: `auto-suggest: ${suggestion.bindings.length} points proposed from ${suggestion.anchors.length} anchors, which land on their vertices to within ${this.faceShare(suggestion.anchorRms)} once the take is lined up with the rig`, detail: `anchor fit RMS ${suggestion.anchorRms.toPrecision(3)} rig units (Procrustes from the anchors)` });
     } catch (error) {
       store.setMessage({ kind: 'error', text: (error as Error).message });
     }

@@ -107,7 +107,13 @@ export function faceBounds(root: THREE.Object3D): THREE.Box3 {
   if (morphed.length > 0) {
     const region = morphRegion(morphed);
     const height = (box: THREE.Box3) => box.max.y - box.min.y;
-    if (!region.moved.isEmpty() && height(region.moved) < BODY_SHARE * height(region.meshes)) return region.moved;
+    if (!region.moved.isEmpty() && height(region.moved) < BODY_SHARE * height(region.meshes)) {
+      // The morphs move the brows and down to the chin: the forehead above them is framed too (issue 31 item 12:
+      // on Rocketbox's facial variant the view cut it off at the hairline), a quarter of the region's height.
+      const framed = region.moved.clone();
+      framed.max.y += 0.25 * height(region.moved);
+      return framed;
+    }
     // A head (facecap): its meshes, as their geometry boxes hold them.
     const heads = morphed.filter((m) => !(m as THREE.SkinnedMesh).isSkinnedMesh);
     if (heads.length > 0) {
@@ -117,4 +123,23 @@ export function faceBounds(root: THREE.Object3D): THREE.Box3 {
     }
   }
   return skinnedFaceBox(root) ?? new THREE.Box3().setFromObject(root);
+}
+
+/**
+ * The posed skin's box over the face's height only: what the points placed beside the face must clear (the cheeks,
+ * the ears, the hair), not a body's shoulders and arms (issue 31 item 12: on Rocketbox's facial variant, one mesh from
+ * head to hands, the whole mesh's box set the points far to the right and the framing left the face small in a
+ * corner). Skinning and morphs applied (Mesh.getVertexPosition). Empty when no vertex lies in the band.
+ */
+export function skinBoxAtFace(meshes: THREE.Mesh[], face: THREE.Box3): THREE.Box3 {
+  const box = new THREE.Box3();
+  if (face.isEmpty()) return box;
+  for (const mesh of meshes) {
+    const count = mesh.geometry.getAttribute('position').count;
+    for (let v = 0; v < count; v++) {
+      const p = mesh.getVertexPosition(v, scratch).applyMatrix4(mesh.matrixWorld);
+      if (p.y >= face.min.y && p.y <= face.max.y) box.expandByPoint(p);
+    }
+  }
+  return box;
 }
