@@ -85,8 +85,9 @@ gl_session* open_session(const Case& c, int method) {
 }
 
 // --default (web/src/cli/bench-tracked.ts): the CLI's default solve alone — actor neutral, identity auto, the
-// automatic smoothness, the causal pass then its sweeps as web/src/solver/fast-solve-steps.ts cuts them (backward
-// first, over-relaxed by 1.8 but the last), chunks of 500 — the best of three fresh sessions, identity included.
+// automatic smoothness and the directional temporal model (the CLI's --temporal default), the first pass, the
+// model's smoother (smooth_take), then the sweeps as web/src/solver/fast-solve-steps.ts cuts them (backward first,
+// over-relaxed by 1.8 but the last), chunks of 500 — the best of three fresh sessions, identity included.
 int run_default(const Case& c) {
   constexpr int kChunk = 500, kSweeps = 4;
   constexpr double kRelaxation = 1.8;
@@ -96,7 +97,7 @@ int run_default(const Case& c) {
     if (!s) return 1;
     const double t0 = now();
     if (gl_session_estimate_neutral(s, 4) ||
-        gl_session_set_solve_options(s, 0, 1, -1.0, 0.0, 0, 1.02, 3.0, 0.01, 20) ||
+        gl_session_set_solve_options(s, 0, 1, -1.0, 0.0, 0, 1.02, 3.0, 0.01, 20) || gl_session_set_temporal(s, 1) ||
         gl_session_estimate_identity(s, 4, -1, -1, -1.0, -1.0, -1, -1, nullptr)) {
       std::fprintf(stderr, "glissoir_bench: %s\n", gl_session_error(s));
       gl_session_destroy(s);
@@ -105,6 +106,7 @@ int run_default(const Case& c) {
     const double identity_end = now();
     for (int first = 0; first < c.p; first += kChunk) gl_session_solve_range(s, first, std::min(kChunk, c.p - first));
     const double smooth = gl_session_smoothness(s);
+    if (smooth > 0.0) gl_session_smooth_take(s);
     const int chunks = (c.p + kChunk - 1) / kChunk;
     for (int sweep = 0; smooth > 0.0 && sweep < kSweeps; ++sweep) {
       const bool backward = sweep % 2 == 0;

@@ -3,7 +3,8 @@
 // 52 sliders, and runs side by side in one process: the fast method and the thesis' reference (Algorithms 1-2) in
 // WASM under Node, then the same case in the native build (build/native/glissoir_bench, fed a binary copy of the
 // case written under build/bench/). Prints one JSON object: frames/s, energies, ratios, peak memory; then the
-// dense-points case (bench-tracked.ts, `bench --tracked` alone): 468 tracked points onto facecap and Rocketbox.
+// dense-points case (bench-tracked.ts, `bench --tracked` alone): 468 tracked points onto facecap and Rocketbox
+// (`--take FILE`: a tracked take of one's own as well, untiled).
 // `glissoir bench --batch` prints the batch figures instead (bench-batch.ts: takes per hour, cores vs one by one).
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, writeFileSync } from 'node:fs';
@@ -145,6 +146,7 @@ export async function benchCommand(args: string[]): Promise<number> {
       bundle: { type: 'boolean' },
       tracked: { type: 'boolean' },
       live: { type: 'boolean' },
+      take: { type: 'string' },
     },
     strict: true,
   });
@@ -161,7 +163,7 @@ export async function benchCommand(args: string[]): Promise<number> {
   // The dense-points case alone (bench-tracked.ts: 468 tracked points onto facecap and Rocketbox, WASM and native).
   if (values.tracked) {
     const { benchTracked } = await import('./bench-tracked');
-    process.stdout.write(`${JSON.stringify({ tracked468: await benchTracked(await loadGlissoirNode(), { native: !values['no-native'] }) }, null, 2)}\n`);
+    process.stdout.write(`${JSON.stringify({ tracked468: await benchTracked(await loadGlissoirNode(), { native: !values['no-native'], take: values.take }) }, null, 2)}\n`);
     return 0;
   }
   // The live case alone (bench-live.ts: the streaming solve's time per frame, 468 points, facecap and Rocketbox).
@@ -381,7 +383,7 @@ export async function benchCommand(args: string[]): Promise<number> {
   }
   // 468 tracked points onto facecap and Rocketbox (bench-tracked.ts), after the facecap case's native run.
   const { benchTracked } = await import('./bench-tracked');
-  const tracked468 = await benchTracked(api, { native: !values['no-native'] });
+  const tracked468 = await benchTracked(api, { native: !values['no-native'], take: values.take });
   // The same points streamed one frame at a time, as live mode solves them (bench-live.ts).
   const { benchLive } = await import('./bench-live');
   const live468 = await benchLive(api);
@@ -418,6 +420,7 @@ export async function benchCommand(args: string[]): Promise<number> {
       actorDefaultUnderOneSecondInWasm: actorSeconds < 1,
       actorDefaultWasmWithin1_5xNative: nativeActor ? nativeActor.framesPerSecond / (frames / actorSeconds) <= 1.5 : null,
       tracked468RocketboxWithin3xFacecapWasm: tracked468.ratios.rocketboxOverFacecapWasm <= 3,
+      take468RocketboxWithin3xFacecapWasm: 'take468' in tracked468 ? tracked468.take468.ratios.rocketboxOverFacecapWasm <= 3 : null,
     },
     peakMemoryMB: { nodeRss: round(process.memoryUsage().rss / 2 ** 20, 4), wasmHeap: round(heapMB, 4), native: (native as { peakRssMB?: number } | null)?.peakRssMB ?? null },
   };

@@ -1,13 +1,15 @@
 // The bench's dense-points case (`glissoir bench`, `bench --tracked` alone): a real MediaPipe Face Mesh take, 468
 // points per frame (web/src/tracking/fixtures/single_face.mediapipe.json, 72 frames tracked from
 // ../shared/data/video/single_face.mp4 by the app's tracker), tiled back and forth to TRACKED_FRAMES frames, solved
-// with the CLI's defaults (actor neutral, identity auto, automatic smoothing and its sweeps) onto facecap (52 morph
-// sliders) and onto Rocketbox (37 bone sliders, several with inner states), each through its shipped 468-point map;
-// in WASM under Node and natively (build/native/glissoir_bench --default, fed a binary copy of each case). The
-// figure is the time per frame, identity estimation included, and Rocketbox's over facecap's (issue 27: within 3x).
+// with the CLI's defaults (actor neutral, identity auto, automatic smoothing, the directional model and its sweeps)
+// onto facecap (52 morph sliders) and onto Rocketbox (37 bone sliders, several with inner states), each through its
+// shipped 468-point map; in WASM under Node and natively (build/native/glissoir_bench --default, fed a binary copy of
+// each case). The figure is the time per frame, identity estimation included, and Rocketbox's over facecap's (issue
+// 27: within 3x). With `--take FILE` (a tracked take, e.g. build/tracked/*.mediapipe.json from `glissoir track`), that
+// take untiled as well, the two rigs side by side in the same run (`take468`).
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync } from 'node:fs';
-import { join } from 'node:path';
+import { basename, join } from 'node:path';
 import { parseMap } from '../correspondence/map-io';
 import { importPerformance } from '../performance/import-performance';
 import { loadRig, sidecarNameFor } from '../rig/load-rig';
@@ -30,28 +32,55 @@ export const RIGS = [
 
 const round = (v: number, digits = 6) => Number(v.toPrecision(digits));
 
-export async function trackedCase(file: string, mapFile: string, frames: number) {
+/** A rig's case: the take (the fixture by default) through the rig's shipped map, tiled to `frames` (0: as it is). */
+export async function trackedCase(file: string, mapFile: string, frames: number, take = FIXTURE) {
   const path = join(PUBLIC_RIGS, file);
   const sidecar = sidecarNameFor(path);
   const { rig } = await loadRig(readArrayBuffer(path), file, existsSync(sidecar) ? { name: file.replace(/\.glb$/, '.rig.json'), text: readFileSync(sidecar, 'utf8') } : undefined);
   const map = parseMap(readFileSync(join(PUBLIC_RIGS, mapFile), 'utf8'), mapFile);
-  const performance = importPerformance(readFileSync(FIXTURE, 'utf8'), 'single_face.mediapipe.json');
+  const performance = importPerformance(readFileSync(take, 'utf8'), basename(take));
   const source = retargetPoints(performance, map, mapFile);
   const space = buildRigSpace(rig, source.vertices);
-  return { space, points: tilePoints(source, frames).points, sourceFrames: source.frameCount };
+  return { space, points: frames > 0 ? tilePoints(source, frames).points : source, sourceFrames: source.frameCount };
 }
 
-/** The CLI's default solve of each rig's case, best of `runs` fresh sessions in WASM, then natively. */
-export async function benchTracked(api: GlissoirApi, options: { frames?: number; runs?: number; native?: boolean } = {}) {
+/** The CLI's default solve of each rig's case, best of `runs` fresh sessions in WASM, then natively; with
+ * `options.take`, that take (untiled) too, as `take468`. */
+export async function benchTracked(api: GlissoirApi, options: { frames?: number; runs?: number; native?: boolean; take?: string } = {}) {
   const frames = options.frames ?? TRACKED_FRAMES;
+  const tiled = await benchTake(api, FIXTURE, frames, options);
+  const described = {
+    case: {
+      frames,
+      points: 468,
+      source: `single_face.mediapipe.json (${tiled.sourceFrames} frames, MediaPipe Face Mesh on single_face.mp4) tiled back and forth`,
+      solve: 'the CLI defaults: actor neutral, identity auto, smoothing auto, the directional model and its sweeps; identity included',
+    },
+    ...tiled.figures,
+  };
+  if (!options.take) return described;
+  if (!existsSync(options.take)) throw new Error(`--take ${options.take}: no such file (a tracked take, e.g. from "glissoir track")`);
+  const real = await benchTake(api, options.take, 0, options);
+  return {
+    ...described,
+    take468: {
+      case: { take: options.take, frames: real.sourceFrames, solve: 'the CLI defaults, as glissoir solve runs them; identity included' },
+      ...real.figures,
+    },
+  };
+}
+
+async function benchTake(api: GlissoirApi, take: string, tileTo: number, options: { runs?: number; native?: boolean }) {
   const runs = options.runs ?? 3;
   const nativeBin = join(REPO_ROOT, 'build', 'native', 'glissoir_bench');
   const out: Record<string, unknown> = {};
   const perFrame: Record<string, { wasm: number; native: number | null }> = {};
   let sourceFrames = 0;
+  let frames = tileTo;
   for (const { rig, file, map } of RIGS) {
-    const c = await trackedCase(file, map, frames);
+    const c = await trackedCase(file, map, tileTo, take);
     sourceFrames = c.sourceFrames;
+    frames = c.points.frameCount;
     const times: number[] = [];
     let best: { identitySeconds: number; summary: SolveSummary; smoothness: number; minVisibility: number } | null = null;
     for (let run = 0; run < runs; run++) {
@@ -78,7 +107,7 @@ export async function benchTracked(api: GlissoirApi, options: { frames?: number;
       else {
         const dir = join(REPO_ROOT, 'build', 'bench');
         mkdirSync(dir, { recursive: true });
-        const casePath = join(dir, `tracked468-${rig}-${frames}.bin`);
+        const casePath = join(dir, `${tileTo > 0 ? 'tracked468' : basename(take).replace(/\..*$/, '')}-${rig}-${frames}.bin`);
         writeCase(casePath, c.space, c.points, { neutral: NEUTRAL_METHODS.indexOf(DEFAULT_NEUTRAL), realign: 1, mode: 0, referenceFrames: 0, gamma: 0, monotone: 1 });
         const r = spawnSync(nativeBin, [casePath, '--default'], { encoding: 'utf8' });
         native = r.status === 0 ? JSON.parse(r.stdout).default : { error: r.stderr.trim() || `exit ${r.status}` };
@@ -103,17 +132,14 @@ export async function benchTracked(api: GlissoirApi, options: { frames?: number;
     };
   }
   return {
-    case: {
-      frames,
-      points: 468,
-      source: `single_face.mediapipe.json (${sourceFrames} frames, MediaPipe Face Mesh on single_face.mp4) tiled back and forth`,
-      solve: 'the CLI defaults: actor neutral, identity auto, smoothing auto with its sweeps; identity included',
-    },
-    ...out,
-    msPerFrame: perFrame,
-    ratios: {
-      rocketboxOverFacecapWasm: round(perFrame.rocketbox.wasm / perFrame.facecap.wasm, 4),
-      rocketboxOverFacecapNative: perFrame.rocketbox.native && perFrame.facecap.native ? round(perFrame.rocketbox.native / perFrame.facecap.native, 4) : null,
+    sourceFrames,
+    figures: {
+      ...out,
+      msPerFrame: perFrame,
+      ratios: {
+        rocketboxOverFacecapWasm: round(perFrame.rocketbox.wasm / perFrame.facecap.wasm, 4),
+        rocketboxOverFacecapNative: perFrame.rocketbox.native && perFrame.facecap.native ? round(perFrame.rocketbox.native / perFrame.facecap.native, 4) : null,
+      },
     },
   };
 }

@@ -31,6 +31,7 @@ commands:
                      videos among the takes are tracked first (as glissoir track does)
   bench              benchmark reference vs fast, WASM vs native, on a 5,220-frame facecap case, and a 468-point
                      tracked take onto facecap and Rocketbox (JSON figures); --tracked: that take alone;
+                     --take FILE: a tracked take of one's own (MediaPipe JSON) onto both rigs as well;
                      --live: that take streamed one frame at a time, as live mode solves it (ms a frame);
                      --batch: takes per hour with glissoir batch on the cores against one after another
   help               this text`;
