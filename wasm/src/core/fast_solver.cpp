@@ -443,11 +443,31 @@ bool FastSolver::reweigh(const unsigned char* valid) {
     changed |= std::abs(w - robust_w_[i]) > 0.01;
     active |= w < 1.0;
     robust_w_[i] = w;
-    w3_.segment<3>(3 * i).setConstant(valid[i] ? point_weight_[i] * w : 0.0);
+    const double w3 = valid[i] ? point_weight_[i] * w : 0.0;
+    // The pose moments are linear in each point's weight: shifted by the few points whose weight moved, not made
+    // again from all K (a K by N product per slider axis, the solve's largest cost on 468 points; docs/solver.md).
+    if (!pose_base_dirty_ && w3 != w3_[3 * i]) shift_point_moments(i, w3 - w3_[3 * i]);
+    w3_.segment<3>(3 * i).setConstant(w3);
   }
   if (active || robust_active_) hess_full_valid_ = false;
   robust_active_ = active;
   return changed;
+}
+
+void FastSolver::shift_point_moments(int i, double dw) {
+  // pose_moments' per-frame products with point i's weight moved by dw: V_i += dw [1, x_i], P0_a += dV_i J_a(i, :),
+  // J^T W f0 += dw J_i^T f0_i, and the depth weight's V^T D and D^T (w (d . f0)) alike.
+  Eigen::Vector4d dv;
+  dv << dw, dw * Eigen::Map<const Eigen::Vector3d>(raw_target_ + 3 * i);
+  pose_v_.row(i) += dv.transpose();
+  for (int a = 0; a < 3; ++a) pose_p0_[a].noalias() += dv * jac_axis_[a].row(i);
+  jtwf0_.noalias() += dw * (jac_.middleRows<3>(3 * i).transpose() * f0_.segment<3>(3 * i));
+  if (depth_on_) {
+    const double df0 = dw * depth_d_.dot(f0_.segment<3>(3 * i));
+    depth_p0_.noalias() += dv * depth_jac_.row(i);
+    depth_f0_[i] += df0;
+    depth_q_.noalias() += df0 * depth_jac_.row(i).transpose();
+  }
 }
 
 double FastSolver::target_energy(const double* target, const unsigned char* valid) const {
@@ -594,9 +614,8 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
     } while (it < max_iterations + first_zone_iteration);
     result.iterations += it;
     if (!robust || robust_round >= options_.robust_rounds || !reweigh(valid)) break;
-    // New weights: the Hessian (rebuild_hessian), the pose moments and the residual follow w3_.
+    // New weights: the Hessian (rebuild_hessian) and the residual follow w3_, the pose moments were shifted by reweigh.
     hess_dirty = true;
-    pose_base_dirty_ = true;
     result.robust_rounds = robust_round + 1;
   }
   for (int i = 0; i < k_; ++i) result.rejected_points += valid[i] && robust_w_[i] < kRejectedWeight ? 1 : 0;

@@ -135,6 +135,8 @@ class FastSolver {
   void rebuild_hessian(const unsigned char* valid);
   // The robust weights from the residual of the current solution (robust_w_, w3_); true if one changed by > 0.01.
   bool reweigh(const unsigned char* valid);
+  // pose_moments' per-frame products (V, V^T J_a, J^T W f0, the depth terms) with point i's weight moved by dw.
+  void shift_point_moments(int i, double dw);
   // anchor, smooth: the isotropic smoothness; metric_weight m > 0: the metric's (metric_a_ = m A a, set by solve_sliders).
   bool try_escape(const double* anchor, double smooth, double metric_weight);
   void pose_moments();
