@@ -518,7 +518,6 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
     s_[j] = sp.clamp(j, sliders[j]);
     set_segment(j, sp.segment_of(j, s_[j]));
   }
-  update_fit();
   bool hess_dirty = true;
   depth_on_ = false;  // set below, once the frame's starting pose is known
   // The depth term is the frame's own (its direction): the Hessian is rebuilt for a frame with it, or after one.
@@ -530,6 +529,9 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   const int max_iterations =
       iteration_cap_ > 0 ? std::min(iteration_cap_, options_.max_iterations) : options_.max_iterations;
   const bool robust = options_.robust_scale > 0.0;
+  // The warm start's fit: the first pose's Procrustes, or the first zone realignment without a pose stage; a frame
+  // warm-started from a pose needs none (the pose stage ends with update_fit), one 3K by N product less a solve.
+  if (!pose_stage || !pose_valid_) update_fit();
   if (pose_stage) {
     if (!pose_valid_) {
       Similarity start;
