@@ -7,6 +7,7 @@ import { spawnSync } from 'node:child_process';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { expect, test, type Page, callHook, watchConsole } from './support';
 import { LIVE_CLIP } from './live-camera-file';
+import { correlation } from '../web/src/tracking/truth-score';
 
 interface LiveHook {
   phase: string;
@@ -19,19 +20,6 @@ interface LiveHook {
 }
 const SLIDERS = ['jawOpen', 'eyeBlink_L', 'eyeBlink_R'];
 const live = (page: Page) => callHook(page, null, (g: { live(s: string[]): LiveHook }, s: string[]) => g.live(s), SLIDERS);
-
-function correlation(a: number[], b: number[]): number {
-  const n = a.length;
-  const ma = a.reduce((s, v) => s + v, 0) / n;
-  const mb = b.reduce((s, v) => s + v, 0) / n;
-  let ab = 0, aa = 0, bb = 0;
-  for (let i = 0; i < n; i++) {
-    ab += (a[i] - ma) * (b[i] - mb);
-    aa += (a[i] - ma) ** 2;
-    bb += (b[i] - mb) ** 2;
-  }
-  return ab / Math.sqrt(aa * bb);
-}
 
 /** Waits for the recording to open as a take, answering yes if the app asks before replacing the take on screen. */
 async function takeOpened(page: Page): Promise<void> {
@@ -102,7 +90,7 @@ test.describe('with the camera allowed', () => {
 
     // Capture neutral: the next second's frames become the identity the live solve uses. (Not before the recording:
     // the clip has no second of neutral face to hold: she speaks throughout.)
-    expect(state.identity).toBe('first-frames');
+    expect(state.identity).toBe('stream');
     await page.getByTestId('live-capture-neutral').click();
     await expect.poll(async () => (await live(page)).identity, { timeout: 120_000 }).toBe('neutral');
     // Back to the workspace: the recorded take with its video beside the rig.
@@ -145,6 +133,9 @@ test.describe('with the camera allowed', () => {
     }
     console.log(`live against the offline solve of the recording (${liveFrames.length} frames): ${JSON.stringify(report)}`);
     writeFileSync('test-results/live/figures.json', JSON.stringify({ figures, frames, liveFrames: liveFrames.length, report }, null, 1));
+    // The run's points and live curves, to replay it in Node.
+    const points = await callHook(page, null, (g: { livePoints(): unknown }) => g.livePoints());
+    writeFileSync('test-results/live/run.json', JSON.stringify({ points, names, offline: values, live: liveFrames.map((f) => ({ recorded: f.recorded, sliders: f.sliders })) }));
     // The clip moves the jaw (she speaks) and the lids (she blinks). That the live rig follows them is printed above
     // and not yet asserted: at this machine's tracking rate (about 1 frame/s) the live curves are far weaker than the
     // offline solve's (jawOpen mean 0.02 against 0.07, r -0.34 on the last run; docs/tracking.md "Live").

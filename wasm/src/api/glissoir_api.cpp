@@ -303,7 +303,14 @@ int gl_session_set_temporal(gl_session* s, int model) {
   return report(s, s->session.set_solve_options(o));
 }
 
-int gl_session_stream_begin(gl_session* s) { return report(s, s->session.stream_begin()); }
+int gl_session_stream_begin(gl_session* s, int rolling_identity) {
+  if (rolling_identity != 0 && rolling_identity != 1)
+    return refuse(s, StatusCode::kInvalidArgument,
+                  "stream: rolling identity must be 0 or 1 (got " + std::to_string(rolling_identity) + ")");
+  glissoir::StreamOptions o;
+  o.rolling_identity = rolling_identity == 1;
+  return report(s, s->session.stream_begin(o));
+}
 
 int gl_session_stream_frame(gl_session* s, const float* positions, double* out) {
   if (!positions) return refuse(s, StatusCode::kInvalidArgument, "stream: positions is null");
@@ -322,6 +329,7 @@ int gl_session_stream_frame(gl_session* s, const float* positions, double* out) 
   extra[3] = info.rejected_points;
   extra[4] = info.iterations;
   extra[5] = info.model_fits;
+  extra[6] = info.identity_updates;
   return 0;
 }
 

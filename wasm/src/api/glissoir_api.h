@@ -127,11 +127,14 @@ int gl_session_rejected_points(const gl_session* s, int* out);
 // 1 where the prior holds it (Observability::unseen), else 0: 3n + 1 doubles.
 int gl_session_slider_visibility(gl_session* s, double* out);
 // Live (core/session.h stream_begin, core/temporal.h T10-T11): after the neutral, the identity and the solve options
-// on the frames set as the performance (the actor's neutral capture), starts a streaming solve.
-int gl_session_stream_begin(gl_session* s);
+// on the frames set as the performance (the actor's neutral capture), starts a streaming solve. rolling_identity: 1
+// re-estimates the actor's identity on the stream's own frames as they come (core/session.h stream_begin), 0 keeps
+// the capture's; a captured neutral (marked neutral frames) is kept either way.
+int gl_session_stream_begin(gl_session* s, int rolling_identity);
 // One new frame: positions 3k floats (NaN = missing) in the performance's space. out: n sliders, then the head
-// rotation (x, y, z, w), then 6 values: held (1/0), filtered by the directional model (1/0), the realigned energy,
-// the rejected points, the bounded solves, the model's fits so far (n + 10 doubles).
+// rotation (x, y, z, w), then 7 values: held (1/0), filtered by the directional model (1/0), the realigned energy,
+// the rejected points, the bounded solves, the model's fits so far, the rolling identity's re-estimates so far
+// (n + 11 doubles).
 int gl_session_stream_frame(gl_session* s, const float* positions, double* out);
 int gl_session_reference_begin(gl_session* s, int first, int count);
 int gl_session_reference_iterate(gl_session* s, int n, int* done);

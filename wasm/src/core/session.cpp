@@ -117,20 +117,33 @@ Status Session::set_camera(bool present) {
   return Status::Ok();
 }
 
-void Session::build_depth_axes() {
-  // The camera is at the track's origin: a frame's viewing direction is the ray to its points' centroid, carried
-  // into the targets' space by the neutral's rotation (track -> rig; the first zone's for the per-zone neutrals).
-  const int k = space_.point_count, p = frame_count();
-  depth_axes_.setZero(3, camera_ ? p : 0);
-  if (!camera_) return;
-  const Eigen::Matrix3d rot = has_neutral_ && !neutral_.transforms.empty() ? neutral_.transforms[0].rotation
-                                                                            : Eigen::Matrix3d::Identity();
+namespace {
+
+// The camera is at the track's origin: a frame's viewing direction is the ray to its points' centroid, carried
+// into the targets' space by rot (track -> rig). track: 3K by P; valid: K * P flags; *axes: 3 by P (0: no point).
+void viewing_directions(const Eigen::MatrixXd& track, const std::vector<unsigned char>& valid, const Eigen::Matrix3d& rot,
+                        Eigen::MatrixXd* axes) {
+  const int k = static_cast<int>(track.rows() / 3), p = static_cast<int>(track.cols());
+  axes->setZero(3, p);
   for (int t = 0; t < p; ++t) {
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (int i = 0; i < k; ++i)
-      if (valid_[static_cast<size_t>(t) * k + i]) centroid += track_.block<3, 1>(3 * i, t);
-    if (centroid.norm() > 0.0) depth_axes_.col(t) = rot * centroid.normalized();
+      if (valid[static_cast<size_t>(t) * k + i]) centroid += track.block<3, 1>(3 * i, t);
+    if (centroid.norm() > 0.0) axes->col(t) = rot * centroid.normalized();
   }
+}
+
+}  // namespace
+
+void Session::build_depth_axes() {
+  // The first zone's rotation for the per-zone neutrals.
+  if (!camera_) {
+    depth_axes_.setZero(3, 0);
+    return;
+  }
+  viewing_directions(track_, valid_,
+                     has_neutral_ && !neutral_.transforms.empty() ? neutral_.transforms[0].rotation : Eigen::Matrix3d::Identity(),
+                     &depth_axes_);
 }
 
 const double* Session::depth_axis(int t) const {
@@ -680,6 +693,23 @@ void Session::update_actor_neutral() {
         inv.scale * inv.rotation * (space_.neutral.segment<3>(3 * i) + identity_.segment<3>(3 * i)) + inv.translation;
 }
 
+IdentityInputs Session::identity_inputs(const Eigen::MatrixXd& track, const std::vector<unsigned char>& valid,
+                                        const std::vector<int>& valid_count, const Eigen::MatrixXd& depth_axes,
+                                        const Eigen::MatrixXd& prior) const {
+  IdentityInputs in;
+  in.space = &space_;
+  in.zones = &zones_;
+  in.track = &track;
+  in.valid = &valid;
+  in.valid_count = &valid_count;
+  in.camera = camera_;
+  in.depth_axes = &depth_axes;
+  in.prior = &prior;
+  in.fast = fast_solver_options();
+  in.min_visibility = options_.min_visibility;
+  return in;
+}
+
 Status Session::estimate_identity(const IdentityOptions& options, IdentityReport* report) {
   Status st = need(true, true);
   if (!st.ok()) return st;
@@ -693,17 +723,8 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   prior_scale_ = 1.0;
   set_visibility_floor(0.0);
   identity_.setZero(3 * space_.point_count);
-  IdentityInputs in;
-  in.space = &space_;
-  in.zones = &zones_;
-  in.track = &track_;
-  in.valid = &valid_;
-  in.valid_count = &valid_count_;
-  in.camera = camera_;
-  in.depth_axes = &depth_axes_;
-  in.prior = &observability().prior;  // without the floor of an earlier estimate (reset above)
-  in.fast = fast_solver_options();
-  in.min_visibility = options_.min_visibility;
+  // The prior without the floor of an earlier estimate (reset above).
+  const IdentityInputs in = identity_inputs(track_, valid_, valid_count_, depth_axes_, observability().prior);
   IdentityEstimate est;
   // The scale refit rebuilds the targets as it goes (the neutral's transforms carry the take's one scale).
   st = glissoir::estimate_identity(in, options, &neutral_.transforms, &targets_, &est);
@@ -713,6 +734,7 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   set_visibility_floor(est.visibility_floor);
   auto_smoothness_ = est.smoothness;
   identity_report_ = est.report;
+  identity_options_ = options;
   if (report) *report = est.report;
   update_actor_neutral();
   std::fill(solved_.begin(), solved_.end(), 0);
@@ -721,7 +743,7 @@ Status Session::estimate_identity(const IdentityOptions& options, IdentityReport
   return Status::Ok();
 }
 
-Status Session::stream_begin() {
+Status Session::stream_begin(const StreamOptions& options) {
   Status st = need(true, true);
   if (!st.ok()) return st;
   if (options_.method != SolveMethod::kFast)
@@ -744,7 +766,64 @@ Status Session::stream_begin() {
   stream_hessian_sum_.setZero(n, n);
   stream_hessian_frames_ = 0;
   stream_metric_.resize(0, 0);
+  // The rolling identity: with the actor neutral and its identity estimated without marked neutral frames.
+  stream_options_ = options;
+  const bool marked = identity_options_.neutral_first >= 0 || identity_options_.neutral_last >= 0;
+  stream_rolling_ = options.rolling_identity && neutral_method_ == NeutralMethod::kActor &&
+                    identity_report_.sample_frames > 0 && !marked && identity_options_.mode != IdentityMode::kNone;
+  stream_identity_updates_ = stream_blend_ = 0;
+  stream_positions_.setZero(3 * k);
+  if (stream_rolling_) {
+    stream_transforms_ = neutral_.transforms;
+    // The prior the offline estimate starts from: the map's, without the floor the capture's estimate raised.
+    Observability plain;
+    slider_observability(space_, zones_, std::max(0.0, options_.min_visibility), &plain, 0.0);
+    stream_prior_ = plain.prior;
+    stream_sample_.reset(kStreamIdentitySample, k);
+    // The capture's frames are the stream's first.
+    for (int t = 0; t < frame_count(); ++t)
+      if (valid_count_[t] >= 3) stream_sample_.offer(track_.col(t).data(), valid_.data() + static_cast<size_t>(t) * k);
+    stream_identity_next_ = std::max(kStreamIdentityFirst, stream_sample_.seen() + 1);
+  }
   return Status::Ok();
+}
+
+void Session::stream_reestimate_identity() {
+  // The offline estimate (identity.h) on the sample as a take of its own, from the capture's neutral transforms.
+  Eigen::MatrixXd track, targets, axes;
+  std::vector<unsigned char> valid;
+  std::vector<int> count;
+  stream_sample_.take(&track, &valid, &count);
+  std::vector<Similarity> transforms = stream_transforms_;
+  build_actor_targets(track, valid, transforms[0], &targets);
+  if (camera_) viewing_directions(track, valid, transforms[0].rotation, &axes);
+  IdentityInputs in = identity_inputs(track, valid, count, axes, stream_prior_);
+  in.fast.robust_scale = 0.0;  // as offline: the estimate runs before any tracking noise is measured
+  IdentityOptions o = identity_options_;
+  o.neutral_first = o.neutral_last = -1;
+  IdentityEstimate est;
+  if (!glissoir::estimate_identity(in, o, &transforms, &targets, &est).ok()) return;  // the offset in use stays
+  ++stream_identity_updates_;
+  stream_identity_from_ = identity_;
+  stream_identity_to_ = std::move(est.offset);
+  stream_scale_from_.clear();
+  stream_scale_to_.clear();
+  for (size_t z = 0; z < transforms.size(); ++z) {
+    stream_scale_from_.push_back(neutral_.transforms[z].scale);
+    stream_scale_to_.push_back(transforms[z].scale);
+  }
+  stream_blend_ = kStreamIdentityBlend;
+}
+
+void Session::stream_blend_step() {
+  // Linear in the offset, geometric in the scale, over kStreamIdentityBlend frames.
+  --stream_blend_;
+  const double a = 1.0 - static_cast<double>(stream_blend_) / kStreamIdentityBlend;
+  identity_ = stream_identity_from_ + a * (stream_identity_to_ - stream_identity_from_);
+  for (size_t z = 0; z < neutral_.transforms.size() && z < stream_scale_to_.size(); ++z)
+    neutral_.transforms[z].scale = stream_scale_from_[z] * std::pow(stream_scale_to_[z] / stream_scale_from_[z], a);
+  fast_.set_model_offset(identity_);
+  if (stream_blend_ == 0) update_actor_neutral();
 }
 
 void Session::stream_fit() {
@@ -771,6 +850,7 @@ Status Session::stream_frame(const float* positions, double* sliders, double* he
   prepare_fast();  // a no-op unless the options changed since stream_begin
   const int k = space_.point_count, n = space_.slider_count;
   StreamFrame out;
+  if (stream_blend_ > 0) stream_blend_step();  // the rolling identity's estimate, blended in (stream_begin)
   // The frame's target, as set_performance and estimate_neutral build a take's (targets.h).
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const Similarity& whole = neutral_.transforms[0];
@@ -796,6 +876,16 @@ Status Session::stream_frame(const float* positions, double* sliders, double* he
     }
   }
   ++stream_frames_;
+  if (stream_rolling_ && valid >= 3) {
+    // (The rolling identity, stream_begin.) This frame joins the sample; the estimate it may start is blended in
+    // from the next frame on.
+    for (int i = 0; i < 3 * k; ++i) stream_positions_[i] = stream_valid_[i / 3] ? positions[i] : 0.0;
+    stream_sample_.offer(stream_positions_.data(), stream_valid_.data());
+    if (stream_sample_.seen() >= stream_identity_next_) {
+      stream_reestimate_identity();
+      stream_identity_next_ = stream_sample_.seen() + std::min(stream_sample_.seen(), kStreamIdentityMaxGap);
+    }
+  }
   if (valid == 0) {
     // Held, as a take's empty frame is (solve_range).
     out.held = true;
@@ -851,6 +941,7 @@ Status Session::stream_frame(const float* positions, double* sliders, double* he
   std::copy(stream_sliders_.data(), stream_sliders_.data() + n, sliders);
   std::copy(stream_head_.data(), stream_head_.data() + 4, head);
   out.model_fits = stream_fits_;
+  out.identity_updates = stream_identity_updates_;
   if (info) *info = out;
   return Status::Ok();
 }

@@ -17,6 +17,7 @@
 #include "core/reference_solver.h"
 #include "core/rig_space.h"
 #include "core/status.h"
+#include "core/stream_sample.h"
 #include "core/targets.h"
 #include "core/teach.h"
 #include "core/temporal.h"
@@ -36,6 +37,18 @@ constexpr double kDefaultDepthWeight = 1.0;
 // down-weighted; off on a take whose noise is under kSmoothNoiseFloor noise units (identity.h: a clean take keeps its
 // exact solve) and with the thesis' neutrals.
 constexpr double kRobustScalePerNoise = 3.0;
+// The live solve's rolling identity (stream_begin): the sample's size (the offline estimate's figures: 60 frames
+// spread over a take give its identity within ... of the full sample; docs/tracking.md "Live"), the first
+// re-estimate, the longest gap between two, and the frames a new estimate is blended in over.
+constexpr int kStreamIdentitySample = 40;
+constexpr int kStreamIdentityFirst = 10;
+constexpr int kStreamIdentityMaxGap = 900;
+constexpr int kStreamIdentityBlend = 8;
+
+// Session::stream_begin's options (the rolling identity is described there).
+struct StreamOptions {
+  bool rolling_identity = true;  // false: the capture's identity throughout (the first-frames identity)
+};
 
 struct SolveOptions {
   SolveMethod method = SolveMethod::kFast;
@@ -127,7 +140,17 @@ class Session {
   // arrives, with the offline defaults made causal: the same robust points and, with the directional model, its
   // Kalman filter (T10) in place of the smoother, fitted on the stream's own past (T11); the global model's causal
   // anchor (T3) until the first fit. The take's arrays (curves, energies) are not touched.
-  Status stream_begin();
+  //
+  // The rolling identity (docs/tracking.md "Live"): the capture's identity absorbs whatever the actor's face did over
+  // its frames (an open jaw becomes the rest), so the stream re-estimates the identity on its own frames as they come,
+  // with the offline estimate itself (identity.h estimate_identity, on a sample of the take): the sample is
+  // StreamSample's, evenly spread over every frame with a face seen so far (the capture's first), at most
+  // kStreamIdentitySample frames; re-estimated once kStreamIdentityFirst frames were seen, then each time the frames
+  // seen double, at most kStreamIdentityMaxGap frames apart; each estimate (the offset delta and the take's one scale)
+  // is blended in linearly over kStreamIdentityBlend frames from the one in use, so the rig does not jump. The
+  // capture's noise figures (jitter, smoothness, robust scale) stay: they need consecutive frames, which a sample
+  // spread over the stream is not. A neutral the user captured (marked neutral frames) is the identity throughout.
+  Status stream_begin(const StreamOptions& options = StreamOptions());
   struct StreamFrame {
     bool held = false;      // no valid point: the sliders held from the frame before
     bool filtered = false;  // solved with the directional model's filter (T10); false: the causal anchor (T3) or none
@@ -135,6 +158,7 @@ class Session {
     int rejected_points = 0;
     int iterations = 0;
     int model_fits = 0;     // the directional model's fits so far (T11)
+    int identity_updates = 0;  // the rolling identity's re-estimates so far
   };
   // positions: 3K floats, this frame's points in the performance's space (NaN = missing); sliders: N out; head: 4
   // out, the head rotation as head_rotations() gives it (x, y, z, w).
@@ -302,6 +326,25 @@ class Session {
   int stream_hessian_frames_ = 0;
   Eigen::MatrixXd stream_metric_;        // N by N: the filter's metric (T10), empty before the first fit
   void stream_fit();
+  // The rolling identity (stream_begin).
+  StreamOptions stream_options_;
+  bool stream_rolling_ = false;          // on for this stream (the options, the actor neutral, no marked neutral)
+  StreamSample stream_sample_;
+  int stream_identity_next_ = 0;         // re-estimate once the sample has seen this many frames
+  int stream_identity_updates_ = 0;
+  std::vector<Similarity> stream_transforms_;  // the capture's neutral transforms: each estimate starts from them
+  Eigen::MatrixXd stream_prior_;         // the observability prior without the capture's floor (as offline)
+  Eigen::VectorXd stream_identity_from_, stream_identity_to_;  // the blend: from the offset in use to the estimate
+  std::vector<double> stream_scale_from_, stream_scale_to_;    // the same for each neutral transform's scale
+  int stream_blend_ = 0;                 // blend steps still to apply
+  Eigen::VectorXd stream_positions_;     // 3K: this frame's points as doubles (the sample's copy)
+  void stream_reestimate_identity();
+  // What the identity estimate reads (identity.h), on this session's space, zones and settings; all borrowed.
+  IdentityInputs identity_inputs(const Eigen::MatrixXd& track, const std::vector<unsigned char>& valid,
+                                 const std::vector<int>& valid_count, const Eigen::MatrixXd& depth_axes,
+                                 const Eigen::MatrixXd& prior) const;
+  void stream_blend_step();
+  IdentityOptions identity_options_;     // the last estimate_identity's options
   std::string warnings_;
   int held_reported_ = 0;
 };

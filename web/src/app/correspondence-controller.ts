@@ -156,6 +156,18 @@ export class CorrespondenceController {
     };
   }
 
+  /** Shows or hides the take's points and bindings (live mode draws its own points in their place). */
+  showTakePoints(on: boolean): void {
+    this.overlay.object.visible = on;
+    if (this.cloud) this.cloud.object.visible = on;
+    this.takePointsShown = on;
+    this.redraw();
+  }
+  private takePointsShown = true;
+  takePointsVisible(): boolean {
+    return this.takePointsShown;
+  }
+
   /** A new rig or performance: a fresh map (a map binds one performance layout to one rig), or the shipped one. */
   private rebuild(): void {
     const store = correspondenceStore.getState();
@@ -170,6 +182,7 @@ export class CorrespondenceController {
     }
     const map = createMap(this.performance, this.rigName ?? undefined, this.neutral);
     this.cloud = new TrackedPointCloud(this.performance, this.neutral, map.points.map((p) => p.zone));
+    this.cloud.object.visible = this.takePointsShown;
     this.viewer?.overlay.add(this.cloud.object);
     store.resetMap(map);
     store.setMessage(null);
@@ -295,7 +308,7 @@ export class CorrespondenceController {
   private pointAt(clientX: number, clientY: number): number {
     if (!this.viewer || !this.cloud || Number.isNaN(clientX)) return -1;
     // Hidden points (P) are not under the pointer: no hover, no label, no pick (issue 31 item 12: labels showed).
-    if (!this.viewer.overlay.visible) return -1;
+    if (!this.viewer.overlay.visible || !this.takePointsShown) return -1;
     // The marker's radius (plus a little), from pixels to world units at the cloud's distance, to performance units.
     const camera = this.viewer.camera;
     const distance = camera.position.distanceTo(this.cloud.worldPosition(0));

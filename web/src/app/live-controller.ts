@@ -5,7 +5,8 @@
 // its sliders land in the sliders store and the head rotation on the head node, and the next draw of the rig closes
 // the latency measured from the camera frame's capture. A frame that comes while the tracker is busy is dropped, so
 // the rig is never more than one tracking behind. The first second of frames with a face gives the identity the
-// stream solves with; "Capture neutral" takes the next second as the actor's neutral ("Neutral here" offline).
+// stream starts with, re-estimated on the stream's frames as they come (live-solve.ts, the rolling identity);
+// "Capture neutral" takes the next second as the actor's neutral ("Neutral here" offline), kept from then on.
 // Live mode leaves the take, the curves and the map as they were: leaving it puts the sliders back.
 import type { CorrespondenceMap } from '../domain/correspondence';
 import type { RigSpace } from '../domain/rig-space';
@@ -24,6 +25,7 @@ import { appController } from './app-controller';
 import { CameraError, listCameras, openCamera } from './camera';
 import { focusKind } from './key-focus';
 import { LiveRecorder } from './live-recorder';
+import { LiveViewerPoints } from './live-viewer-points';
 import { performanceController } from './performance-controller';
 
 /** The capture the live solve starts from: at least this long, and LIVE_MIN_CAPTURE_FRAMES frames with a face. */
@@ -87,6 +89,10 @@ class LiveController {
   readonly history: LiveHistoryFrame[] = [];
   sliderNames: string[] = [];
   recorder: LiveRecorder | null = null;
+  /** The capture the live solve began on: solver points, frame-major (the test hook's, to replay a run in Node). */
+  lastCapture: { positions: Float32Array; frameCount: number; pointNames: string[] } | null = null;
+  /** The live points in the viewer, in place of the take's (live-viewer-points.ts). */
+  viewerPoints: LiveViewerPoints | null = null;
 
   /** The live stage's overlay: the newest frame's 468 points (metres, the camera's space), null without a face. */
   onPoints(listener: (points: Float32Array | null, width: number, height: number) => void): () => void {
@@ -133,6 +139,8 @@ class LiveController {
       }
       this.tracker = tracker;
       this.map = map;
+      this.viewerPoints?.dispose();
+      this.viewerPoints = new LiveViewerPoints(map);
       this.inputs = null;
       this.begun = false;
       this.frameIndex = 0;
@@ -220,12 +228,14 @@ class LiveController {
     if (!mesh || !pose) {
       this.stats.noFace++;
       for (const l of this.pointListeners) l(null, width, height);
+      this.viewerPoints?.update(null);
       this.refreshFigures();
       return;
     }
     const points = new Float32Array(FACE_MESH_POINTS * 3);
     faceGeometryPoints(mesh, pose, points);
     for (const l of this.pointListeners) l(points, width, height);
+    this.viewerPoints?.update(points);
     const capture = this.capture;
     if (capture) {
       capture.frames.push({ mesh, pose });
@@ -256,13 +266,14 @@ class LiveController {
       });
       if (run !== this.run) return;
       this.inputs = { space: inputs.space, indices: meshIndices(inputs.pointNames), sliderIndex };
+      this.lastCapture = { positions: inputs.positions, frameCount: inputs.frameCount, pointNames: inputs.pointNames };
       this.sliderNames = inputs.space.sliderNames;
       this.begun = true;
       liveStore.getState().set({
         phase: 'live',
         capture: null,
-        identity: neutral ? 'neutral' : 'first-frames',
-        message: { kind: 'info', text: neutral ? `neutral captured from ${frames.length} frames: the live solve uses this face` : `live: the identity from the first ${frames.length} frames; hold a neutral face and press Capture neutral for a better one` },
+        identity: neutral ? 'neutral' : 'stream',
+        message: { kind: 'info', text: neutral ? `neutral captured from ${frames.length} frames: the live solve uses this face` : `live: the identity from the first ${frames.length} frames, re-estimated on the frames as they come; hold a neutral face and press Capture neutral to set it` },
       });
     } catch (error) {
       if (run === this.run) this.fail(run, error as Error);
@@ -408,6 +419,8 @@ class LiveController {
     this.begun = false;
     this.inputs = null;
     appController.setLiveHead(null);
+    this.viewerPoints?.dispose();
+    this.viewerPoints = null;
     holdTimelineForLive(false);
     for (const l of this.pointListeners) l(null, 0, 0);
     liveStore.getState().set({ stream: null });

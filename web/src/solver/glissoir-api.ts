@@ -221,6 +221,8 @@ export interface StreamFrameResult {
   iterations: number;
   /** The directional model's fits on the stream so far (T11). */
   modelFits: number;
+  /** The rolling identity's re-estimates on the stream's frames so far (core/session.h stream_begin). */
+  identityUpdates: number;
 }
 
 /** A data error reported by the solver; the message names the input (frame, point, slider, zone). */
@@ -328,12 +330,14 @@ export class SolverSession {
   /**
    * Starts a streaming solve (core/session.h stream_begin) after the neutral, the identity and the solve settings were
    * set on the performance (the actor's neutral capture): streamFrame then solves one frame at a time, causally.
+   * rollingIdentity (default true): the actor's identity re-estimated on the stream's own frames as they come; false:
+   * the capture's throughout. A captured neutral is kept either way.
    */
-  streamBegin(): void {
-    this.check(this.api.raw._gl_session_stream_begin(this.ptr));
+  streamBegin(rollingIdentity = true): void {
+    this.check(this.api.raw._gl_session_stream_begin(this.ptr, rollingIdentity ? 1 : 0));
     if (!this.stream) {
       const raw = this.api.raw;
-      this.stream = { positions: raw._malloc(Math.max(4, 12 * this.points)), out: raw._malloc(8 * (this.sliders + 10)) };
+      this.stream = { positions: raw._malloc(Math.max(4, 12 * this.points)), out: raw._malloc(8 * (this.sliders + 11)) };
     }
   }
 
@@ -345,7 +349,7 @@ export class SolverSession {
     raw.HEAPF32.set(positions, this.stream.positions / 4);
     this.check(raw._gl_session_stream_frame(this.ptr, this.stream.positions, this.stream.out));
     const n = this.sliders;
-    const out = raw.HEAPF64.subarray(this.stream.out / 8, this.stream.out / 8 + n + 10);
+    const out = raw.HEAPF64.subarray(this.stream.out / 8, this.stream.out / 8 + n + 11);
     return {
       sliders: out.slice(0, n),
       head: out.slice(n, n + 4),
@@ -355,6 +359,7 @@ export class SolverSession {
       rejectedPoints: out[n + 7],
       iterations: out[n + 8],
       modelFits: out[n + 9],
+      identityUpdates: out[n + 10],
     };
   }
 

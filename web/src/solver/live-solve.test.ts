@@ -19,10 +19,10 @@ describe('the live solve', () => {
     facecap = await loadFacecapCase();
   });
 
-  function stream(positions: Float32Array, k: number, frames: number, capture: Float32Array) {
+  function stream(positions: Float32Array, k: number, frames: number, capture: Float32Array, neutral = true) {
     const session = api.createSession();
     try {
-      const begin = beginLiveSolve(session, facecap.space, { pointCount: k, positions: capture, frameCount: LEAD, pointZone: new Int32Array(k), zoneNames: ['face'], camera: false }, true);
+      const begin = beginLiveSolve(session, facecap.space, { pointCount: k, positions: capture, frameCount: LEAD, pointZone: new Int32Array(k), zoneNames: ['face'], camera: false }, neutral);
       const n = facecap.space.sliderNames.length;
       const curves = new Float64Array(frames * n);
       const filtered: boolean[] = [];
@@ -81,13 +81,16 @@ describe('the live solve', () => {
     const changed = take.slice();
     // From frame 80 on, another performance (the take's beginning again).
     for (let t = 80; t < 120; t++) changed.set(take.subarray((t - 80) * 3 * k, (t - 79) * 3 * k), t * 3 * k);
-    const a = stream(take, k, 120, capture);
-    const b = stream(changed, k, 120, capture);
     const n = facecap.space.sliderNames.length;
-    expect(Array.from(a.curves.subarray(0, 80 * n))).toEqual(Array.from(b.curves.subarray(0, 80 * n)));
-    let differs = 0;
-    for (let i = 80 * n; i < 120 * n; i++) differs = Math.max(differs, Math.abs(a.curves[i] - b.curves[i]));
-    expect(differs).toBeGreaterThan(0.01);
+    // With the captured neutral, and with the rolling identity (re-estimated on the frames so far only).
+    for (const neutral of [true, false]) {
+      const a = stream(take, k, 120, capture, neutral);
+      const b = stream(changed, k, 120, capture, neutral);
+      expect(Array.from(a.curves.subarray(0, 80 * n))).toEqual(Array.from(b.curves.subarray(0, 80 * n)));
+      let differs = 0;
+      for (let i = 80 * n; i < 120 * n; i++) differs = Math.max(differs, Math.abs(a.curves[i] - b.curves[i]));
+      expect(differs).toBeGreaterThan(0.01);
+    }
   });
 
   it('refuses a capture too short for the identity, naming it', () => {

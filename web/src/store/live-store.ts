@@ -38,8 +38,9 @@ export interface LiveState {
   deviceId: string | null;
   /** The camera's stream while live (the live stage shows it). */
   stream: MediaStream | null;
-  /** Where the identity the live solve uses came from: the first second of frames, or a neutral capture. */
-  identity: 'first-frames' | 'neutral' | null;
+  /** Where the identity the live solve uses comes from: the stream's own frames as they come (the rolling identity,
+   * from the first second's on), or a neutral capture. */
+  identity: 'stream' | 'neutral' | null;
   /** A neutral capture in progress: frames so far of those it needs. */
   capture: { neutral: boolean; frames: number; needed: number } | null;
   figures: LiveFigures;

@@ -17,9 +17,17 @@ import { flushVideoAutosave } from '../app/video-autosave';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { trackingStore } from '../store/tracking-store';
 import { trackRenderedTake, type RenderedTakeRequest } from '../app/rendered-take-controller';
+import { correspondenceController } from '../app/correspondence-controller';
 import { liveController } from '../app/live-controller';
 import { liveStore } from '../store/live-store';
 import { videoStore } from '../store/video-store';
+
+/** Bytes as base64, for the numbers a spec reads back whole. */
+function base64(bytes: Uint8Array): string {
+  let binary = '';
+  for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(binary);
+}
 
 export function installTestHook(controller: AppController): void {
   const hook = {
@@ -175,10 +183,7 @@ export function installTestHook(controller: AppController): void {
     referenceVideo: () => {
       const v = videoStore.getState().video;
       if (!v) return null;
-      const bytes = new Uint8Array(v.bytes);
-      let binary = '';
-      for (let i = 0; i < bytes.length; i += 0x8000) binary += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
-      return { name: v.name, duration: v.duration, frameTimes: v.frameTable ? Array.from(v.frameTable.times) : null, fps: videoStore.getState().fps, offsetFrames: videoStore.getState().offsetFrames, base64: btoa(binary) };
+      return { name: v.name, duration: v.duration, frameTimes: v.frameTable ? Array.from(v.frameTable.times) : null, fps: videoStore.getState().fps, offsetFrames: videoStore.getState().offsetFrames, base64: base64(new Uint8Array(v.bytes)) };
     },
     /** Live mode: its phase, figures and message, and each live frame solved (capture time, when drawn, sliders by
      * name for `sliders`, or all). */
@@ -193,6 +198,13 @@ export function installTestHook(controller: AppController): void {
         identity: s.identity,
         recording: s.recording,
         interrupted: s.interrupted.map((r) => ({ name: r.name, frames: r.frames })),
+        // The live points in the viewer (live-viewer-points.ts): frames drawn, Face Mesh's point 1 (the nose tip)
+        // where it is drawn now (world), and whether the take's points are shown.
+        viewerPoints: {
+          framesDrawn: liveController.viewerPoints?.framesDrawn ?? 0,
+          noseTip: liveController.viewerPoints?.worldPosition(1)?.toArray() ?? null,
+          takePointsShown: correspondenceController.takePointsVisible(),
+        },
         frames: liveController.history.map((f) => ({
           index: f.index,
           recorded: f.recorded,
@@ -201,6 +213,17 @@ export function installTestHook(controller: AppController): void {
           filtered: f.filtered,
           sliders: Object.fromEntries(pick.map((j, i) => [(sliders ?? names)[i], j >= 0 ? f.sliders[j] : NaN])),
         })),
+      };
+    },
+    /** The points of the take on screen and of the live solve's last capture (solver order), as base64 Float32
+     * frame-major, to replay a live run in Node. */
+    livePoints: () => {
+      const floats = (a: Float32Array) => base64(new Uint8Array(a.buffer, a.byteOffset, a.byteLength));
+      const p = currentPerformance(performanceStore.getState());
+      const c = liveController.lastCapture;
+      return {
+        take: p ? { pointNames: p.pointNames, frameCount: p.frameCount, positions: floats(p.positions) } : null,
+        capture: c ? { pointNames: c.pointNames, frameCount: c.frameCount, positions: floats(c.positions) } : null,
       };
     },
     /** The rig's sliders as the slider panel has them (range and rest), for building curves to render. */

@@ -93,7 +93,7 @@ export function LivePanel() {
             <dd>{figures.solveMs.toFixed(2)} ms a frame{figures.filtered ? ', temporal filter' : ''}</dd>
             <dt>frames</dt>
             <dd>
-              {figures.framesSolved} solved, {figures.framesWithoutFace} without a face; identity: {identity === 'neutral' ? 'captured neutral' : identity === 'first-frames' ? 'first second' : 'capturing…'}
+              {figures.framesSolved} solved, {figures.framesWithoutFace} without a face; identity: {identity === 'neutral' ? 'captured neutral' : identity === 'stream' ? 'the frames so far' : 'capturing…'}
             </dd>
           </dl>
         </>

@@ -122,6 +122,13 @@ export class TrackedPointCloud {
     this.updateSelection();
   }
 
+  /** Draws the current frame again: its positions changed in place (live mode's one-frame performance). */
+  refresh(): void {
+    const t = this.frame;
+    this.frame = -1;
+    this.setFrame(Math.max(0, t));
+  }
+
   select(point: number): void {
     this.selected = point;
     this.updateSelection();
