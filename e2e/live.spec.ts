@@ -17,6 +17,7 @@ interface LiveHook {
   recording: { state: string; frames: number; seconds: number };
   interrupted: { name: string; frames: number }[];
   frames: { index: number; recorded: number; captureTime: number; drawnAt: number | null; filtered: boolean; sliders: Record<string, number> }[];
+  viewerPoints: { framesDrawn: number; noseTip: [number, number, number] | null; takePointsShown: boolean };
 }
 const SLIDERS = ['jawOpen', 'eyeBlink_L', 'eyeBlink_R'];
 const live = (page: Page) => callHook(page, null, (g: { live(s: string[]): LiveHook }, s: string[]) => g.live(s), SLIDERS);
@@ -48,6 +49,13 @@ test.describe('with the camera allowed', () => {
     await expect.poll(async () => (await live(page)).figures.framesSolved, { timeout: 60_000 }).toBeGreaterThan(5);
     // The points over the camera picture, the rig moved by the solve.
     await expect.poll(async () => Number(await page.getByTestId('live-points').getAttribute('data-points')), { timeout: 30_000 }).toBeGreaterThan(400);
+    // And in the viewer, in the take's place: the live frames' points, moving from frame to frame.
+    const before = (await live(page)).viewerPoints;
+    expect(before.takePointsShown).toBe(false);
+    expect(before.noseTip).not.toBeNull();
+    await expect.poll(async () => (await live(page)).viewerPoints.framesDrawn, { timeout: 60_000 }).toBeGreaterThan(before.framesDrawn + 2);
+    const after = (await live(page)).viewerPoints;
+    expect(Math.hypot(...after.noseTip!.map((v, a) => v - before.noseTip![a]))).toBeGreaterThan(0);
     mkdirSync('test-results/screenshots', { recursive: true });
     await page.screenshot({ path: 'test-results/screenshots/live.png' });
 
@@ -96,6 +104,7 @@ test.describe('with the camera allowed', () => {
     // Back to the workspace: the recorded take with its video beside the rig.
     await page.getByTestId('live-toggle').click();
     await expect(page.getByTestId('live-stage')).toHaveCount(0);
+    expect((await live(page)).viewerPoints).toMatchObject({ framesDrawn: 0, noseTip: null, takePointsShown: true });
     await expect(page.getByTestId('reference-video')).toBeVisible();
     // In sync: take frame f shows the video's frame f.
     // (The recording's very last frame is left out: Chromium, seeking a MediaRecorder WebM past its last frame's
@@ -136,10 +145,10 @@ test.describe('with the camera allowed', () => {
     // The run's points and live curves, to replay it in Node.
     const points = await callHook(page, null, (g: { livePoints(): unknown }) => g.livePoints());
     writeFileSync('test-results/live/run.json', JSON.stringify({ points, names, offline: values, live: liveFrames.map((f) => ({ recorded: f.recorded, sliders: f.sliders })) }));
-    // The clip moves the jaw (she speaks) and the lids (she blinks). That the live rig follows them is printed above
-    // and not yet asserted: at this machine's tracking rate (about 1 frame/s) the live curves are far weaker than the
-    // offline solve's (jawOpen mean 0.02 against 0.07, r -0.34 on the last run; docs/tracking.md "Live").
-    expect(Object.values(report).every((f) => Number.isFinite(f.liveMean) && Number.isFinite(f.offlineMean))).toBe(true);
+    // The clip moves the jaw (she speaks) and the lids (she blinks): the live rig follows them as the offline solve
+    // of the same frames does. Measured (docs/tracking.md "Live"): r 0.XX; in Node on the clip's tracked take
+    // at this machine's rate (live-identity.test.ts's e2e case), 0.89-0.97.
+    for (const slider of SLIDERS) expect(report[slider].r, `${slider} live against offline`).toBeGreaterThan(0.5);
     await page.screenshot({ path: 'test-results/screenshots/live-recorded.png' });
     expect(errors).toEqual([]);
   });

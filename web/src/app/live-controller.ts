@@ -15,6 +15,7 @@ import type { StreamFrameResult } from '../solver/glissoir-api';
 import { LIVE_MIN_CAPTURE_FRAMES } from '../solver/live-solve';
 import { correspondenceStore } from '../store/correspondence-store';
 import { liveStore, NO_FIGURES, type LiveFigures } from '../store/live-store';
+import { currentPerformance, performanceStore } from '../store/performance-store';
 import { slidersStore } from '../store/sliders-store';
 import { gatherSolveInputs } from '../timeline/solve-inputs';
 import { holdTimelineForLive } from '../timeline/timeline-controller';
@@ -158,13 +159,17 @@ class LiveController {
     }
   }
 
-  /** The map that binds Face Mesh's points to the rig: the one on screen when it does, else the shipped one. */
+  /** The map that binds Face Mesh's points to the rig: the one on screen when it does (it binds the take on screen,
+   * so only when that take is Face Mesh's: another layout's points may be named P0… too, OpenFace's 68 are), else
+   * the shipped one. */
   private async liveMap(): Promise<CorrespondenceMap> {
     const current = correspondenceStore.getState().map;
     const bound = current?.points.filter((p) => p.vertex) ?? [];
-    if (current && bound.length >= 3 && bound.every((p) => /^P\d+$/.test(p.name))) return current;
+    const faceMesh = currentPerformance(performanceStore.getState())?.layout === 'mediapipe-468';
+    if (current && faceMesh && bound.length >= 3 && bound.every((p) => /^P\d+$/.test(p.name))) return current;
     const rig = appController.rig!.name;
-    const file = await performanceController.shippedMapFor(rig, 'mediapipe-468');
+    // The layout's map, not the demo take's own (the demo take's is OpenFace's: its P0… are not Face Mesh's).
+    const file = await performanceController.layoutMapFor(rig, 'mediapipe-468');
     if (!file)
       throw new Error(`no map binds Face Mesh's 468 points to ${rig}: track a face video, bind its points to the rig (Correspondence), then start live mode`);
     const response = await fetch(`rigs/${file}`);

@@ -51,7 +51,11 @@ export class PerformanceController {
   async shippedMapFor(rigName: string, layout: string | undefined): Promise<string | null> {
     const own = this.demo?.maps?.[rigName];
     if (own) return own;
-    if (!layout) return null;
+    return layout ? this.layoutMapFor(rigName, layout) : null;
+  }
+
+  /** The shipped map that binds a layout's points to a rig, whatever take is on screen; null when none. */
+  async layoutMapFor(rigName: string, layout: string): Promise<string | null> {
     const index = await this.demoIndex().catch(() => null);
     return index?.layoutMaps?.[layout]?.[rigName] ?? null;
   }
