@@ -146,9 +146,11 @@ test.describe('with the camera allowed', () => {
     const points = await callHook(page, null, (g: { livePoints(): unknown }) => g.livePoints());
     writeFileSync('test-results/live/run.json', JSON.stringify({ points, names, offline: values, live: liveFrames.map((f) => ({ recorded: f.recorded, sliders: f.sliders })) }));
     // The clip moves the jaw (she speaks) and the lids (she blinks): the live rig follows them as the offline solve
-    // of the same frames does. Measured (docs/tracking.md "Live"): r 0.XX; in Node on the clip's tracked take
-    // at this machine's rate (live-identity.test.ts's e2e case), 0.89-0.97.
-    for (const slider of SLIDERS) expect(report[slider].r, `${slider} live against offline`).toBeGreaterThan(0.5);
+    // of the same frames does. Measured (2026-12-24, docs/tracking.md "Live"): jawOpen r 0.99, eyeBlink_L 0.95,
+    // eyeBlink_R 0.95 (live jawOpen mean 0.077 against 0.074 offline); the clip's tracked take replayed in Node at
+    // this machine's rate (a frame every 0.7-1.4 s of the clip) gives 0.89-0.97. 0.8 is under every one of them by 0.09
+    // or more, and far over what a wrong live solve gives (Face Mesh's points bound by the OpenFace map: -0.57-0.51).
+    for (const slider of SLIDERS) expect(report[slider].r, `${slider} live against offline`).toBeGreaterThan(0.8);
     await page.screenshot({ path: 'test-results/screenshots/live-recorded.png' });
     expect(errors).toEqual([]);
   });
@@ -158,7 +160,12 @@ test.describe('with the camera allowed', () => {
     await startLive(page);
     await page.getByTestId('live-record').click();
     // Past two of the video's one-second chunks and a few frames' points in IndexedDB.
-    await expect.poll(async () => (await live(page)).recording.seconds, { timeout: 60_000, intervals: [500] }).toBeGreaterThan(3);
+    // (Frames as well as seconds: the points go to IndexedDB every 5 frames, and on a loaded machine 3 s may hold
+    // two frames.)
+    await expect.poll(async () => {
+      const r = (await live(page)).recording;
+      return r.seconds > 3 && r.frames >= 11;
+    }, { timeout: 120_000, intervals: [500] }).toBe(true);
     const before = (await live(page)).recording.frames;
     await page.reload();
     await expect(page.getByTestId('live-interrupted')).toBeVisible({ timeout: 60_000 });

@@ -37,9 +37,11 @@ constexpr double kDefaultDepthWeight = 1.0;
 // down-weighted; off on a take whose noise is under kSmoothNoiseFloor noise units (identity.h: a clean take keeps its
 // exact solve) and with the thesis' neutrals.
 constexpr double kRobustScalePerNoise = 3.0;
-// The live solve's rolling identity (stream_begin): the sample's size (the offline estimate's figures: 60 frames
-// spread over a take give its identity within ... of the full sample; docs/tracking.md "Live"), the first
-// re-estimate, the longest gap between two, and the frames a new estimate is blended in over.
+// The live solve's rolling identity (stream_begin): the sample's size (a re-estimate solves it in up to
+// IdentityOptions::rounds rounds, about a second of the worker's time for 468 points on this loaded machine: the
+// smaller the sample, the shorter the stall), the first re-estimate, the longest gap between two (30 s at 30 fps: the
+// identity is a constant of the actor, its sample only needs to reach the expressions not seen yet), and the frames
+// a new estimate is blended in over (a quarter second at 30 fps). docs/tracking.md "Live" gives the figures.
 constexpr int kStreamIdentitySample = 40;
 constexpr int kStreamIdentityFirst = 10;
 constexpr int kStreamIdentityMaxGap = 900;
