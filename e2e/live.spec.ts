@@ -146,8 +146,8 @@ test.describe('with the camera allowed', () => {
     const points = await callHook(page, null, (g: { livePoints(): unknown }) => g.livePoints());
     writeFileSync('test-results/live/run.json', JSON.stringify({ points, names, offline: values, live: liveFrames.map((f) => ({ recorded: f.recorded, sliders: f.sliders })) }));
     // The clip moves the jaw (she speaks) and the lids (she blinks): the live rig follows them as the offline solve
-    // of the same frames does. Measured (2026-12-24, docs/tracking.md "Live"): jawOpen r 0.99, eyeBlink_L 0.95,
-    // eyeBlink_R 0.95 (live jawOpen mean 0.077 against 0.074 offline); the clip's tracked take replayed in Node at
+    // of the same frames does. Measured (2026-12-24, two runs, docs/tracking.md "Live"): jawOpen r 0.99 / 0.98,
+    // eyeBlink_L 0.95 / 0.97, eyeBlink_R 0.95 / 0.98 (live jawOpen mean 0.077 / 0.075 against 0.074 / 0.075 offline); the clip's tracked take replayed in Node at
     // this machine's rate (a frame every 0.7-1.4 s of the clip) gives 0.89-0.97. 0.8 is under every one of them by 0.09
     // or more, and far over what a wrong live solve gives (Face Mesh's points bound by the OpenFace map: -0.57-0.51).
     for (const slider of SLIDERS) expect(report[slider].r, `${slider} live against offline`).toBeGreaterThan(0.8);
