@@ -7,6 +7,7 @@ import { spawnSync } from 'node:child_process';
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { expect, test, type Page, callHook, watchConsole } from './support';
 import { LIVE_CLIP } from './live-camera-file';
+import { correlation } from '../web/src/tracking/truth-score';
 
 interface LiveHook {
   phase: string;
@@ -16,22 +17,10 @@ interface LiveHook {
   recording: { state: string; frames: number; seconds: number };
   interrupted: { name: string; frames: number }[];
   frames: { index: number; recorded: number; captureTime: number; drawnAt: number | null; filtered: boolean; sliders: Record<string, number> }[];
+  viewerPoints: { framesDrawn: number; noseTip: [number, number, number] | null; takePointsShown: boolean };
 }
 const SLIDERS = ['jawOpen', 'eyeBlink_L', 'eyeBlink_R'];
 const live = (page: Page) => callHook(page, null, (g: { live(s: string[]): LiveHook }, s: string[]) => g.live(s), SLIDERS);
-
-function correlation(a: number[], b: number[]): number {
-  const n = a.length;
-  const ma = a.reduce((s, v) => s + v, 0) / n;
-  const mb = b.reduce((s, v) => s + v, 0) / n;
-  let ab = 0, aa = 0, bb = 0;
-  for (let i = 0; i < n; i++) {
-    ab += (a[i] - ma) * (b[i] - mb);
-    aa += (a[i] - ma) ** 2;
-    bb += (b[i] - mb) ** 2;
-  }
-  return ab / Math.sqrt(aa * bb);
-}
 
 /** Waits for the recording to open as a take, answering yes if the app asks before replacing the take on screen. */
 async function takeOpened(page: Page): Promise<void> {
@@ -60,6 +49,13 @@ test.describe('with the camera allowed', () => {
     await expect.poll(async () => (await live(page)).figures.framesSolved, { timeout: 60_000 }).toBeGreaterThan(5);
     // The points over the camera picture, the rig moved by the solve.
     await expect.poll(async () => Number(await page.getByTestId('live-points').getAttribute('data-points')), { timeout: 30_000 }).toBeGreaterThan(400);
+    // And in the viewer, in the take's place: the live frames' points, moving from frame to frame.
+    const before = (await live(page)).viewerPoints;
+    expect(before.takePointsShown).toBe(false);
+    expect(before.noseTip).not.toBeNull();
+    await expect.poll(async () => (await live(page)).viewerPoints.framesDrawn, { timeout: 60_000 }).toBeGreaterThan(before.framesDrawn + 2);
+    const after = (await live(page)).viewerPoints;
+    expect(Math.hypot(...after.noseTip!.map((v, a) => v - before.noseTip![a]))).toBeGreaterThan(0);
     mkdirSync('test-results/screenshots', { recursive: true });
     await page.screenshot({ path: 'test-results/screenshots/live.png' });
 
@@ -102,12 +98,13 @@ test.describe('with the camera allowed', () => {
 
     // Capture neutral: the next second's frames become the identity the live solve uses. (Not before the recording:
     // the clip has no second of neutral face to hold: she speaks throughout.)
-    expect(state.identity).toBe('first-frames');
+    expect(state.identity).toBe('stream');
     await page.getByTestId('live-capture-neutral').click();
     await expect.poll(async () => (await live(page)).identity, { timeout: 120_000 }).toBe('neutral');
     // Back to the workspace: the recorded take with its video beside the rig.
     await page.getByTestId('live-toggle').click();
     await expect(page.getByTestId('live-stage')).toHaveCount(0);
+    expect((await live(page)).viewerPoints).toMatchObject({ framesDrawn: 0, noseTip: null, takePointsShown: true });
     await expect(page.getByTestId('reference-video')).toBeVisible();
     // In sync: take frame f shows the video's frame f.
     // (The recording's very last frame is left out: Chromium, seeking a MediaRecorder WebM past its last frame's
@@ -145,10 +142,15 @@ test.describe('with the camera allowed', () => {
     }
     console.log(`live against the offline solve of the recording (${liveFrames.length} frames): ${JSON.stringify(report)}`);
     writeFileSync('test-results/live/figures.json', JSON.stringify({ figures, frames, liveFrames: liveFrames.length, report }, null, 1));
-    // The clip moves the jaw (she speaks) and the lids (she blinks). That the live rig follows them is printed above
-    // and not yet asserted: at this machine's tracking rate (about 1 frame/s) the live curves are far weaker than the
-    // offline solve's (jawOpen mean 0.02 against 0.07, r -0.34 on the last run; docs/tracking.md "Live").
-    expect(Object.values(report).every((f) => Number.isFinite(f.liveMean) && Number.isFinite(f.offlineMean))).toBe(true);
+    // The run's points and live curves, to replay it in Node.
+    const points = await callHook(page, null, (g: { livePoints(): unknown }) => g.livePoints());
+    writeFileSync('test-results/live/run.json', JSON.stringify({ points, names, offline: values, live: liveFrames.map((f) => ({ recorded: f.recorded, sliders: f.sliders })) }));
+    // The clip moves the jaw (she speaks) and the lids (she blinks): the live rig follows them as the offline solve
+    // of the same frames does. Measured (2026-12-24, two runs, docs/tracking.md "Live"): jawOpen r 0.99 / 0.98,
+    // eyeBlink_L 0.95 / 0.97, eyeBlink_R 0.95 / 0.98 (live jawOpen mean 0.077 / 0.075 against 0.074 / 0.075 offline); the clip's tracked take replayed in Node at
+    // this machine's rate (a frame every 0.7-1.4 s of the clip) gives 0.89-0.97. 0.8 is under every one of them by 0.09
+    // or more, and far over what a wrong live solve gives (Face Mesh's points bound by the OpenFace map: -0.57-0.51).
+    for (const slider of SLIDERS) expect(report[slider].r, `${slider} live against offline`).toBeGreaterThan(0.8);
     await page.screenshot({ path: 'test-results/screenshots/live-recorded.png' });
     expect(errors).toEqual([]);
   });
@@ -158,7 +160,12 @@ test.describe('with the camera allowed', () => {
     await startLive(page);
     await page.getByTestId('live-record').click();
     // Past two of the video's one-second chunks and a few frames' points in IndexedDB.
-    await expect.poll(async () => (await live(page)).recording.seconds, { timeout: 60_000, intervals: [500] }).toBeGreaterThan(3);
+    // (Frames as well as seconds: the points go to IndexedDB every 5 frames, and on a loaded machine 3 s may hold
+    // two frames.)
+    await expect.poll(async () => {
+      const r = (await live(page)).recording;
+      return r.seconds > 3 && r.frames >= 11;
+    }, { timeout: 120_000, intervals: [500] }).toBe(true);
     const before = (await live(page)).recording.frames;
     await page.reload();
     await expect(page.getByTestId('live-interrupted')).toBeVisible({ timeout: 60_000 });
