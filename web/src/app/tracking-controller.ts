@@ -8,7 +8,7 @@ import { trackingStore } from '../store/tracking-store';
 import { videoStore } from '../store/video-store';
 import { describeRanges, missingRanges, trackedTakeJson } from '../tracking/tracked-take';
 import { TrackingCancelled, facesOf, trackVideo, trackedVideoOf } from '../tracking/tracker-host';
-import { frameSeekTime, framesToTrack } from '../video/mp4-frames';
+import { videoSeekPlan } from '../video/mp4-frames';
 import { projectController } from './project-controller';
 
 let running: AbortController | null = null;
@@ -21,14 +21,15 @@ export async function trackReferenceVideo(): Promise<boolean> {
   const { video, fps } = videoStore.getState();
   const tracking = trackingStore.getState();
   if (!video || running) return false;
-  const table = framesToTrack(video.frameTable, video.duration, fps);
-  const seekTimes = Array.from(table.times, (_, i) => frameSeekTime(table, i));
+  // The frames and their seek times: the CLI's plan too (cli/track-video.ts).
+  const plan = videoSeekPlan(video.frameTable, video.duration, fps);
+  const { frames: table, seekTimes } = plan;
   running = new AbortController();
   tracking.set({ phase: 'loading', frames: 0, total: seekTimes.length, framesPerSecond: 0, message: { kind: 'info', text: `loading the face tracker for ${video.name}…` } });
   try {
     const result = await trackVideo(
       new Blob([video.bytes], { type: video.type }),
-      seekTimes,
+      plan,
       (p) => trackingStore.getState().set({ phase: 'tracking', frames: p.frames, framesPerSecond: p.framesPerSecond, message: null }),
       running.signal,
       tracking.mode,

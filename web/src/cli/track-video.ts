@@ -14,7 +14,7 @@ import { missingRanges, trackedTakeJson } from '../tracking/tracked-take';
 import { TRACKER_PAGE } from '../tracking/tracker-page';
 import { DEFAULT_TRACKER_MODE, type FromTracker, type TrackerMode } from '../tracking/tracker-protocol';
 import { trackerFiles } from '../tracking/vite-tracker-plugin';
-import { codecName, frameSeekTime, framesToTrack, readVideoFrameTable } from '../video/mp4-frames';
+import { codecName, readVideoFrameTable, videoSeekPlan } from '../video/mp4-frames';
 
 export interface TrackVideoOptions {
   /** Track only the first N frames. */
@@ -112,9 +112,10 @@ export async function trackVideoFile(path: string, options: TrackVideoOptions = 
       throw new Error(`${name}: no picture (an audio-only file?)`);
     }
     if (!table && !options.fps) throw new Error(`${name}: it has no sample tables to give its frame times (not MP4 or QuickTime): give its rate with --fps`);
-    const frames = framesToTrack(table, probe.duration, options.fps ?? 0);
-    const count = Math.min(frames.times.length, options.maxFrames ?? Infinity);
-    const seekTimes = Array.from({ length: count }, (_, i) => frameSeekTime(frames, i));
+    // The app's plan (app/tracking-controller.ts): the same frames and seek times.
+    const plan = videoSeekPlan(table, probe.duration, options.fps ?? 0, options.maxFrames);
+    const { frames, seekTimes } = plan;
+    const count = seekTimes.length;
     const meshes: (Float32Array | null)[] = new Array(count).fill(null);
     const poses: (Float32Array | null)[] = new Array(count).fill(null);
     const landmarks: (Float32Array | null)[] = new Array(count).fill(null);

@@ -14,7 +14,8 @@ interface FaceMeshInstance {
   setOptions(options: Record<string, unknown>): void;
   onResults(listener: (results: FaceMeshResults) => void): void;
   initialize(): Promise<void>;
-  send(input: { image: HTMLVideoElement | HTMLCanvasElement }): Promise<void>;
+  /** `timestamp` in milliseconds (absent: performance.now()); it must grow from one frame to the next. */
+  send(input: { image: HTMLVideoElement | HTMLCanvasElement }, timestamp?: number): Promise<void>;
   close(): Promise<void>;
 }
 declare const FaceMesh: new (config: { locateFile: (file: string) => string }) => FaceMeshInstance;
@@ -107,6 +108,11 @@ function landmarksOf(results: FaceMeshResults | null): Float32Array | null {
   return out;
 }
 
+/** Face Mesh's timestamp for a frame, milliseconds: its seek time, or (frames already drawn) 30 frames a second. */
+function frameTimestamp(source: TrackRequest['source'], index: number): number {
+  return source.kind === 'video' ? source.seekTimes[index] * 1000 : (index * 1000) / 30;
+}
+
 async function track(request: TrackRequest, post: Post): Promise<void> {
   const mode = request.mode ?? DEFAULT_TRACKER_MODE;
   const { faceMesh, latest, clear } = await createFaceMesh(mode);
@@ -158,7 +164,8 @@ async function track(request: TrackRequest, post: Post): Promise<void> {
     }
     await show(index);
     clear();
-    await faceMesh.send({ image }); // the results callback has run when send resolves
+    // The frame's own time as Face Mesh's timestamp, not the wall clock: every run hands the graph the same packets.
+    await faceMesh.send({ image }, frameTimestamp(source, index)); // the results callback has run when send resolves
     if (mode === 'refined') {
       const landmarks = landmarksOf(latest());
       post({ type: 'frame', index, mesh: null, pose: null, landmarks }, landmarks ? [landmarks.buffer] : []);

@@ -4,6 +4,7 @@
 import { TRACKER_PAGE } from './tracker-page';
 import { DEFAULT_TRACKER_MODE, type FromTracker, type ToTracker, type TrackerMode, type TrackSource } from './tracker-protocol';
 import type { TrackedVideo } from './tracked-take';
+import type { VideoSeekPlan } from '../video/mp4-frames';
 
 export interface TrackProgress {
   frames: number;
@@ -37,11 +38,11 @@ const READY_GRACE_MS = 3000;
 const STALL_SECONDS = 60;
 
 /**
- * Tracks every frame of `video` (seeking to `seekTimes`). Rejects with TrackingCancelled when `signal` aborts, or
- * with the tracker's error; the iframe is removed either way.
+ * Tracks every frame of `video` as `plan` says (video/mp4-frames.ts videoSeekPlan: the CLI's too). Rejects with
+ * TrackingCancelled when `signal` aborts, or with the tracker's error; the iframe is removed either way.
  */
-export function trackVideo(video: Blob, seekTimes: number[], onProgress: (p: TrackProgress) => void, signal?: AbortSignal, mode: TrackerMode = DEFAULT_TRACKER_MODE): Promise<TrackResult> {
-  return runTracker({ kind: 'video', video, seekTimes }, onProgress, signal, mode);
+export function trackVideo(video: Blob, plan: Pick<VideoSeekPlan, 'seekTimes'>, onProgress: (p: TrackProgress) => void, signal?: AbortSignal, mode: TrackerMode = DEFAULT_TRACKER_MODE): Promise<TrackResult> {
+  return runTracker({ kind: 'video', video, seekTimes: plan.seekTimes }, onProgress, signal, mode);
 }
 
 /**

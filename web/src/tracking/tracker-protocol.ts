@@ -39,7 +39,8 @@ export type TrackSource =
   | {
       kind: 'video';
       video: Blob;
-      /** The video time to seek to for each frame (the middle of its presentation interval). */
+      /** The video time to seek to for each frame (the middle of its presentation interval; mp4-frames.ts
+       * videoSeekPlan, the app's and the CLI's); also each frame's Face Mesh timestamp. */
       seekTimes: number[];
     }
   | { kind: 'frames'; frames: ImageBitmap[] };

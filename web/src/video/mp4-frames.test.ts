@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { readShared } from '../performance/test-data';
-import { frameSeekTime, readVideoFrameTable } from './mp4-frames';
+import { frameSeekTime, readVideoFrameTable, videoSeekPlan } from './mp4-frames';
 import { videoFrameAt, videoTimeAt } from './video-sync';
 
 // The three real clips (../shared/data/video, SOURCES.md). Their frame counts were read off the sample tables and
@@ -33,6 +33,21 @@ describe('video frame tables from MP4 and QuickTime sample tables', () => {
     const table = readVideoFrameTable(readShared('video/single_face.mp4'))!;
     expect(frameSeekTime(table, 0)).toBeCloseTo(0.5 / 30, 12);
     expect(frameSeekTime(table, 71)).toBeCloseTo(71.5 / 30, 12);
+  });
+
+  it('plans the app\'s and the CLI\'s tracking alike: every frame of the file, or its first N, seeked mid-interval', () => {
+    const table = readVideoFrameTable(readShared('video/WolfgangLanger_Pexels.mp4'))!;
+    const plan = videoSeekPlan(table, 19.69, 0, 120);
+    expect(plan.frames).toBe(table);
+    expect(plan.seekTimes).toHaveLength(120);
+    // Frame 105 (her hand at her face): seeked half a frame step after its start.
+    expect(plan.seekTimes[105]).toBeCloseTo(105.5 * (1001 / 24000), 9);
+    for (let i = 0; i < 120; i++) expect(plan.seekTimes[i]).toBe(frameSeekTime(table, i));
+    expect(videoSeekPlan(table, 19.69, 0).seekTimes).toHaveLength(472);
+    // No tables (a WebM): frames spaced at the given rate over the duration.
+    const guessed = videoSeekPlan(null, 2, 30);
+    expect(guessed.seekTimes).toHaveLength(60);
+    expect(guessed.seekTimes[0]).toBeCloseTo(0.5 / 30, 12);
   });
 
   it('refuses what is not an MP4, and a file cut before its sample tables', () => {

@@ -180,3 +180,17 @@ export function framesToTrack(table: VideoFrameTable | null, duration: number, f
   const count = Math.max(1, Math.floor(duration * fps + 1e-6));
   return { times: Float64Array.from({ length: count }, (_, i) => i / fps), fps };
 }
+
+/** What a tracker is handed for a video: the frames to track (the file's own, else spaced at `fps` over its
+ * duration; the first `maxFrames`) and the time each is seeked to, the middle of its interval. The app and the CLI
+ * both track from this, so their takes are the same frames seeked the same way. */
+export interface VideoSeekPlan {
+  frames: VideoFrameTable;
+  seekTimes: number[];
+}
+
+export function videoSeekPlan(table: VideoFrameTable | null, duration: number, fps: number, maxFrames = Infinity): VideoSeekPlan {
+  const frames = framesToTrack(table, duration, fps);
+  const count = Math.min(frames.times.length, maxFrames);
+  return { frames, seekTimes: Array.from({ length: count }, (_, i) => frameSeekTime(frames, i)) };
+}
