@@ -3,9 +3,12 @@
 // missing and reported, the take opened in sync with the video, bound by the shipped map and solved.
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { expect, test, type Page, callHook, watchConsole } from './support';
+import { trackVideoFile } from '../web/src/cli/track-video';
 import { describeTargets, meanOver, pexelsTargets, singleFaceTargets, type TargetRig } from '../web/src/tracking/clip-targets';
 
 const VIDEO = '../shared/data/video';
+
+type TakeLandmarks = { frames: { faceLandmarks: unknown[] }[] };
 
 interface Tracking {
   phase: string;
@@ -55,6 +58,15 @@ test('single_face.mp4: tracked to 468 points in every frame, bound by the shippe
   expect(state.take!.faceless).toEqual([]);
   expect(state.missing).toEqual([]);
   expect(state.message).toContain('a face in 72 (100.0%)');
+  // One behaviour everywhere: `glissoir track` (its own Chromium, the tracker document top-level, no app around it)
+  // gives the app's take to the last digit, frame for frame (its first 24 frames: the cost of a second tracker).
+  const download = page.waitForEvent('download');
+  await page.getByTestId('video-track-save').click();
+  const appTake = JSON.parse(readFileSync(await (await download).path(), 'utf8')) as TakeLandmarks;
+  const cliTake = JSON.parse((await trackVideoFile(`${VIDEO}/single_face.mp4`, { maxFrames: 24 })).json) as TakeLandmarks;
+  expect(cliTake.frames).toHaveLength(24);
+  const differing = cliTake.frames.map((f, i) => (JSON.stringify(f.faceLandmarks) === JSON.stringify(appTake.frames[i].faceLandmarks) ? -1 : i)).filter((i) => i >= 0);
+  expect(differing, 'frames where the CLI\'s landmarks differ from the app\'s').toEqual([]);
   // The shipped map binds the 468 points to the demo rig: nothing placed by hand.
   await expect(page.getByTestId('bound-count')).toHaveText('468 / 468 bound', { timeout: 30_000 });
   // The points are drawn over the video.
