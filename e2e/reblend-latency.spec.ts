@@ -15,6 +15,7 @@ interface TimelineHook {
   lastSolverBlendMs(): number | null;
   lastBlendMs(): number | null;
   lastApplyMs(): number | null;
+  lastBlendPath(): { toWorkerMs: number; backMs: number } | null;
   lastRedrawMs(): number | null;
   clearRedrawMs(): void;
   blendPending(): boolean;
@@ -52,7 +53,7 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     { frame: 4100, jaw: 0.5 },
   ];
   // Every other edit re-solves without the helper, so both are timed in the same run, under the same load.
-  const figures: { redraw: number; solver: number; reply: number; apply: number; draw: number; teach: number; taught: number; resolve: number; helper: boolean }[] = [];
+  const figures: { redraw: number; solver: number; reply: number; apply: number; draw: number; toWorker: number; back: number; longTasks: string; teach: number; taught: number; resolve: number; helper: boolean }[] = [];
   for (const [index, edit] of edits.entries()) {
     const withHelper = index % 2 === 0;
     await helper(withHelper);
@@ -68,6 +69,15 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     await page.waitForTimeout(250);
     // The pose is on the rig as K is pressed (a reply landing meanwhile keeps it: playback-driver.ts).
     expect((await callHook(page, null, (g: { sliderValues(): number[]; sliderNames(): string[] }) => g.sliderValues()[g.sliderNames().indexOf('jawOpen')]))).toBeCloseTo(edit.jaw, 2);
+    // The main thread's long tasks (over 50 ms) from the key press on: what holds the worker's reply back.
+    await page.evaluate(() => {
+      const w = window as unknown as { __longTasks: { start: number; ms: number }[]; __longTaskObserver?: PerformanceObserver; __keyAt: number };
+      w.__longTaskObserver?.disconnect();
+      w.__longTasks = [];
+      w.__keyAt = performance.now();
+      w.__longTaskObserver = new PerformanceObserver((list) => list.getEntries().forEach((e) => w.__longTasks.push({ start: e.startTime - w.__keyAt, ms: e.duration })));
+      w.__longTaskObserver.observe({ type: 'longtask' });
+    });
     await page.keyboard.press('k');
     await expect.poll(() => timeline(page, (t) => t.lastRedrawMs())).not.toBeNull();
     // Then the keys teach the solve and the worker re-solves the take: wait for that second state before reading.
@@ -81,7 +91,11 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
     const blend = (await timeline(page, (t) => t.lastBlendMs()))!;
     const apply = (await timeline(page, (t) => t.lastApplyMs()))!;
     const redraw = (await timeline(page, (t) => t.lastRedrawMs()))!;
-    figures.push({ redraw, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))!, reply: blend - apply, apply, draw: redraw - blend, teach: teach.solverMs, taught: teach.ms, resolve: teach.phases?.resolveMs ?? NaN, helper: withHelper });
+    const path = (await timeline(page, (t) => t.lastBlendPath()))!;
+    const longTasks = await page.evaluate(() =>
+      (window as unknown as { __longTasks: { start: number; ms: number }[] }).__longTasks.filter((l) => l.start > -50 && l.start < 500).map((l) => `${l.ms.toFixed(0)} ms at +${l.start.toFixed(0)}`).join(', '),
+    );
+    figures.push({ redraw, solver: (await timeline(page, (t) => t.lastSolverBlendMs()))!, reply: blend - apply, apply, draw: redraw - blend, toWorker: path.toWorkerMs, back: path.backMs, longTasks, teach: teach.solverMs, taught: teach.ms, resolve: teach.phases?.resolveMs ?? NaN, helper: withHelper });
     if (teach.phases) console.log(`teach phases (ms): offset ${teach.phases.teachMs.toFixed(0)}, re-solve ${teach.phases.resolveMs.toFixed(0)} (${teach.helperUsed ? 'half of it on the helper worker' : 'all in the worker'}), corrected curves ${teach.phases.blendMs.toFixed(0)}, residual strip ${teach.phases.residualsMs.toFixed(0)}`);
   }
   expect(await timeline(page, (t) => t.keys())).toEqual([1000, 2600, 4100]);
@@ -103,8 +117,9 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
   );
   console.log(
     `[${test.info().project.name}] where the redraw's time went (medians, ms): the reply handled ${median(figures.map((f) => f.reply)).toFixed(1)} ` +
-      `(of it the worker's blend ${median(figures.map((f) => f.solver)).toFixed(1)}), put on the timeline ${median(figures.map((f) => f.apply)).toFixed(1)}, then to the draw ${median(figures.map((f) => f.draw)).toFixed(1)}`,
+      `(of it the way to the worker ${median(figures.map((f) => f.toWorker)).toFixed(1)}, the worker's blend ${median(figures.map((f) => f.solver)).toFixed(1)}, the way back ${median(figures.map((f) => f.back)).toFixed(1)}), put on the timeline ${median(figures.map((f) => f.apply)).toFixed(1)}, then to the draw ${median(figures.map((f) => f.draw)).toFixed(1)}`,
   );
+  console.log(`[${test.info().project.name}] the main thread's long tasks from each key press: ${figures.map((f) => `[${f.longTasks}]`).join(' ')}`);
   for (const f of figures) expect(f.solver).toBeGreaterThan(0);
   await page.screenshot({ path: `test-results/timeline/timeline-5220-keys-${test.info().project.name}.png` });
   expect(errors).toEqual([]);

@@ -3,6 +3,13 @@
 // worker crashed once in the middle (restarted by the supervisor, which re-solves and re-sends the keys). At the
 // end: the JS heap within 20% of where it started, the autosave holds every edit (a reload restores the same keys
 // and curves), and the curves equal a fresh solve with the same keys.
+//
+// The edits run in the page, in batches through the test hook (one evaluate per half), so the test waits only where
+// the app does: often the next edit comes before the worker's blend of the last is back (edits coalesce into one
+// sync), otherwise once that blend is shown, and every 25 edits once the take is re-solved with what the keys taught
+// (a re-solve the next edit would cancel otherwise). The take repeats its 100 frames every 198, so many keys sit on
+// frames that look the same: before corrections.cpp kept its keys in frame order the blend's singular system gave
+// other curves for the same keys set in another order (the fresh solve differed by up to 0.55).
 import { expect, test, callHook, type Page } from './support';
 
 interface TimelineHook {
@@ -14,6 +21,9 @@ interface TimelineHook {
   curvesSnapshot(): number[];
   blendPending(): boolean;
   blendError(): string | null;
+  whenBlendShown(): Promise<void>;
+  whenCurvesFinal(): Promise<void>;
+  whenSolveEnds(): Promise<string>;
   solve(): { state: string };
 }
 interface ProjectHook {
@@ -40,25 +50,96 @@ async function heapAfterGc(page: Page): Promise<number> {
   return (await project(page, (p) => p.heapBytes()))!;
 }
 
-/** A seeded generator (mulberry32): the same 300 edits on every run. */
-function seeded(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
+const EDITS = 300;
+const FRAMES = 5220;
+
+interface Batch {
+  seed: number;
+  first: number;
+  count: number;
+  /** Key edits on the undo stack before this batch (what undo may take back: never the take or the solve). */
+  depth: number;
+  undone: number;
+}
+interface BatchResult {
+  counts: Record<string, number>;
+  depth: number;
+  undone: number;
+}
+
+/** Edits [first, first + count) of the seeded run, in the page. Self-contained: it runs in the browser. */
+async function editBatch(g: { timeline: TimelineHook; project: ProjectHook }, b: Batch): Promise<BatchResult> {
+  const SLIDERS = ['jawOpen', 'mouthSmile_L', 'mouthSmile_R', 'browInnerUp', 'eyeBlink_L', 'mouthFunnel'];
+  const frames = 5220;
+  // mulberry32, advanced past the edits of the batches before (each edit draws 8 numbers).
+  let a = b.seed >>> 0;
+  const random = () => {
     a = (a + 0x6d2b79f5) >>> 0;
     let t = Math.imul(a ^ (a >>> 15), 1 | a);
     t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
     return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
   };
+  for (let i = 0; i < 8 * b.first; i++) random();
+  const counts: Record<string, number> = { add: 0, rekey: 0, move: 0, remove: 0, undo: 0, redo: 0, coalesced: 0, blendShown: 0, reSolved: 0, autosave: 0 };
+  let { depth, undone } = b;
+  const t = g.timeline, p = g.project;
+  for (let edit = b.first; edit < b.first + b.count; edit++) {
+    const draws = Array.from({ length: 8 }, random);
+    const pick = <T>(xs: T[], r: number) => xs[Math.floor(r * xs.length)];
+    const keys = t.keys();
+    const r = draws[0];
+    let edited = true;
+    if (keys.length < 3 || r < 0.3) {
+      t.keyAt(Math.floor(draws[1] * frames), pick(SLIDERS, draws[2]), Math.round(draws[3] * 100) / 100);
+      counts.add++;
+    } else if (r < 0.45) {
+      t.keyAt(pick(keys, draws[1]), pick(SLIDERS, draws[2]), Math.round(draws[3] * 100) / 100);
+      counts.rekey++;
+    } else if (r < 0.6) {
+      const from = pick(keys, draws[1]);
+      const to = Math.max(0, Math.min(frames - 1, from + Math.round((draws[2] - 0.5) * 400)));
+      if (to !== from && !keys.includes(to)) {
+        t.moveKey(from, to);
+        counts.move++;
+      } else edited = false;
+    } else if (r < 0.72 && keys.length > 3) {
+      t.removeKey(pick(keys, draws[1]));
+      counts.remove++;
+    } else if (r < 0.88 && depth > 0) {
+      p.undo();
+      counts.undo++;
+      depth--;
+      undone++;
+      edited = false;
+    } else if (undone > 0) {
+      p.redo();
+      counts.redo++;
+      depth++;
+      undone--;
+      edited = false;
+    } else edited = false;
+    if (edited) {
+      depth++;
+      undone = 0;
+    }
+    // The artist goes on at once (the edits coalesce), or looks at the blend first; now and then waits for the take
+    // re-solved with what the keys taught, and the autosave writes.
+    if (edit % 25 === 24) {
+      await t.whenCurvesFinal();
+      counts.reSolved++;
+    } else if (draws[7] < 0.5) {
+      await t.whenBlendShown();
+      counts.blendShown++;
+    } else counts.coalesced++;
+    if (edit % 50 === 49) {
+      await p.flushAutosave();
+      counts.autosave++;
+    }
+  }
+  return { counts, depth, undone };
 }
 
-const EDITS = 300;
-const SLIDERS = ['jawOpen', 'mouthSmile_L', 'mouthSmile_R', 'browInnerUp', 'eyeBlink_L', 'mouthFunnel'];
-
-// Not run yet (test.fixme): its one run (2026-12-23, a machine at load 6-20) held the heap (34.8 -> 41.5 MB, +19.3%)
-// and the autosave (the reload restored the same 42 keys and curves exactly), but the fresh solve with the same keys
-// differed from the soaked curves by 0.55 at most, and the spec took 563 s, too long for CI. Both are open: issue 31
-// item 13.
-test.fixme('300 edits on the 5,220-frame take with a worker crash: same curves as a fresh solve, heap bounded, no autosave lost', async ({ page }) => {
+test('300 edits on the 5,220-frame take with a worker crash: same curves as a fresh solve, heap bounded, no autosave lost', async ({ page }) => {
   test.setTimeout(600_000);
   const started = Date.now();
   const errors: string[] = [];
@@ -66,79 +147,45 @@ test.fixme('300 edits on the 5,220-frame take with a worker crash: same curves a
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
   await project(page, (p) => p.ready());
-  await project(page, (p) => p.loadStretchedTake(5220));
-  await expect(page.getByTestId('performance-status')).toContainText('5220 frames');
+  await project(page, (p, n) => p.loadStretchedTake(n), FRAMES);
+  await expect(page.getByTestId('performance-status')).toContainText(`${FRAMES} frames`);
   await page.getByTestId('solve-start').click();
   await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 180_000 });
-  await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+  await timeline(page, (t) => t.whenCurvesFinal());
   await project(page, (p) => p.flushAutosave());
   const heapBefore = await heapAfterGc(page);
+  const solvedAt = Date.now();
 
-  const random = seeded(31);
-  const pick = <T>(xs: T[]) => xs[Math.floor(random() * xs.length)];
-  const counts = { add: 0, rekey: 0, move: 0, remove: 0, undo: 0, redo: 0, autosave: 0 };
-  let undone = 0;
-  for (let edit = 0; edit < EDITS; edit++) {
-    const keys = await timeline(page, (t) => t.keys());
-    const r = random();
-    if (keys.length < 3 || r < 0.3) {
-      const frame = Math.floor(random() * 5220);
-      await timeline(page, (t, a) => t.keyAt(a.frame, a.slider, a.value), { frame, slider: pick(SLIDERS), value: Math.round(random() * 100) / 100 });
-      counts.add++;
-      undone = 0;
-    } else if (r < 0.45) {
-      await timeline(page, (t, a) => t.keyAt(a.frame, a.slider, a.value), { frame: pick(keys), slider: pick(SLIDERS), value: Math.round(random() * 100) / 100 });
-      counts.rekey++;
-      undone = 0;
-    } else if (r < 0.6) {
-      const from = pick(keys);
-      const to = Math.max(0, Math.min(5219, from + Math.round((random() - 0.5) * 400)));
-      if (to !== from && !keys.includes(to)) {
-        await timeline(page, (t, a) => t.moveKey(a.from, a.to), { from, to });
-        counts.move++;
-        undone = 0;
-      }
-    } else if (r < 0.72 && keys.length > 3) {
-      await timeline(page, (t, frame) => t.removeKey(frame), pick(keys));
-      counts.remove++;
-      undone = 0;
-    } else if (r < 0.88) {
-      await project(page, (p) => p.undo());
-      counts.undo++;
-      undone++;
-    } else if (undone > 0) {
-      await project(page, (p) => p.redo());
-      counts.redo++;
-      undone--;
-    }
-    // Now and then the artist pauses: the blend and the re-solve after the keys land, the autosave writes.
-    if (edit % 50 === 49) {
-      await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 120_000 }).toBe(false);
-      await project(page, (p) => p.flushAutosave());
-      counts.autosave++;
-    }
-    // Half-way, the solver worker crashes; the supervisor restarts it and re-solves with the keys.
-    if (edit === EDITS / 2) {
-      await project(page, (p) => p.crashSolver());
-      await expect.poll(() => project(page, (p) => p.supervisor().restarts), { timeout: 60_000 }).toBe(1);
-      // The supervisor's re-solve (started with the restart) is done and the keys are blended again.
-      await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 300_000 }).toBe('done');
-      await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 120_000 }).toBe(false);
-    }
-  }
-  await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 120_000 }).toBe(false);
+  const counts: Record<string, number> = {};
+  const add = (c: Record<string, number>) => Object.entries(c).forEach(([k, v]) => (counts[k] = (counts[k] ?? 0) + v));
+  let state = { depth: 0, undone: 0 };
+  const half = EDITS / 2;
+  const first = await callHook(page, null, editBatch, { seed: 31, first: 0, count: half, ...state });
+  add(first.counts);
+  state = first;
+  // Half-way, the solver worker crashes; the supervisor restarts it, re-solves and re-sends the keys.
+  await project(page, (p) => p.crashSolver());
+  await expect.poll(() => project(page, (p) => p.supervisor().restarts), { timeout: 60_000 }).toBe(1);
+  await expect.poll(() => timeline(page, (t) => t.solve().state), { timeout: 300_000 }).toBe('done');
+  await timeline(page, (t) => t.whenCurvesFinal());
+  const second = await callHook(page, null, editBatch, { seed: 31, first: half, count: EDITS - half, ...state });
+  add(second.counts);
+  await timeline(page, (t) => t.whenCurvesFinal());
   expect(await timeline(page, (t) => t.blendError())).toBeNull();
   await project(page, (p) => p.flushAutosave());
   expect((await project(page, (p) => p.autosave())).state).toBe('saved');
   const keys = await timeline(page, (t) => t.keyValues());
   const curves = await timeline(page, (t) => t.curvesSnapshot());
   const heapAfter = await heapAfterGc(page);
-  const editsSeconds = (Date.now() - started) / 1000;
+  const editsSeconds = (Date.now() - solvedAt) / 1000;
   console.log(
     `soak: ${EDITS} edits (${Object.entries(counts).map(([k, v]) => `${k} ${v}`).join(', ')}), ${keys.length} keys at the end, ` +
-      `1 worker crash; JS heap ${(heapBefore / 1e6).toFixed(1)} -> ${(heapAfter / 1e6).toFixed(1)} MB (${((100 * (heapAfter - heapBefore)) / heapBefore).toFixed(1)}%); ${editsSeconds.toFixed(0)} s so far`,
+      `1 worker crash; JS heap ${(heapBefore / 1e6).toFixed(1)} -> ${(heapAfter / 1e6).toFixed(1)} MB (${((100 * (heapAfter - heapBefore)) / heapBefore).toFixed(1)}%); ` +
+      `the edits and the crash's re-solve ${editsSeconds.toFixed(0)} s, ${((Date.now() - started) / 1000).toFixed(0)} s so far`,
   );
-  expect(keys.length).toBeGreaterThan(0);
+  expect(keys.length).toBeGreaterThan(3);
+  expect(counts.undo).toBeGreaterThan(10);
+  expect(counts.redo).toBeGreaterThan(3);
   expect(heapAfter).toBeLessThan(heapBefore * 1.2);
 
   // No autosave write lost: a reload restores exactly these keys and curves.
@@ -148,10 +195,13 @@ test.fixme('300 edits on the 5,220-frame take with a worker crash: same curves a
   expect(await timeline(page, (t) => t.keyValues())).toEqual(keys);
   expect(await timeline(page, (t) => t.curvesSnapshot())).toEqual(curves);
 
-  // A fresh solve (a new worker session) with the same keys gives the same curves.
+  // A fresh solve (a new worker session) with the same keys gives the same curves: the keys are the same, and the
+  // curves depend on the keys alone (frame order in the blend and the teach; every teach from the untaught solve).
+  // (The reload shows the last solve's summary already: wait for this solve's end, then its keys' re-solve.)
+  const ended = timeline(page, (t) => t.whenSolveEnds());
   await page.getByTestId('solve-start').click();
-  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 180_000 });
-  await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 120_000 }).toBe(false);
+  expect(await ended).toBe('done');
+  await timeline(page, (t) => t.whenCurvesFinal());
   const fresh = await timeline(page, (t) => t.curvesSnapshot());
   expect(fresh.length).toBe(curves.length);
   let worst = 0;

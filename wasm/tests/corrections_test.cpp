@@ -2,6 +2,7 @@
 // the RBF distance between frames t and u is |t - u| and a key reaches only its neighbours.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/corrections.h"
@@ -119,6 +120,38 @@ TEST(Corrections, TheChecksumNamesTheKeysNotTheOrderTheyWereSetIn) {
   ASSERT_TRUE(b.corrections.set_key(20, first.data()).ok());
   EXPECT_EQ(a.corrections.checksum(), b.corrections.checksum());
   EXPECT_LT(a.corrections.checksum(), 9007199254740992.0);  // 2^53: exact as a double
+}
+
+TEST(Corrections, KeysOnFramesThatLookTheSameBlendTheSameInAnyOrderTheyWereSet) {
+  // Frame 80 shows exactly frame 20's points (a take that repeats itself): the two keys' activation rows are equal,
+  // the keys' RBF system is singular. Whatever the order the keys were set in, the same curves, bit for bit; a frame
+  // both reach gets the mean of their corrections.
+  Take a(CorrectionMode::kOffset), b(CorrectionMode::kOffset);
+  for (Take* take : {&a, &b}) {
+    take->points.col(80) = take->points.col(20);
+    take->corrections.reset(&take->points, &take->valid, Take::kSliders);
+  }
+  const Eigen::Vector2d first(0.2, 0.7), second(0.5, 0.1), far(0.4, 0.4);
+  ASSERT_TRUE(a.corrections.set_key(20, first.data()).ok());
+  ASSERT_TRUE(a.corrections.set_key(80, second.data()).ok());
+  ASSERT_TRUE(a.corrections.set_key(50, far.data()).ok());
+  ASSERT_TRUE(b.corrections.set_key(50, far.data()).ok());
+  ASSERT_TRUE(b.corrections.set_key(80, second.data()).ok());
+  ASSERT_TRUE(b.corrections.set_key(20, first.data()).ok());
+  Eigen::VectorXd mask_a, mask_b;
+  const Eigen::MatrixXd out_a = a.blend(&mask_a), out_b = b.blend(&mask_b);
+  EXPECT_EQ(mask_a, mask_b);
+  for (int t = 0; t < Take::kFrames; ++t) EXPECT_EQ(out_a.col(t), out_b.col(t)) << "frame " << t;
+  // Each key frame its own values; frame 21, a frame from both, the mean of the two keys' corrections (their own
+  // frames' automatic values are the same face's here only in the points, so each key's correction is its own).
+  EXPECT_EQ(out_a.col(20), first);
+  EXPECT_EQ(out_a.col(80), second);
+  ASSERT_GT(mask_a[21], 0.0);
+  const Eigen::Vector2d mean = 0.5 * ((first - a.automatic.col(20)) + (second - a.automatic.col(80)));
+  for (int j = 0; j < Take::kSliders; ++j)
+    EXPECT_NEAR(out_a(j, 21), std::clamp(a.automatic(j, 21) + mask_a[21] * mean[j], 0.0, 1.0), 0.02) << "slider " << j;
+  for (int t = 0; t < Take::kFrames; ++t)
+    for (int j = 0; j < Take::kSliders; ++j) ASSERT_TRUE(std::isfinite(out_a(j, t)));
 }
 
 }  // namespace

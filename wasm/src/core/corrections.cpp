@@ -2,12 +2,19 @@
 
 #include <cstdint>
 
-#include <Eigen/LU>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 namespace glissoir {
+
+namespace {
+// A pivot of the keys' system smaller than this times the largest counts as zero: two activation rows that equal to
+// rounding are one key's (the rows sum to 1, so rounding leaves about 1e-16, far under 1e-10); rows that differ by
+// more are solved exactly, as before.
+constexpr double kKeySystemRankThreshold = 1e-10;
+}  // namespace
 
 void Corrections::reset(const Eigen::MatrixXd* points, const std::vector<unsigned char>* valid, int slider_count) {
   points_ = points;
@@ -52,7 +59,10 @@ Status Corrections::set_key(int frame, const double* values) {
   key.frame = frame;
   key.values = Eigen::Map<const Eigen::VectorXd>(values, n_);
   compute_activation(&key);
-  keys_.push_back(std::move(key));
+  // Kept in frame order: the blend below solves the keys' system in the order of keys_, so the order the keys were set
+  // in must not reach it (the same keys give the same curves, bit for bit, whatever the history of edits).
+  const auto at = std::lower_bound(keys_.begin(), keys_.end(), frame, [](const CorrectionKey& k, int f) { return k.frame < f; });
+  keys_.insert(at, std::move(key));
   return Status::Ok();
 }
 
@@ -127,7 +137,15 @@ void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, 
       values.row(a) = keys_[a].values.transpose();
       if (offset) values.row(a) -= automatic.col(keys_[a].frame).transpose();
     }
-    const Eigen::MatrixXd weights = psi_keys.fullPivLu().solve(values);  // m by N
+    // Two keys on frames whose points are the same (a take that repeats itself, a held face) have the same activation
+    // row: psi(keys) is singular and no weights reproduce both. The minimum-norm least-squares weights are the one
+    // answer that does not depend on which key the factorisation pivots on first: such keys share the mean of their
+    // corrections at the frames they both reach (each key frame still gets its own values below). A full-rank
+    // system gets its exact solution, as before.
+    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> system(psi_keys.rows(), psi_keys.cols());
+    system.setThreshold(kKeySystemRankThreshold);
+    system.compute(psi_keys);
+    const Eigen::MatrixXd weights = system.solve(values);  // m by N
     // Raw mask: frames some key activates past the threshold.
     Eigen::VectorXd raw = Eigen::VectorXd::Zero(p);
     for (int t = 0; t < p; ++t) {

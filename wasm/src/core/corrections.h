@@ -5,7 +5,9 @@
 //   phi_k(t) = exp(-(d(t, k) / sigma_k)^2 / 2),  d = RMS distance between the frames' target points (rig space),
 //   sigma_k = radius_scale * median_t d(t, k)   (derived from the data, like the neutral's RBF width);
 //   rbf(t) = sum_k w_k psi_k(t), psi_k = phi_k / sum_l phi_l   (normalised RBF: one key gives its values
-//            everywhere it reaches; the weights w solve psi(keys) w = values so every key is reproduced exactly);
+//            everywhere it reaches; the weights w solve psi(keys) w = values so every key is reproduced exactly;
+//            keys on frames that look the same make psi(keys) singular: then the minimum-norm least-squares w, and
+//            the keys are always taken in frame order, so the same keys give the same curves whatever the edits);
 //   mask(t) = Gaussian(width) * [max_k phi_k(t) >= threshold], and 1 at the key frames themselves;
 //   blend (the thesis'): out(t) = (1 - mask(t)) auto(t) + mask(t) rbf(t), the keys' values;
 //   offset:              out(t) = clamp(auto(t) + mask(t) rbf(t)), rbf built from the keys' corrections

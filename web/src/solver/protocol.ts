@@ -25,10 +25,13 @@ export interface CurvesPayload {
   /** Correction blend mask per frame (all 0 without corrections). */
   mask: Float64Array;
   corrections: number;
-  /** Per key, in the order they were set, the frames it reaches. */
+  /** Per key, in frame order, the frames it reaches. */
   influence: KeyInfluence[];
   /** Milliseconds in the worker: the edit, the incremental re-blend of §3.4 and copying the curves out. */
   blendMilliseconds: number;
+  /** When the worker began the request and finished its answer, in ms since the epoch (performance.timeOrigin +
+   * performance.now(), comparable across threads): the page tells the way there and the way back from the blend. */
+  workerWindow?: { startedAt: number; sentAt: number };
 }
 
 /** After keys taught the solve (core/teach.h) and the take was re-solved: the new automatic solve and its blend. */

@@ -99,7 +99,16 @@ export class SolverService {
   private curvesPayload(since = performance.now()): CurvesPayload {
     const s = this.need();
     const { values, mask } = s.blendedCurves('frame-major');
-    return { curves: values, mask, corrections: s.correctionCount(), influence: s.correctionInfluence(), blendMilliseconds: performance.now() - since };
+    const influence = s.correctionInfluence();
+    const end = performance.now();
+    return {
+      curves: values,
+      mask,
+      corrections: s.correctionCount(),
+      influence,
+      blendMilliseconds: end - since,
+      workerWindow: { startedAt: performance.timeOrigin + since, sentAt: performance.timeOrigin + end },
+    };
   }
 
   private readonly handlers: Handlers = {

@@ -62,6 +62,8 @@ export interface CorrectionsState {
   lastSolverBlendMs: number | null;
   /** Of which putting the corrected curves on the timeline and the rig (main thread, synchronous part), ms. */
   lastApplyMs: number | null;
+  /** Of the rest: the way to the worker (until it began the blend) and back (from its answer to the page's task). */
+  lastBlendPath: { toWorkerMs: number; backMs: number } | null;
   /** From the edit to the curve editor's first draw of its re-blended curves, ms (redraw-timing.ts); null before any. */
   lastRedrawMs: number | null;
   blendError: string | null;
@@ -103,7 +105,7 @@ export interface CorrectionsState {
    * first, which the solver would re-blend and the timeline show between the two.
    */
   load(keys: CorrectionKey[], settings: CorrectionSettings): void;
-  setBlendResult(result: { ms: number; solverMs: number; applyMs: number; influence: KeyInfluence[] } | { error: string }): void;
+  setBlendResult(result: { ms: number; solverMs: number; applyMs: number; influence: KeyInfluence[]; path?: { toWorkerMs: number; backMs: number } | null } | { error: string }): void;
   setRedrawMs(ms: number | null): void;
   setBlendPending(pending: boolean): void;
   setTeachPending(pending: boolean): void;
@@ -129,6 +131,7 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
     lastRedrawMs: null,
     lastSolverBlendMs: null,
     lastApplyMs: null,
+    lastBlendPath: null,
     blendError: null,
     blendPending: false,
     teachPending: false,
@@ -181,13 +184,13 @@ export const correctionsStore = createStore<CorrectionsState>()((set, get) => {
       if (!next) return;
       set({ keys: next.keys, settings: next.settings, past: [...past, { label: next.label, keys, settings }], future: future.slice(1) });
     },
-    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastTeach: null, moved: null, lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
+    reset: () => set({ keys: [], settings: { ...CORRECTION_DEFAULTS }, influence: [], lastTeach: null, moved: null, lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastBlendPath: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
     load: (keys, settings) =>
-      set({ keys: [...keys].sort(byFrame), settings: { ...settings }, influence: [], lastTeach: null, moved: null, lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
+      set({ keys: [...keys].sort(byFrame), settings: { ...settings }, influence: [], lastTeach: null, moved: null, lastBlendMs: null, lastSolverBlendMs: null, lastApplyMs: null, lastBlendPath: null, lastRedrawMs: null, blendError: null, past: [], future: [] }),
     setBlendResult: (result) =>
       'error' in result
         ? set({ blendError: result.error })
-        : set({ lastBlendMs: result.ms, lastSolverBlendMs: result.solverMs, lastApplyMs: result.applyMs, influence: result.influence, blendError: null }),
+        : set({ lastBlendMs: result.ms, lastSolverBlendMs: result.solverMs, lastApplyMs: result.applyMs, lastBlendPath: result.path ?? null, influence: result.influence, blendError: null }),
     setRedrawMs: (ms) => set({ lastRedrawMs: ms }),
     setBlendPending: (blendPending) => {
       if (get().blendPending !== blendPending) set({ blendPending });

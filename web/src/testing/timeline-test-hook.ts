@@ -1,6 +1,6 @@
 // The timeline's part of window.__glissoir: numbers the Playwright tests assert on (frame, curves at a frame, keys,
 // solve status, re-blend time), and a seek so a test can go to a frame without pixel hunting.
-import { correctionsStore } from '../store/corrections-store';
+import { correctionsStore, type CorrectionsState } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { plotLayout } from '../timeline/curve-plot';
 import { fitOverlayState } from '../timeline/fit-overlay-controller';
@@ -12,6 +12,18 @@ function valueOf(which: 'curves' | 'solved', slider: string, frame: number): num
   const j = curves.sliderNames.indexOf(slider);
   if (j < 0 || frame < 0 || frame >= curves.frameCount) return null;
   return curves.values[frame * curves.sliderNames.length + j];
+}
+
+/** Resolves once the corrections store reaches a state (at once if it is there): a wait on a state, no polling. */
+function whenCorrections(done: (state: CorrectionsState) => boolean): Promise<void> {
+  return new Promise((resolve) => {
+    if (done(correctionsStore.getState())) return resolve();
+    const stop = correctionsStore.subscribe((state) => {
+      if (!done(state)) return;
+      stop();
+      resolve();
+    });
+  });
 }
 
 /** What `watchCurve` records: every value one curve point takes on the timeline, in order, until the next watch. */
@@ -51,6 +63,7 @@ export function timelineTestApi() {
     lastBlendMs: () => correctionsStore.getState().lastBlendMs,
     lastSolverBlendMs: () => correctionsStore.getState().lastSolverBlendMs,
     lastApplyMs: () => correctionsStore.getState().lastApplyMs,
+    lastBlendPath: () => correctionsStore.getState().lastBlendPath,
     lastRedrawMs: () => correctionsStore.getState().lastRedrawMs,
     /** Forgets the last redraw time, so that a test can wait for the next edit's. */
     clearRedrawMs: () => correctionsStore.getState().setRedrawMs(null),
@@ -60,6 +73,10 @@ export function timelineTestApi() {
      * what the keys taught, are on the timeline (the shown curves include every key).
      */
     blendPending: () => correctionsStore.getState().blendPending || correctionsStore.getState().teachPending,
+    /** Resolves once the worker's blend of every edit so far is on the timeline (the re-solve may still run). */
+    whenBlendShown: () => whenCorrections((state) => !state.blendPending),
+    /** Resolves once the curves shown are final (blendPending() false): the blend, then the re-solved take. */
+    whenCurvesFinal: () => whenCorrections((state) => !state.blendPending && !state.teachPending),
     /** True while only the re-solve after the keys taught is pending (the instant blend is shown). */
     teachPending: () => correctionsStore.getState().teachPending,
     lastTeach: () => correctionsStore.getState().lastTeach,

@@ -61,8 +61,10 @@ interface Session {
   neutral: { trackNeutral: Float64Array; transforms: Float64Array };
   /** The curves as the solver orders sliders, without values. */
   shape: Omit<SliderCurves, 'values'>;
-  /** What the worker's session holds now. */
-  synced: { keys: Map<number, Float64Array>; settings: CorrectionSettings | null };
+  /** What the worker's session holds now; `taught`: its curves are the re-solve the keys it holds teach (false from
+   * the first correction request sent until a teach of them comes back, so a teach a newer edit cancelled is run
+   * again even when that edit brought the keys back to what the worker holds: an undo and redo in a row). */
+  synced: { keys: Map<number, Float64Array>; settings: CorrectionSettings | null; taught: boolean };
   /** Keys teach only the fast solve. */
   method: SolveSettings['method'];
 }
@@ -165,7 +167,7 @@ export async function startSolve(): Promise<void> {
       // The neutral the curves were solved against: refined by the solve when asked (the fit overlay needs it).
       neutral: { trackNeutral: (result.neutral ?? neutral).trackNeutral, transforms: (result.neutral ?? neutral).transforms },
       shape,
-      synced: { keys: new Map(), settings: null },
+      synced: { keys: new Map(), settings: null, taught: true },
       method: settings.method,
     };
     const solved: SliderCurves = { ...shape, values: result.automatic };
@@ -232,6 +234,7 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
   // Nothing to teach and nothing taught before (a solve's first sync, a settings edit without keys): no re-solve.
   const { keys, lastTeach } = correctionsStore.getState();
   if (keys.length === 0 && (!lastTeach || lastTeach.keys === 0)) {
+    owner.synced.taught = true;
     if (edit === editCount) correctionsStore.getState().setTeachPending(false);
     return;
   }
@@ -239,6 +242,8 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
   const signal = teachAbort.signal;
   const result: TeachResponse = await client.request('teach', { mode: correctionsStore.getState().settings.teach }, [], undefined, signal);
   if (result.cancelled || signal.aborted || session !== owner) return;  // a newer edit (or solve) takes over
+  // The keys the worker holds are those sent before this teach (a newer edit's requests wait behind its sync).
+  owner.synced.taught = true;
   const solved: SliderCurves = { ...owner.shape, values: result.automatic, head: result.head };
   const curves: SliderCurves = { ...owner.shape, values: result.curves, head: result.head };
   // (The redraw figure stays the instant blend's: this second state is timed by lastTeach.)
@@ -256,7 +261,11 @@ function applyPayload(payload: CurvesPayload, started: number): void {
   expectRedraw(curves, started);
   timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
   const done = performance.now();
-  correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence: payload.influence });
+  // The way to the worker (the page's task that sent it, the message, the worker's queue) and back (the reply's
+  // message and the page's queue until this task), from the worker's own clock on the shared epoch.
+  const window_ = payload.workerWindow;
+  const path = window_ ? { toWorkerMs: window_.startedAt - (performance.timeOrigin + started), backMs: performance.timeOrigin + received - window_.sentAt } : null;
+  correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence: payload.influence, path });
 }
 
 /**
@@ -284,11 +293,13 @@ function syncCorrections(): Promise<void> {
     let last: CurvesPayload | null = null;
     try {
       if (synced.settings === null || JSON.stringify(synced.settings) !== JSON.stringify(settings)) {
+        synced.taught = false;
         last = await client.request('setCorrectionOptions', { mode: settings.mode, threshold: settings.threshold, widthFrames: settings.widthFrames, radiusScale: settings.radiusScale });
         synced.settings = { ...settings };
       }
       for (const frame of [...synced.keys.keys()]) {
         if (!keys.some((k) => k.frame === frame)) {
+          synced.taught = false;
           last = await client.request('removeCorrection', { frame });
           synced.keys.delete(frame);
         }
@@ -299,11 +310,15 @@ function syncCorrections(): Promise<void> {
         if (key.values.length !== session.shape.sliderNames.length) {
           throw new Error(`correction key at frame ${key.frame}: ${key.values.length} values for ${session.shape.sliderNames.length} sliders`);
         }
+        synced.taught = false;
         last = await client.request('setCorrection', { frame: key.frame, values: key.values.slice() });
         synced.keys.set(key.frame, key.values);
       }
       if (!last) {
-        if (edit === editCount) correctionsStore.getState().setTeachPending(false);
+        // Nothing to send; but the worker's curves may be a re-solve a newer edit cancelled (this one, which undid
+        // that edit's change): teach again, so the curves are those of these keys, whatever the edits before.
+        if (!synced.taught) await teachAfterEdit(before, started, edit);
+        else if (edit === editCount) correctionsStore.getState().setTeachPending(false);
         return;
       }
       applyPayload(last, started);
