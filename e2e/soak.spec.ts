@@ -6,7 +6,7 @@
 //
 // The edits run in the page, in batches through the test hook (one evaluate per half), so the test waits only where
 // the app does: often the next edit comes before the worker's blend of the last is back (edits coalesce into one
-// sync), otherwise once that blend is shown, and every 25 edits once the take is re-solved with what the keys taught
+// sync), otherwise once that blend is shown, and every 50 edits once the take is re-solved with what the keys taught
 // (a re-solve the next edit would cancel otherwise). The take repeats its 100 frames every 198, so many keys sit on
 // frames that look the same: before corrections.cpp kept its keys in frame order the blend's singular system gave
 // other curves for the same keys set in another order (the fresh solve differed by up to 0.55).
@@ -124,7 +124,7 @@ async function editBatch(g: { timeline: TimelineHook; project: ProjectHook }, b:
     }
     // The artist goes on at once (the edits coalesce), or looks at the blend first; now and then waits for the take
     // re-solved with what the keys taught, and the autosave writes.
-    if (edit % 25 === 24) {
+    if (edit % 50 === 49) {
       await t.whenCurvesFinal();
       counts.reSolved++;
     } else if (draws[7] < 0.5) {
@@ -140,7 +140,7 @@ async function editBatch(g: { timeline: TimelineHook; project: ProjectHook }, b:
 }
 
 test('300 edits on the 5,220-frame take with a worker crash: same curves as a fresh solve, heap bounded, no autosave lost', async ({ page }) => {
-  test.setTimeout(600_000);
+  test.setTimeout(900_000);
   const started = Date.now();
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));

@@ -317,13 +317,18 @@ function syncCorrections(): Promise<void> {
       if (!last) {
         // Nothing to send; but the worker's curves may be a re-solve a newer edit cancelled (this one, which undid
         // that edit's change): teach again, so the curves are those of these keys, whatever the edits before.
+        if (edit !== editCount) return;  // a newer edit's sync follows, and teaches
         if (!synced.taught) await teachAfterEdit(before, started, edit);
-        else if (edit === editCount) correctionsStore.getState().setTeachPending(false);
+        else correctionsStore.getState().setTeachPending(false);
         return;
       }
       applyPayload(last, started);
       correctionsStore.getState().setMoved(movedPerFrame(before, last.curves, session.shape.sliderNames.length));
       if (edit === editCount) correctionsStore.getState().setBlendPending(false);
+      // A newer edit came while this blend was in flight: its sync follows and teaches; a teach started here would
+      // not be cancelled (that edit cancelled the teach before) and would hold the newer edit back for a whole
+      // re-solve (seconds on a long take).
+      if (edit !== editCount) return;
       await teachAfterEdit(before, started, edit);
     } catch (error) {
       correctionsStore.getState().setBlendResult({ error: error instanceof Error ? error.message : String(error) });
