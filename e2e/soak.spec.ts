@@ -131,6 +131,7 @@ async function editBatch(g: { timeline: TimelineHook; project: ProjectHook }, b:
       await t.whenBlendShown();
       counts.blendShown++;
     } else counts.coalesced++;
+    if (edit % 25 === 24) console.log(`soak-progress: edit ${edit + 1}, ${t.keys().length} keys, ${Math.round(performance.now())} ms`);
     if (edit % 50 === 49) {
       await p.flushAutosave();
       counts.autosave++;
@@ -144,6 +145,7 @@ test('300 edits on the 5,220-frame take with a worker crash: same curves as a fr
   const started = Date.now();
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));
+  page.on('console', (m) => m.text().startsWith('soak-progress') && console.log(m.text()));
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
   await project(page, (p) => p.ready());
