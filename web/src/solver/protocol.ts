@@ -51,7 +51,7 @@ export interface TeachResponse extends CurvesPayload {
   phases: { teachMs: number; resolveMs: number; blendMs: number; residualsMs: number };
   /** The helper worker re-solved part of the take beside the worker (otherwise the worker did all of it). */
   helperUsed: boolean;
-  /** A newer edit cancelled it: the curves are those of the last finished state and must not be shown. */
+  /** A newer edit cancelled it: nothing to show (the arrays are empty; the worker turned to that edit). */
   cancelled: boolean;
 }
 

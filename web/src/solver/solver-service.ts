@@ -262,6 +262,16 @@ export class SolverService {
         }
         resolveMs = performance.now() - start;
       }
+      if (cancelled) {
+        // A newer edit took over: its page drops this answer, so the curves, residuals and poses are not read out
+        // (the residual strip alone is 30-300 ms of a 5,220-frame take), and the worker turns to that edit at once.
+        const none = new Float64Array(0);
+        return {
+          curves: none, mask: none, corrections: s.correctionCount(), influence: [], blendMilliseconds: 0, automatic: none, head: none, residuals: none,
+          rejected: new Int32Array(0), report, summary: s.summary(), seconds: (performance.now() - t0) / 1000,
+          phases: { teachMs: taught - t0, resolveMs, blendMs: 0, residualsMs: 0 }, helperUsed, cancelled,
+        };
+      }
       const beforeBlend = performance.now();
       const payload = this.curvesPayload(t0);
       const automatic = s.curves('frame-major');
