@@ -64,6 +64,18 @@ void Corrections::set_options(const CorrectionOptions& options) {
     for (auto& key : keys_) compute_activation(&key);
 }
 
+double rbf_width(const std::vector<double>& distances, double radius_scale) {
+  std::vector<double> finite;
+  for (double v : distances)
+    if (v > 0.0) finite.push_back(v);
+  double median = 0.0;
+  if (!finite.empty()) {
+    std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
+    median = finite[finite.size() / 2];
+  }
+  return std::max(1e-12, radius_scale * median);
+}
+
 void Corrections::compute_activation(CorrectionKey* key) const {
   const int p = static_cast<int>(points_->cols());
   const int k = static_cast<int>(points_->rows() / 3);
@@ -83,15 +95,7 @@ void Corrections::compute_activation(CorrectionKey* key) const {
     }
     if (used > 0) d[t] = std::sqrt(sum / used);
   }
-  std::vector<double> finite;
-  for (double v : d)
-    if (v > 0.0) finite.push_back(v);
-  double median = 0.0;
-  if (!finite.empty()) {
-    std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
-    median = finite[finite.size() / 2];
-  }
-  key->sigma = std::max(1e-12, options_.radius_scale * median);
+  key->sigma = rbf_width(d, options_.radius_scale);
   for (int t = 0; t < p; ++t) {
     const double x = d[t] / key->sigma;
     key->activation[t] = d[t] >= 0.0 ? std::exp(-0.5 * x * x) : 0.0;

@@ -43,6 +43,10 @@ struct CorrectionKey {
   double sigma = 0.0;
 };
 
+// sigma = radius_scale * the median of the positive distances (a negative one: no distance, a frame without a
+// shared point), floored at 1e-12: a key's RBF width from the data (sigma_k above; teach.h's reach uses it too).
+double rbf_width(const std::vector<double>& distances, double radius_scale);
+
 class Corrections {
  public:
   // points: 3K by P (targets, NaN where missing); valid: K*P flags. Both must outlive this object.

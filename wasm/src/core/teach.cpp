@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/corrections.h"
 #include "core/identity.h"
 #include "core/realign.h"
 #include "core/similarity.h"
@@ -167,15 +168,7 @@ Eigen::VectorXd edit_reach(const Eigen::MatrixXd& targets, const std::vector<uns
     }
     if (w > 0.0) d[t] = std::sqrt(sum / w);
   }
-  std::vector<double> finite;
-  for (double v : d)
-    if (v > 0.0) finite.push_back(v);
-  double median = 0.0;
-  if (!finite.empty()) {
-    std::nth_element(finite.begin(), finite.begin() + finite.size() / 2, finite.end());
-    median = finite[finite.size() / 2];
-  }
-  const double sigma = std::max(1e-12, in.radius_scale * median);
+  const double sigma = rbf_width(d, in.radius_scale);
   Eigen::VectorXd raw = Eigen::VectorXd::Zero(p);
   for (int t = 0; t < p; ++t) {
     if (d[t] < 0.0) continue;
