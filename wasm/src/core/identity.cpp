@@ -18,6 +18,7 @@ const char* identity_mode_name(IdentityMode mode) {
     case IdentityMode::kEnvelope: return "envelope";
     case IdentityMode::kSmooth: return "smooth";
     case IdentityMode::kAuto: return "auto";
+    case IdentityMode::kNeutralFrames: return "neutral-frames";
   }
   return "?";
 }
@@ -226,6 +227,39 @@ double tracking_jitter(const Take& take, FastSolver* solver, const Eigen::Vector
   return coordinates > 0.0 ? std::sqrt(sum / (2.0 * coordinates)) : 0.0;
 }
 
+// The user's neutral frames [first, last]: their mean shape in the targets' space, each frame brought onto the rig's
+// neutral by its rigid pose (generalised Procrustes: the frames onto their mean, three passes).
+Eigen::VectorXd neutral_frames_shape(const Take& take, int first, int last) {
+  const RigSpace& space = *take.in.space;
+  const std::vector<unsigned char>& valid_all = *take.in.valid;
+  const int k = space.point_count;
+  std::vector<int> all(k);
+  for (int i = 0; i < k; ++i) all[i] = i;
+  Eigen::VectorXd model = space.neutral;
+  for (int pass = 0; pass < 3; ++pass) {
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(3 * k);
+    std::vector<int> seen(k, 0);
+    for (int t = first; t <= last; ++t) {
+      const unsigned char* valid = valid_all.data() + static_cast<size_t>(t) * k;
+      Similarity pose;
+      SimilarityOptions rigid;
+      rigid.allow_scale = false;
+      if (fit_similarity_subset(take.targets.col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
+        continue;
+      for (int i = 0; i < k; ++i) {
+        if (!valid[i]) continue;
+        sum.segment<3>(3 * i) += pose.rotation * take.targets.block<3, 1>(3 * i, t) + pose.translation;
+        ++seen[i];
+      }
+    }
+    Eigen::VectorXd next = model;
+    for (int i = 0; i < k; ++i)
+      if (seen[i] > 0) next.segment<3>(3 * i) = sum.segment<3>(3 * i) / seen[i];
+    model = next;
+  }
+  return model;
+}
+
 double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<double>* scratch) {
   scratch->resize(static_cast<size_t>(m.cols()));
   for (Eigen::Index c = 0; c < m.cols(); ++c) (*scratch)[static_cast<size_t>(c)] = m(row, c);
@@ -247,9 +281,11 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
   const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
   const Take take{in, *targets, p};
   IdentityReport rep;
-  // kAuto starts as kResidual and decides after the first identity round (below).
+  // kAuto starts as kResidual and decides after the first identity round (below). With neutral frames, kAuto takes
+  // their shape as it is (kNeutralFrames); any other mode refines it by residual rounds (the method before).
+  const bool exact_neutral = marked && options.mode == IdentityMode::kAuto;
   const bool automatic = !marked && options.mode == IdentityMode::kAuto;
-  rep.mode = marked || automatic ? IdentityMode::kResidual : options.mode;
+  rep.mode = exact_neutral ? IdentityMode::kNeutralFrames : marked || automatic ? IdentityMode::kResidual : options.mode;
   Eigen::VectorXd identity = Eigen::VectorXd::Zero(3 * k);
 
   // The sample: frames with >= 3 valid points, evenly spread.
@@ -275,27 +311,23 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
   Eigen::MatrixXd sliders;
   Eigen::VectorXd residual;
   if (marked) {
-    // The user's neutral frames: their mean shape in rig space, each frame brought onto the model by its rigid pose.
-    for (int pass = 0; pass < 3; ++pass) {
-      Eigen::VectorXd sum = Eigen::VectorXd::Zero(3 * k), model = space.neutral + identity;
-      std::vector<int> seen(k, 0);
+    // The user's neutral frames: their mean shape, each frame brought onto the rig's neutral by its rigid pose.
+    identity = neutral_frames_shape(take, options.neutral_first, options.neutral_last) - space.neutral;
+    if (exact_neutral) {
+      // The take's scale from the neutral: the similarity of the actor's neutral onto the rig's (eq. 3.19's fit, on
+      // the marked frames instead of the take's most neutral tenth). With the neutral known the expressions cannot
+      // tell the scale (a linear slider takes up any scale of its motion: s J m = J (s m)), so it is the scale that
+      // makes the offset smallest, and no round refits it.
+      const Eigen::VectorXd shape = space.neutral + identity;
       std::vector<int> all(k);
       for (int i = 0; i < k; ++i) all[i] = i;
-      for (int t = options.neutral_first; t <= options.neutral_last; ++t) {
-        const unsigned char* valid = valid_all.data() + static_cast<size_t>(t) * k;
-        Similarity pose;
-        SimilarityOptions rigid;
-        rigid.allow_scale = false;
-        if (fit_similarity_subset(targets->col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
-          continue;
-        for (int i = 0; i < k; ++i) {
-          if (!valid[i]) continue;
-          sum.segment<3>(3 * i) += pose.rotation * targets->block<3, 1>(3 * i, t) + pose.translation;
-          ++seen[i];
-        }
+      Similarity fit;
+      if (fit_similarity_subset(shape.data(), space.neutral.data(), all.data(), k, nullptr, SimilarityOptions(), &fit) ==
+          SimilarityStatus::kOk) {
+        for (Similarity& tz : *transforms) tz.scale *= fit.scale;
+        build_actor_targets(*in.track, valid_all, (*transforms)[0], targets);
+        identity = neutral_frames_shape(take, options.neutral_first, options.neutral_last) - space.neutral;
       }
-      for (int i = 0; i < k; ++i)
-        if (seen[i] > 0) identity.segment<3>(3 * i) = sum.segment<3>(3 * i) / seen[i] - space.neutral.segment<3>(3 * i);
     }
   }
 
@@ -305,7 +337,9 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
   Eigen::MatrixXd jac(3 * k, n);
   for (int j = 0; j < n; ++j) jac.col(j) = space.segment_slopes.col(space.segment_of(j, space.rest_values[j]));
   std::vector<double> scratch;
-  const int rounds = options.rounds;
+  // The exact neutral is the measurement itself: no round moves it (the residual rounds took what the solve of the
+  // take's expressions left into it: docs/solver.md "Neutral frames" gives the figures).
+  const int rounds = exact_neutral ? 0 : options.rounds;
   Eigen::Vector2d scale_fit;
   const double face = face_size(space.neutral);
   bool decided = false;

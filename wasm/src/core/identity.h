@@ -32,7 +32,8 @@
 
 namespace glissoir {
 
-enum class IdentityMode { kNone = 0, kResidual = 1, kEnvelope = 2, kSmooth = 3, kAuto = 4 };
+// kNeutralFrames is reported, never asked: kAuto with neutral frames marked, their shape taken as it is.
+enum class IdentityMode { kNone = 0, kResidual = 1, kEnvelope = 2, kSmooth = 3, kAuto = 4, kNeutralFrames = 5 };
 
 struct IdentityOptions {
   IdentityMode mode = IdentityMode::kAuto;

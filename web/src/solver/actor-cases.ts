@@ -34,6 +34,10 @@ export interface ActorCaseOptions {
   /** Frames of the actor's neutral face (every weight 0, the first kept frame's head pose) before the take, as the
    * neutral pose at the head of a capture. Default 0. */
   leadingNeutral?: number;
+  /** The leading neutral frames held while the head turns, as a capture's neutral is often taken: the first kept
+   * frame's head pose turned about the face's centre, yaw sweeping from -this to +this degrees over the neutral frames
+   * and pitch by half of it (one period of a sine). Default 0: the head still. */
+  neutralHeadTurn?: number;
   seed?: number;
 }
 
@@ -46,11 +50,28 @@ export interface ActorCase {
   /** RMS and peak of the field as fractions of the face width. */
   identityRms: number;
   identityPeak: number;
+  /** The scale of the rig units in the track (metres per rig unit), averaged over the frames' recorded head poses. */
+  trackScale: number;
 }
 
 function gaussian(random: () => number): number {
   const u = Math.max(1e-12, random());
   return Math.sqrt(-2 * Math.log(u)) * Math.cos(2 * Math.PI * random());
+}
+
+/** The head turn of neutral frame c of `count` (column-major 3 x 3): yaw (about y) from -degrees to +degrees, pitch
+ * (about x) by half of it over one period of a sine. */
+function headTurn(degrees: number, c: number, count: number): number[] {
+  const f = count > 1 ? c / (count - 1) : 0.5;
+  const yaw = ((-1 + 2 * f) * degrees * Math.PI) / 180;
+  const pitch = (0.5 * degrees * Math.sin(2 * Math.PI * f) * Math.PI) / 180;
+  const cy = Math.cos(yaw), sy = Math.sin(yaw), cp = Math.cos(pitch), sp = Math.sin(pitch);
+  // R = Ry(yaw) Rx(pitch), column-major.
+  const ry = [cy, 0, -sy, 0, 1, 0, sy, 0, cy];
+  const rx = [1, 0, 0, 0, cp, sp, 0, -sp, cp];
+  const out = new Array<number>(9).fill(0);
+  for (let col = 0; col < 3; col++) for (let row = 0; row < 3; row++) for (let m = 0; m < 3; m++) out[3 * col + row] += ry[3 * m + row] * rx[3 * col + m];
+  return out;
 }
 
 /** The 68 best-spread of facecap's 97 points: the seven anchors and the first 61 farthest-point samples. */
@@ -133,6 +154,12 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
   const subset = options.subset ?? Array.from({ length: k }, (_, i) => i);
   const kept = options.frames ?? Array.from({ length: p }, (_, t) => t);
   const lead = options.leadingNeutral ?? 0;
+  const turnDegrees = options.neutralHeadTurn ?? 0;
+  const centre = [0, 1, 2].map((a) => {
+    let sum = 0;
+    for (let i = 0; i < k; i++) sum += space.neutral[3 * i + a];
+    return sum / k;
+  });
   // -1: a neutral frame, posed as the first kept frame.
   const frames = [...Array.from({ length: lead }, () => -1), ...kept];
   const random = seededRandom(options.seed ?? 7);
@@ -143,6 +170,7 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
   const kk = subset.length;
   const positions = new Float32Array(3 * kk * frames.length);
   const keptWeights = new Float64Array(n * frames.length);
+  let scaleSum = 0;
   try {
     session.setRigSpace(space);
     frames.forEach((t, c) => {
@@ -154,9 +182,16 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
       const track = Float64Array.from(points.positions.subarray(3 * k * posed, 3 * k * (posed + 1)));
       const pose = api.fitSimilarity(recorded, track, true);
       if (!pose) throw new Error(`facecap take, frame ${t}: no head pose`);
+      scaleSum += pose.scale;
       const r = pose.rotation;
+      const turn = t < 0 && turnDegrees !== 0 ? headTurn(turnDegrees, c, lead) : null;
       subset.forEach((i, c2) => {
-        const x = [0, 1, 2].map((a) => model[3 * i + a] + identity[3 * i + a]);
+        let x = [0, 1, 2].map((a) => model[3 * i + a] + identity[3 * i + a]);
+        // The head turned in the rig's frame about the neutral's centre, before the recorded pose.
+        if (turn) {
+          const u = [0, 1, 2].map((a) => x[a] - centre[a]);
+          x = [0, 1, 2].map((a) => centre[a] + turn[a] * u[0] + turn[3 + a] * u[1] + turn[6 + a] * u[2]);
+        }
         const out = 3 * (c * kk + c2);
         if (random() < missing) {
           positions.fill(NaN, out, out + 3);
@@ -196,6 +231,7 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
     identity: Float64Array.from(field),
     identityRms: Math.sqrt(sum / kk) / width,
     identityPeak: peak / width,
+    trackScale: scaleSum / frames.length,
   };
 }
 

@@ -143,26 +143,54 @@ describe('another actor: the rig neutral deformed by a smooth identity field', (
     expect(rows['actor auto'].falseSliders).toEqual([]);
   });
 
-  it('a neutral pose at the head of the take, marked, gives the identity directly', () => {
-    // Ten frames of the actor's neutral face before the take (as a capture starts), marked as the user would
-    // with "Neutral here"; beside it, the take's own most neutral frame marked (it still carries an expression).
+  it('a neutral held while the head turns, marked: another actor solves as the rig\'s own face (clean / noisy / glitched, the thesis\' mean, auto, the residual rounds and the default, table printed)', () => {
+    // Twenty frames of the actor's neutral face before the take, the head turning (yaw +-15 degrees, pitch +-7.5),
+    // marked as the user would with "Neutral here" (--neutral-frames 0-19). 'residual' is the method before issue 28
+    // item 4 (the neutral frames, then residual rounds and the scale refit on the take); the default takes the
+    // neutral frames' shape as it is, the take's scale from it (core/identity.h, docs/solver.md "Neutral frames").
     const n = facecap.space.sliderNames.length;
-    const c = makeActorCase(api, facecap, { identitySeed: 3, leadingNeutral: 10 });
-    const solve = (neutralFrames: [number, number]) =>
-      weightMae(solveTake(api, facecap.space, c.points, { neutral: 'actor', settings: { neutralFrames } }).curves, c.weights, n, c.points.frameCount);
-    const marked = solve([0, 9]);
-    const mostNeutral = 10 + framesByNeutrality(facecap.weights, n)[0];
-    const inTake = solve([mostNeutral, mostNeutral]);
-    const auto = score(c, 'actor');
-    console.log(
-      `identity 3 with a 10-frame neutral head: weight MAE marked 0-9 ${marked.toFixed(4)}, the take's most neutral frame ` +
-        `(${mostNeutral}) marked ${inTake.toFixed(4)}, auto ${auto.mae.toFixed(4)} [${auto.mode}]`,
-    );
-    // What is left is mostly the sliders no point sees (eyeWide, the gaze), held at rest where the take has them.
-    expect(marked).toBeLessThan(0.03);
-    expect(marked).toBeLessThanOrEqual(auto.mae);
-    expect(marked).toBeLessThan(inTake);
-  });
+    const lead = 20;
+    const neutralFrames: [number, number] = [0, lead - 1];
+    const variants = { clean: {}, noisy: { noise: 0.0035, missing: 0.05 }, glitched: { noise: 0.0035, missing: 0.05, glitch: 0.01 } };
+    const methods = {
+      'thesis mean': { neutral: 'mean' as NeutralMethod, settings: {} },
+      'actor auto, not marked': { neutral: 'actor' as NeutralMethod, settings: {} },
+      'marked, residual rounds': { neutral: 'actor' as NeutralMethod, settings: { neutralFrames, identity: 'residual' as IdentityMode } },
+      'marked (default)': { neutral: 'actor' as NeutralMethod, settings: { neutralFrames } },
+    };
+    const table: Record<string, Record<string, Record<string, number>>> = {};
+    const lines: string[] = [];
+    for (const [caseName, identitySeed] of [['facecap self', null], ['identity 1', 1], ['identity 2', 2], ['identity 3', 3]] as const) {
+      table[caseName] = {};
+      for (const [variant, extra] of Object.entries(variants)) {
+        const c = makeActorCase(api, facecap, { identitySeed, leadingNeutral: lead, neutralHeadTurn: 15, ...extra });
+        const p = c.points.frameCount;
+        const truth = new Float64Array(n * p);
+        for (let t = 0; t < p; t++) for (let j = 0; j < n; j++) truth[j * p + t] = c.weights[t * n + j];
+        table[caseName][variant] = {};
+        const cells: string[] = [];
+        for (const [method, m] of Object.entries(methods)) {
+          if (caseName === 'facecap self' && method !== 'marked (default)') continue;
+          const r = solveTake(api, facecap.space, c.points, { neutral: m.neutral, settings: m.settings });
+          const mae = weightMae(r.curves, c.weights, n, p);
+          table[caseName][variant][method] = mae;
+          cells.push(`${method} ${mae.toFixed(4)} (jitter ${curveJitter(r.curves, n, p).toFixed(4)})`);
+        }
+        lines.push(`  ${caseName}, ${variant} (truth's jitter ${curveJitter(truth, n, p).toFixed(4)}): ${cells.join(', ')}`);
+      }
+    }
+    console.log(`a marked neutral held while the head turns, weight MAE (curve jitter):\n${lines.join('\n')}`);
+    for (const caseName of ['identity 1', 'identity 2', 'identity 3']) {
+      const d = table[caseName];
+      // The issue's target on a clean take; the rig's own face with its neutral marked is the measure otherwise.
+      expect(d.clean['marked (default)'], caseName).toBeLessThanOrEqual(0.015);
+      for (const variant of Object.keys(variants)) {
+        expect(d[variant]['marked (default)'], `${caseName} ${variant}`).toBeLessThan(d[variant]['marked, residual rounds']);
+        expect(d[variant]['marked (default)'], `${caseName} ${variant}`).toBeLessThan(d[variant]['actor auto, not marked']);
+        expect(d[variant]['marked (default)'], `${caseName} ${variant}`).toBeLessThanOrEqual(table['facecap self'][variant]['marked (default)'] + 0.008);
+      }
+    }
+  }, 900_000);
 });
 
 // Counterparts of the Rocketbox bone sliders among facecap's ARKit shapes (the recorded take's weights).

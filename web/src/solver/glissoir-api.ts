@@ -11,6 +11,10 @@ export const NEUTRAL_METHODS = ['mean', 'mean-zones', 'rbf', 'rbf-zones', 'actor
 /** How the actor's identity offset is estimated with the 'actor' neutral (core/identity.h), in the C ABI's order. */
 export const IDENTITY_MODES = ['none', 'residual', 'envelope', 'smooth', 'auto'] as const;
 export type IdentityMode = (typeof IDENTITY_MODES)[number];
+/** The modes an identity estimate reports it ran, in the C ABI's order: 'auto' resolved, and 'neutral-frames' for
+ * 'auto' with neutral frames marked (their shape taken as it is; an asked mode refines it by residual rounds). */
+export const REPORTED_IDENTITY_MODES = [...IDENTITY_MODES, 'neutral-frames'] as const;
+export type ReportedIdentityMode = (typeof REPORTED_IDENTITY_MODES)[number];
 /** The default neutral, the same in the app, the worker and the CLI (docs/solver.md says why). */
 export const DEFAULT_NEUTRAL: NeutralMethod = 'actor';
 export type NeutralMethod = (typeof NEUTRAL_METHODS)[number];
@@ -138,7 +142,7 @@ export const SOLVE_DEFAULTS: SolveSettings = {
 
 /** What the identity estimation did (gl_session_estimate_identity). */
 export interface IdentityReport {
-  mode: IdentityMode;
+  mode: ReportedIdentityMode;
   sampleFrames: number;
   rounds: number;
   /** RMS of the identity offset over the points, rig units. */
@@ -167,7 +171,7 @@ export interface IdentityReport {
  * (the solve panel's note, the curves file's solve record, `glissoir solve`'s report): the mode that ran, the
  * offset's RMS and what the model still misses of the actor (rig units), and the visibility threshold applied.
  */
-export function identitySummary(r: IdentityReport): { mode: IdentityMode; offsetRms: number; mismatch: number; minVisibility: number } {
+export function identitySummary(r: IdentityReport): { mode: ReportedIdentityMode; offsetRms: number; mismatch: number; minVisibility: number } {
   const round = (v: number) => Number(v.toPrecision(9));
   return { mode: r.mode, offsetRms: round(r.offsetRms), mismatch: round(r.mismatch), minVisibility: round(r.minVisibility) };
 }
@@ -478,7 +482,7 @@ export class SolverSession {
     const out = this.readDoubles(12, (ptr) =>
       this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? -1, tuning.sampleFrames ?? -1, tuning.quantile ?? -1, tuning.smoothWidth ?? -1, first, last, ptr),
     );
-    return { mode: IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7], smoothness: out[8], jitter: out[9], mismatch: out[10], minVisibility: out[11] };
+    return { mode: REPORTED_IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7], smoothness: out[8], jitter: out[9], mismatch: out[10], minVisibility: out[11] };
   }
 
   /** The smoothness the fast solve uses now: the setting, or with 'auto' the one the identity estimate chose. */
