@@ -313,7 +313,7 @@ test('the actor neutral: the default solve names the actor\'s face and the unsee
   await expect(page.getByTestId('solve-unseen')).toHaveAttribute('data-count', String(summary.unseenSliders.length));
   // The slider panel tags the same sliders, and only those.
   await expect(page.getByTestId('slider-unseen')).toHaveCount(summary.unseenSliders.length);
-  // Neutral here at frame 30, then at 36: the range between, kept by the solve (residual rounds from its shape).
+  // Neutral here at frame 30, then at 36: the range between, kept by the solve (its shape taken as it is).
   await timeline(page, (t) => t.seek(30));
   await expect.poll(() => timeline(page, (t) => t.frame())).toBe(30);
   await page.getByTestId('solve-neutral-here').click();
@@ -323,7 +323,7 @@ test('the actor neutral: the default solve names the actor\'s face and the unsee
   await expect(page.getByTestId('solve-neutral-frames')).toHaveAttribute('data-first', '30');
   await expect(page.getByTestId('solve-neutral-frames')).toHaveAttribute('data-last', '36');
   await page.getByTestId('solve-start').click();
-  await expect(page.getByTestId('solve-identity')).toHaveAttribute('data-mode', 'residual', { timeout: 120_000 });
+  await expect(page.getByTestId('solve-identity')).toHaveAttribute('data-mode', 'neutral-frames', { timeout: 120_000 });
   await expect.poll(() => timeline(page, (t) => t.solve().state)).toBe('done');
   await page.getByTestId('solve-neutral-clear').click();
   await expect(page.getByTestId('solve-neutral-frames')).toHaveCount(0);

@@ -87,8 +87,9 @@ int gl_session_refine_neutral(gl_session* s, double* shift);
 // rig's own neutral), 1 residual, 2 envelope, 3 smooth, 4 auto; rounds >= 0; max_sample_frames >= 1 (frames solved
 // per round); quantile in [0, 0.5) (a slider's robust minimum); smooth_width > 0 (x the face's RMS radius); a
 // negative value for any of these four keeps its default (core/identity.h: 8, 250, 0.02, 0.35);
-// neutral_first..neutral_last: frames the user marked neutral, or -1 -1. out (12 doubles or null): the mode that
-// ran, sample frames, rounds, RMS offset (rig units), sample energy on the rig's neutral and with the offset, the
+// neutral_first..neutral_last: frames the user marked neutral, or -1 -1 (with mode 4 their shape is taken as it is,
+// reported as mode 5 neutral-frames; another mode refines it by residual rounds). out (12 doubles or null): the mode
+// that ran, sample frames, rounds, RMS offset (rig units), sample energy on the rig's neutral and with the offset, the
 // RMS residual per coordinate (rig units), the share of the observability prior applied, the automatic smoothness,
 // the tracking noise it follows (the residual's frame-to-frame change per coordinate, rig units), what the model
 // misses of the actor (the residual less that noise, rig units), the visibility threshold the solve applies.

@@ -116,7 +116,9 @@ describe('glissoir solve', () => {
     const mae = maeAgainstRecorded(doc);
     console.log(`glissoir solve facecap, default (actor): weight MAE ${mae.toFixed(4)}`);
     expect(mae).toBeLessThan(0.01);
-    // A marked neutral range is used (residual rounds refine it) and recorded.
+    // A marked neutral range is taken as it is by default, refined by residual rounds when a mode is asked, and recorded.
+    const exact = await run([...base, '--out', out, '--neutral-frames', '0-5']);
+    expect(JSON.parse(exact.out).identity).toMatchObject({ mode: 'neutral-frames', asked: 'auto', neutralFrames: [0, 5] });
     const marked = await run([...base, '--out', out, '--neutral-frames', '0-5', '--identity', 'envelope']);
     expect(JSON.parse(marked.out).identity).toMatchObject({ mode: 'residual', asked: 'envelope', neutralFrames: [0, 5] });
   });
