@@ -2,7 +2,7 @@
 // every frame of the video once (the file's sample tables), 468 metric points per frame, frames without a face
 // missing and reported, the take opened in sync with the video, bound by the shipped map and solved.
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
-import { expect, test, type Page, callHook, watchConsole } from './support';
+import { expect, test, type Page, callHook, openFold, watchConsole } from './support';
 import { trackVideoFile } from '../web/src/cli/track-video';
 import { describeTargets, meanOver, pexelsTargets, singleFaceTargets, type TargetRig } from '../web/src/tracking/clip-targets';
 
@@ -228,6 +228,9 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
   await expect.poll(pending, { timeout: 60_000 }).toBe(false);
   const names = await callHook(page, null, (g: { sliderNames(): string[] }) => g.sliderNames());
   for (const name of BLINKS) {
+    // The slider panel's zones are folded by default: the blink's zone opened first, as a user would.
+    const zone = page.getByTestId('slider-zone').filter({ has: page.locator(`[data-slider="${name}"]`) });
+    if (!(await zone.evaluate((d) => (d as HTMLDetailsElement).open))) await zone.locator(':scope > summary').click();
     await page.locator(`[data-testid="slider-row"][data-slider="${name}"] input[type="range"]`).fill('1');
     await expect.poll(async () => (await callHook(page, null, (g: { sliderValues(): number[] }) => g.sliderValues()))[names.indexOf(name)]).toBeGreaterThan(0.999);
   }
@@ -254,6 +257,7 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
   expect(points('shut, head down', 'eyeBlink_L')).toBeGreaterThanOrEqual(0.8);
 
   const last = JSON.stringify(await timeline((t) => t.lastTeach()));
+  await openFold(page, 'correction-settings');
   await page.getByTestId('correction-teach').selectOption('reach');
   await expect.poll(async () => !(await pending()) && JSON.stringify(await timeline((t) => t.lastTeach())) !== last, { timeout: 300_000, intervals: [500] }).toBe(true);
   const reach = await figures('reach');
