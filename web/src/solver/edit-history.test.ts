@@ -16,6 +16,7 @@ import type { CurvesPayload, SolverRequests, SolverRequestType } from './protoco
 import { MirroredHelper, type HelperTransport } from './resolve-helper';
 import { SolverService, type RequestContext } from './solver-service';
 import { loadGlissoirNode } from './wasm-node';
+import { seededRandom } from '../rig/seeded-random';
 
 let api: GlissoirApi;
 let facecap: FacecapCase;
@@ -70,23 +71,13 @@ async function openWorker(): Promise<Worker> {
   return worker;
 }
 
-function seeded(seed: number): () => number {
-  let s = seed >>> 0;
-  return () => {
-    s = (s + 0x6d2b79f5) >>> 0;
-    let t = s;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 const worst = (a: Float64Array, b: Float64Array) => a.reduce((m, v, i) => Math.max(m, Math.abs(v - b[i])), 0);
 
 describe('the curves after a history of edits', () => {
   it('are those of a fresh worker given the same keys, bit for bit (seeded edits, cancelled re-solves, a crash)', async () => {
     const n = facecap.space.sliderNames.length, p = take.points.frameCount;
-    const random = seeded(31);
+    const random = seededRandom(31);
     // The keys as the app's store holds them, and the curves it shows (each edit keys the curves on screen).
     const keys = new Map<number, Float64Array>();
     let worker = await openWorker();
