@@ -304,12 +304,33 @@ int gl_session_set_temporal(gl_session* s, int model) {
 }
 
 int gl_session_stream_begin(gl_session* s, int rolling_identity) {
-  if (rolling_identity != 0 && rolling_identity != 1)
+  if (rolling_identity < 0 || rolling_identity > 2)
     return refuse(s, StatusCode::kInvalidArgument,
-                  "stream: rolling identity must be 0 or 1 (got " + std::to_string(rolling_identity) + ")");
+                  "stream: rolling identity must be 0, 1 or 2 (got " + std::to_string(rolling_identity) + ")");
   glissoir::StreamOptions o;
-  o.rolling_identity = rolling_identity == 1;
+  o.rolling_identity = rolling_identity != 0;
+  o.identity_off_path = rolling_identity == 2;
   return report(s, s->session.stream_begin(o));
+}
+
+int gl_session_stream_identity_request_frames(const gl_session* s) { return s->session.stream_identity_request_frames(); }
+
+int gl_session_stream_identity_request(gl_session* s, double* out) {
+  if (!out) return refuse(s, StatusCode::kInvalidArgument, "stream: out is null");
+  return report(s, s->session.stream_identity_request(out));
+}
+
+int gl_session_stream_identity_estimate_size(const gl_session* s) { return s->session.stream_identity_estimate_size(); }
+
+int gl_session_stream_estimate_identity(gl_session* s, const double* sample, int frames, double* out) {
+  if (!sample) return refuse(s, StatusCode::kInvalidArgument, "stream: the identity sample is null");
+  if (!out) return refuse(s, StatusCode::kInvalidArgument, "stream: out is null");
+  return report(s, s->session.stream_estimate_identity(sample, frames, out));
+}
+
+int gl_session_stream_apply_identity(gl_session* s, const double* estimate) {
+  if (!estimate) return refuse(s, StatusCode::kInvalidArgument, "stream: the identity estimate is null");
+  return report(s, s->session.stream_apply_identity(estimate));
 }
 
 int gl_session_stream_frame(gl_session* s, const float* positions, double* out) {
@@ -330,6 +351,7 @@ int gl_session_stream_frame(gl_session* s, const float* positions, double* out) 
   extra[4] = info.iterations;
   extra[5] = info.model_fits;
   extra[6] = info.identity_updates;
+  extra[7] = info.identity_requested ? 1.0 : 0.0;
   return 0;
 }
 

@@ -129,13 +129,24 @@ int gl_session_rejected_points(const gl_session* s, int* out);
 int gl_session_slider_visibility(gl_session* s, double* out);
 // Live (core/session.h stream_begin, core/temporal.h T10-T11): after the neutral, the identity and the solve options
 // on the frames set as the performance (the actor's neutral capture), starts a streaming solve. rolling_identity: 1
-// re-estimates the actor's identity on the stream's own frames as they come (core/session.h stream_begin), 0 keeps
-// the capture's; a captured neutral (marked neutral frames) is kept either way.
+// re-estimates the actor's identity on the stream's own frames as they come (core/session.h stream_begin), inside the
+// frame that triggers it; 2 the same off the frame path (StreamOptions::identity_off_path: the frame requests it, the
+// caller estimates it, e.g. on another session in another thread, and applies it); 0 keeps the capture's; a captured
+// neutral (marked neutral frames) is kept either way.
 int gl_session_stream_begin(gl_session* s, int rolling_identity);
+// The rolling identity off the frame path: the requested sample's frames (0: none pending), then its 3k x frames
+// positions (frame-major, NaN = missing); an estimate's size (3k offset, then each neutral transform's scale); the
+// estimate on a sample, on any session begun on the same capture with the same settings (the stream unchanged);
+// and the estimate handed back to the streaming session, blended in from its next frame.
+int gl_session_stream_identity_request_frames(const gl_session* s);
+int gl_session_stream_identity_request(gl_session* s, double* out);
+int gl_session_stream_identity_estimate_size(const gl_session* s);
+int gl_session_stream_estimate_identity(gl_session* s, const double* sample, int frames, double* out);
+int gl_session_stream_apply_identity(gl_session* s, const double* estimate);
 // One new frame: positions 3k floats (NaN = missing) in the performance's space. out: n sliders, then the head
 // rotation (x, y, z, w), then 7 values: held (1/0), filtered by the directional model (1/0), the realigned energy,
-// the rejected points, the bounded solves, the model's fits so far, the rolling identity's re-estimates so far
-// (n + 11 doubles).
+// the rejected points, the bounded solves, the model's fits so far, the rolling identity's re-estimates so far, 1
+// when this frame requested a re-estimate off the frame path (n + 12 doubles).
 int gl_session_stream_frame(gl_session* s, const float* positions, double* out);
 int gl_session_reference_begin(gl_session* s, int first, int count);
 int gl_session_reference_iterate(gl_session* s, int n, int* done);

@@ -772,6 +772,7 @@ Status Session::stream_begin(const StreamOptions& options) {
   stream_rolling_ = options.rolling_identity && neutral_method_ == NeutralMethod::kActor &&
                     identity_report_.sample_frames > 0 && !marked && identity_options_.mode != IdentityMode::kNone;
   stream_identity_updates_ = stream_blend_ = 0;
+  stream_request_pending_ = false;
   stream_positions_.setZero(3 * k);
   if (stream_rolling_) {
     stream_transforms_ = neutral_.transforms;
@@ -789,11 +790,20 @@ Status Session::stream_begin(const StreamOptions& options) {
 }
 
 void Session::stream_reestimate_identity() {
-  // The offline estimate (identity.h) on the sample as a take of its own, from the capture's neutral transforms.
-  Eigen::MatrixXd track, targets, axes;
+  Eigen::MatrixXd track;
   std::vector<unsigned char> valid;
   std::vector<int> count;
   stream_sample_.take(&track, &valid, &count);
+  Eigen::VectorXd offset;
+  std::vector<double> scales;
+  if (!stream_identity_on(track, valid, count, &offset, &scales)) return;  // the offset in use stays
+  stream_start_blend(std::move(offset), scales);
+}
+
+bool Session::stream_identity_on(const Eigen::MatrixXd& track, const std::vector<unsigned char>& valid,
+                                 const std::vector<int>& count, Eigen::VectorXd* offset, std::vector<double>* scales) {
+  // The offline estimate (identity.h) on the sample as a take of its own, from the capture's neutral transforms.
+  Eigen::MatrixXd targets, axes;
   std::vector<Similarity> transforms = stream_transforms_;
   build_actor_targets(track, valid, transforms[0], &targets);
   if (camera_) viewing_directions(track, valid, transforms[0].rotation, &axes);
@@ -802,17 +812,73 @@ void Session::stream_reestimate_identity() {
   IdentityOptions o = identity_options_;
   o.neutral_first = o.neutral_last = -1;
   IdentityEstimate est;
-  if (!glissoir::estimate_identity(in, o, &transforms, &targets, &est).ok()) return;  // the offset in use stays
+  if (!glissoir::estimate_identity(in, o, &transforms, &targets, &est).ok()) return false;
+  *offset = std::move(est.offset);
+  scales->clear();
+  for (const Similarity& t : transforms) scales->push_back(t.scale);
+  return true;
+}
+
+void Session::stream_start_blend(Eigen::VectorXd offset, const std::vector<double>& scales) {
   ++stream_identity_updates_;
   stream_identity_from_ = identity_;
-  stream_identity_to_ = std::move(est.offset);
+  stream_identity_to_ = std::move(offset);
   stream_scale_from_.clear();
   stream_scale_to_.clear();
-  for (size_t z = 0; z < transforms.size(); ++z) {
+  for (size_t z = 0; z < neutral_.transforms.size() && z < scales.size(); ++z) {
     stream_scale_from_.push_back(neutral_.transforms[z].scale);
-    stream_scale_to_.push_back(transforms[z].scale);
+    stream_scale_to_.push_back(scales[z]);
   }
   stream_blend_ = kStreamIdentityBlend;
+}
+
+Status Session::stream_identity_request(double* out) const {
+  if (!stream_request_pending_) return Status::Error(StatusCode::kNotReady, "stream: no identity re-estimate requested");
+  const int k = space_.point_count, frames = static_cast<int>(stream_request_count_.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int t = 0; t < frames; ++t)
+    for (int i = 0; i < k; ++i)
+      for (int c = 0; c < 3; ++c)
+        out[(static_cast<size_t>(t) * k + i) * 3 + c] =
+            stream_request_valid_[static_cast<size_t>(t) * k + i] ? stream_request_track_(3 * i + c, t) : nan;
+  return Status::Ok();
+}
+
+Status Session::stream_estimate_identity(const double* sample, int frames, double* out) {
+  if (!streaming_ || !stream_rolling_)
+    return Status::Error(StatusCode::kNotReady, "stream: no rolling identity (stream_begin with it first)");
+  if (frames < 1) return Status::Error(StatusCode::kInvalidArgument, "stream: the identity sample has no frame");
+  const int k = space_.point_count;
+  Eigen::MatrixXd track = Eigen::MatrixXd::Zero(3 * k, frames);
+  std::vector<unsigned char> valid(static_cast<size_t>(k) * frames, 0);
+  std::vector<int> count(frames, 0);
+  for (int t = 0; t < frames; ++t)
+    for (int i = 0; i < k; ++i) {
+      const double* x = sample + (static_cast<size_t>(t) * k + i) * 3;
+      if (!(std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]))) continue;
+      track.block<3, 1>(3 * i, t) = Eigen::Vector3d(x[0], x[1], x[2]);
+      valid[static_cast<size_t>(t) * k + i] = 1;
+      ++count[t];
+    }
+  Eigen::VectorXd offset;
+  std::vector<double> scales;
+  if (!stream_identity_on(track, valid, count, &offset, &scales))
+    return Status::Error(StatusCode::kNumerical, "stream: the identity estimate on the sample failed");
+  std::copy(offset.data(), offset.data() + 3 * k, out);
+  for (size_t z = 0; z < neutral_.transforms.size(); ++z) out[3 * k + z] = z < scales.size() ? scales[z] : neutral_.transforms[z].scale;
+  return Status::Ok();
+}
+
+Status Session::stream_apply_identity(const double* estimate) {
+  if (!streaming_ || !stream_rolling_)
+    return Status::Error(StatusCode::kNotReady, "stream: no rolling identity (stream_begin with it first)");
+  const int k = space_.point_count, z = static_cast<int>(neutral_.transforms.size());
+  for (int i = 0; i < 3 * k + z; ++i)
+    if (!std::isfinite(estimate[i]) || (i >= 3 * k && !(estimate[i] > 0.0)))
+      return Status::Error(StatusCode::kInvalidArgument, "stream: the identity estimate's value " + std::to_string(i) + " is not a finite offset or a positive scale");
+  stream_start_blend(Eigen::Map<const Eigen::VectorXd>(estimate, 3 * k), std::vector<double>(estimate + 3 * k, estimate + 3 * k + z));
+  stream_request_pending_ = false;
+  return Status::Ok();
 }
 
 void Session::stream_blend_step() {
@@ -881,8 +947,15 @@ Status Session::stream_frame(const float* positions, double* sliders, double* he
     // from the next frame on.
     for (int i = 0; i < 3 * k; ++i) stream_positions_[i] = stream_valid_[i / 3] ? positions[i] : 0.0;
     stream_sample_.offer(stream_positions_.data(), stream_valid_.data());
-    if (stream_sample_.seen() >= stream_identity_next_) {
-      stream_reestimate_identity();
+    if (stream_sample_.seen() >= stream_identity_next_ && !stream_request_pending_) {
+      if (stream_options_.identity_off_path) {
+        // Requested only: the sample as it is now, estimated off the frame path and handed back.
+        stream_sample_.take(&stream_request_track_, &stream_request_valid_, &stream_request_count_);
+        stream_request_pending_ = true;
+        out.identity_requested = true;
+      } else {
+        stream_reestimate_identity();
+      }
       stream_identity_next_ = stream_sample_.seen() + std::min(stream_sample_.seen(), kStreamIdentityMaxGap);
     }
   }

@@ -50,6 +50,12 @@ constexpr int kStreamIdentityBlend = 8;
 // Session::stream_begin's options (the rolling identity is described there).
 struct StreamOptions {
   bool rolling_identity = true;  // false: the capture's identity throughout (the first-frames identity)
+  // true: a re-estimate is not run inside the frame that triggers it; that frame only requests it (its sample kept,
+  // StreamFrame::identity_requested), the caller estimates it off the frame path — on another session begun on the
+  // same capture (stream_estimate_identity), in another thread — and hands the estimate back
+  // (stream_apply_identity), which is blended in from the next frame on. false: estimated inside the frame (the
+  // method before, which stalls that frame for the estimate's duration).
+  bool identity_off_path = false;
 };
 
 struct SolveOptions {
@@ -152,6 +158,8 @@ class Session {
   // is blended in linearly over kStreamIdentityBlend frames from the one in use, so the rig does not jump. The
   // capture's noise figures (jitter, smoothness, robust scale) stay: they need consecutive frames, which a sample
   // spread over the stream is not. A neutral the user captured (marked neutral frames) is the identity throughout.
+  // With StreamOptions::identity_off_path the frame that triggers a re-estimate only requests it; while one is
+  // requested and not applied, no other is (the next one is requested on the first frame due after it is applied).
   Status stream_begin(const StreamOptions& options = StreamOptions());
   struct StreamFrame {
     bool held = false;      // no valid point: the sliders held from the frame before
@@ -160,12 +168,26 @@ class Session {
     int rejected_points = 0;
     int iterations = 0;
     int model_fits = 0;     // the directional model's fits so far (T11)
-    int identity_updates = 0;  // the rolling identity's re-estimates so far
+    int identity_updates = 0;  // the rolling identity's re-estimates so far (applied ones, off the frame path)
+    bool identity_requested = false;  // off the frame path: this frame requested a re-estimate (its sample is kept)
   };
   // positions: 3K floats, this frame's points in the performance's space (NaN = missing); sliders: N out; head: 4
   // out, the head rotation as head_rotations() gives it (x, y, z, w).
   Status stream_frame(const float* positions, double* sliders, double* head, StreamFrame* info);
   int stream_frame_count() const { return stream_frames_; }
+  // The rolling identity off the frame path (StreamOptions::identity_off_path). The requested sample: its frames (0
+  // when none is pending) and 3K x frames positions, frame-major, NaN for a missing point.
+  int stream_identity_request_frames() const { return stream_request_pending_ ? static_cast<int>(stream_request_count_.size()) : 0; }
+  Status stream_identity_request(double* out) const;
+  // An estimate's size: the offset (3K), then each neutral transform's scale.
+  int stream_identity_estimate_size() const { return 3 * space_.point_count + static_cast<int>(neutral_.transforms.size()); }
+  // The estimate on a sample (as stream_identity_request gives it), from this stream's capture: the same on every
+  // session begun on the same capture with the same settings, so another session (the helper worker's) runs it.
+  // Does not change the stream. out: stream_identity_estimate_size() doubles.
+  Status stream_estimate_identity(const double* sample, int frames, double* out);
+  // Hands an estimate back: blended in from the next frame on, as an estimate made inside a frame is; the request
+  // is done.
+  Status stream_apply_identity(const double* estimate);
   // The filter's metric in use (N by N; empty before the first fit), for the tests.
   const Eigen::MatrixXd& stream_filter_metric() const { return stream_metric_; }
   // Per slider, how well the map sees it (observability.h), with the current zones' weights.
@@ -341,6 +363,14 @@ class Session {
   int stream_blend_ = 0;                 // blend steps still to apply
   Eigen::VectorXd stream_positions_;     // 3K: this frame's points as doubles (the sample's copy)
   void stream_reestimate_identity();
+  // The estimate on a sample (stream_reestimate_identity, stream_estimate_identity): the offset and the scales.
+  bool stream_identity_on(const Eigen::MatrixXd& track, const std::vector<unsigned char>& valid,
+                          const std::vector<int>& count, Eigen::VectorXd* offset, std::vector<double>* scales);
+  void stream_start_blend(Eigen::VectorXd offset, const std::vector<double>& scales);
+  bool stream_request_pending_ = false;  // off the frame path: a re-estimate requested, not yet applied
+  Eigen::MatrixXd stream_request_track_;  // its sample, as StreamSample::take gives it
+  std::vector<unsigned char> stream_request_valid_;
+  std::vector<int> stream_request_count_;
   // What the identity estimate reads (identity.h), on this session's space, zones and settings; all borrowed.
   IdentityInputs identity_inputs(const Eigen::MatrixXd& track, const std::vector<unsigned char>& valid,
                                  const std::vector<int>& valid_count, const Eigen::MatrixXd& depth_axes,

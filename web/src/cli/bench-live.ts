@@ -2,10 +2,12 @@
 // frame, 468 tracked points (bench-tracked.ts's real Face Mesh take, tiled to TRACKED_FRAMES frames) onto facecap and
 // onto Rocketbox through their shipped maps, as live mode runs it (solver/live-solve.ts: the first 30 frames as the
 // capture, then one frame at a time, causally, with the directional model's filter refitted every 30 frames and the
-// rolling identity re-estimated on the stream's frames). Per frame: the median, the 95th percentile and the worst (a
-// refit's or a re-estimate's frame), in WASM under Node; the target is 2 ms. Beside it, in the same run, the stream
-// with the capture's identity throughout: the difference of the means is the rolling identity's cost a frame.
-import { beginLiveSolve, liveFrame, type LiveIdentity } from '../solver/live-solve';
+// rolling identity re-estimated on the stream's frames off the frame path, in a worker thread, as live mode's helper
+// worker runs it). Per frame: the median, the 95th percentile and the worst (a refit's frame), in WASM under Node;
+// the target is 2 ms. Beside it, in the same run, the re-estimates inside the frame (the method before: those frames
+// wait for them) and the stream with the capture's identity throughout.
+import { beginLiveSolve, LiveStream, type LiveReestimateRecord } from '../solver/live-solve';
+import { betweenFrames, NodeLiveEstimator } from '../solver/live-estimator-node';
 import type { GlissoirApi } from '../solver/glissoir-api';
 import { RIGS, TRACKED_FRAMES, trackedCase } from './bench-tracked';
 
@@ -20,16 +22,20 @@ export async function benchLive(api: GlissoirApi, options: { frames?: number; ru
   for (const { rig, file, map } of RIGS) {
     const c = await trackedCase(file, map, CAPTURE + frames);
     const k = c.space.pointCount;
-    type Run = { times: number[]; beginMs: number; filteredFrom: number; updates: number; updateMs: number[] };
-    const best: Partial<Record<LiveIdentity, Run>> = {};
+    type Run = { times: number[]; beginMs: number; filteredFrom: number; updates: number; updateMs: number[]; reestimates: LiveReestimateRecord[]; threadMs: number[] };
+    type Mode = 'offPath' | 'inline' | 'capture';
+    const best: Partial<Record<Mode, Run>> = {};
+    const capture = { pointCount: k, positions: c.points.positions.slice(0, CAPTURE * 3 * k), frameCount: CAPTURE, pointZone: c.points.pointZone, zoneNames: c.points.zoneNames };
     for (let run = 0; run < runs; run++)
-      for (const identity of ['rolling', 'capture'] as const) {
+      for (const mode of ['offPath', 'inline', 'capture'] as const) {
         const session = api.createSession();
+        const estimator = mode === 'offPath' ? new NodeLiveEstimator(c.space, capture, false) : null;
         try {
           const t0 = performance.now();
           session.setRigSpace(c.space);
-          beginLiveSolve(session, c.space, { pointCount: k, positions: c.points.positions.slice(0, CAPTURE * 3 * k), frameCount: CAPTURE, pointZone: c.points.pointZone, zoneNames: c.points.zoneNames }, false, identity);
+          beginLiveSolve(session, c.space, capture, false, mode === 'capture' ? 'capture' : 'rolling', mode === 'inline' ? 'inline' : 'offPath');
           const beginMs = performance.now() - t0;
+          const stream = new LiveStream(session, estimator);
           const times: number[] = [];
           const updateMs: number[] = [];
           let filteredFrom = -1, updates = 0;
@@ -37,25 +43,28 @@ export async function benchLive(api: GlissoirApi, options: { frames?: number; ru
             const at = (CAPTURE + t) * 3 * k;
             const frame = c.points.positions.subarray(at, at + 3 * k);
             const s = performance.now();
-            const r = liveFrame(session, frame);
+            const r = stream.frame(frame);
             times.push(performance.now() - s);
             if (r.filtered && filteredFrom < 0) filteredFrom = t;
             if (r.identityUpdates > updates) updateMs.push(times[times.length - 1]);
             updates = r.identityUpdates;
+            if (estimator) await betweenFrames();
           }
           const median = (x: number[]) => [...x].sort((a, b) => a - b)[x.length >> 1];
-          const was = best[identity];
-          if (!was || median(times) < median(was.times)) best[identity] = { times, beginMs, filteredFrom, updates, updateMs };
+          const was = best[mode];
+          if (!was || median(times) < median(was.times)) best[mode] = { times, beginMs, filteredFrom, updates, updateMs, reestimates: stream.reestimates, threadMs: estimator?.threadMilliseconds ?? [] };
+          await stream.settled();
         } finally {
           session.dispose();
+          await estimator?.dispose();
         }
       }
     const figures = (r: Run) => {
       const sorted = [...r.times].sort((a, b) => a - b);
       return { median: round(quantile(sorted, 0.5)), p95: round(quantile(sorted, 0.95)), max: round(sorted[sorted.length - 1]), mean: round(sorted.reduce((s, v) => s + v, 0) / sorted.length) };
     };
-    const rolling = best.rolling!, fixed = best.capture!;
-    const withRolling = figures(rolling), withCapture = figures(fixed);
+    const rolling = best.offPath!, inline = best.inline!, fixed = best.capture!;
+    const withRolling = figures(rolling), withInline = figures(inline), withCapture = figures(fixed);
     out[rig] = {
       sliders: c.space.sliderNames.length,
       points: k,
@@ -63,9 +72,13 @@ export async function benchLive(api: GlissoirApi, options: { frames?: number; ru
       captureMs: round(rolling.beginMs),
       filteredFromFrame: rolling.filteredFrom,
       rollingIdentity: {
-        reestimates: rolling.updates,
-        reestimateMs: rolling.updateMs.map((v) => round(v, 3)),
+        // Off the frame path: each re-estimate's request frame, the frame it was applied before (null: still in
+        // flight when the stream ended), the frames answered meanwhile, and its time in the thread.
+        offPath: rolling.reestimates.map((r, i) => ({ requestedAt: r.requestedAt, appliedAt: r.appliedAt, framesAnsweredMeanwhile: (r.appliedAt ?? frames) - r.requestedAt - 1, threadMs: rolling.threadMs[i] === undefined ? null : round(rolling.threadMs[i], 3) })),
         costPerFrameMs: round(withRolling.mean - withCapture.mean, 3),
+        inlineMsPerFrame: withInline,
+        inlineReestimates: inline.updates,
+        inlineReestimateFrameMs: inline.updateMs.map((v) => round(v, 3)),
         captureIdentityMsPerFrame: withCapture,
       },
     };
@@ -74,7 +87,7 @@ export async function benchLive(api: GlissoirApi, options: { frames?: number; ru
     case: {
       frames,
       capture: CAPTURE,
-      source: 'bench-tracked.ts\'s 468-point Face Mesh take, tiled; live mode\'s solve (solver/live-solve.ts), WASM under Node, best median of 3 sessions; rollingIdentity: its re-estimates, each one\'s frame, and the mean cost a frame against the capture\'s identity throughout (captureIdentityMsPerFrame, the same run)',
+      source: 'bench-tracked.ts\'s 468-point Face Mesh take, tiled; live mode\'s solve (solver/live-solve.ts), WASM under Node, best median of 3 sessions; msPerFrame: the rolling identity re-estimated off the frame path in a worker thread (frames given back to back, the thread answered between them); rollingIdentity: each re-estimate off the path, the same stream with them inside the frame (inline, the method before) and with the capture\'s identity throughout (captureIdentityMsPerFrame), the same run',
       target: 'median <= 2 ms a frame',
     },
     ...out,

@@ -225,9 +225,18 @@ export interface StreamFrameResult {
   iterations: number;
   /** The directional model's fits on the stream so far (T11). */
   modelFits: number;
-  /** The rolling identity's re-estimates on the stream's frames so far (core/session.h stream_begin). */
+  /** The rolling identity's re-estimates on the stream's frames so far (core/session.h stream_begin): off the frame
+   * path, the ones applied. */
   identityUpdates: number;
+  /** Off the frame path ('offPath'): this frame requested a re-estimate; its sample is streamIdentityRequest()'s. */
+  identityRequested: boolean;
 }
+
+/** How a stream keeps the actor's identity (core/session.h stream_begin, StreamOptions): the capture's throughout,
+ * re-estimated inside the frame that triggers it ('inline', which stalls that frame), or re-estimated off the frame
+ * path ('offPath': the frame requests it, the caller estimates and applies it). */
+export type StreamIdentity = 'capture' | 'inline' | 'offPath';
+const STREAM_IDENTITY_CODE: Record<StreamIdentity, number> = { capture: 0, inline: 1, offPath: 2 };
 
 /** A data error reported by the solver; the message names the input (frame, point, slider, zone). */
 export class SolverError extends Error {
@@ -334,15 +343,35 @@ export class SolverSession {
   /**
    * Starts a streaming solve (core/session.h stream_begin) after the neutral, the identity and the solve settings were
    * set on the performance (the actor's neutral capture): streamFrame then solves one frame at a time, causally.
-   * rollingIdentity (default true): the actor's identity re-estimated on the stream's own frames as they come; false:
-   * the capture's throughout. A captured neutral is kept either way.
+   * identity: the actor's identity re-estimated on the stream's own frames as they come, inside a frame or off the
+   * frame path, or the capture's throughout (StreamIdentity). A captured neutral is kept either way.
    */
-  streamBegin(rollingIdentity = true): void {
-    this.check(this.api.raw._gl_session_stream_begin(this.ptr, rollingIdentity ? 1 : 0));
+  streamBegin(identity: StreamIdentity = 'inline'): void {
+    this.check(this.api.raw._gl_session_stream_begin(this.ptr, STREAM_IDENTITY_CODE[identity]));
     if (!this.stream) {
       const raw = this.api.raw;
-      this.stream = { positions: raw._malloc(Math.max(4, 12 * this.points)), out: raw._malloc(8 * (this.sliders + 11)) };
+      this.stream = { positions: raw._malloc(Math.max(4, 12 * this.points)), out: raw._malloc(8 * (this.sliders + 12)) };
     }
+  }
+
+  /** The re-estimate a frame requested (identityRequested): its sample, frame-major 3K x frames, NaN = missing; null
+   * when none is pending. */
+  streamIdentityRequest(): { positions: Float64Array; frameCount: number } | null {
+    const frames = this.api.raw._gl_session_stream_identity_request_frames(this.ptr);
+    if (frames <= 0) return null;
+    return { positions: this.readDoubles(3 * this.points * frames, (p) => this.api.raw._gl_session_stream_identity_request(this.ptr, p)), frameCount: frames };
+  }
+
+  /** The identity estimate on a requested sample, on this session (begun on the same capture as the stream's: the
+   * helper's): the offset (3K) then each neutral transform's scale. Does not change this session's stream. */
+  streamEstimateIdentity(sample: { positions: Float64Array; frameCount: number }): Float64Array {
+    const size = this.api.raw._gl_session_stream_identity_estimate_size(this.ptr);
+    return this.withHeap([sample.positions], ([p]) => this.readDoubles(size, (out) => this.api.raw._gl_session_stream_estimate_identity(this.ptr, p, sample.frameCount, out)));
+  }
+
+  /** Hands an estimate back to the stream: blended in from its next frame on. */
+  streamApplyIdentity(estimate: Float64Array): void {
+    this.withHeap([estimate], ([p]) => this.check(this.api.raw._gl_session_stream_apply_identity(this.ptr, p)));
   }
 
   /** One new frame (3K positions in the performance's space, NaN = missing): its sliders and head rotation. */
@@ -353,7 +382,7 @@ export class SolverSession {
     raw.HEAPF32.set(positions, this.stream.positions / 4);
     this.check(raw._gl_session_stream_frame(this.ptr, this.stream.positions, this.stream.out));
     const n = this.sliders;
-    const out = raw.HEAPF64.subarray(this.stream.out / 8, this.stream.out / 8 + n + 11);
+    const out = raw.HEAPF64.subarray(this.stream.out / 8, this.stream.out / 8 + n + 12);
     return {
       sliders: out.slice(0, n),
       head: out.slice(n, n + 4),
@@ -364,6 +393,7 @@ export class SolverSession {
       iterations: out[n + 8],
       modelFits: out[n + 9],
       identityUpdates: out[n + 10],
+      identityRequested: out[n + 11] === 1,
     };
   }
 

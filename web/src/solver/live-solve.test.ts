@@ -22,7 +22,7 @@ describe('the live solve', () => {
   function stream(positions: Float32Array, k: number, frames: number, capture: Float32Array, neutral = true) {
     const session = api.createSession();
     try {
-      const begin = beginLiveSolve(session, facecap.space, { pointCount: k, positions: capture, frameCount: LEAD, pointZone: new Int32Array(k), zoneNames: ['face'], camera: false }, neutral);
+      const begin = beginLiveSolve(session, facecap.space, { pointCount: k, positions: capture, frameCount: LEAD, pointZone: new Int32Array(k), zoneNames: ['face'], camera: false }, neutral, 'rolling', 'inline');
       const n = facecap.space.sliderNames.length;
       const curves = new Float64Array(frames * n);
       const filtered: boolean[] = [];
@@ -82,7 +82,8 @@ describe('the live solve', () => {
     // From frame 80 on, another performance (the take's beginning again).
     for (let t = 80; t < 120; t++) changed.set(take.subarray((t - 80) * 3 * k, (t - 79) * 3 * k), t * 3 * k);
     const n = facecap.space.sliderNames.length;
-    // With the captured neutral, and with the rolling identity (re-estimated on the frames so far only).
+    // With the captured neutral, and with the rolling identity (re-estimated on the frames so far only; here inside
+    // the frame, the same identity as off the frame path handed back at once: live-identity.test.ts).
     for (const neutral of [true, false]) {
       const a = stream(take, k, 120, capture, neutral);
       const b = stream(changed, k, 120, capture, neutral);

@@ -4,7 +4,7 @@
 // request's id stops it (the response then says cancelled: true and holds the frames solved so far).
 // Typed arrays in payloads are transferred, not copied (see transferablesOf).
 import type { RigSpace } from '../domain/rig-space';
-import type { LiveBeginResult, LivePoints } from './live-solve';
+import type { LiveBeginResult, LiveIdentitySample, LivePoints } from './live-solve';
 import type { CorrectionMode, IdentityReport, StreamFrameResult, NeutralInfo, NeutralMethod, SolveSettings, SolveSummary, TeachMode, TeachReport } from './glissoir-api';
 
 export interface SolverInfo {
@@ -132,6 +132,9 @@ export interface SolverRequests {
   /** One camera frame's points (3K, solver order): its sliders, head rotation and the solve's time in the worker. */
   liveFrame: { request: { positions: Float32Array }; response: StreamFrameResult & { solveMilliseconds: number } };
   liveEnd: { request: Record<string, never>; response: { frames: number } };
+  /** The live helper's (solver.worker.ts): the rolling identity's estimate on a stream's requested sample, on its own
+   * session begun (liveBegin) on the same capture as the stream's (live-solve.ts LiveStream). */
+  liveEstimate: { request: { sample: LiveIdentitySample }; response: { estimate: Float64Array; milliseconds: number } };
 }
 
 export type SolverRequestType = keyof SolverRequests;

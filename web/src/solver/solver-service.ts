@@ -2,7 +2,8 @@
 // solver.worker.ts is only the message shell around it. One session per service.
 import { SOLVE_DEFAULTS, type GlissoirApi, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolverSession } from './glissoir-api';
 import { prepareIdentity } from './solve-take';
-import { beginLiveSolve, liveFrame } from './live-solve';
+import { beginLiveSolve, LiveStream, type LiveIdentityEstimator, type LivePoints } from './live-solve';
+import type { RigSpace } from '../domain/rig-space';
 import { fastSolveSteps, resolveParts, resolveSteps, runFastSolveStep, type FramePart } from './fast-solve-steps';
 import type { CurvesPayload, SolverRequests, SolverRequestType, TeachPartResponse, TeachResponse } from './protocol';
 
@@ -59,7 +60,10 @@ export class SolverService {
   private helper: ResolveHelper | null = null;
   private helperEnabled = true;
   /** The live solve's own session (liveBegin), apart from the take's: live mode never touches the take's solve. */
-  private live: { session: SolverSession; frames: number } | null = null;
+  private live: { session: SolverSession; stream: LiveStream; frames: number } | null = null;
+  /** Starts the live stream's identity estimator (the worker's live helper, solver.worker.ts): given the capture the
+   * stream begins on; null (none, or in a helper itself) estimates between frames in this session. */
+  private liveEstimator: ((space: RigSpace, points: LivePoints, neutral: boolean) => LiveIdentityEstimator | null) | null = null;
 
   /** progressIntervalMs: the fewest ms between two progress reports (PROGRESS_INTERVAL_MS; 0 in tests: every chunk). */
   constructor(
@@ -70,6 +74,11 @@ export class SolverService {
   /** The worker gives its helper here (solver.worker.ts); without one, every part is re-solved in this session. */
   attachHelper(helper: ResolveHelper | null): void {
     this.helper = helper;
+  }
+
+  /** The worker gives the live stream's estimator here (solver.worker.ts). */
+  attachLiveEstimator(start: ((space: RigSpace, points: LivePoints, neutral: boolean) => LiveIdentityEstimator | null) | null): void {
+    this.liveEstimator = start;
   }
 
   /**
@@ -325,7 +334,9 @@ export class SolverService {
       try {
         session.setRigSpace(space);
         const result = beginLiveSolve(session, space, points, neutral);
-        this.live = { session, frames: 0 };
+        // The estimator gets the same capture, begun the same way, before any frame can request an estimate.
+        const estimator = result.neutral ? null : (this.liveEstimator?.(space, points, neutral) ?? null);
+        this.live = { session, stream: new LiveStream(session, estimator), frames: 0 };
         return result;
       } catch (error) {
         session.dispose();
@@ -335,9 +346,18 @@ export class SolverService {
     liveFrame: ({ positions }) => {
       if (!this.live) throw new Error('live: the live solve has not begun (capture first)');
       const since = performance.now();
-      const result = liveFrame(this.live.session, positions);
-      this.live.frames++;
+      const live = this.live;
+      const result = live.stream.frame(positions);
+      live.frames++;
+      // Without an estimator the request is estimated here once this frame was answered (the next frame waits).
+      if (live.stream.pending) setTimeout(() => this.live === live && live.stream.estimatePending(), 0);
       return { ...result, solveMilliseconds: performance.now() - since };
+    },
+    liveEstimate: ({ sample }) => {
+      if (!this.live) throw new Error('live: the live solve has not begun (capture first)');
+      const since = performance.now();
+      const estimate = this.live.session.streamEstimateIdentity(sample);
+      return { estimate, milliseconds: performance.now() - since };
     },
     liveEnd: () => {
       const frames = this.live?.frames ?? 0;
