@@ -6,7 +6,11 @@
 // the latency measured from the camera frame's capture. A frame that comes while the tracker is busy is dropped, so
 // the rig is never more than one tracking behind. The first second of frames with a face gives the identity the
 // stream starts with, re-estimated on the stream's frames as they come (live-solve.ts, the rolling identity);
-// "Capture neutral" takes the next second as the actor's neutral ("Neutral here" offline), kept from then on.
+// "Capture neutral" takes the next second as the actor's neutral ("Neutral here" offline), kept from then on. Face
+// Mesh runs in the tracker's default mode, as on a video (DEFAULT_TRACKER_MODE, 'refined'): the refined landmarks,
+// unprojected through a camera estimated as a take's (take-camera.ts) on the first capture's frames, then fixed for
+// the session (causal: no later frame changes it); a recording's take holds the same landmarks, its camera
+// estimated on all its frames as the offline tracker's take is.
 // Live mode leaves the take, the curves and the map as they were: leaving it puts the sliders back.
 import type { CorrespondenceMap } from '../domain/correspondence';
 import type { RigSpace } from '../domain/rig-space';
@@ -19,9 +23,11 @@ import { currentPerformance, performanceStore } from '../store/performance-store
 import { slidersStore } from '../store/sliders-store';
 import { gatherSolveInputs } from '../timeline/solve-inputs';
 import { holdTimelineForLive } from '../timeline/timeline-controller';
-import { faceGeometryPoints, geometryPerformance, meshIndices, solverPoints, type GeometryFrame } from '../tracking/live-points';
+import { FACE_MESH_VERTICAL_FOV_DEGREES } from '../performance/read-mediapipe-json';
+import { faceGeometryPoints, geometryPerformance, landmarkPerformance, landmarkPoints, meshIndices, solverPoints } from '../tracking/live-points';
 import { LiveTracker } from '../tracking/live-tracker';
-import { FACE_MESH_POINTS } from '../tracking/tracker-protocol';
+import { estimateTakeCamera } from '../tracking/take-camera';
+import { DEFAULT_TRACKER_MODE, FACE_MESH_POINTS, type LiveTrackedFrame, type TrackerMode } from '../tracking/tracker-protocol';
 import { appController } from './app-controller';
 import { CameraError, listCameras, openCamera } from './camera';
 import { focusKind } from './key-focus';
@@ -56,6 +62,13 @@ export interface LiveHistoryFrame {
   filtered: boolean;
 }
 
+/** A frame tracked with a face: the face geometry (mode 'geometry') or the refined landmarks (mode 'refined'). */
+interface LiveFace {
+  mesh: Float32Array | null;
+  pose: Float32Array | null;
+  landmarks: Float32Array | null;
+}
+
 interface LiveSolveFrame {
   points: Float32Array;
   captureTime: number;
@@ -78,7 +91,12 @@ class LiveController {
   private run = 0;
   private frameIndex = 0;
   private grabbing = false;
-  private capture: { neutral: boolean; start: number; frames: GeometryFrame[]; size: { width: number; height: number } } | null = null;
+  private capture: { neutral: boolean; start: number; frames: LiveFace[]; size: { width: number; height: number } } | null = null;
+  /** The tracker's mode (a video's default), and the live camera's vertical field of view in mode 'refined':
+   * estimated on the first capture's frames, then fixed (null before; the points shown meanwhile go through Face
+   * Mesh's 63°). */
+  readonly mode: TrackerMode = DEFAULT_TRACKER_MODE;
+  camera: { verticalFovDegrees: number; from: string; frames: number } | null = null;
   private begun = false;
   private solving = false;
   private queued: LiveSolveFrame | null = null;
@@ -86,7 +104,7 @@ class LiveController {
   private removeDrawHook: (() => void) | null = null;
   private stats = { tracked: [] as number[], trackMs: [] as number[], solveMs: [] as number[], latency: [] as { at: number; ms: number }[], lastLatency: 0, framesTracked: 0, framesSolved: 0, noFace: 0, filtered: false };
   private figuresAt = 0;
-  private pointListeners = new Set<(points: Float32Array | null, width: number, height: number) => void>();
+  private pointListeners = new Set<(points: Float32Array | null, width: number, height: number, verticalFovDegrees: number) => void>();
   readonly history: LiveHistoryFrame[] = [];
   sliderNames: string[] = [];
   recorder: LiveRecorder | null = null;
@@ -95,8 +113,9 @@ class LiveController {
   /** The live points in the viewer, in place of the take's (live-viewer-points.ts). */
   viewerPoints: LiveViewerPoints | null = null;
 
-  /** The live stage's overlay: the newest frame's 468 points (metres, the camera's space), null without a face. */
-  onPoints(listener: (points: Float32Array | null, width: number, height: number) => void): () => void {
+  /** The live stage's overlay: the newest frame's 468 points (metres, the camera's space), null without a face, and
+   * the vertical field of view of the camera they are in. */
+  onPoints(listener: (points: Float32Array | null, width: number, height: number, verticalFovDegrees: number) => void): () => void {
     this.pointListeners.add(listener);
     return () => this.pointListeners.delete(listener);
   }
@@ -133,7 +152,7 @@ class LiveController {
       this.video = video;
       await video.play();
       liveStore.getState().set({ stream, cameras: await listCameras().catch(() => []), deviceId: stream.getVideoTracks()[0]?.getSettings().deviceId ?? deviceId, message: { kind: 'info', text: 'loading the face tracker…' } });
-      const { tracker } = await LiveTracker.open((error) => this.fail(run, error));
+      const { tracker } = await LiveTracker.open((error) => this.fail(run, error), this.mode);
       if (run !== this.run) {
         tracker.close();
         return false;
@@ -144,6 +163,7 @@ class LiveController {
       this.viewerPoints = new LiveViewerPoints(map);
       this.inputs = null;
       this.begun = false;
+      this.camera = null;
       this.frameIndex = 0;
       this.history.length = 0;
       this.stats = { tracked: [], trackMs: [], solveMs: [], latency: [], lastLatency: 0, framesTracked: 0, framesSolved: 0, noFace: 0, filtered: false };
@@ -221,29 +241,39 @@ class LiveController {
       return;
     }
     if (run !== this.run) return;
-    this.tracked(run, frame.mesh, frame.pose, frame.width, frame.height, frame.trackMilliseconds, captureTime, index, recorded);
+    this.tracked(run, frame, captureTime, index, recorded);
   }
 
-  private tracked(run: number, mesh: Float32Array | null, pose: Float32Array | null, width: number, height: number, trackMs: number, captureTime: number, index: number, recorded: number): void {
+  /** The vertical field of view a frame's points are in: the live camera's (Face Mesh's 63° for the face geometry,
+   * and for the refined landmarks until the first capture has estimated it). */
+  private fov(): number {
+    return this.mode === 'refined' && this.camera ? this.camera.verticalFovDegrees : FACE_MESH_VERTICAL_FOV_DEGREES;
+  }
+
+  private tracked(run: number, frame: LiveTrackedFrame, captureTime: number, index: number, recorded: number): void {
+    const { mesh, pose, landmarks, width, height } = frame;
     const now = performance.now();
     this.stats.framesTracked++;
     this.stats.tracked.push(now);
-    this.stats.trackMs.push(trackMs);
-    if (recorded >= 0) this.recorder?.addFrame(recorded, mesh, pose);
-    if (!mesh || !pose) {
+    this.stats.trackMs.push(frame.trackMilliseconds);
+    if (recorded >= 0) this.recorder?.addFrame(recorded, mesh, pose, landmarks);
+    const fov = this.fov();
+    const face = this.mode === 'refined' ? landmarks !== null : mesh !== null && pose !== null;
+    if (!face) {
       this.stats.noFace++;
-      for (const l of this.pointListeners) l(null, width, height);
+      for (const l of this.pointListeners) l(null, width, height, fov);
       this.viewerPoints?.update(null);
       this.refreshFigures();
       return;
     }
     const points = new Float32Array(FACE_MESH_POINTS * 3);
-    faceGeometryPoints(mesh, pose, points);
-    for (const l of this.pointListeners) l(points, width, height);
+    if (this.mode === 'refined') landmarkPoints(landmarks!, width, height, fov, points);
+    else faceGeometryPoints(mesh!, pose!, points);
+    for (const l of this.pointListeners) l(points, width, height, fov);
     this.viewerPoints?.update(points);
     const capture = this.capture;
     if (capture) {
-      capture.frames.push({ mesh, pose });
+      capture.frames.push({ mesh, pose, landmarks });
       capture.size = { width, height };
       liveStore.getState().set({ capture: { neutral: capture.neutral, frames: capture.frames.length, needed: LIVE_MIN_CAPTURE_FRAMES } });
       if (capture.frames.length >= LIVE_MIN_CAPTURE_FRAMES && now - capture.start >= CAPTURE_SECONDS * 1000) {
@@ -255,12 +285,22 @@ class LiveController {
     this.refreshFigures();
   }
 
-  private async beginSolve(run: number, frames: GeometryFrame[], neutral: boolean, size: { width: number; height: number }, seconds: number): Promise<void> {
+  private async beginSolve(run: number, frames: LiveFace[], neutral: boolean, size: { width: number; height: number }, seconds: number): Promise<void> {
     const rig = appController.rig;
     const client = appController.solver;
     if (!rig || !client || !this.map) return;
     try {
-      const performance_ = geometryPerformance(frames, frames.length / Math.max(1e-3, seconds), size.width, size.height, 'live capture');
+      const fps = frames.length / Math.max(1e-3, seconds);
+      let performance_;
+      if (this.mode === 'refined') {
+        const landmarks = frames.map((f) => f.landmarks!);
+        // The live camera, as a take's (take-camera.ts), on the first capture's frames; fixed from then on (a later
+        // capture — a neutral held still — shows no head motion to tell the cameras apart).
+        if (!this.camera) this.camera = { ...estimateTakeCamera(landmarks, size.width, size.height), frames: landmarks.length };
+        performance_ = landmarkPerformance(landmarks, fps, size.width, size.height, this.camera.verticalFovDegrees, 'live capture');
+      } else {
+        performance_ = geometryPerformance(frames.map((f) => ({ mesh: f.mesh!, pose: f.pose! })), fps, size.width, size.height, 'live capture');
+      }
       const inputs = gatherSolveInputs(rig.model, performance_, this.map);
       const names = slidersStore.getState().sliders.map((s) => s.name);
       const sliderIndex = Int32Array.from(inputs.space.sliderNames, (name) => names.indexOf(name));
@@ -278,7 +318,7 @@ class LiveController {
         phase: 'live',
         capture: null,
         identity: neutral ? 'neutral' : 'stream',
-        message: { kind: 'info', text: neutral ? `neutral captured from ${frames.length} frames: the live solve uses this face` : `live: the identity from the first ${frames.length} frames, re-estimated on the frames as they come; hold a neutral face and press Capture neutral to set it` },
+        message: { kind: 'info', text: neutral ? `neutral captured from ${frames.length} frames: the live solve uses this face` : `live: the identity from the first ${frames.length} frames, re-estimated on the frames as they come; hold a neutral face and press Capture neutral to set it${this.camera ? ` (the camera: ${this.camera.verticalFovDegrees}° vertical, estimated on the first ${this.camera.frames} frames)` : ''}` },
       });
     } catch (error) {
       if (run === this.run) this.fail(run, error as Error);
@@ -427,7 +467,7 @@ class LiveController {
     this.viewerPoints?.dispose();
     this.viewerPoints = null;
     holdTimelineForLive(false);
-    for (const l of this.pointListeners) l(null, 0, 0);
+    for (const l of this.pointListeners) l(null, 0, 0, FACE_MESH_VERTICAL_FOV_DEGREES);
     liveStore.getState().set({ stream: null });
   }
 }

@@ -1,7 +1,7 @@
 // Recording in live mode (issue 29 item 2): R (or the Record button) starts and stops it. The recording's video holds
 // the camera frames the tracker saw, each drawn into a canvas whose stream MediaRecorder encodes (one video frame per
-// tracked frame: take frame i is video frame i, tracking/recording-take.ts), and each frame's face geometry is kept
-// with it. Both go to IndexedDB as they come (project/recording-db.ts: the video's chunks every second, the points
+// tracked frame: take frame i is video frame i, tracking/recording-take.ts), and each frame's points as tracked (the
+// refined landmarks in the tracker's default mode, else the face geometry) are kept with it. Both go to IndexedDB as they come (project/recording-db.ts: the video's chunks every second, the points
 // every few frames), so a reload or a crash keeps what was recorded; the next load offers it back. Stopped, the
 // recording opens as a take with its reference video, locked frame for frame (the WebM's frame times,
 // video/webm-frames.ts), ready for the full offline solve, corrections and export. Browser only.
@@ -86,10 +86,11 @@ export class LiveRecorder {
     return this.times.length - 1;
   }
 
-  /** That frame's face geometry (null without a face), once tracked. */
-  addFrame(index: number, mesh: Float32Array | null, pose: Float32Array | null): void {
+  /** That frame's points as tracked (the refined landmarks, or the face geometry; null without a face). */
+  addFrame(index: number, mesh: Float32Array | null, pose: Float32Array | null, landmarks: Float32Array | null = null): void {
     if (!this.meta || index >= this.times.length) return;
-    const frame: RecordedFrame = { index, time: this.times[index], mesh: mesh ? Float32Array.from(mesh) : null, pose: pose ? Float32Array.from(pose) : null };
+    const copy = (a: Float32Array | null) => (a ? Float32Array.from(a) : null);
+    const frame: RecordedFrame = { index, time: this.times[index], mesh: copy(mesh), pose: copy(pose), landmarks: copy(landmarks) };
     this.frames.push(frame);
     this.unwritten.push(frame);
     if (this.unwritten.length >= FRAMES_PER_WRITE) this.flushFrames();

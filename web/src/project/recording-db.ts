@@ -24,8 +24,12 @@ export interface RecordedFrame {
   index: number;
   /** Seconds since the recording's first frame, on the page's clock. */
   time: number;
+  /** The face geometry (tracker mode 'geometry'), or null. */
   mesh: Float32Array | null;
   pose: Float32Array | null;
+  /** The refined landmarks (tracker mode 'refined', the default: 468 × 3 normalised), or null; absent in a
+   * recording made before live mode tracked them. */
+  landmarks?: Float32Array | null;
 }
 
 export interface StoredRecording {

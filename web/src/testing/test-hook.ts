@@ -196,6 +196,9 @@ export function installTestHook(controller: AppController): void {
         message: s.message?.text ?? null,
         figures: s.figures,
         identity: s.identity,
+        // The tracker's mode and the live camera (estimated on the first capture's frames in mode 'refined').
+        tracker: liveController.mode,
+        camera: liveController.camera,
         recording: s.recording,
         interrupted: s.interrupted.map((r) => ({ name: r.name, frames: r.frames })),
         // The live points in the viewer (live-viewer-points.ts): frames drawn, Face Mesh's point 1 (the nose tip)

@@ -3,7 +3,7 @@
 // transferred to the tracker, and the next is sent only once it answered, so a slow tracker drops frames instead of
 // falling behind (the latency stays one frame's tracking). Browser only.
 import { TRACKER_PAGE } from './tracker-page';
-import type { FromTracker, LiveTrackedFrame, ToTracker } from './tracker-protocol';
+import { DEFAULT_TRACKER_MODE, type FromTracker, type LiveTrackedFrame, type ToTracker, type TrackerMode } from './tracker-protocol';
 
 /** How long the tracker may take to load Face Mesh, and to answer one frame, before it counts as stuck. */
 const LOAD_SECONDS = 60;
@@ -30,8 +30,9 @@ export class LiveTracker {
     window.addEventListener('message', this.onMessage);
   }
 
-  /** Opens the tracker and loads Face Mesh; rejects with what went wrong (a build without the tracker, a failure). */
-  static open(onFailure: (error: Error) => void): Promise<{ tracker: LiveTracker; loadMilliseconds: number }> {
+  /** Opens the tracker and loads Face Mesh in the mode given (a video's default); rejects with what went wrong (a
+   * build without the tracker, a failure). */
+  static open(onFailure: (error: Error) => void, mode: TrackerMode = DEFAULT_TRACKER_MODE): Promise<{ tracker: LiveTracker; loadMilliseconds: number }> {
     const frame = document.createElement('iframe');
     frame.title = 'live face tracker';
     frame.className = 'tracker-frame';
@@ -50,7 +51,7 @@ export class LiveTracker {
       };
       const onReady = (event: MessageEvent<FromTracker>) => {
         if (event.source !== frame.contentWindow || event.origin !== location.origin) return;
-        if (event.data.type === 'ready') tracker.send({ type: 'live-start' });
+        if (event.data.type === 'ready') tracker.send({ type: 'live-start', mode });
         else if (event.data.type === 'live-ready') done(null, event.data.milliseconds);
         else if (event.data.type === 'error') done(new Error(`face tracker: ${event.data.message}`));
       };

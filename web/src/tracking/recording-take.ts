@@ -2,6 +2,8 @@
 // recorder draws each tracked camera frame into the video, app/live-recorder.ts), so take frame i is video frame i,
 // locked through the video's frame times (video/webm-frames.ts, video-sync.ts). The tracked frames are matched to the
 // video's frames by index, or, when the counts differ (the encoder dropped a frame, a crash cut the file), by time.
+// A recording tracked in mode 'refined' (the default) becomes a refined take: its landmarks, the camera estimated on
+// all its frames (tracked-take.ts), as the offline tracker makes a video's take; else the face geometry.
 // Framework-free.
 import type { RecordedFrame } from '../project/recording-db';
 import type { VideoFrameTable } from '../video/mp4-frames';
@@ -20,12 +22,15 @@ export function recordingTake(name: string, width: number, height: number, table
   const n = table.times.length;
   const meshes: (Float32Array | null)[] = new Array(n).fill(null);
   const poses: (Float32Array | null)[] = new Array(n).fill(null);
+  const landmarks: (Float32Array | null)[] = new Array(n).fill(null);
+  const refined = recorded.some((f) => f.landmarks);
   const sorted = [...recorded].sort((a, b) => a.index - b.index);
   const byIndex = sorted.length === n && sorted.every((f, i) => f.index === i);
   if (byIndex) {
     sorted.forEach((f, i) => {
       meshes[i] = f.mesh;
       poses[i] = f.pose;
+      landmarks[i] = f.landmarks ?? null;
     });
   } else if (sorted.length > 0) {
     // Nearest in time, within half the frame interval around it.
@@ -38,9 +43,10 @@ export function recordingTake(name: string, width: number, height: number, table
       if (Math.abs(sorted[k].time - t0 - tau) <= 0.5 * (Number.isFinite(gap) ? gap : 1 / table.fps)) {
         meshes[j] = sorted[k].mesh;
         poses[j] = sorted[k].pose;
+        landmarks[j] = sorted[k].landmarks ?? null;
       }
     }
   }
-  const json = trackedTakeJson({ name, width, height, fps: table.fps, frameTimes: table.times, meshes, poses });
-  return { json, frames: n, fps: table.fps, missing: missingRanges(meshes), matched: byIndex ? 'index' : 'time' };
+  const json = trackedTakeJson({ name, width, height, fps: table.fps, frameTimes: table.times, meshes, poses, ...(refined ? { landmarks } : {}) });
+  return { json, frames: n, fps: table.fps, missing: missingRanges(refined ? landmarks : meshes), matched: byIndex ? 'index' : 'time' };
 }

@@ -185,10 +185,14 @@ class LiveRun {
   private chain: Promise<void> = Promise.resolve();
   private stopped = false;
 
-  constructor(private readonly post: Post) {
+  constructor(
+    private readonly post: Post,
+    private readonly mode: TrackerMode,
+  ) {
     const start = performance.now();
-    // Live stays on the face geometry: its points and pose go straight to the streaming solve (live-points.ts).
-    this.ready = createFaceMesh('geometry').then(async (mesh) => {
+    // The same mode as a video's (DEFAULT_TRACKER_MODE unless asked): the refined landmarks, which the app unprojects
+    // through the live camera (live-points.ts), or the face geometry.
+    this.ready = createFaceMesh(mode).then(async (mesh) => {
       await mesh.faceMesh.initialize();
       post({ type: 'live-ready', milliseconds: performance.now() - start });
       return mesh;
@@ -211,11 +215,14 @@ class LiveRun {
       bitmap.close();
       clear();
       await faceMesh.send({ image: this.canvas });
-      const { mesh, pose } = geometryOf(latest());
-      this.post(
-        { type: 'live-frame', index, mesh, pose, width: this.canvas.width, height: this.canvas.height, trackMilliseconds: performance.now() - started },
-        mesh && pose ? [mesh.buffer, pose.buffer] : [],
-      );
+      const size = { width: this.canvas.width, height: this.canvas.height, trackMilliseconds: performance.now() - started };
+      if (this.mode === 'refined') {
+        const landmarks = landmarksOf(latest());
+        this.post({ type: 'live-frame', index, mesh: null, pose: null, landmarks, ...size }, landmarks ? [landmarks.buffer] : []);
+      } else {
+        const { mesh, pose } = geometryOf(latest());
+        this.post({ type: 'live-frame', index, mesh, pose, landmarks: null, ...size }, mesh && pose ? [mesh.buffer, pose.buffer] : []);
+      }
     }).catch((error: unknown) => this.post({ type: 'error', message: error instanceof Error ? error.message : String(error) }));
   }
 
@@ -252,7 +259,7 @@ if (window.parent !== window) {
     const message = event.data;
     if (message?.type === 'cancel') cancelled = true;
     else if (message?.type === 'track') void run(message, toParent);
-    else if (message?.type === 'live-start') live ??= new LiveRun(toParent);
+    else if (message?.type === 'live-start') live ??= new LiveRun(toParent, message.mode ?? DEFAULT_TRACKER_MODE);
     else if (message?.type === 'live-frame') {
       if (live) live.frame(message.index, message.frame);
       else message.frame.close();

@@ -54,16 +54,18 @@ export interface TrackRequest {
 
 /** Live (live-tracker.ts): Face Mesh loaded once, then one camera frame at a time, each answered before the next is
  * sent (the host drops the frames that come meanwhile, so the latency stays one frame's tracking). */
-export type ToLiveTracker = { type: 'live-start' } | { type: 'live-frame'; index: number; frame: ImageBitmap } | { type: 'live-stop' };
+export type ToLiveTracker = { type: 'live-start'; mode?: TrackerMode } | { type: 'live-frame'; index: number; frame: ImageBitmap } | { type: 'live-stop' };
 
 export type ToTracker = TrackRequest | { type: 'cancel' } | ToLiveTracker;
 
-/** A live frame tracked: as a TrackedFrame, with the time Face Mesh took on it. */
+/** A live frame tracked: as a TrackedFrame (in mode `refined` the landmarks, mesh and pose null), with the time Face
+ * Mesh took on it. */
 export interface LiveTrackedFrame {
   type: 'live-frame';
   index: number;
   mesh: Float32Array | null;
   pose: Float32Array | null;
+  landmarks: Float32Array | null;
   width: number;
   height: number;
   trackMilliseconds: number;

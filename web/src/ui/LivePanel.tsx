@@ -8,7 +8,6 @@ import { liveController } from '../app/live-controller';
 import { discardRecording, refreshInterrupted, restoreRecording } from '../app/live-recorder';
 import { liveStore } from '../store/live-store';
 import { projectToImage } from '../tracking/camera-projection';
-import { FACE_MESH_VERTICAL_FOV_DEGREES } from '../performance/read-mediapipe-json';
 
 export function LiveButton() {
   const phase = useStore(liveStore, (s) => s.phase);
@@ -130,7 +129,7 @@ export function LiveStage() {
   }, [stream]);
   useEffect(
     () =>
-      liveController.onPoints((points, width, height) => {
+      liveController.onPoints((points, width, height, verticalFovDegrees) => {
         const c = canvas.current;
         if (!c) return;
         const w = c.clientWidth;
@@ -144,7 +143,7 @@ export function LiveStage() {
         g.clearRect(0, 0, w, h);
         let drawn = 0;
         if (points && width > 0) {
-          const camera = { imageWidth: width, imageHeight: height, verticalFovDegrees: FACE_MESH_VERTICAL_FOV_DEGREES };
+          const camera = { imageWidth: width, imageHeight: height, verticalFovDegrees };
           g.fillStyle = 'rgba(80, 220, 255, 0.85)';
           for (let i = 0; i < points.length; i += 3) {
             const uv = projectToImage(camera, points[i], points[i + 1], points[i + 2]);
