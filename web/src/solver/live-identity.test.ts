@@ -162,7 +162,7 @@ describe('the live solve’s rolling identity', () => {
       expect(Array.from(same.curves)).toEqual(Array.from(inline.curves));
       expect(rolling.updates).toBeGreaterThan(0);
       // Back some frames later: the frames meanwhile keep the identity before it, the MAE within 0.01 of the inline
-      // estimate's (measured 2026-12-24: 0.0886 / 0.0885 at 3 frames, every 30th frame; every frame 0.0950 / 0.0903
+      // estimate's (measured 2026-12-24: 0.0886 / 0.0885 at 3 frames, every 30th frame; every frame 0.0953 / 0.0903
       // at 10 frames, 0.1056 at 30).
       expect(Math.abs(s.rolling.mae - s.inline.mae)).toBeLessThan(0.01);
       // Near the offline solve of the same frames, where the capture's identity is not: measured (2026-12-24) every
