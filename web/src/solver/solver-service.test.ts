@@ -2,6 +2,7 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { loadFacecapCase, type FacecapCase } from './facecap-ground-truth';
 import { transferablesOf } from './protocol';
+import { beginLiveSolve } from './live-solve';
 import { SolverService } from './solver-service';
 import { loadGlissoirNode } from './wasm-node';
 
@@ -113,5 +114,48 @@ describe('SolverService', () => {
   it('refuses a solve before a rig space is open', async () => {
     const service = new SolverService(await loadGlissoirNode(), 0);
     await expect(service.handle('estimateNeutral', { method: 'mean' })).rejects.toThrow('solver: open a rig space first');
+  });
+
+  it('live: the rolling identity re-estimated on the live helper (liveEstimate), the same curves as inside the frame', async () => {
+    const api = await loadGlissoirNode();
+    const k = facecap.points.names.length, n = facecap.space.sliderNames.length, capture = 5;
+    // Every 30th frame of the take from its open jaw (the e2e's rate, live-identity.test.ts), the capture its first 5.
+    const frames = Array.from({ length: 45 }, (_, i) => (90 + i * 30) % facecap.points.frameCount);
+    const at = (t: number) => facecap.points.positions.slice(frames[t] * 3 * k, (frames[t] + 1) * 3 * k);
+    const captured = new Float32Array(capture * 3 * k);
+    for (let t = 0; t < capture; t++) captured.set(at(t), t * 3 * k);
+    const points = { pointCount: k, positions: captured, frameCount: capture, pointZone: facecap.points.pointZone, zoneNames: facecap.points.zoneNames, camera: false };
+    const service = new SolverService(api, 0);
+    const helper = new SolverService(api, 0);
+    let estimates = 0;
+    // The worker's wiring (solver.worker.ts) with the helper in this thread: its own liveBegin on a copy of the capture.
+    service.attachLiveEstimator((space, p, neutral) => {
+      const begun = Promise.resolve(helper.handle('liveBegin', structuredClone({ space, points: p, neutral })));
+      return { estimate: (sample) => begun.then(() => helper.handle('liveEstimate', { sample })).then((r) => (estimates++, r.estimate)) };
+    });
+    await service.handle('liveBegin', { space: facecap.space, points, neutral: false });
+    const live: number[] = [];
+    let updates = 0;
+    for (let t = capture; t < frames.length; t++) {
+      const r = await service.handle('liveFrame', { positions: at(t) });
+      live.push(...r.sliders);
+      updates = r.identityUpdates;
+      await new Promise((resolve) => setImmediate(resolve)); // the helper's answer comes in between frames
+    }
+    await service.handle('liveEnd', {});
+    // Inside the frame, on a session of its own: the same curves.
+    const session = api.createSession();
+    const inline: number[] = [];
+    try {
+      beginLiveSolve(session, facecap.space, points, false, 'rolling', 'inline');
+      for (let t = capture; t < frames.length; t++) inline.push(...session.streamFrame(at(t)).sliders);
+    } finally {
+      session.dispose();
+    }
+    // Requested at the stream's 10th, 20th and 40th frame with a face (the capture's 5 first), each back by the next.
+    expect(estimates).toBe(3);
+    expect(updates).toBe(3);
+    expect(live).toHaveLength((frames.length - capture) * n);
+    expect(live).toEqual(inline);
   });
 });
