@@ -13,10 +13,12 @@ interface LiveHook {
   phase: string;
   message: string | null;
   identity: string | null;
+  tracker: string;
+  camera: { verticalFovDegrees: number; from: string; frames: number } | null;
   figures: { trackFps: number; latencyMs: number; latencyMedianMs: number; trackMs: number; solveMs: number; framesTracked: number; framesSolved: number; framesWithoutFace: number; filtered: boolean };
   recording: { state: string; frames: number; seconds: number };
   interrupted: { name: string; frames: number }[];
-  frames: { index: number; recorded: number; captureTime: number; drawnAt: number | null; filtered: boolean; sliders: Record<string, number> }[];
+  frames: { index: number; recorded: number; captureTime: number; drawnAt: number | null; filtered: boolean; identityUpdates: number; sliders: Record<string, number> }[];
   viewerPoints: { framesDrawn: number; noseTip: [number, number, number] | null; takePointsShown: boolean };
 }
 const SLIDERS = ['jawOpen', 'eyeBlink_L', 'eyeBlink_R'];
@@ -80,6 +82,18 @@ test.describe('with the camera allowed', () => {
     expect(figures.latencyMedianMs).toBeGreaterThan(0);
     const tracked = await callHook(page, null, (g: { tracking(): { take: { frames: number; points: number; camera: object | null; source: string } | null } }) => g.tracking());
     expect(tracked.take).toMatchObject({ points: 468 });
+    // Live mode tracks as a video is tracked (the refined landmarks, DEFAULT_TRACKER_MODE) through a camera estimated
+    // on its first capture, and the recording is a refined take, its camera estimated on all its frames as offline.
+    // The rolling identity's re-estimates ran on the worker's live helper, off the frame path.
+    const updates = Math.max(0, ...state.frames.map((f) => f.identityUpdates));
+    console.log(
+      `live tracker ${state.tracker}, the live camera ${JSON.stringify(state.camera)}; the recording: ${state.message}; ` +
+        `${updates} re-estimates of the identity applied`,
+    );
+    expect(state.tracker).toBe('refined');
+    expect(state.camera?.verticalFovDegrees).toBeGreaterThan(0);
+    expect(state.message).toMatch(/refined landmarks through a \d+° camera/);
+    expect(updates).toBeGreaterThan(0);
     const frames = tracked.take!.frames;
     expect(frames).toBeGreaterThan(20);
 

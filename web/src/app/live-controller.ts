@@ -60,6 +60,8 @@ export interface LiveHistoryFrame {
   /** The space's sliders (LiveController.sliderNames). */
   sliders: Float64Array;
   filtered: boolean;
+  /** The rolling identity's re-estimates applied so far (run on the worker's live helper, off the frame path). */
+  identityUpdates: number;
 }
 
 /** A frame tracked with a face: the face geometry (mode 'geometry') or the refined landmarks (mode 'refined'). */
@@ -360,7 +362,7 @@ class LiveController {
     this.stats.framesSolved++;
     this.stats.solveMs.push(result.solveMilliseconds);
     this.stats.filtered = result.filtered;
-    const entry: LiveHistoryFrame = { index: frame.index, recorded: frame.recorded, captureTime: frame.captureTime, drawnAt: null, sliders: result.sliders, filtered: result.filtered };
+    const entry: LiveHistoryFrame = { index: frame.index, recorded: frame.recorded, captureTime: frame.captureTime, drawnAt: null, sliders: result.sliders, filtered: result.filtered, identityUpdates: result.identityUpdates };
     this.history.push(entry);
     if (this.history.length > HISTORY) this.history.shift();
     this.awaitingDraw = entry;

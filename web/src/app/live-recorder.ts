@@ -155,7 +155,7 @@ export async function openRecording(stored: StoredRecording): Promise<boolean> {
   videoStore.getState().setSync({ fps: take.fps, offsetFrames: 0 });
   await deleteRecording(meta.id);
   await refreshInterrupted();
-  say('info', `${meta.name}: ${take.frames} frames (${(table.times[table.times.length - 1] ?? 0).toFixed(1)} s, a face in ${faces}) opened as a take with its video, frame for frame; Solve is next`);
+  say('info', `${meta.name}: ${take.frames} frames (${(table.times[table.times.length - 1] ?? 0).toFixed(1)} s, a face in ${faces}; ${take.points}) opened as a take with its video, frame for frame; Solve is next`);
   return true;
 }
 

@@ -214,6 +214,7 @@ export function installTestHook(controller: AppController): void {
           captureTime: f.captureTime,
           drawnAt: f.drawnAt,
           filtered: f.filtered,
+          identityUpdates: f.identityUpdates,
           sliders: Object.fromEntries(pick.map((j, i) => [(sliders ?? names)[i], j >= 0 ? f.sliders[j] : NaN])),
         })),
       };

@@ -29,6 +29,7 @@ describe('live points (refined landmarks)', () => {
     const take = recordingTake('live.webm', width, height, table, recorded);
     const header = JSON.parse(take.json.slice(0, take.json.indexOf(',"frames"')) + '}') as { source: string; camera: { verticalFovDegrees: number } };
     expect(header.source).toMatch(/refined landmarks/);
+    expect(take.points).toBe(`refined landmarks through a ${header.camera.verticalFovDegrees}° camera estimated on its frames`);
     // The take's camera is the offline tracker's estimate on the same frames (tracked-take.ts).
     expect(header.camera.verticalFovDegrees).toBe(estimateTakeCamera(landmarks, width, height).verticalFovDegrees);
     const read = importPerformance(take.json, 'live.mediapipe.json');

@@ -16,6 +16,8 @@ export interface RecordingTake {
   missing: [number, number][];
   /** How the points were matched to the video's frames. */
   matched: 'index' | 'time';
+  /** What the take holds: the refined landmarks (with the camera estimated on its frames) or the face geometry. */
+  points: string;
 }
 
 export function recordingTake(name: string, width: number, height: number, table: VideoFrameTable, recorded: RecordedFrame[]): RecordingTake {
@@ -48,5 +50,7 @@ export function recordingTake(name: string, width: number, height: number, table
     }
   }
   const json = trackedTakeJson({ name, width, height, fps: table.fps, frameTimes: table.times, meshes, poses, ...(refined ? { landmarks } : {}) });
-  return { json, frames: n, fps: table.fps, missing: missingRanges(refined ? landmarks : meshes), matched: byIndex ? 'index' : 'time' };
+  const header = JSON.parse(json.slice(0, json.indexOf(',"frames":[')) + '}') as { camera?: { verticalFovDegrees: number } };
+  const points = refined ? `refined landmarks through a ${header.camera?.verticalFovDegrees}° camera estimated on its frames` : 'face geometry';
+  return { json, frames: n, fps: table.fps, missing: missingRanges(refined ? landmarks : meshes), matched: byIndex ? 'index' : 'time', points };
 }
