@@ -83,7 +83,7 @@ test.describe('with the camera allowed', () => {
     const tracked = await callHook(page, null, (g: { tracking(): { take: { frames: number; points: number; camera: object | null; source: string } | null } }) => g.tracking());
     expect(tracked.take).toMatchObject({ points: 468 });
     // Live mode tracks as a video is tracked (the refined landmarks, DEFAULT_TRACKER_MODE) through a camera estimated
-    // on its first capture, and the recording is a refined take, its camera estimated on all its frames as offline.
+    // on its first capture, and the recording is a refined take through that camera (the same points).
     // The rolling identity's re-estimates ran on the worker's live helper, off the frame path.
     const updates = Math.max(0, ...state.frames.map((f) => f.identityUpdates));
     console.log(
@@ -92,7 +92,7 @@ test.describe('with the camera allowed', () => {
     );
     expect(state.tracker).toBe('refined');
     expect(state.camera?.verticalFovDegrees).toBeGreaterThan(0);
-    expect(state.message).toMatch(/refined landmarks through a \d+° camera/);
+    expect(state.message).toContain(`refined landmarks through live mode's ${state.camera?.verticalFovDegrees}° camera`);
     expect(updates).toBeGreaterThan(0);
     const frames = tracked.take!.frames;
     expect(frames).toBeGreaterThan(20);

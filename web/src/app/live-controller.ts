@@ -9,8 +9,8 @@
 // "Capture neutral" takes the next second as the actor's neutral ("Neutral here" offline), kept from then on. Face
 // Mesh runs in the tracker's default mode, as on a video (DEFAULT_TRACKER_MODE, 'refined'): the refined landmarks,
 // unprojected through a camera estimated as a take's (take-camera.ts) on the first capture's frames, then fixed for
-// the session (causal: no later frame changes it); a recording's take holds the same landmarks, its camera
-// estimated on all its frames as the offline tracker's take is.
+// the session (causal: no later frame changes it); a recording's take holds the same landmarks through the same
+// camera, so its offline solve sees the points the live solve saw.
 // Live mode leaves the take, the curves and the map as they were: leaving it puts the sliders back.
 import type { CorrespondenceMap } from '../domain/correspondence';
 import type { RigSpace } from '../domain/rig-space';
@@ -258,7 +258,8 @@ class LiveController {
     this.stats.framesTracked++;
     this.stats.tracked.push(now);
     this.stats.trackMs.push(frame.trackMilliseconds);
-    if (recorded >= 0) this.recorder?.addFrame(recorded, mesh, pose, landmarks);
+    const camera = this.camera ? { verticalFovDegrees: this.camera.verticalFovDegrees, from: `estimated on its first ${this.camera.frames} frames (${this.camera.from})` } : null;
+    if (recorded >= 0) this.recorder?.addFrame(recorded, mesh, pose, landmarks, this.mode === 'refined' ? camera : null);
     const fov = this.fov();
     const face = this.mode === 'refined' ? landmarks !== null : mesh !== null && pose !== null;
     if (!face) {

@@ -87,10 +87,10 @@ export class LiveRecorder {
   }
 
   /** That frame's points as tracked (the refined landmarks, or the face geometry; null without a face). */
-  addFrame(index: number, mesh: Float32Array | null, pose: Float32Array | null, landmarks: Float32Array | null = null): void {
+  addFrame(index: number, mesh: Float32Array | null, pose: Float32Array | null, landmarks: Float32Array | null = null, camera: RecordedFrame['camera'] = null): void {
     if (!this.meta || index >= this.times.length) return;
     const copy = (a: Float32Array | null) => (a ? Float32Array.from(a) : null);
-    const frame: RecordedFrame = { index, time: this.times[index], mesh: copy(mesh), pose: copy(pose), landmarks: copy(landmarks) };
+    const frame: RecordedFrame = { index, time: this.times[index], mesh: copy(mesh), pose: copy(pose), landmarks: copy(landmarks), camera };
     this.frames.push(frame);
     this.unwritten.push(frame);
     if (this.unwritten.length >= FRAMES_PER_WRITE) this.flushFrames();

@@ -30,6 +30,9 @@ export interface RecordedFrame {
   /** The refined landmarks (tracker mode 'refined', the default: 468 × 3 normalised), or null; absent in a
    * recording made before live mode tracked them. */
   landmarks?: Float32Array | null;
+  /** The live camera the landmarks were solved through (estimated on live mode's first capture, then fixed), when
+   * it was fixed by then: the take is unprojected through it. */
+  camera?: { verticalFovDegrees: number; from: string } | null;
 }
 
 export interface StoredRecording {

@@ -62,6 +62,8 @@ export interface LiveIdentitySample {
  * another thread. The estimate: the offset (3K), then each neutral transform's scale. */
 export interface LiveIdentityEstimator {
   estimate(sample: LiveIdentitySample): Promise<Float64Array>;
+  /** The stream ended: the estimator's session may go. */
+  end?(): void;
 }
 
 /** A re-estimate from its request to its hand-back, for the figures and the tests. */
@@ -115,6 +117,11 @@ export class LiveStream {
     }
     this.frames++;
     return result;
+  }
+
+  /** The stream ended (its session is the caller's to dispose). */
+  end(): void {
+    this.estimator?.end?.();
   }
 
   /** With no estimator: the pending re-estimate run on the stream's own session, between frames (the caller runs it

@@ -328,6 +328,7 @@ export class SolverService {
       return this.curvesPayload(since);
     },
     liveBegin: ({ space, points, neutral }) => {
+      this.live?.stream.end();
       this.live?.session.dispose();
       this.live = null;
       const session = this.api.createSession();
@@ -361,6 +362,7 @@ export class SolverService {
     },
     liveEnd: () => {
       const frames = this.live?.frames ?? 0;
+      this.live?.stream.end();
       this.live?.session.dispose();
       this.live = null;
       return { frames };

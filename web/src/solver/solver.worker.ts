@@ -49,7 +49,10 @@ function liveEstimator(space: RigSpace, points: LivePoints, neutral: boolean): L
   // Its own copy of the capture (the stream's keeps its own); the estimates queue behind this in its loop.
   const begun = client.request('liveBegin', structuredClone({ space, points, neutral }));
   begun.catch(() => {});
-  return { estimate: (sample) => begun.then(() => client.request('liveEstimate', { sample }, [sample.positions.buffer])).then((r) => r.estimate) };
+  return {
+    estimate: (sample) => begun.then(() => client.request('liveEstimate', { sample }, [sample.positions.buffer])).then((r) => r.estimate),
+    end: () => void client.request('liveEnd', {}).catch(() => {}),
+  };
 }
 
 const ready: Promise<SolverService> = createGlissoirModule({ printErr: (t) => console.warn(`[solver] ${t}`) }).then((raw) => {

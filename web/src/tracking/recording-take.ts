@@ -2,8 +2,10 @@
 // recorder draws each tracked camera frame into the video, app/live-recorder.ts), so take frame i is video frame i,
 // locked through the video's frame times (video/webm-frames.ts, video-sync.ts). The tracked frames are matched to the
 // video's frames by index, or, when the counts differ (the encoder dropped a frame, a crash cut the file), by time.
-// A recording tracked in mode 'refined' (the default) becomes a refined take: its landmarks, the camera estimated on
-// all its frames (tracked-take.ts), as the offline tracker makes a video's take; else the face geometry.
+// A recording tracked in mode 'refined' (the default) becomes a refined take: its landmarks, as the offline tracker
+// writes a video's (tracked-take.ts), through the camera live mode solved them through (so its offline solve and
+// its live curves come from the same points); the camera estimated on all its frames, as a video's, only when live
+// mode had not fixed one. Else the face geometry.
 // Framework-free.
 import type { RecordedFrame } from '../project/recording-db';
 import type { VideoFrameTable } from '../video/mp4-frames';
@@ -49,8 +51,11 @@ export function recordingTake(name: string, width: number, height: number, table
       }
     }
   }
-  const json = trackedTakeJson({ name, width, height, fps: table.fps, frameTimes: table.times, meshes, poses, ...(refined ? { landmarks } : {}) });
+  const live = recorded.find((f) => f.camera)?.camera ?? undefined;
+  const camera = live ? { verticalFovDegrees: live.verticalFovDegrees, from: `live mode's camera: ${live.from}` } : undefined;
+  const json = trackedTakeJson({ name, width, height, fps: table.fps, frameTimes: table.times, meshes, poses, ...(refined ? { landmarks, camera } : {}) });
   const header = JSON.parse(json.slice(0, json.indexOf(',"frames":[')) + '}') as { camera?: { verticalFovDegrees: number } };
-  const points = refined ? `refined landmarks through a ${header.camera?.verticalFovDegrees}° camera estimated on its frames` : 'face geometry';
+  const fov = header.camera?.verticalFovDegrees;
+  const points = refined ? (live ? `refined landmarks through live mode's ${fov}° camera` : `refined landmarks through a ${fov}° camera estimated on its frames`) : 'face geometry';
   return { json, frames: n, fps: table.fps, missing: missingRanges(refined ? landmarks : meshes), matched: byIndex ? 'index' : 'time', points };
 }

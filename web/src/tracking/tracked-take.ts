@@ -1,7 +1,7 @@
 // A tracked video as a take: the MediaPipe JSON with face geometry that the performance importer reads
 // (read-mediapipe-json.ts, docs/formats.md), so a take tracked here and one tracked elsewhere take the same path, and
 // the user can save what was tracked. Also the ranges of frames without a face, reported to the user. Framework-free.
-import { estimateTakeCamera } from './take-camera';
+import { estimateTakeCamera, type TakeCamera } from './take-camera';
 import { FACE_MESH_POINTS, FACE_MESH_VERSION } from './tracker-protocol';
 
 export interface TrackedVideo {
@@ -18,6 +18,9 @@ export interface TrackedVideo {
   /** Tracker mode `refined`: per frame the 468 normalised landmarks × 3, or null; the take is then these, written
    * as Face Landmarker results with the camera estimated for the take (take-camera.ts), and meshes/poses unused. */
   landmarks?: (Float32Array | null)[];
+  /** The camera to write for refined landmarks (a live recording's: the one live mode solved through); absent: the
+   * camera estimated on the take's frames (take-camera.ts). */
+  camera?: TakeCamera;
 }
 
 /** Rounded to 10 µm (centimetre values with 3 decimals): below the tracker's noise, a third of the text. */
@@ -55,7 +58,7 @@ function takeJson(take: TrackedVideo, what: string, extra: Record<string, unknow
 
 /** A refined take: Face Landmarker JSON (docs/formats.md) with the take's camera (`camera.verticalFovDegrees`), through which the reader unprojects the landmarks. */
 function refinedTakeJson(take: TrackedVideo, landmarks: (Float32Array | null)[]): string {
-  const camera = estimateTakeCamera(landmarks, take.width, take.height);
+  const camera = take.camera ?? estimateTakeCamera(landmarks, take.width, take.height);
   const frames = landmarks.map((points, t) => {
     const timestampMs = Math.round(take.frameTimes[t] * 1e6) / 1e3;
     if (!points) return `{"timestampMs":${timestampMs},"faceLandmarks":[]}`;
