@@ -160,10 +160,12 @@ test.describe('with the camera allowed', () => {
     const points = await callHook(page, null, (g: { livePoints(): unknown }) => g.livePoints());
     writeFileSync('test-results/live/run.json', JSON.stringify({ points, names, offline: values, live: liveFrames.map((f) => ({ recorded: f.recorded, sliders: f.sliders })) }));
     // The clip moves the jaw (she speaks) and the lids (she blinks): the live rig follows them as the offline solve
-    // of the same frames does. Measured (2026-12-24, two runs, docs/tracking.md "Live"): jawOpen r 0.99 / 0.98,
-    // eyeBlink_L 0.95 / 0.97, eyeBlink_R 0.95 / 0.98 (live jawOpen mean 0.077 / 0.075 against 0.074 / 0.075 offline); the clip's tracked take replayed in Node at
-    // this machine's rate (a frame every 0.7-1.4 s of the clip) gives 0.89-0.97. 0.8 is under every one of them by 0.09
-    // or more, and far over what a wrong live solve gives (Face Mesh's points bound by the OpenFace map: -0.57-0.51).
+    // of the same frames does. Measured (2026-12-24, docs/tracking.md "Live"), with the refined landmarks through
+    // live mode's camera (the take through the same): jawOpen r 0.89, eyeBlink_L 0.96, eyeBlink_R 0.97 (live jawOpen
+    // mean 0.042 against 0.030 offline); with the take re-estimating its camera (45° against live's 63°) jawOpen fell
+    // to 0.75; with the face geometry before, two runs gave 0.99 / 0.98, 0.95 / 0.97, 0.95 / 0.98. The jaw barely
+    // moves over this stretch (its offline std 0.022), so its r is the weakest; a wrong live solve gives -0.57-0.51
+    // (Face Mesh's points bound by the OpenFace map).
     for (const slider of SLIDERS) expect(report[slider].r, `${slider} live against offline`).toBeGreaterThan(0.8);
     await page.screenshot({ path: 'test-results/screenshots/live-recorded.png' });
     expect(errors).toEqual([]);
