@@ -448,6 +448,26 @@ TEST(CAbiRegression, NullArraysAreRefusedByName) {
   EXPECT_EQ(gl_session_curves(r.s, curves.data(), 0), 0);
 }
 
+TEST(CAbiRegression, TheRollingIdentityOffTheFramePathRefusesCallsOutOfOrderByName) {
+  // (core/session.h StreamOptions::identity_off_path) No stream begun: nothing requested, nothing to estimate on or
+  // hand back; a bad mode and null arrays are named.
+  Ready r(6, 2, 5);
+  EXPECT_EQ(gl_session_stream_identity_request_frames(r.s), 0);
+  std::vector<double> out(3 * 6 * 5 + 4, 0.0), sample(3 * 6, 0.0);
+  EXPECT_EQ(gl_session_stream_identity_request(r.s, out.data()), 4);
+  EXPECT_EQ(r.error(), "stream: no identity re-estimate requested");
+  EXPECT_EQ(gl_session_stream_estimate_identity(r.s, sample.data(), 1, out.data()), 4);
+  EXPECT_EQ(r.error(), "stream: no rolling identity (stream_begin with it first)");
+  EXPECT_EQ(gl_session_stream_apply_identity(r.s, out.data()), 4);
+  EXPECT_EQ(gl_session_stream_apply_identity(r.s, nullptr), 5);
+  EXPECT_EQ(r.error(), "stream: the identity estimate is null");
+  EXPECT_EQ(gl_session_stream_estimate_identity(r.s, nullptr, 1, out.data()), 5);
+  EXPECT_EQ(r.error(), "stream: the identity sample is null");
+  EXPECT_EQ(gl_session_stream_begin(r.s, 3), 5);
+  EXPECT_EQ(r.error(), "stream: rolling identity must be 0, 1 or 2 (got 3)");
+  EXPECT_EQ(gl_session_frame_count(r.s), 5);  // the take stays
+}
+
 TEST(CAbiRegression, CountsThatOverflowAnIntAreRefusedBeforeAnyRead) {
   Ready r(6, 2, 5);
   // The arrays are the small ones of the valid rig and take: a read past them would be a sanitizer report.
