@@ -14,6 +14,25 @@ async function inView(page: Page, target: Locator): Promise<void> {
   expect(box.y + box.height).toBeLessThanOrEqual(size.height);
 }
 
+/**
+ * The top bar fits its width and the take's status line is whole (scrollWidth ≤ clientWidth): at 1280 px a long undo
+ * label once squeezed it to "o…". Returns the figures for the log.
+ */
+async function topBarFits(page: Page): Promise<string> {
+  const m = await page.evaluate(() => {
+    const bar = document.querySelector('.top-bar') as HTMLElement;
+    const status = document.querySelector('[data-testid="performance-status"]') as HTMLElement;
+    const undo = document.querySelector('[data-testid="history-undo"]') as HTMLElement;
+    const right = Math.max(...[...bar.querySelectorAll('*')].map((e) => e.getBoundingClientRect().right));
+    return { text: status.textContent ?? '', scroll: status.scrollWidth, client: status.clientWidth, barScroll: bar.scrollWidth, barClient: bar.clientWidth, right, undo: [undo.scrollWidth, undo.clientWidth] };
+  });
+  expect(m.text.length).toBeGreaterThan(0);
+  expect(m.scroll, `the status "${m.text}" is cut: ${m.scroll} px of text in ${m.client} px`).toBeLessThanOrEqual(m.client);
+  expect(m.barScroll).toBeLessThanOrEqual(m.barClient);
+  expect(m.right).toBeLessThanOrEqual(page.viewportSize()!.width);
+  return `status "${m.text}" ${m.scroll} px in ${m.client} px; undo label ${m.undo[0]} px in ${m.undo[1]} px`;
+}
+
 for (const [width, height] of [
   [1280, 800],
   [1920, 1080],
@@ -24,6 +43,7 @@ for (const [width, height] of [
     await page.goto('/');
     await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
     const shot = (name: string) => page.screenshot({ path: `test-results/tutorial/layout-${width}x${height}-${name}.png` });
+    console.log(`top bar at ${width}×${height}, opened: ${await topBarFits(page)}`);
 
     // Bound already (the demo's map): the next step is Solve, here.
     await expect(page.getByTestId('step-bind')).toHaveText('✓ bind 68/68');
@@ -39,6 +59,10 @@ for (const [width, height] of [
     await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }) => g.setSlider('jawOpen', 0.7));
     await page.getByTestId('action-key').click();
     await expect(page.getByTestId('step-correct')).toHaveText('✓ correct (1 key)');
+    // The undo label is long now: it gives way (cut, whole in its tooltip), not the take's status line.
+    await expect(page.getByTestId('history-undo')).toHaveText('undo: set key at frame 30');
+    await expect(page.getByTestId('history-undo')).toHaveAttribute('title', 'Undo set key at frame 30 (Ctrl+Z)');
+    console.log(`top bar at ${width}×${height}, keyed: ${await topBarFits(page)}`);
     await shot('2-corrected');
 
     // Keyed: Export is here, and takes the user to the export panel.

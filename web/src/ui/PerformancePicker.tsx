@@ -86,7 +86,8 @@ export function PerformancePicker() {
     <div className="performance-picker">
       <label>
         Performance{' '}
-        <select value={selected} onChange={chooseDemo} data-testid="demo-performance-select">
+        {/* Cut to fit the top bar (app.css): the whole name is its tooltip. */}
+        <select value={selected} onChange={chooseDemo} data-testid="demo-performance-select" title={demos.find((p) => p.id === selected)?.name ?? shown?.source ?? ''}>
           <option value="">{selected ? '' : (shown?.source ?? '—')}</option>
           {demos.map((p) => (
             <option key={p.id} value={p.id}>

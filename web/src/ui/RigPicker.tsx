@@ -43,7 +43,8 @@ export function RigPicker() {
     <div className="rig-picker">
       <label>
         Demo rig{' '}
-        <select value={shown} onChange={chooseDemo} data-testid="demo-rig-select">
+        {/* Cut to fit the top bar (app.css): the whole name is its tooltip. */}
+        <select value={shown} onChange={chooseDemo} data-testid="demo-rig-select" title={loadedIsOther ? `${loadedName} (file)` : (demos.find((r) => r.id === shown)?.name ?? '')}>
           {loadedIsOther && (
             <option value="other-file" disabled>
               {loadedName} (file)
