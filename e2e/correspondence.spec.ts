@@ -100,8 +100,28 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await expect(page.getByTestId('correspondence-message')).toContainText(/anchors, which land on their vertices to within [\d.]+% of the face width/);
   await expect(page.getByTestId('correspondence-message')).not.toContainText(/RMS|rig units/);
   await expect(page.getByTestId('correspondence-message')).toHaveAttribute('title', /^anchor fit RMS [\d.e-]+ rig units/);
+  // Bind mode is still on from the anchors, with the next point of the picking order selected.
+  await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'true');
+  const pending = (await hook(page, (c) => c.selected()))!;
+  expect(pending).not.toBeNull();
   await page.getByTestId('accept-suggestions').click();
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  // Accepting ends the binding pass: bind mode off, nothing selected, said in the panel; a click on the face is an
+  // orbit again and rebinds nothing.
+  await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'false');
+  await expect(page.getByTestId('bind-mode')).toHaveText('Bind (B)');
+  expect(await hook(page, (c) => c.selected())).toBeNull();
+  await expect(page.getByTestId('correspondence-message')).toHaveText('63 suggested points bound; bind mode is off (B turns it back on)');
+  {
+    await settle(page);
+    const box = (await page.getByTestId('viewer-canvas').boundingBox())!;
+    const before = await hook(page, (c, n) => c.binding(n as string), pending);
+    const at = await hook(page, (c, ref) => c.clickPointFor(ref as Ref), shippedRef('P30'));
+    await page.mouse.click(box.x + at!.x, box.y + at!.y);
+    await settle(page);
+    expect(await hook(page, (c, n) => c.binding(n as string), pending)).toEqual(before);
+    await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
+  }
   // The map changed: the curves are out of date until solved again.
   await expect(page.getByTestId('step-solve')).toHaveText('solve (out of date)');
   await expect(page.getByTestId('solve-stale')).toHaveText('out of date: the map changed since this solve; solve again');
@@ -127,8 +147,8 @@ test('bind 5 anchors by clicking the rig, accept auto-suggest, save, reload, loa
   await expect(page.getByTestId('bound-count')).toHaveText('67 / 68 bound');
   await expect(page.getByTestId('step-solve')).toHaveText('solve (out of date)');
   {
-    // Out of bind mode (Esc) a click on the face is the start of an orbit: it never binds, even with a point selected.
-    await page.keyboard.press('Escape');
+    // Out of bind mode (it ended with the accept) a click on the face is the start of an orbit: it never binds, even
+    // with a point selected.
     await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'false');
     expect(await hook(page, (c) => c.selected())).toBe('P30');
     await settle(page);

@@ -425,8 +425,14 @@ export class CorrespondenceController {
   acceptSuggestion(): void {
     const store = correspondenceStore.getState();
     if (!store.map || !store.suggestion) return;
-    store.editMap(`accept ${store.suggestion.bindings.length} suggestions`, bindMany(store.map, store.suggestion.bindings));
+    const count = store.suggestion.bindings.length;
+    store.editMap(`accept ${count} suggestions`, bindMany(store.map, store.suggestion.bindings));
     store.setSuggestion(null);
+    // The suggestions bound the points left: the binding pass is over, so bind mode ends and nothing stays selected;
+    // left on, the next click on the face rebound whichever point the picking order had selected, unseen.
+    store.setBindMode(false);
+    store.select(null);
+    store.setMessage({ kind: 'info', text: `${count} suggested points bound; bind mode is off (B turns it back on)` });
   }
 
   addZone(label: string, closed: boolean): void {
