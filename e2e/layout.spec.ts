@@ -33,6 +33,20 @@ async function topBarFits(page: Page): Promise<string> {
   return `status "${m.text}" ${m.scroll} px in ${m.client} px; undo label ${m.undo[0]} px in ${m.undo[1]} px`;
 }
 
+/** The workflow bar's four steps on one row, each label whole (the fourth wrapped alone once a key was set). */
+async function stepsOnOneRow(page: Page): Promise<void> {
+  const steps = await page.evaluate(() =>
+    ['bind', 'solve', 'correct', 'export'].map((s) => {
+      const b = document.querySelector(`[data-testid="step-${s}"]`) as HTMLElement;
+      return { text: b.textContent ?? '', top: Math.round(b.getBoundingClientRect().top), scroll: b.scrollWidth, client: b.clientWidth };
+    }),
+  );
+  for (const step of steps) {
+    expect(step.top, `"${step.text}" on the first step's row`).toBe(steps[0].top);
+    expect(step.scroll, `"${step.text}" whole`).toBeLessThanOrEqual(step.client);
+  }
+}
+
 for (const [width, height] of [
   [1280, 800],
   [1920, 1080],
@@ -63,6 +77,7 @@ for (const [width, height] of [
     await expect(page.getByTestId('history-undo')).toHaveText('undo: set key at frame 30');
     await expect(page.getByTestId('history-undo')).toHaveAttribute('title', 'Undo set key at frame 30 (Ctrl+Z)');
     console.log(`top bar at ${width}×${height}, keyed: ${await topBarFits(page)}`);
+    await stepsOnOneRow(page);
     await shot('2-corrected');
 
     // Keyed: Export is here, and takes the user to the export panel.

@@ -104,7 +104,7 @@ export function WorkflowBar() {
       <ol className="workflow-steps">
         {steps.map((s) => (
           <li key={s.step}>
-            <button type="button" className={`${s.done ? 'done' : ''} ${s.step === next ? 'next' : ''}`} onClick={() => show(s.step)} data-testid={`step-${s.step}`}>
+            <button type="button" className={`${s.done ? 'done' : ''} ${s.step === next ? 'next' : ''}`} onClick={() => show(s.step)} title={`${s.done ? 'done: ' : ''}${s.label}`} data-testid={`step-${s.step}`}>
               {s.done ? '✓ ' : ''}
               {s.label}
             </button>
