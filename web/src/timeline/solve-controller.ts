@@ -286,8 +286,12 @@ function syncCorrections(): Promise<void> {
       }
       return;
     }
+    // The take (or rig) may be replaced while a request is in flight: the session is then gone (or a new solve's),
+    // and what comes back belongs to curves no longer on screen (it read `session.shape` of null: issue 31's review).
+    const owner = session;
+    const current = () => session === owner;
     const { keys, settings } = correctionsStore.getState();
-    const synced = session.synced;
+    const synced = owner.synced;
     const started = performance.now();
     const before = timelineStore.getState().curves?.values ?? null;
     let last: CurvesPayload | null = null;
@@ -295,23 +299,26 @@ function syncCorrections(): Promise<void> {
       if (synced.settings === null || JSON.stringify(synced.settings) !== JSON.stringify(settings)) {
         synced.taught = false;
         last = await client.request('setCorrectionOptions', { mode: settings.mode, threshold: settings.threshold, widthFrames: settings.widthFrames, radiusScale: settings.radiusScale });
+        if (!current()) return;
         synced.settings = { ...settings };
       }
       for (const frame of [...synced.keys.keys()]) {
         if (!keys.some((k) => k.frame === frame)) {
           synced.taught = false;
           last = await client.request('removeCorrection', { frame });
+          if (!current()) return;
           synced.keys.delete(frame);
         }
       }
       for (const key of keys) {
         const had = synced.keys.get(key.frame);
         if (had && had.every((v, j) => v === key.values[j])) continue;
-        if (key.values.length !== session.shape.sliderNames.length) {
-          throw new Error(`correction key at frame ${key.frame}: ${key.values.length} values for ${session.shape.sliderNames.length} sliders`);
+        if (key.values.length !== owner.shape.sliderNames.length) {
+          throw new Error(`correction key at frame ${key.frame}: ${key.values.length} values for ${owner.shape.sliderNames.length} sliders`);
         }
         synced.taught = false;
         last = await client.request('setCorrection', { frame: key.frame, values: key.values.slice() });
+        if (!current()) return;
         synced.keys.set(key.frame, key.values);
       }
       if (!last) {
@@ -323,7 +330,7 @@ function syncCorrections(): Promise<void> {
         return;
       }
       applyPayload(last, started);
-      correctionsStore.getState().setMoved(movedPerFrame(before, last.curves, session.shape.sliderNames.length));
+      correctionsStore.getState().setMoved(movedPerFrame(before, last.curves, owner.shape.sliderNames.length));
       if (edit === editCount) correctionsStore.getState().setBlendPending(false);
       // A newer edit came while this blend was in flight: its sync follows and teaches; a teach started here would
       // not be cancelled (that edit cancelled the teach before) and would hold the newer edit back for a whole
