@@ -47,6 +47,18 @@ async function stepsOnOneRow(page: Page): Promise<void> {
   }
 }
 
+/** A step's panel scrolled to by the workflow bar: its heading in view below the sticky bar, not under it. */
+async function belowBar(page: Page, testId: string): Promise<void> {
+  await expect(async () => {
+    const [top, barBottom] = await page.evaluate((id) => {
+      const heading = document.querySelector(`[data-testid="${id}"] h2`) as HTMLElement;
+      return [heading.getBoundingClientRect().top, document.querySelector('[data-testid="workflow-bar"]')!.getBoundingClientRect().bottom];
+    }, testId);
+    expect(top, `${testId}'s heading below the workflow bar`).toBeGreaterThanOrEqual(barBottom - 1);
+    expect(top).toBeLessThan(page.viewportSize()!.height);
+  }).toPass({ timeout: 10_000 });
+}
+
 for (const [width, height] of [
   [1280, 800],
   [1920, 1080],
@@ -84,6 +96,7 @@ for (const [width, height] of [
     await inView(page, page.getByTestId('action-export'));
     await page.getByTestId('action-export').click();
     await expect(async () => inView(page, page.getByTestId('export-panel').getByRole('button').first())).toPass({ timeout: 10_000 });
+    await belowBar(page, 'export-panel');
     await shot('3-export');
 
     // A take with no map: Bind is here, and turns bind mode on.
@@ -94,6 +107,12 @@ for (const [width, height] of [
     await inView(page, page.getByTestId('action-bind'));
     await page.getByTestId('action-bind').click();
     await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'true');
+    // The correspondence panel's heading and count show below the bar, and the Bind toggle with them.
+    await belowBar(page, 'correspondence-panel');
+    await inView(page, page.getByTestId('bound-count'));
+    // The keys of the take replaced went with it, quietly: no error from their last sync (it read the gone
+    // solve's session: "Cannot read properties of null (reading 'shape')").
+    await expect(page.getByTestId('correction-panel').getByRole('alert')).toHaveCount(0);
     await shot('4-bind');
     expect(errors).toEqual([]);
   });

@@ -26,8 +26,19 @@ function rigName(rig: RigStatus): string {
 
 const PANELS: Record<Step, string> = { bind: 'correspondence-panel', solve: 'solve-panel', correct: 'correction-panel', export: 'export-panel' };
 
+/**
+ * Scrolls the side panel to a panel, its top just below this bar: the bar is sticky, and scrolled to the panel's very
+ * top it covered the panel's heading and first row (Correspondence's count and Bind button).
+ */
+function scrollToPanel(testId: string): void {
+  const panel = document.querySelector<HTMLElement>(`[data-testid="${testId}"]`);
+  if (!panel) return;
+  panel.style.scrollMarginTop = `${document.querySelector<HTMLElement>('[data-testid="workflow-bar"]')?.offsetHeight ?? 0}px`;
+  panel.scrollIntoView({ block: 'start', behavior: 'smooth' });
+}
+
 function show(step: Step): void {
-  document.querySelector(`[data-testid="${PANELS[step]}"]`)?.scrollIntoView({ block: 'start', behavior: 'smooth' });
+  scrollToPanel(PANELS[step]);
 }
 
 /**
@@ -54,7 +65,7 @@ function VideoAction() {
       >
         {busy ? `tracking ${phase === 'loading' ? '…' : `${frames}/${total}`}` : 'Track this video → take'}
       </button>
-      <button type="button" className="link muted" onClick={() => document.querySelector('[data-testid="video-panel"]')?.scrollIntoView({ block: 'start', behavior: 'smooth' })}>
+      <button type="button" className="link muted" onClick={() => scrollToPanel('video-panel')}>
         {video.name}: the reference video
       </button>
     </div>
