@@ -18,16 +18,23 @@ async function inView(page: Page, target: Locator): Promise<void> {
  * The top bar fits its width and the take's status line is whole (scrollWidth ≤ clientWidth): at 1280 px a long undo
  * label once squeezed it to "o…". Returns the figures for the log.
  */
-async function topBarFits(page: Page): Promise<string> {
+async function topBarFits(page: Page, statusWhole = true): Promise<string> {
   const m = await page.evaluate(() => {
     const bar = document.querySelector('.top-bar') as HTMLElement;
     const status = document.querySelector('[data-testid="performance-status"]') as HTMLElement;
     const undo = document.querySelector('[data-testid="history-undo"]') as HTMLElement;
     const right = Math.max(...[...bar.querySelectorAll('*')].map((e) => e.getBoundingClientRect().right));
-    return { text: status.textContent ?? '', scroll: status.scrollWidth, client: status.clientWidth, barScroll: bar.scrollWidth, barClient: bar.clientWidth, right, undo: [undo.scrollWidth, undo.clientWidth] };
+    // The controls left to right in DOM order, each at least 4 px clear of the one before (a squeezed picker's button
+    // once ran out of its box, against the next label).
+    const controls = [...bar.querySelectorAll('h1, label, button, [data-testid="performance-status"]')].map((e) => ({ name: e.textContent?.trim().slice(0, 24) ?? '', box: e.getBoundingClientRect() }));
+    const overlaps = controls.slice(1).flatMap((c, i) => (c.box.left < controls[i].box.right + 4 ? [`${controls[i].name} | ${c.name}: ${(c.box.left - controls[i].box.right).toFixed(1)} px apart`] : []));
+    return { text: status.textContent ?? '', scroll: status.scrollWidth, client: status.clientWidth, barScroll: bar.scrollWidth, barClient: bar.clientWidth, right, undo: [undo.scrollWidth, undo.clientWidth], overlaps };
   });
+  expect(m.overlaps, 'top bar controls over one another').toEqual([]);
   expect(m.text.length).toBeGreaterThan(0);
-  expect(m.scroll, `the status "${m.text}" is cut: ${m.scroll} px of text in ${m.client} px`).toBeLessThanOrEqual(m.client);
+  if (statusWhole) expect(m.scroll, `the status "${m.text}" is cut: ${m.scroll} px of text in ${m.client} px`).toBeLessThanOrEqual(m.client);
+  // Cut or not, it keeps its 320 px (a longer one, the dropout figures of a C3D, is cut there: its title is whole).
+  else expect(m.client).toBeGreaterThanOrEqual(Math.min(m.scroll, 320));
   expect(m.barScroll).toBeLessThanOrEqual(m.barClient);
   expect(m.right).toBeLessThanOrEqual(page.viewportSize()!.width);
   return `status "${m.text}" ${m.scroll} px in ${m.client} px; undo label ${m.undo[0]} px in ${m.undo[1]} px`;
@@ -104,6 +111,8 @@ for (const [width, height] of [
     await page.getByTestId('import-open').click({ timeout: 30_000 });
     await page.getByTestId('confirm-yes').click({ timeout: 30_000 });
     await expect(page.getByTestId('step-bind')).toHaveText('bind 0/38', { timeout: 30_000 });
+    // The longest status (the C3D's dropout) beside a long undo label: the bar still fits, nothing overlaps.
+    console.log(`top bar at ${width}×${height}, C3D opened: ${await topBarFits(page, false)}`);
     await inView(page, page.getByTestId('action-bind'));
     await page.getByTestId('action-bind').click();
     await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'true');
