@@ -14,6 +14,58 @@ async function inView(page: Page, target: Locator): Promise<void> {
   expect(box.y + box.height).toBeLessThanOrEqual(size.height);
 }
 
+/**
+ * The top bar fits its width and the take's status line is whole (scrollWidth ≤ clientWidth): at 1280 px a long undo
+ * label once squeezed it to "o…". Returns the figures for the log.
+ */
+async function topBarFits(page: Page, statusWhole = true): Promise<string> {
+  const m = await page.evaluate(() => {
+    const bar = document.querySelector('.top-bar') as HTMLElement;
+    const status = document.querySelector('[data-testid="performance-status"]') as HTMLElement;
+    const undo = document.querySelector('[data-testid="history-undo"]') as HTMLElement;
+    const right = Math.max(...[...bar.querySelectorAll('*')].map((e) => e.getBoundingClientRect().right));
+    // The controls left to right in DOM order, each at least 4 px clear of the one before (a squeezed picker's button
+    // once ran out of its box, against the next label).
+    const controls = [...bar.querySelectorAll('h1, label, button, [data-testid="performance-status"]')].map((e) => ({ name: e.textContent?.trim().slice(0, 24) ?? '', box: e.getBoundingClientRect() }));
+    const overlaps = controls.slice(1).flatMap((c, i) => (c.box.left < controls[i].box.right + 4 ? [`${controls[i].name} | ${c.name}: ${(c.box.left - controls[i].box.right).toFixed(1)} px apart`] : []));
+    return { text: status.textContent ?? '', scroll: status.scrollWidth, client: status.clientWidth, barScroll: bar.scrollWidth, barClient: bar.clientWidth, right, undo: [undo.scrollWidth, undo.clientWidth], overlaps };
+  });
+  expect(m.overlaps, 'top bar controls over one another').toEqual([]);
+  expect(m.text.length).toBeGreaterThan(0);
+  if (statusWhole) expect(m.scroll, `the status "${m.text}" is cut: ${m.scroll} px of text in ${m.client} px`).toBeLessThanOrEqual(m.client);
+  // Cut or not, it keeps its 320 px (a longer one, the dropout figures of a C3D, is cut there: its title is whole).
+  else expect(m.client).toBeGreaterThanOrEqual(Math.min(m.scroll, 320));
+  expect(m.barScroll).toBeLessThanOrEqual(m.barClient);
+  expect(m.right).toBeLessThanOrEqual(page.viewportSize()!.width);
+  return `status "${m.text}" ${m.scroll} px in ${m.client} px; undo label ${m.undo[0]} px in ${m.undo[1]} px`;
+}
+
+/** The workflow bar's four steps on one row, each label whole (the fourth wrapped alone once a key was set). */
+async function stepsOnOneRow(page: Page): Promise<void> {
+  const steps = await page.evaluate(() =>
+    ['bind', 'solve', 'correct', 'export'].map((s) => {
+      const b = document.querySelector(`[data-testid="step-${s}"]`) as HTMLElement;
+      return { text: b.textContent ?? '', top: Math.round(b.getBoundingClientRect().top), scroll: b.scrollWidth, client: b.clientWidth };
+    }),
+  );
+  for (const step of steps) {
+    expect(step.top, `"${step.text}" on the first step's row`).toBe(steps[0].top);
+    expect(step.scroll, `"${step.text}" whole`).toBeLessThanOrEqual(step.client);
+  }
+}
+
+/** A step's panel scrolled to by the workflow bar: its heading in view below the sticky bar, not under it. */
+async function belowBar(page: Page, testId: string): Promise<void> {
+  await expect(async () => {
+    const [top, barBottom] = await page.evaluate((id) => {
+      const heading = document.querySelector(`[data-testid="${id}"] h2`) as HTMLElement;
+      return [heading.getBoundingClientRect().top, document.querySelector('[data-testid="workflow-bar"]')!.getBoundingClientRect().bottom];
+    }, testId);
+    expect(top, `${testId}'s heading below the workflow bar`).toBeGreaterThanOrEqual(barBottom - 1);
+    expect(top).toBeLessThan(page.viewportSize()!.height);
+  }).toPass({ timeout: 10_000 });
+}
+
 for (const [width, height] of [
   [1280, 800],
   [1920, 1080],
@@ -24,6 +76,7 @@ for (const [width, height] of [
     await page.goto('/');
     await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
     const shot = (name: string) => page.screenshot({ path: `test-results/tutorial/layout-${width}x${height}-${name}.png` });
+    console.log(`top bar at ${width}×${height}, opened: ${await topBarFits(page)}`);
 
     // Bound already (the demo's map): the next step is Solve, here.
     await expect(page.getByTestId('step-bind')).toHaveText('✓ bind 68/68');
@@ -39,12 +92,18 @@ for (const [width, height] of [
     await callHook(page, null, (g: { setSlider(n: string, v: number): boolean }) => g.setSlider('jawOpen', 0.7));
     await page.getByTestId('action-key').click();
     await expect(page.getByTestId('step-correct')).toHaveText('✓ correct (1 key)');
+    // The undo label is long now: it gives way (cut, whole in its tooltip), not the take's status line.
+    await expect(page.getByTestId('history-undo')).toHaveText('undo: set key at frame 30');
+    await expect(page.getByTestId('history-undo')).toHaveAttribute('title', 'Undo set key at frame 30 (Ctrl+Z)');
+    console.log(`top bar at ${width}×${height}, keyed: ${await topBarFits(page)}`);
+    await stepsOnOneRow(page);
     await shot('2-corrected');
 
     // Keyed: Export is here, and takes the user to the export panel.
     await inView(page, page.getByTestId('action-export'));
     await page.getByTestId('action-export').click();
     await expect(async () => inView(page, page.getByTestId('export-panel').getByRole('button').first())).toPass({ timeout: 10_000 });
+    await belowBar(page, 'export-panel');
     await shot('3-export');
 
     // A take with no map: Bind is here, and turns bind mode on.
@@ -52,9 +111,17 @@ for (const [width, height] of [
     await page.getByTestId('import-open').click({ timeout: 30_000 });
     await page.getByTestId('confirm-yes').click({ timeout: 30_000 });
     await expect(page.getByTestId('step-bind')).toHaveText('bind 0/38', { timeout: 30_000 });
+    // The longest status (the C3D's dropout) beside a long undo label: the bar still fits, nothing overlaps.
+    console.log(`top bar at ${width}×${height}, C3D opened: ${await topBarFits(page, false)}`);
     await inView(page, page.getByTestId('action-bind'));
     await page.getByTestId('action-bind').click();
     await expect(page.getByTestId('bind-mode')).toHaveAttribute('aria-pressed', 'true');
+    // The correspondence panel's heading and count show below the bar, and the Bind toggle with them.
+    await belowBar(page, 'correspondence-panel');
+    await inView(page, page.getByTestId('bound-count'));
+    // The keys of the take replaced went with it, quietly: no error from their last sync (it read the gone
+    // solve's session: "Cannot read properties of null (reading 'shape')").
+    await expect(page.getByTestId('correction-panel').getByRole('alert')).toHaveCount(0);
     await shot('4-bind');
     expect(errors).toEqual([]);
   });
