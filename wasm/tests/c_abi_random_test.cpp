@@ -368,9 +368,13 @@ class Case {
       case 30:  // a camera take: depth weighed, in range or not
         code = gl_session_set_camera(s_, uniform(0, 1), chance(0.9) ? real(0.01, 1.0) : real(-1.0, 2.0));
         break;
-      case 32:  // robust points on or off, or a value that is neither
+      case 32:  // robust points on or off, or a value that is neither; warm re-solves alike
         code = gl_session_set_robust(s_, chance(0.9) ? uniform(0, 1) : uniform(-3, 5));
         EXPECT_TRUE(std::isfinite(gl_session_robust_scale(s_)) && gl_session_robust_scale(s_) >= 0.0) << "robust scale";
+        if (chance(0.5)) {
+          EXPECT_TRUE(is_status(s_, code, "set_robust"));
+          code = gl_session_set_warm_resolve(s_, chance(0.9) ? uniform(0, 1) : uniform(-3, 5));
+        }
         break;
       case 33: {  // the rejected points per frame: a count of the frame's points each
         std::vector<int> rejected(static_cast<size_t>(std::max(pp, 1)), -1);

@@ -327,6 +327,55 @@ TEST(FastSolver, AGlitchedPointDoesNotMoveTheSliders) {
   }
 }
 
+// FastSolver::warm_start_weights: a glitched frame re-solved from its own solution (as a sweep does) starts from the
+// robust weights of its own residual, so it needs no IRLS round, where weights 1 need one or more again; the two
+// re-solves agree to the IRLS tolerance, and a clean frame is the same either way.
+TEST(FastSolver, AReSolveFromItsOwnSolutionKeepsItsRobustWeights) {
+  FastSolverOptions options;
+  options.realign.mode = RealignMode::kGlobal;
+  const testing_rigs::FlatRig flat = make_rig(24, 6, 31);
+  RigSpace space;
+  ASSERT_TRUE(build(flat, &space).ok());
+  const double sigma = 1e-3 * face_size(space.neutral);
+  options.robust_scale = 3.0 * std::sqrt(3.0) * sigma;
+  const Zones zones = single_zone(space.point_count);
+  std::mt19937 rng(21);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<unsigned char> valid(space.point_count, 1);
+  for (int frame = 0; frame < 8; ++frame) {
+    const Eigen::VectorXd truth = random_sliders(space, &rng) * 0.6;
+    Eigen::VectorXd target(3 * space.point_count);
+    evaluate_rig(space, truth.data(), target.data());
+    for (int r = 0; r < target.size(); ++r) target[r] += sigma * g(rng);
+    const bool glitched = frame % 2 == 0;
+    if (glitched) target.segment<3>(3 * (frame % space.point_count)) += 20.0 * sigma * Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+    FastSolver solver;
+    solver.precompute(space, zones, options);
+    Eigen::VectorXd first = truth;
+    const FrameResult r0 = solver.solve_frame(target.data(), valid.data(), nullptr, first.data());
+    const Eigen::Matrix3d rot = solver.pose_rotation();
+    const Eigen::Vector3d tr = solver.pose_translation();
+    // The same re-solve twice from the frame's own solution and pose: weights 1, then its own weights.
+    Eigen::VectorXd cold = first, warm = first;
+    solver.warm_start_pose(rot, tr);
+    const FrameResult r_cold = solver.solve_frame(target.data(), valid.data(), nullptr, cold.data());
+    solver.warm_start_pose(rot, tr);
+    solver.warm_start_weights();
+    const FrameResult r_warm = solver.solve_frame(target.data(), valid.data(), nullptr, warm.data());
+    EXPECT_EQ(r_warm.rejected_points, r_cold.rejected_points) << "frame " << frame;
+    EXPECT_EQ(r_warm.robust_rounds, 0) << "frame " << frame;
+    EXPECT_LT((warm - cold).cwiseAbs().maxCoeff(), 0.05 * (first - truth).cwiseAbs().maxCoeff() + 1e-9) << "frame " << frame;
+    if (glitched) {
+      EXPECT_EQ(r0.rejected_points, 1) << "frame " << frame;
+      EXPECT_GE(r_cold.robust_rounds, 1) << "frame " << frame;
+      EXPECT_LT(r_warm.iterations, r_cold.iterations) << "frame " << frame;
+    } else {
+      EXPECT_EQ(r_cold.robust_rounds, 0);
+      EXPECT_EQ((warm - cold).cwiseAbs().maxCoeff(), 0.0) << "frame " << frame;
+    }
+  }
+}
+
 TEST(ReferenceSolver, Algorithm2LowersTheEnergyAndApproachesTheAnswer) {
   const auto flat = make_rig(30, 6, 8);
   RigSpace space;

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <vector>
@@ -565,6 +566,61 @@ TEST(Observability, TheMismatchHoldsWhatThePointsCannotTellApartNotWhatIsWeak) {
   // The raised threshold lifts the pair's difference and leaves the weak slider's own axis as the points see it.
   EXPECT_GT(difference.dot(raised.prior * difference), 100.0 * std::abs(raised.prior(4, 4)) + 1e-300);
   EXPECT_EQ(std::count(raised.unseen.begin(), raised.unseen.end(), 4), 0);
+}
+
+
+// SolveOptions::warm_resolve: a sweep re-solves each frame from its own pose and the robust weights of its own
+// residual, instead of the frame before's pose and weights 1 (the path before). A noisy take with glitches (a point
+// thrown 30x the noise off for a frame), the defaults' solve (identity auto, automatic smoothing, the directional
+// model, its smoother, then 4 sweeps over-relaxed but the last): the same solve to the IRLS tolerance in fewer
+// Gauss-Newton iterations.
+TEST(Identity, ASweepResolvedFromItsOwnPoseAndWeightsIsTheSameSolveInFewerIterations) {
+  struct Run {
+    Eigen::MatrixXd curves;
+    double energy = 0.0;
+    long long iterations = 0, rejected = 0;
+  };
+  const auto solve = [](bool warm) {
+    ActorTake take;
+    take.make(120, 0.0, 0.0, false, 0.01, true);
+    std::mt19937 rng(3);
+    std::normal_distribution<double> gauss(0.0, 1.0);
+    for (int t = 5; t < 120; t += 7) {
+      const int i = (3 * t) % take.flat.k;
+      for (int a = 0; a < 3; ++a) take.positions[(static_cast<size_t>(t) * take.flat.k + i) * 3 + a] += static_cast<float>(0.3 * gauss(rng));
+    }
+    EXPECT_TRUE(take.session.set_performance(take.flat.k, 120, take.positions.data()).ok());
+    EXPECT_TRUE(take.session.estimate_neutral(NeutralMethod::kActor).ok());
+    SolveOptions o;
+    o.min_visibility = 0.0;
+    o.smoothness = -1.0;
+    o.temporal = TemporalModel::kDirectional;
+    o.warm_resolve = warm;
+    EXPECT_TRUE(take.session.set_solve_options(o).ok());
+    IdentityOptions io;
+    io.mode = IdentityMode::kAuto;
+    IdentityReport rep;
+    EXPECT_TRUE(take.session.estimate_identity(io, &rep).ok());
+    EXPECT_GT(take.session.robust_scale(), 0.0);
+    EXPECT_TRUE(take.session.directional_active());
+    EXPECT_TRUE(take.session.solve_range(0, 120).ok());
+    EXPECT_TRUE(take.session.smooth_take().ok());
+    const long long before_sweeps = take.session.summary().iterations;
+    for (int sweep = 0; sweep < 4; ++sweep)
+      EXPECT_TRUE(take.session.smooth_sweep(0, 120, sweep % 2 == 0, sweep < 3 ? 1.8 : 1.0).ok());
+    const SolveSummary sum = take.session.summary();
+    return Run{take.session.automatic_curves(), sum.energy_realigned, sum.iterations - before_sweeps, sum.rejected_points};
+  };
+  const Run cold = solve(false), warm = solve(true);
+  const double curve_change = (warm.curves - cold.curves).cwiseAbs().maxCoeff();
+  std::printf("sweeps re-solved warm: %lld Gauss-Newton iterations against %lld from the frame before's pose and "
+              "weights 1; energy %.9g against %.9g; rejected %lld against %lld; curves within %.2e\n",
+              warm.iterations, cold.iterations, warm.energy, cold.energy, warm.rejected, cold.rejected, curve_change);
+  EXPECT_GT(cold.rejected, 0);  // the glitches are rejected: the robust rounds run
+  EXPECT_EQ(warm.rejected, cold.rejected);
+  EXPECT_LT(warm.iterations, cold.iterations);
+  EXPECT_NEAR(warm.energy, cold.energy, 1e-3 * cold.energy);
+  EXPECT_LT(curve_change, 1e-2);
 }
 
 }  // namespace

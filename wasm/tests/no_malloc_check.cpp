@@ -44,6 +44,12 @@ TEST(FastSolverNoMalloc, SolveFrameAllocatesNothing) {
       const FrameResult r = solver.solve_frame(target.data(), valid.data(), previous.data(), sliders.data());
       Eigen::internal::set_is_malloc_allowed(true);
       EXPECT_TRUE(std::isfinite(r.energy_fixed));
+      // Re-solved from its own solution, pose and robust weights (a sweep's re-solve, FastSolver::warm_start_weights).
+      solver.warm_start_weights();
+      Eigen::internal::set_is_malloc_allowed(false);
+      const FrameResult again = solver.solve_frame(target.data(), valid.data(), previous.data(), sliders.data());
+      Eigen::internal::set_is_malloc_allowed(true);
+      EXPECT_TRUE(std::isfinite(again.energy_fixed));
       previous = sliders;
     }
   }

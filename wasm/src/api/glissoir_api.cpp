@@ -284,12 +284,21 @@ int gl_session_set_prior_options(gl_session* s, double min_visibility) {
   return report(s, s->session.set_solve_options(o));
 }
 
-int gl_session_set_robust(gl_session* s, int on) {
+namespace {
+// A solve option that is on or off (1 / 0), named in the message for any other value.
+int set_solve_flag(gl_session* s, int on, const char* what, bool glissoir::SolveOptions::*flag) {
   if (on != 0 && on != 1)
-    return report(s, Status::Error(StatusCode::kInvalidArgument, "robust: on must be 0 or 1 (got " + std::to_string(on) + ")"));
+    return report(s, Status::Error(StatusCode::kInvalidArgument, std::string(what) + ": on must be 0 or 1 (got " + std::to_string(on) + ")"));
   glissoir::SolveOptions o = s->session.solve_options();
-  o.robust = on == 1;
+  o.*flag = on == 1;
   return report(s, s->session.set_solve_options(o));
+}
+}  // namespace
+
+int gl_session_set_robust(gl_session* s, int on) { return set_solve_flag(s, on, "robust", &glissoir::SolveOptions::robust); }
+
+int gl_session_set_warm_resolve(gl_session* s, int on) {
+  return set_solve_flag(s, on, "warm resolve", &glissoir::SolveOptions::warm_resolve);
 }
 
 double gl_session_robust_scale(const gl_session* s) { return s->session.robust_scale(); }

@@ -109,6 +109,10 @@ int gl_session_set_camera(gl_session* s, int present, double depth_weight);
 // actor neutral down-weights each point far off its fit beyond the take's measured tracking noise (IRLS); 0: least
 // squares on every point, the thesis'.
 int gl_session_set_robust(gl_session* s, int on);
+// A re-solve of a frame from its own solution (the smoothing sweeps, the live stream's anchored solve) starts from
+// that solution's pose and robust weights (1, the default); 0: from the frame before's pose and weights 1, the path
+// before (core/session.h SolveOptions::warm_resolve), kept so the benchmark measures both in one run.
+int gl_session_set_warm_resolve(gl_session* s, int on);
 // How the smoothness weighs the change between frames (core/temporal.h): 0 one weight for every slider (global),
 // 1 per direction, measured from the take (directional: the first pass solves each frame alone, then
 // gl_session_smooth_take fits the model and smooths, then the sweeps).

@@ -531,7 +531,8 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
   const bool robust = options_.robust_scale > 0.0;
   // The warm start's fit: the first pose's Procrustes, or the first zone realignment without a pose stage; a frame
   // warm-started from a pose needs none (the pose stage ends with update_fit), one 3K by N product less a solve.
-  if (!pose_stage || !pose_valid_) update_fit();
+  const bool fit_needed = !pose_stage || !pose_valid_;
+  if (fit_needed) update_fit();
   if (pose_stage) {
     if (!pose_valid_) {
       Similarity start;
@@ -550,6 +551,18 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
     pose_t_.setZero();
     set_depth_axis(depth_axis, pose_r_);
   }
+  if (robust && weights_from_start_) {
+    // warm_start_weights: the weights of the warm start's residual at the starting pose (reweigh, before any pose
+    // moment is made: pose_base_dirty_), so the first solve is already IRLS' next round.
+    if (pose_stage) {
+      apply_pose(target, valid);
+    } else {
+      for (int r = 0; r < 3 * k_; ++r) target_r_[r] = valid[r / 3] ? target[r] : 0.0;
+    }
+    if (!fit_needed) update_fit();
+    reweigh(valid);
+  }
+  weights_from_start_ = false;
 
   // The frame's solve; with robust points, again with the weights of its residual (IRLS), warm-started from itself.
   for (int robust_round = 0;; ++robust_round) {

@@ -129,6 +129,13 @@ class FastSolver {
     pose_valid_ = true;
   }
   const Eigen::Vector3d& pose_translation() const { return pose_t_; }
+  // The next solve_frame starts its robust weights from the residual of its warm start (the sliders it is given, at
+  // the pose it starts from: warm_start_pose's, or the last frame's) instead of 1. For a re-solve of a frame from its
+  // own earlier solution (the sweeps, the live stream's anchored solve): IRLS continues from the weights it had
+  // converged to (reweigh's 0.01) rather than finding them again, a round or two a frame (docs/solver.md "The
+  // dense-points regression"). No memory: the weights are remade from the frame's own residual. A no-op without
+  // robust points.
+  void warm_start_weights() { weights_from_start_ = true; }
 
  private:
   void set_segment(int j, int seg);
@@ -170,6 +177,7 @@ class FastSolver {
   std::vector<unsigned char> last_valid_;
   Eigen::VectorXd robust_w_;       // K robust weights of the frame (1: full weight)
   bool robust_active_ = false;     // some weight < 1 this frame: hess_data_ holds the reweighted Hessian
+  bool weights_from_start_ = false;  // warm_start_weights(), for the next solve_frame
   // Scratch.
   Eigen::VectorXd w3_, delta_, target_r_, fit_, resid_, c_, s_, lo_, hi_, sign_;
   BoxQpWorkspace qp_;

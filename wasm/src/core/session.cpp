@@ -600,10 +600,14 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
   // Block Gauss-Seidel with projected over-relaxation (temporal.h, T4-T5).
   sweep_.run(space_, solved_, held_, first, count, backward, relaxation, [this](int u) { return neighbour_sliders(u); },
              [this](int t, const double* anchor, double anchor_weight) {
-               // Warm-started from its own solution: its sliders and, in a re-solve after teach, its own pose too
-               // (the solve this sweep refines found it; the pose of the frame solved just before is a frame away).
-               if (has_base_ && poses_.col(t).head<9>().squaredNorm() > 0.0)
+               // Warm-started from its own solution: its sliders, its own pose (the solve this sweep refines found
+               // it; the pose of the frame solved just before is a frame away) and the robust weights of its
+               // residual there (the IRLS rounds a sweep would otherwise redo from 1). warm_resolve off: the pose
+               // only in a re-solve after teach, the weights from 1 (the path before).
+               const bool warm = options_.warm_resolve;
+               if ((warm || has_base_) && poses_.col(t).head<9>().squaredNorm() > 0.0)
                  fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
+               if (warm) fast_.warm_start_weights();
                solve_fast_frame(t, anchor, anchor_weight);
              },
              &curves_);
@@ -925,7 +929,10 @@ Status Session::stream_frame(const float* positions, double* sliders, double* he
     // (T10) against the frame before in the filter's metric, or (T3) in the global one before the first fit; a
     // frame with no frame before is solved alone.
     Eigen::VectorXd previous = stream_sliders_;
-    if (directional) stream_sliders_ = stream_measure_;  // the warm start: this frame's own solution alone
+    if (directional) {
+      stream_sliders_ = stream_measure_;  // the warm start: this frame's own solution alone, its pose (the solver's)
+      if (options_.warm_resolve) fast_.warm_start_weights();  // and its robust weights (SolveOptions::warm_resolve)
+    }
     const FrameResult r = fast_.solve_frame(stream_target_.data(), stream_valid_.data(),
                                             anchored ? previous.data() : nullptr, stream_sliders_.data(), 1.0, axis);
     out.iterations += r.iterations;

@@ -75,6 +75,11 @@ struct SolveOptions {
   // How the smoothness weighs the change between frames (temporal.h): one weight for every slider, or per direction,
   // measured from the take (T6-T9). The directional model needs the tracking noise the actor's identity measures.
   TemporalModel temporal = TemporalModel::kGlobal;
+  // A re-solve of a frame from its own solution — each frame of a smoothing sweep, the live stream's anchored solve
+  // after the frame alone — starts from that solution's pose and robust weights (FastSolver::warm_start_pose,
+  // warm_start_weights): true, the default. false: from the pose of the frame solved before and weights 1, as a first
+  // solve (the path before, kept to measure against; docs/solver.md "The dense-points regression").
+  bool warm_resolve = true;
 };
 
 struct SolveSummary {

@@ -495,6 +495,16 @@ export class SolverSession {
     return this.api.raw._gl_session_smoothness(this.ptr);
   }
 
+  /**
+   * A re-solve of a frame from its own solution (the smoothing sweeps, the live stream's anchored solve) starts from
+   * that solution's pose and robust weights: true, the default. false: the path before (the frame before's pose,
+   * weights 1), which `glissoir bench` measures beside it (core/session.h SolveOptions::warm_resolve). Kept over
+   * setSolveSettings.
+   */
+  setWarmResolve(on: boolean): void {
+    this.check(this.api.raw._gl_session_set_warm_resolve(this.ptr, on ? 1 : 0));
+  }
+
   /** The residual norm per point beyond which the fast solve down-weights a point now (rig units; 0: off). */
   robustScale(): number {
     return this.api.raw._gl_session_robust_scale(this.ptr);
