@@ -3,9 +3,11 @@
 // fast on every frame, the reference on the first `reference_frames` — and prints one JSON object of figures.
 // With --default, only the CLI's default solve (run_default). Figures, not a timed test: nothing here passes or fails.
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -68,6 +70,13 @@ double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// The process' CPU time: on a shared, loaded machine the wall time is mostly waiting; this is what the solve costs.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 gl_session* open_session(const Case& c, int method) {
   gl_session* s = gl_session_create();
   if (gl_session_set_rig_space(s, c.k, c.n, c.state_offsets.data(), c.state_values.data(), c.state_positions.data(),
@@ -87,48 +96,73 @@ gl_session* open_session(const Case& c, int method) {
 // --default (web/src/cli/bench-tracked.ts): the CLI's default solve alone — actor neutral, identity auto, the
 // automatic smoothness and the directional temporal model (the CLI's --temporal default), the first pass, the
 // model's smoother (smooth_take), then the sweeps as web/src/solver/fast-solve-steps.ts cuts them (backward first,
-// over-relaxed by 1.8 but the last), chunks of 500 — the best of three fresh sessions, identity included.
+// over-relaxed by 1.8 but the last), chunks of 500 — the best of three fresh sessions, identity included. Beside it,
+// in the same runs (alternating), the path before warm re-solves (gl_session_set_warm_resolve 0: each sweep's solve
+// from the frame before's pose and weights 1): "before", and the largest slider difference between the two.
+struct DefaultRun {
+  double best = 1e300, identity = 0.0, smooth = 0.0, summary[6] = {0};
+  double best_cpu = 1e300;  // the least CPU time of the runs
+  std::vector<double> curves;
+};
+
 int run_default(const Case& c) {
   constexpr int kChunk = 500, kSweeps = 4;
   constexpr double kRelaxation = 1.8;
-  double best = 1e300, best_identity = 0.0, best_smooth = 0.0, summary[6] = {0};
-  for (int run = 0; run < 3; ++run) {
-    gl_session* s = open_session(c, 0);
-    if (!s) return 1;
-    const double t0 = now();
-    if (gl_session_estimate_neutral(s, 4) ||
-        gl_session_set_solve_options(s, 0, 1, -1.0, 0.0, 0, 1.02, 3.0, 0.01, 20) || gl_session_set_temporal(s, 1) ||
-        gl_session_estimate_identity(s, 4, -1, -1, -1.0, -1.0, -1, -1, nullptr)) {
-      std::fprintf(stderr, "glissoir_bench: %s\n", gl_session_error(s));
-      gl_session_destroy(s);
-      return 1;
-    }
-    const double identity_end = now();
-    for (int first = 0; first < c.p; first += kChunk) gl_session_solve_range(s, first, std::min(kChunk, c.p - first));
-    const double smooth = gl_session_smoothness(s);
-    if (smooth > 0.0) gl_session_smooth_take(s);
-    const int chunks = (c.p + kChunk - 1) / kChunk;
-    for (int sweep = 0; smooth > 0.0 && sweep < kSweeps; ++sweep) {
-      const bool backward = sweep % 2 == 0;
-      const double relaxation = sweep == kSweeps - 1 ? 1.0 : kRelaxation;
-      for (int i = 0; i < chunks; ++i) {
-        const int first = (backward ? chunks - 1 - i : i) * kChunk;
-        gl_session_smooth_sweep(s, first, std::min(kChunk, c.p - first), backward ? 1 : 0, relaxation);
+  DefaultRun runs[2];  // [0] warm re-solves (the default), [1] the path before
+  for (int run = 0; run < 3; ++run)
+    for (int path = 0; path < 2; ++path) {
+      DefaultRun& r = runs[path];
+      gl_session* s = open_session(c, 0);
+      if (!s) return 1;
+      const double t0 = now(), cpu0 = cpu_now();
+      if (gl_session_estimate_neutral(s, 4) ||
+          gl_session_set_solve_options(s, 0, 1, -1.0, 0.0, 0, 1.02, 3.0, 0.01, 20) || gl_session_set_temporal(s, 1) ||
+          gl_session_set_warm_resolve(s, path == 0 ? 1 : 0) ||
+          gl_session_estimate_identity(s, 4, -1, -1, -1.0, -1.0, -1, -1, nullptr)) {
+        std::fprintf(stderr, "glissoir_bench: %s\n", gl_session_error(s));
+        gl_session_destroy(s);
+        return 1;
       }
+      const double identity_end = now();
+      for (int first = 0; first < c.p; first += kChunk) gl_session_solve_range(s, first, std::min(kChunk, c.p - first));
+      const double smooth = gl_session_smoothness(s);
+      if (smooth > 0.0) gl_session_smooth_take(s);
+      const int chunks = (c.p + kChunk - 1) / kChunk;
+      for (int sweep = 0; smooth > 0.0 && sweep < kSweeps; ++sweep) {
+        const bool backward = sweep % 2 == 0;
+        const double relaxation = sweep == kSweeps - 1 ? 1.0 : kRelaxation;
+        for (int i = 0; i < chunks; ++i) {
+          const int first = (backward ? chunks - 1 - i : i) * kChunk;
+          gl_session_smooth_sweep(s, first, std::min(kChunk, c.p - first), backward ? 1 : 0, relaxation);
+        }
+      }
+      const double seconds = now() - t0;
+      r.best_cpu = std::min(r.best_cpu, cpu_now() - cpu0);
+      if (seconds < r.best) {
+        r.best = seconds;
+        r.identity = identity_end - t0;
+        r.smooth = smooth;
+        gl_session_summary(s, r.summary);
+      }
+      if (run == 0) {
+        r.curves.resize(static_cast<size_t>(c.n) * c.p);
+        gl_session_curves(s, r.curves.data(), 1);
+      }
+      gl_session_destroy(s);
     }
-    const double seconds = now() - t0;
-    if (seconds < best) {
-      best = seconds;
-      best_identity = identity_end - t0;
-      best_smooth = smooth;
-      gl_session_summary(s, summary);
-    }
-    gl_session_destroy(s);
-  }
-  std::printf(
-      "{\"build\":\"%s\",\"default\":{\"frames\":%d,\"seconds\":%.6f,\"msPerFrame\":%.4f,\"identitySeconds\":%.6f,"
-      "\"iterationsPerFrame\":%.4f,\"energyRealigned\":%.9g,\"smoothness\":%.4f}}\n",
-      gl_build_info(), c.p, best, 1000.0 * best / c.p, best_identity, summary[4] / c.p, summary[1], best_smooth);
+  double curve_change = 0.0;
+  for (size_t i = 0; i < runs[0].curves.size(); ++i)
+    curve_change = std::max(curve_change, std::abs(runs[0].curves[i] - runs[1].curves[i]));
+  const auto figures = [&](const DefaultRun& r) {
+    char text[512];
+    std::snprintf(text, sizeof text,
+                  "{\"frames\":%d,\"seconds\":%.6f,\"msPerFrame\":%.4f,\"cpuMsPerFrame\":%.4f,\"identitySeconds\":%.6f,"
+                  "\"iterationsPerFrame\":%.4f,\"energyRealigned\":%.9g,\"smoothness\":%.4f}",
+                  c.p, r.best, 1000.0 * r.best / c.p, 1000.0 * r.best_cpu / c.p, r.identity, r.summary[4] / c.p, r.summary[1], r.smooth);
+    return std::string(text);
+  };
+  std::printf("{\"build\":\"%s\",\"default\":%s,\"before\":%s,\"maxSliderChange\":%.3g}\n", gl_build_info(),
+              figures(runs[0]).c_str(), figures(runs[1]).c_str(), curve_change);
   return 0;
 }
 
