@@ -5,6 +5,10 @@
 // presented, slow here because the page is composited by SwiftShader in software; and with that deferral off
 // ("reblend-latency-no-input-deferral"), which leaves the app's own path: worker, main thread, draw.
 import { expect, test, type Page, callHook, settle, watchConsole } from './support';
+import { MainThreadTrace } from './main-thread-trace';
+
+// GLISSOIR_TRACE_KEYS=1: each key press traced (Chromium's tracing), the main thread's tasks until the redraw printed.
+const TRACE_KEYS = process.env.GLISSOIR_TRACE_KEYS === '1';
 
 interface TimelineHook {
   seek(frame: number): void;
@@ -25,6 +29,9 @@ interface TimelineHook {
 const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
 
 test('a 5,220-frame take: every key edit re-blends the whole take and redraws it (figures printed)', async ({ page }) => {
+  // Six re-solves of the take (about 1 s each unloaded, 10-15 s on the two cores at load 20-30): ten minutes, so a
+  // loaded run prints its figures rather than being cut off.
+  test.setTimeout(600_000);
   const errors = watchConsole(page);
   await page.goto('/');
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound', { timeout: 30_000 });
@@ -42,6 +49,9 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
   const helper = (enabled?: boolean) =>
     callHook(page, 'project', (p: { solverHelper(enabled?: boolean): Promise<HelperStatus> | null }, e: boolean | undefined) => p.solverHelper(e), enabled);
   await expect.poll(() => helper(true), { timeout: 180_000 }).toEqual({ helper: true, enabled: true, behind: false });
+  // The solve's own blend (no key yet) is no edit: the panel says nothing of frames moved ("moved 0 frames" before).
+  await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
+  await expect(page.getByTestId('correction-moved')).toHaveCount(0);
 
   // Key, re-key and key again as an artist would: each edit is timed from its sending to the curve editor's draw.
   const edits = [
@@ -78,8 +88,10 @@ test('a 5,220-frame take: every key edit re-blends the whole take and redraws it
       w.__longTaskObserver = new PerformanceObserver((list) => list.getEntries().forEach((e) => w.__longTasks.push({ start: e.startTime - w.__keyAt, ms: e.duration })));
       w.__longTaskObserver.observe({ type: 'longtask' });
     });
+    const trace = TRACE_KEYS ? await MainThreadTrace.start(page) : null;
     await page.keyboard.press('k');
     await expect.poll(() => timeline(page, (t) => t.lastRedrawMs())).not.toBeNull();
+    if (trace) console.log(`[${test.info().project.name}] key ${index + 1}: the main thread's tasks from the keydown (redraw at ${(await timeline(page, (t) => t.lastRedrawMs()))!.toFixed(0)} ms)\n${await trace.stop(200)}`);
     // Then the keys teach the solve and the worker re-solves the take: wait for that second state before reading.
     await expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
     const teach = (await timeline(page, (t) => t.lastTeach()))!;

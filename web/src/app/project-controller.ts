@@ -28,6 +28,8 @@ import { solverSupervisor } from './solver-supervisor';
 import { applyVideoReference, videoReference } from './video-controller';
 
 const AUTOSAVE_DELAY_MS = 400;
+/** After the debounce, the write waits for the page to be idle, at most this long (ms). */
+const AUTOSAVE_IDLE_TIMEOUT_MS = 1000;
 
 /** What a replacement opens; what the project document does not hold (a bundle's video) is undone by the hooks. */
 export interface ReplaceWhat {
@@ -51,6 +53,7 @@ export class ProjectController {
   private restoring = false;
   private autosaveOn = false;
   private timer: ReturnType<typeof setTimeout> | null = null;
+  private idle: number | null = null;
   /** What the database holds now, by reference: only changed records are written. */
   private written: { rigData: ArrayBuffer | null; rigSidecar: unknown; performance: unknown; state: unknown[]; solved: unknown } = { rigData: null, rigSidecar: null, performance: null, state: [], solved: undefined };
   /** Resolves when the start-up restore is over (tests and the first autosave wait on it). */
@@ -69,8 +72,7 @@ export class ProjectController {
     // Leaving or reloading the page inside the autosave's debounce must not lose the last edit: write it now.
     const flush = () => {
       if (!this.timer) return;
-      clearTimeout(this.timer);
-      this.timer = null;
+      this.cancelScheduledAutosave();
       this.autosaveNow();
     };
     window.addEventListener('pagehide', flush);
@@ -388,11 +390,26 @@ export class ProjectController {
 
   private scheduleAutosave(): void {
     if (!this.autosaveOn || this.restoring) return;
-    if (this.timer) clearTimeout(this.timer);
+    this.cancelScheduledAutosave();
+    // Then when the page is idle: the write's document and records (tens of ms of a long take's main thread) never
+    // run between a key's request and the worker's reply, which would wait behind them (issue 31 item 11).
+    // `timer` stays set until the write starts, so leaving the page meanwhile still writes (flush above).
     this.timer = setTimeout(() => {
-      this.timer = null;
-      void this.autosave();
+      const run = () => {
+        this.timer = null;
+        this.idle = null;
+        void this.autosave();
+      };
+      if (typeof requestIdleCallback === 'undefined') return run();
+      this.idle = requestIdleCallback(run, { timeout: AUTOSAVE_IDLE_TIMEOUT_MS });
     }, AUTOSAVE_DELAY_MS);
+  }
+
+  private cancelScheduledAutosave(): void {
+    if (this.timer) clearTimeout(this.timer);
+    if (this.idle !== null) cancelIdleCallback(this.idle);
+    this.timer = null;
+    this.idle = null;
   }
 
   /** What changed since the last write, as records, and how to note them as written. */

@@ -192,8 +192,10 @@ export async function startSolve(): Promise<void> {
         ...(result.phases ? { phases: result.phases } : {}),
       },
     });
-    // Keys set before this solve (same take) apply to the new solve too.
-    await syncCorrections();
+    // Keys set before this solve (same take) apply to the new solve too. Not an edit: the key track and the panel's
+    // "last edit moved N frames" say nothing of it (after a solve with no keys they said "moved 0 frames").
+    correctionsStore.getState().setMoved(null);
+    await syncCorrections(false);
   } catch (error) {
     timelineStore.getState().setSolveStatus({ state: 'error', message: error instanceof Error ? error.message : String(error) });
   } finally {
@@ -224,7 +226,7 @@ export function forgetSolve(): void {
  * off it restores the untaught solve (exactly) and still returns the residuals of the blended curves. `before`: the
  * curves shown before the edit, against which the key track shows how much each frame moved.
  */
-async function teachAfterEdit(before: Float64Array | null, started: number, edit: number): Promise<void> {
+async function teachAfterEdit(before: Float64Array | null, started: number, edit: number, userEdit: boolean): Promise<void> {
   const client = appController.solver;
   if (!client || !session || session.method !== 'fast') {
     if (edit === editCount) correctionsStore.getState().setTeachPending(false);
@@ -248,16 +250,21 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
   const curves: SliderCurves = { ...owner.shape, values: result.curves, head: result.head };
   // (The redraw figure stays the instant blend's: this second state is timed by lastTeach.)
   timelineStore.getState().setTaught(solved, Float32Array.from(result.residuals), curves, result.corrections > 0 ? Float32Array.from(result.mask) : null, Int32Array.from(result.rejected));
-  correctionsStore.getState().setMoved(movedPerFrame(before, result.curves, owner.shape.sliderNames.length));
+  if (userEdit) correctionsStore.getState().setMoved(movedPerFrame(before, result.curves, owner.shape.sliderNames.length));
   correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, phases: result.phases, helperUsed: result.helperUsed, ms: performance.now() - started }, result.influence);
   if (edit === editCount) correctionsStore.getState().setTeachPending(false);
 }
 
-function applyPayload(payload: CurvesPayload, started: number): void {
+/** `before`: the curves shown before the edit (the key track's bars), null when the blend is no edit (a solve's). */
+function applyPayload(payload: CurvesPayload, started: number, before: Float64Array | null | undefined): void {
   if (!session) return;
   const received = performance.now();
   const curves: SliderCurves = { ...session.shape, values: payload.curves };
   const mask = Float32Array.from(payload.mask);
+  // The keys' reach and the frames moved go in first: the curve editor draws the blend the moment the curves land
+  // (CurveEditor.tsx), with them, so React's render after it finds its layers drawn.
+  correctionsStore.setState({ influence: payload.influence });
+  if (before !== undefined) correctionsStore.getState().setMoved(movedPerFrame(before, payload.curves, session.shape.sliderNames.length));
   expectRedraw(curves, started);
   timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
   const done = performance.now();
@@ -273,7 +280,7 @@ function applyPayload(payload: CurvesPayload, started: number): void {
  * flight it starts at once, inside the edit's own task: the request is posted before React renders the edit, so the
  * worker re-blends while the main thread draws the new key (one sync at a time; later edits queue behind it).
  */
-function syncCorrections(): Promise<void> {
+function syncCorrections(userEdit = true): Promise<void> {
   const edit = ++editCount;
   teachAbort?.abort();
   const run = async () => {
@@ -318,18 +325,17 @@ function syncCorrections(): Promise<void> {
         // Nothing to send; but the worker's curves may be a re-solve a newer edit cancelled (this one, which undid
         // that edit's change): teach again, so the curves are those of these keys, whatever the edits before.
         if (edit !== editCount) return;  // a newer edit's sync follows, and teaches
-        if (!synced.taught) await teachAfterEdit(before, started, edit);
+        if (!synced.taught) await teachAfterEdit(before, started, edit, userEdit);
         else correctionsStore.getState().setTeachPending(false);
         return;
       }
-      applyPayload(last, started);
-      correctionsStore.getState().setMoved(movedPerFrame(before, last.curves, session.shape.sliderNames.length));
+      applyPayload(last, started, userEdit ? before : undefined);
       if (edit === editCount) correctionsStore.getState().setBlendPending(false);
       // A newer edit came while this blend was in flight: its sync follows and teaches; a teach started here would
       // not be cancelled (that edit cancelled the teach before) and would hold the newer edit back for a whole
       // re-solve (seconds on a long take).
       if (edit !== editCount) return;
-      await teachAfterEdit(before, started, edit);
+      await teachAfterEdit(before, started, edit, userEdit);
     } catch (error) {
       correctionsStore.getState().setBlendResult({ error: error instanceof Error ? error.message : String(error) });
       if (edit === editCount) correctionsStore.getState().setTeachPending(false);

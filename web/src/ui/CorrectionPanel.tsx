@@ -1,6 +1,7 @@
 import { useStore } from 'zustand';
 import { CORRECTION_MODES, type CorrectionMode, type TeachMode } from '../solver/glissoir-api';
 import { CORRECTION_DEFAULTS, correctionsStore, type CorrectionSettings } from '../store/corrections-store';
+import { shownCorrections } from './corrections-shown';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
 import { Disclosure } from './Disclosure';
@@ -80,9 +81,9 @@ function TeachSelect() {
 
 /** What the last edit did: the frames it moved and by how much, and what the keys taught (the key track draws it). */
 function EditSummary() {
-  const moved = useStore(correctionsStore, (s) => s.moved);
-  const teach = useStore(correctionsStore, (s) => s.lastTeach);
-  const teaching = useStore(correctionsStore, (s) => s.teachPending && !s.blendPending);
+  const moved = useStore(shownCorrections, (s) => s.moved);
+  const teach = useStore(shownCorrections, (s) => s.lastTeach);
+  const teaching = useStore(shownCorrections, (s) => s.teachPending && !s.blendPending);
   if (teaching) return <p className="report" data-testid="correction-teach-pending">re-solving the take with what the keys taught…</p>;
   if (!moved) return null;
   let frames = 0;
@@ -143,15 +144,16 @@ function CorrectionSettingsSection() {
  * solver blends every key over the take. Keys are listed (jump to, re-key, delete), edits can be undone.
  */
 export function CorrectionPanel() {
-  const curves = useStore(timelineStore, (s) => s.curves);
-  const keys = useStore(correctionsStore, (s) => s.keys);
-  const influence = useStore(correctionsStore, (s) => s.influence);
-  const lastBlendMs = useStore(correctionsStore, (s) => s.lastBlendMs);
-  const solverMs = useStore(correctionsStore, (s) => s.lastSolverBlendMs);
-  const redrawMs = useStore(correctionsStore, (s) => s.lastRedrawMs);
-  const blendError = useStore(correctionsStore, (s) => s.blendError);
-  const pending = useStore(correctionsStore, (s) => s.blendPending);
-  const teachPending = useStore(correctionsStore, (s) => s.teachPending);
+  // Whether there are curves, not the curves (use-store-identity.ts).
+  const curves = useStore(timelineStore, (s) => s.curves !== null);
+  const keys = useStore(shownCorrections, (s) => s.keys);
+  const influence = useStore(shownCorrections, (s) => s.influence);
+  const lastBlendMs = useStore(shownCorrections, (s) => s.lastBlendMs);
+  const solverMs = useStore(shownCorrections, (s) => s.lastSolverBlendMs);
+  const redrawMs = useStore(shownCorrections, (s) => s.lastRedrawMs);
+  const blendError = useStore(shownCorrections, (s) => s.blendError);
+  const pending = useStore(shownCorrections, (s) => s.blendPending);
+  const teachPending = useStore(shownCorrections, (s) => s.teachPending);
   const { frame } = useClock();
   const store = correctionsStore.getState();
   const corrected = (f: number) => influence.find((i) => i.frame === f)?.runs.reduce((sum, [a, b]) => sum + b - a + 1, 0) ?? 0;

@@ -1,12 +1,22 @@
 import { useEffect, useMemo, useRef, useState } from 'react';
 import { useStore } from 'zustand';
 import { percentOfFace } from '../timeline/fit-words';
-import { correctionsStore } from '../store/corrections-store';
+import { correctionsStore, type KeyInfluence } from '../store/corrections-store';
+import { shownCorrections } from './corrections-shown';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { curveAt, curveColour, CurvePlotRenderer, keyAt, plotLayout, type PlotContent } from '../timeline/curve-plot';
 import { noteCurvesDrawn } from '../timeline/redraw-timing';
 import { errorStripData, rejectedSummary } from '../timeline/error-strip';
 import { pan, viewMapping, zoomTime, zoomValue, VIEW_LIMIT_DEFAULTS, type ViewRange } from '../timeline/view-range';
+import { identityOf } from './use-store-identity';
+
+/** Each key's reach runs, one array per influence array (the layer cache compares them by identity). */
+const runsCache = new WeakMap<KeyInfluence[], [number, number][][]>();
+function runsOf(influence: KeyInfluence[]): [number, number][][] {
+  let runs = runsCache.get(influence);
+  if (!runs) runsCache.set(influence, (runs = influence.map((i) => i.runs)));
+  return runs;
+}
 
 type Drag = { kind: 'scrub' } | { kind: 'pan'; x: number; y: number; view: ViewRange } | { kind: 'key'; from: number; to: number };
 
@@ -19,8 +29,13 @@ type Drag = { kind: 'scrub' } | { kind: 'pan'; x: number; y: number; view: ViewR
 export function CurveEditor() {
   const wrap = useRef<HTMLDivElement>(null);
   const canvas = useRef<HTMLCanvasElement>(null);
-  const curves = useStore(timelineStore, (s) => s.curves);
-  const solved = useStore(timelineStore, (s) => s.solved);
+  // The curves and the solve by identity, read from the store: no hook state or closure of this render holds them
+  // (use-store-identity.ts), so the generation they replace is collectable.
+  useStore(timelineStore, (s) => identityOf(s.curves));
+  useStore(timelineStore, (s) => identityOf(s.solved));
+  const curves = timelineStore.getState().curves;
+  const solved = timelineStore.getState().solved;
+  const sliderNames = curves?.sliderNames ?? null;
   const residuals = useStore(timelineStore, (s) => s.residuals);
   const rejected = useStore(timelineStore, (s) => s.rejected);
   const rejectedCount = useMemo(() => (rejected ? rejectedSummary(rejected) : null), [rejected]);
@@ -28,9 +43,12 @@ export function CurveEditor() {
   const selected = useStore(timelineStore, (s) => s.selected);
   const view = useStore(timelineStore, (s) => s.view);
   const take = useStore(timelineStore, (s) => s.take);
-  const keys = useStore(correctionsStore, (s) => s.keys);
-  const influence = useStore(correctionsStore, (s) => s.influence);
-  const moved = useStore(correctionsStore, (s) => s.moved);
+  // Rendered with the edit's re-blend (corrections-shown.ts), drawn from the store itself: a key dragged to another
+  // frame stays there, never back at its old frame while the worker blends.
+  useStore(shownCorrections, (s) => s.keys);
+  const keys = correctionsStore.getState().keys;
+  const influence = useStore(shownCorrections, (s) => s.influence);
+  const moved = useStore(shownCorrections, (s) => s.moved);
   const neutralFrames = useStore(timelineStore, (s) => (s.solveSettings.neutral === 'actor' ? s.solveSettings.neutralFrames : null));
   const [size, setSize] = useState({ width: 0, height: 0 });
   const error = useMemo(() => (residuals ? errorStripData(residuals) : null), [residuals]);
@@ -45,14 +63,14 @@ export function CurveEditor() {
     renderer.current = new CurvePlotRenderer();
     rendererTake.current = take;
   }
-  const influenceRuns = useMemo(() => influence.map((i) => i.runs), [influence]);
+  const influenceRuns = runsOf(influence);
   const content = useRef<Omit<PlotContent, 'frame'> | null>(null);
   content.current = view
     ? {
         view,
         curves,
         solved,
-        sliders: curves ? selected.map((name) => curves.sliderNames.indexOf(name)).filter((j) => j >= 0) : [],
+        sliders: sliderNames ? selected.map((name) => sliderNames.indexOf(name)).filter((j) => j >= 0) : [],
         errorLevels: error?.levels ?? null,
         rejected,
         keyFrames: keys.map((k) => k.frame),
@@ -96,13 +114,15 @@ export function CurveEditor() {
   // The playhead moves without a React render: redraw on each clock tick.
   useEffect(() => playbackClock.subscribe(() => drawRef.current()), []);
   // A key's re-blend lands in the store: drawn at once, in the reply's own task, not after React's render (a task
-  // later, behind whatever the main thread does meanwhile: about 30 ms of a key's redraw, issue 31 item 11). The
+  // later, behind whatever the main thread does meanwhile: about 30 ms of a key's redraw, issue 31 item 11), with the
+  // keys and their reach as they are now (the panels render the edit with its re-blend: corrections-shown.ts). The
   // render that follows draws the same again from its cached layers.
   useEffect(
     () =>
       timelineStore.subscribe((state, previous) => {
         if (!content.current || (state.curves === previous.curves && state.correctionMask === previous.correctionMask)) return;
-        content.current = { ...content.current, curves: state.curves, mask: state.correctionMask };
+        const live = correctionsStore.getState();
+        content.current = { ...content.current, curves: state.curves, mask: state.correctionMask, keyFrames: live.keys.map((k) => k.frame), influence: runsOf(live.influence), moved: live.moved };
         drawRef.current();
       }),
     [],
@@ -202,7 +222,8 @@ export function CurveEditor() {
     const key = keyAt(content.current, layout, x, y);
     if (key !== null) return playbackClock.seek(key);
     const hit = curveAt(content.current, layout, x, y);
-    if (hit && curves) timelineStore.getState().toggleSolo(curves.sliderNames[hit.slider]);
+    const names = timelineStore.getState().curves?.sliderNames;
+    if (hit && names) timelineStore.getState().toggleSolo(names[hit.slider]);
   };
 
   return (
@@ -250,7 +271,7 @@ export function CurveEditor() {
  * right end (issue 31 item 8: about 45% of the row at 1280 px).
  */
 export function TrackLegend() {
-  const keys = useStore(correctionsStore, (s) => s.keys.length);
+  const keys = useStore(shownCorrections, (s) => s.keys.length);
   const error = useStore(timelineStore, (s) => s.residuals !== null);
   if (!keys && !error) return <span className="spacer" />;
   const text = `key, frames it reaches, moved by the last edit${error ? '; below: fit error per frame, green (good) to red (worst)' : ''}`;
@@ -264,14 +285,16 @@ export function TrackLegend() {
 
 /** The sliders the curve editor draws: search and tick; ticked ones carry their curve colour. */
 export function CurveSliderList() {
-  const curves = useStore(timelineStore, (s) => s.curves);
+  // The slider names only, and the solve by identity (use-store-identity.ts): nothing here holds the curves.
+  const sliderNames = useStore(timelineStore, (s) => s.curves?.sliderNames ?? null);
   const selected = useStore(timelineStore, (s) => s.selected);
   const soloed = useStore(timelineStore, (s) => (s.soloRestore && s.selected.length === 1 ? s.selected[0] : null));
-  const solved = useStore(timelineStore, (s) => s.solved);
-  const keys = useStore(correctionsStore, (s) => s.keys);
+  const solvedId = useStore(timelineStore, (s) => identityOf(s.solved));
+  const keys = useStore(shownCorrections, (s) => s.keys);
   // The sliders the keys are about: at a key's frame, those it sets furthest from the automatic solve (at least a
   // quarter of that key's largest change, and 0.02); a key also nudges sliders it does not mean to change.
   const keyed = useMemo(() => {
+    const solved = timelineStore.getState().solved;
     if (!solved) return [];
     const n = solved.sliderNames.length;
     const chosen = new Set<number>();
@@ -282,11 +305,11 @@ export function CurveSliderList() {
       diff.forEach((d, j) => d >= floor && chosen.add(j));
     }
     return solved.sliderNames.filter((_, j) => chosen.has(j));
-  }, [solved, keys]);
+  }, [solvedId, keys]);
   const [query, setQuery] = useState('');
-  if (!curves) return <div className="timeline-sliders muted">no curves yet</div>;
+  if (!sliderNames) return <div className="timeline-sliders muted">no curves yet</div>;
   const needle = query.trim().toLowerCase();
-  const names = curves.sliderNames.filter((n) => !needle || n.toLowerCase().includes(needle));
+  const names = sliderNames.filter((n) => !needle || n.toLowerCase().includes(needle));
   const ordered = [...names.filter((n) => selected.includes(n)), ...names.filter((n) => !selected.includes(n))];
   return (
     <div className="timeline-sliders" data-testid="curve-sliders">
@@ -302,7 +325,7 @@ export function CurveSliderList() {
           <div key={name} className="slider-row">
             <label>
               <input type="checkbox" checked={shown} onChange={() => timelineStore.getState().toggleSelected(name)} />
-              <span className="swatch" style={{ background: shown ? curveColour(curves.sliderNames.indexOf(name)) : 'transparent' }} />
+              <span className="swatch" style={{ background: shown ? curveColour(sliderNames.indexOf(name)) : 'transparent' }} />
               {name}
             </label>
             <button

@@ -32,7 +32,8 @@ function describe(report: ExportReport): string {
 
 /** Side panel: export the shown (corrected) curves in any format, optionally key-reduced; open curves back. */
 export function ExportPanel() {
-  const curves = useStore(timelineStore, (s) => s.curves);
+  // Whether there are curves, not the curves: a component holding them keeps a superseded generation alive (use-store-identity.ts).
+  const hasCurves = useStore(timelineStore, (s) => s.curves !== null);
   const take = useStore(timelineStore, (s) => s.take);
   const [format, setFormat] = useState<ExportFormat>('json');
   const [reduce, setReduce] = useState(false);
@@ -84,7 +85,7 @@ export function ExportPanel() {
         </label>
       </div>
       <div className="row">
-        <button type="button" onClick={() => void run()} disabled={!curves} data-testid="export-run">
+        <button type="button" onClick={() => void run()} disabled={!hasCurves} data-testid="export-run">
           Export
         </button>
         <FileButton accept=".json,.csv" onChange={(e) => void open(e.target.files?.[0])} testId="curves-open" title="Open a glissoir.curves JSON or a curves CSV onto the timeline">

@@ -9,6 +9,7 @@ import { Disclosure } from './Disclosure';
 import { LabelledSelect } from './LabelledSelect';
 import { settingsNote } from './settings-note';
 import { useAppStore } from './use-app-store';
+import { identityOf } from './use-store-identity';
 import { performanceStore } from '../store/performance-store';
 import { useClock } from './TimelineTransport';
 import './Timeline.css';
@@ -186,7 +187,7 @@ export function SolvePanel() {
   useAppStore((s) => s.solver);
   useStore(performanceStore, (s) => s.status);
   useStore(correspondenceStore, (s) => s.map);
-  useStore(timelineStore, (s) => s.solved);
+  useStore(timelineStore, (s) => identityOf(s.solved));  // by identity: never holding it (use-store-identity.ts)
   const readiness = solveReadiness();
   const stale = solveStaleness();
   const running = status.state === 'running';

@@ -1,7 +1,7 @@
 import { useStore } from 'zustand';
 import type { RigStatus } from '../store/app-store';
 import { boundCount } from '../correspondence/map-editor';
-import { correctionsStore } from '../store/corrections-store';
+import { shownCorrections } from './corrections-shown';
 import { correspondenceStore } from '../store/correspondence-store';
 import { currentPerformance, performanceStore } from '../store/performance-store';
 import { timelineStore } from '../store/timeline-store';
@@ -13,6 +13,7 @@ import { trackingStore } from '../store/tracking-store';
 import { videoStore } from '../store/video-store';
 import { useClock } from './TimelineTransport';
 import { useAppStore } from './use-app-store';
+import { identityOf } from './use-store-identity';
 
 type Step = 'bind' | 'solve' | 'correct' | 'export';
 
@@ -72,9 +73,11 @@ export function WorkflowBar() {
   const take = useStore(performanceStore, (s) => currentPerformance(s));
   const map = useStore(correspondenceStore, (s) => s.map);
   const solve = useStore(timelineStore, (s) => s.solve);
-  const solved = useStore(timelineStore, (s) => s.solved);
+  // Whether there is a solve, renders when it is replaced (the staleness below reads it), never holds it (use-store-identity.ts).
+  useStore(timelineStore, (s) => identityOf(s.solved));
+  const solved = useStore(timelineStore, (s) => s.solved !== null);
   useStore(timelineStore, (s) => s.solveSettings);
-  const keys = useStore(correctionsStore, (s) => s.keys);
+  const keys = useStore(shownCorrections, (s) => s.keys);  // with its re-blend (corrections-shown.ts)
   const { frame } = useClock();
   const bound = map ? boundCount(map) : 0;
   const readiness = solveReadiness();
