@@ -194,6 +194,7 @@ export async function startSolve(): Promise<void> {
     });
     // Keys set before this solve (same take) apply to the new solve too. Not an edit: the key track and the panel's
     // "last edit moved N frames" say nothing of it (after a solve with no keys they said "moved 0 frames").
+    ++movedShown;
     correctionsStore.getState().setMoved(null);
     await syncCorrections(false);
   } catch (error) {
@@ -250,7 +251,7 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
   const curves: SliderCurves = { ...owner.shape, values: result.curves, head: result.head };
   // (The redraw figure stays the instant blend's: this second state is timed by lastTeach.)
   timelineStore.getState().setTaught(solved, Float32Array.from(result.residuals), curves, result.corrections > 0 ? Float32Array.from(result.mask) : null, Int32Array.from(result.rejected));
-  if (userEdit) correctionsStore.getState().setMoved(movedPerFrame(before, result.curves, owner.shape.sliderNames.length));
+  if (userEdit) showMoved(before, result.curves, owner.shape.sliderNames.length, false);
   correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, phases: result.phases, helperUsed: result.helperUsed, ms: performance.now() - started }, result.influence);
   if (edit === editCount) correctionsStore.getState().setTeachPending(false);
 }
@@ -260,11 +261,10 @@ function applyPayload(payload: CurvesPayload, started: number, before: Float64Ar
   if (!session) return;
   const received = performance.now();
   const curves: SliderCurves = { ...session.shape, values: payload.curves };
-  const mask = Float32Array.from(payload.mask);
-  // The keys' reach and the frames moved go in first: the curve editor draws the blend the moment the curves land
-  // (CurveEditor.tsx), with them, so React's render after it finds its layers drawn.
+  const mask = new Float32Array(payload.mask);
+  // The keys' reach goes in first: the curve editor draws the blend the moment the curves land (CurveEditor.tsx),
+  // with it, so React's render after it finds its layers drawn.
   correctionsStore.setState({ influence: payload.influence });
-  if (before !== undefined) correctionsStore.getState().setMoved(movedPerFrame(before, payload.curves, session.shape.sliderNames.length));
   expectRedraw(curves, started);
   timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
   const done = performance.now();
@@ -273,6 +273,21 @@ function applyPayload(payload: CurvesPayload, started: number, before: Float64Ar
   const window_ = payload.workerWindow;
   const path = window_ ? { toWorkerMs: window_.startedAt - (performance.timeOrigin + started), backMs: performance.timeOrigin + received - window_.sentAt } : null;
   correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence: payload.influence, path });
+  // How much each frame moved (the key track's bars): a pass over the whole take, after the curves are drawn.
+  if (before !== undefined) showMoved(before, payload.curves, session.shape.sliderNames.length, true);
+}
+
+/** Counts what set the key track's bars last: a deferred pass a newer result overtook does not overwrite it. */
+let movedShown = 0;
+
+/** The key track's bars for an edit: now, or `later` (a task after this one, off the way from a key to its curves). */
+function showMoved(before: Float64Array | null, after: Float64Array, sliders: number, later: boolean): void {
+  const token = ++movedShown;
+  const run = () => {
+    if (token === movedShown) correctionsStore.getState().setMoved(movedPerFrame(before, after, sliders));
+  };
+  if (later) setTimeout(run, 0);
+  else run();
 }
 
 /**
