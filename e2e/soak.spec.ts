@@ -50,7 +50,9 @@ async function heapAfterGc(page: Page): Promise<number> {
   return (await project(page, (p) => p.heapBytes()))!;
 }
 
-const EDITS = 300;
+// GLISSOIR_SOAK_EDITS: fewer edits for a quick look on a loaded machine (the heap's superseded generation of the
+// curves, docs/corrections.md, shows after 60 edits as after 300); the soak itself is 300.
+const EDITS = Number(process.env.GLISSOIR_SOAK_EDITS ?? 300);
 const FRAMES = 5220;
 
 interface Batch {
@@ -186,8 +188,9 @@ test('300 edits on the 5,220-frame take with a worker crash: same curves as a fr
       `the edits and the crash's re-solve ${editsSeconds.toFixed(0)} s, ${((Date.now() - started) / 1000).toFixed(0)} s so far`,
   );
   expect(keys.length).toBeGreaterThan(3);
-  expect(counts.undo).toBeGreaterThan(10);
-  expect(counts.redo).toBeGreaterThan(3);
+  // (Fewer edits, GLISSOIR_SOAK_EDITS, make as many undos and redos in proportion.)
+  expect(counts.undo).toBeGreaterThan(Math.floor((10 * EDITS) / 300));
+  expect(counts.redo).toBeGreaterThan(Math.floor((3 * EDITS) / 300));
   expect(heapAfter).toBeLessThan(heapBefore * 1.2);
 
   // No autosave write lost: a reload restores exactly these keys and curves.
