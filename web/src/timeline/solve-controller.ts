@@ -192,8 +192,11 @@ export async function startSolve(): Promise<void> {
         ...(result.phases ? { phases: result.phases } : {}),
       },
     });
-    // Keys set before this solve (same take) apply to the new solve too.
-    await syncCorrections();
+    // Keys set before this solve (same take) apply to the new solve too. Not an edit: the key track and the panel's
+    // "last edit moved N frames" say nothing of it (after a solve with no keys they said "moved 0 frames").
+    ++movedShown;
+    correctionsStore.getState().setMoved(null);
+    await syncCorrections(false);
   } catch (error) {
     timelineStore.getState().setSolveStatus({ state: 'error', message: error instanceof Error ? error.message : String(error) });
   } finally {
@@ -224,7 +227,7 @@ export function forgetSolve(): void {
  * off it restores the untaught solve (exactly) and still returns the residuals of the blended curves. `before`: the
  * curves shown before the edit, against which the key track shows how much each frame moved.
  */
-async function teachAfterEdit(before: Float64Array | null, started: number, edit: number): Promise<void> {
+async function teachAfterEdit(before: Float64Array | null, started: number, edit: number, userEdit: boolean): Promise<void> {
   const client = appController.solver;
   if (!client || !session || session.method !== 'fast') {
     if (edit === editCount) correctionsStore.getState().setTeachPending(false);
@@ -248,16 +251,20 @@ async function teachAfterEdit(before: Float64Array | null, started: number, edit
   const curves: SliderCurves = { ...owner.shape, values: result.curves, head: result.head };
   // (The redraw figure stays the instant blend's: this second state is timed by lastTeach.)
   timelineStore.getState().setTaught(solved, Float32Array.from(result.residuals), curves, result.corrections > 0 ? Float32Array.from(result.mask) : null, Int32Array.from(result.rejected));
-  correctionsStore.getState().setMoved(movedPerFrame(before, result.curves, owner.shape.sliderNames.length));
+  if (userEdit) showMoved(before, result.curves, owner.shape.sliderNames.length, false);
   correctionsStore.getState().setTeachResult({ ...result.report, solverMs: result.seconds * 1000, phases: result.phases, helperUsed: result.helperUsed, ms: performance.now() - started }, result.influence);
   if (edit === editCount) correctionsStore.getState().setTeachPending(false);
 }
 
-function applyPayload(payload: CurvesPayload, started: number): void {
+/** `before`: the curves shown before the edit (the key track's bars), null when the blend is no edit (a solve's). */
+function applyPayload(payload: CurvesPayload, started: number, before: Float64Array | null | undefined): void {
   if (!session) return;
   const received = performance.now();
   const curves: SliderCurves = { ...session.shape, values: payload.curves };
-  const mask = Float32Array.from(payload.mask);
+  const mask = new Float32Array(payload.mask);
+  // The keys' reach goes in first: the curve editor draws the blend the moment the curves land (CurveEditor.tsx),
+  // with it, so React's render after it finds its layers drawn.
+  correctionsStore.setState({ influence: payload.influence });
   expectRedraw(curves, started);
   timelineStore.getState().setCorrected(curves, payload.corrections > 0 ? mask : null);
   const done = performance.now();
@@ -266,6 +273,21 @@ function applyPayload(payload: CurvesPayload, started: number): void {
   const window_ = payload.workerWindow;
   const path = window_ ? { toWorkerMs: window_.startedAt - (performance.timeOrigin + started), backMs: performance.timeOrigin + received - window_.sentAt } : null;
   correctionsStore.getState().setBlendResult({ ms: done - started, solverMs: payload.blendMilliseconds, applyMs: done - received, influence: payload.influence, path });
+  // How much each frame moved (the key track's bars): a pass over the whole take, after the curves are drawn.
+  if (before !== undefined) showMoved(before, payload.curves, session.shape.sliderNames.length, true);
+}
+
+/** Counts what set the key track's bars last: a deferred pass a newer result overtook does not overwrite it. */
+let movedShown = 0;
+
+/** The key track's bars for an edit: now, or `later` (a task after this one, off the way from a key to its curves). */
+function showMoved(before: Float64Array | null, after: Float64Array, sliders: number, later: boolean): void {
+  const token = ++movedShown;
+  const run = () => {
+    if (token === movedShown) correctionsStore.getState().setMoved(movedPerFrame(before, after, sliders));
+  };
+  if (later) setTimeout(run, 0);
+  else run();
 }
 
 /**
@@ -273,7 +295,7 @@ function applyPayload(payload: CurvesPayload, started: number): void {
  * flight it starts at once, inside the edit's own task: the request is posted before React renders the edit, so the
  * worker re-blends while the main thread draws the new key (one sync at a time; later edits queue behind it).
  */
-function syncCorrections(): Promise<void> {
+function syncCorrections(userEdit = true): Promise<void> {
   const edit = ++editCount;
   teachAbort?.abort();
   const run = async () => {
@@ -325,18 +347,17 @@ function syncCorrections(): Promise<void> {
         // Nothing to send; but the worker's curves may be a re-solve a newer edit cancelled (this one, which undid
         // that edit's change): teach again, so the curves are those of these keys, whatever the edits before.
         if (edit !== editCount) return;  // a newer edit's sync follows, and teaches
-        if (!synced.taught) await teachAfterEdit(before, started, edit);
+        if (!synced.taught) await teachAfterEdit(before, started, edit, userEdit);
         else correctionsStore.getState().setTeachPending(false);
         return;
       }
-      applyPayload(last, started);
-      correctionsStore.getState().setMoved(movedPerFrame(before, last.curves, owner.shape.sliderNames.length));
+      applyPayload(last, started, userEdit ? before : undefined);
       if (edit === editCount) correctionsStore.getState().setBlendPending(false);
       // A newer edit came while this blend was in flight: its sync follows and teaches; a teach started here would
       // not be cancelled (that edit cancelled the teach before) and would hold the newer edit back for a whole
       // re-solve (seconds on a long take).
       if (edit !== editCount) return;
-      await teachAfterEdit(before, started, edit);
+      await teachAfterEdit(before, started, edit, userEdit);
     } catch (error) {
       correctionsStore.getState().setBlendResult({ error: error instanceof Error ? error.message : String(error) });
       if (edit === editCount) correctionsStore.getState().setTeachPending(false);
