@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/box_qp.h"
@@ -106,9 +107,10 @@ void accumulate_residual(const RigSpace& space, const Eigen::MatrixXd& targets, 
 
 Status check_identity_options(const IdentityOptions& options, int frames) {
   if (options.rounds < 0 || options.max_sample_frames < 1 || !(options.envelope_quantile >= 0.0 && options.envelope_quantile < 0.5) ||
-      !(options.smooth_width > 0.0))
+      !(options.smooth_width > 0.0) || !(options.residual_share > 0.0 && options.residual_share <= 1.0))
     return Status::Error(StatusCode::kInvalidArgument,
-                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0");
+                         "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0, "
+                         "residual share in (0, 1]");
   const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
   if (marked && !(options.neutral_first >= 0 && options.neutral_first <= options.neutral_last && options.neutral_last < frames))
     return Status::Error(StatusCode::kInvalidArgument,
@@ -141,10 +143,12 @@ struct Take {
 };
 
 // Fast solves of the frames (in order, warm-started from each other, no smoothing) with `solver` and the offset
-// delta; fills sliders (N by frames), the mean rig-space residual per point (3K) and, if asked, the scale sums.
-// Returns the realigned energy.
+// delta; fills sliders (N by frames), the mean rig-space residual per point (3K) over the `share` of the frames
+// whose solve moved the points least from the model's neutral (all of them at share >= 1), and, if asked, the
+// scale sums (every frame). Returns the realigned energy.
 double solve_sample(const Take& take, FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
-                    Eigen::MatrixXd* sliders, Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit) {
+                    double share, std::vector<unsigned char>* chosen, Eigen::MatrixXd* sliders,
+                    Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit) {
   const RigSpace& space = *take.in.space;
   const std::vector<unsigned char>& valid = *take.in.valid;
   const int k = space.point_count, n = space.slider_count, m = static_cast<int>(frames.size());
@@ -152,8 +156,10 @@ double solve_sample(const Take& take, FastSolver* solver, const std::vector<int>
   solver->set_model_offset(delta);
   sliders->resize(n, m);
   mean_residual->setZero(3 * k);
-  std::vector<int> seen(k, 0);
-  Eigen::VectorXd s = space.rest_values;
+  Eigen::MatrixXd residuals = Eigen::MatrixXd::Zero(3 * k, m);  // each frame's residual (0 where missing)
+  std::vector<std::vector<int>> seen(static_cast<size_t>(m), std::vector<int>(k, 0));
+  std::vector<double> expression(static_cast<size_t>(m), 0.0);  // ||f(S_t) - f(rest)||^2 over the valid points
+  Eigen::VectorXd s = space.rest_values, fit(3 * k), frame_sum(3 * k);
   double energy = 0.0;
   for (int c = 0; c < m; ++c) {
     const int t = frames[c];
@@ -162,11 +168,36 @@ double solve_sample(const Take& take, FastSolver* solver, const std::vector<int>
                                   1.0, take.depth_axis(t))
                   .energy_weighted;
     sliders->col(c) = s;
+    frame_sum.setZero();
     accumulate_residual(space, take.targets, valid, t, s.data(), solver->pose_rotation(), solver->pose_translation(), delta,
-                        mean_residual, &seen, scale_fit);
+                        &frame_sum, &seen[static_cast<size_t>(c)], scale_fit);
+    residuals.col(c) = frame_sum;
+    evaluate_rig(space, s.data(), fit.data());
+    const unsigned char* v = valid.data() + static_cast<size_t>(t) * k;
+    for (int i = 0; i < k; ++i)
+      if (v[i]) expression[static_cast<size_t>(c)] += (fit.segment<3>(3 * i) - space.neutral.segment<3>(3 * i)).squaredNorm();
+  }
+  // The frames whose residual counts: the least expressive share (ties kept), at least one, chosen once (the first
+  // call, on the offset the rounds start from) and kept: ranked again on an offset that has taken in part of an
+  // expression, the frames holding that expression would look the least expressive and confirm it.
+  if (chosen->size() != static_cast<size_t>(m)) {
+    chosen->assign(static_cast<size_t>(m), 1);
+    if (share < 1.0 && m > 1) {
+      std::vector<double> sorted = expression;
+      const int keep = std::max(1, static_cast<int>(std::ceil(share * m)));
+      std::nth_element(sorted.begin(), sorted.begin() + (keep - 1), sorted.end());
+      const double limit = sorted[static_cast<size_t>(keep - 1)];
+      for (int c = 0; c < m; ++c) (*chosen)[static_cast<size_t>(c)] = expression[static_cast<size_t>(c)] <= limit;
+    }
+  }
+  std::vector<int> count(k, 0);
+  for (int c = 0; c < m; ++c) {
+    if (!(*chosen)[static_cast<size_t>(c)]) continue;
+    mean_residual->noalias() += residuals.col(c);
+    for (int i = 0; i < k; ++i) count[i] += seen[static_cast<size_t>(c)][i];
   }
   for (int i = 0; i < k; ++i)
-    if (seen[i] > 0) mean_residual->segment<3>(3 * i) /= seen[i];
+    if (count[i] > 0) mean_residual->segment<3>(3 * i) /= count[i];
   return energy;
 }
 
@@ -310,6 +341,7 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
 
   Eigen::MatrixXd sliders;
   Eigen::VectorXd residual;
+  std::vector<unsigned char> chosen;  // the sample's frames whose residual the offset takes (solve_sample)
   if (marked) {
     // The user's neutral frames: their mean shape, each frame brought onto the rig's neutral by its rigid pose.
     identity = neutral_frames_shape(take, options.neutral_first, options.neutral_last) - space.neutral;
@@ -348,7 +380,7 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
   for (int round = 0; round < rounds; ++round) {
     rep.rounds = round + 1;
     before = identity;
-    const double energy = solve_sample(take, &probe, sample, identity, &sliders, &residual, &scale_fit);
+    const double energy = solve_sample(take, &probe, sample, identity, options.residual_share, &chosen, &sliders, &residual, &scale_fit);
     if (round == 0) rep.energy_start = energy;
     // One scale for the take (a per-frame scale would absorb expression): refitted while it still moves by more
     // than 0.1%, before the identity takes what is left (a uniform scale is also a smooth identity field).
@@ -404,7 +436,7 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
     }
   }
   rep.energy_end = converged_energy >= 0.0 ? converged_energy
-                                           : solve_sample(take, &probe, sample, identity, &sliders, &residual, nullptr);
+                                           : solve_sample(take, &probe, sample, identity, options.residual_share, &chosen, &sliders, &residual, nullptr);
   // The prior on barely seen sliders (observability.h) guards against noise and identity: scaled by the larger of
   // the tracking noise the solve leaves (per coordinate) and the identity offset, against 0.5% of the face's radius
   // (about 0.25 mm, half a good tracker's noise). A clean take of the rig's own face needs none, and gets its exact solve.

@@ -6,7 +6,9 @@
 // differs from the rig's. Every thesis neutral averages frames of the take and so carries the take's average
 // expression; here no neutral frame is needed. delta is estimated on a sample of the take, iterating with the solve:
 //  - the residual part: the mean over frames of what the solve leaves unexplained (brought back through each
-//    frame's pose), which no slider can explain;
+//    frame's pose), which no slider can explain (residual_share < 1: over the sample's least expressive frames
+//    only; at an expressive frame the residual also holds what the rig's expression cannot make of the actor's);
+
 //  - the part along the sliders: a constant expression and a different face look the same from the points, so a
 //    prior decides. kEnvelope (METHOD.md's lower envelope) assumes the actor relaxes every slider at some frame:
 //    each slider's low quantile over the take moves into delta. kSmooth uses what faces are: identity
@@ -41,6 +43,11 @@ struct IdentityOptions {
   int max_sample_frames = 250;    // frames the estimation solves per round (evenly spread over the take)
   double envelope_quantile = 0.02;  // kEnvelope: the "minimum" of a slider over the take, robust to noise
   double smooth_width = 0.35;     // kSmooth: Gaussian width, x the face's RMS radius
+  // The residual part from the sample's least expressive frames: the share of the sample, ranked once (on the
+  // offset the rounds start from) by how far the solve moved the points from the model's neutral, whose residual is
+  // averaged. 1 (the default): every frame. Measured at 0.25 on issue 27's clips and not taken (docs/tracking.md
+  // "Why a smile reads as a pucker").
+  double residual_share = 1.0;
   int neutral_first = -1;         // frames [first, last] the user marked as the actor's neutral (-1: none)
   int neutral_last = -1;
 };
