@@ -172,6 +172,7 @@ double solve_sample(const Take& take, FastSolver* solver, const std::vector<int>
     accumulate_residual(space, take.targets, valid, t, s.data(), solver->pose_rotation(), solver->pose_translation(), delta,
                         &frame_sum, &seen[static_cast<size_t>(c)], scale_fit);
     residuals.col(c) = frame_sum;
+    if (share >= 1.0) continue;  // every frame counts: no ranking, no rig evaluation (the default)
     evaluate_rig(space, s.data(), fit.data());
     const unsigned char* v = valid.data() + static_cast<size_t>(t) * k;
     for (int i = 0; i < k; ++i)
