@@ -11,7 +11,11 @@ interface TimelineHook {
   curvesSnapshot(): number[];
   sliderNames(): string[];
   solve(): { state: string };
+  plotDrawn(): { curves: number; solved: number; keys: number; reach: number; mask: number; moved: number };
+  plotLayerPixels(): { solved: number; edit: number };
 }
+
+const NOTHING_DRAWN = { curves: 0, solved: 0, keys: 0, reach: 0, mask: 0, moved: 0 };
 
 const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
 const settled = (page: Page) => expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
@@ -37,6 +41,14 @@ test('switching the rig clears the solved curves and the keys, offers Solve, and
   const facecapSliders = await timeline(page, (t) => t.sliderNames());
   expect(curves.length).toBeGreaterThan(0);
   await expect(page.getByTestId('step-solve')).toHaveText('✓ solve');
+  // The curve editor draws them: the curves, the automatic ones dashed under them, both keys and their reach.
+  const drawn = await timeline(page, (t) => t.plotDrawn());
+  expect(drawn.curves).toBeGreaterThan(0);
+  expect(drawn.keys).toBe(2);
+  expect(drawn.reach).toBeGreaterThan(0);
+  const pixels = await timeline(page, (t) => t.plotLayerPixels());
+  expect(pixels.solved).toBeGreaterThan(0);
+  expect(pixels.edit).toBeGreaterThan(0);
 
   await page.getByTestId('demo-rig-select').selectOption('rocketbox-bones');
   await expect(page.getByTestId('confirm-dialog')).toContainText('its solved curves and 2 correction keys');
@@ -49,6 +61,12 @@ test('switching the rig clears the solved curves and the keys, offers Solve, and
   expect(await timeline(page, (t) => t.keys())).toEqual([]);
   expect(await timeline(page, (t) => t.sliderNames())).toEqual([]);
   expect(await timeline(page, (t) => t.solve().state)).toBe('idle');
+  // And the curve editor draws nothing of them: no curve, no dashed automatic curve, no key, no reach, no mask.
+  await expect(page.getByTestId('timeline').getByText('no curves yet')).toBeVisible();
+  await expect.poll(() => timeline(page, (t) => t.plotDrawn())).toEqual(NOTHING_DRAWN);
+  // Its cached layers hold nothing either (a cleared layer once kept the old curves' pixels).
+  await expect.poll(() => timeline(page, (t) => t.plotLayerPixels())).toEqual({ solved: 0, edit: 0 });
+  await page.screenshot({ path: 'test-results/screenshots/replace-rig-cleared.png' });
   await expect(page.getByTestId('step-solve')).toHaveText('solve');
   await expect(page.getByTestId('step-solve')).toHaveClass(/\bnext\b/);
   await expect(page.getByTestId('export-run')).toBeDisabled();

@@ -9,7 +9,16 @@ interface TimelineHook {
   keys(): number[];
   blendPending(): boolean;
   curvesSnapshot(): number[];
+  keyAt(frame: number, slider: string, value: number): void;
+  frame(): number;
+  curveValue(slider: string, frame: number): number | null;
 }
+
+interface AppHook {
+  sliderValues(): number[];
+  sliderInfo(): { name: string; rest: number }[];
+}
+const app = <T>(page: Page, fn: (g: AppHook) => T) => callHook(page, null, fn);
 
 const timeline = <T, A = undefined>(page: Page, fn: (t: TimelineHook, arg: A) => T, arg?: A) => callHook(page, 'timeline', fn, arg);
 const settled = (page: Page) => expect.poll(() => timeline(page, (t) => t.blendPending()), { timeout: 60_000 }).toBe(false);
@@ -86,6 +95,33 @@ test('opening another take over curves and keys asks first; keep changes nothing
   await settled(page);
   expect(await timeline(page, (t) => t.keys())).toEqual([40]);
   await page.screenshot({ path: 'test-results/screenshots/replace-take.png' });
+  expect(errors).toEqual([]);
+});
+
+test('another take over a keyed solve puts the rig back to rest, then shows the new take\'s solve', async ({ page }) => {
+  const errors = watchConsole(page);
+  await solveDemoWithAKey(page, 40);
+  // The key opens the mouth at frame 40, and the rig shows it.
+  await timeline(page, (t) => t.keyAt(40, 'jawOpen', 0.8));
+  await settled(page);
+  const jaw = (await app(page, (g) => g.sliderInfo())).findIndex((s) => s.name === 'jawOpen');
+  const rest = (await app(page, (g) => g.sliderInfo())).map((s) => s.rest);
+  await expect.poll(async () => (await app(page, (g) => g.sliderValues()))[jaw]).toBeCloseTo(0.8, 6);
+
+  await page.getByTestId('demo-performance-select').selectOption('facecap-track-97');
+  await page.getByTestId('confirm-yes').click();
+  await expect.poll(() => timeline(page, (t) => t.take()?.frameCount)).toBe(335);
+  expect(await timeline(page, (t) => t.curvesSnapshot())).toEqual([]);
+  // No curves: the rig at rest, not in the old take's keyed pose.
+  await expect.poll(() => app(page, (g) => g.sliderValues())).toEqual(rest);
+
+  // Solved: the new take's curves at the frame drive it.
+  await expect(page.getByTestId('solve-start')).toBeEnabled({ timeout: 60_000 });
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-summary')).toBeVisible({ timeout: 60_000 });
+  const frame = await timeline(page, (t) => t.frame());
+  const shown = await timeline(page, (t, f) => t.curveValue('jawOpen', f), frame);
+  await expect.poll(async () => (await app(page, (g) => g.sliderValues()))[jaw]).toBeCloseTo(shown!, 6);
   expect(errors).toEqual([]);
 });
 

@@ -2,7 +2,7 @@
 // solve status, re-blend time), and a seek so a test can go to a frame without pixel hunting.
 import { correctionsStore, type CorrectionsState } from '../store/corrections-store';
 import { playbackClock, timelineStore } from '../store/timeline-store';
-import { plotLayout } from '../timeline/curve-plot';
+import { plotDrawn, plotLayerPixels, plotLayout } from '../timeline/curve-plot';
 import { fitOverlayState } from '../timeline/fit-overlay-controller';
 import { viewMapping } from '../timeline/view-range';
 
@@ -110,6 +110,10 @@ export function timelineTestApi() {
       const value = valueOf('curves', slider, frame);
       return value === null ? null : { x, y: rect.top + m.valueToY(value) };
     },
+    /** What the curve editor's canvas shows now: curves, dashed automatic curves, key diamonds, reach runs, mask columns. */
+    plotDrawn: () => ({ ...plotDrawn }),
+    /** Pixels the curve editor's cached layers hold: the automatic solve's dashed curves, and the edit layer's. */
+    plotLayerPixels: () => plotLayerPixels(),
     selected: () => timelineStore.getState().selected.slice(),
     /** A key at `frame`: the curves shown there with one slider set (the edit an artist makes with the panel and K). */
     keyAt: (frame: number, slider: string, value: number) => {

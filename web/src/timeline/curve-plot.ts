@@ -133,9 +133,38 @@ function drawCurve(ctx: CanvasRenderingContext2D, curves: SliderCurves, j: numbe
   ctx.stroke();
 }
 
+/**
+ * What the timeline's canvas was last drawn with, counted as it is drawn (the test hook reads it, and what the
+ * layers hold with plotLayerPixels): the corrected curves, the automatic ones dashed under them, the key diamonds,
+ * the keys' reach runs, the mask's and the last edit's columns.
+ */
+export interface PlotDrawn {
+  curves: number;
+  solved: number;
+  keys: number;
+  reach: number;
+  mask: number;
+  /** The last edit's bars (columns). */
+  moved: number;
+}
+const nothingDrawn = (): PlotDrawn => ({ curves: 0, solved: 0, keys: 0, reach: 0, mask: 0, moved: 0 });
+export const plotDrawn: PlotDrawn = nothingDrawn();
+
+/** The canvas cleared (nothing to plot: no take, or the view gone): nothing of an earlier take or rig stays on it. */
+export function clearPlot(canvas: HTMLCanvasElement): void {
+  // Cleared and drawn on (a clear that no drawing follows may not show: CachedLayer.update).
+  const ctx = canvas.getContext('2d')!;
+  ctx.setTransform(1, 0, 0, 1, 0, 0);
+  ctx.clearRect(0, 0, canvas.width, canvas.height);
+  ctx.fillStyle = '#16191e';
+  ctx.fillRect(0, 0, canvas.width, canvas.height);
+  Object.assign(plotDrawn, nothingDrawn());
+  shownRenderer = null;
+}
+
 /** The automatic solve's curves, faint and dashed: drawn under the corrected ones so a correction's effect shows. */
-function drawSolvedCurves(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>): void {
-  if (!content.solved || !content.curves || content.solved === content.curves) return;
+function drawSolvedCurves(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>): number {
+  if (!content.solved || !content.curves || content.solved === content.curves) return 0;
   const solved = content.solved;
   ctx.globalAlpha = 0.45;
   ctx.setLineDash([4, 3]);
@@ -146,6 +175,7 @@ function drawSolvedCurves(ctx: CanvasRenderingContext2D, layout: PlotLayout, con
   }
   ctx.setLineDash([]);
   ctx.globalAlpha = 1;
+  return content.sliders.length;
 }
 
 /**
@@ -239,11 +269,12 @@ function fillColumns(ctx: CanvasRenderingContext2D, columns: { x: number; top: n
  * What a key edit changes, over a transparent layer: the corrected curves, and in the key track the mask, the last
  * edit's bars, each key's influence and the diamonds.
  */
-function drawEditLayer(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>): void {
+function drawEditLayer(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: Omit<PlotContent, 'frame'>): Omit<PlotDrawn, 'solved'> {
   const { view } = content;
   const { width, curvesHeight, keysHeight } = layout;
   const m = viewMapping(view, width, curvesHeight);
   ctx.clearRect(0, 0, width, layout.height);
+  const drawn = { curves: content.curves ? content.sliders.length : 0, keys: 0, reach: 0, mask: 0, moved: 0 };
   if (content.curves) {
     const curves = content.curves;
     const hovered = content.hovered ?? null;
@@ -277,6 +308,7 @@ function drawEditLayer(ctx: CanvasRenderingContext2D, layout: PlotLayout, conten
       byLevel[Math.round(Math.min(1, level) * 8)].push({ x, top: keysTop + keysHeight - 4, height: 4 });
     }
     ctx.fillStyle = '#6cb6ff';
+    drawn.mask = byLevel.reduce((sum, columns) => sum + columns.length, 0);
     byLevel.forEach((columns, k) => {
       ctx.globalAlpha = 0.25 + (0.6 * k) / 8;
       fillColumns(ctx, columns);
@@ -297,6 +329,7 @@ function drawEditLayer(ctx: CanvasRenderingContext2D, layout: PlotLayout, conten
       columns.push({ x, top: keysTop + keysHeight - 4 - h, height: h });
     }
     ctx.fillStyle = 'rgba(240,240,255,0.75)';
+    drawn.moved = columns.length;
     fillColumns(ctx, columns);
   }
   content.influence.forEach((runs) => {
@@ -305,12 +338,14 @@ function drawEditLayer(ctx: CanvasRenderingContext2D, layout: PlotLayout, conten
       const x0 = m.frameToX(a - 0.5);
       const x1 = m.frameToX(b + 0.5);
       if (x1 < 0 || x0 > width) continue;
+      drawn.reach++;
       ctx.fillRect(x0, keysTop + 3, Math.max(1, x1 - x0), keysHeight - 8);
     }
   });
   const diamond = (f: number, fill: boolean) => {
     const x = m.frameToX(f);
     if (x < -6 || x > width + 6) return;
+    drawn.keys++;
     const cy = keysTop + keysHeight / 2 - 1;
     ctx.beginPath();
     ctx.moveTo(x, cy - 5);
@@ -330,6 +365,7 @@ function drawEditLayer(ctx: CanvasRenderingContext2D, layout: PlotLayout, conten
     ctx.fillStyle = '#ffffff';
     diamond(drag.to, true);
   }
+  return drawn;
 }
 
 function drawPlayhead(ctx: CanvasRenderingContext2D, layout: PlotLayout, view: ViewRange, frame: number): void {
@@ -345,11 +381,16 @@ function drawPlayhead(ctx: CanvasRenderingContext2D, layout: PlotLayout, view: V
 
 /** An offscreen canvas holding one layer, redrawn only when what it was drawn from changed. */
 class CachedLayer {
-  readonly canvas = document.createElement('canvas');
+  canvas = document.createElement('canvas');
   private drawnFrom: unknown[] = [];
 
-  /** Redraws the layer (CSS-pixel size width × height at `dpr`) if `inputs` differ from the last ones. */
-  update(inputs: unknown[], width: number, height: number, dpr: number, paint: (ctx: CanvasRenderingContext2D) => void): boolean {
+  /**
+   * Redraws the layer (CSS-pixel size width × height at `dpr`) if `inputs` differ from the last ones. `paint` says
+   * whether it drew anything: a layer left empty is a new canvas, since Chromium (156, SwiftShader) did not apply a
+   * clearRect, nor a width reset, that no drawing followed — read back (drawImage, getImageData) the cleared layer
+   * still had the old rig's dashed curves and the keys' reach, though nothing was drawn on it (e2e/replace-rig.spec.ts).
+   */
+  update(inputs: unknown[], width: number, height: number, dpr: number, paint: (ctx: CanvasRenderingContext2D) => boolean | void): boolean {
     if (inputs.length === this.drawnFrom.length && inputs.every((v, i) => v === this.drawnFrom[i])) return false;
     this.drawnFrom = inputs;
     // The backing store is kept at the same size (setting width or height reallocates and clears it).
@@ -361,8 +402,22 @@ class CachedLayer {
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.clearRect(0, 0, w, h);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    paint(ctx);
+    if (paint(ctx) === false) {
+      // A new canvas: transparent for certain (only when the layer goes empty, never per key).
+      this.canvas = document.createElement('canvas');
+      this.canvas.width = w;
+      this.canvas.height = h;
+    }
     return true;
+  }
+
+  /** Pixels with any opacity in the layer (the test hook's check that an empty layer is empty). */
+  opaquePixels(): number {
+    const { width, height } = this.canvas;
+    const data = this.canvas.getContext('2d')!.getImageData(0, 0, width, height).data;
+    let n = 0;
+    for (let i = 3; i < data.length; i += 4) if (data[i] > 0) n++;
+    return n;
   }
 }
 
@@ -371,11 +426,26 @@ class CachedLayer {
  * changes only with a solve, so a clock tick copies the rest, and a correction's re-blend redraws only the
  * corrected curves over the automatic ones (a 5,000-frame take has 5,000 values per slider to bin per draw).
  */
+/** The renderer that drew the timeline's canvas last (the test hook reads its layers). */
+let shownRenderer: CurvePlotRenderer | null = null;
+
+/** Pixels drawn in the last-drawn plot's curve layers: the automatic solve's and the edit's (corrected curves, keys). */
+export function plotLayerPixels(): { solved: number; edit: number } {
+  return shownRenderer ? shownRenderer.layerPixels() : { solved: 0, edit: 0 };
+}
+
 export class CurvePlotRenderer {
   private readonly frameLayer = new CachedLayer();
   private readonly solved = new CachedLayer();
   private readonly edit = new CachedLayer();
   private readonly base = new CachedLayer();
+  /** What the cached layers hold (counted when each was last painted). */
+  private solvedDrawn = 0;
+  private editDrawn: Omit<PlotDrawn, 'solved'> = { curves: 0, keys: 0, reach: 0, mask: 0, moved: 0 };
+
+  layerPixels(): { solved: number; edit: number } {
+    return { solved: this.solved.opaquePixels(), edit: this.edit.opaquePixels() };
+  }
 
   draw(ctx: CanvasRenderingContext2D, layout: PlotLayout, content: PlotContent, dpr: number): void {
     const { width, height, curvesHeight } = layout;
@@ -388,8 +458,11 @@ export class CurvePlotRenderer {
     const editInputs = [...view, ...size, sliders, content.curves, content.keyFrames.join(','), content.influence, content.mask, content.moved ?? null, content.hovered ?? null, drag];
     const changed = [
       this.frameLayer.update(frameInputs, width, height, dpr, (layer) => drawFrameLayer(layer, layout, content)),
-      this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => drawSolvedCurves(layer, layout, content)),
-      this.edit.update(editInputs, width, height, dpr, (layer) => drawEditLayer(layer, layout, content)),
+      this.solved.update(solvedInputs, width, curvesHeight, dpr, (layer) => (this.solvedDrawn = drawSolvedCurves(layer, layout, content)) > 0),
+      this.edit.update(editInputs, width, height, dpr, (layer) => {
+        this.editDrawn = drawEditLayer(layer, layout, content);
+        return Object.values(this.editDrawn).some((n) => n > 0);
+      }),
     ].some(Boolean);
     if (changed) {
       // The three layers flattened once, so a clock tick copies one image and draws the playhead.
@@ -401,6 +474,8 @@ export class CurvePlotRenderer {
     }
     ctx.clearRect(0, 0, width, height);
     ctx.drawImage(this.base.canvas, 0, 0, width, height);
+    Object.assign(plotDrawn, this.editDrawn, { solved: this.solvedDrawn });
+    shownRenderer = this;
     drawPlayhead(ctx, layout, content.view, content.frame);
   }
 }

@@ -24,12 +24,27 @@ function setUp() {
   let rig: ArrayLike<number> = [0, 0];
   const names = ['jawOpen', 'blink'];
   const told: number[][] = [];
-  const sink: SliderSink = { names: () => names, current: () => rig, write: (v) => (rig = v), setUnkeyed: (sliders) => told.push(sliders) };
+  const sink: SliderSink = { names: () => names, current: () => rig, write: (v) => (rig = v), setUnkeyed: (sliders) => told.push(sliders), rest: () => (rig = Float64Array.of(0, 0)) };
   const driver = new PlaybackDriver(clock, sink);
   return { clock, driver, told, rig: () => Array.from(rig), pose: (v: number[]) => (rig = Float64Array.from(v)) };
 }
 
 describe('PlaybackDriver', () => {
+  it('puts the rig back to rest when the curves go (another take or rig), not in the old take\'s keyed pose', () => {
+    const { clock, driver, told, rig, pose } = setUp();
+    driver.setCurves(curvesOf([[0.1, 0], [0.8, 0.3], [0.3, 0]])); // a key opened the mouth at frame 1
+    clock.seek(1);
+    expect(rig()).toEqual([0.8, 0.3]);
+    pose([0.8, 0.9]); // and an unkeyed blink on top
+    driver.setCurves(null); // the take replaced
+    expect(rig()).toEqual([0, 0]);
+    expect(told.at(-1)).toEqual([]);
+    clock.seek(2); // no curves: nothing written, the rig stays at rest
+    expect(rig()).toEqual([0, 0]);
+    driver.setCurves(curvesOf([[0.5, 0], [0.6, 0], [0.7, 0.1]])); // the new take solved: its frame shows
+    expect(rig()).toEqual([0.7, 0.1]);
+  });
+
   it('shows the curves at the frame, and new curves at once when the rig is not posed', () => {
     const { clock, driver, rig } = setUp();
     driver.setCurves(curvesOf([[0.1, 0], [0.2, 0], [0.3, 0]]));

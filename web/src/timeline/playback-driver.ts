@@ -14,6 +14,8 @@ export interface SliderSink {
   write(values: Float64Array): void;
   /** The sliders (sink order) holding an unkeyed pose, told on every change (empty: none). */
   setUnkeyed?(sliders: number[]): void;
+  /** Every slider back to its rest value: the curves went (another take or rig), and with them the pose they gave. */
+  rest?(): void;
 }
 
 export class PlaybackDriver {
@@ -49,11 +51,14 @@ export class PlaybackDriver {
    */
   setCurves(curves: SliderCurves | null): void {
     this.notePose();
+    const had = this.curves;
     this.curves = curves;
     this.mappedFor = null;
     if (!curves) {
-      // Nothing to key a pose against.
+      // Nothing to key a pose against. The rig showed the old curves' frame (a key's open mouth): with no curves it
+      // shows none of them, it goes back to rest (issue 31 item 1's spirit: nothing of the old solve stays on screen).
       this.clearPending();
+      if (had) this.toRest();
       return;
     }
     const frame = this.clock.frame;
@@ -105,6 +110,17 @@ export class PlaybackDriver {
     this.clearPending();
     this.written = null;
     this.writeFrame(this.clock.frame);
+  }
+
+  private toRest(): void {
+    this.writing = true;
+    try {
+      this.sink.rest?.();
+    } finally {
+      this.writing = false;
+    }
+    // Nothing written from curves: what the artist poses next is measured against nothing (no curves to key it to).
+    this.written = null;
   }
 
   private clearPending(): void {

@@ -23,6 +23,10 @@ const sliderSink: SliderSink = {
   current: () => slidersStore.getState().values,
   write: (values) => slidersStore.getState().setValues(values),
   setUnkeyed: (sliders) => slidersStore.getState().setUnkeyed(sliders),
+  // Not while live mode drives the sliders (holdTimelineForLive): the camera's pose is not the curves'.
+  rest: () => {
+    if (!liveHeld) slidersStore.getState().reset();
+  },
 };
 
 let driver: PlaybackDriver | null = null;

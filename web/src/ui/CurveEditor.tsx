@@ -4,7 +4,7 @@ import { percentOfFace } from '../timeline/fit-words';
 import { correctionsStore, type KeyInfluence } from '../store/corrections-store';
 import { shownCorrections } from './corrections-shown';
 import { playbackClock, timelineStore } from '../store/timeline-store';
-import { curveAt, curveColour, CurvePlotRenderer, keyAt, plotLayout, type PlotContent } from '../timeline/curve-plot';
+import { clearPlot, curveAt, curveColour, CurvePlotRenderer, keyAt, plotLayout, type PlotContent } from '../timeline/curve-plot';
 import { noteCurvesDrawn } from '../timeline/redraw-timing';
 import { errorStripData, rejectedSummary } from '../timeline/error-strip';
 import { pan, viewMapping, zoomTime, zoomValue, VIEW_LIMIT_DEFAULTS, type ViewRange } from '../timeline/view-range';
@@ -86,7 +86,9 @@ export function CurveEditor() {
   const draw = () => {
     const c = canvas.current;
     const ctx = c?.getContext('2d');
-    if (!c || !ctx || !content.current || size.width === 0) return;
+    if (!c || !ctx || size.width === 0) return;
+    // Nothing to plot (no view): nothing of what was plotted before stays on the canvas.
+    if (!content.current) return clearPlot(c);
     const dpr = window.devicePixelRatio || 1;
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     renderer.current!.draw(ctx, plotLayout(size.width, size.height), { ...content.current, frame: playbackClock.frame }, dpr);
