@@ -124,7 +124,7 @@ export function CurveEditor() {
       timelineStore.subscribe((state, previous) => {
         if (!content.current || (state.curves === previous.curves && state.correctionMask === previous.correctionMask)) return;
         const live = correctionsStore.getState();
-        content.current = { ...content.current, curves: state.curves, mask: state.correctionMask, keyFrames: live.keys.map((k) => k.frame), influence: runsOf(live.influence), moved: live.moved };
+        content.current = { ...content.current, curves: state.curves, solved: state.solved, mask: state.correctionMask, keyFrames: live.keys.map((k) => k.frame), influence: runsOf(live.influence), moved: live.moved };
         drawRef.current();
       }),
     [],
