@@ -86,6 +86,10 @@ test('stable colours, a named curve under the pointer, solo, keys dragged in tim
   }, key90);
   expect(covering).toEqual([]);
   await expect(page.getByTestId('track-legend')).toBeVisible();
+  // The legend beside the transport gives way by whole parts at 1280 px: none of its words is cut.
+  const legend = await page.getByTestId('track-legend').evaluate((e) => ({ text: (e as HTMLElement).innerText, scroll: e.scrollWidth, client: e.clientWidth }));
+  expect(legend.text).toContain('frames it reaches');
+  expect(legend.scroll).toBeLessThanOrEqual(legend.client);
   await page.screenshot({ path: 'test-results/screenshots/curve-editor.png' });
 
   // ? lists the keys; Esc closes it.

@@ -279,8 +279,10 @@ export function TrackLegend() {
   const text = `key, frames it reaches, moved by the last edit${error ? '; below: fit error per frame, green (good) to red (worst)' : ''}`;
   return (
     <span className="track-legend" data-testid="track-legend" title={`The rows under the curves: ${text}`}>
-      <span className="legend-key">◆</span> key <span className="legend-reach">▬</span> frames it reaches <span className="legend-moved">▮</span> moved by the last edit
-      {error ? ' · below: fit error, green (good) to red (worst)' : ''}
+      <span className="legend-part">
+        <span className="legend-key">◆</span> key <span className="legend-reach">▬</span> frames it reaches <span className="legend-moved">▮</span> moved by the last edit
+      </span>
+      {error && <span className="legend-part legend-error"> · below: fit error, green (good) to red (worst)</span>}
     </span>
   );
 }
