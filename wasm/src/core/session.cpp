@@ -603,11 +603,14 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
                // Warm-started from its own solution: its sliders, its own pose (the solve this sweep refines found
                // it; the pose of the frame solved just before is a frame away) and the robust weights of its
                // residual there (the IRLS rounds a sweep would otherwise redo from 1). warm_resolve off: the pose
-               // only in a re-solve after teach, the weights from 1 (the path before).
+               // only in a re-solve after teach, the weights from 1 (the path before). After teach the weights start
+               // from 1 too: the taught face moved the targets, so the old solution's residual is not the frame's
+               // and its weights reject points that now fit — IRLS then needs more rounds, each over a reweighted
+               // Hessian (measured on the app's 5,220-frame OpenFace take: the re-solve 3.7x slower with them).
                const bool warm = options_.warm_resolve;
                if ((warm || has_base_) && poses_.col(t).head<9>().squaredNorm() > 0.0)
                  fast_.warm_start_pose(Eigen::Map<const Eigen::Matrix3d>(poses_.col(t).data()), poses_.col(t).tail<3>());
-               if (warm) fast_.warm_start_weights();
+               if (warm && !taught_) fast_.warm_start_weights();
                solve_fast_frame(t, anchor, anchor_weight);
              },
              &curves_);
