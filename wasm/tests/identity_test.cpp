@@ -200,6 +200,34 @@ TEST(Teach, AKeyTeachesTheActorsFaceAndTheWholeTakeComesBackRight) {
   EXPECT_LT((take.session.automatic_curves() - base).cwiseAbs().maxCoeff(), 1e-8);
 }
 
+// The split method (teach.h kSplit) on an actor whose face differs from the rig's everywhere: a key at a frame the
+// take holds near rest says the face, and split teaches it at every frame as points does, where reach keeps the part
+// at the points the edit moved for the frames that look like the key.
+TEST(Teach, SplitTeachesAnIdentityAtEveryFrameAsPointsDoes) {
+  double mae[4] = {0, 0, 0, 0};
+  const TeachMode modes[3] = {TeachMode::kPoints, TeachMode::kReach, TeachMode::kSplit};
+  for (int m = 0; m < 3; ++m) {
+    ActorTake take;
+    take.make(120, 0.25, 0.05, false, 0.0, /*smooth_motion=*/true);
+    IdentityOptions io;
+    IdentityReport rep;
+    ASSERT_TRUE(take.session.estimate_identity(io, &rep).ok());
+    ASSERT_TRUE(take.session.solve_range(0, take.session.frame_count()).ok());
+    mae[0] = (take.session.automatic_curves() - take.truth).cwiseAbs().mean();
+    ASSERT_TRUE(take.session.set_correction(10, take.truth.col(10).data()).ok());
+    TeachOptions options;
+    options.mode = modes[m];
+    TeachReport taught;
+    bool resolve = false;
+    ASSERT_TRUE(take.session.teach(options, &taught, &resolve).ok());
+    ASSERT_TRUE(take.session.resolve_range(0, take.session.frame_count()).ok());
+    mae[m + 1] = (take.session.automatic_curves() - take.truth).cwiseAbs().mean();
+  }
+  std::printf("one key on another actor: MAE untaught %.5f, points %.5f, reach %.5f, split %.5f\n", mae[0], mae[1], mae[2], mae[3]);
+  EXPECT_LT(mae[3], 0.5 * mae[0]);
+  EXPECT_LE(mae[3], mae[2] + 1e-9);
+}
+
 // Teaching that stays with its expression (teach.h kReach). Slider 0 is a blink: it moves only the first 6 points
 // (the lids). The actor's lids travel 0.6 of the rig's, so her shut eyes solve to 0.6; a key says 1 at a shut frame.
 // Taught at every frame ('points'), the lids' offset lifts the model's open lids and the open eyes solve to ~0.4;
@@ -255,9 +283,9 @@ TEST(Teach, ABlinkKeyClosesTheShutEyesAndLeavesTheOpenEyesOpen) {
   Eigen::VectorXd key = take.session.automatic_curves().col(10);
   key[0] = 1.0;
   ASSERT_TRUE(take.session.set_correction(10, key.data()).ok());
-  double shut[2], open[2];
-  const TeachMode modes[2] = {TeachMode::kPoints, TeachMode::kReach};
-  for (int m = 0; m < 2; ++m) {
+  double shut[3], open[3];
+  const TeachMode modes[3] = {TeachMode::kPoints, TeachMode::kReach, TeachMode::kSplit};
+  for (int m = 0; m < 3; ++m) {
     TeachOptions options;
     options.mode = modes[m];
     TeachReport taught;
@@ -274,13 +302,16 @@ TEST(Teach, ABlinkKeyClosesTheShutEyesAndLeavesTheOpenEyesOpen) {
     shut[m] = take.blink(0, BlinkTake::kShut);
     open[m] = take.blink(BlinkTake::kShut + 10, BlinkTake::kFrames);  // past the mask's Gaussian tail
   }
-  std::printf("blink key: untaught shut %.3f open %.3f; points shut %.3f open %.3f; reach shut %.3f open %.3f\n", shut0,
-              open0, shut[0], open[0], shut[1], open[1]);
+  std::printf("blink key: untaught shut %.3f open %.3f; points shut %.3f open %.3f; reach shut %.3f open %.3f; split shut %.3f open %.3f\n", shut0,
+              open0, shut[0], open[0], shut[1], open[1], shut[2], open[2]);
   EXPECT_NEAR(shut0, 0.6, 0.05);
   EXPECT_LT(open0, 0.02);
   EXPECT_GT(open[0], 0.2);   // taught at every frame, the open eyes close
   EXPECT_GT(shut[1], 0.95);  // with its reach: every shut frame reads shut ...
   EXPECT_LT(open[1], 0.02);  // ... and the open eyes stay open
+  // split: the key frame expresses the blink (0.6 over the take's rest, 0), so its edit is the expression's: as reach.
+  EXPECT_GT(shut[2], 0.95);
+  EXPECT_LT(open[2], 0.02);
   // The reach is exact to undo too: no key restores the untaught solve.
   take.session.clear_corrections();
   TeachReport taught;

@@ -544,9 +544,9 @@ int gl_session_correction_count(const gl_session* s) { return s->session.correct
 double gl_session_correction_checksum(const gl_session* s) { return s->session.correction_checksum(); }
 
 int gl_session_teach(gl_session* s, int mode, double prior_weight, double* out) {
-  if (mode < 0 || mode > 3)
+  if (mode < 0 || mode > 4)
     return report(s, Status::Error(StatusCode::kInvalidArgument,
-                                   "teach: mode must be 0 (off), 1 (points), 2 (sliders) or 3 (reach), got " + std::to_string(mode)));
+                                   "teach: mode must be 0 (off), 1 (points), 2 (sliders), 3 (reach) or 4 (split), got " + std::to_string(mode)));
   glissoir::TeachOptions o;
   o.mode = static_cast<glissoir::TeachMode>(mode);
   o.neighbours = s->teach_neighbours;

@@ -194,12 +194,13 @@ double gl_session_correction_checksum(const gl_session* s);
 // (phi_k(t) >= threshold), else 0 (p bytes).
 int gl_session_correction_reach(gl_session* s, int index, int* frame, unsigned char* reached);
 // Keys that teach (core/teach.h), after a fast solve of the whole take: mode 0 = off, 1 = points, 2 = sliders,
-// 3 = reach (the face at every frame, the edited expression where the frames look like the key);
+// 3 = reach (the face at every frame, the edited expression where the frames look like the key), 4 = split (reach,
+// the edit first split into the actor's face — the sliders the key frame holds at the take's rest — and the expression);
 // prior_weight >= 0 (< 0 keeps the core's default). out (5 doubles, may be null): keys that taught, RMS change of
 // the offset, RMS fit at the key frames before and after, and 1 when the take must be re-solved with
 // gl_session_resolve_range (and the smoothing sweeps), 0 when the solve the keys teach from was restored exactly.
 int gl_session_teach(gl_session* s, int mode, double prior_weight, double* out);
-// The reach method's (mode 3) settings for the gl_session_teach calls after: the frames either side of a key whose
+// The reach and split methods' (modes 3, 4) settings for the gl_session_teach calls after: the frames either side of a key whose
 // residuals it averages (0..1000; default kTeachNeighbours) and the share of the artist's edit by which the actor's
 // version of the expression may differ from the rig's (>= 0; default kTeachExpressionShare; core/teach.h).
 int gl_session_set_teach_reach(gl_session* s, int neighbours, double expression_share);

@@ -380,8 +380,8 @@ Status Session::teach(const TeachOptions& options, TeachReport* report, bool* re
   Status st = need(true, true);
   if (!st.ok()) return st;
   if (options.mode != TeachMode::kOff && options.mode != TeachMode::kPoints && options.mode != TeachMode::kSliders &&
-      options.mode != TeachMode::kReach)
-    return Status::Error(StatusCode::kInvalidArgument, "teach: mode must be off (0), points (1), sliders (2) or reach (3)");
+      options.mode != TeachMode::kReach && options.mode != TeachMode::kSplit)
+    return Status::Error(StatusCode::kInvalidArgument, "teach: mode must be off (0), points (1), sliders (2), reach (3) or split (4)");
   if (options.neighbours < 0 || !(options.expression_share >= 0.0) || !std::isfinite(options.expression_share))
     return Status::Error(StatusCode::kInvalidArgument, "teach: neighbours must be >= 0 and the expression share a number >= 0");
   if (!(options.prior_weight >= 0.0) || !std::isfinite(options.prior_weight))
@@ -406,7 +406,7 @@ Status Session::teach(const TeachOptions& options, TeachReport* report, bool* re
   reach_ = TaughtReach();
   if (options.mode == TeachMode::kOff || keys.empty()) {
     rep.keys = 0;
-  } else if (options.mode == TeachMode::kReach) {
+  } else if (options.mode == TeachMode::kReach || options.mode == TeachMode::kSplit) {
     TeachOptions o = options;
     o.noise = identity_report_.jitter;
     TeachReachInputs in;

@@ -17,6 +17,7 @@ const char* teach_mode_name(TeachMode mode) {
     case TeachMode::kPoints: return "points";
     case TeachMode::kSliders: return "sliders";
     case TeachMode::kReach: return "reach";
+    case TeachMode::kSplit: return "split";
   }
   return "?";
 }
@@ -192,6 +193,44 @@ Eigen::VectorXd edit_reach(const Eigen::MatrixXd& targets, const std::vector<uns
   return out;
 }
 
+// The take's rest per slider (teach.h kSplit): the frames the solve holds nearest the rig's rest (kSplitRestShare of
+// the take, at least one), each slider's mean there with what their fit residual says along its slope (so a rest
+// the slider's bound holds is read where the points put it, past the bound).
+Eigen::VectorXd take_rest(const RigSpace& space, const Eigen::MatrixXd& targets, const std::vector<unsigned char>& valid,
+                          const Eigen::MatrixXd& base, const Eigen::VectorXd& prior) {
+  const int k = space.point_count, n = space.slider_count, p = static_cast<int>(base.cols());
+  std::vector<int> all(k);
+  for (int i = 0; i < k; ++i) all[i] = i;
+  std::vector<std::pair<double, int>> order(p);
+  for (int t = 0; t < p; ++t) order[t] = {(base.col(t) - space.rest_values).cwiseAbs().sum(), t};
+  const int count = std::max(1, static_cast<int>(std::lround(kSplitRestShare * p)));
+  std::partial_sort(order.begin(), order.begin() + std::min(count, p), order.end());
+  Eigen::MatrixXd slopes(3 * k, n);
+  for (int j = 0; j < n; ++j) slopes.col(j) = space.segment_slopes.col(space.segment_of(j, space.rest_values[j]));
+  Eigen::VectorXd level = Eigen::VectorXd::Zero(n), f(3 * k), r(3 * k);
+  Eigen::VectorXd along = Eigen::VectorXd::Zero(n), weight = Eigen::VectorXd::Zero(n);
+  for (int c = 0; c < std::min(count, p); ++c) {
+    const int t = order[c].second;
+    level += base.col(t);
+    evaluate_rig(space, base.col(t).data(), f.data());
+    // The frame's target rigidly fitted onto its model, as at a key (key_residual): r = Pose(Target) - f(S_t) - delta_0.
+    if (key_residual(targets, valid.data() + static_cast<size_t>(t) * k, t, f, prior, all, &r) < 0.0) continue;
+    r -= prior;
+    for (int i = 0; i < k; ++i)
+      if (!valid[static_cast<size_t>(t) * k + i]) r.segment<3>(3 * i).setZero();
+    for (int j = 0; j < n; ++j) {
+      const double ss = slopes.col(j).squaredNorm();
+      if (ss <= 0.0) continue;
+      along[j] += slopes.col(j).dot(r) / ss;
+      weight[j] += 1.0;
+    }
+  }
+  level /= std::min(count, p);
+  for (int j = 0; j < n; ++j)
+    if (weight[j] > 0.0) level[j] += along[j] / weight[j];
+  return level;
+}
+
 }  // namespace
 
 TaughtReach taught_reach(const RigSpace& space, const Eigen::MatrixXd& targets, const std::vector<unsigned char>& valid,
@@ -213,6 +252,9 @@ TaughtReach taught_reach(const RigSpace& space, const Eigen::MatrixXd& targets, 
     for (int i = 0; i < k; ++i) c += v[i];
     return c;
   };
+  // kSplit: the take's rest per slider (teach.h), what the solve believes the actor's rest is.
+  const bool split = options.mode == TeachMode::kSplit;
+  const Eigen::VectorXd rest_level = split ? take_rest(space, targets, valid, base, prior) : Eigen::VectorXd();
   // Per usable key: its frames (the key frame and its neighbours), their models, and the edit per point.
   struct Taught {
     int frame;
@@ -230,6 +272,18 @@ TaughtReach taught_reach(const RigSpace& space, const Eigen::MatrixXd& targets, 
     const Eigen::Map<const Eigen::VectorXd> values(key.values, n);
     evaluate_rig(space, values.data(), f_key.data());
     evaluate_rig(space, base.col(key.frame).data(), f_base.data());
+    if (split) {
+      // The expression part of the edit (teach.h kSplit): each slider's correction by how much the key frame expresses it.
+      for (int j = 0; j < n; ++j) {
+        const double c = values[j] - base(j, key.frame), rest = space.rest_values[j];
+        // Taught as the face, the correction would move the take's rest by c too: the part of it that takes the rest
+        // further from the slider's rest than it is (past kSplitRestSlack) contradicts the neutral: the expression's.
+        const double now = std::max(std::abs(rest_level[j] - rest), kSplitRestSlack);
+        const double away = std::min(std::abs(c), std::max(0.0, std::abs(rest_level[j] + c - rest) - now));
+        s[j] = space.clamp(j, base(j, key.frame) + std::copysign(away, c));
+      }
+      evaluate_rig(space, s.data(), f_key.data());
+    }
     a.edit_vectors = f_key - f_base;
     a.edit.resize(k);
     for (int i = 0; i < k; ++i) a.edit[i] = a.edit_vectors.segment<3>(3 * i).norm();
@@ -326,7 +380,9 @@ TaughtReach taught_reach(const RigSpace& space, const Eigen::MatrixXd& targets, 
   out.reach.setZero(m, p);
   for (int a = 0; a < m; ++a) {
     if (out.local.col(a).squaredNorm() == 0.0) continue;
-    out.reach.row(a) = edit_reach(targets, valid, *in.base_poses, taught[a].frame, taught[a].edit_vectors, in).transpose();
+    TeachReachInputs wide = in;
+    if (split) wide.radius_scale *= kSplitReachScale;
+    out.reach.row(a) = edit_reach(targets, valid, *in.base_poses, taught[a].frame, taught[a].edit_vectors, wide).transpose();
   }
   for (int t = 0; t < p; ++t) {
     const double total = out.reach.col(t).sum();

@@ -21,7 +21,7 @@
 
 namespace glissoir {
 
-enum class TeachMode { kOff = 0, kPoints = 1, kSliders = 2, kReach = 3 };
+enum class TeachMode { kOff = 0, kPoints = 1, kSliders = 2, kReach = 3, kSplit = 4 };
 
 // lambda's noise term per squared noise unit (TeachOptions). Chosen on facecap's take as another actor with 0.5 mm
 // of tracking noise (docs/corrections.md): at 1 the take's MAE rose at some keys (a noisy key pulled the face), at 3
@@ -33,13 +33,19 @@ constexpr double kTeachNoiseWeight = 3.0;
 constexpr int kTeachNeighbours = 0;
 constexpr double kTeachExpressionShare = 0.3;
 
+// The split method (kSplit, below): the take's rest is read on this share of its frames (those the solve holds
+// nearest the rig's rest), and a correction may move that rest by this much (slider units) before it contradicts it.
+constexpr double kSplitRestShare = 0.1;
+constexpr double kSplitRestSlack = 0.15;
+constexpr double kSplitReachScale = 1.5;
+
 struct TeachOptions {
   TeachMode mode = TeachMode::kPoints;
   // lambda = prior_weight + kTeachNoiseWeight (noise / kPriorNoiseLevel x face radius)^2: the take's own estimate counts as this many
   // keys, more on a noisy take, where one key's tracking noise would otherwise become the actor's face.
   double prior_weight = 0.1;
   double noise = 0.0;  // the tracking noise per coordinate, rig units (the identity estimation's jitter)
-  // kReach only (below).
+  // kReach and kSplit only (below).
   int neighbours = kTeachNeighbours;
   double expression_share = kTeachExpressionShare;
 };
@@ -86,6 +92,20 @@ Eigen::VectorXd taught_offset(const RigSpace& space, const Eigen::MatrixXd& targ
 //      A blink key reaches the frames whose lids sit where the key's do; open eyes are far along the lids' drop,
 //      and what else the face does (the mouth, a squint across the drop) does not count.
 //   delta(t) = d + sum_a g_a(t) e_a / max(1, sum_b g_b(t)).
+// kSplit (issue 28 item 3): the same model, with the edit split first into what belongs to the actor's face and what
+// to the key's expression, in slider space, by what the solve already believes the actor's rest is. Taught as the
+// face, the key's correction c_j = S_key,j - S_base,k,j would move every frame by c_j, the take's rest too. The
+// take's rest n_j: the mean of the solve over the frames it holds nearest the rig's rest (kSplitRestShare of the
+// take), plus their fit residual projected on slider j's slope (a rest its bound holds is read past the bound). The
+// part of c_j that takes n_j further from the slider's rest r_j than it is (beyond kSplitRestSlack) contradicts
+// the take's own neutral, so it is the key's expression; the rest of c_j (back towards r_j, or along it) is the face:
+//   x_j = sign(c_j) min(|c_j|, max(0, |n_j + c_j - r_j| - max(|n_j - r_j|, slack))),
+//   u_i = f(clamp(S_base,k + x))_i - f(S_base,k)_i   (the expression part of the edit)
+// takes the place of the whole edit in E_a,i and in the reach: the points only the face's part moved are taught at
+// every frame as kPoints teaches them (shrunk by the noise), the expression's only where the frames look like the
+// key along the expression's part. A blink key at a shut frame: her open frames rest at 0, the key's +0.5 would
+// hold them half shut, so it is the blink's; an actor whose face reads as +0.25 of a slider at rest: a key's -0.25
+// there takes the rest back to 0, so it is the face's.
 struct TeachReachInputs {
   const Eigen::MatrixXd* base_curves = nullptr;  // N by P: the solve the keys teach from
   const Eigen::MatrixXd* base_poses = nullptr;   // 12 by P: its whole-face poses (R column-major, t); 0: unposed

@@ -81,9 +81,11 @@ export const SOLVE_OPTIONS_USAGE = `  --neutral M            actor | mean | mean
   --corrections K.json   correction keys: {"corrections": [{"frame": F, "values": {"slider": v}}]} (or a curves file)
   --correction-mode M    offset | blend (default offset: each frame a key reaches keeps its own solve plus the key's
                          correction; blend, the thesis': it takes the key's values)
-  --teach M              points | reach | sliders | off (default points): the keys teach the solve the actor's face
-                         at their frames, then the take is re-solved with it (fast method); reach: the face at
-                         every frame, the edited expression only at the frames that look like the key; points:
+  --teach M              points | reach | split | sliders | off (default points): the keys teach the solve the actor's
+                         face at their frames, then the take is re-solved with it (fast method); reach: the face at
+                         every frame, the edited expression only at the frames that look like the key; split:
+                         reach, with the edit of the sliders the key frame holds at the take's rest taught as the
+                         face (at every frame) and the rest as the expression; points:
                          all of it at every frame (per point); sliders: only along the sliders' directions
 ${PERFORMANCE_FLAGS_USAGE.split('\n').filter((line) => !line.trimStart().startsWith('--performance ')).join('\n')}`;
 

@@ -101,7 +101,7 @@ const CORRECTIONS = {
         // Added later in version 1: a file without it was made with 'blend' (project-io.ts).
         mode: { enum: ['blend', 'offset'] },
         // Added later in version 1: a file without it was made before keys taught ('off', project-io.ts).
-        teach: { enum: ['off', 'points', 'sliders', 'reach'] },
+        teach: { enum: ['off', 'points', 'sliders', 'reach', 'split'] },
         threshold: { type: 'number', exclusiveMinimum: 0, maximum: 1 },
         widthFrames: { type: 'number', minimum: 0 },
         radiusScale: { type: 'number', exclusiveMinimum: 0 },

@@ -25,6 +25,7 @@ const CONFIGS: { mode: CorrectionMode; teach: TeachMode }[] = [
   { mode: DEFAULT_CORRECTION_MODE, teach: 'points' },
   { mode: DEFAULT_CORRECTION_MODE, teach: 'sliders' },
   { mode: DEFAULT_CORRECTION_MODE, teach: 'reach' },
+  { mode: DEFAULT_CORRECTION_MODE, teach: 'split' },
 ];
 const key = (mode: CorrectionMode, teach: TeachMode) => `${mode}/${teach}`;
 

@@ -38,9 +38,12 @@ export type CurveOrder = 'slider-major' | 'frame-major';
  * residual, shrunk by the noise); 'sliders', only its part along the sliders' directions (what the take alone cannot
  * tell from an expression); 'reach', the key frame's and its neighbours' residuals, split into the actor's face (at
  * every frame) and the edited expression's part (only at the frames that look like the key where the edit moved
- * points: a blink key closes shut eyes and leaves open eyes open). The order is the C ABI's code (gl_session_teach).
+ * points: a blink key closes shut eyes and leaves open eyes open); 'split', reach with the key's edit split first
+ * into the actor's face (the sliders the key frame holds at the take's rest: a bias every frame shares, taught at
+ * every frame) and the expression (the sliders it expresses: taught where the frames look like the key). The order is
+ * the C ABI's code (gl_session_teach).
  */
-export const TEACH_MODES = ['off', 'points', 'sliders', 'reach'] as const;
+export const TEACH_MODES = ['off', 'points', 'sliders', 'reach', 'split'] as const;
 export type TeachMode = (typeof TEACH_MODES)[number];
 /** The app's and the CLI's default, the better measured (web/src/solver/teach.test.ts, docs/corrections.md). */
 export const DEFAULT_TEACH_MODE: TeachMode = 'points';

@@ -48,9 +48,9 @@ export async function trackedPexelsFile(): Promise<string> {
   return file;
 }
 
-/** The tracked take bound to facecap by public/rigs/mediapipe468-facecap.map.json. */
-export async function loadPexelsTake(): Promise<PexelsTake> {
-  const file = await trackedPexelsFile();
+/** The tracked take bound to facecap by public/rigs/mediapipe468-facecap.map.json (`file`: a take of the clip one has). */
+export async function loadPexelsTake(file?: string): Promise<PexelsTake> {
+  file ??= await trackedPexelsFile();
   const { rig } = await loadRig(readArrayBuffer(join(PUBLIC_RIGS, 'facecap.glb')), 'facecap.glb');
   const mapFile = 'mediapipe468-facecap.map.json';
   const map = parseMap(readFileSync(join(PUBLIC_RIGS, mapFile), 'utf8'), mapFile);

@@ -26,6 +26,7 @@ const CONFIGS: { mode: CorrectionMode; teach: TeachMode }[] = [
   { mode: DEFAULT_CORRECTION_MODE, teach: 'off' },
   { mode: DEFAULT_CORRECTION_MODE, teach: 'points' },
   { mode: DEFAULT_CORRECTION_MODE, teach: 'reach' },
+  { mode: DEFAULT_CORRECTION_MODE, teach: 'split' },
 ];
 const label = (c: { mode: CorrectionMode; teach: TeachMode }) => `${c.mode}/${c.teach}`;
 
@@ -125,7 +126,7 @@ describe('a blink key on the real Pexels video', () => {
         return `${name.padEnd(14)} blinks L/R mean: shut ${ranges(PEXELS_SHUT)}; open ${ranges(PEXELS_OPEN)} (max ${f.openMax.map((v) => v.toFixed(2)).join(' / ')})`;
       };
       const lines = [describeCurves('no key', auto)];
-      for (const teach of ['off', 'points', 'reach'] as TeachMode[]) {
+      for (const teach of ['off', 'points', 'reach', 'split'] as TeachMode[]) {
         teachAndResolve(session, settings, teach);
         lines.push(describeCurves(`key, ${teach}`, session.blendedCurves().values));
       }

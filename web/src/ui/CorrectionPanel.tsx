@@ -51,15 +51,17 @@ const MODE_LABELS: Record<CorrectionMode, string> = {
 
 const TEACH_TITLES: Record<TeachMode, string> = {
   reach: "The keys teach the actor's face at every frame, and the expression the key edited only at the frames that look like the key where the edit moved points (a blink key closes shut eyes and leaves open eyes open); the take is then re-solved",
+  split: "The keys teach the actor's face at every frame where the key frame holds the sliders at the take's rest (a bias every frame shares), and the expression the key frame makes only at the frames that look like the key; the take is then re-solved",
   points: "The keys teach the solve the actor's face at their frames (its offset from the rig at every tracked point, at every frame, the edited expression included); the take is then re-solved with it",
   sliders: "The keys teach only the part of the actor's face along the sliders' directions (what the take alone cannot tell from an expression); the take is then re-solved",
   off: 'The keys correct the frames they reach; the solve itself stays as it is',
 };
 
-// What each does for the user; the mode's name (points, reach, sliders, off) is in the tooltip.
+// What each does for the user; the mode's name (points, reach, split, sliders, off) is in the tooltip.
 const TEACH_LABELS: Record<TeachMode, string> = {
   points: "learn the actor's face everywhere",
   reach: "learn the face everywhere, the expression where it looks alike",
+  split: 'learn the face everywhere, split from the expression first',
   sliders: 'learn it along the sliders only',
   off: 'correct the frames only',
 };
