@@ -269,6 +269,22 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
   expect(reach('shut', 'eyeBlink_R')).toBeGreaterThan(0.6);
   expect(reach('laughing', 'eyeBlink_L')).toBeLessThanOrEqual(0.15);
   expect(reach('laughing', 'eyeBlink_R')).toBeLessThanOrEqual(0.2);
+
+  // `split`: the key's blink would hold her open frames half shut, so it is the expression's, taught where the
+  // frames look like the key (a reach 1.5x reach's); what else the key says is her face, at every frame.
+  const lastReach = JSON.stringify(await timeline((t) => t.lastTeach()));
+  await page.getByTestId('correction-teach').selectOption('split');
+  await expect.poll(async () => !(await pending()) && JSON.stringify(await timeline((t) => t.lastTeach())) !== lastReach, { timeout: 300_000, intervals: [500] }).toBe(true);
+  const split = await figures('split');
+  for (const name of BLINKS) {
+    expect(split('open', name), `split: ${name} open`).toBeLessThanOrEqual(0.1);
+    expect(split('shut', name), `split: ${name} shut`).toBeGreaterThanOrEqual(reach('shut', name) - 0.01);
+  }
+  expect(split('shut', 'eyeBlink_L')).toBeGreaterThanOrEqual(0.8);
+  expect(split('shut, head down', 'eyeBlink_L')).toBeGreaterThanOrEqual(0.8);
+  expect(split('shut, head down', 'eyeBlink_R')).toBeGreaterThanOrEqual(0.75);
+  expect(split('laughing', 'eyeBlink_L')).toBeLessThanOrEqual(0.15);
+  expect(split('laughing', 'eyeBlink_R')).toBeLessThanOrEqual(0.25);
   await page.getByTestId('correction-teach').selectOption(defaultTeach);
 }
 

@@ -5,8 +5,9 @@
 //   - another actor (identity seed 1), noisy: ten keys halve its error (the issue's 'within 0.01 of clean' is not met);
 //   - the real Pexels video (her eyes shut over frames 0-136 and 444-471, open over 148-284 and 290-420): a blink key
 //     at a shut-eye frame keeps both blinks <= 0.15 over the open-eye frames.
-// The thesis' way (keys blend, nothing taught: teach off), the global teaching of one frame ('points') and the
-// default ('reach') are printed side by side, each with the curves' jitter.
+// The thesis' way (keys blend, nothing taught: teach off), the global teaching of one frame ('points'), 'reach' and
+// 'split' (the key's edit split into the actor's face and the expression first) are printed side by side, each with
+// the curves' jitter.
 import { beforeAll, describe, expect, it } from 'vitest';
 import { makeActorCase } from './actor-cases';
 import { keyFiguresRow, measureKeys, solvedSession, teachAndResolve, type KeyFigures } from './correction-figures';
@@ -58,8 +59,11 @@ describe('keys that teach, on real data with known truth', () => {
     const def = label({ mode: DEFAULT_CORRECTION_MODE, teach: 'reach' as TeachMode });
     console.log(`one perfect key, reached frames made worse (thesis blend / offset untaught / points / reach): ` +
       [['clean', clean], ['noisy', noisy], ['glitched', glitched]].map(([l, f]) => `${l as string} ${CONFIGS.map((cfg) => `${(100 * (f as Record<string, KeyFigures>)[label(cfg)].worseShare).toFixed(0)}%`).join(' / ')}`).join('; '));
-    for (const f of [noisy, glitched]) expect(f[def].worseShare).toBeLessThanOrEqual(0.05);
-    expect(clean[def].worseShare).toBeLessThanOrEqual(0.05);
+    const split = label({ mode: DEFAULT_CORRECTION_MODE, teach: 'split' });
+    for (const l of [def, split]) {
+      for (const f of [noisy, glitched]) expect(f[l].worseShare).toBeLessThanOrEqual(0.05);
+      expect(clean[l].worseShare).toBeLessThanOrEqual(0.05);
+    }
     // Mask-0 frames keep the automatic solve exactly, whatever taught it.
     for (const f of [clean, noisy, glitched]) for (const v of Object.values(f)) expect(v.unreachedChange).toBeLessThanOrEqual(1e-12);
   });
@@ -76,6 +80,10 @@ describe('keys that teach, on real data with known truth', () => {
     // ten keys take the noisy and glitched takes down by half or more, and 'reach' is no worse than 'points'.
     for (const f of [noisy, glitched]) expect(f[def].mae[3]).toBeLessThanOrEqual(0.5 * f[def].mae[0]);
     for (const f of [clean, noisy, glitched]) expect(f[def].mae[3]).toBeLessThanOrEqual(f[label({ mode: DEFAULT_CORRECTION_MODE, teach: 'points' })].mae[3] + 0.002);
+    // 'split' too (2026-12-24: 0.0025 / 0.0342 / 0.0309 against points' 0.0019 / 0.0341 / 0.0308).
+    const split = label({ mode: DEFAULT_CORRECTION_MODE, teach: 'split' });
+    for (const f of [noisy, glitched]) expect(f[split].mae[3]).toBeLessThanOrEqual(0.5 * f[split].mae[0]);
+    for (const f of [clean, noisy, glitched]) expect(f[split].mae[3]).toBeLessThanOrEqual(f[label({ mode: DEFAULT_CORRECTION_MODE, teach: 'points' })].mae[3] + 0.002);
   });
 });
 
@@ -144,6 +152,14 @@ describe('a blink key on the real Pexels video', () => {
       // ... and the default does better than teaching the key's lids to every frame on each open stretch.
       for (const j of blinks) for (const r of PEXELS_OPEN) expect(meanOver(def, j, p, r)).toBeLessThan(figures['key, points'].open[blinks.indexOf(j)] + 1e-9);
       expect(meanOver(def, blinks[0], p, PEXELS_SHUT[0])).toBeGreaterThan(meanOver(auto, blinks[0], p, PEXELS_SHUT[0]) + 0.15);
+      // 'split' (the blink's edit is the expression's: it would hold her open frames half shut): the same open eyes,
+      // more of the shut ones (2026-12-24: shut 0-136 0.89 / 0.78 against reach's 0.84 / 0.67).
+      teachAndResolve(session, settings, 'split');
+      const split = session.blendedCurves().values;
+      for (const r of PEXELS_OPEN) expect(meanOver(split, blinks[0], p, r)).toBeLessThanOrEqual(0.15);
+      expect(meanOver(split, blinks[1], p, PEXELS_OPEN[0])).toBeLessThanOrEqual(0.15);
+      for (const j of blinks) for (const r of PEXELS_OPEN) expect(meanOver(split, j, p, r)).toBeLessThan(figures['key, points'].open[blinks.indexOf(j)] + 1e-9);
+      for (const j of blinks) expect(meanOver(split, j, p, PEXELS_SHUT[0])).toBeGreaterThanOrEqual(meanOver(def, j, p, PEXELS_SHUT[0]));
     } finally {
       session.dispose();
     }
