@@ -341,7 +341,7 @@ class Case {
       }
       case 27: {  // keys that teach, then a re-solve of some frames (out of order as often as not)
         std::vector<double> report(5, 0.0);
-        code = gl_session_teach(s_, chance(0.9) ? uniform(0, 2) : uniform(-1, 4), chance(0.9) ? -1.0 : real(-1.0, 2.0),
+        code = gl_session_teach(s_, chance(0.9) ? uniform(0, 2) : uniform(-1, 5), chance(0.9) ? -1.0 : real(-1.0, 2.0),
                                 chance(0.1) ? nullptr : report.data());
         if (code == 0 && chance(0.7)) {
           EXPECT_TRUE(is_status(s_, code, "teach"));
