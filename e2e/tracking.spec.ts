@@ -131,6 +131,7 @@ interface BlinkTimeline {
   lastTeach(): { keys: number } | null;
   sliderNames(): string[];
   curvesSnapshot(): number[];
+  removeKey(frame: number): void;
 }
 const BLINKS = ['eyeBlink_L', 'eyeBlink_R'];
 /** Her eyes (docs/tracking.md): shut over 0–136 and 444–471, wide open over 148–284; she laughs over 290–420. */
@@ -247,7 +248,7 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
       return v.slice(a, b + 1).reduce((x, y) => x + y, 0) / (b - a + 1);
     };
     const rows = BLINK_RANGES.map((r) => ({ ...r, values: BLINKS.map((name) => ({ name, before: before(name, r.range), after: meanBlink(keyed, order, name, r.range) })) }));
-    console.log(`one blink key at frame ${frame}, teach ${teach} (issue 28 item 6: >= 0.8 shut, <= 0.1 open; item 3: <= 0.15 open and laughing):\n` + rows.map((f) =>
+    console.log(`one blink key at frame ${(await timeline((t) => t.keys())).join(', ')}, teach ${teach} (issue 28 item 6: >= 0.8 shut, <= 0.1 open; item 3: <= 0.15 open and laughing):\n` + rows.map((f) =>
       `  ${f.label} ${f.range.join('–')}: ${f.values.map((v) => `${v.name} ${v.before.toFixed(3)} → ${v.after.toFixed(3)}`).join(', ')}`).join('\n'));
     return (label: string, name: string) => rows.find((r) => r.label === label)!.values.find((v) => v.name === name)!.after;
   };
@@ -285,6 +286,28 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
   expect(split('shut, head down', 'eyeBlink_R')).toBeGreaterThanOrEqual(0.75);
   expect(split('laughing', 'eyeBlink_L')).toBeLessThanOrEqual(0.15);
   expect(split('laughing', 'eyeBlink_R')).toBeLessThanOrEqual(0.25);
+
+  // The key at another shut-eye frame (70, her frown) with `split`: item 6's figures on both eyes (Node, 2026-12-24:
+  // shut 0.976 / 0.839 and 0.943 / 0.849, open 0.074 / 0.094; `reach` there: the right eye 0.774 over 0–136).
+  await timeline((t, f) => t.removeKey(f), frame);
+  await expect.poll(async () => !(await pending()) && (await timeline((t) => t.lastTeach()))?.keys === 0, { timeout: 300_000, intervals: [500] }).toBe(true);
+  const second = 70;
+  await timeline((t, f) => t.seek(f), second);
+  await expect.poll(() => timeline((t) => t.frame())).toBe(second);
+  for (const name of BLINKS) {
+    await page.locator(`[data-testid="slider-row"][data-slider="${name}"] input[type="range"]`).fill('1');
+    await expect.poll(async () => (await callHook(page, null, (g: { sliderValues(): number[] }) => g.sliderValues()))[names.indexOf(name)]).toBeGreaterThan(0.999);
+  }
+  await page.keyboard.press('k');
+  await expect.poll(() => timeline((t) => t.keys())).toEqual([second]);
+  await expect.poll(async () => !(await pending()) && (await timeline((t) => t.lastTeach()))?.keys === 1, { timeout: 300_000, intervals: [500] }).toBe(true);
+  const at70 = await figures('split, the key at frame 70');
+  for (const name of BLINKS) {
+    expect(at70('shut', name), `split at 70: ${name} shut`).toBeGreaterThanOrEqual(0.8);
+    expect(at70('shut, head down', name), `split at 70: ${name} shut, head down`).toBeGreaterThanOrEqual(0.8);
+    expect(at70('open', name), `split at 70: ${name} open`).toBeLessThanOrEqual(0.1);
+  }
+  expect(at70('laughing', 'eyeBlink_L')).toBeLessThanOrEqual(0.15);
   await page.getByTestId('correction-teach').selectOption(defaultTeach);
 }
 

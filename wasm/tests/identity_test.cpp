@@ -226,6 +226,7 @@ TEST(Teach, SplitTeachesAnIdentityAtEveryFrameAsPointsDoes) {
   std::printf("one key on another actor: MAE untaught %.5f, points %.5f, reach %.5f, split %.5f\n", mae[0], mae[1], mae[2], mae[3]);
   EXPECT_LT(mae[3], 0.5 * mae[0]);
   EXPECT_LE(mae[3], mae[2] + 1e-9);
+  EXPECT_LT(mae[3], 1.05 * mae[1]);  // as points (2026-12-24: 0.00231 against 0.00227; reach 0.00343)
 }
 
 // Teaching that stays with its expression (teach.h kReach). Slider 0 is a blink: it moves only the first 6 points
