@@ -12,7 +12,7 @@ import { importPerformance } from '../performance/import-performance';
 import { readArrayBuffer } from '../node/read-array-buffer';
 import { loadRig } from '../rig/load-rig';
 import { buildRigSpace } from '../rig/rig-space-builder';
-import type { RigSpace } from '../rig/rig-space';
+import type { RigSpace } from '../domain/rig-space';
 import { fastSolveSteps, resolveParts, resolveSteps, runFastSolveStep } from './fast-solve-steps';
 import { DEFAULT_TEACH_MODE, SOLVE_DEFAULTS, type GlissoirApi } from './glissoir-api';
 import { retargetPoints, type RetargetPoints } from './retarget-input';
