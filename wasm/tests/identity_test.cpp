@@ -32,7 +32,7 @@ struct ActorTake {
   // noise: Gaussian tracking noise per coordinate, in the take's units (2.5 x the rig's); smooth_motion: sliders
   // that move smoothly over time (as a face does) instead of anew each frame.
   void make(int frames, double identity_along, double identity_free, bool marked_neutral_first = false, double noise = 0.0,
-            bool smooth_motion = false) {
+            bool smooth_motion = false, int rest_run = 0) {
     ASSERT_TRUE(session.set_rig_space(flat.k, flat.n, flat.offsets.data(), flat.values.data(), flat.positions.data(),
                                       flat.neutral.data(), flat.rest.data()).ok());
     const RigSpace& sp = session.rig_space();
@@ -44,6 +44,11 @@ struct ActorTake {
       for (int j = 0; j < flat.n; j += 2)  // the one-sided sliders; each relaxes to 0 on some frames
         truth(j, t) = smooth_motion ? std::max(0.0, std::sin(0.05 * t + j)) : (t + j) % 7 == 0 ? 0.0 : u(rng);
     if (marked_neutral_first) truth.col(0).setZero();
+    // A rest run: the first frames at rest, and slider 0 held (never relaxed) over every other frame.
+    for (int t = 0; t < frames && rest_run > 0; ++t) {
+      if (t < rest_run) truth.col(t).setZero();
+      else truth(0, t) = 0.5 + 0.5 * u(rng);
+    }
     Eigen::VectorXd identity = identity_along * sp.segment_slopes.col(sp.segment_of(0, 0.0));
     for (int i = 0; i < flat.k; ++i)
       identity.segment<3>(3 * i) += identity_free * Eigen::Vector3d(sp.neutral[3 * i + 1], 0.5, -sp.neutral[3 * i]);
@@ -104,6 +109,22 @@ TEST(Identity, AMarkedNeutralFrameGivesTheIdentity) {
   ActorTake take;
   take.make(120, 0.25, 0.05, /*marked_neutral_first=*/true);
   EXPECT_LT(take.solve_mae(IdentityMode::kAuto, 0, 0), 5e-3);
+}
+
+TEST(Identity, TheRestIsFoundInTheTakeWhenTheActorHoldsAnExpressionMostOfIt) {
+  // The actor rests over the first quarter and holds slider 0 over the rest (the envelope's 2% quantile of slider 0
+  // falls in the held part): kRest finds the rest run and solves about as the marked neutral does.
+  ActorTake rest, marked, envelope;
+  rest.make(120, 0.25, 0.05, false, 0.0, false, 30);
+  marked.make(120, 0.25, 0.05, false, 0.0, false, 30);
+  envelope.make(120, 0.25, 0.05, false, 0.0, false, 30);
+  const double found = rest.solve_mae(IdentityMode::kRest);
+  const double known = marked.solve_mae(IdentityMode::kAuto, 0, 29);
+  const double env = envelope.solve_mae(IdentityMode::kEnvelope);
+  std::printf("rest run 0-29, slider 0 held after: MAE rest %.4f, marked 0-29 %.4f, envelope %.4f\n", found, known, env);
+  EXPECT_EQ(rest.session.identity_report().mode, IdentityMode::kRest);
+  EXPECT_LT(found, known + 5e-3);
+  EXPECT_LT(found, 0.5 * env);
 }
 
 TEST(Identity, TheTrackingNoiseNotTheMissedIdentitySetsTheSmoothing) {

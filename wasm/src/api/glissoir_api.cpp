@@ -236,9 +236,9 @@ int gl_session_refine_neutral(gl_session* s, double* shift) {
 
 int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sample_frames, double quantile,
                                  double smooth_width, int neutral_first, int neutral_last, double* out) {
-  if (mode < 0 || mode > 4)
+  if (mode < 0 || mode > 6 || mode == 5)
     return report(s, Status::Error(StatusCode::kInvalidArgument,
-                                   "identity: mode " + std::to_string(mode) + " is not 0..4"));
+                                   "identity: mode " + std::to_string(mode) + " is not 0..4 or 6"));
   glissoir::IdentityOptions o;  // a negative tuning value keeps the core's default (core/identity.h)
   o.mode = static_cast<glissoir::IdentityMode>(mode);
   if (rounds >= 0) o.rounds = rounds;

@@ -84,7 +84,8 @@ int gl_session_refine_neutral(gl_session* s, double* shift);
 // Reference method on the block [first, first + count) (one energy for the block, as in the thesis), then
 // up to n iterations per call; *done = 1 once the stopping rule held.
 // The actor's identity offset (core/identity.h), after neutral 4 (actor) and the solve options: mode 0 none (the
-// rig's own neutral), 1 residual, 2 envelope, 3 smooth, 4 auto; rounds >= 0; max_sample_frames >= 1 (frames solved
+// rig's own neutral), 1 residual, 2 envelope, 3 smooth, 4 auto, 6 rest (each zone's rest frames found in the take);
+// rounds >= 0; max_sample_frames >= 1 (frames solved
 // per round); quantile in [0, 0.5) (a slider's robust minimum); smooth_width > 0 (x the face's RMS radius); a
 // negative value for any of these four keeps its default (core/identity.h: 8, 250, 0.02, 0.35);
 // neutral_first..neutral_last: frames the user marked neutral, or -1 -1 (with mode 4 their shape is taken as it is,

@@ -20,6 +20,7 @@ const char* identity_mode_name(IdentityMode mode) {
     case IdentityMode::kSmooth: return "smooth";
     case IdentityMode::kAuto: return "auto";
     case IdentityMode::kNeutralFrames: return "neutral-frames";
+    case IdentityMode::kRest: return "rest";
   }
   return "?";
 }
@@ -107,10 +108,10 @@ void accumulate_residual(const RigSpace& space, const Eigen::MatrixXd& targets, 
 
 Status check_identity_options(const IdentityOptions& options, int frames) {
   if (options.rounds < 0 || options.max_sample_frames < 1 || !(options.envelope_quantile >= 0.0 && options.envelope_quantile < 0.5) ||
-      !(options.smooth_width > 0.0) || !(options.residual_share > 0.0 && options.residual_share <= 1.0))
+      !(options.smooth_width > 0.0) || !(options.residual_share > 0.0 && options.residual_share <= 1.0) || options.rest_windows < 1)
     return Status::Error(StatusCode::kInvalidArgument,
                          "identity: rounds must be >= 0, sample frames >= 1, quantile in [0, 0.5), smooth width > 0, "
-                         "residual share in (0, 1]");
+                         "residual share in (0, 1], rest windows >= 1");
   const bool marked = options.neutral_first >= 0 || options.neutral_last >= 0;
   if (marked && !(options.neutral_first >= 0 && options.neutral_first <= options.neutral_last && options.neutral_last < frames))
     return Status::Error(StatusCode::kInvalidArgument,
@@ -148,7 +149,7 @@ struct Take {
 // scale sums (every frame). Returns the realigned energy.
 double solve_sample(const Take& take, FastSolver* solver, const std::vector<int>& frames, const Eigen::VectorXd& delta,
                     double share, std::vector<unsigned char>* chosen, Eigen::MatrixXd* sliders,
-                    Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit) {
+                    Eigen::VectorXd* mean_residual, Eigen::Vector2d* scale_fit, Eigen::MatrixXd* squared = nullptr) {
   const RigSpace& space = *take.in.space;
   const std::vector<unsigned char>& valid = *take.in.valid;
   const int k = space.point_count, n = space.slider_count, m = static_cast<int>(frames.size());
@@ -172,6 +173,10 @@ double solve_sample(const Take& take, FastSolver* solver, const std::vector<int>
     accumulate_residual(space, take.targets, valid, t, s.data(), solver->pose_rotation(), solver->pose_translation(), delta,
                         &frame_sum, &seen[static_cast<size_t>(c)], scale_fit);
     residuals.col(c) = frame_sum;
+    if (squared) {
+      if (c == 0) squared->setZero(k, m);
+      for (int i = 0; i < k; ++i) (*squared)(i, c) = frame_sum.segment<3>(3 * i).squaredNorm();
+    }
     if (share >= 1.0) continue;  // every frame counts: no ranking, no rig evaluation (the default)
     evaluate_rig(space, s.data(), fit.data());
     const unsigned char* v = valid.data() + static_cast<size_t>(t) * k;
@@ -259,19 +264,24 @@ double tracking_jitter(const Take& take, FastSolver* solver, const Eigen::Vector
   return coordinates > 0.0 ? std::sqrt(sum / (2.0 * coordinates)) : 0.0;
 }
 
-// The user's neutral frames [first, last]: their mean shape in the targets' space, each frame brought onto the rig's
-// neutral by its rigid pose (generalised Procrustes: the frames onto their mean, three passes).
-Eigen::VectorXd neutral_frames_shape(const Take& take, int first, int last) {
+// A rest shape in the targets' space, each point the mean over the frames chosen as its zone's rest (chosen[c * Z + z]:
+// frames[c] for zone z), each frame brought onto the model by its whole-face rigid pose (generalised Procrustes: the
+// frames onto their mean, three passes, from the rig's neutral): the zones' rests keep their places on one face.
+Eigen::VectorXd rest_frames_shape(const Take& take, const std::vector<int>& sample, const std::vector<unsigned char>& chosen) {
   const RigSpace& space = *take.in.space;
+  const Zones& zones = *take.in.zones;
   const std::vector<unsigned char>& valid_all = *take.in.valid;
-  const int k = space.point_count;
+  const int k = space.point_count, z_count = zones.count(), m = static_cast<int>(sample.size());
   std::vector<int> all(k);
   for (int i = 0; i < k; ++i) all[i] = i;
   Eigen::VectorXd model = space.neutral;
   for (int pass = 0; pass < 3; ++pass) {
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(3 * k);
     std::vector<int> seen(k, 0);
-    for (int t = first; t <= last; ++t) {
+    for (int c = 0; c < m; ++c) {
+      const unsigned char* rest = chosen.data() + static_cast<size_t>(c) * z_count;
+      if (std::none_of(rest, rest + z_count, [](unsigned char f) { return f != 0; })) continue;
+      const int t = sample[static_cast<size_t>(c)];
       const unsigned char* valid = valid_all.data() + static_cast<size_t>(t) * k;
       Similarity pose;
       SimilarityOptions rigid;
@@ -279,7 +289,7 @@ Eigen::VectorXd neutral_frames_shape(const Take& take, int first, int last) {
       if (fit_similarity_subset(take.targets.col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
         continue;
       for (int i = 0; i < k; ++i) {
-        if (!valid[i]) continue;
+        if (!valid[i] || !rest[zones.point_zone[static_cast<size_t>(i)]]) continue;
         sum.segment<3>(3 * i) += pose.rotation * take.targets.block<3, 1>(3 * i, t) + pose.translation;
         ++seen[i];
       }
@@ -290,6 +300,131 @@ Eigen::VectorXd neutral_frames_shape(const Take& take, int first, int last) {
     model = next;
   }
   return model;
+}
+
+// The user's neutral frames [first, last]: their mean shape in the targets' space, each frame brought onto the rig's
+// neutral by its rigid pose (rest_frames_shape with every zone at rest in every one of them).
+Eigen::VectorXd neutral_frames_shape(const Take& take, int first, int last) {
+  std::vector<int> frames;
+  for (int t = first; t <= last; ++t) frames.push_back(t);
+  const std::vector<unsigned char> every(frames.size() * static_cast<size_t>(take.in.zones->count()), 1);
+  return rest_frames_shape(take, frames, every);
+}
+
+// kRest: each zone's rest frames, found by what a rest is for: the other frames are the rest plus the rig's
+// expressions, each slider within its range. The sample (in time order) is cut into `windows` runs of consecutive
+// frames; each run's mean shape (rest_frames_shape) is tried as the actor's neutral, the sample solved on it, and each
+// zone takes the run whose neutral leaves the least residual on the zone's points. An expression taken as the rest
+// is refuted by the frames without it: undoing a smile needs a negative smile, which the bounds forbid, so the
+// residual stays (the frames' own slider values on a candidate cannot tell, since an offset along a slider shifts
+// every frame's reading of it). Per zone, because an actor rests his eyes while he smiles, his mouth while he looks
+// up, and may never rest his whole face at once. Returns chosen[c * Z + z]: sample frame c is a rest frame of zone z;
+// costs (if asked): Z by windows, each run's mean squared residual per point of the zone.
+std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, const std::vector<int>& sample, int windows,
+                                       double radius, Eigen::MatrixXd* costs) {
+  const RigSpace& space = *take.in.space;
+  const Zones& zones = *take.in.zones;
+  const int k = space.point_count, z_count = zones.count(), m = static_cast<int>(sample.size());
+  const int w_count = std::max(1, std::min(windows, m));
+  std::vector<int> window_of(static_cast<size_t>(m));
+  for (int c = 0; c < m; ++c) window_of[static_cast<size_t>(c)] = static_cast<int>((static_cast<long long>(c) * w_count) / m);
+  // Each zone is judged on its own points and those within `radius` of its centre on the rig's neutral: a zone's
+  // expression moves its neighbours too (a smile the cheeks), and a small zone alone may be undone by an antagonist
+  // (a pucker undoes a smile on the lips, not on the cheeks).
+  std::vector<std::vector<int>> around(static_cast<size_t>(z_count));
+  for (int z = 0; z < z_count; ++z) {
+    const std::vector<int>& members = zones.members[static_cast<size_t>(z)];
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i : members) centre += space.neutral.segment<3>(3 * i);
+    centre /= static_cast<double>(std::max<size_t>(1, members.size()));
+    for (int i = 0; i < k; ++i)
+      if (zones.point_zone[static_cast<size_t>(i)] == z || (space.neutral.segment<3>(3 * i) - centre).norm() <= radius)
+        around[static_cast<size_t>(z)].push_back(i);
+  }
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(z_count, w_count, std::numeric_limits<double>::infinity());
+  Eigen::MatrixXd sliders;
+  Eigen::VectorXd residual;
+  Eigen::MatrixXd squared;  // K by m: each frame's squared residual per point
+  Eigen::VectorXd spread;   // K: the run's own frames' mean squared distance from its mean shape
+  std::vector<int> all(k);
+  for (int i = 0; i < k; ++i) all[i] = i;
+  std::vector<unsigned char> chosen, every;
+  std::vector<double> frame_cost(static_cast<size_t>(m));
+  for (int w = 0; w < w_count; ++w) {
+    chosen.assign(static_cast<size_t>(m) * z_count, 0);
+    for (int c = 0; c < m; ++c)
+      if (window_of[static_cast<size_t>(c)] == w) std::fill_n(chosen.begin() + static_cast<long>(c) * z_count, z_count, 1);
+    const Eigen::VectorXd shape = rest_frames_shape(take, sample, chosen);
+    const Eigen::VectorXd delta = shape - space.neutral;
+    // How far the run's frames, posed on its mean, stray from it per point: a run across a change of expression is no
+    // rest, though its mean halves what either side leaves (the high quantile below alone would prefer it).
+    spread.setZero(k);
+    std::vector<int> spread_seen(k, 0);
+    for (int c = 0; c < m; ++c) {
+      if (window_of[static_cast<size_t>(c)] != w) continue;
+      const int t = sample[static_cast<size_t>(c)];
+      const unsigned char* valid = take.in.valid->data() + static_cast<size_t>(t) * k;
+      Similarity pose;
+      SimilarityOptions rigid;
+      rigid.allow_scale = false;
+      if (fit_similarity_subset(take.targets.col(t).data(), shape.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
+        continue;
+      for (int i = 0; i < k; ++i) {
+        if (!valid[i]) continue;
+        spread[i] += (pose.rotation * take.targets.block<3, 1>(3 * i, t) + pose.translation - shape.segment<3>(3 * i)).squaredNorm();
+        ++spread_seen[i];
+      }
+    }
+    for (int i = 0; i < k; ++i)
+      if (spread_seen[i] > 0) spread[i] /= spread_seen[i];
+    every.clear();
+    solve_sample(take, probe, sample, delta, 1.0, &every, &sliders, &residual, nullptr, &squared);
+    for (int z = 0; z < z_count; ++z) {
+      const std::vector<int>& members = around[static_cast<size_t>(z)];
+      for (int c = 0; c < m; ++c) {
+        double sum = 0.0;
+        for (int i : members) sum += squared(i, c);
+        frame_cost[static_cast<size_t>(c)] = sum / std::max<size_t>(1, members.size());
+      }
+      // The frames the candidate explains worst: its high quantile, so that a minority of frames refutes it.
+      // Plus how far the run's own frames stray from their mean (what of it the rig cannot take as expression): a run
+      // across a change of expression is no rest, though its mean halves what either side leaves.
+      double own = 0.0;
+      for (int i : members) own += spread[i];
+      own /= static_cast<double>(std::max<size_t>(1, members.size()));
+      const size_t at = std::min(frame_cost.size() - 1, static_cast<size_t>(kRestRefuteQuantile * (frame_cost.size() - 1) + 0.5));
+      std::nth_element(frame_cost.begin(), frame_cost.begin() + static_cast<long>(at), frame_cost.end());
+      cost(z, w) = frame_cost[at] + kRestSpreadWeight * own;
+    }
+  }
+  chosen.assign(static_cast<size_t>(m) * z_count, 0);
+  for (int z = 0; z < z_count; ++z) {
+    Eigen::Index best = 0;
+    cost.row(z).minCoeff(&best);
+    for (int c = 0; c < m; ++c)
+      if (window_of[static_cast<size_t>(c)] == best) chosen[static_cast<size_t>(c) * z_count + z] = 1;
+  }
+  if (costs) *costs = cost;
+  return chosen;
+}
+
+// The take's scale from a neutral shape known in the targets' space (marked frames, or the rest kRest found): the
+// similarity of that shape onto the rig's neutral (eq. 3.19's fit). With the neutral known the expressions cannot
+// tell the scale (a linear slider takes up any scale of its motion: s J m = J (s m)), so it is the scale that makes
+// the offset smallest. Multiplies each transform's scale and rebuilds the targets; false if the fit failed.
+bool scale_from_neutral(const IdentityInputs& in, const Eigen::VectorXd& shape, std::vector<Similarity>* transforms,
+                        Eigen::MatrixXd* targets) {
+  const RigSpace& space = *in.space;
+  const int k = space.point_count;
+  std::vector<int> all(k);
+  for (int i = 0; i < k; ++i) all[i] = i;
+  Similarity fit;
+  if (fit_similarity_subset(shape.data(), space.neutral.data(), all.data(), k, nullptr, SimilarityOptions(), &fit) !=
+      SimilarityStatus::kOk)
+    return false;
+  for (Similarity& tz : *transforms) tz.scale *= fit.scale;
+  build_actor_targets(*in.track, *in.valid, (*transforms)[0], targets);
+  return true;
 }
 
 double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<double>* scratch) {
@@ -351,16 +486,8 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
       // the marked frames instead of the take's most neutral tenth). With the neutral known the expressions cannot
       // tell the scale (a linear slider takes up any scale of its motion: s J m = J (s m)), so it is the scale that
       // makes the offset smallest, and no round refits it.
-      const Eigen::VectorXd shape = space.neutral + identity;
-      std::vector<int> all(k);
-      for (int i = 0; i < k; ++i) all[i] = i;
-      Similarity fit;
-      if (fit_similarity_subset(shape.data(), space.neutral.data(), all.data(), k, nullptr, SimilarityOptions(), &fit) ==
-          SimilarityStatus::kOk) {
-        for (Similarity& tz : *transforms) tz.scale *= fit.scale;
-        build_actor_targets(*in.track, valid_all, (*transforms)[0], targets);
+      if (scale_from_neutral(in, space.neutral + identity, transforms, targets))
         identity = neutral_frames_shape(take, options.neutral_first, options.neutral_last) - space.neutral;
-      }
     }
   }
 
@@ -375,7 +502,16 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
   const int rounds = exact_neutral ? 0 : options.rounds;
   Eigen::Vector2d scale_fit;
   const double face = face_size(space.neutral);
-  bool decided = false;
+  bool decided = false, rest_taken = false;
+  // kRest: the rest frames from a solve of the sample on the rig's own neutral (`sliders`, the take's scale settled),
+  // their shape the offset and the take's scale, taken as it is (as marked neutral frames: no round moves it).
+  const auto take_rest = [&]() {
+    const std::vector<unsigned char> rest = rest_frames(take, &probe, sample, options.rest_windows, options.rest_radius * face, nullptr);
+    identity = rest_frames_shape(take, sample, rest) - space.neutral;
+    if (scale_from_neutral(in, space.neutral + identity, transforms, targets))
+      identity = rest_frames_shape(take, sample, rest) - space.neutral;
+    rest_taken = true;
+  };
   Eigen::VectorXd before;
   double previous_step = 0.0, converged_energy = -1.0;
   for (int round = 0; round < rounds; ++round) {
@@ -397,8 +533,10 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
       build_actor_targets(*in.track, valid_all, (*transforms)[0], targets);
       if (std::abs(c - 1.0) > 1e-3) continue;
     }
-    // kNone: the rig's own neutral, at the take's scale; the others: what no slider explained, on average.
-    if (rep.mode != IdentityMode::kNone) identity += residual;
+    // kNone: the rig's own neutral, at the take's scale; the others: what no slider explained, on average. kRest
+    // reads its rest off this round's solve on the rig's own neutral (below) instead.
+    bool rest_now = rep.mode == IdentityMode::kRest;
+    if (rep.mode != IdentityMode::kNone && !rest_now) identity += residual;
     if (automatic && !decided) {
       // The choice, from the take alone: if what the rig's own face leaves unexplained is below 1% of the face's
       // radius (about 0.5 mm), the actor is the rig (kNone: no offset); otherwise the actor's face differs and the
@@ -408,8 +546,16 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
         rep.mode = IdentityMode::kNone;
         identity.setZero();
       } else {
-        rep.mode = IdentityMode::kEnvelope;
+        rep.mode = kAutoChoice;
+        if (rep.mode == IdentityMode::kRest) {
+          identity.setZero();
+          rest_now = true;
+        }
       }
+    }
+    if (rest_now) {
+      take_rest();
+      break;
     }
     if (rep.mode == IdentityMode::kEnvelope) {
       // Each one-sided slider relaxes at some frame: its low quantile over the take is the actor's face.
@@ -435,6 +581,12 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
       converged_energy = energy;  // nothing moved since this solve: its energy is the final one
       break;
     }
+  }
+  if (rep.mode == IdentityMode::kRest && !rest_taken) {
+    // The rounds ended before the scale settled: the rest from a solve on the rig's own neutral at the scale so far.
+    identity.setZero();
+    solve_sample(take, &probe, sample, identity, 1.0, &chosen, &sliders, &residual, nullptr);
+    take_rest();
   }
   rep.energy_end = converged_energy >= 0.0 ? converged_energy
                                            : solve_sample(take, &probe, sample, identity, options.residual_share, &chosen, &sliders, &residual, nullptr);

@@ -16,6 +16,9 @@
 //    what keeps every frame's sliders in range) it takes the one that makes delta + J m smoothest over the face:
 //    min ||(I - G)(delta + J m)||^2, G a Gaussian smoother over the rig's neutral points (smooth_width x the
 //    face's RMS radius), a small box QP. Where the actor is the rig, delta = 0 is already smoothest and stays.
+//  - kRest finds the actor's rest in the take instead: runs of consecutive sample frames are tried as the neutral,
+//    and each zone takes the run from which the other frames are best explained by the rig's expressions within
+//    their ranges (identity.cpp rest_frames); their shape is the offset, taken as marked neutral frames are.
 //  - kAuto (default) decides from the take alone: after the take's scale and one residual round, an unexplained
 //    offset under kAutoOffsetThreshold of the face's radius means the actor is the rig (kNone: the rig's own
 //    neutral, exact on a clean take); otherwise kEnvelope. With neutral frames marked by the user, delta is their
@@ -35,7 +38,9 @@
 namespace glissoir {
 
 // kNeutralFrames is reported, never asked: kAuto with neutral frames marked, their shape taken as it is.
-enum class IdentityMode { kNone = 0, kResidual = 1, kEnvelope = 2, kSmooth = 3, kAuto = 4, kNeutralFrames = 5 };
+// kRest: the actor's rest found in the take, zone by zone (identity.cpp rest_frames): a named option, not kAuto's
+// choice (docs/tracking.md "Rest frames found from the take" gives why).
+enum class IdentityMode { kNone = 0, kResidual = 1, kEnvelope = 2, kSmooth = 3, kAuto = 4, kNeutralFrames = 5, kRest = 6 };
 
 struct IdentityOptions {
   IdentityMode mode = IdentityMode::kAuto;
@@ -48,6 +53,9 @@ struct IdentityOptions {
   // averaged. 1 (the default): every frame. Measured at 0.25 on issue 27's clips and not taken (docs/tracking.md
   // "Why a smile reads as a pucker").
   double residual_share = 1.0;
+  // kRest: the runs of consecutive sample frames tried as each zone's rest (identity.cpp rest_frames).
+  int rest_windows = 8;
+  double rest_radius = 0.5;       // kRest: a zone is judged on the points within this radius of its centre, x the face's RMS radius
   int neutral_first = -1;         // frames [first, last] the user marked as the actor's neutral (-1: none)
   int neutral_last = -1;
 };
@@ -72,6 +80,12 @@ struct IdentityReport {
 constexpr double kIdentityTolerance = 1e-4;
 // kAuto: an unexplained offset below this fraction of the face's RMS radius means the actor is the rig.
 constexpr double kAutoOffsetThreshold = 0.01;
+// kRest (identity.cpp rest_frames): a candidate rest is judged by this quantile of the per-frame residual it leaves
+// on a zone (a tenth of the take refutes it), plus its own frames' spread about their mean, times this weight.
+constexpr double kRestRefuteQuantile = 0.9;
+constexpr double kRestSpreadWeight = 1.0;
+// kAuto's choice where the actor is not the rig.
+constexpr IdentityMode kAutoChoice = IdentityMode::kEnvelope;
 // The observability prior applies in full once the residual noise (or the identity offset) reaches this fraction
 // of the face's RMS radius, and as its square below it.
 constexpr double kPriorNoiseLevel = 0.005;

@@ -53,7 +53,7 @@ export type SolveFlagValues = { [K in keyof typeof SOLVE_FLAGS]?: (typeof SOLVE_
 
 export const SOLVE_OPTIONS_USAGE = `  --neutral M            actor | mean | mean-zones | rbf | rbf-zones (default actor: the rig's own neutral plus
                          the actor's estimated identity; the other four are the thesis' methods; docs/solver.md)
-  --identity M           with --neutral actor: auto | envelope | residual | smooth | none (default auto)
+  --identity M           with --neutral actor: auto | rest | envelope | residual | smooth | none (default auto)
   --neutral-frames A-B   with --neutral actor: frames A..B (or one frame A) hold the actor's neutral pose
   --min-visibility V     sliders the map barely sees (visibility < V x the face's radius) are held near rest;
                          0 turns it off (default 0.002)

@@ -64,6 +64,7 @@ function report(name: string, c: ActorCase): Record<string, Scored> {
     'actor none': score(c, 'actor', 'none'),
     'actor envelope': score(c, 'actor', 'envelope'),
     'actor smooth': score(c, 'actor', 'smooth'),
+    'actor rest': score(c, 'actor', 'rest'),
     'actor auto': score(c, 'actor', 'auto'),
   };
   const identity = c.identityRms > 0 ? ` (identity ${(100 * c.identityRms).toFixed(1)}% RMS, peak ${(100 * c.identityPeak).toFixed(1)}% of the face width)` : '';

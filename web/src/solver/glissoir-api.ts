@@ -8,13 +8,15 @@ import { reachRuns } from './reach-runs';
 /** The four neutral estimations of the thesis (§3.3.1), then 'actor' (the rig's own neutral plus the actor's
  * estimated identity offset, wasm/src/core/identity.h), in the C ABI's order. */
 export const NEUTRAL_METHODS = ['mean', 'mean-zones', 'rbf', 'rbf-zones', 'actor'] as const;
-/** How the actor's identity offset is estimated with the 'actor' neutral (core/identity.h), in the C ABI's order. */
-export const IDENTITY_MODES = ['none', 'residual', 'envelope', 'smooth', 'auto'] as const;
-export type IdentityMode = (typeof IDENTITY_MODES)[number];
-/** The modes an identity estimate reports it ran, in the C ABI's order: 'auto' resolved, and 'neutral-frames' for
- * 'auto' with neutral frames marked (their shape taken as it is; an asked mode refines it by residual rounds). */
-export const REPORTED_IDENTITY_MODES = [...IDENTITY_MODES, 'neutral-frames'] as const;
+/** The modes an identity estimate reports it ran, in the C ABI's order (core/identity.h IdentityMode): 'auto'
+ * resolved, 'neutral-frames' for 'auto' with neutral frames marked (their shape taken as it is; an asked mode refines
+ * it by residual rounds), 'rest' (each zone's rest frames found in the take). */
+export const REPORTED_IDENTITY_MODES = ['none', 'residual', 'envelope', 'smooth', 'auto', 'neutral-frames', 'rest'] as const;
 export type ReportedIdentityMode = (typeof REPORTED_IDENTITY_MODES)[number];
+/** How the actor's identity offset is estimated with the 'actor' neutral (core/identity.h): every reported mode but
+ * 'neutral-frames', which marked frames give. The C ABI's code is the mode's index in REPORTED_IDENTITY_MODES. */
+export const IDENTITY_MODES = ['none', 'residual', 'envelope', 'smooth', 'auto', 'rest'] as const;
+export type IdentityMode = (typeof IDENTITY_MODES)[number];
 /** The default neutral, the same in the app, the worker and the CLI (docs/solver.md says why). */
 export const DEFAULT_NEUTRAL: NeutralMethod = 'actor';
 export type NeutralMethod = (typeof NEUTRAL_METHODS)[number];
@@ -511,7 +513,7 @@ export class SolverSession {
    * tuning values left out keep the core's defaults (wasm/src/core/identity.h).
    */
   estimateIdentity(mode: IdentityMode, neutralFrames: [number, number] | null = null, tuning: { rounds?: number; sampleFrames?: number; quantile?: number; smoothWidth?: number } = {}): IdentityReport {
-    const index = IDENTITY_MODES.indexOf(mode);
+    const index = IDENTITY_MODES.includes(mode) ? REPORTED_IDENTITY_MODES.indexOf(mode) : -1;
     if (index < 0) throw new SolverError(5, `identity: unknown mode "${mode}" (expected ${IDENTITY_MODES.join(', ')})`);
     const [first, last] = neutralFrames ?? [-1, -1];
     const out = this.readDoubles(12, (ptr) =>

@@ -22,6 +22,7 @@ export const IDENTITY_MODE_WORDS: Record<string, string> = {
   envelope: 'found from the frames at rest',
   residual: 'found from what no slider explains',
   smooth: 'found as a smooth difference',
+  rest: "found from each zone's rest frames",
 };
 
 /**

@@ -29,6 +29,7 @@ const IDENTITIES: Record<IdentityMode, string> = {
   envelope: 'from the frames at rest',
   residual: 'only what no slider explains',
   smooth: 'a smooth difference',
+  rest: 'from each zone\'s rest frames',
   none: "none: the actor is the rig's face",
 };
 const IDENTITY_TITLE = [
@@ -37,6 +38,7 @@ const IDENTITY_TITLE = [
   'from the frames at rest (envelope): every slider rests at some frame of the take;',
   'only what no slider explains (residual);',
   'a smooth difference (smooth): the difference of faces is smooth and large-scale;',
+  "from each zone's rest frames (rest): the mouth's rest where the mouth moves least, the eyes' where they do;",
   "none: the rig's own neutral.",
   'Marked neutral frames take precedence: their mean shape is the offset.',
 ].join('\n');
