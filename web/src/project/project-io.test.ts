@@ -193,7 +193,7 @@ describe('bad project files name the file and the field', () => {
     e = errorOf(await edited((j) => (j.solveSettings.neutral = 'median')));
     expect(e.message).toMatch(/\/solveSettings\/neutral must be equal to one of the allowed values \("mean", "mean-zones", "rbf", "rbf-zones", "actor"\)/);
     e = errorOf(await edited((j) => (j.solveSettings.identity = 'median')));
-    expect(e.message).toMatch(/\/solveSettings\/identity must be equal to one of the allowed values \("none", "residual", "envelope", "smooth", "auto"\)/);
+    expect(e.message).toMatch(/\/solveSettings\/identity must be equal to one of the allowed values \("none", "residual", "envelope", "smooth", "auto", "rest"\)/);
     e = errorOf(await edited((j) => (j.solveSettings.neutralFrames = [3])));
     expect(e.pointer).toBe('/solveSettings/neutralFrames');
     expect(e.message).toMatch(/must NOT have fewer than 2 items/);
