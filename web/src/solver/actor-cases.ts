@@ -9,7 +9,7 @@ import type { Rig } from '../rig/rig-model';
 import { buildRigSpace } from '../rig/rig-space-builder';
 import { seededRandom } from '../rig/seeded-random';
 import type { FacecapCase } from './facecap-ground-truth';
-import type { GlissoirApi } from './glissoir-api';
+import type { GlissoirApi, SimilarityFit } from './glissoir-api';
 import type { RetargetPoints } from './retarget-input';
 
 /** facecap's face width in the track (metres): the x extent of its 97 points is 0.147 m. */
@@ -52,6 +52,9 @@ export interface ActorCase {
   identityPeak: number;
   /** The scale of the rig units in the track (metres per rig unit), averaged over the frames' recorded head poses. */
   trackScale: number;
+  /** Each frame's head pose, rig units to the track (track = scale R model + translation; R column-major): where the
+   * truth's own estimators (noise-floor.test.ts) read the points back in the rig's frame. */
+  poses: SimilarityFit[];
 }
 
 function gaussian(random: () => number): number {
@@ -171,6 +174,7 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
   const positions = new Float32Array(3 * kk * frames.length);
   const keptWeights = new Float64Array(n * frames.length);
   let scaleSum = 0;
+  const poses: SimilarityFit[] = [];
   try {
     session.setRigSpace(space);
     frames.forEach((t, c) => {
@@ -185,6 +189,7 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
       scaleSum += pose.scale;
       const r = pose.rotation;
       const turn = t < 0 && turnDegrees !== 0 ? headTurn(turnDegrees, c, lead) : null;
+      poses.push(pose);
       subset.forEach((i, c2) => {
         let x = [0, 1, 2].map((a) => model[3 * i + a] + identity[3 * i + a]);
         // The head turned in the rig's frame about the neutral's centre, before the recorded pose.
@@ -232,6 +237,7 @@ export function makeActorCase(api: GlissoirApi, facecap: FacecapCase, options: A
     identityRms: Math.sqrt(sum / kk) / width,
     identityPeak: peak / width,
     trackScale: scaleSum / frames.length,
+    poses,
   };
 }
 

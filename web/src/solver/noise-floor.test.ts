@@ -1,0 +1,237 @@
+// The floor of the rig's own noisy face (issue 28 item 1, docs/solver.md "The temporal model", the floor): facecap's
+// recorded take posed on facecap's own 97 mapped vertices with 0.5 mm of noise and 5% of the points missing, solved
+// by estimators handed the truth (noise-floor-oracle.ts: the true pose and identity, the linear rig, the motion's
+// statistics fitted to the TRUE curves), beside the default and the global model in the same run. Figures printed
+// per estimator and per slider; what is asserted is only what makes them oracles (each at least as good as the
+// default on the take it is handed).
+import { beforeAll, describe, expect, it } from 'vitest';
+import { makeActorCase } from './actor-cases';
+import { loadFacecapCase, weightMae, type FacecapCase } from './facecap-ground-truth';
+import type { GlissoirApi } from './glissoir-api';
+import {
+  boundedSmoother,
+  clampCurves,
+  gaussianSmoother,
+  linearTake,
+  matMul,
+  sliderMae,
+  spdInverse,
+  symmetricEigen,
+  truthStatistics,
+  withRidge,
+  type LinearTake,
+  type MotionModel,
+} from './noise-floor-oracle';
+import { solveTake } from './solve-take';
+import { loadGlissoirNode } from './wasm-node';
+import { FACE_WIDTH_M } from './actor-cases';
+
+let api: GlissoirApi;
+let facecap: FacecapCase;
+
+beforeAll(async () => {
+  api = await loadGlissoirNode();
+  facecap = await loadFacecapCase();
+});
+
+/** One direction's local level smoothed (temporal.h T8): z, r per frame (r infinite: nothing measured), q. */
+function localLevelSmooth(z: number[], r: number[], q: number): number[] {
+  const p = z.length;
+  const first = r.findIndex((v) => Number.isFinite(v));
+  const mean = new Array<number>(p).fill(0), v = new Array<number>(p).fill(0);
+  let x = z[first], vv = r[first];
+  mean[first] = x;
+  v[first] = vv;
+  for (let t = first + 1; t < p; t++) {
+    const pred = vv + q;
+    if (Number.isFinite(r[t])) {
+      const gain = pred / (pred + r[t]);
+      x += gain * (z[t] - x);
+      vv = (1 - gain) * pred;
+    } else vv = pred;
+    mean[t] = x;
+    v[t] = vv;
+  }
+  const out = new Array<number>(p).fill(0);
+  out[p - 1] = mean[p - 1];
+  for (let t = p - 2; t >= first; t--) out[t] = mean[t] + (v[t] / (v[t] + q)) * (out[t + 1] - mean[t]);
+  for (let t = 0; t < first; t++) out[t] = out[first];
+  return out;
+}
+
+describe('the floor of the rig\'s own noisy face: estimators handed the truth', () => {
+  it('0.5 mm noise + 5% missing: the default, the global model and the oracles (a) true q, (b) the truth\'s statistics, (c) the posterior std (table printed)', () => {
+    const space = facecap.space;
+    const n = space.sliderNames.length, k = space.pointCount;
+    const noise = 0.0035;
+    const c = makeActorCase(api, facecap, { noise, missing: 0.05 });
+    const p = c.points.frameCount;
+    const truth = c.weights;
+    const lo = Float64Array.from({ length: n }, (_, j) => space.stateValues[space.stateOffsets[j]]);
+    const hi = Float64Array.from({ length: n }, (_, j) => space.stateValues[space.stateOffsets[j + 1] - 1]);
+    const rest = space.restValues;
+
+    // B: each slider's full move at the points; the rig is linear if n + B s reproduces its evaluation.
+    const session = api.createSession();
+    const b = new Float64Array(3 * k * n);
+    let nonlinear = 0;
+    try {
+      session.setRigSpace(space);
+      const zero = session.evaluate(new Float64Array(n));
+      for (let j = 0; j < n; j++) {
+        const e = new Float64Array(n);
+        e[j] = 1;
+        const m = session.evaluate(e);
+        for (let r = 0; r < 3 * k; r++) b[r * n + j] = m[r] - zero[r];
+      }
+      for (let t = 0; t < p; t += 17) {
+        const m = session.evaluate(Float64Array.from(truth.subarray(t * n, (t + 1) * n)));
+        for (let r = 0; r < 3 * k; r++) {
+          let s = zero[r];
+          for (let j = 0; j < n; j++) s += b[r * n + j] * truth[t * n + j];
+          nonlinear = Math.max(nonlinear, Math.abs(m[r] - s));
+        }
+      }
+    } finally {
+      session.dispose();
+    }
+    const take: LinearTake = linearTake(c.points.positions, c.poses, space.neutral, b, truth, noise * FACE_WIDTH_M, lo, hi);
+
+    // The pipeline in the same run.
+    const rows: { name: string; curves: Float64Array }[] = [];
+    rows.push({ name: 'default (directional, cap 4 frames)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: {} }).curves });
+    rows.push({ name: 'global (one weight)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'global' } }).curves });
+
+    // Per frame alone: the unbounded minimiser y_t = H_t^-1 c_t (a tiny ridge for what no point sees), and clamped.
+    const measured: Float64Array[] = take.info.map((h, t) => {
+      const hr = withRidge(h, n, 1e-9);
+      const inv = spdInverse(hr, n);
+      return Float64Array.from({ length: n }, (_, i) => {
+        let s = 0;
+        for (let j = 0; j < n; j++) s += inv[i * n + j] * take.data[t][j];
+        return s;
+      });
+    });
+    const perFrame = new Float64Array(n * p);
+    for (let t = 0; t < p; t++) for (let j = 0; j < n; j++) perFrame[j * p + t] = measured[t][j];
+    rows.push({ name: 'per frame, clamped (no temporal model)', curves: clampCurves(perFrame, lo, hi, p) });
+
+    // (a) The directional model (temporal.h T7-T8) with the true q_k: the directions of the mean H, each direction's
+    // process variance from the TRUE curves; the per-direction RTS clamped (T8), and the same model's bounded MAP
+    // with every frame's own H_t (what the sweeps T9 converge to).
+    const hbar = new Float64Array(n * n);
+    for (const h of take.info) for (let i = 0; i < n * n; i++) hbar[i] += h[i] / p;
+    const { values: mu, vectors: u } = symmetricEigen(hbar, n);
+    const trueQ = new Float64Array(n);
+    for (let kk = 0; kk < n; kk++) {
+      let s = 0;
+      for (let t = 1; t < p; t++) {
+        let d = 0;
+        for (let j = 0; j < n; j++) d += u[j * n + kk] * (truth[t * n + j] - truth[(t - 1) * n + j]);
+        s += d * d;
+      }
+      trueQ[kk] = Math.max(s / (p - 1), 1e-12);
+    }
+    const share = Array.from({ length: p }, (_, t) => {
+      let tr = 0, trBar = 0;
+      for (let j = 0; j < n; j++) {
+        tr += take.info[t][j * n + j];
+        trBar += hbar[j * n + j];
+      }
+      return tr / trBar;
+    });
+    const directional = (q: Float64Array) => {
+      const x = new Float64Array(n * p);
+      for (let kk = 0; kk < n; kk++) {
+        const info = Math.max(mu[kk], 1e-12 * mu[n - 1]);
+        const z = measured.map((y) => y.reduce((s, v, j) => s + u[j * n + kk] * v, 0));
+        const r = share.map((s) => (s > 0 ? 1 / (info * s) : Infinity));
+        const xs = localLevelSmooth(z, r, q[kk]);
+        for (let j = 0; j < n; j++) for (let t = 0; t < p; t++) x[j * p + t] += u[j * n + kk] * xs[t];
+      }
+      return clampCurves(x, lo, hi, p);
+    };
+    const capped = trueQ.map((q, kk) => Math.max(q, 1 / (Math.max(mu[kk], 1e-12 * mu[n - 1]) * 16)));
+    const directionMetric = (q: Float64Array) => {
+      const qi = new Float64Array(n * n);
+      for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) for (let kk = 0; kk < n; kk++) qi[i * n + j] += (u[i * n + kk] * u[j * n + kk]) / q[kk];
+      return qi;
+    };
+    const diffuse = (() => {
+      const m = new Float64Array(n * n);
+      for (let j = 0; j < n; j++) m[j * n + j] = 1e-4;
+      return m;
+    })();
+    const randomWalk = (qi: Float64Array): MotionModel => ({ transition: null, processInverse: qi, mean: Float64Array.from(rest), priorInverse: diffuse });
+    const modelA = randomWalk(directionMetric(trueQ));
+    const modelACapped = randomWalk(directionMetric(capped));
+    rows.push({ name: '(a) directional RTS, true q, cap 4, clamped', curves: directional(capped) });
+    rows.push({ name: '(a) directional RTS, true q, no cap, clamped', curves: directional(trueQ) });
+    rows.push({ name: '(a) bounded MAP, true q, cap 4 (sweeps\' target)', curves: boundedSmoother(take, modelACapped).curves });
+    rows.push({ name: '(a) bounded MAP, true q, no cap', curves: boundedSmoother(take, modelA).curves });
+
+    // (b) The truth's own statistics: a random walk with the full covariance of the true changes; then the truth's
+    // mean, covariance and per-slider AR(1) coefficient (a stationary prior: it knows where each slider sits).
+    const stats = truthStatistics(truth, n, p);
+    const modelB = randomWalk(spdInverse(withRidge(stats.change, n, 1e-6), n));
+    const transition = new Float64Array(n * n);
+    for (let j = 0; j < n; j++) transition[j * n + j] = stats.ar[j];
+    const modelAr: MotionModel = {
+      transition,
+      processInverse: spdInverse(withRidge(stats.residual, n, 1e-6), n),
+      mean: stats.mean,
+      priorInverse: spdInverse(withRidge(stats.cov, n, 1e-6), n),
+    };
+    const smoothB = gaussianSmoother(take, modelB);
+    const smoothAr = gaussianSmoother(take, modelAr);
+    const smoothA = gaussianSmoother(take, modelA);
+    rows.push({ name: '(b) random walk, true change covariance, clamped', curves: clampCurves(smoothB.curves, lo, hi, p) });
+    rows.push({ name: '(b) random walk, true change covariance, bounded MAP', curves: boundedSmoother(take, modelB).curves });
+    rows.push({ name: '(b) AR(1), true mean + covariance, clamped', curves: clampCurves(smoothAr.curves, lo, hi, p) });
+    rows.push({ name: '(b) AR(1), true mean + covariance, bounded MAP', curves: boundedSmoother(take, modelAr).curves });
+
+    const fmt = (v: number) => v.toFixed(4);
+    const lines = rows.map((r) => `  ${r.name}: ${fmt(weightMae(r.curves, truth, n, p))}`);
+
+    // (c) The posterior std of the linear smoothers (unbounded): expected MAE ~ sqrt(2/pi) std per slider and
+    // frame; a slider the points do not see is at its prior (the random walk's diffuse one: capped at the error of
+    // holding it at rest, which any estimator can do).
+    const atRest = Float64Array.from({ length: n }, (_, j) => {
+      let s = 0;
+      for (let t = 0; t < p; t++) s += Math.abs(truth[t * n + j] - rest[j]);
+      return s / p;
+    });
+    const expected = (variance: Float64Array, capAtRest: boolean) =>
+      Float64Array.from({ length: n }, (_, j) => {
+        let s = 0;
+        for (let t = 0; t < p; t++) s += Math.sqrt((2 / Math.PI) * variance[j * p + t]);
+        return capAtRest ? Math.min(s / p, atRest[j]) : s / p;
+      });
+    const cr = {
+      '(c) posterior std, directional true q (random walk)': expected(smoothA.variance!, true),
+      '(c) posterior std, true change covariance (random walk)': expected(smoothB.variance!, true),
+      '(c) posterior std, AR(1) true mean + covariance': expected(smoothAr.variance!, false),
+    };
+    for (const [name, v] of Object.entries(cr)) lines.push(`  ${name}: expected ${fmt(v.reduce((a, x) => a + x, 0) / n)}`);
+    lines.push(`  (the rig is linear to ${nonlinear.toExponential(1)} rig units; noise ${(noise * FACE_WIDTH_M * 1000).toFixed(2)} mm; holding every slider at rest: ${fmt(atRest.reduce((a, x) => a + x, 0) / n)})`);
+
+    // Per slider: each estimator's contribution to the MAE (slider MAE / N), the worst of the default first.
+    const perSlider = rows.map((r) => sliderMae(r.curves, truth, n, p));
+    const order = Array.from({ length: n }, (_, j) => j).sort((x, y) => perSlider[0][y] - perSlider[0][x]);
+    const pick = [0, 1, 4, 6, 10];
+    const crA = cr['(c) posterior std, directional true q (random walk)'];
+    const crAr = cr['(c) posterior std, AR(1) true mean + covariance'];
+    const sliderLines = order.slice(0, 16).map((j) => {
+      const cells = pick.map((i) => fmt(perSlider[i][j] / n)).join(' / ');
+      return `  ${space.sliderNames[j]}: ${cells} | (c) ${fmt(crA[j] / n)} / ${fmt(crAr[j] / n)} (truth's mean ${truth.reduce((s, v, i) => (i % n === j ? s + v / p : s), 0).toFixed(2)}, info per frame ${take.info.reduce((s, h) => s + h[j * n + j] / p, 0).toExponential(1)})`;
+    });
+    console.log(
+      `the floor, facecap's own face with 0.5 mm noise + 5% missing (weight MAE):\n${lines.join('\n')}\n` +
+        `per slider (contribution to the MAE: ${pick.map((i) => rows[i].name).join(' / ')} | (c) directional / AR(1)):\n${sliderLines.join('\n')}`,
+    );
+    const mae = (name: string) => weightMae(rows.find((r) => r.name === name)!.curves, truth, n, p);
+    // Handed the truth, the bounded MAPs are no worse than the default (what makes them a floor).
+    expect(mae('(b) AR(1), true mean + covariance, bounded MAP')).toBeLessThan(mae('default (directional, cap 4 frames)'));
+    expect(mae('(a) bounded MAP, true q, no cap')).toBeLessThan(mae('default (directional, cap 4 frames)') + 0.005);
+  }, 600_000);
+});
