@@ -304,11 +304,12 @@ int gl_session_set_warm_resolve(gl_session* s, int on) {
 double gl_session_robust_scale(const gl_session* s) { return s->session.robust_scale(); }
 
 int gl_session_set_temporal(gl_session* s, int model) {
-  if (model != 0 && model != 1)
+  if (model < 0 || model > 2)
     return report(s, Status::Error(StatusCode::kInvalidArgument,
-                                   "temporal: the model must be 0 (global) or 1 (directional) (got " + std::to_string(model) + ")"));
+                                   "temporal: the model must be 0 (global), 1 (directional) or 2 (coupled) (got " +
+                                       std::to_string(model) + ")"));
   glissoir::SolveOptions o = s->session.solve_options();
-  o.temporal = model == 1 ? glissoir::TemporalModel::kDirectional : glissoir::TemporalModel::kGlobal;
+  o.temporal = static_cast<glissoir::TemporalModel>(model);
   return report(s, s->session.set_solve_options(o));
 }
 

@@ -115,7 +115,8 @@ int gl_session_set_robust(gl_session* s, int on);
 int gl_session_set_warm_resolve(gl_session* s, int on);
 // How the smoothness weighs the change between frames (core/temporal.h): 0 one weight for every slider (global),
 // 1 per direction, measured from the take (directional: the first pass solves each frame alone, then
-// gl_session_smooth_take fits the model and smooths, then the sweeps).
+// gl_session_smooth_take fits the model and smooths, then the sweeps), 2 one full process covariance of the
+// sliders fitted by EM (coupled, core/temporal.h T12; the same passes).
 int gl_session_set_temporal(gl_session* s, int model);
 // The directional model's step, after the whole take's first pass and before the sweeps (a no-op otherwise).
 int gl_session_smooth_take(gl_session* s);

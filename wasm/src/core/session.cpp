@@ -312,7 +312,7 @@ Status Session::solve_range(int first, int count) {
 }
 
 bool Session::directional_active() const {
-  return options_.temporal == TemporalModel::kDirectional && options_.method == SolveMethod::kFast &&
+  return options_.temporal != TemporalModel::kGlobal && options_.method == SolveMethod::kFast &&
          smoothness() > 0.0 && identity_report_.jitter > 0.0;
 }
 
@@ -333,7 +333,11 @@ Status Session::smooth_take() {
     if (!solved_[t]) return Status::Error(StatusCode::kNotReady, "smooth take: frame " + std::to_string(t) + " is not solved yet");
   if (hessian_frames_ == 0 || measured_.cols() != p)
     return Status::Error(StatusCode::kNotReady, "smooth take: solve the take with solve_range first");
-  directional_ = fit_directional_model(measured_, measured_share_, hessian_sum_ / hessian_frames_, identity_report_.jitter);
+  const Eigen::MatrixXd mean_hessian = hessian_sum_ / hessian_frames_;
+  directional_ = options_.temporal == TemporalModel::kCoupled
+                     ? fit_coupled_model(measured_, measured_share_, mean_hessian, identity_report_.jitter,
+                                         coupled_reach_bound(identity_report_.mismatch, identity_report_.jitter))
+                     : fit_directional_model(measured_, measured_share_, mean_hessian, identity_report_.jitter);
   Eigen::MatrixXd smoothed;
   smooth_directions(directional_, measured_, measured_share_, &smoothed);
   for (int t = 0; t < p; ++t) {

@@ -202,7 +202,86 @@ void smooth_directions(const DirectionalModel& model, const Eigen::MatrixXd& mea
     }
     for (int t = 0; t < series.first; ++t) x(k, t) = x(k, series.first);
   }
-  smoothed->noalias() = model.basis * x;
+  smoothed->noalias() = (model.synthesis.size() ? model.synthesis : model.basis) * x;
+}
+
+namespace {
+
+// One direction's RTS smoother with its variances (T12's E-step): smoothed means (P), and the sum over t > first of
+// E[(x_t - x_t-1)^2] - (mean_t - mean_t-1)^2, the posterior variance of the changes (Var x_t + Var x_t-1 -
+// 2 Cov(x_t, x_t-1), Cov(x_t, x_t-1) = J_t-1 Var x_t).
+double smooth_with_variance(const DirectionSeries& series, double q, std::vector<double>* mean, std::vector<double>* var,
+                            std::vector<double>* smoothed) {
+  const int p = static_cast<int>(series.z.size());
+  local_level_filter(series.z, series.r, series.first, q, mean, var);
+  smoothed->assign(p, 0.0);
+  std::vector<double>& x = *smoothed;
+  x[p - 1] = (*mean)[p - 1];
+  double vs = (*var)[p - 1], change_var = 0.0;
+  for (int t = p - 2; t >= series.first; --t) {
+    const double gain = (*var)[t] / ((*var)[t] + q);
+    x[t] = (*mean)[t] + gain * (x[t + 1] - (*mean)[t]);
+    const double vt = (*var)[t] + gain * gain * (vs - ((*var)[t] + q));
+    change_var += vs + vt - 2.0 * gain * vs;
+    vs = vt;
+  }
+  for (int t = 0; t < series.first; ++t) x[t] = x[series.first];
+  return change_var;
+}
+
+}  // namespace
+
+double coupled_reach_bound(double mismatch, double jitter) {
+  return mismatch < kMismatchPerNoiseForReach * jitter ? kUncappedSmoothingFrames : kMaxSmoothingFrames;
+}
+
+DirectionalModel fit_coupled_model(const Eigen::MatrixXd& measured, const std::vector<double>& share,
+                                   const Eigen::MatrixXd& mean_hessian, double noise, double max_frames) {
+  const int n = static_cast<int>(measured.rows()), p = static_cast<int>(measured.cols());
+  const DirectionalModel start = fit_directional_model(measured, share, mean_hessian, noise);
+  // Whitening T = U diag(sqrt(info)) (info = mu / sigma^2): the whitened measurement has covariance I / rho_t.
+  const Eigen::VectorXd root = start.info.cwiseSqrt();
+  const Eigen::MatrixXd whiten = start.basis * root.asDiagonal();                  // T
+  const Eigen::MatrixXd unwhiten = start.basis * root.cwiseInverse().asDiagonal();  // T^-T
+  const Eigen::MatrixXd w = whiten.transpose() * measured;                          // N by P
+  // T8's model in whitened units: V = I, lambda_k = q_k info_k.
+  Eigen::MatrixXd v = Eigen::MatrixXd::Identity(n, n);
+  Eigen::VectorXd lambda = start.process.cwiseProduct(start.info);
+  const double floor = 1.0 / (max_frames * max_frames);
+  lambda = lambda.cwiseMax(floor);
+  DirectionalModel unit;  // direction series in the current V: basis V, info 1
+  unit.info = Eigen::VectorXd::Ones(n);
+  DirectionSeries series;
+  std::vector<double> mean(p), var(p), smoothed(p);
+  Eigen::MatrixXd x(n, p);
+  for (int it = 0; it < kCoupledIterations; ++it) {
+    unit.basis = v;
+    Eigen::VectorXd change_var = Eigen::VectorXd::Zero(n);
+    int pairs = 0;
+    for (int k = 0; k < n; ++k) {
+      direction_series(unit, w, share, k, &series);
+      if (series.first < 0) return start;
+      change_var[k] = smooth_with_variance(series, lambda[k], &mean, &var, &smoothed);
+      x.row(k) = Eigen::Map<const Eigen::RowVectorXd>(smoothed.data(), p);
+      pairs = p - 1 - series.first;
+    }
+    if (pairs < 2) return start;
+    // M-step in V's basis, then back to whitened coordinates: Q_w = V (D D^T + diag(change_var)) V^T / pairs.
+    const Eigen::MatrixXd d = x.rightCols(p - 1) - x.leftCols(p - 1);
+    Eigen::MatrixXd m = d * d.transpose();
+    m.diagonal() += change_var;
+    const Eigen::MatrixXd q = v * (m / pairs) * v.transpose();
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (q + q.transpose()));
+    v = eig.eigenvectors();
+    lambda = eig.eigenvalues().cwiseMax(floor);
+  }
+  DirectionalModel model;
+  model.noise = noise;
+  model.basis = whiten * v;        // analysis: a_k = (T v_k) . y
+  model.synthesis = unwhiten * v;  // S = T^-T V a
+  model.info = Eigen::VectorXd::Ones(n);
+  model.process = lambda;
+  return model;
 }
 
 }  // namespace glissoir

@@ -89,6 +89,7 @@ class SmoothingSweep {
 enum class TemporalModel {
   kGlobal = 0,       // one weight W_s for every slider (T1-T5)
   kDirectional = 1,  // per direction, measured from the take (T6-T9)
+  kCoupled = 2,      // one full process covariance of the sliders, measured from the take by EM (T12)
 };
 
 // (T8) No direction is averaged over more frames than this. Measured (2026-12-23, actor-identity.test.ts): 100 gave
@@ -110,6 +111,9 @@ struct DirectionalModel {
   Eigen::VectorXd info;     // N: mu_k / sigma^2, a direction's information at a frame with every point
   Eigen::VectorXd process;  // N: q_k, the variance of a direction's change per frame
   double noise = 0.0;       // sigma
+  // N by N, or empty (then the basis): the sliders from the directions' values, S = F x (T12's directions are not
+  // orthonormal; the basis reads a direction's value, a_k = basis_k . y, and this writes it back).
+  Eigen::MatrixXd synthesis;
 
   // (T9) sigma^2 U diag(1 / q_k) U^T, in Hessian units (FastSolver::set_temporal_metric).
   Eigen::MatrixXd metric() const;
@@ -123,6 +127,33 @@ struct DirectionalModel {
 // that measured nothing); mean_hessian: H_bar; noise: sigma (> 0).
 DirectionalModel fit_directional_model(const Eigen::MatrixXd& measured, const std::vector<double>& share,
                                        const Eigen::MatrixXd& mean_hessian, double noise);
+
+// (T12) The coupled model: the same local level, with one full process covariance Q of the sliders in place of
+// T8's independent directions of H_bar. With each frame's measurement covariance taken as sigma^2 (rho_t H_bar)^-1
+// (T7), the whitened coordinates w = T^T y, T = U diag(sqrt(mu) / sigma), have the covariance I / rho_t, so any
+// Q decouples exactly in the eigenvectors V of its whitened form T^T Q T = V diag(lambda) V^T: direction k reads
+// a_k = (T v_k) . y with information 1 per frame and process lambda_k, and writes back S = T^-T V a. Q is fitted by
+// EM (Shumway & Stoffer 1982): E-step, each direction's RTS smoother with its lag-one covariance; M-step, the
+// whitened Q = mean_t E[(w_t - w_t-1)(w_t - w_t-1)^T] (the directions' smoothed changes, their outer products
+// plus each direction's posterior variance of the change), re-diagonalised; started from T8's model and run
+// kCoupledIterations times. The slider motions the take shows together (eyeWide with the brows, a gaze's two
+// eyes) are then smoothed together, where T8 smooths H_bar's directions apart. lambda_k >= 1 / max_frames^2, the
+// reach bound of T8 in whitened units.
+constexpr int kCoupledIterations = 30;
+DirectionalModel fit_coupled_model(const Eigen::MatrixXd& measured, const std::vector<double>& share,
+                                   const Eigen::MatrixXd& mean_hessian, double noise,
+                                   double max_frames = kMaxSmoothingFrames);
+
+// (T12) The reach bound of the coupled model. The bound of T8 guards against what the model misses of the actor
+// (identity.h IdentityReport::mismatch): a misfit that changes with the expression is not white noise, and a barely
+// seen direction averaged over the take integrates it (facecap's take onto Rocketbox, mismatch 8.4x the jitter:
+// mouthCornerDown_L on its bound, T8's comment). Where the mismatch is under the tracking noise
+// (kMismatchPerNoiseForReach; facecap's noisy own face and other actors measure 0.03-0.08x) the residual is the
+// noise the model describes, and a direction is averaged over as many frames as its measured process says
+// (kUncappedSmoothingFrames, beyond any take's reach in practice).
+constexpr double kMismatchPerNoiseForReach = 1.0;
+constexpr double kUncappedSmoothingFrames = 1000.0;
+double coupled_reach_bound(double mismatch, double jitter);
 
 // (T8) The Rauch-Tung-Striebel smoother of every direction: *smoothed (N by P) = U x_hat, unclamped.
 void smooth_directions(const DirectionalModel& model, const Eigen::MatrixXd& measured, const std::vector<double>& share,

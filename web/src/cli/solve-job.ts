@@ -64,7 +64,8 @@ export const SOLVE_OPTIONS_USAGE = `  --neutral M            actor | mean | mean
                          point, the thesis')
   --temporal M           with smoothing: directional (the default: each direction of the sliders smoothed as
                          much as the take shows it moves against the noise, a Kalman / RTS smoother then the
-                         sweeps in its metric) | global (one weight, --smooth, for every slider)
+                         sweeps in its metric) | coupled (the same with one full process covariance of the
+                         sliders, fitted to the take by EM) | global (one weight, --smooth, for every slider)
   --method M             fast | reference (default fast)
   --realign N            realign every N iterations, 0 = never (default 1)
   --realign-mode M       global | zones | global+zones (default global)

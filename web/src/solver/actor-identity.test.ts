@@ -14,7 +14,7 @@ import type { RigSpace } from '../domain/rig-space';
 import type { Rig } from '../rig/rig-model';
 import { facecapTakeWith, framesByNeutrality, landmarkSubset68, makeActorCase, mergeSmallZones, mostMovedVertex, subsetSpace, type ActorCase } from './actor-cases';
 import { loadFacecapCase, PUBLIC_RIGS, weightMae, type FacecapCase } from './facecap-ground-truth';
-import type { GlissoirApi, IdentityMode, NeutralMethod } from './glissoir-api';
+import { SOLVE_DEFAULTS, type GlissoirApi, type IdentityMode, type NeutralMethod, type TemporalModelName } from './glissoir-api';
 import { retargetPoints } from './retarget-input';
 import { solveTake } from './solve-take';
 import { loadGlissoirNode } from './wasm-node';
@@ -263,15 +263,17 @@ describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
     const points = retargetPoints(facecap.performance, parseMap(mapText, mapFile), mapFile);
     const space = buildRigSpace(rocketbox, points.vertices);
     const p = points.frameCount;
-    const summary = (neutral: NeutralMethod) => {
-      const r = solveTake(api, space, points, { neutral, settings: {} });
+    const summary = (neutral: NeutralMethod, temporal: TemporalModelName = SOLVE_DEFAULTS.temporal) => {
+      const r = solveTake(api, space, points, { neutral, settings: { temporal } });
       const r2 = counterpartCorrelations(space, r.curves, p);
       const atBound = atBoundOverTenPercent(space, r.curves, p);
-      console.log(`rocketbox, neutral ${neutral}${r.identity ? ` [${r.identity.mode}; mismatch ${(r.identity.mismatch * 1000).toFixed(2)} mm, visibility threshold ${(100 * r.identity.minVisibility).toFixed(2)}%]` : ''}: r = ${Object.entries(r2).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; at a bound > 10% of frames: ${atBound.length} (${atBound.join(' ')}); unseen ${r.unseenSliders.join(' ')}`);
+      console.log(`rocketbox, neutral ${neutral}, temporal ${temporal}${r.identity ? ` [${r.identity.mode}; mismatch ${(r.identity.mismatch * 1000).toFixed(2)} mm (${(r.identity.mismatch / r.identity.jitter).toFixed(2)} x the jitter), visibility threshold ${(100 * r.identity.minVisibility).toFixed(2)}%]` : ''}: r = ${Object.entries(r2).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; at a bound > 10% of frames: ${atBound.length} (${atBound.join(' ')}); unseen ${r.unseenSliders.join(' ')}`);
       return { r: r2, atBound };
     };
     const thesis = summary('mean');
     const actor = summary('actor');
+    // The coupled model (core/temporal.h T12) on the same take, printed beside the default.
+    summary('actor', 'coupled');
     expect(thesis.r.jawOpen).toBeGreaterThan(0.95);
     expect(Math.min(thesis.r.browOuterUp_L, thesis.r.browOuterUp_R)).toBeGreaterThan(0.85);
     // The default: what the model misses of this actor on this rig raises the observability threshold for the
@@ -365,6 +367,8 @@ describe('robust points: a glitch does not move the sliders (core/fast_solver.h,
       // The temporal model (core/temporal.h): one smoothing weight for every slider, against the default's
       // directional model measured from the take.
       'actor auto, temporal global': { neutral: 'actor' as NeutralMethod, settings: { temporal: 'global' as const } },
+      // One full process covariance of the sliders fitted by EM (core/temporal.h T12) in place of H_bar's directions.
+      'actor auto, temporal coupled': { neutral: 'actor' as NeutralMethod, settings: { temporal: 'coupled' as const } },
       'actor auto (default)': { neutral: 'actor' as NeutralMethod, settings: {} },
     };
     const table: Record<string, Record<string, Record<string, { mae: number; jitter: number; rejected: number; frames: number }>>> = {};

@@ -101,11 +101,12 @@ export interface SolveSettings {
   robust: boolean;
   /** How the smoothness weighs the change between frames (core/temporal.h): 'global', one weight for every slider
    * (`smooth`); 'directional', per direction of the sliders, measured from the take (each frame's estimate weighed
-   * by what it measures, a Kalman / Rauch-Tung-Striebel smoother, then the sweeps in that metric). */
+   * by what it measures, a Kalman / Rauch-Tung-Striebel smoother, then the sweeps in that metric); 'coupled', the
+   * same with one full process covariance of the sliders fitted to the take by EM (core/temporal.h T12). */
   temporal: TemporalModelName;
 }
 
-export const TEMPORAL_MODELS = ['global', 'directional'] as const;
+export const TEMPORAL_MODELS = ['global', 'directional', 'coupled'] as const;
 export type TemporalModelName = (typeof TEMPORAL_MODELS)[number];
 
 /** The directional model a solve fitted (gl_session_temporal_model): its directions' smoothing reach in frames. */

@@ -283,18 +283,23 @@ class BlockTridiagonal {
     return x;
   }
 
-  /** The diagonal of K^-1 per frame (the posterior variances), by the backward recursion of selected inversion. */
-  variances(): Float64Array[] {
+  /** The diagonal of K^-1 per frame (the posterior variances), by the backward recursion of selected inversion;
+   * with `changes`, the sum over t >= 1 of Cov(d_t - d_{t-1}) (n x n) is added into it (EM's M-step). */
+  variances(changes?: Float64Array): Float64Array[] {
     const { n, p } = this.take;
     const out: Float64Array[] = new Array(p);
     let sigma = this.sInv[p - 1];
     out[p - 1] = Float64Array.from({ length: n }, (_, j) => sigma[j * n + j]);
     for (let t = p - 2; t >= 0; t--) {
-      // Sigma_t = S_t^-1 + S_t^-1 L_{t+1}^T Sigma_{t+1} L_{t+1} S_t^-1
+      // Sigma_t = S_t^-1 + S_t^-1 L_{t+1}^T Sigma_{t+1} L_{t+1} S_t^-1; Sigma_{t+1,t} = -Sigma_{t+1} L_{t+1} S_t^-1
       const w = matMul(this.lower[t + 1], this.sInv[t], n);  // L_{t+1} S_t^-1
+      const cross = matMul(sigma, w, n).map((v) => -v);
       const next = matMul(matMul(w, sigma, n, true), w, n);
       const s = Float64Array.from(this.sInv[t]);
       for (let i = 0; i < n * n; i++) s[i] += next[i];
+      if (changes)
+        for (let i = 0; i < n; i++)
+          for (let j = 0; j < n; j++) changes[i * n + j] += sigma[i * n + j] + s[i * n + j] - cross[i * n + j] - cross[j * n + i];
       sigma = s;
       out[t] = Float64Array.from({ length: n }, (_, j) => sigma[j * n + j]);
     }
@@ -331,6 +336,35 @@ export function gaussianSmoother(take: LinearTake, model: MotionModel): Smoother
   const variance = new Float64Array(n * p);
   for (let t = 0; t < p; t++) for (let j = 0; j < n; j++) variance[j * p + t] = v[t][j];
   return { curves: toCurves(x, model.mean, n, p), variance };
+}
+
+/**
+ * The random walk's full process covariance Q estimated from the take itself by EM (Shumway & Stoffer 1982): the
+ * E-step is the smoother, the M-step Q = mean_t E[(d_t - d_{t-1})(d_t - d_{t-1})^T] from its means and its
+ * covariances (lag one included). No truth: the take's measurements only. Returns Q (n x n) after the iterations.
+ */
+export function emProcessCovariance(take: LinearTake, start: Mat, mean: Float64Array, iterations: number, onIteration?: (it: number, q: Mat, curves: Float64Array) => void): Mat {
+  const { n, p } = take;
+  const diffuse = new Float64Array(n * n);
+  for (let j = 0; j < n; j++) diffuse[j * n + j] = 1e-4;
+  let q = start;
+  for (let it = 0; it < iterations; it++) {
+    const model: MotionModel = { transition: null, processInverse: spdInverse(q, n), mean, priorInverse: diffuse };
+    const system = new BlockTridiagonal(take, model, null);
+    const x = system.solve(rightHandSide(take, mean));
+    const sum = new Float64Array(n * n);
+    system.variances(sum);
+    for (let t = 1; t < p; t++)
+      for (let i = 0; i < n; i++) {
+        const di = x[t][i] - x[t - 1][i];
+        for (let j = 0; j < n; j++) sum[i * n + j] += di * (x[t][j] - x[t - 1][j]);
+      }
+    q = sum.map((v) => v / (p - 1));
+    for (let i = 0; i < n; i++) for (let j = 0; j < i; j++) q[i * n + j] = q[j * n + i] = 0.5 * (q[i * n + j] + q[j * n + i]);
+    q = withRidge(q, n, 1e-9);
+    onIteration?.(it, q, toCurves(x, mean, n, p));
+  }
+  return q;
 }
 
 /** The same model's MAP within the sliders' box, by ADMM (x: the model's solve, z: the box); iterations fixed. */

@@ -11,6 +11,7 @@ import type { GlissoirApi } from './glissoir-api';
 import {
   boundedSmoother,
   clampCurves,
+  emProcessCovariance,
   gaussianSmoother,
   linearTake,
   matMul,
@@ -59,48 +60,55 @@ function localLevelSmooth(z: number[], r: number[], q: number): number[] {
   return out;
 }
 
+/** facecap's own face with 0.5 mm noise + 5% missing, and the take as linear measurements (true pose). */
+function floorCase() {
+  const space = facecap.space;
+  const n = space.sliderNames.length, k = space.pointCount;
+  const noise = 0.0035;
+  const c = makeActorCase(api, facecap, { noise, missing: 0.05 });
+  const p = c.points.frameCount;
+  const truth = c.weights;
+  const lo = Float64Array.from({ length: n }, (_, j) => space.stateValues[space.stateOffsets[j]]);
+  const hi = Float64Array.from({ length: n }, (_, j) => space.stateValues[space.stateOffsets[j + 1] - 1]);
+  const rest = space.restValues;
+
+  // B: each slider's full move at the points; the rig is linear if n + B s reproduces its evaluation.
+  const session = api.createSession();
+  const b = new Float64Array(3 * k * n);
+  let nonlinear = 0;
+  try {
+    session.setRigSpace(space);
+    const zero = session.evaluate(new Float64Array(n));
+    for (let j = 0; j < n; j++) {
+      const e = new Float64Array(n);
+      e[j] = 1;
+      const m = session.evaluate(e);
+      for (let r = 0; r < 3 * k; r++) b[r * n + j] = m[r] - zero[r];
+    }
+    for (let t = 0; t < p; t += 17) {
+      const m = session.evaluate(Float64Array.from(truth.subarray(t * n, (t + 1) * n)));
+      for (let r = 0; r < 3 * k; r++) {
+        let s = zero[r];
+        for (let j = 0; j < n; j++) s += b[r * n + j] * truth[t * n + j];
+        nonlinear = Math.max(nonlinear, Math.abs(m[r] - s));
+      }
+    }
+  } finally {
+    session.dispose();
+  }
+  const take: LinearTake = linearTake(c.points.positions, c.poses, space.neutral, b, truth, noise * FACE_WIDTH_M, lo, hi);
+
+  return { space, n, p, c, truth, lo, hi, rest, take, nonlinear, noise };
+}
+
 describe('the floor of the rig\'s own noisy face: estimators handed the truth', () => {
   it('0.5 mm noise + 5% missing: the default, the global model and the oracles (a) true q, (b) the truth\'s statistics, (c) the posterior std (table printed)', () => {
-    const space = facecap.space;
-    const n = space.sliderNames.length, k = space.pointCount;
-    const noise = 0.0035;
-    const c = makeActorCase(api, facecap, { noise, missing: 0.05 });
-    const p = c.points.frameCount;
-    const truth = c.weights;
-    const lo = Float64Array.from({ length: n }, (_, j) => space.stateValues[space.stateOffsets[j]]);
-    const hi = Float64Array.from({ length: n }, (_, j) => space.stateValues[space.stateOffsets[j + 1] - 1]);
-    const rest = space.restValues;
-
-    // B: each slider's full move at the points; the rig is linear if n + B s reproduces its evaluation.
-    const session = api.createSession();
-    const b = new Float64Array(3 * k * n);
-    let nonlinear = 0;
-    try {
-      session.setRigSpace(space);
-      const zero = session.evaluate(new Float64Array(n));
-      for (let j = 0; j < n; j++) {
-        const e = new Float64Array(n);
-        e[j] = 1;
-        const m = session.evaluate(e);
-        for (let r = 0; r < 3 * k; r++) b[r * n + j] = m[r] - zero[r];
-      }
-      for (let t = 0; t < p; t += 17) {
-        const m = session.evaluate(Float64Array.from(truth.subarray(t * n, (t + 1) * n)));
-        for (let r = 0; r < 3 * k; r++) {
-          let s = zero[r];
-          for (let j = 0; j < n; j++) s += b[r * n + j] * truth[t * n + j];
-          nonlinear = Math.max(nonlinear, Math.abs(m[r] - s));
-        }
-      }
-    } finally {
-      session.dispose();
-    }
-    const take: LinearTake = linearTake(c.points.positions, c.poses, space.neutral, b, truth, noise * FACE_WIDTH_M, lo, hi);
-
+    const { space, n, p, c, truth, lo, hi, rest, take, nonlinear, noise } = floorCase();
     // The pipeline in the same run.
     const rows: { name: string; curves: Float64Array }[] = [];
     rows.push({ name: 'default (directional, cap 4 frames)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: {} }).curves });
     rows.push({ name: 'global (one weight)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'global' } }).curves });
+    rows.push({ name: 'coupled (full Q by EM, T12)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'coupled' } }).curves });
 
     // Per frame alone: the unbounded minimiser y_t = H_t^-1 c_t (a tiny ridge for what no point sees), and clamped.
     const measured: Float64Array[] = take.info.map((h, t) => {
@@ -218,7 +226,7 @@ describe('the floor of the rig\'s own noisy face: estimators handed the truth', 
     // Per slider: each estimator's contribution to the MAE (slider MAE / N), the worst of the default first.
     const perSlider = rows.map((r) => sliderMae(r.curves, truth, n, p));
     const order = Array.from({ length: n }, (_, j) => j).sort((x, y) => perSlider[0][y] - perSlider[0][x]);
-    const pick = [0, 1, 4, 6, 10];
+    const pick = ['default (directional, cap 4 frames)', 'coupled (full Q by EM, T12)', '(a) bounded MAP, true q, no cap', '(b) random walk, true change covariance, clamped', '(b) AR(1), true mean + covariance, bounded MAP'].map((name) => rows.findIndex((r) => r.name === name));
     const crA = cr['(c) posterior std, directional true q (random walk)'];
     const crAr = cr['(c) posterior std, AR(1) true mean + covariance'];
     const sliderLines = order.slice(0, 16).map((j) => {
@@ -233,5 +241,25 @@ describe('the floor of the rig\'s own noisy face: estimators handed the truth', 
     // Handed the truth, the bounded MAPs are no worse than the default (what makes them a floor).
     expect(mae('(b) AR(1), true mean + covariance, bounded MAP')).toBeLessThan(mae('default (directional, cap 4 frames)'));
     expect(mae('(a) bounded MAP, true q, no cap')).toBeLessThan(mae('default (directional, cap 4 frames)') + 0.005);
+  }, 600_000);
+
+  it('the full process covariance estimated from the noisy take by EM (no truth; the true pose and linear rig kept), figures per iteration', () => {
+    const { n, p, truth, lo, hi, rest, take } = floorCase();
+    // Start: every slider moving 0.02 per frame, independently (the truth's mean |change| is 0.008).
+    const start = new Float64Array(n * n);
+    for (let j = 0; j < n; j++) start[j * n + j] = 0.02 ** 2;
+    const trace: string[] = [];
+    const q = emProcessCovariance(take, start, Float64Array.from(rest), 30, (it, _q, curves) => {
+      if (it % 5 === 4 || it < 3) trace.push(`${it + 1}: ${weightMae(clampCurves(curves, lo, hi, p), truth, n, p).toFixed(4)}`);
+    });
+    const model: MotionModel = { transition: null, processInverse: spdInverse(q, n), mean: Float64Array.from(rest), priorInverse: (() => {
+      const m = new Float64Array(n * n);
+      for (let j = 0; j < n; j++) m[j * n + j] = 1e-4;
+      return m;
+    })() };
+    const clamped = weightMae(clampCurves(gaussianSmoother(take, model).curves, lo, hi, p), truth, n, p);
+    const bounded = weightMae(boundedSmoother(take, model).curves, truth, n, p);
+    console.log(`EM full Q from the noisy take: clamped MAE by iteration ${trace.join(', ')}; final clamped ${clamped.toFixed(4)}, bounded MAP ${bounded.toFixed(4)}`);
+    expect(bounded).toBeLessThan(0.1068);
   }, 600_000);
 });
