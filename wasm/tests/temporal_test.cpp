@@ -2,6 +2,7 @@
 #include "core/temporal.h"
 
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 
 #include <cmath>
@@ -125,6 +126,62 @@ TEST(Temporal, TheModelFindsEachDirectionsMotionAndTheSmootherBeatsTheMeasuremen
   // (T9) The metric is sigma^2 U diag(1 / q) U^T.
   const Eigen::MatrixXd a = model.metric();
   EXPECT_NEAR((model.basis.transpose() * a * model.basis)(0, 0), sigma * sigma / model.process[0], 1e-6 * sigma * sigma / model.process[0]);
+}
+
+// A random walk x_t = x_t-1 + L e_t (e_t standard normal) measured along U's axes with the standard errors `error`:
+// y_t = U (U^T x_t + error .* e'_t).
+void simulate_motion(const Eigen::Matrix2d& l, const Eigen::Matrix2d& u, const Eigen::Vector2d& error, int p,
+                     unsigned seed, Eigen::MatrixXd* truth, Eigen::MatrixXd* measured) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  truth->resize(2, p);
+  measured->resize(2, p);
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+  for (int t = 0; t < p; ++t) {
+    const Eigen::Vector2d step(normal(rng), normal(rng));
+    x += l * step;
+    truth->col(t) = x;
+    const Eigen::Vector2d noise(normal(rng), normal(rng));
+    measured->col(t) = u * (u.transpose() * x + error.cwiseProduct(noise));
+  }
+}
+
+// (T12) The coupled model: two sliders that move together (the truth's process covariance Q has one strong
+// direction at 45 degrees and one 100x weaker, neither an axis of H_bar, the sliders' measurement precision): EM
+// finds Q from the measurements, and smoothing the motion the take shows together beats T8's directions of H_bar.
+TEST(Temporal, TheCoupledModelFindsTheMotionsCovarianceAndBeatsTheDirections) {
+  const int n = 2, p = 3000;
+  const double sigma = 0.01;
+  // H_bar's directions: the sliders turned by 30 degrees; measurement std 0.005 and 0.05 along them.
+  const Eigen::Matrix2d u = Eigen::Rotation2Dd(0.5236).toRotationMatrix();
+  const Eigen::Vector2d mu(4.0, 0.04);
+  const Eigen::Matrix2d h = u * mu.asDiagonal() * u.transpose();
+  Eigen::Matrix2d v;  // the truth's motion: along (1, 1) / sqrt 2 with variance 1e-3, across it 1e-5
+  v << M_SQRT1_2, -M_SQRT1_2, M_SQRT1_2, M_SQRT1_2;
+  const Eigen::Vector2d lambda(1e-3, 1e-5);
+  const Eigen::Matrix2d q = v * lambda.asDiagonal() * v.transpose();
+  Eigen::MatrixXd truth, measured;
+  simulate_motion(v * lambda.cwiseSqrt().asDiagonal(), u, mu.cwiseSqrt().cwiseInverse() * sigma, p, 11, &truth, &measured);
+  const std::vector<double> share(p, 1.0);
+  const DirectionalModel directional = fit_directional_model(measured, share, h, sigma);
+  const DirectionalModel coupled = fit_coupled_model(measured, share, h, sigma, kUncappedSmoothingFrames);
+  Eigen::MatrixXd by_directions, by_coupled;
+  smooth_directions(directional, measured, share, &by_directions);
+  smooth_directions(coupled, measured, share, &by_coupled);
+  const double e_directions = (by_directions - truth).cwiseAbs().mean(), e_coupled = (by_coupled - truth).cwiseAbs().mean();
+  // The fitted Q in slider units: F diag(lambda) F^T.
+  const Eigen::MatrixXd fitted = coupled.synthesis * coupled.process.asDiagonal() * coupled.synthesis.transpose();
+  std::printf("coupled model: |error| directions %.4f, coupled %.4f; Q fitted [%.2g %.2g; %.2g %.2g], truth [%.2g %.2g; %.2g %.2g]\n",
+              e_directions, e_coupled, fitted(0, 0), fitted(0, 1), fitted(1, 0), fitted(1, 1), q(0, 0), q(0, 1), q(1, 0), q(1, 1));
+  EXPECT_LT(e_coupled, 0.9 * e_directions);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) EXPECT_NEAR(fitted(i, j), q(i, j), 0.2 * q(0, 0)) << i << "," << j;
+  // (T9) in the coupled model's directions: the metric is sigma^2 Q^-1.
+  const Eigen::MatrixXd expected = sigma * sigma * fitted.inverse();
+  EXPECT_LT((coupled.metric() - expected).norm(), 1e-6 * expected.norm());
+  // The reach bound holds where the identity's mismatch exceeds the noise, and is lifted under it.
+  EXPECT_EQ(coupled_reach_bound(2.0, 1.0), kMaxSmoothingFrames);
+  EXPECT_EQ(coupled_reach_bound(0.1, 1.0), kUncappedSmoothingFrames);
 }
 
 // (T10) The live solve's causal filter: the anchored solve against the frame before in filter_metric() is the

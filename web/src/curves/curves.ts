@@ -28,7 +28,7 @@ export interface SolveRecord {
   smooth?: number;
   /** With smoothing: the two-sided sweeps after the causal pass (0 = causal only). */
   smoothSweeps?: number;
-  /** With smoothing: the temporal model ('directional' | 'global', core/temporal.h). */
+  /** With smoothing: the temporal model ('coupled' | 'directional' | 'global', core/temporal.h). */
   temporal?: string;
   sparsity?: number;
   zoneWeights?: Record<string, number>;

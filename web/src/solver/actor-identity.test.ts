@@ -156,6 +156,7 @@ describe('another actor: the rig neutral deformed by a smooth identity field', (
       'thesis mean': { neutral: 'mean' as NeutralMethod, settings: {} },
       'actor auto, not marked': { neutral: 'actor' as NeutralMethod, settings: {} },
       'marked, residual rounds': { neutral: 'actor' as NeutralMethod, settings: { neutralFrames, identity: 'residual' as IdentityMode } },
+      'marked, temporal directional': { neutral: 'actor' as NeutralMethod, settings: { neutralFrames, temporal: 'directional' as const } },
       'marked (default)': { neutral: 'actor' as NeutralMethod, settings: { neutralFrames } },
     };
     const table: Record<string, Record<string, Record<string, number>>> = {};
@@ -170,7 +171,7 @@ describe('another actor: the rig neutral deformed by a smooth identity field', (
         table[caseName][variant] = {};
         const cells: string[] = [];
         for (const [method, m] of Object.entries(methods)) {
-          if (caseName === 'facecap self' && method !== 'marked (default)') continue;
+          if (caseName === 'facecap self' && !method.startsWith('marked (default)') && method !== 'marked, temporal directional') continue;
           const r = solveTake(api, facecap.space, c.points, { neutral: m.neutral, settings: m.settings });
           const mae = weightMae(r.curves, c.weights, n, p);
           table[caseName][variant][method] = mae;
@@ -272,8 +273,8 @@ describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
     };
     const thesis = summary('mean');
     const actor = summary('actor');
-    // The coupled model (core/temporal.h T12) on the same take, printed beside the default.
-    summary('actor', 'coupled');
+    // The directional model (core/temporal.h T8), the default before the coupled one, on the same take.
+    summary('actor', 'directional');
     expect(thesis.r.jawOpen).toBeGreaterThan(0.95);
     expect(Math.min(thesis.r.browOuterUp_L, thesis.r.browOuterUp_R)).toBeGreaterThan(0.85);
     // The default: what the model misses of this actor on this rig raises the observability threshold for the
@@ -367,8 +368,8 @@ describe('robust points: a glitch does not move the sliders (core/fast_solver.h,
       // The temporal model (core/temporal.h): one smoothing weight for every slider, against the default's
       // directional model measured from the take.
       'actor auto, temporal global': { neutral: 'actor' as NeutralMethod, settings: { temporal: 'global' as const } },
-      // One full process covariance of the sliders fitted by EM (core/temporal.h T12) in place of H_bar's directions.
-      'actor auto, temporal coupled': { neutral: 'actor' as NeutralMethod, settings: { temporal: 'coupled' as const } },
+      // H_bar's directions smoothed apart (T8, the model before the coupled default, T12).
+      'actor auto, temporal directional': { neutral: 'actor' as NeutralMethod, settings: { temporal: 'directional' as const } },
       'actor auto (default)': { neutral: 'actor' as NeutralMethod, settings: {} },
     };
     const table: Record<string, Record<string, Record<string, { mae: number; jitter: number; rejected: number; frames: number }>>> = {};

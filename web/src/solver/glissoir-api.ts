@@ -138,7 +138,7 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   minVisibility: 0.002,
   depthWeight: 1,
   robust: true,
-  temporal: 'directional',
+  temporal: 'coupled',
 };
 
 /** What the identity estimation did (gl_session_estimate_identity). */
