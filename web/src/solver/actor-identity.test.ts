@@ -14,7 +14,7 @@ import type { RigSpace } from '../domain/rig-space';
 import type { Rig } from '../rig/rig-model';
 import { facecapTakeWith, framesByNeutrality, landmarkSubset68, makeActorCase, mergeSmallZones, mostMovedVertex, subsetSpace, type ActorCase } from './actor-cases';
 import { loadFacecapCase, PUBLIC_RIGS, weightMae, type FacecapCase } from './facecap-ground-truth';
-import type { GlissoirApi, IdentityMode, NeutralMethod } from './glissoir-api';
+import { SOLVE_DEFAULTS, type GlissoirApi, type IdentityMode, type NeutralMethod, type TemporalModelName } from './glissoir-api';
 import { retargetPoints } from './retarget-input';
 import { solveTake } from './solve-take';
 import { loadGlissoirNode } from './wasm-node';
@@ -157,6 +157,7 @@ describe('another actor: the rig neutral deformed by a smooth identity field', (
       'thesis mean': { neutral: 'mean' as NeutralMethod, settings: {} },
       'actor auto, not marked': { neutral: 'actor' as NeutralMethod, settings: {} },
       'marked, residual rounds': { neutral: 'actor' as NeutralMethod, settings: { neutralFrames, identity: 'residual' as IdentityMode } },
+      'marked, temporal directional': { neutral: 'actor' as NeutralMethod, settings: { neutralFrames, temporal: 'directional' as const } },
       'marked (default)': { neutral: 'actor' as NeutralMethod, settings: { neutralFrames } },
     };
     const table: Record<string, Record<string, Record<string, number>>> = {};
@@ -171,7 +172,7 @@ describe('another actor: the rig neutral deformed by a smooth identity field', (
         table[caseName][variant] = {};
         const cells: string[] = [];
         for (const [method, m] of Object.entries(methods)) {
-          if (caseName === 'facecap self' && method !== 'marked (default)') continue;
+          if (caseName === 'facecap self' && !method.startsWith('marked (default)') && method !== 'marked, temporal directional') continue;
           const r = solveTake(api, facecap.space, c.points, { neutral: m.neutral, settings: m.settings });
           const mae = weightMae(r.curves, c.weights, n, p);
           table[caseName][variant][method] = mae;
@@ -264,15 +265,17 @@ describe('another rig: facecap\'s take onto the Rocketbox bone rig', () => {
     const points = retargetPoints(facecap.performance, parseMap(mapText, mapFile), mapFile);
     const space = buildRigSpace(rocketbox, points.vertices);
     const p = points.frameCount;
-    const summary = (neutral: NeutralMethod) => {
-      const r = solveTake(api, space, points, { neutral, settings: {} });
+    const summary = (neutral: NeutralMethod, temporal: TemporalModelName = SOLVE_DEFAULTS.temporal) => {
+      const r = solveTake(api, space, points, { neutral, settings: { temporal } });
       const r2 = counterpartCorrelations(space, r.curves, p);
       const atBound = atBoundOverTenPercent(space, r.curves, p);
-      console.log(`rocketbox, neutral ${neutral}${r.identity ? ` [${r.identity.mode}; mismatch ${(r.identity.mismatch * 1000).toFixed(2)} mm, visibility threshold ${(100 * r.identity.minVisibility).toFixed(2)}%]` : ''}: r = ${Object.entries(r2).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; at a bound > 10% of frames: ${atBound.length} (${atBound.join(' ')}); unseen ${r.unseenSliders.join(' ')}`);
+      console.log(`rocketbox, neutral ${neutral}, temporal ${temporal}${r.identity ? ` [${r.identity.mode}; mismatch ${(r.identity.mismatch * 1000).toFixed(2)} mm (${(r.identity.mismatch / r.identity.jitter).toFixed(2)} x the jitter), visibility threshold ${(100 * r.identity.minVisibility).toFixed(2)}%]` : ''}: r = ${Object.entries(r2).map(([k, v]) => `${k} ${v.toFixed(2)}`).join(', ')}; at a bound > 10% of frames: ${atBound.length} (${atBound.join(' ')}); unseen ${r.unseenSliders.join(' ')}`);
       return { r: r2, atBound };
     };
     const thesis = summary('mean');
     const actor = summary('actor');
+    // The directional model (core/temporal.h T8), the default before the coupled one, on the same take.
+    summary('actor', 'directional');
     expect(thesis.r.jawOpen).toBeGreaterThan(0.95);
     expect(Math.min(thesis.r.browOuterUp_L, thesis.r.browOuterUp_R)).toBeGreaterThan(0.85);
     // The default: what the model misses of this actor on this rig raises the observability threshold for the
@@ -366,6 +369,8 @@ describe('robust points: a glitch does not move the sliders (core/fast_solver.h,
       // The temporal model (core/temporal.h): one smoothing weight for every slider, against the default's
       // directional model measured from the take.
       'actor auto, temporal global': { neutral: 'actor' as NeutralMethod, settings: { temporal: 'global' as const } },
+      // H_bar's directions smoothed apart (T8, the model before the coupled default, T12).
+      'actor auto, temporal directional': { neutral: 'actor' as NeutralMethod, settings: { temporal: 'directional' as const } },
       'actor auto (default)': { neutral: 'actor' as NeutralMethod, settings: {} },
     };
     const table: Record<string, Record<string, Record<string, { mae: number; jitter: number; rejected: number; frames: number }>>> = {};
