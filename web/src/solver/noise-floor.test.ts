@@ -14,7 +14,6 @@ import {
   emProcessCovariance,
   gaussianSmoother,
   linearTake,
-  matMul,
   sliderMae,
   spdInverse,
   symmetricEigen,
