@@ -447,10 +447,15 @@ int gl_session_blended_curves(const gl_session* s, double* out, double* mask, in
   Status st = nonnull("blended curves", {{"out", out}});
   if (st.ok()) st = ready(s, "blended curves");
   if (!st.ok()) return report(s, st);
-  Eigen::MatrixXd c;
   Eigen::VectorXd m;
-  s->session.blended_curves(&c, &m);
-  write_curves(c, out, frame_major);
+  if (frame_major) {
+    // Frame-major is the session's own layout (N x P, column-major): blended straight into the caller's buffer.
+    s->session.blended_curves(Eigen::Map<Eigen::MatrixXd>(out, s->session.automatic_curves().rows(), s->session.automatic_curves().cols()), &m);
+  } else {
+    Eigen::MatrixXd c;
+    s->session.blended_curves(&c, &m);
+    write_curves(c, out, frame_major);
+  }
   if (mask) Eigen::Map<Eigen::VectorXd>(mask, m.size()) = m;
   return report(s, Status::Ok());
 }

@@ -122,80 +122,101 @@ bool Corrections::remove_key(int frame) {
 
 void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask_out,
                         const Eigen::VectorXd* lower, const Eigen::VectorXd* upper) const {
+  out->resize(automatic.rows(), automatic.cols());
+  blend(automatic, Eigen::Ref<Eigen::MatrixXd>(*out), mask_out, lower, upper);
+}
+
+void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::Ref<Eigen::MatrixXd> out, Eigen::VectorXd* mask_out,
+                        const Eigen::VectorXd* lower, const Eigen::VectorXd* upper, bool clamp_every_frame) const {
   const int p = static_cast<int>(automatic.cols());
   const int m = key_count();
-  *out = automatic;
+  const bool clamp = lower && upper;
+  // Every frame is written once, here, straight into `out` (the caller's buffer: the worker's reply): the blend of
+  // a 5,220-frame take was a copy of the automatic curves, an N x P product and a pass over both, then the session's
+  // clamp and a copy out, each a pass over 271,440 values (20 ms of the worker's reply in WASM, issue 31 item 11).
+  const auto finish = [&](int t) {
+    if (clamp_every_frame) out.col(t) = out.col(t).cwiseMax(*lower).cwiseMin(*upper);
+  };
   Eigen::VectorXd mask = Eigen::VectorXd::Zero(p);
-  if (m > 0) {
-    // Normalised activations at the keys, psi(keys), and the weights reproducing each key exactly.
-    Eigen::MatrixXd psi_keys(m, m);
-    for (int a = 0; a < m; ++a) {
-      double total = 0.0;
-      for (int b = 0; b < m; ++b) total += keys_[b].activation[keys_[a].frame];
-      for (int b = 0; b < m; ++b) psi_keys(a, b) = keys_[b].activation[keys_[a].frame] / total;
-    }
-    Eigen::MatrixXd values(m, n_);
-    const bool offset = options_.mode == CorrectionMode::kOffset;
-    // Offset: the key carries its correction against the current automatic solve at its frame.
-    for (int a = 0; a < m; ++a) {
-      values.row(a) = keys_[a].values.transpose();
-      if (offset) values.row(a) -= automatic.col(keys_[a].frame).transpose();
-    }
-    // Two keys on frames whose points are the same (a take that repeats itself, a held face) have the same activation
-    // row: psi(keys) is singular and no weights reproduce both. The minimum-norm least-squares weights are the one
-    // answer that does not depend on which key the factorisation pivots on first: such keys share the mean of their
-    // corrections at the frames they both reach (each key frame still gets its own values below). A full-rank
-    // system gets its exact solution, as before.
-    Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> system(psi_keys.rows(), psi_keys.cols());
-    system.setThreshold(kKeySystemRankThreshold);
-    system.compute(psi_keys);
-    const Eigen::MatrixXd weights = system.solve(values);  // m by N
-    // Raw mask: frames some key activates past the threshold.
-    Eigen::VectorXd raw = Eigen::VectorXd::Zero(p);
+  if (m == 0) {
     for (int t = 0; t < p; ++t) {
-      double best = 0.0;
-      for (int a = 0; a < m; ++a) best = std::max(best, keys_[a].activation[t]);
-      raw[t] = best >= options_.threshold ? 1.0 : 0.0;
+      out.col(t) = automatic.col(t);
+      finish(t);
     }
-    // Gaussian smoothing of the mask, FWHM = width_frames, truncated at 3 sigma.
-    const double sigma = std::max(1e-6, options_.width_frames / 2.354820045);
-    const int radius = static_cast<int>(std::ceil(3.0 * sigma));
-    std::vector<double> kernel(2 * radius + 1);
-    double ksum = 0.0;
-    for (int o = -radius; o <= radius; ++o) ksum += kernel[o + radius] = std::exp(-0.5 * (o / sigma) * (o / sigma));
-    for (int t = 0; t < p; ++t) {
-      double acc = 0.0;
-      for (int o = -radius; o <= radius; ++o) {
-        const int u = std::min(std::max(t + o, 0), p - 1);  // clamp at the ends of the take
-        acc += kernel[o + radius] * raw[u];
-      }
-      mask[t] = acc / ksum;
+    if (mask_out) *mask_out = mask;
+    return;
+  }
+  // Normalised activations at the keys, psi(keys), and the weights reproducing each key exactly.
+  Eigen::MatrixXd psi_keys(m, m);
+  for (int a = 0; a < m; ++a) {
+    double total = 0.0;
+    for (int b = 0; b < m; ++b) total += keys_[b].activation[keys_[a].frame];
+    for (int b = 0; b < m; ++b) psi_keys(a, b) = keys_[b].activation[keys_[a].frame] / total;
+  }
+  Eigen::MatrixXd values(m, n_);
+  const bool offset = options_.mode == CorrectionMode::kOffset;
+  // Offset: the key carries its correction against the current automatic solve at its frame.
+  for (int a = 0; a < m; ++a) {
+    values.row(a) = keys_[a].values.transpose();
+    if (offset) values.row(a) -= automatic.col(keys_[a].frame).transpose();
+  }
+  // Two keys on frames whose points are the same (a take that repeats itself, a held face) have the same activation
+  // row: psi(keys) is singular and no weights reproduce both. The minimum-norm least-squares weights are the one
+  // answer that does not depend on which key the factorisation pivots on first: such keys share the mean of their
+  // corrections at the frames they both reach (each key frame still gets its own values below). A full-rank
+  // system gets its exact solution, as before.
+  Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> system(psi_keys.rows(), psi_keys.cols());
+  system.setThreshold(kKeySystemRankThreshold);
+  system.compute(psi_keys);
+  const Eigen::MatrixXd weights_t = system.solve(values).transpose();  // N by m
+  // Raw mask: frames some key activates past the threshold.
+  Eigen::VectorXd raw = Eigen::VectorXd::Zero(p);
+  for (int t = 0; t < p; ++t) {
+    double best = 0.0;
+    for (int a = 0; a < m; ++a) best = std::max(best, keys_[a].activation[t]);
+    raw[t] = best >= options_.threshold ? 1.0 : 0.0;
+  }
+  // Gaussian smoothing of the mask, FWHM = width_frames, truncated at 3 sigma.
+  const double sigma = std::max(1e-6, options_.width_frames / 2.354820045);
+  const int radius = static_cast<int>(std::ceil(3.0 * sigma));
+  std::vector<double> kernel(2 * radius + 1);
+  double ksum = 0.0;
+  for (int o = -radius; o <= radius; ++o) ksum += kernel[o + radius] = std::exp(-0.5 * (o / sigma) * (o / sigma));
+  for (int t = 0; t < p; ++t) {
+    double acc = 0.0;
+    for (int o = -radius; o <= radius; ++o) {
+      const int u = std::min(std::max(t + o, 0), p - 1);  // clamp at the ends of the take
+      acc += kernel[o + radius] * raw[u];
     }
-    for (const auto& key : keys_) mask[key.frame] = 1.0;
-    // psi_k(t) of every frame the mask reaches, then rbf(t) = sum_k w_k psi_k(t) for all of them in one product.
-    Eigen::MatrixXd psi = Eigen::MatrixXd::Zero(m, p);
-    for (int t = 0; t < p; ++t) {
-      if (mask[t] <= 0.0) continue;
-      double total = 0.0;
+    mask[t] = acc / ksum;
+  }
+  for (const auto& key : keys_) mask[key.frame] = 1.0;
+  // Each frame the mask reaches: psi_k(t), then rbf(t) = sum_k w_k psi_k(t); the others exactly the automatic solve.
+  Eigen::VectorXd psi(m), rbf(n_);
+  for (int t = 0; t < p; ++t) {
+    double total = 0.0;
+    if (mask[t] > 0.0)
       for (int a = 0; a < m; ++a) total += keys_[a].activation[t];
-      if (total <= 0.0) {
-        mask[t] = 0.0;
-        continue;
-      }
-      for (int a = 0; a < m; ++a) psi(a, t) = keys_[a].activation[t] / total;
+    if (total <= 0.0) {
+      mask[t] = 0.0;  // unreached: exactly the automatic solve
+      out.col(t) = automatic.col(t);
+      finish(t);
+      continue;
     }
-    const Eigen::MatrixXd rbf = weights.transpose() * psi;  // N by P
-    for (int t = 0; t < p; ++t) {
-      if (mask[t] <= 0.0) continue;  // unreached: exactly the automatic solve
-      if (offset) {
-        out->col(t) = automatic.col(t) + mask[t] * rbf.col(t);
-        if (lower && upper) out->col(t) = out->col(t).cwiseMax(*lower).cwiseMin(*upper);
-      } else {
-        out->col(t) = (1.0 - mask[t]) * automatic.col(t) + mask[t] * rbf.col(t);
-      }
+    for (int a = 0; a < m; ++a) psi[a] = keys_[a].activation[t] / total;
+    rbf.noalias() = weights_t * psi;
+    if (offset) {
+      out.col(t) = automatic.col(t) + mask[t] * rbf;
+      if (clamp) out.col(t) = out.col(t).cwiseMax(*lower).cwiseMin(*upper);
+    } else {
+      out.col(t) = (1.0 - mask[t]) * automatic.col(t) + mask[t] * rbf;
     }
-    // The key frames get exactly their values (the solve above reproduces them up to rounding).
-    for (const auto& key : keys_) out->col(key.frame) = key.values;
+    finish(t);
+  }
+  // The key frames get exactly their values (the solve above reproduces them up to rounding).
+  for (const auto& key : keys_) {
+    out.col(key.frame) = key.values;
+    finish(key.frame);
   }
   if (mask_out) *mask_out = mask;
 }

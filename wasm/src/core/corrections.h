@@ -70,6 +70,11 @@ class Corrections {
   // with them the offset mode clamps the frames it moves (the session clamps every frame after the blend anyway).
   void blend(const Eigen::MatrixXd& automatic, Eigen::MatrixXd* out, Eigen::VectorXd* mask,
              const Eigen::VectorXd* lower = nullptr, const Eigen::VectorXd* upper = nullptr) const;
+  // The same into `out` (N by P, already that size: a caller's buffer, the frame-major curves the C ABI returns),
+  // each frame written once; clamp_every_frame (with lower and upper) clamps every frame to the ranges too, as the
+  // session does, in the same pass.
+  void blend(const Eigen::MatrixXd& automatic, Eigen::Ref<Eigen::MatrixXd> out, Eigen::VectorXd* mask,
+             const Eigen::VectorXd* lower, const Eigen::VectorXd* upper, bool clamp_every_frame = false) const;
 
  private:
   // phi_k over the take and sigma_k for the key's frame, at the current radius.

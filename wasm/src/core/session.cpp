@@ -1124,9 +1124,13 @@ Status Session::correction_reach(int index, int* frame, unsigned char* reached) 
 }
 
 void Session::blended_curves(Eigen::MatrixXd* out, Eigen::VectorXd* mask) const {
-  corrections_.blend(curves_, out, mask, &space_.range_min, &space_.range_max);
-  for (int t = 0; t < out->cols(); ++t)
-    for (int j = 0; j < space_.slider_count; ++j) (*out)(j, t) = space_.clamp(j, (*out)(j, t));
+  out->resize(curves_.rows(), curves_.cols());
+  blended_curves(Eigen::Ref<Eigen::MatrixXd>(*out), mask);
+}
+
+void Session::blended_curves(Eigen::Ref<Eigen::MatrixXd> out, Eigen::VectorXd* mask) const {
+  // Every frame clamped to the sliders' ranges in the blend's own pass (RigSpace::clamp, column by column).
+  corrections_.blend(curves_, out, mask, &space_.range_min, &space_.range_max, true);
 }
 
 SolveSummary Session::summary() const {

@@ -254,6 +254,8 @@ class Session {
   // N by P automatic curves (the solve), and the curves with the corrections blended in (clamped to ranges).
   const Eigen::MatrixXd& automatic_curves() const { return curves_; }
   void blended_curves(Eigen::MatrixXd* out, Eigen::VectorXd* mask) const;
+  // The same into a caller's N x P buffer (the C ABI's frame-major curves), written once.
+  void blended_curves(Eigen::Ref<Eigen::MatrixXd> out, Eigen::VectorXd* mask) const;
   const Eigen::MatrixXd& frame_energies() const { return frame_energy_; }  // 2 by P: fixed, realigned
   // 4 by P: per frame, the actor's head rotation relative to the neutral as a unit quaternion (x, y, z, w) in rig
   // space: the inverse of the whole-face pose the fast solve aligned the target with (realigned y = R x + t, so the

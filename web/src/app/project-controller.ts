@@ -54,6 +54,9 @@ export class ProjectController {
   private autosaveOn = false;
   private timer: ReturnType<typeof setTimeout> | null = null;
   private idle: number | null = null;
+  /** The autosave's debounce is running (before its idle wait), and when the stores last changed. */
+  private delaying = false;
+  private changedAt = 0;
   /** What the database holds now, by reference: only changed records are written. */
   private written: { rigData: ArrayBuffer | null; rigSidecar: unknown; performance: unknown; state: unknown[]; solved: unknown } = { rigData: null, rigSidecar: null, performance: null, state: [], solved: undefined };
   /** Resolves when the start-up restore is over (tests and the first autosave wait on it). */
@@ -390,11 +393,24 @@ export class ProjectController {
 
   private scheduleAutosave(): void {
     if (!this.autosaveOn || this.restoring) return;
+    this.changedAt = performance.now();
+    // The debounce counts from the last change, without a clearTimeout and setTimeout per store change: a key edit
+    // changes the stores a dozen times in its task and its reply's, and re-arming the timer each time was up to 79 ms
+    // of a loaded main thread in a key's trace (issue 31 item 11). The pending delay re-arms itself when it fires early.
+    if (this.delaying) return;
     this.cancelScheduledAutosave();
-    // Then when the page is idle: the write's document and records (tens of ms of a long take's main thread) never
-    // run between a key's request and the worker's reply, which would wait behind them (issue 31 item 11).
-    // `timer` stays set until the write starts, so leaving the page meanwhile still writes (flush above).
+    this.armAutosave(AUTOSAVE_DELAY_MS);
+  }
+
+  /** Then when the page is idle: the write's document and records (tens of ms of a long take's main thread) never
+   * run between a key's request and the worker's reply, which would wait behind them (issue 31 item 11).
+   * `timer` stays set until the write starts, so leaving the page meanwhile still writes (flush above). */
+  private armAutosave(delay: number): void {
+    this.delaying = true;
     this.timer = setTimeout(() => {
+      const left = AUTOSAVE_DELAY_MS - (performance.now() - this.changedAt);
+      if (left > 1) return this.armAutosave(left);
+      this.delaying = false;
       const run = () => {
         this.timer = null;
         this.idle = null;
@@ -402,10 +418,11 @@ export class ProjectController {
       };
       if (typeof requestIdleCallback === 'undefined') return run();
       this.idle = requestIdleCallback(run, { timeout: AUTOSAVE_IDLE_TIMEOUT_MS });
-    }, AUTOSAVE_DELAY_MS);
+    }, delay);
   }
 
   private cancelScheduledAutosave(): void {
+    this.delaying = false;
     if (this.timer) clearTimeout(this.timer);
     if (this.idle !== null) cancelIdleCallback(this.idle);
     this.timer = null;

@@ -2,7 +2,7 @@ import { useEffect, useMemo, useRef, useState } from 'react';
 import { useStore } from 'zustand';
 import { percentOfFace } from '../timeline/fit-words';
 import { correctionsStore, type KeyInfluence } from '../store/corrections-store';
-import { shownCorrections } from './corrections-shown';
+import { shownCorrections, shownTimeline } from './corrections-shown';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { clearPlot, curveAt, curveColour, CurvePlotRenderer, keyAt, plotLayout, type PlotContent } from '../timeline/curve-plot';
 import { noteCurvesDrawn } from '../timeline/redraw-timing';
@@ -40,7 +40,9 @@ export function CurveEditor() {
   const rejected = useStore(timelineStore, (s) => s.rejected);
   const rejectedCount = useMemo(() => (rejected ? rejectedSummary(rejected) : null), [rejected]);
   const mask = useStore(timelineStore, (s) => s.correctionMask);
-  const selected = useStore(timelineStore, (s) => s.selected);
+  // The curves a key brings into view render with its re-blend (corrections-shown.ts); the draw in the reply's task
+  // below takes them from the store itself.
+  const selected = useStore(shownTimeline, (s) => s.selected);
   const view = useStore(timelineStore, (s) => s.view);
   const take = useStore(timelineStore, (s) => s.take);
   // Rendered with the edit's re-blend (corrections-shown.ts), drawn from the store itself: a key dragged to another
@@ -124,7 +126,9 @@ export function CurveEditor() {
       timelineStore.subscribe((state, previous) => {
         if (!content.current || (state.curves === previous.curves && state.correctionMask === previous.correctionMask)) return;
         const live = correctionsStore.getState();
-        content.current = { ...content.current, curves: state.curves, solved: state.solved, mask: state.correctionMask, keyFrames: live.keys.map((k) => k.frame), influence: runsOf(live.influence), moved: live.moved };
+        const names = state.curves?.sliderNames;
+        const sliders = names ? state.selected.map((name) => names.indexOf(name)).filter((j) => j >= 0) : content.current.sliders;
+        content.current = { ...content.current, curves: state.curves, solved: state.solved, sliders, mask: state.correctionMask, keyFrames: live.keys.map((k) => k.frame), influence: runsOf(live.influence), moved: live.moved };
         drawRef.current();
       }),
     [],
@@ -289,8 +293,8 @@ export function TrackLegend() {
 export function CurveSliderList() {
   // The slider names only, and the solve by identity (use-store-identity.ts): nothing here holds the curves.
   const sliderNames = useStore(timelineStore, (s) => s.curves?.sliderNames ?? null);
-  const selected = useStore(timelineStore, (s) => s.selected);
-  const soloed = useStore(timelineStore, (s) => (s.soloRestore && s.selected.length === 1 ? s.selected[0] : null));
+  const selected = useStore(shownTimeline, (s) => s.selected);  // with a key's re-blend (corrections-shown.ts)
+  const soloed = useStore(shownTimeline, (s) => (s.soloRestore && s.selected.length === 1 ? s.selected[0] : null));
   const solvedId = useStore(timelineStore, (s) => identityOf(s.solved));
   const keys = useStore(shownCorrections, (s) => s.keys);
   // The sliders the keys are about: at a key's frame, those it sets furthest from the automatic solve (at least a

@@ -2,6 +2,7 @@ import { useMemo, useState } from 'react';
 import { useStore } from 'zustand';
 import { slidersStore, type SliderInfo } from '../store/sliders-store';
 import { timelineStore } from '../store/timeline-store';
+import { shownSliders } from './corrections-shown';
 import './SliderPanel.css';
 
 const NO_NAMES: string[] = [];
@@ -10,8 +11,9 @@ const unseenOf = (s: ReturnType<typeof timelineStore.getState>) => (s.solve.stat
 
 function SliderRow({ index, slider, unseen }: { index: number; slider: SliderInfo; unseen: boolean }) {
   const value = useStore(slidersStore, (s) => s.values[index] ?? slider.rest);
-  // Posed by the artist and not keyed: kept over frame steps until keyed or discarded (playback-driver.ts).
-  const unkeyed = useStore(slidersStore, (s) => s.unkeyed.includes(index));
+  // Posed by the artist and not keyed: kept over frame steps until keyed or discarded (playback-driver.ts). A key's
+  // taking it shows with the key's re-blend (corrections-shown.ts).
+  const unkeyed = useStore(shownSliders, (s) => s.unkeyed.includes(index));
   const id = `slider-${index}`;
   const step = (slider.max - slider.min) / 1000;
   return (
@@ -75,7 +77,7 @@ export function SliderPanel() {
   // zone it matches, and a zone holding an unkeyed pose says so on its fold.
   const [opened, setOpened] = useState<ReadonlySet<string>>(() => new Set());
   const searching = query.trim() !== '';
-  const unkeyed = useStore(slidersStore, (s) => s.unkeyed);
+  const unkeyed = useStore(shownSliders, (s) => s.unkeyed);
 
   return (
     <section className="panel" aria-label="Sliders" data-testid="slider-panel">

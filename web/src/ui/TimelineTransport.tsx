@@ -3,6 +3,7 @@ import { useStore } from 'zustand';
 import { openShortcutsHelp } from './ShortcutsHelp';
 import { TrackLegend } from './CurveEditor';
 import { slidersStore } from '../store/sliders-store';
+import { shownSliders } from './corrections-shown';
 import { revertFrame, setKeyAtCurrentFrame } from '../timeline/timeline-controller';
 import { playbackClock, timelineStore } from '../store/timeline-store';
 import { formatFps, formatTimecode, parseFrameEntry } from '../timeline/timecode';
@@ -95,7 +96,7 @@ function PlayButton() {
  * and the two ways out, key it here or discard it.
  */
 function UnkeyedPose() {
-  const unkeyed = useStore(slidersStore, (s) => s.unkeyed);
+  const unkeyed = useStore(shownSliders, (s) => s.unkeyed);  // a key takes it with its re-blend (corrections-shown.ts)
   const sliders = useStore(slidersStore, (s) => s.sliders);
   if (!unkeyed.length) return null;
   const names = unkeyed.map((i) => sliders[i]?.name ?? `#${i}`);
