@@ -135,7 +135,7 @@ void Corrections::blend(const Eigen::MatrixXd& automatic, Eigen::Ref<Eigen::Matr
   // a 5,220-frame take was a copy of the automatic curves, an N x P product and a pass over both, then the session's
   // clamp and a copy out, each a pass over 271,440 values (20 ms of the worker's reply in WASM, issue 31 item 11).
   const auto finish = [&](int t) {
-    if (clamp_every_frame) out.col(t) = out.col(t).cwiseMax(*lower).cwiseMin(*upper);
+    if (clamp_every_frame && clamp) out.col(t) = out.col(t).cwiseMax(*lower).cwiseMin(*upper);
   };
   Eigen::VectorXd mask = Eigen::VectorXd::Zero(p);
   if (m == 0) {
