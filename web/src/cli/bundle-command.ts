@@ -20,7 +20,7 @@ import { importPerformance } from '../performance/import-performance';
 import { sha256Hex } from '../project/content-hash';
 import type { ProjectDocument } from '../project/project-document';
 import { loadRig } from '../rig/load-rig';
-import { CORRECTION_MODES, IDENTITY_MODES, NEUTRAL_METHODS, SOLVE_METHODS, TEACH_MODES } from '../solver/glissoir-api';
+import { CORRECTION_MODES, IDENTITY_MODES, NEUTRAL_METHODS, SOLVE_METHODS, TEACH_MODES, TEMPORAL_MODELS } from '../solver/glissoir-api';
 import { loadGlissoirNode } from '../solver/wasm-node';
 import { INPUT_FLAGS, sidecarPathFor } from './solve-command';
 import { CORRECTION_DEFAULTS, type CorrectionSettings } from '../store/corrections-store';
@@ -51,6 +51,7 @@ function settingsFromCurves(solve: CurvesDocument['solve']): { solveSettings: So
   if (within(SOLVE_METHODS, solve.method)) s.method = solve.method;
   if (Number.isInteger(solve.realign) && solve.realign! >= 0) s.realignEvery = solve.realign!;
   if (solve.smoothAuto !== true && typeof solve.smooth === 'number' && solve.smooth >= 0) s.smoothness = solve.smooth;
+  if (within(TEMPORAL_MODELS, solve.temporal)) s.temporal = solve.temporal;
   if (Number.isInteger(solve.refineNeutral)) s.refineNeutral = solve.refineNeutral as number;
   for (const [z, w] of Object.entries(solve.zoneWeights ?? {})) if (typeof w === 'number' && w >= 0) s.zoneWeights[z] = w;
   const identity = (solve.identity as { asked?: unknown; neutralFrames?: unknown } | undefined) ?? {};

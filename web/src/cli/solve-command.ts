@@ -98,6 +98,7 @@ async function readBundleForSolve(path: string): Promise<{ inputs: SolveInputs; 
     method: s.method,
     realign: s.realignEvery,
     smooth: s.smoothness,
+    temporal: s.temporal,
     refineNeutral: s.refineNeutral,
     zoneWeights: { ...s.zoneWeights },
     correctionMode: k.mode,

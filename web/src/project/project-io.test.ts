@@ -101,6 +101,20 @@ describe('project file', () => {
     expect(serializeProject(back, '2026-12-12T12:00:00.000Z')).toBe(text);
   });
 
+  it("round-trips the smoothing model; a file saved before it smooths with the default", async () => {
+    const doc = await realProject();
+    doc.solveSettings = { ...doc.solveSettings, temporal: 'global' };
+    const text = serializeProject(doc, '2026-12-12T12:00:00.000Z');
+    expect(JSON.parse(text).solveSettings.temporal).toBe('global');
+    expect(parseProject(text, 'take.glissoir.json').solveSettings.temporal).toBe('global');
+    const before = JSON.parse(text);
+    delete before.solveSettings.temporal;
+    expect(parseProject(JSON.stringify(before), 'old.glissoir.json').solveSettings.temporal).toBe(SOLVE_DEFAULTS.temporal);
+    const bad = JSON.parse(text);
+    bad.solveSettings.temporal = 'kalman';
+    expect(() => parseProject(JSON.stringify(bad), 'take.glissoir.json')).toThrow(/\/solveSettings\/temporal/);
+  });
+
   it('names the reference video by content and sync (not its bytes); a file without one has none; a bad hash is refused', async () => {
     const doc = await realProject();
     const video = { name: 'WolfgangLanger_Pexels.mp4', sha256: await sha256Hex(new Uint8Array([1, 2, 3]).buffer), fps: 23.976, offsetFrames: -12, layout: 'overlay' as const, opacity: 0.6 };

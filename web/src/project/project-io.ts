@@ -295,7 +295,7 @@ function decode(s: StoredProject, fail: (pointer: string, what: string) => never
     }
   }
 
-  // Settings added to version 1 later (refineNeutral, identity, neutralFrames) take their defaults when a file has none.
+  // Settings added to version 1 later (refineNeutral, identity, neutralFrames, temporal) take their defaults when a file has none.
   const solveSettings = { ...SOLVE_DEFAULTS, ...s.solveSettings, ...(marked ? { neutralFrames: [marked[0], marked[1]] as [number, number] } : {}) };
   // A file without a correction mode was made when the thesis' blend was the only one: its keys blend that way.
   // One without teach was made before keys taught the solve: its curves were made without it.

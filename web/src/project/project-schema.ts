@@ -7,7 +7,7 @@
 // Bulk arrays (positions, times, curve values) are little-endian typed arrays in base64: a 100,000-frame take stays
 // one string per array instead of millions of JSON numbers.
 import { MAP_POINT_SCHEMA, MAP_ZONE_SCHEMA } from '../correspondence/map-schema';
-import { IDENTITY_MODES, NEUTRAL_METHODS } from '../solver/glissoir-api';
+import { IDENTITY_MODES, NEUTRAL_METHODS, TEMPORAL_MODELS } from '../solver/glissoir-api';
 export const PROJECT_FORMAT = 'glissoir.project';
 export const PROJECT_VERSION = 1;
 
@@ -67,6 +67,7 @@ const SOLVE_SETTINGS = {
     method: { enum: ['fast', 'reference'] },
     realignEvery: { type: 'integer', minimum: 0 },
     smoothness: { oneOf: [{ type: 'number', minimum: 0 }, { const: 'auto' }], description: "Temporal smoothing weight, or 'auto' (from the tracking noise)." },
+    temporal: { enum: TEMPORAL_MODELS, description: 'How the smoothing weighs the change between frames (core/temporal.h).' },
     // Added to version 1 later, optional (a file without them takes the defaults, project-io.ts).
     refineNeutral: { type: 'integer', minimum: 0 },
     zoneWeights: { type: 'object', additionalProperties: { type: 'number', minimum: 0 } },

@@ -20,7 +20,7 @@ export interface TimelineTake {
   source: string;
 }
 
-import { DEFAULT_NEUTRAL, SOLVE_DEFAULTS as SOLVER_DEFAULTS, type IdentityMode, type NeutralMethod, type ReportedIdentityMode } from '../solver/glissoir-api';
+import { DEFAULT_NEUTRAL, SOLVE_DEFAULTS as SOLVER_DEFAULTS, type IdentityMode, type NeutralMethod, type ReportedIdentityMode, type TemporalModelName } from '../solver/glissoir-api';
 export type { IdentityMode, NeutralMethod };
 export type SolveMethod = 'fast' | 'reference';
 
@@ -33,6 +33,9 @@ export interface SolveSettings {
   /** Temporal smoothing weight (fast optimiser only, dimensionless, ≥ 0), or 'auto': from the tracking noise the
    * actor neutral's identity estimation measures (none on a clean take; core/identity.h). */
   smoothness: number | 'auto';
+  /** How the smoothing weighs the change between frames (core/temporal.h): 'coupled' (the default), 'directional', or
+   * 'global', the thesis' one weight for every slider. */
+  temporal: TemporalModelName;
   /** Rounds of neutral refinement after the first solve, each followed by a new solve (fast only; beyond the thesis). */
   refineNeutral: number;
   /** Weight of each zone's points in the energy, by zone id (1 when absent). */
@@ -50,6 +53,7 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   method: 'fast',
   realignEvery: 1,
   smoothness: SOLVER_DEFAULTS.smooth,
+  temporal: SOLVER_DEFAULTS.temporal,
   refineNeutral: 0,
   zoneWeights: {},
   identity: SOLVER_DEFAULTS.identity,

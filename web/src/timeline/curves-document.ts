@@ -48,7 +48,7 @@ export function solveRecord(): SolveRecord {
   };
   if ((record.smooth ?? 0) > 0) {
     record.smoothSweeps = SOLVER_DEFAULTS.smoothSweeps;
-    record.temporal = SOLVER_DEFAULTS.temporal;
+    record.temporal = s.temporal;
   }
   if (solve.state === 'done') {
     record.energyFixed = solve.summary.energyFixed;

@@ -79,7 +79,7 @@ let editCount = 0;
 let teachAbort: AbortController | null = null;
 
 function toSolverSettings(s: SolveSettings) {
-  return { method: s.method, realign: s.realignEvery, smooth: s.method === 'fast' ? s.smoothness : 0, identity: s.identity, neutralFrames: s.neutralFrames };
+  return { method: s.method, realign: s.realignEvery, smooth: s.method === 'fast' ? s.smoothness : 0, temporal: s.temporal, identity: s.identity, neutralFrames: s.neutralFrames };
 }
 
 /** How much each frame moved between two curves: max over sliders of |after - before| (0 for a frame-count change). */

@@ -2,6 +2,7 @@ import { useStore } from 'zustand';
 import { progressLine } from '../timeline/solve-progress';
 import { correspondenceStore } from '../store/correspondence-store';
 import { SOLVE_DEFAULTS, playbackClock, timelineStore, type IdentityMode, type NeutralMethod, type SolveMethod, type SolveSummary } from '../store/timeline-store';
+import type { TemporalModelName } from '../solver/glissoir-api';
 import { cancelSolve, solveReadiness, solveStaleness, startSolve } from '../timeline/solve-controller';
 import { fitSentence } from '../timeline/fit-words';
 import { coverageWarning, identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from '../timeline/solve-notes';
@@ -49,6 +50,18 @@ const NEUTRAL_TITLE = [
   "the actor's own face (actor): the rig's neutral plus the actor's identity, estimated from the take;",
   "the average of all frames (thesis §3.3.1: global mean), per face zone (per-zone mean);",
   "the frames nearest rest (thesis: global RBF), per face zone (per-zone RBF, the thesis' best).",
+].join('\n');
+// What each smoothing model does for the user; the technical name (core/temporal.h) is in the tooltip.
+const TEMPORALS: Record<TemporalModelName, string> = {
+  coupled: 'as the take moves the sliders together',
+  directional: 'as the take moves each direction',
+  global: "one weight for every slider (the thesis')",
+};
+const TEMPORAL_TITLE = [
+  'How the smoothing weighs a slider change between frames, against the tracking noise the solve measured:',
+  "as the take moves the sliders together (coupled, the default): how the sliders move together, learned from the take (EM), so a well-seen jaw keeps its fast motion and a barely seen slider is averaged over more frames;",
+  'as the take moves each direction (directional): the same per direction of the sliders, each on its own;',
+  "one weight for every slider (global): the thesis' smoothing term, the weight above for all.",
 ].join('\n');
 const METHOD_TITLE = 'fast: bounded least squares per frame (fast LSQ), then smoothing over frames; the thesis\' method: its reference optimiser (Algorithms 1-2), every frame of the take solved together — for comparisons';
 
@@ -226,6 +239,16 @@ export function SolvePanel() {
           <input id="solve-realign" type="number" min={0} step={1} value={settings.realignEvery} disabled={running} onChange={(e) => Number(e.target.value) >= 0 && set({ realignEvery: Math.round(Number(e.target.value)) })} />
         </div>
         <Smoothing disabled={running || settings.method !== 'fast'} solved={status.state === 'done' ? status.summary.smoothness : undefined} />
+        <LabelledSelect
+          id="solve-temporal"
+          label="smooth"
+          labels={TEMPORALS}
+          value={settings.temporal}
+          disabled={running || settings.method !== 'fast'}
+          onChange={(temporal) => set({ temporal })}
+          testId="solve-temporal"
+          title={TEMPORAL_TITLE}
+        />
         <div className="row">
           <label htmlFor="solve-refine-neutral" title="Refine neutral (beyond the thesis): after the solve, move the actor's neutral by the solve's mean residual and solve again, this many times (fast optimiser only)">re-solve with a better rest face</label>
           <input id="solve-refine-neutral" type="number" min={0} max={10} step={1} value={settings.refineNeutral} disabled={running || settings.method !== 'fast'} onChange={(e) => Number(e.target.value) >= 0 && set({ refineNeutral: Math.min(10, Math.round(Number(e.target.value))) })} data-testid="solve-refine-neutral" />
