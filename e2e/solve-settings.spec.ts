@@ -1,4 +1,4 @@
-// The smoothing model chosen in the app (the solve settings' "smooth" select; core/temporal.h: coupled, the default,
+// The smoothing model chosen in the app (the solve settings' "smoothing by" select; core/temporal.h: coupled, the default,
 // directional, or global, the thesis' one weight) reaches the solver, marks the curves out of date until solved again,
 // is kept in the project and the curves file's solve record, and gives the CLI's curves for the same take and
 // model (`glissoir solve --temporal global`): one behaviour in the app, the worker and the CLI.

@@ -53,15 +53,15 @@ const NEUTRAL_TITLE = [
 ].join('\n');
 // What each smoothing model does for the user; the technical name (core/temporal.h) is in the tooltip.
 const TEMPORALS: Record<TemporalModelName, string> = {
-  coupled: 'as the take moves the sliders together',
-  directional: 'as the take moves each direction',
-  global: "one weight for every slider (the thesis')",
+  coupled: 'sliders moving together',
+  directional: 'each direction alone',
+  global: "one weight (the thesis')",
 };
 const TEMPORAL_TITLE = [
   'How the smoothing weighs a slider change between frames, against the tracking noise the solve measured:',
-  "as the take moves the sliders together (coupled, the default): how the sliders move together, learned from the take (EM), so a well-seen jaw keeps its fast motion and a barely seen slider is averaged over more frames;",
-  'as the take moves each direction (directional): the same per direction of the sliders, each on its own;',
-  "one weight for every slider (global): the thesis' smoothing term, the weight above for all.",
+  "sliders moving together (coupled, the default): how the sliders move together, learned from the take (EM), so a well-seen jaw keeps its fast motion and a barely seen slider is averaged over more frames;",
+  'each direction alone (directional): the same per direction of the sliders, each on its own;',
+  "one weight (global): the thesis' smoothing term, the weight above for every slider.",
 ].join('\n');
 const METHOD_TITLE = 'fast: bounded least squares per frame (fast LSQ), then smoothing over frames; the thesis\' method: its reference optimiser (Algorithms 1-2), every frame of the take solved together — for comparisons';
 
@@ -241,7 +241,7 @@ export function SolvePanel() {
         <Smoothing disabled={running || settings.method !== 'fast'} solved={status.state === 'done' ? status.summary.smoothness : undefined} />
         <LabelledSelect
           id="solve-temporal"
-          label="smooth"
+          label="smoothing by"
           labels={TEMPORALS}
           value={settings.temporal}
           disabled={running || settings.method !== 'fast'}
