@@ -373,7 +373,7 @@ export class ProjectController {
         if (c) timelineStore.getState().setCorrected({ ...doc.results.solved, values: c.values }, c.mask);
       } else if (timelineStore.getState().solved) {
         // A project without results on the same take: the curves on screen are not the project's.
-        timelineStore.setState({ solved: null, curves: null, residuals: null, rejected: null, correctionMask: null });
+        timelineStore.setState({ solved: null, untaught: null, curves: null, residuals: null, rejected: null, correctionMask: null });
       }
       correctionsStore.setState({ keys: doc.corrections.keys, settings: doc.corrections.settings, past: [], future: [] });
       // The reference video by name and content: its sync when it is open, else a note (it opens with its sync).

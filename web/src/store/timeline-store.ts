@@ -98,6 +98,9 @@ export interface TimelineState {
   take: TimelineTake | null;
   /** The automatic solve, before corrections. */
   solved: SliderCurves | null;
+  /** The automatic solve before keys taught it (the one setSolved gave; setTaught keeps it): what the keys were set
+   * against, so the curve editor's "keyed" names the sliders a key changes, not those the re-solve moved. */
+  untaught: SliderCurves | null;
   /** What `solved` was solved for (timeline/solve-freshness.ts): a change since makes the curves out of date. */
   solvedFor: SolvedFor | null;
   /** What is shown, played and exported: the solve with the correction keys blended in. */
@@ -152,6 +155,7 @@ function viewFor(curves: SliderCurves): ViewRange {
 export const timelineStore = createStore<TimelineState>()((set, get) => ({
   take: null,
   solved: null,
+  untaught: null,
   solvedFor: null,
   curves: null,
   residuals: null,
@@ -173,13 +177,14 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
     const solveSettings = settings.neutralFrames ? { ...settings, neutralFrames: null } : settings;
     // The last solve's summary is another take's: a new take has none (the solve panel says so, not old figures).
     const solve = get().solve.state === 'running' ? get().solve : { state: 'idle' as const };
-    set({ take, solved: null, solvedFor: null, curves: null, residuals: null, rejected: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
+    set({ take, solved: null, untaught: null, solvedFor: null, curves: null, residuals: null, rejected: null, correctionMask: null, view: take ? fullView(take.frameCount) : null, solveSettings, solve });
     if (take) playbackClock.setTake(take.frameCount, take.fps);
   },
   setSolved: (solved, residuals, solvedFor = null, unseen = [], rejected = null) => {
     const keepSelection = get().selected.filter((name) => solved.sliderNames.includes(name));
     set({
       solved,
+      untaught: solved,
       solvedFor,
       curves: solved,
       residuals,
@@ -210,5 +215,5 @@ export const timelineStore = createStore<TimelineState>()((set, get) => ({
   },
   setShowPoints: (showPoints) => set({ showPoints }),
   setShowResiduals: (showResiduals) => set({ showResiduals }),
-  clear: () => set({ take: null, solved: null, solvedFor: null, curves: null, residuals: null, rejected: null, correctionMask: null, selected: [], view: null }),
+  clear: () => set({ take: null, solved: null, untaught: null, solvedFor: null, curves: null, residuals: null, rejected: null, correctionMask: null, selected: [], view: null }),
 }));

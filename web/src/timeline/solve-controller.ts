@@ -421,7 +421,7 @@ function forgetRigWork(): void {
   teachAbort?.abort();
   const timeline = timelineStore.getState();
   if (timeline.solved || timeline.curves || timeline.solve.state !== 'idle') {
-    timelineStore.setState({ solved: null, curves: null, residuals: null, rejected: null, correctionMask: null, solve: timeline.solve.state === 'running' ? timeline.solve : { state: 'idle' } });
+    timelineStore.setState({ solved: null, untaught: null, curves: null, residuals: null, rejected: null, correctionMask: null, solve: timeline.solve.state === 'running' ? timeline.solve : { state: 'idle' } });
   }
   correctionsStore.getState().reset();
 }

@@ -297,12 +297,14 @@ export function CurveSliderList() {
   const sliderNames = useStore(timelineStore, (s) => s.curves?.sliderNames ?? null);
   const selected = useStore(shownTimeline, (s) => s.selected);  // with a key's re-blend (corrections-shown.ts)
   const soloed = useStore(shownTimeline, (s) => (s.soloRestore && s.selected.length === 1 ? s.selected[0] : null));
-  const solvedId = useStore(timelineStore, (s) => identityOf(s.solved));
+  const solvedId = useStore(timelineStore, (s) => identityOf(s.untaught ?? s.solved));
   const keys = useStore(shownCorrections, (s) => s.keys);
-  // The sliders the keys are about: at a key's frame, those it sets furthest from the automatic solve (at least a
-  // quarter of that key's largest change, and 0.02); a key also nudges sliders it does not mean to change.
+  // The sliders the keys are about: at a key's frame, those it sets furthest from the automatic solve before keys
+  // taught it (at least a quarter of that key's largest change, and 0.02); a key also nudges sliders it does not mean
+  // to change. Not the taught re-solve: it moves toward the keys and explains the taught face with other sliders (a
+  // jaw key on the demo take re-solved mouthShrugLower 0.34 away from the key at its frame, the jaw 0.86).
   const keyed = useMemo(() => {
-    const solved = timelineStore.getState().solved;
+    const solved = timelineStore.getState().untaught ?? timelineStore.getState().solved;
     if (!solved) return [];
     const n = solved.sliderNames.length;
     const chosen = new Set<number>();
