@@ -143,7 +143,8 @@ async function editBatch(g: { timeline: TimelineHook; project: ProjectHook }, b:
 }
 
 test('300 edits on the 5,220-frame take with a worker crash: same curves as a fresh solve, heap bounded, no autosave lost', async ({ page }) => {
-  test.setTimeout(900_000);
+  // Only a hang is caught: on a loaded two-core machine the 300 edits took 13.6 min (10.1 alone).
+  test.setTimeout(1_200_000);
   const started = Date.now();
   const errors: string[] = [];
   page.on('pageerror', (e) => errors.push(e.message));
