@@ -1,5 +1,5 @@
-// The smoothing model chosen in the app (the solve settings' "smoothing by" select; core/temporal.h: coupled, the default,
-// directional, or global, the thesis' one weight) reaches the solver, marks the curves out of date until solved again,
+// The smoothing model chosen in the app (the solve settings' "smoothing by" select; core/temporal.h: directional, the default,
+// coupled, or global, the thesis' one weight) reaches the solver, marks the curves out of date until solved again,
 // is kept in the project and the curves file's solve record, and gives the CLI's curves for the same take and
 // model (`glissoir solve --temporal global`): one behaviour in the app, the worker and the CLI.
 import { execFileSync } from 'node:child_process';
@@ -33,9 +33,9 @@ test("the smoothing model chosen in the app is the CLI's: the thesis' one weight
   await expect(page.getByTestId('bound-count')).toHaveText('68 / 68 bound');
   await hook(page, (g) => g.project.ready());
   await openFold(page, 'solve-settings');
-  await expect(page.getByTestId('solve-temporal')).toHaveValue('coupled');
+  await expect(page.getByTestId('solve-temporal')).toHaveValue('directional');
   await solve(page);
-  const coupled = await solvedCurves(page);
+  const byDefault = await solvedCurves(page);
 
   await page.getByTestId('solve-temporal').selectOption('global');
   await expect(page.getByTestId('workflow-bar')).toContainText('solve (out of date)');
@@ -51,14 +51,14 @@ test("the smoothing model chosen in the app is the CLI's: the thesis' one weight
   expect(cli.solve.temporal).toBe('global');
   expect(global.names).toEqual(cli.sliders.map((c) => c.name));
   const n = global.names.length;
-  let fromCli = 0, fromCoupled = 0;
+  let fromCli = 0, fromDefault = 0;
   cli.sliders.forEach((c, j) => c.values.forEach((v, t) => {
     fromCli = Math.max(fromCli, Math.abs(global.values[t * n + j] - v));
-    fromCoupled = Math.max(fromCoupled, Math.abs(global.values[t * n + j] - coupled.values[t * n + j]));
+    fromDefault = Math.max(fromDefault, Math.abs(global.values[t * n + j] - byDefault.values[t * n + j]));
   }));
-  console.log(`smoothing model: the app's global curves within ${fromCli.toExponential(2)} of the CLI's; ${fromCoupled.toExponential(2)} from the app's coupled ones`);
+  console.log(`smoothing model: the app's global curves within ${fromCli.toExponential(2)} of the CLI's; ${fromDefault.toExponential(2)} from the app's default (directional) ones`);
   expect(fromCli).toBeLessThanOrEqual(1e-6);
-  expect(fromCoupled).toBeGreaterThan(1e-4);  // the choice reached the solver
+  expect(fromDefault).toBeGreaterThan(1e-4);  // the choice reached the solver
 
   // Kept over a reload.
   await page.reload();

@@ -62,11 +62,11 @@ export const SOLVE_OPTIONS_USAGE = `  --neutral M            actor | mean | mean
   --robust on|off        with --neutral actor: points far off their fit beyond the measured tracking noise (a
                          glitch) are down-weighted and counted per frame (default on; off: least squares on every
                          point, the thesis')
-  --temporal M           with smoothing: coupled (the default: the sliders smoothed as much as the take shows
-                         they move together against the noise, one full process covariance fitted by EM, a
-                         Kalman / RTS smoother then the sweeps in its metric) | directional (the same per
-                         direction of the sliders, independently) | global (one weight, --smooth, for every
-                         slider: the thesis')
+  --temporal M           with smoothing: directional (the default: each direction of the sliders smoothed as
+                         much as the take shows it moves against the noise, a Kalman / RTS smoother then the
+                         sweeps in its metric) | coupled (the same with one full process covariance of the
+                         sliders fitted by EM: 5% lower error on noisy takes, a re-solve after a key 4.5x
+                         slower) | global (one weight, --smooth, for every slider: the thesis')
   --method M             fast | reference (default fast)
   --realign N            realign every N iterations, 0 = never (default 1)
   --realign-mode M       global | zones | global+zones (default global)

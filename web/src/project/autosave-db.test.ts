@@ -41,7 +41,7 @@ describe('autosave records', () => {
     const corrected = { values: new Float64Array([0.5, 1]), mask: new Float32Array([1, 0]) };
     const { state, results } = splitState({
       map: null,
-      solveSettings: { neutral: 'mean', method: 'fast', realignEvery: 0, smoothness: 0, refineNeutral: 0, zoneWeights: {}, identity: 'auto', neutralFrames: null, temporal: 'coupled' },
+      solveSettings: { neutral: 'mean', method: 'fast', realignEvery: 0, smoothness: 0, refineNeutral: 0, zoneWeights: {}, identity: 'auto', neutralFrames: null, temporal: 'directional' },
       corrections: { settings: { mode: 'offset', threshold: 0.5, widthFrames: 10, radiusScale: 0.5, teach: 'points' }, keys: [] },
       results: { solved, residuals: null, corrected },
       savedAt: 'now',

@@ -106,7 +106,7 @@ export interface SolveSettings {
   robust: boolean;
   /** How the smoothness weighs the change between frames (core/temporal.h): 'global', one weight for every slider
    * (`smooth`); 'directional', per direction of the sliders, measured from the take (each frame's estimate weighed
-   * by what it measures, a Kalman / Rauch-Tung-Striebel smoother, then the sweeps in that metric); 'coupled', the
+   * by what it measures, a Kalman / Rauch-Tung-Striebel smoother, then the sweeps in that metric; the default); 'coupled', the
    * same with one full process covariance of the sliders fitted to the take by EM (core/temporal.h T12). */
   temporal: TemporalModelName;
 }
@@ -143,7 +143,10 @@ export const SOLVE_DEFAULTS: SolveSettings = {
   minVisibility: 0.002,
   depthWeight: 1,
   robust: true,
-  temporal: 'coupled',
+  // 'directional': 'coupled' gains 0.002 on the noisy known-truth cases (0.0397 -> 0.0378) but its stronger coupling
+  // made the re-solve after a key 4.5x slower (the demo take played to 1,044 frames: 1.74-2.04 s against 0.38-0.42 s,
+  // 16,702 Gauss-Newton iterations against 7,506) and the noisy solve 35% slower: the artist's loop comes first.
+  temporal: 'directional',
 };
 
 /** What the identity estimation did (gl_session_estimate_identity). */

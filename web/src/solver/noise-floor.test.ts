@@ -105,9 +105,9 @@ describe('the floor of the rig\'s own noisy face: estimators handed the truth', 
     const { space, n, p, c, truth, lo, hi, rest, take, nonlinear, noise } = floorCase();
     // The pipeline in the same run.
     const rows: { name: string; curves: Float64Array }[] = [];
-    rows.push({ name: 'directional (before, cap 4 frames)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'directional' } }).curves });
+    rows.push({ name: 'directional (the default, cap 4 frames)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'directional' } }).curves });
     rows.push({ name: 'global (one weight)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'global' } }).curves });
-    rows.push({ name: 'coupled (the default: full Q by EM, T12)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: {} }).curves });
+    rows.push({ name: 'coupled (full Q by EM, T12)', curves: solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'coupled' } }).curves });
 
     // Per frame alone: the unbounded minimiser y_t = H_t^-1 c_t (a tiny ridge for what no point sees), and clamped.
     const measured: Float64Array[] = take.info.map((h, t) => {
@@ -225,7 +225,7 @@ describe('the floor of the rig\'s own noisy face: estimators handed the truth', 
     // Per slider: each estimator's contribution to the MAE (slider MAE / N), the worst of the default first.
     const perSlider = rows.map((r) => sliderMae(r.curves, truth, n, p));
     const order = Array.from({ length: n }, (_, j) => j).sort((x, y) => perSlider[0][y] - perSlider[0][x]);
-    const pick = ['directional (before, cap 4 frames)', 'coupled (the default: full Q by EM, T12)', '(a) bounded MAP, true q, no cap', '(b) random walk, true change covariance, clamped', '(b) AR(1), true mean + covariance, bounded MAP'].map((name) => rows.findIndex((r) => r.name === name));
+    const pick = ['directional (the default, cap 4 frames)', 'coupled (full Q by EM, T12)', '(a) bounded MAP, true q, no cap', '(b) random walk, true change covariance, clamped', '(b) AR(1), true mean + covariance, bounded MAP'].map((name) => rows.findIndex((r) => r.name === name));
     const crA = cr['(c) posterior std, directional true q (random walk)'];
     const crAr = cr['(c) posterior std, AR(1) true mean + covariance'];
     const sliderLines = order.slice(0, 16).map((j) => {
@@ -239,9 +239,9 @@ describe('the floor of the rig\'s own noisy face: estimators handed the truth', 
     const mae = (name: string) => weightMae(rows.find((r) => r.name === name)!.curves, truth, n, p);
     // Handed the truth, the bounded MAPs are no worse than the model before (what makes them a floor); the default
     // is no worse than the model before either.
-    expect(mae('coupled (the default: full Q by EM, T12)')).toBeLessThanOrEqual(mae('directional (before, cap 4 frames)'));
-    expect(mae('(b) AR(1), true mean + covariance, bounded MAP')).toBeLessThan(mae('directional (before, cap 4 frames)'));
-    expect(mae('(a) bounded MAP, true q, no cap')).toBeLessThan(mae('directional (before, cap 4 frames)') + 0.005);
+    expect(mae('coupled (full Q by EM, T12)')).toBeLessThanOrEqual(mae('directional (the default, cap 4 frames)'));
+    expect(mae('(b) AR(1), true mean + covariance, bounded MAP')).toBeLessThan(mae('directional (the default, cap 4 frames)'));
+    expect(mae('(a) bounded MAP, true q, no cap')).toBeLessThan(mae('directional (the default, cap 4 frames)') + 0.005);
   }, 600_000);
 
   it('the full process covariance estimated from the noisy take by EM (no truth; the true pose and linear rig kept), figures per iteration', () => {

@@ -33,7 +33,7 @@ export interface SolveSettings {
   /** Temporal smoothing weight (fast optimiser only, dimensionless, ≥ 0), or 'auto': from the tracking noise the
    * actor neutral's identity estimation measures (none on a clean take; core/identity.h). */
   smoothness: number | 'auto';
-  /** How the smoothing weighs the change between frames (core/temporal.h): 'coupled' (the default), 'directional', or
+  /** How the smoothing weighs the change between frames (core/temporal.h): 'directional' (the default), 'coupled', or
    * 'global', the thesis' one weight for every slider. */
   temporal: TemporalModelName;
   /** Rounds of neutral refinement after the first solve, each followed by a new solve (fast only; beyond the thesis). */

@@ -59,8 +59,8 @@ const TEMPORALS: Record<TemporalModelName, string> = {
 };
 const TEMPORAL_TITLE = [
   'How the smoothing weighs a slider change between frames, against the tracking noise the solve measured:',
-  "sliders moving together (coupled, the default): how the sliders move together, learned from the take (EM), so a well-seen jaw keeps its fast motion and a barely seen slider is averaged over more frames;",
-  'each direction alone (directional): the same per direction of the sliders, each on its own;',
+  "sliders moving together (coupled): how the sliders move together, learned from the take (EM), so a well-seen jaw keeps its fast motion and a barely seen slider is averaged over more frames;",
+  'each direction alone (directional, the default): the same per direction of the sliders, each on its own (a re-solve after a key 4.5x faster than coupled);',
   "one weight (global): the thesis' smoothing term, the weight above for every slider.",
 ].join('\n');
 const METHOD_TITLE = 'fast: bounded least squares per frame (fast LSQ), then smoothing over frames; the thesis\' method: its reference optimiser (Algorithms 1-2), every frame of the take solved together — for comparisons';
