@@ -676,37 +676,5 @@ TEST(Identity, ASweepResolvedFromItsOwnPoseAndWeightsIsTheSameSolveInFewerIterat
   EXPECT_LT(curve_change, 1e-2);
 }
 
-// A gap in the take (frames where the tracker lost the face: every point NaN) holds the sliders of the frame before
-// (solve_range's rule, reported as held). The smoother and the sweeps move that frame afterwards; the gap follows it
-// and stays flat at its final value, whatever the temporal model (coupled, the default, averages the barely seen
-// sliders over many frames and moved such a frame by 0.075 on single_face).
-TEST(Identity, AGapHoldsTheFinalValuesOfTheFrameBeforeItUnderEveryTemporalModel) {
-  for (const TemporalModel model : {TemporalModel::kCoupled, TemporalModel::kDirectional}) {
-    ActorTake take;
-    take.make(120, 0.0, 0.0, false, 0.01, true);
-    for (int t = 50; t <= 65; ++t)
-      for (int r = 0; r < 3 * take.flat.k; ++r) take.positions[static_cast<size_t>(t) * 3 * take.flat.k + r] = std::numeric_limits<float>::quiet_NaN();
-    ASSERT_TRUE(take.session.set_performance(take.flat.k, 120, take.positions.data()).ok());
-    ASSERT_TRUE(take.session.estimate_neutral(NeutralMethod::kActor).ok());
-    SolveOptions o;
-    o.smoothness = -1.0;
-    o.temporal = model;
-    ASSERT_TRUE(take.session.set_solve_options(o).ok());
-    IdentityOptions io;
-    IdentityReport rep;
-    ASSERT_TRUE(take.session.estimate_identity(io, &rep).ok());
-    ASSERT_TRUE(take.session.solve_range(0, 120).ok());
-    const Eigen::VectorXd first_pass = take.session.automatic_curves().col(49);
-    ASSERT_TRUE(take.session.smooth_take().ok());
-    ASSERT_TRUE(take.session.directional_active());
-    for (int sweep = 0; sweep < 4; ++sweep) ASSERT_TRUE(take.session.smooth_sweep(0, 120, sweep % 2 == 0, sweep < 3 ? 1.8 : 1.0).ok());
-    const Eigen::MatrixXd curves = take.session.automatic_curves();
-    std::printf("temporal model %d: frame 49 moved %.4f after the first pass; the gap 50-65 held at its final values\n",
-                static_cast<int>(model), (curves.col(49) - first_pass).cwiseAbs().maxCoeff());
-    EXPECT_EQ(take.session.summary().held_frames, 16);
-    for (int t = 50; t <= 65; ++t) EXPECT_EQ((curves.col(t) - curves.col(49)).cwiseAbs().maxCoeff(), 0.0) << "frame " << t;
-  }
-}
-
 }  // namespace
 }  // namespace glissoir

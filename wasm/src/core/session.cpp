@@ -344,18 +344,8 @@ Status Session::smooth_take() {
     if (held_[t]) continue;
     for (int j = 0; j < space_.slider_count; ++j) curves_(j, t) = space_.clamp(j, smoothed(j, t));
   }
-  rehold_frames(0, p);
   fast_.set_temporal_metric(directional_.metric());
   return Status::Ok();
-}
-
-void Session::rehold_frames(int first, int count) {
-  // A gap of the take (a face the tracker lost) stays flat at the value its last tracked frame ends with: a smoother
-  // that moves that frame (the coupled model averages a barely seen slider over many frames) must not leave the gap
-  // at the frame's first-pass value (single_face with frames 20-35 faceless: eyeLookIn_L held at 0.296 while frame
-  // 19 ended at 0.221).
-  for (int t = std::max(1, first); t < first + count; ++t)
-    if (held_[t]) curves_.col(t) = curves_.col(t - 1);
 }
 
 void Session::drop_teaching() {
@@ -628,7 +618,6 @@ Status Session::smooth_sweep(int first, int count, bool backward, double relaxat
                solve_fast_frame(t, anchor, anchor_weight);
              },
              &curves_);
-  rehold_frames(first, count);
   fast_.set_iteration_cap(0);
   return Status::Ok();
 }

@@ -319,9 +319,6 @@ class Session {
   int hessian_frames_ = 0;
   DirectionalModel directional_;
   void record_measurement(int t);
-  // Frames with no tracked point hold the sliders of the frame before (solve_range's rule); after the smoother and the
-  // sweeps moved that frame, the held frames after it in [first, first + count) take its new values again.
-  void rehold_frames(int first, int count);
   ReferenceSolver reference_;
   int reference_first_ = 0, reference_count_ = 0;
   Eigen::MatrixXd reference_targets_;
