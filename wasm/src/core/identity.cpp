@@ -264,6 +264,16 @@ double tracking_jitter(const Take& take, FastSolver* solver, const Eigen::Vector
   return coordinates > 0.0 ? std::sqrt(sum / (2.0 * coordinates)) : 0.0;
 }
 
+// Frame t's whole-face rigid pose onto `shape` (rotation and translation, no scale, its valid points): false when the
+// fit fails. Shared by the rest shape's Procrustes passes and the runs' spread.
+bool rigid_pose_onto(const Take& take, int t, const double* shape, const std::vector<int>& all, const unsigned char* valid,
+                     Similarity* pose) {
+  SimilarityOptions rigid;
+  rigid.allow_scale = false;
+  return fit_similarity_subset(take.targets.col(t).data(), shape, all.data(), static_cast<int>(all.size()), valid, rigid,
+                               pose) == SimilarityStatus::kOk;
+}
+
 // A rest shape in the targets' space, each point the mean over the frames chosen as its zone's rest (chosen[c * Z + z]:
 // frames[c] for zone z), each frame brought onto the model by its whole-face rigid pose (generalised Procrustes: the
 // frames onto their mean, three passes, from the rig's neutral): the zones' rests keep their places on one face.
@@ -284,10 +294,7 @@ Eigen::VectorXd rest_frames_shape(const Take& take, const std::vector<int>& samp
       const int t = sample[static_cast<size_t>(c)];
       const unsigned char* valid = valid_all.data() + static_cast<size_t>(t) * k;
       Similarity pose;
-      SimilarityOptions rigid;
-      rigid.allow_scale = false;
-      if (fit_similarity_subset(take.targets.col(t).data(), model.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
-        continue;
+      if (!rigid_pose_onto(take, t, model.data(), all, valid, &pose)) continue;
       for (int i = 0; i < k; ++i) {
         if (!valid[i] || !rest[zones.point_zone[static_cast<size_t>(i)]]) continue;
         sum.segment<3>(3 * i) += pose.rotation * take.targets.block<3, 1>(3 * i, t) + pose.translation;
@@ -365,10 +372,7 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
       const int t = sample[static_cast<size_t>(c)];
       const unsigned char* valid = take.in.valid->data() + static_cast<size_t>(t) * k;
       Similarity pose;
-      SimilarityOptions rigid;
-      rigid.allow_scale = false;
-      if (fit_similarity_subset(take.targets.col(t).data(), shape.data(), all.data(), k, valid, rigid, &pose) != SimilarityStatus::kOk)
-        continue;
+      if (!rigid_pose_onto(take, t, shape.data(), all, valid, &pose)) continue;
       for (int i = 0; i < k; ++i) {
         if (!valid[i]) continue;
         spread[i] += (pose.rotation * take.targets.block<3, 1>(3 * i, t) + pose.translation - shape.segment<3>(3 * i)).squaredNorm();
