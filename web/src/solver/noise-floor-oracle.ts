@@ -307,6 +307,167 @@ class BlockTridiagonal {
   }
 }
 
+/** Sums of the posterior covariances of the model's deviations (K^-1's blocks, by the backward recursion of
+ * selected inversion): all = sum_t Sigma_t, first = Sigma_0, last = Sigma_{P-1}, cross = sum_{t>=1} Cov(d_t, d_{t-1})
+ * (EM's M-step of the AR(1) model, Shumway & Stoffer 1982). */
+function posteriorMoments(system: BlockTridiagonal): { all: Mat; first: Mat; last: Mat; cross: Mat } {
+  const { n, p } = system.take;
+  const all = new Float64Array(n * n), cross = new Float64Array(n * n);
+  let sigma = system.sInv[p - 1];
+  const last = Float64Array.from(sigma);
+  for (let i = 0; i < n * n; i++) all[i] += sigma[i];
+  for (let t = p - 2; t >= 0; t--) {
+    const w = matMul(system.lower[t + 1], system.sInv[t], n);  // L_{t+1} S_t^-1
+    const c = matMul(sigma, w, n);  // -Cov(d_{t+1}, d_t)
+    const next = matMul(matMul(w, sigma, n, true), w, n);
+    const s = Float64Array.from(system.sInv[t]);
+    for (let i = 0; i < n * n; i++) {
+      s[i] += next[i];
+      cross[i] -= c[i];
+      all[i] += s[i];
+    }
+    sigma = s;
+  }
+  return { all, first: Float64Array.from(sigma), last, cross };
+}
+
+/** Inverse of a general square matrix (Gauss-Jordan, partial pivoting). */
+export function generalInverse(a: Mat, n: number): Mat {
+  const m = Float64Array.from(a), out = new Float64Array(n * n);
+  for (let i = 0; i < n; i++) out[i * n + i] = 1;
+  for (let c = 0; c < n; c++) {
+    let piv = c;
+    for (let r = c + 1; r < n; r++) if (Math.abs(m[r * n + c]) > Math.abs(m[piv * n + c])) piv = r;
+    if (!(Math.abs(m[piv * n + c]) > 0)) throw new Error(`generalInverse: singular at ${c}`);
+    for (let k = 0; k < n; k++) {
+      [m[c * n + k], m[piv * n + k]] = [m[piv * n + k], m[c * n + k]];
+      [out[c * n + k], out[piv * n + k]] = [out[piv * n + k], out[c * n + k]];
+    }
+    const d = m[c * n + c];
+    for (let k = 0; k < n; k++) {
+      m[c * n + k] /= d;
+      out[c * n + k] /= d;
+    }
+    for (let r = 0; r < n; r++) {
+      if (r === c) continue;
+      const f = m[r * n + c];
+      if (f === 0) continue;
+      for (let k = 0; k < n; k++) {
+        m[r * n + k] -= f * m[c * n + k];
+        out[r * n + k] -= f * out[c * n + k];
+      }
+    }
+  }
+  return out;
+}
+
+/** The AR(1) fit's shape: a full transition, or one coefficient per slider (diagonal A). */
+export type ArShape = 'full' | 'diagonal';
+
+/**
+ * A mean-reverting model fitted to the take itself by EM (no truth): s_t - mu = A (s_{t-1} - mu) + w_t,
+ * w_t ~ N(0, Q), s_0 - mu ~ N(0, P0). E-step: the smoother (the block-tridiagonal solve) with its posterior
+ * covariances, lag one included; M-step: [A b] by least squares of E[s_t] on [E[s_t-1]; 1] with the posterior
+ * moments (b = (I - A) mu), Q from its residual moments, P0 the posterior covariance of the states about mu
+ * (Shumway & Stoffer 1982, their AR(1) case; Ghahramani & Hinton 1996). The mean is kept within the box; A's
+ * eigenvalues are held under `maxRoot` by shrinking A toward 0 (the model stays stationary). Starts from A = a0 I,
+ * mu = start mean, Q = start.
+ */
+export function emAutoregressive(
+  take: LinearTake,
+  start: { mean: Float64Array; process: Mat; coefficient: number },
+  iterations: number,
+  shape: ArShape,
+  onIteration?: (it: number, model: MotionModel, curves: Float64Array) => void,
+): MotionModel {
+  const { n, p } = take;
+  const a0 = start.coefficient;
+  let transition = new Float64Array(n * n);
+  for (let j = 0; j < n; j++) transition[j * n + j] = a0;
+  let q: Mat = Float64Array.from(start.process);
+  let mean = Float64Array.from(start.mean);
+  let p0: Mat = q.map((v) => v / (1 - a0 * a0));
+  let model: MotionModel = { transition, processInverse: spdInverse(q, n), mean, priorInverse: spdInverse(p0, n) };
+  for (let it = 0; it < iterations; it++) {
+    const system = new BlockTridiagonal(take, model, null);
+    const x = system.solve(rightHandSide(take, model.mean));
+    const s = x.map((d) => d.map((v, j) => v + model.mean[j]));
+    const mom = posteriorMoments(system);
+    const m1 = p - 1;
+    const syy = new Float64Array(n * n), sxx = new Float64Array(n * n), syx = new Float64Array(n * n);
+    const sy = new Float64Array(n), sx = new Float64Array(n);
+    for (let t = 1; t < p; t++)
+      for (let i = 0; i < n; i++) {
+        sy[i] += s[t][i];
+        sx[i] += s[t - 1][i];
+        for (let j = 0; j < n; j++) {
+          syy[i * n + j] += s[t][i] * s[t][j];
+          sxx[i * n + j] += s[t - 1][i] * s[t - 1][j];
+          syx[i * n + j] += s[t][i] * s[t - 1][j];
+        }
+      }
+    for (let i = 0; i < n * n; i++) {
+      syy[i] += mom.all[i] - mom.first[i];
+      sxx[i] += mom.all[i] - mom.last[i];
+      syx[i] += mom.cross[i];
+    }
+    const ab = new Float64Array(n * (n + 1));
+    if (shape === 'full') {
+      const n1 = n + 1;
+      const z = new Float64Array(n1 * n1);
+      for (let i = 0; i < n; i++) {
+        for (let j = 0; j < n; j++) z[i * n1 + j] = sxx[i * n + j];
+        z[i * n1 + n] = z[n * n1 + i] = sx[i];
+      }
+      z[n * n1 + n] = m1;
+      const zi = spdInverse(withRidge(z, n1, 1e-12), n1);
+      for (let i = 0; i < n; i++)
+        for (let j = 0; j < n1; j++) {
+          let v = 0;
+          for (let k = 0; k < n1; k++) v += (k < n ? syx[i * n + k] : sy[i]) * zi[k * n1 + j];
+          ab[i * n1 + j] = v;
+        }
+    } else {
+      // Per slider: s_t,j = a_j s_t-1,j + b_j, by its own 2 x 2 normal equations.
+      for (let j = 0; j < n; j++) {
+        const xx = sxx[j * n + j], xs = sx[j], yx = syx[j * n + j], ys = sy[j];
+        const det = xx * m1 - xs * xs;
+        const a = det > 0 ? (yx * m1 - ys * xs) / det : 0;
+        ab[j * (n + 1) + j] = a;
+        ab[j * (n + 1) + n] = (ys - a * xs) / m1;
+      }
+    }
+    transition = new Float64Array(n * n);
+    const b = new Float64Array(n);
+    for (let i = 0; i < n; i++) {
+      for (let j = 0; j < n; j++) transition[i * n + j] = ab[i * (n + 1) + j];
+      b[i] = ab[i * (n + 1) + n];
+    }
+    // Q = (Syy - A Sxy - b sy^T - Syx A^T - sy b^T + A Sxx A^T + A sx b^T + b sx^T A^T + m1 b b^T) / m1: the
+    // expected residual moments at the new [A b].
+    const axx = matMul(matMul(transition, sxx, n), transition, n, false, true);
+    const ayx = matMul(transition, syx, n, false, true);  // A Syx^T = A Sxy
+    const ax = matVec(transition, sx, n);
+    q = new Float64Array(n * n);
+    for (let i = 0; i < n; i++)
+      for (let j = 0; j < n; j++)
+        q[i * n + j] =
+          (syy[i * n + j] - ayx[i * n + j] - ayx[j * n + i] - b[i] * sy[j] - sy[i] * b[j] + axx[i * n + j] + ax[i] * b[j] + b[i] * ax[j] + m1 * b[i] * b[j]) / m1;
+    for (let i = 0; i < n; i++) for (let j = 0; j < i; j++) q[i * n + j] = q[j * n + i] = 0.5 * (q[i * n + j] + q[j * n + i]);
+    q = withRidge(q, n, 1e-9);
+    // mu = (I - A)^-1 b, within the box.
+    const ia = transition.map((v, i) => (i % (n + 1) === 0 ? 1 - v : -v));
+    mean = matVec(generalInverse(ia, n), b, n).map((v, j) => Math.min(take.hi[j], Math.max(take.lo[j], v)));
+    // P0: the states' posterior covariance about mu.
+    p0 = Float64Array.from(mom.all);
+    for (let t = 0; t < p; t++) for (let i = 0; i < n; i++) for (let j = 0; j < n; j++) p0[i * n + j] += (s[t][i] - mean[i]) * (s[t][j] - mean[j]);
+    p0 = withRidge(p0.map((v) => v / p), n, 1e-9);
+    model = { transition, processInverse: spdInverse(q, n), mean, priorInverse: spdInverse(p0, n) };
+    onIteration?.(it, model, toCurves(s, new Float64Array(n), n, p));
+  }
+  return model;
+}
+
 export interface SmootherResult {
   /** Slider-major N x P. */
   curves: Float64Array;

@@ -11,14 +11,17 @@ import type { GlissoirApi } from './glissoir-api';
 import {
   boundedSmoother,
   clampCurves,
+  emAutoregressive,
   emProcessCovariance,
   gaussianSmoother,
   linearTake,
+  matVec,
   sliderMae,
   spdInverse,
   symmetricEigen,
   truthStatistics,
   withRidge,
+  type ArShape,
   type LinearTake,
   type MotionModel,
 } from './noise-floor-oracle';
@@ -263,4 +266,70 @@ describe('the floor of the rig\'s own noisy face: estimators handed the truth', 
     console.log(`EM full Q from the noisy take: clamped MAE by iteration ${trace.join(', ')}; final clamped ${clamped.toFixed(4)}, bounded MAP ${bounded.toFixed(4)}`);
     expect(bounded).toBeLessThan(0.1068);
   }, 600_000);
+
+  it('a mean-reverting model (AR(1)) fitted by EM on the noisy take itself, and where the coupled model loses against EM (table printed)', () => {
+    const { space, n, p, c, truth, lo, hi, rest, take } = floorCase();
+    const fmt = (v: number) => v.toFixed(4);
+    const lines: string[] = [];
+    const row = (name: string, curves: Float64Array) => {
+      const v = weightMae(curves, truth, n, p);
+      lines.push(`  ${name}: ${fmt(v)}`);
+      return v;
+    };
+    // The pipeline in the same run.
+    const directional = row('directional (the default)', solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'directional' } }).curves);
+    const coupled = row('coupled (T12)', solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'coupled' } }).curves);
+    row('coupled, observability prior off (--min-visibility 0)', solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'coupled', minVisibility: 0 } }).curves);
+    row('coupled, 16 sweeps', solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'coupled', smoothSweeps: 16 } }).curves);
+
+    // The core's approximation of each frame's information (T7): rho_t H_bar in place of H_t, with the frame's own
+    // unbounded estimate y_t as its measurement.
+    const hbar = new Float64Array(n * n);
+    for (const h of take.info) for (let i = 0; i < n * n; i++) hbar[i] += h[i] / p;
+    let trBar = 0;
+    for (let j = 0; j < n; j++) trBar += hbar[j * n + j];
+    const approx: LinearTake = { ...take, info: [], data: [] };
+    take.info.forEach((h, t) => {
+      let tr = 0;
+      for (let j = 0; j < n; j++) tr += h[j * n + j];
+      const rho = tr / trBar;
+      const y = matVec(spdInverse(withRidge(h, n, 1e-9), n), take.data[t], n);
+      const ht = hbar.map((v) => v * rho);
+      approx.info.push(ht);
+      approx.data.push(matVec(ht, y, n));
+    });
+    const diffuse = new Float64Array(n * n);
+    for (let j = 0; j < n; j++) diffuse[j * n + j] = 1e-4;
+    const start = new Float64Array(n * n);
+    for (let j = 0; j < n; j++) start[j * n + j] = 0.02 ** 2;
+    const walk = (q: Float64Array): MotionModel => ({ transition: null, processInverse: spdInverse(q, n), mean: Float64Array.from(rest), priorInverse: diffuse });
+    const iterations = 30;
+    const qExact = emProcessCovariance(take, start, Float64Array.from(rest), iterations);
+    const rwExact = row(`random walk, full Q by EM on H_t (${iterations} it.), clamped`, clampCurves(gaussianSmoother(take, walk(qExact)).curves, lo, hi, p));
+    row('  the same, bounded MAP', boundedSmoother(take, walk(qExact)).curves);
+    const qApprox = emProcessCovariance(approx, start, Float64Array.from(rest), iterations);
+    row('random walk, full Q by EM on rho_t H_bar (the core\'s T12), clamped', clampCurves(gaussianSmoother(approx, walk(qApprox)).curves, lo, hi, p));
+    row('  the same Q, smoothed with H_t, bounded MAP (the sweeps\' target)', boundedSmoother(take, walk(qApprox)).curves);
+
+    // The mean-reverting model fitted on the noisy take (no truth).
+    const ar = (fitOn: LinearTake, shape: ArShape, label: string) => {
+      const trace: string[] = [];
+      const model = emAutoregressive(fitOn, { mean: Float64Array.from(rest), process: start, coefficient: 0.98 }, iterations, shape, (it, _m, curves) => {
+        if (it % 10 === 9 || it < 2) trace.push(`${it + 1}: ${fmt(weightMae(clampCurves(curves, lo, hi, p), truth, n, p))}`);
+      });
+      const clamped = row(`AR(1) ${shape} A by EM on ${label}, clamped (by iteration ${trace.join(', ')})`, clampCurves(gaussianSmoother(fitOn, model).curves, lo, hi, p));
+      const bounded = row('  the same model, smoothed with H_t, bounded MAP', boundedSmoother(take, model).curves);
+      let roots = 0;
+      for (let j = 0; j < n; j++) roots += model.transition![j * n + j] / n;
+      lines.push(`    (mean diagonal of A ${roots.toFixed(3)}; |mu - truth's mean| ${fmt(model.mean.reduce((s, m, j) => s + Math.abs(m - truth.reduce((a, v, i) => (i % n === j ? a + v / p : a), 0)), 0) / n)})`);
+      return Math.min(clamped, bounded);
+    };
+    ar(take, 'full', 'H_t');
+    const perSlider = ar(take, 'diagonal', 'H_t');
+    console.log(`mean reversion fitted on facecap's own noisy face (0.5 mm + 5% missing; weight MAE):\n${lines.join('\n')}`);
+    // Fitted on the take alone (no truth), one coefficient per slider is no worse than the random walk's EM on the
+    // same take and beats the pipeline's models (it has the true pose and a linear rig).
+    expect(perSlider).toBeLessThanOrEqual(rwExact + 0.001);
+    expect(perSlider).toBeLessThan(Math.min(directional, coupled));
+  }, 900_000);
 });
