@@ -279,8 +279,8 @@ describe('the floor of the rig\'s own noisy face: estimators handed the truth', 
     // The pipeline in the same run.
     const directional = row('directional (the default)', solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'directional' } }).curves);
     const coupled = row('coupled (T12)', solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'coupled' } }).curves);
-    row('coupled, observability prior off (--min-visibility 0)', solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'coupled', minVisibility: 0 } }).curves);
-    row('coupled, 16 sweeps', solveTake(api, space, c.points, { neutral: 'actor', settings: { temporal: 'coupled', smoothSweeps: 16 } }).curves);
+    // Measured once and kept in docs/solver.md rather than re-run here: the observability prior off (0.0432) and 16
+    // sweeps (0.0378) do not close coupled's gap; nor a full A (0.0507, over-fitted: the likelihood rises as A shrinks).
 
     // The core's approximation of each frame's information (T7): rho_t H_bar in place of H_t, with the frame's own
     // unbounded estimate y_t as its measurement.
@@ -324,7 +324,6 @@ describe('the floor of the rig\'s own noisy face: estimators handed the truth', 
       lines.push(`    (mean diagonal of A ${roots.toFixed(3)}; |mu - truth's mean| ${fmt(model.mean.reduce((s, m, j) => s + Math.abs(m - truth.reduce((a, v, i) => (i % n === j ? a + v / p : a), 0)), 0) / n)})`);
       return Math.min(clamped, bounded);
     };
-    ar(take, 'full', 'H_t');
     const perSlider = ar(take, 'diagonal', 'H_t');
     console.log(`mean reversion fitted on facecap's own noisy face (0.5 mm + 5% missing; weight MAE):\n${lines.join('\n')}`);
     // Fitted on the take alone (no truth), one coefficient per slider is no worse than the random walk's EM on the
