@@ -288,7 +288,7 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
   expect(split('laughing', 'eyeBlink_R')).toBeLessThanOrEqual(0.25);
 
   // The key at another shut-eye frame (70, her frown) with `split`: item 6's figures on both eyes (Node, 2026-12-24:
-  // shut 0.976 / 0.839 and 0.943 / 0.849, open 0.074 / 0.094; `reach` there: the right eye 0.774 over 0–136).
+  // shut 0.977 / 0.847 and 0.945 / 0.854, open 0.066 / 0.077; `reach` there: the right eye 0.774 over 0–136).
   await timeline((t, f) => t.removeKey(f), frame);
   await expect.poll(async () => !(await pending()) && (await timeline((t) => t.lastTeach()))?.keys === 0, { timeout: 300_000, intervals: [500] }).toBe(true);
   const second = 70;
@@ -305,9 +305,8 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
   for (const name of BLINKS) {
     expect(at70('shut', name), `split at 70: ${name} shut`).toBeGreaterThanOrEqual(0.8);
     expect(at70('shut, head down', name), `split at 70: ${name} shut, head down`).toBeGreaterThanOrEqual(0.8);
-    // Item 6 asks <= 0.1; with the re-solve after teach from weights 1 (docs/solver.md) the right eye measured 0.102
-    // (0.094 before): printed above, held here within 0.11 and reported as not met.
-    expect(at70('open', name), `split at 70: ${name} open`).toBeLessThanOrEqual(0.11);
+    // Item 6: <= 0.1 (Node 0.066 / 0.077 since split reads the key's residual along the edit as the expression's).
+    expect(at70('open', name), `split at 70: ${name} open`).toBeLessThanOrEqual(0.1);
   }
   expect(at70('laughing', 'eyeBlink_L')).toBeLessThanOrEqual(0.15);
   await page.getByTestId('correction-teach').selectOption(defaultTeach);

@@ -334,6 +334,10 @@ TEST(Teach, ABlinkKeyClosesTheShutEyesAndLeavesTheOpenEyesOpen) {
   // split: the key frame expresses the blink (0.6 over the take's rest, 0), so its edit is the expression's: as reach.
   EXPECT_GT(shut[2], 0.95);
   EXPECT_LT(open[2], 0.02);
+  // The tracked lids close 0.6 of the rig's blink: the shortfall lies along the edit, so split reads it as the key's
+  // expression (its variance off the key's residual, teach.h) and teaches none of it as her face: the open eyes stay
+  // as open as with reach (before: split 0.008 against reach 0.005).
+  EXPECT_LE(open[2], open[1] + 1e-3);
   // The reach is exact to undo too: no key restores the untaught solve.
   take.session.clear_corrections();
   TeachReport taught;

@@ -1,6 +1,7 @@
 #include "core/teach.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -313,6 +314,19 @@ TaughtReach taught_reach(const RigSpace& space, const Eigen::MatrixXd& targets, 
   Eigen::VectorXd r, delta(3 * k);
   Eigen::MatrixXd mean(3 * k, m);
   Eigen::MatrixXd count(k, m);
+  // The expression part's covariance at point i of key a (teach.h step 2): (alpha E)^2 I; with kSplit, along the
+  // edit's direction u_i the key's own gain g_a as well (teach.h): between (alpha E)^2 and E^2, her version of the
+  // edited motion may fall short of the whole edit (tracked lids that do not close as far as the rig's) or pass it,
+  // never by more than the edit; what the residual says across the edit stays the face's.
+  std::vector<double> gain(m, 0.0);
+  auto expression_cov = [&](int i, int a) -> Eigen::Matrix3d {
+    const double e = taught[a].edit[i], floor = alpha2 * e * e;
+    Eigen::Matrix3d c = floor * Eigen::Matrix3d::Identity();
+    if (!split || e <= 0.0) return c;
+    const Eigen::Vector3d dir = taught[a].edit_vectors.segment<3>(3 * i) / e;
+    c += (std::min(std::max(gain[a] * gain[a], alpha2), 1.0) - alpha2) * e * e * dir * dir.transpose();
+    return c;
+  };
   double before = 0.0;
   for (const Taught& a : taught) {
     const size_t c = std::find(a.frames.begin(), a.frames.end(), a.frame) - a.frames.begin();
@@ -336,25 +350,39 @@ TaughtReach taught_reach(const RigSpace& space, const Eigen::MatrixXd& targets, 
           }
       }
     }
-    for (int i = 0; i < k; ++i) {
-      Eigen::Vector3d num = prior.segment<3>(3 * i) / tau2;
-      double den = 1.0 / tau2;
-      for (int a = 0; a < m; ++a) {
+    // Each key's gain along its edit (teach.h kSplit): g_a = sum_i (r_a,i - delta_0,i) . u_i / sum_i |u_i|^2, the
+    // least-squares share of the edit by which the key frame's residual falls short of it (< 0) or passes it.
+    for (int a = 0; a < m; ++a) {
+      double num = 0.0, den = 0.0;
+      for (int i = 0; i < k; ++i) {
         if (count(i, a) <= 0.0) continue;
         mean.block<3, 1>(3 * i, a) /= count(i, a);
-        const double v = sigma_f2 / count(i, a) + alpha2 * taught[a].edit[i] * taught[a].edit[i];
-        num += mean.block<3, 1>(3 * i, a) / v;
-        den += 1.0 / v;
+        const Eigen::Vector3d u = taught[a].edit_vectors.segment<3>(3 * i);
+        num += (mean.block<3, 1>(3 * i, a) - prior.segment<3>(3 * i)).dot(u);
+        den += u.squaredNorm();
       }
-      out.face.segment<3>(3 * i) = num / den;
+      gain[a] = den > 0.0 ? num / den : 0.0;
+    }
+    for (int i = 0; i < k; ++i) {
+      // Posterior means (teach.h step 2) with the covariances per point: d = (sum_a V_a^-1 r_a + delta_0 / tau^2) /
+      // (sum_a V_a^-1 + I / tau^2), V_a = sigma_f^2 / n I + C_a; e_a = C_a V_a^-1 (r_a - d).
+      Eigen::Vector3d num = prior.segment<3>(3 * i) / tau2;
+      Eigen::Matrix3d den = Eigen::Matrix3d::Identity() / tau2;
+      for (int a = 0; a < m; ++a) {
+        if (count(i, a) <= 0.0) continue;
+        const Eigen::Matrix3d vinv = (expression_cov(i, a) + sigma_f2 / count(i, a) * Eigen::Matrix3d::Identity()).inverse();
+        num += vinv * mean.block<3, 1>(3 * i, a);
+        den += vinv;
+      }
+      out.face.segment<3>(3 * i) = den.ldlt().solve(num);
       for (int a = 0; a < m; ++a) {
         if (count(i, a) <= 0.0) {
           out.local.block<3, 1>(3 * i, a).setZero();
           continue;
         }
-        const double e2 = alpha2 * taught[a].edit[i] * taught[a].edit[i];
-        const double v = sigma_f2 / count(i, a) + e2;
-        out.local.block<3, 1>(3 * i, a) = (mean.block<3, 1>(3 * i, a) - out.face.segment<3>(3 * i)) * (e2 / v);
+        const Eigen::Matrix3d c = expression_cov(i, a);
+        const Eigen::Matrix3d vinv = (c + sigma_f2 / count(i, a) * Eigen::Matrix3d::Identity()).inverse();
+        out.local.block<3, 1>(3 * i, a) = c * vinv * (mean.block<3, 1>(3 * i, a) - out.face.segment<3>(3 * i));
       }
     }
     // A rigid move of the whole face is no change of the actor's face (every frame's pose takes it), but the key

@@ -105,7 +105,16 @@ Eigen::VectorXd taught_offset(const RigSpace& space, const Eigen::MatrixXd& targ
 // every frame as kPoints teaches them (shrunk by the noise), the expression's only where the frames look like the
 // key along the expression's part. A blink key at a shut frame: her open frames rest at 0, the key's +0.5 would
 // hold them half shut, so it is the blink's; an actor whose face reads as +0.25 of a slider at rest: a key's -0.25
-// there takes the rest back to 0, so it is the face's.
+// there takes the rest back to 0, so it is the face's. kSplit also reads the expression part's prior along the edit
+// off the key itself: the key's gain, the least-squares share of its edit by which the key frame's residual falls
+// short of it (< 0) or passes it, g_a = sum_i (r_a,i - delta_0,i) . u_i / sum_i |u_i|^2, and with it
+//   C_a,i = (alpha E_a,i)^2 I + (clamp(g_a^2, alpha^2, 1) - alpha^2) u_i u_i^T
+// in the place of (alpha E_a,i)^2 in step 2 (V_a,i = sigma_f^2 / n_a,i I + C_a,i; d and e_a the same posterior means
+// with 3 x 3 matrices): her version of the edited motion may fall short of the whole edit (tracked lids that do not
+// close as far as the rig's) or pass it, never by more than the edit, and that shortfall is the key's expression,
+// not her face. With (alpha E)^2 alone a blink key taught a few per cent of the lids' shortfall as her face, which
+// every open frame reads as a blink (docs/corrections.md); one gain per key, not per point, so a face that differs
+// from the rig's across the edited points in no common way (an identity) is still taught as the face.
 struct TeachReachInputs {
   const Eigen::MatrixXd* base_curves = nullptr;  // N by P: the solve the keys teach from
   const Eigen::MatrixXd* base_poses = nullptr;   // 12 by P: its whole-face poses (R column-major, t); 0: unposed

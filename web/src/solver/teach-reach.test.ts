@@ -80,7 +80,8 @@ describe('keys that teach, on real data with known truth', () => {
     // ten keys take the noisy and glitched takes down by half or more, and 'reach' is no worse than 'points'.
     for (const f of [noisy, glitched]) expect(f[def].mae[3]).toBeLessThanOrEqual(0.5 * f[def].mae[0]);
     for (const f of [clean, noisy, glitched]) expect(f[def].mae[3]).toBeLessThanOrEqual(f[label({ mode: DEFAULT_CORRECTION_MODE, teach: 'points' })].mae[3] + 0.002);
-    // 'split' too (2026-12-24: 0.0025 / 0.0342 / 0.0309 against points' 0.0019 / 0.0341 / 0.0308).
+    // 'split' too (2026-12-24, the key's gain along its edit read as the expression's: 0.0019 / 0.0299 / 0.0312
+    // against points' 0.0019 / 0.0341 / 0.0308; before it 0.0025 / 0.0342 / 0.0309).
     const split = label({ mode: DEFAULT_CORRECTION_MODE, teach: 'split' });
     for (const f of [noisy, glitched]) expect(f[split].mae[3]).toBeLessThanOrEqual(0.5 * f[split].mae[0]);
     for (const f of [clean, noisy, glitched]) expect(f[split].mae[3]).toBeLessThanOrEqual(f[label({ mode: DEFAULT_CORRECTION_MODE, teach: 'points' })].mae[3] + 0.002);
