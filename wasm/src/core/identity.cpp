@@ -325,10 +325,11 @@ Eigen::VectorXd neutral_frames_shape(const Take& take, int first, int last) {
 // is refuted by the frames without it: undoing a smile needs a negative smile, which the bounds forbid, so the
 // residual stays (the frames' own slider values on a candidate cannot tell, since an offset along a slider shifts
 // every frame's reading of it). Per zone, because an actor rests his eyes while he smiles, his mouth while he looks
-// up, and may never rest his whole face at once. Returns chosen[c * Z + z]: sample frame c is a rest frame of zone z;
-// costs (if asked): Z by windows, each run's mean squared residual per point of the zone.
+// up, and may never rest his whole face at once. The eyes' zones (eyeL, eyeR) break near-ties (kRestLidTie) by what
+// the rig reads of their lids in `read`, the sample's sliders solved on the rig's own neutral. Returns chosen[c * Z +
+// z]: sample frame c is a rest frame of zone z; costs (if asked): Z by windows, each run's cost on the zone.
 std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, const std::vector<int>& sample, int windows,
-                                       double radius, Eigen::MatrixXd* costs) {
+                                       double radius, const Eigen::MatrixXd& read, Eigen::MatrixXd* costs) {
   const RigSpace& space = *take.in.space;
   const Zones& zones = *take.in.zones;
   const int k = space.point_count, z_count = zones.count(), m = static_cast<int>(sample.size());
@@ -349,6 +350,30 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
         around[static_cast<size_t>(z)].push_back(i);
   }
   Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(z_count, w_count, std::numeric_limits<double>::infinity());
+  // A shut eye taken as the rest is not refuted by the open frames: from a shut lid the antagonist that widens the eye
+  // opens it within its range, so the residual cannot tell a blink's rest from an open one's (Pexels: one eye's rest in
+  // a run with her eyes shut, its blink then 0.13). What the rig reads of the lids on its own neutral can: each run's
+  // mean squared move of the eye zone's points from the neutral (f(S_c) - N), a shut run's the blink's travel.
+  Eigen::MatrixXd lids = Eigen::MatrixXd::Zero(z_count, w_count);
+  std::vector<unsigned char> eyes_zone(static_cast<size_t>(z_count), 0);
+  for (int z = 0; z < z_count; ++z) eyes_zone[static_cast<size_t>(z)] = zones.name(z) == "eyeL" || zones.name(z) == "eyeR";
+  if (std::any_of(eyes_zone.begin(), eyes_zone.end(), [](unsigned char e) { return e != 0; })) {
+    Eigen::VectorXd fit(3 * k);
+    std::vector<int> in_run(static_cast<size_t>(w_count), 0);
+    for (int c = 0; c < m; ++c) {
+      evaluate_rig(space, read.col(c).data(), fit.data());
+      const int w = window_of[static_cast<size_t>(c)];
+      ++in_run[static_cast<size_t>(w)];
+      for (int z = 0; z < z_count; ++z) {
+        if (!eyes_zone[static_cast<size_t>(z)]) continue;
+        const std::vector<int>& members = zones.members[static_cast<size_t>(z)];
+        double sum = 0.0;
+        for (int i : members) sum += (fit.segment<3>(3 * i) - space.neutral.segment<3>(3 * i)).squaredNorm();
+        lids(z, w) += sum / static_cast<double>(std::max<size_t>(1, members.size()));
+      }
+    }
+    for (int w = 0; w < w_count; ++w) lids.col(w) /= std::max(1, in_run[static_cast<size_t>(w)]);
+  }
   Eigen::MatrixXd sliders;
   Eigen::VectorXd residual;
   Eigen::MatrixXd squared;  // K by m: each frame's squared residual per point
@@ -404,7 +429,12 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
   chosen.assign(static_cast<size_t>(m) * z_count, 0);
   for (int z = 0; z < z_count; ++z) {
     Eigen::Index best = 0;
-    cost.row(z).minCoeff(&best);
+    const double lowest = cost.row(z).minCoeff(&best);
+    // The eyes: among the runs the residual cannot tell apart (within kRestLidTie of the best), the one whose lids the
+    // rig reads least moved.
+    if (eyes_zone[static_cast<size_t>(z)])
+      for (int w = 0; w < w_count; ++w)
+        if (cost(z, w) <= kRestLidTie * lowest && lids(z, w) < lids(z, best)) best = w;
     for (int c = 0; c < m; ++c)
       if (window_of[static_cast<size_t>(c)] == best) chosen[static_cast<size_t>(c) * z_count + z] = 1;
   }
@@ -510,7 +540,8 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
   // kRest: the rest frames from a solve of the sample on the rig's own neutral (`sliders`, the take's scale settled),
   // their shape the offset and the take's scale, taken as it is (as marked neutral frames: no round moves it).
   const auto take_rest = [&]() {
-    const std::vector<unsigned char> rest = rest_frames(take, &probe, sample, options.rest_windows, options.rest_radius * face, nullptr);
+    const std::vector<unsigned char> rest =
+        rest_frames(take, &probe, sample, options.rest_windows, options.rest_radius * face, sliders, nullptr);
     identity = rest_frames_shape(take, sample, rest) - space.neutral;
     if (scale_from_neutral(in, space.neutral + identity, transforms, targets))
       identity = rest_frames_shape(take, sample, rest) - space.neutral;

@@ -84,6 +84,11 @@ constexpr double kAutoOffsetThreshold = 0.01;
 // on a zone (a tenth of the take refutes it), plus its own frames' spread about their mean, times this weight.
 constexpr double kRestRefuteQuantile = 0.9;
 constexpr double kRestSpreadWeight = 1.0;
+// kRest: the eyes' zones take, among the runs whose cost is within this factor of the best, the one whose lids the rig
+// reads least moved on its own neutral (the mean squared move of the zone's points from the neutral): a run with the
+// eyes shut is no rest, though the residual cannot refute it (the antagonist that widens the eye opens a shut rest).
+// docs/tracking.md "Rest frames found from the take" gives the figures.
+constexpr double kRestLidTie = 1.5;
 // kAuto's choice where the actor is not the rig.
 constexpr IdentityMode kAutoChoice = IdentityMode::kEnvelope;
 // The observability prior applies in full once the residual noise (or the identity offset) reaches this fraction
