@@ -127,6 +127,72 @@ TEST(Identity, TheRestIsFoundInTheTakeWhenTheActorHoldsAnExpressionMostOfIt) {
   EXPECT_LT(found, 0.5 * env);
 }
 
+TEST(Identity, TheRestOfTheEyesIsARunWithTheEyesOpenThoughTheAntagonistOpensAShutOne) {
+  // An eye zone (eyeL) whose blink (slider 0) is undone exactly by its antagonist (slider 1, widening): from a shut
+  // rest every open frame is widening at 1, from an open rest every shut frame a blink at 1, so the residual ties the
+  // two. The take's eyes are shut over its first half; the lids the rig reads on its own neutral break the tie, so
+  // kRest takes the open half as the eyes' rest (docs/tracking.md "Rest frames found from the take").
+  const int k = 16, n = 4, frames = 120, eye_points = 6;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  testing_rigs::FlatRig r;
+  r.k = k;
+  r.n = n;
+  r.neutral.resize(3 * k);
+  for (int i = 0; i < k; ++i)  // the eye's points and the mouth's far apart: each zone judged on its own points
+    for (int a = 0; a < 3; ++a) r.neutral[3 * i + a] = (a == 0 ? (i < eye_points ? 10.0 : -10.0) : 0.0) + g(rng);
+  std::vector<double> lid(3 * k, 0.0);
+  for (int i = 0; i < 3 * eye_points; ++i) lid[i] = 0.5 * g(rng);
+  r.offsets.push_back(0);
+  for (int j = 0; j < n; ++j) {
+    for (double b : {0.0, 1.0}) {
+      r.values.push_back(b);
+      for (int i = 0; i < 3 * k; ++i) {
+        const bool eye = i < 3 * eye_points;
+        const double move = j == 0 ? lid[i] : j == 1 ? -lid[i] : eye ? 0.0 : 0.4 * g(rng);
+        r.positions.push_back(r.neutral[i] + b * move);
+      }
+    }
+    r.offsets.push_back(static_cast<int>(r.values.size()));
+    r.rest.push_back(0.0);
+  }
+  Session session;
+  ASSERT_TRUE(session.set_rig_space(k, n, r.offsets.data(), r.values.data(), r.positions.data(), r.neutral.data(), r.rest.data()).ok());
+  std::vector<int> zone(k);
+  for (int i = 0; i < k; ++i) zone[i] = i < eye_points ? 0 : 1;
+  ASSERT_TRUE(session.set_zones(2, zone.data(), {"eyeL", "mouth"}, nullptr).ok());
+  const RigSpace& sp = session.rig_space();
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::MatrixXd truth = Eigen::MatrixXd::Zero(n, frames);
+  for (int t = 0; t < frames; ++t) {
+    truth(0, t) = t < frames / 2 ? 1.0 : 0.0;
+    for (int j = 2; j < n; ++j) truth(j, t) = (t + j) % 5 == 0 ? 0.0 : u(rng);
+  }
+  std::vector<float> positions(static_cast<size_t>(3) * k * frames);
+  Eigen::VectorXd f(3 * k);
+  for (int t = 0; t < frames; ++t) {
+    evaluate_rig(sp, truth.col(t).data(), f.data());
+    for (int i = 0; i < 3 * k; ++i) positions[static_cast<size_t>(t) * 3 * k + i] = static_cast<float>(f[i] + 0.01 * g(rng));
+  }
+  ASSERT_TRUE(session.set_performance(k, frames, positions.data()).ok());
+  ASSERT_TRUE(session.estimate_neutral(NeutralMethod::kActor).ok());
+  SolveOptions o;
+  o.min_visibility = 0.0;
+  o.smoothness = 0.0;
+  ASSERT_TRUE(session.set_solve_options(o).ok());
+  IdentityOptions io;
+  io.mode = IdentityMode::kRest;
+  IdentityReport rep;
+  ASSERT_TRUE(session.estimate_identity(io, &rep).ok());
+  ASSERT_TRUE(session.solve_range(0, frames).ok());
+  const Eigen::MatrixXd solved = session.automatic_curves();
+  const double blink_mae = (solved.row(0) - truth.row(0)).cwiseAbs().mean();
+  const double widen_mae = solved.row(1).cwiseAbs().mean();
+  std::printf("eyes shut over the first half: rest blink MAE %.4f, widening MAE %.4f\n", blink_mae, widen_mae);
+  EXPECT_LT(blink_mae, 0.05);
+  EXPECT_LT(widen_mae, 0.05);
+}
+
 TEST(Identity, TheTrackingNoiseNotTheMissedIdentitySetsTheSmoothing) {
   // A face the sliders cannot reach (kNone keeps it unexplained): a large residual, but the same on every frame, so
   // no jitter and no smoothing.
