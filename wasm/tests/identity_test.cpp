@@ -174,17 +174,14 @@ TEST(Identity, TheRestOfTheEyesIsARunWithTheEyesOpenThoughTheAntagonistOpensAShu
     evaluate_rig(sp, truth.col(t).data(), f.data());
     for (int i = 0; i < 3 * k; ++i) positions[static_cast<size_t>(t) * 3 * k + i] = static_cast<float>(f[i] + 0.01 * g(rng));
   }
-  ASSERT_TRUE(session.set_performance(k, frames, positions.data()).ok());
-  ASSERT_TRUE(session.estimate_neutral(NeutralMethod::kActor).ok());
-  SolveOptions o;
+  SolveOptions o;  // no prior threshold, no smoothing: the rest alone decides the blinks
   o.min_visibility = 0.0;
   o.smoothness = 0.0;
-  ASSERT_TRUE(session.set_solve_options(o).ok());
   IdentityOptions io;
   io.mode = IdentityMode::kRest;
   IdentityReport rep;
-  ASSERT_TRUE(session.estimate_identity(io, &rep).ok());
-  ASSERT_TRUE(session.solve_range(0, frames).ok());
+  ASSERT_TRUE(session.set_performance(k, frames, positions.data()).ok() && session.estimate_neutral(NeutralMethod::kActor).ok() &&
+              session.set_solve_options(o).ok() && session.estimate_identity(io, &rep).ok() && session.solve_range(0, frames).ok());
   const Eigen::MatrixXd solved = session.automatic_curves();
   const double blink_mae = (solved.row(0) - truth.row(0)).cwiseAbs().mean();
   const double widen_mae = solved.row(1).cwiseAbs().mean();
