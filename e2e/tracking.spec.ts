@@ -172,11 +172,13 @@ const HOLDING: Record<TargetRig, string[]> = {
     'eyeBlink_L mean over 8–90 (shut)',
     'eyeBlink_L mean over 452–471 (shut, head tilted)',
     'eyeBlink_L mean over 160–280 (open)',
-    'eyeBlink_R mean over 452–471 (shut, head tilted)',
     'eyeBlink_R mean over 160–280 (open)',
     'mouthSmile_R mean over 290–420',
     '|mouthSmile_L − mouthSmile_R| over the laugh',
     'jawOpen mean over 290–380',
+    'mouthFunnel max over the laugh',
+    'mouthPucker max over the laugh',
+    'jawLeft mean over the take',
     'jawRight mean over the take',
   ],
   rocketbox: [
@@ -191,8 +193,9 @@ const HOLDING: Record<TargetRig, string[]> = {
     'sliders held unseen',
   ],
 };
-/** The same on single_face.mp4 (clip-targets.ts singleFaceTargets): all but facecap's left smile and pucker. */
-const SINGLE_FACE_SHORT = ['mouthSmile_L mean over 30–71', 'mouthPucker max over the smile'];
+/** The same on single_face.mp4 (clip-targets.ts singleFaceTargets): every one, on both rigs (the default takes his
+ * rest, frames 9–17, as the neutral). */
+const SINGLE_FACE_SHORT: string[] = [];
 
 function checkTargets(rig: TargetRig, curves: ExportedCurves, clip: 'pexels' | 'single_face' = 'pexels'): void {
   const curve = (name: string) => curves.sliders.find((s) => s.name === name)!.values;

@@ -318,6 +318,39 @@ Eigen::VectorXd neutral_frames_shape(const Take& take, int first, int last) {
   return rest_frames_shape(take, frames, every);
 }
 
+// Each zone is judged on its own points and those within `radius` of its centre on the rig's neutral: a zone's
+// expression moves its neighbours too (a smile the cheeks), and a small zone alone may be undone by an antagonist
+// (a pucker undoes a smile on the lips, not on the cheeks).
+std::vector<std::vector<int>> zone_neighbourhoods(const RigSpace& space, const Zones& zones, double radius) {
+  const int k = space.point_count, z_count = zones.count();
+  std::vector<std::vector<int>> around(static_cast<size_t>(z_count));
+  for (int z = 0; z < z_count; ++z) {
+    const std::vector<int>& members = zones.members[static_cast<size_t>(z)];
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (int i : members) centre += space.neutral.segment<3>(3 * i);
+    centre /= static_cast<double>(std::max<size_t>(1, members.size()));
+    for (int i = 0; i < k; ++i)
+      if (zones.point_zone[static_cast<size_t>(i)] == z || (space.neutral.segment<3>(3 * i) - centre).norm() <= radius)
+        around[static_cast<size_t>(z)].push_back(i);
+  }
+  return around;
+}
+
+// What a neutral leaves on a zone's points (`members`), from the sample's squared residuals (K by m, solve_sample):
+// the frames it explains worst, the kRestRefuteQuantile of the per-frame mean, so that a minority of frames refutes it.
+double zone_refuting_cost(const Eigen::MatrixXd& squared, const std::vector<int>& members, std::vector<double>* frame_cost) {
+  const Eigen::Index m = squared.cols();
+  frame_cost->assign(static_cast<size_t>(m), 0.0);
+  for (Eigen::Index c = 0; c < m; ++c) {
+    double sum = 0.0;
+    for (int i : members) sum += squared(i, c);
+    (*frame_cost)[static_cast<size_t>(c)] = sum / static_cast<double>(std::max<size_t>(1, members.size()));
+  }
+  const size_t at = std::min(frame_cost->size() - 1, static_cast<size_t>(kRestRefuteQuantile * (frame_cost->size() - 1) + 0.5));
+  std::nth_element(frame_cost->begin(), frame_cost->begin() + static_cast<long>(at), frame_cost->end());
+  return (*frame_cost)[at];
+}
+
 // kRest: each zone's rest frames, found by what a rest is for: the other frames are the rest plus the rig's
 // expressions, each slider within its range. The sample (in time order) is cut into `windows` runs of consecutive
 // frames; each run's mean shape (rest_frames_shape) is tried as the actor's neutral, the sample solved on it, and each
@@ -336,19 +369,7 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
   const int w_count = std::max(1, std::min(windows, m));
   std::vector<int> window_of(static_cast<size_t>(m));
   for (int c = 0; c < m; ++c) window_of[static_cast<size_t>(c)] = static_cast<int>((static_cast<long long>(c) * w_count) / m);
-  // Each zone is judged on its own points and those within `radius` of its centre on the rig's neutral: a zone's
-  // expression moves its neighbours too (a smile the cheeks), and a small zone alone may be undone by an antagonist
-  // (a pucker undoes a smile on the lips, not on the cheeks).
-  std::vector<std::vector<int>> around(static_cast<size_t>(z_count));
-  for (int z = 0; z < z_count; ++z) {
-    const std::vector<int>& members = zones.members[static_cast<size_t>(z)];
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (int i : members) centre += space.neutral.segment<3>(3 * i);
-    centre /= static_cast<double>(std::max<size_t>(1, members.size()));
-    for (int i = 0; i < k; ++i)
-      if (zones.point_zone[static_cast<size_t>(i)] == z || (space.neutral.segment<3>(3 * i) - centre).norm() <= radius)
-        around[static_cast<size_t>(z)].push_back(i);
-  }
+  const std::vector<std::vector<int>> around = zone_neighbourhoods(space, zones, radius);
   Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(z_count, w_count, std::numeric_limits<double>::infinity());
   // A shut eye taken as the rest is not refuted by the open frames: from a shut lid the antagonist that widens the eye
   // opens it within its range, so the residual cannot tell a blink's rest from an open one's (Pexels: one eye's rest in
@@ -381,7 +402,7 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
   std::vector<int> all(k);
   for (int i = 0; i < k; ++i) all[i] = i;
   std::vector<unsigned char> chosen, every;
-  std::vector<double> frame_cost(static_cast<size_t>(m));
+  std::vector<double> frame_cost;
   for (int w = 0; w < w_count; ++w) {
     chosen.assign(static_cast<size_t>(m) * z_count, 0);
     for (int c = 0; c < m; ++c)
@@ -410,20 +431,12 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
     solve_sample(take, probe, sample, delta, 1.0, &every, &sliders, &residual, nullptr, &squared);
     for (int z = 0; z < z_count; ++z) {
       const std::vector<int>& members = around[static_cast<size_t>(z)];
-      for (int c = 0; c < m; ++c) {
-        double sum = 0.0;
-        for (int i : members) sum += squared(i, c);
-        frame_cost[static_cast<size_t>(c)] = sum / std::max<size_t>(1, members.size());
-      }
-      // The frames the candidate explains worst: its high quantile, so that a minority of frames refutes it.
       // Plus how far the run's own frames stray from their mean (what of it the rig cannot take as expression): a run
       // across a change of expression is no rest, though its mean halves what either side leaves.
       double own = 0.0;
       for (int i : members) own += spread[i];
       own /= static_cast<double>(std::max<size_t>(1, members.size()));
-      const size_t at = std::min(frame_cost.size() - 1, static_cast<size_t>(kRestRefuteQuantile * (frame_cost.size() - 1) + 0.5));
-      std::nth_element(frame_cost.begin(), frame_cost.begin() + static_cast<long>(at), frame_cost.end());
-      cost(z, w) = frame_cost[at] + kRestSpreadWeight * own;
+      cost(z, w) = zone_refuting_cost(squared, members, &frame_cost) + kRestSpreadWeight * own;
     }
   }
   chosen.assign(static_cast<size_t>(m) * z_count, 0);
@@ -467,6 +480,37 @@ double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<dou
   const size_t at = std::min(scratch->size() - 1, static_cast<size_t>(q * (scratch->size() - 1) + 0.5));
   std::nth_element(scratch->begin(), scratch->begin() + static_cast<long>(at), scratch->end());
   return (*scratch)[at];
+}
+
+// kAuto: does the take hold a rest? The largest over the zones of the best run's cost (rest_frames) over the envelope
+// offset's cost, measured the same way (zone_refuting_cost on the sample solved on each), each less what white
+// tracking noise adds to it (3 jitter^2 per point; twice in a run's cost, whose spread term holds it too): noise
+// raises both costs alike and would make any take look rested. Measured: the face videos 2.6-3.5, a recorded
+// performance played on another face 200-1200 (20-76 noisy), facecap's take onto Rocketbox 2.6 (its mismatch, 9x the
+// jitter, dominates both). docs/tracking.md "Rest frames found from the take" gives the figures.
+double rest_against_envelope(const Take& take, FastSolver* probe, const std::vector<int>& sample, const Eigen::VectorXd& envelope,
+                             int windows, double radius) {
+  const RigSpace& space = *take.in.space;
+  const Zones& zones = *take.in.zones;
+  const int k = space.point_count;
+  std::vector<unsigned char> every;
+  Eigen::MatrixXd read, squared, costs;
+  Eigen::VectorXd residual;
+  solve_sample(take, probe, sample, Eigen::VectorXd::Zero(3 * k), 1.0, &every, &read, &residual, nullptr);
+  rest_frames(take, probe, sample, windows, radius, read, &costs);
+  every.clear();
+  solve_sample(take, probe, sample, envelope, 1.0, &every, &read, &residual, nullptr, &squared);
+  const std::vector<std::vector<int>> around = zone_neighbourhoods(space, zones, radius);
+  std::vector<double> frame_cost;
+  const double jitter = tracking_jitter(take, probe, envelope);
+  const double white = 3.0 * jitter * jitter;
+  double worst = 0.0;
+  for (int z = 0; z < zones.count(); ++z) {
+    const double own = zone_refuting_cost(squared, around[static_cast<size_t>(z)], &frame_cost);
+    const double best = costs.row(z).minCoeff();
+    worst = std::max(worst, std::max(0.0, best - 2.0 * white) / std::max(1e-12, own - white));
+  }
+  return worst;
 }
 
 }  // namespace
@@ -615,6 +659,20 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
     if (scale_settled && std::sqrt((identity - before).squaredNorm() / k) <= kIdentityTolerance * face) {
       converged_energy = energy;  // nothing moved since this solve: its energy is the final one
       break;
+    }
+  }
+  if (automatic && rep.mode == IdentityMode::kEnvelope) {
+    // Does the take hold a rest? The rest kRest would take, judged as its runs are, against the envelope's offset:
+    // where some run of frames explains every zone's points about as well as the envelope does, the actor rested
+    // there, and the rest is measured where the envelope guesses (a video's rest frames: issue 27's targets 32 -> 37
+    // of 41). Otherwise (an actor who never rests) the envelope stays.
+    const double ratio = rest_against_envelope(take, &probe, sample, identity, options.rest_windows, options.rest_radius * face);
+    if (ratio <= kRestExistsRatio) {
+      identity.setZero();
+      solve_sample(take, &probe, sample, identity, 1.0, &chosen, &sliders, &residual, nullptr);
+      take_rest();
+      rep.mode = IdentityMode::kRest;
+      converged_energy = -1.0;
     }
   }
   if (rep.mode == IdentityMode::kRest && !rest_taken) {

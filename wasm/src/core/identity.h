@@ -21,7 +21,8 @@
 //    their ranges (identity.cpp rest_frames); their shape is the offset, taken as marked neutral frames are.
 //  - kAuto (default) decides from the take alone: after the take's scale and one residual round, an unexplained
 //    offset under kAutoOffsetThreshold of the face's radius means the actor is the rig (kNone: the rig's own
-//    neutral, exact on a clean take); otherwise kEnvelope. With neutral frames marked by the user, delta is their
+//    neutral, exact on a clean take); otherwise kRest where a run of the take is a rest as good as the envelope on
+//    every zone (kRestExistsRatio), else kEnvelope. With neutral frames marked by the user, delta is their
 //    mean shape instead, and residual rounds refine the rest.
 // docs/solver.md gives the figures each mode measured.
 #pragma once
@@ -38,8 +39,8 @@
 namespace glissoir {
 
 // kNeutralFrames is reported, never asked: kAuto with neutral frames marked, their shape taken as it is.
-// kRest: the actor's rest found in the take, zone by zone (identity.cpp rest_frames): a named option, not kAuto's
-// choice (docs/tracking.md "Rest frames found from the take" gives why).
+// kRest: the actor's rest found in the take, zone by zone (identity.cpp rest_frames): a named option, and kAuto's
+// choice where the take holds a rest (kRestExistsRatio; docs/tracking.md "Rest frames found from the take").
 enum class IdentityMode { kNone = 0, kResidual = 1, kEnvelope = 2, kSmooth = 3, kAuto = 4, kNeutralFrames = 5, kRest = 6 };
 
 struct IdentityOptions {
@@ -89,6 +90,9 @@ constexpr double kRestSpreadWeight = 1.0;
 // eyes shut is no rest, though the residual cannot refute it (the antagonist that widens the eye opens a shut rest).
 // docs/tracking.md "Rest frames found from the take" gives the figures.
 constexpr double kRestLidTie = 1.5;
+// kAuto, where the actor is not the rig: kRest where the take holds a rest, i.e. the best run's cost on every zone is
+// within this factor of the envelope offset's (identity.cpp rest_against_envelope); kEnvelope otherwise.
+constexpr double kRestExistsRatio = 10.0;
 // kAuto's choice where the actor is not the rig.
 constexpr IdentityMode kAutoChoice = IdentityMode::kEnvelope;
 // The observability prior applies in full once the residual noise (or the identity offset) reaches this fraction
