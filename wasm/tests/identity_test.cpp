@@ -114,17 +114,23 @@ TEST(Identity, AMarkedNeutralFrameGivesTheIdentity) {
 TEST(Identity, TheRestIsFoundInTheTakeWhenTheActorHoldsAnExpressionMostOfIt) {
   // The actor rests over the first quarter and holds slider 0 over the rest (the envelope's 2% quantile of slider 0
   // falls in the held part): kRest finds the rest run and solves about as the marked neutral does.
-  ActorTake rest, marked, envelope;
+  // kAuto asks the take whether it holds a rest (rest_against_envelope) and takes it: the same solve as kRest.
+  ActorTake rest, marked, envelope, automatic;
   rest.make(120, 0.25, 0.05, false, 0.0, false, 30);
   marked.make(120, 0.25, 0.05, false, 0.0, false, 30);
   envelope.make(120, 0.25, 0.05, false, 0.0, false, 30);
+  automatic.make(120, 0.25, 0.05, false, 0.0, false, 30);
   const double found = rest.solve_mae(IdentityMode::kRest);
   const double known = marked.solve_mae(IdentityMode::kAuto, 0, 29);
   const double env = envelope.solve_mae(IdentityMode::kEnvelope);
-  std::printf("rest run 0-29, slider 0 held after: MAE rest %.4f, marked 0-29 %.4f, envelope %.4f\n", found, known, env);
+  const double chosen = automatic.solve_mae(IdentityMode::kAuto);
+  std::printf("rest run 0-29, slider 0 held after: MAE rest %.4f, marked 0-29 %.4f, envelope %.4f, auto (%s) %.4f\n", found,
+              known, env, identity_mode_name(automatic.session.identity_report().mode), chosen);
   EXPECT_EQ(rest.session.identity_report().mode, IdentityMode::kRest);
   EXPECT_LT(found, known + 5e-3);
   EXPECT_LT(found, 0.5 * env);
+  EXPECT_EQ(automatic.session.identity_report().mode, IdentityMode::kRest);
+  EXPECT_NEAR(chosen, found, 1e-9);
 }
 
 TEST(Identity, TheRestOfTheEyesIsARunWithTheEyesOpenThoughTheAntagonistOpensAShutOne) {
