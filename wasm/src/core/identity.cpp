@@ -661,7 +661,9 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
       break;
     }
   }
-  if (automatic && rep.mode == IdentityMode::kEnvelope) {
+  // A run of fewer than kRestMinRunFrames frames is too short to tell a held rest from a passing expression (and its
+  // mean carries a few frames' noise): a take that short keeps the envelope.
+  if (automatic && options.find_rest && rep.mode == IdentityMode::kEnvelope && size >= options.rest_windows * kRestMinRunFrames) {
     // Does the take hold a rest? The rest kRest would take, judged as its runs are, against the envelope's offset:
     // where some run of frames explains every zone's points about as well as the envelope does, the actor rested
     // there, and the rest is measured where the envelope guesses (a video's rest frames: issue 27's targets 32 -> 37

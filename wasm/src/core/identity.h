@@ -57,6 +57,9 @@ struct IdentityOptions {
   // kRest: the runs of consecutive sample frames tried as each zone's rest (identity.cpp rest_frames).
   int rest_windows = 8;
   double rest_radius = 0.5;       // kRest: a zone is judged on the points within this radius of its centre, x the face's RMS radius
+  // kAuto: ask the take whether it holds a rest and take it (kRestExistsRatio); false keeps the envelope (the live
+  // stream's rolling re-estimates, session.cpp stream_identity_on).
+  bool find_rest = true;
   int neutral_first = -1;         // frames [first, last] the user marked as the actor's neutral (-1: none)
   int neutral_last = -1;
 };
@@ -93,6 +96,9 @@ constexpr double kRestLidTie = 1.5;
 // kAuto, where the actor is not the rig: kRest where the take holds a rest, i.e. the best run's cost on every zone is
 // within this factor of the envelope offset's (identity.cpp rest_against_envelope); kEnvelope otherwise.
 constexpr double kRestExistsRatio = 10.0;
+// kAuto's rest test needs runs of at least this many sample frames (a third of a second at 24 fps): a live recording
+// of 40 frames (runs of 5) solved offline read its barely moving jaw differently from the live solve (r 0.54).
+constexpr int kRestMinRunFrames = 8;
 // kAuto's choice where the actor is not the rig.
 constexpr IdentityMode kAutoChoice = IdentityMode::kEnvelope;
 // The observability prior applies in full once the residual noise (or the identity offset) reaches this fraction

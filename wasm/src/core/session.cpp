@@ -822,6 +822,9 @@ bool Session::stream_identity_on(const Eigen::MatrixXd& track, const std::vector
   in.fast.robust_scale = 0.0;  // as offline: the estimate runs before any tracking noise is measured
   IdentityOptions o = identity_options_;
   o.neutral_first = o.neutral_last = -1;
+  // A rolling sample that grows and forgets would find a rest run in one re-estimate and lose it in the next, and
+  // the neutral would jump between two kinds of estimate under the artist's eyes: the stream keeps kAuto's envelope.
+  o.find_rest = false;
   IdentityEstimate est;
   if (!glissoir::estimate_identity(in, o, &transforms, &targets, &est).ok()) return false;
   *offset = std::move(est.offset);
