@@ -280,6 +280,6 @@ test("the side panel speaks the user's words: no solver jargon in its visible te
   await titled('fade over (frames)', /^Mask width/);
   await titled('keys also', /\(teach mode: points\)$/);
   await titled('a key', /\(correction mode: offset\)$/);
-  await expect(page.getByTestId('solve-identity')).toHaveAttribute('title', /identity mode: (envelope|residual|smooth|none)/);
+  await expect(page.getByTestId('solve-identity')).toHaveAttribute('title', /identity mode: (rest|envelope|residual|smooth|none)/);
   expect(errors).toEqual([]);
 });
