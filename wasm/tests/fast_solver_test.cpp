@@ -112,6 +112,75 @@ TEST(FastSolver, GlobalRealignmentRemovesARigidHeadMotion) {
   EXPECT_LT(r.energy_realigned, 1e-6 * r.energy_fixed);  // the fixed target still carries the head motion
 }
 
+// A made-up face ten radii (RMS radius ~1.7) above its rig's origin, as a full-body rig's head is (Rocketbox's 1.6 m
+// up, its face 0.15 m across): its neutral and every state moved up by 16; one expression of it, and its centre.
+struct FarFace {
+  RigSpace space;
+  Eigen::VectorXd truth, clean;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+
+  FarFace() {
+    testing_rigs::FlatRig flat = make_rig(60, 8, 7);
+    for (size_t i = 1; i < flat.neutral.size(); i += 3) flat.neutral[i] += 16.0;
+    for (size_t i = 1; i < flat.positions.size(); i += 3) flat.positions[i] += 16.0;
+    EXPECT_TRUE(build(flat, &space).ok());
+    std::mt19937 rng(3);
+    truth = random_sliders(space, &rng) * 0.5;
+    clean.resize(3 * space.point_count);
+    evaluate_rig(space, truth.data(), clean.data());
+    for (int i = 0; i < space.point_count; ++i) centre += clean.segment<3>(3 * i) / space.point_count;
+    for (int i = 0; i < space.point_count; ++i) radius += (clean.segment<3>(3 * i) - centre).squaredNorm() / space.point_count;
+    radius = std::sqrt(radius);
+  }
+  // The expression with the head turned by `degrees` about its centre (and moved by `shift`).
+  Eigen::VectorXd turned(int degrees, const Eigen::Vector3d& shift) const {
+    const Eigen::Matrix3d rot =
+        Eigen::AngleAxisd(degrees * M_PI / 180.0, Eigen::Vector3d(0.4, 1.0, 0.6).normalized()).toRotationMatrix();
+    Eigen::VectorXd moved(clean.size());
+    for (int i = 0; i < space.point_count; ++i) moved.segment<3>(3 * i) = rot * (clean.segment<3>(3 * i) - centre) + centre + shift;
+    return moved;
+  }
+};
+
+// An actor turns her head more than 30 degrees from her neutral (the Pexels clip: 32 over frames 396-436, where the
+// bound of 30 held the pose and, bounding the rotation about the origin, threw Rocketbox's face 10-13 cm off its
+// points: every point rejected as a glitch). Turned gradually to 50 degrees, frame after frame, the pose follows.
+TEST(FastSolver, AHeadTurnedFarFromTheRigsOriginIsFollowedPast30Degrees) {
+  const FarFace face;
+  FastSolver solver;
+  solver.precompute(face.space, single_zone(face.space.point_count), FastSolverOptions{});
+  std::vector<unsigned char> valid(face.space.point_count, 1);
+  Eigen::VectorXd s = face.space.rest_values;
+  for (int degrees = 0; degrees <= 50; degrees += 5) {
+    const Eigen::VectorXd moved = face.turned(degrees, Eigen::Vector3d(0.1, -0.05, 0.02));
+    const FrameResult r = solver.solve_frame(moved.data(), valid.data(), nullptr, s.data());
+    EXPECT_LT((s - face.truth).cwiseAbs().maxCoeff(), 1e-3) << degrees << " degrees";
+    EXPECT_LT(r.energy_realigned, 1e-6 * r.energy_fixed) << degrees << " degrees";
+  }
+}
+
+// Where the bound does hold the pose (a rotation past it), it turns the face about its centroid, not about the
+// rig's origin: the face stays on its points, missing them only by the rotation the bound refuses.
+TEST(FastSolver, ABoundedPoseTurnsAboutTheFaceNotTheRigsOrigin) {
+  const FarFace face;
+  FastSolverOptions options;
+  options.realign.global.max_rotation = 30.0 * M_PI / 180.0;
+  FastSolver solver;
+  solver.precompute(face.space, single_zone(face.space.point_count), options);
+  std::vector<unsigned char> valid(face.space.point_count, 1);
+  Eigen::VectorXd s = face.space.rest_values;
+  FrameResult r;
+  for (int degrees = 0; degrees <= 40; degrees += 5) {
+    const Eigen::VectorXd moved = face.turned(degrees, Eigen::Vector3d::Zero());
+    r = solver.solve_frame(moved.data(), valid.data(), nullptr, s.data());
+  }
+  // 10 degrees refused: at most that rotation's residual over the face, RMS theta x radius per point (about 0.3),
+  // not the face thrown by theta x its height (16: about 2.8 per point).
+  const double refused = 10.0 * M_PI / 180.0 * face.radius;
+  EXPECT_LT(r.energy_realigned, 2.0 * face.space.point_count * refused * refused);
+}
+
 // The depth weight (a monocular tracker's points): W = I - (1 - w) c c^T per point is the same as an isotropic
 // solve of the problem carried by A = W^(1/2) = I - (1 - sqrt w) c c^T, rig and target alike.
 TEST(FastSolver, ADepthWeightSolvesTheWeightedProblem) {

@@ -578,16 +578,22 @@ FrameResult FastSolver::solve_frame(const double* target, const unsigned char* v
         const double angle = omega.norm();
         const Eigen::Matrix3d step = angle > 0.0 ? Eigen::AngleAxisd(angle, omega / angle).toRotationMatrix()
                                                  : Eigen::Matrix3d::Identity();
+        // The target's centroid in its own space, before the step: the bounded rotation below turns about it.
+        const Eigen::Vector3d own_centroid = pose_r_.transpose() * (centroid_ - pose_t_);
         // y -> step (y - c) + c + tau, composed into the pose.
         pose_r_ = step * pose_r_;
         pose_t_ = step * (pose_t_ - centroid_) + centroid_ + tau;
-        // Keep the rotation bounded like the Procrustes realignment (options.realign.global).
+        // Keep the rotation bounded like the Procrustes realignment (options.realign.global), about the target's
+        // centroid, which stays where the step put it: bounding R alone turns the face about the rig's origin,
+        // and a full-body rig's head is far from it (Rocketbox's 1.6 m up: 3 degrees throw a 0.15 m face 8 cm off).
         const double max_angle = options_.realign.global.max_rotation;
         if (max_angle > 0.0) {
           Eigen::AngleAxisd aa(pose_r_);
           if (aa.angle() > max_angle) {
+            const Eigen::Vector3d placed = pose_r_ * own_centroid + pose_t_;
             aa.angle() = max_angle;
             pose_r_ = aa.toRotationMatrix();
+            pose_t_ = placed - pose_r_ * own_centroid;
           }
         }
         apply_pose(target, valid);

@@ -28,7 +28,10 @@ struct RealignOptions {
   RealignOptions() {
     global.min_scale = 1.0 / 1.05;
     global.max_scale = 1.05;
-    global.max_rotation = 0.5236;  // 30 degrees: more than a head turns in a take
+    // 80 degrees from the neutral's orientation: a safety bound, not a head's reach. 30 (the bound before) is less
+    // than a head turns in a real take: the Pexels clip's laugh, turned and tilted, is 32 degrees from her neutral
+    // over frames 396-436, and a look over the shoulder is 60 or more.
+    global.max_rotation = 1.3963;
     zone.min_scale = 1.0 / 1.02;
     zone.max_scale = 1.02;
     zone.max_rotation = 0.0524;  // 3 degrees: a jaw opening turns its zone by 10 or more, so it stays expression
