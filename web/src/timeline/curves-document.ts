@@ -10,6 +10,7 @@ import { CORRECTION_MODES, SOLVE_DEFAULTS as SOLVER_DEFAULTS, TEACH_MODES, type 
 import { appStore } from '../store/app-store';
 import { CORRECTION_DEFAULTS, RECORDED_CORRECTION_MODE_BEFORE_MODES, RECORDED_TEACH_BEFORE_TEACHING, correctionsStore, type CorrectionKey, type CorrectionSettings } from '../store/corrections-store';
 import { timelineStore, type SolveSettings } from '../store/timeline-store';
+import { rejectedSummary } from './error-strip';
 import { currentSolvedFor, forgetSolve } from './solve-controller';
 
 /** Correction keys by slider name, as the file stores them. */
@@ -58,6 +59,12 @@ export function solveRecord(): SolveRecord {
     const identity = solve.summary.identity;
     if (identity) record.identity = { ...identity, asked: s.identity, ...(s.neutralFrames ? { neutralFrames: s.neutralFrames } : {}) };
     if (solve.summary.unseenSliders) record.unseenSliders = solve.summary.unseenSliders;
+    // The points the robust weights rejected, as the CLI's record counts them (the app solves with the default).
+    const { rejected } = timelineStore.getState();
+    if (rejected) {
+      const { points, frames } = rejectedSummary(rejected);
+      record.robust = { on: SOLVER_DEFAULTS.robust, rejectedPoints: points, rejectedFrames: frames };
+    }
   }
   if (solver.state === 'ready') record.solver = `glissoir ${solver.info.version}`;
   return record;
