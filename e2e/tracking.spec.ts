@@ -190,7 +190,7 @@ const HOLDING: Record<TargetRig, string[]> = {
     'eyeBlink_R mean over 160–280 (open)',
     // mouthCornerUp_L over the laugh (0.47 before, with mouthCornerDown_L 0.49 cancelling it) read that only while the
     // head pose was held at 30° and thrown 10-13 cm off her points over frames 396-436; followed, it reads 0.27
-    // (docs/tracking.md "Limits": the mouth's rest this take offers).
+    // (docs/tracking.md "The head pose's bound": the mouth's rest this take offers).
     'jawOpen mean over 290–380',
     'sliders held unseen',
   ],
