@@ -99,7 +99,7 @@ constexpr double kRestExistsRatio = 10.0;
 // kAuto's rest test needs runs of at least this many sample frames (a third of a second at 24 fps): a live recording
 // of 40 frames (runs of 5) solved offline read its barely moving jaw differently from the live solve (r 0.54).
 constexpr int kRestMinRunFrames = 8;
-// kAuto's choice where the actor is not the rig.
+// kAuto's first choice where the actor is not the rig; the rest test (kRestExistsRatio) may then take kRest.
 constexpr IdentityMode kAutoChoice = IdentityMode::kEnvelope;
 // The observability prior applies in full once the residual noise (or the identity offset) reaches this fraction
 // of the face's RMS radius, and as its square below it.
