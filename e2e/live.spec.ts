@@ -61,6 +61,13 @@ test.describe('with the camera allowed', () => {
     mkdirSync('test-results/screenshots', { recursive: true });
     await page.screenshot({ path: 'test-results/screenshots/live.png' });
 
+    // The stream's temporal model fitted on its own frames (the directional filter, core/temporal.h T11: from its
+    // 30th frame) before recording: until then each frame is anchored in the capture's global metric, which at this
+    // machine's 1-5 frames/s lags the jaw. Replayed in Node (a run's capture and recorded frames, the clip's frames
+    // streamed before R), jawOpen r against the offline solve rises with the frames streamed first: 0.87 after 10,
+    // 0.96 after 25, 0.98-0.99 after 30 or more (docs/tracking.md "Live"). How many came before R was the machine's
+    // load (0.76-0.97 over five clean-clone runs); a state, not a time, fixes it.
+    await expect.poll(async () => (await live(page)).figures.filtered, { timeout: 240_000, intervals: [500] }).toBe(true);
     // R records one loop of the clip, R stops: the take and its video open.
     await page.locator('body').click({ position: { x: 5, y: 5 } });
     await page.keyboard.press('r');
@@ -146,6 +153,7 @@ test.describe('with the camera allowed', () => {
     const n = names.length;
     const liveFrames = state.frames.filter((f) => f.recorded >= 0 && f.recorded < frames);
     expect(liveFrames.length).toBeGreaterThan(frames * 0.8);
+    expect(liveFrames.every((f) => f.filtered), 'every recorded frame solved with the stream\'s own model').toBe(true);
     const report: Record<string, { r: number; liveMean: number; offlineMean: number; offlineStd: number }> = {};
     for (const slider of SLIDERS) {
       const j = names.indexOf(slider);
