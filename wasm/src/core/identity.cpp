@@ -487,9 +487,11 @@ double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<dou
 // tracking noise adds to it (3 jitter^2 per point; twice in a run's cost, whose spread term holds it too): noise
 // raises both costs alike and would make any take look rested. Measured: the face videos 2.6-3.5, a recorded
 // performance played on another face 200-1200 (20-76 noisy), facecap's take onto Rocketbox 2.6 (its mismatch, 9x the
-// jitter, dominates both). docs/tracking.md "Rest frames found from the take" gives the figures.
+// jitter, dominates both). docs/tracking.md "Rest frames found from the take" gives the figures. `rest`: the rest
+// frames it judged (rest_frames' choice on the sample solved on the rig's own neutral), which kRest then takes as
+// they are rather than finding them again (the same solves: nine of the sample's).
 double rest_against_envelope(const Take& take, FastSolver* probe, const std::vector<int>& sample, const Eigen::VectorXd& envelope,
-                             int windows, double radius) {
+                             int windows, double radius, std::vector<unsigned char>* rest) {
   const RigSpace& space = *take.in.space;
   const Zones& zones = *take.in.zones;
   const int k = space.point_count;
@@ -497,7 +499,7 @@ double rest_against_envelope(const Take& take, FastSolver* probe, const std::vec
   Eigen::MatrixXd read, squared, costs;
   Eigen::VectorXd residual;
   solve_sample(take, probe, sample, Eigen::VectorXd::Zero(3 * k), 1.0, &every, &read, &residual, nullptr);
-  rest_frames(take, probe, sample, windows, radius, read, &costs);
+  *rest = rest_frames(take, probe, sample, windows, radius, read, &costs);
   every.clear();
   solve_sample(take, probe, sample, envelope, 1.0, &every, &read, &residual, nullptr, &squared);
   const std::vector<std::vector<int>> around = zone_neighbourhoods(space, zones, radius);
@@ -583,9 +585,10 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
   bool decided = false, rest_taken = false;
   // kRest: the rest frames from a solve of the sample on the rig's own neutral (`sliders`, the take's scale settled),
   // their shape the offset and the take's scale, taken as it is (as marked neutral frames: no round moves it).
-  const auto take_rest = [&]() {
+  // `found`: the rest frames already found on that solve (rest_against_envelope), else found here.
+  const auto take_rest = [&](const std::vector<unsigned char>* found = nullptr) {
     const std::vector<unsigned char> rest =
-        rest_frames(take, &probe, sample, options.rest_windows, options.rest_radius * face, sliders, nullptr);
+        found ? *found : rest_frames(take, &probe, sample, options.rest_windows, options.rest_radius * face, sliders, nullptr);
     identity = rest_frames_shape(take, sample, rest) - space.neutral;
     if (scale_from_neutral(in, space.neutral + identity, transforms, targets))
       identity = rest_frames_shape(take, sample, rest) - space.neutral;
@@ -668,11 +671,10 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
     // where some run of frames explains every zone's points about as well as the envelope does, the actor rested
     // there, and the rest is measured where the envelope guesses (a video's rest frames: issue 27's targets 32 -> 37
     // of 41). Otherwise (an actor who never rests) the envelope stays.
-    const double ratio = rest_against_envelope(take, &probe, sample, identity, options.rest_windows, options.rest_radius * face);
+    std::vector<unsigned char> found;
+    const double ratio = rest_against_envelope(take, &probe, sample, identity, options.rest_windows, options.rest_radius * face, &found);
     if (ratio <= kRestExistsRatio) {
-      identity.setZero();
-      solve_sample(take, &probe, sample, identity, 1.0, &chosen, &sliders, &residual, nullptr);
-      take_rest();
+      take_rest(&found);
       rep.mode = IdentityMode::kRest;
       converged_energy = -1.0;
     }
