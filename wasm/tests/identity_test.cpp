@@ -133,22 +133,15 @@ TEST(Identity, TheRestIsFoundInTheTakeWhenTheActorHoldsAnExpressionMostOfIt) {
   EXPECT_NEAR(chosen, found, 1e-9);
 }
 
-TEST(Identity, TheRestOfTheEyesIsARunWithTheEyesOpenThoughTheAntagonistOpensAShutOne) {
-  // An eye zone (eyeL) whose blink (slider 0) is undone exactly by its antagonist (slider 1, widening): from a shut
-  // rest every open frame is widening at 1, from an open rest every shut frame a blink at 1, so the residual ties the
-  // two. The take's eyes are shut over its first half; the lids the rig reads on its own neutral break the tie, so
-  // kRest takes the open half as the eyes' rest (docs/tracking.md "Rest frames found from the take").
-  const int k = 16, n = 4, frames = 120, eye_points = 6;
-  std::mt19937 rng(5);
+// An eye zone (eyeL, the first `eye_points` points) whose blink (slider 0) moves its points by `lid` and whose
+// antagonist (slider 1) by -lid, exactly undoing it, and a mouth zone (the other points) moved by sliders 2..n-1.
+void make_eye_rig(const std::vector<double>& neutral, const std::vector<double>& lid, int k, int n, int eye_points,
+                  std::mt19937& rng, Session* session) {
   std::normal_distribution<double> g(0.0, 1.0);
   testing_rigs::FlatRig r;
   r.k = k;
   r.n = n;
-  r.neutral.resize(3 * k);
-  for (int i = 0; i < k; ++i)  // the eye's points and the mouth's far apart: each zone judged on its own points
-    for (int a = 0; a < 3; ++a) r.neutral[3 * i + a] = (a == 0 ? (i < eye_points ? 10.0 : -10.0) : 0.0) + g(rng);
-  std::vector<double> lid(3 * k, 0.0);
-  for (int i = 0; i < 3 * eye_points; ++i) lid[i] = 0.5 * g(rng);
+  r.neutral = neutral;
   r.offsets.push_back(0);
   for (int j = 0; j < n; ++j) {
     for (double b : {0.0, 1.0}) {
@@ -162,38 +155,103 @@ TEST(Identity, TheRestOfTheEyesIsARunWithTheEyesOpenThoughTheAntagonistOpensAShu
     r.offsets.push_back(static_cast<int>(r.values.size()));
     r.rest.push_back(0.0);
   }
-  Session session;
-  ASSERT_TRUE(session.set_rig_space(k, n, r.offsets.data(), r.values.data(), r.positions.data(), r.neutral.data(), r.rest.data()).ok());
+  ASSERT_TRUE(session->set_rig_space(k, n, r.offsets.data(), r.values.data(), r.positions.data(), r.neutral.data(), r.rest.data()).ok());
   std::vector<int> zone(k);
   for (int i = 0; i < k; ++i) zone[i] = i < eye_points ? 0 : 1;
-  ASSERT_TRUE(session.set_zones(2, zone.data(), {"eyeL", "mouth"}, nullptr).ok());
-  const RigSpace& sp = session.rig_space();
+  ASSERT_TRUE(session->set_zones(2, zone.data(), {"eyeL", "mouth"}, nullptr).ok());
+}
+
+// The rig posed by `rig` (N by frames) with 0.01 of noise, solved with kRest and neither prior threshold nor
+// smoothing (the rest alone decides the blinks): the automatic curves.
+Eigen::MatrixXd solve_eye_take(Session* session, const Eigen::MatrixXd& rig, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const RigSpace& sp = session->rig_space();
+  const int k = sp.point_count, frames = static_cast<int>(rig.cols());
+  std::vector<float> positions(static_cast<size_t>(3) * k * frames);
+  Eigen::VectorXd f(3 * k);
+  for (int t = 0; t < frames; ++t) {
+    evaluate_rig(sp, rig.col(t).data(), f.data());
+    for (int i = 0; i < 3 * k; ++i) positions[static_cast<size_t>(t) * 3 * k + i] = static_cast<float>(f[i] + 0.01 * g(rng));
+  }
+  SolveOptions o;
+  o.min_visibility = 0.0;
+  o.smoothness = 0.0;
+  IdentityOptions io;
+  io.mode = IdentityMode::kRest;
+  IdentityReport rep;
+  const bool ok = session->set_performance(k, frames, positions.data()).ok() && session->estimate_neutral(NeutralMethod::kActor).ok() &&
+                  session->set_solve_options(o).ok() && session->estimate_identity(io, &rep).ok() && session->solve_range(0, frames).ok();
+  EXPECT_TRUE(ok);
+  return session->automatic_curves();
+}
+
+TEST(Identity, TheRestOfTheEyesIsARunWithTheEyesOpenThoughTheAntagonistOpensAShutOne) {
+  // An eye zone (eyeL) whose blink (slider 0) is undone exactly by its antagonist (slider 1, widening): from a shut
+  // rest every open frame is widening at 1, from an open rest every shut frame a blink at 1, so the residual ties the
+  // two. The take's eyes are shut over its first half; the lids the rig reads on its own neutral break the tie, so
+  // kRest takes the open half as the eyes' rest (docs/tracking.md "Rest frames found from the take").
+  const int k = 16, n = 4, frames = 120, eye_points = 6;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> neutral(3 * k);
+  for (int i = 0; i < k; ++i)  // the eye's points and the mouth's far apart: each zone judged on its own points
+    for (int a = 0; a < 3; ++a) neutral[3 * i + a] = (a == 0 ? (i < eye_points ? 10.0 : -10.0) : 0.0) + g(rng);
+  std::vector<double> lid(3 * k, 0.0);
+  for (int i = 0; i < 3 * eye_points; ++i) lid[i] = 0.5 * g(rng);
+  Session session;
+  make_eye_rig(neutral, lid, k, n, eye_points, rng, &session);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Eigen::MatrixXd truth = Eigen::MatrixXd::Zero(n, frames);
   for (int t = 0; t < frames; ++t) {
     truth(0, t) = t < frames / 2 ? 1.0 : 0.0;
     for (int j = 2; j < n; ++j) truth(j, t) = (t + j) % 5 == 0 ? 0.0 : u(rng);
   }
-  std::vector<float> positions(static_cast<size_t>(3) * k * frames);
-  Eigen::VectorXd f(3 * k);
-  for (int t = 0; t < frames; ++t) {
-    evaluate_rig(sp, truth.col(t).data(), f.data());
-    for (int i = 0; i < 3 * k; ++i) positions[static_cast<size_t>(t) * 3 * k + i] = static_cast<float>(f[i] + 0.01 * g(rng));
-  }
-  SolveOptions o;  // no prior threshold, no smoothing: the rest alone decides the blinks
-  o.min_visibility = 0.0;
-  o.smoothness = 0.0;
-  IdentityOptions io;
-  io.mode = IdentityMode::kRest;
-  IdentityReport rep;
-  ASSERT_TRUE(session.set_performance(k, frames, positions.data()).ok() && session.estimate_neutral(NeutralMethod::kActor).ok() &&
-              session.set_solve_options(o).ok() && session.estimate_identity(io, &rep).ok() && session.solve_range(0, frames).ok());
-  const Eigen::MatrixXd solved = session.automatic_curves();
+  const Eigen::MatrixXd solved = solve_eye_take(&session, truth, rng);
   const double blink_mae = (solved.row(0) - truth.row(0)).cwiseAbs().mean();
   const double widen_mae = solved.row(1).cwiseAbs().mean();
   std::printf("eyes shut over the first half: rest blink MAE %.4f, widening MAE %.4f\n", blink_mae, widen_mae);
   EXPECT_LT(blink_mae, 0.05);
   EXPECT_LT(widen_mae, 0.05);
+}
+
+TEST(Identity, TheRestOfAnEyeWiderThanTheRigsIsItsOpenRunNotItsSquint) {
+  // An eye zone (eyeL: three upper-lid points above three lower ones) whose blink (slider 0) closes the lids
+  // vertically and whose antagonist (slider 1) opens them as far again. The actor's open eye is wider than the rig's
+  // (the rig's neutral widened by 0.6), and the take holds it shut (blink 1 from her rest), then squinting (0.5),
+  // then open. The residual ties the three runs (each explains the others within the sliders' ranges). What the rig
+  // reads of the lids on its own neutral prefers the squint (widening 0.1 from the rig's, against 0.4 of blink shut
+  // and 0.6 of widening open): her squint taken as her rest, her shut eye a half blink. Only open runs (kRestOpenShare
+  // of the widest lids' spread) are rests, so her open run is (docs/tracking.md "Rest frames found from the take").
+  const int k = 14, n = 4, frames = 120, eye_points = 6;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<double> neutral(3 * k), lid(3 * k, 0.0);
+  for (int i = 0; i < k; ++i) {
+    const bool eye = i < eye_points, upper = i < eye_points / 2;
+    neutral[3 * i + 0] = eye ? 10.0 + 0.5 * (i % 3) : -10.0 + g(rng);
+    neutral[3 * i + 1] = eye ? (upper ? 1.0 : -1.0) : g(rng);
+    neutral[3 * i + 2] = eye ? 0.0 : g(rng);
+    if (eye) lid[3 * i + 1] = upper ? -0.9 : 0.9;  // the blink brings the lids together
+  }
+  Session session;
+  make_eye_rig(neutral, lid, k, n, eye_points, rng, &session);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Eigen::MatrixXd truth = Eigen::MatrixXd::Zero(n, frames);  // her blink, from her own rest
+  Eigen::MatrixXd rig = Eigen::MatrixXd::Zero(n, frames);    // what poses the rig as her face
+  for (int t = 0; t < frames; ++t) {
+    truth(0, t) = t < frames / 3 ? 1.0 : t < 2 * frames / 3 ? 0.5 : 0.0;
+    const double on_rig = truth(0, t) - 0.6;  // her open eye is the rig's widened by 0.6
+    rig(0, t) = std::max(0.0, on_rig);
+    rig(1, t) = std::max(0.0, -on_rig);
+    for (int j = 2; j < n; ++j) truth(j, t) = rig(j, t) = (t + j) % 5 == 0 ? 0.0 : u(rng);
+  }
+  const Eigen::MatrixXd solved = solve_eye_take(&session, rig, rng);
+  double shut = 0.0;
+  for (int t = 0; t < frames / 3; ++t) shut += solved(0, t) / (frames / 3);
+  const double blink_mae = (solved.row(0) - truth.row(0)).cwiseAbs().mean();
+  std::printf("her eye wider than the rig's, shut / squinting / open: shut blink %.3f, blink MAE %.4f\n", shut, blink_mae);
+  EXPECT_GT(shut, 0.9);
+  EXPECT_LT(blink_mae, 0.05);
 }
 
 TEST(Identity, TheTrackingNoiseNotTheMissedIdentitySetsTheSmoothing) {

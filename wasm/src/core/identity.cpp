@@ -351,6 +351,17 @@ double zone_refuting_cost(const Eigen::MatrixXd& squared, const std::vector<int>
   return (*frame_cost)[at];
 }
 
+// The RMS spread of a shape's `members` along the rig's up axis (glTF: +Y): how far apart an eye zone's lids are.
+double vertical_spread(const Eigen::VectorXd& shape, const std::vector<int>& members) {
+  if (members.empty()) return 0.0;
+  double mean = 0.0;
+  for (int i : members) mean += shape[3 * i + 1];
+  mean /= static_cast<double>(members.size());
+  double sum = 0.0;
+  for (int i : members) sum += (shape[3 * i + 1] - mean) * (shape[3 * i + 1] - mean);
+  return std::sqrt(sum / static_cast<double>(members.size()));
+}
+
 // kRest: each zone's rest frames, found by what a rest is for: the other frames are the rest plus the rig's
 // expressions, each slider within its range. The sample (in time order) is cut into `windows` runs of consecutive
 // frames; each run's mean shape (rest_frames_shape) is tried as the actor's neutral, the sample solved on it, and each
@@ -358,8 +369,9 @@ double zone_refuting_cost(const Eigen::MatrixXd& squared, const std::vector<int>
 // is refuted by the frames without it: undoing a smile needs a negative smile, which the bounds forbid, so the
 // residual stays (the frames' own slider values on a candidate cannot tell, since an offset along a slider shifts
 // every frame's reading of it). Per zone, because an actor rests his eyes while he smiles, his mouth while he looks
-// up, and may never rest his whole face at once. The eyes' zones (eyeL, eyeR) break near-ties (kRestLidTie) by what
-// the rig reads of their lids in `read`, the sample's sliders solved on the rig's own neutral. Returns chosen[c * Z +
+// up, and may never rest his whole face at once. The eyes' zones (eyeL, eyeR) break near-ties (kRestLidTie) among the
+// open runs (kRestOpenShare) by what the rig reads of their lids in `read`, the sample's sliders solved on the rig's
+// own neutral. Returns chosen[c * Z +
 // z]: sample frame c is a rest frame of zone z; costs (if asked): Z by windows, each run's cost on the zone.
 std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, const std::vector<int>& sample, int windows,
                                        double radius, const Eigen::MatrixXd& read, Eigen::MatrixXd* costs) {
@@ -395,6 +407,9 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
     }
     for (int w = 0; w < w_count; ++w) lids.col(w) /= std::max(1, in_run[static_cast<size_t>(w)]);
   }
+  // Each run's eye opening (kRestOpenShare): the RMS spread of the zone's points along the rig's up axis (glTF: +Y)
+  // in the run's mean shape, posed on the rig's neutral.
+  Eigen::MatrixXd opening = Eigen::MatrixXd::Zero(z_count, w_count);
   Eigen::MatrixXd sliders;
   Eigen::VectorXd residual;
   Eigen::MatrixXd squared;  // K by m: each frame's squared residual per point
@@ -409,6 +424,8 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
       if (window_of[static_cast<size_t>(c)] == w) std::fill_n(chosen.begin() + static_cast<long>(c) * z_count, z_count, 1);
     const Eigen::VectorXd shape = rest_frames_shape(take, sample, chosen);
     const Eigen::VectorXd delta = shape - space.neutral;
+    for (int z = 0; z < z_count; ++z)
+      if (eyes_zone[static_cast<size_t>(z)]) opening(z, w) = vertical_spread(shape, zones.members[static_cast<size_t>(z)]);
     // How far the run's frames, posed on its mean, stray from it per point: a run across a change of expression is no
     // rest, though its mean halves what either side leaves (the high quantile below alone would prefer it).
     spread.setZero(k);
@@ -443,11 +460,19 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
   for (int z = 0; z < z_count; ++z) {
     Eigen::Index best = 0;
     const double lowest = cost.row(z).minCoeff(&best);
-    // The eyes: among the runs the residual cannot tell apart (within kRestLidTie of the best), the one whose lids the
-    // rig reads least moved.
-    if (eyes_zone[static_cast<size_t>(z)])
+    // The eyes: among the runs the residual cannot tell apart (within kRestLidTie of the best) and open (within
+    // kRestOpenShare of the widest of those), the one whose lids the rig reads least moved.
+    if (eyes_zone[static_cast<size_t>(z)]) {
+      double widest = 0.0;
       for (int w = 0; w < w_count; ++w)
-        if (cost(z, w) <= kRestLidTie * lowest && lids(z, w) < lids(z, best)) best = w;
+        if (cost(z, w) <= kRestLidTie * lowest) widest = std::max(widest, opening(z, w));
+      const auto open = [&](int w) { return cost(z, w) <= kRestLidTie * lowest && opening(z, w) >= kRestOpenShare * widest; };
+      if (!open(static_cast<int>(best)))
+        for (int w = 0; w < w_count; ++w)
+          if (open(w)) { best = w; break; }
+      for (int w = 0; w < w_count; ++w)
+        if (open(w) && lids(z, w) < lids(z, best)) best = w;
+    }
     for (int c = 0; c < m; ++c)
       if (window_of[static_cast<size_t>(c)] == best) chosen[static_cast<size_t>(c) * z_count + z] = 1;
   }

@@ -93,6 +93,12 @@ constexpr double kRestSpreadWeight = 1.0;
 // eyes shut is no rest, though the residual cannot refute it (the antagonist that widens the eye opens a shut rest).
 // docs/tracking.md "Rest frames found from the take" gives the figures.
 constexpr double kRestLidTie = 1.5;
+// kRest: and among those, only the runs whose eye is open: the zone's tracked points (the run's mean shape, posed on
+// the rig's neutral) at least this share as far apart vertically (their RMS spread along the rig's up axis) as in the
+// widest of them. What the rig reads on its own neutral is the actor's identity too: an actor's open eye narrower or
+// wider than the rig's reads as moved, and a squint's as less moved (Pexels: her right eye's rest in her laughing
+// squint, its blink then 0.36 while shut). A zone with no vertical extent (one lid point) keeps every run.
+constexpr double kRestOpenShare = 0.8;
 // kAuto, where the actor is not the rig: kRest where the take holds a rest, i.e. the best run's cost on every zone is
 // within this factor of the envelope offset's (identity.cpp rest_against_envelope); kEnvelope otherwise.
 constexpr double kRestExistsRatio = 10.0;
