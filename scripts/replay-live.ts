@@ -5,8 +5,8 @@
 // 0,10,20,30,45). Prints each curve's correlation with the offline solve and its mean (docs/tracking.md "Live").
 // npx tsx scripts/replay-live.ts [run.json] [--warm 0,30]
 import { readFileSync, existsSync } from 'node:fs';
-import type { Performance } from '../web/src/domain/performance';
 import { join } from 'node:path';
+import type { Performance } from '../web/src/domain/performance';
 import { parseMap } from '../web/src/correspondence/map-io';
 import { loadRig, sidecarNameFor } from '../web/src/rig/load-rig';
 import { buildRigSpace } from '../web/src/rig/rig-space-builder';
@@ -43,12 +43,21 @@ const space = buildRigSpace(rig, take.vertices);
 const names = space.sliderNames, n = names.length;
 const SL = ['jawOpen', 'eyeBlink_L', 'eyeBlink_R'];
 const off = solveTake(api, space, take, { neutral: 'actor', settings: SOLVE_DEFAULTS });
-const sm = off.curves, P0 = off.frameCount; const offline = new Float64Array(P0 * n); for (let j = 0; j < n; j++) for (let t = 0; t < P0; t++) offline[t * n + j] = sm[j * P0 + t];
+// solveTake's curves are slider-major; the run's and the stream's are frame-major.
+const offline = new Float64Array(off.frameCount * n);
+for (let j = 0; j < n; j++) for (let t = 0; t < off.frameCount; t++) offline[t * n + j] = off.curves[j * off.frameCount + t];
 const col = (v: ArrayLike<number>, j: number, N = n) => Array.from({ length: take.frameCount }, (_, t) => v[t * N + j]);
-const report = (label: string, curves: ArrayLike<number>, N = n, nm = names) => console.log(label, SL.map((s) => `${s} r ${correlation(col(curves, nm.indexOf(s), N), col(offline, names.indexOf(s))).toFixed(3)} mean ${(col(curves, nm.indexOf(s), N).reduce((a, b) => a + b, 0) / take.frameCount).toFixed(3)}`).join(' | '));
+/** Each of SL in `curves` (frame-major, N sliders named nm): its correlation with the offline solve and its mean. */
+function report(label: string, curves: ArrayLike<number>, N = n, nm = names): void {
+  const figures = SL.map((s) => {
+    const c = col(curves, nm.indexOf(s), N);
+    return `${s} r ${correlation(c, col(offline, names.indexOf(s))).toFixed(3)} mean ${(c.reduce((a, b) => a + b, 0) / c.length).toFixed(3)}`;
+  });
+  console.log(label, figures.join(' | '));
+}
 report('offline replay vs itself', offline);
 report('offline in the run', d.offline, d.names.length, d.names);
-// live curves of the run
+// The live curves the run recorded (frame-major, SL only).
 const liveArr = new Float64Array(take.frameCount * 3).fill(NaN);
 for (const f of d.live) SL.forEach((s, i) => (liveArr[f.recorded * 3 + i] = f.sliders[s]));
 report('live in the run', liveArr, 3, SL);
@@ -62,14 +71,20 @@ for (const mode of ['rolling', 'capture'] as const) {
     const stream = new LiveStream(session, mode === 'rolling' ? sameThreadEstimator(est) : null);
     const k = take.names.length;
     const out = new Float64Array(take.frameCount * n);
-    // warm: frames before the recording (the take's frames cycled, as the live stream saw the clip before R)
-    for (let w = 0; w < warm; w++) { stream.frame(take.positions.subarray((w % take.frameCount) * 3 * k, ((w % take.frameCount) + 1) * 3 * k)); await new Promise((r) => setTimeout(r, 0)); }
+    const frame = (t: number) => take.positions.subarray(t * 3 * k, (t + 1) * 3 * k);
+    // Between frames the estimator's answer (a resolved promise) is taken, as the live helper's would be.
+    const turn = () => new Promise((resolve) => setTimeout(resolve, 0));
+    // warm: frames before the recording (the take's frames cycled, as the live stream saw the clip before R).
+    for (let w = 0; w < warm; w++) {
+      stream.frame(frame(w % take.frameCount));
+      await turn();
+    }
     for (let t = 0; t < take.frameCount; t++) {
-      const r = stream.frame(take.positions.subarray(t * 3 * k, (t + 1) * 3 * k));
-      out.set(r.sliders, t * n);
-      await new Promise((r) => setTimeout(r, 0));
+      out.set(stream.frame(frame(t)).sliders, t * n);
+      await turn();
     }
     report(`live replay ${mode} warm ${warm} (${stream.reestimates.map((r) => r.appliedAt).join(',')})`, out);
-    session.dispose(); est.dispose();
+    session.dispose();
+    est.dispose();
   }
 }
