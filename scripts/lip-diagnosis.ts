@@ -10,18 +10,8 @@
 // the rest range's displacement and the identity offset; then a least-squares fit of the mean displacement on the
 // mouth sliders with all three coordinates, the picture's two only, and depth only. docs/tracking.md "Why a smile
 // reads as a pucker" gives what it showed.
-import { existsSync, readFileSync } from 'node:fs';
 import { basename } from 'node:path';
-import { parseMap } from '../web/src/correspondence/map-io';
-import { importPerformance } from '../web/src/performance/import-performance';
-import { loadRig, sidecarNameFor } from '../web/src/rig/load-rig';
-import { buildRigSpace } from '../web/src/rig/rig-space-builder';
-import { readArrayBuffer } from '../web/src/node/read-array-buffer';
-import { retargetPoints } from '../web/src/solver/retarget-input';
-import { loadGlissoirNode } from '../web/src/solver/wasm-node';
-import { SOLVE_DEFAULTS } from '../web/src/solver/glissoir-api';
-import { setUpSession, prepareIdentity } from '../web/src/solver/solve-take';
-import { fastSolveSteps, runFastSolveStep } from '../web/src/solver/fast-solve-steps';
+import { solvedSession } from './diagnosis-session';
 
 const [rigPath, mapPath, takePath, range, restRange, flagsJson] = process.argv.slice(2);
 const parseRange = (s: string) => s.split('-').map(Number) as [number, number];
@@ -32,54 +22,14 @@ const RIGID = [6, 168, 197, 195, 5, 4, 10, 151, 9, 8, 33, 263, 133, 362, 1, 2];
 const SLIDERS = ['mouthSmile_L', 'mouthSmile_R', 'mouthPucker', 'mouthFunnel', 'jawOpen', 'jawLeft', 'jawRight', 'mouthStretch_L', 'mouthStretch_R', 'mouthUpperUp_L', 'mouthUpperUp_R', 'mouthLowerDown_L', 'mouthLowerDown_R', 'mouthClose', 'mouthRollUpper', 'mouthRollLower', 'mouthShrugUpper', 'mouthShrugLower', 'mouthDimple_L', 'mouthDimple_R', 'mouthPress_L', 'mouthPress_R', 'cheekSquint_L', 'cheekSquint_R', 'mouthLeft', 'mouthRight', 'mouthFrown_L', 'mouthFrown_R',
   'mouthCornerUp_L', 'mouthCornerUp_R', 'mouthCornerOut_L', 'mouthCornerOut_R'];
 
-const sidecar = existsSync(sidecarNameFor(rigPath)) ? sidecarNameFor(rigPath) : undefined;
-const { rig } = await loadRig(readArrayBuffer(rigPath), basename(rigPath), sidecar ? { name: basename(sidecar), text: readFileSync(sidecar, 'utf8') } : undefined);
-const map = parseMap(readFileSync(mapPath, 'utf8'), basename(mapPath));
-const perf = importPerformance(readArrayBuffer(takePath), basename(takePath));
-const points = retargetPoints(perf, map, basename(mapPath));
-const space = buildRigSpace(rig, points.vertices);
-const api = await loadGlissoirNode();
-const session = api.createSession();
-setUpSession(session, space, points);
-session.estimateNeutral('actor');
-const settings = session.setSolveSettings({ ...SOLVE_DEFAULTS, ...(flagsJson ? JSON.parse(flagsJson) : {}) });
-const id = prepareIdentity(session, 'actor', settings);
-const offset = session.identityOffset();
-const rest0 = session.evaluate(new Float64Array(space.sliderNames.length));
-// The model's neutral: the rig's rest plus the actor's identity offset (what the solve's expression is measured from).
-const rest = rest0.map((v, i) => v + offset[i]);
-for (const step of fastSolveSteps(points.frameCount, 500, session.smoothness(), settings.smoothSweeps)) runFastSolveStep(session, step);
-const curves = session.curves('frame-major');
-const N = space.sliderNames.length;
-const K = points.names.length;
-const idx = (lm: number) => points.names.indexOf(`P${lm}`);
-const column = (name: string) => {
-  const j = space.sliderNames.indexOf(name);
-  if (j < 0) return null;
-  const s = new Float64Array(N);
-  s[j] = 1;
-  const e = session.evaluate(s);
-  return e.map((v, i) => v - rest0[i]);
-};
+const { session, space, identity: id, offset, rest, curves, N, K, idx, column, model, posed: posedOnto } = await solvedSession(rigPath, mapPath, takePath, flagsJson);
 const rigid = RIGID.map(idx).filter((k) => k >= 0);
 const pick = (a: ArrayLike<number>, ks: number[]) => ks.flatMap((k) => [a[3 * k], a[3 * k + 1], a[3 * k + 2]]);
-// Each frame's target and fit posed onto the rig's rest by the similarity of its rigid points.
-function posed(frame: number, a: Float64Array): Float64Array | null {
-  const fit = api.fitSimilarity(pick(a, rigid), pick(rest, rigid));
-  if (!fit) return null;
-  const R = fit.rotation, s = fit.scale, t = fit.translation;
-  const out = new Float64Array(a.length);
-  for (let k = 0; k < K; k++) {
-    const x = a[3 * k], y = a[3 * k + 1], z = a[3 * k + 2];
-    for (let r = 0; r < 3; r++) out[3 * k + r] = s * (R[3 * r] * x + R[3 * r + 1] * y + R[3 * r + 2] * z) + t[r];
-  }
-  return out;
-}
 function meanDelta(a0: number, a1: number, which: 'target' | 'fit'): Float64Array {
   const sum = new Float64Array(3 * K), n = new Float64Array(K);
   for (let t = a0; t <= a1; t++) {
-    const a = which === 'target' ? session.targets(t) : session.evaluate(curves.slice(t * N, (t + 1) * N)).map((v, i) => v + offset[i]);
-    const p = posed(t, a);
+    // Each frame's target (and fit: already the model, no pose) posed onto the rig's rest by its rigid points.
+    const p = which === 'target' ? posedOnto(t, rest, rigid) : model(t);
     if (!p) continue;
     for (let k = 0; k < K; k++) if (Number.isFinite(p[3 * k])) {
       for (let r = 0; r < 3; r++) sum[3 * k + r] += p[3 * k + r] - rest[3 * k + r];
