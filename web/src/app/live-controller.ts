@@ -309,7 +309,7 @@ class LiveController {
       const sliderIndex = Int32Array.from(inputs.space.sliderNames, (name) => names.indexOf(name));
       await client.request('liveBegin', {
         space: inputs.space,
-        points: { pointCount: inputs.space.pointCount, positions: inputs.positions, frameCount: inputs.frameCount, pointZone: inputs.pointZone, zoneNames: inputs.zoneIds },
+        points: { pointCount: inputs.space.pointCount, positions: inputs.positions, frameCount: inputs.frameCount, pointZone: inputs.pointZone, zoneNames: inputs.zoneIds, zoneWeights: inputs.zoneWeights },
         neutral,
       });
       if (run !== this.run) return;

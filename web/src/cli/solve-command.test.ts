@@ -89,6 +89,32 @@ describe('glissoir solve', () => {
     expect(turn).toBeLessThan((20 * Math.PI) / 180);
   });
 
+  it("weighs the zones as the map says, the --zone-weight flags over it (single_face.mp4's take onto facecap)", async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-zones-'));
+    const shipped = join(PUBLIC_RIGS, 'mediapipe468-facecap.map.json');
+    // The shipped map without its zones' weights.
+    const plain = join(dir, 'plain.map.json');
+    const doc = JSON.parse(readFileSync(shipped, 'utf8')) as { zones: { weight?: number }[] };
+    expect(doc.zones.some((z) => z.weight !== undefined)).toBe(true);
+    doc.zones.forEach((z) => delete z.weight);
+    writeFileSync(plain, JSON.stringify(doc));
+    const take = ['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--performance', join(__dirname, '..', 'tracking', 'fixtures', 'single_face.mediapipe.json')];
+    const solve = async (map: string, name: string, flags: string[] = []) => {
+      const out = join(dir, `${name}.json`);
+      expect((await run([...take, '--map', map, '--out', out, ...flags])).code).toBe(0);
+      return parseCurves(readFileSync(out, 'utf8'), `${name}.json`).sliders.flatMap((s) => Array.from(s.values));
+    };
+    const byMap = await solve(shipped, 'map');
+    const byFlags = await solve(plain, 'flags', ['--zone-weight', 'eyeL=3', '--zone-weight', 'eyeR=3']);
+    const unweighted = await solve(plain, 'plain');
+    const overridden = await solve(shipped, 'overridden', ['--zone-weight', 'eyeL=1', '--zone-weight', 'eyeR=1']);
+    const largest = (a: number[], b: number[]) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
+    console.log(`zone weights: the map's against the flags ${largest(byMap, byFlags).toExponential(1)}, against none ${largest(byMap, unweighted).toFixed(3)}`);
+    expect(largest(byMap, byFlags)).toBeLessThan(1e-9);
+    expect(largest(overridden, unweighted)).toBeLessThan(1e-9);
+    expect(largest(byMap, unweighted)).toBeGreaterThan(0.01);
+  });
+
   it('smooths both ways by default and records the sweeps in the report and the file', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
     const out = join(dir, 'c.json');

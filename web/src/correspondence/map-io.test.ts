@@ -32,6 +32,15 @@ describe('correspondence map files', () => {
     expect(() => parseMap(JSON.stringify(wrongFormat), 'm.json')).toThrow(/\/format must be equal to constant/);
   });
 
+  it("reads a zone's weight, writes it back, and names a negative one", () => {
+    const text = readFileSync(join(RIGS, 'mediapipe468-facecap.map.json'), 'utf8');
+    const map = parseMap(text, 'mediapipe468-facecap.map.json');
+    expect(map.zones.filter((z) => z.weight !== undefined).map((z) => [z.id, z.weight])).toEqual([['eyeL', 3], ['eyeR', 3]]);
+    expect(serializeMap(map)).toBe(text);
+    const bad = { format: 'glissoir.map', version: 1, zones: [{ id: 'jaw', label: 'Jaw', closed: false, weight: -1 }], points: [] };
+    expect(() => parseMap(JSON.stringify(bad), 'w.json')).toThrow(/w\.json: .*\/zones\/0\/weight must be >= 0/);
+  });
+
   it('uses a generated validator that is current with the schema', () => {
     expect(readFileSync(GENERATED_MAP_VALIDATOR, 'utf8')).toBe(generateMapValidator());
   });

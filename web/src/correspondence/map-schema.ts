@@ -6,7 +6,8 @@
 export const MAP_FORMAT = 'glissoir.map';
 export const MAP_VERSION = 1;
 
-/** A zone of the map: its id, its label, and whether its outline closes (a lip loop) or not (a brow). */
+/** A zone of the map: its id, its label, whether its outline closes (a lip loop) or not (a brow), and optionally its
+ *  weight in the solve's energy (1 when absent). */
 export const MAP_ZONE_SCHEMA = {
   type: 'object',
   required: ['id', 'label', 'closed'],
@@ -15,6 +16,7 @@ export const MAP_ZONE_SCHEMA = {
     id: { type: 'string' },
     label: { type: 'string' },
     closed: { type: 'boolean' },
+    weight: { type: 'number', minimum: 0, description: "The zone's weight in the solve's energy (default 1); the solve settings' zone weights override it." },
   },
 } as const;
 

@@ -28,6 +28,9 @@ export interface Zone {
   label: string;
   /** Closed loops (eyes, lips, brows) are ordered clockwise; open ones top-to-bottom then left-to-right. */
   closed: boolean;
+  /** The zone's weight in the solve's energy (1 when absent): what the map knows of its tracker on its rig (a
+   *  MediaPipe map's eyes, docs/tracking.md "The eyes"). The solve settings' zone weights override it. */
+  weight?: number;
 }
 
 export interface CorrespondenceMap {

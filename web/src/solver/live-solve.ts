@@ -11,6 +11,7 @@
 import type { RigSpace } from '../domain/rig-space';
 import { DEFAULT_NEUTRAL, SOLVE_DEFAULTS, type IdentityReport, type SolverSession, type StreamFrameResult, type StreamIdentity } from './glissoir-api';
 import { prepareIdentity, setUpSession } from './solve-take';
+import { solveZoneWeights } from './retarget-input';
 
 /** The points the live solve takes: the map's bound points in solver order (retarget-input.ts) and their zones. */
 export interface LivePoints {
@@ -20,6 +21,8 @@ export interface LivePoints {
   frameCount: number;
   pointZone: Int32Array;
   zoneNames: string[];
+  /** Each zone's weight: the map's (RetargetPoints.zoneWeights; live mode solves with the defaults and the map's
+   *  weights, as an offline solve with the default settings does); absent: 1. */
   zoneWeights?: Float64Array;
   /** The points are a camera's (a face tracker's: the depth weighed, RetargetPoints.camera); default true. */
   camera?: boolean;
@@ -175,8 +178,8 @@ export function beginLiveSolve(
   if (points.frameCount < LIVE_MIN_CAPTURE_FRAMES)
     throw new Error(`live: the capture has ${points.frameCount} frame(s) with a face; it needs at least ${LIVE_MIN_CAPTURE_FRAMES}`);
   const names = Array.from({ length: points.pointCount }, (_, i) => `p${i}`);
-  const zoneWeights = Object.fromEntries(points.zoneNames.map((z, i) => [z, points.zoneWeights?.[i] ?? 1]));
-  setUpSession(session, space, { names, vertices: [], positions: points.positions, frameCount: points.frameCount, camera: points.camera ?? true, pointZone: points.pointZone, zoneNames: points.zoneNames, notes: [] }, zoneWeights);
+  const zoneWeights = solveZoneWeights(points);
+  setUpSession(session, space, { names, vertices: [], positions: points.positions, frameCount: points.frameCount, camera: points.camera ?? true, pointZone: points.pointZone, zoneNames: points.zoneNames, zoneWeights, notes: [] });
   session.estimateNeutral(DEFAULT_NEUTRAL);
   const settings = session.setSolveSettings({ ...SOLVE_DEFAULTS, neutralFrames: neutral ? [0, points.frameCount - 1] : null });
   const identity = prepareIdentity(session, DEFAULT_NEUTRAL, settings);

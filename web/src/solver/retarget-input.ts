@@ -17,6 +17,9 @@ export interface RetargetPoints {
   /** Zone of each point (index into zoneNames). */
   pointZone: Int32Array;
   zoneNames: string[];
+  /** Each zone's weight as the map gives it (Zone.weight, 1 when absent; a merged zone: its zones' mean), before the
+   *  solve settings' overrides (solveZoneWeights). */
+  zoneWeights: Float64Array;
   /** What was adjusted (unbound points, small zones merged). */
   notes: string[];
 }
@@ -83,6 +86,11 @@ export function retargetPoints(
     notes.push(`zones with fewer than ${MIN_ZONE_POINTS} points (${small.join(', ')}) merged into "${target}"`);
   }
   const zoneIndex = new Map(kept.map((z, i) => [z, i]));
+  const mapWeight = (z: string) => map.zones.find((m) => m.id === z)?.weight ?? 1;
+  const zoneWeights = Float64Array.from(kept, (z) => {
+    const parts = z === target && small.length > 0 && !counts.has(z) ? small : [z];
+    return parts.reduce((sum, part) => sum + mapWeight(part), 0) / parts.length;
+  });
   const pointZone = Int32Array.from(bound.map((b) => zoneIndex.get(small.includes(b.zone) ? target! : b.zone)!));
   return {
     names: bound.map((b) => b.name),
@@ -92,6 +100,16 @@ export function retargetPoints(
     camera: performance.camera !== undefined,
     pointZone,
     zoneNames: kept,
+    zoneWeights,
     notes,
   };
+}
+
+/**
+ * The weight of each of the points' zones in the solve: the solve settings' (the user's, `--zone-weight`) where they
+ * name the zone, else the map's (RetargetPoints.zoneWeights), else 1. The app, the CLI and live mode all weigh the
+ * zones through this.
+ */
+export function solveZoneWeights(points: Pick<RetargetPoints, 'zoneNames'> & { zoneWeights?: ArrayLike<number> }, overrides: Readonly<Record<string, number>> = {}): Float64Array {
+  return Float64Array.from(points.zoneNames, (z, i) => overrides[z] ?? points.zoneWeights?.[i] ?? 1);
 }

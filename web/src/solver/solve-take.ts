@@ -5,7 +5,7 @@ import { memoryRefusal } from './memory-estimate';
 import type { RigSpace } from '../domain/rig-space';
 import { DEFAULT_CORRECTION_MODE, DEFAULT_TEACH_MODE, type CorrectionMode, type TeachMode, type TeachReport, type GlissoirApi, type IdentityReport, type NeutralInfo, type NeutralMethod, type SolveSettings, type SolveSummary, type SolverSession, type TemporalModelSummary } from './glissoir-api';
 import { fastSolveSteps, resolveTake, runFastSolveStep } from './fast-solve-steps';
-import type { RetargetPoints } from './retarget-input';
+import { solveZoneWeights, type RetargetPoints } from './retarget-input';
 
 export interface SolveTakeOptions {
   neutral: NeutralMethod;
@@ -76,10 +76,10 @@ export function unseenSliderNames(session: SolverSession, space: RigSpace): stri
   return session.sliderVisibility().unseen.map((j) => space.sliderNames[j]);
 }
 
+/** zoneWeights: the solve settings' (overriding the map's, solveZoneWeights). */
 export function setUpSession(session: SolverSession, space: RigSpace, points: RetargetPoints, zoneWeights: Record<string, number> = {}): void {
   session.setRigSpace(space);
-  const weights = Float64Array.from(points.zoneNames.map((z) => zoneWeights[z] ?? 1));
-  session.setZones(points.pointZone, points.zoneNames, weights);
+  session.setZones(points.pointZone, points.zoneNames, solveZoneWeights(points, zoneWeights));
   session.setPerformance(points.names.length, points.frameCount, points.positions, points.camera);
 }
 

@@ -16,6 +16,7 @@ import { expectRedraw } from './redraw-timing';
 import { faceWidth } from './fit-words';
 import { fastSolvePass, referenceSolvePass } from './solve-progress';
 import { memoryRefusal } from '../solver/memory-estimate';
+import { solveZoneWeights } from '../solver/retarget-input';
 import { gatherSolveInputs, type SolveInputs } from './solve-inputs';
 import { solvedFor, staleReason, type SolvedFor } from './solve-freshness';
 
@@ -117,7 +118,7 @@ export async function startSolve(): Promise<void> {
   try {
     running('opening the rig space');
     await client.request('openRigSpace', { space: inputs.space });
-    const zoneWeights = Float64Array.from(inputs.zoneIds, (z) => settings.zoneWeights[z] ?? 1);
+    const zoneWeights = solveZoneWeights({ zoneNames: inputs.zoneIds, zoneWeights: inputs.zoneWeights }, settings.zoneWeights);
     await client.request('loadPerformance', {
       pointCount: inputs.space.pointCount,
       frameCount: inputs.frameCount,

@@ -19,6 +19,8 @@ export interface SolveInputs {
   camera: boolean;
   fps: number;
   zoneIds: string[];
+  /** Each zone's weight as the map gives it (RetargetPoints.zoneWeights; the settings override it: solveZoneWeights). */
+  zoneWeights: Float64Array;
   /** Zone index of each solved point. */
   pointZone: Int32Array;
   notes: string[];
@@ -34,6 +36,7 @@ export function gatherSolveInputs(rig: Rig, performance: Performance, map: Corre
     camera: points.camera,
     fps: performance.fps,
     zoneIds: points.zoneNames,
+    zoneWeights: points.zoneWeights,
     pointZone: points.pointZone,
     notes: points.notes,
   };

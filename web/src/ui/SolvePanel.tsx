@@ -81,7 +81,7 @@ function ZoneWeights() {
             type="number"
             min={0}
             step={0.1}
-            value={weights[z.id] ?? 1}
+            value={weights[z.id] ?? z.weight ?? 1}
             onChange={(e) => {
               const v = Number(e.target.value);
               if (v >= 0) timelineStore.getState().setSolveSettings({ zoneWeights: { ...weights, [z.id]: v } });
