@@ -172,8 +172,9 @@ const HOLDING: Record<TargetRig, string[]> = {
     'eyeBlink_L mean over 8–90 (shut)',
     'eyeBlink_L mean over 452–471 (shut, head tilted)',
     'eyeBlink_L mean over 160–280 (open)',
-    // The right eye shut: 0.507 over 8–90 (printed, not asserted: too near its 0.5) and 0.558 tilted, with the map's
-    // eyes weighed 3× (mediapipe468-facecap.map.json; 0.42 / 0.49 unweighted, docs/tracking.md "The eyes").
+    // With the map's lids and lips weighed 3× (mediapipe468-facecap.map.json, docs/tracking.md "The eyes"): the right
+    // eye shut 0.506 over 8–90 (printed, not asserted: too near its 0.5) and 0.554 tilted (0.42 / 0.49 unweighted);
+    // the left smile 0.414 (printed: too near its 0.4), the right 0.517.
     'eyeBlink_R mean over 452–471 (shut, head tilted)',
     'eyeBlink_R mean over 160–280 (open)',
     'mouthSmile_R mean over 290–420',
@@ -296,8 +297,8 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
   expect(split('laughing', 'eyeBlink_R')).toBeLessThanOrEqual(0.25);
 
   // The key at another shut-eye frame (70, her frown) with `split`: item 6's figures on both eyes (Node, 2026-12-24,
-  // the map's eyes weighed 3: shut 0.984 / 0.844 and 0.970 / 0.881, open 0.070 / 0.031; `reach` there: the right eye
-  // 0.777 over 0–136; docs/corrections.md).
+  // the map's lids and lips weighed 3: shut 0.984 / 0.833 and 0.974 / 0.876, open 0.067 / 0.027; `reach` there: the
+  // right eye 0.765 over 0–136; docs/corrections.md).
   await timeline((t, f) => t.removeKey(f), frame);
   await expect.poll(async () => !(await pending()) && (await timeline((t) => t.lastTeach()))?.keys === 0, { timeout: 300_000, intervals: [500] }).toBe(true);
   const second = 70;
@@ -314,7 +315,7 @@ async function blinkKey(page: Page, untaught: ExportedCurves): Promise<void> {
   for (const name of BLINKS) {
     expect(at70('shut', name), `split at 70: ${name} shut`).toBeGreaterThanOrEqual(0.8);
     expect(at70('shut, head down', name), `split at 70: ${name} shut, head down`).toBeGreaterThanOrEqual(0.8);
-    // Item 6: <= 0.1 (Node 0.070 / 0.031 since split reads the key's residual along the edit as the expression's).
+    // Item 6: <= 0.1 (Node 0.067 / 0.027 since split reads the key's residual along the edit as the expression's).
     expect(at70('open', name), `split at 70: ${name} open`).toBeLessThanOrEqual(0.1);
   }
   expect(at70('laughing', 'eyeBlink_L')).toBeLessThanOrEqual(0.15);

@@ -80,12 +80,15 @@ const MEDIAPIPE_PACKAGE = join(ROOT, 'node_modules', '@mediapipe', 'face_mesh');
 const MM_PER_UNIT: Record<string, number> = { [FACECAP]: 100, [ROCKETBOX]: 1000 };
 /** A rig vertex whose nearest mirror is farther than this is never bound by the symmetric map (mm). */
 const MIRROR_TOLERANCE_MM = 1;
-/** The eyes' zone weight in a MediaPipe map, per rig (1 when absent). facecap's blink carries the skin its ring points
- *  bind to (P27–P30, P222–P224: 53–88% of the lid margin's drop) where Face Mesh's ring stays (6–14% of its lid's),
- *  so the ring pulls every blink open; weighing the lid contour 3× is the least that holds the Pexels take's shut
- *  right eye at 0.5, the known truth unchanged (docs/tracking.md "The eyes"). Rocketbox's blink carries none of its
- *  ring's skin (no binding off the lid's skin moves): 1. */
-const MEDIAPIPE_EYE_WEIGHT: Record<string, number> = { [FACECAP]: 3 };
+/** The zones' weights in a MediaPipe map, per rig (1 where absent): the contours Face Mesh's attention model refines
+ *  (the lids, the lips) against the 315 points of the rest of its mesh, which on facecap hold its blinks and smiles
+ *  back. facecap's blink carries the skin its ring points bind to (P27–P30, P222–P224: 53–88% of the lid margin's
+ *  drop) where Face Mesh's ring stays (6–14% of its lid's), so the ring pulls every blink open; its smile is split
+ *  with mouthStretch, mouthUpperUp and mouthPress, which the cheeks' points prefer, though the lips alone read it
+ *  0.87 / 0.92. Weighing the lids and the lips 3× holds the Pexels take's shut right eye and her smile, the known truth
+ *  0.168 → 0.165 (docs/tracking.md "The eyes"). Rocketbox: 1 (its blink carries none of its ring's skin; weighted,
+ *  its open left blink reaches 0.163 and its mouth corners rise only with their antagonists). */
+const MEDIAPIPE_ZONE_WEIGHTS: Record<string, Record<string, number>> = { [FACECAP]: { eyeL: 3, eyeR: 3, outerLips: 3, innerLips: 3 } };
 
 async function loadRig(file: string): Promise<GLTF> {
   const path = existsSync(join(OUT, file)) ? join(OUT, file) : join(SHARED, file);
@@ -176,8 +179,8 @@ async function symmetricMediaPipeMap(performance: Performance, rigFile: string, 
   const face = symmetrise(byLayout, mirror, actorPlane);
 
   let map = createMap(performance, rigFile, neutral);
-  const eyeWeight = MEDIAPIPE_EYE_WEIGHT[rigFile];
-  if (eyeWeight !== undefined) map = { ...map, zones: map.zones.map((z) => (z.id === 'eyeL' || z.id === 'eyeR' ? { ...z, weight: eyeWeight } : z)) };
+  const weights = MEDIAPIPE_ZONE_WEIGHTS[rigFile] ?? {};
+  map = { ...map, zones: map.zones.map((z) => (weights[z.id] !== undefined ? { ...z, weight: weights[z.id] } : z)) };
   const anchorLayout = Object.fromEntries((Object.keys(vertices) as AnchorName[]).map((a) => [Number(MEDIAPIPE_ANCHORS[a].slice(1)), vertices[a]]));
   for (const anchor of Object.keys(vertices) as AnchorName[]) map = bindPoint(map, MEDIAPIPE_ANCHORS[anchor], { ...head, vertex: vertices[anchor] });
   const anchorIds = Object.keys(anchorLayout).map(Number);

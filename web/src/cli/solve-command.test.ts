@@ -105,9 +105,11 @@ describe('glissoir solve', () => {
       return parseCurves(readFileSync(out, 'utf8'), `${name}.json`).sliders.flatMap((s) => Array.from(s.values));
     };
     const byMap = await solve(shipped, 'map');
-    const byFlags = await solve(plain, 'flags', ['--zone-weight', 'eyeL=3', '--zone-weight', 'eyeR=3']);
+    const shippedWeights = (JSON.parse(readFileSync(shipped, 'utf8')) as { zones: { id: string; weight?: number }[] }).zones.filter((z) => z.weight !== undefined);
+    const flags = (w?: number) => shippedWeights.flatMap((z) => ['--zone-weight', `${z.id}=${w ?? z.weight}`]);
+    const byFlags = await solve(plain, 'flags', flags());
     const unweighted = await solve(plain, 'plain');
-    const overridden = await solve(shipped, 'overridden', ['--zone-weight', 'eyeL=1', '--zone-weight', 'eyeR=1']);
+    const overridden = await solve(shipped, 'overridden', flags(1));
     const largest = (a: number[], b: number[]) => Math.max(...a.map((v, i) => Math.abs(v - b[i])));
     console.log(`zone weights: the map's against the flags ${largest(byMap, byFlags).toExponential(1)}, against none ${largest(byMap, unweighted).toFixed(3)}`);
     expect(largest(byMap, byFlags)).toBeLessThan(1e-9);

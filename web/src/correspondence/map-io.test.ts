@@ -35,7 +35,7 @@ describe('correspondence map files', () => {
   it("reads a zone's weight, writes it back, and names a negative one", () => {
     const text = readFileSync(join(RIGS, 'mediapipe468-facecap.map.json'), 'utf8');
     const map = parseMap(text, 'mediapipe468-facecap.map.json');
-    expect(map.zones.filter((z) => z.weight !== undefined).map((z) => [z.id, z.weight])).toEqual([['eyeL', 3], ['eyeR', 3]]);
+    expect(map.zones.filter((z) => z.weight !== undefined).map((z) => [z.id, z.weight])).toEqual([['eyeL', 3], ['eyeR', 3], ['innerLips', 3], ['outerLips', 3]]);
     expect(serializeMap(map)).toBe(text);
     const bad = { format: 'glissoir.map', version: 1, zones: [{ id: 'jaw', label: 'Jaw', closed: false, weight: -1 }], points: [] };
     expect(() => parseMap(JSON.stringify(bad), 'w.json')).toThrow(/w\.json: .*\/zones\/0\/weight must be >= 0/);

@@ -29,7 +29,7 @@ export interface Zone {
   /** Closed loops (eyes, lips, brows) are ordered clockwise; open ones top-to-bottom then left-to-right. */
   closed: boolean;
   /** The zone's weight in the solve's energy (1 when absent): what the map knows of its tracker on its rig (a
-   *  MediaPipe map's eyes, docs/tracking.md "The eyes"). The solve settings' zone weights override it. */
+   *  MediaPipe map's lids and lips, docs/tracking.md "The eyes"). The solve settings' zone weights override it. */
   weight?: number;
 }
 
