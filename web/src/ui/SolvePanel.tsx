@@ -82,6 +82,7 @@ function ZoneWeights() {
             min={0}
             step={0.1}
             value={weights[z.id] ?? z.weight ?? 1}
+            title={weights[z.id] === undefined && z.weight !== undefined ? "the map's weight for this zone; another value here overrides it" : undefined}
             onChange={(e) => {
               const v = Number(e.target.value);
               if (v >= 0) timelineStore.getState().setSolveSettings({ zoneWeights: { ...weights, [z.id]: v } });
