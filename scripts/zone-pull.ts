@@ -28,6 +28,7 @@ const sliders = sliderList.split(',').filter((s) => {
   return false;
 });
 
+const columns = new Map(sliders.map((s) => [s, column(s)!]));
 const pull = new Map(sliders.map((s) => [s, new Map<string, number>()]));
 const mean = new Map(sliders.map((s) => [s, 0]));
 for (let t = f0; t <= f1; t++) {
@@ -35,7 +36,7 @@ for (let t = f0; t <= f1; t++) {
   const target = posed(t, m, undefined, false);
   if (!target) continue;
   for (const s of sliders) {
-    const c = column(s)!;
+    const c = columns.get(s)!;
     const zones = pull.get(s)!;
     for (let k = 0; k < K; k++) {
       if (!Number.isFinite(target[3 * k])) continue;
@@ -66,12 +67,12 @@ if (moved && from) {
     return sum.map((v) => v / Math.max(1, n));
   };
   const [late, early] = [meanPosed(parseRange(moved)), meanPosed(parseRange(from))];
+  const delta = late.map((v, i) => v - early[i]);
   const xyz = (a: ArrayLike<number>, k: number) => [0, 1, 2].map((q) => (a[3 * k + q] >= 0 ? ' ' : '') + a[3 * k + q].toFixed(3)).join(' ');
   for (const s of sliders) {
-    const c = column(s)!;
+    const c = columns.get(s)!;
     const norm = (k: number) => Math.hypot(c[3 * k], c[3 * k + 1], c[3 * k + 2]);
     const top = [...Array(K).keys()].sort((a, b) => norm(b) - norm(a)).slice(0, 20);
-    const delta = late.map((v, i) => v - early[i]);
     console.log(`${s}: the 20 points it moves most — the rig at full weight | tracked ${moved} minus ${from}`);
     for (const k of top) console.log(`  ${points.names[k].padEnd(6)} ${zoneOf(k).padEnd(10)} ${xyz(c, k)} | ${xyz(delta, k)}`);
   }

@@ -27,6 +27,10 @@ describe('curves out of date', () => {
     expect(staleReason(solved, solvedFor(rig, take, rebound, SOLVE_DEFAULTS))).toBe('the map changed since this solve');
     const rezoned = { ...map, points: [{ ...map.points[0], zone: 'jaw' }, map.points[1]] };
     expect(staleReason(solved, solvedFor(rig, take, rezoned, SOLVE_DEFAULTS))).toBe('the map changed since this solve');
+    // A zone's weight in the map is read by the solve (solveZoneWeights); its default 1 written out is the same map.
+    const reweighed = { ...map, zones: [{ ...map.zones[0], weight: 3 }] };
+    expect(staleReason(solved, solvedFor(rig, take, reweighed, SOLVE_DEFAULTS))).toBe('the map changed since this solve');
+    expect(staleReason(solved, solvedFor(rig, take, { ...map, zones: [{ ...map.zones[0], weight: 1 }] }, SOLVE_DEFAULTS))).toBeNull();
     expect(staleReason(solved, solvedFor(rig, take, map, { ...SOLVE_DEFAULTS, realignEvery: 2 }))).toBe('the solve settings changed since this solve');
     expect(staleReason(solved, solvedFor(rig, {}, rebound, { ...SOLVE_DEFAULTS, zoneWeights: { nose: 2 } }))).toBe('the take, the map and the solve settings changed since this solve');
     expect(staleReason(solved, solvedFor({}, take, map, SOLVE_DEFAULTS))).toBe('the rig changed since this solve');

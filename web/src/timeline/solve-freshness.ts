@@ -26,13 +26,14 @@ function idOf(value: object | null): number {
   return id;
 }
 
-/** The map as the solve reads it: each point's zone and vertex, and the zones (computed once per map object). */
+/** The map as the solve reads it: each point's zone and vertex, and the zones with their weights (computed once per map
+ *  object). */
 function mapKey(map: CorrespondenceMap | null): string {
   if (!map) return '';
   let key = mapKeys.get(map);
   if (key === undefined) {
     const points = map.points.map((p) => [p.name, p.zone, p.vertex ? `${p.vertex.mesh}/${p.vertex.primitive}/${p.vertex.vertex}` : null]);
-    key = JSON.stringify([map.zones.map((z) => [z.id, z.closed]), points]);
+    key = JSON.stringify([map.zones.map((z) => [z.id, z.closed, z.weight ?? 1]), points]);
     mapKeys.set(map, key);
   }
   return key;
