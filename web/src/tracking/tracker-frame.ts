@@ -108,6 +108,36 @@ function landmarksOf(results: FaceMeshResults | null): Float32Array | null {
   return out;
 }
 
+/** How long a seeked frame may take to be presented before the picture is sent as it is (a frame takes 0.1–0.3 s). */
+const PRESENT_TIMEOUT_MS = 5000;
+
+type FrameCallbackVideo = HTMLVideoElement & { requestVideoFrameCallback?(callback: (now: number, metadata: { mediaTime: number }) => void): number };
+
+/**
+ * The next presented frame of `video` whose presentation time satisfies `wanted` (requestVideoFrameCallback's
+ * mediaTime, seconds), or null after PRESENT_TIMEOUT_MS or where the browser has no frame callbacks. After `seeked`
+ * the picture WebGL uploads from the video element can still be the frame before the seek: Face Mesh was sent the
+ * Pexels clip's frame 39 at frame 40's time under load (docs/tracking.md Limits), so the seek waits for its frame.
+ */
+function framePresented(video: FrameCallbackVideo, wanted: (mediaTime: number) => boolean): Promise<number | null> {
+  if (!video.requestVideoFrameCallback) return Promise.resolve(null);
+  return new Promise((resolve) => {
+    let settled = false;
+    const timer = setTimeout(() => {
+      settled = true;
+      resolve(null);
+    }, PRESENT_TIMEOUT_MS);
+    const check = (_now: number, metadata: { mediaTime: number }) => {
+      if (settled) return;
+      if (!wanted(metadata.mediaTime)) return void video.requestVideoFrameCallback!(check);
+      settled = true;
+      clearTimeout(timer);
+      resolve(metadata.mediaTime);
+    };
+    video.requestVideoFrameCallback!(check);
+  });
+}
+
 /** Face Mesh's timestamp for a frame, milliseconds: its seek time, or (frames already drawn) 30 frames a second. */
 function frameTimestamp(source: TrackRequest['source'], index: number): number {
   return source.kind === 'video' ? source.seekTimes[index] * 1000 : (index * 1000) / 30;
@@ -132,9 +162,23 @@ async function track(request: TrackRequest, post: Post): Promise<void> {
     await waitFor(video, 'loadeddata');
     post({ type: 'initialized', milliseconds: performance.now() - start, width: video.videoWidth, height: video.videoHeight, duration: video.duration });
     image = video;
+    // The presentation time of the frame on screen, and each seek's frame: presented after the previous frame's seek
+    // time and at or before this one's (each seek time is inside its frame's interval). A seek to the frame already on
+    // screen presents nothing new, so it is not waited for. -1 stands for the video's first frame, which `loadeddata`
+    // has put on screen: the seek plan (video/mp4-frames.ts videoSeekPlan) always starts at that frame, so the first
+    // seek is not waited for; every later one is.
+    let onScreen = -1;
+    const seekedFrame = (index: number) => {
+      const after = index > 0 ? source.seekTimes[index - 1] + 1e-6 : -Infinity;
+      const upTo = source.seekTimes[index] + 1e-6;
+      return (mediaTime: number) => mediaTime > after && mediaTime <= upTo;
+    };
     show = async (index) => {
+      const wanted = seekedFrame(index);
+      const presented = wanted(onScreen) ? null : framePresented(video, wanted);
       video.currentTime = source.seekTimes[index];
       await waitFor(video, 'seeked');
+      if (presented) onScreen = (await presented) ?? onScreen;
     };
   } else {
     const first = source.frames[0];
