@@ -131,6 +131,18 @@ TEST(Identity, TheRestIsFoundInTheTakeWhenTheActorHoldsAnExpressionMostOfIt) {
   EXPECT_LT(found, 0.5 * env);
   EXPECT_EQ(automatic.session.identity_report().mode, IdentityMode::kRest);
   EXPECT_NEAR(chosen, found, 1e-9);
+  // The report says where each zone took its rest (the solve panel's "rest taken at frames …"): inside the rest run;
+  // the envelope took none.
+  const IdentityReport& r = rest.session.identity_report();
+  ASSERT_EQ(r.rest_first.size(), static_cast<size_t>(rest.session.zones().count()));
+  ASSERT_EQ(r.rest_last.size(), r.rest_first.size());
+  for (size_t z = 0; z < r.rest_first.size(); ++z) {
+    std::printf("zone %s: rest frames %d-%d\n", rest.session.zones().name(static_cast<int>(z)).c_str(), r.rest_first[z], r.rest_last[z]);
+    EXPECT_GE(r.rest_first[z], 0);
+    EXPECT_LT(r.rest_first[z], r.rest_last[z]);
+    EXPECT_LE(r.rest_last[z], 29);
+  }
+  EXPECT_TRUE(envelope.session.identity_report().rest_first.empty());
 }
 
 // An eye zone (eyeL, the first `eye_points` points) whose blink (slider 0) moves its points by `lid` and whose

@@ -275,6 +275,21 @@ int gl_session_identity_offset(const gl_session* s, double* out) {
   return report(s, Status::Ok());
 }
 
+int gl_session_identity_rest_frames(const gl_session* s, int zones, double* out) {
+  if (!out && zones > 0) return refuse(s, StatusCode::kInvalidArgument, "identity rest frames: out is null");
+  const glissoir::IdentityReport& r = s->session.identity_report();
+  const int z_count = s->session.zones().count();
+  if (zones != z_count)
+    return refuse(s, StatusCode::kInvalidArgument, "identity rest frames: the session has " + std::to_string(z_count) +
+                                                       " zones, not " + std::to_string(zones));
+  for (int z = 0; z < z_count; ++z) {
+    const bool known = static_cast<size_t>(z) < r.rest_first.size();
+    out[2 * z] = known ? r.rest_first[static_cast<size_t>(z)] : -1.0;
+    out[2 * z + 1] = known ? r.rest_last[static_cast<size_t>(z)] : -1.0;
+  }
+  return report(s, Status::Ok());
+}
+
 int gl_session_set_prior_options(gl_session* s, double min_visibility) {
   if (!(min_visibility >= 0.0 && min_visibility < 1.0))
     return report(s, Status::Error(StatusCode::kInvalidArgument,

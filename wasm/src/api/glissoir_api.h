@@ -99,6 +99,10 @@ int gl_session_estimate_identity(gl_session* s, int mode, int rounds, int max_sa
                                  double smooth_width, int neutral_first, int neutral_last, double* out);
 // The identity offset now, 3k doubles (zeros before any estimate).
 int gl_session_identity_offset(const gl_session* s, double* out);
+// Where the last estimate took each zone's rest (identity mode rest): 2 doubles per zone in the zones' order, the
+// first and last frame of the run taken as its rest, -1 and -1 for a zone without one (every zone in another mode).
+// Writes at most `zones` zones (out holds 2 * zones doubles) and returns an error if the session has another count.
+int gl_session_identity_rest_frames(const gl_session* s, int zones, double* out);
 // Sliders the map barely sees get a prior toward rest (core/observability.h): the visibility threshold, a fraction
 // of the face's RMS radius, 0 = no prior. Default 0.002 (kDefaultMinVisibility); the actor's identity estimate
 // raises it to what the model misses of the actor.

@@ -618,6 +618,15 @@ Status estimate_identity(const IdentityInputs& in, const IdentityOptions& option
     if (scale_from_neutral(in, space.neutral + identity, transforms, targets))
       identity = rest_frames_shape(take, sample, rest) - space.neutral;
     rest_taken = true;
+    const int z_count = in.zones->count();
+    rep.rest_first.assign(static_cast<size_t>(z_count), -1);
+    rep.rest_last.assign(static_cast<size_t>(z_count), -1);
+    for (size_t c = 0; c < sample.size(); ++c)
+      for (int z = 0; z < z_count; ++z) {
+        if (!rest[c * static_cast<size_t>(z_count) + static_cast<size_t>(z)]) continue;
+        if (rep.rest_first[static_cast<size_t>(z)] < 0) rep.rest_first[static_cast<size_t>(z)] = sample[c];
+        rep.rest_last[static_cast<size_t>(z)] = sample[c];
+      }
   };
   Eigen::VectorXd before;
   double previous_step = 0.0, converged_energy = -1.0;

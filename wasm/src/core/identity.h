@@ -77,6 +77,10 @@ struct IdentityReport {
   double smoothness = 0.0;        // smoothness_for_noise(jitter): what an automatic smoothness solves with
   double mismatch = 0.0;          // what the model misses of the actor: sqrt(noise^2 - jitter^2), rig units
   double min_visibility = 0.0;    // the observability threshold the solve applies after this estimate
+  // kRest: per zone (Zones order), the first and last frame of the take in the run taken as its rest (the sample's
+  // frames in that run); empty in the other modes. What the solve took as the actor's face, shown to the user, who
+  // may mark a neutral instead (docs/solver.md "Rest frames").
+  std::vector<int> rest_first, rest_last;
 };
 
 // The rounds stop once the take's scale moves by less than this (relative) and the offset by less than this

@@ -117,6 +117,34 @@ describe('glissoir solve', () => {
     expect(largest(byMap, unweighted)).toBeGreaterThan(0.01);
   });
 
+  it("records where each zone took its rest on a face video's take (single_face.mp4 onto facecap): a run of the take per map zone, and the frames marked neutral replace them", async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'glissoir-rests-'));
+    const map = join(PUBLIC_RIGS, 'mediapipe468-facecap.map.json');
+    const take = ['--rig', join(PUBLIC_RIGS, 'facecap.glb'), '--map', map, '--performance', join(__dirname, '..', 'tracking', 'fixtures', 'single_face.mediapipe.json')];
+    const out = join(dir, 'rest.json');
+    const { code, out: printed } = await run([...take, '--out', out]);
+    expect(code).toBe(0);
+    const identity = (JSON.parse(readFileSync(out, 'utf8')) as { solve: { identity: { mode: string; restFrames?: { zone: string; first: number; last: number }[] } } }).solve.identity;
+    const zones = (JSON.parse(readFileSync(map, 'utf8')) as { zones: { id: string }[] }).zones.map((z) => z.id);
+    console.log(`single_face onto facecap, rest frames: ${identity.restFrames?.map((r) => `${r.zone} ${r.first}-${r.last}`).join(', ')}`);
+    expect(identity.mode).toBe('rest');
+    // Every zone of the map that holds points, in the map's order, each a run of at least kRestMinRunFrames (8) of the
+    // take's 72 frames before his smile (30-71: clip-targets.ts), as the report printed says too.
+    expect(identity.restFrames!.map((r) => r.zone)).toEqual(zones.filter((z) => identity.restFrames!.some((r) => r.zone === z)));
+    expect(identity.restFrames!.length).toBeGreaterThanOrEqual(8);
+    for (const r of identity.restFrames!) {
+      expect(r.first).toBeGreaterThanOrEqual(0);
+      expect(r.last - r.first).toBeGreaterThanOrEqual(7);
+      expect(r.last).toBeLessThan(72);
+    }
+    expect(identity.restFrames!.filter((r) => r.zone.endsWith('Lips')).every((r) => r.last < 30)).toBe(true);
+    expect(JSON.parse(printed).identity.restFrames).toEqual(identity.restFrames);
+    // A marked neutral is the rest the user gave: no zone's rest is reported.
+    const marked = join(dir, 'marked.json');
+    expect((await run([...take, '--out', marked, '--neutral-frames', '0-10'])).code).toBe(0);
+    expect((JSON.parse(readFileSync(marked, 'utf8')) as { solve: { identity: { restFrames?: unknown } } }).solve.identity.restFrames).toBeUndefined();
+  });
+
   it('smooths both ways by default and records the sweeps in the report and the file', async () => {
     const dir = mkdtempSync(join(tmpdir(), 'glissoir-solve-'));
     const out = join(dir, 'c.json');

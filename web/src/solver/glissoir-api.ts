@@ -173,6 +173,16 @@ export interface IdentityReport {
   /** The visibility threshold the solve applies after this estimate: the setting, raised to the mismatch as a
    * fraction of the face's RMS radius (core/identity.h kVisibilityPerMismatch); 0 with the prior off. */
   minVisibility: number;
+  /** Identity mode rest: where each zone took its rest (the first and last frame of the run, in the take's frame
+   * numbers), in the zones' order; empty in the other modes. */
+  restFrames: RestFrames[];
+}
+
+/** One zone's rest frames: the run of the take the rest identity took as the actor's face there. */
+export interface RestFrames {
+  zone: string;
+  first: number;
+  last: number;
 }
 
 /**
@@ -180,9 +190,15 @@ export interface IdentityReport {
  * (the solve panel's note, the curves file's solve record, `glissoir solve`'s report): the mode that ran, the
  * offset's RMS and what the model still misses of the actor (rig units), and the visibility threshold applied.
  */
-export function identitySummary(r: IdentityReport): { mode: ReportedIdentityMode; offsetRms: number; mismatch: number; minVisibility: number } {
+export function identitySummary(r: IdentityReport): { mode: ReportedIdentityMode; offsetRms: number; mismatch: number; minVisibility: number; restFrames?: RestFrames[] } {
   const round = (v: number) => Number(v.toPrecision(9));
-  return { mode: r.mode, offsetRms: round(r.offsetRms), mismatch: round(r.mismatch), minVisibility: round(r.minVisibility) };
+  return {
+    mode: r.mode,
+    offsetRms: round(r.offsetRms),
+    mismatch: round(r.mismatch),
+    minVisibility: round(r.minVisibility),
+    ...(r.restFrames.length ? { restFrames: r.restFrames.map((f) => ({ ...f })) } : {}),
+  };
 }
 
 /** Per slider, how well the map sees it (core/observability.h). */
@@ -320,6 +336,8 @@ export class SolverSession {
   private points = 0;
   private frames = 0;
   private camera = false;
+  /** The zones' names as set (setZones), in the core's order: what the identity's rest frames are reported against. */
+  private zoneNames: string[] = [];
 
   constructor(readonly api: GlissoirApi) {
     this.ptr = api.raw._gl_session_create();
@@ -444,6 +462,8 @@ export class SolverSession {
       this.check(this.api.raw._gl_session_set_rig_space(this.ptr, space.pointCount, n, p[0], p[1], p[2], p[3], p[4])),
     );
     this.sliders = n;
+    // The core keeps zones set for as many points, else makes one zone, "all" (core/session.cpp set_rig_space).
+    if (!this.zoneNames.length || space.pointCount !== this.points) this.zoneNames = ['all'];
     this.points = space.pointCount;
     this.frames = 0;
   }
@@ -459,6 +479,7 @@ export class SolverSession {
       this.withHeap([pointZone, weights ?? null], (p) =>
         this.check(raw._gl_session_set_zones(this.ptr, names.length, p[0], namePtr, p[1])),
       );
+      this.zoneNames = [...names];
     } finally {
       raw._free(namePtr);
     }
@@ -526,7 +547,9 @@ export class SolverSession {
     const out = this.readDoubles(12, (ptr) =>
       this.api.raw._gl_session_estimate_identity(this.ptr, index, tuning.rounds ?? -1, tuning.sampleFrames ?? -1, tuning.quantile ?? -1, tuning.smoothWidth ?? -1, first, last, ptr),
     );
-    return { mode: REPORTED_IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7], smoothness: out[8], jitter: out[9], mismatch: out[10], minVisibility: out[11] };
+    const runs = this.readDoubles(2 * this.zoneNames.length, (ptr) => this.api.raw._gl_session_identity_rest_frames(this.ptr, this.zoneNames.length, ptr));
+    const restFrames = this.zoneNames.map((zone, z) => ({ zone, first: runs[2 * z], last: runs[2 * z + 1] })).filter((f) => f.first >= 0);
+    return { mode: REPORTED_IDENTITY_MODES[out[0]], sampleFrames: out[1], rounds: out[2], offsetRms: out[3], energyStart: out[4], energyEnd: out[5], noise: out[6], priorScale: out[7], smoothness: out[8], jitter: out[9], mismatch: out[10], minVisibility: out[11], restFrames };
   }
 
   /** The smoothness the fast solve uses now: the setting, or with 'auto' the one the identity estimate chose. */

@@ -20,7 +20,7 @@ export interface TimelineTake {
   source: string;
 }
 
-import { DEFAULT_NEUTRAL, SOLVE_DEFAULTS as SOLVER_DEFAULTS, type IdentityMode, type NeutralMethod, type ReportedIdentityMode, type TemporalModelName } from '../solver/glissoir-api';
+import { DEFAULT_NEUTRAL, SOLVE_DEFAULTS as SOLVER_DEFAULTS, type IdentityMode, type NeutralMethod, type ReportedIdentityMode, type RestFrames, type TemporalModelName } from '../solver/glissoir-api';
 export type { IdentityMode, NeutralMethod };
 export type SolveMethod = 'fast' | 'reference';
 
@@ -73,7 +73,7 @@ export interface SolveSummary {
    * With the 'actor' neutral: the identity mode that ran, the offset's RMS and what the model still misses of the
    * actor (rig units, per coordinate), and the visibility threshold the solve applied (share of the face's radius).
    */
-  identity?: { mode: ReportedIdentityMode; offsetRms: number; mismatch?: number; minVisibility?: number };
+  identity?: { mode: ReportedIdentityMode; offsetRms: number; mismatch?: number; minVisibility?: number; restFrames?: RestFrames[] };
   /** The temporal smoothness solved with (the setting, or what 'auto' chose). */
   smoothness?: number;
   /** Sliders this map barely sees (regularised toward rest), by name. */

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import type { SolveSummary } from '../store/timeline-store';
-import { coverageWarning, identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from './solve-notes';
+import { coverageWarning, identityNote, markNeutralFrame, neutralFramesLabel, restRuns, unseenNote } from './solve-notes';
 
 const summary: SolveSummary = { method: 'fast', frames: 100, seconds: 1, framesPerSecond: 100, energyFixed: 2, energyRealigned: 1, iterations: 3 };
 
@@ -30,6 +30,26 @@ describe('solve summary notes', () => {
       "actor's face: 3.5% of the face width from the rig's (found from the frames at rest); the rig misses 1.2% of it",
     );
     expect(identityNote({ ...summary, faceWidth: 0.15, identity: { mode: 'none', offsetRms: 0, mismatch: 0.0001 } })).toBe("actor's face: the rig's own (no offset)");
+  });
+
+  it("groups the zones by the run of frames each took its rest from, runs in time order, zones in the map's order", () => {
+    const identity = { mode: 'rest' as const, offsetRms: 0.008 };
+    expect(restRuns({ ...summary, identity })).toEqual([]);
+    expect(restRuns({ ...summary, identity: { ...identity, restFrames: [] } })).toEqual([]);
+    const restFrames = [
+      { zone: 'browL', first: 413, last: 470 },
+      { zone: 'eyeL', first: 177, last: 234 },
+      { zone: 'nose', first: 177, last: 234 },
+      { zone: 'innerLips', first: 0, last: 58 },
+      { zone: 'outerLips', first: 0, last: 58 },
+      { zone: 'jaw', first: 7, last: 7 },
+    ];
+    expect(restRuns({ ...summary, identity: { ...identity, restFrames } })).toEqual([
+      { first: 0, last: 58, label: '0–58', zones: ['innerLips', 'outerLips'] },
+      { first: 7, last: 7, label: '7', zones: ['jaw'] },
+      { first: 177, last: 234, label: '177–234', zones: ['eyeL', 'nose'] },
+      { first: 413, last: 470, label: '413–470', zones: ['browL'] },
+    ]);
   });
 
   it('lists the sliders the map cannot see, six at most, with the count of the rest', () => {

@@ -43,6 +43,31 @@ export function identityNote(summary: SolveSummary): string | null {
   return `actor's face: ${how}, offset ${Number(offsetRms.toPrecision(2))} rig units`;
 }
 
+/** One run of the take some zones took their rest from: its frames, "0–58" (one frame: "7"), and the zones. */
+export interface RestRun {
+  first: number;
+  last: number;
+  label: string;
+  zones: string[];
+}
+
+/**
+ * The runs of the take the zones' rests came from (identity mode rest), in time order, each with its zones in the
+ * map's order; empty when no zone took one. The solve panel says "rest taken at frames 0–58: innerLips, outerLips;
+ * 177–234: eyeL, nose", each run a link to its first frame. What the solve took as the actor's face: a rest in an expression (her
+ * crying mouth) is read as her face, and marking neutral frames replaces it (docs/solver.md "Identity").
+ */
+export function restRuns(summary: SolveSummary): RestRun[] {
+  const byRun = new Map<string, RestRun>();
+  for (const r of summary.identity?.restFrames ?? []) {
+    const label = r.first === r.last ? `${r.first}` : `${r.first}–${r.last}`;
+    const run = byRun.get(label) ?? { first: r.first, last: r.last, label, zones: [] };
+    run.zones.push(r.zone);
+    byRun.set(label, run);
+  }
+  return [...byRun.values()].sort((a, b) => a.first - b.first);
+}
+
 /** "not seen by this map: a, b, …": at most `limit` names, then how many more; null when the map sees every slider. */
 export function unseenNote(names: string[] | undefined, limit = 6): string | null {
   if (!names?.length) return null;

@@ -5,7 +5,7 @@ import { SOLVE_DEFAULTS, playbackClock, timelineStore, type IdentityMode, type N
 import type { TemporalModelName } from '../solver/glissoir-api';
 import { cancelSolve, solveReadiness, solveStaleness, startSolve } from '../timeline/solve-controller';
 import { fitSentence } from '../timeline/fit-words';
-import { coverageWarning, identityNote, markNeutralFrame, neutralFramesLabel, unseenNote } from '../timeline/solve-notes';
+import { coverageWarning, identityNote, markNeutralFrame, neutralFramesLabel, restRuns, unseenNote } from '../timeline/solve-notes';
 import { Disclosure } from './Disclosure';
 import { LabelledSelect } from './LabelledSelect';
 import { settingsNote } from './settings-note';
@@ -170,12 +170,27 @@ function Smoothing({ disabled, solved }: { disabled: boolean; solved: number | u
 function SummaryNotes({ summary }: { summary: SolveSummary }) {
   const identity = identityNote(summary);
   const unseen = unseenNote(summary.unseenSliders);
+  const rests = restRuns(summary);
   return (
     <>
       {identity && (
         <span data-testid="solve-identity" data-mode={summary.identity!.mode} title={`The actor's neutral face as an offset from the rig's: RMS over the tracked points (identity mode: ${summary.identity!.mode})`}>
           {'\n'}
           {identity}
+        </span>
+      )}
+      {rests.length > 0 && (
+        <span data-testid="solve-rest-frames" title="Where the solve took each zone's rest, the actor's face there: a rest taken in an expression is read as the actor's face. Click a run to look at it; mark neutral frames (Neutral here) to give the rest instead.">
+          {'\n'}rest taken at frames{' '}
+          {rests.map((run, i) => (
+            <span key={run.label}>
+              {i > 0 ? '; ' : ''}
+              <button type="button" className="link" onClick={() => playbackClock.seek(run.first)} data-testid="solve-rest-run" data-first={run.first} title={`Go to frame ${run.first}, the start of this run`}>
+                {run.label}
+              </button>
+              : {run.zones.join(', ')}
+            </span>
+          ))}
         </span>
       )}
       {summary.smoothness ? (
