@@ -146,7 +146,7 @@ interface ExportedCurves {
   frameCount: number;
   sliders: { name: string; values: number[] }[];
   head: { rotation: number[][] };
-  solve?: { unseenSliders?: string[]; robust?: { rejectedPoints: number; rejectedFrames: number } };
+  solve?: { unseenSliders?: string[]; robust?: { rejectedPoints: number; rejectedFrames: number }; identity?: { restFrames?: { zone: string; first: number; last: number }[] } };
 }
 
 /** Solves the take on screen with the defaults. */
@@ -339,6 +339,12 @@ test('WolfgangLanger_Pexels.mp4: issue 27\'s targets on facecap and Rocketbox, h
   writeFileSync('test-results/tracking/WolfgangLanger_Pexels.mediapipe.json', takeText);
   const take = JSON.parse(takeText) as { imageWidth: number; imageHeight: number; camera: { verticalFovDegrees: number; estimatedFrom: string }; frames: { faceLandmarks: { x: number; y: number }[][] }[] };
   expect(take.frames).toHaveLength(472);
+  // The same video tracked again (`glissoir track`, its own Chromium, beside this page's work) gives the same points
+  // in every frame: each seek waits for its frame to be presented (tracker-frame.ts framePresented). Before that,
+  // under load, Face Mesh was sometimes sent the frame before (docs/tracking.md Limits: frame 40 of this clip).
+  const again = JSON.parse((await trackVideoFile(`${VIDEO}/WolfgangLanger_Pexels.mp4`)).json) as { frames: { faceLandmarks: unknown }[] };
+  const differ = again.frames.map((f, i) => (JSON.stringify(f.faceLandmarks) === JSON.stringify(take.frames[i].faceLandmarks) ? -1 : i)).filter((i) => i >= 0);
+  expect(differ, 'frames where a second tracking of the clip differs').toEqual([]);
   console.log(`the take's camera: ${take.camera.verticalFovDegrees}° vertical (${take.camera.estimatedFrom})`);
 
   // In sync by construction: take frame f shows video frame f (the picture the browser presented starts at the
@@ -411,6 +417,21 @@ test('WolfgangLanger_Pexels.mp4: issue 27\'s targets on facecap and Rocketbox, h
   const rocketbox = await exportCurves(page);
   expect(rocketbox.frameCount).toBe(472);
   checkTargets('rocketbox', rocketbox);
+  // Where the solve took each zone's rest, said in the panel as in the curves file: the mouth's is a run of her
+  // crying (docs/tracking.md Limits), which the user sees and can replace by marking neutral frames.
+  const rests = rocketbox.solve?.identity?.restFrames ?? [];
+  console.log(`Rocketbox rest frames: ${rests.map((r) => `${r.zone} ${r.first}-${r.last}`).join(', ')}`);
+  expect(rests.length).toBe(10);
+  const lips = rests.find((r) => r.zone === 'outerLips')!;
+  await expect(page.getByTestId('solve-rest-frames')).toContainText(`${lips.first}–${lips.last}: `);
+  await expect(page.getByTestId('solve-rest-frames')).toContainText('outerLips');
+  // Each run is a link to its first frame: the user looks at the face the solve took as her rest.
+  await callHook(page, 'timeline', (t: { seek(f: number): void }) => t.seek(300));
+  await expect.poll(() => callHook(page, 'timeline', (t: { frame(): number }) => t.frame())).toBe(300);
+  await page.getByTestId('solve-rest-run').and(page.locator(`[data-first="${lips.first}"]`)).click();
+  await expect.poll(() => callHook(page, 'timeline', (t: { frame(): number }) => t.frame())).toBe(lips.first);
+  await page.getByTestId('solve-rest-frames').scrollIntoViewIfNeeded();
+  await page.screenshot({ path: 'test-results/screenshots/pexels-rocketbox-rest-frames.png' });
   // Her laugh turns and tilts her head 32° from her neutral (frames 396-436): the pose follows it on a rig whose head
   // is 1.6 m from its origin. Held at 30° about that origin, the face was thrown 10-13 cm off its points and 5,690
   // points in 16 frames were rejected as glitches (now 67 in 17).
@@ -420,6 +441,25 @@ test('WolfgangLanger_Pexels.mp4: issue 27\'s targets on facecap and Rocketbox, h
     await showFrame(page, frame);
     await page.screenshot({ path: `test-results/screenshots/pexels-rocketbox-${frame}.png` });
   }
+
+  // The remedy the rest frames' line points to: her face at rest is frames 150–175 (eyes open, looking up, her mouth
+  // closed and still), marked with "Neutral here" at both ends and solved again. Her laugh's corners then rise on
+  // Rocketbox, both sides, and every target of the clip holds (docs/tracking.md Limits).
+  await openFold(page, 'solve-settings');
+  for (const frame of [150, 175]) {
+    await callHook(page, 'timeline', (t: { seek(f: number): void }, f: number) => t.seek(f), frame);
+    await expect.poll(() => callHook(page, 'timeline', (t: { frame(): number }) => t.frame())).toBe(frame);
+    await page.getByTestId('solve-neutral-here').click();
+  }
+  await expect(page.getByTestId('solve-neutral-frames')).toHaveAttribute('data-first', '150');
+  await expect(page.getByTestId('solve-neutral-frames')).toHaveAttribute('data-last', '175');
+  await page.getByTestId('solve-start').click();
+  await expect(page.getByTestId('solve-identity')).toHaveAttribute('data-mode', 'neutral-frames', { timeout: 300_000 });
+  await expect(page.getByTestId('solve-rest-frames')).toHaveCount(0);
+  const marked = await exportCurves(page);
+  const markedTargets = pexelsTargets('rocketbox', (name) => marked.sliders.find((x) => x.name === name)!.values, marked.solve?.unseenSliders?.length ?? 0);
+  console.log(`issue 27 targets on pexels, rocketbox, neutral marked at 150–175 (${markedTargets.filter((t) => t.holds).length} / ${markedTargets.length} met):\n${describeTargets(markedTargets)}`);
+  for (const t of markedTargets) expect(t.holds, t.name).toBe(true);
   expect(errors).toEqual([]);
 });
 
