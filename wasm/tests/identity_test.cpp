@@ -146,21 +146,25 @@ TEST(Identity, TheRestIsFoundInTheTakeWhenTheActorHoldsAnExpressionMostOfIt) {
 }
 
 // An eye zone (eyeL, the first `eye_points` points) whose blink (slider 0) moves its points by `lid` and whose
-// antagonist (slider 1) by -lid, exactly undoing it, and a mouth zone (the other points) moved by sliders 2..n-1.
+// antagonist (slider 1) by -lid, exactly undoing it, and a mouth zone (the other points) moved by sliders 2..n-1
+// (with `mouth_pair`, slider 3 exactly undoes slider 2, as the lids' pair does).
 void make_eye_rig(const std::vector<double>& neutral, const std::vector<double>& lid, int k, int n, int eye_points,
-                  std::mt19937& rng, Session* session) {
+                  std::mt19937& rng, Session* session, bool mouth_pair = false) {
   std::normal_distribution<double> g(0.0, 1.0);
   testing_rigs::FlatRig r;
   r.k = k;
   r.n = n;
   r.neutral = neutral;
   r.offsets.push_back(0);
+  std::vector<double> mouth(3 * k, 0.0);  // slider 2's move
   for (int j = 0; j < n; ++j) {
     for (double b : {0.0, 1.0}) {
       r.values.push_back(b);
       for (int i = 0; i < 3 * k; ++i) {
         const bool eye = i < 3 * eye_points;
-        const double move = j == 0 ? lid[i] : j == 1 ? -lid[i] : eye ? 0.0 : 0.4 * g(rng);
+        double move = j == 0 ? lid[i] : j == 1 ? -lid[i] : eye ? 0.0 : 0.4 * g(rng);
+        if (j == 2 && b > 0.0) mouth[i] = move;
+        if (j == 3 && mouth_pair) move = -mouth[i];
         r.positions.push_back(r.neutral[i] + b * move);
       }
     }
@@ -195,6 +199,21 @@ Eigen::MatrixXd solve_eye_take(Session* session, const Eigen::MatrixXd& rig, std
                   session->set_solve_options(o).ok() && session->estimate_identity(io, &rep).ok() && session->solve_range(0, frames).ok();
   EXPECT_TRUE(ok);
   return session->automatic_curves();
+}
+
+// An eye zone of `eye_points` lid points, the upper half 2 above the lower, whose blink (`lid`) brings them together,
+// and the other points far from it in a random cloud: the neutral and the blink's move (3K each).
+void make_lids(int k, int eye_points, std::mt19937& rng, std::vector<double>* neutral, std::vector<double>* lid) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  neutral->assign(3 * k, 0.0);
+  lid->assign(3 * k, 0.0);
+  for (int i = 0; i < k; ++i) {
+    const bool eye = i < eye_points, upper = i < eye_points / 2;
+    (*neutral)[3 * i + 0] = eye ? 10.0 + 0.5 * (i % 3) : -10.0 + g(rng);
+    (*neutral)[3 * i + 1] = eye ? (upper ? 1.0 : -1.0) : g(rng);
+    (*neutral)[3 * i + 2] = eye ? 0.0 : g(rng);
+    if (eye) (*lid)[3 * i + 1] = upper ? -0.9 : 0.9;  // the blink brings the lids together
+  }
 }
 
 TEST(Identity, TheRestOfTheEyesIsARunWithTheEyesOpenThoughTheAntagonistOpensAShutOne) {
@@ -236,15 +255,8 @@ TEST(Identity, TheRestOfAnEyeWiderThanTheRigsIsItsOpenRunNotItsSquint) {
   // of the widest lids' spread) are rests, so her open run is (docs/tracking.md "Rest frames found from the take").
   const int k = 14, n = 4, frames = 120, eye_points = 6;
   std::mt19937 rng(11);
-  std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<double> neutral(3 * k), lid(3 * k, 0.0);
-  for (int i = 0; i < k; ++i) {
-    const bool eye = i < eye_points, upper = i < eye_points / 2;
-    neutral[3 * i + 0] = eye ? 10.0 + 0.5 * (i % 3) : -10.0 + g(rng);
-    neutral[3 * i + 1] = eye ? (upper ? 1.0 : -1.0) : g(rng);
-    neutral[3 * i + 2] = eye ? 0.0 : g(rng);
-    if (eye) lid[3 * i + 1] = upper ? -0.9 : 0.9;  // the blink brings the lids together
-  }
+  std::vector<double> neutral, lid;
+  make_lids(k, eye_points, rng, &neutral, &lid);
   Session session;
   make_eye_rig(neutral, lid, k, n, eye_points, rng, &session);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -264,6 +276,65 @@ TEST(Identity, TheRestOfAnEyeWiderThanTheRigsIsItsOpenRunNotItsSquint) {
   std::printf("her eye wider than the rig's, shut / squinting / open: shut blink %.3f, blink MAE %.4f\n", shut, blink_mae);
   EXPECT_GT(shut, 0.9);
   EXPECT_LT(blink_mae, 0.05);
+}
+
+TEST(Identity, TheMouthRestsWhereTheEyesAreOpenThoughItsAntagonistsUndoAnyRest) {
+  // The Pexels clip on Rocketbox, made small: her eyes shut and her mouth pulled (slider 2 at 1) over the first
+  // third, then her face at rest, then a laugh that pulls her mouth twice as far (beyond slider 2's range). A mouth
+  // whose antagonist (slider 3) undoes slider 2 exactly cannot refute the pulled mouth as its rest: from it the rest
+  // frames are slider 3 at 1 and the laugh is reached, where the true rest leaves the laugh's second half unexplained.
+  // So the residual prefers the pulled mouth; a run with the eyes shut is no rest (rest_frames), so the mouth takes
+  // its rest in the open run: the rest frames read no antagonist and the pulled third slider 2 at 1.
+  const int k = 18, n = 4, frames = 120, eye_points = 6;
+  std::mt19937 rng(17);
+  std::vector<double> neutral, lid;
+  make_lids(k, eye_points, rng, &neutral, &lid);
+  Session session;
+  make_eye_rig(neutral, lid, k, n, eye_points, rng, &session, /*mouth_pair=*/true);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const RigSpace& sp = session.rig_space();
+  // The take's shapes: the rig posed with slider 2 up to 2 (its move is linear: twice the move at 1).
+  Eigen::MatrixXd pose = Eigen::MatrixXd::Zero(n, frames);
+  for (int t = 0; t < frames; ++t) {
+    const int third = 3 * t / frames;
+    pose(0, t) = third == 0 ? 1.0 : 0.0;
+    pose(2, t) = third == 0 ? 1.0 : third == 1 ? 0.0 : 2.0;
+  }
+  std::vector<float> positions(static_cast<size_t>(3) * k * frames);
+  Eigen::VectorXd f(3 * k), once(3 * k);
+  Eigen::VectorXd at_one = Eigen::VectorXd::Zero(n);
+  at_one[2] = 1.0;
+  evaluate_rig(sp, at_one.data(), once.data());
+  for (int t = 0; t < frames; ++t) {
+    Eigen::VectorXd s = pose.col(t);
+    s[2] = 0.0;
+    evaluate_rig(sp, s.data(), f.data());
+    f += pose(2, t) * (once - sp.neutral);
+    for (int i = 0; i < 3 * k; ++i) positions[static_cast<size_t>(t) * 3 * k + i] = static_cast<float>(f[i] + 0.01 * g(rng));
+  }
+  SolveOptions o;
+  o.min_visibility = 0.0;
+  o.smoothness = 0.0;
+  IdentityOptions io;
+  io.mode = IdentityMode::kRest;
+  IdentityReport rep;
+  ASSERT_TRUE(session.set_performance(k, frames, positions.data()).ok());
+  ASSERT_TRUE(session.estimate_neutral(NeutralMethod::kActor).ok());
+  ASSERT_TRUE(session.set_solve_options(o).ok());
+  ASSERT_TRUE(session.estimate_identity(io, &rep).ok());
+  ASSERT_TRUE(session.solve_range(0, frames).ok());
+  const Eigen::MatrixXd solved = session.automatic_curves();
+  const IdentityReport& r = session.identity_report();
+  ASSERT_EQ(r.rest_first.size(), 2u);
+  double antagonist = 0.0, pulled = 0.0;
+  for (int t = frames / 3; t < 2 * frames / 3; ++t) antagonist += solved(3, t) / (frames / 3);
+  for (int t = 0; t < frames / 3; ++t) pulled += solved(2, t) / (frames / 3);
+  std::printf("mouth's rest frames %d-%d (eyes' %d-%d): at rest antagonist %.3f, pulled third slider 2 %.3f\n", r.rest_first[1],
+              r.rest_last[1], r.rest_first[0], r.rest_last[0], antagonist, pulled);
+  EXPECT_GE(r.rest_first[1], frames / 3);
+  EXPECT_LT(r.rest_last[1], frames);
+  EXPECT_LT(antagonist, 0.05);
+  EXPECT_GT(pulled, 0.9);
 }
 
 TEST(Identity, TheTrackingNoiseNotTheMissedIdentitySetsTheSmoothing) {

@@ -371,10 +371,11 @@ double vertical_spread(const Eigen::VectorXd& shape, const std::vector<int>& mem
 // every frame's reading of it). Per zone, because an actor rests his eyes while he smiles, his mouth while he looks
 // up, and may never rest his whole face at once. The eyes' zones (eyeL, eyeR) break near-ties (kRestLidTie) among the
 // open runs (kRestOpenShare) by what the rig reads of their lids in `read`, the sample's sliders solved on the rig's
-// own neutral. Returns chosen[c * Z + z]: sample frame c is a rest frame of zone z; costs (if asked): Z by windows,
-// each run's cost on the zone.
+// own neutral; the other zones take only runs with both eyes open. Returns chosen[c * Z + z]: sample frame c is a rest
+// frame of zone z; costs (if asked): Z by windows, each run's cost on the zone; runs (if asked): each zone's run.
 std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, const std::vector<int>& sample, int windows,
-                                       double radius, const Eigen::MatrixXd& read, Eigen::MatrixXd* costs) {
+                                       double radius, const Eigen::MatrixXd& read, Eigen::MatrixXd* costs,
+                                       std::vector<int>* runs = nullptr) {
   const RigSpace& space = *take.in.space;
   const Zones& zones = *take.in.zones;
   const int k = space.point_count, z_count = zones.count(), m = static_cast<int>(sample.size());
@@ -456,10 +457,27 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
       cost(z, w) = zone_refuting_cost(squared, members, &frame_cost) + kRestSpreadWeight * own;
     }
   }
-  chosen.assign(static_cast<size_t>(m) * z_count, 0);
+  // The other zones rest only where the eyes are open: a run with either eye shut (a blink, a squint, crying or
+  // laughing with the eyes shut) is an expression of the whole face, whatever its cost. The residual alone cannot
+  // refute it on a rig whose antagonists undo it within their ranges (Pexels on Rocketbox: her mouth's rest in a run
+  // of her crying, whose corners are raised as in her laugh, her laugh's corners then 0.27 / 0.07; issue 27). Open as
+  // in kRestOpenShare, against the widest run of the take; with no eye zone, or no run open in both, every run.
+  std::vector<unsigned char> eyes_open(static_cast<size_t>(w_count), 1);
   for (int z = 0; z < z_count; ++z) {
-    Eigen::Index best = 0;
-    const double lowest = cost.row(z).minCoeff(&best);
+    if (!eyes_zone[static_cast<size_t>(z)]) continue;
+    const double widest = opening.row(z).maxCoeff();
+    for (int w = 0; w < w_count; ++w)
+      if (opening(z, w) < kRestOpenShare * widest) eyes_open[static_cast<size_t>(w)] = 0;
+  }
+  if (std::none_of(eyes_open.begin(), eyes_open.end(), [](unsigned char o) { return o != 0; }))
+    std::fill(eyes_open.begin(), eyes_open.end(), 1);
+  chosen.assign(static_cast<size_t>(m) * z_count, 0);
+  if (runs) runs->assign(static_cast<size_t>(z_count), 0);
+  for (int z = 0; z < z_count; ++z) {
+    Eigen::Index best = -1;
+    for (int w = 0; w < w_count; ++w)
+      if ((eyes_open[static_cast<size_t>(w)] || eyes_zone[static_cast<size_t>(z)]) && (best < 0 || cost(z, w) < cost(z, best))) best = w;
+    const double lowest = cost(z, best);
     // The eyes: among the runs the residual cannot tell apart (within kRestLidTie of the best) and open (within
     // kRestOpenShare of the widest of those), the one whose lids the rig reads least moved.
     if (eyes_zone[static_cast<size_t>(z)]) {
@@ -475,6 +493,7 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
     }
     for (int c = 0; c < m; ++c)
       if (window_of[static_cast<size_t>(c)] == best) chosen[static_cast<size_t>(c) * z_count + z] = 1;
+    if (runs) (*runs)[static_cast<size_t>(z)] = static_cast<int>(best);
   }
   if (costs) *costs = cost;
   return chosen;
@@ -507,7 +526,7 @@ double row_quantile(const Eigen::MatrixXd& m, int row, double q, std::vector<dou
   return (*scratch)[at];
 }
 
-// kAuto: does the take hold a rest? The largest over the zones of the best run's cost (rest_frames) over the envelope
+// kAuto: does the take hold a rest? The largest over the zones of the chosen run's cost (rest_frames) over the envelope
 // offset's cost, measured the same way (zone_refuting_cost on the sample solved on each), each less what white
 // tracking noise adds to it (3 jitter^2 per point; twice in a run's cost, whose spread term holds it too): noise
 // raises both costs alike and would make any take look rested. Measured: the face videos 2.6-3.5, a recorded
@@ -524,7 +543,8 @@ double rest_against_envelope(const Take& take, FastSolver* probe, const std::vec
   Eigen::MatrixXd read, squared, costs;
   Eigen::VectorXd residual;
   solve_sample(take, probe, sample, Eigen::VectorXd::Zero(3 * k), 1.0, &every, &read, &residual, nullptr);
-  *rest = rest_frames(take, probe, sample, windows, radius, read, &costs);
+  std::vector<int> runs;
+  *rest = rest_frames(take, probe, sample, windows, radius, read, &costs, &runs);
   every.clear();
   solve_sample(take, probe, sample, envelope, 1.0, &every, &read, &residual, nullptr, &squared);
   const std::vector<std::vector<int>> around = zone_neighbourhoods(space, zones, radius);
@@ -534,7 +554,7 @@ double rest_against_envelope(const Take& take, FastSolver* probe, const std::vec
   double worst = 0.0;
   for (int z = 0; z < zones.count(); ++z) {
     const double own = zone_refuting_cost(squared, around[static_cast<size_t>(z)], &frame_cost);
-    const double best = costs.row(z).minCoeff();
+    const double best = costs(z, runs[static_cast<size_t>(z)]);
     worst = std::max(worst, std::max(0.0, best - 2.0 * white) / std::max(1e-12, own - white));
   }
   return worst;

@@ -103,7 +103,7 @@ constexpr double kRestLidTie = 1.5;
 // wider than the rig's reads as moved, and a squint's as less moved (Pexels: her right eye's rest in her laughing
 // squint, its blink then 0.36 while shut). A zone with no vertical extent (one lid point) keeps every run.
 constexpr double kRestOpenShare = 0.8;
-// kAuto, where the actor is not the rig: kRest where the take holds a rest, i.e. the best run's cost on every zone is
+// kAuto, where the actor is not the rig: kRest where the take holds a rest, i.e. the chosen run's cost on every zone is
 // within this factor of the envelope offset's (identity.cpp rest_against_envelope); kEnvelope otherwise.
 constexpr double kRestExistsRatio = 10.0;
 // kAuto's rest test needs runs of at least this many sample frames (a third of a second at 24 fps): a live recording
