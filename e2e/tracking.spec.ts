@@ -192,12 +192,11 @@ const HOLDING: Record<TargetRig, string[]> = {
     'eyeBlink_R mean over 8–90 (shut)',
     'eyeBlink_R mean over 452–471 (shut, head tilted)',
     'eyeBlink_R mean over 160–280 (open)',
-    // Her mouth's rest taken where her eyes are open (identity.cpp rest_frames): 0.91 / 0.71 over the laugh (0.27 /
-    // 0.07 with its rest in a run of her crying, docs/tracking.md "Rest frames found from the take").
+    // Her mouth's rest taken in a run where neither eye is shut (identity.cpp rest_frames): 0.87 / 0.66 over the
+    // laugh (0.27 / 0.07 with its rest in a run of her crying, docs/tracking.md "The face rests where no eye is shut").
     'mouthCornerUp_L mean over 290–420',
     'mouthCornerUp_R mean over 290–420',
-    // jawOpen over 290–380: 0.123 (printed, not asserted: too near its 0.12) with her jaw's rest in 177–234, where
-    // her lips part a little; 0.40 with its rest in her laughing run 413–470 before.
+    'jawOpen mean over 290–380',
 
     'sliders held unseen',
   ],
@@ -421,15 +420,15 @@ test('WolfgangLanger_Pexels.mp4: issue 27\'s targets on facecap and Rocketbox, h
   expect(rocketbox.frameCount).toBe(472);
   checkTargets('rocketbox', rocketbox);
   // Where the solve took each zone's rest, said in the panel as in the curves file, which the user sees and can
-  // replace by marking neutral frames: every zone in her face at rest (148–294: eyes open, looking up), not in her
-  // crying (0–136), where Rocketbox's antagonists once made her mouth's rest (docs/tracking.md "Rest frames found
-  // from the take").
+  // replace by marking neutral frames: no zone's rest inside a stretch with her eyes shut (crying 0–136, laughing
+  // 444–471), where Rocketbox's antagonists once made her mouth's rest (docs/tracking.md "The face rests where no eye
+  // is shut").
   const rests = rocketbox.solve?.identity?.restFrames ?? [];
   console.log(`Rocketbox rest frames: ${rests.map((r) => `${r.zone} ${r.first}-${r.last}`).join(', ')}`);
   expect(rests.length).toBe(10);
   for (const r of rests) {
-    expect(r.first, `${r.zone}'s rest`).toBeGreaterThanOrEqual(148);
-    expect(r.last, `${r.zone}'s rest`).toBeLessThanOrEqual(294);
+    expect(r.last, `${r.zone}'s rest ${r.first}-${r.last}`).toBeGreaterThan(136);
+    expect(r.first, `${r.zone}'s rest ${r.first}-${r.last}`).toBeLessThan(444);
   }
   const lips = rests.find((r) => r.zone === 'outerLips')!;
   await expect(page.getByTestId('solve-rest-frames')).toContainText(`${lips.first}–${lips.last}: `);

@@ -371,7 +371,7 @@ double vertical_spread(const Eigen::VectorXd& shape, const std::vector<int>& mem
 // every frame's reading of it). Per zone, because an actor rests his eyes while he smiles, his mouth while he looks
 // up, and may never rest his whole face at once. The eyes' zones (eyeL, eyeR) break near-ties (kRestLidTie) among the
 // open runs (kRestOpenShare) by what the rig reads of their lids in `read`, the sample's sliders solved on the rig's
-// own neutral; the other zones take only runs with both eyes open. Returns chosen[c * Z + z]: sample frame c is a rest
+// own neutral; the other zones take only runs with neither eye shut (kRestEyesShutShare). Returns chosen[c * Z + z]: sample frame c is a rest
 // frame of zone z; costs (if asked): Z by windows, each run's cost on the zone; runs (if asked): each zone's run.
 std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, const std::vector<int>& sample, int windows,
                                        double radius, const Eigen::MatrixXd& read, Eigen::MatrixXd* costs,
@@ -457,27 +457,29 @@ std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, cons
       cost(z, w) = zone_refuting_cost(squared, members, &frame_cost) + kRestSpreadWeight * own;
     }
   }
-  // The other zones rest only where the eyes are open: a run with either eye shut (a blink, a squint, crying or
-  // laughing with the eyes shut) is an expression of the whole face, whatever its cost. The residual alone cannot
-  // refute it on a rig whose antagonists undo it within their ranges (Pexels on Rocketbox: her mouth's rest in a run
-  // of her crying, whose corners are raised as in her laugh, her laugh's corners then 0.27 / 0.07; issue 27). Open as
-  // in kRestOpenShare, against the widest run of the take; with no eye zone, or no run open in both, every run.
+  // The other zones rest only where no eye is shut: a run with an eye shut (a long blink, crying or laughing with
+  // the eyes shut) is an expression of the whole face, whatever its cost. The residual alone cannot refute it on a
+  // rig whose antagonists undo it within their ranges (Pexels on Rocketbox: her mouth's rest in a run of her crying,
+  // whose corners are raised as in her laugh, her laugh's corners then 0.27 / 0.07; issue 27). Shut as
+  // kRestEyesShutShare of the widest run of the take; with no eye zone, or no run without a shut eye, every run.
   std::vector<unsigned char> eyes_open(static_cast<size_t>(w_count), 1);
   for (int z = 0; z < z_count; ++z) {
     if (!eyes_zone[static_cast<size_t>(z)]) continue;
     const double widest = opening.row(z).maxCoeff();
     for (int w = 0; w < w_count; ++w)
-      if (opening(z, w) < kRestOpenShare * widest) eyes_open[static_cast<size_t>(w)] = 0;
+      if (opening(z, w) < kRestEyesShutShare * widest) eyes_open[static_cast<size_t>(w)] = 0;
   }
-  if (std::none_of(eyes_open.begin(), eyes_open.end(), [](unsigned char o) { return o != 0; }))
-    std::fill(eyes_open.begin(), eyes_open.end(), 1);
   chosen.assign(static_cast<size_t>(m) * z_count, 0);
   if (runs) runs->assign(static_cast<size_t>(z_count), 0);
   for (int z = 0; z < z_count; ++z) {
-    Eigen::Index best = -1;
-    for (int w = 0; w < w_count; ++w)
-      if ((eyes_open[static_cast<size_t>(w)] || eyes_zone[static_cast<size_t>(z)]) && (best < 0 || cost(z, w) < cost(z, best))) best = w;
-    const double lowest = cost(z, best);
+    Eigen::Index best = 0;
+    const double lowest = cost.row(z).minCoeff(&best);
+    if (!eyes_zone[static_cast<size_t>(z)]) {
+      Eigen::Index open_best = -1;
+      for (int w = 0; w < w_count; ++w)
+        if (eyes_open[static_cast<size_t>(w)] && (open_best < 0 || cost(z, w) < cost(z, open_best))) open_best = w;
+      if (open_best >= 0) best = open_best;
+    }
     // The eyes: among the runs the residual cannot tell apart (within kRestLidTie of the best) and open (within
     // kRestOpenShare of the widest of those), the one whose lids the rig reads least moved.
     if (eyes_zone[static_cast<size_t>(z)]) {

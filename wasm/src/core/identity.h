@@ -103,6 +103,11 @@ constexpr double kRestLidTie = 1.5;
 // wider than the rig's reads as moved, and a squint's as less moved (Pexels: her right eye's rest in her laughing
 // squint, its blink then 0.36 while shut). A zone with no vertical extent (one lid point) keeps every run.
 constexpr double kRestOpenShare = 0.8;
+// kRest: the zones other than the eyes take their rest only in runs where neither eye is shut: each eye zone's points
+// at least this share as far apart vertically (kRestOpenShare's measure) as in its widest run. Pexels: her eyes shut
+// crying or laughing 0.22-0.52, her laughing squint 0.67-0.87; single_face's smiling squint 0.61-0.88. A squint is
+// not shut: a take whose actor squints over every run keeps them all (the recorded facecap performances: no change).
+constexpr double kRestEyesShutShare = 0.6;
 // kAuto, where the actor is not the rig: kRest where the take holds a rest, i.e. the chosen run's cost on every zone is
 // within this factor of the envelope offset's (identity.cpp rest_against_envelope); kEnvelope otherwise.
 constexpr double kRestExistsRatio = 10.0;
