@@ -197,7 +197,6 @@ const HOLDING: Record<TargetRig, string[]> = {
     'mouthCornerUp_L mean over 290–420',
     'mouthCornerUp_R mean over 290–420',
     'jawOpen mean over 290–380',
-
     'sliders held unseen',
   ],
 };
