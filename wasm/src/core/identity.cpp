@@ -371,8 +371,9 @@ double vertical_spread(const Eigen::VectorXd& shape, const std::vector<int>& mem
 // every frame's reading of it). Per zone, because an actor rests his eyes while he smiles, his mouth while he looks
 // up, and may never rest his whole face at once. The eyes' zones (eyeL, eyeR) break near-ties (kRestLidTie) among the
 // open runs (kRestOpenShare) by what the rig reads of their lids in `read`, the sample's sliders solved on the rig's
-// own neutral; the other zones take only runs with neither eye shut (kRestEyesShutShare). Returns chosen[c * Z + z]: sample frame c is a rest
-// frame of zone z; costs (if asked): Z by windows, each run's cost on the zone; runs (if asked): each zone's run.
+// own neutral; the other zones take only runs with neither eye shut (kRestEyesShutShare). Returns chosen[c * Z + z]:
+// sample frame c is a rest frame of zone z; costs (if asked): Z by windows, each run's cost on the zone; runs (if
+// asked): each zone's run.
 std::vector<unsigned char> rest_frames(const Take& take, FastSolver* probe, const std::vector<int>& sample, int windows,
                                        double radius, const Eigen::MatrixXd& read, Eigen::MatrixXd* costs,
                                        std::vector<int>* runs = nullptr) {

@@ -54,8 +54,8 @@ export interface RestRun {
 /**
  * The runs of the take the zones' rests came from (identity mode rest), in time order, each with its zones in the
  * map's order; empty when no zone took one. The solve panel says "rest taken at frames 0–58: innerLips, outerLips;
- * 177–234: eyeL, nose", each run a link to its first frame. What the solve took as the actor's face: a rest in an expression (her
- * crying mouth) is read as her face, and marking neutral frames replaces it (docs/solver.md "Identity").
+ * 177–234: eyeL, nose", each run a link to its first frame. What the solve took as the actor's face: a rest in an
+ * expression is read as her face, and marking neutral frames replaces it (docs/solver.md "Identity").
  */
 export function restRuns(summary: SolveSummary): RestRun[] {
   const byRun = new Map<string, RestRun>();
